@@ -1,0 +1,76 @@
+//! Load options: what a URDF cannot say, given on the command line or in an overlay file.
+//!
+//! An overlay is a small YAML file (see `docs/yaml-format.md`, "Overlays"):
+//!
+//! ```yaml
+//! wheels:            # radius of mesh wheels, by wheel joint
+//!   left_wheel_joint: 0.09
+//! posture_joints: [hip_1, hip_2, hip_3]
+//! ```
+
+use crate::LoadErrors;
+use crate::error::Diagnostic;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A wheel radius given by the user for a joint whose link has no usable geometry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelOverride {
+    /// The wheel joint's name.
+    pub joint: String,
+    /// The radius (m).
+    pub radius: f64,
+}
+
+/// Options of a load.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LoadOptions {
+    /// Explicit wheels (`--wheel JOINT=RADIUS`, overlay `wheels:`).
+    pub wheels: Vec<WheelOverride>,
+    /// Posture joints by name (`--posture JOINT`, overlay `posture_joints:`).
+    pub posture_joints: Vec<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OverlayFile {
+    #[serde(default)]
+    wheels: BTreeMap<String, f64>,
+    #[serde(default)]
+    posture_joints: Vec<String>,
+}
+
+impl LoadOptions {
+    /// Parse `JOINT=RADIUS`.
+    pub fn parse_wheel_flag(s: &str) -> Result<WheelOverride, String> {
+        let (j, r) = s
+            .split_once('=')
+            .ok_or_else(|| format!("`{s}`: expected JOINT=RADIUS"))?;
+        let radius: f64 = r
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{s}`: radius `{r}` is not a number"))?;
+        Ok(WheelOverride {
+            joint: j.trim().to_string(),
+            radius,
+        })
+    }
+
+    /// Merge an overlay file into these options.
+    pub fn add_overlay(&mut self, path: &Path) -> Result<(), LoadErrors> {
+        let display = path.to_string_lossy().into_owned();
+        let err = |line: Option<usize>, m: String| {
+            LoadErrors::single(Diagnostic::error(&display, line, "overlay", &m))
+        };
+        let text =
+            std::fs::read_to_string(path).map_err(|e| err(None, format!("cannot read: {e}")))?;
+        let o: OverlayFile = serde_yaml::from_str(&text)
+            .map_err(|e| err(e.location().map(|l| l.line()), e.to_string()))?;
+        for (joint, radius) in o.wheels {
+            self.wheels.push(WheelOverride { joint, radius });
+        }
+        self.posture_joints.extend(o.posture_joints);
+        Ok(())
+    }
+}

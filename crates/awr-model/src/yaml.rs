@@ -1,0 +1,578 @@
+//! The awr YAML format (documented in `docs/yaml-format.md`): named parameters, branches
+//! of joints with D-H rows or xyz/rpy origins, N symmetric copies of a branch about the
+//! chassis z axis, shared joints through `from:`, actuated and posture flags, wheel radius.
+
+use crate::error::Sink;
+use crate::locate::{word_line, yaml_key_line};
+use crate::structure::{Draft, assemble, norm};
+use crate::value::is_identifier;
+use crate::{
+    Elementary, Geometry, Inertial, Joint, JointKind, Limits, Link, LoadErrors, LoadOptions,
+    OriginForm, Param, Robot, Shape, SourceFormat, Value, Wheel, parse_value,
+};
+use serde::Deserialize;
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(untagged)]
+enum Scalar {
+    Num(f64),
+    Text(String),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    name: String,
+    #[serde(default)]
+    parameters: serde_yaml::Mapping,
+    #[serde(default)]
+    chassis: Option<LinkSpec>,
+    branches: Vec<BranchSpec>,
+    #[serde(default)]
+    posture_joints: Vec<String>,
+}
+
+#[derive(Debug, Deserialize, Clone, Default)]
+#[serde(deny_unknown_fields)]
+struct LinkSpec {
+    #[serde(default)]
+    name: Option<String>,
+    #[serde(default)]
+    inertial: Option<InertialSpec>,
+    #[serde(default)]
+    shapes: Vec<ShapeSpec>,
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct InertialSpec {
+    mass: f64,
+    #[serde(default)]
+    com: [f64; 3],
+    /// `[ixx, ixy, ixz, iyy, iyz, izz]`
+    #[serde(default)]
+    inertia: [f64; 6],
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct ShapeSpec {
+    #[serde(default)]
+    xyz: [f64; 3],
+    #[serde(default)]
+    rpy: [f64; 3],
+    #[serde(default)]
+    cylinder: Option<[f64; 2]>,
+    #[serde(default)]
+    sphere: Option<f64>,
+    #[serde(default, rename = "box")]
+    cuboid: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct BranchSpec {
+    name: String,
+    #[serde(default)]
+    copies: Option<Copies>,
+    #[serde(default)]
+    from: Option<String>,
+    joints: Vec<JointSpec>,
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct Copies {
+    count: usize,
+    #[serde(default)]
+    angle: Option<String>,
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct JointSpec {
+    name: String,
+    #[serde(rename = "type")]
+    kind: String,
+    #[serde(default)]
+    dh: Option<DhSpec>,
+    #[serde(default)]
+    origin: Option<OriginSpec>,
+    #[serde(default)]
+    axis: Option<[f64; 3]>,
+    #[serde(default)]
+    actuated: Option<bool>,
+    #[serde(default)]
+    posture: bool,
+    #[serde(default)]
+    limits: Option<LimitSpec>,
+    #[serde(default)]
+    link: Option<LinkSpec>,
+    #[serde(default)]
+    wheel: Option<WheelSpec>,
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct DhSpec {
+    alpha: Scalar,
+    a: Scalar,
+    d: Scalar,
+    theta: Scalar,
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct OriginSpec {
+    #[serde(default = "zeros")]
+    xyz: [Scalar; 3],
+    #[serde(default = "zeros")]
+    rpy: [Scalar; 3],
+}
+
+fn zeros() -> [Scalar; 3] {
+    [Scalar::Num(0.0), Scalar::Num(0.0), Scalar::Num(0.0)]
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct LimitSpec {
+    #[serde(default)]
+    lower: Option<f64>,
+    #[serde(default)]
+    upper: Option<f64>,
+    #[serde(default)]
+    velocity: Option<f64>,
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct WheelSpec {
+    radius: Scalar,
+    #[serde(default)]
+    width: Option<f64>,
+}
+
+struct Ctx<'a> {
+    text: &'a str,
+    sink: Sink,
+    params: Vec<Param>,
+    /// Renaming of a copy's angle parameter (`theta0` → `theta0_2`).
+    rename: Option<(String, String)>,
+}
+
+impl Ctx<'_> {
+    fn value(&mut self, s: &Scalar, line: Option<usize>, el: &str, what: &str) -> Value {
+        let v = match s {
+            Scalar::Num(n) if n.is_finite() => Value::Const(*n),
+            Scalar::Num(n) => {
+                self.sink
+                    .error(line, el, format!("{what} is {n}: numbers must be finite"));
+                return Value::ZERO;
+            }
+            Scalar::Text(t) => match parse_value(t) {
+                Ok(v) => v,
+                Err(m) => {
+                    self.sink.error(line, el, format!("{what}: {m}"));
+                    return Value::ZERO;
+                }
+            },
+        };
+        match v {
+            Value::Param { name, scale } => {
+                let name = match &self.rename {
+                    Some((from, to)) if *from == name => to.clone(),
+                    _ => name,
+                };
+                if !self.params.iter().any(|p| p.name == name) {
+                    let l = word_line(self.text, &name, line.unwrap_or(1)).or(line);
+                    let known: Vec<&str> = self.params.iter().map(|p| p.name.as_str()).collect();
+                    self.sink.error_help(
+                        l,
+                        el,
+                        format!("{what} names unknown parameter `{name}`"),
+                        format!(
+                            "declare it under `parameters:` (known: {})",
+                            known.join(", ")
+                        ),
+                    );
+                }
+                Value::Param { name, scale }
+            }
+            c => c,
+        }
+    }
+}
+
+pub(crate) fn load_yaml_str(
+    file: &str,
+    text: &str,
+    options: &LoadOptions,
+) -> Result<Robot, LoadErrors> {
+    let mut sink = Sink::new(file);
+    if text.len() as u64 > crate::MAX_FILE_BYTES {
+        sink.error(
+            None,
+            "file",
+            "file is over the 16 MiB limit for a robot description",
+        );
+        return Err(sink.finish().unwrap_err());
+    }
+    let f: File = match serde_yaml::from_str(text) {
+        Ok(f) => f,
+        Err(e) => {
+            let line = e.location().map(|l| l.line());
+            sink.error(line, "yaml", format!("malformed robot description: {e}"));
+            return Err(sink.finish().unwrap_err());
+        }
+    };
+    let mut ctx = Ctx {
+        text,
+        sink,
+        params: Vec::new(),
+        rename: None,
+    };
+    read_parameters(&f, &mut ctx);
+    let draft = build(file, &f, options, &mut ctx);
+    let mut sink = ctx.sink;
+    let robot = if sink.has_errors() {
+        None
+    } else {
+        assemble(draft, &mut sink)
+    };
+    let warnings = sink.finish()?;
+    let mut robot = robot.expect("no errors implies a robot");
+    robot.warnings = warnings;
+    Ok(robot)
+}
+
+fn read_parameters(f: &File, ctx: &mut Ctx) {
+    for (k, v) in &f.parameters {
+        let Some(name) = k.as_str() else {
+            ctx.sink
+                .error(None, "parameters", "parameter names must be strings");
+            continue;
+        };
+        let line = word_line(ctx.text, name, 1);
+        let el = format!("parameter `{name}`");
+        if !is_identifier(name) || name.eq_ignore_ascii_case("pi") {
+            ctx.sink.error(
+                line,
+                &el,
+                "not a valid parameter name (a letter, then letters, digits or _; not `pi`)",
+            );
+            continue;
+        }
+        let value = match v {
+            serde_yaml::Value::Number(n) => n.as_f64(),
+            serde_yaml::Value::String(s) => match parse_value(s) {
+                Ok(Value::Const(c)) => Some(c),
+                _ => None,
+            },
+            _ => None,
+        };
+        match value {
+            Some(x) if x.is_finite() => ctx.params.push(Param {
+                name: name.to_string(),
+                value: x,
+            }),
+            _ => ctx.sink.error(
+                line,
+                &el,
+                "a parameter value must be a finite number (or `2*pi/3` style constant)",
+            ),
+        }
+    }
+}
+
+fn link_from(spec: &LinkSpec, default_name: String) -> Link {
+    let inertial = spec.inertial.as_ref().map(|i| Inertial {
+        mass: i.mass,
+        com: i.com,
+        rpy: [0.0; 3],
+        inertia: i.inertia,
+    });
+    let shapes = spec
+        .shapes
+        .iter()
+        .filter_map(|s| {
+            let geometry = if let Some([radius, length]) = s.cylinder {
+                Geometry::Cylinder { radius, length }
+            } else if let Some(radius) = s.sphere {
+                Geometry::Sphere { radius }
+            } else {
+                Geometry::Box { size: s.cuboid? }
+            };
+            Some(Shape {
+                xyz: s.xyz,
+                rpy: s.rpy,
+                geometry,
+            })
+        })
+        .collect();
+    Link {
+        name: spec.name.clone().unwrap_or(default_name),
+        inertial,
+        collision: shapes,
+        visual: Vec::new(),
+    }
+}
+
+fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
+    let chassis_spec = f.chassis.clone().unwrap_or_default();
+    let mut links = vec![link_from(&chassis_spec, "chassis".into())];
+    let mut joints: Vec<Joint> = Vec::new();
+    let mut wheels = Vec::new();
+    let mut posture = Vec::new();
+    let mut branch_names = Vec::new();
+    for b in &f.branches {
+        let bline = yaml_key_line(ctx.text, "name", &b.name, 1);
+        let bel = format!("branch `{}`", b.name);
+        let count = b.copies.as_ref().map_or(1, |c| c.count);
+        if count == 0 || count > 64 {
+            ctx.sink
+                .error(bline, &bel, "copies.count must be between 1 and 64");
+            continue;
+        }
+        if b.joints.is_empty() {
+            ctx.sink
+                .error(bline, &bel, "a branch needs at least its wheel joint");
+            continue;
+        }
+        let wheel_at: Vec<usize> = b
+            .joints
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| j.wheel.is_some())
+            .map(|(i, _)| i)
+            .collect();
+        if wheel_at != [b.joints.len() - 1] {
+            ctx.sink.error_help(bline, &bel, "a branch must end with exactly one wheel joint (a joint with `wheel:`), and only the last joint may have one", "add `wheel: { radius: … }` to the last joint");
+            continue;
+        }
+        for k in 1..=count {
+            let suffix = if b.copies.is_some() {
+                format!("_{k}")
+            } else {
+                String::new()
+            };
+            let copy_angle = 2.0 * std::f64::consts::PI * (k - 1) as f64 / count as f64;
+            ctx.rename = None;
+            let mut prefix_rot = None;
+            if let Some(c) = &b.copies {
+                match &c.angle {
+                    Some(a) => {
+                        let pname = format!("{a}{suffix}");
+                        if ctx.params.iter().any(|p| p.name == *a) {
+                            ctx.sink.error(bline, &bel, format!("copies.angle `{a}` is also declared under parameters: the copies define `{a}_1`, `{a}_2`, … themselves"));
+                        }
+                        if !ctx.params.iter().any(|p| p.name == pname) {
+                            ctx.params.push(Param {
+                                name: pname.clone(),
+                                value: copy_angle,
+                            });
+                        }
+                        ctx.rename = Some((a.clone(), pname));
+                    }
+                    None if k > 1 => prefix_rot = Some(Elementary::RotZ(Value::Const(copy_angle))),
+                    None => {}
+                }
+            }
+            let mut parent = 0usize;
+            if let Some(from) = &b.from {
+                match joints.iter().position(|j| &j.name == from) {
+                    Some(j) => parent = joints[j].child,
+                    None => ctx.sink.error(
+                        bline,
+                        &bel,
+                        format!("`from: {from}` names no joint of an earlier branch"),
+                    ),
+                }
+            }
+            for (ji, js) in b.joints.iter().enumerate() {
+                let name = format!("{}{suffix}", js.name);
+                let line = yaml_key_line(ctx.text, "name", &js.name, bline.unwrap_or(1));
+                let el = format!("joint `{name}`");
+                let duplicate = joints.iter().any(|j| j.name == name);
+                if duplicate {
+                    ctx.sink.error(line, &el, "duplicate joint name");
+                }
+                let kind = match js.kind.as_str() {
+                    "revolute" => JointKind::Revolute,
+                    "continuous" => JointKind::Continuous,
+                    "prismatic" => JointKind::Prismatic,
+                    "fixed" => JointKind::Fixed,
+                    "floating" => JointKind::Floating,
+                    "planar" => JointKind::Planar,
+                    other => {
+                        ctx.sink.error(line, &el, format!("unknown joint type `{other}` (revolute, continuous, prismatic, fixed)"));
+                        JointKind::Fixed
+                    }
+                };
+                let (mut origin, post, form) = match (&js.dh, &js.origin) {
+                    (Some(_), Some(_)) => {
+                        ctx.sink.error_help(
+                            line,
+                            &el,
+                            "both `dh` and `origin` given",
+                            "a joint's placement is either a D-H row or an xyz/rpy origin",
+                        );
+                        (Vec::new(), Vec::new(), OriginForm::XyzRpy)
+                    }
+                    (Some(dh), None) => {
+                        let alpha = ctx.value(&dh.alpha, line, &el, "dh.alpha");
+                        let a = ctx.value(&dh.a, line, &el, "dh.a");
+                        let d = ctx.value(&dh.d, line, &el, "dh.d");
+                        let theta = ctx.value(&dh.theta, line, &el, "dh.theta");
+                        let mut post = Vec::new();
+                        if !theta.is_zero() {
+                            post.push(Elementary::RotZ(theta.clone()));
+                        }
+                        if !d.is_zero() || !a.is_zero() {
+                            post.push(Elementary::Translate([a.clone(), Value::ZERO, d.clone()]));
+                        }
+                        if !alpha.is_zero() {
+                            post.push(Elementary::RotX(alpha.clone()));
+                        }
+                        (
+                            Vec::new(),
+                            post,
+                            OriginForm::DenavitHartenberg { alpha, a, d, theta },
+                        )
+                    }
+                    (None, Some(o)) => {
+                        let xyz = [0, 1, 2].map(|i| ctx.value(&o.xyz[i], line, &el, "origin.xyz"));
+                        let rpy = [0, 1, 2].map(|i| ctx.value(&o.rpy[i], line, &el, "origin.rpy"));
+                        let mut e = Vec::new();
+                        if xyz.iter().any(|v| !v.is_zero()) {
+                            e.push(Elementary::Translate(xyz));
+                        }
+                        let [r, p, y] = rpy;
+                        for (v, mk) in [
+                            (y, Elementary::RotZ as fn(Value) -> Elementary),
+                            (p, Elementary::RotY),
+                            (r, Elementary::RotX),
+                        ] {
+                            if !v.is_zero() {
+                                e.push(mk(v));
+                            }
+                        }
+                        (e, Vec::new(), OriginForm::XyzRpy)
+                    }
+                    (None, None) => (Vec::new(), Vec::new(), OriginForm::XyzRpy),
+                };
+                if let (0, Some(r)) = (ji, &prefix_rot) {
+                    origin.insert(0, r.clone());
+                }
+                let mut axis = js.axis.unwrap_or([0.0, 0.0, 1.0]);
+                let n = norm(axis);
+                if !axis.iter().all(|x| x.is_finite()) {
+                    ctx.sink
+                        .error(line, &el, "axis holds a NaN or infinite number");
+                } else if n < 1e-12 {
+                    ctx.sink.error(line, &el, "zero-length axis");
+                } else {
+                    axis = axis.map(|x| x / n);
+                }
+                let mut limits = Limits::default();
+                if let Some(l) = &js.limits {
+                    limits.lower = l.lower.unwrap_or(f64::NEG_INFINITY);
+                    limits.upper = l.upper.unwrap_or(f64::INFINITY);
+                    limits.velocity = l.velocity.unwrap_or(f64::INFINITY);
+                    if limits.lower.is_nan()
+                        || limits.upper.is_nan()
+                        || limits.velocity.is_nan()
+                        || limits.lower > limits.upper
+                        || limits.velocity <= 0.0
+                    {
+                        ctx.sink.error(
+                            line,
+                            &el,
+                            "limits must satisfy lower ≤ upper and velocity > 0",
+                        );
+                    }
+                }
+                let link_spec = js.link.clone().unwrap_or_default();
+                let mut link = link_from(&link_spec, format!("{}_link", js.name));
+                link.name = format!("{}{suffix}", link.name);
+                if !duplicate && links.iter().any(|l| l.name == link.name) {
+                    ctx.sink
+                        .error(line, &el, format!("duplicate link name `{}`", link.name));
+                }
+                let bad_inertial = link.inertial.as_ref().is_some_and(|i| {
+                    !(i.mass.is_finite()
+                        && i.mass >= 0.0
+                        && i.inertia.iter().chain(&i.com).all(|x| x.is_finite()))
+                });
+                if bad_inertial {
+                    ctx.sink
+                        .error(line, &el, "link inertial must be finite with mass ≥ 0");
+                }
+                links.push(link);
+                let child = links.len() - 1;
+                let idx = joints.len();
+                if let Some(w) = &js.wheel {
+                    let radius = ctx.value(&w.radius, line, &el, "wheel.radius");
+                    let _ = w.width;
+                    wheels.push(Wheel {
+                        joint: idx,
+                        radius,
+                        axle_offset: 0.0,
+                        radius_source: "yaml".into(),
+                    });
+                    branch_names.push((idx, format!("{}{suffix}", b.name)));
+                }
+                if js.posture {
+                    posture.push(idx);
+                }
+                joints.push(Joint {
+                    name,
+                    kind,
+                    parent,
+                    child,
+                    origin,
+                    axis,
+                    post,
+                    form,
+                    limits,
+                    actuated: js.actuated.unwrap_or(kind.is_movable()) && kind.is_movable(),
+                    mimic: None,
+                    line,
+                });
+                parent = child;
+            }
+        }
+    }
+    ctx.rename = None;
+    for p in f.posture_joints.iter().chain(&options.posture_joints) {
+        match joints.iter().position(|j| &j.name == p) {
+            Some(i) if !posture.contains(&i) => posture.push(i),
+            Some(_) => {}
+            None => {
+                let line = word_line(ctx.text, p, 1);
+                ctx.sink
+                    .error(line, &format!("joint `{p}`"), "posture joint not found");
+            }
+        }
+    }
+    for o in &options.wheels {
+        ctx.sink.error(
+            None,
+            &format!("joint `{}`", o.joint),
+            "--wheel overrides are for URDF files; give the radius in the YAML `wheel:` entry",
+        );
+    }
+    let link_lines = vec![None; links.len()];
+    Draft {
+        name: f.name.clone(),
+        file: file.to_string(),
+        format: SourceFormat::Yaml,
+        params: ctx.params.clone(),
+        links,
+        joints,
+        wheels,
+        posture_joints: posture,
+        link_lines,
+        branch_names,
+    }
+}

@@ -1,0 +1,146 @@
+//! The subcommands: each loads its robot, runs one library stage and prints.
+
+use crate::RobotArgs;
+use awr_model::{LoadOptions, Robot};
+use std::fmt::Write as _;
+
+/// Why a command failed: bad input (exit 1) or bad usage (exit 2).
+pub enum Failure {
+    /// The robot file or a value in it is wrong.
+    Input(String),
+    /// The arguments are wrong.
+    Usage(String),
+}
+
+pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
+    let mut options = LoadOptions::default();
+    for w in &args.wheels {
+        options
+            .wheels
+            .push(LoadOptions::parse_wheel_flag(w).map_err(Failure::Usage)?);
+    }
+    if let Some(o) = &args.overlay {
+        options
+            .add_overlay(o)
+            .map_err(|e| Failure::Input(e.to_string()))?;
+    }
+    options.posture_joints.extend(args.posture.iter().cloned());
+    let robot =
+        awr_model::load(&args.robot, &options).map_err(|e| Failure::Input(e.to_string()))?;
+    for w in &robot.warnings {
+        eprintln!("{w}");
+    }
+    Ok(robot)
+}
+
+fn fmt_axis(a: [f64; 3]) -> String {
+    let c = |x: f64| {
+        let x = if x.abs() < 5e-7 { 0.0 } else { x };
+        let s = format!("{x:.6}");
+        let s = s.trim_end_matches('0').trim_end_matches('.').to_string();
+        if s == "-0" { "0".to_string() } else { s }
+    };
+    format!("({}, {}, {})", c(a[0]), c(a[1]), c(a[2]))
+}
+
+/// The `awr check` report.
+pub fn check_report(robot: &Robot) -> String {
+    let mut s = String::new();
+    let fmt = match robot.format {
+        awr_model::SourceFormat::Urdf => "URDF",
+        awr_model::SourceFormat::Yaml => "YAML",
+    };
+    let _ = writeln!(s, "robot: {} ({}, {fmt})", robot.name, robot.file);
+    let _ = writeln!(s, "chassis: {}", robot.links[robot.chassis].name);
+    let _ = writeln!(
+        s,
+        "structure: {}",
+        if robot.is_planar() {
+            "planar"
+        } else {
+            "spatial"
+        }
+    );
+    if !robot.params.is_empty() {
+        let ps: Vec<String> = robot
+            .params
+            .iter()
+            .map(|p| format!("{} = {}", p.name, p.value))
+            .collect();
+        let _ = writeln!(s, "parameters: {}", ps.join(", "));
+    }
+    let _ = writeln!(s, "wheels: {}", robot.wheels.len());
+    for w in &robot.wheels {
+        let j = &robot.joints[w.joint];
+        let r = robot.value(&w.radius);
+        let sym = match w.radius.param() {
+            Some(_) => format!(" ({})", w.radius),
+            None => String::new(),
+        };
+        let _ = writeln!(
+            s,
+            "  {}: radius {r} m{sym}, from {}, link `{}`",
+            j.name, w.radius_source, robot.links[j.child].name
+        );
+    }
+    let _ = writeln!(s, "branches: {}", robot.branches.len());
+    for b in &robot.branches {
+        let _ = writeln!(
+            s,
+            "  {} (wheel {}):",
+            b.name, robot.joints[robot.wheels[b.wheel].joint].name
+        );
+        for &j in &b.joints {
+            let joint = &robot.joints[j];
+            let mut tags = Vec::new();
+            if joint.kind.is_movable() {
+                tags.push(if joint.actuated {
+                    "actuated"
+                } else {
+                    "passive"
+                });
+                if robot.posture_joints.contains(&j) {
+                    tags.push("posture");
+                }
+                if robot.is_shared(j) {
+                    tags.push("shared");
+                }
+                if j == robot.wheels[b.wheel].joint {
+                    tags.push("wheel");
+                }
+            }
+            let axis = if joint.kind.is_movable() {
+                format!("axis {}", fmt_axis(robot.reference_axis(j)))
+            } else {
+                String::new()
+            };
+            let _ = writeln!(
+                s,
+                "    {:<24} {:<10} {:<28} {}",
+                joint.name,
+                joint.kind.as_str(),
+                axis,
+                tags.join(" ")
+            )
+            .map(|_| ());
+        }
+    }
+    let actuated: Vec<&str> = robot
+        .joints
+        .iter()
+        .filter(|j| j.actuated)
+        .map(|j| j.name.as_str())
+        .collect();
+    let _ = writeln!(s, "actuated joints: {}", actuated.len());
+    let _ = writeln!(
+        s,
+        "(axes in the chassis frame at the reference configuration)"
+    );
+    s.lines().map(|l| l.trim_end().to_string() + "\n").collect()
+}
+
+pub fn check(args: &RobotArgs) -> Result<(), Failure> {
+    let robot = load_robot(args)?;
+    print!("{}", check_report(&robot));
+    Ok(())
+}

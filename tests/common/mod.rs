@@ -1,0 +1,26 @@
+//! Helpers shared by the end-to-end tests: run the `awr` binary from the workspace root.
+
+#![allow(dead_code)]
+
+use std::process::Command;
+
+/// Output of one `awr` run.
+pub struct Run {
+    pub code: i32,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+/// Run `awr ARGS…` in the workspace root (so paths in messages stay relative).
+pub fn awr(args: &[&str]) -> Run {
+    let out = Command::new(env!("CARGO_BIN_EXE_awr"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("awr binary runs");
+    Run {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
