@@ -12,6 +12,17 @@ pub enum Failure {
     Usage(String),
 }
 
+/// Output formats of `derive`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum Format {
+    /// Plain text.
+    Text,
+    /// Markdown.
+    Markdown,
+    /// LaTeX.
+    Latex,
+}
+
 pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
     let mut options = LoadOptions::default();
     for w in &args.wheels {
@@ -142,5 +153,120 @@ pub fn check_report(robot: &Robot) -> String {
 pub fn check(args: &RobotArgs) -> Result<(), Failure> {
     let robot = load_robot(args)?;
     print!("{}", check_report(&robot));
+    Ok(())
+}
+
+fn parse_assignments(items: &[String], what: &str) -> Result<Vec<(String, f64)>, Failure> {
+    items
+        .iter()
+        .map(|s| {
+            let (n, v) = s
+                .split_once('=')
+                .ok_or_else(|| Failure::Usage(format!("--{what} `{s}`: expected NAME=VALUE")))?;
+            let v: f64 = v
+                .trim()
+                .parse()
+                .map_err(|_| Failure::Usage(format!("--{what} `{s}`: `{v}` is not a number")))?;
+            if !v.is_finite() {
+                return Err(Failure::Usage(format!(
+                    "--{what} `{s}`: the value must be finite"
+                )));
+            }
+            Ok((n.trim().to_string(), v))
+        })
+        .collect()
+}
+
+pub fn constraints(
+    args: &RobotArgs,
+    q: &[String],
+    gamma: &[String],
+    json: bool,
+) -> Result<(), Failure> {
+    let robot = load_robot(args)?;
+    let model = awr_kin::NumericModel::new(&robot);
+    let layout = &model.layout;
+    let mut qv = vec![0.0; layout.joints.len()];
+    for (n, v) in parse_assignments(q, "q")? {
+        let i = layout
+            .joint_names
+            .iter()
+            .position(|x| *x == n)
+            .ok_or_else(|| {
+                Failure::Usage(format!(
+                    "--q {n}: no such joint in the constraint model (joints: {})",
+                    layout.joint_names.join(", ")
+                ))
+            })?;
+        qv[i] = v;
+    }
+    let mut gv = vec![0.0; robot.wheels.len()];
+    for (n, v) in parse_assignments(gamma, "gamma")? {
+        let w = robot
+            .wheels
+            .iter()
+            .position(|w| robot.joints[w.joint].name == n)
+            .ok_or_else(|| Failure::Usage(format!("--gamma {n}: not a wheel joint")))?;
+        if layout.planar {
+            return Err(Failure::Usage(format!(
+                "--gamma {n}: `{}` is planar, contact angles are 0 by definition",
+                robot.name
+            )));
+        }
+        gv[w] = v;
+    }
+    let (p, qm) = model.matrices(&qv, &gv);
+    let rows = |m: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
+        (0..m.nrows())
+            .map(|i| (0..m.ncols()).map(|j| clean(m[(i, j)])).collect())
+            .collect()
+    };
+    if json {
+        let v = serde_json::json!({
+            "robot": robot.name,
+            "planar": layout.planar,
+            "body": layout.body,
+            "rows": layout.rows,
+            "joints": layout.joint_names,
+            "P": rows(&p),
+            "Q": rows(&qm),
+        });
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+    } else {
+        let mut s = String::new();
+        let _ = writeln!(s, "P (rows × [{}]):", layout.body.join(", "));
+        for (i, name) in layout.rows.iter().enumerate() {
+            let cells: Vec<String> = (0..p.ncols())
+                .map(|j| format!("{:>10.6}", clean(p[(i, j)])))
+                .collect();
+            let _ = writeln!(s, "  {name:<28} {}", cells.join(" "));
+        }
+        let _ = writeln!(s, "Q (rows × [{}]):", layout.joint_names.join(", "));
+        for (i, name) in layout.rows.iter().enumerate() {
+            let cells: Vec<String> = (0..qm.ncols())
+                .map(|j| format!("{:>10.6}", clean(qm[(i, j)])))
+                .collect();
+            let _ = writeln!(s, "  {name:<28} {}", cells.join(" "));
+        }
+        print!("{s}");
+    }
+    Ok(())
+}
+
+/// Rounding residue below 1e-15 prints as 0 (and never as -0).
+fn clean(x: f64) -> f64 {
+    if x.abs() < 1e-15 { 0.0 } else { x }
+}
+
+pub fn derive(args: &RobotArgs, format: Format) -> Result<(), Failure> {
+    let robot = load_robot(args)?;
+    let model = awr_kin::ConstraintModel::derive(&robot)
+        .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
+    let f = match format {
+        Format::Text => awr_kin::print::Format::Text,
+        Format::Markdown => awr_kin::print::Format::Markdown,
+        Format::Latex => awr_kin::print::Format::Latex,
+    };
+    print!("{}", awr_kin::print::render(&model, f));
     Ok(())
 }

@@ -35,12 +35,41 @@ pub struct RobotArgs {
 enum Command {
     /// Validate a description; print branches, wheels, joints and actuation.
     Check(RobotArgs),
+    /// Print the rolling constraint matrices P and Q at one configuration.
+    Constraints {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Joint value (repeatable); joints not given are 0.
+        #[arg(long = "q", value_name = "NAME=VALUE")]
+        q: Vec<String>,
+        /// Contact angle of a wheel, by wheel joint name (spatial robots).
+        #[arg(long = "gamma", value_name = "WHEEL=VALUE")]
+        gamma: Vec<String>,
+        /// Print JSON (SPEC §5 shape); without it, aligned text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print each branch's P_i and Q_i symbolically, and the assembled structure.
+    Derive {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: commands::Format,
+    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Check(r) => commands::check(r),
+        Command::Constraints {
+            robot,
+            q,
+            gamma,
+            json,
+        } => commands::constraints(robot, q, gamma, *json),
+        Command::Derive { robot, format } => commands::derive(robot, *format),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

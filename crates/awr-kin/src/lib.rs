@@ -1,1 +1,385 @@
-//! placeholder
+//! awr-kin: the twist-based wheel–ground rolling constraints of any articulated wheeled robot
+//! (Fu and Krovi, §2), symbolically and numerically.
+//!
+//! [`ConstraintModel::derive`] runs the derivation on symbolic scalars: `P_i`, `Q_i` per
+//! branch as canonical trig polynomials in the joint angles, the named parameters and the
+//! contact angles. [`NumericModel`] runs the *same* derivation on `f64` at run time — the
+//! interpreted path, for any robot file, no compile step. Planar robots (SPEC §2) keep the
+//! `c_x, c_y` rows and the `[vx, vy, wz]` body twist (Eq. 15 → 16).
+//!
+//! ```
+//! let robot = awr_model::load(std::path::Path::new("../../robots/roamer.yaml"), &Default::default()).unwrap();
+//! let model = awr_kin::ConstraintModel::derive(&robot).unwrap();
+//! assert_eq!(model.layout.rows.len(), 6);
+//! assert_eq!(model.layout.joint_names.len(), 9);
+//! ```
+#![warn(missing_docs)]
+
+mod derive;
+pub mod print;
+mod scalar;
+mod transform;
+
+pub use derive::{BranchMatrices, Inputs, derive_branch, reference_down};
+pub use scalar::Scalar;
+pub use transform::Transform;
+
+use awr_model::{Robot, Value};
+use awr_sym::{Expr, Symbol};
+use nalgebra::DMatrix;
+use std::collections::BTreeMap;
+
+/// Body-twist names of spatial robots.
+pub const BODY_SPATIAL: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
+/// Body-twist names of planar robots.
+pub const BODY_PLANAR: [&str; 3] = ["vx", "vy", "wz"];
+
+/// Errors of the derivation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum KinError {
+    /// A branch's symbolic expansion grew past the engine's limit.
+    #[error("branch `{0}`: the symbolic expansion grew past {max} terms; the chain is too long for symbolic derivation (the numeric path still works)", max = awr_sym::MAX_TERMS)]
+    Overflow(String),
+}
+
+/// Names and shapes of the assembled system `P V_B = Q q̇` (SPEC §2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    /// Planar robot (SPEC §2): 2 rows per wheel, body `[vx, vy, wz]`.
+    pub planar: bool,
+    /// Body-twist component names.
+    pub body: Vec<String>,
+    /// Row names, `wheel.x`, `wheel.y` (, `wheel.z`), wheel by wheel.
+    pub rows: Vec<String>,
+    /// Assembled joints (columns of `Q`) as joint indices.
+    pub joints: Vec<usize>,
+    /// Their names.
+    pub joint_names: Vec<String>,
+    /// Per branch: column positions (into `joints`) of its movable joints, chain order.
+    pub branch_cols: Vec<Vec<usize>>,
+    /// Per-wheel rows kept from `[x, y, z]`.
+    pub row_sel: Vec<usize>,
+    /// Body columns kept from the spatial six.
+    pub col_sel: Vec<usize>,
+}
+
+impl Layout {
+    /// The layout of a robot.
+    pub fn new(robot: &Robot) -> Layout {
+        let planar = robot.is_planar();
+        let (row_sel, col_sel, body): (Vec<usize>, Vec<usize>, Vec<&str>) = if planar {
+            (vec![0, 1], vec![0, 1, 5], BODY_PLANAR.to_vec())
+        } else {
+            (vec![0, 1, 2], (0..6).collect(), BODY_SPATIAL.to_vec())
+        };
+        let joints = robot.assembled_joints();
+        let mut rows = Vec::new();
+        for b in &robot.branches {
+            let w = &robot.joints[robot.wheels[b.wheel].joint].name;
+            for &r in &row_sel {
+                rows.push(format!("{w}.{}", ["x", "y", "z"][r]));
+            }
+        }
+        let branch_cols = robot
+            .branches
+            .iter()
+            .map(|b| {
+                robot
+                    .movable_joints(b)
+                    .iter()
+                    .map(|j| joints.iter().position(|x| x == j).expect("assembled"))
+                    .collect()
+            })
+            .collect();
+        Layout {
+            planar,
+            body: body.iter().map(|s| s.to_string()).collect(),
+            rows,
+            joint_names: joints
+                .iter()
+                .map(|&j| robot.joints[j].name.clone())
+                .collect(),
+            joints,
+            branch_cols,
+            row_sel,
+            col_sel,
+        }
+    }
+}
+
+/// The symbol of a wheel's contact angle.
+pub fn gamma_symbol(robot: &Robot, wheel: usize) -> Symbol {
+    Symbol::new(&format!(
+        "gamma_{}",
+        robot.joints[robot.wheels[wheel].joint].name
+    ))
+}
+
+/// One branch, symbolic, reduced to the layout's rows and columns.
+#[derive(Debug, Clone)]
+pub struct BranchModel {
+    /// Branch name.
+    pub name: String,
+    /// Wheel joint name.
+    pub wheel: String,
+    /// `P_i` rows × body columns.
+    pub p: Vec<Vec<Expr>>,
+    /// `Q_i` rows × branch movable joints.
+    pub q: Vec<Vec<Expr>>,
+    /// The branch's movable joint names (columns of `q`).
+    pub joints: Vec<String>,
+    /// Compact labels of the branch's angle symbols, in chain order (`0`, `1`, `2`, …).
+    pub labels: BTreeMap<Symbol, String>,
+}
+
+/// The symbolic constraint model of a robot.
+#[derive(Debug, Clone)]
+pub struct ConstraintModel {
+    /// Robot name.
+    pub robot: String,
+    /// Rows, columns, names.
+    pub layout: Layout,
+    /// Per-branch symbolic matrices.
+    pub branches: Vec<BranchModel>,
+    /// Named parameters and their default values.
+    pub params: Vec<(Symbol, f64)>,
+    /// Symbols of the assembled joints.
+    pub joint_symbols: Vec<Symbol>,
+    /// Contact-angle symbols per wheel (spatial robots; empty for planar ones, γ ≡ 0).
+    pub gamma_symbols: Vec<Symbol>,
+}
+
+fn value_expr(v: &Value) -> Expr {
+    match v {
+        Value::Const(c) => Expr::constant(*c),
+        Value::Param { name, scale } => Expr::sym(name).scale(*scale),
+    }
+}
+
+fn angle_labels(
+    robot: &Robot,
+    branch: &awr_model::Branch,
+    exprs: &[&Expr],
+) -> BTreeMap<Symbol, String> {
+    // Candidate angle symbols in chain order: parameters in each joint's origin and post
+    // rotations, then the joint's own coordinate.
+    let mut order: Vec<Symbol> = Vec::new();
+    for &j in &branch.joints {
+        let joint = &robot.joints[j];
+        for e in joint.origin.iter().chain(&joint.post) {
+            let angle = match e {
+                awr_model::Elementary::RotX(v)
+                | awr_model::Elementary::RotY(v)
+                | awr_model::Elementary::RotZ(v) => v.param(),
+                awr_model::Elementary::Translate(_) => None,
+            };
+            order.extend(angle.map(Symbol::new));
+        }
+        if joint.kind.is_rotational() {
+            order.push(Symbol::new(&joint.name));
+        }
+    }
+    let mut used: Vec<Symbol> = Vec::new();
+    for e in exprs {
+        if let Some(p) = e.as_poly() {
+            for (_, t, _) in p.terms() {
+                if let awr_sym::Trig::Cos(a) | awr_sym::Trig::Sin(a) = t {
+                    used.extend(a.iter().map(|(s, _)| s.clone()));
+                }
+            }
+        }
+    }
+    let mut labels = BTreeMap::new();
+    for s in order {
+        if used.contains(&s) && !labels.contains_key(&s) && labels.len() < 10 {
+            let n = labels.len().to_string();
+            labels.insert(s, n);
+        }
+    }
+    labels
+}
+
+impl ConstraintModel {
+    /// Derive the symbolic model.
+    pub fn derive(robot: &Robot) -> Result<ConstraintModel, KinError> {
+        let layout = Layout::new(robot);
+        let q = |j: usize| Expr::sym(&robot.joints[j].name);
+        let gamma = |w: usize| {
+            if layout.planar {
+                Expr::zero()
+            } else {
+                Expr::symbol(&gamma_symbol(robot, w))
+            }
+        };
+        let inputs = Inputs {
+            q: &q,
+            gamma: &gamma,
+            value: &value_expr,
+        };
+        let mut branches = Vec::new();
+        for b in &robot.branches {
+            let m = derive_branch(robot, b, &inputs);
+            let p: Vec<Vec<Expr>> = layout
+                .row_sel
+                .iter()
+                .map(|&r| layout.col_sel.iter().map(|&c| m.p[r][c].clone()).collect())
+                .collect();
+            let qm: Vec<Vec<Expr>> = layout
+                .row_sel
+                .iter()
+                .map(|&r| m.q.iter().map(|col| col[r].clone()).collect())
+                .collect();
+            if p.iter().chain(&qm).flatten().any(Expr::is_overflow) {
+                return Err(KinError::Overflow(b.name.clone()));
+            }
+            let all: Vec<&Expr> = p.iter().chain(&qm).flatten().collect();
+            branches.push(BranchModel {
+                name: b.name.clone(),
+                wheel: robot.joints[robot.wheels[b.wheel].joint].name.clone(),
+                labels: angle_labels(robot, b, &all),
+                joints: robot
+                    .movable_joints(b)
+                    .iter()
+                    .map(|&j| robot.joints[j].name.clone())
+                    .collect(),
+                p,
+                q: qm,
+            });
+        }
+        Ok(ConstraintModel {
+            robot: robot.name.clone(),
+            params: robot
+                .params
+                .iter()
+                .map(|p| (Symbol::new(&p.name), p.value))
+                .collect(),
+            joint_symbols: layout
+                .joints
+                .iter()
+                .map(|&j| Symbol::new(&robot.joints[j].name))
+                .collect(),
+            gamma_symbols: if layout.planar {
+                Vec::new()
+            } else {
+                (0..robot.wheels.len())
+                    .map(|w| gamma_symbol(robot, w))
+                    .collect()
+            },
+            layout,
+            branches,
+        })
+    }
+
+    /// The assembled `P` (rows × body).
+    pub fn p(&self) -> Vec<Vec<Expr>> {
+        self.branches
+            .iter()
+            .flat_map(|b| b.p.iter().cloned())
+            .collect()
+    }
+
+    /// The assembled `Q` (rows × joints), block structure with shared joints once.
+    pub fn q(&self) -> Vec<Vec<Expr>> {
+        let n = self.layout.joints.len();
+        let mut out = Vec::new();
+        for (b, cols) in self.branches.iter().zip(&self.layout.branch_cols) {
+            for row in &b.q {
+                let mut full = vec![Expr::zero(); n];
+                for (e, &c) in row.iter().zip(cols) {
+                    full[c] = e.clone();
+                }
+                out.push(full);
+            }
+        }
+        out
+    }
+
+    /// Evaluate at joint values `q` (assembled order) and contact angles `gamma` (per wheel;
+    /// ignored for planar robots), with the parameters' default values.
+    pub fn eval(&self, q: &[f64], gamma: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
+        let mut env: BTreeMap<Symbol, f64> = self.params.iter().cloned().collect();
+        env.extend(self.joint_symbols.iter().cloned().zip(q.iter().copied()));
+        env.extend(
+            self.gamma_symbols
+                .iter()
+                .cloned()
+                .zip(gamma.iter().copied()),
+        );
+        let look = |s: &Symbol| env.get(s).copied().unwrap_or(f64::NAN);
+        let to = |m: Vec<Vec<Expr>>, cols: usize| {
+            DMatrix::from_fn(m.len(), cols, |i, j| m[i][j].eval(&look))
+        };
+        (
+            to(self.p(), self.layout.body.len()),
+            to(self.q(), self.layout.joints.len()),
+        )
+    }
+}
+
+/// The interpreted numeric path: the same derivation on `f64`, at run time.
+#[derive(Debug, Clone)]
+pub struct NumericModel<'a> {
+    /// The robot.
+    pub robot: &'a Robot,
+    /// Rows, columns, names.
+    pub layout: Layout,
+}
+
+impl<'a> NumericModel<'a> {
+    /// Prepare the numeric model of a robot.
+    pub fn new(robot: &'a Robot) -> Self {
+        NumericModel {
+            robot,
+            layout: Layout::new(robot),
+        }
+    }
+
+    /// `P` and `Q` at joint values `q` (assembled order) and contact angles `gamma` (per
+    /// wheel; ignored for planar robots).
+    pub fn matrices(&self, q: &[f64], gamma: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
+        let robot = self.robot;
+        let pos: BTreeMap<usize, usize> = self
+            .layout
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, &j)| (j, i))
+            .collect();
+        let qf = |j: usize| {
+            pos.get(&j)
+                .map_or(0.0, |&i| q.get(i).copied().unwrap_or(0.0))
+        };
+        let planar = self.layout.planar;
+        let gf = |w: usize| {
+            if planar {
+                0.0
+            } else {
+                gamma.get(w).copied().unwrap_or(0.0)
+            }
+        };
+        let vf = |v: &Value| robot.value(v);
+        let inputs = Inputs {
+            q: &qf,
+            gamma: &gf,
+            value: &vf,
+        };
+        let nr = self.layout.rows.len();
+        let mut p = DMatrix::zeros(nr, self.layout.body.len());
+        let mut qm = DMatrix::zeros(nr, self.layout.joints.len());
+        let k = self.layout.row_sel.len();
+        for (bi, b) in robot.branches.iter().enumerate() {
+            let m = derive_branch(robot, b, &inputs);
+            for (ri, &r) in self.layout.row_sel.iter().enumerate() {
+                let row = bi * k + ri;
+                for (ci, &c) in self.layout.col_sel.iter().enumerate() {
+                    p[(row, ci)] = m.p[r][c];
+                }
+                for (col, &c) in m.q.iter().zip(&self.layout.branch_cols[bi]) {
+                    qm[(row, c)] = col[r];
+                }
+            }
+        }
+        (p, qm)
+    }
+}

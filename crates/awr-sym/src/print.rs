@@ -239,7 +239,7 @@ pub fn poly(p: &Poly, style: &Style) -> String {
         let mag = c.abs();
         let body = if factors.is_empty() {
             number(mag)
-        } else if mag == 1.0 {
+        } else if number(mag) == "1" {
             factors.join(sep)
         } else {
             format!("{}{sep}{}", number(mag), factors.join(sep))

@@ -1,0 +1,221 @@
+//! `awr derive` output: each branch's `P_i` and `Q_i` in the paper's compact notation
+//! (`c012`, `l0 s12 + l1 s2`), then the assembled block structure. Text, Markdown, LaTeX.
+
+use crate::ConstraintModel;
+use awr_sym::{Expr, Style, print};
+use std::fmt::Write as _;
+
+/// Output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Aligned plain text.
+    Text,
+    /// Markdown tables.
+    Markdown,
+    /// LaTeX `bmatrix` environments.
+    Latex,
+}
+
+fn cells(m: &[Vec<Expr>], style: &Style) -> Vec<Vec<String>> {
+    m.iter()
+        .map(|r| r.iter().map(|e| print::print(e, style)).collect())
+        .collect()
+}
+
+fn text_matrix(out: &mut String, cells: &[Vec<String>]) {
+    let ncol = cells.first().map_or(0, Vec::len);
+    let width: Vec<usize> = (0..ncol)
+        .map(|j| {
+            cells
+                .iter()
+                .map(|r| r[j].chars().count())
+                .max()
+                .unwrap_or(1)
+        })
+        .collect();
+    for r in cells {
+        let parts: Vec<String> = r
+            .iter()
+            .zip(&width)
+            .map(|(c, w)| format!("{c:<w$}"))
+            .collect();
+        let _ = writeln!(out, "    [ {} ]", parts.join("   "));
+    }
+}
+
+fn md_matrix(out: &mut String, head: &[String], rows: &[String], cells: &[Vec<String>]) {
+    let _ = writeln!(out, "| | {} |", head.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---|".repeat(head.len()));
+    for (name, r) in rows.iter().zip(cells) {
+        let c: Vec<String> = r.iter().map(|x| format!("`{x}`")).collect();
+        let _ = writeln!(out, "| {name} | {} |", c.join(" | "));
+    }
+}
+
+fn latex_matrix(cells: &[Vec<String>]) -> String {
+    let rows: Vec<String> = cells.iter().map(|r| r.join(" & ")).collect();
+    format!(
+        "\\begin{{bmatrix}} {} \\end{{bmatrix}}",
+        rows.join(" \\\\ ")
+    )
+}
+
+/// Render the derivation.
+pub fn render(model: &ConstraintModel, format: Format) -> String {
+    let mut out = String::new();
+    let l = &model.layout;
+    let kind = if l.planar { "planar" } else { "spatial" };
+    let nrow = l.row_sel.len();
+    let row_names: Vec<String> = l
+        .row_sel
+        .iter()
+        .map(|&r| ["x", "y", "z"][r].to_string())
+        .collect();
+    match format {
+        Format::Text => {
+            let _ = writeln!(
+                out,
+                "robot {} ({kind}): P_i V_B = Q_i q̇_i per branch, V_B = [{}]",
+                model.robot,
+                l.body.join(", ")
+            );
+        }
+        Format::Markdown => {
+            let _ = writeln!(
+                out,
+                "# {} ({kind})\n\nPer branch `P_i V_B = Q_i q̇_i`, `V_B = [{}]`.\n",
+                model.robot,
+                l.body.join(", ")
+            );
+        }
+        Format::Latex => {
+            let _ = writeln!(
+                out,
+                "% {} ({kind}): P_i V_B = Q_i \\dot q_i, V_B = [{}]",
+                model.robot,
+                l.body.join(", ")
+            );
+        }
+    }
+    for (i, b) in model.branches.iter().enumerate() {
+        let n = i + 1;
+        let legend: Vec<String> = b
+            .labels
+            .iter()
+            .map(|(s, lab)| (lab.clone(), s.name().to_string()))
+            .collect::<std::collections::BTreeMap<_, _>>()
+            .into_iter()
+            .map(|(lab, s)| format!("{lab} = {s}"))
+            .collect();
+        let style = match format {
+            Format::Latex => Style::latex().compact(b.labels.clone()),
+            _ => Style::text().compact(b.labels.clone()),
+        };
+        let (p, q) = (cells(&b.p, &style), cells(&b.q, &style));
+        match format {
+            Format::Text => {
+                let _ = writeln!(
+                    out,
+                    "\nbranch {n}: {} (wheel {}){}",
+                    b.name,
+                    b.wheel,
+                    if legend.is_empty() {
+                        String::new()
+                    } else {
+                        format!("; angles {}", legend.join(", "))
+                    }
+                );
+                let _ = writeln!(
+                    out,
+                    "  P_{n}  rows [{}], columns [{}]",
+                    row_names.join(", "),
+                    l.body.join(", ")
+                );
+                text_matrix(&mut out, &p);
+                let _ = writeln!(out, "  Q_{n}  columns [{}]", b.joints.join(", "));
+                text_matrix(&mut out, &q);
+            }
+            Format::Markdown => {
+                let _ = writeln!(out, "## Branch {n}: {} (wheel `{}`)\n", b.name, b.wheel);
+                if !legend.is_empty() {
+                    let _ = writeln!(
+                        out,
+                        "Angles: {}.\n",
+                        legend
+                            .iter()
+                            .map(|x| format!("`{x}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    );
+                }
+                let _ = writeln!(out, "P_{n}:\n");
+                md_matrix(&mut out, &l.body, &row_names, &p);
+                let _ = writeln!(out, "\nQ_{n}:\n");
+                md_matrix(&mut out, &b.joints, &row_names, &q);
+                out.push('\n');
+            }
+            Format::Latex => {
+                let _ = writeln!(
+                    out,
+                    "% branch {n}: {} (wheel {}); angles {}",
+                    b.name,
+                    b.wheel,
+                    legend.join(", ")
+                );
+                let _ = writeln!(
+                    out,
+                    "{} \\dot X_b = {} \\dot q_{n}",
+                    latex_matrix(&p),
+                    latex_matrix(&q)
+                );
+            }
+        }
+    }
+    let nb = model.branches.len();
+    let ps: Vec<String> = (1..=nb).map(|i| format!("P_{i}")).collect();
+    let qs: Vec<String> = (1..=nb).map(|i| format!("Q_{i}")).collect();
+    let shared = {
+        let mut seen = std::collections::BTreeMap::<&str, usize>::new();
+        for b in &model.branches {
+            for j in &b.joints {
+                *seen.entry(j.as_str()).or_insert(0) += 1;
+            }
+        }
+        seen.into_iter()
+            .filter(|(_, c)| *c > 1)
+            .map(|(j, _)| j.to_string())
+            .collect::<Vec<_>>()
+    };
+    let structure = if shared.is_empty() {
+        "blkdiag"
+    } else {
+        "blocks with shared columns"
+    };
+    let summary = format!(
+        "assembled: P ({}×{}) = [{}], Q ({}×{}) = {structure}({}), q̇ = [{}]{}",
+        nb * nrow,
+        l.body.len(),
+        ps.join("; "),
+        nb * nrow,
+        l.joints.len(),
+        qs.join(", "),
+        l.joint_names.join(", "),
+        if shared.is_empty() {
+            String::new()
+        } else {
+            format!("; shared joints (one column each): {}", shared.join(", "))
+        }
+    );
+    match format {
+        Format::Text => {
+            let _ = writeln!(out, "\n{summary}");
+        }
+        Format::Markdown => {
+            let _ = writeln!(out, "## Assembled (Eq. 13)\n\n{summary}");
+        }
+        Format::Latex => {
+            let _ = writeln!(out, "% {summary}");
+        }
+    }
+    out
+}
