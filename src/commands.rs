@@ -234,19 +234,14 @@ pub fn constraints(
         println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
     } else {
         let mut s = String::new();
-        let _ = writeln!(s, "P (rows × [{}]):", layout.body.join(", "));
-        for (i, name) in layout.rows.iter().enumerate() {
-            let cells: Vec<String> = (0..p.ncols())
-                .map(|j| format!("{:>10.6}", clean(p[(i, j)])))
-                .collect();
-            let _ = writeln!(s, "  {name:<28} {}", cells.join(" "));
-        }
-        let _ = writeln!(s, "Q (rows × [{}]):", layout.joint_names.join(", "));
-        for (i, name) in layout.rows.iter().enumerate() {
-            let cells: Vec<String> = (0..qm.ncols())
-                .map(|j| format!("{:>10.6}", clean(qm[(i, j)])))
-                .collect();
-            let _ = writeln!(s, "  {name:<28} {}", cells.join(" "));
+        for (name, m, cols) in [("P", &p, &layout.body), ("Q", &qm, &layout.joint_names)] {
+            let _ = writeln!(s, "{name} (rows × [{}]):", cols.join(", "));
+            for (i, row) in layout.rows.iter().enumerate() {
+                let cells: Vec<String> = (0..m.ncols())
+                    .map(|j| format!("{:>10.6}", clean(m[(i, j)])))
+                    .collect();
+                let _ = writeln!(s, "  {row:<28} {}", cells.join(" "));
+            }
         }
         print!("{s}");
     }

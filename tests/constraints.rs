@@ -328,6 +328,11 @@ fn constraints_json_snapshots() {
         ),
         ("swerve", "robots/swerve.urdf", vec!["--q", "steer_fl=0.2"]),
         (
+            "swerve_yaml",
+            "robots/swerve.yaml",
+            vec!["--q", "steer_1=0.2"],
+        ),
+        (
             "rocker_bogie",
             "robots/rocker_bogie.urdf",
             vec!["--q", "rocker_left=0.1", "--gamma", "wheel_fl=0.2"],
@@ -343,6 +348,24 @@ fn constraints_json_snapshots() {
         }
         insta::assert_snapshot!(format!("constraints_{name}"), run.stdout);
     }
+}
+
+#[test]
+fn constraints_text_lists_rows_and_joints() {
+    let run = awr(&[
+        "constraints",
+        "robots/tricycle.urdf",
+        "--q",
+        "front_steer=0.3",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stdout.starts_with("P (rows × [vx, vy, wz]):"),
+        "{}",
+        run.stdout
+    );
+    assert!(run.stdout.contains("Q (rows × [rear_left_wheel_joint, rear_right_wheel_joint, front_steer, front_wheel_joint]):"), "{}", run.stdout);
+    assert_eq!(run.stdout.lines().count(), 2 + 2 * 6);
 }
 
 #[test]

@@ -639,8 +639,9 @@ fn detect_wheels(
     wheels
 }
 
-/// Whether a candidate's axle is vertical at the reference configuration, computed on the
-/// partial joint list (the tree is not validated yet, so walk parents defensively).
+/// Whether a candidate's axle is vertical at the reference configuration (all joints at
+/// zero, so a joint contributes its origin only), computed on the partial joint list: the
+/// tree is not validated yet, so parents are walked defensively.
 fn is_vertical_candidate(links: &[Link], joints: &[Joint], ji: usize) -> bool {
     let mut f = Frame::IDENTITY;
     let mut chain = Vec::new();
@@ -653,7 +654,7 @@ fn is_vertical_candidate(links: &[Link], joints: &[Joint], ji: usize) -> bool {
         link = joints[p].parent;
     }
     for &p in chain.iter().rev() {
-        f = f.then(&joint_frame(&joints[p]));
+        f = f.then(&joint_origin(&joints[p]));
     }
     let a = f.then(&joint_origin(&joints[ji])).rotate(joints[ji].axis);
     a[2].abs() > ANGLE_TOL.cos()
@@ -661,10 +662,6 @@ fn is_vertical_candidate(links: &[Link], joints: &[Joint], ji: usize) -> bool {
 
 fn joint_origin(j: &Joint) -> Frame {
     crate::structure::elementary_frame(&j.origin, &|v| v.eval(&|_| None))
-}
-
-fn joint_frame(j: &Joint) -> Frame {
-    joint_origin(j)
 }
 
 fn report_taints(robot: &Robot, pre: &Prepass, sink: &mut Sink) {
