@@ -344,3 +344,24 @@ impl std::ops::Neg for &Expr {
         Expr::neg(self)
     }
 }
+
+impl Expr {
+    /// Replace symbols that `value` knows by numbers (constant angles fold exactly through
+    /// the angle-sum identity; multiples of π/12 use tabled values).
+    pub fn subs(&self, value: &dyn Fn(&Symbol) -> Option<f64>) -> Expr {
+        match &*self.0 {
+            Node::Poly(p) => Expr::poly(p.subs(value)),
+            Node::Add(xs) => xs
+                .iter()
+                .fold(Expr::zero(), |acc, e| acc.add(&e.subs(value))),
+            Node::Mul(xs) => xs
+                .iter()
+                .fold(Expr::one(), |acc, e| acc.mul(&e.subs(value))),
+            Node::Div(a, b) => a.subs(value).div(&b.subs(value)),
+            Node::Sqrt(a) => a.subs(value).sqrt(),
+            Node::Sin(a) => a.subs(value).sin(),
+            Node::Cos(a) => a.subs(value).cos(),
+            Node::Overflow => Expr::overflow(),
+        }
+    }
+}

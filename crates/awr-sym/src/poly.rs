@@ -362,6 +362,44 @@ impl Poly {
         }
         sum
     }
+    /// Replace symbols that `value` knows by numbers.
+    pub fn subs(&self, value: &dyn Fn(&Symbol) -> Option<f64>) -> Poly {
+        let mut out = Poly::zero();
+        for ((m, t), c) in &self.terms {
+            let mut coeff = *c;
+            let mut mono = Vec::new();
+            for (s, n) in m {
+                match value(s) {
+                    Some(v) => coeff *= v.powi(*n as i32),
+                    None => mono.push((s.clone(), *n)),
+                }
+            }
+            let mut base = Poly::zero();
+            base.add_term((mono, Trig::One), coeff);
+            let factor = match t {
+                Trig::One => Poly::constant(1.0),
+                Trig::Cos(a) | Trig::Sin(a) => {
+                    let mut rest = Vec::new();
+                    let mut shift = 0.0;
+                    for (s, n) in a {
+                        match value(s) {
+                            Some(v) => shift += *n as f64 * v,
+                            None => rest.push((s.clone(), *n)),
+                        }
+                    }
+                    if matches!(t, Trig::Cos(_)) {
+                        Poly::cos_shifted(&rest, shift)
+                    } else {
+                        Poly::sin_shifted(&rest, shift)
+                    }
+                }
+            };
+            if let Some(p) = base.mul(&factor) {
+                out = out.add(&p);
+            }
+        }
+        out
+    }
     /// Symbols occurring anywhere.
     pub fn symbols(&self) -> Vec<Symbol> {
         let mut out: Vec<Symbol> = Vec::new();

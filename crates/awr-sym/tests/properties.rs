@@ -130,6 +130,14 @@ proptest! {
     }
 
     #[test]
+    fn substitution_keeps_the_value(t in tree(), x in point(), which in 0usize..4) {
+        let e = build(&t, false);
+        let s = e.subs(&|sym| (sym.name() == SYMS[which]).then_some(x[which]));
+        prop_assert!(!s.as_poly().is_some_and(|p| p.symbols().iter().any(|y| y.name() == SYMS[which])));
+        prop_assert!(close(s.eval(&lookup(&x)), e.eval(&lookup(&x)), 1e-12));
+    }
+
+    #[test]
     fn straight_line_program_equals_its_expressions(ts in prop::collection::vec(tree(), 1..6), x in point()) {
         let es: Vec<Expr> = ts.iter().map(|t| build(t, false)).collect();
         let inputs: Vec<Symbol> = SYMS.iter().map(|s| Symbol::new(s)).collect();
