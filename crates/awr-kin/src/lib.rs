@@ -383,3 +383,54 @@ impl<'a> NumericModel<'a> {
         (p, qm)
     }
 }
+
+impl awr_core::ConstraintSystem for NumericModel<'_> {
+    fn name(&self) -> &str {
+        &self.robot.name
+    }
+    fn planar(&self) -> bool {
+        self.layout.planar
+    }
+    fn dims(&self) -> awr_core::Dims {
+        awr_core::Dims {
+            rows: self.layout.rows.len(),
+            body: self.layout.body.len(),
+            joints: self.layout.joints.len(),
+            wheels: self.robot.wheels.len(),
+        }
+    }
+    fn body_name(&self, i: usize) -> &str {
+        self.layout.body.get(i).map_or("", String::as_str)
+    }
+    fn row_name(&self, i: usize) -> &str {
+        self.layout.rows.get(i).map_or("", String::as_str)
+    }
+    fn joint_name(&self, i: usize) -> &str {
+        self.layout.joint_names.get(i).map_or("", String::as_str)
+    }
+    fn wheel_name(&self, i: usize) -> &str {
+        self.robot
+            .wheels
+            .get(i)
+            .map_or("", |w| self.robot.joints[w.joint].name.as_str())
+    }
+    fn eval_into(
+        &self,
+        q: &[f64],
+        gamma: &[f64],
+        p: &mut [f64],
+        qm: &mut [f64],
+    ) -> Result<(), awr_core::DimError> {
+        let d = self.dims();
+        awr_core::check_len("q", q.len(), d.joints)?;
+        if !self.layout.planar {
+            awr_core::check_len("gamma", gamma.len(), d.wheels)?;
+        }
+        awr_core::check_len("p", p.len(), d.rows * d.body)?;
+        awr_core::check_len("qm", qm.len(), d.rows * d.joints)?;
+        let (pm, qmm) = self.matrices(q, gamma);
+        p.copy_from_slice(pm.as_slice());
+        qm.copy_from_slice(qmm.as_slice());
+        Ok(())
+    }
+}
