@@ -1,6 +1,7 @@
 //! The subcommands: each loads its robot, runs one library stage and prints.
 
 use crate::RobotArgs;
+use awr_core::ConstraintSystem;
 use awr_model::{LoadOptions, Robot};
 use std::fmt::Write as _;
 
@@ -182,64 +183,80 @@ pub fn constraints(
     q: &[String],
     gamma: &[String],
     json: bool,
+    generated: bool,
 ) -> Result<(), Failure> {
     let robot = load_robot(args)?;
-    let model = awr_kin::NumericModel::new(&robot);
-    let layout = &model.layout;
-    let mut qv = vec![0.0; layout.joints.len()];
+    let numeric = awr_kin::NumericModel::new(&robot);
+    let builtin;
+    let system: &dyn ConstraintSystem = if generated {
+        let key = robot.file.trim_start_matches("./");
+        let b = awr_robots::builtin(key).ok_or_else(|| {
+            let names: Vec<&str> = awr_robots::BUILTIN.iter().map(|b| b.source).collect();
+            Failure::Usage(format!(
+                "--generated: `{key}` is not a built-in robot (built-in: {})",
+                names.join(", ")
+            ))
+        })?;
+        builtin = (b.make)();
+        builtin.as_ref()
+    } else {
+        &numeric
+    };
+    let d = system.dims();
+    let joint_names: Vec<&str> = (0..d.joints).map(|i| system.joint_name(i)).collect();
+    let mut qv = vec![0.0; d.joints];
     for (n, v) in parse_assignments(q, "q")? {
-        let i = layout
-            .joint_names
-            .iter()
-            .position(|x| *x == n)
-            .ok_or_else(|| {
-                Failure::Usage(format!(
-                    "--q {n}: no such joint in the constraint model (joints: {})",
-                    layout.joint_names.join(", ")
-                ))
-            })?;
+        let i = joint_names.iter().position(|x| *x == n).ok_or_else(|| {
+            Failure::Usage(format!(
+                "--q {n}: no such joint in the constraint model (joints: {})",
+                joint_names.join(", ")
+            ))
+        })?;
         qv[i] = v;
     }
-    let mut gv = vec![0.0; robot.wheels.len()];
+    let mut gv = vec![0.0; d.wheels];
     for (n, v) in parse_assignments(gamma, "gamma")? {
-        let w = robot
-            .wheels
-            .iter()
-            .position(|w| robot.joints[w.joint].name == n)
+        let w = (0..d.wheels)
+            .position(|w| system.wheel_name(w) == n)
             .ok_or_else(|| Failure::Usage(format!("--gamma {n}: not a wheel joint")))?;
-        if layout.planar {
+        if system.planar() {
             return Err(Failure::Usage(format!(
                 "--gamma {n}: `{}` is planar, contact angles are 0 by definition",
-                robot.name
+                system.name()
             )));
         }
         gv[w] = v;
     }
-    let (p, qm) = model.matrices(&qv, &gv);
-    let rows = |m: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
-        (0..m.nrows())
-            .map(|i| (0..m.ncols()).map(|j| clean(m[(i, j)])).collect())
+    let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+    system
+        .eval_into(&qv, &gv, &mut p, &mut qm)
+        .map_err(|e| Failure::Input(format!("error: {e}")))?;
+    // Column-major slices → rows.
+    let rows = |m: &[f64], cols: usize| -> Vec<Vec<f64>> {
+        (0..d.rows)
+            .map(|i| (0..cols).map(|j| clean(m[j * d.rows + i])).collect())
             .collect()
     };
+    let (prow, qrow) = (rows(&p, d.body), rows(&qm, d.joints));
+    let body: Vec<&str> = (0..d.body).map(|i| system.body_name(i)).collect();
+    let row_names: Vec<&str> = (0..d.rows).map(|i| system.row_name(i)).collect();
     if json {
         let v = serde_json::json!({
-            "robot": robot.name,
-            "planar": layout.planar,
-            "body": layout.body,
-            "rows": layout.rows,
-            "joints": layout.joint_names,
-            "P": rows(&p),
-            "Q": rows(&qm),
+            "robot": system.name(),
+            "planar": system.planar(),
+            "body": body,
+            "rows": row_names,
+            "joints": joint_names,
+            "P": prow,
+            "Q": qrow,
         });
         println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
     } else {
         let mut s = String::new();
-        for (name, m, cols) in [("P", &p, &layout.body), ("Q", &qm, &layout.joint_names)] {
+        for (name, m, cols) in [("P", &prow, &body), ("Q", &qrow, &joint_names)] {
             let _ = writeln!(s, "{name} (rows × [{}]):", cols.join(", "));
-            for (i, row) in layout.rows.iter().enumerate() {
-                let cells: Vec<String> = (0..m.ncols())
-                    .map(|j| format!("{:>10.6}", clean(m[(i, j)])))
-                    .collect();
+            for (row, vals) in row_names.iter().zip(m) {
+                let cells: Vec<String> = vals.iter().map(|x| format!("{x:>10.6}")).collect();
                 let _ = writeln!(s, "  {row:<28} {}", cells.join(" "));
             }
         }
@@ -263,5 +280,28 @@ pub fn derive(args: &RobotArgs, format: Format) -> Result<(), Failure> {
         Format::Latex => awr_kin::print::Format::Latex,
     };
     print!("{}", awr_kin::print::render(&model, f));
+    Ok(())
+}
+
+pub fn generate(
+    args: &RobotArgs,
+    output: Option<&std::path::Path>,
+    bake_params: bool,
+) -> Result<(), Failure> {
+    let robot = load_robot(args)?;
+    let model = awr_kin::ConstraintModel::derive(&robot)
+        .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
+    let source = robot.file.trim_start_matches("./").to_string();
+    let options = awr_codegen::Options {
+        source,
+        bake_params,
+    };
+    let module = awr_codegen::generate(&model, &options)
+        .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
+    match output {
+        Some(path) => std::fs::write(path, &module.text)
+            .map_err(|e| Failure::Input(format!("error: {}: cannot write: {e}", path.display())))?,
+        None => print!("{}", module.text),
+    }
     Ok(())
 }

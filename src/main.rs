@@ -48,6 +48,21 @@ enum Command {
         /// Print JSON (SPEC §5 shape); without it, aligned text.
         #[arg(long)]
         json: bool,
+        /// Evaluate with the built-in generated module of this robot (robots/ files only)
+        /// instead of the interpreted model.
+        #[arg(long)]
+        generated: bool,
+    },
+    /// Print (or write) the Rust module the build script would emit for a robot.
+    Generate {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Write to FILE instead of standard output.
+        #[arg(short = 'o', long = "output", value_name = "FILE")]
+        output: Option<PathBuf>,
+        /// Bake the parameters in as constants instead of a `Params` struct.
+        #[arg(long)]
+        bake_params: bool,
     },
     /// Print each branch's P_i and Q_i symbolically, and the assembled structure.
     Derive {
@@ -68,8 +83,14 @@ fn main() -> ExitCode {
             q,
             gamma,
             json,
-        } => commands::constraints(robot, q, gamma, *json),
+            generated,
+        } => commands::constraints(robot, q, gamma, *json, *generated),
         Command::Derive { robot, format } => commands::derive(robot, *format),
+        Command::Generate {
+            robot,
+            output,
+            bake_params,
+        } => commands::generate(robot, output.as_deref(), *bake_params),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

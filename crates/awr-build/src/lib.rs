@@ -1,0 +1,325 @@
+//! awr-build: generate awr robot modules from a build script, the way prost-build and
+//! cxx-build do. A few lines in `build.rs`:
+//!
+//! ```no_run
+//! // the body of `fn main` in build.rs
+//! if let Err(e) = awr_build::Builder::new().compile(&["robots/my_robot.urdf"]) {
+//!     eprintln!("{e}");
+//!     std::process::exit(1);
+//! }
+//! ```
+//!
+//! and in the crate (the module is named after the file, `.` → `_`):
+//!
+//! ```ignore
+//! pub mod my_robot {
+//!     include!(concat!(env!("OUT_DIR"), "/my_robot_urdf.rs"));
+//! }
+//! ```
+//!
+//! The crate needs `nalgebra` and `awr-core` as dependencies (the generated code names them).
+//! Files are written to `OUT_DIR` only, and only when their content changed; each input gets
+//! a `cargo:rerun-if-changed` line. Errors name the file, the element and the line.
+#![warn(missing_docs)]
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A failed generation: the rendered diagnostics of every failing file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Error {
+    /// One message per problem, already rendered (`error: file:line: element: message`).
+    pub messages: Vec<String>,
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.messages.join("\n"))
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// One generated module.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Generated {
+    /// The description file.
+    pub source: PathBuf,
+    /// Module name (file name with `.` and `-` replaced by `_`).
+    pub module: String,
+    /// Where the module text was written (or would be).
+    pub path: PathBuf,
+    /// The module text.
+    pub text: String,
+}
+
+/// The module name of a description file: `roamer.yaml` → `roamer_yaml`.
+pub fn module_name(path: &Path) -> String {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.starts_with(|c: char| c.is_ascii_digit()) {
+        s.insert(0, 'r');
+    }
+    s
+}
+
+/// `path` shown relative to `root` with `/` separators (never absolute in output).
+pub fn display_path(path: &Path, root: &Path) -> String {
+    let rel = path.strip_prefix(root).unwrap_or(path);
+    let parts: Vec<String> = rel
+        .components()
+        .filter_map(|c| match c {
+            std::path::Component::Normal(s) => Some(s.to_string_lossy().into_owned()),
+            std::path::Component::ParentDir => Some("..".into()),
+            _ => None,
+        })
+        .collect();
+    parts.join("/")
+}
+
+/// Load, derive and generate one file; `display` is the path written in the header.
+pub fn generate_text(path: &Path, display: &str, bake_params: bool) -> Result<String, Error> {
+    let mut options = awr_model::LoadOptions::default();
+    let overlay = path.with_extension("overlay.yaml");
+    if overlay.is_file() {
+        options.add_overlay(&overlay).map_err(|e| Error {
+            messages: vec![e.to_string()],
+        })?;
+    }
+    let robot = awr_model::load(path, &options).map_err(|e| Error {
+        messages: e
+            .diagnostics
+            .iter()
+            .map(|d| {
+                let mut d = d.clone();
+                d.file = display.to_string();
+                d.to_string()
+            })
+            .collect(),
+    })?;
+    let model = awr_kin::ConstraintModel::derive(&robot).map_err(|e| Error {
+        messages: vec![format!("error: {display}: {e}")],
+    })?;
+    let opts = awr_codegen::Options {
+        source: display.to_string(),
+        bake_params,
+    };
+    let module = awr_codegen::generate(&model, &opts).map_err(|e| Error {
+        messages: vec![format!("error: {display}: {e}")],
+    })?;
+    Ok(module.text)
+}
+
+/// Write `text` to `path` unless it already holds exactly that; returns whether it wrote.
+pub fn write_if_changed(path: &Path, text: &str) -> std::io::Result<bool> {
+    if std::fs::read(path).is_ok_and(|old| old == text.as_bytes()) {
+        return Ok(false);
+    }
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    std::fs::write(path, text)?;
+    Ok(true)
+}
+
+/// The build-script driver.
+#[derive(Debug, Clone, Default)]
+pub struct Builder {
+    out_dir: Option<PathBuf>,
+    root: Option<PathBuf>,
+    bake_params: bool,
+    quiet: bool,
+}
+
+impl Builder {
+    /// Defaults: write to `OUT_DIR`, paths shown relative to `CARGO_MANIFEST_DIR`.
+    pub fn new() -> Builder {
+        Builder::default()
+    }
+    /// Write somewhere else than `OUT_DIR`.
+    pub fn out_dir(mut self, dir: impl Into<PathBuf>) -> Builder {
+        self.out_dir = Some(dir.into());
+        self
+    }
+    /// Show source paths relative to this directory in the generated headers.
+    pub fn source_root(mut self, dir: impl Into<PathBuf>) -> Builder {
+        self.root = Some(dir.into());
+        self
+    }
+    /// Bake parameters in as constants (default: a runtime `Params` struct).
+    pub fn bake_params(mut self, yes: bool) -> Builder {
+        self.bake_params = yes;
+        self
+    }
+    /// Do not print `cargo:` lines (for use outside build scripts).
+    pub fn quiet(mut self, yes: bool) -> Builder {
+        self.quiet = yes;
+        self
+    }
+    /// Generate a module per file; all files are tried and all errors reported together.
+    pub fn compile<P: AsRef<Path>>(&self, files: &[P]) -> Result<Vec<Generated>, Error> {
+        let manifest = std::env::var_os("CARGO_MANIFEST_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_default();
+        let out_dir = match (&self.out_dir, std::env::var_os("OUT_DIR")) {
+            (Some(d), _) => d.clone(),
+            (None, Some(d)) => PathBuf::from(d),
+            (None, None) => {
+                return Err(Error {
+                    messages: vec![
+                    "error: OUT_DIR is not set: call awr-build from a build script, or set out_dir"
+                        .into(),
+                ],
+                });
+            }
+        };
+        let root = self.root.clone().unwrap_or(manifest.clone());
+        let mut out = Vec::new();
+        let mut messages = Vec::new();
+        for f in files {
+            let f = f.as_ref();
+            let abs = if f.is_absolute() {
+                f.to_path_buf()
+            } else {
+                manifest.join(f)
+            };
+            if !self.quiet {
+                println!("cargo:rerun-if-changed={}", abs.display());
+                let overlay = abs.with_extension("overlay.yaml");
+                if overlay.is_file() {
+                    println!("cargo:rerun-if-changed={}", overlay.display());
+                }
+            }
+            let root_abs = if root.is_absolute() {
+                root.clone()
+            } else {
+                manifest.join(&root)
+            };
+            let display = display_path(&normalize(&abs), &normalize(&root_abs));
+            match generate_text(&abs, &display, self.bake_params) {
+                Ok(text) => {
+                    let module = module_name(f);
+                    let path = out_dir.join(format!("{module}.rs"));
+                    if let Err(e) = write_if_changed(&path, &text) {
+                        messages.push(format!("error: {}: cannot write: {e}", path.display()));
+                    }
+                    out.push(Generated {
+                        source: f.to_path_buf(),
+                        module,
+                        path,
+                        text,
+                    });
+                }
+                Err(e) => messages.extend(e.messages),
+            }
+        }
+        if messages.is_empty() {
+            Ok(out)
+        } else {
+            Err(Error { messages })
+        }
+    }
+}
+
+/// Resolve `.` and `..` lexically (no filesystem access, so no symlink surprises).
+fn normalize(p: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            std::path::Component::ParentDir => {
+                out.pop();
+            }
+            std::path::Component::CurDir => {}
+            c => out.push(c.as_os_str()),
+        }
+    }
+    out
+}
+
+/// Description files (`.urdf`, `.yaml`, `.yml`, not overlays) in a directory, sorted.
+pub fn descriptions_in(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            let name = p.to_string_lossy();
+            matches!(
+                p.extension().and_then(|e| e.to_str()),
+                Some("urdf" | "yaml" | "yml")
+            ) && !name.ends_with(".overlay.yaml")
+        })
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// What [`sync`] does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SyncMode {
+    /// Write the checked-in copies.
+    Write,
+    /// Only compare; report what is stale.
+    Check,
+}
+
+/// Keep checked-in copies of the generated modules of every description in `robots` in
+/// `dest` (`cargo xtask generate`). Returns the stale (or rewritten) file names; in `Check`
+/// mode also extra files in `dest` that no description produces.
+pub fn sync(robots: &Path, root: &Path, dest: &Path, mode: SyncMode) -> Result<Vec<String>, Error> {
+    let io = |e: std::io::Error, p: &Path| Error {
+        messages: vec![format!("error: {}: {e}", p.display())],
+    };
+    let files = descriptions_in(robots).map_err(|e| io(e, robots))?;
+    let mut stale = Vec::new();
+    let mut messages = Vec::new();
+    let mut expected = Vec::new();
+    for f in &files {
+        let display = display_path(&normalize(f), &normalize(root));
+        let text = match generate_text(f, &display, false) {
+            Ok(t) => t,
+            Err(e) => {
+                messages.extend(e.messages);
+                continue;
+            }
+        };
+        let name = format!("{}.rs", module_name(f));
+        let path = dest.join(&name);
+        expected.push(name.clone());
+        let same = std::fs::read(&path).is_ok_and(|old| old == text.as_bytes());
+        if !same {
+            stale.push(name);
+            if mode == SyncMode::Write {
+                write_if_changed(&path, &text).map_err(|e| io(e, &path))?;
+            }
+        }
+    }
+    if let Ok(entries) = std::fs::read_dir(dest) {
+        let mut extra: Vec<String> = entries
+            .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+            .filter(|n| n.ends_with(".rs") && !expected.contains(n))
+            .collect();
+        extra.sort();
+        for n in extra {
+            if mode == SyncMode::Write {
+                let _ = std::fs::remove_file(dest.join(&n));
+            }
+            stale.push(n);
+        }
+    }
+    if messages.is_empty() {
+        Ok(stale)
+    } else {
+        Err(Error { messages })
+    }
+}

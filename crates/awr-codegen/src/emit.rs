@@ -1,0 +1,606 @@
+//! Token emission: constants, `Params`, the robot struct and its functions, each body a
+//! straight-line program.
+
+use crate::names::{Namer, camel, snake};
+use crate::{CodegenError, Options};
+use awr_kin::ConstraintModel;
+use awr_sym::{Expr, Op, OpCounts, Operand, Program, Style, Symbol, print};
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::{format_ident, quote};
+use std::collections::BTreeMap;
+
+fn lit(n: usize) -> Literal {
+    Literal::usize_unsuffixed(n)
+}
+
+fn ident(s: &str) -> Ident {
+    Ident::new(s, Span::call_site())
+}
+
+fn float(c: f64) -> TokenStream {
+    float_with(c, true)
+}
+
+/// A float literal; negative ones in parentheses when they are an operand.
+fn float_with(c: f64, paren: bool) -> TokenStream {
+    use std::f64::consts as k;
+    let named: [(f64, &str); 12] = [
+        (k::PI, "PI"),
+        (k::FRAC_PI_2, "FRAC_PI_2"),
+        (k::FRAC_PI_3, "FRAC_PI_3"),
+        (k::FRAC_PI_4, "FRAC_PI_4"),
+        (k::FRAC_PI_6, "FRAC_PI_6"),
+        (k::TAU, "TAU"),
+        (k::SQRT_2, "SQRT_2"),
+        (k::FRAC_1_SQRT_2, "FRAC_1_SQRT_2"),
+        (k::E, "E"),
+        (k::LN_2, "LN_2"),
+        (k::FRAC_2_PI, "FRAC_2_PI"),
+        (k::FRAC_1_PI, "FRAC_1_PI"),
+    ];
+    let mag = c.abs();
+    let body = match named.iter().find(|(v, _)| *v == mag) {
+        Some((_, n)) => {
+            let n = ident(n);
+            quote!(::core::f64::consts::#n)
+        }
+        None => {
+            let l = Literal::f64_unsuffixed(mag);
+            quote!(#l)
+        }
+    };
+    match (c < 0.0, paren) {
+        (true, true) => quote!((-#body)),
+        (true, false) => quote!(-#body),
+        _ => body,
+    }
+}
+
+/// What a generated function reads: each symbol's identifier and where its value comes from.
+pub(crate) struct Inputs {
+    pub syms: Vec<Symbol>,
+    pub idents: Vec<String>,
+    pub sources: Vec<TokenStream>,
+    /// Which argument an input comes from (`q`, `gamma`, or none for params).
+    pub arg: Vec<Option<&'static str>>,
+}
+
+/// A compiled body: `let` statements, one token expression per output, counts, used args.
+pub(crate) struct Body {
+    pub lets: TokenStream,
+    pub outs: Vec<TokenStream>,
+    pub counts: OpCounts,
+    pub uses_q: bool,
+    pub uses_gamma: bool,
+}
+
+pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError> {
+    let prog = Program::build(&inputs.syms, exprs)?;
+    let mut used = vec![false; inputs.syms.len()];
+    let mark = |o: &Operand, used: &mut Vec<bool>| {
+        if let Operand::Input(i) = o {
+            used[*i] = true;
+        }
+    };
+    for inst in &prog.insts {
+        match &inst.op {
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
+                mark(a, &mut used);
+                mark(b, &mut used);
+            }
+            Op::Neg(a) | Op::Sqrt(a) | Op::Sin(a) | Op::Cos(a) => mark(a, &mut used),
+        }
+    }
+    for o in &prog.outputs {
+        mark(o, &mut used);
+    }
+    let mut namer = Namer::default();
+    for id in &inputs.idents {
+        namer.fresh(id);
+    }
+    let names: Vec<String> = prog.insts.iter().map(|i| namer.fresh(&i.name)).collect();
+    let operand = |o: &Operand| -> TokenStream {
+        match o {
+            Operand::Var(i) => {
+                let id = ident(&names[*i]);
+                quote!(#id)
+            }
+            Operand::Input(i) => {
+                let id = ident(&inputs.idents[*i]);
+                quote!(#id)
+            }
+            Operand::Const(c) => float(*c),
+        }
+    };
+    let mut lets = TokenStream::new();
+    for (i, u) in used.iter().enumerate() {
+        if *u {
+            let (id, src) = (ident(&inputs.idents[i]), &inputs.sources[i]);
+            lets.extend(quote!(let #id = #src;));
+        }
+    }
+    let mut paired = vec![false; prog.insts.len()];
+    for (i, inst) in prog.insts.iter().enumerate() {
+        if paired[i] {
+            continue;
+        }
+        let id = ident(&names[i]);
+        let stmt = match &inst.op {
+            Op::Add(a, b) => {
+                let (a, b) = (operand(a), operand(b));
+                quote!(let #id = #a + #b;)
+            }
+            Op::Sub(a, b) => {
+                let (a, b) = (operand(a), operand(b));
+                quote!(let #id = #a - #b;)
+            }
+            Op::Mul(a, b) => {
+                let (a, b) = (operand(a), operand(b));
+                quote!(let #id = #a * #b;)
+            }
+            Op::Div(a, b) => {
+                let (a, b) = (operand(a), operand(b));
+                quote!(let #id = #a / #b;)
+            }
+            Op::Neg(a) => {
+                let a = operand(a);
+                quote!(let #id = -#a;)
+            }
+            Op::Sqrt(a) => {
+                let a = operand(a);
+                quote!(let #id = #a.sqrt();)
+            }
+            Op::Sin(a) | Op::Cos(a) => {
+                let is_sin = matches!(inst.op, Op::Sin(_));
+                let partner = prog
+                    .insts
+                    .iter()
+                    .enumerate()
+                    .skip(i + 1)
+                    .find(|(_, o)| match o.op {
+                        Op::Cos(b) if is_sin => b == *a,
+                        Op::Sin(b) if !is_sin => b == *a,
+                        _ => false,
+                    });
+                let x = operand(a);
+                match partner {
+                    Some((j, _)) => {
+                        paired[j] = true;
+                        let other = ident(&names[j]);
+                        let (s, c) = if is_sin { (id, other) } else { (other, id) };
+                        quote!(let (#s, #c) = #x.sin_cos();)
+                    }
+                    None if is_sin => quote!(let #id = #x.sin();),
+                    None => quote!(let #id = #x.cos();),
+                }
+            }
+        };
+        lets.extend(stmt);
+    }
+    let uses = |arg: &str| {
+        used.iter()
+            .zip(&inputs.arg)
+            .any(|(u, a)| *u && *a == Some(arg))
+    };
+    Ok(Body {
+        lets,
+        outs: prog
+            .outputs
+            .iter()
+            .map(|o| match o {
+                Operand::Const(c) if *c == 0.0 => TokenStream::new(),
+                Operand::Const(c) => float_with(*c, false),
+                o => operand(o),
+            })
+            .collect(),
+        counts: prog.counts(),
+        uses_q: uses("q"),
+        uses_gamma: uses("gamma"),
+    })
+}
+
+/// `let mut m = T::zeros(); m[(i, j)] = …;` for the non-zero outputs `outs[k..]`, row-major.
+fn fill(name: &Ident, ty: &TokenStream, outs: &[TokenStream], cols: usize) -> TokenStream {
+    let sets: Vec<TokenStream> = outs
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| !t.is_empty())
+        .map(|(k, t)| {
+            let (i, j) = (lit(k / cols), lit(k % cols));
+            quote!(#name[(#i, #j)] = #t;)
+        })
+        .collect();
+    if sets.is_empty() {
+        quote!(let #name = #ty::zeros();)
+    } else {
+        quote!(let mut #name = #ty::zeros(); #(#sets)*)
+    }
+}
+
+fn doc_lines(text: &str) -> TokenStream {
+    let lines = text.lines().map(|l| format!(" {l}"));
+    quote!(#(#[doc = #lines])*)
+}
+
+fn matrix_text(m: &[Vec<Expr>], style: &Style) -> String {
+    let cells: Vec<Vec<String>> = m
+        .iter()
+        .map(|r| r.iter().map(|e| print::print(e, style)).collect())
+        .collect();
+    let ncol = cells.first().map_or(0, Vec::len);
+    let w: Vec<usize> = (0..ncol)
+        .map(|j| {
+            cells
+                .iter()
+                .map(|r| r[j].chars().count())
+                .max()
+                .unwrap_or(1)
+        })
+        .collect();
+    cells
+        .iter()
+        .map(|r| {
+            format!(
+                "[ {} ]\n",
+                r.iter()
+                    .zip(&w)
+                    .map(|(c, w)| format!("{c:<w$}"))
+                    .collect::<Vec<_>>()
+                    .join("   ")
+            )
+        })
+        .collect()
+}
+
+pub(crate) fn module(
+    model: &ConstraintModel,
+    options: &Options,
+) -> Result<(TokenStream, Vec<(String, OpCounts)>), CodegenError> {
+    let l = &model.layout;
+    let (nr, nb, nj, nw) = (
+        l.rows.len(),
+        l.body.len(),
+        l.joints.len(),
+        model.branches.len(),
+    );
+    let planar = l.planar;
+    // Inputs: joints, contact angles, parameters.
+    let mut namer = Namer::default();
+    let mut inputs = Inputs {
+        syms: Vec::new(),
+        idents: Vec::new(),
+        sources: Vec::new(),
+        arg: Vec::new(),
+    };
+    for (i, s) in model.joint_symbols.iter().enumerate() {
+        inputs.syms.push(s.clone());
+        inputs.idents.push(namer.fresh(s.name()));
+        let i = lit(i);
+        inputs.sources.push(quote!(q[#i]));
+        inputs.arg.push(Some("q"));
+    }
+    for (w, s) in model.gamma_symbols.iter().enumerate() {
+        inputs.syms.push(s.clone());
+        inputs.idents.push(namer.fresh(s.name()));
+        let w = lit(w);
+        inputs.sources.push(quote!(gamma[#w]));
+        inputs.arg.push(Some("gamma"));
+    }
+    let mut param_fields = Vec::new();
+    let values: BTreeMap<Symbol, f64> = model.params.iter().cloned().collect();
+    if !options.bake_params {
+        for (s, v) in &model.params {
+            let id = namer.fresh(s.name());
+            let field = ident(&id);
+            inputs.syms.push(s.clone());
+            inputs.idents.push(id);
+            inputs.sources.push(quote!(self.params.#field));
+            inputs.arg.push(None);
+            param_fields.push((field, *v, s.name().to_string()));
+        }
+    }
+    let bake = |e: &Expr| {
+        if options.bake_params {
+            e.subs(&|s| values.get(s).copied())
+        } else {
+            e.clone()
+        }
+    };
+    let p_all: Vec<Expr> = model.p().iter().flatten().map(bake).collect();
+    let q_all: Vec<Expr> = model.q().iter().flatten().map(bake).collect();
+
+    let robot_ty = format_ident!("{}", camel(&model.robot));
+    let q_arg = |used: bool| {
+        if used {
+            quote!(q: &Joints)
+        } else {
+            quote!(_q: &Joints)
+        }
+    };
+    let g_arg = |used: bool| match (planar, used) {
+        (true, _) => quote!(),
+        (false, true) => quote!(, gamma: &Gammas),
+        (false, false) => quote!(, _gamma: &Gammas),
+    };
+    let g_pass = if planar { quote!() } else { quote!(, gamma) };
+    let mut counts = Vec::new();
+    let mut fns = TokenStream::new();
+
+    // Legend for the docs: compact labels are per branch; the assembled docs use full names.
+    let full = Style::text();
+    let (p_id, q_id) = (ident("p"), ident("q_mat"));
+
+    // constraints(): P and Q from one program, shared subexpressions.
+    let mut both = p_all.clone();
+    both.extend(q_all.iter().cloned());
+    let b = body(&inputs, &both)?;
+    counts.push(("constraints".to_string(), b.counts));
+    let (qa, ga) = (q_arg(b.uses_q), g_arg(b.uses_gamma));
+    let lets = b.lets;
+    let pf = fill(&p_id, &quote!(PMatrix), &b.outs[..nr * nb], nb);
+    let qf = fill(&q_id, &quote!(QMatrix), &b.outs[nr * nb..], nj);
+    let cnt = format!(" Operation counts: {}.", b.counts);
+    fns.extend(quote! {
+        /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
+        /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
+        #[doc = ""]
+        #[doc = #cnt]
+        #[must_use]
+        pub fn constraints(&self, #qa #ga) -> (PMatrix, QMatrix) {
+            #lets
+            #pf
+            #qf
+            (#p_id, #q_id)
+        }
+    });
+    for (name, exprs, ty, cols, doc) in [
+        (
+            "p",
+            &p_all,
+            quote!(PMatrix),
+            nb,
+            "`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].",
+        ),
+        (
+            "q",
+            &q_all,
+            quote!(QMatrix),
+            nj,
+            "`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].",
+        ),
+    ] {
+        let b = body(&inputs, exprs)?;
+        counts.push((name.to_string(), b.counts));
+        let (qa, ga) = (q_arg(b.uses_q), g_arg(b.uses_gamma));
+        let lets = b.lets;
+        let m = ident("m");
+        let f = fill(&m, &ty, &b.outs, cols);
+        let fname = ident(name);
+        let cnt = format!(" Operation counts: {}.", b.counts);
+        let mut formula = String::from("```text\n");
+        let rows_e: Vec<Vec<Expr>> = exprs.chunks(cols).map(|c| c.to_vec()).collect();
+        formula.push_str(&matrix_text(&rows_e, &full));
+        formula.push_str("```");
+        let fdoc = doc_lines(&formula);
+        fns.extend(quote! {
+            #[doc = #doc]
+            #[doc = ""]
+            #fdoc
+            #[doc = ""]
+            #[doc = #cnt]
+            #[must_use]
+            pub fn #fname(&self, #qa #ga) -> #ty {
+                #lets
+                #f
+                #m
+            }
+        });
+    }
+    // Per-branch functions.
+    let k = lit(l.row_sel.len());
+    let kn = l.row_sel.len();
+    for (bi, br) in model.branches.iter().enumerate() {
+        let mb = br.joints.len();
+        let pe: Vec<Expr> = br.p.iter().flatten().map(bake).collect();
+        let qe: Vec<Expr> = br.q.iter().flatten().map(bake).collect();
+        let mut all = pe.clone();
+        all.extend(qe.iter().cloned());
+        let b = body(&inputs, &all)?;
+        let fname = format_ident!("branch_{}", bi + 1);
+        counts.push((fname.to_string(), b.counts));
+        let (qa, ga) = (q_arg(b.uses_q), g_arg(b.uses_gamma));
+        let lets = b.lets;
+        let (pi, qi) = (ident("p_i"), ident("q_i"));
+        let (nbl, mbl) = (lit(nb), lit(mb));
+        let pty = quote!(::nalgebra::SMatrix<f64, #k, #nbl>);
+        let qty = quote!(::nalgebra::SMatrix<f64, #k, #mbl>);
+        let pf = fill(&pi, &quote!(<#pty>), &b.outs[..kn * nb], nb);
+        let qf = fill(&qi, &quote!(<#qty>), &b.outs[kn * nb..], mb);
+        let style = Style::text().compact(br.labels.clone());
+        let legend: BTreeMap<&String, &str> =
+            br.labels.iter().map(|(s, lab)| (lab, s.name())).collect();
+        let legend: Vec<String> = legend
+            .iter()
+            .map(|(lab, s)| format!("{lab} = {s}"))
+            .collect();
+        let text = format!(
+            "Branch `{}` (wheel `{}`): `P_{n} V_B = Q_{n} q̇_{n}`, Q columns [{}].\n\n```text\nP_{n} =\n{}Q_{n} =\n{}```\n{}\nOperation counts: {}.",
+            br.name,
+            br.wheel,
+            br.joints.join(", "),
+            matrix_text(&br.p, &style),
+            matrix_text(&br.q, &style),
+            if legend.is_empty() {
+                String::new()
+            } else {
+                format!("\nCompact angles: {}.\n", legend.join(", "))
+            },
+            b.counts,
+            n = bi + 1
+        );
+        let d = doc_lines(&text);
+        fns.extend(quote! {
+            #d
+            #[must_use]
+            pub fn #fname(&self, #qa #ga) -> (#pty, #qty) {
+                #lets
+                #pf
+                #qf
+                (#pi, #qi)
+            }
+        });
+    }
+    let _ = nw;
+
+    // Constants and types.
+    let name = &model.robot;
+    let source = &options.source;
+    let body_names = &l.body;
+    let row_names = &l.rows;
+    let joint_names = &l.joint_names;
+    let wheel_names: Vec<&String> = model.branches.iter().map(|b| &b.wheel).collect();
+    let nwh = lit(wheel_names.len());
+    let (nr, nb, nj) = (lit(nr), lit(nb), lit(nj));
+    let (param_struct, param_consts) = if !options.bake_params && param_fields.is_empty() {
+        (
+            quote! {
+                /// The description has no named parameters (URDF numbers are constants).
+                #[derive(Debug, Clone, Copy, Default, PartialEq)]
+                pub struct Params {}
+            },
+            quote!(),
+        )
+    } else if options.bake_params {
+        let consts = model.params.iter().map(|(s, v)| {
+            let c = format_ident!("{}", snake(s.name()).to_uppercase());
+            let doc = format!(" Parameter `{}` (baked in).", s.name());
+            let v = float_with(*v, false);
+            quote!(#[doc = #doc] pub const #c: f64 = #v;)
+        });
+        (
+            quote! {
+                /// Parameters are baked into the code as constants; this struct is empty.
+                #[derive(Debug, Clone, Copy, Default, PartialEq)]
+                pub struct Params {}
+            },
+            quote!(#(#consts)*),
+        )
+    } else {
+        let fields = param_fields.iter().map(|(f, _, n)| {
+            let doc = format!(" Parameter `{n}`.");
+            quote!(#[doc = #doc] pub #f: f64,)
+        });
+        let inits = param_fields.iter().map(|(f, v, _)| {
+            let v = float_with(*v, false);
+            quote!(#f: #v,)
+        });
+        (
+            quote! {
+                /// Named parameters of the description; `Default` gives the description's values.
+                #[derive(Debug, Clone, Copy, PartialEq)]
+                pub struct Params { #(#fields)* }
+                impl Default for Params {
+                    fn default() -> Self { Self { #(#inits)* } }
+                }
+            },
+            quote!(),
+        )
+    };
+    let gammas_ty = if planar {
+        quote!()
+    } else {
+        quote! {
+            /// Contact angles, one per wheel (see [`WHEEL_NAMES`]).
+            pub type Gammas = [f64; NUM_WHEELS];
+        }
+    };
+    let gamma_local = if planar {
+        quote!()
+    } else {
+        quote!(let mut ga = [0.0; NUM_WHEELS]; ga.copy_from_slice(gamma);)
+    };
+    let gamma_check = if planar {
+        quote!()
+    } else {
+        quote!(::awr_core::check_len("gamma", gamma.len(), NUM_WHEELS)?;)
+    };
+    let g_name = if planar {
+        quote!(_gamma)
+    } else {
+        quote!(gamma)
+    };
+    let g_call = if planar { quote!() } else { quote!(, &ga) };
+    let _ = g_pass;
+    let robot_doc = format!(" The rolling constraints of `{name}`, generated from `{source}`.");
+    let tokens = quote! {
+        /// Robot name.
+        pub const NAME: &str = #name;
+        /// Description file this module was generated from.
+        pub const SOURCE: &str = #source;
+        /// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
+        pub const PLANAR: bool = #planar;
+        /// Constraint rows.
+        pub const NUM_ROWS: usize = #nr;
+        /// Body-twist components.
+        pub const NUM_BODY: usize = #nb;
+        /// Assembled joints (columns of `Q`).
+        pub const NUM_JOINTS: usize = #nj;
+        /// Wheels.
+        pub const NUM_WHEELS: usize = #nwh;
+        /// Body-twist component names.
+        pub const BODY_NAMES: [&str; NUM_BODY] = [#(#body_names),*];
+        /// Row names, wheel by wheel.
+        pub const ROW_NAMES: [&str; NUM_ROWS] = [#(#row_names),*];
+        /// Joint names, in the order of `q` and of the columns of `Q`.
+        pub const JOINT_NAMES: [&str; NUM_JOINTS] = [#(#joint_names),*];
+        /// Wheel joint names.
+        pub const WHEEL_NAMES: [&str; NUM_WHEELS] = [#(#wheel_names),*];
+        /// `P`: rows × body.
+        pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
+        /// `Q`: rows × joints.
+        pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
+        /// Joint values in [`JOINT_NAMES`] order.
+        pub type Joints = [f64; NUM_JOINTS];
+        #gammas_ty
+        #param_consts
+        #param_struct
+        #[doc = #robot_doc]
+        #[derive(Debug, Clone, Copy, Default, PartialEq)]
+        pub struct #robot_ty {
+            /// The parameters used by every evaluation.
+            pub params: Params,
+        }
+        #[allow(clippy::approx_constant, clippy::too_many_lines, clippy::suboptimal_flops, clippy::unreadable_literal)]
+        impl #robot_ty {
+            /// A robot with the given parameters.
+            #[must_use]
+            pub const fn new(params: Params) -> Self { Self { params } }
+            #fns
+        }
+        impl ::awr_core::ConstraintSystem for #robot_ty {
+            fn name(&self) -> &str { NAME }
+            fn planar(&self) -> bool { PLANAR }
+            fn dims(&self) -> ::awr_core::Dims {
+                ::awr_core::Dims { rows: NUM_ROWS, body: NUM_BODY, joints: NUM_JOINTS, wheels: NUM_WHEELS }
+            }
+            fn body_name(&self, i: usize) -> &str { BODY_NAMES.get(i).copied().unwrap_or("") }
+            fn row_name(&self, i: usize) -> &str { ROW_NAMES.get(i).copied().unwrap_or("") }
+            fn joint_name(&self, i: usize) -> &str { JOINT_NAMES.get(i).copied().unwrap_or("") }
+            fn wheel_name(&self, i: usize) -> &str { WHEEL_NAMES.get(i).copied().unwrap_or("") }
+            fn eval_into(&self, q: &[f64], #g_name: &[f64], p: &mut [f64], qm: &mut [f64]) -> Result<(), ::awr_core::DimError> {
+                ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+                #gamma_check
+                ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
+                ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
+                let mut qa = [0.0; NUM_JOINTS];
+                qa.copy_from_slice(q);
+                #gamma_local
+                let (pm, qmm) = self.constraints(&qa #g_call);
+                p.copy_from_slice(pm.as_slice());
+                qm.copy_from_slice(qmm.as_slice());
+                Ok(())
+            }
+        }
+    };
+    Ok((tokens, counts))
+}

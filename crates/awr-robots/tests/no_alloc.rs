@@ -1,0 +1,64 @@
+//! A counting global allocator proves that evaluating generated `P`, `Q` allocates nothing.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations<F: FnMut()>(mut f: F) -> usize {
+    let before = ALLOCS.with(Cell::get);
+    f();
+    ALLOCS.with(Cell::get) - before
+}
+
+#[test]
+fn generated_evaluation_allocates_nothing() {
+    use awr_robots::{roamer_yaml, rocker_bogie_urdf};
+    let roamer = roamer_yaml::Roamer::default();
+    let rover = rocker_bogie_urdf::RockerBogie::default();
+    let mut sink = 0.0;
+    let n = allocations(|| {
+        for k in 0..1000 {
+            let x = k as f64 * 1e-3;
+            let (p, q) = roamer.constraints(&[x; roamer_yaml::NUM_JOINTS]);
+            sink += p[(0, 0)] + q[(1, 0)];
+            let (p, q) = rover.constraints(
+                &[x; rocker_bogie_urdf::NUM_JOINTS],
+                &[x; rocker_bogie_urdf::NUM_WHEELS],
+            );
+            sink += p[(0, 0)] + q[(1, 0)];
+            let (p1, _) = roamer.branch_2(&[x; roamer_yaml::NUM_JOINTS]);
+            sink += p1[(0, 1)];
+        }
+    });
+    assert_eq!(n, 0, "allocations during evaluation");
+    // The trait path through slices allocates nothing either.
+    use awr_core::ConstraintSystem;
+    let (mut p, mut q) = ([0.0; 18], [0.0; 54]);
+    let n = allocations(|| {
+        for _ in 0..100 {
+            roamer.eval_into(&[0.1; 9], &[], &mut p, &mut q).unwrap();
+        }
+    });
+    assert_eq!(n, 0);
+    // The counter works: a Vec allocates.
+    assert!(allocations(|| sink += vec![1.0; 4][0]) > 0);
+    assert!(sink.is_finite());
+}
