@@ -531,6 +531,32 @@ pub(crate) fn module(
     };
     let g_call = if planar { quote!() } else { quote!(, &ga) };
     let _ = g_pass;
+    let st = l.structure();
+    let npost = lit(st.posture.len());
+    let post: Vec<Literal> = st.posture.iter().map(|&c| lit(c)).collect();
+    let limits: Vec<TokenStream> = st
+        .rate_limits
+        .iter()
+        .map(|&v| {
+            if v.is_finite() {
+                float_with(v, false)
+            } else {
+                quote!(f64::INFINITY)
+            }
+        })
+        .collect();
+    let steps = crate::control::steps(model, &robot_ty);
+    let kn_lit = lit(l.row_sel.len());
+    let branch_cols: Vec<TokenStream> = l
+        .branch_cols
+        .iter()
+        .map(|c| {
+            let c: Vec<Literal> = c.iter().map(|&x| lit(x)).collect();
+            quote!([#(#c),*])
+        })
+        .collect();
+    let step_items = steps.items;
+    let controller_impl = steps.controller_impl;
     let robot_doc = format!(" The rolling constraints of `{name}`, generated from `{source}`.");
     let tokens = quote! {
         /// Robot name.
@@ -561,6 +587,16 @@ pub(crate) fn module(
         pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
         /// Joint values in [`JOINT_NAMES`] order.
         pub type Joints = [f64; NUM_JOINTS];
+        /// A body twist in [`BODY_NAMES`] order.
+        pub type Body = [f64; NUM_BODY];
+        /// Posture joints (controllers regulate them).
+        pub const NUM_POSTURE: usize = #npost;
+        /// Columns of the posture joints, description order.
+        pub const POSTURE: [usize; NUM_POSTURE] = [#(#post),*];
+        /// Posture-joint rates in [`POSTURE`] order.
+        pub type Posture = [f64; NUM_POSTURE];
+        /// Joint-rate limits from the description (`f64::INFINITY` where none).
+        pub const RATE_LIMITS: [f64; NUM_JOINTS] = [#(#limits),*];
         #gammas_ty
         #param_consts
         #param_struct
@@ -576,7 +612,9 @@ pub(crate) fn module(
             #[must_use]
             pub const fn new(params: Params) -> Self { Self { params } }
             #fns
+            #step_items
         }
+        #controller_impl
         impl ::awr_core::ConstraintSystem for #robot_ty {
             fn name(&self) -> &str { NAME }
             fn planar(&self) -> bool { PLANAR }
@@ -587,6 +625,9 @@ pub(crate) fn module(
             fn row_name(&self, i: usize) -> &str { ROW_NAMES.get(i).copied().unwrap_or("") }
             fn joint_name(&self, i: usize) -> &str { JOINT_NAMES.get(i).copied().unwrap_or("") }
             fn wheel_name(&self, i: usize) -> &str { WHEEL_NAMES.get(i).copied().unwrap_or("") }
+            fn structure(&self) -> ::awr_core::Structure {
+                ::awr_core::Structure::from_branches(#kn_lit, &[#(&#branch_cols),*], &POSTURE, &RATE_LIMITS)
+            }
             fn eval_into(&self, q: &[f64], #g_name: &[f64], p: &mut [f64], qm: &mut [f64]) -> Result<(), ::awr_core::DimError> {
                 ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
                 #gamma_check

@@ -10,6 +10,7 @@
 //! `awr_core::ConstraintSystem`. The text is meant to be `include!`d inside a `mod`.
 #![warn(missing_docs)]
 
+mod control;
 mod emit;
 mod names;
 

@@ -56,6 +56,93 @@ pub fn check_len(argument: &'static str, got: usize, expected: usize) -> Result<
     }
 }
 
+/// A set of branches that share joints (a rocker side), or a single branch: its rows of
+/// the constraints and the joint columns they touch. `Q` is block-diagonal over groups.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Group {
+    /// Constraint rows (ascending).
+    pub rows: Vec<usize>,
+    /// Joint columns (ascending).
+    pub cols: Vec<usize>,
+}
+
+/// What the controllers need beyond the matrices: block structure, posture joints, rate
+/// limits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Structure {
+    /// Groups of coupled branches; `Q` is zero outside `rows × cols` of each group.
+    pub groups: Vec<Group>,
+    /// Posture joints (columns), in description order.
+    pub posture: Vec<usize>,
+    /// Joint-rate limit per column (`f64::INFINITY` where none).
+    pub rate_limits: Vec<f64>,
+}
+
+impl Structure {
+    /// Build from per-branch rows (`rows_per_branch` consecutive rows each) and columns:
+    /// branches that share a column are merged into one group.
+    pub fn from_branches(
+        rows_per_branch: usize,
+        branch_cols: &[&[usize]],
+        posture: &[usize],
+        rate_limits: &[f64],
+    ) -> Structure {
+        let n = branch_cols.len();
+        let mut group_of: Vec<usize> = (0..n).collect();
+        fn find(g: &mut [usize], i: usize) -> usize {
+            let mut r = i;
+            while g[r] != r {
+                r = g[r];
+            }
+            g[i] = r;
+            r
+        }
+        for a in 0..n {
+            for b in a + 1..n {
+                if branch_cols[a].iter().any(|c| branch_cols[b].contains(c)) {
+                    let (ra, rb) = (find(&mut group_of, a), find(&mut group_of, b));
+                    group_of[ra.max(rb)] = ra.min(rb);
+                }
+            }
+        }
+        let mut groups: Vec<(usize, Group)> = Vec::new();
+        for (b, cols) in branch_cols.iter().enumerate() {
+            let root = find(&mut group_of, b);
+            let idx = match groups.iter().position(|(r, _)| *r == root) {
+                Some(i) => i,
+                None => {
+                    groups.push((
+                        root,
+                        Group {
+                            rows: Vec::new(),
+                            cols: Vec::new(),
+                        },
+                    ));
+                    groups.len() - 1
+                }
+            };
+            let g = &mut groups[idx].1;
+            g.rows
+                .extend(b * rows_per_branch..(b + 1) * rows_per_branch);
+            g.cols.extend(cols.iter().copied());
+        }
+        let groups = groups
+            .into_iter()
+            .map(|(_, mut g)| {
+                g.rows.sort_unstable();
+                g.cols.sort_unstable();
+                g.cols.dedup();
+                g
+            })
+            .collect();
+        Structure {
+            groups,
+            posture: posture.to_vec(),
+            rate_limits: rate_limits.to_vec(),
+        }
+    }
+}
+
 /// The rolling constraints of one robot: `P(q, γ) V_B = Q(q, γ) q̇`.
 pub trait ConstraintSystem {
     /// Robot name.
@@ -72,6 +159,8 @@ pub trait ConstraintSystem {
     fn joint_name(&self, i: usize) -> &str;
     /// Name of wheel `i` (its wheel joint).
     fn wheel_name(&self, i: usize) -> &str;
+    /// Block structure, posture joints and rate limits.
+    fn structure(&self) -> Structure;
     /// Evaluate `P` (rows × body) and `Q` (rows × joints), column-major, at joint values `q`
     /// (assembled order) and contact angles `gamma` (one per wheel; ignored by planar robots).
     fn eval_into(
@@ -81,4 +170,28 @@ pub trait ConstraintSystem {
         p: &mut [f64],
         qm: &mut [f64],
     ) -> Result<(), DimError>;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn branches_sharing_a_joint_form_one_group() {
+        // Rocker: branches 0 and 2 share column 0; branch 1 is alone.
+        let s = Structure::from_branches(2, &[&[0, 1], &[2], &[0, 3]], &[], &[1.0; 4]);
+        assert_eq!(
+            s.groups,
+            vec![
+                Group {
+                    rows: vec![0, 1, 4, 5],
+                    cols: vec![0, 1, 3]
+                },
+                Group {
+                    rows: vec![2, 3],
+                    cols: vec![2]
+                }
+            ]
+        );
+    }
 }

@@ -62,9 +62,24 @@ pub struct Layout {
     pub row_sel: Vec<usize>,
     /// Body columns kept from the spatial six.
     pub col_sel: Vec<usize>,
+    /// Posture joints as column positions (those on a branch), description order.
+    pub posture: Vec<usize>,
+    /// Joint-rate limit per column (`f64::INFINITY` where the description gives none).
+    pub rate_limits: Vec<f64>,
 }
 
 impl Layout {
+    /// The controllers' view: groups of coupled branches, posture joints, rate limits.
+    pub fn structure(&self) -> awr_core::Structure {
+        let cols: Vec<&[usize]> = self.branch_cols.iter().map(Vec::as_slice).collect();
+        awr_core::Structure::from_branches(
+            self.row_sel.len(),
+            &cols,
+            &self.posture,
+            &self.rate_limits,
+        )
+    }
+
     /// The layout of a robot.
     pub fn new(robot: &Robot) -> Layout {
         let planar = robot.is_planar();
@@ -92,7 +107,18 @@ impl Layout {
                     .collect()
             })
             .collect();
+        let posture = robot
+            .posture_joints
+            .iter()
+            .filter_map(|j| joints.iter().position(|x| x == j))
+            .collect();
+        let rate_limits = joints
+            .iter()
+            .map(|&j| robot.joints[j].limits.velocity)
+            .collect();
         Layout {
+            posture,
+            rate_limits,
             planar,
             body: body.iter().map(|s| s.to_string()).collect(),
             rows,
@@ -413,6 +439,9 @@ impl awr_core::ConstraintSystem for NumericModel<'_> {
             .wheels
             .get(i)
             .map_or("", |w| self.robot.joints[w.joint].name.as_str())
+    }
+    fn structure(&self) -> awr_core::Structure {
+        self.layout.structure()
     }
     fn eval_into(
         &self,

@@ -61,6 +61,25 @@ pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
 pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
 /// Joint values in [`JOINT_NAMES`] order.
 pub type Joints = [f64; NUM_JOINTS];
+/// A body twist in [`BODY_NAMES`] order.
+pub type Body = [f64; NUM_BODY];
+/// Posture joints (controllers regulate them).
+pub const NUM_POSTURE: usize = 0;
+/// Columns of the posture joints, description order.
+pub const POSTURE: [usize; NUM_POSTURE] = [];
+/// Posture-joint rates in [`POSTURE`] order.
+pub type Posture = [f64; NUM_POSTURE];
+/// Joint-rate limits from the description (`f64::INFINITY` where none).
+pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
+    20.0,
+    20.0,
+    20.0,
+    20.0,
+    20.0,
+    20.0,
+    20.0,
+    20.0,
+];
 /// The description has no named parameters (URDF numbers are constants).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Params {}
@@ -408,6 +427,46 @@ impl Swerve {
         q_i[(0, 1)] = -0.05;
         (p_i, q_i)
     }
+    /// Why Scheme II does not apply to this robot.
+    pub const SCHEME2_NOT_APPLICABLE: &str = "Scheme II does not apply: Q of group 1 (2 rows, 2 joints) loses rank at a generic configuration, so QQᵀ is singular: those wheels cannot absorb every body motion (a nonholonomic constraint)";
+    /// Why Scheme I does not apply to this robot.
+    pub const SCHEME1_NOT_APPLICABLE: &str = "Scheme I does not apply: Q_C of group 1 is singular at a generic configuration";
+}
+impl ::awr_control::Controller for Swerve {
+    fn scheme1_into(
+        &self,
+        q: &[f64],
+        _gamma: &[f64],
+        xdot: &[f64],
+        eta_dot: &[f64],
+        out: &mut [f64],
+    ) -> Result<::awr_control::StepReport, ::awr_control::ControlError> {
+        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
+        let _ = (q, _gamma, xdot, eta_dot);
+        Err(
+            ::awr_control::ControlError::NotApplicable(
+                Self::SCHEME1_NOT_APPLICABLE.to_string(),
+            ),
+        )
+    }
+    fn scheme2_into(
+        &self,
+        q: &[f64],
+        _gamma: &[f64],
+        xdot: &[f64],
+        z: &[f64],
+        out: &mut [f64],
+    ) -> Result<::awr_control::StepReport, ::awr_control::ControlError> {
+        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
+        let _ = (q, _gamma, xdot, z);
+        Err(
+            ::awr_control::ControlError::NotApplicable(
+                Self::SCHEME2_NOT_APPLICABLE.to_string(),
+            ),
+        )
+    }
 }
 impl ::awr_core::ConstraintSystem for Swerve {
     fn name(&self) -> &str {
@@ -435,6 +494,14 @@ impl ::awr_core::ConstraintSystem for Swerve {
     }
     fn wheel_name(&self, i: usize) -> &str {
         WHEEL_NAMES.get(i).copied().unwrap_or("")
+    }
+    fn structure(&self) -> ::awr_core::Structure {
+        ::awr_core::Structure::from_branches(
+            2,
+            &[&[0, 1], &[2, 3], &[4, 5], &[6, 7]],
+            &POSTURE,
+            &RATE_LIMITS,
+        )
     }
     fn eval_into(
         &self,

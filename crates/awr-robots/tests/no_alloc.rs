@@ -62,3 +62,21 @@ fn generated_evaluation_allocates_nothing() {
     assert!(allocations(|| sink += vec![1.0; 4][0]) > 0);
     assert!(sink.is_finite());
 }
+
+#[test]
+fn generated_control_steps_allocate_nothing() {
+    use awr_robots::roamer_yaml::Roamer;
+    let r = Roamer::default();
+    let mut sink = 0.0;
+    let n = allocations(|| {
+        for k in 0..1000 {
+            let x = k as f64 * 1e-3;
+            let (qd, rep) = r.scheme1_step(&[x; 9], &[0.1, x, 0.2], &[0.3, -0.1, x]);
+            sink += qd[1] + rep.scale;
+            let (qd, rep) = r.scheme2_step(&[x; 9], &[0.1, x, 0.2], &[x; 9]);
+            sink += qd[2] + rep.scale;
+        }
+    });
+    assert_eq!(n, 0, "allocations in control steps");
+    assert!(sink.is_finite());
+}

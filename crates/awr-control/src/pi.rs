@@ -1,0 +1,65 @@
+//! The per-joint PI velocity loop with anti-windup (conditional integration and clamping).
+
+/// A PI velocity controller: `u = kp·e + ki·∫e`, output clamped to `±u_max`; the integral
+/// stops growing while the output saturates in the direction of the error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pi {
+    /// Proportional gain.
+    pub kp: f64,
+    /// Integral gain.
+    pub ki: f64,
+    /// Output limit (`f64::INFINITY` for none).
+    pub u_max: f64,
+    /// Integral state.
+    pub integral: f64,
+}
+
+impl Pi {
+    /// A loop with zero integral.
+    pub fn new(kp: f64, ki: f64, u_max: f64) -> Pi {
+        Pi {
+            kp,
+            ki,
+            u_max,
+            integral: 0.0,
+        }
+    }
+    /// One step: error `e = desired − measured` over `dt`; returns the command.
+    pub fn step(&mut self, e: f64, dt: f64) -> f64 {
+        let candidate = self.integral + e * dt;
+        let u = self.kp * e + self.ki * candidate;
+        if u.abs() <= self.u_max || u.signum() != e.signum() {
+            self.integral = candidate;
+            u.clamp(-self.u_max, self.u_max)
+        } else {
+            (self.kp * e + self.ki * self.integral).clamp(-self.u_max, self.u_max)
+        }
+    }
+    /// Reset the integral.
+    pub fn reset(&mut self) {
+        self.integral = 0.0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn integral_removes_steady_error_and_does_not_wind_up() {
+        let mut pi = Pi::new(1.0, 5.0, 2.0);
+        // Plant: y' = u - 0.5 (a constant disturbance); target 1.
+        let mut y = 0.0;
+        for _ in 0..20_000 {
+            let u = pi.step(1.0 - y, 1e-3);
+            y += (u - 0.5 - y) * 1e-3 * 10.0;
+        }
+        assert!((y - 1.0).abs() < 1e-3, "{y}");
+        // Saturated for a long time: the integral stays bounded.
+        let mut sat = Pi::new(1.0, 5.0, 0.1);
+        for _ in 0..100_000 {
+            sat.step(10.0, 1e-3);
+        }
+        assert!(sat.integral.abs() < 1.0, "{}", sat.integral);
+    }
+}

@@ -1,0 +1,261 @@
+//! The controllers (paper §4): the commanded rates satisfy the constraints, Scheme I keeps
+//! the prescribed posture rates, Scheme II's null-space term moves no body and lowers V,
+//! generated steps equal the generic ones, odometry inverts the constraints, and robots
+//! where a scheme cannot apply get a clear error.
+
+use awr_control::{Controller, GenericController, posture_gradient};
+use awr_core::ConstraintSystem;
+use awr_kin::NumericModel;
+use awr_robots::{BUILTIN, roamer_yaml};
+use nalgebra::{DMatrix, DVector};
+use std::path::Path;
+
+fn root() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn load(source: &str) -> awr_model::Robot {
+    let path = root().join(source);
+    let mut o = awr_model::LoadOptions::default();
+    let overlay = path.with_extension("overlay.yaml");
+    if overlay.is_file() {
+        o.add_overlay(&overlay).unwrap();
+    }
+    awr_model::load(&path, &o).unwrap()
+}
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+    fn vec(&mut self, n: usize, s: f64) -> Vec<f64> {
+        (0..n).map(|_| s * self.next()).collect()
+    }
+}
+
+fn residual(sys: &dyn ConstraintSystem, q: &[f64], g: &[f64], xdot: &[f64], qdot: &[f64]) -> f64 {
+    let d = sys.dims();
+    let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+    sys.eval_into(q, g, &mut p, &mut qm).unwrap();
+    let p = DMatrix::from_vec(d.rows, d.body, p);
+    let qm = DMatrix::from_vec(d.rows, d.joints, qm);
+    (p * DVector::from_column_slice(xdot) - qm * DVector::from_column_slice(qdot)).norm()
+}
+
+#[test]
+fn roamer_schemes_satisfy_the_constraints() {
+    for source in ["robots/roamer.yaml", "robots/roamer.urdf"] {
+        let robot = load(source);
+        let num = NumericModel::new(&robot);
+        let c = GenericController::new(&num);
+        assert_eq!(c.structure().posture, vec![0, 3, 6], "{source}");
+        let mut rng = Rng(42);
+        let mut out = vec![0.0; 9];
+        for _ in 0..500 {
+            let q = rng.vec(9, 3.0);
+            let xdot = rng.vec(3, 0.3);
+            let eta = rng.vec(3, 0.5);
+            let rep = c.scheme1_into(&q, &[], &xdot, &eta, &mut out).unwrap();
+            let xs: Vec<f64> = xdot.iter().map(|x| x * rep.scale).collect();
+            assert!(
+                residual(&num, &q, &[], &xs, &out) < 1e-10,
+                "{source} scheme I"
+            );
+            for (k, &col) in [0usize, 3, 6].iter().enumerate() {
+                assert!(
+                    (out[col] - eta[k] * rep.scale).abs() < 1e-15,
+                    "prescribed posture rate"
+                );
+            }
+            let z = rng.vec(9, 1.0);
+            let rep = c.scheme2_into(&q, &[], &xdot, &z, &mut out).unwrap();
+            let xs: Vec<f64> = xdot.iter().map(|x| x * rep.scale).collect();
+            assert!(
+                residual(&num, &q, &[], &xs, &out) < 1e-10,
+                "{source} scheme II"
+            );
+            assert!(!rep.damped && !rep.degraded);
+        }
+    }
+}
+
+#[test]
+fn null_space_motion_moves_no_body_and_lowers_v() {
+    let robot = load("robots/roamer.yaml");
+    let num = NumericModel::new(&robot);
+    let c = GenericController::new(&num);
+    let st = c.structure().clone();
+    let mut rng = Rng(7);
+    let k = 2.0;
+    let v = |q: &[f64], t: &[f64]| {
+        st.posture
+            .iter()
+            .zip(t)
+            .map(|(&col, t)| k * (q[col] - t).powi(2))
+            .sum::<f64>()
+    };
+    for _ in 0..200 {
+        let q = rng.vec(9, 2.0);
+        let target = rng.vec(3, 1.0);
+        let mut z = vec![0.0; 9];
+        posture_gradient(&st, &q, &target, k, &mut z);
+        let mut out = vec![0.0; 9];
+        c.scheme2_into(&q, &[], &[0.0; 3], &z, &mut out).unwrap();
+        // No body motion: Q q̇ = 0 (P-consistency of (I − Q#Q) Z).
+        assert!(residual(&num, &q, &[], &[0.0; 3], &out) < 1e-12);
+        // dV/dt = ∇V·q̇ = −Zᵀ(I − Q#Q)Z ≤ 0, and a small step lowers V.
+        let dv: f64 = z.iter().zip(&out).map(|(zi, qi)| -zi * qi).sum();
+        assert!(dv <= 1e-12, "{dv}");
+        let q2: Vec<f64> = q.iter().zip(&out).map(|(a, b)| a + 1e-4 * b).collect();
+        if dv < -1e-9 {
+            assert!(v(&q2, &target) < v(&q, &target));
+        }
+    }
+}
+
+#[test]
+fn generated_steps_equal_generic_steps() {
+    let mut compared = 0;
+    for b in BUILTIN {
+        let generated = (b.make)();
+        let robot = load(b.source);
+        let num = NumericModel::new(&robot);
+        let generic = GenericController::new(&num);
+        let gctl: &dyn Controller = match b.module {
+            "roamer_yaml" => &roamer_yaml::Roamer::default(),
+            "roamer_urdf" => &awr_robots::roamer_urdf::Roamer::default(),
+            "swerve_urdf" => &awr_robots::swerve_urdf::Swerve::default(),
+            "swerve_yaml" => &awr_robots::swerve_yaml::SwerveYaml::default(),
+            "diffdrive_urdf" => &awr_robots::diffdrive_urdf::Diffdrive::default(),
+            "tricycle_urdf" => &awr_robots::tricycle_urdf::Tricycle::default(),
+            "rocker_bogie_urdf" => &awr_robots::rocker_bogie_urdf::RockerBogie::default(),
+            other => panic!("add {other} here"),
+        };
+        let d = generated.dims();
+        let np = generic.structure().posture.len();
+        let mut rng = Rng(99);
+        for _ in 0..200 {
+            let q = rng.vec(d.joints, 3.0);
+            let g = rng.vec(d.wheels, 0.3);
+            let xdot = rng.vec(d.body, 0.3);
+            let eta = rng.vec(np, 0.5);
+            let z = rng.vec(d.joints, 1.0);
+            let (mut a, mut bb) = (vec![0.0; d.joints], vec![0.0; d.joints]);
+            let r1 = generic.scheme1_into(&q, &g, &xdot, &eta, &mut a);
+            let r2 = gctl.scheme1_into(&q, &g, &xdot, &eta, &mut bb);
+            assert_eq!(
+                r1.is_ok(),
+                r2.is_ok(),
+                "{}: scheme I applicability",
+                b.source
+            );
+            match (&r1, &r2) {
+                (Ok(x), Ok(y)) => {
+                    assert_eq!(x, y);
+                    for (u, v) in a.iter().zip(&bb) {
+                        assert!((u - v).abs() < 1e-12, "{} scheme I: {u} vs {v}", b.source);
+                    }
+                    compared += 1;
+                }
+                (Err(x), Err(y)) => assert_eq!(x, y),
+                _ => unreachable!(),
+            }
+            let r1 = generic.scheme2_into(&q, &g, &xdot, &z, &mut a);
+            let r2 = gctl.scheme2_into(&q, &g, &xdot, &z, &mut bb);
+            match (&r1, &r2) {
+                (Ok(x), Ok(y)) => {
+                    assert_eq!(x, y);
+                    for (u, v) in a.iter().zip(&bb) {
+                        assert!((u - v).abs() < 1e-12, "{} scheme II: {u} vs {v}", b.source);
+                    }
+                    compared += 1;
+                }
+                (Err(x), Err(y)) => assert_eq!(x, y, "{}", b.source),
+                _ => panic!(
+                    "{}: scheme II applicability differs: {r1:?} vs {r2:?}",
+                    b.source
+                ),
+            }
+        }
+    }
+    assert!(compared >= 800, "{compared}");
+}
+
+#[test]
+fn schemes_that_do_not_apply_say_why() {
+    let robot = load("robots/diffdrive.urdf");
+    let num = NumericModel::new(&robot);
+    let c = GenericController::new(&num);
+    let e = c.scheme1_applies().unwrap_err();
+    assert!(
+        e.contains("Scheme I does not apply") && e.contains("non-posture joints"),
+        "{e}"
+    );
+    let e = c.scheme2_applies().unwrap_err();
+    assert!(
+        e.contains("Scheme II does not apply") && e.contains("nonholonomic"),
+        "{e}"
+    );
+    let mut out = vec![0.0; 4];
+    let err = awr_robots::diffdrive_urdf::Diffdrive::default()
+        .scheme2_into(&[0.0; 4], &[], &[0.1, 0.0, 0.0], &[0.0; 4], &mut out)
+        .unwrap_err();
+    assert_eq!(err.to_string(), e);
+}
+
+#[test]
+fn odometry_recovers_the_body_twist_and_reports_slip() {
+    let robot = load("robots/roamer.yaml");
+    let num = NumericModel::new(&robot);
+    let c = GenericController::new(&num);
+    let mut rng = Rng(5);
+    for _ in 0..200 {
+        let q = rng.vec(9, 3.0);
+        let xdot = rng.vec(3, 0.3);
+        let mut qdot = vec![0.0; 9];
+        let rep = c
+            .scheme2_into(&q, &[], &xdot, &rng.vec(9, 0.5), &mut qdot)
+            .unwrap();
+        let (v, slip) = c.odometry(&q, &[], &qdot).unwrap();
+        for i in 0..3 {
+            assert!(
+                (v[i] - xdot[i] * rep.scale).abs() < 1e-10,
+                "{v:?} vs {xdot:?}"
+            );
+        }
+        assert!(slip < 1e-10);
+        // Inconsistent rates: a wheel spins without the body following.
+        qdot[2] += 1.0;
+        let (_, slip) = c.odometry(&q, &[], &qdot).unwrap();
+        assert!(slip > 1e-3, "{slip}");
+    }
+}
+
+#[test]
+fn rate_limits_scale_without_changing_direction_and_bad_input_never_gives_nan() {
+    let r = roamer_yaml::Roamer::default();
+    let q = [0.2; 9];
+    let fast = [5.0, 0.0, 0.0];
+    let (qd, rep) = r.scheme2_step(&q, &fast, &[0.0; 9]);
+    assert!(rep.scaled && rep.scale < 1.0);
+    for (v, l) in qd.iter().zip(roamer_yaml::RATE_LIMITS) {
+        assert!(v.abs() <= l * (1.0 + 1e-12));
+    }
+    let (slow, _) = r.scheme2_step(&q, &fast.map(|x| x * rep.scale), &[0.0; 9]);
+    for (a, b) in qd.iter().zip(slow) {
+        assert!((a - b).abs() < 1e-9, "direction kept");
+    }
+    let (qd, rep) = r.scheme1_step(&[f64::NAN; 9], &[0.1, 0.0, 0.0], &[0.0; 3]);
+    assert!(rep.degraded && qd.iter().all(|x| *x == 0.0));
+    // A singular system is damped, not inverted.
+    let a = nalgebra::SMatrix::<f64, 2, 2>::new(1.0, 1.0, 1.0, 1.0);
+    let (y, damped) = awr_control::solve_damped(&a, &nalgebra::SVector::<f64, 2>::new(1.0, -1.0));
+    assert!(damped && y.iter().all(|x| x.is_finite()));
+    let a4 = nalgebra::SMatrix::<f64, 4, 4>::from_diagonal_element(0.0);
+    let (y, _) = awr_control::solve_damped(&a4, &nalgebra::SVector::<f64, 4>::repeat(1.0));
+    assert!(y.iter().all(|x| x.is_finite()));
+}
