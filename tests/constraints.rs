@@ -9,12 +9,15 @@ use common::awr;
 use nalgebra::DMatrix;
 use std::path::Path;
 
+/// Load a robot, with `<file>.overlay.yaml` beside it if there is one (as awr-build does).
 fn robot(path: &str) -> Robot {
-    load(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join(path),
-        &LoadOptions::default(),
-    )
-    .unwrap_or_else(|e| panic!("{e}"))
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    let mut options = LoadOptions::default();
+    let overlay = path.with_extension("overlay.yaml");
+    if overlay.is_file() {
+        options.add_overlay(&overlay).unwrap();
+    }
+    load(&path, &options).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Small deterministic generator (no dependency on test order).
