@@ -29,7 +29,7 @@
     <origin xyz="0.3 0 0"/>
     <parent link="leg_1"/><child link="caster_1"/>
     <axis xyz="0 0 1"/>
-    <limit effort="10" velocity="10.0"/>
+    <limit effort="10" velocity="30.0"/>
   </joint>
   <link name="wheel_1">
     <inertial><origin xyz="0 0 0"/><mass value="0.206"/><inertia ixx="0.0001356" ixy="0" ixz="0" iyy="0.0001356" iyz="0" izz="0.0002575"/></inertial>
@@ -40,7 +40,7 @@
     <origin xyz="0.05 0 -0.1" rpy="1.5707963267948966 0 0"/>
     <parent link="caster_1"/><child link="wheel_1"/>
     <axis xyz="0 0 1"/>
-    <limit effort="10" velocity="40.0"/>
+    <limit effort="10" velocity="60.0"/>
   </joint>
   <link name="mount_2"/>
   <joint name="mount_2" type="fixed">
@@ -62,7 +62,7 @@
     <origin xyz="0.3 0 0"/>
     <parent link="leg_2"/><child link="caster_2"/>
     <axis xyz="0 0 1"/>
-    <limit effort="10" velocity="10.0"/>
+    <limit effort="10" velocity="30.0"/>
   </joint>
   <link name="wheel_2">
     <inertial><origin xyz="0 0 0"/><mass value="0.206"/><inertia ixx="0.0001356" ixy="0" ixz="0" iyy="0.0001356" iyz="0" izz="0.0002575"/></inertial>
@@ -73,7 +73,7 @@
     <origin xyz="0.05 0 -0.1" rpy="1.5707963267948966 0 0"/>
     <parent link="caster_2"/><child link="wheel_2"/>
     <axis xyz="0 0 1"/>
-    <limit effort="10" velocity="40.0"/>
+    <limit effort="10" velocity="60.0"/>
   </joint>
   <link name="mount_3"/>
   <joint name="mount_3" type="fixed">
@@ -95,7 +95,7 @@
     <origin xyz="0.3 0 0"/>
     <parent link="leg_3"/><child link="caster_3"/>
     <axis xyz="0 0 1"/>
-    <limit effort="10" velocity="10.0"/>
+    <limit effort="10" velocity="30.0"/>
   </joint>
   <link name="wheel_3">
     <inertial><origin xyz="0 0 0"/><mass value="0.206"/><inertia ixx="0.0001356" ixy="0" ixz="0" iyy="0.0001356" iyz="0" izz="0.0002575"/></inertial>
@@ -106,6 +106,6 @@
     <origin xyz="0.05 0 -0.1" rpy="1.5707963267948966 0 0"/>
     <parent link="caster_3"/><child link="wheel_3"/>
     <axis xyz="0 0 1"/>
-    <limit effort="10" velocity="40.0"/>
+    <limit effort="10" velocity="60.0"/>
   </joint>
 </robot>

@@ -41,12 +41,12 @@ branches:
         type: continuous
         dh: { alpha: pi/2, a: l2, d: -h, theta: 0 }
         actuated: true
-        limits: { velocity: 10.0 }
+        limits: { velocity: 30.0 }
         link: { name: caster }
       - name: wheel                       # wheel spin φ about the axle w_z
         type: continuous
         actuated: true
-        limits: { velocity: 40.0 }
+        limits: { velocity: 60.0 }
         wheel: { radius: r, width: 0.02 }
         link:
           name: wheel                     # 0.206 kg disk, r = 0.05 m, 0.02 m wide

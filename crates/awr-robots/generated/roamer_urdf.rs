@@ -65,14 +65,14 @@ pub type Posture = [f64; NUM_POSTURE];
 /// Joint-rate limits from the description (`f64::INFINITY` where none).
 pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
     3.0,
-    10.0,
-    40.0,
+    30.0,
+    60.0,
     3.0,
-    10.0,
-    40.0,
+    30.0,
+    60.0,
     3.0,
-    10.0,
-    40.0,
+    30.0,
+    60.0,
 ];
 /// The description has no named parameters (URDF numbers are constants).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
