@@ -31,7 +31,19 @@ pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
             .wheels
             .push(LoadOptions::parse_wheel_flag(w).map_err(Failure::Usage)?);
     }
-    if let Some(o) = &args.overlay {
+    // An explicit --overlay wins; otherwise `<file>.overlay.yaml` beside a URDF is used, as
+    // awr-build does, so the CLI and the generated modules see the same robot.
+    let sibling = args.robot.with_extension("overlay.yaml");
+    let is_urdf = args.robot.extension().is_some_and(|e| e == "urdf");
+    let overlay = match &args.overlay {
+        Some(o) => Some(o.clone()),
+        None if is_urdf && sibling.is_file() => {
+            eprintln!("note: using the overlay {}", sibling.display());
+            Some(sibling)
+        }
+        None => None,
+    };
+    if let Some(o) = &overlay {
         options
             .add_overlay(o)
             .map_err(|e| Failure::Input(e.to_string()))?;
@@ -302,6 +314,128 @@ pub fn generate(
         Some(path) => std::fs::write(path, &module.text)
             .map_err(|e| Failure::Input(format!("error: {}: cannot write: {e}", path.display())))?,
         None => print!("{}", module.text),
+    }
+    Ok(())
+}
+
+/// Which schemes `simulate` runs.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum SchemeArg {
+    /// Scheme I.
+    #[value(name = "1")]
+    One,
+    /// Scheme II.
+    #[value(name = "2")]
+    Two,
+    /// Both.
+    Both,
+}
+
+fn with_radius_error(robot: &Robot, e: f64) -> Robot {
+    let mut r = robot.clone();
+    let mut scaled: Vec<String> = Vec::new();
+    for w in &mut r.wheels {
+        match &mut w.radius {
+            awr_model::Value::Const(c) => *c *= 1.0 + e,
+            awr_model::Value::Param { name, .. } => {
+                if !scaled.contains(name) {
+                    scaled.push(name.clone());
+                }
+            }
+        }
+    }
+    for p in &mut r.params {
+        if scaled.contains(&p.name) {
+            p.value *= 1.0 + e;
+        }
+    }
+    r
+}
+
+pub fn simulate(
+    robot_path: Option<&std::path::Path>,
+    scheme: SchemeArg,
+    scenario: Option<&std::path::Path>,
+    out: &std::path::Path,
+    interpreted: bool,
+) -> Result<(), Failure> {
+    let sc = match scenario {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| Failure::Input(format!("error: {}: {e}", p.display())))?;
+            awr_sim::Scenario::parse(&p.to_string_lossy(), &text).map_err(Failure::Input)?
+        }
+        None => awr_sim::Scenario::paper(),
+    };
+    // The robot: a file (interpreted unless built-in), or the built-in ROAMeR.
+    let (robot, builtin) = match robot_path {
+        Some(p) => {
+            let args = RobotArgs {
+                robot: p.to_path_buf(),
+                wheels: Vec::new(),
+                overlay: None,
+                posture: Vec::new(),
+            };
+            let r = load_robot(&args)?;
+            let b = awr_robots::builtin(r.file.trim_start_matches("./"));
+            (r, b)
+        }
+        None => {
+            let b = awr_robots::builtin("robots/roamer.yaml")
+                .ok_or_else(|| Failure::Input("error: the built-in ROAMeR is missing".into()))?;
+            let r = awr_model::load_yaml_str(b.source, b.text)
+                .map_err(|e| Failure::Input(e.to_string()))?;
+            (r, Some(b))
+        }
+    };
+    let numeric = awr_kin::NumericModel::new(&robot);
+    let generic = awr_control::GenericController::new(&numeric);
+    let generated = builtin.filter(|_| !interpreted);
+    let (gen_sys, gen_ctl) = match generated {
+        Some(b) => (Some((b.make)()), Some((b.controller)())),
+        None => (None, None),
+    };
+    let model: &dyn ConstraintSystem = gen_sys.as_deref().unwrap_or(&numeric);
+    let controller: &dyn awr_control::Controller = gen_ctl.as_deref().unwrap_or(&generic);
+    let plant_robot = with_radius_error(&robot, sc.wheel_radius_error);
+    let plant_numeric = awr_kin::NumericModel::new(&plant_robot);
+    let plant: &dyn ConstraintSystem = if sc.wheel_radius_error == 0.0 {
+        model
+    } else {
+        &plant_numeric
+    };
+    let geometry = awr_sim::Geometry::new(&robot);
+    let schemes: Vec<awr_sim::Scheme> = match scheme {
+        SchemeArg::One => vec![awr_sim::Scheme::One],
+        SchemeArg::Two => vec![awr_sim::Scheme::Two],
+        SchemeArg::Both => vec![awr_sim::Scheme::One, awr_sim::Scheme::Two],
+    };
+    let mut runs = Vec::new();
+    for s in schemes {
+        let run = awr_sim::simulate(plant, controller, &geometry, &sc, s)
+            .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
+        runs.push(run);
+    }
+    let files =
+        awr_sim::output::write_all(out, &robot.name, &sc.name, sc.transient, &runs, &geometry)
+            .map_err(Failure::Input)?;
+    println!(
+        "{} ({}, {} model) on scenario `{}`, {} s, dt = {} s",
+        robot.name,
+        robot.file,
+        if generated.is_some() {
+            "generated"
+        } else {
+            "interpreted"
+        },
+        sc.name,
+        sc.duration,
+        sc.dt
+    );
+    println!("{}", awr_sim::output::summary_table(&runs, sc.transient));
+    println!("wrote {}:", out.display());
+    for f in files {
+        println!("  {}", f.display());
     }
     Ok(())
 }

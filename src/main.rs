@@ -64,6 +64,23 @@ enum Command {
         #[arg(long)]
         bake_params: bool,
     },
+    /// Simulate the controllers (default: the built-in generated ROAMeR on the paper's run).
+    Simulate {
+        /// Robot description (default: the built-in ROAMeR, robots/roamer.yaml).
+        robot: Option<PathBuf>,
+        /// Which scheme(s).
+        #[arg(long, value_enum, default_value = "both")]
+        scheme: commands::SchemeArg,
+        /// Scenario file (default: the paper's, scenarios/paper-circle.yaml).
+        #[arg(long, value_name = "FILE")]
+        scenario: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long, value_name = "DIR", default_value = "out/simulate")]
+        out: PathBuf,
+        /// Use the interpreted model even for a built-in robot.
+        #[arg(long)]
+        interpreted: bool,
+    },
     /// Print each branch's P_i and Q_i symbolically, and the assembled structure.
     Derive {
         #[command(flatten)]
@@ -86,6 +103,19 @@ fn main() -> ExitCode {
             generated,
         } => commands::constraints(robot, q, gamma, *json, *generated),
         Command::Derive { robot, format } => commands::derive(robot, *format),
+        Command::Simulate {
+            robot,
+            scheme,
+            scenario,
+            out,
+            interpreted,
+        } => commands::simulate(
+            robot.as_deref(),
+            *scheme,
+            scenario.as_deref(),
+            out,
+            *interpreted,
+        ),
         Command::Generate {
             robot,
             output,

@@ -42,9 +42,16 @@ fn main() {
             "/// Generated from `{}`.\npub mod {m} {{\n    include!(concat!(env!(\"OUT_DIR\"), \"/{m}.rs\"));\n}}\n",
             awr_build::display_path(&g.source, &root)
         );
+        let file = g
+            .source
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let _ = writeln!(
             entries,
-            "    Builtin {{ module: \"{m}\", source: {m}::SOURCE, name: {m}::NAME, make: || Box::new({m}::{ty}::default()) }},"
+            "    Builtin {{ module: \"{m}\", source: {m}::SOURCE, name: {m}::NAME, \
+             text: include_str!(concat!(env!(\"CARGO_MANIFEST_DIR\"), \"/../../robots/{file}\")), \
+             make: || Box::new({m}::{ty}::default()), controller: || Box::new({m}::{ty}::default()) }},"
         );
     }
     let _ = writeln!(

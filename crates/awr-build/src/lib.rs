@@ -92,8 +92,10 @@ pub fn display_path(path: &Path, root: &Path) -> String {
 /// Load, derive and generate one file; `display` is the path written in the header.
 pub fn generate_text(path: &Path, display: &str, bake_params: bool) -> Result<String, Error> {
     let mut options = awr_model::LoadOptions::default();
+    // What a URDF cannot say comes from `<file>.overlay.yaml` beside it (posture joints,
+    // mesh wheel radii); a YAML description says it itself.
     let overlay = path.with_extension("overlay.yaml");
-    if overlay.is_file() {
+    if path.extension().is_some_and(|e| e == "urdf") && overlay.is_file() {
         options.add_overlay(&overlay).map_err(|e| Error {
             messages: vec![e.to_string()],
         })?;

@@ -23,8 +23,12 @@ pub struct Builtin {
     pub source: &'static str,
     /// Robot name.
     pub name: &'static str,
+    /// The description file's text (so a binary needs no file to draw the robot).
+    pub text: &'static str,
     /// A default instance.
     pub make: fn() -> Box<dyn ConstraintSystem>,
+    /// A default instance, as a controller.
+    pub controller: fn() -> Box<dyn awr_control::Controller>,
 }
 
 include!(concat!(env!("OUT_DIR"), "/robots.rs"));

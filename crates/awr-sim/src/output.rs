@@ -1,0 +1,431 @@
+//! Outputs of a simulation: a CSV time series per scheme, `summary.json`, and SVG plots
+//! (plotters, no fonts needed): the path view with the robot drawn once a second (paper
+//! Fig. 6, 8), the posture errors of both schemes (Fig. 7, 9), and path error, support
+//! triangle and slip residual over time.
+
+use crate::geometry::Geometry;
+use crate::sim::{Run, Sample};
+use plotters::prelude::*;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The CSV header of a run (documented in docs/simulation.md).
+pub fn csv_header(run: &Run) -> Vec<String> {
+    let mut h: Vec<String> = [
+        "t",
+        "x",
+        "y",
+        "psi",
+        "x_ref",
+        "y_ref",
+        "psi_ref",
+        "path_error",
+        "heading_error",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    h.extend(run.joint_names.iter().map(|n| format!("q_{n}")));
+    h.extend(run.joint_names.iter().map(|n| format!("qdot_{n}")));
+    h.extend(run.joint_names.iter().map(|n| format!("qdot_cmd_{n}")));
+    h.extend(
+        run.posture
+            .iter()
+            .map(|&c| format!("posture_error_{}", run.joint_names[c])),
+    );
+    h.push("slip".into());
+    let ns = run.samples.first().map_or(0, |s| s.sides.len());
+    h.extend((1..=ns).map(|i| format!("side_{i}")));
+    let nc = run.samples.first().map_or(0, |s| s.contact_sides.len());
+    h.extend((1..=nc).map(|i| format!("contact_side_{i}")));
+    h.push("damped".into());
+    h.push("scaled".into());
+    h
+}
+
+/// The CSV text of a run.
+pub fn csv(run: &Run) -> String {
+    let mut out = csv_header(run).join(",");
+    out.push('\n');
+    for s in &run.samples {
+        let mut row: Vec<String> = vec![format!("{:.4}", s.t)];
+        let mut push = |x: f64| row.push(format!("{x:.9e}"));
+        s.pose.iter().chain(&s.reference).for_each(|&x| push(x));
+        push(s.path_error);
+        push(s.heading_error);
+        s.q.iter()
+            .chain(&s.qdot)
+            .chain(&s.qdot_cmd)
+            .chain(&s.posture_error)
+            .for_each(|&x| push(x));
+        push(s.slip);
+        s.sides
+            .iter()
+            .chain(&s.contact_sides)
+            .for_each(|&x| push(x));
+        row.push((s.damped as u8).to_string());
+        row.push((s.scaled as u8).to_string());
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> String + '_ {
+    move |e| format!("error: {}: {e}", path.display())
+}
+
+/// Write everything into `dir`; returns the files written.
+pub fn write_all(
+    dir: &Path,
+    robot: &str,
+    scenario: &str,
+    transient: f64,
+    runs: &[Run],
+    geometry: &Geometry,
+) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(dir).map_err(err(dir))?;
+    let mut files = Vec::new();
+    let mut summary = serde_json::Map::new();
+    summary.insert("robot".into(), robot.into());
+    summary.insert("scenario".into(), scenario.into());
+    summary.insert("transient_s".into(), transient.into());
+    for run in runs {
+        let p = dir.join(format!("{}.csv", run.scheme.key()));
+        std::fs::write(&p, csv(run)).map_err(err(&p))?;
+        files.push(p);
+        let s = serde_json::to_value(run.summary(transient)).map_err(|e| e.to_string())?;
+        summary.insert(run.scheme.key().into(), s);
+        let p = dir.join(format!("path_{}.svg", run.scheme.key()));
+        path_plot(&p, run, geometry).map_err(err(&p))?;
+        files.push(p);
+    }
+    let p = dir.join("summary.json");
+    let text = serde_json::to_string_pretty(&serde_json::Value::Object(summary))
+        .map_err(|e| e.to_string())?;
+    std::fs::write(&p, text + "\n").map_err(err(&p))?;
+    files.push(p);
+    let p = dir.join("posture_errors.svg");
+    posture_plot(&p, runs).map_err(err(&p))?;
+    files.push(p);
+    let p = dir.join("errors.svg");
+    error_plot(&p, runs).map_err(err(&p))?;
+    files.push(p);
+    Ok(files)
+}
+
+fn to_world(pose: [f64; 3], p: [f64; 2]) -> (f64, f64) {
+    let (s, c) = pose[2].sin_cos();
+    (pose[0] + c * p[0] - s * p[1], pose[1] + s * p[0] + c * p[1])
+}
+
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Path view: reference circle, chassis track, the robot at t = 0, 1, 2, … s.
+pub fn path_plot(path: &Path, run: &Run, g: &Geometry) -> DrawResult {
+    let root = SVGBackend::new(path, (800, 800)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for s in &run.samples {
+        for p in [s.pose, s.reference] {
+            x0 = x0.min(p[0]);
+            x1 = x1.max(p[0]);
+            y0 = y0.min(p[1]);
+            y1 = y1.max(p[1]);
+        }
+    }
+    if !(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite()) {
+        (x0, x1, y0, y1) = (-1.0, 1.0, -1.0, 1.0);
+    }
+    let pad = 0.7;
+    let (cx, cy, half) = (
+        (x0 + x1) / 2.0,
+        (y0 + y1) / 2.0,
+        ((x1 - x0).max(y1 - y0)) / 2.0 + pad,
+    );
+    let title = format!(
+        "{}: path following with reconfiguration (robot drawn every 1 s)",
+        match run.scheme.key() {
+            "scheme1" => "Scheme I",
+            _ => "Scheme II",
+        }
+    );
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(15)
+        .x_label_area_size(35)
+        .y_label_area_size(45)
+        .build_cartesian_2d((cx - half)..(cx + half), (cy - half)..(cy + half))?;
+    chart
+        .configure_mesh()
+        .x_desc("x [m]")
+        .y_desc("y [m]")
+        .draw()?;
+    chart
+        .draw_series(LineSeries::new(
+            run.samples.iter().map(|s| (s.reference[0], s.reference[1])),
+            BLACK.mix(0.5).stroke_width(1),
+        ))?
+        .label("reference")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.5)));
+    chart
+        .draw_series(LineSeries::new(
+            run.samples.iter().map(|s| (s.pose[0], s.pose[1])),
+            BLUE.stroke_width(2),
+        ))?
+        .label("chassis track")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+    let r = g.chassis_radius();
+    let step = (1.0 / run.samples.get(1).map_or(1.0, |s| s.t).max(1e-9)).round() as usize;
+    let shown: Vec<&Sample> = run.samples.iter().step_by(step.max(1)).collect();
+    for (k, s) in shown.iter().enumerate() {
+        let shade = RGBColor(200, 60, 30).mix(0.35 + 0.65 * k as f64 / shown.len().max(1) as f64);
+        let circle: Vec<(f64, f64)> = (0..=40)
+            .map(|i| {
+                let a = i as f64 / 40.0 * std::f64::consts::TAU;
+                to_world(s.pose, [r * a.cos(), r * a.sin()])
+            })
+            .collect();
+        chart.draw_series(std::iter::once(PathElement::new(
+            circle,
+            shade.stroke_width(1),
+        )))?;
+        for chain in g.chains(&s.q) {
+            let pts: Vec<(f64, f64)> = chain.iter().map(|&p| to_world(s.pose, p)).collect();
+            chart.draw_series(std::iter::once(PathElement::new(
+                pts,
+                shade.stroke_width(2),
+            )))?;
+        }
+        let mut ends: Vec<(f64, f64)> = crate::geometry::convex_hull(&g.leg_ends(&s.q))
+            .iter()
+            .map(|&p| to_world(s.pose, p))
+            .collect();
+        if let Some(&f) = ends.first() {
+            ends.push(f);
+        }
+        chart.draw_series(std::iter::once(PathElement::new(
+            ends,
+            GREEN.mix(0.8).stroke_width(1),
+        )))?;
+        for (c, d) in g.contacts(&s.q).iter().zip(g.wheel_directions(&s.q)) {
+            let h = 0.04;
+            let a = to_world(s.pose, [c[0] - h * d[0], c[1] - h * d[1]]);
+            let b = to_world(s.pose, [c[0] + h * d[0], c[1] + h * d[1]]);
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![a, b],
+                BLACK.stroke_width(3),
+            )))?;
+        }
+        let label = format!("{:.0} s", s.t);
+        let at = to_world(s.pose, [0.0, 0.0]);
+        chart.draw_series(std::iter::once(Text::new(label, at, ("sans-serif", 12))))?;
+    }
+    chart
+        .configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.8))
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+const COLORS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+fn series_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    y_desc: &str,
+    lines: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let t1 = lines
+        .iter()
+        .flat_map(|(_, v)| v.last().map(|p| p.0))
+        .fold(0.0, f64::max);
+    let t1 = if t1 > 0.0 { t1 } else { 1.0 };
+    // At most ~1500 points per line: the pictures stay small, the shape stays exact enough.
+    let thin = |v: &[(f64, f64)]| -> Vec<(f64, f64)> {
+        let k = (v.len() / 1500).max(1);
+        v.iter()
+            .copied()
+            .enumerate()
+            .filter(|(i, _)| i % k == 0 || *i + 1 == v.len())
+            .map(|(_, p)| p)
+            .collect()
+    };
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (_, v) in lines {
+        for &(_, y) in v {
+            if y.is_finite() {
+                lo = lo.min(y);
+                hi = hi.max(y);
+            }
+        }
+    }
+    // No finite data (a robot without posture joints): a unit range; a flat line: ±1 around it.
+    if !(lo.is_finite() && hi.is_finite()) {
+        (lo, hi) = (-1.0, 1.0);
+    } else if hi - lo < 1e-12 {
+        (lo, hi) = (lo - 1.0, hi + 1.0);
+    }
+    let m = 0.05 * (hi - lo);
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..t1, (lo - m)..(hi + m))?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(y_desc)
+        .draw()?;
+    for (i, (name, v)) in lines.iter().enumerate() {
+        let c = COLORS[i % COLORS.len()];
+        chart
+            .draw_series(LineSeries::new(thin(v), c.stroke_width(1)))?
+            .label(name.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+    }
+    chart
+        .configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.8))
+        .draw()?;
+    Ok(())
+}
+
+fn scheme_name(run: &Run) -> &'static str {
+    match run.scheme.key() {
+        "scheme1" => "Scheme I",
+        _ => "Scheme II",
+    }
+}
+
+/// Posture errors of every scheme, one panel each (paper Fig. 7 and 9).
+pub fn posture_plot(path: &Path, runs: &[Run]) -> DrawResult {
+    let root = SVGBackend::new(path, (900, 330 * runs.len().max(1) as u32)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((runs.len().max(1), 1));
+    for (run, area) in runs.iter().zip(&panels) {
+        let lines: Vec<(String, Vec<(f64, f64)>)> = run
+            .posture
+            .iter()
+            .enumerate()
+            .map(|(k, &c)| {
+                (
+                    format!("{} − reference", run.joint_names[c]),
+                    run.samples
+                        .iter()
+                        .map(|s| (s.t, s.posture_error[k]))
+                        .collect(),
+                )
+            })
+            .collect();
+        series_panel(
+            area,
+            &format!("{}: posture (hip) errors", scheme_name(run)),
+            "error [rad]",
+            &lines,
+        )?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// Path error, support-triangle sides and slip residual over time.
+pub fn error_plot(path: &Path, runs: &[Run]) -> DrawResult {
+    let root = SVGBackend::new(path, (900, 1000)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((3, 1));
+    let path_lines: Vec<(String, Vec<(f64, f64)>)> = runs
+        .iter()
+        .map(|r| {
+            (
+                scheme_name(r).to_string(),
+                r.samples.iter().map(|s| (s.t, s.path_error)).collect(),
+            )
+        })
+        .collect();
+    series_panel(&panels[0], "path position error", "error [m]", &path_lines)?;
+    let mut side_lines = Vec::new();
+    if let Some(r) = runs.first() {
+        let n = r.samples.first().map_or(0, |s| s.sides.len());
+        for i in 0..n {
+            side_lines.push((
+                format!("{}: side {}", scheme_name(r), i + 1),
+                r.samples
+                    .iter()
+                    .map(|s| (s.t, s.sides.get(i).copied().unwrap_or(f64::NAN)))
+                    .collect(),
+            ));
+        }
+    }
+    series_panel(
+        &panels[1],
+        "support triangle sides (leg ends)",
+        "length [m]",
+        &side_lines,
+    )?;
+    let slip_lines: Vec<(String, Vec<(f64, f64)>)> = runs
+        .iter()
+        .map(|r| {
+            (
+                scheme_name(r).to_string(),
+                r.samples.iter().map(|s| (s.t, s.slip)).collect(),
+            )
+        })
+        .collect();
+    series_panel(
+        &panels[2],
+        "slip residual ‖P V − Q q̇‖ of the actual joint rates",
+        "residual [m/s]",
+        &slip_lines,
+    )?;
+    root.present()?;
+    Ok(())
+}
+
+/// A short text table of the summaries.
+pub fn summary_table(runs: &[Run], transient: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<10} {:>12} {:>14} {:>12} {:>11} {:>16}",
+        "scheme", "path RMS", "heading RMS", "hip RMS", "slip max", "triangle side"
+    );
+    for r in runs {
+        let m = r.summary(transient);
+        let _ = writeln!(
+            s,
+            "{:<10} {:>10.3} mm {:>10.3} mrad {:>8.2e} rad {:>11.2e} {:>6.3}–{:.3} m",
+            r.scheme.key(),
+            m.path_rms_m * 1e3,
+            m.heading_rms_rad * 1e3,
+            m.hip_rms_rad,
+            m.slip_max,
+            m.triangle_side_min_m,
+            m.triangle_side_max_m
+        );
+    }
+    let _ = write!(
+        s,
+        "(RMS over t ≥ {transient} s; slip and triangle over the whole run)"
+    );
+    s
+}

@@ -1,0 +1,453 @@
+//! The simulator: chassis pose in the world and joint states, each joint driven by its PI
+//! velocity loop around an actuator model; the chassis moves as the rolling constraints
+//! allow (least squares on `P Ẋ = Q q̇_actual`, the slip residual recorded); RK4.
+
+use crate::geometry::{Geometry, polygon_sides};
+use crate::scenario::{ActuatorModel, Scenario};
+use awr_control::laws::{path_following, posture_regulation, world_from_body, wrap_angle};
+use awr_control::{Controller, Pi, StepReport, solve_damped_dyn};
+use awr_core::{ConstraintSystem, Structure};
+use nalgebra::{DMatrix, DVector};
+
+/// Which control scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// Scheme I: posture rates prescribed.
+    One,
+    /// Scheme II: pseudo-inverse plus null-space posture regulation.
+    Two,
+}
+
+impl Scheme {
+    /// `"scheme1"` / `"scheme2"`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Scheme::One => "scheme1",
+            Scheme::Two => "scheme2",
+        }
+    }
+}
+
+/// One recorded instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// Time (s).
+    pub t: f64,
+    /// True chassis pose `[x, y, ψ]`.
+    pub pose: [f64; 3],
+    /// Reference pose.
+    pub reference: [f64; 3],
+    /// Position error ‖(x, y) − (x_r, y_r)‖ (m).
+    pub path_error: f64,
+    /// Heading error ψ_r − ψ, wrapped (rad).
+    pub heading_error: f64,
+    /// Joint values.
+    pub q: Vec<f64>,
+    /// Actual joint rates.
+    pub qdot: Vec<f64>,
+    /// Commanded joint rates (controller output).
+    pub qdot_cmd: Vec<f64>,
+    /// Posture errors θ − θ_r, one per posture joint (rad).
+    pub posture_error: Vec<f64>,
+    /// Slip residual ‖P V − Q q̇‖ of the actual motion.
+    pub slip: f64,
+    /// Side lengths of the support triangle as the paper draws it: the polygon through the
+    /// leg ends (caster steering axes) (m).
+    pub sides: Vec<f64>,
+    /// Side lengths of the polygon of the wheel contact points (m).
+    pub contact_sides: Vec<f64>,
+    /// The controller damped its solve in this step.
+    pub damped: bool,
+    /// The controller scaled rates to the limits in this step.
+    pub scaled: bool,
+}
+
+/// A whole run.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// Scheme used.
+    pub scheme: Scheme,
+    /// Joint names (columns of `q`).
+    pub joint_names: Vec<String>,
+    /// Posture joints (columns).
+    pub posture: Vec<usize>,
+    /// Samples at every step, t = 0 first.
+    pub samples: Vec<Sample>,
+}
+
+/// Why a simulation cannot run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// The path-following task is planar; the robot is not.
+    #[error("the simulator's path-following task is planar; `{0}` is spatial")]
+    NotPlanar(String),
+    /// The chosen scheme does not apply.
+    #[error("{0}")]
+    Control(#[from] awr_control::ControlError),
+    /// The model could not be evaluated.
+    #[error("{0}")]
+    Model(#[from] awr_core::DimError),
+    /// The state stopped being finite (a model or scenario far outside its range).
+    #[error(
+        "the simulation diverged at t = {0} s (the state is no longer finite); check the gains, the step and the actuator limits"
+    )]
+    Diverged(f64),
+}
+
+/// Deterministic Gaussian noise (xorshift + Box–Muller).
+struct Noise(u64);
+impl Noise {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn gauss(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+/// Body twist that the actual joint rates produce (least squares), and the slip residual.
+pub fn body_motion(
+    plant: &dyn ConstraintSystem,
+    q: &[f64],
+    qdot: &[f64],
+) -> Result<([f64; 3], f64), SimError> {
+    let d = plant.dims();
+    let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+    plant.eval_into(q, &[], &mut p, &mut qm)?;
+    let p = DMatrix::from_vec(d.rows, d.body, p);
+    let rhs = DMatrix::from_vec(d.rows, d.joints, qm) * DVector::from_column_slice(qdot);
+    let (v, _) = solve_damped_dyn(&(p.transpose() * &p), &(p.transpose() * &rhs));
+    let slip = (&p * &v - rhs).norm();
+    Ok(([v[0], v[1], v[2]], slip))
+}
+
+struct State {
+    pose: [f64; 3],
+    q: Vec<f64>,
+    v: Vec<f64>,
+}
+
+/// State derivative with the drive input `u` (ideal drives: the joint rates themselves), and
+/// the slip residual of the motion at this state.
+fn derivative(
+    plant: &dyn ConstraintSystem,
+    s: &State,
+    u: &[f64],
+    sc: &Scenario,
+) -> Result<(State, f64), SimError> {
+    let rates: Vec<f64> = match sc.actuator.model {
+        ActuatorModel::Ideal => u.to_vec(),
+        ActuatorModel::FirstOrder => s.v.clone(),
+    };
+    let (body, slip) = body_motion(plant, &s.q, &rates)?;
+    let w = world_from_body(s.pose[2], body);
+    let vdot = match sc.actuator.model {
+        ActuatorModel::Ideal => vec![0.0; u.len()],
+        ActuatorModel::FirstOrder => u
+            .iter()
+            .zip(&s.v)
+            .map(|(u, v)| {
+                ((u - v) / sc.actuator.tau).clamp(-sc.actuator.accel_limit, sc.actuator.accel_limit)
+            })
+            .collect(),
+    };
+    Ok((
+        State {
+            pose: w,
+            q: rates,
+            v: vdot,
+        },
+        slip,
+    ))
+}
+
+/// The controller's joint-rate command at state `s` and time `t`, with the pose sensed as
+/// `s.pose + pose_noise`.
+/// What the control law needs besides the state: the controller, the robot's structure,
+/// the scenario (references, gains) and the scheme.
+struct Law<'a> {
+    controller: &'a dyn Controller,
+    st: &'a Structure,
+    sc: &'a Scenario,
+    scheme: Scheme,
+}
+
+fn command(
+    law: &Law,
+    s: &State,
+    t: f64,
+    pose_noise: [f64; 3],
+    out: &mut [f64],
+) -> Result<StepReport, SimError> {
+    let Law {
+        controller,
+        st,
+        sc,
+        scheme,
+    } = *law;
+    let n = s.q.len();
+    let np = st.posture.len();
+    let (xi_r, xi_r_dot) = sc.reference(t);
+    let (eta_r, eta_r_dot) = sc.posture_reference(t);
+    let sensed: [f64; 3] = std::array::from_fn(|i| s.pose[i] + pose_noise[i]);
+    let xdot = path_following(sc.gains.k_xi, sensed, xi_r, xi_r_dot);
+    let eta: Vec<f64> = st.posture.iter().map(|&c| s.q[c]).collect();
+    Ok(match scheme {
+        Scheme::One => {
+            let mut eta_dot = vec![0.0; np];
+            posture_regulation(
+                sc.gains.k_eta,
+                &eta,
+                &vec![eta_r; np],
+                &vec![eta_r_dot; np],
+                &mut eta_dot,
+            );
+            controller.scheme1_into(&s.q, &[], &xdot, &eta_dot, out)?
+        }
+        Scheme::Two => {
+            let mut z = vec![0.0; n];
+            awr_control::posture_gradient(st, &s.q, &vec![eta_r; np], sc.gains.k_v, &mut z);
+            if sc.gains.posture_feedforward {
+                for &c in &st.posture {
+                    z[c] += eta_r_dot;
+                }
+            }
+            controller.scheme2_into(&s.q, &[], &xdot, &z, out)?
+        }
+    })
+}
+
+fn add(s: &State, k: &State, h: f64) -> State {
+    State {
+        pose: std::array::from_fn(|i| s.pose[i] + h * k.pose[i]),
+        q: s.q.iter().zip(&k.q).map(|(a, b)| a + h * b).collect(),
+        v: s.v.iter().zip(&k.v).map(|(a, b)| a + h * b).collect(),
+    }
+}
+
+/// Simulate one scheme. `plant` is the true robot (it may differ from the controller's model,
+/// e.g. by a wheel-radius error); `controller` commands joint rates; `geometry` gives the
+/// support polygon.
+pub fn simulate(
+    plant: &dyn ConstraintSystem,
+    controller: &dyn Controller,
+    geometry: &Geometry,
+    sc: &Scenario,
+    scheme: Scheme,
+) -> Result<Run, SimError> {
+    if !plant.planar() {
+        return Err(SimError::NotPlanar(plant.name().to_string()));
+    }
+    let d = plant.dims();
+    let st = plant.structure();
+    let n = d.joints;
+    let mut s = State {
+        pose: sc.start.pose,
+        q: vec![0.0; n],
+        v: vec![0.0; n],
+    };
+    let (eta0, _) = sc.posture_reference(0.0);
+    for &c in &st.posture {
+        s.q[c] = eta0;
+    }
+    let mut pis: Vec<Pi> = st
+        .rate_limits
+        .iter()
+        .map(|&l| Pi::new(sc.actuator.kp, sc.actuator.ki, l))
+        .collect();
+    let mut noise = Noise(sc.noise.seed.max(1));
+    let steps = (sc.duration / sc.dt).round() as usize;
+    let mut samples = Vec::with_capacity(steps + 1);
+    let mut cmd = vec![0.0; n];
+    let mut out = vec![0.0; n];
+    let mut stage_slip = 0.0f64;
+    let law = Law {
+        controller,
+        st: &st,
+        sc,
+        scheme,
+    };
+    for k in 0..=steps {
+        let t = k as f64 * sc.dt;
+        let (xi_r, _) = sc.reference(t);
+        let (eta_r, _) = sc.posture_reference(t);
+        // Sensing: the pose, optionally noisy (one draw per control step).
+        let pose_noise: [f64; 3] = std::array::from_fn(|_| {
+            if sc.noise.pose_sigma > 0.0 {
+                sc.noise.pose_sigma * noise.gauss()
+            } else {
+                0.0
+            }
+        });
+        let report = command(&law, &s, t, pose_noise, &mut out)?;
+        cmd.copy_from_slice(&out);
+        let rates: Vec<f64> = match sc.actuator.model {
+            ActuatorModel::Ideal => cmd.clone(),
+            ActuatorModel::FirstOrder => s.v.clone(),
+        };
+        let (_, slip) = body_motion(plant, &s.q, &rates)?;
+        let eta: Vec<f64> = st.posture.iter().map(|&c| s.q[c]).collect();
+        let contacts = geometry.contacts(&s.q);
+        samples.push(Sample {
+            t,
+            pose: s.pose,
+            reference: xi_r,
+            path_error: ((s.pose[0] - xi_r[0]).powi(2) + (s.pose[1] - xi_r[1]).powi(2)).sqrt(),
+            heading_error: wrap_angle(xi_r[2] - s.pose[2]),
+            q: s.q.clone(),
+            qdot: rates,
+            qdot_cmd: cmd.clone(),
+            posture_error: eta.iter().map(|e| e - eta_r).collect(),
+            slip: slip.max(stage_slip),
+            sides: polygon_sides(&geometry.leg_ends(&s.q)),
+            contact_sides: polygon_sides(&contacts),
+            damped: report.damped,
+            scaled: report.scaled,
+        });
+        if k == steps {
+            break;
+        }
+        // RK4. Ideal drives: the joint rates are the controller's command, evaluated at every
+        // stage (the continuous-time closed loop, so the rates always satisfy the rolling
+        // constraints of the state they act at). First-order drives: the controller and the PI
+        // loop are sampled once per step and the drive input is held over it.
+        let h = sc.dt;
+        let u: Vec<f64> = match sc.actuator.model {
+            ActuatorModel::Ideal => cmd.clone(),
+            ActuatorModel::FirstOrder => (0..n)
+                .map(|j| {
+                    let l = st.rate_limits[j];
+                    (cmd[j] + pis[j].step(cmd[j] - s.v[j], sc.dt)).clamp(-l, l)
+                })
+                .collect(),
+        };
+        let stage_input = |state: &State, tt: f64| -> Result<Vec<f64>, SimError> {
+            match sc.actuator.model {
+                ActuatorModel::Ideal => {
+                    let mut o = vec![0.0; n];
+                    command(&law, state, tt, pose_noise, &mut o)?;
+                    Ok(o)
+                }
+                ActuatorModel::FirstOrder => Ok(u.clone()),
+            }
+        };
+        let (k1, s1) = derivative(plant, &s, &u, sc)?;
+        let x2 = add(&s, &k1, h / 2.0);
+        let (k2, s2) = derivative(plant, &x2, &stage_input(&x2, t + h / 2.0)?, sc)?;
+        let x3 = add(&s, &k2, h / 2.0);
+        let (k3, s3) = derivative(plant, &x3, &stage_input(&x3, t + h / 2.0)?, sc)?;
+        let x4 = add(&s, &k3, h);
+        let (k4, s4) = derivative(plant, &x4, &stage_input(&x4, t + h)?, sc)?;
+        // The slip inside the step is reported with the sample that ends it.
+        stage_slip = s1.max(s2).max(s3).max(s4);
+        s.pose = std::array::from_fn(|i| {
+            s.pose[i] + h / 6.0 * (k1.pose[i] + 2.0 * k2.pose[i] + 2.0 * k3.pose[i] + k4.pose[i])
+        });
+        for j in 0..n {
+            s.q[j] += h / 6.0 * (k1.q[j] + 2.0 * k2.q[j] + 2.0 * k3.q[j] + k4.q[j]);
+            s.v[j] += h / 6.0 * (k1.v[j] + 2.0 * k2.v[j] + 2.0 * k3.v[j] + k4.v[j]);
+        }
+        if !(s.pose.iter().chain(&s.q).chain(&s.v).all(|x| x.is_finite())) {
+            return Err(SimError::Diverged(t + h));
+        }
+    }
+    Ok(Run {
+        scheme,
+        joint_names: (0..n).map(|i| plant.joint_name(i).to_string()).collect(),
+        posture: st.posture.clone(),
+        samples,
+    })
+}
+
+/// Metrics of a run (SPEC/issue keys; "after the transient" = t ≥ `transient`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    /// Path position error RMS after the transient (m).
+    pub path_rms_m: f64,
+    /// Path position error max after the transient (m).
+    pub path_max_m: f64,
+    /// Path position error RMS over the whole run (m).
+    pub path_rms_all_m: f64,
+    /// Path position error max over the whole run (m).
+    pub path_max_all_m: f64,
+    /// Heading error RMS after the transient (rad).
+    pub heading_rms_rad: f64,
+    /// Heading error max after the transient (rad).
+    pub heading_max_rad: f64,
+    /// Heading error RMS over the whole run (rad).
+    pub heading_rms_all_rad: f64,
+    /// Posture (hip) error RMS over all posture joints after the transient (rad).
+    pub hip_rms_rad: f64,
+    /// Posture error max after the transient (rad).
+    pub hip_max_rad: f64,
+    /// Posture error RMS over the whole run (rad).
+    pub hip_rms_all_rad: f64,
+    /// Largest slip residual over the whole run.
+    pub slip_max: f64,
+    /// Largest slip residual after the transient.
+    pub slip_max_after_transient: f64,
+    /// Shortest side of the support triangle (leg ends) over the run (m).
+    pub triangle_side_min_m: f64,
+    /// Longest side of the support triangle (leg ends) over the run (m).
+    pub triangle_side_max_m: f64,
+    /// Shortest side of the wheel-contact polygon over the run (m).
+    pub contact_side_min_m: f64,
+    /// Longest side of the wheel-contact polygon over the run (m).
+    pub contact_side_max_m: f64,
+    /// Steps where the controller scaled rates to the limits.
+    pub scaled_steps: usize,
+    /// Steps where damping was active.
+    pub damped_steps: usize,
+}
+
+fn rms(xs: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = xs.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
+    if n == 0 { 0.0 } else { (s / n as f64).sqrt() }
+}
+
+fn max_abs(xs: impl Iterator<Item = f64>) -> f64 {
+    xs.fold(0.0, |m: f64, x| m.max(x.abs()))
+}
+
+impl Run {
+    /// The metrics.
+    pub fn summary(&self, transient: f64) -> Summary {
+        let after = || {
+            self.samples
+                .iter()
+                .filter(move |s| s.t >= transient - 1e-12)
+        };
+        let all = || self.samples.iter();
+        let sides = || self.samples.iter().flat_map(|s| s.sides.iter().copied());
+        let csides = || {
+            self.samples
+                .iter()
+                .flat_map(|s| s.contact_sides.iter().copied())
+        };
+        Summary {
+            path_rms_m: rms(after().map(|s| s.path_error)),
+            path_max_m: max_abs(after().map(|s| s.path_error)),
+            path_rms_all_m: rms(all().map(|s| s.path_error)),
+            path_max_all_m: max_abs(all().map(|s| s.path_error)),
+            heading_rms_rad: rms(after().map(|s| s.heading_error)),
+            heading_max_rad: max_abs(after().map(|s| s.heading_error)),
+            heading_rms_all_rad: rms(all().map(|s| s.heading_error)),
+            hip_rms_rad: rms(after().flat_map(|s| s.posture_error.iter().copied())),
+            hip_max_rad: max_abs(after().flat_map(|s| s.posture_error.iter().copied())),
+            hip_rms_all_rad: rms(all().flat_map(|s| s.posture_error.iter().copied())),
+            slip_max: max_abs(all().map(|s| s.slip)),
+            slip_max_after_transient: max_abs(after().map(|s| s.slip)),
+            triangle_side_min_m: sides().fold(f64::INFINITY, f64::min),
+            triangle_side_max_m: sides().fold(0.0, f64::max),
+            contact_side_min_m: csides().fold(f64::INFINITY, f64::min),
+            contact_side_max_m: csides().fold(0.0, f64::max),
+            scaled_steps: all().filter(|s| s.scaled).count(),
+            damped_steps: all().filter(|s| s.damped).count(),
+        }
+    }
+}

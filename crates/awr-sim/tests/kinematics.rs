@@ -1,0 +1,163 @@
+//! The simulator checked against methods that share none of its code: the motion it
+//! integrates, seen through awr-model's forward kinematics, makes every wheel roll without
+//! sliding; the support triangle matches its closed form; the reference rates are the time
+//! derivatives of the reference.
+
+use awr_kin::NumericModel;
+use awr_sim::{ActuatorModel, Geometry, HeadingMode, Scenario, Scheme, simulate};
+use std::path::Path;
+
+fn roamer() -> awr_model::Robot {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/roamer.yaml");
+    awr_model::load(&path, &Default::default()).unwrap()
+}
+
+fn world(pose: [f64; 3], p: [f64; 2]) -> [f64; 2] {
+    let (s, c) = pose[2].sin_cos();
+    [pose[0] + c * p[0] - s * p[1], pose[1] + s * p[0] + c * p[1]]
+}
+
+/// Largest lateral velocity and largest `|v| − r|φ̇|` of the wheel centres over a run, from
+/// finite differences of their world positions (awr-model's forward kinematics of the
+/// integrated pose and joint angles), and the fastest wheel speed seen.
+fn rolling_defects(scheme: Scheme, dt: f64) -> (f64, f64, f64) {
+    let robot = roamer();
+    let g = Geometry::new(&robot);
+    let model = NumericModel::new(&robot);
+    let controller = awr_control::GenericController::new(&model);
+    let mut sc = Scenario::paper();
+    sc.actuator.model = ActuatorModel::Ideal;
+    sc.duration = 1.0;
+    sc.transient = 0.5;
+    sc.dt = dt;
+    let r = 0.05;
+    let run = simulate(&model, &controller, &g, &sc, scheme).unwrap();
+    let wheels: Vec<usize> = ["wheel_1", "wheel_2", "wheel_3"]
+        .iter()
+        .map(|w| run.joint_names.iter().position(|n| n == w).unwrap())
+        .collect();
+    let (mut worst_lateral, mut worst_rolling, mut fastest) = (0.0f64, 0.0f64, 0.0f64);
+    for pair in run.samples.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        let dt = b.t - a.t;
+        let (ca, cb) = (g.contacts(&a.q), g.contacts(&b.q));
+        let (da, db) = (g.wheel_directions(&a.q), g.wheel_directions(&b.q));
+        let psi_mid = 0.5 * (a.pose[2] + b.pose[2]);
+        for (i, &w) in wheels.iter().enumerate() {
+            let (pa, pb) = (world(a.pose, ca[i]), world(b.pose, cb[i]));
+            let vel = [(pb[0] - pa[0]) / dt, (pb[1] - pa[1]) / dt];
+            // Rolling direction at mid-step, in the world frame.
+            let d = [0.5 * (da[i][0] + db[i][0]), 0.5 * (da[i][1] + db[i][1])];
+            let (s, c) = psi_mid.sin_cos();
+            let dw = [c * d[0] - s * d[1], s * d[0] + c * d[1]];
+            let n = (dw[0] * dw[0] + dw[1] * dw[1]).sqrt();
+            let dw = [dw[0] / n, dw[1] / n];
+            let along = vel[0] * dw[0] + vel[1] * dw[1];
+            let lateral = -vel[0] * dw[1] + vel[1] * dw[0];
+            // The wheel's integrated rotation over the step.
+            let spin = (b.q[w] - a.q[w]) / dt;
+            worst_lateral = worst_lateral.max(lateral.abs());
+            worst_rolling = worst_rolling.max((along.abs() - r * spin.abs()).abs());
+            fastest = fastest.max(along.abs());
+        }
+    }
+    (worst_lateral, worst_rolling, fastest)
+}
+
+/// With ideal drives every wheel centre moves along its rolling direction by r·Δφ and not
+/// sideways. Comparing over a finite step carries a quadrature error (for a caster steering
+/// at ω with wheel acceleration φ̈, about r φ̈ ω dt²/12 sideways), so the defect must shrink
+/// as dt² (measured: ×1/15.5 for dt/4): a sliding wheel would leave a defect that does not.
+#[test]
+fn wheels_roll_without_sliding_in_the_integrated_motion() {
+    for scheme in [Scheme::One, Scheme::Two] {
+        let (lat1, roll1, fast) = rolling_defects(scheme, 1e-3);
+        let (lat2, roll2, _) = rolling_defects(scheme, 2.5e-4);
+        assert!(
+            fast > 0.5,
+            "{scheme:?}: the wheels hardly moved ({fast} m/s)"
+        );
+        assert!(
+            lat1 < 1e-2 && roll1 < 1e-2,
+            "{scheme:?}: dt = 1 ms: {lat1}, {roll1} m/s"
+        );
+        assert!(
+            lat2 < lat1 / 10.0 && lat2 < 5e-5,
+            "{scheme:?}: lateral {lat1} → {lat2} m/s"
+        );
+        assert!(
+            roll2 < roll1 / 10.0 && roll2 < 5e-5,
+            "{scheme:?}: rolling {roll1} → {roll2} m/s"
+        );
+    }
+}
+
+/// The support triangle through the leg ends: side √3·√(l0² + l1² + 2 l0 l1 cos θ1) with all
+/// hips at θ1 (l0 = 0.2, l1 = 0.3).
+#[test]
+fn support_triangle_matches_its_closed_form() {
+    let robot = roamer();
+    let g = Geometry::new(&robot);
+    let (l0, l1) = (0.2f64, 0.3f64);
+    for k in 0..=40 {
+        let th = -2.0 + 4.0 * k as f64 / 40.0;
+        let mut q = vec![0.7; 9];
+        for hip in [0, 3, 6] {
+            q[hip] = th;
+        }
+        let sides = awr_sim::polygon_sides(&g.leg_ends(&q));
+        let exact = 3f64.sqrt() * (l0 * l0 + l1 * l1 + 2.0 * l0 * l1 * th.cos()).sqrt();
+        assert_eq!(sides.len(), 3);
+        for s in sides {
+            assert!((s - exact).abs() < 1e-12, "θ1 = {th}: {s} vs {exact}");
+        }
+    }
+}
+
+/// ξ̇_r and η̇_r are the derivatives of ξ_r and η_r (central differences), in both heading modes.
+#[test]
+fn reference_rates_are_derivatives_of_the_reference() {
+    let mut sc = Scenario::paper();
+    for mode in [HeadingMode::Constant, HeadingMode::Tangent] {
+        sc.heading.mode = mode;
+        for k in 0..70 {
+            let t = 0.1 * k as f64 + 0.013;
+            let h = 1e-6;
+            let (a, _) = sc.reference(t - h);
+            let (b, _) = sc.reference(t + h);
+            let (_, rate) = sc.reference(t);
+            for i in 0..3 {
+                let mut d = b[i] - a[i];
+                if i == 2 {
+                    d = (d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                        - std::f64::consts::PI;
+                }
+                assert!(
+                    (d / (2.0 * h) - rate[i]).abs() < 1e-6,
+                    "{mode:?} t = {t} component {i}"
+                );
+            }
+            let (ea, _) = sc.posture_reference(t - h);
+            let (eb, _) = sc.posture_reference(t + h);
+            let (_, er) = sc.posture_reference(t);
+            assert!(((eb - ea) / (2.0 * h) - er).abs() < 1e-6);
+        }
+    }
+}
+
+/// The shipped scenario is the paper's, and bad scenarios name the file and the problem.
+#[test]
+fn scenario_files_are_checked() {
+    let sc = Scenario::paper();
+    assert_eq!(
+        (sc.path.center, sc.path.radius, sc.duration),
+        ([0.5, 0.0], 1.0, 7.0)
+    );
+    assert!((sc.posture.amplitude - 2.0 * std::f64::consts::PI / 3.0).abs() < 1e-15);
+    let bad = awr_sim::PAPER_CIRCLE.replace("dt: 0.001", "dt: -1");
+    let e = Scenario::parse("my.yaml", &bad).unwrap_err();
+    assert!(e.contains("my.yaml") && e.contains("dt"), "{e}");
+    let unknown = awr_sim::PAPER_CIRCLE.replace("radius: 1.0", "radius: 1.0\n  radios: 2");
+    let e = Scenario::parse("my.yaml", &unknown).unwrap_err();
+    assert!(e.contains("my.yaml:") && e.contains("radios"), "{e}");
+}
