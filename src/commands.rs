@@ -439,3 +439,35 @@ pub fn simulate(
     }
     Ok(())
 }
+
+/// `awr analyze`.
+pub fn analyze(args: &RobotArgs, json: bool, posture_range: Option<&str>) -> Result<(), Failure> {
+    let mut options = awr_analyze::Options::default();
+    if let Some(r) = posture_range {
+        let bad = || {
+            Failure::Usage(format!(
+                "--posture-range `{r}`: expected LO,HI in rad, LO < HI"
+            ))
+        };
+        let (lo, hi) = r.split_once(',').ok_or_else(bad)?;
+        let (lo, hi): (f64, f64) = (
+            lo.trim().parse().map_err(|_| bad())?,
+            hi.trim().parse().map_err(|_| bad())?,
+        );
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(bad());
+        }
+        options.posture_range = Some((lo, hi));
+    }
+    let robot = load_robot(args)?;
+    let a = awr_analyze::analyze(&robot, &options);
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&a).map_err(|e| Failure::Input(format!("error: {e}")))?
+        );
+    } else {
+        print!("{}", awr_analyze::report::text(&a));
+    }
+    Ok(())
+}

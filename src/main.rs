@@ -81,6 +81,17 @@ enum Command {
         #[arg(long)]
         interpreted: bool,
     },
+    /// DOF, redundancy, mobility type, singular configurations, support polygon.
+    Analyze {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Print JSON instead of the text report.
+        #[arg(long)]
+        json: bool,
+        /// Range swept by the posture joints, `LO,HI` in rad (default: their limits).
+        #[arg(long, value_name = "LO,HI", allow_hyphen_values = true)]
+        posture_range: Option<String>,
+    },
     /// Print each branch's P_i and Q_i symbolically, and the assembled structure.
     Derive {
         #[command(flatten)]
@@ -103,6 +114,11 @@ fn main() -> ExitCode {
             generated,
         } => commands::constraints(robot, q, gamma, *json, *generated),
         Command::Derive { robot, format } => commands::derive(robot, *format),
+        Command::Analyze {
+            robot,
+            json,
+            posture_range,
+        } => commands::analyze(robot, *json, posture_range.as_deref()),
         Command::Simulate {
             robot,
             scheme,

@@ -58,22 +58,7 @@ impl<'a> Geometry<'a> {
     /// Per branch, the last movable joint before the wheel (a caster's steering axis, the
     /// end of a ROAMeR leg), or the wheel centre where there is none (x, y, chassis frame).
     pub fn leg_ends(&self, q: &[f64]) -> Vec<[f64; 2]> {
-        let (motion, _) = self.robot.frames(&self.qf(q));
-        self.robot
-            .branches
-            .iter()
-            .map(|b| {
-                let wheel = self.robot.wheels[b.wheel].joint;
-                let j = b
-                    .joints
-                    .iter()
-                    .rev()
-                    .copied()
-                    .find(|&j| j != wheel && self.robot.joints[j].kind.is_movable())
-                    .unwrap_or(wheel);
-                [motion[j].p[0], motion[j].p[1]]
-            })
-            .collect()
+        awr_analyze::leg_ends(self.robot, q)
     }
     /// Wheel rolling directions (unit x, y in the chassis frame): perpendicular to the axle.
     pub fn wheel_directions(&self, q: &[f64]) -> Vec<[f64; 2]> {
@@ -103,62 +88,4 @@ impl<'a> Geometry<'a> {
     }
 }
 
-/// Convex hull (counter-clockwise, Andrew's monotone chain).
-pub fn convex_hull(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
-    let mut p = points.to_vec();
-    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
-    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
-        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-    };
-    let mut hull: Vec<[f64; 2]> = Vec::new();
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
-            Box::new(p.iter())
-        } else {
-            Box::new(p.iter().rev())
-        };
-        for &pt in iter {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], pt) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(pt);
-        }
-        hull.pop();
-    }
-    hull
-}
-
-/// Side lengths of the support polygon (convex hull of the contacts).
-pub fn polygon_sides(contacts: &[[f64; 2]]) -> Vec<f64> {
-    let h = convex_hull(contacts);
-    if h.len() < 2 {
-        return Vec::new();
-    }
-    (0..h.len())
-        .map(|i| {
-            let (a, b) = (h[i], h[(i + 1) % h.len()]);
-            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
-        })
-        .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn hull_of_a_square_with_an_inner_point() {
-        let h = convex_hull(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 0.5]]);
-        assert_eq!(h.len(), 4);
-        let s = polygon_sides(&[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]);
-        assert_eq!(s.len(), 3);
-        assert!((s.iter().sum::<f64>() - (2.0 + 2f64.sqrt())).abs() < 1e-12);
-    }
-}
+pub use awr_analyze::support::{convex_hull, polygon_sides};

@@ -1,0 +1,732 @@
+//! awr-analyze: what an articulated wheeled robot can do, from its rolling constraints
+//! `P V = Q q̇` (awr-kin) and its description (awr-model).
+//!
+//! - [`Counts`]: coordinates, independent constraints (generic rank of `[P | −Q]`), degrees
+//!   of freedom, actuation and kinematic redundancy;
+//! - [`Mobility`]: the Campion–Bastin–d'Andrea-Novel type (δm, δs) of a planar robot by the
+//!   generic definition of SPEC §5, with coordinated steering found where it is needed;
+//! - [`Singularity`]: where Scheme II's `QᵢQᵢᵀ`, Scheme I's `Q_C` or the constraints lose
+//!   rank — symbolically where the determinant settles it, else by sampling + refinement;
+//! - [`support`]: contact points, support polygon, centre of mass, stability margin, and a
+//!   sweep over the posture joints (the ROAMeR's support triangle).
+//!
+//! Configuration-dependent quantities are evaluated at *generic* configurations: joint
+//! values drawn (deterministically) inside the joint limits, ±π where there are none;
+//! contact angles are 0 (flat ground).
+#![warn(missing_docs)]
+
+pub mod linalg;
+pub mod report;
+mod singular;
+pub mod support;
+
+use awr_kin::{Layout, NumericModel};
+use awr_model::{JointKind, Robot};
+use linalg::{Rng, rank, rank_abs};
+use nalgebra::DMatrix;
+pub use singular::{Singularity, Verdict};
+pub use support::Support;
+
+/// Analysis options.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Range swept by the posture joints (all together); `None`: the first posture joint's
+    /// limits (±π if it has none).
+    pub posture_range: Option<(f64, f64)>,
+    /// Seed of the configuration sampler.
+    pub seed: u64,
+    /// Number of generic configurations for ranks.
+    pub samples: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            posture_range: None,
+            seed: 0x5eed_a11a,
+            samples: 12,
+        }
+    }
+}
+
+/// Counts (paper §3: DOF, redundancy).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Counts {
+    /// Body-twist components (3 planar, 6 spatial).
+    pub body: usize,
+    /// Joints on the wheel branches (the columns of `Q`).
+    pub joints: usize,
+    /// Coordinates: body + joints.
+    pub coordinates: usize,
+    /// Constraint rows (2 per wheel planar, 3 spatial).
+    pub constraint_rows: usize,
+    /// Independent constraints: generic rank of `[P | −Q]`.
+    pub constraints: usize,
+    /// Degrees of freedom (instantaneous): coordinates − constraints.
+    pub dof: usize,
+    /// Body twists the constraints allow at a generic configuration (dimension).
+    pub body_mobility: usize,
+    /// Joint motions that leave the chassis still (dim null `Q`): reconfiguration.
+    pub self_motions: usize,
+    /// Actuated joints on the wheel branches.
+    pub actuated: usize,
+    /// Passive joints on the wheel branches.
+    pub passive: usize,
+    /// Actuated joints off the wheel branches (arms, heads): no effect on mobility.
+    pub actuated_off_branches: usize,
+    /// Actuators − DOF (negative: under-actuated).
+    pub actuation_redundancy: i64,
+    /// Motions left free when every actuated rate is fixed (0: the actuators determine
+    /// the whole motion).
+    pub undetermined_by_actuators: usize,
+    /// Posture joints named by the description.
+    pub posture: usize,
+    /// Task dimension: body twist + posture joints (the paper's 6 for the ROAMeR).
+    pub task: usize,
+    /// DOF − task (kinematic redundancy with respect to that task).
+    pub kinematic_redundancy: i64,
+    /// DOF − body (kinematic redundancy with respect to the body twist alone).
+    pub kinematic_redundancy_body: i64,
+}
+
+/// How one group of coupled wheels restricts the chassis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WheelKind {
+    /// Every contact velocity is absorbed by joint rates (castors, the ROAMeR's legs).
+    Unrestricting,
+    /// Restricting rows that never change with a joint angle (fixed wheels).
+    Fixed,
+    /// Restricting rows that turn with a joint angle (centred steerable wheels).
+    Steerable,
+}
+
+/// One group of coupled branches (wheels sharing joints form one group).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct WheelGroup {
+    /// Wheel joint names.
+    pub wheels: Vec<String>,
+    /// Classification.
+    pub kind: WheelKind,
+    /// Generic rank of the group's restricting rows `(I − QᵢQᵢ⁺)Pᵢ`.
+    pub restricting_rank: usize,
+}
+
+/// Mobility type after Campion, Bastin and d'Andrea-Novel (1996), planar robots.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Mobility {
+    /// Degree of mobility δm.
+    pub delta_m: usize,
+    /// Degree of steerability δs.
+    pub delta_s: usize,
+    /// Degree of maneuverability δM = δm + δs.
+    pub delta_maneuver: usize,
+    /// Type name, e.g. `(3,0) omnidirectional`.
+    pub type_name: String,
+    /// What the chassis can do, in words.
+    pub words: String,
+    /// Rank of the fixed wheels' restricting rows.
+    pub rank_fixed: usize,
+    /// The wheel groups.
+    pub groups: Vec<WheelGroup>,
+    /// Body mobility at a generic configuration (less than δm when steering must be
+    /// coordinated).
+    pub generic_body_mobility: usize,
+    /// More steerable wheels than δs: the steering must be coordinated.
+    pub coordination_required: bool,
+    /// A coordinated configuration found (steering joints and values, rad), where the body
+    /// mobility is δm, with the body twist it allows.
+    pub coordinated: Option<Coordinated>,
+}
+
+/// A coordinated steering configuration.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Coordinated {
+    /// Joint values (name, rad) of the steering joints.
+    pub joints: Vec<(String, f64)>,
+    /// The body twist used to coordinate (unit norm).
+    pub twist: Vec<f64>,
+    /// Body mobility measured there.
+    pub body_mobility: usize,
+}
+
+/// A row of the posture sweep.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SweepRow {
+    /// Posture-joint value (rad), every posture joint alike; other joints 0.
+    pub posture: f64,
+    /// Sides of the polygon through the leg ends (the joints before the last, a caster's
+    /// steering axis: the paper's support triangle) (m).
+    pub leg_end_sides: Vec<f64>,
+    /// Sides of the contact polygon (m).
+    pub contact_sides: Vec<f64>,
+    /// Stability margin (m).
+    pub margin_m: Option<f64>,
+}
+
+/// The posture sweep summary.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Sweep {
+    /// Posture joint names.
+    pub joints: Vec<String>,
+    /// Range swept (rad).
+    pub range: (f64, f64),
+    /// Printed rows (9 values across the range).
+    pub rows: Vec<SweepRow>,
+    /// Leg-end polygon side, min and max over a fine sweep (201 values) (m).
+    pub leg_end_side_range: Option<(f64, f64)>,
+    /// Contact polygon side, min and max (m).
+    pub contact_side_range: Option<(f64, f64)>,
+    /// Stability margin, min and max (m).
+    pub margin_range: Option<(f64, f64)>,
+}
+
+/// The whole analysis.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Analysis {
+    /// Robot name.
+    pub robot: String,
+    /// Description file.
+    pub file: String,
+    /// Planar (SPEC §2) or spatial.
+    pub planar: bool,
+    /// δm (planar robots; SPEC §5 key).
+    pub delta_m: Option<usize>,
+    /// δs (planar robots; SPEC §5 key).
+    pub delta_s: Option<usize>,
+    /// Counts.
+    pub counts: Counts,
+    /// Mobility type (planar robots).
+    pub mobility: Option<Mobility>,
+    /// Singularities.
+    pub singularities: Vec<Singularity>,
+    /// Support polygon at the reference configuration (every joint 0).
+    pub support: Support,
+    /// Support over the posture range (robots with posture joints).
+    pub sweep: Option<Sweep>,
+    /// Things the user should know about this analysis (assumptions, limits).
+    pub notes: Vec<String>,
+}
+
+/// Sampling range of a joint.
+pub(crate) fn joint_range(robot: &Robot, j: usize) -> (f64, f64) {
+    let jt = &robot.joints[j];
+    let l = jt.limits;
+    let rotational = jt.kind != JointKind::Prismatic;
+    // A revolute joint whose limits span a full turn or more (URDFs write ±1e16) is sampled
+    // over one turn.
+    let full_turn = rotational && l.upper - l.lower >= std::f64::consts::TAU;
+    if l.lower.is_finite() && l.upper.is_finite() && l.upper > l.lower && !full_turn {
+        (l.lower, l.upper)
+    } else if jt.kind == JointKind::Prismatic {
+        (-0.1, 0.1)
+    } else {
+        (-std::f64::consts::PI, std::f64::consts::PI)
+    }
+}
+
+/// A value of joint `j` brought into its sampling range by whole turns (rotational joints).
+pub(crate) fn into_range(robot: &Robot, j: usize, x: f64) -> f64 {
+    if robot.joints[j].kind == JointKind::Prismatic {
+        return x;
+    }
+    let (lo, _) = joint_range(robot, j);
+    let tau = std::f64::consts::TAU;
+    let y = lo + (x - lo).rem_euclid(tau);
+    // Prefer the representative nearest the range's middle.
+    let (lo, hi) = joint_range(robot, j);
+    if y > hi && y - tau >= lo - 1e-9 {
+        y - tau
+    } else {
+        y
+    }
+}
+
+/// What the analyses share: the robot, its layout and numeric model, generic samples.
+pub(crate) struct Ctx<'a> {
+    pub robot: &'a Robot,
+    pub layout: Layout,
+    pub model: NumericModel<'a>,
+    pub groups: Vec<awr_core::Group>,
+    pub samples: Vec<Vec<f64>>,
+    pub wheel_cols: Vec<usize>,
+    pub body_scale: Vec<f64>,
+}
+
+impl<'a> Ctx<'a> {
+    fn new(robot: &'a Robot, options: &Options) -> Ctx<'a> {
+        let layout = Layout::new(robot);
+        let mut rng = Rng(options.seed.max(1));
+        let samples: Vec<Vec<f64>> = (0..options.samples.max(2))
+            .map(|_| {
+                layout
+                    .joints
+                    .iter()
+                    .map(|&j| {
+                        let (lo, hi) = joint_range(robot, j);
+                        rng.range(lo, hi)
+                    })
+                    .collect()
+            })
+            .collect();
+        let wheel_cols = robot
+            .wheels
+            .iter()
+            .filter_map(|w| layout.joints.iter().position(|&j| j == w.joint))
+            .collect();
+        let model = NumericModel::new(robot);
+        let (p0, _) = model.matrices(&samples[0], &vec![0.0; robot.wheels.len()]);
+        let body_scale = (0..p0.ncols())
+            .map(|c| p0.column(c).norm().max(1e-12))
+            .collect();
+        Ctx {
+            groups: layout.structure().groups,
+            model,
+            robot,
+            layout,
+            samples,
+            wheel_cols,
+            body_scale,
+        }
+    }
+    /// `m` (columns = body twist) with each column divided by the norm of `P`'s column at
+    /// the first generic configuration: entries then compare with 1.
+    pub fn scaled(&self, mut m: DMatrix<f64>) -> DMatrix<f64> {
+        for (c, &n) in self.body_scale.iter().enumerate() {
+            m.column_mut(c).scale_mut(1.0 / n);
+        }
+        m
+    }
+    pub fn matrices(&self, q: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
+        self.model.matrices(q, &vec![0.0; self.robot.wheels.len()])
+    }
+    pub fn rows_per_wheel(&self) -> usize {
+        self.layout.row_sel.len()
+    }
+    /// Wheel joint names of a group (from its rows).
+    pub fn group_wheels(&self, g: &awr_core::Group) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for &r in &g.rows {
+            let b = r / self.rows_per_wheel();
+            let name = self.robot.joints[self.robot.wheels[self.robot.branches[b].wheel].joint]
+                .name
+                .clone();
+            if !out.contains(&name) {
+                out.push(name);
+            }
+        }
+        out
+    }
+}
+
+/// `m[rows, cols]`.
+pub(crate) fn sub(m: &DMatrix<f64>, rows: &[usize], cols: &[usize]) -> DMatrix<f64> {
+    DMatrix::from_fn(rows.len(), cols.len(), |i, j| m[(rows[i], cols[j])])
+}
+
+/// Restricting rows of a group at `q`: `(I − QᵢQᵢ⁺) Pᵢ`.
+/// Its columns are divided by [`Ctx::body_scale`] (one scaling of the body twist for every
+/// group and configuration, so ranks of stacked groups are those of the unscaled rows).
+fn restricting(ctx: &Ctx, g: &awr_core::Group, q: &[f64]) -> DMatrix<f64> {
+    let (p, qm) = ctx.matrices(q);
+    let body: Vec<usize> = (0..p.ncols()).collect();
+    let pg = sub(&p, &g.rows, &body);
+    let qg = sub(&qm, &g.rows, &g.cols);
+    ctx.scaled(linalg::left_null_projector(&qg) * &pg)
+}
+
+fn stack(ms: &[DMatrix<f64>], cols: usize) -> DMatrix<f64> {
+    let rows: usize = ms.iter().map(|m| m.nrows()).sum();
+    let mut out = DMatrix::zeros(rows, cols);
+    let mut r0 = 0;
+    for m in ms {
+        out.view_mut((r0, 0), (m.nrows(), cols)).copy_from(m);
+        r0 += m.nrows();
+    }
+    out
+}
+
+fn counts(ctx: &Ctx) -> Counts {
+    let robot = ctx.robot;
+    let body = ctx.layout.body.len();
+    let n = ctx.layout.joints.len();
+    let (mut constraints, mut rank_q, mut body_restrict, mut passive_rank) = (0, 0, 0, 0);
+    let passive_cols: Vec<usize> = (0..n)
+        .filter(|&c| !robot.joints[ctx.layout.joints[c]].actuated)
+        .collect();
+    for q in &ctx.samples {
+        let (p, qm) = ctx.matrices(q);
+        let mut pq = DMatrix::zeros(p.nrows(), body + n);
+        pq.view_mut((0, 0), (p.nrows(), body)).copy_from(&p);
+        pq.view_mut((0, body), (p.nrows(), n)).copy_from(&(-&qm));
+        constraints = constraints.max(rank(&pq));
+        rank_q = rank_q.max(rank(&qm));
+        body_restrict = body_restrict.max(linalg::rank_abs(
+            &ctx.scaled(linalg::left_null_projector(&qm) * &p),
+        ));
+        let mut pp = DMatrix::zeros(p.nrows(), body + passive_cols.len());
+        pp.view_mut((0, 0), (p.nrows(), body)).copy_from(&p);
+        for (k, &c) in passive_cols.iter().enumerate() {
+            pp.set_column(body + k, &(-qm.column(c)));
+        }
+        passive_rank = passive_rank.max(rank(&pp));
+    }
+    let coordinates = body + n;
+    let dof = coordinates - constraints;
+    let actuated = ctx
+        .layout
+        .joints
+        .iter()
+        .filter(|&&j| robot.joints[j].actuated)
+        .count();
+    let actuated_off_branches = robot
+        .joints
+        .iter()
+        .enumerate()
+        .filter(|(j, jt)| jt.actuated && jt.kind.is_movable() && !ctx.layout.joints.contains(j))
+        .count();
+    let posture = ctx.layout.posture.len();
+    Counts {
+        body,
+        joints: n,
+        coordinates,
+        constraint_rows: ctx.layout.rows.len(),
+        constraints,
+        dof,
+        body_mobility: body - body_restrict,
+        self_motions: n - rank_q,
+        actuated,
+        passive: n - actuated,
+        actuated_off_branches,
+        actuation_redundancy: actuated as i64 - dof as i64,
+        undetermined_by_actuators: body + passive_cols.len() - passive_rank,
+        posture,
+        task: body + posture,
+        kinematic_redundancy: dof as i64 - (body + posture) as i64,
+        kinematic_redundancy_body: dof as i64 - body as i64,
+    }
+}
+
+fn type_words(dm: usize, ds: usize) -> (String, String) {
+    let (name, words) = match (dm, ds) {
+        (3, 0) => (
+            "omnidirectional",
+            "the chassis can translate in any direction and rotate, independently and at any instant, without reorienting a wheel",
+        ),
+        (2, 0) => (
+            "differential-drive (unicycle) type",
+            "the chassis moves along its heading and turns about points on the fixed wheels' common axle; it cannot move sideways (nonholonomic), but can reach any pose by manoeuvring",
+        ),
+        (2, 1) => (
+            "omni-steer type",
+            "at any instant the chassis can move in a two-dimensional set of twists; steering the wheel turns that set, so every direction is reachable after steering",
+        ),
+        (1, 1) => (
+            "car-like type",
+            "at any instant the chassis can only rotate about one centre, on the fixed wheels' axle; steering moves that centre along the axle (parallel parking needs manoeuvres)",
+        ),
+        (1, 2) => (
+            "two-steer type",
+            "at any instant the chassis can only rotate about one centre; steering places that centre anywhere in the plane, so it can translate in any direction after steering",
+        ),
+        (1, 0) => (
+            "line only (degenerate)",
+            "the fixed wheels allow motion along a line only (straight ahead and back); turning needs the wheels to slip sideways: a skid-steer vehicle, whose motion these rolling constraints cannot describe",
+        ),
+        (0, _) => (
+            "immobile",
+            "the wheels' constraints leave no chassis motion without slip",
+        ),
+        _ => (
+            "unclassified",
+            "a combination outside Campion et al.'s five types",
+        ),
+    };
+    (format!("({dm},{ds}) {name}"), words.to_string())
+}
+
+fn mobility(ctx: &Ctx, notes: &mut Vec<String>) -> Mobility {
+    let body = ctx.layout.body.len();
+    let mut groups = Vec::new();
+    for g in &ctx.groups {
+        let rs: Vec<DMatrix<f64>> = ctx.samples.iter().map(|q| restricting(ctx, g, q)).collect();
+        let r = rs.iter().map(rank_abs).max().unwrap_or(0);
+        let kind = if r == 0 {
+            WheelKind::Unrestricting
+        } else {
+            let p0 = linalg::row_space_projector(&rs[0]);
+            let same = rs.iter().all(|m| {
+                rank_abs(m) == r
+                    && (linalg::row_space_projector(m) - &p0).abs().max() < linalg::STRUCT_TOL
+            });
+            if same {
+                WheelKind::Fixed
+            } else {
+                WheelKind::Steerable
+            }
+        };
+        groups.push(WheelGroup {
+            wheels: ctx.group_wheels(g),
+            kind,
+            restricting_rank: r,
+        });
+    }
+    let fixed: Vec<&awr_core::Group> = ctx
+        .groups
+        .iter()
+        .zip(&groups)
+        .filter(|(_, w)| w.kind == WheelKind::Fixed)
+        .map(|(g, _)| g)
+        .collect();
+    let steer: Vec<&awr_core::Group> = ctx
+        .groups
+        .iter()
+        .zip(&groups)
+        .filter(|(_, w)| w.kind == WheelKind::Steerable)
+        .map(|(g, _)| g)
+        .collect();
+    let q0 = &ctx.samples[0];
+    let rf_mat = stack(
+        &fixed
+            .iter()
+            .map(|g| restricting(ctx, g, q0))
+            .collect::<Vec<_>>(),
+        body,
+    );
+    let rank_f = rank_abs(&rf_mat);
+    let all = |q: &[f64]| {
+        stack(
+            &ctx.groups
+                .iter()
+                .map(|g| restricting(ctx, g, q))
+                .collect::<Vec<_>>(),
+            body,
+        )
+    };
+    let total = ctx
+        .samples
+        .iter()
+        .map(|q| rank_abs(&all(q)))
+        .max()
+        .unwrap_or(0);
+    let extra = total - rank_f;
+    let delta_s = if rank_f >= 2 {
+        0
+    } else {
+        extra.min(2 - rank_f)
+    };
+    let delta_m = 3usize.saturating_sub(rank_f + delta_s);
+    let coordination_required = total > rank_f + delta_s;
+    let coordinated = if coordination_required && delta_m > 0 {
+        let c = coordinate(ctx, &rf_mat, &steer, &all);
+        match &c {
+            Some(c) if c.body_mobility == delta_m => {}
+            Some(c) => notes.push(format!(
+                "the coordinated configuration found allows {} body twist(s), not δm = {delta_m}",
+                c.body_mobility
+            )),
+            None => {
+                notes.push("no coordinated steering configuration was found numerically".into())
+            }
+        }
+        c
+    } else {
+        None
+    };
+    let (type_name, mut words) = type_words(delta_m, delta_s);
+    if coordination_required {
+        let n_steer: usize = steer.iter().map(|g| ctx.group_wheels(g).len()).sum();
+        words.push_str(&format!(
+            ". With {n_steer} steerable wheels and δs = {delta_s}, the steering must be coordinated (every wheel's axle through one instantaneous centre of rotation): at a generic, uncoordinated steering the chassis can make {} motion(s); the type is the one at a coordinated configuration",
+            3 - total
+        ));
+    }
+    Mobility {
+        delta_m,
+        delta_s,
+        delta_maneuver: delta_m + delta_s,
+        type_name,
+        words,
+        rank_fixed: rank_f,
+        groups,
+        generic_body_mobility: body - total,
+        coordination_required,
+        coordinated,
+    }
+}
+
+/// Find steering angles that make every steerable group's restricting rows annihilate one
+/// body twist allowed by the fixed wheels.
+fn coordinate(
+    ctx: &Ctx,
+    rf: &DMatrix<f64>,
+    steer: &[&awr_core::Group],
+    all: &dyn Fn(&[f64]) -> DMatrix<f64>,
+) -> Option<Coordinated> {
+    let body = ctx.layout.body.len();
+    let free = DMatrix::identity(body, body) - linalg::row_space_projector(rf);
+    let mut rng = Rng(0xc00d);
+    let mut twist = nalgebra::DVector::from_fn(body, |_, _| rng.range(-1.0, 1.0));
+    twist = &free * twist;
+    if twist.norm() < 1e-9 {
+        return None;
+    }
+    twist /= twist.norm();
+    let mut q = ctx.samples[0].clone();
+    let mut joints = Vec::new();
+    for g in steer {
+        let vars: Vec<usize> = g
+            .cols
+            .iter()
+            .copied()
+            .filter(|c| !ctx.wheel_cols.contains(c))
+            .collect();
+        let f = |x: &[f64]| {
+            let mut qq = q.clone();
+            for (k, &c) in vars.iter().enumerate() {
+                qq[c] = x[k];
+            }
+            (restricting(ctx, g, &qq) * &twist).norm_squared()
+        };
+        // Coarse scan from random starts, then Nelder–Mead.
+        let mut best = (vec![0.0; vars.len()], f64::INFINITY);
+        for _ in 0..64 {
+            let x: Vec<f64> = vars
+                .iter()
+                .map(|&c| {
+                    rng.range(
+                        joint_range(ctx.robot, ctx.layout.joints[c]).0,
+                        joint_range(ctx.robot, ctx.layout.joints[c]).1,
+                    )
+                })
+                .collect();
+            let v = f(&x);
+            if v < best.1 {
+                best = (x, v);
+            }
+        }
+        let (mut x, _) = linalg::nelder_mead(&f, &best.0, 0.1, 400);
+        for (k, &c) in vars.iter().enumerate() {
+            x[k] = into_range(ctx.robot, ctx.layout.joints[c], x[k]);
+        }
+        for (k, &c) in vars.iter().enumerate() {
+            q[c] = x[k];
+            joints.push((ctx.layout.joint_names[c].clone(), x[k]));
+        }
+    }
+    let body_mobility = body - rank_abs(&all(&q));
+    // Back from the scaled twist to the physical one, unit norm.
+    let mut v: Vec<f64> = twist
+        .iter()
+        .zip(&ctx.body_scale)
+        .map(|(t, s)| t / s)
+        .collect();
+    let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    v.iter_mut().for_each(|x| *x /= n);
+    Some(Coordinated {
+        joints,
+        twist: v,
+        body_mobility,
+    })
+}
+
+/// Per branch, the last movable joint before the wheel (a caster's steering axis, a ROAMeR
+/// leg's end), or the wheel centre where there is none: x, y in the chassis frame.
+pub fn leg_ends(robot: &Robot, q: &[f64]) -> Vec<[f64; 2]> {
+    let assembled = robot.assembled_joints();
+    let (motion, _) = robot.frames(&support::by_joint(&assembled, q));
+    robot
+        .branches
+        .iter()
+        .map(|b| {
+            let wheel = robot.wheels[b.wheel].joint;
+            let j = b
+                .joints
+                .iter()
+                .rev()
+                .copied()
+                .find(|&j| j != wheel && robot.joints[j].kind.is_movable())
+                .unwrap_or(wheel);
+            [motion[j].p[0], motion[j].p[1]]
+        })
+        .collect()
+}
+
+fn min_max(xs: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    xs.fold(None, |acc, x| match acc {
+        None => Some((x, x)),
+        Some((a, b)) => Some((a.min(x), b.max(x))),
+    })
+}
+
+fn sweep(ctx: &Ctx, options: &Options) -> Option<Sweep> {
+    let posture = &ctx.layout.posture;
+    let first = *posture.first()?;
+    let range = options
+        .posture_range
+        .unwrap_or_else(|| joint_range(ctx.robot, ctx.layout.joints[first]));
+    let n = ctx.layout.joints.len();
+    let at = |t: f64| {
+        let mut q = vec![0.0; n];
+        for &c in posture {
+            q[c] = t;
+        }
+        let s = support::support(ctx.robot, &q);
+        SweepRow {
+            posture: t,
+            leg_end_sides: support::polygon_sides(&leg_ends(ctx.robot, &q)),
+            contact_sides: s.sides,
+            margin_m: s.margin_m,
+        }
+    };
+    let value = |k: usize, of: usize| range.0 + (range.1 - range.0) * k as f64 / of as f64;
+    let fine: Vec<SweepRow> = (0..=200).map(|k| at(value(k, 200))).collect();
+    Some(Sweep {
+        joints: posture
+            .iter()
+            .map(|&c| ctx.layout.joint_names[c].clone())
+            .collect(),
+        range,
+        rows: (0..=8).map(|k| at(value(k, 8))).collect(),
+        leg_end_side_range: min_max(fine.iter().flat_map(|r| r.leg_end_sides.iter().copied())),
+        contact_side_range: min_max(fine.iter().flat_map(|r| r.contact_sides.iter().copied())),
+        margin_range: min_max(fine.iter().filter_map(|r| r.margin_m)),
+    })
+}
+
+/// Analyse a robot.
+pub fn analyze(robot: &Robot, options: &Options) -> Analysis {
+    let ctx = Ctx::new(robot, options);
+    let mut notes = Vec::new();
+    let counts = counts(&ctx);
+    let mobility = if ctx.layout.planar {
+        Some(mobility(&ctx, &mut notes))
+    } else {
+        notes.push("spatial robot: the mobility type (δm, δs) is defined for planar robots; the counts use the spatial constraints with every contact angle 0 (flat ground)".into());
+        None
+    };
+    if mobility.as_ref().is_some_and(|m| m.coordination_required) {
+        notes.push("the counts are at generic, uncoordinated steering; at a coordinated configuration the chassis gains motion (δm), and that is where [P | −Q] loses rank: the rank-loss configurations listed are coordinated steerings".into());
+    }
+    if counts.actuated_off_branches > 0 {
+        notes.push(format!("{} actuated joint(s) off the wheel branches (arms, head, sensors) do not take part in the rolling constraints", counts.actuated_off_branches));
+    }
+    if robot.wheels.len() < 3 {
+        notes.push(format!("{} wheel(s): the support polygon needs other contacts (a ball caster, a skid) that are not wheels in this description", robot.wheels.len()));
+    }
+    let singularities = singular::find(&ctx);
+    let n = ctx.layout.joints.len();
+    Analysis {
+        robot: robot.name.clone(),
+        file: robot.file.clone(),
+        planar: ctx.layout.planar,
+        delta_m: mobility.as_ref().map(|m| m.delta_m),
+        delta_s: mobility.as_ref().map(|m| m.delta_s),
+        counts,
+        mobility,
+        singularities,
+        support: support::support(robot, &vec![0.0; n]),
+        sweep: sweep(&ctx, options),
+        notes,
+    }
+}
