@@ -471,3 +471,23 @@ pub fn analyze(args: &RobotArgs, json: bool, posture_range: Option<&str>) -> Res
     }
     Ok(())
 }
+
+/// `awr bench`.
+pub fn bench(quick: bool, json: bool) -> Result<(), Failure> {
+    if cfg!(debug_assertions) {
+        eprintln!(
+            "note: this is a debug build; run `cargo run --release -- bench` for meaningful numbers"
+        );
+    }
+    let rows = awr_bench::run(quick);
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&rows)
+                .map_err(|e| Failure::Input(format!("error: {e}")))?
+        );
+    } else {
+        print!("{}", awr_bench::table(&rows));
+    }
+    Ok(())
+}

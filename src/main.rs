@@ -81,6 +81,15 @@ enum Command {
         #[arg(long)]
         interpreted: bool,
     },
+    /// Time the generated, interpreted, generic and hand-written code side by side.
+    Bench {
+        /// A short run (a few seconds).
+        #[arg(long)]
+        quick: bool,
+        /// Print JSON (one object per built-in robot).
+        #[arg(long)]
+        json: bool,
+    },
     /// DOF, redundancy, mobility type, singular configurations, support polygon.
     Analyze {
         #[command(flatten)]
@@ -114,6 +123,7 @@ fn main() -> ExitCode {
             generated,
         } => commands::constraints(robot, q, gamma, *json, *generated),
         Command::Derive { robot, format } => commands::derive(robot, *format),
+        Command::Bench { quick, json } => commands::bench(*quick, *json),
         Command::Analyze {
             robot,
             json,

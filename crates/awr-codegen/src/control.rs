@@ -56,7 +56,8 @@ pub(crate) struct Steps {
     pub controller_impl: TokenStream,
 }
 
-pub(crate) fn steps(model: &ConstraintModel, robot_ty: &proc_macro2::Ident) -> Steps {
+/// `bake`: parameters are baked in, so a `Q_C` entry free of joint angles is a known number.
+pub(crate) fn steps(model: &ConstraintModel, robot_ty: &proc_macro2::Ident, bake: bool) -> Steps {
     let l = &model.layout;
     let st = l.structure();
     let planar = l.planar;
@@ -150,6 +151,8 @@ pub(crate) fn steps(model: &ConstraintModel, robot_ty: &proc_macro2::Ident) -> S
     let s1_impl = match &s1 {
         Ok(()) => {
             let mut blocks = TokenStream::new();
+            // Whether any block may damp (and so writes to `report`).
+            let mut damps = false;
             for g in &st.groups {
                 let solved: Vec<usize> = g
                     .cols
@@ -183,20 +186,54 @@ pub(crate) fn steps(model: &ConstraintModel, robot_ty: &proc_macro2::Ident) -> S
                 };
                 let solve = match permuted_diagonal(&q, &g.rows, &solved) {
                     Some(perm) => {
+                        // With baked parameters, a diagonal entry free of joint angles is a
+                        // known nonzero number: divide by it (as multiplication by its
+                        // reciprocal), no damping needed.
+                        let params: std::collections::BTreeMap<awr_sym::Symbol, f64> =
+                            model.params.iter().cloned().collect();
+                        let known: Option<Vec<f64>> = bake
+                            .then(|| {
+                                g.rows
+                                    .iter()
+                                    .zip(&perm)
+                                    .map(|(&r, &c)| {
+                                        q[r][c]
+                                            .subs(&|s: &awr_sym::Symbol| params.get(s).copied())
+                                            .as_constant()
+                                            .filter(|v| v.abs() > 1e-9)
+                                    })
+                                    .collect()
+                            })
+                            .flatten();
                         let perm = lits(&perm);
-                        quote! {
-                            // Q_C is a permuted diagonal here: one division per row.
-                            const SOLVED: [usize; #r] = [#(#perm),*];
-                            let d = ::nalgebra::SVector::<f64, #r>::from_fn(|i, _| qm[(ROWS[i], SOLVED[i])]);
-                            let a = d.component_mul(&d);
-                            let lambda = ::awr_control::damping(a.product(), a.sum(), #r);
-                            for (i, &col) in SOLVED.iter().enumerate() {
-                                qdot[col] = d[i] * rhs[i] / (a[i] + lambda);
+                        damps |= known.is_none();
+                        if let Some(vals) = known {
+                            let inv: Vec<f64> = vals.iter().map(|v| 1.0 / v).collect();
+                            quote! {
+                                // Q_C is a permuted diagonal of constants here: one
+                                // multiplication per row.
+                                const SOLVED: [usize; #r] = [#(#perm),*];
+                                const INV: [f64; #r] = [#(#inv),*];
+                                for (i, &col) in SOLVED.iter().enumerate() {
+                                    qdot[col] = rhs[i] * INV[i];
+                                }
                             }
-                            report.damped |= lambda > 0.0;
+                        } else {
+                            quote! {
+                                // Q_C is a permuted diagonal here: one division per row.
+                                const SOLVED: [usize; #r] = [#(#perm),*];
+                                let d = ::nalgebra::SVector::<f64, #r>::from_fn(|i, _| qm[(ROWS[i], SOLVED[i])]);
+                                let a = d.component_mul(&d);
+                                let lambda = ::awr_control::damping(a.product(), a.sum(), #r);
+                                for (i, &col) in SOLVED.iter().enumerate() {
+                                    qdot[col] = d[i] * rhs[i] / (a[i] + lambda);
+                                }
+                                report.damped |= lambda > 0.0;
+                            }
                         }
                     }
                     None => {
+                        damps = true;
                         let sc = lits(&solved);
                         quote! {
                             const SOLVED: [usize; #r] = [#(#sc),*];
@@ -219,6 +256,11 @@ pub(crate) fn steps(model: &ConstraintModel, robot_ty: &proc_macro2::Ident) -> S
                     }
                 });
             }
+            let report_decl = if damps {
+                quote!(let mut report = ::awr_control::StepReport::default();)
+            } else {
+                quote!(let report = ::awr_control::StepReport::default();)
+            };
             items.extend(quote! {
                 /// Scheme I (Eq. 17–21): the posture joints move at `eta_dot` (in [`POSTURE`]
                 /// order); the other joints solve `P_C Ẋ = Q_C q̇_C` group by group, by division
@@ -232,7 +274,7 @@ pub(crate) fn steps(model: &ConstraintModel, robot_ty: &proc_macro2::Ident) -> S
                     for (k, &col) in POSTURE.iter().enumerate() {
                         qdot[col] = eta_dot[k];
                     }
-                    let mut report = ::awr_control::StepReport::default();
+                    #report_decl
                     #blocks
                     let report = ::awr_control::finish_step(&mut qdot, &RATE_LIMITS, report);
                     (qdot, report)

@@ -168,7 +168,7 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
                         paired[j] = true;
                         let other = ident(&names[j]);
                         let (s, c) = if is_sin { (id, other) } else { (other, id) };
-                        quote!(let (#s, #c) = #x.sin_cos();)
+                        quote!(let (#s, #c) = ::awr_core::sin_cos(#x);)
                     }
                     None if is_sin => quote!(let #id = #x.sin();),
                     None => quote!(let #id = #x.cos();),
@@ -369,19 +369,41 @@ pub(crate) fn module(
             "`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].",
         ),
     ] {
-        let b = body(&inputs, exprs)?;
-        counts.push((name.to_string(), b.counts));
-        let (qa, ga) = (q_arg(b.uses_q), g_arg(b.uses_gamma));
-        let lets = b.lets;
-        let m = ident("m");
-        let f = fill(&m, &ty, &b.outs, cols);
         let fname = ident(name);
-        let cnt = format!(" Operation counts: {}.", b.counts);
         let mut formula = String::from("```text\n");
         let rows_e: Vec<Vec<Expr>> = exprs.chunks(cols).map(|c| c.to_vec()).collect();
         formula.push_str(&matrix_text(&rows_e, &full));
         formula.push_str("```");
         let fdoc = doc_lines(&formula);
+        // `P` needs every sin_cos `constraints` computes, so it is `constraints`' first half
+        // (a few flops of Q more, and one straight-line program less in the module); `Q`
+        // alone needs far fewer, so it has its own program.
+        let (args, code, cnt) = if name == "p" {
+            let g = if planar {
+                quote!()
+            } else {
+                quote!(, gamma: &Gammas)
+            };
+            let c = counts[0].1;
+            counts.push((name.to_string(), c));
+            (
+                quote!(q: &Joints #g),
+                quote!(self.constraints(q #g_pass).0),
+                " Computed by [`Self::constraints`]; operation counts as there.".to_string(),
+            )
+        } else {
+            let b = body(&inputs, exprs)?;
+            counts.push((name.to_string(), b.counts));
+            let (qa, ga) = (q_arg(b.uses_q), g_arg(b.uses_gamma));
+            let lets = b.lets;
+            let m = ident("m");
+            let f = fill(&m, &ty, &b.outs, cols);
+            (
+                quote!(#qa #ga),
+                quote!(#lets #f #m),
+                format!(" Operation counts: {}.", b.counts),
+            )
+        };
         fns.extend(quote! {
             #[doc = #doc]
             #[doc = ""]
@@ -389,10 +411,8 @@ pub(crate) fn module(
             #[doc = ""]
             #[doc = #cnt]
             #[must_use]
-            pub fn #fname(&self, #qa #ga) -> #ty {
-                #lets
-                #f
-                #m
+            pub fn #fname(&self, #args) -> #ty {
+                #code
             }
         });
     }
@@ -545,7 +565,7 @@ pub(crate) fn module(
             }
         })
         .collect();
-    let steps = crate::control::steps(model, &robot_ty);
+    let steps = crate::control::steps(model, &robot_ty, options.bake_params);
     let kn_lit = lit(l.row_sel.len());
     let branch_cols: Vec<TokenStream> = l
         .branch_cols

@@ -1,6 +1,7 @@
 //! awr-core: the small runtime that generated robot modules implement and that the CLI,
 //! the controllers and the simulator use, so one consumer serves every generated robot and
-//! the interpreted (numeric) model alike. No dependencies, no allocation.
+//! the interpreted (numeric) model alike. No allocation; one dependency, `libm`, for
+//! [`sin_cos`].
 //!
 //! Matrices cross the trait as column-major slices (nalgebra's storage order).
 #![warn(missing_docs)]
@@ -42,6 +43,15 @@ impl fmt::Display for DimError {
 }
 
 impl std::error::Error for DimError {}
+
+/// `(sin x, cos x)` with one argument reduction (the `libm` crate's port of musl's
+/// `sincos`), what generated modules call: ≈8 ns here against ≈19 ns for `f64::sin_cos`,
+/// which calls `sin` and `cos` separately (BENCHMARKS.md). Accurate to within 1 ulp.
+#[inline]
+#[must_use]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    libm::sincos(x)
+}
 
 /// Check a slice length.
 pub fn check_len(argument: &'static str, got: usize, expected: usize) -> Result<(), DimError> {

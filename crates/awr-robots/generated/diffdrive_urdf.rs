@@ -91,7 +91,7 @@ impl Diffdrive {
     #[must_use]
     pub fn constraints(&self, q: &Joints) -> (PMatrix, QMatrix) {
         let caster_swivel = q[2];
-        let (s_caster_swivel, c_caster_swivel) = caster_swivel.sin_cos();
+        let (s_caster_swivel, c_caster_swivel) = ::awr_core::sin_cos(caster_swivel);
         let t0 = -c_caster_swivel;
         let t1 = -s_caster_swivel;
         let t2 = 0.25 * s_caster_swivel;
@@ -128,30 +128,10 @@ impl Diffdrive {
     /// [ sin(caster_swivel)    -cos(caster_swivel)   0.03 + 0.25*cos(caster_swivel) ]
     /// ```
     ///
-    /// Operation counts: 3 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos.
+    /// Computed by [`Self::constraints`]; operation counts as there.
     #[must_use]
     pub fn p(&self, q: &Joints) -> PMatrix {
-        let caster_swivel = q[2];
-        let (s_caster_swivel, c_caster_swivel) = caster_swivel.sin_cos();
-        let t0 = -c_caster_swivel;
-        let t1 = -s_caster_swivel;
-        let t2 = 0.25 * s_caster_swivel;
-        let t3 = 0.25 * c_caster_swivel;
-        let t4 = 0.03 + t3;
-        let mut m = PMatrix::zeros();
-        m[(0, 0)] = -1.0;
-        m[(0, 2)] = 0.2;
-        m[(1, 1)] = -1.0;
-        m[(2, 0)] = -1.0;
-        m[(2, 2)] = -0.2;
-        m[(3, 1)] = -1.0;
-        m[(4, 0)] = t0;
-        m[(4, 1)] = t1;
-        m[(4, 2)] = t2;
-        m[(5, 0)] = s_caster_swivel;
-        m[(5, 1)] = t0;
-        m[(5, 2)] = t4;
-        m
+        self.constraints(q).0
     }
     ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
     ///
@@ -244,7 +224,7 @@ impl Diffdrive {
         q: &Joints,
     ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
         let caster_swivel = q[2];
-        let (s_caster_swivel, c_caster_swivel) = caster_swivel.sin_cos();
+        let (s_caster_swivel, c_caster_swivel) = ::awr_core::sin_cos(caster_swivel);
         let t0 = -c_caster_swivel;
         let t1 = -s_caster_swivel;
         let t2 = 0.25 * s_caster_swivel;

@@ -3,7 +3,7 @@
 // Robot `roamer`, planar.
 // Operation counts:
 //   constraints: 30 add, 32 mul, 0 div, 0 sqrt, 6 sin_cos
-//   p: 24 add, 32 mul, 0 div, 0 sqrt, 6 sin_cos
+//   p: 30 add, 32 mul, 0 div, 0 sqrt, 6 sin_cos
 //   q: 6 add, 6 mul, 0 div, 0 sqrt, 3 sin_cos
 //   branch_1: 8 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos
 //   branch_2: 11 add, 12 mul, 0 div, 0 sqrt, 2 sin_cos
@@ -107,8 +107,8 @@ impl Roamer {
         let steer_2 = q[4];
         let hip_3 = q[6];
         let steer_3 = q[7];
-        let (s_steer_1, c_steer_1) = steer_1.sin_cos();
-        let (s_hip_1, c_hip_1) = hip_1.sin_cos();
+        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+        let (s_hip_1, c_hip_1) = ::awr_core::sin_cos(hip_1);
         let t0 = s_steer_1 * c_hip_1;
         let t1 = c_steer_1 * s_hip_1;
         let t2 = c_steer_1 * c_hip_1;
@@ -123,8 +123,8 @@ impl Roamer {
         let t9 = 0.05 + t8;
         let t10 = 0.3 * c_steer_1;
         let t11 = t9 + t10;
-        let (s_steer_2, c_steer_2) = steer_2.sin_cos();
-        let (s_hip_2, c_hip_2) = hip_2.sin_cos();
+        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+        let (s_hip_2, c_hip_2) = ::awr_core::sin_cos(hip_2);
         let t12 = s_steer_2 * c_hip_2;
         let t13 = c_steer_2 * s_hip_2;
         let t14 = c_steer_2 * c_hip_2;
@@ -146,8 +146,8 @@ impl Roamer {
         let t28 = 0.05 + t27;
         let t29 = 0.3 * c_steer_2;
         let t30 = t28 + t29;
-        let (s_steer_3, c_steer_3) = steer_3.sin_cos();
-        let (s_hip_3, c_hip_3) = hip_3.sin_cos();
+        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+        let (s_hip_3, c_hip_3) = ::awr_core::sin_cos(hip_3);
         let t31 = s_steer_3 * c_hip_3;
         let t32 = c_steer_3 * s_hip_3;
         let t33 = c_steer_3 * c_hip_3;
@@ -220,97 +220,10 @@ impl Roamer {
     /// [ 0.866025403784*cos(hip_3 + steer_3) + 0.5*sin(hip_3 + steer_3)    -0.5*cos(hip_3 + steer_3) + 0.866025403784*sin(hip_3 + steer_3)   0.05 + 0.2*cos(hip_3 + steer_3) + 0.3*cos(steer_3) ]
     /// ```
     ///
-    /// Operation counts: 24 add, 32 mul, 0 div, 0 sqrt, 6 sin_cos.
+    /// Computed by [`Self::constraints`]; operation counts as there.
     #[must_use]
     pub fn p(&self, q: &Joints) -> PMatrix {
-        let hip_1 = q[0];
-        let steer_1 = q[1];
-        let hip_2 = q[3];
-        let steer_2 = q[4];
-        let hip_3 = q[6];
-        let steer_3 = q[7];
-        let (s_steer_1, c_steer_1) = steer_1.sin_cos();
-        let (s_hip_1, c_hip_1) = hip_1.sin_cos();
-        let t0 = s_steer_1 * c_hip_1;
-        let t1 = c_steer_1 * s_hip_1;
-        let t2 = c_steer_1 * c_hip_1;
-        let t3 = s_steer_1 * s_hip_1;
-        let s_hip_1_steer_1 = t0 + t1;
-        let c_hip_1_steer_1 = t2 - t3;
-        let t4 = 0.2 * s_hip_1_steer_1;
-        let t5 = 0.3 * s_steer_1;
-        let t6 = t4 + t5;
-        let t7 = -s_hip_1_steer_1;
-        let t8 = 0.2 * c_hip_1_steer_1;
-        let t9 = 0.05 + t8;
-        let t10 = 0.3 * c_steer_1;
-        let t11 = t9 + t10;
-        let (s_steer_2, c_steer_2) = steer_2.sin_cos();
-        let (s_hip_2, c_hip_2) = hip_2.sin_cos();
-        let t12 = s_steer_2 * c_hip_2;
-        let t13 = c_steer_2 * s_hip_2;
-        let t14 = c_steer_2 * c_hip_2;
-        let t15 = s_steer_2 * s_hip_2;
-        let s_hip_2_steer_2 = t12 + t13;
-        let c_hip_2_steer_2 = t14 - t15;
-        let t16 = 0.5 * c_hip_2_steer_2;
-        let t17 = -t16;
-        let t18 = 0.8660254037844386 * s_hip_2_steer_2;
-        let t19 = t17 - t18;
-        let t20 = 0.8660254037844386 * c_hip_2_steer_2;
-        let t21 = 0.5 * s_hip_2_steer_2;
-        let t22 = t20 - t21;
-        let t23 = 0.2 * s_hip_2_steer_2;
-        let t24 = 0.3 * s_steer_2;
-        let t25 = t23 + t24;
-        let t26 = t21 - t20;
-        let t27 = 0.2 * c_hip_2_steer_2;
-        let t28 = 0.05 + t27;
-        let t29 = 0.3 * c_steer_2;
-        let t30 = t28 + t29;
-        let (s_steer_3, c_steer_3) = steer_3.sin_cos();
-        let (s_hip_3, c_hip_3) = hip_3.sin_cos();
-        let t31 = s_steer_3 * c_hip_3;
-        let t32 = c_steer_3 * s_hip_3;
-        let t33 = c_steer_3 * c_hip_3;
-        let t34 = s_steer_3 * s_hip_3;
-        let s_hip_3_steer_3 = t31 + t32;
-        let c_hip_3_steer_3 = t33 - t34;
-        let t35 = 0.8660254037844386 * s_hip_3_steer_3;
-        let t36 = 0.5 * c_hip_3_steer_3;
-        let t37 = t35 - t36;
-        let t38 = 0.8660254037844386 * c_hip_3_steer_3;
-        let t39 = -t38;
-        let t40 = 0.5 * s_hip_3_steer_3;
-        let t41 = t39 - t40;
-        let t42 = 0.19999999999999998 * s_hip_3_steer_3;
-        let t43 = 0.3 * s_steer_3;
-        let t44 = t42 + t43;
-        let t45 = t38 + t40;
-        let t46 = 0.19999999999999998 * c_hip_3_steer_3;
-        let t47 = 0.05 + t46;
-        let t48 = 0.3 * c_steer_3;
-        let t49 = t47 + t48;
-        let mut m = PMatrix::zeros();
-        m[(0, 0)] = c_hip_1_steer_1;
-        m[(0, 1)] = s_hip_1_steer_1;
-        m[(0, 2)] = t6;
-        m[(1, 0)] = t7;
-        m[(1, 1)] = c_hip_1_steer_1;
-        m[(1, 2)] = t11;
-        m[(2, 0)] = t19;
-        m[(2, 1)] = t22;
-        m[(2, 2)] = t25;
-        m[(3, 0)] = t26;
-        m[(3, 1)] = t19;
-        m[(3, 2)] = t30;
-        m[(4, 0)] = t37;
-        m[(4, 1)] = t41;
-        m[(4, 2)] = t44;
-        m[(5, 0)] = t45;
-        m[(5, 1)] = t37;
-        m[(5, 2)] = t49;
-        m
+        self.constraints(q).0
     }
     ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
     ///
@@ -329,17 +242,17 @@ impl Roamer {
         let steer_1 = q[1];
         let steer_2 = q[4];
         let steer_3 = q[7];
-        let (s_steer_1, c_steer_1) = steer_1.sin_cos();
+        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
         let t0 = 0.3 * s_steer_1;
         let t1 = -t0;
         let t2 = 0.3 * c_steer_1;
         let t3 = (-0.05) - t2;
-        let (s_steer_2, c_steer_2) = steer_2.sin_cos();
+        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
         let t4 = 0.3 * s_steer_2;
         let t5 = -t4;
         let t6 = 0.3 * c_steer_2;
         let t7 = (-0.05) - t6;
-        let (s_steer_3, c_steer_3) = steer_3.sin_cos();
+        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
         let t8 = 0.3 * s_steer_3;
         let t9 = -t8;
         let t10 = 0.3 * c_steer_3;
@@ -380,8 +293,8 @@ impl Roamer {
     ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
         let hip_1 = q[0];
         let steer_1 = q[1];
-        let (s_steer_1, c_steer_1) = steer_1.sin_cos();
-        let (s_hip_1, c_hip_1) = hip_1.sin_cos();
+        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+        let (s_hip_1, c_hip_1) = ::awr_core::sin_cos(hip_1);
         let t0 = s_steer_1 * c_hip_1;
         let t1 = c_steer_1 * s_hip_1;
         let t2 = c_steer_1 * c_hip_1;
@@ -433,8 +346,8 @@ impl Roamer {
     ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
         let hip_2 = q[3];
         let steer_2 = q[4];
-        let (s_steer_2, c_steer_2) = steer_2.sin_cos();
-        let (s_hip_2, c_hip_2) = hip_2.sin_cos();
+        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+        let (s_hip_2, c_hip_2) = ::awr_core::sin_cos(hip_2);
         let t0 = s_steer_2 * c_hip_2;
         let t1 = c_steer_2 * s_hip_2;
         let t2 = c_steer_2 * c_hip_2;
@@ -493,8 +406,8 @@ impl Roamer {
     ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
         let hip_3 = q[6];
         let steer_3 = q[7];
-        let (s_steer_3, c_steer_3) = steer_3.sin_cos();
-        let (s_hip_3, c_hip_3) = hip_3.sin_cos();
+        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+        let (s_hip_3, c_hip_3) = ::awr_core::sin_cos(hip_3);
         let t0 = s_steer_3 * c_hip_3;
         let t1 = c_steer_3 * s_hip_3;
         let t2 = c_steer_3 * c_hip_3;

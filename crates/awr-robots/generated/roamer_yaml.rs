@@ -3,7 +3,7 @@
 // Robot `roamer`, planar.
 // Operation counts:
 //   constraints: 35 add, 36 mul, 0 div, 0 sqrt, 9 sin_cos
-//   p: 24 add, 36 mul, 0 div, 0 sqrt, 9 sin_cos
+//   p: 35 add, 36 mul, 0 div, 0 sqrt, 9 sin_cos
 //   q: 11 add, 6 mul, 0 div, 0 sqrt, 3 sin_cos
 //   branch_1: 13 add, 12 mul, 0 div, 0 sqrt, 3 sin_cos
 //   branch_2: 13 add, 12 mul, 0 div, 0 sqrt, 3 sin_cos
@@ -145,15 +145,15 @@ impl Roamer {
         let theta0_1 = self.params.theta0_1;
         let theta0_2 = self.params.theta0_2;
         let theta0_3 = self.params.theta0_3;
-        let (s_steer_1, c_steer_1) = steer_1.sin_cos();
-        let (s_hip_1, c_hip_1) = hip_1.sin_cos();
+        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+        let (s_hip_1, c_hip_1) = ::awr_core::sin_cos(hip_1);
         let t0 = s_steer_1 * c_hip_1;
         let t1 = c_steer_1 * s_hip_1;
         let t2 = c_steer_1 * c_hip_1;
         let t3 = s_steer_1 * s_hip_1;
         let s_hip_1_steer_1 = t0 + t1;
         let c_hip_1_steer_1 = t2 - t3;
-        let (s_theta0_1, c_theta0_1) = theta0_1.sin_cos();
+        let (s_theta0_1, c_theta0_1) = ::awr_core::sin_cos(theta0_1);
         let t4 = s_hip_1_steer_1 * c_theta0_1;
         let t5 = c_hip_1_steer_1 * s_theta0_1;
         let t6 = c_hip_1_steer_1 * c_theta0_1;
@@ -168,15 +168,15 @@ impl Roamer {
         let t13 = l1 * c_steer_1;
         let t14 = t12 + t13;
         let t15 = t14 + l2;
-        let (s_steer_2, c_steer_2) = steer_2.sin_cos();
-        let (s_hip_2, c_hip_2) = hip_2.sin_cos();
+        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+        let (s_hip_2, c_hip_2) = ::awr_core::sin_cos(hip_2);
         let t16 = s_steer_2 * c_hip_2;
         let t17 = c_steer_2 * s_hip_2;
         let t18 = c_steer_2 * c_hip_2;
         let t19 = s_steer_2 * s_hip_2;
         let s_hip_2_steer_2 = t16 + t17;
         let c_hip_2_steer_2 = t18 - t19;
-        let (s_theta0_2, c_theta0_2) = theta0_2.sin_cos();
+        let (s_theta0_2, c_theta0_2) = ::awr_core::sin_cos(theta0_2);
         let t20 = s_hip_2_steer_2 * c_theta0_2;
         let t21 = c_hip_2_steer_2 * s_theta0_2;
         let t22 = c_hip_2_steer_2 * c_theta0_2;
@@ -191,15 +191,15 @@ impl Roamer {
         let t29 = l1 * c_steer_2;
         let t30 = t28 + t29;
         let t31 = t30 + l2;
-        let (s_steer_3, c_steer_3) = steer_3.sin_cos();
-        let (s_hip_3, c_hip_3) = hip_3.sin_cos();
+        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+        let (s_hip_3, c_hip_3) = ::awr_core::sin_cos(hip_3);
         let t32 = s_steer_3 * c_hip_3;
         let t33 = c_steer_3 * s_hip_3;
         let t34 = c_steer_3 * c_hip_3;
         let t35 = s_steer_3 * s_hip_3;
         let s_hip_3_steer_3 = t32 + t33;
         let c_hip_3_steer_3 = t34 - t35;
-        let (s_theta0_3, c_theta0_3) = theta0_3.sin_cos();
+        let (s_theta0_3, c_theta0_3) = ::awr_core::sin_cos(theta0_3);
         let t36 = s_hip_3_steer_3 * c_theta0_3;
         let t37 = c_hip_3_steer_3 * s_theta0_3;
         let t38 = c_hip_3_steer_3 * c_theta0_3;
@@ -270,110 +270,10 @@ impl Roamer {
     /// [ -sin(hip_3 + steer_3 + theta0_3)   cos(hip_3 + steer_3 + theta0_3)   l0*cos(hip_3 + steer_3) + l1*cos(steer_3) + l2 ]
     /// ```
     ///
-    /// Operation counts: 24 add, 36 mul, 0 div, 0 sqrt, 9 sin_cos.
+    /// Computed by [`Self::constraints`]; operation counts as there.
     #[must_use]
     pub fn p(&self, q: &Joints) -> PMatrix {
-        let hip_1 = q[0];
-        let steer_1 = q[1];
-        let hip_2 = q[3];
-        let steer_2 = q[4];
-        let hip_3 = q[6];
-        let steer_3 = q[7];
-        let l0 = self.params.l0;
-        let l1 = self.params.l1;
-        let l2 = self.params.l2;
-        let theta0_1 = self.params.theta0_1;
-        let theta0_2 = self.params.theta0_2;
-        let theta0_3 = self.params.theta0_3;
-        let (s_steer_1, c_steer_1) = steer_1.sin_cos();
-        let (s_hip_1, c_hip_1) = hip_1.sin_cos();
-        let t0 = s_steer_1 * c_hip_1;
-        let t1 = c_steer_1 * s_hip_1;
-        let t2 = c_steer_1 * c_hip_1;
-        let t3 = s_steer_1 * s_hip_1;
-        let s_hip_1_steer_1 = t0 + t1;
-        let c_hip_1_steer_1 = t2 - t3;
-        let (s_theta0_1, c_theta0_1) = theta0_1.sin_cos();
-        let t4 = s_hip_1_steer_1 * c_theta0_1;
-        let t5 = c_hip_1_steer_1 * s_theta0_1;
-        let t6 = c_hip_1_steer_1 * c_theta0_1;
-        let t7 = s_hip_1_steer_1 * s_theta0_1;
-        let s_hip_1_steer_1_theta0_1 = t4 + t5;
-        let c_hip_1_steer_1_theta0_1 = t6 - t7;
-        let t8 = l0 * s_hip_1_steer_1;
-        let t9 = l1 * s_steer_1;
-        let t10 = t8 + t9;
-        let t11 = -s_hip_1_steer_1_theta0_1;
-        let t12 = l0 * c_hip_1_steer_1;
-        let t13 = l1 * c_steer_1;
-        let t14 = t12 + t13;
-        let t15 = t14 + l2;
-        let (s_steer_2, c_steer_2) = steer_2.sin_cos();
-        let (s_hip_2, c_hip_2) = hip_2.sin_cos();
-        let t16 = s_steer_2 * c_hip_2;
-        let t17 = c_steer_2 * s_hip_2;
-        let t18 = c_steer_2 * c_hip_2;
-        let t19 = s_steer_2 * s_hip_2;
-        let s_hip_2_steer_2 = t16 + t17;
-        let c_hip_2_steer_2 = t18 - t19;
-        let (s_theta0_2, c_theta0_2) = theta0_2.sin_cos();
-        let t20 = s_hip_2_steer_2 * c_theta0_2;
-        let t21 = c_hip_2_steer_2 * s_theta0_2;
-        let t22 = c_hip_2_steer_2 * c_theta0_2;
-        let t23 = s_hip_2_steer_2 * s_theta0_2;
-        let s_hip_2_steer_2_theta0_2 = t20 + t21;
-        let c_hip_2_steer_2_theta0_2 = t22 - t23;
-        let t24 = l0 * s_hip_2_steer_2;
-        let t25 = l1 * s_steer_2;
-        let t26 = t24 + t25;
-        let t27 = -s_hip_2_steer_2_theta0_2;
-        let t28 = l0 * c_hip_2_steer_2;
-        let t29 = l1 * c_steer_2;
-        let t30 = t28 + t29;
-        let t31 = t30 + l2;
-        let (s_steer_3, c_steer_3) = steer_3.sin_cos();
-        let (s_hip_3, c_hip_3) = hip_3.sin_cos();
-        let t32 = s_steer_3 * c_hip_3;
-        let t33 = c_steer_3 * s_hip_3;
-        let t34 = c_steer_3 * c_hip_3;
-        let t35 = s_steer_3 * s_hip_3;
-        let s_hip_3_steer_3 = t32 + t33;
-        let c_hip_3_steer_3 = t34 - t35;
-        let (s_theta0_3, c_theta0_3) = theta0_3.sin_cos();
-        let t36 = s_hip_3_steer_3 * c_theta0_3;
-        let t37 = c_hip_3_steer_3 * s_theta0_3;
-        let t38 = c_hip_3_steer_3 * c_theta0_3;
-        let t39 = s_hip_3_steer_3 * s_theta0_3;
-        let s_hip_3_steer_3_theta0_3 = t36 + t37;
-        let c_hip_3_steer_3_theta0_3 = t38 - t39;
-        let t40 = l0 * s_hip_3_steer_3;
-        let t41 = l1 * s_steer_3;
-        let t42 = t40 + t41;
-        let t43 = -s_hip_3_steer_3_theta0_3;
-        let t44 = l0 * c_hip_3_steer_3;
-        let t45 = l1 * c_steer_3;
-        let t46 = t44 + t45;
-        let t47 = t46 + l2;
-        let mut m = PMatrix::zeros();
-        m[(0, 0)] = c_hip_1_steer_1_theta0_1;
-        m[(0, 1)] = s_hip_1_steer_1_theta0_1;
-        m[(0, 2)] = t10;
-        m[(1, 0)] = t11;
-        m[(1, 1)] = c_hip_1_steer_1_theta0_1;
-        m[(1, 2)] = t15;
-        m[(2, 0)] = c_hip_2_steer_2_theta0_2;
-        m[(2, 1)] = s_hip_2_steer_2_theta0_2;
-        m[(2, 2)] = t26;
-        m[(3, 0)] = t27;
-        m[(3, 1)] = c_hip_2_steer_2_theta0_2;
-        m[(3, 2)] = t31;
-        m[(4, 0)] = c_hip_3_steer_3_theta0_3;
-        m[(4, 1)] = s_hip_3_steer_3_theta0_3;
-        m[(4, 2)] = t42;
-        m[(5, 0)] = t43;
-        m[(5, 1)] = c_hip_3_steer_3_theta0_3;
-        m[(5, 2)] = t47;
-        m
+        self.constraints(q).0
     }
     ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
     ///
@@ -395,7 +295,7 @@ impl Roamer {
         let l1 = self.params.l1;
         let l2 = self.params.l2;
         let r = self.params.r;
-        let (s_steer_1, c_steer_1) = steer_1.sin_cos();
+        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
         let t0 = l1 * s_steer_1;
         let t1 = -t0;
         let t2 = -r;
@@ -403,13 +303,13 @@ impl Roamer {
         let t4 = -t3;
         let t5 = t4 - l2;
         let t6 = -l2;
-        let (s_steer_2, c_steer_2) = steer_2.sin_cos();
+        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
         let t7 = l1 * s_steer_2;
         let t8 = -t7;
         let t9 = l1 * c_steer_2;
         let t10 = -t9;
         let t11 = t10 - l2;
-        let (s_steer_3, c_steer_3) = steer_3.sin_cos();
+        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
         let t12 = l1 * s_steer_3;
         let t13 = -t12;
         let t14 = l1 * c_steer_3;
@@ -456,15 +356,15 @@ impl Roamer {
         let l2 = self.params.l2;
         let r = self.params.r;
         let theta0_1 = self.params.theta0_1;
-        let (s_steer_1, c_steer_1) = steer_1.sin_cos();
-        let (s_hip_1, c_hip_1) = hip_1.sin_cos();
+        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+        let (s_hip_1, c_hip_1) = ::awr_core::sin_cos(hip_1);
         let t0 = s_steer_1 * c_hip_1;
         let t1 = c_steer_1 * s_hip_1;
         let t2 = c_steer_1 * c_hip_1;
         let t3 = s_steer_1 * s_hip_1;
         let s_hip_1_steer_1 = t0 + t1;
         let c_hip_1_steer_1 = t2 - t3;
-        let (s_theta0_1, c_theta0_1) = theta0_1.sin_cos();
+        let (s_theta0_1, c_theta0_1) = ::awr_core::sin_cos(theta0_1);
         let t4 = s_hip_1_steer_1 * c_theta0_1;
         let t5 = c_hip_1_steer_1 * s_theta0_1;
         let t6 = c_hip_1_steer_1 * c_theta0_1;
@@ -524,15 +424,15 @@ impl Roamer {
         let l2 = self.params.l2;
         let r = self.params.r;
         let theta0_2 = self.params.theta0_2;
-        let (s_steer_2, c_steer_2) = steer_2.sin_cos();
-        let (s_hip_2, c_hip_2) = hip_2.sin_cos();
+        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+        let (s_hip_2, c_hip_2) = ::awr_core::sin_cos(hip_2);
         let t0 = s_steer_2 * c_hip_2;
         let t1 = c_steer_2 * s_hip_2;
         let t2 = c_steer_2 * c_hip_2;
         let t3 = s_steer_2 * s_hip_2;
         let s_hip_2_steer_2 = t0 + t1;
         let c_hip_2_steer_2 = t2 - t3;
-        let (s_theta0_2, c_theta0_2) = theta0_2.sin_cos();
+        let (s_theta0_2, c_theta0_2) = ::awr_core::sin_cos(theta0_2);
         let t4 = s_hip_2_steer_2 * c_theta0_2;
         let t5 = c_hip_2_steer_2 * s_theta0_2;
         let t6 = c_hip_2_steer_2 * c_theta0_2;
@@ -592,15 +492,15 @@ impl Roamer {
         let l2 = self.params.l2;
         let r = self.params.r;
         let theta0_3 = self.params.theta0_3;
-        let (s_steer_3, c_steer_3) = steer_3.sin_cos();
-        let (s_hip_3, c_hip_3) = hip_3.sin_cos();
+        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+        let (s_hip_3, c_hip_3) = ::awr_core::sin_cos(hip_3);
         let t0 = s_steer_3 * c_hip_3;
         let t1 = c_steer_3 * s_hip_3;
         let t2 = c_steer_3 * c_hip_3;
         let t3 = s_steer_3 * s_hip_3;
         let s_hip_3_steer_3 = t0 + t1;
         let c_hip_3_steer_3 = t2 - t3;
-        let (s_theta0_3, c_theta0_3) = theta0_3.sin_cos();
+        let (s_theta0_3, c_theta0_3) = ::awr_core::sin_cos(theta0_3);
         let t4 = s_hip_3_steer_3 * c_theta0_3;
         let t5 = c_hip_3_steer_3 * s_theta0_3;
         let t6 = c_hip_3_steer_3 * c_theta0_3;

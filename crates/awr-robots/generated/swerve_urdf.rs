@@ -111,7 +111,7 @@ impl Swerve {
         let steer_fr = q[2];
         let steer_bl = q[4];
         let steer_br = q[6];
-        let (s_steer_fl, c_steer_fl) = steer_fl.sin_cos();
+        let (s_steer_fl, c_steer_fl) = ::awr_core::sin_cos(steer_fl);
         let t0 = -c_steer_fl;
         let t1 = -s_steer_fl;
         let t2 = 0.25 * c_steer_fl;
@@ -119,7 +119,7 @@ impl Swerve {
         let t4 = t2 - t3;
         let t5 = -t2;
         let t6 = t5 - t3;
-        let (s_steer_fr, c_steer_fr) = steer_fr.sin_cos();
+        let (s_steer_fr, c_steer_fr) = ::awr_core::sin_cos(steer_fr);
         let t7 = -c_steer_fr;
         let t8 = -s_steer_fr;
         let t9 = 0.25 * c_steer_fr;
@@ -127,14 +127,14 @@ impl Swerve {
         let t11 = 0.25 * s_steer_fr;
         let t12 = t10 - t11;
         let t13 = t11 - t9;
-        let (s_steer_bl, c_steer_bl) = steer_bl.sin_cos();
+        let (s_steer_bl, c_steer_bl) = ::awr_core::sin_cos(steer_bl);
         let t14 = -c_steer_bl;
         let t15 = -s_steer_bl;
         let t16 = 0.25 * c_steer_bl;
         let t17 = 0.25 * s_steer_bl;
         let t18 = t16 + t17;
         let t19 = t16 - t17;
-        let (s_steer_br, c_steer_br) = steer_br.sin_cos();
+        let (s_steer_br, c_steer_br) = ::awr_core::sin_cos(steer_br);
         let t20 = -c_steer_br;
         let t21 = -s_steer_br;
         let t22 = 0.25 * s_steer_br;
@@ -186,69 +186,10 @@ impl Swerve {
     /// [ sin(steer_br)    -cos(steer_br)   0.25*cos(steer_br) + 0.25*sin(steer_br)  ]
     /// ```
     ///
-    /// Operation counts: 18 add, 8 mul, 0 div, 0 sqrt, 4 sin_cos.
+    /// Computed by [`Self::constraints`]; operation counts as there.
     #[must_use]
     pub fn p(&self, q: &Joints) -> PMatrix {
-        let steer_fl = q[0];
-        let steer_fr = q[2];
-        let steer_bl = q[4];
-        let steer_br = q[6];
-        let (s_steer_fl, c_steer_fl) = steer_fl.sin_cos();
-        let t0 = -c_steer_fl;
-        let t1 = -s_steer_fl;
-        let t2 = 0.25 * c_steer_fl;
-        let t3 = 0.25 * s_steer_fl;
-        let t4 = t2 - t3;
-        let t5 = -t2;
-        let t6 = t5 - t3;
-        let (s_steer_fr, c_steer_fr) = steer_fr.sin_cos();
-        let t7 = -c_steer_fr;
-        let t8 = -s_steer_fr;
-        let t9 = 0.25 * c_steer_fr;
-        let t10 = -t9;
-        let t11 = 0.25 * s_steer_fr;
-        let t12 = t10 - t11;
-        let t13 = t11 - t9;
-        let (s_steer_bl, c_steer_bl) = steer_bl.sin_cos();
-        let t14 = -c_steer_bl;
-        let t15 = -s_steer_bl;
-        let t16 = 0.25 * c_steer_bl;
-        let t17 = 0.25 * s_steer_bl;
-        let t18 = t16 + t17;
-        let t19 = t16 - t17;
-        let (s_steer_br, c_steer_br) = steer_br.sin_cos();
-        let t20 = -c_steer_br;
-        let t21 = -s_steer_br;
-        let t22 = 0.25 * s_steer_br;
-        let t23 = 0.25 * c_steer_br;
-        let t24 = t22 - t23;
-        let t25 = t23 + t22;
-        let mut m = PMatrix::zeros();
-        m[(0, 0)] = t0;
-        m[(0, 1)] = t1;
-        m[(0, 2)] = t4;
-        m[(1, 0)] = s_steer_fl;
-        m[(1, 1)] = t0;
-        m[(1, 2)] = t6;
-        m[(2, 0)] = t7;
-        m[(2, 1)] = t8;
-        m[(2, 2)] = t12;
-        m[(3, 0)] = s_steer_fr;
-        m[(3, 1)] = t7;
-        m[(3, 2)] = t13;
-        m[(4, 0)] = t14;
-        m[(4, 1)] = t15;
-        m[(4, 2)] = t18;
-        m[(5, 0)] = s_steer_bl;
-        m[(5, 1)] = t14;
-        m[(5, 2)] = t19;
-        m[(6, 0)] = t20;
-        m[(6, 1)] = t21;
-        m[(6, 2)] = t24;
-        m[(7, 0)] = s_steer_br;
-        m[(7, 1)] = t20;
-        m[(7, 2)] = t25;
-        m
+        self.constraints(q).0
     }
     ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
     ///
@@ -293,7 +234,7 @@ impl Swerve {
         q: &Joints,
     ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
         let steer_fl = q[0];
-        let (s_steer_fl, c_steer_fl) = steer_fl.sin_cos();
+        let (s_steer_fl, c_steer_fl) = ::awr_core::sin_cos(steer_fl);
         let t0 = -c_steer_fl;
         let t1 = -s_steer_fl;
         let t2 = 0.25 * c_steer_fl;
@@ -332,7 +273,7 @@ impl Swerve {
         q: &Joints,
     ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
         let steer_fr = q[2];
-        let (s_steer_fr, c_steer_fr) = steer_fr.sin_cos();
+        let (s_steer_fr, c_steer_fr) = ::awr_core::sin_cos(steer_fr);
         let t0 = -c_steer_fr;
         let t1 = -s_steer_fr;
         let t2 = 0.25 * c_steer_fr;
@@ -371,7 +312,7 @@ impl Swerve {
         q: &Joints,
     ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
         let steer_bl = q[4];
-        let (s_steer_bl, c_steer_bl) = steer_bl.sin_cos();
+        let (s_steer_bl, c_steer_bl) = ::awr_core::sin_cos(steer_bl);
         let t0 = -c_steer_bl;
         let t1 = -s_steer_bl;
         let t2 = 0.25 * c_steer_bl;
@@ -409,7 +350,7 @@ impl Swerve {
         q: &Joints,
     ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
         let steer_br = q[6];
-        let (s_steer_br, c_steer_br) = steer_br.sin_cos();
+        let (s_steer_br, c_steer_br) = ::awr_core::sin_cos(steer_br);
         let t0 = -c_steer_br;
         let t1 = -s_steer_br;
         let t2 = 0.25 * s_steer_br;

@@ -3,7 +3,7 @@
 // Robot `swerve_yaml`, planar.
 // Operation counts:
 //   constraints: 13 add, 24 mul, 0 div, 0 sqrt, 8 sin_cos
-//   p: 12 add, 24 mul, 0 div, 0 sqrt, 8 sin_cos
+//   p: 13 add, 24 mul, 0 div, 0 sqrt, 8 sin_cos
 //   q: 1 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos
 //   branch_1: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos
 //   branch_2: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos
@@ -140,8 +140,8 @@ impl SwerveYaml {
         let psi0_2 = self.params.psi0_2;
         let psi0_3 = self.params.psi0_3;
         let psi0_4 = self.params.psi0_4;
-        let (s_steer_1, c_steer_1) = steer_1.sin_cos();
-        let (s_psi0_1, c_psi0_1) = psi0_1.sin_cos();
+        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+        let (s_psi0_1, c_psi0_1) = ::awr_core::sin_cos(psi0_1);
         let t0 = s_steer_1 * c_psi0_1;
         let t1 = c_steer_1 * s_psi0_1;
         let t2 = c_steer_1 * c_psi0_1;
@@ -151,8 +151,8 @@ impl SwerveYaml {
         let t4 = d * s_steer_1;
         let t5 = -s_psi0_1_steer_1;
         let t6 = d * c_steer_1;
-        let (s_steer_2, c_steer_2) = steer_2.sin_cos();
-        let (s_psi0_2, c_psi0_2) = psi0_2.sin_cos();
+        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+        let (s_psi0_2, c_psi0_2) = ::awr_core::sin_cos(psi0_2);
         let t7 = s_steer_2 * c_psi0_2;
         let t8 = c_steer_2 * s_psi0_2;
         let t9 = c_steer_2 * c_psi0_2;
@@ -162,8 +162,8 @@ impl SwerveYaml {
         let t11 = d * s_steer_2;
         let t12 = -s_psi0_2_steer_2;
         let t13 = d * c_steer_2;
-        let (s_steer_3, c_steer_3) = steer_3.sin_cos();
-        let (s_psi0_3, c_psi0_3) = psi0_3.sin_cos();
+        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+        let (s_psi0_3, c_psi0_3) = ::awr_core::sin_cos(psi0_3);
         let t14 = s_steer_3 * c_psi0_3;
         let t15 = c_steer_3 * s_psi0_3;
         let t16 = c_steer_3 * c_psi0_3;
@@ -173,8 +173,8 @@ impl SwerveYaml {
         let t18 = d * s_steer_3;
         let t19 = -s_psi0_3_steer_3;
         let t20 = d * c_steer_3;
-        let (s_steer_4, c_steer_4) = steer_4.sin_cos();
-        let (s_psi0_4, c_psi0_4) = psi0_4.sin_cos();
+        let (s_steer_4, c_steer_4) = ::awr_core::sin_cos(steer_4);
+        let (s_psi0_4, c_psi0_4) = ::awr_core::sin_cos(psi0_4);
         let t21 = s_steer_4 * c_psi0_4;
         let t22 = c_steer_4 * s_psi0_4;
         let t23 = c_steer_4 * c_psi0_4;
@@ -230,88 +230,10 @@ impl SwerveYaml {
     /// [ -sin(psi0_4 + steer_4)   cos(psi0_4 + steer_4)   d*cos(steer_4) ]
     /// ```
     ///
-    /// Operation counts: 12 add, 24 mul, 0 div, 0 sqrt, 8 sin_cos.
+    /// Computed by [`Self::constraints`]; operation counts as there.
     #[must_use]
     pub fn p(&self, q: &Joints) -> PMatrix {
-        let steer_1 = q[0];
-        let steer_2 = q[2];
-        let steer_3 = q[4];
-        let steer_4 = q[6];
-        let d = self.params.d;
-        let psi0_1 = self.params.psi0_1;
-        let psi0_2 = self.params.psi0_2;
-        let psi0_3 = self.params.psi0_3;
-        let psi0_4 = self.params.psi0_4;
-        let (s_steer_1, c_steer_1) = steer_1.sin_cos();
-        let (s_psi0_1, c_psi0_1) = psi0_1.sin_cos();
-        let t0 = s_steer_1 * c_psi0_1;
-        let t1 = c_steer_1 * s_psi0_1;
-        let t2 = c_steer_1 * c_psi0_1;
-        let t3 = s_steer_1 * s_psi0_1;
-        let s_psi0_1_steer_1 = t0 + t1;
-        let c_psi0_1_steer_1 = t2 - t3;
-        let t4 = d * s_steer_1;
-        let t5 = -s_psi0_1_steer_1;
-        let t6 = d * c_steer_1;
-        let (s_steer_2, c_steer_2) = steer_2.sin_cos();
-        let (s_psi0_2, c_psi0_2) = psi0_2.sin_cos();
-        let t7 = s_steer_2 * c_psi0_2;
-        let t8 = c_steer_2 * s_psi0_2;
-        let t9 = c_steer_2 * c_psi0_2;
-        let t10 = s_steer_2 * s_psi0_2;
-        let s_psi0_2_steer_2 = t7 + t8;
-        let c_psi0_2_steer_2 = t9 - t10;
-        let t11 = d * s_steer_2;
-        let t12 = -s_psi0_2_steer_2;
-        let t13 = d * c_steer_2;
-        let (s_steer_3, c_steer_3) = steer_3.sin_cos();
-        let (s_psi0_3, c_psi0_3) = psi0_3.sin_cos();
-        let t14 = s_steer_3 * c_psi0_3;
-        let t15 = c_steer_3 * s_psi0_3;
-        let t16 = c_steer_3 * c_psi0_3;
-        let t17 = s_steer_3 * s_psi0_3;
-        let s_psi0_3_steer_3 = t14 + t15;
-        let c_psi0_3_steer_3 = t16 - t17;
-        let t18 = d * s_steer_3;
-        let t19 = -s_psi0_3_steer_3;
-        let t20 = d * c_steer_3;
-        let (s_steer_4, c_steer_4) = steer_4.sin_cos();
-        let (s_psi0_4, c_psi0_4) = psi0_4.sin_cos();
-        let t21 = s_steer_4 * c_psi0_4;
-        let t22 = c_steer_4 * s_psi0_4;
-        let t23 = c_steer_4 * c_psi0_4;
-        let t24 = s_steer_4 * s_psi0_4;
-        let s_psi0_4_steer_4 = t21 + t22;
-        let c_psi0_4_steer_4 = t23 - t24;
-        let t25 = d * s_steer_4;
-        let t26 = -s_psi0_4_steer_4;
-        let t27 = d * c_steer_4;
-        let mut m = PMatrix::zeros();
-        m[(0, 0)] = c_psi0_1_steer_1;
-        m[(0, 1)] = s_psi0_1_steer_1;
-        m[(0, 2)] = t4;
-        m[(1, 0)] = t5;
-        m[(1, 1)] = c_psi0_1_steer_1;
-        m[(1, 2)] = t6;
-        m[(2, 0)] = c_psi0_2_steer_2;
-        m[(2, 1)] = s_psi0_2_steer_2;
-        m[(2, 2)] = t11;
-        m[(3, 0)] = t12;
-        m[(3, 1)] = c_psi0_2_steer_2;
-        m[(3, 2)] = t13;
-        m[(4, 0)] = c_psi0_3_steer_3;
-        m[(4, 1)] = s_psi0_3_steer_3;
-        m[(4, 2)] = t18;
-        m[(5, 0)] = t19;
-        m[(5, 1)] = c_psi0_3_steer_3;
-        m[(5, 2)] = t20;
-        m[(6, 0)] = c_psi0_4_steer_4;
-        m[(6, 1)] = s_psi0_4_steer_4;
-        m[(6, 2)] = t25;
-        m[(7, 0)] = t26;
-        m[(7, 1)] = c_psi0_4_steer_4;
-        m[(7, 2)] = t27;
-        m
+        self.constraints(q).0
     }
     ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
     ///
@@ -361,8 +283,8 @@ impl SwerveYaml {
         let d = self.params.d;
         let r = self.params.r;
         let psi0_1 = self.params.psi0_1;
-        let (s_steer_1, c_steer_1) = steer_1.sin_cos();
-        let (s_psi0_1, c_psi0_1) = psi0_1.sin_cos();
+        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+        let (s_psi0_1, c_psi0_1) = ::awr_core::sin_cos(psi0_1);
         let t0 = s_steer_1 * c_psi0_1;
         let t1 = c_steer_1 * s_psi0_1;
         let t2 = c_steer_1 * c_psi0_1;
@@ -407,8 +329,8 @@ impl SwerveYaml {
         let d = self.params.d;
         let r = self.params.r;
         let psi0_2 = self.params.psi0_2;
-        let (s_steer_2, c_steer_2) = steer_2.sin_cos();
-        let (s_psi0_2, c_psi0_2) = psi0_2.sin_cos();
+        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+        let (s_psi0_2, c_psi0_2) = ::awr_core::sin_cos(psi0_2);
         let t0 = s_steer_2 * c_psi0_2;
         let t1 = c_steer_2 * s_psi0_2;
         let t2 = c_steer_2 * c_psi0_2;
@@ -453,8 +375,8 @@ impl SwerveYaml {
         let d = self.params.d;
         let r = self.params.r;
         let psi0_3 = self.params.psi0_3;
-        let (s_steer_3, c_steer_3) = steer_3.sin_cos();
-        let (s_psi0_3, c_psi0_3) = psi0_3.sin_cos();
+        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+        let (s_psi0_3, c_psi0_3) = ::awr_core::sin_cos(psi0_3);
         let t0 = s_steer_3 * c_psi0_3;
         let t1 = c_steer_3 * s_psi0_3;
         let t2 = c_steer_3 * c_psi0_3;
@@ -499,8 +421,8 @@ impl SwerveYaml {
         let d = self.params.d;
         let r = self.params.r;
         let psi0_4 = self.params.psi0_4;
-        let (s_steer_4, c_steer_4) = steer_4.sin_cos();
-        let (s_psi0_4, c_psi0_4) = psi0_4.sin_cos();
+        let (s_steer_4, c_steer_4) = ::awr_core::sin_cos(steer_4);
+        let (s_psi0_4, c_psi0_4) = ::awr_core::sin_cos(psi0_4);
         let t0 = s_steer_4 * c_psi0_4;
         let t1 = c_steer_4 * s_psi0_4;
         let t2 = c_steer_4 * c_psi0_4;

@@ -91,7 +91,7 @@ impl Tricycle {
     #[must_use]
     pub fn constraints(&self, q: &Joints) -> (PMatrix, QMatrix) {
         let front_steer = q[2];
-        let (s_front_steer, c_front_steer) = front_steer.sin_cos();
+        let (s_front_steer, c_front_steer) = ::awr_core::sin_cos(front_steer);
         let t0 = -c_front_steer;
         let t1 = -s_front_steer;
         let t2 = 0.4 * s_front_steer;
@@ -130,33 +130,10 @@ impl Tricycle {
     /// [ sin(front_steer)    -cos(front_steer)   -0.4*cos(front_steer) ]
     /// ```
     ///
-    /// Operation counts: 4 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos.
+    /// Computed by [`Self::constraints`]; operation counts as there.
     #[must_use]
     pub fn p(&self, q: &Joints) -> PMatrix {
-        let front_steer = q[2];
-        let (s_front_steer, c_front_steer) = front_steer.sin_cos();
-        let t0 = -c_front_steer;
-        let t1 = -s_front_steer;
-        let t2 = 0.4 * s_front_steer;
-        let t3 = -t2;
-        let t4 = 0.4 * c_front_steer;
-        let t5 = -t4;
-        let mut m = PMatrix::zeros();
-        m[(0, 0)] = -1.0;
-        m[(0, 2)] = 0.25;
-        m[(1, 1)] = -1.0;
-        m[(1, 2)] = 0.3;
-        m[(2, 0)] = -1.0;
-        m[(2, 2)] = -0.25;
-        m[(3, 1)] = -1.0;
-        m[(3, 2)] = 0.3;
-        m[(4, 0)] = t0;
-        m[(4, 1)] = t1;
-        m[(4, 2)] = t3;
-        m[(5, 0)] = s_front_steer;
-        m[(5, 1)] = t0;
-        m[(5, 2)] = t5;
-        m
+        self.constraints(q).0
     }
     ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
     ///
@@ -250,7 +227,7 @@ impl Tricycle {
         q: &Joints,
     ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
         let front_steer = q[2];
-        let (s_front_steer, c_front_steer) = front_steer.sin_cos();
+        let (s_front_steer, c_front_steer) = ::awr_core::sin_cos(front_steer);
         let t0 = -c_front_steer;
         let t1 = -s_front_steer;
         let t2 = 0.4 * s_front_steer;
