@@ -173,6 +173,21 @@ fn simulate_writes_valid_outputs() {
             "{f}"
         );
     }
+    // The animation page: static (no network), its data one JSON document, 0–7 s every 20 ms.
+    let html = std::fs::read_to_string(out.join("animation.html")).unwrap();
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "no network"
+    );
+    let start = html
+        .find(r#"<script id="data" type="application/json">"#)
+        .unwrap();
+    let body = &html[start..];
+    let data = &body[body.find('>').unwrap() + 1..body.find("</script>").unwrap()];
+    let v: serde_json::Value = serde_json::from_str(data).unwrap();
+    assert_eq!(v["runs"].as_array().unwrap().len(), 2);
+    assert_eq!(v["runs"][0]["frames"].as_array().unwrap().len(), 351);
+    assert_eq!(v["runs"][1]["frames"][350]["t"].as_f64(), Some(7.0));
     let csv = std::fs::read_to_string(out.join("scheme1.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let joints = [

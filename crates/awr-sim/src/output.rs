@@ -111,8 +111,116 @@ pub fn write_all(
     let p = dir.join("errors.svg");
     error_plot(&p, runs).map_err(err(&p))?;
     files.push(p);
+    let p = dir.join("animation.html");
+    std::fs::write(&p, animation_html(robot, runs, geometry)).map_err(err(&p))?;
+    files.push(p);
     Ok(files)
 }
+
+/// Frames of the animation: every `step`-th sample, world coordinates rounded to 0.1 mm.
+fn frames(run: &Run, g: &Geometry, every: f64) -> serde_json::Value {
+    let dt = run
+        .samples
+        .get(1)
+        .map_or(1.0, |s| s.t - run.samples[0].t)
+        .max(1e-9);
+    let step = ((every / dt).round() as usize).max(1);
+    let r4 = |x: f64| (x * 1e4).round() / 1e4;
+    let pt = |pose: [f64; 3], p: [f64; 2]| {
+        let (x, y) = to_world(pose, p);
+        serde_json::json!([r4(x), r4(y)])
+    };
+    let frames: Vec<serde_json::Value> = run
+        .samples
+        .iter()
+        .step_by(step)
+        .map(|s| {
+            let chains: Vec<Vec<serde_json::Value>> = g
+                .chains(&s.q)
+                .iter()
+                .map(|c| c.iter().map(|&p| pt(s.pose, p)).collect())
+                .collect();
+            let ends: Vec<serde_json::Value> = crate::geometry::convex_hull(&g.leg_ends(&s.q))
+                .iter()
+                .map(|&p| pt(s.pose, p))
+                .collect();
+            serde_json::json!({
+                "t": r4(s.t),
+                "pose": [r4(s.pose[0]), r4(s.pose[1]), r4(s.pose[2])],
+                "ref": [r4(s.reference[0]), r4(s.reference[1])],
+                "chains": chains,
+                "triangle": ends,
+                "path_error": s.path_error,
+                "slip": s.slip,
+            })
+        })
+        .collect();
+    serde_json::json!({ "scheme": scheme_name(run), "frames": frames })
+}
+
+/// A static page (no network) that animates every run: chassis, legs, support triangle,
+/// reference and track, with play/pause and a time slider.
+pub fn animation_html(robot: &str, runs: &[Run], g: &Geometry) -> String {
+    let data = serde_json::json!({
+        "robot": robot,
+        "radius": g.chassis_radius(),
+        "runs": runs.iter().map(|r| frames(r, g, 0.02)).collect::<Vec<_>>(),
+    });
+    ANIMATION_TEMPLATE
+        .replace("__TITLE__", &format!("{robot}: awr simulate"))
+        .replace("__DATA__", &data.to_string().replace("</", "<\\/"))
+}
+
+const ANIMATION_TEMPLATE: &str = r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>__TITLE__</title>
+<style>body{font-family:sans-serif;margin:1em}canvas{border:1px solid #ccc;margin-right:1em}
+.row{display:flex;flex-wrap:wrap}</style></head>
+<body><h2>__TITLE__</h2>
+<div><button id="play">pause</button> <input id="t" type="range" min="0" value="0" style="width:60%">
+<span id="label"></span></div>
+<div class="row" id="views"></div>
+<script id="data" type="application/json">__DATA__</script>
+<script>
+const D = JSON.parse(document.getElementById('data').textContent);
+const views = D.runs.map(run => {
+  const c = document.createElement('canvas'); c.width = 520; c.height = 560;
+  document.getElementById('views').appendChild(c);
+  let xs = [], ys = [];
+  run.frames.forEach(f => { xs.push(f.pose[0], f.ref[0]); ys.push(f.pose[1], f.ref[1]); });
+  const pad = 0.8, x0 = Math.min(...xs) - pad, x1 = Math.max(...xs) + pad;
+  const y0 = Math.min(...ys) - pad, y1 = Math.max(...ys) + pad;
+  const s = Math.min(500 / (x1 - x0), 500 / (y1 - y0));
+  const P = p => [10 + (p[0] - x0) * s, 550 - (p[1] - y0) * s];
+  return {run, ctx: c.getContext('2d'), P, s};
+});
+const n = Math.max(...D.runs.map(r => r.frames.length));
+const slider = document.getElementById('t'); slider.max = n - 1;
+function line(ctx, pts, color, w) {
+  ctx.strokeStyle = color; ctx.lineWidth = w; ctx.beginPath();
+  pts.forEach((p, i) => i ? ctx.lineTo(p[0], p[1]) : ctx.moveTo(p[0], p[1])); ctx.stroke();
+}
+function draw(k) {
+  views.forEach(({run, ctx, P, s}) => {
+    const f = run.frames[Math.min(k, run.frames.length - 1)];
+    ctx.clearRect(0, 0, 520, 560);
+    ctx.fillStyle = '#000'; ctx.font = '14px sans-serif';
+    ctx.fillText(run.scheme + '  t = ' + f.t.toFixed(2) + ' s  path error ' + (1000 * f.path_error).toFixed(2) + ' mm', 10, 18);
+    line(ctx, run.frames.map(g => P(g.ref)), '#999', 1);
+    line(ctx, run.frames.slice(0, k + 1).map(g => P(g.pose)), '#1f5fd0', 2);
+    const tri = f.triangle.map(P); if (tri.length > 2) { line(ctx, tri.concat([tri[0]]), '#2a2', 1); }
+    const c = P(f.pose); ctx.strokeStyle = '#c33'; ctx.lineWidth = 1.5; ctx.beginPath();
+    ctx.arc(c[0], c[1], D.radius * s, 0, 2 * Math.PI); ctx.stroke();
+    f.chains.forEach(ch => line(ctx, ch.map(P), '#c33', 3));
+  });
+  document.getElementById('label').textContent = 'frame ' + k + ' / ' + (n - 1);
+}
+let k = 0, playing = true;
+document.getElementById('play').onclick = () => { playing = !playing; document.getElementById('play').textContent = playing ? 'pause' : 'play'; };
+slider.oninput = () => { k = +slider.value; draw(k); };
+setInterval(() => { if (playing) { k = (k + 1) % n; slider.value = k; draw(k); } }, 20);
+draw(0);
+</script></body></html>
+"#;
 
 fn to_world(pose: [f64; 3], p: [f64; 2]) -> (f64, f64) {
     let (s, c) = pose[2].sin_cos();
