@@ -63,6 +63,9 @@ pub(crate) struct Inputs {
     pub sources: Vec<TokenStream>,
     /// Which argument an input comes from (`q`, `gamma`, or none for params).
     pub arg: Vec<Option<&'static str>>,
+    /// Also try the product form (spatial robots; a planar chain's angles add, and the
+    /// angle-combination form is never worse there).
+    pub try_product_form: bool,
 }
 
 /// A compiled body: `let` statements, one token expression per output, counts, used args.
@@ -75,7 +78,23 @@ pub(crate) struct Body {
 }
 
 pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError> {
-    let prog = Program::build(&inputs.syms, exprs)?;
+    // Two ways to evaluate the polynomials: angle-combination form (angles that add, the
+    // planar case) and product form (Horner-factored products of single-angle sines and
+    // cosines, better where angles do not simply add: spatial chains). Keep the cheaper.
+    let sum_form = Program::build(&inputs.syms, exprs)?;
+    let product_form = if inputs.try_product_form {
+        Some(Program::build_factored(&inputs.syms, exprs)?)
+    } else {
+        None
+    };
+    let flops = |p: &Program| {
+        let c = p.counts();
+        c.add + c.mul + c.div + 20 * (c.sin_cos + c.sqrt)
+    };
+    let prog = match product_form {
+        Some(p) if flops(&p) < flops(&sum_form) => p,
+        _ => sum_form,
+    };
     let mut used = vec![false; inputs.syms.len()];
     let mark = |o: &Operand, used: &mut Vec<bool>| {
         if let Operand::Input(i) = o {
@@ -267,6 +286,7 @@ pub(crate) fn module(
     // Inputs: joints, contact angles, parameters.
     let mut namer = Namer::default();
     let mut inputs = Inputs {
+        try_product_form: !l.planar,
         syms: Vec::new(),
         idents: Vec::new(),
         sources: Vec::new(),

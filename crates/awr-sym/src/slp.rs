@@ -5,7 +5,7 @@
 //! structural zeros never computed, dead instructions removed, and the operation counts.
 
 use crate::expr::{Expr, Node};
-use crate::poly::{Angle, Monomial, Poly, Trig};
+use crate::poly::{Angle, Monomial, Poly, Trig, ZERO_TOL};
 use crate::symbol::Symbol;
 use std::collections::HashMap;
 
@@ -126,6 +126,65 @@ struct Builder {
     names: HashMap<String, usize>,
     /// Angles the outputs use: a split that lands on one of them is shared.
     needed: std::collections::HashSet<Angle>,
+    /// Evaluate polynomials in product form (see [`Program::build_factored`]).
+    factored: bool,
+}
+
+/// A factor of a product-form term: a parameter, or sin/cos of one multiple of one symbol.
+#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+enum Atom {
+    P(Symbol),
+    S(Symbol, i32),
+    C(Symbol, i32),
+}
+
+/// `sin` (or `cos`) of an angle combination as a sum of products of single-angle factors.
+fn expand_trig(a: &[(Symbol, i32)], sin: bool) -> Vec<(f64, Vec<Atom>)> {
+    match a {
+        [] => {
+            if sin {
+                Vec::new()
+            } else {
+                vec![(1.0, Vec::new())]
+            }
+        }
+        [(s, n)] => {
+            let (k, m) = (n.abs(), if *n < 0 { -1.0 } else { 1.0 });
+            if sin {
+                vec![(m, vec![Atom::S(s.clone(), k)])]
+            } else {
+                vec![(1.0, vec![Atom::C(s.clone(), k)])]
+            }
+        }
+        [first, rest @ ..] => {
+            let u = expand_trig(std::slice::from_ref(first), true);
+            let cu = expand_trig(std::slice::from_ref(first), false);
+            let (sr, cr) = (expand_trig(rest, true), expand_trig(rest, false));
+            let mul = |x: &[(f64, Vec<Atom>)],
+                       y: &[(f64, Vec<Atom>)],
+                       sign: f64,
+                       out: &mut Vec<(f64, Vec<Atom>)>| {
+                for (a, xa) in x {
+                    for (b, yb) in y {
+                        let mut t = xa.clone();
+                        t.extend(yb.iter().cloned());
+                        out.push((sign * a * b, t));
+                    }
+                }
+            };
+            let mut out = Vec::new();
+            if sin {
+                // sin(u + R) = sin u cos R + cos u sin R
+                mul(&u, &cr, 1.0, &mut out);
+                mul(&cu, &sr, 1.0, &mut out);
+            } else {
+                // cos(u + R) = cos u cos R − sin u sin R
+                mul(&cu, &cr, 1.0, &mut out);
+                mul(&u, &sr, -1.0, &mut out);
+            }
+            out
+        }
+    }
 }
 
 fn collect_angles(e: &Expr, out: &mut std::collections::HashSet<Angle>) {
@@ -322,7 +381,114 @@ impl Builder {
         self.mono_memo.insert(m.clone(), v);
         Ok(v)
     }
+    fn atom(&mut self, a: &Atom) -> Result<Operand, SlpError> {
+        Ok(match a {
+            Atom::P(s) => self.input(s)?,
+            Atom::S(s, n) => self.trig(&vec![(s.clone(), *n)])?.0,
+            Atom::C(s, n) => self.trig(&vec![(s.clone(), *n)])?.1,
+        })
+    }
+    /// Σ cᵢ·(product of atoms), signs folded into adds and subtracts.
+    fn sum_of_products(&mut self, terms: &[(Vec<Atom>, f64)]) -> Result<Operand, SlpError> {
+        let mut vals: Vec<(Operand, f64)> = Vec::new();
+        for (atoms, c) in terms {
+            let mut x = Operand::Const(1.0);
+            for a in atoms {
+                let v = self.atom(a)?;
+                x = self.emit(Op::Mul(x, v), None);
+            }
+            vals.push((x, *c));
+        }
+        vals.sort_by_key(|t| t.1 < 0.0);
+        let mut acc: Option<Operand> = None;
+        for (x, c) in vals {
+            let mag = c.abs();
+            let v = if mag == 1.0 {
+                x
+            } else {
+                self.emit(Op::Mul(Operand::Const(mag), x), None)
+            };
+            acc = Some(match (acc, c < 0.0) {
+                (None, false) => v,
+                (None, true) => self.emit(Op::Neg(v), None),
+                (Some(a), false) => self.emit(Op::Add(a, v), None),
+                (Some(a), true) => self.emit(Op::Sub(a, v), None),
+            });
+        }
+        Ok(acc.unwrap_or(Operand::Const(0.0)))
+    }
+    /// Greedy multivariate Horner: factor out the atom shared by most terms, recursively.
+    fn horner(&mut self, terms: Vec<(Vec<Atom>, f64)>) -> Result<Operand, SlpError> {
+        let mut count: std::collections::BTreeMap<&Atom, usize> = std::collections::BTreeMap::new();
+        for (atoms, _) in &terms {
+            let mut seen: Vec<&Atom> = atoms.iter().collect();
+            seen.dedup();
+            for a in seen {
+                *count.entry(a).or_insert(0) += 1;
+            }
+        }
+        let best = count
+            .iter()
+            .max_by(|x, y| x.1.cmp(y.1).then(y.0.cmp(x.0)))
+            .map(|(a, n)| ((*a).clone(), *n));
+        match best {
+            Some((atom, n)) if n >= 2 => {
+                let (mut with, mut without) = (Vec::new(), Vec::new());
+                for (mut atoms, c) in terms {
+                    if let Some(i) = atoms.iter().position(|a| *a == atom) {
+                        atoms.remove(i);
+                        with.push((atoms, c));
+                    } else {
+                        without.push((atoms, c));
+                    }
+                }
+                let inner = self.horner(with)?;
+                let a = self.atom(&atom)?;
+                let prod = self.emit(Op::Mul(a, inner), None);
+                if without.is_empty() {
+                    Ok(prod)
+                } else {
+                    let rest = self.horner(without)?;
+                    Ok(self.emit(Op::Add(prod, rest), None))
+                }
+            }
+            _ => self.sum_of_products(&terms),
+        }
+    }
+    /// A polynomial in product form: every angle combination expanded into products of
+    /// single-angle sines and cosines, like terms collected, then Horner-factored.
+    fn poly_factored(&mut self, p: &Poly) -> Result<Operand, SlpError> {
+        let mut acc: std::collections::BTreeMap<Vec<Atom>, f64> = std::collections::BTreeMap::new();
+        for (m, t, c) in p.terms() {
+            let mut base: Vec<Atom> = Vec::new();
+            for (s, n) in m {
+                for _ in 0..*n {
+                    base.push(Atom::P(s.clone()));
+                }
+            }
+            let parts = match t {
+                Trig::One => vec![(1.0, Vec::new())],
+                Trig::Cos(a) => expand_trig(a, false),
+                Trig::Sin(a) => expand_trig(a, true),
+            };
+            for (k, atoms) in parts {
+                let mut key = base.clone();
+                key.extend(atoms);
+                key.sort();
+                *acc.entry(key).or_insert(0.0) += c * k;
+            }
+        }
+        let top = acc.values().fold(0.0f64, |m, c| m.max(c.abs()));
+        let terms: Vec<(Vec<Atom>, f64)> = acc
+            .into_iter()
+            .filter(|(_, c)| c.abs() > ZERO_TOL * top.max(1.0))
+            .collect();
+        self.horner(terms)
+    }
     fn poly(&mut self, p: &Poly) -> Result<Operand, SlpError> {
+        if self.factored {
+            return self.poly_factored(p);
+        }
         // Positive terms first so the sum starts without a negation where possible.
         let mut terms: Vec<(Operand, f64)> = Vec::new();
         for (m, t, c) in p.terms() {
@@ -401,7 +567,25 @@ impl Builder {
 impl Program {
     /// Build the program computing `outputs` from `inputs`.
     pub fn build(inputs: &[Symbol], outputs: &[Expr]) -> Result<Program, SlpError> {
+        Self::build_with(inputs, outputs, false)
+    }
+
+    /// Build the program with every polynomial in *product form*: each `cos`/`sin` of an
+    /// angle combination expanded by angle addition into products of single-angle sines and
+    /// cosines, like terms collected, and the sum factored greedily (multivariate Horner:
+    /// the factor shared by most terms first). Cheaper than the default for chains whose
+    /// angles do not simply add (spatial robots); the default is cheaper when they do.
+    pub fn build_factored(inputs: &[Symbol], outputs: &[Expr]) -> Result<Program, SlpError> {
+        Self::build_with(inputs, outputs, true)
+    }
+
+    fn build_with(
+        inputs: &[Symbol],
+        outputs: &[Expr],
+        factored: bool,
+    ) -> Result<Program, SlpError> {
         let mut b = Builder {
+            factored,
             inputs: inputs.to_vec(),
             index: inputs
                 .iter()

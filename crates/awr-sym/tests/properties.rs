@@ -147,6 +147,31 @@ proptest! {
             prop_assert!(close(e.eval(&lookup(&x)), g, 1e-12), "{} vs {}", e.eval(&lookup(&x)), g);
         }
     }
+
+    #[test]
+    fn product_form_program_equals_its_expressions(ts in prop::collection::vec(tree(), 1..6), x in point()) {
+        let es: Vec<Expr> = ts.iter().map(|t| build(t, false)).collect();
+        let inputs: Vec<Symbol> = SYMS.iter().map(|s| Symbol::new(s)).collect();
+        let p = Program::build_factored(&inputs, &es).unwrap();
+        let got = p.eval(&x);
+        for (e, g) in es.iter().zip(got) {
+            prop_assert!(close(e.eval(&lookup(&x)), g, 1e-10), "{} vs {}", e.eval(&lookup(&x)), g);
+        }
+    }
+}
+
+/// Product form of a spatial-looking entry: c(a+b+c) expands to four products, and a sum of
+/// the four angle combinations a product of three factors.
+#[test]
+fn product_form_factors_angle_combinations() {
+    let inputs: Vec<Symbol> = ["a", "b", "c"].iter().map(|s| Symbol::new(s)).collect();
+    let e = awr_sym::Expr::parse("cos(a+b+c) + cos(a+b-c) + cos(a-b+c) + cos(a-b-c)").unwrap();
+    let p = Program::build_factored(&inputs, std::slice::from_ref(&e)).unwrap();
+    let c = p.counts();
+    assert_eq!((c.add, c.sin_cos), (0, 3), "4 cos a cos b cos c: {c}");
+    assert!(c.mul <= 3, "{c}");
+    let x = [0.3, -1.1, 2.0];
+    assert!((p.eval(&x)[0] - 4.0 * x[0].cos() * x[1].cos() * x[2].cos()).abs() < 1e-12);
 }
 
 #[test]
