@@ -25,28 +25,29 @@ pub enum Format {
 }
 
 pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
-    let mut options = LoadOptions::default();
+    // An explicit --overlay wins; otherwise `<file>.overlay.yaml` beside a URDF is used, as
+    // awr-build does, so the CLI and the generated modules see the same robot.
+    let mut options = match &args.overlay {
+        Some(o) => {
+            let mut options = LoadOptions::default();
+            options
+                .add_overlay(o)
+                .map_err(|e| Failure::Input(e.to_string()))?;
+            options
+        }
+        None => {
+            let (options, used) =
+                LoadOptions::for_file(&args.robot).map_err(|e| Failure::Input(e.to_string()))?;
+            if let Some(o) = used {
+                eprintln!("note: using the overlay {}", o.display());
+            }
+            options
+        }
+    };
     for w in &args.wheels {
         options
             .wheels
             .push(LoadOptions::parse_wheel_flag(w).map_err(Failure::Usage)?);
-    }
-    // An explicit --overlay wins; otherwise `<file>.overlay.yaml` beside a URDF is used, as
-    // awr-build does, so the CLI and the generated modules see the same robot.
-    let sibling = args.robot.with_extension("overlay.yaml");
-    let is_urdf = args.robot.extension().is_some_and(|e| e == "urdf");
-    let overlay = match &args.overlay {
-        Some(o) => Some(o.clone()),
-        None if is_urdf && sibling.is_file() => {
-            eprintln!("note: using the overlay {}", sibling.display());
-            Some(sibling)
-        }
-        None => None,
-    };
-    if let Some(o) = &overlay {
-        options
-            .add_overlay(o)
-            .map_err(|e| Failure::Input(e.to_string()))?;
     }
     options.posture_joints.extend(args.posture.iter().cloned());
     let robot =

@@ -12,11 +12,7 @@ use std::path::Path;
 /// Load a robot, with `<file>.overlay.yaml` beside it if there is one (as awr-build does).
 fn robot(path: &str) -> Robot {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-    let mut options = LoadOptions::default();
-    let overlay = path.with_extension("overlay.yaml");
-    if overlay.is_file() {
-        options.add_overlay(&overlay).unwrap();
-    }
+    let (options, _) = LoadOptions::for_file(&path).unwrap();
     load(&path, &options).unwrap_or_else(|e| panic!("{e}"))
 }
 

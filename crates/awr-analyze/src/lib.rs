@@ -230,11 +230,10 @@ pub(crate) fn into_range(robot: &Robot, j: usize, x: f64) -> f64 {
     if robot.joints[j].kind == JointKind::Prismatic {
         return x;
     }
-    let (lo, _) = joint_range(robot, j);
+    let (lo, hi) = joint_range(robot, j);
     let tau = std::f64::consts::TAU;
     let y = lo + (x - lo).rem_euclid(tau);
-    // Prefer the representative nearest the range's middle.
-    let (lo, hi) = joint_range(robot, j);
+    // A value a rounding error short of a full turn above `lo` is `lo`.
     if y > hi && y - tau >= lo - 1e-9 {
         y - tau
     } else {
@@ -594,10 +593,8 @@ fn coordinate(
             let x: Vec<f64> = vars
                 .iter()
                 .map(|&c| {
-                    rng.range(
-                        joint_range(ctx.robot, ctx.layout.joints[c]).0,
-                        joint_range(ctx.robot, ctx.layout.joints[c]).1,
-                    )
+                    let (lo, hi) = joint_range(ctx.robot, ctx.layout.joints[c]);
+                    rng.range(lo, hi)
                 })
                 .collect();
             let v = f(&x);

@@ -164,8 +164,10 @@ fn zeros(
             .collect();
         pts.sort_by(|a, b| a.1.total_cmp(&b.1));
         for (x, _) in pts.iter().take(8) {
-            let (y, v) = nelder_mead(f, x, 0.2, 80 * vars.len());
-            let (y, v) = nelder_mead(f, &y, 1e-3, 80 * vars.len()).min_by_value(y, v);
+            let (y, _) = nelder_mead(f, x, 0.2, 80 * vars.len());
+            // The refinement starts from `y`, a vertex of its simplex: never worse.
+
+            let (y, v) = nelder_mead(f, &y, 1e-3, 80 * vars.len());
             // Whole turns back into range; a zero outside a joint's limits is not reachable.
             let y: Vec<f64> = y
                 .iter()
@@ -188,15 +190,6 @@ fn zeros(
         );
     }
     (found, smallest, how)
-}
-
-trait MinBy {
-    fn min_by_value(self, y: Vec<f64>, v: f64) -> (Vec<f64>, f64);
-}
-impl MinBy for (Vec<f64>, f64) {
-    fn min_by_value(self, y: Vec<f64>, v: f64) -> (Vec<f64>, f64) {
-        if self.1 <= v { self } else { (y, v) }
-    }
 }
 
 /// Evaluate the square-sum determinant numerically from the numeric model's `Q`.

@@ -216,11 +216,7 @@ pub fn roamer_robot() -> awr_model::Robot {
 /// Load a built-in robot's description as awr-build does (with a URDF's overlay).
 fn load(source: &str) -> Option<awr_model::Robot> {
     let path = std::path::Path::new(ROBOTS_DIR).join(source.trim_start_matches("robots/"));
-    let mut options = awr_model::LoadOptions::default();
-    let overlay = path.with_extension("overlay.yaml");
-    if path.extension().is_some_and(|e| e == "urdf") && overlay.is_file() {
-        options.add_overlay(&overlay).ok()?;
-    }
+    let (options, _) = awr_model::LoadOptions::for_file(&path).ok()?;
     awr_model::load(&path, &options).ok()
 }
 
@@ -232,15 +228,9 @@ pub fn derive_codegen_ms(path: &std::path::Path, batches: usize) -> f64 {
     median_ns(batches, Duration::from_millis(1), &mut f) / 1e6
 }
 
-/// File → formatted module text, as awr-build does it (a URDF's overlay included).
+/// File → formatted module text: awr-build's own pipeline (a URDF's overlay included).
 pub fn module_text(path: &std::path::Path) -> String {
-    let mut options = awr_model::LoadOptions::default();
-    let overlay = path.with_extension("overlay.yaml");
-    if path.extension().is_some_and(|e| e == "urdf") && overlay.is_file() {
-        options.add_overlay(&overlay).expect("the overlay loads");
-    }
-    let robot = awr_model::load(path, &options).expect("loads");
-    generate(&robot)
+    awr_build::generate_text(path, "robots/bench", false).expect("a built-in robot generates")
 }
 
 fn generate(robot: &awr_model::Robot) -> String {

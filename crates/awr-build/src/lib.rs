@@ -91,15 +91,11 @@ pub fn display_path(path: &Path, root: &Path) -> String {
 
 /// Load, derive and generate one file; `display` is the path written in the header.
 pub fn generate_text(path: &Path, display: &str, bake_params: bool) -> Result<String, Error> {
-    let mut options = awr_model::LoadOptions::default();
     // What a URDF cannot say comes from `<file>.overlay.yaml` beside it (posture joints,
     // mesh wheel radii); a YAML description says it itself.
-    let overlay = path.with_extension("overlay.yaml");
-    if path.extension().is_some_and(|e| e == "urdf") && overlay.is_file() {
-        options.add_overlay(&overlay).map_err(|e| Error {
-            messages: vec![e.to_string()],
-        })?;
-    }
+    let (options, _) = awr_model::LoadOptions::for_file(path).map_err(|e| Error {
+        messages: vec![e.to_string()],
+    })?;
     let robot = awr_model::load(path, &options).map_err(|e| Error {
         messages: e
             .diagnostics

@@ -57,6 +57,19 @@ impl LoadOptions {
         })
     }
 
+    /// The options awr-build and the CLI use for a description file: `<file>.overlay.yaml`
+    /// merged in when the file is a URDF and the overlay exists (a YAML description says
+    /// everything itself). Returns the overlay used, if any.
+    pub fn for_file(path: &Path) -> Result<(LoadOptions, Option<std::path::PathBuf>), LoadErrors> {
+        let mut options = LoadOptions::default();
+        let overlay = path.with_extension("overlay.yaml");
+        if path.extension().is_some_and(|e| e == "urdf") && overlay.is_file() {
+            options.add_overlay(&overlay)?;
+            return Ok((options, Some(overlay)));
+        }
+        Ok((options, None))
+    }
+
     /// Merge an overlay file into these options.
     pub fn add_overlay(&mut self, path: &Path) -> Result<(), LoadErrors> {
         let display = path.to_string_lossy().into_owned();

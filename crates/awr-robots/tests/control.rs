@@ -16,11 +16,7 @@ fn root() -> std::path::PathBuf {
 
 fn load(source: &str) -> awr_model::Robot {
     let path = root().join(source);
-    let mut o = awr_model::LoadOptions::default();
-    let overlay = path.with_extension("overlay.yaml");
-    if overlay.is_file() {
-        o.add_overlay(&overlay).unwrap();
-    }
+    let (o, _) = awr_model::LoadOptions::for_file(&path).unwrap();
     awr_model::load(&path, &o).unwrap()
 }
 

@@ -18,10 +18,8 @@ impl<'a> Geometry<'a> {
             joints: robot.assembled_joints(),
         }
     }
-    fn qf(&self, q: &[f64]) -> impl Fn(usize) -> f64 + '_ {
-        let q = q.to_vec();
-        let joints = self.joints.clone();
-        move |j| joints.iter().position(|&x| x == j).map_or(0.0, |i| q[i])
+    fn qf(&self, q: &[f64]) -> impl Fn(usize) -> f64 {
+        awr_analyze::support::by_joint(&self.joints, q)
     }
     /// Per branch: chassis origin, then the origin of each movable joint, then the wheel
     /// centre (x, y in the chassis frame).

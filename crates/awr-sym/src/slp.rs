@@ -399,23 +399,7 @@ impl Builder {
             }
             vals.push((x, *c));
         }
-        vals.sort_by_key(|t| t.1 < 0.0);
-        let mut acc: Option<Operand> = None;
-        for (x, c) in vals {
-            let mag = c.abs();
-            let v = if mag == 1.0 {
-                x
-            } else {
-                self.emit(Op::Mul(Operand::Const(mag), x), None)
-            };
-            acc = Some(match (acc, c < 0.0) {
-                (None, false) => v,
-                (None, true) => self.emit(Op::Neg(v), None),
-                (Some(a), false) => self.emit(Op::Add(a, v), None),
-                (Some(a), true) => self.emit(Op::Sub(a, v), None),
-            });
-        }
-        Ok(acc.unwrap_or(Operand::Const(0.0)))
+        Ok(self.linear_combination(vals))
     }
     /// Greedy multivariate Horner: factor out the atom shared by most terms, recursively.
     fn horner(&mut self, terms: Vec<(Vec<Atom>, f64)>) -> Result<Operand, SlpError> {
@@ -489,7 +473,6 @@ impl Builder {
         if self.factored {
             return self.poly_factored(p);
         }
-        // Positive terms first so the sum starts without a negation where possible.
         let mut terms: Vec<(Operand, f64)> = Vec::new();
         for (m, t, c) in p.terms() {
             let mv = self.mono(m)?;
@@ -501,6 +484,11 @@ impl Builder {
             let x = self.emit(Op::Mul(mv, tv), None);
             terms.push((x, c));
         }
+        Ok(self.linear_combination(terms))
+    }
+    /// `Σ cᵢ xᵢ`: positive terms first so the sum starts without a negation where possible,
+    /// signs folded into adds and subtracts, unit coefficients not multiplied.
+    fn linear_combination(&mut self, mut terms: Vec<(Operand, f64)>) -> Operand {
         terms.sort_by_key(|t| t.1 < 0.0);
         let mut acc: Option<Operand> = None;
         for (x, c) in terms {
@@ -517,7 +505,7 @@ impl Builder {
                 (Some(a), true) => self.emit(Op::Sub(a, v), None),
             });
         }
-        Ok(acc.unwrap_or(Operand::Const(0.0)))
+        acc.unwrap_or(Operand::Const(0.0))
     }
     fn expr(&mut self, e: &Expr) -> Result<Operand, SlpError> {
         if let Some(&v) = self.expr_memo.get(e) {
