@@ -1,0 +1,7 @@
+//! Tests of the generated robot modules, one binary: generated == interpreted, snapshots and
+//! freshness, control steps, and the counting allocator that proves evaluation allocates
+//! nothing.
+
+mod control;
+mod generated;
+mod no_alloc;

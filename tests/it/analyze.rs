@@ -1,0 +1,280 @@
+//! `awr analyze` end to end: the five textbook mobility types and the skid-steer verdict from
+//! fixtures, the ROAMeR's counts and support triangle, a constructed robot's known singular
+//! configurations, coordinated steering checked against forward kinematics, and an honest
+//! report for every robot in `robots/` and the real-world corpus.
+
+
+use crate::common::awr;
+use serde_json::Value;
+
+fn analyze(args: &[&str]) -> Value {
+    let mut all = vec!["analyze", "--json"];
+    all.extend_from_slice(args);
+    let r = awr(&all);
+    assert_eq!(r.code, 0, "{args:?}: {}", r.stderr);
+    serde_json::from_str(&r.stdout).unwrap_or_else(|e| panic!("{args:?}: {e}"))
+}
+
+#[test]
+fn the_five_textbook_types_and_skid_steer() {
+    for (file, dm, ds, name) in [
+        ("omni_castors", 3, 0, "omnidirectional"),
+        ("unicycle", 2, 0, "differential-drive"),
+        ("omnisteer", 2, 1, "omni-steer"),
+        ("car", 1, 1, "car-like"),
+        ("twosteer", 1, 2, "two-steer"),
+        ("skid4", 1, 0, "line only"),
+    ] {
+        let a = analyze(&[&format!("tests/fixtures/analyze/{file}.yaml")]);
+        assert_eq!(
+            (a["delta_m"].as_u64(), a["delta_s"].as_u64()),
+            (Some(dm), Some(ds)),
+            "{file}"
+        );
+        let m = &a["mobility"];
+        assert!(
+            m["type_name"].as_str().unwrap().contains(name),
+            "{file}: {}",
+            m["type_name"]
+        );
+        assert_eq!(m["delta_maneuver"].as_u64(), Some(dm + ds));
+        assert_eq!(m["coordination_required"], false, "{file}");
+    }
+    let text = awr(&["analyze", "tests/fixtures/analyze/skid4.yaml"]).stdout;
+    assert!(
+        text.contains("along a line only") && text.contains("skid-steer"),
+        "{text}"
+    );
+}
+
+#[test]
+fn roamer_counts_and_support_triangle() {
+    let a = analyze(&[
+        "robots/roamer.yaml",
+        "--posture-range",
+        "-2.0943951,2.0943951",
+    ]);
+    let c = &a["counts"];
+    for (key, want) in [
+        ("coordinates", 12),
+        ("constraints", 6),
+        ("dof", 6),
+        ("actuated", 9),
+        ("task", 6),
+        ("body_mobility", 3),
+        ("self_motions", 3),
+        ("kinematic_redundancy", 0),
+        ("kinematic_redundancy_body", 3),
+        ("actuation_redundancy", 3),
+        ("undetermined_by_actuators", 0),
+    ] {
+        assert_eq!(c[key].as_i64(), Some(want), "{key}");
+    }
+    assert_eq!(
+        (a["delta_m"].as_u64(), a["delta_s"].as_u64()),
+        (Some(3), Some(0))
+    );
+    // The paper's support triangle over θ_i1 ∈ [−2π/3, 2π/3]: √3·√(l0² + l1² − l0 l1) to
+    // (l0 + l1)√3; the margin grows with it (COM at the centre: the inradius).
+    let s = &a["sweep"];
+    let (lo, hi) = (
+        s["leg_end_side_range"][0].as_f64().unwrap(),
+        s["leg_end_side_range"][1].as_f64().unwrap(),
+    );
+    assert!(
+        (lo - 3f64.sqrt() * 0.07f64.sqrt()).abs() < 1e-6 && (hi - 0.5 * 3f64.sqrt()).abs() < 1e-9,
+        "{lo} {hi}"
+    );
+    let rows = s["rows"].as_array().unwrap();
+    let margin = |r: &Value| r["margin_m"].as_f64().unwrap();
+    let mid = &rows[rows.len() / 2];
+    assert!(mid["posture"].as_f64().unwrap().abs() < 1e-12);
+    assert!(margin(mid) > margin(&rows[0]) && margin(mid) > margin(rows.last().unwrap()));
+    // Scheme I and II never singular: the (steer, wheel) minor is −l2 r.
+    for sg in a["singularities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["what"].as_str().unwrap().starts_with("Scheme"))
+    {
+        assert_eq!(sg["verdict"]["kind"], "never", "{sg}");
+    }
+    let text = awr(&["analyze", "robots/roamer.yaml"]).stdout;
+    assert!(text.contains("determinant = -l2*r"), "{text}");
+}
+
+#[test]
+fn a_constructed_singular_robot_is_found() {
+    // ROAMeR with l2 = 0: det(QᵢQᵢᵀ) = r² l1² c2², zero at steer_i = ±π/2 only.
+    let a = analyze(&["tests/fixtures/analyze/singular_legs.yaml"]);
+    let sings = a["singularities"].as_array().unwrap();
+    for leg in 1..=3 {
+        let s2 = sings
+            .iter()
+            .find(|s| {
+                s["what"].as_str().unwrap().starts_with("Scheme II")
+                    && s["wheels"][0] == format!("wheel_{leg}")
+            })
+            .unwrap();
+        assert_eq!(s2["verdict"]["kind"], "at", "{s2}");
+        let mut found: Vec<f64> = s2["verdict"]["configs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|cfg| {
+                assert_eq!(
+                    cfg.as_array().unwrap().len(),
+                    1,
+                    "only the steering matters: {cfg}"
+                );
+                assert_eq!(cfg[0][0], format!("steer_{leg}"));
+                cfg[0][1].as_f64().unwrap()
+            })
+            .collect();
+        found.sort_by(f64::total_cmp);
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        assert_eq!(found.len(), 2, "{found:?}");
+        assert!(
+            (found[0] + half_pi).abs() < 1e-6 && (found[1] - half_pi).abs() < 1e-6,
+            "{found:?}"
+        );
+        let s1 = sings
+            .iter()
+            .find(|s| {
+                s["what"].as_str().unwrap().starts_with("Scheme I:")
+                    && s["wheels"][0] == format!("wheel_{leg}")
+            })
+            .unwrap();
+        assert_eq!(s1["verdict"]["kind"], "always", "{s1}");
+    }
+}
+
+/// The swerve base's coordinated steering, checked by forward kinematics: every wheel's
+/// rolling direction is perpendicular to the line from the instantaneous centre of rotation
+/// of the twist used (awr-sim's geometry, not the constraint matrices).
+#[test]
+fn swerve_steering_is_coordinated_about_one_centre() {
+    let a = analyze(&["robots/swerve.urdf"]);
+    let m = &a["mobility"];
+    assert_eq!(
+        (a["delta_m"].as_u64(), a["delta_s"].as_u64()),
+        (Some(1), Some(2))
+    );
+    assert_eq!(m["coordination_required"], true);
+    assert_eq!(m["generic_body_mobility"].as_u64(), Some(0));
+    let co = &m["coordinated"];
+    assert_eq!(co["body_mobility"].as_u64(), Some(1));
+    let robot = awr_model::load(
+        std::path::Path::new("robots/swerve.urdf"),
+        &Default::default(),
+    )
+    .unwrap();
+    let layout = awr_kin::Layout::new(&robot);
+    let mut q = vec![0.0; layout.joints.len()];
+    for j in co["joints"].as_array().unwrap() {
+        let c = layout
+            .joint_names
+            .iter()
+            .position(|n| n == j[0].as_str().unwrap())
+            .unwrap();
+        q[c] = j[1].as_f64().unwrap();
+    }
+    let t: Vec<f64> = co["twist"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let g = awr_sim::Geometry::new(&robot);
+    for (p, d) in g.contacts(&q).iter().zip(g.wheel_directions(&q)) {
+        // Velocity of the contact point under the body twist, sideways component.
+        let v = [t[0] - t[2] * p[1], t[1] + t[2] * p[0]];
+        let lateral = -v[0] * d[1] + v[1] * d[0];
+        assert!(lateral.abs() < 1e-6, "wheel at {p:?}: lateral {lateral}");
+    }
+}
+
+#[test]
+fn every_robot_and_real_urdf_gets_a_report() {
+    // (file, (δm, δs) for planar robots, steering must be coordinated)
+    type Expected = (&'static str, Option<(u64, u64)>, bool);
+    let expect: &[Expected] = &[
+        ("robots/roamer.urdf", Some((3, 0)), false),
+        ("robots/diffdrive.urdf", Some((2, 0)), false),
+        ("robots/tricycle.urdf", Some((1, 1)), false),
+        ("robots/swerve.yaml", Some((1, 2)), true),
+        ("robots/rocker_bogie.urdf", None, false),
+        (
+            "tests/fixtures/real-urdf/turtlebot3_burger_diffdrive.urdf",
+            Some((2, 0)),
+            false,
+        ),
+        (
+            "tests/fixtures/real-urdf/husky_skidsteer_pybullet.urdf",
+            Some((1, 0)),
+            false,
+        ),
+        (
+            "tests/fixtures/real-urdf/racecar_ackermann_pybullet.urdf",
+            Some((1, 1)),
+            true,
+        ),
+        (
+            "tests/fixtures/real-urdf/pr2_powered_casters.urdf",
+            Some((1, 2)),
+            true,
+        ),
+        (
+            "tests/fixtures/real-urdf/neobotix_mpo700_steered_modules.urdf",
+            Some((1, 2)),
+            true,
+        ),
+        (
+            "tests/fixtures/real-urdf/curio_sawppy_rocker_bogie.urdf",
+            None,
+            false,
+        ),
+    ];
+    for &(file, types, coordinated) in expect {
+        let a = analyze(&[file]);
+        let got = a["delta_m"].as_u64().zip(a["delta_s"].as_u64());
+        assert_eq!(got, types, "{file}");
+        if types.is_some() {
+            assert_eq!(
+                a["mobility"]["coordination_required"], coordinated,
+                "{file}"
+            );
+            if coordinated {
+                assert_eq!(
+                    a["mobility"]["coordinated"]["body_mobility"], a["delta_m"],
+                    "{file}"
+                );
+            }
+        } else {
+            assert!(
+                a["notes"][0].as_str().unwrap().contains("spatial"),
+                "{file}"
+            );
+        }
+        let c = &a["counts"];
+        assert_eq!(
+            c["dof"].as_u64().unwrap() + c["constraints"].as_u64().unwrap(),
+            c["coordinates"].as_u64().unwrap(),
+            "{file}"
+        );
+        let text = awr(&["analyze", file]);
+        assert_eq!(text.code, 0);
+        for section in ["counts", "singular configurations", "support polygon"] {
+            assert!(text.stdout.contains(section), "{file}: {section}");
+        }
+    }
+    // The pioneer's drive wheels are fixed joints: refused with the reason (exit 1).
+    let p = awr(&[
+        "analyze",
+        "tests/fixtures/real-urdf/pioneer3dx_diffdrive_swivel_caster.urdf",
+    ]);
+    assert_eq!(p.code, 1);
+    assert!(p.stderr.contains("fixed joint"), "{}", p.stderr);
+    let bad = awr(&["analyze", "robots/roamer.yaml", "--posture-range", "2,1"]);
+    assert_eq!(bad.code, 2, "{}", bad.stderr);
+}

@@ -1,0 +1,52 @@
+//! `awr bench --quick --json` runs and reports every key for every built-in robot (the
+//! numbers themselves are BENCHMARKS.md's business, not a test's).
+
+
+use crate::common::awr;
+
+#[test]
+fn bench_quick_json_has_every_key() {
+    let r = awr(&["bench", "--quick", "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), awr_robots::BUILTIN.len());
+    for row in rows {
+        for key in [
+            "generated_pq_ns",
+            "interpreted_pq_ns",
+            "generic_pq_ns",
+            "derive_codegen_ms",
+        ] {
+            assert!(
+                row[key].as_f64().is_some_and(|x| x > 0.0),
+                "{}: {key}",
+                row["robot"]
+            );
+        }
+    }
+    let roamer = rows
+        .iter()
+        .find(|r| r["robot"] == "robots/roamer.yaml")
+        .unwrap();
+    for key in [
+        "floor_pq_ns",
+        "generated_scheme2_ns",
+        "floor_scheme2_ns",
+        "generated_scheme1_ns",
+        "floor_scheme1_ns",
+    ] {
+        assert!(
+            roamer[key].as_f64().is_some_and(|x| x > 0.0),
+            "roamer: {key}"
+        );
+    }
+    let diff = rows
+        .iter()
+        .find(|r| r["robot"] == "robots/diffdrive.urdf")
+        .unwrap();
+    assert!(
+        diff["generated_scheme2_ns"].is_null(),
+        "Scheme II does not apply to a diff drive"
+    );
+}

@@ -1,0 +1,12 @@
+//! End-to-end tests of the `awr` package, one binary (one module per area): the CLI, the
+//! rolling constraints against independent references, fixtures, the real-URDF corpus,
+//! generation, analysis, simulation and the benchmark command.
+
+mod analyze;
+mod bench;
+mod common;
+mod constraints;
+mod generate;
+mod model_fixtures;
+mod real_urdf;
+mod simulate;

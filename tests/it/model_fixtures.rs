@@ -1,0 +1,173 @@
+//! Fixture files: every bad fixture exits 1 with its snapshotted message and no panic;
+//! every good fixture loads and its `awr check` report is snapshotted; the ROAMeR's URDF
+//! and YAML describe the same branches.
+
+
+use crate::common::awr;
+
+macro_rules! bad {
+    ($($name:ident => $file:literal,)*) => {
+        $(
+            #[test]
+            fn $name() {
+                let path = concat!("tests/fixtures/bad/", $file);
+                let run = awr(&["check", path]);
+                assert_eq!(run.code, 1, "{path}: expected exit 1\n{}", run.stderr);
+                assert!(!run.stderr.contains("panicked"), "{path} panicked: {}", run.stderr);
+                assert!(run.stderr.contains(path), "the message names the file: {}", run.stderr);
+                insta::assert_snapshot!(concat!("bad_", stringify!($name)), run.stderr);
+            }
+        )*
+        const BAD_FILES: &[&str] = &[$($file),*];
+    };
+}
+
+bad! {
+    bad_radius => "bad_radius.urdf",
+    cycle => "cycle.urdf",
+    deep_chain => "deep_chain.yaml",
+    dh_and_origin => "dh_and_origin.yaml",
+    duplicate_names => "duplicate_names.urdf",
+    fixed_drive_wheel => "fixed_drive_wheel.urdf",
+    flat_axle => "flat_axle.yaml",
+    floating_in_branch => "floating_in_branch.urdf",
+    malformed_xml => "malformed_xml.urdf",
+    malformed_yaml => "malformed_yaml.yaml",
+    many_errors => "many_errors.yaml",
+    mesh_wheel => "mesh_wheel.urdf",
+    missing_name => "missing_name.urdf",
+    nan_origin => "nan_origin.urdf",
+    nan_radius => "nan_radius.urdf",
+    no_wheel => "no_wheel.urdf",
+    two_parents => "two_parents.urdf",
+    two_roots => "two_roots.urdf",
+    unknown_field => "unknown_field.yaml",
+    unknown_link => "unknown_link.urdf",
+    unknown_parameter => "unknown_parameter.yaml",
+    wheel_off_axle => "wheel_off_axle.urdf",
+    xacro_in_branch => "xacro_in_branch.urdf",
+    zero_axis => "zero_axis.urdf",
+    zero_radius => "zero_radius.yaml",
+}
+
+#[test]
+fn every_bad_fixture_has_a_test() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/bad");
+    let mut files: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    let mut listed: Vec<String> = BAD_FILES.iter().map(|s| s.to_string()).collect();
+    listed.sort();
+    assert_eq!(files, listed, "add a bad!{{}} line for each fixture file");
+}
+
+#[test]
+fn many_errors_are_all_reported() {
+    let run = awr(&["check", "tests/fixtures/bad/many_errors.yaml"]);
+    assert!(run.stderr.matches("error:").count() >= 5, "{}", run.stderr);
+}
+
+#[test]
+fn oversized_file_is_refused() {
+    let dir = std::env::temp_dir().join(format!("awr-big-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("big.urdf");
+    let mut text = String::from("<robot name=\"big\">\n");
+    while text.len() <= (awr_model::MAX_FILE_BYTES as usize) {
+        text.push_str("<!-- padding padding padding padding padding padding padding padding -->\n");
+    }
+    text.push_str("</robot>\n");
+    std::fs::write(&path, text).unwrap();
+    let run = awr(&["check", path.to_str().unwrap()]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(run.code, 1);
+    assert!(run.stderr.contains("16 MiB limit"), "{}", run.stderr);
+}
+
+#[test]
+fn bad_usage_exits_2() {
+    assert_eq!(awr(&["check"]).code, 2);
+    assert_eq!(awr(&["frobnicate"]).code, 2);
+    assert_eq!(
+        awr(&["check", "robots/roamer.urdf", "--wheel", "nonsense"]).code,
+        2
+    );
+}
+
+#[test]
+fn unknown_extension_is_bad_input() {
+    let run = awr(&["check", "README.md"]);
+    assert_eq!(run.code, 1, "{}", run.stderr);
+}
+
+macro_rules! good {
+    ($($name:ident => [$($arg:literal),*],)*) => {
+        $(
+            #[test]
+            fn $name() {
+                let run = awr(&["check", $($arg),*]);
+                assert_eq!(run.code, 0, "{}", run.stderr);
+                insta::assert_snapshot!(concat!("good_", stringify!($name)), run.stdout);
+            }
+        )*
+    };
+}
+
+good! {
+    mesh_wheels_with_overlay => ["tests/fixtures/good/mesh_wheels.urdf", "--overlay", "tests/fixtures/good/mesh_wheels.overlay.yaml"],
+    rocker => ["tests/fixtures/good/rocker.yaml"],
+    tricopy => ["tests/fixtures/good/tricopy.yaml"],
+    roamer_urdf => ["robots/roamer.urdf"],
+    roamer_yaml => ["robots/roamer.yaml"],
+}
+
+#[test]
+fn mesh_wheels_with_flag() {
+    let run = awr(&[
+        "check",
+        "tests/fixtures/good/mesh_wheels.urdf",
+        "--wheel",
+        "left_wheel_joint=0.1",
+        "--wheel",
+        "right_wheel_joint=0.1",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stdout
+            .contains("left_wheel_joint: radius 0.1 m, from override")
+    );
+}
+
+/// The branch lines of a check report (joint name, type, axis, tags), without the file line.
+fn branch_lines(report: &str) -> Vec<String> {
+    report
+        .lines()
+        .filter(|l| l.starts_with("    "))
+        .map(|l| {
+            l.split_whitespace()
+                .filter(|w| *w != "posture")
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+        .collect()
+}
+
+#[test]
+fn roamer_urdf_and_yaml_have_the_same_branches() {
+    let u = awr(&["check", "robots/roamer.urdf"]);
+    let y = awr(&["check", "robots/roamer.yaml"]);
+    assert_eq!(u.code, 0);
+    assert_eq!(y.code, 0);
+    let bu = branch_lines(&u.stdout);
+    assert_eq!(bu, branch_lines(&y.stdout));
+    assert_eq!(bu.len(), 12, "3 branches of mount, hip, steer, wheel");
+    for i in 1..=3 {
+        assert!(u.stdout.contains(&format!("wheel_{i}: radius 0.05 m")));
+        assert!(y.stdout.contains(&format!("wheel_{i}: radius 0.05 m (r)")));
+    }
+    assert!(y.stdout.contains(
+        "hip_1                    revolute   axis (0, 0, 1)               actuated posture"
+    ));
+}

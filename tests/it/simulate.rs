@@ -1,0 +1,342 @@
+//! The paper's experiment end to end: both schemes reach the README's numbers, generated and
+//! interpreted models give the same trajectory, ideal actuators do not slip, the support
+//! triangle spans the paper's range, and the outputs are valid (SVG parses, CSV columns).
+
+
+use awr_control::GenericController;
+use awr_kin::NumericModel;
+use awr_sim::{ActuatorModel, Geometry, Run, Scenario, Scheme, simulate};
+use crate::common::awr;
+use std::path::Path;
+
+/// `awr simulate ROBOT --scheme S --scenario FILE --out DIR`.
+fn simulate_cli(robot: &str, scheme: &str, scenario: &Path, out: &Path) -> crate::common::Run {
+    awr(&[
+        "simulate",
+        robot,
+        "--scheme",
+        scheme,
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
+fn roamer() -> awr_model::Robot {
+    awr_model::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/roamer.yaml"),
+        &Default::default(),
+    )
+    .unwrap()
+}
+
+fn run(sc: &Scenario, scheme: Scheme, generated: bool) -> Run {
+    let robot = roamer();
+    let g = Geometry::new(&robot);
+    if generated {
+        let r = awr_robots::roamer_yaml::Roamer::default();
+        simulate(&r, &r, &g, sc, scheme).unwrap()
+    } else {
+        let num = NumericModel::new(&robot);
+        let c = GenericController::new(&num);
+        simulate(&num, &c, &g, sc, scheme).unwrap()
+    }
+}
+
+#[test]
+fn both_schemes_reach_the_targets_on_the_paper_scenario() {
+    let sc = Scenario::paper();
+    for scheme in [Scheme::One, Scheme::Two] {
+        let m = run(&sc, scheme, true).summary(sc.transient);
+        assert!(m.path_rms_m < 1e-3, "{scheme:?}: path RMS {}", m.path_rms_m);
+        assert!(
+            m.heading_rms_rad < 1e-3,
+            "{scheme:?}: heading RMS {}",
+            m.heading_rms_rad
+        );
+        assert!(
+            m.hip_rms_rad < 0.01,
+            "{scheme:?}: hip RMS {}",
+            m.hip_rms_rad
+        );
+        // The paper's support triangle: ≈0.87 m with the legs stretched, ≈0.43 m folded
+        // (exactly (l0 + l1)√3 = 0.866 and √3·√(l0² + l1² − l0 l1) = 0.458 here).
+        assert!(
+            (m.triangle_side_max_m - 0.866).abs() < 0.01,
+            "{}",
+            m.triangle_side_max_m
+        );
+        assert!(
+            (m.triangle_side_min_m - 0.458).abs() < 0.01,
+            "{}",
+            m.triangle_side_min_m
+        );
+        assert!(
+            m.slip_max_after_transient < 0.05,
+            "{}",
+            m.slip_max_after_transient
+        );
+    }
+}
+
+#[test]
+fn generated_and_interpreted_models_give_the_same_trajectory() {
+    let mut sc = Scenario::paper();
+    sc.duration = 3.0;
+    for scheme in [Scheme::One, Scheme::Two] {
+        let (a, b) = (run(&sc, scheme, true), run(&sc, scheme, false));
+        assert_eq!(a.samples.len(), b.samples.len());
+        let worst = a
+            .samples
+            .iter()
+            .zip(&b.samples)
+            .flat_map(|(x, y)| {
+                x.pose
+                    .iter()
+                    .zip(&y.pose)
+                    .chain(x.q.iter().zip(&y.q))
+                    .map(|(u, v)| (u - v).abs())
+            })
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9, "{scheme:?}: {worst}");
+    }
+}
+
+#[test]
+fn ideal_actuators_do_not_slip() {
+    let mut sc = Scenario::paper();
+    sc.actuator.model = ActuatorModel::Ideal;
+    for scheme in [Scheme::One, Scheme::Two] {
+        let m = run(&sc, scheme, true).summary(sc.transient);
+        assert!(m.slip_max < 1e-10, "{scheme:?}: {}", m.slip_max);
+        assert!(m.path_rms_m < 1e-3);
+    }
+}
+
+#[test]
+fn wheel_radius_error_and_noise_are_tolerated() {
+    let out = std::env::temp_dir().join(format!("awr-sim-robust-{}", std::process::id()));
+    let scenario = out.with_extension("yaml");
+    let text = awr_sim::PAPER_CIRCLE
+        .replace("wheel_radius_error: 0.0", "wheel_radius_error: 0.02")
+        .replace("pose_sigma: 0.0", "pose_sigma: 0.0005");
+    std::fs::write(&scenario, text).unwrap();
+    let r = awr(&[
+        "simulate",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--scheme",
+        "1",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let path = s["scheme1"]["path_rms_m"].as_f64().unwrap();
+    assert!(path < 0.01, "{path}");
+    // The plant's larger wheels make the commanded rates inconsistent with the true motion.
+    assert!(s["scheme1"]["slip_max_after_transient"].as_f64().unwrap() > 1e-6);
+    std::fs::remove_dir_all(&out).unwrap();
+    std::fs::remove_file(&scenario).unwrap();
+}
+
+#[test]
+fn simulate_writes_valid_outputs() {
+    let out = std::env::temp_dir().join(format!("awr-sim-out-{}", std::process::id()));
+    let r = awr(&["simulate", "--out", out.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("scheme1")
+            && r.stdout.contains("scheme2")
+            && r.stdout.contains("generated model"),
+        "{}",
+        r.stdout
+    );
+    for f in [
+        "path_scheme1.svg",
+        "path_scheme2.svg",
+        "posture_errors.svg",
+        "errors.svg",
+    ] {
+        let text = std::fs::read_to_string(out.join(f)).unwrap();
+        let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        assert!(
+            doc.descendants()
+                .filter(|n| n.has_tag_name("polyline")
+                    || n.has_tag_name("path")
+                    || n.has_tag_name("line"))
+                .count()
+                > 10,
+            "{f}"
+        );
+    }
+    // The animation page: static (no network), its data one JSON document, 0–7 s every 20 ms.
+    let html = std::fs::read_to_string(out.join("animation.html")).unwrap();
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "no network"
+    );
+    let start = html
+        .find(r#"<script id="data" type="application/json">"#)
+        .unwrap();
+    let body = &html[start..];
+    let data = &body[body.find('>').unwrap() + 1..body.find("</script>").unwrap()];
+    let v: serde_json::Value = serde_json::from_str(data).unwrap();
+    assert_eq!(v["runs"].as_array().unwrap().len(), 2);
+    assert_eq!(v["runs"][0]["frames"].as_array().unwrap().len(), 351);
+    assert_eq!(v["runs"][1]["frames"][350]["t"].as_f64(), Some(7.0));
+    let csv = std::fs::read_to_string(out.join("scheme1.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let joints = [
+        "hip_1", "steer_1", "wheel_1", "hip_2", "steer_2", "wheel_2", "hip_3", "steer_3", "wheel_3",
+    ];
+    let mut expect: Vec<String> = [
+        "t",
+        "x",
+        "y",
+        "psi",
+        "x_ref",
+        "y_ref",
+        "psi_ref",
+        "path_error",
+        "heading_error",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for p in ["q_", "qdot_", "qdot_cmd_"] {
+        expect.extend(joints.iter().map(|j| format!("{p}{j}")));
+    }
+    expect.extend(
+        [
+            "posture_error_hip_1",
+            "posture_error_hip_2",
+            "posture_error_hip_3",
+            "slip",
+            "side_1",
+            "side_2",
+            "side_3",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
+    expect.extend(
+        [
+            "contact_side_1",
+            "contact_side_2",
+            "contact_side_3",
+            "damped",
+            "scaled",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
+    assert_eq!(header, expect);
+    assert_eq!(csv.lines().count(), 1 + 7001);
+    assert!(
+        csv.lines()
+            .skip(1)
+            .all(|l| l.split(',').count() == expect.len())
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for scheme in ["scheme1", "scheme2"] {
+        for key in [
+            "path_rms_m",
+            "heading_rms_rad",
+            "hip_rms_rad",
+            "slip_max",
+            "triangle_side_min_m",
+            "triangle_side_max_m",
+        ] {
+            assert!(s[scheme][key].is_number(), "{scheme}.{key}");
+        }
+    }
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn simulate_any_robot_file_and_refuse_what_cannot_work() {
+    let out = std::env::temp_dir().join(format!("awr-sim-any-{}", std::process::id()));
+    // The URDF ROAMeR, interpreted (its overlay names the posture joints), on a short run.
+    let scenario = out.with_extension("yaml");
+    std::fs::write(
+        &scenario,
+        awr_sim::PAPER_CIRCLE
+            .replace("duration: 7.0", "duration: 0.5")
+            .replace("transient: 2.0", "transient: 0.2"),
+    )
+    .unwrap();
+    let r = awr(&[
+        "simulate",
+        "robots/roamer.urdf",
+        "--interpreted",
+        "--scheme",
+        "2",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("interpreted model"));
+    // A diff drive cannot run Scheme II (a clear error, exit 1), a rover is spatial.
+    let d = awr(&[
+        "simulate",
+        "robots/diffdrive.urdf",
+        "--scheme",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(d.code, 1);
+    assert!(
+        d.stderr.contains("Scheme II does not apply"),
+        "{}",
+        d.stderr
+    );
+    let s = awr(&[
+        "simulate",
+        "robots/rocker_bogie.urdf",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(s.code, 1);
+    assert!(s.stderr.contains("spatial"), "{}", s.stderr);
+    // Without its overlay the URDF ROAMeR has no posture joints: Scheme II still runs (Z = 0)
+    // and the posture plot is drawn empty; Scheme I needs a square Q_C and says so.
+    let bare = out.with_extension("urdf");
+    std::fs::copy("robots/roamer.urdf", &bare).unwrap();
+    let b = simulate_cli(bare.to_str().unwrap(), "2", &scenario, &out);
+    assert_eq!(b.code, 0, "{}", b.stderr);
+    roxmltree::Document::parse(&std::fs::read_to_string(out.join("posture_errors.svg")).unwrap())
+        .unwrap();
+    let b1 = simulate_cli(bare.to_str().unwrap(), "1", &scenario, &out);
+    assert_eq!(b1.code, 1);
+    assert!(b1.stderr.contains("Q_C must be square"), "{}", b1.stderr);
+    // A scenario whose transient outlasts the run is refused, naming the file.
+    std::fs::write(
+        &scenario,
+        awr_sim::PAPER_CIRCLE.replace("duration: 7.0", "duration: 1.0"),
+    )
+    .unwrap();
+    let t = awr(&[
+        "simulate",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(t.code, 1);
+    assert!(
+        t.stderr.contains(scenario.to_str().unwrap()) && t.stderr.contains("transient"),
+        "{}",
+        t.stderr
+    );
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_file(&scenario);
+    let _ = std::fs::remove_file(&bare);
+}
