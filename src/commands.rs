@@ -308,6 +308,7 @@ pub fn generate(
     let options = awr_codegen::Options {
         source,
         bake_params,
+        controllers: true,
     };
     let module = awr_codegen::generate(&model, &options)
         .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
@@ -330,27 +331,6 @@ pub enum SchemeArg {
     Two,
     /// Both.
     Both,
-}
-
-fn with_radius_error(robot: &Robot, e: f64) -> Robot {
-    let mut r = robot.clone();
-    let mut scaled: Vec<String> = Vec::new();
-    for w in &mut r.wheels {
-        match &mut w.radius {
-            awr_model::Value::Const(c) => *c *= 1.0 + e,
-            awr_model::Value::Param { name, .. } => {
-                if !scaled.contains(name) {
-                    scaled.push(name.clone());
-                }
-            }
-        }
-    }
-    for p in &mut r.params {
-        if scaled.contains(&p.name) {
-            p.value *= 1.0 + e;
-        }
-    }
-    r
 }
 
 pub fn simulate(
@@ -397,8 +377,8 @@ pub fn simulate(
         None => (None, None),
     };
     let model: &dyn ConstraintSystem = gen_sys.as_deref().unwrap_or(&numeric);
-    let controller: &dyn awr_control::Controller = gen_ctl.as_deref().unwrap_or(&generic);
-    let plant_robot = with_radius_error(&robot, sc.wheel_radius_error);
+    let controller: &dyn awr_core::Controller = gen_ctl.as_deref().unwrap_or(&generic);
+    let plant_robot = sc.plant_robot(&robot);
     let plant_numeric = awr_kin::NumericModel::new(&plant_robot);
     let plant: &dyn ConstraintSystem = if sc.wheel_radius_error == 0.0 {
         model
@@ -413,8 +393,17 @@ pub fn simulate(
     };
     let mut runs = Vec::new();
     for s in schemes {
-        let run = awr_sim::simulate(plant, controller, &geometry, &sc, s)
-            .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
+        let run = awr_sim::simulate(plant, controller, &geometry, &sc, s).map_err(|e| {
+            // A family that does not apply: the derivation's check says why.
+            let why = match e {
+                awr_sim::SimError::Control(awr_core::ControlError::NotApplicable(f)) => numeric
+                    .applicability(f)
+                    .err()
+                    .unwrap_or_else(|| e.to_string()),
+                e => e.to_string(),
+            };
+            Failure::Input(format!("error: {}: {why}", robot.file))
+        })?;
         runs.push(run);
     }
     let files =

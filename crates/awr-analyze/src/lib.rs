@@ -241,12 +241,19 @@ pub(crate) fn into_range(robot: &Robot, j: usize, x: f64) -> f64 {
     }
 }
 
+/// A group of coupled branches: its constraint rows and joint columns (ascending).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Group {
+    pub rows: Vec<usize>,
+    pub cols: Vec<usize>,
+}
+
 /// What the analyses share: the robot, its layout and numeric model, generic samples.
 pub(crate) struct Ctx<'a> {
     pub robot: &'a Robot,
     pub layout: Layout,
     pub model: NumericModel<'a>,
-    pub groups: Vec<awr_core::Group>,
+    pub groups: Vec<Group>,
     pub samples: Vec<Vec<f64>>,
     pub wheel_cols: Vec<usize>,
     pub body_scale: Vec<f64>,
@@ -279,7 +286,12 @@ impl<'a> Ctx<'a> {
             .map(|c| p0.column(c).norm().max(1e-12))
             .collect();
         Ctx {
-            groups: layout.structure().groups,
+            groups: layout
+                .structure()
+                .groups
+                .into_iter()
+                .map(|(rows, cols)| Group { rows, cols })
+                .collect(),
             model,
             robot,
             layout,
@@ -299,14 +311,18 @@ impl<'a> Ctx<'a> {
     pub fn matrices(&self, q: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
         self.model.matrices(q, &vec![0.0; self.robot.wheels.len()])
     }
-    pub fn rows_per_wheel(&self) -> usize {
-        self.layout.row_sel.len()
-    }
     /// Wheel joint names of a group (from its rows).
-    pub fn group_wheels(&self, g: &awr_core::Group) -> Vec<String> {
+    pub fn group_wheels(&self, g: &Group) -> Vec<String> {
         let mut out: Vec<String> = Vec::new();
         for &r in &g.rows {
-            let b = r / self.rows_per_wheel();
+            let Some(b) = self
+                .layout
+                .branch_rows
+                .iter()
+                .position(|br| br.contains(&r))
+            else {
+                continue;
+            };
             let name = self.robot.joints[self.robot.wheels[self.robot.branches[b].wheel].joint]
                 .name
                 .clone();
@@ -326,7 +342,7 @@ pub(crate) fn sub(m: &DMatrix<f64>, rows: &[usize], cols: &[usize]) -> DMatrix<f
 /// Restricting rows of a group at `q`: `(I − QᵢQᵢ⁺) Pᵢ`.
 /// Its columns are divided by [`Ctx::body_scale`] (one scaling of the body twist for every
 /// group and configuration, so ranks of stacked groups are those of the unscaled rows).
-fn restricting(ctx: &Ctx, g: &awr_core::Group, q: &[f64]) -> DMatrix<f64> {
+fn restricting(ctx: &Ctx, g: &Group, q: &[f64]) -> DMatrix<f64> {
     let (p, qm) = ctx.matrices(q);
     let body: Vec<usize> = (0..p.ncols()).collect();
     let pg = sub(&p, &g.rows, &body);
@@ -470,14 +486,14 @@ fn mobility(ctx: &Ctx, notes: &mut Vec<String>) -> Mobility {
             restricting_rank: r,
         });
     }
-    let fixed: Vec<&awr_core::Group> = ctx
+    let fixed: Vec<&Group> = ctx
         .groups
         .iter()
         .zip(&groups)
         .filter(|(_, w)| w.kind == WheelKind::Fixed)
         .map(|(g, _)| g)
         .collect();
-    let steer: Vec<&awr_core::Group> = ctx
+    let steer: Vec<&Group> = ctx
         .groups
         .iter()
         .zip(&groups)
@@ -559,7 +575,7 @@ fn mobility(ctx: &Ctx, notes: &mut Vec<String>) -> Mobility {
 fn coordinate(
     ctx: &Ctx,
     rf: &DMatrix<f64>,
-    steer: &[&awr_core::Group],
+    steer: &[&Group],
     all: &dyn Fn(&[f64]) -> DMatrix<f64>,
 ) -> Option<Coordinated> {
     let body = ctx.layout.body.len();

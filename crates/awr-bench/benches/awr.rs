@@ -76,7 +76,7 @@ mod roamer_scheme2 {
     }
     #[divan::bench]
     fn interpreted_generic_controller(b: Bencher) {
-        use awr_control::Controller;
+        use awr_control::Schemes;
         let robot = awr_bench::roamer_robot();
         let num = awr_kin::NumericModel::new(&robot);
         let c = awr_control::GenericController::new(&num);
@@ -141,6 +141,7 @@ mod derive_codegen {
         let opts = awr_codegen::Options {
             source: "robots/bench".into(),
             bake_params: false,
+            controllers: true,
         };
         b.bench(|| awr_codegen::generate(black_box(&model), &opts).unwrap());
     }

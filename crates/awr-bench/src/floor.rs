@@ -2,7 +2,7 @@
 //! six `sincos` (hips and casters; the mounting angles are constants) and angle addition,
 //! and the two control steps with closed-form per-leg solves. What a careful human writes.
 
-use awr_control::StepReport;
+use awr_core::StepReport;
 use nalgebra::{SMatrix, SVector};
 
 /// Table 2 dimensions.
@@ -66,7 +66,7 @@ pub fn scheme2(q: &[f64; 9], xdot: &[f64; 3], z: &[f64; 9]) -> ([f64; 9], StepRe
         let e0 = px[r0] - (a * zh - R * zw);
         let e1 = px[r1] - (b * zh + c * zs);
         let (g00, g01, g11) = (a * a + R * R, a * b, b * b + c * c);
-        let l = awr_control::damping(g00 * g11 - g01 * g01, g00 + g11, 2);
+        let l = awr_core::kernels::damping(g00 * g11 - g01 * g01, g00 + g11, 2);
         let (h00, h11) = (g00 + l, g11 + l);
         let det = h00 * h11 - g01 * g01;
         let (y0, y1) = ((h11 * e0 - g01 * e1) / det, (h00 * e1 - g01 * e0) / det);
@@ -75,7 +75,7 @@ pub fn scheme2(q: &[f64; 9], xdot: &[f64; 3], z: &[f64; 9]) -> ([f64; 9], StepRe
         out[3 * i + 1] += c * y1;
         out[3 * i + 2] += -R * y0;
     }
-    let report = awr_control::finish_step(&mut out, &LIMITS, report);
+    let report = awr_core::kernels::finish_step(&mut out, &LIMITS, report);
     (out, report)
 }
 
@@ -94,6 +94,6 @@ pub fn scheme1(q: &[f64; 9], xdot: &[f64; 3], eta_dot: &[f64; 3]) -> ([f64; 9], 
         out[3 * i + 2] = (px[r0] - qm[(r0, 3 * i)] * h) / -R;
         out[3 * i + 1] = (px[r1] - qm[(r1, 3 * i)] * h) / -L2;
     }
-    let report = awr_control::finish_step(&mut out, &LIMITS, StepReport::default());
+    let report = awr_core::kernels::finish_step(&mut out, &LIMITS, StepReport::default());
     (out, report)
 }

@@ -68,9 +68,9 @@ fn cross(a: &DVector<f64>, b: &DVector<f64>) -> DVector<f64> {
 /// `P` and `Q` of any robot at joint values `q` (assembled order), contact angles 0.
 pub fn pq(robot: &Robot, q: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
     let layout = awr_kin::Layout::new(robot);
-    let nrow = layout.row_sel.len();
-    let mut p = DMatrix::zeros(nrow * robot.branches.len(), layout.col_sel.len());
-    let mut qm = DMatrix::zeros(nrow * robot.branches.len(), layout.joints.len());
+    let nrows = layout.rows.len();
+    let mut p = DMatrix::zeros(nrows, layout.col_sel.len());
+    let mut qm = DMatrix::zeros(nrows, layout.joints.len());
     let value_of = |j: usize| {
         layout
             .joints
@@ -141,9 +141,10 @@ pub fn pq(robot: &Robot, q: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
             t_bc[(i, 3)] = pc[i];
         }
         let ad = adjoint(&t_bc.try_inverse().expect("a rigid transform is invertible"));
-        for (ri, &r) in layout.row_sel.iter().enumerate() {
+        let rows = || layout.row_specs[bi].iter().zip(&layout.branch_rows[bi]);
+        for (spec, &row) in rows() {
             for (ci, &c) in layout.col_sel.iter().enumerate() {
-                p[(bi * nrow + ri, ci)] = ad[(r, c)];
+                p[(row, ci)] = spec.combine([&ad[(0, c)], &ad[(1, c)], &ad[(2, c)]]);
             }
         }
         for (j, xi) in &twists {
@@ -153,8 +154,8 @@ pub fn pq(robot: &Robot, q: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
                 .iter()
                 .position(|x| x == j)
                 .expect("branch joints are assembled");
-            for (ri, &r) in layout.row_sel.iter().enumerate() {
-                qm[(bi * nrow + ri, col)] = -v[r];
+            for (spec, &row) in rows() {
+                qm[(row, col)] = -spec.combine([&v[0], &v[1], &v[2]]);
             }
         }
     }

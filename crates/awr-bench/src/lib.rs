@@ -21,6 +21,7 @@ pub mod baked {
     include!(concat!(env!("OUT_DIR"), "/roamer_yaml.rs"));
 }
 
+use awr_core::{Family, StepInput};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -238,6 +239,7 @@ fn generate(robot: &awr_model::Robot) -> String {
     let opts = awr_codegen::Options {
         source: "robots/bench".into(),
         bake_params: false,
+        controllers: true,
     };
     awr_codegen::generate(&model, &opts)
         .expect("generates")
@@ -342,14 +344,17 @@ pub fn run(quick: bool) -> Vec<RobotBench> {
         let xd = [0.3, -0.2, 0.1, 0.0, 0.0, 0.0];
         let zs = vec![0.01; d.joints];
         let mut rates = vec![0.0; d.joints];
-        let scheme2_applies = ctl
-            .scheme2_into(&xs[0][..d.joints], &gamma, &xd[..d.body], &zs, &mut rates)
-            .is_ok();
         let np = sys.structure().posture.len();
         let eta = vec![0.05; np];
-        let scheme1_applies = ctl
-            .scheme1_into(&xs[0][..d.joints], &gamma, &xd[..d.body], &eta, &mut rates)
-            .is_ok();
+        let base = StepInput {
+            q: &xs[0][..d.joints],
+            gamma: &gamma,
+            xdot: &xd[..d.body],
+            eta_dot: &eta,
+            z: &zs,
+        };
+        let scheme2_applies = sys.structure().supports(Family::Scheme2);
+        let scheme1_applies = sys.structure().supports(Family::Scheme1);
         let (generated_scheme2_ns, generated_scheme1_ns) = if roamer {
             let m = baked::Roamer::default();
             let xd3 = [0.3, -0.2, 0.1];
@@ -369,22 +374,24 @@ pub fn run(quick: bool) -> Vec<RobotBench> {
             (
                 scheme2_applies.then(|| {
                     time(&mut |i| {
-                        let _ = black_box(ctl.scheme2_into(
-                            &xs[i % 1024][..d.joints],
-                            &gamma,
-                            &xd[..d.body],
-                            &zs,
+                        let _ = black_box(ctl.step_into(
+                            Family::Scheme2,
+                            &StepInput {
+                                q: &xs[i % 1024][..d.joints],
+                                ..base
+                            },
                             &mut rates,
                         ));
                     })
                 }),
                 scheme1_applies.then(|| {
                     time(&mut |i| {
-                        let _ = black_box(ctl.scheme1_into(
-                            &xs[i % 1024][..d.joints],
-                            &gamma,
-                            &xd[..d.body],
-                            &eta,
+                        let _ = black_box(ctl.step_into(
+                            Family::Scheme1,
+                            &StepInput {
+                                q: &xs[i % 1024][..d.joints],
+                                ..base
+                            },
                             &mut rates,
                         ));
                     })

@@ -113,6 +113,7 @@ pub fn generate_text(path: &Path, display: &str, bake_params: bool) -> Result<St
     let opts = awr_codegen::Options {
         source: display.to_string(),
         bake_params,
+        controllers: true,
     };
     let module = awr_codegen::generate(&model, &opts).map_err(|e| Error {
         messages: vec![format!("error: {display}: {e}")],

@@ -1,13 +1,18 @@
-//! Generated controller steps (Scheme I and II, paper §4), specialised to the model: static
-//! sizes, one block per group of coupled branches, `Q_C` blocks that are permuted diagonals
-//! (the ROAMeR's `diag(−r, −l2)`) solved by division, other blocks by the closed-form damped
-//! solve of awr-control. The algorithm is the one of `awr_control::GenericController`.
+//! Generated controller steps, specialised to the model: for each controller family the
+//! robot admits (decided with the derivation, [`awr_kin::StructureBuf::families`]), one
+//! allocation-free `…_step` method with static sizes, and one `awr_core::Controller` impl
+//! that dispatches on [`Family`]. The algorithms are awr-core's kernels
+//! (`awr_core::kernels::scheme1_group…`, `scheme2_group`); the generator only supplies each
+//! group's blocks — straight from the branch function where a group is one branch, gathered
+//! from `constraints` where branches share joints — and picks the kernel from the structure
+//! it knows (`Q_C` a permuted diagonal: division per row, or one multiplication when the
+//! entries are baked-in constants).
 
-use awr_core::Structure;
-use awr_kin::ConstraintModel;
+use awr_core::Family;
+use awr_kin::{ConstraintModel, StructureBuf};
 use awr_sym::Expr;
 use proc_macro2::{Literal, TokenStream};
-use quote::quote;
+use quote::{format_ident, quote};
 
 fn lit(n: usize) -> Literal {
     Literal::usize_unsuffixed(n)
@@ -35,292 +40,342 @@ fn permuted_diagonal(q: &[Vec<Expr>], rows: &[usize], cols: &[usize]) -> Option<
     Some(out)
 }
 
-/// Applicability of the schemes, checked numerically at the generic configuration (the same
-/// check `GenericController` makes).
-pub(crate) fn applicability(
-    model: &ConstraintModel,
-    st: &Structure,
-) -> (Result<(), String>, Result<(), String>) {
+/// One group's blocks: where `pg` (rows × body) and `qg` (rows × `cols.len()`) come from.
+struct Block {
+    rows: Vec<usize>,
+    /// Global joint columns in `qg`'s column order.
+    cols: Vec<usize>,
+    /// Tokens binding `pg` and `qg`.
+    bind: TokenStream,
+    /// Needs `let (p, qm) = self.constraints(…)` before the groups.
+    gathers: bool,
+}
+
+fn blocks(model: &ConstraintModel, st: &StructureBuf, g_pass: &TokenStream) -> Vec<Block> {
     let l = &model.layout;
-    let q0 = awr_control::generic_config(l.joints.len());
-    let g0 = vec![0.1; model.gamma_symbols.len()];
-    let (_, qm) = model.eval(&q0, &g0);
-    (
-        awr_control::check_scheme1(st, l.rows.len(), qm.as_slice()),
-        awr_control::check_scheme2(st, l.rows.len(), qm.as_slice()),
-    )
+    st.groups
+        .iter()
+        .map(|(rows, cols)| {
+            let single = l
+                .branch_rows
+                .iter()
+                .position(|r| r == rows)
+                .filter(|&b| {
+                    let mut c = l.branch_cols[b].clone();
+                    c.sort_unstable();
+                    c == *cols
+                });
+            match single {
+                Some(b) => {
+                    let f = format_ident!("branch_{}", b + 1);
+                    Block {
+                        rows: rows.clone(),
+                        cols: l.branch_cols[b].clone(),
+                        bind: quote!(let (pg, qg) = self.#f(q #g_pass);),
+                        gathers: false,
+                    }
+                }
+                None => {
+                    let (r, c) = (lit(rows.len()), lit(cols.len()));
+                    let (rl, cl) = (lits(rows), lits(cols));
+                    Block {
+                        rows: rows.clone(),
+                        cols: cols.clone(),
+                        bind: quote! {
+                            const ROWS: [usize; #r] = [#(#rl),*];
+                            const COLS: [usize; #c] = [#(#cl),*];
+                            let pg = ::nalgebra::SMatrix::<f64, #r, NUM_BODY>::from_fn(|i, j| p[(ROWS[i], j)]);
+                            let qg = ::nalgebra::SMatrix::<f64, #r, #c>::from_fn(|i, j| qm[(ROWS[i], COLS[j])]);
+                        },
+                        gathers: true,
+                    }
+                }
+            }
+        })
+        .collect()
 }
 
 pub(crate) struct Steps {
+    /// Methods of the robot struct.
     pub items: TokenStream,
+    /// `impl ::awr_core::Controller`.
     pub controller_impl: TokenStream,
 }
 
-/// `bake`: parameters are baked in, so a `Q_C` entry free of joint angles is a known number.
-pub(crate) fn steps(model: &ConstraintModel, robot_ty: &proc_macro2::Ident, bake: bool) -> Steps {
-    let l = &model.layout;
-    let st = l.structure();
-    let planar = l.planar;
-    let q = model.q();
-    let (s1, s2) = applicability(model, &st);
-    let (g_param, g_pass, g_local, g_check) = if planar {
-        (quote!(), quote!(), quote!(), quote!())
+/// The steps of every family in `st.families`. `bake`: parameters are baked in, so a `Q_C`
+/// entry free of joint angles is a known number.
+pub(crate) fn steps(
+    model: &ConstraintModel,
+    st: &StructureBuf,
+    robot_ty: &proc_macro2::Ident,
+    bake: bool,
+) -> Steps {
+    let planar = model.layout.planar;
+    let (g_param, g_pass) = if planar {
+        (quote!(), quote!())
     } else {
-        (
-            quote!(gamma: &Gammas,),
-            quote!(, gamma),
-            quote!(let mut ga = [0.0; NUM_WHEELS]; ga.copy_from_slice(gamma);),
-            quote!(::awr_core::check_len("gamma", gamma.len(), NUM_WHEELS)?;),
-        )
+        (quote!(gamma: &Gammas,), quote!(, gamma))
     };
-    let g_arg_tokens = if planar { quote!() } else { quote!(&ga,) };
-    let g_name = if planar {
-        quote!(_gamma)
+    let blocks = blocks(model, st, &g_pass);
+    let gather = if blocks.iter().any(|b| b.gathers) {
+        quote!(let (p, qm) = self.constraints(q #g_pass);)
     } else {
-        quote!(gamma)
+        quote!()
     };
-    let locals = quote! {
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(q);
-        #g_local
-    };
+    let g_pass_arg = if planar { quote!() } else { quote!(&ga,) };
     let mut items = TokenStream::new();
-    // Scheme II
-    let s2_impl = match &s2 {
-        Ok(()) => {
-            let mut blocks = TokenStream::new();
-            for g in &st.groups {
-                let (r, c) = (lit(g.rows.len()), lit(g.cols.len()));
-                let (rows, cols) = (lits(&g.rows), lits(&g.cols));
-                blocks.extend(quote! {
-                    {
-                        const ROWS: [usize; #r] = [#(#rows),*];
-                        const COLS: [usize; #c] = [#(#cols),*];
-                        let pg = ::nalgebra::SMatrix::<f64, #r, NUM_BODY>::from_fn(|i, j| p[(ROWS[i], j)]);
-                        let qg = ::nalgebra::SMatrix::<f64, #r, #c>::from_fn(|i, j| qm[(ROWS[i], COLS[j])]);
-                        let zg = ::nalgebra::SVector::<f64, #c>::from_fn(|j, _| z[COLS[j]]);
-                        let (y, damped) = ::awr_control::solve_damped(&(qg * qg.transpose()), &(pg * xd - qg * zg));
-                        let dq = qg.transpose() * y;
-                        for (j, &col) in COLS.iter().enumerate() {
-                            qdot[col] += dq[j];
-                        }
-                        report.damped |= damped;
+    let mut arms = TokenStream::new();
+    let q = model.q();
+    for &family in &st.families {
+        match family {
+            Family::Scheme1 => {
+                items.extend(scheme1(model, st, &blocks, &q, bake, &g_param, &gather));
+                arms.extend(quote! {
+                    ::awr_core::Family::Scheme1 => {
+                        ::awr_core::check_len("eta_dot", input.eta_dot.len(), NUM_POSTURE)?;
+                        let mut ea = [0.0; NUM_POSTURE];
+                        ea.copy_from_slice(input.eta_dot);
+                        self.scheme1_step(&qa, #g_pass_arg &xa, &ea)
                     }
                 });
             }
-            items.extend(quote! {
-                /// Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group
-                /// as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from
-                /// singularities (damping schedule in docs/control.md). Rates are scaled to
-                /// [`RATE_LIMITS`]. No allocation.
-                #[must_use]
-                pub fn scheme2_step(&self, q: &Joints, #g_param xdot: &Body, z: &Joints) -> (Joints, ::awr_control::StepReport) {
-                    let (p, qm) = self.constraints(q #g_pass);
-                    let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-                    let mut qdot = *z;
-                    let mut report = ::awr_control::StepReport::default();
-                    #blocks
-                    let report = ::awr_control::finish_step(&mut qdot, &RATE_LIMITS, report);
-                    (qdot, report)
-                }
-            });
-            quote! {
-                #locals
-                ::awr_core::check_len("xdot", xdot.len(), NUM_BODY)?;
-                ::awr_core::check_len("z", z.len(), NUM_JOINTS)?;
-                let (mut xa, mut za) = ([0.0; NUM_BODY], [0.0; NUM_JOINTS]);
-                xa.copy_from_slice(xdot);
-                za.copy_from_slice(z);
-                let (qd, report) = self.scheme2_step(&qa, #g_arg_tokens &xa, &za);
-                out.copy_from_slice(&qd);
-                Ok(report)
-            }
-        }
-        Err(m) => {
-            items.extend(quote! {
-                /// Why Scheme II does not apply to this robot.
-                pub const SCHEME2_NOT_APPLICABLE: &str = #m;
-            });
-            quote! {
-                let _ = (q, #g_name, xdot, z);
-                Err(::awr_control::ControlError::NotApplicable(Self::SCHEME2_NOT_APPLICABLE.to_string()))
-            }
-        }
-    };
-    // Scheme I
-    let s1_impl = match &s1 {
-        Ok(()) => {
-            let mut blocks = TokenStream::new();
-            // Whether any block may damp (and so writes to `report`).
-            let mut damps = false;
-            for g in &st.groups {
-                let solved: Vec<usize> = g
-                    .cols
-                    .iter()
-                    .copied()
-                    .filter(|c| !st.posture.contains(c))
-                    .collect();
-                let posture: Vec<usize> = g
-                    .cols
-                    .iter()
-                    .copied()
-                    .filter(|c| st.posture.contains(c))
-                    .collect();
-                let pidx: Vec<usize> = posture
-                    .iter()
-                    .map(|c| st.posture.iter().position(|x| x == c).unwrap_or(0))
-                    .collect();
-                let (r, h) = (lit(g.rows.len()), lit(posture.len()));
-                let rows = lits(&g.rows);
-                let (pcols, pidx) = (lits(&posture), lits(&pidx));
-                let rhs = if posture.is_empty() {
-                    quote!(let rhs = pg * xd;)
-                } else {
-                    quote! {
-                        const PCOLS: [usize; #h] = [#(#pcols),*];
-                        const PIDX: [usize; #h] = [#(#pidx),*];
-                        let qh = ::nalgebra::SMatrix::<f64, #r, #h>::from_fn(|i, j| qm[(ROWS[i], PCOLS[j])]);
-                        let eh = ::nalgebra::SVector::<f64, #h>::from_fn(|j, _| eta_dot[PIDX[j]]);
-                        let rhs = pg * xd - qh * eh;
-                    }
-                };
-                let solve = match permuted_diagonal(&q, &g.rows, &solved) {
-                    Some(perm) => {
-                        // With baked parameters, a diagonal entry free of joint angles is a
-                        // known nonzero number: divide by it (as multiplication by its
-                        // reciprocal), no damping needed.
-                        let params: std::collections::BTreeMap<awr_sym::Symbol, f64> =
-                            model.params.iter().cloned().collect();
-                        let known: Option<Vec<f64>> = bake
-                            .then(|| {
-                                g.rows
-                                    .iter()
-                                    .zip(&perm)
-                                    .map(|(&r, &c)| {
-                                        q[r][c]
-                                            .subs(&|s: &awr_sym::Symbol| params.get(s).copied())
-                                            .as_constant()
-                                            .filter(|v| v.abs() > 1e-9)
-                                    })
-                                    .collect()
-                            })
-                            .flatten();
-                        let perm = lits(&perm);
-                        damps |= known.is_none();
-                        if let Some(vals) = known {
-                            let inv: Vec<f64> = vals.iter().map(|v| 1.0 / v).collect();
-                            quote! {
-                                // Q_C is a permuted diagonal of constants here: one
-                                // multiplication per row.
-                                const SOLVED: [usize; #r] = [#(#perm),*];
-                                const INV: [f64; #r] = [#(#inv),*];
-                                for (i, &col) in SOLVED.iter().enumerate() {
-                                    qdot[col] = rhs[i] * INV[i];
-                                }
-                            }
-                        } else {
-                            quote! {
-                                // Q_C is a permuted diagonal here: one division per row.
-                                const SOLVED: [usize; #r] = [#(#perm),*];
-                                let d = ::nalgebra::SVector::<f64, #r>::from_fn(|i, _| qm[(ROWS[i], SOLVED[i])]);
-                                let a = d.component_mul(&d);
-                                let lambda = ::awr_control::damping(a.product(), a.sum(), #r);
-                                for (i, &col) in SOLVED.iter().enumerate() {
-                                    qdot[col] = d[i] * rhs[i] / (a[i] + lambda);
-                                }
-                                report.damped |= lambda > 0.0;
-                            }
-                        }
-                    }
-                    None => {
-                        damps = true;
-                        let sc = lits(&solved);
-                        quote! {
-                            const SOLVED: [usize; #r] = [#(#sc),*];
-                            let b = ::nalgebra::SMatrix::<f64, #r, #r>::from_fn(|i, j| qm[(ROWS[i], SOLVED[j])]);
-                            let (y, damped) = ::awr_control::solve_damped(&(b * b.transpose()), &rhs);
-                            let x = b.transpose() * y;
-                            for (j, &col) in SOLVED.iter().enumerate() {
-                                qdot[col] = x[j];
-                            }
-                            report.damped |= damped;
-                        }
-                    }
-                };
-                blocks.extend(quote! {
-                    {
-                        const ROWS: [usize; #r] = [#(#rows),*];
-                        let pg = ::nalgebra::SMatrix::<f64, #r, NUM_BODY>::from_fn(|i, j| p[(ROWS[i], j)]);
-                        #rhs
-                        #solve
+            Family::Scheme2 => {
+                items.extend(scheme2(&blocks, &g_param, &gather));
+                arms.extend(quote! {
+                    ::awr_core::Family::Scheme2 => {
+                        ::awr_core::check_len("z", input.z.len(), NUM_JOINTS)?;
+                        let mut za = [0.0; NUM_JOINTS];
+                        za.copy_from_slice(input.z);
+                        self.scheme2_step(&qa, #g_pass_arg &xa, &za)
                     }
                 });
             }
-            let report_decl = if damps {
-                quote!(let mut report = ::awr_control::StepReport::default();)
-            } else {
-                quote!(let report = ::awr_control::StepReport::default();)
-            };
-            items.extend(quote! {
-                /// Scheme I (Eq. 17–21): the posture joints move at `eta_dot` (in [`POSTURE`]
-                /// order); the other joints solve `P_C Ẋ = Q_C q̇_C` group by group, by division
-                /// where `Q_C` is a permuted diagonal. Damped near singularities; rates scaled to
-                /// [`RATE_LIMITS`]. No allocation.
-                #[must_use]
-                pub fn scheme1_step(&self, q: &Joints, #g_param xdot: &Body, eta_dot: &Posture) -> (Joints, ::awr_control::StepReport) {
-                    let (p, qm) = self.constraints(q #g_pass);
-                    let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-                    let mut qdot = [0.0; NUM_JOINTS];
-                    for (k, &col) in POSTURE.iter().enumerate() {
-                        qdot[col] = eta_dot[k];
-                    }
-                    #report_decl
-                    #blocks
-                    let report = ::awr_control::finish_step(&mut qdot, &RATE_LIMITS, report);
-                    (qdot, report)
+            _ => {}
+        }
+    }
+    let controller_impl = if st.families.is_empty() {
+        quote! {
+            /// No controller family of this version applies to this robot (see
+            /// `awr analyze`); every step says so.
+            impl ::awr_core::Controller for #robot_ty {
+                fn step_into(&self, family: ::awr_core::Family, _input: &::awr_core::StepInput<'_>, _out: &mut [f64]) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+                    Err(::awr_core::ControlError::NotApplicable(family))
                 }
-            });
-            quote! {
-                #locals
-                ::awr_core::check_len("xdot", xdot.len(), NUM_BODY)?;
-                ::awr_core::check_len("eta_dot", eta_dot.len(), NUM_POSTURE)?;
-                let (mut xa, mut ea) = ([0.0; NUM_BODY], [0.0; NUM_POSTURE]);
-                xa.copy_from_slice(xdot);
-                ea.copy_from_slice(eta_dot);
-                let (qd, report) = self.scheme1_step(&qa, #g_arg_tokens &xa, &ea);
-                out.copy_from_slice(&qd);
-                Ok(report)
             }
         }
-        Err(m) => {
-            items.extend(quote! {
-                /// Why Scheme I does not apply to this robot.
-                pub const SCHEME1_NOT_APPLICABLE: &str = #m;
-            });
-            quote! {
-                let _ = (q, #g_name, xdot, eta_dot);
-                Err(::awr_control::ControlError::NotApplicable(Self::SCHEME1_NOT_APPLICABLE.to_string()))
-            }
-        }
-    };
-    let controller_impl = quote! {
-        impl ::awr_control::Controller for #robot_ty {
-            fn scheme1_into(&self, q: &[f64], #g_name: &[f64], xdot: &[f64], eta_dot: &[f64], out: &mut [f64]) -> Result<::awr_control::StepReport, ::awr_control::ControlError> {
-                ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-                #g_check
-                ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-                #s1_impl
-            }
-            fn scheme2_into(&self, q: &[f64], #g_name: &[f64], xdot: &[f64], z: &[f64], out: &mut [f64]) -> Result<::awr_control::StepReport, ::awr_control::ControlError> {
-                ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-                #g_check
-                ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-                #s2_impl
+    } else {
+        let (g_check, g_local) = if planar {
+            (quote!(), quote!())
+        } else {
+            (
+                quote!(::awr_core::check_len("gamma", input.gamma.len(), NUM_WHEELS)?;),
+                quote!(let mut ga = [0.0; NUM_WHEELS]; ga.copy_from_slice(input.gamma);),
+            )
+        };
+        quote! {
+            impl ::awr_core::Controller for #robot_ty {
+                fn step_into(&self, family: ::awr_core::Family, input: &::awr_core::StepInput<'_>, out: &mut [f64]) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+                    ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
+                    #g_check
+                    ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
+                    ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
+                    let mut qa = [0.0; NUM_JOINTS];
+                    qa.copy_from_slice(input.q);
+                    let mut xa = [0.0; NUM_BODY];
+                    xa.copy_from_slice(input.xdot);
+                    #g_local
+                    let (qd, report) = match family {
+                        #arms
+                        _ => return Err(::awr_core::ControlError::NotApplicable(family)),
+                    };
+                    out.copy_from_slice(&qd);
+                    Ok(report)
+                }
             }
         }
     };
     Steps {
         items,
         controller_impl,
+    }
+}
+
+/// Scheme II (Eq. 23–24), group by group through `awr_core::kernels::scheme2_group`.
+fn scheme2(blocks: &[Block], g_param: &TokenStream, gather: &TokenStream) -> TokenStream {
+    let mut body = TokenStream::new();
+    for b in blocks {
+        let c = lit(b.cols.len());
+        let cols = lits(&b.cols);
+        let bind = &b.bind;
+        body.extend(quote! {
+            {
+                #bind
+                const BCOLS: [usize; #c] = [#(#cols),*];
+                let zg = ::nalgebra::SVector::<f64, #c>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
+            }
+        });
+    }
+    quote! {
+        /// Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group
+        /// as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from
+        /// singularities (damping schedule in docs/control.md). Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn scheme2_step(&self, q: &Joints, #g_param xdot: &Body, z: &Joints) -> (Joints, ::awr_core::StepReport) {
+            #gather
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = *z;
+            let mut report = ::awr_core::StepReport::default();
+            #body
+            let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
+            (qdot, report)
+        }
+    }
+}
+
+/// Scheme I (Eq. 17–21), group by group: the posture joints move at `eta_dot`, the others
+/// solve `Q_C q̇_C = P_g Ẋ − Q_H η̇` with the kernel the block's structure allows.
+fn scheme1(
+    model: &ConstraintModel,
+    st: &StructureBuf,
+    blocks: &[Block],
+    q: &[Vec<Expr>],
+    bake: bool,
+    g_param: &TokenStream,
+    gather: &TokenStream,
+) -> TokenStream {
+    let mut body = TokenStream::new();
+    let mut damps = false;
+    for b in blocks {
+        let local = |c: &usize| b.cols.iter().position(|x| x == c).unwrap_or(0);
+        let solved: Vec<usize> = b
+            .cols
+            .iter()
+            .copied()
+            .filter(|c| !st.posture.contains(c))
+            .collect();
+        let posture: Vec<usize> = b
+            .cols
+            .iter()
+            .copied()
+            .filter(|c| st.posture.contains(c))
+            .collect();
+        let pidx: Vec<usize> = posture
+            .iter()
+            .map(|c| st.posture.iter().position(|x| x == c).unwrap_or(0))
+            .collect();
+        let (r, h) = (lit(b.rows.len()), lit(posture.len()));
+        let hl: Vec<Literal> = posture.iter().map(|c| lit(local(c))).collect();
+        let pidx = lits(&pidx);
+        let bind = &b.bind;
+        let posture_part = quote! {
+            const HCOLS: [usize; #h] = [#(#hl),*];
+            const PIDX: [usize; #h] = [#(#pidx),*];
+            let qh = ::nalgebra::SMatrix::<f64, #r, #h>::from_fn(|i, j| qg[(i, HCOLS[j])]);
+            let eh = ::nalgebra::SVector::<f64, #h>::from_fn(|j, _| eta_dot[PIDX[j]]);
+        };
+        let solve = match permuted_diagonal(q, &b.rows, &solved) {
+            Some(perm) => {
+                // With baked parameters, a diagonal entry free of joint angles is a known
+                // nonzero number: multiply by its reciprocal, no damping needed.
+                let params: std::collections::BTreeMap<awr_sym::Symbol, f64> =
+                    model.params.iter().cloned().collect();
+                let known: Option<Vec<f64>> = bake
+                    .then(|| {
+                        b.rows
+                            .iter()
+                            .zip(&perm)
+                            .map(|(&r, &c)| {
+                                q[r][c]
+                                    .subs(&|s: &awr_sym::Symbol| params.get(s).copied())
+                                    .as_constant()
+                                    .filter(|v| v.abs() > 1e-9)
+                            })
+                            .collect()
+                    })
+                    .flatten();
+                let dl: Vec<Literal> = perm.iter().map(|c| lit(local(c))).collect();
+                let perm = lits(&perm);
+                match known {
+                    Some(vals) => {
+                        let inv: Vec<f64> = vals.iter().map(|v| 1.0 / v).collect();
+                        quote! {
+                            // Q_C is a permuted diagonal of constants here.
+                            const SOLVED: [usize; #r] = [#(#perm),*];
+                            const INV: [f64; #r] = [#(#inv),*];
+                            let x = ::awr_core::kernels::scheme1_group_constant(&pg, &INV, &qh, &xd, &eh);
+                            for (i, &col) in SOLVED.iter().enumerate() {
+                                qdot[col] = x[i];
+                            }
+                        }
+                    }
+                    None => {
+                        damps = true;
+                        quote! {
+                            // Q_C is a permuted diagonal here: one division per row.
+                            const SOLVED: [usize; #r] = [#(#perm),*];
+                            const DIAG: [usize; #r] = [#(#dl),*];
+                            let d = ::nalgebra::SVector::<f64, #r>::from_fn(|i, _| qg[(i, DIAG[i])]);
+                            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(&pg, &d, &qh, &xd, &eh);
+                            for (i, &col) in SOLVED.iter().enumerate() {
+                                qdot[col] = x[i];
+                            }
+                            report.damped |= damped;
+                        }
+                    }
+                }
+            }
+            None => {
+                damps = true;
+                let sl: Vec<Literal> = solved.iter().map(|c| lit(local(c))).collect();
+                let sc = lits(&solved);
+                quote! {
+                    const SOLVED: [usize; #r] = [#(#sc),*];
+                    const SCOLS: [usize; #r] = [#(#sl),*];
+                    let qc = ::nalgebra::SMatrix::<f64, #r, #r>::from_fn(|i, j| qg[(i, SCOLS[j])]);
+                    let (x, damped) = ::awr_core::kernels::scheme1_group(&pg, &qc, &qh, &xd, &eh);
+                    for (j, &col) in SOLVED.iter().enumerate() {
+                        qdot[col] = x[j];
+                    }
+                    report.damped |= damped;
+                }
+            }
+        };
+        body.extend(quote! {
+            {
+                #bind
+                #posture_part
+                #solve
+            }
+        });
+    }
+    let report_decl = if damps {
+        quote!(let mut report = ::awr_core::StepReport::default();)
+    } else {
+        quote!(let report = ::awr_core::StepReport::default();)
+    };
+    quote! {
+        /// Scheme I (Eq. 17–21): the posture joints move at `eta_dot` (in [`POSTURE`]
+        /// order); the other joints solve `P_C Ẋ = Q_C q̇_C` group by group, by division
+        /// where `Q_C` is a permuted diagonal. Damped near singularities; rates scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn scheme1_step(&self, q: &Joints, #g_param xdot: &Body, eta_dot: &Posture) -> (Joints, ::awr_core::StepReport) {
+            #gather
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            for (k, &col) in POSTURE.iter().enumerate() {
+                qdot[col] = eta_dot[k];
+            }
+            #report_decl
+            #body
+            let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
+            (qdot, report)
+        }
     }
 }

@@ -13,6 +13,10 @@ fn lit(n: usize) -> Literal {
     Literal::usize_unsuffixed(n)
 }
 
+fn lits_of(v: &[usize]) -> Vec<Literal> {
+    v.iter().map(|&x| lit(x)).collect()
+}
+
 fn ident(s: &str) -> Ident {
     Ident::new(s, Span::call_site())
 }
@@ -167,7 +171,7 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
             }
             Op::Sqrt(a) => {
                 let a = operand(a);
-                quote!(let #id = #a.sqrt();)
+                quote!(let #id = ::awr_core::sqrt(#a);)
             }
             Op::Sin(a) | Op::Cos(a) => {
                 let is_sin = matches!(inst.op, Op::Sin(_));
@@ -189,8 +193,8 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
                         let (s, c) = if is_sin { (id, other) } else { (other, id) };
                         quote!(let (#s, #c) = ::awr_core::sin_cos(#x);)
                     }
-                    None if is_sin => quote!(let #id = #x.sin();),
-                    None => quote!(let #id = #x.cos();),
+                    None if is_sin => quote!(let #id = ::awr_core::sin(#x);),
+                    None => quote!(let #id = ::awr_core::cos(#x);),
                 }
             }
         };
@@ -437,10 +441,10 @@ pub(crate) fn module(
         });
     }
     // Per-branch functions.
-    let k = lit(l.row_sel.len());
-    let kn = l.row_sel.len();
     for (bi, br) in model.branches.iter().enumerate() {
         let mb = br.joints.len();
+        let kn = br.p.len();
+        let k = lit(kn);
         let pe: Vec<Expr> = br.p.iter().flatten().map(bake).collect();
         let qe: Vec<Expr> = br.q.iter().flatten().map(bake).collect();
         let mut all = pe.clone();
@@ -571,7 +575,7 @@ pub(crate) fn module(
     };
     let g_call = if planar { quote!() } else { quote!(, &ga) };
     let _ = g_pass;
-    let st = l.structure();
+    let st = model.structure();
     let npost = lit(st.posture.len());
     let post: Vec<Literal> = st.posture.iter().map(|&c| lit(c)).collect();
     let limits: Vec<TokenStream> = st
@@ -585,16 +589,48 @@ pub(crate) fn module(
             }
         })
         .collect();
-    let steps = crate::control::steps(model, &robot_ty, options.bake_params);
-    let kn_lit = lit(l.row_sel.len());
-    let branch_cols: Vec<TokenStream> = l
-        .branch_cols
+    let steps = if options.controllers {
+        crate::control::steps(model, &st, &robot_ty, options.bake_params)
+    } else {
+        crate::control::Steps {
+            items: TokenStream::new(),
+            controller_impl: TokenStream::new(),
+        }
+    };
+    let kinds: Vec<TokenStream> = st
+        .wheel_kinds
         .iter()
-        .map(|c| {
-            let c: Vec<Literal> = c.iter().map(|&x| lit(x)).collect();
-            quote!([#(#c),*])
+        .map(|k| {
+            let v = format_ident!("{}", camel(k.name()));
+            quote!(::awr_core::WheelKind::#v)
         })
         .collect();
+    let wheel_rows = lits_of(&st.wheel_rows);
+    let (mut grows, mut grow_ends, mut gcols, mut gcol_ends) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (r, c) in &st.groups {
+        grows.extend(r.iter().copied());
+        grow_ends.push(grows.len());
+        gcols.extend(c.iter().copied());
+        gcol_ends.push(gcols.len());
+    }
+    let ngroups = lit(st.groups.len());
+    let ngcols = lit(gcols.len());
+    let (grows, grow_ends, gcols, gcol_ends) = (
+        lits_of(&grows),
+        lits_of(&grow_ends),
+        lits_of(&gcols),
+        lits_of(&gcol_ends),
+    );
+    let families: Vec<TokenStream> = st
+        .families
+        .iter()
+        .map(|f| {
+            let v = format_ident!("{}", camel(f.name()));
+            quote!(::awr_core::Family::#v)
+        })
+        .collect();
+    let nfam = lit(families.len());
     let step_items = steps.items;
     let controller_impl = steps.controller_impl;
     let robot_doc = format!(" The rolling constraints of `{name}`, generated from `{source}`.");
@@ -637,6 +673,21 @@ pub(crate) fn module(
         pub type Posture = [f64; NUM_POSTURE];
         /// Joint-rate limits from the description (`f64::INFINITY` where none).
         pub const RATE_LIMITS: [f64; NUM_JOINTS] = [#(#limits),*];
+        /// Kind of each wheel.
+        pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [#(#kinds),*];
+        /// Constraint rows of each wheel.
+        pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [#(#wheel_rows),*];
+        /// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
+        /// concatenated, and where each group's rows end.
+        pub const GROUP_ROWS: [usize; NUM_ROWS] = [#(#grows),*];
+        /// End of each group's rows in [`GROUP_ROWS`].
+        pub const GROUP_ROW_ENDS: [usize; #ngroups] = [#(#grow_ends),*];
+        /// Each group's joint columns, concatenated.
+        pub const GROUP_COLS: [usize; #ngcols] = [#(#gcols),*];
+        /// End of each group's columns in [`GROUP_COLS`].
+        pub const GROUP_COL_ENDS: [usize; #ngroups] = [#(#gcol_ends),*];
+        /// The controller families that apply to this robot.
+        pub const FAMILIES: [::awr_core::Family; #nfam] = [#(#families),*];
         #gammas_ty
         #param_consts
         #param_struct
@@ -665,8 +716,18 @@ pub(crate) fn module(
             fn row_name(&self, i: usize) -> &str { ROW_NAMES.get(i).copied().unwrap_or("") }
             fn joint_name(&self, i: usize) -> &str { JOINT_NAMES.get(i).copied().unwrap_or("") }
             fn wheel_name(&self, i: usize) -> &str { WHEEL_NAMES.get(i).copied().unwrap_or("") }
-            fn structure(&self) -> ::awr_core::Structure {
-                ::awr_core::Structure::from_branches(#kn_lit, &[#(&#branch_cols),*], &POSTURE, &RATE_LIMITS)
+            fn structure(&self) -> ::awr_core::Structure<'_> {
+                ::awr_core::Structure {
+                    wheel_kinds: &WHEEL_KINDS,
+                    wheel_rows: &WHEEL_ROWS,
+                    group_rows: &GROUP_ROWS,
+                    group_row_ends: &GROUP_ROW_ENDS,
+                    group_cols: &GROUP_COLS,
+                    group_col_ends: &GROUP_COL_ENDS,
+                    posture: &POSTURE,
+                    rate_limits: &RATE_LIMITS,
+                    families: &FAMILIES,
+                }
             }
             fn eval_into(&self, q: &[f64], #g_name: &[f64], p: &mut [f64], qm: &mut [f64]) -> Result<(), ::awr_core::DimError> {
                 ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;

@@ -24,6 +24,9 @@ pub struct Options {
     pub source: String,
     /// Bake the parameters in as constants instead of a runtime `Params` struct.
     pub bake_params: bool,
+    /// Emit the controller steps of every family the robot admits and the
+    /// `awr_core::Controller` impl (default); `false` emits the constraints only.
+    pub controllers: bool,
 }
 
 impl Options {
@@ -32,6 +35,7 @@ impl Options {
         Options {
             source: source.into(),
             bake_params: false,
+            controllers: true,
         }
     }
 }

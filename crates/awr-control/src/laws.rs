@@ -1,4 +1,5 @@
-//! Error-space task laws (paper Eq. 19, 20, 22), planar.
+//! Error-space task laws (paper Eq. 19, 20, 22), planar, and Scheme II's null-space vector
+//! (Eq. 24).
 
 /// `ξ̇_d = K_ξ(ξ_r − ξ) + ξ̇_r` (Eq. 20) with the heading error wrapped to (−π, π], then
 /// `Ẋ_db = ᴮR_F ξ̇_d` (Eq. 22): the desired body twist `[vx, vy, wz]`.
@@ -44,6 +45,23 @@ pub fn wrap_angle(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
     let w = a - t * ((a + std::f64::consts::PI) / t).floor();
     if w <= -std::f64::consts::PI { w + t } else { w }
+}
+
+/// `Z = −∇V` for `V = K Σ (η_i − η_i^d)²` (Eq. 24): `−2K(η_i − η_i^d)` on posture joints,
+/// zero elsewhere.
+pub fn posture_gradient(
+    structure: &awr_core::Structure<'_>,
+    q: &[f64],
+    eta_target: &[f64],
+    k: f64,
+    z: &mut [f64],
+) {
+    z.iter_mut().for_each(|x| *x = 0.0);
+    for (i, &c) in structure.posture.iter().enumerate() {
+        if let (Some(qc), Some(t), Some(zc)) = (q.get(c), eta_target.get(i), z.get_mut(c)) {
+            *zc = -2.0 * k * (qc - t);
+        }
+    }
 }
 
 #[cfg(test)]

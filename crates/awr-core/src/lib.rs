@@ -1,17 +1,40 @@
-//! awr-core: the small runtime that generated robot modules implement and that the CLI,
-//! the controllers and the simulator use, so one consumer serves every generated robot and
-//! the interpreted (numeric) model alike. No allocation; one dependency, `libm`, for
-//! [`sin_cos`].
+//! awr-core: the small `no_std` runtime of awr. Generated robot modules implement its traits
+//! and call its kernels; the interpreted model (awr-kin's `NumericModel`), the generic
+//! controllers (awr-control), the simulator and the CLI use the same traits, so one consumer
+//! serves every generated robot and the interpreted path alike.
 //!
-//! Matrices cross the trait as column-major slices (nalgebra's storage order).
+//! - [`ConstraintSystem`]: the rolling constraints `P(q, γ) V_B = Q(q, γ) q̇` of one robot.
+//! - [`Structure`]: what controllers need beyond the matrices — rows per wheel (by wheel
+//!   kind), groups of coupled branches (`Q` is block-diagonal over them), posture joints,
+//!   rate limits, the controller families the robot admits. A borrowed view: generated
+//!   modules hand out `static` data, the interpreted model its own vectors.
+//! - [`Controller`] and [`Family`]: a controller family is a value of [`Family`]; a robot
+//!   lists the families it supports and one object-safe method runs a step of any of them,
+//!   so a new family needs neither a new trait method nor edits to existing modules.
+//! - [`kernels`]: the damped solves and the per-group scheme algorithms as const-generic
+//!   functions over nalgebra's static matrices (what generated steps call).
+//!
+//! No allocation anywhere. Without the default `std` feature the crate is `#![no_std]`
+//! (nalgebra with `default-features = false, features = ["libm"]`); `std` only adds
+//! `std::error::Error` impls. Matrices cross the traits as column-major slices (nalgebra's
+//! storage order).
+#![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
-use std::fmt;
+mod control;
+pub mod kernels;
+mod structure;
+
+pub use control::{ControlError, Controller, Family, Schemes, StepInput, StepReport};
+pub use structure::{Group, Structure, WheelKind};
+
+use core::fmt;
 
 /// Sizes of the assembled system `P V_B = Q q̇`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Dims {
-    /// Constraint rows (2 per wheel for planar robots, 3 for spatial ones).
+    /// Constraint rows (per wheel: 2 planar / 3 spatial for conventional wheels, 1 / 2 for
+    /// Swedish wheels; see [`WheelKind::rows`]).
     pub rows: usize,
     /// Body-twist components (3 planar, 6 spatial).
     pub body: usize,
@@ -21,10 +44,10 @@ pub struct Dims {
     pub wheels: usize,
 }
 
-/// A slice handed to [`ConstraintSystem::eval_into`] has the wrong length.
+/// A slice handed to a runtime function has the wrong length.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct DimError {
-    /// Which argument (`"q"`, `"gamma"`, `"p"`, `"qm"`).
+    /// Which argument (`"q"`, `"gamma"`, `"p"`, `"qm"`, …).
     pub argument: &'static str,
     /// Length expected.
     pub expected: usize,
@@ -42,6 +65,7 @@ impl fmt::Display for DimError {
     }
 }
 
+#[cfg(feature = "std")]
 impl std::error::Error for DimError {}
 
 /// `(sin x, cos x)` with one argument reduction (the `libm` crate's port of musl's
@@ -51,6 +75,28 @@ impl std::error::Error for DimError {}
 #[must_use]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     libm::sincos(x)
+}
+
+/// `sin x` (libm; generated code pairs sines with cosines through [`sin_cos`] where both
+/// are needed).
+#[inline]
+#[must_use]
+pub fn sin(x: f64) -> f64 {
+    libm::sin(x)
+}
+
+/// `cos x` (libm).
+#[inline]
+#[must_use]
+pub fn cos(x: f64) -> f64 {
+    libm::cos(x)
+}
+
+/// `√x` (correctly rounded; `core` has no `f64::sqrt` without `std`).
+#[inline]
+#[must_use]
+pub fn sqrt(x: f64) -> f64 {
+    libm::sqrt(x)
 }
 
 /// Check a slice length.
@@ -66,98 +112,11 @@ pub fn check_len(argument: &'static str, got: usize, expected: usize) -> Result<
     }
 }
 
-/// A set of branches that share joints (a rocker side), or a single branch: its rows of
-/// the constraints and the joint columns they touch. `Q` is block-diagonal over groups.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Group {
-    /// Constraint rows (ascending).
-    pub rows: Vec<usize>,
-    /// Joint columns (ascending).
-    pub cols: Vec<usize>,
-}
-
-/// What the controllers need beyond the matrices: block structure, posture joints, rate
-/// limits.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Structure {
-    /// Groups of coupled branches; `Q` is zero outside `rows × cols` of each group.
-    pub groups: Vec<Group>,
-    /// Posture joints (columns), in description order.
-    pub posture: Vec<usize>,
-    /// Joint-rate limit per column (`f64::INFINITY` where none).
-    pub rate_limits: Vec<f64>,
-}
-
-impl Structure {
-    /// Build from per-branch rows (`rows_per_branch` consecutive rows each) and columns:
-    /// branches that share a column are merged into one group.
-    pub fn from_branches(
-        rows_per_branch: usize,
-        branch_cols: &[&[usize]],
-        posture: &[usize],
-        rate_limits: &[f64],
-    ) -> Structure {
-        let n = branch_cols.len();
-        let mut group_of: Vec<usize> = (0..n).collect();
-        fn find(g: &mut [usize], i: usize) -> usize {
-            let mut r = i;
-            while g[r] != r {
-                r = g[r];
-            }
-            g[i] = r;
-            r
-        }
-        for a in 0..n {
-            for b in a + 1..n {
-                if branch_cols[a].iter().any(|c| branch_cols[b].contains(c)) {
-                    let (ra, rb) = (find(&mut group_of, a), find(&mut group_of, b));
-                    group_of[ra.max(rb)] = ra.min(rb);
-                }
-            }
-        }
-        let mut groups: Vec<(usize, Group)> = Vec::new();
-        for (b, cols) in branch_cols.iter().enumerate() {
-            let root = find(&mut group_of, b);
-            let idx = match groups.iter().position(|(r, _)| *r == root) {
-                Some(i) => i,
-                None => {
-                    groups.push((
-                        root,
-                        Group {
-                            rows: Vec::new(),
-                            cols: Vec::new(),
-                        },
-                    ));
-                    groups.len() - 1
-                }
-            };
-            let g = &mut groups[idx].1;
-            g.rows
-                .extend(b * rows_per_branch..(b + 1) * rows_per_branch);
-            g.cols.extend(cols.iter().copied());
-        }
-        let groups = groups
-            .into_iter()
-            .map(|(_, mut g)| {
-                g.rows.sort_unstable();
-                g.cols.sort_unstable();
-                g.cols.dedup();
-                g
-            })
-            .collect();
-        Structure {
-            groups,
-            posture: posture.to_vec(),
-            rate_limits: rate_limits.to_vec(),
-        }
-    }
-}
-
 /// The rolling constraints of one robot: `P(q, γ) V_B = Q(q, γ) q̇`.
 pub trait ConstraintSystem {
     /// Robot name.
     fn name(&self) -> &str;
-    /// Planar robot (body `[vx, vy, wz]`, two rows per wheel).
+    /// Planar robot (body `[vx, vy, wz]`).
     fn planar(&self) -> bool;
     /// Sizes.
     fn dims(&self) -> Dims;
@@ -169,8 +128,9 @@ pub trait ConstraintSystem {
     fn joint_name(&self, i: usize) -> &str;
     /// Name of wheel `i` (its wheel joint).
     fn wheel_name(&self, i: usize) -> &str;
-    /// Block structure, posture joints and rate limits.
-    fn structure(&self) -> Structure;
+    /// Block structure, posture joints, rate limits and controller families (a view, no
+    /// computation).
+    fn structure(&self) -> Structure<'_>;
     /// Evaluate `P` (rows × body) and `Q` (rows × joints), column-major, at joint values `q`
     /// (assembled order) and contact angles `gamma` (one per wheel; ignored by planar robots).
     fn eval_into(
@@ -180,28 +140,4 @@ pub trait ConstraintSystem {
         p: &mut [f64],
         qm: &mut [f64],
     ) -> Result<(), DimError>;
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn branches_sharing_a_joint_form_one_group() {
-        // Rocker: branches 0 and 2 share column 0; branch 1 is alone.
-        let s = Structure::from_branches(2, &[&[0, 1], &[2], &[0, 3]], &[], &[1.0; 4]);
-        assert_eq!(
-            s.groups,
-            vec![
-                Group {
-                    rows: vec![0, 1, 4, 5],
-                    cols: vec![0, 1, 3]
-                },
-                Group {
-                    rows: vec![2, 3],
-                    cols: vec![2]
-                }
-            ]
-        );
-    }
 }

@@ -18,10 +18,12 @@
 mod derive;
 pub mod print;
 mod scalar;
+mod structure;
 mod transform;
 
 pub use derive::{BranchMatrices, Inputs, derive_branch, reference_down};
 pub use scalar::Scalar;
+pub use structure::{StructureBuf, check, generic_config};
 pub use transform::Transform;
 
 use awr_model::{Robot, Value};
@@ -43,14 +45,49 @@ pub enum KinError {
     Overflow(String),
 }
 
-/// Names and shapes of the assembled system `P V_B = Q q̇` (SPEC §2).
+/// One constraint row of a wheel, from the contact-frame components `[x, y, z]` of the
+/// contact point's velocity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RowSpec {
+    /// Component `0 = c_x`, `1 = c_y`, `2 = c_z`.
+    Axis(usize),
+    /// A Swedish wheel's roller axis `a = cos α · c_x + sin α · c_y`.
+    Roller {
+        /// `cos α`.
+        cos: f64,
+        /// `sin α`.
+        sin: f64,
+    },
+}
+
+impl RowSpec {
+    /// The row from the contact-frame rows `x, y, z` of a matrix column.
+    pub fn combine<S: Scalar>(&self, xyz: [&S; 3]) -> S {
+        match *self {
+            RowSpec::Axis(r) => xyz[r].clone(),
+            RowSpec::Roller { cos, sin } => xyz[0]
+                .mul(&S::constant(cos))
+                .add(&xyz[1].mul(&S::constant(sin))),
+        }
+    }
+    /// Row-name suffix (`x`, `y`, `z`, `a`).
+    pub fn suffix(&self) -> &'static str {
+        match *self {
+            RowSpec::Axis(r) => ["x", "y", "z"][r],
+            RowSpec::Roller { .. } => "a",
+        }
+    }
+}
+
+/// Names and shapes of the assembled system `P V_B = Q q̇` (docs/conventions.md).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Layout {
-    /// Planar robot (SPEC §2): 2 rows per wheel, body `[vx, vy, wz]`.
+    /// Planar robot: body `[vx, vy, wz]`, no `c_z` rows.
     pub planar: bool,
     /// Body-twist component names.
     pub body: Vec<String>,
-    /// Row names, `wheel.x`, `wheel.y` (, `wheel.z`), wheel by wheel.
+    /// Row names, `wheel.x`, `wheel.y` (, `wheel.z`) — `wheel.a` (, `wheel.z`) for Swedish
+    /// wheels — wheel by wheel.
     pub rows: Vec<String>,
     /// Assembled joints (columns of `Q`) as joint indices.
     pub joints: Vec<usize>,
@@ -58,8 +95,12 @@ pub struct Layout {
     pub joint_names: Vec<String>,
     /// Per branch: column positions (into `joints`) of its movable joints, chain order.
     pub branch_cols: Vec<Vec<usize>>,
-    /// Per-wheel rows kept from `[x, y, z]`.
-    pub row_sel: Vec<usize>,
+    /// Per branch (= per wheel): its wheel's kind.
+    pub wheel_kinds: Vec<awr_core::WheelKind>,
+    /// Per branch: the rows its wheel keeps, as combinations of `[c_x, c_y, c_z]`.
+    pub row_specs: Vec<Vec<RowSpec>>,
+    /// Per branch: its row positions in the assembled system.
+    pub branch_rows: Vec<Vec<usize>>,
     /// Body columns kept from the spatial six.
     pub col_sel: Vec<usize>,
     /// Posture joints as column positions (those on a branch), description order.
@@ -69,32 +110,53 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// The controllers' view: groups of coupled branches, posture joints, rate limits.
-    pub fn structure(&self) -> awr_core::Structure {
-        let cols: Vec<&[usize]> = self.branch_cols.iter().map(Vec::as_slice).collect();
-        awr_core::Structure::from_branches(
-            self.row_sel.len(),
-            &cols,
-            &self.posture,
-            &self.rate_limits,
+    /// The controllers' view without families: groups of coupled branches, posture joints,
+    /// rate limits (see [`StructureBuf::with_families`]).
+    pub fn structure(&self) -> StructureBuf {
+        StructureBuf::new(
+            self.wheel_kinds.clone(),
+            &self.branch_rows,
+            &self.branch_cols,
+            self.posture.clone(),
+            self.rate_limits.clone(),
         )
     }
 
     /// The layout of a robot.
     pub fn new(robot: &Robot) -> Layout {
         let planar = robot.is_planar();
-        let (row_sel, col_sel, body): (Vec<usize>, Vec<usize>, Vec<&str>) = if planar {
-            (vec![0, 1], vec![0, 1, 5], BODY_PLANAR.to_vec())
+        let (col_sel, body): (Vec<usize>, Vec<&str>) = if planar {
+            (vec![0, 1, 5], BODY_PLANAR.to_vec())
         } else {
-            (vec![0, 1, 2], (0..6).collect(), BODY_SPATIAL.to_vec())
+            ((0..6).collect(), BODY_SPATIAL.to_vec())
         };
         let joints = robot.assembled_joints();
         let mut rows = Vec::new();
+        let (mut wheel_kinds, mut row_specs, mut branch_rows) =
+            (Vec::new(), Vec::new(), Vec::new());
         for b in &robot.branches {
-            let w = &robot.joints[robot.wheels[b.wheel].joint].name;
-            for &r in &row_sel {
-                rows.push(format!("{w}.{}", ["x", "y", "z"][r]));
+            let wheel = &robot.wheels[b.wheel];
+            let w = &robot.joints[wheel.joint].name;
+            let (kind, mut specs) = match &wheel.kind {
+                awr_model::WheelKind::Swedish { roller } => {
+                    let (sin, cos) = robot.value(roller).sin_cos();
+                    (
+                        awr_core::WheelKind::Swedish,
+                        vec![RowSpec::Roller { cos, sin }],
+                    )
+                }
+                _ => (
+                    awr_core::WheelKind::Conventional,
+                    vec![RowSpec::Axis(0), RowSpec::Axis(1)],
+                ),
+            };
+            if !planar {
+                specs.push(RowSpec::Axis(2));
             }
+            branch_rows.push((rows.len()..rows.len() + specs.len()).collect());
+            rows.extend(specs.iter().map(|r| format!("{w}.{}", r.suffix())));
+            wheel_kinds.push(kind);
+            row_specs.push(specs);
         }
         let branch_cols = robot
             .branches
@@ -128,7 +190,9 @@ impl Layout {
                 .collect(),
             joints,
             branch_cols,
-            row_sel,
+            wheel_kinds,
+            row_specs,
+            branch_rows,
             col_sel,
         }
     }
@@ -244,17 +308,26 @@ impl ConstraintModel {
             value: &value_expr,
         };
         let mut branches = Vec::new();
-        for b in &robot.branches {
+        for (bi, b) in robot.branches.iter().enumerate() {
             let m = derive_branch(robot, b, &inputs);
-            let p: Vec<Vec<Expr>> = layout
-                .row_sel
+            let specs = &layout.row_specs[bi];
+            let p: Vec<Vec<Expr>> = specs
                 .iter()
-                .map(|&r| layout.col_sel.iter().map(|&c| m.p[r][c].clone()).collect())
+                .map(|r| {
+                    layout
+                        .col_sel
+                        .iter()
+                        .map(|&c| r.combine([&m.p[0][c], &m.p[1][c], &m.p[2][c]]))
+                        .collect()
+                })
                 .collect();
-            let qm: Vec<Vec<Expr>> = layout
-                .row_sel
+            let qm: Vec<Vec<Expr>> = specs
                 .iter()
-                .map(|&r| m.q.iter().map(|col| col[r].clone()).collect())
+                .map(|r| {
+                    m.q.iter()
+                        .map(|col| r.combine([&col[0], &col[1], &col[2]]))
+                        .collect()
+                })
                 .collect();
             if p.iter().chain(&qm).flatten().any(Expr::is_overflow) {
                 return Err(KinError::Overflow(b.name.clone()));
@@ -295,6 +368,30 @@ impl ConstraintModel {
             layout,
             branches,
         })
+    }
+
+    /// The controllers' view: groups, posture joints, rate limits, and the families that
+    /// apply (decided at the generic configuration, as for [`NumericModel`]).
+    pub fn structure(&self) -> StructureBuf {
+        self.layout
+            .structure()
+            .with_families(self.generic_q().as_slice())
+    }
+
+    /// Why a controller family does not apply, if it does not.
+    pub fn applicability(&self, family: awr_core::Family) -> Result<(), String> {
+        let s = self.layout.structure();
+        check(
+            &s,
+            family,
+            self.layout.rows.len(),
+            self.generic_q().as_slice(),
+        )
+    }
+
+    fn generic_q(&self) -> DMatrix<f64> {
+        let q0 = generic_config(self.layout.joints.len());
+        self.eval(&q0, &vec![0.1; self.gamma_symbols.len()]).1
     }
 
     /// The assembled `P` (rows × body).
@@ -350,15 +447,40 @@ pub struct NumericModel<'a> {
     pub robot: &'a Robot,
     /// Rows, columns, names.
     pub layout: Layout,
+    /// Groups, posture joints, rate limits and the controller families that apply.
+    pub structure: StructureBuf,
 }
 
 impl<'a> NumericModel<'a> {
-    /// Prepare the numeric model of a robot.
+    /// Prepare the numeric model of a robot (and decide which controller families apply,
+    /// at a generic configuration).
     pub fn new(robot: &'a Robot) -> Self {
-        NumericModel {
+        let layout = Layout::new(robot);
+        let mut m = NumericModel {
             robot,
-            layout: Layout::new(robot),
-        }
+            structure: layout.structure(),
+            layout,
+        };
+        let (_, q) = m.matrices(
+            &generic_config(m.layout.joints.len()),
+            &vec![0.1; robot.wheels.len()],
+        );
+        m.structure = m.structure.with_families(q.as_slice());
+        m
+    }
+
+    /// Why a controller family does not apply to this robot, if it does not.
+    pub fn applicability(&self, family: awr_core::Family) -> Result<(), String> {
+        let (_, q) = self.matrices(
+            &generic_config(self.layout.joints.len()),
+            &vec![0.1; self.robot.wheels.len()],
+        );
+        check(
+            &self.structure,
+            family,
+            self.layout.rows.len(),
+            q.as_slice(),
+        )
     }
 
     /// `P` and `Q` at joint values `q` (assembled order) and contact angles `gamma` (per
@@ -393,16 +515,17 @@ impl<'a> NumericModel<'a> {
         let nr = self.layout.rows.len();
         let mut p = DMatrix::zeros(nr, self.layout.body.len());
         let mut qm = DMatrix::zeros(nr, self.layout.joints.len());
-        let k = self.layout.row_sel.len();
         for (bi, b) in robot.branches.iter().enumerate() {
             let m = derive_branch(robot, b, &inputs);
-            for (ri, &r) in self.layout.row_sel.iter().enumerate() {
-                let row = bi * k + ri;
+            let rows = self.layout.row_specs[bi]
+                .iter()
+                .zip(&self.layout.branch_rows[bi]);
+            for (spec, &row) in rows {
                 for (ci, &c) in self.layout.col_sel.iter().enumerate() {
-                    p[(row, ci)] = m.p[r][c];
+                    p[(row, ci)] = spec.combine([&m.p[0][c], &m.p[1][c], &m.p[2][c]]);
                 }
                 for (col, &c) in m.q.iter().zip(&self.layout.branch_cols[bi]) {
-                    qm[(row, c)] = col[r];
+                    qm[(row, c)] = spec.combine([&col[0], &col[1], &col[2]]);
                 }
             }
         }
@@ -440,8 +563,8 @@ impl awr_core::ConstraintSystem for NumericModel<'_> {
             .get(i)
             .map_or("", |w| self.robot.joints[w.joint].name.as_str())
     }
-    fn structure(&self) -> awr_core::Structure {
-        self.layout.structure()
+    fn structure(&self) -> awr_core::Structure<'_> {
+        self.structure.view()
     }
     fn eval_into(
         &self,

@@ -65,12 +65,7 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
     let mut out = String::new();
     let l = &model.layout;
     let kind = if l.planar { "planar" } else { "spatial" };
-    let nrow = l.row_sel.len();
-    let row_names: Vec<String> = l
-        .row_sel
-        .iter()
-        .map(|&r| ["x", "y", "z"][r].to_string())
-        .collect();
+    let nrows = l.rows.len();
     match format {
         Format::Text => {
             let _ = writeln!(
@@ -99,6 +94,10 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
     }
     for (i, b) in model.branches.iter().enumerate() {
         let n = i + 1;
+        let row_names: Vec<String> = l.row_specs[i]
+            .iter()
+            .map(|r| r.suffix().to_string())
+            .collect();
         let legend: Vec<String> = b
             .labels
             .iter()
@@ -193,10 +192,10 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
     };
     let summary = format!(
         "assembled: P ({}×{}) = [{}], Q ({}×{}) = {structure}({}), q̇ = [{}]{}",
-        nb * nrow,
+        nrows,
         l.body.len(),
         ps.join("; "),
-        nb * nrow,
+        nrows,
         l.joints.len(),
         qs.join(", "),
         l.joint_names.join(", "),

@@ -300,6 +300,23 @@ pub struct Wheel {
     pub axle_offset: f64,
     /// Where the radius came from (`collision cylinder`, `override`, `yaml`, …).
     pub radius_source: String,
+    /// Conventional disk or Swedish wheel.
+    pub kind: WheelKind,
+}
+
+/// How a wheel touches the ground.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum WheelKind {
+    /// A conventional disk: no slip in any direction at the contact.
+    Conventional,
+    /// A Swedish wheel (mecanum, omni): the roller in contact turns freely about
+    /// `a = cos α · c_x + sin α · c_y`, so only the velocity along `a` is constrained
+    /// (α = 0: omni wheel, ±π/4: mecanum).
+    Swedish {
+        /// Roller angle α (rad).
+        roller: Value,
+    },
 }
 
 /// The joints on the path root → wheel, in chain order, wheel joint last.

@@ -11,7 +11,7 @@ use crate::locate::line_of;
 use crate::structure::{Draft, Frame, assemble, dot, norm};
 use crate::{
     ANGLE_TOL, Elementary, Geometry, Inertial, Joint, JointKind, LENGTH_TOL, Limits, Link,
-    LoadErrors, LoadOptions, OriginForm, Robot, Shape, SourceFormat, Value, Wheel,
+    LoadErrors, LoadOptions, OriginForm, Robot, Shape, SourceFormat, Value, Wheel, WheelKind,
 };
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -593,6 +593,7 @@ fn detect_wheels(
                     _ => 0.0,
                 };
                 wheels.push(Wheel {
+                    kind: WheelKind::Conventional,
                     joint: ji,
                     radius: Value::Const(o.radius),
                     axle_offset: offset,
@@ -604,6 +605,7 @@ fn detect_wheels(
                 // A cylinder spinning about a vertical axis (a lidar) is not a wheel.
                 if !is_vertical_candidate(links, joints, ji) {
                     wheels.push(Wheel {
+                        kind: WheelKind::Conventional,
                         joint: ji,
                         radius: Value::Const(r),
                         axle_offset: along,

@@ -8,7 +8,7 @@ use crate::structure::{Draft, assemble, norm};
 use crate::value::is_identifier;
 use crate::{
     Elementary, Geometry, Inertial, Joint, JointKind, Limits, Link, LoadErrors, LoadOptions,
-    OriginForm, Param, Robot, Shape, SourceFormat, Value, Wheel, parse_value,
+    OriginForm, Param, Robot, Shape, SourceFormat, Value, Wheel, WheelKind, parse_value,
 };
 use serde::Deserialize;
 
@@ -515,6 +515,7 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                     let radius = ctx.value(&w.radius, line, &el, "wheel.radius");
                     let _ = w.width;
                     wheels.push(Wheel {
+                        kind: WheelKind::Conventional,
                         joint: idx,
                         radius,
                         axle_offset: 0.0,

@@ -63,6 +63,25 @@ pub const POSTURE: [usize; NUM_POSTURE] = [];
 pub type Posture = [f64; NUM_POSTURE];
 /// Joint-rate limits from the description (`f64::INFINITY` where none).
 pub const RATE_LIMITS: [f64; NUM_JOINTS] = [20.0, 20.0, 20.0, 20.0];
+/// Kind of each wheel.
+pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
+    ::awr_core::WheelKind::Conventional,
+    ::awr_core::WheelKind::Conventional,
+    ::awr_core::WheelKind::Conventional,
+];
+/// Constraint rows of each wheel.
+pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [2, 2, 2];
+/// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
+/// concatenated, and where each group's rows end.
+pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3, 4, 5];
+/// End of each group's rows in [`GROUP_ROWS`].
+pub const GROUP_ROW_ENDS: [usize; 3] = [2, 4, 6];
+/// Each group's joint columns, concatenated.
+pub const GROUP_COLS: [usize; 4] = [0, 1, 2, 3];
+/// End of each group's columns in [`GROUP_COLS`].
+pub const GROUP_COL_ENDS: [usize; 3] = [1, 2, 4];
+/// The controller families that apply to this robot.
+pub const FAMILIES: [::awr_core::Family; 0] = [];
 /// The description has no named parameters (URDF numbers are constants).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Params {}
@@ -242,45 +261,17 @@ impl Diffdrive {
         q_i[(1, 0)] = -0.03;
         (p_i, q_i)
     }
-    /// Why Scheme II does not apply to this robot.
-    pub const SCHEME2_NOT_APPLICABLE: &str = "Scheme II does not apply: Q of group 1 (2 rows, 1 joints) loses rank at a generic configuration, so QQᵀ is singular: those wheels cannot absorb every body motion (a nonholonomic constraint)";
-    /// Why Scheme I does not apply to this robot.
-    pub const SCHEME1_NOT_APPLICABLE: &str = "Scheme I does not apply: group 1 (rows [0, 1]) has 2 constraint rows but 1 non-posture joints; Q_C must be square (choose posture joints so that every branch group keeps exactly as many solved joints as rows)";
 }
-impl ::awr_control::Controller for Diffdrive {
-    fn scheme1_into(
+/// No controller family of this version applies to this robot (see
+/// `awr analyze`); every step says so.
+impl ::awr_core::Controller for Diffdrive {
+    fn step_into(
         &self,
-        q: &[f64],
-        _gamma: &[f64],
-        xdot: &[f64],
-        eta_dot: &[f64],
-        out: &mut [f64],
-    ) -> Result<::awr_control::StepReport, ::awr_control::ControlError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-        let _ = (q, _gamma, xdot, eta_dot);
-        Err(
-            ::awr_control::ControlError::NotApplicable(
-                Self::SCHEME1_NOT_APPLICABLE.to_string(),
-            ),
-        )
-    }
-    fn scheme2_into(
-        &self,
-        q: &[f64],
-        _gamma: &[f64],
-        xdot: &[f64],
-        z: &[f64],
-        out: &mut [f64],
-    ) -> Result<::awr_control::StepReport, ::awr_control::ControlError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-        let _ = (q, _gamma, xdot, z);
-        Err(
-            ::awr_control::ControlError::NotApplicable(
-                Self::SCHEME2_NOT_APPLICABLE.to_string(),
-            ),
-        )
+        family: ::awr_core::Family,
+        _input: &::awr_core::StepInput<'_>,
+        _out: &mut [f64],
+    ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+        Err(::awr_core::ControlError::NotApplicable(family))
     }
 }
 impl ::awr_core::ConstraintSystem for Diffdrive {
@@ -310,13 +301,18 @@ impl ::awr_core::ConstraintSystem for Diffdrive {
     fn wheel_name(&self, i: usize) -> &str {
         WHEEL_NAMES.get(i).copied().unwrap_or("")
     }
-    fn structure(&self) -> ::awr_core::Structure {
-        ::awr_core::Structure::from_branches(
-            2,
-            &[&[0], &[1], &[2, 3]],
-            &POSTURE,
-            &RATE_LIMITS,
-        )
+    fn structure(&self) -> ::awr_core::Structure<'_> {
+        ::awr_core::Structure {
+            wheel_kinds: &WHEEL_KINDS,
+            wheel_rows: &WHEEL_ROWS,
+            group_rows: &GROUP_ROWS,
+            group_row_ends: &GROUP_ROW_ENDS,
+            group_cols: &GROUP_COLS,
+            group_col_ends: &GROUP_COL_ENDS,
+            posture: &POSTURE,
+            rate_limits: &RATE_LIMITS,
+            families: &FAMILIES,
+        }
     }
     fn eval_into(
         &self,

@@ -74,6 +74,28 @@ pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
     30.0,
     60.0,
 ];
+/// Kind of each wheel.
+pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
+    ::awr_core::WheelKind::Conventional,
+    ::awr_core::WheelKind::Conventional,
+    ::awr_core::WheelKind::Conventional,
+];
+/// Constraint rows of each wheel.
+pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [2, 2, 2];
+/// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
+/// concatenated, and where each group's rows end.
+pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3, 4, 5];
+/// End of each group's rows in [`GROUP_ROWS`].
+pub const GROUP_ROW_ENDS: [usize; 3] = [2, 4, 6];
+/// Each group's joint columns, concatenated.
+pub const GROUP_COLS: [usize; 9] = [0, 1, 2, 3, 4, 5, 6, 7, 8];
+/// End of each group's columns in [`GROUP_COLS`].
+pub const GROUP_COL_ENDS: [usize; 3] = [3, 6, 9];
+/// The controller families that apply to this robot.
+pub const FAMILIES: [::awr_core::Family; 2] = [
+    ::awr_core::Family::Scheme1,
+    ::awr_core::Family::Scheme2,
+];
 /// Named parameters of the description; `Default` gives the description's values.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Params {
@@ -534,96 +556,6 @@ impl Roamer {
         q_i[(1, 1)] = t20;
         (p_i, q_i)
     }
-    /// Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group
-    /// as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from
-    /// singularities (damping schedule in docs/control.md). Rates are scaled to
-    /// [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn scheme2_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-        z: &Joints,
-    ) -> (Joints, ::awr_control::StepReport) {
-        let (p, qm) = self.constraints(q);
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = *z;
-        let mut report = ::awr_control::StepReport::default();
-        {
-            const ROWS: [usize; 2] = [0, 1];
-            const COLS: [usize; 3] = [0, 1, 2];
-            let pg = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                NUM_BODY,
-            >::from_fn(|i, j| p[(ROWS[i], j)]);
-            let qg = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                3,
-            >::from_fn(|i, j| qm[(ROWS[i], COLS[j])]);
-            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[COLS[j]]);
-            let (y, damped) = ::awr_control::solve_damped(
-                &(qg * qg.transpose()),
-                &(pg * xd - qg * zg),
-            );
-            let dq = qg.transpose() * y;
-            for (j, &col) in COLS.iter().enumerate() {
-                qdot[col] += dq[j];
-            }
-            report.damped |= damped;
-        }
-        {
-            const ROWS: [usize; 2] = [2, 3];
-            const COLS: [usize; 3] = [3, 4, 5];
-            let pg = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                NUM_BODY,
-            >::from_fn(|i, j| p[(ROWS[i], j)]);
-            let qg = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                3,
-            >::from_fn(|i, j| qm[(ROWS[i], COLS[j])]);
-            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[COLS[j]]);
-            let (y, damped) = ::awr_control::solve_damped(
-                &(qg * qg.transpose()),
-                &(pg * xd - qg * zg),
-            );
-            let dq = qg.transpose() * y;
-            for (j, &col) in COLS.iter().enumerate() {
-                qdot[col] += dq[j];
-            }
-            report.damped |= damped;
-        }
-        {
-            const ROWS: [usize; 2] = [4, 5];
-            const COLS: [usize; 3] = [6, 7, 8];
-            let pg = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                NUM_BODY,
-            >::from_fn(|i, j| p[(ROWS[i], j)]);
-            let qg = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                3,
-            >::from_fn(|i, j| qm[(ROWS[i], COLS[j])]);
-            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[COLS[j]]);
-            let (y, damped) = ::awr_control::solve_damped(
-                &(qg * qg.transpose()),
-                &(pg * xd - qg * zg),
-            );
-            let dq = qg.transpose() * y;
-            for (j, &col) in COLS.iter().enumerate() {
-                qdot[col] += dq[j];
-            }
-            report.damped |= damped;
-        }
-        let report = ::awr_control::finish_step(&mut qdot, &RATE_LIMITS, report);
-        (qdot, report)
-    }
     /// Scheme I (Eq. 17–21): the posture joints move at `eta_dot` (in [`POSTURE`]
     /// order); the other joints solve `P_C Ẋ = Q_C q̇_C` group by group, by division
     /// where `Q_C` is a permuted diagonal. Damped near singularities; rates scaled to
@@ -634,142 +566,156 @@ impl Roamer {
         q: &Joints,
         xdot: &Body,
         eta_dot: &Posture,
-    ) -> (Joints, ::awr_control::StepReport) {
-        let (p, qm) = self.constraints(q);
+    ) -> (Joints, ::awr_core::StepReport) {
         let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
         let mut qdot = [0.0; NUM_JOINTS];
         for (k, &col) in POSTURE.iter().enumerate() {
             qdot[col] = eta_dot[k];
         }
-        let mut report = ::awr_control::StepReport::default();
+        let mut report = ::awr_core::StepReport::default();
         {
-            const ROWS: [usize; 2] = [0, 1];
-            let pg = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                NUM_BODY,
-            >::from_fn(|i, j| p[(ROWS[i], j)]);
-            const PCOLS: [usize; 1] = [0];
+            let (pg, qg) = self.branch_1(q);
+            const HCOLS: [usize; 1] = [0];
             const PIDX: [usize; 1] = [0];
-            let qh = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                1,
-            >::from_fn(|i, j| qm[(ROWS[i], PCOLS[j])]);
+            let qh = ::nalgebra::SMatrix::<f64, 2, 1>::from_fn(|i, j| qg[(i, HCOLS[j])]);
             let eh = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| eta_dot[PIDX[j]]);
-            let rhs = pg * xd - qh * eh;
             const SOLVED: [usize; 2] = [2, 1];
-            let d = ::nalgebra::SVector::<
-                f64,
-                2,
-            >::from_fn(|i, _| qm[(ROWS[i], SOLVED[i])]);
-            let a = d.component_mul(&d);
-            let lambda = ::awr_control::damping(a.product(), a.sum(), 2);
+            const DIAG: [usize; 2] = [2, 1];
+            let d = ::nalgebra::SVector::<f64, 2>::from_fn(|i, _| qg[(i, DIAG[i])]);
+            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
+                &pg,
+                &d,
+                &qh,
+                &xd,
+                &eh,
+            );
             for (i, &col) in SOLVED.iter().enumerate() {
-                qdot[col] = d[i] * rhs[i] / (a[i] + lambda);
+                qdot[col] = x[i];
             }
-            report.damped |= lambda > 0.0;
+            report.damped |= damped;
         }
         {
-            const ROWS: [usize; 2] = [2, 3];
-            let pg = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                NUM_BODY,
-            >::from_fn(|i, j| p[(ROWS[i], j)]);
-            const PCOLS: [usize; 1] = [3];
+            let (pg, qg) = self.branch_2(q);
+            const HCOLS: [usize; 1] = [0];
             const PIDX: [usize; 1] = [1];
-            let qh = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                1,
-            >::from_fn(|i, j| qm[(ROWS[i], PCOLS[j])]);
+            let qh = ::nalgebra::SMatrix::<f64, 2, 1>::from_fn(|i, j| qg[(i, HCOLS[j])]);
             let eh = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| eta_dot[PIDX[j]]);
-            let rhs = pg * xd - qh * eh;
             const SOLVED: [usize; 2] = [5, 4];
-            let d = ::nalgebra::SVector::<
-                f64,
-                2,
-            >::from_fn(|i, _| qm[(ROWS[i], SOLVED[i])]);
-            let a = d.component_mul(&d);
-            let lambda = ::awr_control::damping(a.product(), a.sum(), 2);
+            const DIAG: [usize; 2] = [2, 1];
+            let d = ::nalgebra::SVector::<f64, 2>::from_fn(|i, _| qg[(i, DIAG[i])]);
+            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
+                &pg,
+                &d,
+                &qh,
+                &xd,
+                &eh,
+            );
             for (i, &col) in SOLVED.iter().enumerate() {
-                qdot[col] = d[i] * rhs[i] / (a[i] + lambda);
+                qdot[col] = x[i];
             }
-            report.damped |= lambda > 0.0;
+            report.damped |= damped;
         }
         {
-            const ROWS: [usize; 2] = [4, 5];
-            let pg = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                NUM_BODY,
-            >::from_fn(|i, j| p[(ROWS[i], j)]);
-            const PCOLS: [usize; 1] = [6];
+            let (pg, qg) = self.branch_3(q);
+            const HCOLS: [usize; 1] = [0];
             const PIDX: [usize; 1] = [2];
-            let qh = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                1,
-            >::from_fn(|i, j| qm[(ROWS[i], PCOLS[j])]);
+            let qh = ::nalgebra::SMatrix::<f64, 2, 1>::from_fn(|i, j| qg[(i, HCOLS[j])]);
             let eh = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| eta_dot[PIDX[j]]);
-            let rhs = pg * xd - qh * eh;
             const SOLVED: [usize; 2] = [8, 7];
-            let d = ::nalgebra::SVector::<
-                f64,
-                2,
-            >::from_fn(|i, _| qm[(ROWS[i], SOLVED[i])]);
-            let a = d.component_mul(&d);
-            let lambda = ::awr_control::damping(a.product(), a.sum(), 2);
+            const DIAG: [usize; 2] = [2, 1];
+            let d = ::nalgebra::SVector::<f64, 2>::from_fn(|i, _| qg[(i, DIAG[i])]);
+            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
+                &pg,
+                &d,
+                &qh,
+                &xd,
+                &eh,
+            );
             for (i, &col) in SOLVED.iter().enumerate() {
-                qdot[col] = d[i] * rhs[i] / (a[i] + lambda);
+                qdot[col] = x[i];
             }
-            report.damped |= lambda > 0.0;
+            report.damped |= damped;
         }
-        let report = ::awr_control::finish_step(&mut qdot, &RATE_LIMITS, report);
+        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
+        (qdot, report)
+    }
+    /// Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group
+    /// as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from
+    /// singularities (damping schedule in docs/control.md). Rates are scaled to
+    /// [`RATE_LIMITS`]. No allocation.
+    #[must_use]
+    pub fn scheme2_step(
+        &self,
+        q: &Joints,
+        xdot: &Body,
+        z: &Joints,
+    ) -> (Joints, ::awr_core::StepReport) {
+        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+        let mut qdot = *z;
+        let mut report = ::awr_core::StepReport::default();
+        {
+            let (pg, qg) = self.branch_1(q);
+            const BCOLS: [usize; 3] = [0, 1, 2];
+            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
+            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
+            for (j, &col) in BCOLS.iter().enumerate() {
+                qdot[col] += dq[j];
+            }
+            report.damped |= damped;
+        }
+        {
+            let (pg, qg) = self.branch_2(q);
+            const BCOLS: [usize; 3] = [3, 4, 5];
+            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
+            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
+            for (j, &col) in BCOLS.iter().enumerate() {
+                qdot[col] += dq[j];
+            }
+            report.damped |= damped;
+        }
+        {
+            let (pg, qg) = self.branch_3(q);
+            const BCOLS: [usize; 3] = [6, 7, 8];
+            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
+            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
+            for (j, &col) in BCOLS.iter().enumerate() {
+                qdot[col] += dq[j];
+            }
+            report.damped |= damped;
+        }
+        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
         (qdot, report)
     }
 }
-impl ::awr_control::Controller for Roamer {
-    fn scheme1_into(
+impl ::awr_core::Controller for Roamer {
+    fn step_into(
         &self,
-        q: &[f64],
-        _gamma: &[f64],
-        xdot: &[f64],
-        eta_dot: &[f64],
+        family: ::awr_core::Family,
+        input: &::awr_core::StepInput<'_>,
         out: &mut [f64],
-    ) -> Result<::awr_control::StepReport, ::awr_control::ControlError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+    ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+        ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
+        ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
         ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
         let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(q);
-        ::awr_core::check_len("xdot", xdot.len(), NUM_BODY)?;
-        ::awr_core::check_len("eta_dot", eta_dot.len(), NUM_POSTURE)?;
-        let (mut xa, mut ea) = ([0.0; NUM_BODY], [0.0; NUM_POSTURE]);
-        xa.copy_from_slice(xdot);
-        ea.copy_from_slice(eta_dot);
-        let (qd, report) = self.scheme1_step(&qa, &xa, &ea);
-        out.copy_from_slice(&qd);
-        Ok(report)
-    }
-    fn scheme2_into(
-        &self,
-        q: &[f64],
-        _gamma: &[f64],
-        xdot: &[f64],
-        z: &[f64],
-        out: &mut [f64],
-    ) -> Result<::awr_control::StepReport, ::awr_control::ControlError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(q);
-        ::awr_core::check_len("xdot", xdot.len(), NUM_BODY)?;
-        ::awr_core::check_len("z", z.len(), NUM_JOINTS)?;
-        let (mut xa, mut za) = ([0.0; NUM_BODY], [0.0; NUM_JOINTS]);
-        xa.copy_from_slice(xdot);
-        za.copy_from_slice(z);
-        let (qd, report) = self.scheme2_step(&qa, &xa, &za);
+        qa.copy_from_slice(input.q);
+        let mut xa = [0.0; NUM_BODY];
+        xa.copy_from_slice(input.xdot);
+        let (qd, report) = match family {
+            ::awr_core::Family::Scheme1 => {
+                ::awr_core::check_len("eta_dot", input.eta_dot.len(), NUM_POSTURE)?;
+                let mut ea = [0.0; NUM_POSTURE];
+                ea.copy_from_slice(input.eta_dot);
+                self.scheme1_step(&qa, &xa, &ea)
+            }
+            ::awr_core::Family::Scheme2 => {
+                ::awr_core::check_len("z", input.z.len(), NUM_JOINTS)?;
+                let mut za = [0.0; NUM_JOINTS];
+                za.copy_from_slice(input.z);
+                self.scheme2_step(&qa, &xa, &za)
+            }
+            _ => return Err(::awr_core::ControlError::NotApplicable(family)),
+        };
         out.copy_from_slice(&qd);
         Ok(report)
     }
@@ -801,13 +747,18 @@ impl ::awr_core::ConstraintSystem for Roamer {
     fn wheel_name(&self, i: usize) -> &str {
         WHEEL_NAMES.get(i).copied().unwrap_or("")
     }
-    fn structure(&self) -> ::awr_core::Structure {
-        ::awr_core::Structure::from_branches(
-            2,
-            &[&[0, 1, 2], &[3, 4, 5], &[6, 7, 8]],
-            &POSTURE,
-            &RATE_LIMITS,
-        )
+    fn structure(&self) -> ::awr_core::Structure<'_> {
+        ::awr_core::Structure {
+            wheel_kinds: &WHEEL_KINDS,
+            wheel_rows: &WHEEL_ROWS,
+            group_rows: &GROUP_ROWS,
+            group_row_ends: &GROUP_ROW_ENDS,
+            group_cols: &GROUP_COLS,
+            group_col_ends: &GROUP_COL_ENDS,
+            posture: &POSTURE,
+            rate_limits: &RATE_LIMITS,
+            families: &FAMILIES,
+        }
     }
     fn eval_into(
         &self,

@@ -106,6 +106,30 @@ pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
     2.0,
     20.0,
 ];
+/// Kind of each wheel.
+pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
+    ::awr_core::WheelKind::Conventional,
+    ::awr_core::WheelKind::Conventional,
+    ::awr_core::WheelKind::Conventional,
+    ::awr_core::WheelKind::Conventional,
+    ::awr_core::WheelKind::Conventional,
+    ::awr_core::WheelKind::Conventional,
+];
+/// Constraint rows of each wheel.
+pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [3, 3, 3, 3, 3, 3];
+/// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
+/// concatenated, and where each group's rows end.
+pub const GROUP_ROWS: [usize; NUM_ROWS] = [
+    0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17,
+];
+/// End of each group's rows in [`GROUP_ROWS`].
+pub const GROUP_ROW_ENDS: [usize; 2] = [9, 18];
+/// Each group's joint columns, concatenated.
+pub const GROUP_COLS: [usize; 14] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13];
+/// End of each group's columns in [`GROUP_COLS`].
+pub const GROUP_COL_ENDS: [usize; 2] = [7, 14];
+/// The controller families that apply to this robot.
+pub const FAMILIES: [::awr_core::Family; 0] = [];
 /// Contact angles, one per wheel (see [`WHEEL_NAMES`]).
 pub type Gammas = [f64; NUM_WHEELS];
 /// The description has no named parameters (URDF numbers are constants).
@@ -2569,47 +2593,17 @@ impl RockerBogie {
         q_i[(2, 1)] = t223;
         (p_i, q_i)
     }
-    /// Why Scheme II does not apply to this robot.
-    pub const SCHEME2_NOT_APPLICABLE: &str = "Scheme II does not apply: Q of group 1 (9 rows, 7 joints) loses rank at a generic configuration, so QQᵀ is singular: those wheels cannot absorb every body motion (a nonholonomic constraint)";
-    /// Why Scheme I does not apply to this robot.
-    pub const SCHEME1_NOT_APPLICABLE: &str = "Scheme I does not apply: group 1 (rows [0, 1, 2, 3, 4, 5, 6, 7, 8]) has 9 constraint rows but 7 non-posture joints; Q_C must be square (choose posture joints so that every branch group keeps exactly as many solved joints as rows)";
 }
-impl ::awr_control::Controller for RockerBogie {
-    fn scheme1_into(
+/// No controller family of this version applies to this robot (see
+/// `awr analyze`); every step says so.
+impl ::awr_core::Controller for RockerBogie {
+    fn step_into(
         &self,
-        q: &[f64],
-        gamma: &[f64],
-        xdot: &[f64],
-        eta_dot: &[f64],
-        out: &mut [f64],
-    ) -> Result<::awr_control::StepReport, ::awr_control::ControlError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("gamma", gamma.len(), NUM_WHEELS)?;
-        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-        let _ = (q, gamma, xdot, eta_dot);
-        Err(
-            ::awr_control::ControlError::NotApplicable(
-                Self::SCHEME1_NOT_APPLICABLE.to_string(),
-            ),
-        )
-    }
-    fn scheme2_into(
-        &self,
-        q: &[f64],
-        gamma: &[f64],
-        xdot: &[f64],
-        z: &[f64],
-        out: &mut [f64],
-    ) -> Result<::awr_control::StepReport, ::awr_control::ControlError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("gamma", gamma.len(), NUM_WHEELS)?;
-        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-        let _ = (q, gamma, xdot, z);
-        Err(
-            ::awr_control::ControlError::NotApplicable(
-                Self::SCHEME2_NOT_APPLICABLE.to_string(),
-            ),
-        )
+        family: ::awr_core::Family,
+        _input: &::awr_core::StepInput<'_>,
+        _out: &mut [f64],
+    ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+        Err(::awr_core::ControlError::NotApplicable(family))
     }
 }
 impl ::awr_core::ConstraintSystem for RockerBogie {
@@ -2639,20 +2633,18 @@ impl ::awr_core::ConstraintSystem for RockerBogie {
     fn wheel_name(&self, i: usize) -> &str {
         WHEEL_NAMES.get(i).copied().unwrap_or("")
     }
-    fn structure(&self) -> ::awr_core::Structure {
-        ::awr_core::Structure::from_branches(
-            3,
-            &[
-                &[0, 1, 2],
-                &[0, 3, 4],
-                &[0, 3, 5, 6],
-                &[7, 8, 9],
-                &[7, 10, 11],
-                &[7, 10, 12, 13],
-            ],
-            &POSTURE,
-            &RATE_LIMITS,
-        )
+    fn structure(&self) -> ::awr_core::Structure<'_> {
+        ::awr_core::Structure {
+            wheel_kinds: &WHEEL_KINDS,
+            wheel_rows: &WHEEL_ROWS,
+            group_rows: &GROUP_ROWS,
+            group_row_ends: &GROUP_ROW_ENDS,
+            group_cols: &GROUP_COLS,
+            group_col_ends: &GROUP_COL_ENDS,
+            posture: &POSTURE,
+            rate_limits: &RATE_LIMITS,
+            families: &FAMILIES,
+        }
     }
     fn eval_into(
         &self,

@@ -11,7 +11,6 @@
 //! assert_eq!((p.nrows(), q.ncols()), (6, 9));
 //! ```
 #![warn(missing_docs)]
-#![deny(warnings)]
 
 use awr_core::ConstraintSystem;
 
@@ -28,7 +27,7 @@ pub struct Builtin {
     /// A default instance.
     pub make: fn() -> Box<dyn ConstraintSystem>,
     /// A default instance, as a controller.
-    pub controller: fn() -> Box<dyn awr_control::Controller>,
+    pub controller: fn() -> Box<dyn awr_core::Controller>,
 }
 
 include!(concat!(env!("OUT_DIR"), "/robots.rs"));

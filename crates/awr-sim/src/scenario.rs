@@ -211,3 +211,32 @@ impl Scenario {
         )
     }
 }
+
+impl Scenario {
+    /// The robot the plant simulates: `robot` with every wheel radius scaled by
+    /// `1 + wheel_radius_error` (a constant radius directly, a named one through its
+    /// parameter), so the controller's model and the plant differ as a real robot's would.
+    /// Build the plant passed to [`crate::simulate`] from it (for the interpreted path,
+    /// `awr_kin::NumericModel::new(&scenario.plant_robot(&robot))`).
+    pub fn plant_robot(&self, robot: &awr_model::Robot) -> awr_model::Robot {
+        let e = self.wheel_radius_error;
+        let mut r = robot.clone();
+        let mut scaled: Vec<String> = Vec::new();
+        for w in &mut r.wheels {
+            match &mut w.radius {
+                awr_model::Value::Const(c) => *c *= 1.0 + e,
+                awr_model::Value::Param { name, .. } => {
+                    if !scaled.contains(name) {
+                        scaled.push(name.clone());
+                    }
+                }
+            }
+        }
+        for p in &mut r.params {
+            if scaled.contains(&p.name) {
+                p.value *= 1.0 + e;
+            }
+        }
+        r
+    }
+}

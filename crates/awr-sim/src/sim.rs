@@ -5,9 +5,8 @@
 use crate::geometry::{Geometry, polygon_sides};
 use crate::scenario::{ActuatorModel, Scenario};
 use awr_control::laws::{path_following, posture_regulation, world_from_body, wrap_angle};
-use awr_control::{Controller, Pi, StepReport, solve_damped_dyn};
-use awr_core::{ConstraintSystem, Structure};
-use nalgebra::{DMatrix, DVector};
+use awr_control::{Pi, twist_from_rates};
+use awr_core::{ConstraintSystem, Controller, Family, StepInput, StepReport, Structure};
 
 /// Which control scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -19,12 +18,16 @@ pub enum Scheme {
 }
 
 impl Scheme {
+    /// The controller family.
+    pub fn family(self) -> Family {
+        match self {
+            Scheme::One => Family::Scheme1,
+            Scheme::Two => Family::Scheme2,
+        }
+    }
     /// `"scheme1"` / `"scheme2"`.
     pub fn key(self) -> &'static str {
-        match self {
-            Scheme::One => "scheme1",
-            Scheme::Two => "scheme2",
-        }
+        self.family().name()
     }
 }
 
@@ -84,7 +87,7 @@ pub enum SimError {
     NotPlanar(String),
     /// The chosen scheme does not apply.
     #[error("{0}")]
-    Control(#[from] awr_control::ControlError),
+    Control(#[from] awr_core::ControlError),
     /// The model could not be evaluated.
     #[error("{0}")]
     Model(#[from] awr_core::DimError),
@@ -116,13 +119,7 @@ pub fn body_motion(
     q: &[f64],
     qdot: &[f64],
 ) -> Result<([f64; 3], f64), SimError> {
-    let d = plant.dims();
-    let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
-    plant.eval_into(q, &[], &mut p, &mut qm)?;
-    let p = DMatrix::from_vec(d.rows, d.body, p);
-    let rhs = DMatrix::from_vec(d.rows, d.joints, qm) * DVector::from_column_slice(qdot);
-    let (v, _) = solve_damped_dyn(&(p.transpose() * &p), &(p.transpose() * &rhs));
-    let slip = (&p * &v - rhs).norm();
+    let (v, slip) = twist_from_rates(plant, q, &[], qdot)?;
     Ok(([v[0], v[1], v[2]], slip))
 }
 
@@ -172,7 +169,7 @@ fn derivative(
 /// the scenario (references, gains) and the scheme.
 struct Law<'a> {
     controller: &'a dyn Controller,
-    st: &'a Structure,
+    st: &'a Structure<'a>,
     sc: &'a Scenario,
     scheme: Scheme,
 }
@@ -207,17 +204,31 @@ fn command(
                 &vec![eta_r_dot; np],
                 &mut eta_dot,
             );
-            controller.scheme1_into(&s.q, &[], &xdot, &eta_dot, out)?
+            let input = StepInput {
+                q: &s.q,
+                gamma: &[],
+                xdot: &xdot,
+                eta_dot: &eta_dot,
+                z: &[],
+            };
+            controller.step_into(Family::Scheme1, &input, out)?
         }
         Scheme::Two => {
             let mut z = vec![0.0; n];
             awr_control::posture_gradient(st, &s.q, &vec![eta_r; np], sc.gains.k_v, &mut z);
             if sc.gains.posture_feedforward {
-                for &c in &st.posture {
+                for &c in st.posture {
                     z[c] += eta_r_dot;
                 }
             }
-            controller.scheme2_into(&s.q, &[], &xdot, &z, out)?
+            let input = StepInput {
+                q: &s.q,
+                gamma: &[],
+                xdot: &xdot,
+                eta_dot: &[],
+                z: &z,
+            };
+            controller.step_into(Family::Scheme2, &input, out)?
         }
     })
 }
@@ -252,7 +263,7 @@ pub fn simulate(
         v: vec![0.0; n],
     };
     let (eta0, _) = sc.posture_reference(0.0);
-    for &c in &st.posture {
+    for &c in st.posture {
         s.q[c] = eta0;
     }
     let mut pis: Vec<Pi> = st
@@ -359,7 +370,7 @@ pub fn simulate(
     Ok(Run {
         scheme,
         joint_names: (0..n).map(|i| plant.joint_name(i).to_string()).collect(),
-        posture: st.posture.clone(),
+        posture: st.posture.to_vec(),
         samples,
     })
 }

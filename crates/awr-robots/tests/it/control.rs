@@ -3,7 +3,7 @@
 //! generated steps equal the generic ones, odometry inverts the constraints, and robots
 //! where a scheme cannot apply get a clear error.
 
-use awr_control::{Controller, GenericController, posture_gradient};
+use awr_control::{Controller, GenericController, Schemes, posture_gradient};
 use awr_core::ConstraintSystem;
 use awr_kin::NumericModel;
 use awr_robots::{BUILTIN, roamer_yaml};
@@ -84,7 +84,7 @@ fn null_space_motion_moves_no_body_and_lowers_v() {
     let robot = load("robots/roamer.yaml");
     let num = NumericModel::new(&robot);
     let c = GenericController::new(&num);
-    let st = c.structure().clone();
+    let st = c.structure();
     let mut rng = Rng(7);
     let k = 2.0;
     let v = |q: &[f64], t: &[f64]| {
@@ -186,12 +186,12 @@ fn schemes_that_do_not_apply_say_why() {
     let robot = load("robots/diffdrive.urdf");
     let num = NumericModel::new(&robot);
     let c = GenericController::new(&num);
-    let e = c.scheme1_applies().unwrap_err();
+    let e = num.applicability(awr_core::Family::Scheme1).unwrap_err();
     assert!(
-        e.contains("Scheme I does not apply") && e.contains("non-posture joints"),
+        e.contains("Scheme I does not apply") && e.contains("non-posture joint"),
         "{e}"
     );
-    let e = c.scheme2_applies().unwrap_err();
+    let e = num.applicability(awr_core::Family::Scheme2).unwrap_err();
     assert!(
         e.contains("Scheme II does not apply") && e.contains("nonholonomic"),
         "{e}"
@@ -200,7 +200,14 @@ fn schemes_that_do_not_apply_say_why() {
     let err = awr_robots::diffdrive_urdf::Diffdrive::default()
         .scheme2_into(&[0.0; 4], &[], &[0.1, 0.0, 0.0], &[0.0; 4], &mut out)
         .unwrap_err();
-    assert_eq!(err.to_string(), e);
+    assert_eq!(
+        err,
+        awr_core::ControlError::NotApplicable(awr_core::Family::Scheme2)
+    );
+    // The generic path refuses the same way, and the generated module lists no family.
+    let generic = c.scheme2_into(&[0.0; 4], &[], &[0.1, 0.0, 0.0], &[0.0; 4], &mut out);
+    assert_eq!(generic.unwrap_err(), err);
+    assert!(awr_robots::diffdrive_urdf::FAMILIES.is_empty());
 }
 
 #[test]
@@ -249,9 +256,10 @@ fn rate_limits_scale_without_changing_direction_and_bad_input_never_gives_nan() 
     assert!(rep.degraded && qd.iter().all(|x| *x == 0.0));
     // A singular system is damped, not inverted.
     let a = nalgebra::SMatrix::<f64, 2, 2>::new(1.0, 1.0, 1.0, 1.0);
-    let (y, damped) = awr_control::solve_damped(&a, &nalgebra::SVector::<f64, 2>::new(1.0, -1.0));
+    let (y, damped) =
+        awr_core::kernels::solve_damped(&a, &nalgebra::SVector::<f64, 2>::new(1.0, -1.0));
     assert!(damped && y.iter().all(|x| x.is_finite()));
     let a4 = nalgebra::SMatrix::<f64, 4, 4>::from_diagonal_element(0.0);
-    let (y, _) = awr_control::solve_damped(&a4, &nalgebra::SVector::<f64, 4>::repeat(1.0));
+    let (y, _) = awr_core::kernels::solve_damped(&a4, &nalgebra::SVector::<f64, 4>::repeat(1.0));
     assert!(y.iter().all(|x| x.is_finite()));
 }

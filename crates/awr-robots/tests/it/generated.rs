@@ -188,6 +188,7 @@ fn baked_parameters_fold_constant_angles() {
         &awr_codegen::Options {
             source: "robots/roamer.yaml".into(),
             bake_params: true,
+            controllers: true,
         },
     )
     .unwrap();

@@ -1,0 +1,177 @@
+//! Controllers as data: a [`Family`] names one way of turning a desired chassis twist into
+//! joint rates (the paper's Scheme I and II today); a robot's [`Structure`](crate::Structure)
+//! lists the families it admits, and [`Controller::step_into`] runs one step of any of them.
+//! Adding a family adds a variant here and an algorithm in the generator and in awr-control;
+//! no trait method and no existing module changes.
+
+use crate::DimError;
+use core::fmt;
+
+/// A controller family.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
+pub enum Family {
+    /// Scheme I (paper Eq. 17–21): posture joints prescribed (`eta_dot`), the other joints
+    /// solve `P_C Ẋ = Q_C q̇_C` group by group.
+    Scheme1,
+    /// Scheme II (paper Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z` group by group, `Z` the
+    /// null-space vector.
+    Scheme2,
+}
+
+impl Family {
+    /// Every family, in order.
+    pub const ALL: [Family; 2] = [Family::Scheme1, Family::Scheme2];
+    /// Short name (`scheme1`), as in summary.json and on the command line.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Family::Scheme1 => "scheme1",
+            Family::Scheme2 => "scheme2",
+        }
+    }
+    /// Name for people (`Scheme I`).
+    #[must_use]
+    pub const fn title(self) -> &'static str {
+        match self {
+            Family::Scheme1 => "Scheme I",
+            Family::Scheme2 => "Scheme II",
+        }
+    }
+    /// The family with a short name.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Family> {
+        Family::ALL.into_iter().find(|f| f.name() == name)
+    }
+}
+
+impl fmt::Display for Family {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.title())
+    }
+}
+
+/// What a control step gets. Every family reads `q`, `gamma` and `xdot`; the rest is read
+/// by the families that need it (documented per field) and may be empty otherwise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepInput<'a> {
+    /// Joint values, assembled order.
+    pub q: &'a [f64],
+    /// Contact angles, one per wheel (spatial robots; empty for planar ones).
+    pub gamma: &'a [f64],
+    /// Desired body twist `Ẋ_db` (body frame).
+    pub xdot: &'a [f64],
+    /// Scheme I: posture-joint rates, in `Structure::posture` order.
+    pub eta_dot: &'a [f64],
+    /// Scheme II: the null-space vector `Z = −∇V`, one entry per joint.
+    pub z: &'a [f64],
+}
+
+/// What a control step had to do besides the plain law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// Damped least squares was active in some group (near-singular `QQᵀ` or `Q_C`).
+    pub damped: bool,
+    /// The rates were scaled down to respect the joint-rate limits.
+    pub scaled: bool,
+    /// The scale factor applied (1 when none).
+    pub scale: f64,
+    /// The result was not finite and was replaced by zero rates (non-finite inputs).
+    pub degraded: bool,
+}
+
+impl Default for StepReport {
+    fn default() -> Self {
+        StepReport {
+            damped: false,
+            scaled: false,
+            scale: 1.0,
+            degraded: false,
+        }
+    }
+}
+
+/// Why a control step could not be taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ControlError {
+    /// The family does not apply to this robot (awr-kin's applicability check says why).
+    NotApplicable(Family),
+    /// A slice has the wrong length.
+    Dim(DimError),
+}
+
+impl From<DimError> for ControlError {
+    fn from(e: DimError) -> Self {
+        ControlError::Dim(e)
+    }
+}
+
+impl fmt::Display for ControlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ControlError::NotApplicable(family) => {
+                write!(f, "{family} does not apply to this robot")
+            }
+            ControlError::Dim(e) => e.fmt(f),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for ControlError {}
+
+/// Runs control steps of the families a robot supports.
+pub trait Controller {
+    /// One step of `family`: writes every joint rate into `out` (one per joint).
+    fn step_into(
+        &self,
+        family: Family,
+        input: &StepInput<'_>,
+        out: &mut [f64],
+    ) -> Result<StepReport, ControlError>;
+}
+
+/// The paper's two schemes as plain calls on any [`Controller`] (a convenience over
+/// [`Controller::step_into`]).
+pub trait Schemes: Controller {
+    /// Scheme I: `eta_dot` are the posture joints' rates (in `Structure::posture` order);
+    /// the other joints are solved. Writes all joint rates into `out`.
+    fn scheme1_into(
+        &self,
+        q: &[f64],
+        gamma: &[f64],
+        xdot: &[f64],
+        eta_dot: &[f64],
+        out: &mut [f64],
+    ) -> Result<StepReport, ControlError> {
+        let input = StepInput {
+            q,
+            gamma,
+            xdot,
+            eta_dot,
+            z: &[],
+        };
+        self.step_into(Family::Scheme1, &input, out)
+    }
+    /// Scheme II: `z` is the null-space vector (`−∇V`, one entry per joint).
+    fn scheme2_into(
+        &self,
+        q: &[f64],
+        gamma: &[f64],
+        xdot: &[f64],
+        z: &[f64],
+        out: &mut [f64],
+    ) -> Result<StepReport, ControlError> {
+        let input = StepInput {
+            q,
+            gamma,
+            xdot,
+            eta_dot: &[],
+            z,
+        };
+        self.step_into(Family::Scheme2, &input, out)
+    }
+}
+
+impl<T: Controller + ?Sized> Schemes for T {}
