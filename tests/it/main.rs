@@ -3,6 +3,7 @@
 //! generation, analysis, simulation and the benchmark command.
 
 mod analyze;
+mod architecture;
 mod bench;
 mod common;
 mod constraints;

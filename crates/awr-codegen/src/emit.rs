@@ -697,7 +697,6 @@ pub(crate) fn module(
             /// The parameters used by every evaluation.
             pub params: Params,
         }
-        #[allow(clippy::approx_constant, clippy::too_many_lines, clippy::suboptimal_flops, clippy::unreadable_literal)]
         impl #robot_ty {
             /// A robot with the given parameters.
             #[must_use]

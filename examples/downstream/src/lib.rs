@@ -7,7 +7,10 @@
 //! let (p, q) = robot.constraints(&[0.1; NUM_JOINTS]);
 //! assert_eq!((p.nrows(), p.ncols(), q.ncols()), (6, 3, 6));
 //! ```
+// The generated module carries its own lint allow, so the including crate can lint as
+// strictly as it likes.
 #![deny(warnings)]
+#![warn(clippy::pedantic, missing_docs)]
 
 /// The `tricopy` robot, generated from `tests/fixtures/good/tricopy.yaml`.
 pub mod tricopy {

@@ -1,0 +1,103 @@
+//! Architecture invariants that a refactoring could silently break, checked with cargo's own
+//! view of the workspace: the no_std proof crate's dependency tree has no `std` feature, the
+//! dependency edges ARCHITECTURE.md forbids are absent, and the README's downstream recipe
+//! lists exactly the dependencies `examples/downstream` uses.
+
+use std::process::Command;
+
+fn cargo_tree(package: &str, extra: &[&str]) -> String {
+    let out = Command::new(env!("CARGO"))
+        .args([
+            "tree",
+            "--offline",
+            "-p",
+            package,
+            "--prefix",
+            "none",
+            "-e",
+            "normal",
+        ])
+        .args(extra)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("cargo runs");
+    assert!(
+        out.status.success(),
+        "cargo tree -p {package}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn generated_modules_and_the_runtime_need_no_std() {
+    let tree = cargo_tree("awr-nostd", &["-e", "features"]);
+    let std_features: Vec<&str> = tree
+        .lines()
+        .filter(|l| l.contains("feature \"std\"") || l.contains("feature \"alloc\""))
+        .collect();
+    assert!(
+        std_features.is_empty(),
+        "std reaches the no_std crate: {std_features:?}"
+    );
+    assert!(tree.contains("awr-core") && tree.contains("nalgebra feature \"libm\""));
+}
+
+#[test]
+fn forbidden_dependency_edges_are_absent() {
+    for (package, forbidden) in [
+        ("awr-codegen", "awr-control"),
+        ("awr-core", "awr-kin"),
+        ("awr-robots", "awr-control"),
+        ("awr-control", "awr-kin"),
+        ("awr-sym", "awr-model"),
+        ("awr-model", "awr-sym"),
+    ] {
+        let tree = cargo_tree(package, &[]);
+        assert!(
+            !tree
+                .lines()
+                .any(|l| l.starts_with(&format!("{forbidden} "))),
+            "{package} depends on {forbidden}:\n{tree}"
+        );
+    }
+}
+
+/// The crate names of a `[section]` in a Cargo.toml-like text (lines `name = …`).
+fn section_names(text: &str, section: &str) -> Vec<String> {
+    let mut names = Vec::new();
+    let mut inside = false;
+    for line in text.lines() {
+        let l = line.trim();
+        if l.starts_with('[') {
+            inside = l == section;
+        } else if inside && let Some((name, _)) = l.split_once('=') {
+            names.push(name.trim().trim_end_matches(".workspace").to_string());
+        }
+    }
+    names.sort();
+    names
+}
+
+#[test]
+fn readme_downstream_recipe_is_the_example() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let example = std::fs::read_to_string(root.join("examples/downstream/Cargo.toml")).unwrap();
+    // The recipe is the first ```toml block after "downstream".
+    let at = readme
+        .find("examples/downstream")
+        .expect("README names the example");
+    let block = readme[at..]
+        .split("```toml")
+        .nth(1)
+        .and_then(|b| b.split("```").next())
+        .expect("a toml block follows");
+    for section in ["[dependencies]", "[build-dependencies]"] {
+        assert_eq!(
+            section_names(block, section),
+            section_names(&example, section),
+            "README's {section} differs from examples/downstream/Cargo.toml"
+        );
+    }
+}
