@@ -1,7 +1,7 @@
 # ROAMeR: Reconfigurable Omnidirectional Articulated Mobile Robot
 # (Fu and Krovi, "Articulated Wheeled Robots: exploiting reconfigurability and redundancy").
 #
-# Table 1 of the paper, read as SPEC §6 erratum 1 says: each D-H row is
+# Table 1 of the paper, read as docs/conventions.md's erratum 1 says: each D-H row is
 # Rot_z(θ)·Trans_z(d)·Trans_x(a)·Rot_x(α), and a joint's rotation acts about the z axis of
 # the previous frame before its row. θ0 is the fixed mounting angle of each leg (0, 2π/3,
 # 4π/3), θ1 the hip (posture) joint, θ2 the caster steering joint, φ the wheel spin.

@@ -1,5 +1,5 @@
 //! `awr`: the command-line front end. Thin: parses arguments, loads the robot, calls the
-//! library stages and prints. Exit codes (SPEC §5): 0 ok, 1 bad input, 2 bad usage.
+//! library stages and prints. Exit codes (docs/conventions.md): 0 ok, 1 bad input, 2 bad usage.
 
 mod commands;
 
@@ -45,7 +45,7 @@ enum Command {
         /// Contact angle of a wheel, by wheel joint name (spatial robots).
         #[arg(long = "gamma", value_name = "WHEEL=VALUE")]
         gamma: Vec<String>,
-        /// Print JSON (SPEC §5 shape); without it, aligned text.
+        /// Print JSON (the shape in docs/conventions.md); without it, aligned text.
         #[arg(long)]
         json: bool,
         /// Evaluate with the built-in generated module of this robot (robots/ files only)

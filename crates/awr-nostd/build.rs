@@ -1,12 +1,20 @@
-//! Generates the ROAMeR (robots/roamer.yaml) and the rocker-bogie (a spatial robot) into
-//! OUT_DIR for the `#![no_std]` library.
+//! Generates the ROAMeR (robots/roamer.yaml, with its controllers) and the rocker-bogie (a
+//! spatial robot, constraints only: `controllers(false)`) into OUT_DIR for the `#![no_std]`
+//! library.
 
 fn main() {
-    if let Err(e) = awr_build::Builder::new()
-        .source_root("../..")
-        .compile(&["../../robots/roamer.yaml", "../../robots/rocker_bogie.urdf"])
-    {
-        eprintln!("{e}");
-        std::process::exit(1);
+    let builds = [
+        ("../../robots/roamer.yaml", true),
+        ("../../robots/rocker_bogie.urdf", false),
+    ];
+    for (file, controllers) in builds {
+        if let Err(e) = awr_build::Builder::new()
+            .source_root("../..")
+            .controllers(controllers)
+            .compile(&[file])
+        {
+            eprintln!("{e}");
+            std::process::exit(1);
+        }
     }
 }

@@ -101,3 +101,37 @@ fn readme_downstream_recipe_is_the_example() {
         );
     }
 }
+
+#[test]
+fn docs_stand_alone() {
+    // Users of the repository do not have the team's specification: nothing may cite it.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut stack = vec![
+        root.join("README.md"),
+        root.join("ARCHITECTURE.md"),
+        root.join("docs"),
+        root.join("src"),
+        root.join("crates"),
+        root.join("robots"),
+    ];
+    let mut offenders = Vec::new();
+    while let Some(p) = stack.pop() {
+        if p.is_dir() {
+            for e in std::fs::read_dir(&p).unwrap().flatten() {
+                stack.push(e.path());
+            }
+        } else if matches!(
+            p.extension().and_then(|e| e.to_str()),
+            Some("md" | "rs" | "yaml" | "urdf" | "toml")
+        ) {
+            let text = std::fs::read_to_string(&p).unwrap_or_default();
+            if ["SPEC §", "SPEC's", "SPEC.md"]
+                .iter()
+                .any(|s| text.contains(s))
+            {
+                offenders.push(p.display().to_string());
+            }
+        }
+    }
+    assert!(offenders.is_empty(), "files citing SPEC: {offenders:?}");
+}

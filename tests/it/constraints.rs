@@ -1,4 +1,4 @@
-//! The rolling constraints, proven: the ROAMeR against SPEC §2's closed form, every robot
+//! The rolling constraints, proven: the ROAMeR against the closed form of docs/conventions.md, every robot
 //! against finite differences of forward kinematics (no twists involved), the symbolic model
 //! against the numeric path, URDF against YAML, and snapshots of `derive` and `constraints`.
 

@@ -4,7 +4,7 @@
 //! - [`Counts`]: coordinates, independent constraints (generic rank of `[P | −Q]`), degrees
 //!   of freedom, actuation and kinematic redundancy;
 //! - [`Mobility`]: the Campion–Bastin–d'Andrea-Novel type (δm, δs) of a planar robot by the
-//!   generic definition of SPEC §5, with coordinated steering found where it is needed;
+//!   generic definition of docs/analysis.md, with coordinated steering found where it is needed;
 //! - [`Singularity`]: where Scheme II's `QᵢQᵢᵀ`, Scheme I's `Q_C` or the constraints lose
 //!   rank — symbolically where the determinant settles it, else by sampling + refinement;
 //! - [`support`]: contact points, support polygon, centre of mass, stability margin, and a
@@ -188,11 +188,11 @@ pub struct Analysis {
     pub robot: String,
     /// Description file.
     pub file: String,
-    /// Planar (SPEC §2) or spatial.
+    /// Planar (docs/conventions.md) or spatial.
     pub planar: bool,
-    /// δm (planar robots; SPEC §5 key).
+    /// δm (planar robots; `awr analyze --json` key).
     pub delta_m: Option<usize>,
-    /// δs (planar robots; SPEC §5 key).
+    /// δs (planar robots; `awr analyze --json` key).
     pub delta_s: Option<usize>,
     /// Counts.
     pub counts: Counts,

@@ -1,4 +1,4 @@
-//! Hand-written floor implementations for the ROAMeR: the paper's closed form (SPEC §2) with
+//! Hand-written floor implementations for the ROAMeR: the paper's closed form (docs/conventions.md) with
 //! six `sincos` (hips and casters; the mounting angles are constants) and angle addition,
 //! and the two control steps with closed-form per-leg solves. What a careful human writes.
 

@@ -91,6 +91,16 @@ pub fn display_path(path: &Path, root: &Path) -> String {
 
 /// Load, derive and generate one file; `display` is the path written in the header.
 pub fn generate_text(path: &Path, display: &str, bake_params: bool) -> Result<String, Error> {
+    generate_text_with(path, display, bake_params, true)
+}
+
+/// [`generate_text`], choosing whether controller steps are emitted.
+pub fn generate_text_with(
+    path: &Path,
+    display: &str,
+    bake_params: bool,
+    controllers: bool,
+) -> Result<String, Error> {
     // What a URDF cannot say comes from `<file>.overlay.yaml` beside it (posture joints,
     // mesh wheel radii); a YAML description says it itself.
     let (options, _) = awr_model::LoadOptions::for_file(path).map_err(|e| Error {
@@ -113,7 +123,7 @@ pub fn generate_text(path: &Path, display: &str, bake_params: bool) -> Result<St
     let opts = awr_codegen::Options {
         source: display.to_string(),
         bake_params,
-        controllers: true,
+        controllers,
     };
     let module = awr_codegen::generate(&model, &opts).map_err(|e| Error {
         messages: vec![format!("error: {display}: {e}")],
@@ -139,6 +149,7 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     root: Option<PathBuf>,
     bake_params: bool,
+    no_controllers: bool,
     quiet: bool,
 }
 
@@ -160,6 +171,12 @@ impl Builder {
     /// Bake parameters in as constants (default: a runtime `Params` struct).
     pub fn bake_params(mut self, yes: bool) -> Builder {
         self.bake_params = yes;
+        self
+    }
+    /// Emit the controller steps and the `awr_core::Controller` impl (default `true`);
+    /// `false` generates the constraints only.
+    pub fn controllers(mut self, yes: bool) -> Builder {
+        self.no_controllers = !yes;
         self
     }
     /// Do not print `cargo:` lines (for use outside build scripts).
@@ -207,7 +224,7 @@ impl Builder {
                 manifest.join(&root)
             };
             let display = display_path(&normalize(&abs), &normalize(&root_abs));
-            match generate_text(&abs, &display, self.bake_params) {
+            match generate_text_with(&abs, &display, self.bake_params, !self.no_controllers) {
                 Ok(text) => {
                     let module = module_name(f);
                     let path = out_dir.join(format!("{module}.rs"));

@@ -2,7 +2,7 @@
 //! transforms along the chain, the contact frame with contact angle γ (Eq. 1), joint unit
 //! twists in their own frames (Eq. 4–6), adjoints into the contact frame (Eq. 8–10), and
 //! the rolling condition `Sᵀ ᶜ[ᶠV_C] = 0` (Eq. 11) split into `P_i V_B = Q_i q̇_i` (Eq. 12,
-//! SPEC §2 sign: `P = Sᵀ·ᶜAd_B`, `Q = −Sᵀ B`).
+//! the sign of docs/conventions.md: `P = Sᵀ·ᶜAd_B`, `Q = −Sᵀ B`).
 
 use crate::scalar::Scalar;
 use crate::transform::{Transform, V3, cross};

@@ -4,7 +4,7 @@
 //! [`ConstraintModel::derive`] runs the derivation on symbolic scalars: `P_i`, `Q_i` per
 //! branch as canonical trig polynomials in the joint angles, the named parameters and the
 //! contact angles. [`NumericModel`] runs the *same* derivation on `f64` at run time — the
-//! interpreted path, for any robot file, no compile step. Planar robots (SPEC §2) keep the
+//! interpreted path, for any robot file, no compile step. Planar robots (docs/conventions.md) keep the
 //! `c_x, c_y` rows and the `[vx, vy, wz]` body twist (Eq. 15 → 16).
 //!
 //! ```

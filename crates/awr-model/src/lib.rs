@@ -226,7 +226,7 @@ pub enum OriginForm {
     /// URDF-style `xyz` + `rpy` (fixed-axis roll, pitch, yaw): `Trans(xyz)·Rz(y)·Ry(p)·Rx(r)`.
     XyzRpy,
     /// Distal Denavit–Hartenberg row: the joint moves about the parent z axis first, then
-    /// `Rot_z(θ)·Trans_z(d)·Trans_x(a)·Rot_x(α)` (SPEC §6 erratum 1).
+    /// `Rot_z(θ)·Trans_z(d)·Trans_x(a)·Rot_x(α)` (docs/conventions.md, erratum 1).
     DenavitHartenberg {
         /// Link twist α.
         alpha: Value,
@@ -365,7 +365,7 @@ impl Robot {
             > 1
     }
     /// The movable joints of all branches, branch by branch, chain order, each once
-    /// (the columns of `Q`, SPEC §2).
+    /// (the columns of `Q`, docs/conventions.md).
     pub fn assembled_joints(&self) -> Vec<usize> {
         let mut out = Vec::new();
         for b in &self.branches {
@@ -377,7 +377,7 @@ impl Robot {
         }
         out
     }
-    /// Whether the robot is planar (SPEC §2): at the reference configuration every
+    /// Whether the robot is planar (docs/conventions.md): at the reference configuration every
     /// non-wheel branch joint that rotates has its axis along the chassis z axis (prismatic
     /// ones horizontal or vertical) and every axle is horizontal, within [`ANGLE_TOL`].
     pub fn is_planar(&self) -> bool {

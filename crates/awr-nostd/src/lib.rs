@@ -9,7 +9,8 @@ pub mod roamer {
     include!(concat!(env!("OUT_DIR"), "/roamer_yaml.rs"));
 }
 
-/// The rocker-bogie rover (spatial), generated from `robots/rocker_bogie.urdf`.
+/// The rocker-bogie rover (spatial), generated from `robots/rocker_bogie.urdf` without
+/// controller steps.
 pub mod rocker_bogie {
     include!(concat!(env!("OUT_DIR"), "/rocker_bogie_urdf.rs"));
 }

@@ -375,7 +375,7 @@ pub fn simulate(
     })
 }
 
-/// Metrics of a run (SPEC/issue keys; "after the transient" = t ≥ `transient`).
+/// Metrics of a run (summary.json keys; "after the transient" = t ≥ `transient`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Summary {
     /// Path position error RMS after the transient (m).

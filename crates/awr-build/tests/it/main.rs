@@ -104,3 +104,35 @@ fn names_and_paths() {
         );
     }
 }
+
+#[test]
+fn controllers_can_be_left_out() {
+    let out = temp("noctl");
+    let files = [root().join("robots/roamer.yaml")];
+    let with = awr_build::Builder::new()
+        .out_dir(&out)
+        .source_root(root())
+        .quiet(true)
+        .compile(&files)
+        .unwrap();
+    let without = awr_build::Builder::new()
+        .out_dir(&out)
+        .source_root(root())
+        .quiet(true)
+        .controllers(false)
+        .compile(&files)
+        .unwrap();
+    let (a, b) = (&with[0].text, &without[0].text);
+    assert!(a.contains("impl ::awr_core::Controller for Roamer") && a.contains("fn scheme1_step"));
+    assert!(!b.contains("awr_core::Controller") && !b.contains("scheme1_step"));
+    // The constraints and the structure (with the families that apply) are still there.
+    assert!(b.contains("pub fn constraints") && b.contains("pub const FAMILIES"));
+    syn_free_parse_check(b);
+}
+
+/// The text is a Rust file (balanced braces and the header): a cheap check that needs no
+/// parser dependency here; awr-robots compiles the real modules.
+fn syn_free_parse_check(text: &str) {
+    assert!(text.starts_with("// @generated"));
+    assert_eq!(text.matches('{').count(), text.matches('}').count());
+}
