@@ -7,7 +7,7 @@
 //! load fails, otherwise it is a warning.
 
 use crate::error::Sink;
-use crate::locate::line_of;
+use crate::locate::Lines;
 use crate::structure::{Draft, Frame, assemble, dot, norm};
 use crate::{
     ANGLE_TOL, Elementary, Geometry, Inertial, Joint, JointKind, LENGTH_TOL, Limits, Link,
@@ -85,10 +85,11 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
             return None;
         }
     };
+    let lines = Lines::new(text);
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         sink.error(
-            Some(line_of(text, root.range().start)),
+            Some(lines.line_of(root.range().start)),
             &format!("<{}>", root.tag_name().name()),
             "the root element of a URDF must be <robot>",
         );
@@ -108,7 +109,7 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
     let mut kept: Vec<std::ops::Range<usize>> = Vec::new();
     let mut joint_refs = Vec::new();
     for node in root.children().filter(|n| n.is_element()) {
-        let line = line_of(text, node.range().start);
+        let line = lines.line_of(node.range().start);
         let tag = node.tag_name().name();
         match tag {
             "link" | "joint" => {
@@ -167,7 +168,7 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
                         edits.push((at..at, " xyz=\"1 0 0\""));
                         let attrs: Vec<&str> = d.attributes().map(|a| a.name()).collect();
                         sink.warn(
-                            Some(line_of(text, d.range().start)),
+                            Some(lines.line_of(d.range().start)),
                             &format!("{tag} `{name}`"),
                             format!(
                                 "<axis> without an xyz attribute (has: {}): the URDF default (1 0 0) is used",
@@ -191,7 +192,7 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
                                 element: format!("{tag} `{name}`"),
                                 attr: format!("<{} {}>", d.tag_name().name(), n),
                                 value: v.to_string(),
-                                line: line_of(text, a.range().start),
+                                line: lines.line_of(a.range().start),
                             });
                         }
                     }
@@ -240,12 +241,18 @@ fn rebuild(
     }
     out.push('\n');
     edits.sort_by_key(|e| (e.0.start, std::cmp::Reverse(e.0.end)));
+    // Kept ranges are disjoint and in document order, so one cursor walks the edits.
+    let mut next = 0;
     for k in kept {
         let mut at = k.start;
-        for (r, with) in edits
-            .iter()
-            .filter(|e| e.0.start >= k.start && e.0.end <= k.end)
-        {
+        while next < edits.len() && edits[next].0.start < k.start {
+            next += 1;
+        }
+        let first = next;
+        while next < edits.len() && edits[next].0.start < k.end {
+            next += 1;
+        }
+        for (r, with) in edits[first..next].iter().filter(|e| e.0.end <= k.end) {
             if r.start < at {
                 continue; // nested in an earlier removal
             }
@@ -565,6 +572,11 @@ fn detect_wheels(
     sink: &mut Sink,
 ) -> Vec<Wheel> {
     let mut wheels = Vec::new();
+    // Parent joint of each link (the first, as the tree is not validated yet).
+    let mut parent_joint = vec![None; links.len()];
+    for (i, j) in joints.iter().enumerate() {
+        parent_joint[j.child].get_or_insert(i);
+    }
     for o in &options.wheels {
         if !joints.iter().any(|j| j.name == o.joint) {
             sink.error_help(
@@ -602,7 +614,7 @@ fn detect_wheels(
             (None, Err(m)) => sink.error(j.line, &el, m),
             (None, Ok(Some((r, along, kind)))) => {
                 // A cylinder spinning about a vertical axis (a lidar) is not a wheel.
-                if !is_vertical_candidate(links, joints, ji) {
+                if !is_vertical_candidate(links, joints, &parent_joint, ji) {
                     wheels.push(Wheel {
                         joint: ji,
                         radius: Value::Const(r),
@@ -642,12 +654,18 @@ fn detect_wheels(
 /// Whether a candidate's axle is vertical at the reference configuration (all joints at
 /// zero, so a joint contributes its origin only), computed on the partial joint list: the
 /// tree is not validated yet, so parents are walked defensively.
-fn is_vertical_candidate(links: &[Link], joints: &[Joint], ji: usize) -> bool {
+fn is_vertical_candidate(
+    links: &[Link],
+    joints: &[Joint],
+    parent_joint: &[Option<usize>],
+    ji: usize,
+) -> bool {
     let mut f = Frame::IDENTITY;
     let mut chain = Vec::new();
     let mut link = joints[ji].parent;
-    while let Some(p) = joints.iter().position(|j| j.child == link) {
-        if chain.len() > links.len() || chain.contains(&p) {
+    while let Some(p) = parent_joint[link] {
+        // A cycle makes the walk longer than the number of links.
+        if chain.len() > links.len() {
             return false;
         }
         chain.push(p);

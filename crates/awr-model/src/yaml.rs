@@ -3,7 +3,7 @@
 //! chassis z axis, shared joints through `from:`, actuated and posture flags, wheel radius.
 
 use crate::error::Sink;
-use crate::locate::{word_line, yaml_key_line};
+use crate::locate::Lines;
 use crate::structure::{Draft, assemble, norm};
 use crate::value::is_identifier;
 use crate::{
@@ -11,6 +11,7 @@ use crate::{
     OriginForm, Param, Robot, Shape, SourceFormat, Value, Wheel, parse_value,
 };
 use serde::Deserialize;
+use std::collections::{BTreeMap, BTreeSet};
 
 #[derive(Debug, Deserialize, Clone)]
 #[serde(untagged)]
@@ -154,14 +155,20 @@ struct WheelSpec {
 }
 
 struct Ctx<'a> {
-    text: &'a str,
+    lines: Lines<'a>,
     sink: Sink,
     params: Vec<Param>,
+    /// Names in `params`, for lookups that stay fast with thousands of parameters.
+    param_names: BTreeSet<String>,
     /// Renaming of a copy's angle parameter (`theta0` → `theta0_2`).
     rename: Option<(String, String)>,
 }
 
 impl Ctx<'_> {
+    fn add_param(&mut self, p: Param) {
+        self.param_names.insert(p.name.clone());
+        self.params.push(p);
+    }
     fn value(&mut self, s: &Scalar, line: Option<usize>, el: &str, what: &str) -> Value {
         let v = match s {
             Scalar::Num(n) if n.is_finite() => Value::Const(*n),
@@ -184,8 +191,8 @@ impl Ctx<'_> {
                     Some((from, to)) if *from == name => to.clone(),
                     _ => name,
                 };
-                if !self.params.iter().any(|p| p.name == name) {
-                    let l = word_line(self.text, &name, line.unwrap_or(1)).or(line);
+                if !self.param_names.contains(&name) {
+                    let l = self.lines.word_line(&name, line.unwrap_or(1)).or(line);
                     let known: Vec<&str> = self.params.iter().map(|p| p.name.as_str()).collect();
                     self.sink.error_help(
                         l,
@@ -227,9 +234,10 @@ pub(crate) fn load_yaml_str(
         }
     };
     let mut ctx = Ctx {
-        text,
+        lines: Lines::new(text),
         sink,
         params: Vec::new(),
+        param_names: BTreeSet::new(),
         rename: None,
     };
     read_parameters(&f, &mut ctx);
@@ -247,13 +255,16 @@ pub(crate) fn load_yaml_str(
 }
 
 fn read_parameters(f: &File, ctx: &mut Ctx) {
+    // Parameters are searched in file order, each from the line of the one before.
+    let mut from = 1;
     for (k, v) in &f.parameters {
         let Some(name) = k.as_str() else {
             ctx.sink
                 .error(None, "parameters", "parameter names must be strings");
             continue;
         };
-        let line = word_line(ctx.text, name, 1);
+        let line = ctx.lines.word_line(name, from);
+        from = line.unwrap_or(from);
         let el = format!("parameter `{name}`");
         if !is_identifier(name) || name.eq_ignore_ascii_case("pi") {
             ctx.sink.error(
@@ -272,7 +283,7 @@ fn read_parameters(f: &File, ctx: &mut Ctx) {
             _ => None,
         };
         match value {
-            Some(x) if x.is_finite() => ctx.params.push(Param {
+            Some(x) if x.is_finite() => ctx.add_param(Param {
                 name: name.to_string(),
                 value: x,
             }),
@@ -325,8 +336,14 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
     let mut wheels = Vec::new();
     let mut posture = Vec::new();
     let mut branch_names = Vec::new();
+    // Joint name → index and link names, for duplicate checks and `from:`.
+    let mut joint_index: BTreeMap<String, usize> = BTreeMap::new();
+    let mut link_names: BTreeSet<String> = BTreeSet::from([links[0].name.clone()]);
+    // Branches are searched in file order, each from the line of the one before.
+    let mut branch_from = 1;
     for b in &f.branches {
-        let bline = yaml_key_line(ctx.text, "name", &b.name, 1);
+        let bline = ctx.lines.yaml_key_line("name", &b.name, branch_from);
+        branch_from = bline.unwrap_or(branch_from);
         let bel = format!("branch `{}`", b.name);
         let count = b.copies.as_ref().map_or(1, |c| c.count);
         if count == 0 || count > 64 {
@@ -363,11 +380,11 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                 match &c.angle {
                     Some(a) => {
                         let pname = format!("{a}{suffix}");
-                        if ctx.params.iter().any(|p| p.name == *a) {
+                        if ctx.param_names.contains(a) {
                             ctx.sink.error(bline, &bel, format!("copies.angle `{a}` is also declared under parameters: the copies define `{a}_1`, `{a}_2`, … themselves"));
                         }
-                        if !ctx.params.iter().any(|p| p.name == pname) {
-                            ctx.params.push(Param {
+                        if !ctx.param_names.contains(&pname) {
+                            ctx.add_param(Param {
                                 name: pname.clone(),
                                 value: copy_angle,
                             });
@@ -380,8 +397,8 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
             }
             let mut parent = 0usize;
             if let Some(from) = &b.from {
-                match joints.iter().position(|j| &j.name == from) {
-                    Some(j) => parent = joints[j].child,
+                match joint_index.get(from) {
+                    Some(&j) => parent = joints[j].child,
                     None => ctx.sink.error(
                         bline,
                         &bel,
@@ -389,11 +406,14 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                     ),
                 }
             }
+            // Joints are searched in file order, each from the line of the one before.
+            let mut joint_from = bline.unwrap_or(1);
             for (ji, js) in b.joints.iter().enumerate() {
                 let name = format!("{}{suffix}", js.name);
-                let line = yaml_key_line(ctx.text, "name", &js.name, bline.unwrap_or(1));
+                let line = ctx.lines.yaml_key_line("name", &js.name, joint_from);
+                joint_from = line.unwrap_or(joint_from);
                 let el = format!("joint `{name}`");
-                let duplicate = joints.iter().any(|j| j.name == name);
+                let duplicate = joint_index.contains_key(&name);
                 if duplicate {
                     ctx.sink.error(line, &el, "duplicate joint name");
                 }
@@ -495,7 +515,7 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                 let link_spec = js.link.clone().unwrap_or_default();
                 let mut link = link_from(&link_spec, format!("{}_link", js.name));
                 link.name = format!("{}{suffix}", link.name);
-                if !duplicate && links.iter().any(|l| l.name == link.name) {
+                if !link_names.insert(link.name.clone()) && !duplicate {
                     ctx.sink
                         .error(line, &el, format!("duplicate link name `{}`", link.name));
                 }
@@ -525,6 +545,7 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                 if js.posture {
                     posture.push(idx);
                 }
+                joint_index.entry(name.clone()).or_insert(idx);
                 joints.push(Joint {
                     name,
                     kind,
@@ -549,7 +570,7 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
             Some(i) if !posture.contains(&i) => posture.push(i),
             Some(_) => {}
             None => {
-                let line = word_line(ctx.text, p, 1);
+                let line = ctx.lines.word_line(p, 1);
                 ctx.sink
                     .error(line, &format!("joint `{p}`"), "posture joint not found");
             }

@@ -1,13 +1,17 @@
 //! Robustness: mutated and truncated versions of good descriptions never make a loader
 //! panic; they load or return diagnostics that name the file.
 
+mod big;
+mod load_speed;
+
 use awr_model::{LoadOptions, load_urdf_str, load_yaml_str};
 use proptest::prelude::*;
 
 const URDF: &str = include_str!("../../../../robots/roamer.urdf");
 const YAML: &str = include_str!("../../../../robots/roamer.yaml");
 const ROCKER: &str = include_str!("../../../../tests/fixtures/good/rocker.yaml");
-const HUSKY: &str = include_str!("../../../../tests/fixtures/real-urdf/husky_skidsteer_pybullet.urdf");
+const HUSKY: &str =
+    include_str!("../../../../tests/fixtures/real-urdf/husky_skidsteer_pybullet.urdf");
 
 #[derive(Debug, Clone)]
 enum Mutation {
