@@ -29,22 +29,30 @@ bad! {
     duplicate_names => "duplicate_names.urdf",
     fixed_drive_wheel => "fixed_drive_wheel.urdf",
     flat_axle => "flat_axle.yaml",
+    huge_numbers => "huge_numbers.urdf",
     floating_in_branch => "floating_in_branch.urdf",
     malformed_xml => "malformed_xml.urdf",
     malformed_yaml => "malformed_yaml.yaml",
     many_errors => "many_errors.yaml",
     mesh_wheel => "mesh_wheel.urdf",
+    missing_joint_type => "missing_joint_type.urdf",
     missing_name => "missing_name.urdf",
+    missing_radius => "missing_radius.urdf",
     nan_origin => "nan_origin.urdf",
     nan_radius => "nan_radius.urdf",
+    no_axis_wheel => "no_axis_wheel.urdf",
     no_wheel => "no_wheel.urdf",
     two_parents => "two_parents.urdf",
+    typo_joint_type => "typo_joint_type.urdf",
     two_roots => "two_roots.urdf",
     unknown_field => "unknown_field.yaml",
     unknown_link => "unknown_link.urdf",
     unknown_parameter => "unknown_parameter.yaml",
+    vector_count => "vector_count.urdf",
     wheel_off_axle => "wheel_off_axle.urdf",
+    xacro_file => "xacro_file.urdf.xacro",
     xacro_in_branch => "xacro_in_branch.urdf",
+    xacro_macros => "xacro_macros.urdf",
     zero_axis => "zero_axis.urdf",
     zero_radius => "zero_radius.yaml",
 }
@@ -60,6 +68,82 @@ fn every_bad_fixture_has_a_test() {
     let mut listed: Vec<String> = BAD_FILES.iter().map(|s| s.to_string()).collect();
     listed.sort();
     assert_eq!(files, listed, "add a bad!{{}} line for each fixture file");
+}
+
+/// No message of any bad fixture shows a parser's internals (serde's "custom:", token
+/// dumps): every error names file, element and, for URDF, the line.
+#[test]
+fn no_message_shows_parser_internals() {
+    for file in BAD_FILES {
+        let path = format!("tests/fixtures/bad/{file}");
+        let run = awr(&["check", &path]);
+        for bad in [
+            "custom:",
+            "XmlEvent",
+            "Expected token",
+            "invalid float literal",
+        ] {
+            assert!(!run.stderr.contains(bad), "{path}: {}", run.stderr);
+        }
+        if file.ends_with(".urdf") {
+            for line in run.stderr.lines().filter(|l| l.starts_with("error:")) {
+                let rest = &line["error: ".len() + path.len()..];
+                let has_line =
+                    rest.starts_with(':') && rest[1..].starts_with(|c: char| c.is_ascii_digit());
+                let whole_robot = rest.starts_with(": robot:") || rest.starts_with(": file:");
+                assert!(has_line || whole_robot, "{path}: no line in `{line}`");
+            }
+        }
+    }
+}
+
+#[test]
+fn duplicate_limit_reads_the_first_and_warns() {
+    let run = awr(&["check", "tests/fixtures/good/duplicate_limit.urdf"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("duplicate_limit.urdf:9: joint `steer`: second <limit>"),
+        "{}",
+        run.stderr
+    );
+    let path = std::path::Path::new("tests/fixtures/good/duplicate_limit.urdf");
+    let r = awr_model::load(path, &Default::default()).unwrap();
+    let steer = &r.joints[r.joint("steer").unwrap()];
+    assert_eq!(
+        (
+            steer.limits.lower,
+            steer.limits.upper,
+            steer.limits.velocity
+        ),
+        (-1.0, 1.0, 2.0)
+    );
+}
+
+#[test]
+fn a_cylinder_across_its_joint_is_explained() {
+    let run = awr(&["check", "tests/fixtures/good/one_wheel_across.urdf"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stderr.contains(
+            "joint `rear_spin`: not taken as a wheel: cylinder axis -y in link frame, joint axis (1,0,0) (no <axis>: the URDF default x)"
+        ),
+        "{}",
+        run.stderr
+    );
+    // Accepted through --wheel, the same geometry draws a warning.
+    let run = awr(&[
+        "check",
+        "tests/fixtures/good/one_wheel_across.urdf",
+        "--wheel",
+        "rear_spin=0.1",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stderr.contains("joint `rear_spin`: wheel given by override, but its cylinder runs across the joint axis"),
+        "{}",
+        run.stderr
+    );
 }
 
 #[test]

@@ -6,7 +6,7 @@
 //! joints such as rockers recognised) and the named parameters (`l0`, `r`, `theta0`, …) that
 //! survive into the symbolic stage.
 //!
-//! Two readers build it: [`load_urdf`] (via urdf-rs, positions from roxmltree) and
+//! Two readers build it: [`load_urdf`] (roxmltree, every element with its line) and
 //! [`load_yaml`] (the project's own format, `docs/yaml-format.md`). [`load`] picks one from
 //! the file extension. Both collect every problem of a file into [`LoadErrors`].
 //!
@@ -51,6 +51,11 @@ pub const MAX_CHAIN_DEPTH: usize = 64;
 pub const ANGLE_TOL: f64 = 0.01;
 /// Length tolerance (m) of structural decisions: a 10 µm offset is no offset.
 pub const LENGTH_TOL: f64 = 1e-5;
+/// Largest magnitude of a length (m) or angle (rad) a description may hold: no robot is
+/// 10 km long, and a number above this is a typo or an attack, not a robot.
+pub const MAX_LENGTH: f64 = 1e4;
+/// Largest magnitude of a mass (kg) or an inertia component (kg m²) of one link.
+pub const MAX_MASS: f64 = 1e6;
 
 /// Which reader produced a [`Robot`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -380,6 +385,10 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Robot, LoadErrors> {
     match ext.as_str() {
         "urdf" | "xml" => urdf::load_urdf_str(&display, &text, options),
         "yaml" | "yml" => yaml::load_yaml_str(&display, &text, options),
+        "xacro" => Err(LoadErrors::single(
+            Diagnostic::error(&display, None, "file", "this is a xacro file, not a URDF")
+                .with_help(urdf::XACRO_HELP),
+        )),
         _ => Err(LoadErrors::single(Diagnostic::error(
             &display,
             None,

@@ -1,5 +1,5 @@
 //! Finding lines in description text, for messages about elements whose parser keeps no
-//! positions (serde_yaml values, urdf-rs structs).
+//! positions (serde_yaml values).
 //!
 //! [`Lines`] indexes the line starts of a text once, so a byte offset's line is a binary
 //! search and a search "from line n" starts at line n without rescanning the text before

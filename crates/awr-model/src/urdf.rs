@@ -1,19 +1,37 @@
-//! URDF input: urdf-rs reads the elements, roxmltree supplies line numbers, transmissions
-//! and a first structural pass, so that every problem of a file is reported at once.
+//! URDF input, read with roxmltree: every element and attribute keeps its line, so every
+//! problem of a file is reported at once with file, element and line, and nothing of a
+//! parser's internals reaches the user.
 //!
-//! Real-world files carry things urdf-rs does not model (gazebo blocks, transmissions,
-//! unexpanded xacro in sensor joints). Attribute values holding `$(…)` or `${…}` are
-//! replaced by zeros before urdf-rs sees them; if such an element ends up on a branch the
-//! load fails, otherwise it is a warning.
+//! The reader follows urdfdom (ROS's parser) where URDF is loose: of repeated single
+//! children (`<limit>`, `<origin>`, `<axis>`, …) the first is read and the others draw a
+//! warning; a joint without `<axis>` turns about x.
+//!
+//! Real-world files carry things awr does not model (gazebo blocks, transmissions,
+//! unexpanded xacro in sensor joints). Attribute values holding `$(…)` or `${…}` read as
+//! zeros; if such an element ends up on a branch the load fails, otherwise it is a warning.
+//! A file that is still xacro (xacro elements, a `.xacro` name) gets one message: expand it.
 
 use crate::error::Sink;
 use crate::locate::Lines;
 use crate::structure::{Draft, Frame, assemble, dot, norm};
 use crate::{
     ANGLE_TOL, Elementary, Geometry, Inertial, Joint, JointKind, LENGTH_TOL, Limits, Link,
-    LoadErrors, LoadOptions, OriginForm, Robot, Shape, SourceFormat, Value, Wheel,
+    LoadErrors, LoadOptions, MAX_LENGTH, MAX_MASS, OriginForm, Robot, Shape, SourceFormat, Value,
+    Wheel,
 };
+use roxmltree::Node;
 use std::collections::{BTreeMap, BTreeSet};
+
+/// The xacro namespace URIs in use (ros.org and the older wiki address).
+const XACRO_NS: [&str; 3] = [
+    "http://www.ros.org/wiki/xacro",
+    "http://ros.org/wiki/xacro",
+    "http://wiki.ros.org/xacro",
+];
+
+/// The message for a file that still needs xacro.
+pub(crate) const XACRO_HELP: &str =
+    "expand it first (`xacro robot.urdf.xacro > robot.urdf`) and load the result";
 
 struct Taint {
     element: String,
@@ -29,7 +47,32 @@ struct Prepass {
     no_axis: BTreeSet<String>,
     transmission_joints: BTreeSet<String>,
     taints: Vec<Taint>,
-    sanitized: String,
+    name: String,
+    links: Vec<ULink>,
+    joints: Vec<UJoint>,
+}
+
+/// A link as read from the file.
+struct ULink {
+    name: String,
+    /// `(mass, xyz, rpy, [ixx, ixy, ixz, iyy, iyz, izz])`, zeros when absent.
+    inertial: (f64, [f64; 3], [f64; 3], [f64; 6]),
+    visual: Vec<Shape>,
+    collision: Vec<Shape>,
+}
+
+/// A joint as read from the file (`kind` None: spherical, refused later).
+struct UJoint {
+    name: String,
+    kind: Option<JointKind>,
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+    parent: String,
+    child: String,
+    axis: [f64; 3],
+    /// `<limit>`: lower and upper (as given; absent ones are None), velocity.
+    limit: Option<(Option<f64>, Option<f64>, f64)>,
+    mimic: Option<String>,
 }
 
 pub(crate) fn load_urdf_str(
@@ -49,22 +92,10 @@ pub(crate) fn load_urdf_str(
     let Some(pre) = prepass(text, &mut sink) else {
         return Err(sink.finish().unwrap_err());
     };
-    let parsed = match urdf_rs::read_from_string(&pre.sanitized) {
-        Ok(r) => r,
-        Err(e) => {
-            sink.error_help(
-                None,
-                "robot",
-                format!("URDF could not be read: {e}"),
-                "check the element named in the message against http://wiki.ros.org/urdf/XML",
-            );
-            return Err(sink.finish().unwrap_err());
-        }
-    };
     if sink.has_errors() {
         return Err(sink.finish().unwrap_err());
     }
-    let draft = convert(file, &parsed, &pre, options, &mut sink);
+    let draft = convert(file, &pre, options, &mut sink);
     let robot = draft.and_then(|d| assemble(d, &mut sink));
     if let Some(r) = &robot {
         report_taints(r, &pre, &mut sink);
@@ -95,18 +126,34 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
         );
         return None;
     }
+    // Unexpanded xacro: one message, not one per macro call.
+    if let Some(x) = root.descendants().find(|n| {
+        n.is_element()
+            && n.tag_name()
+                .namespace()
+                .is_some_and(|ns| XACRO_NS.contains(&ns))
+    }) {
+        sink.error_help(
+            Some(lines.line_of(x.range().start)),
+            "robot",
+            format!(
+                "this is a xacro file, not a URDF (<xacro:{}>)",
+                x.tag_name().name()
+            ),
+            XACRO_HELP,
+        );
+        return None;
+    }
     let mut pre = Prepass {
         link_lines: BTreeMap::new(),
         joint_lines: BTreeMap::new(),
         no_axis: BTreeSet::new(),
         transmission_joints: BTreeSet::new(),
         taints: Vec::new(),
-        sanitized: String::new(),
+        name: root.attribute("name").unwrap_or("").to_string(),
+        links: Vec::new(),
+        joints: Vec::new(),
     };
-    // urdf-rs sees only the links and joints, without materials (which it cannot always
-    // read and awr does not need), with xacro leftovers zeroed.
-    let mut edits: Vec<(std::ops::Range<usize>, &'static str)> = Vec::new();
-    let mut kept: Vec<std::ops::Range<usize>> = Vec::new();
     let mut joint_refs = Vec::new();
     for node in root.children().filter(|n| n.is_element()) {
         let line = lines.line_of(node.range().start);
@@ -134,68 +181,37 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
                         format!("duplicate {tag} name (first defined on line {first})"),
                     );
                 }
-                if tag == "joint" {
-                    let jt = node.attribute("type").unwrap_or("");
-                    if matches!(jt, "revolute" | "continuous" | "prismatic")
-                        && !node.children().any(|c| c.has_tag_name("axis"))
-                    {
-                        pre.no_axis.insert(name.to_string());
-                    }
-                    for rel in ["parent", "child"] {
-                        match node
-                            .children()
-                            .find(|c| c.has_tag_name(rel))
-                            .and_then(|c| c.attribute("link"))
-                        {
-                            Some(l) => {
-                                joint_refs.push((name.to_string(), rel, l.to_string(), line))
-                            }
-                            None => sink.error(
-                                Some(line),
-                                &format!("joint `{name}`"),
-                                format!("missing <{rel} link=\"…\"/>"),
-                            ),
-                        }
-                    }
-                }
-                kept.push(node.range());
+                let el = format!("{tag} `{name}`");
                 for d in node.descendants() {
-                    if d.has_tag_name("material") {
-                        edits.push((d.range(), ""));
-                    }
-                    if d.has_tag_name("axis") && d.attribute("xyz").is_none() {
-                        let at = d.range().start + "<axis".len();
-                        edits.push((at..at, " xyz=\"1 0 0\""));
-                        let attrs: Vec<&str> = d.attributes().map(|a| a.name()).collect();
-                        sink.warn(
-                            Some(lines.line_of(d.range().start)),
-                            &format!("{tag} `{name}`"),
-                            format!(
-                                "<axis> without an xyz attribute (has: {}): the URDF default (1 0 0) is used",
-                                if attrs.is_empty() { "nothing".to_string() } else { attrs.join(", ") }
-                            ),
-                        );
-                    }
                     for a in d.attributes() {
                         let v = a.value();
                         if v.contains("$(") || v.contains("${") {
-                            let n = a.name();
-                            edits.push((
-                                a.range_value(),
-                                if matches!(n, "xyz" | "rpy") {
-                                    "0 0 0"
-                                } else {
-                                    "0"
-                                },
-                            ));
                             pre.taints.push(Taint {
-                                element: format!("{tag} `{name}`"),
-                                attr: format!("<{} {}>", d.tag_name().name(), n),
+                                element: el.clone(),
+                                attr: format!("<{} {}>", d.tag_name().name(), a.name()),
                                 value: v.to_string(),
                                 line: lines.line_of(a.range().start),
                             });
                         }
                     }
+                }
+                let mut r = Reader {
+                    lines: &lines,
+                    sink: &mut *sink,
+                    el,
+                };
+                if tag == "link" {
+                    let link = r.link(node, name);
+                    pre.links.push(link);
+                } else {
+                    // A bad type was reported (and read as fixed, to check the rest).
+                    let joint = r.joint(node, name, line, &mut joint_refs);
+                    if joint.kind.is_some_and(|k| k.is_movable())
+                        && !node.children().any(|c| c.has_tag_name("axis"))
+                    {
+                        pre.no_axis.insert(name.to_string());
+                    }
+                    pre.joints.push(joint);
                 }
             }
             "transmission" => {
@@ -217,139 +233,354 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
             );
         }
     }
-    pre.sanitized = rebuild(text, root.range().start, &kept, edits);
     Some(pre)
 }
 
-/// The root start tag, then each kept element with the edits applied (edits inside a
-/// removed range are dropped), then `</robot>`.
-fn rebuild(
-    text: &str,
-    root_start: usize,
-    kept: &[std::ops::Range<usize>],
-    mut edits: Vec<(std::ops::Range<usize>, &'static str)>,
-) -> String {
-    let mut out = String::with_capacity(text.len());
-    let tag = &text[root_start..start_tag_end(text, root_start)];
-    // A self-closing root (no links at all) is opened so the closing tag below fits.
-    match tag.strip_suffix("/>") {
-        Some(t) => {
-            out.push_str(t);
-            out.push('>');
-        }
-        None => out.push_str(tag),
+/// Reads one `<link>` or `<joint>` element, reporting into the sink with lines.
+struct Reader<'a, 's> {
+    lines: &'a Lines<'a>,
+    sink: &'s mut Sink,
+    /// The element being read, e.g. "joint `spin`".
+    el: String,
+}
+
+/// Joint types of URDF, for the unknown-type message.
+const JOINT_TYPES: [&str; 7] = [
+    "revolute",
+    "continuous",
+    "prismatic",
+    "fixed",
+    "floating",
+    "planar",
+    "spherical",
+];
+
+impl Reader<'_, '_> {
+    fn line(&self, n: Node) -> Option<usize> {
+        Some(self.lines.line_of(n.range().start))
     }
-    out.push('\n');
-    edits.sort_by_key(|e| (e.0.start, std::cmp::Reverse(e.0.end)));
-    // Kept ranges are disjoint and in document order, so one cursor walks the edits.
-    let mut next = 0;
-    for k in kept {
-        let mut at = k.start;
-        while next < edits.len() && edits[next].0.start < k.start {
-            next += 1;
+
+    /// The first child named `tag`; later ones are reported and ignored (as urdfdom does).
+    fn single<'a, 'i>(&mut self, node: Node<'a, 'i>, tag: &str) -> Option<Node<'a, 'i>> {
+        let mut found = node.children().filter(|c| c.has_tag_name(tag));
+        let first = found.next()?;
+        let first_line = self.lines.line_of(first.range().start);
+        for extra in found {
+            let line = self.line(extra);
+            let parent = node.tag_name().name();
+            self.sink.warn(
+                line,
+                &self.el,
+                format!(
+                    "second <{tag}> in this <{parent}>: the first (line {first_line}) is used, as ROS's parser does"
+                ),
+            );
         }
-        let first = next;
-        while next < edits.len() && edits[next].0.start < k.end {
-            next += 1;
-        }
-        for (r, with) in edits[first..next].iter().filter(|e| e.0.end <= k.end) {
-            if r.start < at {
-                continue; // nested in an earlier removal
+        Some(first)
+    }
+
+    /// Attribute `attr` of `node` as `N` numbers; `default` when absent. Bad text is
+    /// reported (and read as the default); xacro leftovers read as zeros (reported later).
+    fn numbers<const N: usize>(
+        &mut self,
+        node: Node,
+        attr: &str,
+        default: Option<[f64; N]>,
+    ) -> [f64; N] {
+        let Some(v) = node.attribute(attr) else {
+            if default.is_none() {
+                self.sink.error(
+                    self.line(node),
+                    &self.el,
+                    format!("<{}> without its {attr} attribute", node.tag_name().name()),
+                );
             }
-            out.push_str(&text[at..r.start]);
-            out.push_str(with);
-            at = r.end;
+            return default.unwrap_or([0.0; N]);
+        };
+        if v.contains("$(") || v.contains("${") {
+            return [0.0; N];
         }
-        out.push_str(&text[at..k.end]);
-        out.push('\n');
-    }
-    out.push_str("</robot>\n");
-    out
-}
-
-/// End (exclusive) of the start tag beginning at `start`, skipping quoted attribute values.
-fn start_tag_end(text: &str, start: usize) -> usize {
-    let mut quote = None;
-    for (i, c) in text[start..].char_indices() {
-        match (quote, c) {
-            (None, '"' | '\'') => quote = Some(c),
-            (Some(q), c) if c == q => quote = None,
-            (None, '>') => {
-                return start + i + 1;
+        let parsed: Result<Vec<f64>, _> = v.split_whitespace().map(str::parse::<f64>).collect();
+        match parsed {
+            Ok(xs) if xs.len() == N => std::array::from_fn(|i| xs[i]),
+            _ => {
+                let what = if N == 1 {
+                    "a number".to_string()
+                } else {
+                    format!("{N} numbers separated by spaces")
+                };
+                self.sink.error(
+                    self.line(node),
+                    &self.el,
+                    format!(
+                        "<{} {attr}=\"{v}\">: expected {what}",
+                        node.tag_name().name()
+                    ),
+                );
+                default.unwrap_or([0.0; N])
             }
-            _ => {}
         }
     }
-    text.len()
-}
 
-fn arr(v: &urdf_rs::Vec3) -> [f64; 3] {
-    v.0
-}
-
-fn shape(origin: &urdf_rs::Pose, g: &urdf_rs::Geometry) -> Shape {
-    let geometry = match g {
-        urdf_rs::Geometry::Box { size } => Geometry::Box { size: arr(size) },
-        urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder {
-            radius: *radius,
-            length: *length,
-        },
-        urdf_rs::Geometry::Capsule { radius, length } => Geometry::Capsule {
-            radius: *radius,
-            length: *length,
-        },
-        urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
-        urdf_rs::Geometry::Mesh { filename, .. } => Geometry::Mesh {
-            filename: filename.clone(),
-        },
-    };
-    Shape {
-        xyz: arr(&origin.xyz),
-        rpy: arr(&origin.rpy),
-        geometry,
+    fn number(&mut self, node: Node, attr: &str, default: Option<f64>) -> f64 {
+        self.numbers::<1>(node, attr, default.map(|d| [d]))[0]
     }
+
+    /// `<origin xyz rpy>` (zeros when absent).
+    fn origin(&mut self, node: Node) -> ([f64; 3], [f64; 3]) {
+        match self.single(node, "origin") {
+            Some(o) => (
+                self.numbers(o, "xyz", Some([0.0; 3])),
+                self.numbers(o, "rpy", Some([0.0; 3])),
+            ),
+            None => ([0.0; 3], [0.0; 3]),
+        }
+    }
+
+    fn link(&mut self, node: Node, name: &str) -> ULink {
+        let mut inertial = (0.0, [0.0; 3], [0.0; 3], [0.0; 6]);
+        let (mut visual, mut collision) = (Vec::new(), Vec::new());
+        // In document order, so the messages come in line order.
+        let first_inertial = self.single(node, "inertial");
+        for c in node.children().filter(|c| c.is_element()) {
+            match c.tag_name().name() {
+                "inertial" if Some(c) == first_inertial => inertial = self.inertial(c),
+                "visual" => visual.extend(self.shape(c)),
+                "collision" => collision.extend(self.shape(c)),
+                _ => {}
+            }
+        }
+        ULink {
+            name: name.to_string(),
+            inertial,
+            visual,
+            collision,
+        }
+    }
+
+    fn inertial(&mut self, i: Node) -> (f64, [f64; 3], [f64; 3], [f64; 6]) {
+        let (xyz, rpy) = self.origin(i);
+        let mass = match self.single(i, "mass") {
+            Some(m) => self.number(m, "value", None),
+            None => {
+                self.sink
+                    .error(self.line(i), &self.el, "<inertial> without <mass>");
+                0.0
+            }
+        };
+        let inertia = match self.single(i, "inertia") {
+            Some(t) => {
+                ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"].map(|a| self.number(t, a, Some(0.0)))
+            }
+            None => {
+                self.sink
+                    .error(self.line(i), &self.el, "<inertial> without <inertia>");
+                [0.0; 6]
+            }
+        };
+        (mass, xyz, rpy, inertia)
+    }
+
+    fn shape(&mut self, node: Node) -> Option<Shape> {
+        let (xyz, rpy) = self.origin(node);
+        let Some(g) = self.single(node, "geometry") else {
+            self.sink.error(
+                self.line(node),
+                &self.el,
+                format!("<{}> without <geometry>", node.tag_name().name()),
+            );
+            return None;
+        };
+        let Some(k) = g.children().find(|c| c.is_element()) else {
+            self.sink.error(
+                self.line(g),
+                &self.el,
+                "<geometry> without a shape (box, cylinder, sphere, mesh)",
+            );
+            return None;
+        };
+        let geometry = match k.tag_name().name() {
+            "box" => Geometry::Box {
+                size: self.numbers(k, "size", None),
+            },
+            "cylinder" => Geometry::Cylinder {
+                radius: self.number(k, "radius", None),
+                length: self.number(k, "length", None),
+            },
+            "capsule" => Geometry::Capsule {
+                radius: self.number(k, "radius", None),
+                length: self.number(k, "length", None),
+            },
+            "sphere" => Geometry::Sphere {
+                radius: self.number(k, "radius", None),
+            },
+            "mesh" => Geometry::Mesh {
+                filename: k.attribute("filename").unwrap_or("").to_string(),
+            },
+            other => {
+                self.sink.error(
+                    self.line(k),
+                    &self.el,
+                    format!("unknown geometry <{other}> (box, cylinder, sphere, mesh)"),
+                );
+                return None;
+            }
+        };
+        Some(Shape { xyz, rpy, geometry })
+    }
+
+    fn joint(
+        &mut self,
+        node: Node,
+        name: &str,
+        line: usize,
+        refs: &mut Vec<(String, &'static str, String, usize)>,
+    ) -> UJoint {
+        let kind = match node.attribute("type") {
+            Some("revolute") => Some(JointKind::Revolute),
+            Some("continuous") => Some(JointKind::Continuous),
+            Some("prismatic") => Some(JointKind::Prismatic),
+            Some("fixed") => Some(JointKind::Fixed),
+            Some("floating") => Some(JointKind::Floating),
+            Some("planar") => Some(JointKind::Planar),
+            Some("spherical") => None,
+            Some(other) => {
+                let near = JOINT_TYPES
+                    .iter()
+                    .find(|t| edit_distance(t, other) <= 2)
+                    .map(|t| format!("did you mean `{t}`? "))
+                    .unwrap_or_default();
+                self.sink.error_help(
+                    Some(line),
+                    &self.el,
+                    format!("unknown joint type `{other}`"),
+                    format!("{near}URDF joint types: {}", JOINT_TYPES[..6].join(", ")),
+                );
+                Some(JointKind::Fixed)
+            }
+            None => {
+                self.sink.error_help(
+                    Some(line),
+                    &self.el,
+                    "joint without a type attribute",
+                    format!("URDF joint types: {}", JOINT_TYPES[..6].join(", ")),
+                );
+                Some(JointKind::Fixed)
+            }
+        };
+        let mut rel = |r: &mut Self, tag: &'static str| -> String {
+            match r.single(node, tag).and_then(|c| c.attribute("link")) {
+                Some(l) => {
+                    refs.push((name.to_string(), tag, l.to_string(), line));
+                    l.to_string()
+                }
+                None => {
+                    r.sink
+                        .error(Some(line), &r.el, format!("missing <{tag} link=\"…\"/>"));
+                    String::new()
+                }
+            }
+        };
+        let parent = rel(self, "parent");
+        let child = rel(self, "child");
+        let (xyz, rpy) = self.origin(node);
+        let axis = match self.single(node, "axis") {
+            Some(a) => {
+                if a.attribute("xyz").is_none() {
+                    let attrs: Vec<&str> = a.attributes().map(|a| a.name()).collect();
+                    self.sink.warn(
+                        self.line(a),
+                        &self.el,
+                        format!(
+                            "<axis> without an xyz attribute (has: {}): the URDF default (1 0 0) is used",
+                            if attrs.is_empty() { "nothing".to_string() } else { attrs.join(", ") }
+                        ),
+                    );
+                }
+                self.numbers(a, "xyz", Some([1.0, 0.0, 0.0]))
+            }
+            None => [1.0, 0.0, 0.0],
+        };
+        let limit = self.single(node, "limit").map(|l| {
+            let lower = l
+                .attribute("lower")
+                .map(|_| self.number(l, "lower", Some(0.0)));
+            let upper = l
+                .attribute("upper")
+                .map(|_| self.number(l, "upper", Some(0.0)));
+            (lower, upper, self.number(l, "velocity", Some(0.0)))
+        });
+        let mimic = self.single(node, "mimic").and_then(|m| {
+            let j = m.attribute("joint");
+            if j.is_none() {
+                self.sink.error(
+                    self.line(m),
+                    &self.el,
+                    "<mimic> without its joint attribute",
+                );
+            }
+            j.map(str::to_string)
+        });
+        for tag in ["calibration", "dynamics", "safety_controller"] {
+            self.single(node, tag);
+        }
+        UJoint {
+            name: name.to_string(),
+            kind,
+            xyz,
+            rpy,
+            parent,
+            child,
+            axis,
+            limit,
+            mimic,
+        }
+    }
+}
+
+/// Levenshtein distance (short words only: joint types).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    if b.len() > 32 {
+        return usize::MAX;
+    }
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
 }
 
 fn all_finite(xs: &[f64]) -> bool {
     xs.iter().all(|x| x.is_finite())
 }
 
-fn convert(
-    file: &str,
-    u: &urdf_rs::Robot,
-    pre: &Prepass,
-    options: &LoadOptions,
-    sink: &mut Sink,
-) -> Option<Draft> {
+/// The first number above `max` in magnitude, if any.
+fn too_big(xs: &[f64], max: f64) -> Option<f64> {
+    xs.iter().copied().find(|x| x.abs() > max)
+}
+
+fn convert(file: &str, pre: &Prepass, options: &LoadOptions, sink: &mut Sink) -> Option<Draft> {
     let mut links = Vec::new();
     let mut link_lines = Vec::new();
     let mut index = BTreeMap::new();
-    for l in &u.links {
+    for l in &pre.links {
         let line = pre.link_lines.get(&l.name).copied();
         let el = format!("link `{}`", l.name);
-        let i = &l.inertial;
-        let inertia = [
-            i.inertia.ixx,
-            i.inertia.ixy,
-            i.inertia.ixz,
-            i.inertia.iyy,
-            i.inertia.iyz,
-            i.inertia.izz,
-        ];
-        let mut nums = vec![i.mass.value];
+        let (mass, com, com_rpy, inertia) = l.inertial;
+        let mut nums = vec![mass];
         nums.extend(inertia);
-        nums.extend(arr(&i.origin.xyz));
-        nums.extend(arr(&i.origin.rpy));
-        let collision: Vec<Shape> = l
-            .collision
-            .iter()
-            .map(|c| shape(&c.origin, &c.geometry))
-            .collect();
-        let visual: Vec<Shape> = l
-            .visual
-            .iter()
-            .map(|c| shape(&c.origin, &c.geometry))
-            .collect();
+        let mass_like = nums.len();
+        nums.extend(com);
+        nums.extend(com_rpy);
+        let collision = l.collision.clone();
+        let visual = l.visual.clone();
         for s in collision.iter().chain(&visual) {
             nums.extend(s.xyz);
             nums.extend(s.rpy);
@@ -364,14 +595,25 @@ fn convert(
         }
         if !all_finite(&nums) {
             sink.error(line, &el, "a number of this link is NaN or infinite");
+        } else if let Some(m) = too_big(&nums[..mass_like], MAX_MASS) {
+            sink.error(
+                line,
+                &el,
+                format!("a mass or inertia of this link is {m:e}: no robot part has more than {MAX_MASS:e} (kg, kg m²)"),
+            );
+        } else if let Some(m) = too_big(&nums[mass_like..], MAX_LENGTH) {
+            sink.error(
+                line,
+                &el,
+                format!("a length or angle of this link is {m:e}: no robot has one above {MAX_LENGTH:e} (m, rad)"),
+            );
         }
-        let inertial =
-            (i.mass.value != 0.0 || inertia.iter().any(|&x| x != 0.0)).then(|| Inertial {
-                mass: i.mass.value,
-                com: arr(&i.origin.xyz),
-                rpy: arr(&i.origin.rpy),
-                inertia,
-            });
+        let inertial = (mass != 0.0 || inertia.iter().any(|&x| x != 0.0)).then_some(Inertial {
+            mass,
+            com,
+            rpy: com_rpy,
+            inertia,
+        });
         index.insert(l.name.clone(), links.len());
         links.push(Link {
             name: l.name.clone(),
@@ -382,32 +624,29 @@ fn convert(
         link_lines.push(line);
     }
     let mut joints = Vec::new();
-    for j in &u.joints {
+    for j in &pre.joints {
         let line = pre.joint_lines.get(&j.name).copied();
         let el = format!("joint `{}`", j.name);
-        let (Some(&parent), Some(&child)) = (index.get(&j.parent.link), index.get(&j.child.link))
-        else {
+        let (Some(&parent), Some(&child)) = (index.get(&j.parent), index.get(&j.child)) else {
             continue; // reported by the prepass
         };
-        let kind = match j.joint_type {
-            urdf_rs::JointType::Revolute => JointKind::Revolute,
-            urdf_rs::JointType::Continuous => JointKind::Continuous,
-            urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-            urdf_rs::JointType::Fixed => JointKind::Fixed,
-            urdf_rs::JointType::Floating => JointKind::Floating,
-            urdf_rs::JointType::Planar => JointKind::Planar,
-            urdf_rs::JointType::Spherical => {
-                sink.error(line, &el, "spherical joints are not supported");
-                continue;
-            }
+        let Some(kind) = j.kind else {
+            sink.error(line, &el, "spherical joints are not supported");
+            continue;
         };
         // Bad numbers are reported and replaced so the rest of the file is still checked.
         let finite = |v: [f64; 3]| v.map(|x| if x.is_finite() { x } else { 0.0 });
-        let (mut xyz, mut rpy, mut axis) =
-            (arr(&j.origin.xyz), arr(&j.origin.rpy), arr(&j.axis.xyz));
+        let (mut xyz, mut rpy, mut axis) = (j.xyz, j.rpy, j.axis);
         if !all_finite(&xyz) || !all_finite(&rpy) || !all_finite(&axis) {
             sink.error(line, &el, "origin or axis holds a NaN or infinite number");
             (xyz, rpy, axis) = (finite(xyz), finite(rpy), finite(axis));
+        } else if let Some(m) = too_big(&[xyz, rpy, axis].concat(), MAX_LENGTH) {
+            sink.error(
+                line,
+                &el,
+                format!("origin or axis holds {m:e}: no robot has a length or angle above {MAX_LENGTH:e} (m, rad)"),
+            );
+            (xyz, rpy, axis) = ([0.0; 3], [0.0; 3], [0.0, 0.0, 1.0]);
         }
         if kind.is_movable() {
             let n = norm(axis);
@@ -427,19 +666,20 @@ fn convert(
         } else {
             axis = [0.0, 0.0, 1.0];
         }
+        let (lower, upper, vel) = match j.limit {
+            Some((lo, up, v)) => (lo, up, v),
+            None => (None, None, 0.0),
+        };
+        let velocity = if vel > 0.0 { vel } else { f64::INFINITY };
         let limits = match kind {
             JointKind::Revolute | JointKind::Prismatic => {
-                let lim = &j.limit;
-                let (lower, upper) =
-                    if lim.lower < lim.upper && lim.lower.is_finite() && lim.upper.is_finite() {
-                        (lim.lower, lim.upper)
-                    } else {
-                        (f64::NEG_INFINITY, f64::INFINITY)
-                    };
-                let velocity = if lim.velocity > 0.0 {
-                    lim.velocity
+                let (lo, up) = (lower.unwrap_or(0.0), upper.unwrap_or(0.0));
+                // Both limits written and equal: a locked joint (`Joint::locked`).
+                let locked = lower.is_some() && upper.is_some() && lo == up;
+                let (lower, upper) = if (lo < up || locked) && lo.is_finite() && up.is_finite() {
+                    (lo, up)
                 } else {
-                    f64::INFINITY
+                    (f64::NEG_INFINITY, f64::INFINITY)
                 };
                 Limits {
                     lower,
@@ -447,8 +687,8 @@ fn convert(
                     velocity,
                 }
             }
-            JointKind::Continuous if j.limit.velocity > 0.0 => Limits {
-                velocity: j.limit.velocity,
+            JointKind::Continuous => Limits {
+                velocity,
                 ..Limits::default()
             },
             _ => Limits::default(),
@@ -466,11 +706,11 @@ fn convert(
             form: OriginForm::XyzRpy,
             limits,
             actuated,
-            mimic: j.mimic.as_ref().map(|m| m.joint.clone()),
+            mimic: j.mimic.clone(),
             line,
         });
     }
-    let wheels = detect_wheels(&links, &joints, options, sink);
+    let wheels = detect_wheels(&links, &joints, &pre.no_axis, options, sink);
     let mut posture_joints = Vec::new();
     for p in &options.posture_joints {
         match joints.iter().position(|j| &j.name == p) {
@@ -483,7 +723,7 @@ fn convert(
         }
     }
     Some(Draft {
-        name: u.name.clone(),
+        name: pre.name.clone(),
         file: file.to_string(),
         format: SourceFormat::Urdf,
         params: Vec::new(),
@@ -565,13 +805,74 @@ fn disk_on_link(link: &Link, axis: [f64; 3]) -> Result<Option<(f64, f64, &'stati
     Ok(Some((r, along, kind)))
 }
 
+/// The axis (link frame) of the first wheel-like cylinder of `link` (a disk, not a rod:
+/// length at most twice its diameter, centred on the joint axis) that does not run along
+/// `axis`: what a user meant as a wheel but placed across its joint.
+fn misaligned_cylinder(link: &Link, axis: [f64; 3]) -> Option<[f64; 3]> {
+    let shapes = if link.collision.is_empty() {
+        &link.visual
+    } else {
+        &link.collision
+    };
+    shapes.iter().find_map(|s| match s.geometry {
+        Geometry::Cylinder { radius, length } if length <= 4.0 * radius => {
+            let z = Frame::from_xyz_rpy([0.0; 3], s.rpy).rotate([0.0, 0.0, 1.0]);
+            let along = dot(s.xyz, axis);
+            let off = norm(std::array::from_fn(|i| s.xyz[i] - along * axis[i]));
+            (dot(z, axis).abs() < ANGLE_TOL.cos() && off <= LENGTH_TOL).then_some(z)
+        }
+        _ => None,
+    })
+}
+
+/// Why a cylinder with axis `z` (link frame) is no wheel of joint `j`.
+fn across(z: [f64; 3], j: &Joint, no_axis: &BTreeSet<String>) -> String {
+    let default = if no_axis.contains(&j.name) {
+        " (no <axis>: the URDF default x)"
+    } else {
+        ""
+    };
+    format!(
+        "cylinder axis {} in link frame, joint axis {}{default}: add rpy to the cylinder's <origin> or an <axis> to the joint",
+        direction(z),
+        vector(j.axis)
+    )
+}
+
+/// `x`, `-y`, … for a coordinate axis, else the vector.
+fn direction(v: [f64; 3]) -> String {
+    for (i, name) in ["x", "y", "z"].iter().enumerate() {
+        if (v[i].abs() - 1.0).abs() < 1e-9 {
+            return if v[i] > 0.0 {
+                name.to_string()
+            } else {
+                format!("-{name}")
+            };
+        }
+    }
+    vector(v)
+}
+
+/// `(1,0,0)` with short numbers.
+fn vector(v: [f64; 3]) -> String {
+    let f = |x: f64| {
+        let x = if x.abs() < 1e-12 { 0.0 } else { x };
+        let t = format!("{x:.3}");
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    };
+    format!("({},{},{})", f(v[0]), f(v[1]), f(v[2]))
+}
+
 fn detect_wheels(
     links: &[Link],
     joints: &[Joint],
+    no_axis: &BTreeSet<String>,
     options: &LoadOptions,
     sink: &mut Sink,
 ) -> Vec<Wheel> {
     let mut wheels = Vec::new();
+    // Rotating joints with a cylinder child not taken as wheels, and why.
+    let mut rejected: Vec<(usize, String)> = Vec::new();
     // Parent joint of each link (the first, as the tree is not validated yet).
     let mut parent_joint = vec![None; links.len()];
     for (i, j) in joints.iter().enumerate() {
@@ -604,6 +905,16 @@ fn detect_wheels(
                     Ok(Some((_, along, _))) => along,
                     _ => 0.0,
                 };
+                if let (Ok(None), Some(z)) = (&d, misaligned_cylinder(link, j.axis)) {
+                    sink.warn(
+                        j.line,
+                        &el,
+                        format!(
+                            "wheel given by override, but its cylinder runs across the joint axis: {}",
+                            across(z, j, no_axis)
+                        ),
+                    );
+                }
                 wheels.push(Wheel {
                     joint: ji,
                     radius: Value::Const(o.radius),
@@ -621,9 +932,31 @@ fn detect_wheels(
                         axle_offset: along,
                         radius_source: kind.into(),
                     });
+                } else {
+                    rejected.push((
+                        ji,
+                        format!("its {kind} spins about the vertical at the reference pose (a sensor, not a wheel)"),
+                    ));
                 }
             }
-            (None, Ok(None)) => {}
+            (None, Ok(None)) => {
+                if let Some(z) = misaligned_cylinder(link, j.axis) {
+                    rejected.push((ji, across(z, j, no_axis)));
+                }
+            }
+        }
+    }
+    for (ji, why) in rejected {
+        let j = &joints[ji];
+        let el = format!("joint `{}`", j.name);
+        if wheels.is_empty() {
+            sink.error(
+                j.line,
+                &el,
+                format!("no wheel found, and this rotating joint is not one: {why}"),
+            );
+        } else if !why.contains("vertical") {
+            sink.warn(j.line, &el, format!("not taken as a wheel: {why}"));
         }
     }
     if wheels.is_empty() {
