@@ -181,9 +181,10 @@ fn parse_assignments(items: &[String], what: &str) -> Result<Vec<(String, f64)>,
                 .trim()
                 .parse()
                 .map_err(|_| Failure::Usage(format!("--{what} `{s}`: `{v}` is not a number")))?;
-            if !v.is_finite() {
+            if !(v.is_finite() && v.abs() <= awr_model::MAX_LENGTH) {
                 return Err(Failure::Usage(format!(
-                    "--{what} `{s}`: the value must be finite"
+                    "--{what} `{s}`: the value must be finite and at most {:e} in magnitude",
+                    awr_model::MAX_LENGTH
                 )));
             }
             Ok((n.trim().to_string(), v))
@@ -364,7 +365,12 @@ pub fn simulate(
         Some(p) => {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| Failure::Input(format!("error: {}: {e}", p.display())))?;
-            awr_sim::Scenario::parse(&p.to_string_lossy(), &text).map_err(Failure::Input)?
+            let sc =
+                awr_sim::Scenario::parse(&p.to_string_lossy(), &text).map_err(Failure::Input)?;
+            for w in sc.warnings() {
+                eprintln!("warning: {}: scenario: {w}", p.display());
+            }
+            sc
         }
         None => awr_sim::Scenario::paper(),
     };
@@ -447,7 +453,8 @@ pub fn analyze(args: &RobotArgs, json: bool, posture_range: Option<&str>) -> Res
     if let Some(r) = posture_range {
         let bad = || {
             Failure::Usage(format!(
-                "--posture-range `{r}`: expected LO,HI in rad, LO < HI"
+                "--posture-range `{r}`: expected LO,HI in rad (m for a prismatic joint), LO < HI, each at most {:e} in magnitude",
+                awr_model::MAX_LENGTH
             ))
         };
         let (lo, hi) = r.split_once(',').ok_or_else(bad)?;
@@ -455,7 +462,8 @@ pub fn analyze(args: &RobotArgs, json: bool, posture_range: Option<&str>) -> Res
             lo.trim().parse().map_err(|_| bad())?,
             hi.trim().parse().map_err(|_| bad())?,
         );
-        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        let m = awr_model::MAX_LENGTH;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi && lo.abs() <= m && hi.abs() <= m) {
             return Err(bad());
         }
         options.posture_range = Some((lo, hi));

@@ -276,4 +276,15 @@ fn every_robot_and_real_urdf_gets_a_report() {
     assert!(p.stderr.contains("fixed joint"), "{}", p.stderr);
     let bad = awr(&["analyze", "robots/roamer.yaml", "--posture-range", "2,1"]);
     assert_eq!(bad.code, 2, "{}", bad.stderr);
+    for r in ["-1e308,1e308", "0,inf", "nan,1"] {
+        let bad = awr(&["analyze", "robots/roamer.yaml", "--posture-range", r]);
+        assert_eq!(bad.code, 2, "{r}: {}", bad.stderr);
+        assert!(
+            bad.stderr.contains("at most 1e4 in magnitude"),
+            "{}",
+            bad.stderr
+        );
+    }
+    let bad = awr(&["constraints", "robots/roamer.yaml", "--q", "hip_1=1e308"]);
+    assert_eq!(bad.code, 2, "{}", bad.stderr);
 }

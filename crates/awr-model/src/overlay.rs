@@ -51,6 +51,12 @@ impl LoadOptions {
             .trim()
             .parse()
             .map_err(|_| format!("`{s}`: radius `{r}` is not a number"))?;
+        if !(radius > 0.0 && radius <= crate::MAX_LENGTH) {
+            return Err(format!(
+                "`{s}`: the radius must be positive and at most {:e} m",
+                crate::MAX_LENGTH
+            ));
+        }
         Ok(WheelOverride {
             joint: j.trim().to_string(),
             radius,
@@ -73,13 +79,46 @@ impl LoadOptions {
     /// Merge an overlay file into these options.
     pub fn add_overlay(&mut self, path: &Path) -> Result<(), LoadErrors> {
         let display = path.to_string_lossy().into_owned();
-        let err = |line: Option<usize>, m: String| {
-            LoadErrors::single(Diagnostic::error(&display, line, "overlay", &m))
-        };
-        let text =
-            std::fs::read_to_string(path).map_err(|e| err(None, format!("cannot read: {e}")))?;
-        let o: OverlayFile = serde_yaml::from_str(&text)
-            .map_err(|e| err(e.location().map(|l| l.line()), e.to_string()))?;
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            LoadErrors::single(Diagnostic::error(
+                &display,
+                None,
+                "overlay",
+                &format!("cannot read: {e}"),
+            ))
+        })?;
+        self.add_overlay_str(&display, &text)
+    }
+
+    /// Merge overlay text into these options; `file` names it in messages. Every radius
+    /// must be a positive length of at most [`MAX_LENGTH`](crate::MAX_LENGTH) metres.
+    pub fn add_overlay_str(&mut self, file: &str, text: &str) -> Result<(), LoadErrors> {
+        let o: OverlayFile = serde_yaml::from_str(text).map_err(|e| {
+            LoadErrors::single(Diagnostic::error(
+                file,
+                e.location().map(|l| l.line()),
+                "overlay",
+                &e.to_string(),
+            ))
+        })?;
+        let lines = crate::locate::Lines::new(text);
+        let mut bad = Vec::new();
+        for (joint, &radius) in &o.wheels {
+            if !(radius > 0.0 && radius <= crate::MAX_LENGTH) {
+                bad.push(Diagnostic::error(
+                    file,
+                    lines.word_line(joint, 1),
+                    &format!("joint `{joint}`"),
+                    &format!(
+                        "overlay wheel radius {radius} must be positive and at most {:e} m",
+                        crate::MAX_LENGTH
+                    ),
+                ));
+            }
+        }
+        if !bad.is_empty() {
+            return Err(LoadErrors { diagnostics: bad });
+        }
         for (joint, radius) in o.wheels {
             self.wheels.push(WheelOverride { joint, radius });
         }

@@ -12,5 +12,5 @@ mod scenario;
 mod sim;
 
 pub use geometry::{Geometry, convex_hull, polygon_sides};
-pub use scenario::{ActuatorModel, HeadingMode, PAPER_CIRCLE, Scenario};
+pub use scenario::{ActuatorModel, HeadingMode, LIMITS, Limits, PAPER_CIRCLE, Scenario};
 pub use sim::{Run, Sample, Scheme, SimError, Summary, body_motion, simulate};

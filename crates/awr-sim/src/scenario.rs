@@ -138,11 +138,52 @@ pub struct Scenario {
     pub wheel_radius_error: f64,
 }
 
+/// Bounds of scenario values: beyond these no run is meaningful (and some break the
+/// plots: a path radius of 1e308 hangs the axis tick computation).
+#[derive(Debug, Clone, Copy)]
+pub struct Limits {
+    /// Longest duration, and longest actuator time constant (s).
+    pub duration: f64,
+    /// Largest length: path centre and radius, start position, noise (m).
+    pub length: f64,
+    /// Largest angle (rad).
+    pub angle: f64,
+    /// Largest angular rate: path and posture (rad/s).
+    pub rate: f64,
+    /// Largest reference speed along the path (m/s).
+    pub speed: f64,
+    /// Largest gain (1/s, or the PI gains).
+    pub gain: f64,
+}
+
+/// The bounds [`Scenario::parse`] applies.
+pub const LIMITS: Limits = Limits {
+    duration: 1e6,
+    length: 1e4,
+    angle: 1e4,
+    rate: 1e3,
+    speed: 1e3,
+    gain: 1e6,
+};
+
+/// Line of the first `key:` at the start of a line (after indentation or `- `).
+fn key_line(text: &str, key: &str) -> Option<usize> {
+    text.lines()
+        .position(|l| {
+            let t = l.trim_start().trim_start_matches("- ");
+            t.strip_prefix(key)
+                .is_some_and(|r| r.trim_start().starts_with(':'))
+        })
+        .map(|i| i + 1)
+}
+
 /// The paper's scenario, as shipped in `scenarios/paper-circle.yaml`.
 pub const PAPER_CIRCLE: &str = include_str!("../../../scenarios/paper-circle.yaml");
 
 impl Scenario {
-    /// Parse and check a scenario; `file` names it in messages.
+    /// Parse and check a scenario; `file` names it in messages. Every value must be
+    /// finite, positive where it must be and within [`LIMITS`]; all problems of the file
+    /// are reported together, each with the line of its key when it can be found.
     pub fn parse(file: &str, text: &str) -> Result<Scenario, String> {
         let s: Scenario = serde_yaml::from_str(text).map_err(|e| {
             let line = e
@@ -151,35 +192,195 @@ impl Scenario {
                 .unwrap_or_default();
             format!("error: {file}{line}: scenario: {e}")
         })?;
-        let bad = |what: &str| Err(format!("error: {file}: scenario: {what}"));
-        if !(s.duration > 0.0 && s.duration.is_finite()) {
-            return bad("duration must be positive");
+        let problems = s.check();
+        if problems.is_empty() {
+            return Ok(s);
         }
-        if !(s.dt > 0.0 && s.dt <= s.duration) {
-            return bad("dt must be positive and at most the duration");
+        let msgs: Vec<String> = problems
+            .iter()
+            .map(|(key, what)| {
+                let line = key_line(text, key)
+                    .map(|l| format!(":{l}"))
+                    .unwrap_or_default();
+                format!("error: {file}{line}: scenario: {what}")
+            })
+            .collect();
+        Err(msgs.join("\n"))
+    }
+
+    /// Every problem of a parsed scenario: (key path, message).
+    fn check(&self) -> Vec<(&'static str, String)> {
+        let mut bad = Vec::new();
+        let mut need = |key: &'static str, ok: bool, what: String| {
+            if !ok {
+                bad.push((key, what));
+            }
+        };
+        let within = |x: f64, max: f64| x.is_finite() && x.abs() <= max;
+        let lim = &LIMITS;
+        need(
+            "duration",
+            self.duration > 0.0 && self.duration <= lim.duration,
+            format!("duration must be positive and at most {:e} s", lim.duration),
+        );
+        let dt_ok = self.dt > 0.0 && self.dt.is_finite() && self.dt <= self.duration;
+        need(
+            "dt",
+            dt_ok,
+            "dt must be positive and at most the duration".into(),
+        );
+        if dt_ok && self.duration.is_finite() && self.duration / self.dt > 5e6 {
+            need(
+                "dt",
+                false,
+                "more than 5 million steps: increase dt or shorten the run".into(),
+            );
         }
-        if s.duration / s.dt > 5e6 {
-            return bad("more than 5 million steps: increase dt or shorten the run");
+        need(
+            "transient",
+            self.transient >= 0.0 && self.transient < self.duration,
+            "transient must be in [0, duration): the metrics after it need samples".into(),
+        );
+        let p = &self.path;
+        need(
+            "center",
+            p.center.iter().all(|&c| within(c, lim.length)),
+            format!(
+                "path.center must be finite, at most {:e} m from the origin",
+                lim.length
+            ),
+        );
+        need(
+            "radius",
+            p.radius > 0.0 && p.radius <= lim.length,
+            format!(
+                "path.radius must be positive and at most {:e} m",
+                lim.length
+            ),
+        );
+        need(
+            "angular_speed",
+            within(p.angular_speed, lim.rate) && (p.angular_speed * p.radius).abs() <= lim.speed,
+            format!(
+                "path.angular_speed must be finite, at most {:e} rad/s, and radius · angular_speed at most {:e} m/s",
+                lim.rate, lim.speed
+            ),
+        );
+        need(
+            "start_angle",
+            within(p.start_angle, lim.angle),
+            format!(
+                "path.start_angle must be finite, at most {:e} rad",
+                lim.angle
+            ),
+        );
+        need(
+            "value",
+            within(self.heading.value, lim.angle),
+            format!("heading.value must be finite, at most {:e} rad", lim.angle),
+        );
+        let [x, y, psi] = self.start.pose;
+        need(
+            "pose",
+            within(x, lim.length) && within(y, lim.length) && within(psi, lim.angle),
+            format!(
+                "start.pose must be finite: x, y at most {:e} m, ψ at most {:e} rad",
+                lim.length, lim.angle
+            ),
+        );
+        need(
+            "amplitude",
+            within(self.posture.amplitude, lim.angle),
+            format!(
+                "posture.amplitude must be finite, at most {:e} rad",
+                lim.angle
+            ),
+        );
+        need(
+            "frequency",
+            within(self.posture.frequency, lim.rate),
+            format!(
+                "posture.frequency must be finite, at most {:e} rad/s",
+                lim.rate
+            ),
+        );
+        let g = &self.gains;
+        let gain = |k: f64| k >= 0.0 && k <= lim.gain;
+        need(
+            "k_xi",
+            g.k_xi.iter().all(|&k| gain(k)),
+            format!("gains.k_xi must be in [0, {:e}]", lim.gain),
+        );
+        need(
+            "k_eta",
+            gain(g.k_eta),
+            format!("gains.k_eta must be in [0, {:e}]", lim.gain),
+        );
+        need(
+            "k_v",
+            gain(g.k_v),
+            format!("gains.k_v must be in [0, {:e}]", lim.gain),
+        );
+        let a = &self.actuator;
+        if a.model == ActuatorModel::FirstOrder {
+            need(
+                "tau",
+                a.tau > 0.0 && a.tau <= lim.duration,
+                "actuator.tau and actuator.accel_limit must be positive".into(),
+            );
+            need(
+                "accel_limit",
+                a.accel_limit > 0.0 && a.accel_limit.is_finite(),
+                "actuator.tau and actuator.accel_limit must be positive".into(),
+            );
+        } else {
+            need(
+                "tau",
+                a.tau.is_finite() && a.accel_limit.is_finite(),
+                "actuator.tau and actuator.accel_limit must be finite".into(),
+            );
         }
-        if !(s.transient >= 0.0 && s.transient < s.duration) {
-            return bad("transient must be in [0, duration): the metrics after it need samples");
+        need(
+            "kp",
+            gain(a.kp) && gain(a.ki),
+            format!("actuator.kp and actuator.ki must be in [0, {:e}]", lim.gain),
+        );
+        need(
+            "pose_sigma",
+            self.noise.pose_sigma >= 0.0 && self.noise.pose_sigma <= lim.length,
+            "noise.pose_sigma must be ≥ 0 and wheel_radius_error > -1".into(),
+        );
+        need(
+            "wheel_radius_error",
+            self.wheel_radius_error > -1.0 && self.wheel_radius_error <= 10.0,
+            "noise.pose_sigma must be ≥ 0 and wheel_radius_error > -1".into(),
+        );
+        bad.dedup_by(|a, b| a.1 == b.1);
+        bad
+    }
+
+    /// What may make this scenario misbehave without being invalid: a step too long for
+    /// the fastest rate of the closed loop. With λ the largest of the task gains K_ξ, K_η,
+    /// the posture frequency and, for first-order drives, (1 + kp)/τ (the sampled PI loop
+    /// around the lag), λ·dt above 2 is past the stability limit of the sampled drive loop
+    /// and near RK4's (≈ 2.8). K of Scheme II is left out: only its null-space part acts.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        let g = &self.gains;
+        let mut rates = vec![g.k_eta, self.posture.frequency.abs()];
+        rates.extend(g.k_xi);
+        if self.actuator.model == ActuatorModel::FirstOrder {
+            rates.push((1.0 + self.actuator.kp) / self.actuator.tau);
         }
-        if s.path.radius.is_nan() || s.path.radius <= 0.0 {
-            return bad("path.radius must be positive");
+        let fastest = rates.iter().copied().fold(0.0, f64::max);
+        if fastest * self.dt > 2.0 {
+            w.push(format!(
+                "dt = {} s is too long for the fastest rate of the loop ({fastest} 1/s): the run may be unstable; use dt ≤ {:.1e} s",
+                self.dt,
+                1.0 / fastest
+            ));
         }
-        if s.actuator.model == ActuatorModel::FirstOrder
-            && !(s.actuator.tau > 0.0 && s.actuator.accel_limit > 0.0)
-        {
-            return bad("actuator.tau and actuator.accel_limit must be positive");
-        }
-        if s.noise.pose_sigma.is_nan()
-            || s.noise.pose_sigma < 0.0
-            || s.wheel_radius_error.is_nan()
-            || s.wheel_radius_error <= -1.0
-        {
-            return bad("noise.pose_sigma must be ≥ 0 and wheel_radius_error > -1");
-        }
-        Ok(s)
+        w
     }
     /// The paper's scenario.
     pub fn paper() -> Scenario {
@@ -209,5 +410,55 @@ impl Scenario {
             self.posture.amplitude * (w * t).sin(),
             self.posture.amplitude * w * (w * t).cos(),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with(replace: &[(&str, &str)]) -> Result<Scenario, String> {
+        let mut t = PAPER_CIRCLE.to_string();
+        for (a, b) in replace {
+            assert!(t.contains(a), "{a}");
+            t = t.replacen(a, b, 1);
+        }
+        Scenario::parse("s.yaml", &t)
+    }
+
+    #[test]
+    fn the_paper_scenario_is_valid_and_quiet() {
+        assert!(Scenario::paper().warnings().is_empty());
+    }
+
+    #[test]
+    fn absurd_values_are_errors_with_their_line() {
+        // 1e308 hung the plots' tick computation; the speed wrote NaN metrics.
+        let e = with(&[("radius: 1.0", "radius: 1e308")]).unwrap_err();
+        assert!(
+            e.contains("s.yaml:10: scenario: path.radius must be positive"),
+            "{e}"
+        );
+        let e = with(&[("angular_speed: 0.8975979010256552", "angular_speed: 1e308")]).unwrap_err();
+        assert!(e.contains("s.yaml:13: scenario: path.angular_speed"), "{e}");
+        // All problems at once.
+        let e = with(&[
+            ("radius: 1.0", "radius: .nan"),
+            ("center: [0.5, 0.0]", "center: [.inf, 0.0]"),
+            ("k_eta: 10.0", "k_eta: -1"),
+            ("pose_sigma: 0.0", "pose_sigma: .nan"),
+            ("amplitude: 2.0943951023931953", "amplitude: 1e300"),
+        ])
+        .unwrap_err();
+        assert_eq!(e.lines().count(), 6, "{e}"); // a NaN radius also fails the speed bound
+        assert!(e.lines().all(|l| l.starts_with("error: s.yaml:")), "{e}");
+    }
+
+    #[test]
+    fn a_long_step_warns() {
+        let s = with(&[("dt: 0.001", "dt: 0.01")]).unwrap();
+        let w = s.warnings();
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].contains("dt = 0.01 s is too long"), "{}", w[0]);
     }
 }

@@ -285,6 +285,10 @@ pub fn simulate(
             }
         });
         let report = command(&law, &s, t, pose_noise, &mut out)?;
+        // A non-finite reference or command ends the run as a non-finite state does.
+        if !(xi_r.iter().chain(&out).all(|x| x.is_finite()) && eta_r.is_finite()) {
+            return Err(SimError::Diverged(t));
+        }
         cmd.copy_from_slice(&out);
         let rates: Vec<f64> = match sc.actuator.model {
             ActuatorModel::Ideal => cmd.clone(),
