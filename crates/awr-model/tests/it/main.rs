@@ -1,6 +1,9 @@
 //! Robustness: mutated and truncated versions of good descriptions never make a loader
 //! panic; they load or return diagnostics that name the file.
 
+mod big;
+mod load_speed;
+
 use awr_model::{LoadOptions, load_urdf_str, load_yaml_str};
 use proptest::prelude::*;
 
