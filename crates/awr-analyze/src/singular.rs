@@ -210,7 +210,7 @@ fn numeric_verdict(
         .copied()
         .filter(|c| !ctx.wheel_cols.contains(c))
         .filter(|&c| {
-            det.is_none_or(|d| !d.diff(&Symbol::new(&ctx.layout.joint_names[c])).is_zero())
+            det.is_none_or(|d| !d.diff(&Symbol::joint(&ctx.layout.joint_names[c])).is_zero())
         })
         .collect();
     // Normalise by the typical value at generic configurations.

@@ -1,7 +1,7 @@
 //! Token emission: constants, `Params`, the robot struct and its functions, each body a
 //! straight-line program.
 
-use crate::names::{Namer, camel, snake};
+use crate::names::{CONST_RESERVED, FN_RESERVED, Namer, camel, snake};
 use crate::{CodegenError, Options};
 use awr_kin::ConstraintModel;
 use awr_sym::{Expr, Op, OpCounts, Operand, Program, Style, Symbol, print};
@@ -113,9 +113,9 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
     for o in &prog.outputs {
         mark(o, &mut used);
     }
-    let mut namer = Namer::default();
+    let mut namer = Namer::reserving(FN_RESERVED);
     for id in &inputs.idents {
-        namer.fresh(id);
+        namer.unique(id.clone());
     }
     let names: Vec<String> = prog.insts.iter().map(|i| namer.fresh(&i.name)).collect();
     let operand = |o: &Operand| -> TokenStream {
@@ -283,8 +283,9 @@ pub(crate) fn module(
         model.branches.len(),
     );
     let planar = l.planar;
-    // Inputs: joints, contact angles, parameters.
-    let mut namer = Namer::default();
+    // Inputs: joints, contact angles, parameters; one namespace with the generator's own
+    // locals reserved, so no description name can shadow or collide with them.
+    let mut namer = Namer::reserving(FN_RESERVED);
     let mut inputs = Inputs {
         try_product_form: !l.planar,
         syms: Vec::new(),
@@ -511,8 +512,9 @@ pub(crate) fn module(
             quote!(),
         )
     } else if options.bake_params {
+        let mut const_namer = Namer::reserving(CONST_RESERVED);
         let consts = model.params.iter().map(|(s, v)| {
-            let c = format_ident!("{}", snake(s.name()).to_uppercase());
+            let c = format_ident!("{}", const_namer.unique(snake(s.name()).to_uppercase()));
             let doc = format!(" Parameter `{}` (baked in).", s.name());
             let v = float_with(*v, false);
             quote!(#[doc = #doc] pub const #c: f64 = #v;)

@@ -8,6 +8,15 @@
 //! per branch — each a straight-line program from awr-sym with every `sin_cos` computed
 //! once and structural zeros never computed — and an implementation of
 //! `awr_core::ConstraintSystem`. The text is meant to be `include!`d inside a `mod`.
+//!
+//! Hygiene: parameters, joint coordinates and contact angles are distinct symbols
+//! ([`awr_sym::Kind`]), so equal names never share a variable; every identifier made from a
+//! description name is mangled and made unique against the generator's own names as
+//! described in the `names` module: ASCII lowercased, Greek letters spelled out, other
+//! characters `_`, a `v` prefix before a digit or where no letter remains, `v_` before a
+//! keyword, then `_2`, `_3`, … where taken (generator locals such as `p`, `q_mat`, `m`,
+//! `p_i`, `q_i` are reserved first). Robot type names that would shadow a type the module
+//! uses (`Params`, `Result`, `Self`, …) get the suffix `Robot`.
 #![warn(missing_docs)]
 
 mod control;
@@ -70,6 +79,20 @@ pub fn generate(model: &ConstraintModel, options: &Options) -> Result<Module, Co
         return Err(CodegenError::AbsolutePath(src.clone()));
     }
     let (tokens, counts) = emit::module(model, options)?;
+    // Names reach the `//` header verbatim; a control character (a newline) must not end
+    // the comment.
+    let safe = |s: &str| -> String {
+        s.chars()
+            .map(|c| {
+                if c.is_control() {
+                    c.escape_unicode().to_string()
+                } else {
+                    c.to_string()
+                }
+            })
+            .collect()
+    };
+    let src = &safe(src);
     let file: syn::File = syn::parse2(tokens).map_err(|e| CodegenError::Syntax(e.to_string()))?;
     let body = prettyplease::unparse(&file);
     let mut text = String::new();
@@ -79,7 +102,7 @@ pub fn generate(model: &ConstraintModel, options: &Options) -> Result<Module, Co
     text.push_str("// Regenerate with `cargo xtask generate` (or rebuild, for awr-build users).\n");
     text.push_str(&format!(
         "// Robot `{}`, {}.\n",
-        model.robot,
+        safe(&model.robot),
         if model.layout.planar {
             "planar"
         } else {

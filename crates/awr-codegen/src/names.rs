@@ -1,4 +1,24 @@
-//! Identifiers for generated code: from description names, valid, unique, readable.
+//! Identifiers for generated code: from description names, valid, unique, readable, and
+//! never equal to a name the generator itself uses (hygiene).
+//!
+//! Mangling of a description name into a value identifier ([`snake`]):
+//!
+//! 1. ASCII letters are lowercased; ASCII digits and `_` are kept; a Greek letter becomes its
+//!    English name (`θ0` → `theta0`); any other character (`-`, `.`, spaces, other Unicode)
+//!    becomes `_`.
+//!    Runs of `_` after the first letter or digit become one (`a--b` → `a_b`).
+//! 2. A result without an ASCII letter or digit, or starting with a digit, gets the prefix
+//!    `v` (`1st` → `v1st`, `-` → `v_`).
+//! 3. A Rust keyword (strict, reserved or weak, any edition) gets the prefix `v_`
+//!    (`type` → `v_type`, `self` → `v_self`).
+//!
+//! Uniqueness ([`Namer`]): a namer starts with the generator's own identifiers of that scope
+//! reserved (arguments, outputs, matrices: [`FN_RESERVED`]; module constants:
+//! [`CONST_RESERVED`]; types: [`TYPE_RESERVED`]) and hands out each mangled name once; a
+//! name already taken gets the first free suffix `_2`, `_3`, … in the order names are
+//! requested, which is the description's order, so output is deterministic. Two
+//! description names that mangle alike (`a-b`, `a.b`) or a name equal to a generator local
+//! (`p_i`, `q_mat`, `m`, `t0`, `s_hip`) therefore always get distinct identifiers.
 
 use std::collections::BTreeSet;
 
@@ -7,31 +27,136 @@ const KEYWORDS: &[&str] = &[
     "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut",
     "pub", "ref", "return", "self", "static", "struct", "super", "trait", "true", "type", "unsafe",
     "use", "where", "while", "abstract", "become", "box", "do", "final", "macro", "override",
-    "priv", "try", "typeof", "unsized", "virtual", "yield", "union", "q", "gamma", "p", "qm",
+    "priv", "try", "typeof", "unsized", "virtual", "yield", "union", "raw", "safe",
 ];
 
-/// A snake_case identifier for a name.
+/// Identifiers the generator uses inside the functions whose bodies hold description-derived
+/// locals (`constraints`, `p`, `q`, `branch_k`): arguments, outputs, `self`.
+pub const FN_RESERVED: &[&str] = &[
+    "self", "q", "_q", "gamma", "_gamma", "p", "q_mat", "m", "p_i", "q_i", "ga", "qa", "pm", "qmm",
+];
+
+/// Module-level constants the generator emits (baked parameters must not collide with them).
+pub const CONST_RESERVED: &[&str] = &[
+    "NAME",
+    "SOURCE",
+    "PLANAR",
+    "NUM_ROWS",
+    "NUM_BODY",
+    "NUM_JOINTS",
+    "NUM_WHEELS",
+    "NUM_POSTURE",
+    "BODY_NAMES",
+    "ROW_NAMES",
+    "JOINT_NAMES",
+    "WHEEL_NAMES",
+    "POSTURE",
+    "RATE_LIMITS",
+];
+
+/// Type names the generated module defines or refers to unqualified (the robot struct must
+/// not shadow them).
+pub const TYPE_RESERVED: &[&str] = &[
+    "Self",
+    "Params",
+    "PMatrix",
+    "QMatrix",
+    "Joints",
+    "Body",
+    "Posture",
+    "Gammas",
+    "Result",
+    "Default",
+    "Option",
+    "Some",
+    "None",
+    "Ok",
+    "Err",
+    "Debug",
+    "Clone",
+    "Copy",
+    "PartialEq",
+    "String",
+    "Vec",
+    "Box",
+    "Send",
+    "Sync",
+    "Sized",
+    "Fn",
+    "FnMut",
+    "FnOnce",
+    "Drop",
+    "Iterator",
+];
+
+const GREEK: &[(char, &str)] = &[
+    ('α', "alpha"),
+    ('β', "beta"),
+    ('γ', "gamma"),
+    ('δ', "delta"),
+    ('ε', "epsilon"),
+    ('ζ', "zeta"),
+    ('η', "eta"),
+    ('θ', "theta"),
+    ('ι', "iota"),
+    ('κ', "kappa"),
+    ('λ', "lambda"),
+    ('μ', "mu"),
+    ('ν', "nu"),
+    ('ξ', "xi"),
+    ('π', "pi"),
+    ('ρ', "rho"),
+    ('σ', "sigma"),
+    ('τ', "tau"),
+    ('υ', "upsilon"),
+    ('φ', "phi"),
+    ('χ', "chi"),
+    ('ψ', "psi"),
+    ('ω', "omega"),
+];
+
+/// Whether `s` is a Rust keyword (any edition, strict, reserved or weak).
+pub fn is_keyword(s: &str) -> bool {
+    KEYWORDS.contains(&s) || s == "_"
+}
+
+/// A snake_case identifier for a name (rules in the module doc; not yet unique).
 pub fn snake(name: &str) -> String {
-    let mut out: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
+    let mut out = String::new();
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() || c == '_' {
+            out.push(c.to_ascii_lowercase());
+        } else if let Some((_, g)) = GREEK
+            .iter()
+            .find(|(g, _)| *g == c || g.to_uppercase().next() == Some(c))
+        {
+            out.push_str(g);
+        } else {
+            out.push('_');
+        }
+    }
+    // Runs of `_` after the first letter or digit become one (`a--b` → `a_b`): rustc's
+    // `non_snake_case` lint rejects `__` inside a name.
+    let lead = out.len() - out.trim_start_matches('_').len();
+    let mut collapsed = out[..lead].to_string();
+    for c in out[lead..].chars() {
+        if !(c == '_' && collapsed.ends_with('_') && collapsed.len() > lead) {
+            collapsed.push(c);
+        }
+    }
+    let mut out = collapsed;
+    if !out.chars().any(|c| c.is_ascii_alphanumeric())
+        || out.starts_with(|c: char| c.is_ascii_digit())
+    {
         out.insert(0, 'v');
     }
-    if KEYWORDS.contains(&out.as_str()) {
+    if is_keyword(&out) {
         out.insert_str(0, "v_");
     }
     out
 }
 
-/// A CamelCase type name.
+/// A CamelCase type name, never one of [`TYPE_RESERVED`] (those get the suffix `Robot`).
 pub fn camel(name: &str) -> String {
     let mut out = String::new();
     let mut up = true;
@@ -46,6 +171,9 @@ pub fn camel(name: &str) -> String {
     if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
         out.insert(0, 'R');
     }
+    if TYPE_RESERVED.contains(&out.as_str()) || is_keyword(&out) {
+        out.push_str("Robot");
+    }
     out
 }
 
@@ -56,15 +184,70 @@ pub struct Namer {
 }
 
 impl Namer {
-    /// A unique identifier derived from `name`.
+    /// A namer with `reserved` already taken.
+    pub fn reserving(reserved: &[&str]) -> Namer {
+        Namer {
+            used: reserved.iter().map(|s| s.to_string()).collect(),
+        }
+    }
+    /// A unique identifier derived from `name` ([`snake`], then a suffix if taken).
     pub fn fresh(&mut self, name: &str) -> String {
-        let base = snake(name);
+        self.unique(snake(name))
+    }
+    /// `base` itself if free, else the first free `base_k`, `k ≥ 2` (`basek` when `base`
+    /// ends with `_`, so no `__` appears).
+    pub fn unique(&mut self, base: String) -> String {
         let mut n = base.clone();
         let mut k = 2;
+        let sep = if base.ends_with('_') { "" } else { "_" };
         while !self.used.insert(n.clone()) {
-            n = format!("{base}_{k}");
+            n = format!("{base}{sep}{k}");
             k += 1;
         }
         n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mangling_table() {
+        for (name, want) in [
+            ("hip_1", "hip_1"),
+            ("L0", "l0"),
+            ("type", "v_type"),
+            ("self", "v_self"),
+            ("Self", "v_self"),
+            ("1st", "v1st"),
+            ("front-left.wheel", "front_left_wheel"),
+            ("a--b", "a_b"),
+            ("a_", "a_"),
+            ("θ0", "theta0"),
+            ("Θ", "theta"),
+            ("é", "v_"),
+            ("_", "v_"),
+            ("", "v"),
+            ("ü_x", "__x"),
+        ] {
+            assert_eq!(snake(name), want, "{name}");
+        }
+        assert_eq!(camel("self"), "SelfRobot");
+        assert_eq!(camel("params"), "ParamsRobot");
+        assert_eq!(camel("diff-drive"), "DiffDrive");
+        assert_eq!(camel("3x"), "R3x");
+    }
+
+    #[test]
+    fn namer_reserves_and_suffixes() {
+        let mut n = Namer::reserving(FN_RESERVED);
+        assert_eq!(n.fresh("p_i"), "p_i_2");
+        assert_eq!(n.fresh("p_i_2"), "p_i_2_2");
+        assert_eq!(n.fresh("a-b"), "a_b");
+        assert_eq!(n.fresh("a.b"), "a_b_2");
+        assert_eq!(n.fresh("a_b_2"), "a_b_2_2");
+        assert_eq!(n.fresh("é"), "v_");
+        assert_eq!(n.fresh("ü"), "v_2");
     }
 }

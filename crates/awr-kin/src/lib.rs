@@ -134,9 +134,10 @@ impl Layout {
     }
 }
 
-/// The symbol of a wheel's contact angle.
+/// The symbol of a wheel's contact angle (kind [`awr_sym::Kind::Contact`], named
+/// `gamma_<wheel joint>`; a parameter or joint of the same name is a different symbol).
 pub fn gamma_symbol(robot: &Robot, wheel: usize) -> Symbol {
-    Symbol::new(&format!(
+    Symbol::contact(&format!(
         "gamma_{}",
         robot.joints[robot.wheels[wheel].joint].name
     ))
@@ -179,7 +180,7 @@ pub struct ConstraintModel {
 fn value_expr(v: &Value) -> Expr {
     match v {
         Value::Const(c) => Expr::constant(*c),
-        Value::Param { name, scale } => Expr::sym(name).scale(*scale),
+        Value::Param { name, scale } => Expr::symbol(&Symbol::param(name)).scale(*scale),
     }
 }
 
@@ -200,10 +201,10 @@ fn angle_labels(
                 | awr_model::Elementary::RotZ(v) => v.param(),
                 awr_model::Elementary::Translate(_) => None,
             };
-            order.extend(angle.map(Symbol::new));
+            order.extend(angle.map(Symbol::param));
         }
         if joint.kind.is_rotational() {
-            order.push(Symbol::new(&joint.name));
+            order.push(Symbol::joint(&joint.name));
         }
     }
     let mut used: Vec<Symbol> = Vec::new();
@@ -230,7 +231,7 @@ impl ConstraintModel {
     /// Derive the symbolic model.
     pub fn derive(robot: &Robot) -> Result<ConstraintModel, KinError> {
         let layout = Layout::new(robot);
-        let q = |j: usize| Expr::sym(&robot.joints[j].name);
+        let q = |j: usize| Expr::symbol(&Symbol::joint(&robot.joints[j].name));
         let gamma = |w: usize| {
             if layout.planar {
                 Expr::zero()
@@ -278,12 +279,12 @@ impl ConstraintModel {
             params: robot
                 .params
                 .iter()
-                .map(|p| (Symbol::new(&p.name), p.value))
+                .map(|p| (Symbol::param(&p.name), p.value))
                 .collect(),
             joint_symbols: layout
                 .joints
                 .iter()
-                .map(|&j| Symbol::new(&robot.joints[j].name))
+                .map(|&j| Symbol::joint(&robot.joints[j].name))
                 .collect(),
             gamma_symbols: if layout.planar {
                 Vec::new()

@@ -57,7 +57,7 @@ impl Scalar for Expr {
         Expr::constant(c)
     }
     fn named(name: &str, scale: f64, _: f64) -> Self {
-        Expr::sym(name).scale(scale)
+        Expr::symbol(&awr_sym::Symbol::param(name)).scale(scale)
     }
     fn add(&self, o: &Self) -> Self {
         Expr::add(self, o)

@@ -7,7 +7,7 @@
 //! (product-to-sum expansion), so mathematically equal expressions are equal values,
 //! `sin²+cos²` is 1 and zeros are exactly zero. [`Expr`] wraps polynomials in hash-consed
 //! nodes and adds ÷, √ and sin/cos of non-angles for controllers. [`print`] prints text,
-//! Markdown-ready text, LaTeX and Rust tokens, with the paper's compact `c012` notation;
+//! Markdown-ready text and LaTeX, with the paper's compact `c012` notation;
 //! [`Program`] turns outputs into straight-line code for generators.
 //!
 //! ```
@@ -34,4 +34,4 @@ pub use parse::ParseError;
 pub use poly::{Angle, MAX_TERMS, Monomial, Poly, Trig, ZERO_TOL, exact_sin_cos};
 pub use print::{Lang, Style};
 pub use slp::{Inst, Op, OpCounts, Operand, Program, SlpError};
-pub use symbol::Symbol;
+pub use symbol::{Kind, Symbol};

@@ -1,12 +1,10 @@
-//! Printing: plain text, Markdown, LaTeX and Rust tokens, with an optional compact
+//! Printing: plain text, Markdown and LaTeX, with an optional compact
 //! notation that reproduces the paper's style (`c012` for cos(θ0+θ1+θ2), `l0 s12 + l1 s2`).
 //! Term order is the canonical order, so output is deterministic.
 
 use crate::expr::{Expr, Node};
 use crate::poly::{Angle, Monomial, Poly, Trig};
 use crate::symbol::Symbol;
-use proc_macro2::TokenStream;
-use quote::quote;
 use std::collections::BTreeMap;
 
 /// Output language.
@@ -252,71 +250,4 @@ pub fn poly(p: &Poly, style: &Style) -> String {
         }
     }
     out
-}
-
-/// A Rust expression computing `e`, with `sym` giving the tokens of each symbol. Direct
-/// (no sharing); code generators use [`crate::Program`] instead.
-pub fn rust_tokens(e: &Expr, sym: &dyn Fn(&Symbol) -> TokenStream) -> TokenStream {
-    match e.get() {
-        Node::Poly(p) => {
-            if p.is_zero() {
-                return quote!(0.0);
-            }
-            let terms = p.terms().map(|(m, t, c)| {
-                let mut f = vec![quote!(#c)];
-                for (s, n) in m {
-                    let x = sym(s);
-                    let n = *n as i32;
-                    f.push(if n == 1 { x } else { quote!(#x.powi(#n)) });
-                }
-                let ang = |a: &Angle| {
-                    let parts = a.iter().map(|(s, n)| {
-                        let x = sym(s);
-                        let n = *n as f64;
-                        quote!(#n * #x)
-                    });
-                    quote!((0.0 #(+ #parts)*))
-                };
-                match t {
-                    Trig::One => {}
-                    Trig::Cos(a) => {
-                        let a = ang(a);
-                        f.push(quote!(#a.cos()));
-                    }
-                    Trig::Sin(a) => {
-                        let a = ang(a);
-                        f.push(quote!(#a.sin()));
-                    }
-                }
-                let first = f.remove(0);
-                f.into_iter().fold(first, |acc, x| quote!(#acc * #x))
-            });
-            quote!((0.0 #(+ #terms)*))
-        }
-        Node::Add(xs) => {
-            let xs = xs.iter().map(|x| rust_tokens(x, sym));
-            quote!((0.0 #(+ #xs)*))
-        }
-        Node::Mul(xs) => {
-            let xs = xs.iter().map(|x| rust_tokens(x, sym));
-            quote!((1.0 #(* #xs)*))
-        }
-        Node::Div(a, b) => {
-            let (a, b) = (rust_tokens(a, sym), rust_tokens(b, sym));
-            quote!((#a / #b))
-        }
-        Node::Sqrt(a) => {
-            let a = rust_tokens(a, sym);
-            quote!(#a.sqrt())
-        }
-        Node::Sin(a) => {
-            let a = rust_tokens(a, sym);
-            quote!(#a.sin())
-        }
-        Node::Cos(a) => {
-            let a = rust_tokens(a, sym);
-            quote!(#a.cos())
-        }
-        Node::Overflow => quote!(f64::NAN),
-    }
 }

@@ -1,45 +1,91 @@
-//! Symbols: interned names, ordered by name so every ordering in the engine is the same in
-//! every process.
+//! Symbols: typed names. A symbol is a [`Kind`] and a name; two symbols are the same only
+//! when both agree, so a parameter called `hip_1` and the joint `hip_1` are different
+//! variables everywhere (canonical form, evaluation, substitution, straight-line programs).
+//!
+//! Symbols are ordered by name first and kind second, so every ordering in the engine is the
+//! same in every process and, for descriptions whose names are all distinct, exactly the
+//! ordering by name. No global table: a symbol owns its name (`Arc<str>`, cheap to clone).
 
-use std::collections::HashSet;
 use std::fmt;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::Arc;
 
-/// A named symbol (joint angle, prismatic offset, parameter, contact angle).
-/// Cheap to clone; equal names share one allocation.
-#[derive(Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Symbol(Arc<str>);
+/// What a symbol stands for. The engine treats every kind alike; the kind only keeps
+/// namespaces apart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Kind {
+    /// A plain symbol (parsed text, tests, tools).
+    Free,
+    /// A named parameter of a description.
+    Param,
+    /// A joint coordinate: a revolute joint's angle or a prismatic joint's offset.
+    Joint,
+    /// A wheel's contact angle γ.
+    Contact,
+}
 
-fn table() -> &'static Mutex<HashSet<Arc<str>>> {
-    static TABLE: OnceLock<Mutex<HashSet<Arc<str>>>> = OnceLock::new();
-    TABLE.get_or_init(|| Mutex::new(HashSet::new()))
+/// A typed symbol (parameter, joint coordinate, contact angle, or a free symbol).
+#[derive(Clone, PartialEq, Eq, Hash)]
+pub struct Symbol {
+    name: Arc<str>,
+    kind: Kind,
+}
+
+impl Ord for Symbol {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.name.cmp(&o.name).then(self.kind.cmp(&o.kind))
+    }
+}
+impl PartialOrd for Symbol {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
 }
 
 impl Symbol {
-    /// The symbol called `name`.
+    /// A free symbol called `name` (what [`crate::Expr::parse`] produces).
     pub fn new(name: &str) -> Symbol {
-        let mut t = table().lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(s) = t.get(name) {
-            return Symbol(s.clone());
+        Symbol::with_kind(Kind::Free, name)
+    }
+    /// A symbol of a kind.
+    pub fn with_kind(kind: Kind, name: &str) -> Symbol {
+        Symbol {
+            name: Arc::from(name),
+            kind,
         }
-        let s: Arc<str> = Arc::from(name);
-        t.insert(s.clone());
-        Symbol(s)
+    }
+    /// A description parameter.
+    pub fn param(name: &str) -> Symbol {
+        Symbol::with_kind(Kind::Param, name)
+    }
+    /// A joint coordinate.
+    pub fn joint(name: &str) -> Symbol {
+        Symbol::with_kind(Kind::Joint, name)
+    }
+    /// A contact angle.
+    pub fn contact(name: &str) -> Symbol {
+        Symbol::with_kind(Kind::Contact, name)
     }
     /// Its name.
     pub fn name(&self) -> &str {
-        &self.0
+        &self.name
+    }
+    /// Its kind.
+    pub fn kind(&self) -> Kind {
+        self.kind
     }
 }
 
 impl fmt::Debug for Symbol {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        match self.kind {
+            Kind::Free => f.write_str(&self.name),
+            k => write!(f, "{}:{k:?}", self.name),
+        }
     }
 }
 
 impl fmt::Display for Symbol {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        f.write_str(&self.name)
     }
 }

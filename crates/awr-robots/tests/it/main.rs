@@ -2,6 +2,7 @@
 //! freshness, control steps, and the counting allocator that proves evaluation allocates
 //! nothing.
 
+mod adversarial;
 mod control;
 mod generated;
 mod no_alloc;

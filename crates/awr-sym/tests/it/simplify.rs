@@ -158,17 +158,3 @@ fn parse_errors_are_reported() {
     assert!(Expr::parse("a ^ x").is_err());
     assert!(Expr::parse("(a").is_err());
 }
-
-#[test]
-fn rust_tokens_compute_the_expression() {
-    use quote::quote;
-    let e = Expr::parse("2*l0*sin(a + b) - l1").unwrap();
-    let t = awr_sym::print::rust_tokens(&e, &|s| {
-        let id = proc_macro2::Ident::new(s.name(), proc_macro2::Span::call_site());
-        quote!(#id)
-    });
-    assert_eq!(
-        t.to_string(),
-        "(0.0 + 2f64 * l0 * (0.0 + 1f64 * a + 1f64 * b) . sin () + - 1f64 * l1)"
-    );
-}
