@@ -16,6 +16,9 @@ pub struct Inputs<'a, S> {
     pub gamma: &'a dyn Fn(usize) -> S,
     /// A description value (number or named parameter).
     pub value: &'a dyn Fn(&Value) -> S,
+    /// Per wheel, the reference "down" direction ([`reference_downs`]): computed once per
+    /// model, not per branch and evaluation (it needs the whole robot's frames).
+    pub down: &'a [[f64; 3]],
 }
 
 /// One branch's matrices in the full spatial form: 3 rows (`c_x, c_y, c_z`).
@@ -60,8 +63,20 @@ pub(crate) fn motion<S: Scalar>(kind: JointKind, axis: [f64; 3], q: &S) -> Trans
 /// Unit vector, in the wheel joint's frame (before the spin), of the direction from the
 /// wheel centre to the lowest point of the disk at the reference configuration (γ = 0).
 pub fn reference_down(robot: &Robot, wheel: usize) -> [f64; 3] {
-    let j = robot.wheels[wheel].joint;
     let (motion_frames, _) = robot.frames(&|_| 0.0);
+    down_in(robot, wheel, &motion_frames)
+}
+
+/// [`reference_down`] of every wheel, from one evaluation of the robot's frames.
+pub fn reference_downs(robot: &Robot) -> Vec<[f64; 3]> {
+    let (motion_frames, _) = robot.frames(&|_| 0.0);
+    (0..robot.wheels.len())
+        .map(|w| down_in(robot, w, &motion_frames))
+        .collect()
+}
+
+fn down_in(robot: &Robot, wheel: usize, motion_frames: &[awr_model::Frame]) -> [f64; 3] {
+    let j = robot.wheels[wheel].joint;
     let f = &motion_frames[j];
     // world −z (chassis level at the reference pose) in the joint frame: Rᵀ·(0,0,−1)
     let down = [-f.r[2][0], -f.r[2][1], -f.r[2][2]];
@@ -107,7 +122,11 @@ pub fn derive_branch<S: Scalar>(
     let a = robot.joints[wheel.joint].axis;
     // Contact point and frame in the wheel joint's frame (Eq. 1): the contact direction is the
     // reference "down" d0 rotated by γ about the axle: d = cos γ d0 + sin γ (a × d0).
-    let d0 = reference_down(robot, branch.wheel);
+    let d0 = inp
+        .down
+        .get(branch.wheel)
+        .copied()
+        .unwrap_or_else(|| reference_down(robot, branch.wheel));
     let a_x_d0 = [
         a[1] * d0[2] - a[2] * d0[1],
         a[2] * d0[0] - a[0] * d0[2],

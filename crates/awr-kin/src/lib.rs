@@ -20,7 +20,7 @@ pub mod print;
 mod scalar;
 mod transform;
 
-pub use derive::{BranchMatrices, Inputs, derive_branch, reference_down};
+pub use derive::{BranchMatrices, Inputs, derive_branch, reference_down, reference_downs};
 pub use scalar::Scalar;
 pub use transform::Transform;
 
@@ -239,10 +239,12 @@ impl ConstraintModel {
                 Expr::symbol(&gamma_symbol(robot, w))
             }
         };
+        let down = reference_downs(robot);
         let inputs = Inputs {
             q: &q,
             gamma: &gamma,
             value: &value_expr,
+            down: &down,
         };
         let mut branches = Vec::new();
         for b in &robot.branches {
@@ -351,6 +353,8 @@ pub struct NumericModel<'a> {
     pub robot: &'a Robot,
     /// Rows, columns, names.
     pub layout: Layout,
+    /// Per wheel, the reference contact direction (cached: it needs the robot's frames).
+    down: Vec<[f64; 3]>,
 }
 
 impl<'a> NumericModel<'a> {
@@ -359,6 +363,7 @@ impl<'a> NumericModel<'a> {
         NumericModel {
             robot,
             layout: Layout::new(robot),
+            down: reference_downs(robot),
         }
     }
 
@@ -390,6 +395,7 @@ impl<'a> NumericModel<'a> {
             q: &qf,
             gamma: &gf,
             value: &vf,
+            down: &self.down,
         };
         let nr = self.layout.rows.len();
         let mut p = DMatrix::zeros(nr, self.layout.body.len());

@@ -1,21 +1,99 @@
-//! Expressions: hash-consed nodes over canonical trig polynomials, with the operations
-//! controllers need beyond them (÷, √, sin/cos of non-angles). Equal expressions are one
-//! node, so equality and hashing are pointer operations and clones are reference counts.
+//! Expressions: canonical trig polynomials, and — for what controllers need beyond them
+//! (÷, √, sin/cos of non-angles) — nodes owned by an arena.
+//!
+//! # Design
+//!
+//! An [`Expr`] is one of three things:
+//!
+//! - a **polynomial**: an `Rc<Poly>` in canonical form ([`Poly`]), owned by the handle and
+//!   its clones, in no arena. Everything a kinematic chain produces is one, so the derivation
+//!   (awr-kin's generic `Scalar` code) never touches an arena, never hashes a polynomial and
+//!   takes no lock.
+//! - a **node** of an arena: an `Rc` to the arena and a `u32` id (egg-style). An arena holds
+//!   its nodes in a `Vec` indexed by id and a hash-consing table; a node's children are ids
+//!   in the same arena (polynomial children are stored there as `Poly` leaves), so there are
+//!   no reference cycles and an arena is freed with the last handle that refers to it. A
+//!   node built from parts in one arena goes into that arena; parts from several arenas are
+//!   copied into the largest one; a node built from polynomials only starts a new arena.
+//!   There is no global state, no interner, no lock: `Expr` is deliberately `!Send`
+//!   (one derivation, one thread), [`crate::Symbol`] is `Send + Sync`.
+//! - **overflow**: the result of an expansion past [`MAX_TERMS`]; it poisons every
+//!   operation it takes part in, so a caller checks [`Expr::is_overflow`] once at the end.
+//!
+//! Nodes are built only by the operations below (no public constructor), which keep the
+//! canonical form.
+//!
+//! # Canonical-form invariants
+//!
+//! 1. An expression whose value is a trig polynomial is a polynomial at the top, never a
+//!    node: `sin(a)·sin(a) + cos(a)·cos(a)` is the constant 1.
+//! 2. `Add` and `Mul` are flattened (no `Add` part of an `Add`, no `Mul` factor of a `Mul`),
+//!    have at least one non-polynomial part and at most one polynomial part, which comes
+//!    first and is not the neutral element (0 for `Add`, 1 for `Mul`); a `Mul` has no zero
+//!    factor. The non-polynomial parts are **sorted** by the structural order (node kind,
+//!    then children, polynomials by their terms), so `sqrt(x) + sqrt(y)` and
+//!    `sqrt(y) + sqrt(x)` are one expression, whatever order and arena they were built in.
+//! 3. `Div` never has a non-zero constant denominator (that is a scale) and never a zero
+//!    numerator over a denominator that is not exactly zero (that is 0). `Sqrt` never has a
+//!    non-negative constant argument; `Sin` and `Cos` never have an angle argument
+//!    (`c + Σ nⱼ θⱼ`, which is a polynomial).
+//! 4. Within one arena a node exists once (hash-consing), so equality there is id equality;
+//!    across arenas, nodes compare by a structural hash cached per node and then
+//!    structurally. `Hash` is structural too, so it agrees with `==` everywhere.
+//! 5. A NaN never vanishes: polynomials keep NaN coefficients ([`Poly`]), `0 · NaN` is NaN,
+//!    and `c / 0` is the IEEE quotient, not 0.
 
 use crate::poly::{MAX_TERMS, Poly};
 use crate::symbol::Symbol;
-use std::collections::HashSet;
-use std::hash::{Hash, Hasher};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::cell::RefCell;
+use std::cmp::Ordering;
+use std::collections::HashMap;
+use std::hash::{DefaultHasher, Hash, Hasher};
+use std::rc::Rc;
 
-/// An expression node.
-#[derive(Debug, PartialEq, Eq, Hash)]
-pub enum Node {
+type Id = u32;
+
+/// A node of an arena; children are ids in the same arena.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+enum Node {
+    Poly(Rc<Poly>),
+    Add(Vec<Id>),
+    Mul(Vec<Id>),
+    Div(Id, Id),
+    Sqrt(Id),
+    Sin(Id),
+    Cos(Id),
+}
+
+/// Nodes by id, each with its structural hash, and the hash-consing table.
+#[derive(Default)]
+struct Arena {
+    nodes: RefCell<Vec<(Node, u64)>>,
+    index: RefCell<HashMap<Node, Id>>,
+}
+
+#[derive(Clone)]
+enum Repr {
+    Poly(Rc<Poly>),
+    Node(Rc<Arena>, Id),
+    Overflow,
+}
+
+/// An expression (design and invariants in the module doc). Cheap to clone.
+#[derive(Clone)]
+pub struct Expr(Repr);
+
+/// A read-only view of an expression's top: the polynomial, or the node with its children
+/// as expressions.
+#[derive(Debug)]
+pub enum View<'a> {
     /// A canonical trigonometric polynomial.
-    Poly(Poly),
-    /// A sum with at least one non-polynomial part (at most one polynomial part, first).
+    Poly(&'a Poly),
+    /// A sum with at least one non-polynomial part (at most one polynomial part, first;
+    /// the others sorted).
     Add(Vec<Expr>),
-    /// A product with at least one non-polynomial factor (at most one polynomial factor, first).
+    /// A product with at least one non-polynomial factor (at most one polynomial factor,
+    /// first; the others sorted).
     Mul(Vec<Expr>),
     /// Quotient.
     Div(Expr, Expr),
@@ -25,25 +103,244 @@ pub enum Node {
     Sin(Expr),
     /// Cosine of a non-angle.
     Cos(Expr),
-    /// The result of an expansion past the engine's limit ([`MAX_TERMS`]); poisons everything
-    /// it touches, so a caller checks [`Expr::is_overflow`] once at the end.
+    /// The result of an expansion past the engine's limit ([`MAX_TERMS`]).
     Overflow,
 }
 
-/// A hash-consed expression. Cheap to clone; `==` is pointer equality (sound because equal
-/// nodes are interned once).
-#[derive(Clone)]
-pub struct Expr(Arc<Node>);
+fn poly_hash(p: &Poly) -> u64 {
+    let mut h = DefaultHasher::new();
+    p.hash(&mut h);
+    h.finish()
+}
+
+fn poly_cmp(a: &Poly, b: &Poly) -> Ordering {
+    let mut x = a.terms();
+    let mut y = b.terms();
+    loop {
+        match (x.next(), y.next()) {
+            (None, None) => return Ordering::Equal,
+            (None, Some(_)) => return Ordering::Less,
+            (Some(_), None) => return Ordering::Greater,
+            (Some((ma, ta, ca)), Some((mb, tb, cb))) => {
+                let o = ma.cmp(mb).then_with(|| ta.cmp(tb)).then(ca.total_cmp(&cb));
+                if o != Ordering::Equal {
+                    return o;
+                }
+            }
+        }
+    }
+}
+
+impl Arena {
+    fn len(&self) -> usize {
+        self.nodes.borrow().len()
+    }
+    fn node(&self, id: Id) -> Node {
+        self.nodes.borrow()[id as usize].0.clone()
+    }
+    fn hash_of(&self, id: Id) -> u64 {
+        self.nodes.borrow()[id as usize].1
+    }
+}
+
+fn intern(arena: &Rc<Arena>, n: Node) -> Id {
+    if let Some(&id) = arena.index.borrow().get(&n) {
+        return id;
+    }
+    let hash = {
+        let mut h = DefaultHasher::new();
+        let kids = |h: &mut DefaultHasher, ids: &[Id]| {
+            for &i in ids {
+                h.write_u64(arena.hash_of(i));
+            }
+        };
+        match &n {
+            Node::Poly(p) => poly_hash(p),
+            Node::Add(xs) => {
+                h.write_u8(1);
+                kids(&mut h, xs);
+                h.finish()
+            }
+            Node::Mul(xs) => {
+                h.write_u8(2);
+                kids(&mut h, xs);
+                h.finish()
+            }
+            Node::Div(a, b) => {
+                h.write_u8(3);
+                kids(&mut h, &[*a, *b]);
+                h.finish()
+            }
+            Node::Sqrt(a) => {
+                h.write_u8(4);
+                kids(&mut h, &[*a]);
+                h.finish()
+            }
+            Node::Sin(a) => {
+                h.write_u8(5);
+                kids(&mut h, &[*a]);
+                h.finish()
+            }
+            Node::Cos(a) => {
+                h.write_u8(6);
+                kids(&mut h, &[*a]);
+                h.finish()
+            }
+        }
+    };
+    let mut nodes = arena.nodes.borrow_mut();
+    let id = Id::try_from(nodes.len()).unwrap_or(Id::MAX);
+    nodes.push((n.clone(), hash));
+    arena.index.borrow_mut().insert(n, id);
+    id
+}
+
+impl Expr {
+    fn child(arena: &Rc<Arena>, id: Id) -> Expr {
+        match arena.node(id) {
+            Node::Poly(p) => Expr(Repr::Poly(p)),
+            _ => Expr(Repr::Node(arena.clone(), id)),
+        }
+    }
+
+    /// The id of `self` in `arena`, copying its nodes there if it lives elsewhere.
+    fn import(&self, arena: &Rc<Arena>) -> Id {
+        match &self.0 {
+            Repr::Poly(p) => intern(arena, Node::Poly(p.clone())),
+            Repr::Node(a, id) if Rc::ptr_eq(a, arena) => *id,
+            Repr::Node(a, id) => {
+                let map = |i: &Id| Expr::child(a, *i).import(arena);
+                let n = match a.node(*id) {
+                    Node::Poly(p) => Node::Poly(p),
+                    Node::Add(xs) => Node::Add(xs.iter().map(map).collect()),
+                    Node::Mul(xs) => Node::Mul(xs.iter().map(map).collect()),
+                    Node::Div(x, y) => Node::Div(map(&x), map(&y)),
+                    Node::Sqrt(x) => Node::Sqrt(map(&x)),
+                    Node::Sin(x) => Node::Sin(map(&x)),
+                    Node::Cos(x) => Node::Cos(map(&x)),
+                };
+                intern(arena, n)
+            }
+            // Callers handle overflow before building nodes.
+            Repr::Overflow => intern(arena, Node::Poly(Rc::new(Poly::constant(f64::NAN)))),
+        }
+    }
+
+    /// A node over `parts`, in the largest arena among theirs (or a new one).
+    fn build(parts: &[&Expr], make: impl FnOnce(Vec<Id>) -> Node) -> Expr {
+        let arena = parts
+            .iter()
+            .filter_map(|e| match &e.0 {
+                Repr::Node(a, _) => Some(a),
+                _ => None,
+            })
+            .max_by_key(|a| a.len())
+            .cloned()
+            .unwrap_or_default();
+        let ids = parts.iter().map(|e| e.import(&arena)).collect();
+        let id = intern(&arena, make(ids));
+        Expr(Repr::Node(arena, id))
+    }
+
+    fn rank(&self) -> u8 {
+        match self.view() {
+            View::Poly(_) => 0,
+            View::Add(_) => 1,
+            View::Mul(_) => 2,
+            View::Div(..) => 3,
+            View::Sqrt(_) => 4,
+            View::Sin(_) => 5,
+            View::Cos(_) => 6,
+            View::Overflow => 7,
+        }
+    }
+
+    /// The structural order (kind, then children; polynomials by their terms): the order of
+    /// the parts of `Add` and `Mul`, the same in every arena and process.
+    pub fn structural_cmp(&self, o: &Expr) -> Ordering {
+        // (No let-chains: the workspace's rust-version is 1.85.)
+        let same = match (&self.0, &o.0) {
+            (Repr::Node(a, i), Repr::Node(b, j)) => Rc::ptr_eq(a, b) && i == j,
+            _ => false,
+        };
+        if same {
+            return Ordering::Equal;
+        }
+        if let (Some(a), Some(b)) = (self.as_poly(), o.as_poly()) {
+            return poly_cmp(a, b);
+        }
+        let r = self.rank().cmp(&o.rank());
+        if r != Ordering::Equal {
+            return r;
+        }
+        let kids = |e: &Expr| -> Vec<Expr> {
+            match e.view() {
+                View::Add(xs) | View::Mul(xs) => xs,
+                View::Div(a, b) => vec![a, b],
+                View::Sqrt(a) | View::Sin(a) | View::Cos(a) => vec![a],
+                View::Poly(_) | View::Overflow => Vec::new(),
+            }
+        };
+        let (x, y) = (kids(self), kids(o));
+        for (a, b) in x.iter().zip(&y) {
+            let c = a.structural_cmp(b);
+            if c != Ordering::Equal {
+                return c;
+            }
+        }
+        x.len().cmp(&y.len())
+    }
+
+    fn structural_hash(&self) -> u64 {
+        match &self.0 {
+            Repr::Poly(p) => poly_hash(p),
+            Repr::Node(a, id) => a.hash_of(*id),
+            Repr::Overflow => 0x6f76_6572_666c_6f77,
+        }
+    }
+
+    /// The top of the expression, children as expressions.
+    pub fn view(&self) -> View<'_> {
+        match &self.0 {
+            Repr::Poly(p) => View::Poly(p),
+            Repr::Overflow => View::Overflow,
+            Repr::Node(a, id) => {
+                let c = |i: Id| Expr::child(a, i);
+                match a.node(*id) {
+                    // Polynomial leaves are only children; `child` unwraps them.
+                    Node::Poly(_) => View::Overflow,
+                    Node::Add(xs) => View::Add(xs.into_iter().map(c).collect()),
+                    Node::Mul(xs) => View::Mul(xs.into_iter().map(c).collect()),
+                    Node::Div(x, y) => View::Div(c(x), c(y)),
+                    Node::Sqrt(x) => View::Sqrt(c(x)),
+                    Node::Sin(x) => View::Sin(c(x)),
+                    Node::Cos(x) => View::Cos(c(x)),
+                }
+            }
+        }
+    }
+}
 
 impl PartialEq for Expr {
     fn eq(&self, o: &Self) -> bool {
-        Arc::ptr_eq(&self.0, &o.0)
+        match (&self.0, &o.0) {
+            (Repr::Poly(a), Repr::Poly(b)) => Rc::ptr_eq(a, b) || a == b,
+            (Repr::Overflow, Repr::Overflow) => true,
+            (Repr::Node(a, i), Repr::Node(b, j)) => {
+                if Rc::ptr_eq(a, b) {
+                    i == j
+                } else {
+                    a.hash_of(*i) == b.hash_of(*j) && self.structural_cmp(o) == Ordering::Equal
+                }
+            }
+            _ => false,
+        }
     }
 }
 impl Eq for Expr {}
 impl Hash for Expr {
     fn hash<H: Hasher>(&self, h: &mut H) {
-        (Arc::as_ptr(&self.0) as usize).hash(h);
+        h.write_u64(self.structural_hash());
     }
 }
 impl std::fmt::Debug for Expr {
@@ -52,25 +349,10 @@ impl std::fmt::Debug for Expr {
     }
 }
 
-fn interner() -> &'static Mutex<HashSet<Arc<Node>>> {
-    static T: OnceLock<Mutex<HashSet<Arc<Node>>>> = OnceLock::new();
-    T.get_or_init(|| Mutex::new(HashSet::new()))
-}
-
 impl Expr {
-    /// Intern a node.
-    pub fn node(n: Node) -> Expr {
-        let mut t = interner().lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(a) = t.get(&n) {
-            return Expr(a.clone());
-        }
-        let a = Arc::new(n);
-        t.insert(a.clone());
-        Expr(a)
-    }
     /// A polynomial.
     pub fn poly(p: Poly) -> Expr {
-        Expr::node(Node::Poly(p))
+        Expr(Repr::Poly(Rc::new(p)))
     }
     /// A constant.
     pub fn constant(c: f64) -> Expr {
@@ -84,7 +366,7 @@ impl Expr {
     pub fn one() -> Expr {
         Expr::constant(1.0)
     }
-    /// A symbol by name.
+    /// A free symbol by name ([`Symbol::new`]).
     pub fn sym(name: &str) -> Expr {
         Expr::poly(Poly::symbol(&Symbol::new(name)))
     }
@@ -92,14 +374,10 @@ impl Expr {
     pub fn symbol(s: &Symbol) -> Expr {
         Expr::poly(Poly::symbol(s))
     }
-    /// The node.
-    pub fn get(&self) -> &Node {
-        &self.0
-    }
     /// The polynomial, if this is one.
     pub fn as_poly(&self) -> Option<&Poly> {
-        match &*self.0 {
-            Node::Poly(p) => Some(p),
+        match &self.0 {
+            Repr::Poly(p) => Some(p),
             _ => None,
         }
     }
@@ -107,16 +385,16 @@ impl Expr {
     pub fn as_constant(&self) -> Option<f64> {
         self.as_poly().and_then(Poly::as_constant)
     }
-    /// Exactly zero.
+    /// Exactly zero (a NaN is not).
     pub fn is_zero(&self) -> bool {
         self.as_poly().is_some_and(Poly::is_zero)
     }
     /// Whether an expansion overflowed somewhere in this expression.
     pub fn is_overflow(&self) -> bool {
-        matches!(&*self.0, Node::Overflow)
+        matches!(self.0, Repr::Overflow)
     }
     fn overflow() -> Expr {
-        Expr::node(Node::Overflow)
+        Expr(Repr::Overflow)
     }
 
     /// Sum.
@@ -130,13 +408,13 @@ impl Expr {
         let mut poly = Poly::zero();
         let mut rest = Vec::new();
         for e in [self, o] {
-            match &*e.0 {
-                Node::Poly(p) => poly = poly.add(p),
-                Node::Add(xs) => {
+            match e.view() {
+                View::Poly(p) => poly.add_assign(p),
+                View::Add(xs) => {
                     for x in xs {
                         match x.as_poly() {
-                            Some(p) => poly = poly.add(p),
-                            None => rest.push(x.clone()),
+                            Some(p) => poly.add_assign(p),
+                            None => rest.push(x),
                         }
                     }
                 }
@@ -149,12 +427,14 @@ impl Expr {
         if poly.is_zero() && rest.len() == 1 {
             return rest.pop().unwrap_or_else(Expr::zero);
         }
+        rest.sort_by(Expr::structural_cmp);
         let mut parts = Vec::with_capacity(rest.len() + 1);
         if !poly.is_zero() {
             parts.push(Expr::poly(poly));
         }
         parts.extend(rest);
-        Expr::node(Node::Add(parts))
+        let refs: Vec<&Expr> = parts.iter().collect();
+        Expr::build(&refs, Node::Add)
     }
     /// Negation.
     pub fn neg(&self) -> Expr {
@@ -166,10 +446,10 @@ impl Expr {
     }
     /// Multiply by a constant.
     pub fn scale(&self, s: f64) -> Expr {
-        match &*self.0 {
-            Node::Poly(p) => Expr::poly(p.scale(s)),
-            Node::Overflow => Expr::overflow(),
-            _ => Expr::constant(s).mul(self),
+        match &self.0 {
+            Repr::Poly(p) => Expr::poly(p.scale(s)),
+            Repr::Overflow => Expr::overflow(),
+            Repr::Node(..) => Expr::constant(s).mul(self),
         }
     }
     /// Product.
@@ -180,61 +460,67 @@ impl Expr {
         if let (Some(a), Some(b)) = (self.as_poly(), o.as_poly()) {
             return a.mul(b).map_or_else(Expr::overflow, Expr::poly);
         }
-        if self.is_zero() || o.is_zero() {
-            return Expr::zero();
-        }
         let mut poly = Poly::constant(1.0);
         let mut rest = Vec::new();
         for e in [self, o] {
-            match &*e.0 {
-                Node::Poly(p) => match poly.mul(p) {
+            match e.view() {
+                View::Poly(p) => match poly.mul(p) {
                     Some(q) => poly = q,
                     None => return Expr::overflow(),
                 },
-                Node::Mul(xs) => {
+                View::Mul(xs) => {
                     for x in xs {
                         match x.as_poly() {
                             Some(p) => match poly.mul(p) {
                                 Some(q) => poly = q,
                                 None => return Expr::overflow(),
                             },
-                            None => rest.push(x.clone()),
+                            None => rest.push(x),
                         }
                     }
                 }
                 _ => rest.push(e.clone()),
             }
         }
+        if poly.is_zero() {
+            return Expr::zero();
+        }
         if poly.as_constant() == Some(1.0) && rest.len() == 1 {
             return rest.pop().unwrap_or_else(Expr::one);
         }
+        rest.sort_by(Expr::structural_cmp);
         let mut parts = Vec::with_capacity(rest.len() + 1);
         if poly.as_constant() != Some(1.0) {
             parts.push(Expr::poly(poly));
         }
         parts.extend(rest);
-        Expr::node(Node::Mul(parts))
+        let refs: Vec<&Expr> = parts.iter().collect();
+        Expr::build(&refs, Node::Mul)
     }
-    /// Quotient (a constant divisor scales; a zero numerator is zero).
+    /// Quotient (a constant divisor scales; a zero numerator over a divisor that is not
+    /// exactly zero is zero; a constant over an exact zero is the IEEE quotient).
     pub fn div(&self, o: &Expr) -> Expr {
         if self.is_overflow() || o.is_overflow() {
             return Expr::overflow();
         }
         match o.as_constant() {
             Some(c) if c != 0.0 => return self.scale(1.0 / c),
-            _ => {}
+            Some(_) => {
+                if let Some(c) = self.as_constant() {
+                    return Expr::constant(c / 0.0);
+                }
+            }
+            None if self.is_zero() => return Expr::zero(),
+            None => {}
         }
-        if self.is_zero() {
-            return Expr::zero();
-        }
-        Expr::node(Node::Div(self.clone(), o.clone()))
+        Expr::build(&[self, o], |ids| Node::Div(ids[0], ids[1]))
     }
     /// Square root.
     pub fn sqrt(&self) -> Expr {
         match self.as_constant() {
             Some(c) if c >= 0.0 => Expr::constant(c.sqrt()),
             _ if self.is_overflow() => Expr::overflow(),
-            _ => Expr::node(Node::Sqrt(self.clone())),
+            _ => Expr::build(&[self], |ids| Node::Sqrt(ids[0])),
         }
     }
     /// Integer power.
@@ -250,7 +536,7 @@ impl Expr {
         match self.as_poly().and_then(Poly::as_angle) {
             Some((a, c)) => Expr::poly(Poly::sin_shifted(&a, c)),
             None if self.is_overflow() => Expr::overflow(),
-            None => Expr::node(Node::Sin(self.clone())),
+            None => Expr::build(&[self], |ids| Node::Sin(ids[0])),
         }
     }
     /// Cosine: an angle `c + Σ nⱼ θⱼ` stays a polynomial.
@@ -258,15 +544,15 @@ impl Expr {
         match self.as_poly().and_then(Poly::as_angle) {
             Some((a, c)) => Expr::poly(Poly::cos_shifted(&a, c)),
             None if self.is_overflow() => Expr::overflow(),
-            None => Expr::node(Node::Cos(self.clone())),
+            None => Expr::build(&[self], |ids| Node::Cos(ids[0])),
         }
     }
     /// Derivative with respect to a symbol.
     pub fn diff(&self, x: &Symbol) -> Expr {
-        match &*self.0 {
-            Node::Poly(p) => Expr::poly(p.diff(x)),
-            Node::Add(xs) => xs.iter().fold(Expr::zero(), |acc, e| acc.add(&e.diff(x))),
-            Node::Mul(xs) => {
+        match self.view() {
+            View::Poly(p) => Expr::poly(p.diff(x)),
+            View::Add(xs) => xs.iter().fold(Expr::zero(), |acc, e| acc.add(&e.diff(x))),
+            View::Mul(xs) => {
                 let mut sum = Expr::zero();
                 for i in 0..xs.len() {
                     let mut term = xs[i].diff(x);
@@ -279,34 +565,52 @@ impl Expr {
                 }
                 sum
             }
-            Node::Div(a, b) => a.diff(x).mul(b).sub(&a.mul(&b.diff(x))).div(&b.mul(b)),
-            Node::Sqrt(a) => a.diff(x).div(&self.scale(2.0)),
-            Node::Sin(a) => a.cos().mul(&a.diff(x)),
-            Node::Cos(a) => a.sin().neg().mul(&a.diff(x)),
-            Node::Overflow => Expr::overflow(),
+            View::Div(a, b) => a.diff(x).mul(&b).sub(&a.mul(&b.diff(x))).div(&b.mul(&b)),
+            View::Sqrt(a) => a.diff(x).div(&self.scale(2.0)),
+            View::Sin(a) => a.cos().mul(&a.diff(x)),
+            View::Cos(a) => a.sin().neg().mul(&a.diff(x)),
+            View::Overflow => Expr::overflow(),
         }
     }
     /// Evaluate with a lookup for symbol values (NaN for overflow).
     pub fn eval(&self, value: &dyn Fn(&Symbol) -> f64) -> f64 {
-        match &*self.0 {
-            Node::Poly(p) => p.eval(value),
-            Node::Add(xs) => xs.iter().map(|e| e.eval(value)).sum(),
-            Node::Mul(xs) => xs.iter().map(|e| e.eval(value)).product(),
-            Node::Div(a, b) => a.eval(value) / b.eval(value),
-            Node::Sqrt(a) => a.eval(value).sqrt(),
-            Node::Sin(a) => a.eval(value).sin(),
-            Node::Cos(a) => a.eval(value).cos(),
-            Node::Overflow => f64::NAN,
+        match self.view() {
+            View::Poly(p) => p.eval(value),
+            View::Add(xs) => xs.iter().map(|e| e.eval(value)).sum(),
+            View::Mul(xs) => xs.iter().map(|e| e.eval(value)).product(),
+            View::Div(a, b) => a.eval(value) / b.eval(value),
+            View::Sqrt(a) => a.eval(value).sqrt(),
+            View::Sin(a) => a.eval(value).sin(),
+            View::Cos(a) => a.eval(value).cos(),
+            View::Overflow => f64::NAN,
         }
     }
     /// Number of polynomial terms (a size measure).
     pub fn size(&self) -> usize {
-        match &*self.0 {
-            Node::Poly(p) => p.len(),
-            Node::Add(xs) | Node::Mul(xs) => xs.iter().map(Expr::size).sum(),
-            Node::Div(a, b) => a.size() + b.size(),
-            Node::Sqrt(a) | Node::Sin(a) | Node::Cos(a) => a.size(),
-            Node::Overflow => MAX_TERMS,
+        match self.view() {
+            View::Poly(p) => p.len(),
+            View::Add(xs) | View::Mul(xs) => xs.iter().map(Expr::size).sum(),
+            View::Div(a, b) => a.size() + b.size(),
+            View::Sqrt(a) | View::Sin(a) | View::Cos(a) => a.size(),
+            View::Overflow => MAX_TERMS,
+        }
+    }
+    /// Replace symbols that `value` knows by numbers (constant angles fold exactly through
+    /// the angle-sum identity; multiples of π/12 use tabled values).
+    pub fn subs(&self, value: &dyn Fn(&Symbol) -> Option<f64>) -> Expr {
+        match self.view() {
+            View::Poly(p) => Expr::poly(p.subs(value)),
+            View::Add(xs) => xs
+                .iter()
+                .fold(Expr::zero(), |acc, e| acc.add(&e.subs(value))),
+            View::Mul(xs) => xs
+                .iter()
+                .fold(Expr::one(), |acc, e| acc.mul(&e.subs(value))),
+            View::Div(a, b) => a.subs(value).div(&b.subs(value)),
+            View::Sqrt(a) => a.subs(value).sqrt(),
+            View::Sin(a) => a.subs(value).sin(),
+            View::Cos(a) => a.subs(value).cos(),
+            View::Overflow => Expr::overflow(),
         }
     }
 }
@@ -345,23 +649,46 @@ impl std::ops::Neg for &Expr {
     }
 }
 
-impl Expr {
-    /// Replace symbols that `value` knows by numbers (constant angles fold exactly through
-    /// the angle-sum identity; multiples of π/12 use tabled values).
-    pub fn subs(&self, value: &dyn Fn(&Symbol) -> Option<f64>) -> Expr {
-        match &*self.0 {
-            Node::Poly(p) => Expr::poly(p.subs(value)),
-            Node::Add(xs) => xs
-                .iter()
-                .fold(Expr::zero(), |acc, e| acc.add(&e.subs(value))),
-            Node::Mul(xs) => xs
-                .iter()
-                .fold(Expr::one(), |acc, e| acc.mul(&e.subs(value))),
-            Node::Div(a, b) => a.subs(value).div(&b.subs(value)),
-            Node::Sqrt(a) => a.subs(value).sqrt(),
-            Node::Sin(a) => a.subs(value).sin(),
-            Node::Cos(a) => a.subs(value).cos(),
-            Node::Overflow => Expr::overflow(),
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_arena_is_freed_with_its_last_expression() {
+        let x = Expr::sym("x");
+        let e = &x.sqrt() + &(&x.sin().sqrt() / &x);
+        let weak = match &e.0 {
+            Repr::Node(a, _) => Rc::downgrade(a),
+            _ => unreachable!("a sum with square roots is a node"),
+        };
+        let part = match e.view() {
+            View::Add(xs) => xs[0].clone(),
+            _ => unreachable!(),
+        };
+        drop(e);
+        assert!(weak.upgrade().is_some(), "a part still refers to the arena");
+        drop(part);
+        assert!(weak.upgrade().is_none());
+    }
+
+    #[test]
+    fn nodes_are_hash_consed_within_an_arena() {
+        let x = Expr::sym("x");
+        let a = &x.sqrt() + &(&x * &x).sqrt();
+        let b = &a + &a.sqrt();
+        let n = match &b.0 {
+            Repr::Node(ar, _) => ar.len(),
+            _ => unreachable!(),
+        };
+        // Building the same node again in that arena adds nothing.
+        let again = &b + &Expr::zero();
+        assert_eq!(again, b);
+        match (&again.0, &b.0) {
+            (Repr::Node(p, i), Repr::Node(q, j)) => {
+                assert!(Rc::ptr_eq(p, q) && i == j);
+                assert_eq!(p.len(), n);
+            }
+            _ => unreachable!(),
         }
     }
 }

@@ -5,9 +5,10 @@
 //! polynomial*: a sum of `coefficient · monomial · {1, cos(angle), sin(angle)}` where the
 //! angle is an integer combination of symbols. [`Poly`] keeps these in a canonical form
 //! (product-to-sum expansion), so mathematically equal expressions are equal values,
-//! `sin²+cos²` is 1 and zeros are exactly zero. [`Expr`] wraps polynomials in hash-consed
-//! nodes and adds ÷, √ and sin/cos of non-angles for controllers. [`print`] prints text,
-//! Markdown-ready text and LaTeX, with the paper's compact `c012` notation;
+//! `sin²+cos²` is 1 and zeros are exactly zero. [`Expr`] holds polynomials directly and
+//! adds ÷, √ and sin/cos of non-angles for controllers in hash-consed nodes owned by arenas
+//! (no global state; design and canonical-form invariants in its module doc). [`print`]
+//! prints text, Markdown-ready text and LaTeX, with the paper's compact `c012` notation;
 //! [`Program`] turns outputs into straight-line code for generators.
 //!
 //! ```
@@ -29,7 +30,7 @@ pub mod print;
 mod slp;
 mod symbol;
 
-pub use expr::{Expr, Node};
+pub use expr::{Expr, View};
 pub use parse::ParseError;
 pub use poly::{Angle, MAX_TERMS, Monomial, Poly, Trig, ZERO_TOL, exact_sin_cos};
 pub use print::{Lang, Style};

@@ -195,11 +195,13 @@ impl Poly {
         }
         p
     }
+    /// Add `c` to the coefficient of `k`. A coefficient at or below [`ZERO_TOL`] is dropped;
+    /// a NaN never is, so a NaN never vanishes into a zero.
     fn add_term(&mut self, k: Key, c: f64) {
         use std::collections::btree_map::Entry;
         match self.terms.entry(k) {
             Entry::Vacant(v) => {
-                if c.abs() > ZERO_TOL {
+                if c.is_nan() || c.abs() > ZERO_TOL {
                     v.insert(c);
                 }
             }
@@ -216,6 +218,16 @@ impl Poly {
     /// Whether this is exactly zero.
     pub fn is_zero(&self) -> bool {
         self.terms.is_empty()
+    }
+    /// Whether a coefficient is NaN or infinite.
+    pub fn has_non_finite(&self) -> bool {
+        self.terms.values().any(|c| !c.is_finite())
+    }
+    /// Add `o` into `self` in place (linear in `o`'s terms).
+    pub fn add_assign(&mut self, o: &Poly) {
+        for (k, c) in &o.terms {
+            self.add_term(k.clone(), *c);
+        }
     }
     /// The constant value, if the polynomial is a constant.
     pub fn as_constant(&self) -> Option<f64> {
@@ -267,6 +279,10 @@ impl Poly {
     }
     /// Product, or `None` past [`MAX_TERMS`] terms.
     pub fn mul(&self, o: &Poly) -> Option<Poly> {
+        // 0 · NaN (or ∞) is NaN, not an exact zero.
+        if (self.is_zero() && o.has_non_finite()) || (o.is_zero() && self.has_non_finite()) {
+            return Some(Poly::constant(f64::NAN));
+        }
         if self.len().saturating_mul(o.len()).saturating_mul(2) > MAX_TERMS * 4 {
             return None;
         }
@@ -362,7 +378,8 @@ impl Poly {
         }
         sum
     }
-    /// Replace symbols that `value` knows by numbers.
+    /// Replace symbols that `value` knows by numbers. Linear in the number of terms: each
+    /// term's image (at most two terms) is added into one accumulator in place.
     pub fn subs(&self, value: &dyn Fn(&Symbol) -> Option<f64>) -> Poly {
         let mut out = Poly::zero();
         for ((m, t), c) in &self.terms {
@@ -395,7 +412,7 @@ impl Poly {
                 }
             };
             if let Some(p) = base.mul(&factor) {
-                out = out.add(&p);
+                out.add_assign(&p);
             }
         }
         out

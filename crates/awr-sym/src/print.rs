@@ -2,7 +2,7 @@
 //! notation that reproduces the paper's style (`c012` for cos(θ0+θ1+θ2), `l0 s12 + l1 s2`).
 //! Term order is the canonical order, so output is deterministic.
 
-use crate::expr::{Expr, Node};
+use crate::expr::{Expr, View};
 use crate::poly::{Angle, Monomial, Poly, Trig};
 use crate::symbol::Symbol;
 use std::collections::BTreeMap;
@@ -58,27 +58,27 @@ pub fn text(e: &Expr) -> String {
 
 /// Print an expression in a style.
 pub fn print(e: &Expr, style: &Style) -> String {
-    match e.get() {
-        Node::Poly(p) => poly(p, style),
-        Node::Add(xs) => xs
+    match &e.view() {
+        View::Poly(p) => poly(p, style),
+        View::Add(xs) => xs
             .iter()
             .map(|x| print(x, style))
             .collect::<Vec<_>>()
             .join(" + "),
-        Node::Mul(xs) => xs
+        View::Mul(xs) => xs
             .iter()
             .map(|x| wrap(x, style))
             .collect::<Vec<_>>()
             .join(if style.lang == Lang::Latex { " " } else { "*" }),
-        Node::Div(a, b) => match style.lang {
+        View::Div(a, b) => match style.lang {
             Lang::Latex => format!("\\frac{{{}}}{{{}}}", print(a, style), print(b, style)),
             Lang::Text => format!("{}/{}", wrap(a, style), wrap(b, style)),
         },
-        Node::Sqrt(a) => match style.lang {
+        View::Sqrt(a) => match style.lang {
             Lang::Latex => format!("\\sqrt{{{}}}", print(a, style)),
             Lang::Text => format!("sqrt({})", print(a, style)),
         },
-        Node::Sin(a) => format!(
+        View::Sin(a) => format!(
             "{}({})",
             if style.lang == Lang::Latex {
                 "\\sin"
@@ -87,7 +87,7 @@ pub fn print(e: &Expr, style: &Style) -> String {
             },
             print(a, style)
         ),
-        Node::Cos(a) => format!(
+        View::Cos(a) => format!(
             "{}({})",
             if style.lang == Lang::Latex {
                 "\\cos"
@@ -96,15 +96,15 @@ pub fn print(e: &Expr, style: &Style) -> String {
             },
             print(a, style)
         ),
-        Node::Overflow => "<overflow>".into(),
+        View::Overflow => "<overflow>".into(),
     }
 }
 
 fn wrap(e: &Expr, style: &Style) -> String {
     let s = print(e, style);
-    let simple = match e.get() {
-        Node::Poly(p) => p.len() <= 1 && !s.starts_with('-'),
-        Node::Add(_) => false,
+    let simple = match &e.view() {
+        View::Poly(p) => p.len() <= 1 && !s.starts_with('-'),
+        View::Add(_) => false,
         _ => true,
     };
     if simple { s } else { format!("({s})") }

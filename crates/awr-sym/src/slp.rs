@@ -4,7 +4,7 @@
 //! from shared prefixes (cheaper than a `sin_cos` call: 4 mul + 2 add), constants folded,
 //! structural zeros never computed, dead instructions removed, and the operation counts.
 
-use crate::expr::{Expr, Node};
+use crate::expr::{Expr, View};
 use crate::poly::{Angle, Monomial, Poly, Trig, ZERO_TOL};
 use crate::symbol::Symbol;
 use std::collections::HashMap;
@@ -130,15 +130,27 @@ struct Builder {
     factored: bool,
 }
 
-/// A factor of a product-form term: a parameter, or sin/cos of one multiple of one symbol.
+/// A factor of a product-form term: a parameter, sin/cos of one multiple of one symbol, or
+/// sin/cos of a whole angle combination longer than [`MAX_EXPANDED`] symbols.
 #[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
 enum Atom {
     P(Symbol),
     S(Symbol, i32),
     C(Symbol, i32),
+    /// `sin` (`true`) or `cos` of an angle combination, computed by angle addition.
+    T(Angle, bool),
 }
 
-/// `sin` (or `cos`) of an angle combination as a sum of products of single-angle factors.
+/// Longest angle combination the product form expands into single-angle products: the
+/// expansion of `sin`/`cos` of `k` symbols has `2^(k−1)` terms, so longer combinations stay
+/// one factor, computed by the angle-addition chain (6 operations per symbol, shared
+/// prefixes), and the product form stays linear in the chain length. Four symbols (eight
+/// products) is where expansion still pays on the reference robots (the rocker-bogie's
+/// `γ ± rocker ± bogie ± steer`: 415 add instead of 519 with three).
+const MAX_EXPANDED: usize = 4;
+
+/// `sin` (or `cos`) of an angle combination as a sum of products of single-angle factors
+/// (`2^(k−1)` terms for `k` symbols: callers expand only up to [`MAX_EXPANDED`]).
 fn expand_trig(a: &[(Symbol, i32)], sin: bool) -> Vec<(f64, Vec<Atom>)> {
     match a {
         [] => {
@@ -188,21 +200,21 @@ fn expand_trig(a: &[(Symbol, i32)], sin: bool) -> Vec<(f64, Vec<Atom>)> {
 }
 
 fn collect_angles(e: &Expr, out: &mut std::collections::HashSet<Angle>) {
-    match e.get() {
-        Node::Poly(p) => {
+    match &e.view() {
+        View::Poly(p) => {
             for (_, t, _) in p.terms() {
                 if let Trig::Cos(a) | Trig::Sin(a) = t {
                     out.insert(a.clone());
                 }
             }
         }
-        Node::Add(xs) | Node::Mul(xs) => xs.iter().for_each(|x| collect_angles(x, out)),
-        Node::Div(a, b) => {
+        View::Add(xs) | View::Mul(xs) => xs.iter().for_each(|x| collect_angles(x, out)),
+        View::Div(a, b) => {
             collect_angles(a, out);
             collect_angles(b, out);
         }
-        Node::Sqrt(a) | Node::Sin(a) | Node::Cos(a) => collect_angles(a, out),
-        Node::Overflow => {}
+        View::Sqrt(a) | View::Sin(a) | View::Cos(a) => collect_angles(a, out),
+        View::Overflow => {}
     }
 }
 
@@ -386,6 +398,8 @@ impl Builder {
             Atom::P(s) => self.input(s)?,
             Atom::S(s, n) => self.trig(&vec![(s.clone(), *n)])?.0,
             Atom::C(s, n) => self.trig(&vec![(s.clone(), *n)])?.1,
+            Atom::T(a, true) => self.trig(a)?.0,
+            Atom::T(a, false) => self.trig(a)?.1,
         })
     }
     /// Σ cᵢ·(product of atoms), signs folded into adds and subtracts.
@@ -452,6 +466,9 @@ impl Builder {
             }
             let parts = match t {
                 Trig::One => vec![(1.0, Vec::new())],
+                Trig::Cos(a) | Trig::Sin(a) if a.len() > MAX_EXPANDED => {
+                    vec![(1.0, vec![Atom::T(a.clone(), matches!(t, Trig::Sin(_)))])]
+                }
                 Trig::Cos(a) => expand_trig(a, false),
                 Trig::Sin(a) => expand_trig(a, true),
             };
@@ -465,7 +482,8 @@ impl Builder {
         let top = acc.values().fold(0.0f64, |m, c| m.max(c.abs()));
         let terms: Vec<(Vec<Atom>, f64)> = acc
             .into_iter()
-            .filter(|(_, c)| c.abs() > ZERO_TOL * top.max(1.0))
+            // Cancellation residue goes; a NaN coefficient stays (it must never vanish).
+            .filter(|(_, c)| c.is_nan() || c.abs() > ZERO_TOL * top.max(1.0))
             .collect();
         self.horner(terms)
     }
@@ -511,9 +529,9 @@ impl Builder {
         if let Some(&v) = self.expr_memo.get(e) {
             return Ok(v);
         }
-        let v = match e.get() {
-            Node::Poly(p) => self.poly(p)?,
-            Node::Add(xs) => {
+        let v = match &e.view() {
+            View::Poly(p) => self.poly(p)?,
+            View::Add(xs) => {
                 let mut acc = Operand::Const(0.0);
                 for x in xs {
                     let v = self.expr(x)?;
@@ -521,7 +539,7 @@ impl Builder {
                 }
                 acc
             }
-            Node::Mul(xs) => {
+            View::Mul(xs) => {
                 let mut acc = Operand::Const(1.0);
                 for x in xs {
                     let v = self.expr(x)?;
@@ -529,23 +547,23 @@ impl Builder {
                 }
                 acc
             }
-            Node::Div(a, b) => {
+            View::Div(a, b) => {
                 let (a, b) = (self.expr(a)?, self.expr(b)?);
                 self.emit(Op::Div(a, b), None)
             }
-            Node::Sqrt(a) => {
+            View::Sqrt(a) => {
                 let a = self.expr(a)?;
                 self.emit(Op::Sqrt(a), None)
             }
-            Node::Sin(a) => {
+            View::Sin(a) => {
                 let a = self.expr(a)?;
                 self.emit(Op::Sin(a), None)
             }
-            Node::Cos(a) => {
+            View::Cos(a) => {
                 let a = self.expr(a)?;
                 self.emit(Op::Cos(a), None)
             }
-            Node::Overflow => return Err(SlpError::Overflow),
+            View::Overflow => return Err(SlpError::Overflow),
         };
         self.expr_memo.insert(e.clone(), v);
         Ok(v)

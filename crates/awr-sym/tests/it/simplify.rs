@@ -158,3 +158,113 @@ fn parse_errors_are_reported() {
     assert!(Expr::parse("a ^ x").is_err());
     assert!(Expr::parse("(a").is_err());
 }
+
+/// Commutative nodes are sorted: every order of the parts is one expression (equal,
+/// same hash, same text), whatever arena the parts were built in.
+#[test]
+fn commutative_nodes_are_sorted() {
+    use std::hash::{DefaultHasher, Hash, Hasher};
+    let h = |e: &Expr| {
+        let mut s = DefaultHasher::new();
+        e.hash(&mut s);
+        s.finish()
+    };
+    for (a, b) in [
+        ("sqrt(x) + sqrt(y)", "sqrt(y) + sqrt(x)"),
+        ("sqrt(x)*sqrt(y)", "sqrt(y)*sqrt(x)"),
+        ("1/x + sqrt(y) + 2", "2 + sqrt(y) + 1/x"),
+        ("sqrt(x)*2*sqrt(y)*sin(x*y)", "sin(y*x)*sqrt(y)*sqrt(x)*2"),
+        (
+            "sqrt(a) + sqrt(b) + sqrt(c)",
+            "sqrt(c) + (sqrt(a) + sqrt(b))",
+        ),
+        ("(sqrt(x) + sqrt(y))/z", "(sqrt(y) + sqrt(x))/z"),
+        ("sqrt(sqrt(x) + sqrt(y))", "sqrt(sqrt(y) + sqrt(x))"),
+        ("cos(sqrt(x)*sqrt(y)) + 1/x", "1/x + cos(sqrt(y)*sqrt(x))"),
+    ] {
+        let (x, y) = (Expr::parse(a).unwrap(), Expr::parse(b).unwrap());
+        assert_eq!(x, y, "{a} vs {b}");
+        assert_eq!(h(&x), h(&y), "{a} vs {b}");
+        assert_eq!(print::text(&x), print::text(&y), "{a} vs {b}");
+    }
+    // Built in one arena, or in two and combined: the same expression.
+    let one = Expr::parse("sqrt(x) + sqrt(y)").unwrap();
+    let two = &Expr::parse("sqrt(y)").unwrap() + &Expr::parse("sqrt(x)").unwrap();
+    assert_eq!(one, two);
+    assert_ne!(one, Expr::parse("sqrt(x) + sqrt(z)").unwrap());
+}
+
+/// A NaN never vanishes: not into an exact zero, not by multiplication with zero, not in a
+/// sum, not by division by zero.
+#[test]
+fn nan_never_vanishes() {
+    let nan = Expr::constant(f64::NAN);
+    assert!(!nan.is_zero());
+    assert!(nan.as_constant().is_some_and(f64::is_nan));
+    let x = Expr::sym("x");
+    for e in [
+        nan.clone(),
+        &nan * &Expr::zero(),
+        &Expr::zero() * &nan,
+        &(&x + &nan) - &x,
+        &nan - &nan,
+        &(&x * &nan) * &Expr::zero(),
+        Expr::zero().div(&Expr::zero()),
+        Expr::constant(f64::INFINITY).scale(0.0),
+        &Expr::constant(f64::INFINITY) - &Expr::constant(f64::INFINITY),
+    ] {
+        assert!(!e.is_zero(), "{e:?}");
+        assert!(e.eval(&|_| 1.0).is_nan(), "{e:?}");
+    }
+    assert!(Expr::one().div(&Expr::zero()).as_constant() == Some(f64::INFINITY));
+    let p = awr_sym::Program::build_factored(&[awr_sym::Symbol::new("x")], &[&x * &nan]).unwrap();
+    assert!(p.eval(&[1.0])[0].is_nan());
+}
+
+/// `Poly::subs` is linear in the number of terms (it was quadratic: 20 000 terms took
+/// minutes, now milliseconds; the bound leaves room for a slow machine).
+#[test]
+fn substitution_is_linear() {
+    use awr_sym::{Poly, Symbol};
+    let (a, b) = (Symbol::new("a"), Symbol::new("b"));
+    let mut p = Poly::zero();
+    for i in 1..20_000 {
+        p.add_assign(
+            &Poly::sin_of(&[(a.clone(), i)])
+                .mul(&Poly::symbol(&b))
+                .unwrap(),
+        );
+    }
+    assert_eq!(p.len(), 19_999);
+    let start = std::time::Instant::now();
+    let s = p.subs(&|s| (s.name() == "b").then_some(2.0));
+    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+    assert_eq!(s.len(), 19_999);
+    let (x, y) = (
+        s.eval(&|_| 0.3),
+        p.eval(&|v| if v.name() == "b" { 2.0 } else { 0.3 }),
+    );
+    assert!((x - y).abs() < 1e-9, "{x} vs {y}");
+    assert!(!s.symbols().iter().any(|v| v.name() == "b"));
+}
+
+/// The product form no longer expands `sin`/`cos` of a `k`-symbol angle into `2^(k−1)`
+/// products: a 20-joint chain's angle costs operations linear in `k`.
+#[test]
+fn product_form_is_linear_in_the_angle_length() {
+    let names: Vec<String> = (0..20).map(|i| format!("q{i}")).collect();
+    let text = names.join(" + ");
+    let e = Expr::parse(&format!("l*sin({text}) + cos({text})")).unwrap();
+    let inputs: Vec<awr_sym::Symbol> = names
+        .iter()
+        .chain(std::iter::once(&"l".to_string()))
+        .map(|n| awr_sym::Symbol::new(n))
+        .collect();
+    let p = awr_sym::Program::build_factored(&inputs, std::slice::from_ref(&e)).unwrap();
+    let c = p.counts();
+    assert!(c.add + c.mul < 200, "{c}");
+    assert_eq!(c.sin_cos, 20);
+    let x: Vec<f64> = (0..21).map(|i| 0.1 * f64::from(i) - 0.7).collect();
+    let want = e.eval(&|s| x[inputs.iter().position(|i| i == s).unwrap()]);
+    assert!((p.eval(&x)[0] - want).abs() < 1e-12);
+}
