@@ -127,7 +127,7 @@ mod derive_codegen {
             &Default::default(),
         )
         .unwrap();
-        b.bench(|| awr_kin::ConstraintModel::derive(black_box(&robot)).unwrap());
+        b.bench_local(|| awr_kin::ConstraintModel::derive(black_box(&robot)).unwrap());
     }
 
     #[divan::bench(args = ["roamer.yaml", "rocker_bogie.urdf"])]
@@ -143,7 +143,8 @@ mod derive_codegen {
             bake_params: false,
             controllers: true,
         };
-        b.bench(|| awr_codegen::generate(black_box(&model), &opts).unwrap());
+        // Symbolic models are single-threaded (expressions live in an `Rc` arena).
+        b.bench_local(|| awr_codegen::generate(black_box(&model), &opts).unwrap());
     }
 }
 

@@ -21,7 +21,7 @@ mod scalar;
 mod structure;
 mod transform;
 
-pub use derive::{BranchMatrices, Inputs, derive_branch, reference_down};
+pub use derive::{BranchMatrices, Inputs, derive_branch, reference_down, reference_downs};
 pub use scalar::Scalar;
 pub use structure::{StructureBuf, check, generic_config};
 pub use transform::Transform;
@@ -198,9 +198,10 @@ impl Layout {
     }
 }
 
-/// The symbol of a wheel's contact angle.
+/// The symbol of a wheel's contact angle (kind [`awr_sym::Kind::Contact`], named
+/// `gamma_<wheel joint>`; a parameter or joint of the same name is a different symbol).
 pub fn gamma_symbol(robot: &Robot, wheel: usize) -> Symbol {
-    Symbol::new(&format!(
+    Symbol::contact(&format!(
         "gamma_{}",
         robot.joints[robot.wheels[wheel].joint].name
     ))
@@ -243,7 +244,7 @@ pub struct ConstraintModel {
 fn value_expr(v: &Value) -> Expr {
     match v {
         Value::Const(c) => Expr::constant(*c),
-        Value::Param { name, scale } => Expr::sym(name).scale(*scale),
+        Value::Param { name, scale } => Expr::symbol(&Symbol::param(name)).scale(*scale),
     }
 }
 
@@ -264,10 +265,10 @@ fn angle_labels(
                 | awr_model::Elementary::RotZ(v) => v.param(),
                 awr_model::Elementary::Translate(_) => None,
             };
-            order.extend(angle.map(Symbol::new));
+            order.extend(angle.map(Symbol::param));
         }
         if joint.kind.is_rotational() {
-            order.push(Symbol::new(&joint.name));
+            order.push(Symbol::joint(&joint.name));
         }
     }
     let mut used: Vec<Symbol> = Vec::new();
@@ -294,7 +295,7 @@ impl ConstraintModel {
     /// Derive the symbolic model.
     pub fn derive(robot: &Robot) -> Result<ConstraintModel, KinError> {
         let layout = Layout::new(robot);
-        let q = |j: usize| Expr::sym(&robot.joints[j].name);
+        let q = |j: usize| Expr::symbol(&Symbol::joint(&robot.joints[j].name));
         let gamma = |w: usize| {
             if layout.planar {
                 Expr::zero()
@@ -302,10 +303,12 @@ impl ConstraintModel {
                 Expr::symbol(&gamma_symbol(robot, w))
             }
         };
+        let down = reference_downs(robot);
         let inputs = Inputs {
             q: &q,
             gamma: &gamma,
             value: &value_expr,
+            down: &down,
         };
         let mut branches = Vec::new();
         for (bi, b) in robot.branches.iter().enumerate() {
@@ -351,12 +354,12 @@ impl ConstraintModel {
             params: robot
                 .params
                 .iter()
-                .map(|p| (Symbol::new(&p.name), p.value))
+                .map(|p| (Symbol::param(&p.name), p.value))
                 .collect(),
             joint_symbols: layout
                 .joints
                 .iter()
-                .map(|&j| Symbol::new(&robot.joints[j].name))
+                .map(|&j| Symbol::joint(&robot.joints[j].name))
                 .collect(),
             gamma_symbols: if layout.planar {
                 Vec::new()
@@ -449,6 +452,8 @@ pub struct NumericModel<'a> {
     pub layout: Layout,
     /// Groups, posture joints, rate limits and the controller families that apply.
     pub structure: StructureBuf,
+    /// Per wheel, the reference contact direction (cached: it needs the robot's frames).
+    down: Vec<[f64; 3]>,
 }
 
 impl<'a> NumericModel<'a> {
@@ -460,6 +465,7 @@ impl<'a> NumericModel<'a> {
             robot,
             structure: layout.structure(),
             layout,
+            down: reference_downs(robot),
         };
         let (_, q) = m.matrices(
             &generic_config(m.layout.joints.len()),
@@ -511,6 +517,7 @@ impl<'a> NumericModel<'a> {
             q: &qf,
             gamma: &gf,
             value: &vf,
+            down: &self.down,
         };
         let nr = self.layout.rows.len();
         let mut p = DMatrix::zeros(nr, self.layout.body.len());
