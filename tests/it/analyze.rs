@@ -3,7 +3,6 @@
 //! configurations, coordinated steering checked against forward kinematics, and an honest
 //! report for every robot in `robots/` and the real-world corpus.
 
-
 use crate::common::awr;
 use serde_json::Value;
 

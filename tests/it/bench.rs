@@ -1,7 +1,6 @@
 //! `awr bench --quick --json` runs and reports every key for every built-in robot (the
 //! numbers themselves are BENCHMARKS.md's business, not a test's).
 
-
 use crate::common::awr;
 
 #[test]

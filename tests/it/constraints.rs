@@ -2,10 +2,9 @@
 //! against finite differences of forward kinematics (no twists involved), the symbolic model
 //! against the numeric path, URDF against YAML, and snapshots of `derive` and `constraints`.
 
-
+use crate::common::awr;
 use awr_kin::{ConstraintModel, NumericModel};
 use awr_model::{Frame, JointKind, LoadOptions, Robot, load};
-use crate::common::awr;
 use nalgebra::DMatrix;
 use std::path::Path;
 

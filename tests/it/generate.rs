@@ -1,7 +1,6 @@
 //! `awr generate` prints the module awr-build would emit; `awr constraints --generated`
 //! evaluates the built-in generated module and agrees with the interpreted path.
 
-
 use crate::common::awr;
 
 #[test]

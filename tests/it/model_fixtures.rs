@@ -2,7 +2,6 @@
 //! every good fixture loads and its `awr check` report is snapshotted; the ROAMeR's URDF
 //! and YAML describe the same branches.
 
-
 use crate::common::awr;
 
 macro_rules! bad {

@@ -2,11 +2,10 @@
 //! interpreted models give the same trajectory, ideal actuators do not slip, the support
 //! triangle spans the paper's range, and the outputs are valid (SVG parses, CSV columns).
 
-
+use crate::common::awr;
 use awr_control::GenericController;
 use awr_kin::NumericModel;
 use awr_sim::{ActuatorModel, Geometry, Run, Scenario, Scheme, simulate};
-use crate::common::awr;
 use std::path::Path;
 
 /// `awr simulate ROBOT --scheme S --scenario FILE --out DIR`.

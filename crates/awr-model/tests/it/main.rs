@@ -7,7 +7,8 @@ use proptest::prelude::*;
 const URDF: &str = include_str!("../../../../robots/roamer.urdf");
 const YAML: &str = include_str!("../../../../robots/roamer.yaml");
 const ROCKER: &str = include_str!("../../../../tests/fixtures/good/rocker.yaml");
-const HUSKY: &str = include_str!("../../../../tests/fixtures/real-urdf/husky_skidsteer_pybullet.urdf");
+const HUSKY: &str =
+    include_str!("../../../../tests/fixtures/real-urdf/husky_skidsteer_pybullet.urdf");
 
 #[derive(Debug, Clone)]
 enum Mutation {
