@@ -1,12 +1,16 @@
 //! awr-core: the small runtime that generated robot modules implement and that the CLI,
 //! the controllers and the simulator use, so one consumer serves every generated robot and
 //! the interpreted (numeric) model alike. No allocation; one dependency, `libm`, for
-//! [`sin_cos`].
+//! [`sin_cos`]; [`sin_cos_n`] and [`sin_cos_slice`] (module [`sincos`]) evaluate many
+//! angles at once in SIMD lanes.
 //!
 //! Matrices cross the trait as column-major slices (nalgebra's storage order).
 #![warn(missing_docs)]
 
 use std::fmt;
+
+pub mod sincos;
+pub use sincos::{REDUCE_LIMIT, sin_cos_n, sin_cos_slice};
 
 /// Sizes of the assembled system `P V_B = Q q̇`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
