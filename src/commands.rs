@@ -300,7 +300,11 @@ pub fn generate(
     args: &RobotArgs,
     output: Option<&std::path::Path>,
     bake_params: bool,
+    sincos: &str,
 ) -> Result<(), Failure> {
+    let sincos: awr_codegen::SinCos = sincos
+        .parse()
+        .map_err(|e| Failure::Input(format!("error: --sincos: {e}")))?;
     let robot = load_robot(args)?;
     let model = awr_kin::ConstraintModel::derive(&robot)
         .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
@@ -308,6 +312,7 @@ pub fn generate(
     let options = awr_codegen::Options {
         source,
         bake_params,
+        sincos,
     };
     let module = awr_codegen::generate(&model, &options)
         .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;

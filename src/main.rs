@@ -63,6 +63,10 @@ enum Command {
         /// Bake the parameters in as constants instead of a `Params` struct.
         #[arg(long)]
         bake_params: bool,
+        /// Sines and cosines: `scalar` (one libm `sincos` per angle) or `simd` (every angle
+        /// of a function in one vectorized `awr_core::sin_cos_n` call).
+        #[arg(long, value_name = "MODE", value_parser = ["scalar", "simd"], default_value_t = awr_codegen::SinCos::default().name().to_string())]
+        sincos: String,
     },
     /// Simulate the controllers (default: the built-in generated ROAMeR on the paper's run).
     Simulate {
@@ -146,7 +150,8 @@ fn main() -> ExitCode {
             robot,
             output,
             bake_params,
-        } => commands::generate(robot, output.as_deref(), *bake_params),
+            sincos,
+        } => commands::generate(robot, output.as_deref(), *bake_params, sincos),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -138,10 +138,7 @@ mod derive_codegen {
         )
         .unwrap();
         let model = awr_kin::ConstraintModel::derive(&robot).unwrap();
-        let opts = awr_codegen::Options {
-            source: "robots/bench".into(),
-            bake_params: false,
-        };
+        let opts = awr_codegen::Options::new("robots/bench");
         b.bench(|| awr_codegen::generate(black_box(&model), &opts).unwrap());
     }
 }

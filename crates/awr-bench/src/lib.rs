@@ -21,6 +21,12 @@ pub mod baked {
     include!(concat!(env!("OUT_DIR"), "/roamer_yaml.rs"));
 }
 
+/// The same with vectorized sines and cosines (`--sincos simd`).
+#[allow(missing_docs)]
+pub mod baked_simd {
+    include!(concat!(env!("OUT_DIR"), "/simd/roamer_yaml.rs"));
+}
+
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -94,6 +100,18 @@ pub struct RobotBench {
     pub floor_scheme1_ns: Option<f64>,
     /// File → formatted module text (load, derive, generate, format).
     pub derive_codegen_ms: f64,
+    /// The same `P`, `Q` as `generated_pq_ns` (same call path) from the module generated
+    /// with `--sincos simd`: every angle in one `awr_core::sin_cos_n` call.
+    pub generated_simd_pq_ns: Option<f64>,
+    /// `constraints_batch` of the `--sincos simd` module over 1024 configurations (four at a
+    /// time in the vector kernel), per configuration.
+    pub batch_pq_ns_per_config: Option<f64>,
+    /// The same batch from the scalar module (one `constraints` per configuration), per
+    /// configuration.
+    pub batch_scalar_pq_ns_per_config: Option<f64>,
+    /// Largest |difference| of the `P`, `Q` entries of the `--sincos simd` module against
+    /// the scalar (libm) module over the benchmark's 1024 configurations.
+    pub simd_max_abs_err: Option<f64>,
 }
 
 impl RobotBench {
@@ -130,6 +148,22 @@ impl RobotBench {
                 .zip(self.generated_scheme1_ns)
                 .map(|(f, g)| g / f),
             1.2,
+            true,
+        );
+        push(
+            "generated SIMD / floor P,Q",
+            self.floor_pq_ns
+                .zip(self.generated_simd_pq_ns)
+                .map(|(f, g)| g / f),
+            0.5,
+            true,
+        );
+        push(
+            "generated batch / floor P,Q",
+            self.floor_pq_ns
+                .zip(self.batch_pq_ns_per_config)
+                .map(|(f, g)| g / f),
+            0.25,
             true,
         );
         push(
@@ -235,10 +269,7 @@ pub fn module_text(path: &std::path::Path) -> String {
 
 fn generate(robot: &awr_model::Robot) -> String {
     let model = awr_kin::ConstraintModel::derive(robot).expect("derives");
-    let opts = awr_codegen::Options {
-        source: "robots/bench".into(),
-        bake_params: false,
-    };
+    let opts = awr_codegen::Options::new("robots/bench");
     awr_codegen::generate(&model, &opts)
         .expect("generates")
         .text
@@ -289,6 +320,148 @@ pub fn sweep_chain(k: usize) -> String {
     format!(
         "{SWEEP_HEAD}  - name: leg\n    copies: {{ count: 3, angle: theta0 }}\n    joints:\n{joints}"
     )
+}
+
+/// Time `constraints_batch` of a generated module over `n` configurations (ns per
+/// configuration), and the largest difference of its `P`, `Q` against `reference`'s.
+macro_rules! batch_of {
+    ($m:path, $robot:expr, $xs:expr, $time:expr, planar) => {{
+        use $m as m;
+        let r = $robot;
+        let q: Vec<m::Joints> = $xs.iter().map(|x| std::array::from_fn(|k| x[k])).collect();
+        let mut out = vec![(m::PMatrix::zeros(), m::QMatrix::zeros()); q.len()];
+        let n = q.len() as f64;
+        $time(&mut |_| {
+            r.constraints_batch(black_box(&q), &mut out);
+            black_box(&out);
+        }) / n
+    }};
+    ($m:path, $robot:expr, $xs:expr, $time:expr, spatial) => {{
+        use $m as m;
+        let r = $robot;
+        let q: Vec<m::Joints> = $xs.iter().map(|x| std::array::from_fn(|k| x[k])).collect();
+        let g = vec![[0.0; m::NUM_WHEELS]; q.len()];
+        let mut out = vec![(m::PMatrix::zeros(), m::QMatrix::zeros()); q.len()];
+        let n = q.len() as f64;
+        $time(&mut |_| {
+            r.constraints_batch(black_box(&q), &g, &mut out);
+            black_box(&out);
+        }) / n
+    }};
+}
+
+/// A timing harness: median ns per call of the closure it is given.
+type Timer<'a> = dyn FnMut(&mut dyn FnMut(usize)) -> f64 + 'a;
+
+/// `constraints_batch` per configuration of the `--sincos simd` and of the scalar module of
+/// a built-in robot (by module name), over `xs`.
+fn batch_ns(module: &str, xs: &[Vec<f64>], time: &mut Timer<'_>) -> Option<(f64, f64)> {
+    use awr_robots as r;
+    use awr_robots::simd as s;
+    Some(match module {
+        "roamer_yaml" => (
+            batch_of!(
+                crate::baked_simd,
+                crate::baked_simd::Roamer::default(),
+                xs,
+                time,
+                planar
+            ),
+            batch_of!(
+                crate::baked,
+                crate::baked::Roamer::default(),
+                xs,
+                time,
+                planar
+            ),
+        ),
+        "roamer_urdf" => (
+            batch_of!(
+                s::roamer_urdf,
+                s::roamer_urdf::Roamer::default(),
+                xs,
+                time,
+                planar
+            ),
+            batch_of!(
+                r::roamer_urdf,
+                r::roamer_urdf::Roamer::default(),
+                xs,
+                time,
+                planar
+            ),
+        ),
+        "swerve_urdf" => (
+            batch_of!(
+                s::swerve_urdf,
+                s::swerve_urdf::Swerve::default(),
+                xs,
+                time,
+                planar
+            ),
+            batch_of!(
+                r::swerve_urdf,
+                r::swerve_urdf::Swerve::default(),
+                xs,
+                time,
+                planar
+            ),
+        ),
+        "swerve_yaml" => (
+            batch_of!(
+                s::swerve_yaml,
+                s::swerve_yaml::SwerveYaml::default(),
+                xs,
+                time,
+                planar
+            ),
+            batch_of!(
+                r::swerve_yaml,
+                r::swerve_yaml::SwerveYaml::default(),
+                xs,
+                time,
+                planar
+            ),
+        ),
+        "rocker_bogie_urdf" => (
+            batch_of!(
+                s::rocker_bogie_urdf,
+                s::rocker_bogie_urdf::RockerBogie::default(),
+                xs,
+                time,
+                spatial
+            ),
+            batch_of!(
+                r::rocker_bogie_urdf,
+                r::rocker_bogie_urdf::RockerBogie::default(),
+                xs,
+                time,
+                spatial
+            ),
+        ),
+        _ => return None,
+    })
+}
+
+/// Largest |difference| of `P`, `Q` between two systems over `xs`.
+fn max_err(
+    a: &dyn awr_core::ConstraintSystem,
+    b: &dyn awr_core::ConstraintSystem,
+    xs: &[Vec<f64>],
+) -> f64 {
+    let d = a.dims();
+    let gamma = vec![0.0; if a.planar() { 0 } else { d.wheels }];
+    let (mut p1, mut q1) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+    let (mut p2, mut q2) = (p1.clone(), q1.clone());
+    let mut worst: f64 = 0.0;
+    for x in xs {
+        a.eval_into(&x[..d.joints], &gamma, &mut p1, &mut q1)
+            .expect("dims");
+        b.eval_into(&x[..d.joints], &gamma, &mut p2, &mut q2)
+            .expect("dims");
+        worst = worst.max(max_diff(&p1, &p2)).max(max_diff(&q1, &q2));
+    }
+    worst
 }
 
 /// Measure every built-in robot. `quick`: fewer, shorter batches (the whole run stays under
@@ -429,8 +602,44 @@ pub fn run(quick: bool) -> Vec<RobotBench> {
         } else {
             (None, None, None, None)
         };
+        let simd_sys = awr_robots::simd::ROBOTS
+            .iter()
+            .find(|(m, _)| *m == b.module)
+            .map(|(_, make)| make());
+        let (generated_simd_pq_ns, simd_max_abs_err) = if roamer {
+            let m = baked_simd::Roamer::default();
+            let scalar = baked::Roamer::default();
+            (
+                Some(time(&mut |i| {
+                    let q: &[f64; 9] = xs[i % 1024][..9].try_into().expect("9 joints");
+                    black_box(m.constraints(black_box(q)));
+                })),
+                Some(max_err(&m, &scalar, &xs)),
+            )
+        } else if let Some(s) = &simd_sys {
+            (
+                Some(time(&mut |i| {
+                    s.eval_into(
+                        black_box(&xs[i % 1024][..d.joints]),
+                        &gamma,
+                        &mut p,
+                        &mut qm,
+                    )
+                    .expect("dims");
+                    black_box(&p);
+                })),
+                Some(max_err(s.as_ref(), sys.as_ref(), &xs)),
+            )
+        } else {
+            (None, None)
+        };
+        let batch = batch_ns(b.module, &xs, &mut |f| time(f));
         let path = std::path::Path::new(ROBOTS_DIR).join(b.source.trim_start_matches("robots/"));
         out.push(RobotBench {
+            generated_simd_pq_ns,
+            batch_pq_ns_per_config: batch.map(|b| b.0),
+            batch_scalar_pq_ns_per_config: batch.map(|b| b.1),
+            simd_max_abs_err,
             robot: b.source.to_string(),
             generated_pq_ns,
             generated_params_pq_ns,
@@ -487,6 +696,23 @@ pub fn table(rows: &[RobotBench]) -> String {
             f(r.floor_scheme2_ns),
             f(r.generated_scheme1_ns),
             f(r.floor_scheme1_ns)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n{:<26} {:>9} {:>12} {:>12} {:>12}",
+        "ns per call", "SIMD P,Q", "batch SIMD", "batch scalar", "SIMD max err"
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{:<26} {:>9} {:>12} {:>12} {:>12}",
+            r.robot,
+            f(r.generated_simd_pq_ns),
+            f(r.batch_pq_ns_per_config),
+            f(r.batch_scalar_pq_ns_per_config),
+            r.simd_max_abs_err
+                .map_or("—".to_string(), |e| format!("{e:.1e}"))
         );
     }
     let _ = writeln!(s, "\nfile → module text (load, derive, generate, format):");

@@ -89,8 +89,20 @@ pub fn display_path(path: &Path, root: &Path) -> String {
     parts.join("/")
 }
 
+pub use awr_codegen::SinCos;
+
 /// Load, derive and generate one file; `display` is the path written in the header.
 pub fn generate_text(path: &Path, display: &str, bake_params: bool) -> Result<String, Error> {
+    generate_text_with(path, display, bake_params, SinCos::default())
+}
+
+/// [`generate_text`] with a choice of scalar or vectorized sines and cosines.
+pub fn generate_text_with(
+    path: &Path,
+    display: &str,
+    bake_params: bool,
+    sincos: SinCos,
+) -> Result<String, Error> {
     // What a URDF cannot say comes from `<file>.overlay.yaml` beside it (posture joints,
     // mesh wheel radii); a YAML description says it itself.
     let (options, _) = awr_model::LoadOptions::for_file(path).map_err(|e| Error {
@@ -113,6 +125,7 @@ pub fn generate_text(path: &Path, display: &str, bake_params: bool) -> Result<St
     let opts = awr_codegen::Options {
         source: display.to_string(),
         bake_params,
+        sincos,
     };
     let module = awr_codegen::generate(&model, &opts).map_err(|e| Error {
         messages: vec![format!("error: {display}: {e}")],
@@ -138,6 +151,7 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     root: Option<PathBuf>,
     bake_params: bool,
+    sincos: SinCos,
     quiet: bool,
 }
 
@@ -159,6 +173,12 @@ impl Builder {
     /// Bake parameters in as constants (default: a runtime `Params` struct).
     pub fn bake_params(mut self, yes: bool) -> Builder {
         self.bake_params = yes;
+        self
+    }
+    /// Scalar (`awr_core::sin_cos` per angle) or vectorized (`awr_core::sin_cos_n` per
+    /// function) sines and cosines (default: [`SinCos::default`]).
+    pub fn sincos(mut self, mode: SinCos) -> Builder {
+        self.sincos = mode;
         self
     }
     /// Do not print `cargo:` lines (for use outside build scripts).
@@ -206,7 +226,7 @@ impl Builder {
                 manifest.join(&root)
             };
             let display = display_path(&normalize(&abs), &normalize(&root_abs));
-            match generate_text(&abs, &display, self.bake_params) {
+            match generate_text_with(&abs, &display, self.bake_params, self.sincos) {
                 Ok(text) => {
                     let module = module_name(f);
                     let path = out_dir.join(format!("{module}.rs"));

@@ -66,10 +66,30 @@ pub(crate) struct Inputs {
     /// Also try the product form (spatial robots; a planar chain's angles add, and the
     /// angle-combination form is never worse there).
     pub try_product_form: bool,
+    /// Scalar or vectorized sines and cosines.
+    pub sincos: crate::SinCos,
+}
+
+/// The SIMD form of a body split at its `sin_cos_n` call: the angles (as expressions of
+/// `q`, `gamma`, `self.params`), and the rest, which takes arrays `s` and `c` of their sines
+/// and cosines.
+pub(crate) struct SimdTail {
+    /// Each angle's source expression (`q[0]`, `self.params.theta0_1`).
+    pub sources: Vec<TokenStream>,
+    /// Input `let`s the rest needs.
+    pub head: TokenStream,
+    /// `let [s_a, …] = s; let [c_a, …] = c;`
+    pub unpack: TokenStream,
+    /// The remaining statements.
+    pub rest: TokenStream,
+    pub uses_q: bool,
+    pub uses_gamma: bool,
 }
 
 /// A compiled body: `let` statements, one token expression per output, counts, used args.
 pub(crate) struct Body {
+    /// The SIMD split, when the sines and cosines were hoisted into one call.
+    pub simd: Option<SimdTail>,
     pub lets: TokenStream,
     pub outs: Vec<TokenStream>,
     pub counts: OpCounts,
@@ -131,14 +151,48 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
             Operand::Const(c) => float(*c),
         }
     };
-    let mut lets = TokenStream::new();
-    for (i, u) in used.iter().enumerate() {
-        if *u {
-            let (id, src) = (ident(&inputs.idents[i]), &inputs.sources[i]);
-            lets.extend(quote!(let #id = #src;));
+    let mut paired = vec![false; prog.insts.len()];
+    let hoisted = if inputs.sincos == crate::SinCos::Simd {
+        hoist_sin_cos(&prog, &names, &mut paired)
+    } else {
+        None
+    };
+    // Inputs the program reads besides the hoisted angles (what the SIMD tail needs).
+    let mut used_rest = vec![false; inputs.syms.len()];
+    for (inst, done) in prog.insts.iter().zip(&paired) {
+        match &inst.op {
+            _ if *done => {}
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
+                mark(a, &mut used_rest);
+                mark(b, &mut used_rest);
+            }
+            Op::Neg(a) | Op::Sqrt(a) | Op::Sin(a) | Op::Cos(a) => mark(a, &mut used_rest),
         }
     }
-    let mut paired = vec![false; prog.insts.len()];
+    for o in &prog.outputs {
+        mark(o, &mut used_rest);
+    }
+    let input_lets = |used: &[bool]| -> TokenStream {
+        let mut t = TokenStream::new();
+        for (i, u) in used.iter().enumerate() {
+            if *u {
+                let (id, src) = (ident(&inputs.idents[i]), &inputs.sources[i]);
+                t.extend(quote!(let #id = #src;));
+            }
+        }
+        t
+    };
+    let mut lets = input_lets(&used);
+    let tail_head = input_lets(&used_rest);
+    let mut rest = TokenStream::new();
+    let trig = hoisted.as_ref().map(|h| {
+        let xs: Vec<Ident> = h.angles.iter().map(|&a| ident(&inputs.idents[a])).collect();
+        let (ss, cs) = (&h.sin_pats, &h.cos_pats);
+        quote!(let ([#(#ss),*], [#(#cs),*]) = ::awr_core::sin_cos_n([#(#xs),*]);)
+    });
+    if let Some(t) = &trig {
+        lets.extend(t.clone());
+    }
     for (i, inst) in prog.insts.iter().enumerate() {
         if paired[i] {
             continue;
@@ -194,14 +248,37 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
                 }
             }
         };
-        lets.extend(stmt);
+        lets.extend(stmt.clone());
+        rest.extend(stmt);
     }
     let uses = |arg: &str| {
         used.iter()
             .zip(&inputs.arg)
             .any(|(u, a)| *u && *a == Some(arg))
     };
+    let uses_rest = |arg: &str| {
+        used_rest
+            .iter()
+            .zip(&inputs.arg)
+            .any(|(u, a)| *u && *a == Some(arg))
+    };
+    let simd = hoisted.map(|h| SimdTail {
+        sources: h
+            .angles
+            .iter()
+            .map(|&a| inputs.sources[a].clone())
+            .collect(),
+        head: tail_head,
+        unpack: {
+            let (ss, cs) = (&h.sin_pats, &h.cos_pats);
+            quote!(let [#(#ss),*] = s; let [#(#cs),*] = c;)
+        },
+        rest,
+        uses_q: uses_rest("q"),
+        uses_gamma: uses_rest("gamma"),
+    });
     Ok(Body {
+        simd,
         lets,
         outs: prog
             .outputs
@@ -215,6 +292,64 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
         counts: prog.counts(),
         uses_q: uses("q"),
         uses_gamma: uses("gamma"),
+    })
+}
+
+/// Angles hoisted into one `sin_cos_n` call: input indices, and the sine and cosine
+/// patterns (a variable name, or `_` where that half is not used).
+struct Hoisted {
+    angles: Vec<usize>,
+    sin_pats: Vec<TokenStream>,
+    cos_pats: Vec<TokenStream>,
+}
+
+/// The SIMD path: every `Sin`/`Cos` of an input, in one `sin_cos_n` call,
+/// `let ([s_a, s_b, _], [c_a, _, c_c]) = ::awr_core::sin_cos_n([a, b, c]);`, angles in order
+/// of first use; those instructions are marked done. Fewer than two angles: none (the
+/// scalar call is as fast for one).
+fn hoist_sin_cos(prog: &Program, names: &[String], done: &mut [bool]) -> Option<Hoisted> {
+    // (input, sin instruction, cos instruction)
+    let mut angles: Vec<(usize, Option<usize>, Option<usize>)> = Vec::new();
+    for (i, inst) in prog.insts.iter().enumerate() {
+        let (Op::Sin(Operand::Input(x)) | Op::Cos(Operand::Input(x))) = inst.op else {
+            continue;
+        };
+        let k = match angles.iter().position(|a| a.0 == x) {
+            Some(k) => k,
+            None => {
+                angles.push((x, None, None));
+                angles.len() - 1
+            }
+        };
+        let slot = if matches!(inst.op, Op::Sin(_)) {
+            &mut angles[k].1
+        } else {
+            &mut angles[k].2
+        };
+        // A repeated instruction (never emitted by the builder) stays scalar.
+        if slot.is_none() {
+            *slot = Some(i);
+        }
+    }
+    if angles.len() < 2 {
+        return None;
+    }
+    let pat = |slot: Option<usize>| match slot {
+        Some(i) => {
+            let id = ident(&names[i]);
+            quote!(#id)
+        }
+        None => quote!(_),
+    };
+    for a in &angles {
+        for i in [a.1, a.2].into_iter().flatten() {
+            done[i] = true;
+        }
+    }
+    Some(Hoisted {
+        sin_pats: angles.iter().map(|a| pat(a.1)).collect(),
+        cos_pats: angles.iter().map(|a| pat(a.2)).collect(),
+        angles: angles.into_iter().map(|a| a.0).collect(),
     })
 }
 
@@ -287,6 +422,7 @@ pub(crate) fn module(
     let mut namer = Namer::default();
     let mut inputs = Inputs {
         try_product_form: !l.planar,
+        sincos: options.sincos,
         syms: Vec::new(),
         idents: Vec::new(),
         sources: Vec::new(),
@@ -355,11 +491,132 @@ pub(crate) fn module(
     both.extend(q_all.iter().cloned());
     let b = body(&inputs, &both)?;
     counts.push(("constraints".to_string(), b.counts));
-    let (qa, ga) = (q_arg(b.uses_q), g_arg(b.uses_gamma));
-    let lets = b.lets;
+    let (qa, ga) = if b.simd.is_some() {
+        // The SIMD form passes both on to `constraints_tail`.
+        (q_arg(true), g_arg(true))
+    } else {
+        (q_arg(b.uses_q), g_arg(b.uses_gamma))
+    };
     let pf = fill(&p_id, &quote!(PMatrix), &b.outs[..nr * nb], nb);
     let qf = fill(&q_id, &quote!(QMatrix), &b.outs[nr * nb..], nj);
     let cnt = format!(" Operation counts: {}.", b.counts);
+    let g_batch = if planar {
+        quote!()
+    } else {
+        quote!(gamma: &[Gammas],)
+    };
+    let batch_check = if planar {
+        quote!()
+    } else {
+        quote!(assert_eq!(gamma.len(), out.len(), "constraints_batch: gamma and out lengths differ");)
+    };
+    let batch_head = format!(
+        " [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`{}. No \
+         allocation.",
+        if planar {
+            ""
+        } else {
+            " and contact angles `gamma[i]`"
+        }
+    );
+    let (code, batch_code, tail, batch_doc) = match b.simd {
+        None => {
+            let lets = b.lets;
+            let g_i = if planar {
+                quote!()
+            } else {
+                quote!(, &gamma[i])
+            };
+            (
+                quote!(#lets #pf #qf (#p_id, #q_id)),
+                quote! {
+                    for (i, o) in out.iter_mut().enumerate() {
+                        *o = self.constraints(&q[i] #g_i);
+                    }
+                },
+                quote!(),
+                " One [`Self::constraints`] per configuration (the scalar `sin_cos` path: \
+                 `--sincos simd` evaluates four configurations' angles in SIMD lanes).",
+            )
+        }
+        Some(t) => {
+            let na = t.sources.len();
+            let (nal, n4) = (lit(na), lit(4 * na));
+            let srcs = &t.sources;
+            let (head, unpack, rest) = (&t.head, &t.unpack, &t.rest);
+            let (tqa, tga) = (q_arg(t.uses_q), g_arg(t.uses_gamma));
+            let g_pass_i = |k: TokenStream| {
+                if planar {
+                    quote!()
+                } else {
+                    quote!(, &gamma[#k])
+                }
+            };
+            let (g0, gk) = (g_pass_i(quote!(i)), g_pass_i(quote!(i + k)));
+            let g_closure = if planar {
+                quote!()
+            } else {
+                quote!(, gamma: &Gammas)
+            };
+            let lanes: Vec<TokenStream> = (0..4)
+                .map(|k| {
+                    let at = if k == 0 {
+                        quote!(i)
+                    } else {
+                        let k = lit(k);
+                        quote!(i + #k)
+                    };
+                    let g = g_pass_i(at.clone());
+                    quote!(angles(&q[#at] #g))
+                })
+                .collect();
+            (
+                quote! {
+                    let (s, c) = ::awr_core::sin_cos_n([#(#srcs),*]);
+                    self.constraints_tail(q #g_pass, s, c)
+                },
+                quote! {
+                    #[allow(unused_variables)]
+                    let angles = |q: &Joints #g_closure| -> [f64; #nal] { [#(#srcs),*] };
+                    let mut i = 0;
+                    while i + 4 <= out.len() {
+                        let a = [#(#lanes),*];
+                        // Lane 4j + k: angle j of configuration i + k.
+                        let x: [f64; #n4] = ::core::array::from_fn(|n| a[n % 4][n / 4]);
+                        let (s, c) = ::awr_core::sin_cos_n(x);
+                        for k in 0..4 {
+                            out[i + k] = self.constraints_tail(
+                                &q[i + k] #gk,
+                                ::core::array::from_fn(|j| s[4 * j + k]),
+                                ::core::array::from_fn(|j| c[4 * j + k]),
+                            );
+                        }
+                        i += 4;
+                    }
+                    while i < out.len() {
+                        out[i] = self.constraints(&q[i] #g0);
+                        i += 1;
+                    }
+                },
+                quote! {
+                    /// [`Self::constraints`] after its `sin_cos_n` call: `s` and `c` are the
+                    /// sines and cosines of its angles.
+                    #[inline(always)]
+                    fn constraints_tail(&self, #tqa #tga, s: [f64; #nal], c: [f64; #nal]) -> (PMatrix, QMatrix) {
+                        #head
+                        #unpack
+                        #rest
+                        #pf
+                        #qf
+                        (#p_id, #q_id)
+                    }
+                },
+                " Four configurations at a time: their angles in one `sin_cos_n` call \
+                 (lanes across configurations), then each configuration's arithmetic; the \
+                 last `len % 4` one by one.",
+            )
+        }
+    };
     fns.extend(quote! {
         /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
         /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
@@ -367,10 +624,26 @@ pub(crate) fn module(
         #[doc = #cnt]
         #[must_use]
         pub fn constraints(&self, #qa #ga) -> (PMatrix, QMatrix) {
-            #lets
-            #pf
-            #qf
-            (#p_id, #q_id)
+            #code
+        }
+        #tail
+        #[doc = #batch_head]
+        ///
+        /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
+        /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
+        /// MPC loop that holds configurations and matrices keeps them as they are (a
+        /// structure-of-arrays layout would save the stores of the structural zeros, but
+        /// every caller would have to transpose in and out).
+        #[doc = ""]
+        #[doc = #batch_doc]
+        ///
+        /// # Panics
+        ///
+        /// If the slices' lengths differ.
+        pub fn constraints_batch(&self, q: &[Joints], #g_batch out: &mut [(PMatrix, QMatrix)]) {
+            assert_eq!(q.len(), out.len(), "constraints_batch: q and out lengths differ");
+            #batch_check
+            #batch_code
         }
     });
     for (name, exprs, ty, cols, doc) in [

@@ -17,6 +17,40 @@ mod names;
 use awr_kin::ConstraintModel;
 use awr_sym::OpCounts;
 
+/// How generated functions evaluate their sines and cosines.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub enum SinCos {
+    /// One `awr_core::sin_cos` (libm's `sincos`) per angle, where the program needs it.
+    #[default]
+    Scalar,
+    /// Every angle of a function that is an input (joint, contact angle, parameter) in one
+    /// `awr_core::sin_cos_n` call at the top of the function (SIMD lanes); the angle sums
+    /// built from them by angle addition follow as before. Angles computed inside the
+    /// program (none in today's models) keep the scalar call.
+    Simd,
+}
+
+impl SinCos {
+    /// The name used on the command line (`scalar`, `simd`).
+    pub fn name(self) -> &'static str {
+        match self {
+            SinCos::Scalar => "scalar",
+            SinCos::Simd => "simd",
+        }
+    }
+}
+
+impl std::str::FromStr for SinCos {
+    type Err = String;
+    fn from_str(s: &str) -> Result<SinCos, String> {
+        match s {
+            "scalar" => Ok(SinCos::Scalar),
+            "simd" => Ok(SinCos::Simd),
+            _ => Err(format!("unknown sin/cos mode `{s}` (scalar, simd)")),
+        }
+    }
+}
+
 /// Generator options.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
@@ -24,6 +58,9 @@ pub struct Options {
     pub source: String,
     /// Bake the parameters in as constants instead of a runtime `Params` struct.
     pub bake_params: bool,
+    /// Scalar or vectorized sines and cosines (default: [`SinCos::default`], the faster
+    /// on the project's machine, BENCHMARKS.md).
+    pub sincos: SinCos,
 }
 
 impl Options {
@@ -32,6 +69,7 @@ impl Options {
         Options {
             source: source.into(),
             bake_params: false,
+            sincos: SinCos::default(),
         }
     }
 }
@@ -86,6 +124,16 @@ pub fn generate(model: &ConstraintModel, options: &Options) -> Result<Module, Co
             "spatial"
         }
     ));
+    if options.sincos != SinCos::default() {
+        text.push_str(&format!(
+            "// Sines and cosines: {} (`--sincos {}`).\n",
+            match options.sincos {
+                SinCos::Scalar => "one `awr_core::sin_cos` per angle",
+                SinCos::Simd => "one `awr_core::sin_cos_n` per function",
+            },
+            options.sincos.name()
+        ));
+    }
     text.push_str("// Operation counts:\n");
     for (name, c) in &counts {
         text.push_str(&format!("//   {name}: {c}\n"));

@@ -259,6 +259,25 @@ impl Roamer {
         q_mat[(5, 7)] = t52;
         (p, q_mat)
     }
+    /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`. No allocation.
+    ///
+    /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
+    /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
+    /// MPC loop that holds configurations and matrices keeps them as they are (a
+    /// structure-of-arrays layout would save the stores of the structural zeros, but
+    /// every caller would have to transpose in and out).
+    ///
+    /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes).
+    ///
+    /// # Panics
+    ///
+    /// If the slices' lengths differ.
+    pub fn constraints_batch(&self, q: &[Joints], out: &mut [(PMatrix, QMatrix)]) {
+        assert_eq!(q.len(), out.len(), "constraints_batch: q and out lengths differ");
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.constraints(&q[i]);
+        }
+    }
     ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
     ///
     /// ```text

@@ -31,6 +31,9 @@ pub struct Builtin {
     pub controller: fn() -> Box<dyn awr_control::Controller>,
 }
 
+/// A constructor of a default instance of a generated robot.
+pub type MakeSystem = fn() -> Box<dyn ConstraintSystem>;
+
 include!(concat!(env!("OUT_DIR"), "/robots.rs"));
 
 /// The built-in robot generated from a description file (`robots/roamer.yaml`) or with a

@@ -66,6 +66,91 @@ fn generated_equals_interpreted_at_1000_configurations() {
 }
 
 #[test]
+fn simd_sin_cos_equals_interpreted_and_scalar_at_1000_configurations() {
+    // The `--sincos simd` modules: the same 1e-12 to the interpreted path as the scalar
+    // ones, and within a few ulps of the scalar generated code (same program, other sin/cos).
+    assert_eq!(awr_robots::simd::ROBOTS.len(), BUILTIN.len());
+    for (b, (module, make)) in BUILTIN.iter().zip(awr_robots::simd::ROBOTS) {
+        assert_eq!(b.module, *module);
+        let (simd, scalar) = (make(), (b.make)());
+        let robot = awr_model::load(&root().join(b.source), &Default::default()).unwrap();
+        let num = NumericModel::new(&robot);
+        let d = simd.dims();
+        assert_eq!(d, num.dims(), "{}", b.source);
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let (mut p1, mut q1) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+        let (mut p2, mut q2) = (p1.clone(), q1.clone());
+        let (mut p3, mut q3) = (p1.clone(), q1.clone());
+        let (mut worst, mut vs_scalar): (f64, f64) = (0.0, 0.0);
+        for _ in 0..1000 {
+            let q: Vec<f64> = (0..d.joints).map(|_| rng.next()).collect();
+            let g: Vec<f64> = (0..d.wheels).map(|_| rng.next() * 0.2).collect();
+            simd.eval_into(&q, &g, &mut p1, &mut q1).unwrap();
+            num.eval_into(&q, &g, &mut p2, &mut q2).unwrap();
+            scalar.eval_into(&q, &g, &mut p3, &mut q3).unwrap();
+            for ((a, b), c) in p1
+                .iter()
+                .zip(&p2)
+                .zip(&p3)
+                .chain(q1.iter().zip(&q2).zip(&q3))
+            {
+                worst = worst.max((a - b).abs());
+                vs_scalar = vs_scalar.max((a - c).abs());
+            }
+        }
+        assert!(worst < 1e-12, "{}: max difference {worst}", b.source);
+        assert!(
+            vs_scalar < 1e-14,
+            "{}: simd vs scalar {vs_scalar}",
+            b.source
+        );
+    }
+}
+
+#[test]
+fn constraints_batch_equals_one_by_one() {
+    // Bit for bit: the same kernel per lane and the same arithmetic per configuration; 1027
+    // configurations exercise the 4-at-a-time loop and the remainder.
+    use awr_robots::{roamer_yaml, rocker_bogie_urdf, simd, swerve_urdf};
+    let mut rng = Rng(3);
+    macro_rules! check {
+        ($m:path, $ty:ident, planar) => {{
+            use $m as m;
+            let r = m::$ty::default();
+            let q: Vec<m::Joints> = (0..1027)
+                .map(|_| std::array::from_fn(|_| rng.next() * 3.0))
+                .collect();
+            let mut out = vec![(m::PMatrix::zeros(), m::QMatrix::zeros()); q.len()];
+            r.constraints_batch(&q, &mut out);
+            for (q, o) in q.iter().zip(&out) {
+                assert_eq!(*o, r.constraints(q), "{}", m::SOURCE);
+            }
+        }};
+        ($m:path, $ty:ident, spatial) => {{
+            use $m as m;
+            let r = m::$ty::default();
+            let q: Vec<m::Joints> = (0..1027)
+                .map(|_| std::array::from_fn(|_| rng.next()))
+                .collect();
+            let g: Vec<m::Gammas> = (0..1027)
+                .map(|_| std::array::from_fn(|_| rng.next() * 0.2))
+                .collect();
+            let mut out = vec![(m::PMatrix::zeros(), m::QMatrix::zeros()); q.len()];
+            r.constraints_batch(&q, &g, &mut out);
+            for ((q, g), o) in q.iter().zip(&g).zip(&out) {
+                assert_eq!(*o, r.constraints(q, g), "{}", m::SOURCE);
+            }
+        }};
+    }
+    check!(roamer_yaml, Roamer, planar);
+    check!(simd::roamer_yaml, Roamer, planar);
+    check!(swerve_urdf, Swerve, planar);
+    check!(simd::swerve_urdf, Swerve, planar);
+    check!(rocker_bogie_urdf, RockerBogie, spatial);
+    check!(simd::rocker_bogie_urdf, RockerBogie, spatial);
+}
+
+#[test]
 fn wrong_lengths_are_errors_not_panics() {
     let r = (BUILTIN[0].make)();
     let d = r.dims();
@@ -186,8 +271,8 @@ fn baked_parameters_fold_constant_angles() {
     let baked = awr_codegen::generate(
         &model,
         &awr_codegen::Options {
-            source: "robots/roamer.yaml".into(),
             bake_params: true,
+            ..awr_codegen::Options::new("robots/roamer.yaml")
         },
     )
     .unwrap();

@@ -64,6 +64,46 @@ fn generated_evaluation_allocates_nothing() {
 }
 
 #[test]
+fn simd_and_batched_evaluation_allocate_nothing() {
+    use awr_robots::{roamer_yaml, rocker_bogie_urdf, simd};
+    let roamer = simd::roamer_yaml::Roamer::default();
+    let rover = simd::rocker_bogie_urdf::RockerBogie::default();
+    let scalar = roamer_yaml::Roamer::default();
+    // Buffers first: the batch writes into what the caller holds.
+    let qs: Vec<roamer_yaml::Joints> = (0..67).map(|k| [k as f64 * 0.1; 9]).collect();
+    let mut out = vec![(roamer_yaml::PMatrix::zeros(), roamer_yaml::QMatrix::zeros()); 67];
+    let mut out_s = out.clone();
+    let qr = vec![[0.1; rocker_bogie_urdf::NUM_JOINTS]; 9];
+    let gr = vec![[0.05; rocker_bogie_urdf::NUM_WHEELS]; 9];
+    let mut out_r = vec![
+        (
+            rocker_bogie_urdf::PMatrix::zeros(),
+            rocker_bogie_urdf::QMatrix::zeros()
+        );
+        9
+    ];
+    let mut sink = 0.0;
+    let n = allocations(|| {
+        for k in 0..100 {
+            let x = k as f64 * 1e-2;
+            let (p, q) = roamer.constraints(&[x; 9]);
+            sink += p[(0, 0)] + q[(1, 0)];
+            let (p, _) = rover.constraints(
+                &[x; rocker_bogie_urdf::NUM_JOINTS],
+                &[x; rocker_bogie_urdf::NUM_WHEELS],
+            );
+            sink += p[(0, 0)];
+            roamer.constraints_batch(&qs, &mut out);
+            scalar.constraints_batch(&qs, &mut out_s);
+            rover.constraints_batch(&qr, &gr, &mut out_r);
+            sink += out[66].0[(0, 0)] + out_s[3].1[(1, 0)] + out_r[8].0[(0, 0)];
+        }
+    });
+    assert_eq!(n, 0, "allocations during SIMD or batched evaluation");
+    assert!(sink.is_finite());
+}
+
+#[test]
 fn generated_control_steps_allocate_nothing() {
     use awr_robots::roamer_yaml::Roamer;
     let r = Roamer::default();

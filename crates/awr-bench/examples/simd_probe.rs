@@ -1,0 +1,140 @@
+//! One variant of `P`, `Q` evaluation in a loop, for measurements that survive a shared,
+//! noisy machine: the minimum over many short batches (ns per configuration), or a fixed
+//! number of calls to run under `valgrind --tool=callgrind` (instructions per call =
+//! difference of two runs' totals over the difference of their call counts).
+//!
+//!     cargo run --release -p awr-bench --example simd_probe -- time
+//!     valgrind --tool=callgrind cargo-built-example count roamer_simd 100000
+//!
+//! Variants: `floor`, `{roamer,rocker,swerve}_{scalar,simd}` (one evaluation),
+//! `{roamer,rocker,swerve}_batch_{scalar,simd}` (`constraints_batch` of 1024
+//! configurations; counted per configuration).
+
+use awr_bench::{baked, baked_simd, floor, inputs};
+use awr_robots::{rocker_bogie_urdf as rb, simd, swerve_urdf as sw};
+use std::hint::black_box;
+use std::time::Instant;
+
+const N: usize = 1024;
+
+struct Data {
+    roamer: Vec<[f64; 9]>,
+    rocker: Vec<rb::Joints>,
+    gammas: Vec<rb::Gammas>,
+    swerve: Vec<sw::Joints>,
+}
+
+fn data() -> Data {
+    let xs = inputs(N, 16, 0xbe9c);
+    Data {
+        roamer: xs.iter().map(|x| std::array::from_fn(|k| x[k])).collect(),
+        rocker: xs.iter().map(|x| std::array::from_fn(|k| x[k])).collect(),
+        gammas: vec![[0.0; rb::NUM_WHEELS]; N],
+        swerve: xs.iter().map(|x| std::array::from_fn(|k| x[k])).collect(),
+    }
+}
+
+/// Run `calls` configurations of `variant` (a batch variant runs `calls / 1024` batches).
+fn run(variant: &str, d: &Data, calls: usize) -> f64 {
+    let mut sink = 0.0;
+    macro_rules! one {
+        ($f:expr, $xs:expr) => {{
+            for i in 0..calls {
+                let (p, q) = $f(black_box(&$xs[i % N]), i);
+                sink += p[(0, 0)] + q[(1, 0)];
+            }
+        }};
+    }
+    macro_rules! batch {
+        ($call:expr, $out:expr) => {{
+            let mut out = $out;
+            for _ in 0..calls / N {
+                $call(&mut out);
+                sink += out[7].0[(0, 0)];
+                black_box(&mut out);
+            }
+        }};
+    }
+    let (rs, rv) = (baked::Roamer::default(), baked_simd::Roamer::default());
+    let (bs, bv) = (
+        rb::RockerBogie::default(),
+        simd::rocker_bogie_urdf::RockerBogie::default(),
+    );
+    let (ss, sv) = (sw::Swerve::default(), simd::swerve_urdf::Swerve::default());
+    let rout = || vec![(baked::PMatrix::zeros(), baked::QMatrix::zeros()); N];
+    let bout = || vec![(rb::PMatrix::zeros(), rb::QMatrix::zeros()); N];
+    let sout = || vec![(sw::PMatrix::zeros(), sw::QMatrix::zeros()); N];
+    match variant {
+        "floor" => one!(|q, _| floor::pq(q), d.roamer),
+        "roamer_scalar" => one!(|q, _| rs.constraints(q), d.roamer),
+        "roamer_simd" => one!(|q, _| rv.constraints(q), d.roamer),
+        "rocker_scalar" => one!(|q, i| bs.constraints(q, &d.gammas[i % N]), d.rocker),
+        "rocker_simd" => one!(|q, i| bv.constraints(q, &d.gammas[i % N]), d.rocker),
+        "swerve_scalar" => one!(|q, _| ss.constraints(q), d.swerve),
+        "swerve_simd" => one!(|q, _| sv.constraints(q), d.swerve),
+        "roamer_batch_scalar" => {
+            batch!(|o: &mut Vec<_>| rs.constraints_batch(&d.roamer, o), rout())
+        }
+        "roamer_batch_simd" => batch!(|o: &mut Vec<_>| rv.constraints_batch(&d.roamer, o), rout()),
+        "rocker_batch_scalar" => {
+            batch!(
+                |o: &mut Vec<_>| bs.constraints_batch(&d.rocker, &d.gammas, o),
+                bout()
+            )
+        }
+        "rocker_batch_simd" => {
+            batch!(
+                |o: &mut Vec<_>| bv.constraints_batch(&d.rocker, &d.gammas, o),
+                bout()
+            )
+        }
+        "swerve_batch_scalar" => {
+            batch!(|o: &mut Vec<_>| ss.constraints_batch(&d.swerve, o), sout())
+        }
+        "swerve_batch_simd" => batch!(|o: &mut Vec<_>| sv.constraints_batch(&d.swerve, o), sout()),
+        _ => panic!("unknown variant {variant}"),
+    }
+    sink
+}
+
+const VARIANTS: [&str; 13] = [
+    "floor",
+    "roamer_scalar",
+    "roamer_simd",
+    "roamer_batch_scalar",
+    "roamer_batch_simd",
+    "rocker_scalar",
+    "rocker_simd",
+    "rocker_batch_scalar",
+    "rocker_batch_simd",
+    "swerve_scalar",
+    "swerve_simd",
+    "swerve_batch_scalar",
+    "swerve_batch_simd",
+];
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let d = data();
+    match args.first().map(String::as_str) {
+        Some("count") => {
+            let calls: usize = args[2].parse().expect("a call count");
+            black_box(run(&args[1], &d, calls));
+        }
+        _ => {
+            // Minimum over 200 batches of 16 384 configurations, variants interleaved so
+            // that a busy spell hits them alike.
+            let mut best = [f64::INFINITY; VARIANTS.len()];
+            for _ in 0..200 {
+                for (v, b) in VARIANTS.iter().zip(&mut best) {
+                    let t = Instant::now();
+                    black_box(run(v, &d, 16 * N));
+                    *b = b.min(t.elapsed().as_nanos() as f64 / (16 * N) as f64);
+                }
+            }
+            for (v, b) in VARIANTS.iter().zip(best) {
+                println!("{v:<22} {b:8.1} ns");
+            }
+        }
+    }
+}
