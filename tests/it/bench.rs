@@ -29,6 +29,9 @@ fn bench_quick_json_has_every_key() {
         .find(|r| r["robot"] == "robots/roamer.yaml")
         .unwrap();
     for key in [
+        "generated_simd_pq_ns",
+        "batch_pq_ns_per_config",
+        "batch_scalar_pq_ns_per_config",
         "floor_pq_ns",
         "generated_scheme2_ns",
         "floor_scheme2_ns",
@@ -40,6 +43,9 @@ fn bench_quick_json_has_every_key() {
             "roamer: {key}"
         );
     }
+    // The SIMD path agrees with the scalar one to the 1e-15 on the ROAMeR.
+    let err = roamer["simd_max_abs_err"].as_f64().unwrap();
+    assert!(err <= 1e-15, "simd_max_abs_err {err}");
     let diff = rows
         .iter()
         .find(|r| r["robot"] == "robots/diffdrive.urdf")

@@ -89,3 +89,20 @@ fn constraints_generated_equals_interpreted() {
         2
     );
 }
+
+#[test]
+fn generate_sincos_simd_prints_the_built_simd_module() {
+    // `--sincos simd` is what awr-robots' build script compiles as `awr_robots::simd::*`
+    // (tested there); the default is scalar and prints the checked-in module (above).
+    let run = awr(&["generate", "robots/roamer.yaml", "--sincos", "simd"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stdout.contains("::awr_core::sin_cos_n(["));
+    assert!(run.stdout.contains("pub fn constraints_batch("));
+    assert!(!run.stdout.contains("::awr_core::sin_cos(steer_1)"));
+    let scalar = awr(&["generate", "robots/roamer.yaml", "--sincos", "scalar"]);
+    assert_eq!(scalar.code, 0, "{}", scalar.stderr);
+    assert!(scalar.stdout.contains("::awr_core::sin_cos(steer_1)"));
+    let bad = awr(&["generate", "robots/roamer.yaml", "--sincos", "fast"]);
+    assert_ne!(bad.code, 0);
+    assert!(bad.stderr.contains("--sincos"), "{}", bad.stderr);
+}
