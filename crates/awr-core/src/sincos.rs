@@ -3,9 +3,14 @@
 //! for any number (batched evaluation).
 //!
 //! Each lane runs the same branch-free code — musl's algorithm with its branches taken
-//! out — so LLVM vectorizes the loop over lanes on stable Rust without `unsafe` (two f64
-//! lanes with the baseline SSE2 of x86_64, four with AVX2 when the crate is built with
-//! that target feature):
+//! out — so LLVM vectorizes the loop over lanes on stable Rust, the kernel without `unsafe`:
+//! two f64 lanes with the baseline SSE2 of x86_64, four with AVX2. On x86_64 builds without
+//! AVX2 (the default target) the same kernel compiled with `#[target_feature(enable =
+//! "avx2")]` is chosen at run time when CPUID and XCR0 say the CPU and OS support it; that
+//! choice is the module's only `unsafe`: three blocks (calling `_xgetbv` once CPUID reports
+//! OSXSAVE, and calling the two AVX2 instances once AVX2 is detected), each with its
+//! `SAFETY` note. Measured here (`cargo bench -p awr-core`): a 1024-angle slice at 2.6 ns
+//! per angle, against 6.4 ns per scalar `libm::sincos` call.
 //!
 //! 1. **Range reduction** (musl's `__rem_pio2`, medium case, its three rounds always,
 //!    with TwoSum where musl branches to a Fast2Sum):
@@ -23,11 +28,14 @@
 //! not finite are recomputed afterwards with `libm::sincos` (same results as the scalar
 //! path; NaN and ±∞ give NaN); the vector loop stays branch-free.
 //!
-//! **Error bound**: ≤ 1 ulp for every |x| ≤ 2²⁰ (the same as musl's `sin` and `cos`, whose
-//! kernels and reduction these are), tested against a 400-bit fixed-point reference over
-//! ±10⁶ rad (uniform and log-uniform magnitudes) and at the doubles nearest to `kπ/2` and
-//! their neighbours (`crates/awr-core/tests/it/sincos.rs`); the largest error measured is
-//! stated there. Uses only `core` and `libm` (no_std).
+//! **Error bound**: < 1 ulp for |x| ≤ 2²⁰ (musl's kernels, ≤ 1 ulp, on an argument reduced
+//! to about 151 bits), asserted ≤ 2 ulp (issue 17) by `crates/awr-core/tests/it/sincos.rs`
+//! against a 320-bit fixed-point reference (π by Machin's formula, exact reduction, Taylor
+//! series). Measured: at most **0.74 ulp** over 50 000 angles (uniform in ±10⁶ rad,
+//! log-uniform magnitudes 10⁻⁸…10⁶, and ±7 rad; `libm::sincos` measures 0.71 ulp on the
+//! same reference), **0.50 ulp** at the double nearest to *every* `kπ/2` below 2²⁰
+//! (667 544 angles, the hardest reductions) and ±2 ulp around 5 000 of them. Uses only
+//! `core` and `libm` (no_std).
 
 /// Largest |x| the vector path reduces itself (2²⁰ rad ≈ 1.05·10⁶); beyond, `libm::sincos`.
 pub const REDUCE_LIMIT: f64 = 1_048_576.0;
