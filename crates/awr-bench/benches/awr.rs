@@ -138,11 +138,7 @@ mod derive_codegen {
         )
         .unwrap();
         let model = awr_kin::ConstraintModel::derive(&robot).unwrap();
-        let opts = awr_codegen::Options {
-            source: "robots/bench".into(),
-            bake_params: false,
-            controllers: true,
-        };
+        let opts = awr_codegen::Options::new("robots/bench");
         // Symbolic models are single-threaded (expressions live in an `Rc` arena).
         b.bench_local(|| awr_codegen::generate(black_box(&model), &opts).unwrap());
     }

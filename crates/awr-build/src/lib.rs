@@ -89,18 +89,24 @@ pub fn display_path(path: &Path, root: &Path) -> String {
     parts.join("/")
 }
 
+pub use awr_codegen::SinCos;
+
 /// Load, derive and generate one file; `display` is the path written in the header.
 pub fn generate_text(path: &Path, display: &str, bake_params: bool) -> Result<String, Error> {
-    generate_text_with(path, display, bake_params, true)
+    generate_text_with(
+        path,
+        &awr_codegen::Options {
+            bake_params,
+            ..awr_codegen::Options::new(display)
+        },
+    )
 }
 
-/// [`generate_text`], choosing whether controller steps are emitted.
-pub fn generate_text_with(
-    path: &Path,
-    display: &str,
-    bake_params: bool,
-    controllers: bool,
-) -> Result<String, Error> {
+/// [`generate_text`] with every generator option (`options.source` is the path written in
+/// the header): parameters baked or not, scalar or vectorized sines and cosines, controller
+/// steps or the constraints only.
+pub fn generate_text_with(path: &Path, codegen: &awr_codegen::Options) -> Result<String, Error> {
+    let display = codegen.source.as_str();
     // What a URDF cannot say comes from `<file>.overlay.yaml` beside it (posture joints,
     // mesh wheel radii); a YAML description says it itself.
     let (options, _) = awr_model::LoadOptions::for_file(path).map_err(|e| Error {
@@ -120,12 +126,7 @@ pub fn generate_text_with(
     let model = awr_kin::ConstraintModel::derive(&robot).map_err(|e| Error {
         messages: vec![format!("error: {display}: {e}")],
     })?;
-    let opts = awr_codegen::Options {
-        source: display.to_string(),
-        bake_params,
-        controllers,
-    };
-    let module = awr_codegen::generate(&model, &opts).map_err(|e| Error {
+    let module = awr_codegen::generate(&model, codegen).map_err(|e| Error {
         messages: vec![format!("error: {display}: {e}")],
     })?;
     Ok(module.text)
@@ -150,6 +151,7 @@ pub struct Builder {
     root: Option<PathBuf>,
     bake_params: bool,
     no_controllers: bool,
+    sincos: SinCos,
     quiet: bool,
 }
 
@@ -177,6 +179,12 @@ impl Builder {
     /// `false` generates the constraints only.
     pub fn controllers(mut self, yes: bool) -> Builder {
         self.no_controllers = !yes;
+        self
+    }
+    /// Scalar (`awr_core::sin_cos` per angle) or vectorized (`awr_core::sin_cos_n` per
+    /// function) sines and cosines (default: [`SinCos::default`]).
+    pub fn sincos(mut self, mode: SinCos) -> Builder {
+        self.sincos = mode;
         self
     }
     /// Do not print `cargo:` lines (for use outside build scripts).
@@ -224,7 +232,13 @@ impl Builder {
                 manifest.join(&root)
             };
             let display = display_path(&normalize(&abs), &normalize(&root_abs));
-            match generate_text_with(&abs, &display, self.bake_params, !self.no_controllers) {
+            let options = awr_codegen::Options {
+                bake_params: self.bake_params,
+                controllers: !self.no_controllers,
+                sincos: self.sincos,
+                ..awr_codegen::Options::new(display.clone())
+            };
+            match generate_text_with(&abs, &options) {
                 Ok(text) => {
                     let module = module_name(f);
                     let path = out_dir.join(format!("{module}.rs"));

@@ -30,6 +30,9 @@ pub struct Builtin {
     pub controller: fn() -> Box<dyn awr_core::Controller>,
 }
 
+/// A constructor of a default instance of a generated robot.
+pub type MakeSystem = fn() -> Box<dyn ConstraintSystem>;
+
 include!(concat!(env!("OUT_DIR"), "/robots.rs"));
 
 /// The adversarial-name fixtures of `tests/fixtures/names/` (parameters named like joints,

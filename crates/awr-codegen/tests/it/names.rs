@@ -206,9 +206,8 @@ fn run(
     }
     for bake in [false, true] {
         let opts = awr_codegen::Options {
-            source: "renamed.yaml".into(),
             bake_params: bake,
-            controllers: true,
+            ..awr_codegen::Options::new("renamed.yaml")
         };
         let m = awr_codegen::generate(&model, &opts)
             .map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
