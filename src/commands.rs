@@ -157,6 +157,24 @@ pub fn check_report(robot: &Robot) -> String {
         .map(|j| j.name.as_str())
         .collect();
     let _ = writeln!(s, "actuated joints: {}", actuated.len());
+    if !robot.passive_contacts.is_empty() {
+        let list: Vec<String> = robot
+            .passive_contacts
+            .iter()
+            .map(|c| {
+                let p = c.point;
+                format!(
+                    "`{}` at ({:.3}, {:.3}, {:.3})",
+                    robot.links[c.link].name, p[0], p[1], p[2]
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            "passive contacts: {} (castors on fixed joints: support, no rolling constraint)",
+            list.join(", ")
+        );
+    }
     let _ = writeln!(
         s,
         "(axes in the chassis frame at the reference configuration)"

@@ -288,3 +288,65 @@ fn every_robot_and_real_urdf_gets_a_report() {
     let bad = awr(&["constraints", "robots/roamer.yaml", "--q", "hip_1=1e308"]);
     assert_eq!(bad.code, 2, "{}", bad.stderr);
 }
+
+/// A revolute joint with lower = upper is locked: the model says so and the analysis
+/// never sweeps it (a locked steering joint used to be searched over ±π and reported
+/// singular steering angles); its wheel is a fixed wheel.
+#[test]
+fn a_locked_steering_joint_is_not_swept() {
+    let path = "tests/fixtures/analyze/locked_steer.urdf";
+    let r = awr_model::load(std::path::Path::new(path), &Default::default()).unwrap();
+    assert!(r.joints[r.joint("steer").unwrap()].locked());
+    assert!(!r.joints[r.joint("front_spin").unwrap()].locked());
+    let run = awr(&["analyze", path]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stdout.contains("type (1,0)"), "{}", run.stdout);
+    assert!(
+        run.stdout.contains("front_spin                   fixed"),
+        "{}",
+        run.stdout
+    );
+    assert!(!run.stdout.contains("steer = "), "{}", run.stdout);
+}
+
+/// A ball castor on a fixed joint is a passive contact: listed by `check`, a corner of
+/// the support polygon in `analyze` (which used to say it "needs other contacts (a ball
+/// caster…)"), and no wheel.
+#[test]
+fn a_ball_castor_is_a_passive_contact() {
+    let path = "tests/fixtures/analyze/ball_caster.urdf";
+    let r = awr_model::load(std::path::Path::new(path), &Default::default()).unwrap();
+    assert_eq!(r.wheels.len(), 2);
+    assert_eq!(
+        r.passive_contacts.len(),
+        1,
+        "the lidar cylinder is no contact"
+    );
+    let c = &r.passive_contacts[0];
+    assert_eq!(r.links[c.link].name, "caster");
+    assert_eq!(c.joints, vec![r.joint("caster_joint").unwrap()]);
+    assert!(
+        (c.point[0] + 0.08).abs() < 1e-12 && c.point[2].abs() < 1e-12,
+        "{:?}",
+        c.point
+    );
+    assert_eq!((c.radius, c.line), (0.01, Some(18)));
+    let check = awr(&["check", path]);
+    assert!(
+        check
+            .stdout
+            .contains("passive contacts: `caster` at (-0.080, 0.000, 0.000)"),
+        "{}",
+        check.stdout
+    );
+    let run = awr(&["analyze", path, "--json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let a: Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(a["support"]["sides"].as_array().unwrap().len(), 3);
+    assert!((a["support"]["margin_m"].as_f64().unwrap() - 0.03).abs() < 1e-9);
+    assert!(
+        !run.stdout.contains("needs other contacts"),
+        "{}",
+        run.stdout
+    );
+}

@@ -30,6 +30,7 @@ bad! {
     fixed_drive_wheel => "fixed_drive_wheel.urdf",
     flat_axle => "flat_axle.yaml",
     huge_numbers => "huge_numbers.urdf",
+    huge_numbers_yaml => "huge_numbers.yaml",
     floating_in_branch => "floating_in_branch.urdf",
     malformed_xml => "malformed_xml.urdf",
     malformed_yaml => "malformed_yaml.yaml",
@@ -141,6 +142,19 @@ fn a_cylinder_across_its_joint_is_explained() {
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(
         run.stderr.contains("joint `rear_spin`: wheel given by override, but its cylinder runs across the joint axis"),
+        "{}",
+        run.stderr
+    );
+}
+
+#[test]
+fn a_steering_joint_on_the_axle_is_named_with_its_wheel() {
+    let run = awr(&["check", "tests/fixtures/good/coaxial_steer.yaml"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stderr.contains(
+            "coaxial_steer.yaml:14: joint `steer`: turns about the axle of wheel joint `front_wheel`"
+        ),
         "{}",
         run.stderr
     );

@@ -216,7 +216,9 @@ pub(crate) fn joint_range(robot: &Robot, j: usize) -> (f64, f64) {
     // A revolute joint whose limits span a full turn or more (URDFs write ±1e16) is sampled
     // over one turn.
     let full_turn = rotational && l.upper - l.lower >= std::f64::consts::TAU;
-    if l.lower.is_finite() && l.upper.is_finite() && l.upper > l.lower && !full_turn {
+    // A locked joint (lower = upper) has the one value of its range.
+    let bounded = l.lower.is_finite() && l.upper.is_finite() && l.upper > l.lower && !full_turn;
+    if jt.locked() || bounded {
         (l.lower, l.upper)
     } else if jt.kind == JointKind::Prismatic {
         (-0.1, 0.1)
@@ -227,6 +229,9 @@ pub(crate) fn joint_range(robot: &Robot, j: usize) -> (f64, f64) {
 
 /// A value of joint `j` brought into its sampling range by whole turns (rotational joints).
 pub(crate) fn into_range(robot: &Robot, j: usize, x: f64) -> f64 {
+    if robot.joints[j].locked() {
+        return robot.joints[j].limits.lower;
+    }
     if robot.joints[j].kind == JointKind::Prismatic {
         return x;
     }
@@ -579,6 +584,7 @@ fn coordinate(
             .iter()
             .copied()
             .filter(|c| !ctx.wheel_cols.contains(c))
+            .filter(|&c| !ctx.robot.joints[ctx.layout.joints[c]].locked())
             .collect();
         let f = |x: &[f64]| {
             let mut qq = q.clone();
@@ -708,7 +714,7 @@ pub fn analyze(robot: &Robot, options: &Options) -> Analysis {
     if counts.actuated_off_branches > 0 {
         notes.push(format!("{} actuated joint(s) off the wheel branches (arms, head, sensors) do not take part in the rolling constraints", counts.actuated_off_branches));
     }
-    if robot.wheels.len() < 3 {
+    if robot.wheels.len() + robot.passive_contacts.len() < 3 {
         notes.push(format!("{} wheel(s): the support polygon needs other contacts (a ball caster, a skid) that are not wheels in this description", robot.wheels.len()));
     }
     let singularities = singular::find(&ctx);

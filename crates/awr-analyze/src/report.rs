@@ -202,10 +202,21 @@ pub fn text(a: &Analysis) -> String {
             .collect::<Vec<_>>()
             .join(" ")
     );
+    if !sp.passive.is_empty() {
+        let _ = writeln!(
+            s,
+            "  passive contacts (castors): {}",
+            sp.passive
+                .iter()
+                .map(|c| format!("({:.3}, {:.3}, {:.3})", c[0], c[1], c[2]))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+    }
     if sp.sides.is_empty() {
         let _ = writeln!(
             s,
-            "  fewer than three wheel contacts: no support polygon from the wheels alone"
+            "  fewer than three contacts: no support polygon from the wheels alone"
         );
     } else {
         let _ = writeln!(

@@ -209,6 +209,8 @@ fn numeric_verdict(
         .iter()
         .copied()
         .filter(|c| !ctx.wheel_cols.contains(c))
+        // A locked joint sits at its limit: never searched over.
+        .filter(|&c| !ctx.robot.joints[ctx.layout.joints[c]].locked())
         .filter(|&c| {
             det.is_none_or(|d| !d.diff(&Symbol::new(&ctx.layout.joint_names[c])).is_zero())
         })

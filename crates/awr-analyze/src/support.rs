@@ -121,11 +121,33 @@ pub fn center_of_mass(robot: &Robot, q: &[f64]) -> Option<(f64, [f64; 3])> {
     (m > 0.0).then(|| (m, c.map(|x| x / m)))
 }
 
+/// Passive contact points (castors on fixed joints, `Robot::passive_contacts`) in the
+/// chassis frame at joint values `q` (assembled order): the shape's centre carried by its
+/// link, lowered by its extent below the centre at the reference pose.
+pub fn passive_points(robot: &Robot, q: &[f64]) -> Vec<[f64; 3]> {
+    if robot.passive_contacts.is_empty() {
+        return Vec::new();
+    }
+    let assembled = robot.assembled_joints();
+    let (_, links) = robot.frames(&by_joint(&assembled, q));
+    robot
+        .passive_contacts
+        .iter()
+        .map(|c| {
+            let p = links[c.link].point(c.center);
+            [p[0], p[1], p[2] - c.radius]
+        })
+        .collect()
+}
+
 /// Support polygon and stability at one configuration.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Support {
     /// Contact points per wheel (chassis frame, m).
     pub contacts: Vec<[f64; 3]>,
+    /// Passive contact points (castors), also corners of the polygon (chassis frame, m).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub passive: Vec<[f64; 3]>,
     /// The support polygon (convex hull of the contacts' x, y; counter-clockwise).
     pub polygon: Vec<[f64; 2]>,
     /// Its side lengths (m).
@@ -141,7 +163,12 @@ pub struct Support {
 /// The support polygon at `q`.
 pub fn support(robot: &Robot, q: &[f64]) -> Support {
     let contacts = contact_points(robot, q);
-    let xy: Vec<[f64; 2]> = contacts.iter().map(|c| [c[0], c[1]]).collect();
+    let passive = passive_points(robot, q);
+    let xy: Vec<[f64; 2]> = contacts
+        .iter()
+        .chain(&passive)
+        .map(|c| [c[0], c[1]])
+        .collect();
     let polygon = convex_hull(&xy);
     let com = center_of_mass(robot, q);
     Support {
@@ -150,6 +177,7 @@ pub fn support(robot: &Robot, q: &[f64]) -> Support {
         mass_kg: com.map(|c| c.0),
         com: com.map(|c| c.1),
         contacts,
+        passive,
         polygon,
     }
 }

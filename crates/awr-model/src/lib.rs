@@ -51,6 +51,9 @@ pub const MAX_CHAIN_DEPTH: usize = 64;
 pub const ANGLE_TOL: f64 = 0.01;
 /// Length tolerance (m) of structural decisions: a 10 µm offset is no offset.
 pub const LENGTH_TOL: f64 = 1e-5;
+/// How far (m) a castor's lowest point may sit from the wheels' ground plane at the
+/// reference pose and still count as a passive contact.
+pub const CONTACT_TOL: f64 = 0.005;
 /// Largest magnitude of a length (m) or angle (rad) a description may hold: no robot is
 /// 10 km long, and a number above this is a typo or an attack, not a robot.
 pub const MAX_LENGTH: f64 = 1e4;
@@ -89,8 +92,32 @@ pub struct Robot {
     pub branches: Vec<Branch>,
     /// Joints named as posture joints (YAML `posture: true`, overlay or CLI), by index.
     pub posture_joints: Vec<usize>,
+    /// Passive contacts: sphere or cylinder castors on fixed joints touching the ground
+    /// at the reference pose. They bear no rolling constraint and are not wheels, but they
+    /// hold the robot up (support polygon).
+    pub passive_contacts: Vec<PassiveContact>,
     /// Warnings that did not stop the load (unused xacro expressions, defaulted axes, …).
     pub warnings: Vec<Diagnostic>,
+}
+
+/// A ball or cylinder castor (or skid) rigidly attached by a fixed joint, whose lowest
+/// point lies on the ground plane of the wheels at the reference pose (within
+/// [`CONTACT_TOL`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PassiveContact {
+    /// The castor's link.
+    pub link: usize,
+    /// Joints from the chassis to the link, in chain order (its fixed joint last).
+    pub joints: Vec<usize>,
+    /// Centre of the shape in the link frame.
+    pub center: [f64; 3],
+    /// Contact point in the chassis frame at the reference pose.
+    pub point: [f64; 3],
+    /// Distance from the centre down to the contact point (the sphere's radius, or the
+    /// cylinder's extent below its centre).
+    pub radius: f64,
+    /// Line of the fixed joint, when known.
+    pub line: Option<usize>,
 }
 
 /// A named parameter: a symbol with a default value.
@@ -271,6 +298,17 @@ pub struct Joint {
     pub mimic: Option<String>,
     /// 1-based line of the joint element in the file, when known.
     pub line: Option<usize>,
+}
+
+impl Joint {
+    /// Whether the joint is locked: a revolute or prismatic joint whose lower and upper
+    /// limits are equal (URDF `lower = upper`, YAML `limits: { lower: 0, upper: 0 }`). It
+    /// keeps its column in the model and sits at that value; analyses never sample it.
+    pub fn locked(&self) -> bool {
+        matches!(self.kind, JointKind::Revolute | JointKind::Prismatic)
+            && self.limits.lower.is_finite()
+            && self.limits.lower == self.limits.upper
+    }
 }
 
 /// Joint limits; absent ones are infinite.

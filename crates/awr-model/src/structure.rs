@@ -3,8 +3,8 @@
 
 use crate::error::Sink;
 use crate::{
-    ANGLE_TOL, Branch, Elementary, Joint, JointKind, Link, MAX_CHAIN_DEPTH, Param, Robot,
-    SourceFormat, Wheel,
+    ANGLE_TOL, Branch, CONTACT_TOL, Elementary, Geometry, Joint, JointKind, Link, MAX_CHAIN_DEPTH,
+    Param, PassiveContact, Robot, SourceFormat, Wheel,
 };
 
 /// A rigid frame: rotation (rows) and position, numeric.
@@ -310,14 +310,133 @@ pub(crate) fn assemble(draft: Draft, sink: &mut Sink) -> Option<Robot> {
         wheels,
         branches,
         posture_joints: draft.posture_joints,
+        passive_contacts: Vec::new(),
         warnings: Vec::new(),
     };
     check_wheels(&robot, sink);
+    let mut robot = robot;
+    robot.passive_contacts = passive_contacts(&robot, &parent_of);
     Some(robot)
+}
+
+/// Lowest point (chassis z) of the wheels at the reference pose.
+fn ground_z(robot: &Robot, motion: &[Frame]) -> Option<f64> {
+    robot
+        .wheels
+        .iter()
+        .map(|w| {
+            let f = &motion[w.joint];
+            let a = f.rotate(robot.joints[w.joint].axis);
+            let c = f.point(robot.joints[w.joint].axis.map(|x| x * w.axle_offset));
+            c[2] - robot.value(&w.radius) * (1.0 - a[2] * a[2]).max(0.0).sqrt()
+        })
+        .reduce(f64::min)
+}
+
+/// Sphere and cylinder shapes on links attached by fixed joints whose lowest point is on
+/// the wheels' ground plane at the reference pose.
+fn passive_contacts(robot: &Robot, parent_of: &[Option<usize>]) -> Vec<PassiveContact> {
+    let (motion, links) = robot.frames(&|_| 0.0);
+    let Some(ground) = ground_z(robot, &motion) else {
+        return Vec::new();
+    };
+    if !ground.is_finite() {
+        return Vec::new();
+    }
+    let wheel_links: Vec<usize> = robot
+        .wheels
+        .iter()
+        .map(|w| robot.joints[w.joint].child)
+        .collect();
+    let mut out = Vec::new();
+    for (ji, j) in robot.joints.iter().enumerate() {
+        if j.kind != JointKind::Fixed || wheel_links.contains(&j.child) {
+            continue;
+        }
+        let link = &robot.links[j.child];
+        let shapes = if link.collision.is_empty() {
+            &link.visual
+        } else {
+            &link.collision
+        };
+        let frame = &links[j.child];
+        let best = shapes
+            .iter()
+            .filter_map(|s| {
+                let c = frame.point(s.xyz);
+                let below = match s.geometry {
+                    Geometry::Sphere { radius } => radius,
+                    Geometry::Cylinder { radius, length } => {
+                        let u = frame
+                            .then(&Frame::from_xyz_rpy([0.0; 3], s.rpy))
+                            .rotate([0.0, 0.0, 1.0]);
+                        radius * (1.0 - u[2] * u[2]).max(0.0).sqrt() + 0.5 * length * u[2].abs()
+                    }
+                    _ => return None,
+                };
+                let low = c[2] - below;
+                ((low - ground).abs() <= CONTACT_TOL && below > 0.0).then_some((
+                    s.xyz,
+                    [c[0], c[1], low],
+                    below,
+                ))
+            })
+            .min_by(|a, b| a.1[2].total_cmp(&b.1[2]));
+        let Some((center, point, radius)) = best else {
+            continue;
+        };
+        // The chain from the chassis down to this joint.
+        let mut joints = vec![ji];
+        let mut l = j.parent;
+        while let Some(p) = parent_of[l] {
+            if joints.len() > robot.joints.len() {
+                break;
+            }
+            joints.push(p);
+            l = robot.joints[p].parent;
+        }
+        joints.reverse();
+        out.push(PassiveContact {
+            link: j.child,
+            joints,
+            center,
+            point,
+            radius,
+            line: j.line,
+        });
+    }
+    out
 }
 
 fn check_wheels(robot: &Robot, sink: &mut Sink) {
     let (motion, _) = robot.frames(&|_| 0.0);
+    // A rotating joint on the wheel's own axle line moves the wheel exactly as the spin
+    // does: its column of Q equals the wheel's (up to sign), and it adds no mobility.
+    for b in &robot.branches {
+        let w = robot.wheels[b.wheel].joint;
+        let aw = motion[w].rotate(robot.joints[w].axis);
+        let pw = motion[w].p;
+        for &j in &b.joints {
+            let jt = &robot.joints[j];
+            if j == w || !jt.kind.is_rotational() {
+                continue;
+            }
+            let a = motion[j].rotate(jt.axis);
+            let d: [f64; 3] = std::array::from_fn(|i| motion[j].p[i] - pw[i]);
+            let along = dot(d, aw);
+            let off = crate::structure::norm(std::array::from_fn(|i| d[i] - along * aw[i]));
+            if dot(a, aw).abs() > ANGLE_TOL.cos() && off <= crate::LENGTH_TOL {
+                sink.warn(
+                    jt.line,
+                    &format!("joint `{}`", jt.name),
+                    format!(
+                        "turns about the axle of wheel joint `{}` (same line at the reference pose): the two have identical columns of Q, so this joint adds nothing the wheel spin does not",
+                        robot.joints[w].name
+                    ),
+                );
+            }
+        }
+    }
     for w in &robot.wheels {
         let j = &robot.joints[w.joint];
         let el = format!("joint `{}`", j.name);

@@ -8,7 +8,7 @@ use crate::structure::{Draft, assemble, norm};
 use crate::value::is_identifier;
 use crate::{
     Elementary, Geometry, Inertial, Joint, JointKind, Limits, Link, LoadErrors, LoadOptions,
-    OriginForm, Param, Robot, Shape, SourceFormat, Value, Wheel, parse_value,
+    MAX_LENGTH, MAX_MASS, OriginForm, Param, Robot, Shape, SourceFormat, Value, Wheel, parse_value,
 };
 use serde::Deserialize;
 use std::collections::{BTreeMap, BTreeSet};
@@ -159,14 +159,14 @@ struct Ctx<'a> {
     sink: Sink,
     params: Vec<Param>,
     /// Names in `params`, for lookups that stay fast with thousands of parameters.
-    param_names: BTreeSet<String>,
+    param_names: BTreeMap<String, f64>,
     /// Renaming of a copy's angle parameter (`theta0` → `theta0_2`).
     rename: Option<(String, String)>,
 }
 
 impl Ctx<'_> {
     fn add_param(&mut self, p: Param) {
-        self.param_names.insert(p.name.clone());
+        self.param_names.insert(p.name.clone(), p.value);
         self.params.push(p);
     }
     fn value(&mut self, s: &Scalar, line: Option<usize>, el: &str, what: &str) -> Value {
@@ -185,13 +185,13 @@ impl Ctx<'_> {
                 }
             },
         };
-        match v {
+        let v = match v {
             Value::Param { name, scale } => {
                 let name = match &self.rename {
                     Some((from, to)) if *from == name => to.clone(),
                     _ => name,
                 };
-                if !self.param_names.contains(&name) {
+                if !self.param_names.contains_key(&name) {
                     let l = self.lines.word_line(&name, line.unwrap_or(1)).or(line);
                     let known: Vec<&str> = self.params.iter().map(|p| p.name.as_str()).collect();
                     self.sink.error_help(
@@ -207,7 +207,25 @@ impl Ctx<'_> {
                 Value::Param { name, scale }
             }
             c => c,
+        };
+        // No robot has a length or angle above MAX_LENGTH (a radius of 1e308 is a typo).
+        let x = match &v {
+            Value::Const(c) => *c,
+            Value::Param { name, scale } => {
+                scale * self.param_names.get(name).copied().unwrap_or(0.0)
+            }
+        };
+        if x.abs() > MAX_LENGTH {
+            self.sink.error(
+                line,
+                el,
+                format!(
+                    "{what} is {x:e}: no robot has a length or angle above {MAX_LENGTH:e} (m, rad)"
+                ),
+            );
+            return Value::ZERO;
         }
+        v
     }
 }
 
@@ -237,7 +255,7 @@ pub(crate) fn load_yaml_str(
         lines: Lines::new(text),
         sink,
         params: Vec::new(),
-        param_names: BTreeSet::new(),
+        param_names: BTreeMap::new(),
         rename: None,
     };
     read_parameters(&f, &mut ctx);
@@ -283,6 +301,11 @@ fn read_parameters(f: &File, ctx: &mut Ctx) {
             _ => None,
         };
         match value {
+            Some(x) if x.is_finite() && x.abs() > MAX_LENGTH => ctx.sink.error(
+                line,
+                &el,
+                format!("the value {x:e} is above {MAX_LENGTH:e}: no robot has such a length or angle (m, rad)"),
+            ),
             Some(x) if x.is_finite() => ctx.add_param(Param {
                 name: name.to_string(),
                 value: x,
@@ -293,6 +316,44 @@ fn read_parameters(f: &File, ctx: &mut Ctx) {
                 "a parameter value must be a finite number (or `2*pi/3` style constant)",
             ),
         }
+    }
+}
+
+/// Shapes and inertials within what a robot can have (finite, lengths ≤ `MAX_LENGTH`,
+/// masses and inertias ≤ `MAX_MASS`).
+fn check_magnitudes(link: &Link, line: Option<usize>, el: &str, sink: &mut Sink) {
+    let mut lengths = Vec::new();
+    for s in &link.collision {
+        lengths.extend(s.xyz);
+        lengths.extend(s.rpy);
+        match &s.geometry {
+            Geometry::Box { size } => lengths.extend(size),
+            Geometry::Cylinder { radius, length } | Geometry::Capsule { radius, length } => {
+                lengths.extend([*radius, *length])
+            }
+            Geometry::Sphere { radius } => lengths.push(*radius),
+            Geometry::Mesh { .. } => {}
+        }
+    }
+    let mut masses = Vec::new();
+    if let Some(i) = &link.inertial {
+        lengths.extend(i.com);
+        masses.push(i.mass);
+        masses.extend(i.inertia);
+    }
+    if let Some(x) = lengths.iter().find(|x| x.is_nan() || x.abs() > MAX_LENGTH) {
+        sink.error(
+            line,
+            el,
+            format!("a shape or centre of mass of the link holds {x:e}: lengths and angles must be finite and at most {MAX_LENGTH:e} (m, rad)"),
+        );
+    }
+    if let Some(x) = masses.iter().find(|x| x.is_nan() || x.abs() > MAX_MASS) {
+        sink.error(
+            line,
+            el,
+            format!("the link's mass or inertia is {x:e}: at most {MAX_MASS:e} (kg, kg m²)"),
+        );
     }
 }
 
@@ -332,6 +393,8 @@ fn link_from(spec: &LinkSpec, default_name: String) -> Link {
 fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
     let chassis_spec = f.chassis.clone().unwrap_or_default();
     let mut links = vec![link_from(&chassis_spec, "chassis".into())];
+    let chassis_line = ctx.lines.yaml_key_line("chassis", "", 1);
+    check_magnitudes(&links[0], chassis_line, "chassis", &mut ctx.sink);
     let mut joints: Vec<Joint> = Vec::new();
     let mut wheels = Vec::new();
     let mut posture = Vec::new();
@@ -380,10 +443,10 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                 match &c.angle {
                     Some(a) => {
                         let pname = format!("{a}{suffix}");
-                        if ctx.param_names.contains(a) {
+                        if ctx.param_names.contains_key(a) {
                             ctx.sink.error(bline, &bel, format!("copies.angle `{a}` is also declared under parameters: the copies define `{a}_1`, `{a}_2`, … themselves"));
                         }
-                        if !ctx.param_names.contains(&pname) {
+                        if !ctx.param_names.contains_key(&pname) {
                             ctx.add_param(Param {
                                 name: pname.clone(),
                                 value: copy_angle,
@@ -527,6 +590,8 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                 if bad_inertial {
                     ctx.sink
                         .error(line, &el, "link inertial must be finite with mass ≥ 0");
+                } else {
+                    check_magnitudes(&link, line, &el, &mut ctx.sink);
                 }
                 links.push(link);
                 let child = links.len() - 1;
