@@ -6,6 +6,7 @@ mod analyze;
 mod bench;
 mod common;
 mod constraints;
+mod fuzz_corpus;
 mod generate;
 mod model_fixtures;
 mod real_urdf;

@@ -1,0 +1,76 @@
+name: deep_chain
+parameters: { r: 0.05 }
+branches:
+  - name: snake
+    joints:
+      - { name: j0, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j1, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j2, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j3, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j4, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j5, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j6, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j7, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j8, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j9, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j10, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j11, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j12, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j13, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j14, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j15, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j16, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j17, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j18, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j19, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j20, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j21, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j22, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j23, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j24, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j25, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j26, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j27, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j28, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j29, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j30, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j31, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j32, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j33, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j34, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j35, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j36, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j37, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j38, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j39, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j40, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j41, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j42, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j43, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j44, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j45, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j46, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j47, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j48, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j49, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j50, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j51, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j52, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j53, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j54, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j55, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j56, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j57, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j58, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j59, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j60, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j61, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j62, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j63, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j64, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j65, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j66, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j67, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j68, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: j69, type: fixed, origin: { xyz: [0.01, 0, 0] } }
+      - { name: wheel, type: continuous, origin: { rpy: [pi/2, 0, 0] }, wheel: { radius: r } }

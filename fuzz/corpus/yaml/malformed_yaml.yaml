@@ -1,0 +1,4 @@
+name: broken
+branches:
+  - name: a
+    joints: [ { name: wheel, type: continuous

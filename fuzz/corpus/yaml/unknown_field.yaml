@@ -1,0 +1,8 @@
+name: unknown_field
+parameters: { r: 0.05 }
+branches:
+  - name: main
+    joints:
+      - name: wheel
+        type: continuous
+        radius: r

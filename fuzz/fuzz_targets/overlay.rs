@@ -1,0 +1,4 @@
+//! Fuzz target `overlay`: see `fuzz/src/harness.rs` and docs/fuzzing.md.
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| awr_fuzz::harness::overlay(data));
