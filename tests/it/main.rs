@@ -7,6 +7,7 @@ mod architecture;
 mod bench;
 mod common;
 mod constraints;
+mod fuzz_corpus;
 mod generate;
 mod model_fixtures;
 mod real_urdf;
