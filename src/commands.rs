@@ -500,7 +500,7 @@ pub fn bench(quick: bool, json: bool) -> Result<(), Failure> {
             "note: this is a debug build; run `cargo run --release -- bench` for meaningful numbers"
         );
     }
-    let rows = awr_bench::run(quick);
+    let rows = awr_bench::run(quick).map_err(|d| Failure::Input(d.to_string()))?;
     if json {
         println!(
             "{}",

@@ -52,6 +52,9 @@ fn forbidden_dependency_edges_are_absent() {
         ("awr-control", "awr-kin"),
         ("awr-sym", "awr-model"),
         ("awr-model", "awr-sym"),
+        ("awr-sim", "awr-sym"),
+        ("awr-sim", "awr-analyze"),
+        ("awr-sim", "awr-kin"),
     ] {
         let tree = cargo_tree(package, &[]);
         assert!(

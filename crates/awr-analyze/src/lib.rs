@@ -21,6 +21,7 @@ mod singular;
 pub mod support;
 
 use awr_kin::{Layout, NumericModel};
+pub use awr_model::geometry::leg_ends;
 use awr_model::{JointKind, Robot};
 use linalg::{Rng, rank, rank_abs};
 use nalgebra::DMatrix;
@@ -647,28 +648,6 @@ fn coordinate(
         twist: v,
         body_mobility,
     })
-}
-
-/// Per branch, the last movable joint before the wheel (a caster's steering axis, a ROAMeR
-/// leg's end), or the wheel centre where there is none: x, y in the chassis frame.
-pub fn leg_ends(robot: &Robot, q: &[f64]) -> Vec<[f64; 2]> {
-    let assembled = robot.assembled_joints();
-    let (motion, _) = robot.frames(&support::by_joint(&assembled, q));
-    robot
-        .branches
-        .iter()
-        .map(|b| {
-            let wheel = robot.wheels[b.wheel].joint;
-            let j = b
-                .joints
-                .iter()
-                .rev()
-                .copied()
-                .find(|&j| j != wheel && robot.joints[j].kind.is_movable())
-                .unwrap_or(wheel);
-            [motion[j].p[0], motion[j].p[1]]
-        })
-        .collect()
 }
 
 fn min_max(xs: impl Iterator<Item = f64>) -> Option<(f64, f64)> {

@@ -467,7 +467,21 @@ fn max_err(
 
 /// Measure every built-in robot. `quick`: fewer, shorter batches (the whole run stays under
 /// about 30 s on a 2-core machine).
-pub fn run(quick: bool) -> Vec<RobotBench> {
+///
+/// # Errors
+/// When the workspace's `robots/` directory (where the benchmarks read the descriptions,
+/// [`ROBOTS_DIR`]) is missing, or a built-in robot's description no longer loads there.
+pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
+    let dir = std::path::Path::new(ROBOTS_DIR);
+    if !dir.is_dir() {
+        return Err(awr_model::Diagnostic::error(
+            ROBOTS_DIR,
+            None,
+            "robots directory",
+            "not found: the benchmarks read the workspace's robots/ from where awr was built",
+        )
+        .with_help("run `awr bench` from the awr checkout it was built in"));
+    }
     let (batches, batch) = if quick {
         (9, Duration::from_millis(3))
     } else {
@@ -476,7 +490,13 @@ pub fn run(quick: bool) -> Vec<RobotBench> {
     let mut out = Vec::new();
     for b in awr_robots::BUILTIN {
         let Some(robot) = load(b.source) else {
-            continue;
+            return Err(awr_model::Diagnostic::error(
+                b.source,
+                None,
+                "robot",
+                "the built-in robot's description does not load from robots/",
+            )
+            .with_help("rebuild awr after changing robots/"));
         };
         let sys = (b.make)();
         let ctl = (b.controller)();
@@ -660,7 +680,7 @@ pub fn run(quick: bool) -> Vec<RobotBench> {
             derive_codegen_ms: derive_codegen_ms(&path, if quick { 5 } else { 15 }),
         });
     }
-    out
+    Ok(out)
 }
 
 /// The `awr bench` table.

@@ -6,6 +6,7 @@
 
 use crate::scalar::Scalar;
 use crate::transform::{Transform, V3, cross};
+use awr_model::geometry::reference_down;
 use awr_model::{Branch, Elementary, JointKind, Robot, Value};
 
 /// Where the derivation takes its variables from.
@@ -16,7 +17,7 @@ pub struct Inputs<'a, S> {
     pub gamma: &'a dyn Fn(usize) -> S,
     /// A description value (number or named parameter).
     pub value: &'a dyn Fn(&Value) -> S,
-    /// Per wheel, the reference "down" direction ([`reference_downs`]): computed once per
+    /// Per wheel, the reference "down" direction ([`awr_model::geometry::reference_downs`]): computed once per
     /// model, not per branch and evaluation (it needs the whole robot's frames).
     pub down: &'a [[f64; 3]],
 }
@@ -58,37 +59,6 @@ pub(crate) fn motion<S: Scalar>(kind: JointKind, axis: [f64; 3], q: &S) -> Trans
         k if k.is_rotational() => Transform::rotation(axis, q),
         _ => Transform::identity(),
     }
-}
-
-/// Unit vector, in the wheel joint's frame (before the spin), of the direction from the
-/// wheel centre to the lowest point of the disk at the reference configuration (γ = 0).
-pub fn reference_down(robot: &Robot, wheel: usize) -> [f64; 3] {
-    let (motion_frames, _) = robot.frames(&|_| 0.0);
-    down_in(robot, wheel, &motion_frames)
-}
-
-/// [`reference_down`] of every wheel, from one evaluation of the robot's frames.
-pub fn reference_downs(robot: &Robot) -> Vec<[f64; 3]> {
-    let (motion_frames, _) = robot.frames(&|_| 0.0);
-    (0..robot.wheels.len())
-        .map(|w| down_in(robot, w, &motion_frames))
-        .collect()
-}
-
-fn down_in(robot: &Robot, wheel: usize, motion_frames: &[awr_model::Frame]) -> [f64; 3] {
-    let j = robot.wheels[wheel].joint;
-    let f = &motion_frames[j];
-    // world −z (chassis level at the reference pose) in the joint frame: Rᵀ·(0,0,−1)
-    let down = [-f.r[2][0], -f.r[2][1], -f.r[2][2]];
-    let a = robot.joints[j].axis;
-    let along = down[0] * a[0] + down[1] * a[1] + down[2] * a[2];
-    let d = [
-        down[0] - along * a[0],
-        down[1] - along * a[1],
-        down[2] - along * a[2],
-    ];
-    let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-    d.map(|x| x / n)
 }
 
 /// Derive one branch.

@@ -21,7 +21,8 @@ mod scalar;
 mod structure;
 mod transform;
 
-pub use derive::{BranchMatrices, Inputs, derive_branch, reference_down, reference_downs};
+pub use awr_model::geometry::{reference_down, reference_downs};
+pub use derive::{BranchMatrices, Inputs, derive_branch};
 pub use scalar::Scalar;
 pub use structure::{StructureBuf, check, generic_config};
 pub use transform::Transform;

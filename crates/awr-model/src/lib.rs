@@ -29,6 +29,7 @@
 #![warn(missing_docs)]
 
 mod error;
+pub mod geometry;
 mod locate;
 mod overlay;
 mod structure;

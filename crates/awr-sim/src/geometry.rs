@@ -1,6 +1,7 @@
-//! Geometry for drawing and for the support polygon, from the description (awr-model's
-//! numeric frames): joint positions along each branch and wheel contact points, in the
-//! chassis frame, at any configuration.
+//! Geometry for drawing and for the support polygon, from awr-model's numeric geometry
+//! (`awr_model::geometry`, the one place contact points and leg ends are computed): joint
+//! positions along each branch, wheel contact points and headings, in the chassis frame,
+//! at any configuration.
 
 use awr_model::Robot;
 
@@ -19,7 +20,7 @@ impl<'a> Geometry<'a> {
         }
     }
     fn qf(&self, q: &[f64]) -> impl Fn(usize) -> f64 {
-        awr_analyze::support::by_joint(&self.joints, q)
+        awr_model::geometry::by_joint(&self.joints, q)
     }
     /// Per branch: chassis origin, then the origin of each movable joint, then the wheel
     /// centre (x, y in the chassis frame).
@@ -39,24 +40,18 @@ impl<'a> Geometry<'a> {
             })
             .collect()
     }
-    /// Wheel contact points (x, y in the chassis frame): the disk centre, which lies above
-    /// the contact for planar robots.
+    /// Wheel contact points (x, y in the chassis frame), as `awr_model::geometry` defines
+    /// them (the disk point lowest at the reference configuration).
     pub fn contacts(&self, q: &[f64]) -> Vec<[f64; 2]> {
-        let (motion, _) = self.robot.frames(&self.qf(q));
-        self.robot
-            .wheels
-            .iter()
-            .map(|w| {
-                let f = &motion[w.joint];
-                let a = f.rotate(self.robot.joints[w.joint].axis);
-                [f.p[0] + a[0] * w.axle_offset, f.p[1] + a[1] * w.axle_offset]
-            })
+        awr_model::geometry::contact_points(self.robot, q)
+            .into_iter()
+            .map(|p| [p[0], p[1]])
             .collect()
     }
     /// Per branch, the last movable joint before the wheel (a caster's steering axis, the
     /// end of a ROAMeR leg), or the wheel centre where there is none (x, y, chassis frame).
     pub fn leg_ends(&self, q: &[f64]) -> Vec<[f64; 2]> {
-        awr_analyze::leg_ends(self.robot, q)
+        awr_model::geometry::leg_ends(self.robot, q)
     }
     /// Wheel rolling directions (unit x, y in the chassis frame): perpendicular to the axle.
     pub fn wheel_directions(&self, q: &[f64]) -> Vec<[f64; 2]> {
@@ -86,4 +81,4 @@ impl<'a> Geometry<'a> {
     }
 }
 
-pub use awr_analyze::support::{convex_hull, polygon_sides};
+pub use awr_model::geometry::{convex_hull, polygon_sides};
