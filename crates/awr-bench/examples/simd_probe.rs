@@ -8,7 +8,8 @@
 //!
 //! Variants: `floor`, `{roamer,rocker,swerve}_{scalar,simd}` (one evaluation),
 //! `{roamer,rocker,swerve}_batch_{scalar,simd}` (`constraints_batch` of 1024
-//! configurations; counted per configuration).
+//! configurations; counted per configuration), `swerve_{scalar,simd}_trait` (through
+//! `ConstraintSystem::eval_into`).
 
 use awr_bench::{baked, baked_simd, floor, inputs};
 use awr_robots::{rocker_bogie_urdf as rb, simd, swerve_urdf as sw};
@@ -40,7 +41,9 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
     macro_rules! one {
         ($f:expr, $xs:expr) => {{
             for i in 0..calls {
-                let (p, q) = $f(black_box(&$xs[i % N]), i);
+                // The whole result through black_box: an inlined evaluation whose unused
+                // entries were dead code would time less than the work.
+                let (p, q) = black_box($f(black_box(&$xs[i % N]), i));
                 sink += p[(0, 0)] + q[(1, 0)];
             }
         }};
@@ -92,12 +95,28 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
             batch!(|o: &mut Vec<_>| ss.constraints_batch(&d.swerve, o), sout())
         }
         "swerve_batch_simd" => batch!(|o: &mut Vec<_>| sv.constraints_batch(&d.swerve, o), sout()),
+        "swerve_scalar_trait" | "swerve_simd_trait" => {
+            let sys: Box<dyn awr_core::ConstraintSystem> = if variant == "swerve_simd_trait" {
+                Box::new(sv)
+            } else {
+                Box::new(ss)
+            };
+            let (mut p, mut qm) = (
+                [0.0; sw::NUM_ROWS * 3],
+                [0.0; sw::NUM_ROWS * sw::NUM_JOINTS],
+            );
+            for i in 0..calls {
+                sys.eval_into(black_box(&d.swerve[i % N]), &[], &mut p, &mut qm)
+                    .expect("dims");
+                sink += p[0] + qm[1];
+            }
+        }
         _ => panic!("unknown variant {variant}"),
     }
     sink
 }
 
-const VARIANTS: [&str; 13] = [
+const VARIANTS: [&str; 15] = [
     "floor",
     "roamer_scalar",
     "roamer_simd",
@@ -111,6 +130,8 @@ const VARIANTS: [&str; 13] = [
     "swerve_simd",
     "swerve_batch_scalar",
     "swerve_batch_simd",
+    "swerve_scalar_trait",
+    "swerve_simd_trait",
 ];
 
 fn main() {

@@ -519,6 +519,14 @@ pub(crate) fn module(
             " and contact angles `gamma[i]`"
         }
     );
+    // The SIMD `constraints` (a `sin_cos_n` call and the inlined tail) is
+    // `#[inline(always)]`: LLVM kept it out of line in `eval_into` even with `#[inline]`,
+    // and the 704-byte result was then copied twice (40 → 78 ns for the swerve).
+    let inline_hint = if b.simd.is_some() {
+        quote!(#[inline(always)])
+    } else {
+        quote!()
+    };
     let (code, batch_code, tail, batch_doc) = match b.simd {
         None => {
             let lets = b.lets;
@@ -623,6 +631,7 @@ pub(crate) fn module(
         #[doc = ""]
         #[doc = #cnt]
         #[must_use]
+        #inline_hint
         pub fn constraints(&self, #qa #ga) -> (PMatrix, QMatrix) {
             #code
         }

@@ -143,11 +143,18 @@ fn block(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
 #[must_use]
 pub fn sin_cos_n<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     #[cfg(all(target_arch = "x86_64", not(target_feature = "avx2")))]
-    if dispatch::has_avx2() {
-        // SAFETY: `sin_cos_n_avx2` only needs the CPU to support AVX2, which `has_avx2`
-        // checked (CPUID leaf 7, and XCR0 for the OS saving the AVX state).
-        return unsafe { dispatch::sin_cos_n_avx2(x) };
+    {
+        if dispatch::has_avx2() {
+            // SAFETY: `sin_cos_n_avx2` only needs the CPU to support AVX2, which `has_avx2`
+            // checked (CPUID leaf 7, and XCR0 for the OS saving the AVX state).
+            return unsafe { dispatch::sin_cos_n_avx2(x) };
+        }
+        // Out of line too: a caller that inlined the SSE2 kernel beside the AVX2 call
+        // grew past LLVM's inlining limit (a generated `constraints` stopped being
+        // inlined into `eval_into`, measured 40 → 79 ns for the swerve).
+        dispatch::sin_cos_n_sse2(x)
     }
+    #[cfg(not(all(target_arch = "x86_64", not(target_feature = "avx2"))))]
     portable(x)
 }
 
@@ -221,6 +228,12 @@ mod dispatch {
     #[target_feature(enable = "avx2")]
     pub(super) fn slice_avx2(x: &[f64], s: &mut [f64], c: &mut [f64]) {
         super::slice_portable(x, s, c);
+    }
+
+    /// [`super::portable`] with the baseline features, out of line.
+    #[inline(never)]
+    pub(super) fn sin_cos_n_sse2<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        super::portable(x)
     }
 
     /// [`super::portable`] compiled for AVX2.
