@@ -4,7 +4,7 @@
 //! difference of two runs' totals over the difference of their call counts).
 //!
 //!     cargo run --release -p awr-bench --example simd_probe -- time
-//!     valgrind --tool=callgrind cargo-built-example count roamer_simd 100000
+//!     valgrind --tool=callgrind target/release/examples/simd_probe count roamer_simd 10240
 //!
 //! Variants: `floor`, `{roamer,rocker,swerve}_{scalar,simd}` (one evaluation),
 //! `{roamer,rocker,swerve}_batch_{scalar,simd}` (`constraints_batch` of 1024
