@@ -216,6 +216,10 @@ fn generation_is_deterministic_and_has_no_absolute_paths() {
         let a = awr_build::generate_text(&path, b.source, false).unwrap();
         let again = awr_build::generate_text(&path, b.source, false).unwrap();
         assert_eq!(a, again, "{}", b.source);
+        let simd = |_| {
+            awr_build::generate_text_with(&path, b.source, false, awr_build::SinCos::Simd).unwrap()
+        };
+        assert_eq!(simd(0), simd(1), "{} (--sincos simd)", b.source);
         assert!(
             !a.contains(&root_text),
             "{}: absolute path in output",
