@@ -22,19 +22,34 @@
 //! a `cargo:rerun-if-changed` line. Errors name the file, the element and the line.
 #![warn(missing_docs)]
 
+use awr_model::Diagnostic;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-/// A failed generation: the rendered diagnostics of every failing file.
+/// A failed generation: the diagnostics of every failing file (file, element, line where
+/// known), rendered once by `Display` (`error: file:line: element: message`).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Error {
-    /// One message per problem, already rendered (`error: file:line: element: message`).
-    pub messages: Vec<String>,
+    /// Every problem, in the order found.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Error {
+    fn one(d: Diagnostic) -> Error {
+        Error {
+            diagnostics: vec![d],
+        }
+    }
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.messages.join("\n"))
+        fmt::Display::fmt(
+            &awr_model::LoadErrors {
+                diagnostics: self.diagnostics.clone(),
+            },
+            f,
+        )
     }
 }
 
@@ -110,25 +125,22 @@ pub fn generate_text_with(path: &Path, codegen: &awr_codegen::Options) -> Result
     // What a URDF cannot say comes from `<file>.overlay.yaml` beside it (posture joints,
     // mesh wheel radii); a YAML description says it itself.
     let (options, _) = awr_model::LoadOptions::for_file(path).map_err(|e| Error {
-        messages: vec![e.to_string()],
+        diagnostics: e.diagnostics,
     })?;
     let robot = awr_model::load(path, &options).map_err(|e| Error {
-        messages: e
+        diagnostics: e
             .diagnostics
-            .iter()
-            .map(|d| {
-                let mut d = d.clone();
+            .into_iter()
+            .map(|mut d| {
                 d.file = display.to_string();
-                d.to_string()
+                d
             })
             .collect(),
     })?;
-    let model = awr_kin::ConstraintModel::derive(&robot).map_err(|e| Error {
-        messages: vec![format!("error: {display}: {e}")],
-    })?;
-    let module = awr_codegen::generate(&model, codegen).map_err(|e| Error {
-        messages: vec![format!("error: {display}: {e}")],
-    })?;
+    let model =
+        awr_kin::ConstraintModel::derive(&robot).map_err(|e| Error::one(e.diagnostic(display)))?;
+    let module =
+        awr_codegen::generate(&model, codegen).map_err(|e| Error::one(e.diagnostic(display)))?;
     Ok(module.text)
 }
 
@@ -201,17 +213,20 @@ impl Builder {
             (Some(d), _) => d.clone(),
             (None, Some(d)) => PathBuf::from(d),
             (None, None) => {
-                return Err(Error {
-                    messages: vec![
-                    "error: OUT_DIR is not set: call awr-build from a build script, or set out_dir"
-                        .into(),
-                ],
-                });
+                return Err(Error::one(
+                    Diagnostic::error(
+                        "awr-build",
+                        None,
+                        "environment variable `OUT_DIR`",
+                        "is not set",
+                    )
+                    .with_help("call awr-build from a build script, or set out_dir"),
+                ));
             }
         };
         let root = self.root.clone().unwrap_or(manifest.clone());
         let mut out = Vec::new();
-        let mut messages = Vec::new();
+        let mut diagnostics = Vec::new();
         for f in files {
             let f = f.as_ref();
             let abs = if f.is_absolute() {
@@ -243,7 +258,12 @@ impl Builder {
                     let module = module_name(f);
                     let path = out_dir.join(format!("{module}.rs"));
                     if let Err(e) = write_if_changed(&path, &text) {
-                        messages.push(format!("error: {}: cannot write: {e}", path.display()));
+                        diagnostics.push(Diagnostic::error(
+                            &path.display().to_string(),
+                            None,
+                            "generated module",
+                            &format!("cannot write: {e}"),
+                        ));
                     }
                     out.push(Generated {
                         source: f.to_path_buf(),
@@ -252,13 +272,13 @@ impl Builder {
                         text,
                     });
                 }
-                Err(e) => messages.extend(e.messages),
+                Err(e) => diagnostics.extend(e.diagnostics),
             }
         }
-        if messages.is_empty() {
+        if diagnostics.is_empty() {
             Ok(out)
         } else {
-            Err(Error { messages })
+            Err(Error { diagnostics })
         }
     }
 }
@@ -307,19 +327,24 @@ pub enum SyncMode {
 /// `dest` (`cargo xtask generate`). Returns the stale (or rewritten) file names; in `Check`
 /// mode also extra files in `dest` that no description produces.
 pub fn sync(robots: &Path, root: &Path, dest: &Path, mode: SyncMode) -> Result<Vec<String>, Error> {
-    let io = |e: std::io::Error, p: &Path| Error {
-        messages: vec![format!("error: {}: {e}", p.display())],
+    let io = |e: std::io::Error, p: &Path| {
+        Error::one(Diagnostic::error(
+            &p.display().to_string(),
+            None,
+            "file",
+            &e.to_string(),
+        ))
     };
     let files = descriptions_in(robots).map_err(|e| io(e, robots))?;
     let mut stale = Vec::new();
-    let mut messages = Vec::new();
+    let mut diagnostics = Vec::new();
     let mut expected = Vec::new();
     for f in &files {
         let display = display_path(&normalize(f), &normalize(root));
         let text = match generate_text(f, &display, false) {
             Ok(t) => t,
             Err(e) => {
-                messages.extend(e.messages);
+                diagnostics.extend(e.diagnostics);
                 continue;
             }
         };
@@ -347,9 +372,9 @@ pub fn sync(robots: &Path, root: &Path, dest: &Path, mode: SyncMode) -> Result<V
             stale.push(n);
         }
     }
-    if messages.is_empty() {
+    if diagnostics.is_empty() {
         Ok(stale)
     } else {
-        Err(Error { messages })
+        Err(Error { diagnostics })
     }
 }

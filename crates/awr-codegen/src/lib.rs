@@ -102,6 +102,19 @@ pub enum CodegenError {
     AbsolutePath(String),
 }
 
+impl CodegenError {
+    /// The diagnostic of this error for the description file `file`.
+    pub fn diagnostic(&self, file: &str) -> awr_model::Diagnostic {
+        let d = awr_model::Diagnostic::error(file, None, "code generation", &self.to_string());
+        match self {
+            CodegenError::Syntax(_) => {
+                d.with_help("a generator bug: please report it with the file")
+            }
+            _ => d,
+        }
+    }
+}
+
 /// A generated module.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Module {

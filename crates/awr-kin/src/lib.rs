@@ -46,6 +46,26 @@ pub enum KinError {
     Overflow(String),
 }
 
+impl KinError {
+    /// The diagnostic of this error for the description file `file`.
+    pub fn diagnostic(&self, file: &str) -> awr_model::Diagnostic {
+        match self {
+            KinError::Overflow(b) => awr_model::Diagnostic::error(
+                file,
+                None,
+                &format!("branch `{b}`"),
+                &format!(
+                    "the symbolic expansion grew past {} terms",
+                    awr_sym::MAX_TERMS
+                ),
+            )
+            .with_help(
+                "the chain is too long for symbolic derivation; the numeric path still works",
+            ),
+        }
+    }
+}
+
 /// One constraint row of a wheel, from the contact-frame components `[x, y, z]` of the
 /// contact point's velocity.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -74,7 +74,7 @@ fn all_errors_of_all_files_are_reported_with_file_and_line() {
         text.contains("error: tests/fixtures/bad/duplicate_names.urdf:8: joint `spin`"),
         "{text}"
     );
-    assert_eq!(e.messages.len(), 4, "{text}");
+    assert_eq!(e.diagnostics.len(), 4, "{text}");
     std::fs::remove_dir_all(&out).unwrap();
 }
 
@@ -100,7 +100,7 @@ fn names_and_paths() {
             no_out
                 .unwrap_err()
                 .to_string()
-                .contains("OUT_DIR is not set")
+                .contains("environment variable `OUT_DIR`: is not set")
         );
     }
 }
