@@ -301,6 +301,28 @@ fn derive_of_the_roamer_reads_like_the_paper() {
     }
 }
 
+/// Spatial robots print in product form, one entry per line: the rocker-bogie's entries
+/// were 40-term sums of `0.0125 sin(γ − rocker − steer)`-style terms.
+#[test]
+fn derive_of_the_rocker_bogie_is_readable() {
+    let run = awr(&["derive", "robots/rocker_bogie.urdf"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stdout.contains("P_1[x, vx] = sγ s0 - cγ c0 c1"),
+        "{}",
+        run.stdout
+    );
+    for line in run.stdout.lines().filter(|l| !l.starts_with("assembled:")) {
+        assert!(line.chars().count() <= 160, "{line}");
+    }
+    insta::assert_snapshot!("derive_rocker_bogie_text", run.stdout);
+    for f in ["markdown", "latex"] {
+        let run = awr(&["derive", "robots/rocker_bogie.urdf", "--format", f]);
+        assert_eq!(run.code, 0);
+        assert!(!run.stdout.contains("0.0125"), "{}", run.stdout);
+    }
+}
+
 #[test]
 fn constraints_json_snapshots() {
     for (name, file, extra) in [

@@ -271,6 +271,26 @@ fn matrix_text(m: &[Vec<Expr>], style: &Style) -> String {
         .collect()
 }
 
+/// Spatial matrices in the docs: one non-zero entry per line (`[row, col] = …`), in
+/// product form, wrapped at term boundaries so no doc line is much over 120 characters.
+fn entries_text(m: &[Vec<Expr>], rows: &[String], cols: &[String], style: &Style) -> String {
+    let mut out = String::new();
+    for (r, row) in rows.iter().zip(m) {
+        for (c, e) in cols.iter().zip(row) {
+            if e.is_zero() {
+                continue;
+            }
+            let text = print::print(e, style);
+            let lines = print::break_lines(&text, 110, "    ");
+            out.push_str(&format!("[{r}, {c}] = {}\n", lines.join("\n")));
+        }
+    }
+    if out.is_empty() {
+        out.push_str("(all entries 0)\n");
+    }
+    out
+}
+
 pub(crate) fn module(
     model: &ConstraintModel,
     options: &Options,
@@ -393,7 +413,17 @@ pub(crate) fn module(
         let fname = ident(name);
         let mut formula = String::from("```text\n");
         let rows_e: Vec<Vec<Expr>> = exprs.chunks(cols).map(|c| c.to_vec()).collect();
-        formula.push_str(&matrix_text(&rows_e, &full));
+        if planar {
+            formula.push_str(&matrix_text(&rows_e, &full));
+        } else {
+            let col_names = if name == "p" { &l.body } else { &l.joint_names };
+            formula.push_str(&entries_text(
+                &rows_e,
+                &l.rows,
+                col_names,
+                &full.clone().product_form(true),
+            ));
+        }
         formula.push_str("```");
         let fdoc = doc_lines(&formula);
         // `P` needs every sin_cos `constraints` computes, so it is `constraints`' first half
@@ -457,7 +487,22 @@ pub(crate) fn module(
         let qty = quote!(::nalgebra::SMatrix<f64, #k, #mbl>);
         let pf = fill(&pi, &quote!(<#pty>), &b.outs[..kn * nb], nb);
         let qf = fill(&qi, &quote!(<#qty>), &b.outs[kn * nb..], mb);
-        let style = Style::text().compact(br.labels.clone());
+        let style = Style::text()
+            .compact(br.labels.clone())
+            .product_form(!planar);
+        let row_names: Vec<String> = l
+            .row_sel
+            .iter()
+            .map(|&r| ["x", "y", "z"][r].to_string())
+            .collect();
+        let (p_text, q_text) = if planar {
+            (matrix_text(&br.p, &style), matrix_text(&br.q, &style))
+        } else {
+            (
+                entries_text(&br.p, &row_names, &l.body, &style),
+                entries_text(&br.q, &row_names, &br.joints, &style),
+            )
+        };
         let legend: BTreeMap<&String, &str> =
             br.labels.iter().map(|(s, lab)| (lab, s.name())).collect();
         let legend: Vec<String> = legend
@@ -469,8 +514,8 @@ pub(crate) fn module(
             br.name,
             br.wheel,
             br.joints.join(", "),
-            matrix_text(&br.p, &style),
-            matrix_text(&br.q, &style),
+            p_text,
+            q_text,
             if legend.is_empty() {
                 String::new()
             } else {

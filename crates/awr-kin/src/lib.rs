@@ -224,6 +224,11 @@ fn angle_labels(
             labels.insert(s, n);
         }
     }
+    // The contact angle (spatial robots) prints as `sγ`, `cγ`.
+    let gamma = gamma_symbol(robot, branch.wheel);
+    if used.contains(&gamma) {
+        labels.insert(gamma, "γ".to_string());
+    }
     labels
 }
 

@@ -1,5 +1,7 @@
 //! `awr derive` output: each branch's `P_i` and `Q_i` in the paper's compact notation
 //! (`c012`, `l0 s12 + l1 s2`), then the assembled block structure. Text, Markdown, LaTeX.
+//! Spatial robots print in product form (`c0 (0.25 s1 + …)`, contact angle `sγ`, `cγ`)
+//! where that is shorter, and, as text, one non-zero entry per line, wrapped.
 
 use crate::ConstraintModel;
 use awr_sym::{Expr, Style, print};
@@ -40,6 +42,27 @@ fn text_matrix(out: &mut String, cells: &[Vec<String>]) {
             .map(|(c, w)| format!("{c:<w$}"))
             .collect();
         let _ = writeln!(out, "    [ {} ]", parts.join("   "));
+    }
+}
+
+/// Spatial entries one per line (`P_1[x, wy] = …`), wrapped at term boundaries; zeros
+/// left out.
+fn entry_list(
+    out: &mut String,
+    name: &str,
+    rows: &[String],
+    cols: &[String],
+    cells: &[Vec<String>],
+) {
+    for (r, row) in rows.iter().zip(cells) {
+        for (c, cell) in cols.iter().zip(row) {
+            if cell == "0" {
+                continue;
+            }
+            let head = format!("    {name}[{r}, {c}] = ");
+            let lines = print::break_lines(cell, 110, "        ");
+            let _ = writeln!(out, "{head}{}", lines.join("\n"));
+        }
     }
 }
 
@@ -107,10 +130,12 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
             .into_iter()
             .map(|(lab, s)| format!("{lab} = {s}"))
             .collect();
+        // Spatial chains print in product form (`c0 s1 …`), planar ones in angle sums.
         let style = match format {
             Format::Latex => Style::latex().compact(b.labels.clone()),
             _ => Style::text().compact(b.labels.clone()),
-        };
+        }
+        .product_form(!l.planar);
         let (p, q) = (cells(&b.p, &style), cells(&b.q, &style));
         match format {
             Format::Text => {
@@ -131,9 +156,17 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
                     row_names.join(", "),
                     l.body.join(", ")
                 );
-                text_matrix(&mut out, &p);
+                if l.planar {
+                    text_matrix(&mut out, &p);
+                } else {
+                    entry_list(&mut out, &format!("P_{n}"), &row_names, &l.body, &p);
+                }
                 let _ = writeln!(out, "  Q_{n}  columns [{}]", b.joints.join(", "));
-                text_matrix(&mut out, &q);
+                if l.planar {
+                    text_matrix(&mut out, &q);
+                } else {
+                    entry_list(&mut out, &format!("Q_{n}"), &row_names, &b.joints, &q);
+                }
             }
             Format::Markdown => {
                 let _ = writeln!(out, "## Branch {n}: {} (wheel `{}`)\n", b.name, b.wheel);

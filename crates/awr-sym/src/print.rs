@@ -4,6 +4,7 @@
 
 use crate::expr::{Expr, View};
 use crate::poly::{Angle, Monomial, Poly, Trig};
+use crate::slp::Atom;
 use crate::symbol::Symbol;
 use std::collections::BTreeMap;
 
@@ -24,6 +25,12 @@ pub struct Style {
     /// Compact angle labels: symbols with a label print as indices, `cos(θa+θb)` → `c` + labels
     /// (sorted), when all coefficients of the angle are +1.
     pub labels: BTreeMap<Symbol, String>,
+    /// Print polynomials in *product form* where that is shorter: every angle combination
+    /// expanded into single-angle factors (`c0 s1`, as [`crate::Program::build_factored`]
+    /// computes them), like terms collected and the factor shared by most terms pulled out
+    /// first (`c0 (l1 s1 + 0.5 c2) - s0 s2`). For spatial chains, whose angles do not
+    /// simply add; the angle-sum form (`l0 s12`) stays where it is shorter.
+    pub product_form: bool,
 }
 
 impl Style {
@@ -32,6 +39,7 @@ impl Style {
         Style {
             lang: Lang::Text,
             labels: BTreeMap::new(),
+            product_form: false,
         }
     }
     /// LaTeX, no compact labels.
@@ -39,11 +47,17 @@ impl Style {
         Style {
             lang: Lang::Latex,
             labels: BTreeMap::new(),
+            product_form: false,
         }
     }
     /// With compact labels.
     pub fn compact(mut self, labels: BTreeMap<Symbol, String>) -> Style {
         self.labels = labels;
+        self
+    }
+    /// With or without the product form.
+    pub fn product_form(mut self, yes: bool) -> Style {
+        self.product_form = yes;
         self
     }
     fn is_compact(&self) -> bool {
@@ -149,6 +163,11 @@ fn latex_symbol(s: &Symbol) -> String {
     }
 }
 
+/// A compact label in LaTeX: Greek letters as commands (`γ` → `\gamma`).
+fn latex_label(l: &str) -> String {
+    l.replace('γ', "\\gamma ").trim_end().to_string()
+}
+
 fn symbol(s: &Symbol, style: &Style) -> String {
     match style.lang {
         Lang::Text => s.name().to_string(),
@@ -206,7 +225,7 @@ fn trig(t: &Trig, style: &Style) -> Option<String> {
         let idx = labels.concat();
         return Some(match style.lang {
             Lang::Text => format!("{f}{idx}"),
-            Lang::Latex => format!("{f}_{{{idx}}}"),
+            Lang::Latex => format!("{f}_{{{}}}", latex_label(&idx)),
         });
     }
     let name = match (f, style.lang) {
@@ -218,8 +237,140 @@ fn trig(t: &Trig, style: &Style) -> Option<String> {
     Some(format!("{name}({})", angle_text(a, style)))
 }
 
-/// Print a polynomial.
+/// Print a polynomial (in product form when the style asks for it and that is shorter).
 pub fn poly(p: &Poly, style: &Style) -> String {
+    let sums = angle_sum_form(p, style);
+    if style.product_form && !p.is_zero() {
+        let products = product_form(crate::slp::product_terms(p), style);
+        if products.chars().count() < sums.chars().count() {
+            return products;
+        }
+    }
+    sums
+}
+
+fn sep(style: &Style) -> &'static str {
+    if style.is_compact() || style.lang == Lang::Latex {
+        " "
+    } else {
+        "*"
+    }
+}
+
+fn atom(a: &Atom, style: &Style) -> String {
+    let single = |sin: bool, s: &Symbol, n: i32| -> String {
+        match (style.labels.get(s), n) {
+            (Some(l), 1) if style.lang == Lang::Latex => {
+                format!("{}_{{{}}}", if sin { "s" } else { "c" }, latex_label(l))
+            }
+            (Some(l), 1) => format!("{}{l}", if sin { "s" } else { "c" }),
+            _ => {
+                let a = vec![(s.clone(), n)];
+                trig(&if sin { Trig::Sin(a) } else { Trig::Cos(a) }, style).unwrap_or_default()
+            }
+        }
+    };
+    match a {
+        Atom::P(s) => symbol(s, style),
+        Atom::S(s, n) => single(true, s, *n),
+        Atom::C(s, n) => single(false, s, *n),
+        Atom::T(a, sin) => {
+            let t = if *sin {
+                Trig::Sin(a.clone())
+            } else {
+                Trig::Cos(a.clone())
+            };
+            trig(&t, style).unwrap_or_default()
+        }
+    }
+}
+
+/// One product: magnitude (unless 1), then the atoms, equal neighbours as powers.
+fn product_body(atoms: &[Atom], mag: f64, style: &Style) -> String {
+    let mut factors: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < atoms.len() {
+        let mut j = i + 1;
+        while j < atoms.len() && atoms[j] == atoms[i] {
+            j += 1;
+        }
+        let a = atom(&atoms[i], style);
+        factors.push(match (j - i, style.lang) {
+            (1, _) => a,
+            (n, Lang::Text) => format!("{a}^{n}"),
+            (n, Lang::Latex) => format!("{a}^{{{n}}}"),
+        });
+        i = j;
+    }
+    if factors.is_empty() {
+        number(mag)
+    } else if number(mag) == "1" {
+        factors.join(sep(style))
+    } else {
+        format!("{}{}{}", number(mag), sep(style), factors.join(sep(style)))
+    }
+}
+
+/// Signed parts joined: `a + b - c`.
+fn join_signed(parts: Vec<(bool, String)>) -> String {
+    let mut out = String::new();
+    for (i, (neg, body)) in parts.into_iter().enumerate() {
+        match (i, neg) {
+            (0, false) => out.push_str(&body),
+            (0, true) => out.push_str(&format!("-{body}")),
+            (_, false) => out.push_str(&format!(" + {body}")),
+            (_, true) => out.push_str(&format!(" - {body}")),
+        }
+    }
+    out
+}
+
+/// The product form: the greedy Horner factorisation of [`crate::Program::build_factored`],
+/// printed.
+fn product_form(terms: Vec<(Vec<Atom>, f64)>, style: &Style) -> String {
+    join_signed(product_parts(terms, style))
+}
+
+/// The signed parts of the product form (one per factored group, one per leftover term).
+fn product_parts(terms: Vec<(Vec<Atom>, f64)>, style: &Style) -> Vec<(bool, String)> {
+    if terms.is_empty() {
+        return vec![(false, "0".into())];
+    }
+    // Signed groups: `atom (inner)` for the factor shared by most terms, recursively.
+    let mut parts: Vec<(bool, String)> = Vec::new();
+    let mut rest = terms;
+    while let Some(f) = crate::slp::best_factor(&rest) {
+        let (mut with, mut without) = (Vec::new(), Vec::new());
+        for (mut atoms, c) in rest {
+            match atoms.iter().position(|a| *a == f) {
+                Some(i) => {
+                    atoms.remove(i);
+                    with.push((atoms, c));
+                }
+                None => without.push((atoms, c)),
+            }
+        }
+        let inner = product_parts(with, style);
+        let (l, r) = match (style.lang, inner.as_slice()) {
+            // A single positive part needs no parentheses: `c0 c1 (…)`, `c0 0.5 s1`.
+            (_, [(false, t)]) if !t.starts_with(|c: char| c.is_ascii_digit()) => ("", ""),
+            (Lang::Latex, _) => ("\\left(", "\\right)"),
+            (Lang::Text, _) => ("(", ")"),
+        };
+        let inner = join_signed(inner);
+        parts.push((
+            false,
+            format!("{}{}{l}{inner}{r}", atom(&f, style), sep(style)),
+        ));
+        rest = without;
+    }
+    for (atoms, c) in rest {
+        parts.push((c < 0.0, product_body(&atoms, c.abs(), style)));
+    }
+    parts
+}
+
+fn angle_sum_form(p: &Poly, style: &Style) -> String {
     if p.is_zero() {
         return "0".into();
     }
@@ -250,4 +401,68 @@ pub fn poly(p: &Poly, style: &Style) -> String {
         }
     }
     out
+}
+
+/// Break printed text into lines of at most `width` characters where possible, at the
+/// ` + ` / ` - ` between terms: outside parentheses first, inside them only for a term that
+/// is longer than `width` alone. Continuation lines start with `indent`; a term that
+/// cannot be split stays whole.
+pub fn break_lines(text: &str, width: usize, indent: &str) -> Vec<String> {
+    let pieces = split_terms(text, width, 0);
+    let mut lines: Vec<String> = Vec::new();
+    let mut cur = String::new();
+    for p in pieces {
+        if !cur.is_empty() && cur.chars().count() + 1 + p.chars().count() > width {
+            lines.push(std::mem::take(&mut cur));
+            cur.push_str(indent);
+            cur.push_str(&p);
+        } else {
+            if !cur.is_empty() {
+                cur.push(' ');
+            }
+            cur.push_str(&p);
+        }
+    }
+    lines.push(cur);
+    lines
+}
+
+/// `text` cut before each ` + ` / ` - ` at parenthesis depth `depth`; pieces longer than
+/// `width` are cut again one level deeper (up to four levels).
+fn split_terms(text: &str, width: usize, depth: usize) -> Vec<String> {
+    let b = text.as_bytes();
+    let mut pieces = Vec::new();
+    let (mut start, mut d, mut i) = (0, 0usize, 0);
+    while i < b.len() {
+        match b[i] {
+            b'(' => d += 1,
+            b')' => d = d.saturating_sub(1),
+            b' ' if d == depth
+                && i > start
+                && i + 2 < b.len()
+                && matches!(b[i + 1], b'+' | b'-')
+                && b[i + 2] == b' ' =>
+            {
+                pieces.push(text[start..i].to_string());
+                start = i + 1;
+                i += 2;
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    pieces.push(text[start..].to_string());
+    if depth >= 4 {
+        return pieces;
+    }
+    pieces
+        .into_iter()
+        .flat_map(|p| {
+            if p.chars().count() > width {
+                split_terms(&p, width, depth + 1)
+            } else {
+                vec![p]
+            }
+        })
+        .collect()
 }

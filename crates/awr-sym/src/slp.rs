@@ -133,7 +133,7 @@ struct Builder {
 /// A factor of a product-form term: a parameter, sin/cos of one multiple of one symbol, or
 /// sin/cos of a whole angle combination longer than [`MAX_EXPANDED`] symbols.
 #[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
-enum Atom {
+pub(crate) enum Atom {
     P(Symbol),
     S(Symbol, i32),
     C(Symbol, i32),
@@ -417,20 +417,8 @@ impl Builder {
     }
     /// Greedy multivariate Horner: factor out the atom shared by most terms, recursively.
     fn horner(&mut self, terms: Vec<(Vec<Atom>, f64)>) -> Result<Operand, SlpError> {
-        let mut count: std::collections::BTreeMap<&Atom, usize> = std::collections::BTreeMap::new();
-        for (atoms, _) in &terms {
-            let mut seen: Vec<&Atom> = atoms.iter().collect();
-            seen.dedup();
-            for a in seen {
-                *count.entry(a).or_insert(0) += 1;
-            }
-        }
-        let best = count
-            .iter()
-            .max_by(|x, y| x.1.cmp(y.1).then(y.0.cmp(x.0)))
-            .map(|(a, n)| ((*a).clone(), *n));
-        match best {
-            Some((atom, n)) if n >= 2 => {
+        match best_factor(&terms) {
+            Some(atom) => {
                 let (mut with, mut without) = (Vec::new(), Vec::new());
                 for (mut atoms, c) in terms {
                     if let Some(i) = atoms.iter().position(|a| *a == atom) {
@@ -450,42 +438,13 @@ impl Builder {
                     Ok(self.emit(Op::Add(prod, rest), None))
                 }
             }
-            _ => self.sum_of_products(&terms),
+            None => self.sum_of_products(&terms),
         }
     }
     /// A polynomial in product form: every angle combination expanded into products of
     /// single-angle sines and cosines, like terms collected, then Horner-factored.
     fn poly_factored(&mut self, p: &Poly) -> Result<Operand, SlpError> {
-        let mut acc: std::collections::BTreeMap<Vec<Atom>, f64> = std::collections::BTreeMap::new();
-        for (m, t, c) in p.terms() {
-            let mut base: Vec<Atom> = Vec::new();
-            for (s, n) in m {
-                for _ in 0..*n {
-                    base.push(Atom::P(s.clone()));
-                }
-            }
-            let parts = match t {
-                Trig::One => vec![(1.0, Vec::new())],
-                Trig::Cos(a) | Trig::Sin(a) if a.len() > MAX_EXPANDED => {
-                    vec![(1.0, vec![Atom::T(a.clone(), matches!(t, Trig::Sin(_)))])]
-                }
-                Trig::Cos(a) => expand_trig(a, false),
-                Trig::Sin(a) => expand_trig(a, true),
-            };
-            for (k, atoms) in parts {
-                let mut key = base.clone();
-                key.extend(atoms);
-                key.sort();
-                *acc.entry(key).or_insert(0.0) += c * k;
-            }
-        }
-        let top = acc.values().fold(0.0f64, |m, c| m.max(c.abs()));
-        let terms: Vec<(Vec<Atom>, f64)> = acc
-            .into_iter()
-            // Cancellation residue goes; a NaN coefficient stays (it must never vanish).
-            .filter(|(_, c)| c.is_nan() || c.abs() > ZERO_TOL * top.max(1.0))
-            .collect();
-        self.horner(terms)
+        self.horner(product_terms(p))
     }
     fn poly(&mut self, p: &Poly) -> Result<Operand, SlpError> {
         if self.factored {
@@ -568,6 +527,58 @@ impl Builder {
         self.expr_memo.insert(e.clone(), v);
         Ok(v)
     }
+}
+
+/// The terms of a polynomial in product form: every angle combination of at most
+/// [`MAX_EXPANDED`] symbols expanded into products of single-angle sines and cosines, like
+/// terms collected, cancellation residue dropped (a NaN kept). Sorted by atoms.
+pub(crate) fn product_terms(p: &Poly) -> Vec<(Vec<Atom>, f64)> {
+    let mut acc: std::collections::BTreeMap<Vec<Atom>, f64> = std::collections::BTreeMap::new();
+    for (m, t, c) in p.terms() {
+        let mut base: Vec<Atom> = Vec::new();
+        for (s, n) in m {
+            for _ in 0..*n {
+                base.push(Atom::P(s.clone()));
+            }
+        }
+        let parts = match t {
+            Trig::One => vec![(1.0, Vec::new())],
+            Trig::Cos(a) | Trig::Sin(a) if a.len() > MAX_EXPANDED => {
+                vec![(1.0, vec![Atom::T(a.clone(), matches!(t, Trig::Sin(_)))])]
+            }
+            Trig::Cos(a) => expand_trig(a, false),
+            Trig::Sin(a) => expand_trig(a, true),
+        };
+        for (k, atoms) in parts {
+            let mut key = base.clone();
+            key.extend(atoms);
+            key.sort();
+            *acc.entry(key).or_insert(0.0) += c * k;
+        }
+    }
+    let top = acc.values().fold(0.0f64, |m, c| m.max(c.abs()));
+    acc.into_iter()
+        // Cancellation residue goes; a NaN coefficient stays (it must never vanish).
+        .filter(|(_, c)| c.is_nan() || c.abs() > ZERO_TOL * top.max(1.0))
+        .collect()
+}
+
+/// The atom shared by most terms (at least two), ties to the smallest: the greedy
+/// multivariate Horner step of the product form.
+pub(crate) fn best_factor(terms: &[(Vec<Atom>, f64)]) -> Option<Atom> {
+    let mut count: std::collections::BTreeMap<&Atom, usize> = std::collections::BTreeMap::new();
+    for (atoms, _) in terms {
+        let mut seen: Vec<&Atom> = atoms.iter().collect();
+        seen.dedup();
+        for a in seen {
+            *count.entry(a).or_insert(0) += 1;
+        }
+    }
+    count
+        .iter()
+        .max_by(|x, y| x.1.cmp(y.1).then(y.0.cmp(x.0)))
+        .filter(|(_, n)| **n >= 2)
+        .map(|(a, _)| (*a).clone())
 }
 
 impl Program {

@@ -200,3 +200,20 @@ fn baked_parameters_fold_constant_angles() {
     assert_eq!(count(&runtime).sin_cos, 9, "{}", count(&runtime));
     assert!(baked.text.contains("pub const L0: f64 = 0.2;"));
 }
+
+/// Generated doc comments stay readable: spatial matrices are listed entry by entry in
+/// product form and wrapped, so no doc line is over 200 characters.
+#[test]
+fn no_generated_doc_line_is_over_200_characters() {
+    for b in BUILTIN {
+        let text = std::fs::read_to_string(
+            root()
+                .join("crates/awr-robots/generated")
+                .join(format!("{}.rs", b.module)),
+        )
+        .unwrap();
+        for line in text.lines().filter(|l| l.trim_start().starts_with("///")) {
+            assert!(line.chars().count() <= 200, "{}: {line}", b.module);
+        }
+    }
+}

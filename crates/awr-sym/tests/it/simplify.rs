@@ -268,3 +268,38 @@ fn product_form_is_linear_in_the_angle_length() {
     let want = e.eval(&|s| x[inputs.iter().position(|i| i == s).unwrap()]);
     assert!((p.eval(&x)[0] - want).abs() < 1e-12);
 }
+
+/// Spatial entries print in product form when that is shorter (single-angle factors, the
+/// most shared one pulled out first); the angle-sum form stays where it is shorter.
+#[test]
+fn product_form_printing() {
+    use awr_sym::{Style, Symbol};
+    let labels = [("a", "0"), ("b", "1"), ("c", "2")]
+        .iter()
+        .map(|(s, l)| (Symbol::new(s), l.to_string()))
+        .collect();
+    let style = Style::text().compact(labels).product_form(true);
+    for (input, want) in [
+        (
+            "cos(a)*(x*sin(b) + y*cos(b) + w*sin(c))",
+            "c0 (w s2 + x s1 + y c1)",
+        ),
+        ("l*sin(a + b + c)", "l s012"),
+        ("cos(a)*cos(b) - sin(a)*sin(b)*2", "-2 s0 s1 + c0 c1"),
+        ("0.5*sin(a)*sin(b)*cos(c)", "0.5 s0 s1 c2"),
+    ] {
+        let e = Expr::parse(input).unwrap();
+        assert_eq!(print::print(&e, &style), want, "{input}");
+    }
+    // Outside parentheses first; inside only a term longer than the width.
+    let lines = print::break_lines("a + sin(b + c) - e + f", 12, "  ");
+    assert_eq!(
+        lines,
+        ["a", "  + sin(b + c)", "  - e + f"].map(String::from)
+    );
+    let lines = print::break_lines("a + sin(b + c + d) - e + f", 12, "  ");
+    assert_eq!(
+        lines,
+        ["a + sin(b", "  + c + d)", "  - e + f"].map(String::from)
+    );
+}
