@@ -368,7 +368,8 @@ pub(crate) fn module(
     let mut fns = TokenStream::new();
 
     // Legend for the docs: compact labels are per branch; the assembled docs use full names.
-    let full = Style::text();
+    let names = model.display_names();
+    let full = Style::text().names(names.clone());
     let (p_id, q_id) = (ident("p"), ident("q_mat"));
 
     // constraints(): P and Q from one program, shared subexpressions.
@@ -489,7 +490,8 @@ pub(crate) fn module(
         let qf = fill(&qi, &quote!(<#qty>), &b.outs[kn * nb..], mb);
         let style = Style::text()
             .compact(br.labels.clone())
-            .product_form(!planar);
+            .product_form(!planar)
+            .names(names.clone());
         let row_names: Vec<String> = l
             .row_sel
             .iter()
@@ -503,8 +505,11 @@ pub(crate) fn module(
                 entries_text(&br.q, &row_names, &br.joints, &style),
             )
         };
-        let legend: BTreeMap<&String, &str> =
-            br.labels.iter().map(|(s, lab)| (lab, s.name())).collect();
+        let legend: BTreeMap<&String, &str> = br
+            .labels
+            .iter()
+            .map(|(s, lab)| (lab, names.get(s).map_or(s.name(), String::as_str)))
+            .collect();
         let legend: Vec<String> = legend
             .iter()
             .map(|(lab, s)| format!("{lab} = {s}"))

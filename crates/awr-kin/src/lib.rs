@@ -233,6 +233,34 @@ fn angle_labels(
 }
 
 impl ConstraintModel {
+    /// Display names that tell apart symbols of different kinds sharing a name (a
+    /// parameter `hip_1` beside the joint `hip_1`): the joint keeps its name, a parameter
+    /// gets a prime (`hip_1'`), a contact angle two (`gamma_w''`). Empty when all names are
+    /// distinct, which is every ordinary description.
+    pub fn display_names(&self) -> BTreeMap<Symbol, String> {
+        let all: Vec<&Symbol> = self
+            .joint_symbols
+            .iter()
+            .chain(self.params.iter().map(|(s, _)| s))
+            .chain(&self.gamma_symbols)
+            .collect();
+        let mut out = BTreeMap::new();
+        for s in &all {
+            let shared = all
+                .iter()
+                .any(|o| o.name() == s.name() && o.kind() != s.kind());
+            let primes = match s.kind() {
+                awr_sym::Kind::Param => "'",
+                awr_sym::Kind::Contact => "''",
+                _ => "",
+            };
+            if shared && !primes.is_empty() {
+                out.insert((*s).clone(), format!("{}{primes}", s.name()));
+            }
+        }
+        out
+    }
+
     /// Derive the symbolic model.
     pub fn derive(robot: &Robot) -> Result<ConstraintModel, KinError> {
         let layout = Layout::new(robot);

@@ -83,6 +83,15 @@ fn latex_matrix(cells: &[Vec<String>]) -> String {
     )
 }
 
+fn kind_word(k: awr_sym::Kind) -> &'static str {
+    match k {
+        awr_sym::Kind::Param => "parameter",
+        awr_sym::Kind::Joint => "joint",
+        awr_sym::Kind::Contact => "contact angle",
+        _ => "symbol",
+    }
+}
+
 /// Render the derivation.
 pub fn render(model: &ConstraintModel, format: Format) -> String {
     let mut out = String::new();
@@ -120,12 +129,31 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
             );
         }
     }
+    let names = model.display_names();
+    if !names.is_empty() {
+        let list: Vec<String> = names
+            .iter()
+            .map(|(s, n)| format!("`{n}` is the {} `{}`", kind_word(s.kind()), s.name()))
+            .collect();
+        let note = format!(
+            "names shared by different kinds of symbol: {}",
+            list.join(", ")
+        );
+        let _ = match format {
+            Format::Text => writeln!(out, "{note}"),
+            Format::Markdown => writeln!(out, "Note: {note}.\n"),
+            Format::Latex => writeln!(out, "% {note}"),
+        };
+    }
     for (i, b) in model.branches.iter().enumerate() {
         let n = i + 1;
         let legend: Vec<String> = b
             .labels
             .iter()
-            .map(|(s, lab)| (lab.clone(), s.name().to_string()))
+            .map(|(s, lab)| {
+                let name = names.get(s).map_or(s.name(), String::as_str);
+                (lab.clone(), name.to_string())
+            })
             .collect::<std::collections::BTreeMap<_, _>>()
             .into_iter()
             .map(|(lab, s)| format!("{lab} = {s}"))
@@ -135,7 +163,8 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
             Format::Latex => Style::latex().compact(b.labels.clone()),
             _ => Style::text().compact(b.labels.clone()),
         }
-        .product_form(!l.planar);
+        .product_form(!l.planar)
+        .names(names.clone());
         let (p, q) = (cells(&b.p, &style), cells(&b.q, &style));
         match format {
             Format::Text => {
@@ -251,4 +280,29 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(file: &str) -> ConstraintModel {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(file);
+        let robot = awr_model::load(&path, &Default::default()).expect("loads");
+        ConstraintModel::derive(&robot).expect("derives")
+    }
+
+    #[test]
+    fn symbols_sharing_a_name_print_apart() {
+        let m = model("tests/fixtures/names/param_named_like_joint.yaml");
+        let text = render(&m, Format::Text);
+        assert!(text.contains("`hip_1'` is the parameter `hip_1`"), "{text}");
+        assert!(text.contains("hip_1' + l0 c12 + l1 c2"), "{text}");
+        assert!(text.contains("columns [hip_1, steer_1, wheel_1]"), "{text}");
+        let plain = render(&model("robots/roamer.yaml"), Format::Text);
+        assert!(!plain.contains("shared by different kinds"));
+        assert!(!plain.contains('\''));
+    }
 }

@@ -31,6 +31,9 @@ pub struct Style {
     /// first (`c0 (l1 s1 + 0.5 c2) - s0 s2`). For spatial chains, whose angles do not
     /// simply add; the angle-sum form (`l0 s12`) stays where it is shorter.
     pub product_form: bool,
+    /// Names to print instead of a symbol's own (to tell apart symbols of different kinds
+    /// that share a name).
+    pub names: BTreeMap<Symbol, String>,
 }
 
 impl Style {
@@ -40,6 +43,7 @@ impl Style {
             lang: Lang::Text,
             labels: BTreeMap::new(),
             product_form: false,
+            names: BTreeMap::new(),
         }
     }
     /// LaTeX, no compact labels.
@@ -48,11 +52,17 @@ impl Style {
             lang: Lang::Latex,
             labels: BTreeMap::new(),
             product_form: false,
+            names: BTreeMap::new(),
         }
     }
     /// With compact labels.
     pub fn compact(mut self, labels: BTreeMap<Symbol, String>) -> Style {
         self.labels = labels;
+        self
+    }
+    /// With display names for some symbols.
+    pub fn names(mut self, names: BTreeMap<Symbol, String>) -> Style {
+        self.names = names;
         self
     }
     /// With or without the product form.
@@ -138,8 +148,7 @@ pub fn number(c: f64) -> String {
     }
 }
 
-fn latex_symbol(s: &Symbol) -> String {
-    let name = s.name();
+fn latex_symbol(name: &str) -> String {
     let split = name
         .find(|c: char| c.is_ascii_digit() || c == '_')
         .unwrap_or(name.len());
@@ -169,9 +178,10 @@ fn latex_label(l: &str) -> String {
 }
 
 fn symbol(s: &Symbol, style: &Style) -> String {
+    let name = style.names.get(s).map_or(s.name(), String::as_str);
     match style.lang {
-        Lang::Text => s.name().to_string(),
-        Lang::Latex => latex_symbol(s),
+        Lang::Text => name.to_string(),
+        Lang::Latex => latex_symbol(name),
     }
 }
 
