@@ -129,6 +129,19 @@ fn rebound(f: &syn::ImplItemFn) -> Vec<String> {
 
 fn check_text(text: &str) -> Result<(), TestCaseError> {
     let file = syn::parse_file(text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
+    // Module-level names (constants, types, the robot struct) are unique.
+    let mut items = BTreeSet::new();
+    for item in &file.items {
+        let name = match item {
+            syn::Item::Const(c) => Some(c.ident.to_string()),
+            syn::Item::Struct(s) => Some(s.ident.to_string()),
+            syn::Item::Type(t) => Some(t.ident.to_string()),
+            _ => None,
+        };
+        if let Some(n) = name {
+            prop_assert!(items.insert(n.clone()), "item {n} twice\n{text}");
+        }
+    }
     for item in &file.items {
         match item {
             syn::Item::Impl(imp) => {
