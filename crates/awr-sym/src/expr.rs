@@ -5,18 +5,19 @@
 //!
 //! An [`Expr`] is one of three things:
 //!
-//! - a **polynomial**: an `Rc<Poly>` in canonical form ([`Poly`]), owned by the handle and
+//! - a **polynomial**: an `Arc<Poly>` in canonical form ([`Poly`]), owned by the handle and
 //!   its clones, in no arena. Everything a kinematic chain produces is one, so the derivation
 //!   (awr-kin's generic `Scalar` code) never touches an arena, never hashes a polynomial and
 //!   takes no lock.
-//! - a **node** of an arena: an `Rc` to the arena and a `u32` id (egg-style). An arena holds
+//! - a **node** of an arena: an `Arc` to the arena and a `u32` id (egg-style). An arena holds
 //!   its nodes in a `Vec` indexed by id and a hash-consing table; a node's children are ids
 //!   in the same arena (polynomial children are stored there as `Poly` leaves), so there are
 //!   no reference cycles and an arena is freed with the last handle that refers to it. A
 //!   node built from parts in one arena goes into that arena; parts from several arenas are
 //!   copied into the largest one; a node built from polynomials only starts a new arena.
-//!   There is no global state, no interner, no lock: `Expr` is deliberately `!Send`
-//!   (one derivation, one thread), [`crate::Symbol`] is `Send + Sync`.
+//!   There is no global state and no global interner. An arena's tables sit behind its own
+//!   mutex, taken briefly and never nested, so `Expr` is `Send + Sync`; one arena belongs to
+//!   one derivation, so the lock is uncontended (no thread waits on another's expressions).
 //! - **overflow**: the result of an expansion past [`MAX_TERMS`]; it poisons every
 //!   operation it takes part in, so a caller checks [`Expr::is_overflow`] once at the end.
 //!
@@ -45,18 +46,17 @@
 
 use crate::poly::{MAX_TERMS, Poly};
 use crate::symbol::Symbol;
-use std::cell::RefCell;
 use std::cmp::Ordering;
 use std::collections::HashMap;
 use std::hash::{DefaultHasher, Hash, Hasher};
-use std::rc::Rc;
+use std::sync::{Arc, Mutex};
 
 type Id = u32;
 
 /// A node of an arena; children are ids in the same arena.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 enum Node {
-    Poly(Rc<Poly>),
+    Poly(Arc<Poly>),
     Add(Vec<Id>),
     Mul(Vec<Id>),
     Div(Id, Id),
@@ -67,15 +67,22 @@ enum Node {
 
 /// Nodes by id, each with its structural hash, and the hash-consing table.
 #[derive(Default)]
+struct Tables {
+    nodes: Vec<(Node, u64)>,
+    index: HashMap<Node, Id>,
+}
+
+/// An arena: its tables behind a mutex (taken briefly, never nested), so expressions are
+/// `Send + Sync`; one arena is one derivation's, so the lock is uncontended.
+#[derive(Default)]
 struct Arena {
-    nodes: RefCell<Vec<(Node, u64)>>,
-    index: RefCell<HashMap<Node, Id>>,
+    tables: Mutex<Tables>,
 }
 
 #[derive(Clone)]
 enum Repr {
-    Poly(Rc<Poly>),
-    Node(Rc<Arena>, Id),
+    Poly(Arc<Poly>),
+    Node(Arc<Arena>, Id),
     Overflow,
 }
 
@@ -132,26 +139,33 @@ fn poly_cmp(a: &Poly, b: &Poly) -> Ordering {
 }
 
 impl Arena {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Tables> {
+        self.tables
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
     fn len(&self) -> usize {
-        self.nodes.borrow().len()
+        self.lock().nodes.len()
     }
     fn node(&self, id: Id) -> Node {
-        self.nodes.borrow()[id as usize].0.clone()
+        self.lock().nodes[id as usize].0.clone()
     }
     fn hash_of(&self, id: Id) -> u64 {
-        self.nodes.borrow()[id as usize].1
+        self.lock().nodes[id as usize].1
     }
 }
 
-fn intern(arena: &Rc<Arena>, n: Node) -> Id {
-    if let Some(&id) = arena.index.borrow().get(&n) {
+fn intern(arena: &Arc<Arena>, n: Node) -> Id {
+    let mut t = arena.lock();
+    if let Some(&id) = t.index.get(&n) {
         return id;
     }
     let hash = {
         let mut h = DefaultHasher::new();
+        let nodes = &t.nodes;
         let kids = |h: &mut DefaultHasher, ids: &[Id]| {
             for &i in ids {
-                h.write_u64(arena.hash_of(i));
+                h.write_u64(nodes[i as usize].1);
             }
         };
         match &n {
@@ -188,15 +202,14 @@ fn intern(arena: &Rc<Arena>, n: Node) -> Id {
             }
         }
     };
-    let mut nodes = arena.nodes.borrow_mut();
-    let id = Id::try_from(nodes.len()).unwrap_or(Id::MAX);
-    nodes.push((n.clone(), hash));
-    arena.index.borrow_mut().insert(n, id);
+    let id = Id::try_from(t.nodes.len()).unwrap_or(Id::MAX);
+    t.nodes.push((n.clone(), hash));
+    t.index.insert(n, id);
     id
 }
 
 impl Expr {
-    fn child(arena: &Rc<Arena>, id: Id) -> Expr {
+    fn child(arena: &Arc<Arena>, id: Id) -> Expr {
         match arena.node(id) {
             Node::Poly(p) => Expr(Repr::Poly(p)),
             _ => Expr(Repr::Node(arena.clone(), id)),
@@ -204,10 +217,10 @@ impl Expr {
     }
 
     /// The id of `self` in `arena`, copying its nodes there if it lives elsewhere.
-    fn import(&self, arena: &Rc<Arena>) -> Id {
+    fn import(&self, arena: &Arc<Arena>) -> Id {
         match &self.0 {
             Repr::Poly(p) => intern(arena, Node::Poly(p.clone())),
-            Repr::Node(a, id) if Rc::ptr_eq(a, arena) => *id,
+            Repr::Node(a, id) if Arc::ptr_eq(a, arena) => *id,
             Repr::Node(a, id) => {
                 let map = |i: &Id| Expr::child(a, *i).import(arena);
                 let n = match a.node(*id) {
@@ -222,7 +235,7 @@ impl Expr {
                 intern(arena, n)
             }
             // Callers handle overflow before building nodes.
-            Repr::Overflow => intern(arena, Node::Poly(Rc::new(Poly::constant(f64::NAN)))),
+            Repr::Overflow => intern(arena, Node::Poly(Arc::new(Poly::constant(f64::NAN)))),
         }
     }
 
@@ -260,7 +273,7 @@ impl Expr {
     pub fn structural_cmp(&self, o: &Expr) -> Ordering {
         // (No let-chains: the workspace's rust-version is 1.85.)
         let same = match (&self.0, &o.0) {
-            (Repr::Node(a, i), Repr::Node(b, j)) => Rc::ptr_eq(a, b) && i == j,
+            (Repr::Node(a, i), Repr::Node(b, j)) => Arc::ptr_eq(a, b) && i == j,
             _ => false,
         };
         if same {
@@ -324,10 +337,10 @@ impl Expr {
 impl PartialEq for Expr {
     fn eq(&self, o: &Self) -> bool {
         match (&self.0, &o.0) {
-            (Repr::Poly(a), Repr::Poly(b)) => Rc::ptr_eq(a, b) || a == b,
+            (Repr::Poly(a), Repr::Poly(b)) => Arc::ptr_eq(a, b) || a == b,
             (Repr::Overflow, Repr::Overflow) => true,
             (Repr::Node(a, i), Repr::Node(b, j)) => {
-                if Rc::ptr_eq(a, b) {
+                if Arc::ptr_eq(a, b) {
                     i == j
                 } else {
                     a.hash_of(*i) == b.hash_of(*j) && self.structural_cmp(o) == Ordering::Equal
@@ -352,7 +365,7 @@ impl std::fmt::Debug for Expr {
 impl Expr {
     /// A polynomial.
     pub fn poly(p: Poly) -> Expr {
-        Expr(Repr::Poly(Rc::new(p)))
+        Expr(Repr::Poly(Arc::new(p)))
     }
     /// A constant.
     pub fn constant(c: f64) -> Expr {
@@ -654,11 +667,17 @@ mod tests {
     use super::*;
 
     #[test]
+    fn expressions_are_send_and_sync() {
+        fn check<T: Send + Sync>() {}
+        check::<Expr>();
+    }
+
+    #[test]
     fn an_arena_is_freed_with_its_last_expression() {
         let x = Expr::sym("x");
         let e = &x.sqrt() + &(&x.sin().sqrt() / &x);
         let weak = match &e.0 {
-            Repr::Node(a, _) => Rc::downgrade(a),
+            Repr::Node(a, _) => Arc::downgrade(a),
             _ => unreachable!("a sum with square roots is a node"),
         };
         let part = match e.view() {
@@ -685,7 +704,7 @@ mod tests {
         assert_eq!(again, b);
         match (&again.0, &b.0) {
             (Repr::Node(p, i), Repr::Node(q, j)) => {
-                assert!(Rc::ptr_eq(p, q) && i == j);
+                assert!(Arc::ptr_eq(p, q) && i == j);
                 assert_eq!(p.len(), n);
             }
             _ => unreachable!(),

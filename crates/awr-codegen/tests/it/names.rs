@@ -129,18 +129,17 @@ fn rebound(f: &syn::ImplItemFn) -> Vec<String> {
 
 fn check_text(text: &str) -> Result<(), TestCaseError> {
     let file = syn::parse_file(text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
-    // Module-level names (constants, types, the robot struct) are unique.
-    let mut items = BTreeSet::new();
+    // Module-level names are unique per namespace: constants (values), and types with the
+    // robot struct (a braced struct is a type only, so `struct M0` beside `const M0` is fine).
+    let (mut values, mut types) = (BTreeSet::new(), BTreeSet::new());
     for item in &file.items {
-        let name = match item {
-            syn::Item::Const(c) => Some(c.ident.to_string()),
-            syn::Item::Struct(s) => Some(s.ident.to_string()),
-            syn::Item::Type(t) => Some(t.ident.to_string()),
-            _ => None,
+        let (set, name) = match item {
+            syn::Item::Const(c) => (&mut values, c.ident.to_string()),
+            syn::Item::Struct(s) => (&mut types, s.ident.to_string()),
+            syn::Item::Type(t) => (&mut types, t.ident.to_string()),
+            _ => continue,
         };
-        if let Some(n) = name {
-            prop_assert!(items.insert(n.clone()), "item {n} twice\n{text}");
-        }
+        prop_assert!(set.insert(name.clone()), "item {name} twice\n{text}");
     }
     for item in &file.items {
         match item {
