@@ -139,7 +139,7 @@ mod derive_codegen {
         .unwrap();
         let model = awr_kin::ConstraintModel::derive(&robot).unwrap();
         let opts = awr_codegen::Options::new("robots/bench");
-        // Symbolic models are single-threaded (expressions live in an `Rc` arena).
+        // One thread: the symbolic model is not shared.
         b.bench_local(|| awr_codegen::generate(black_box(&model), &opts).unwrap());
     }
 }

@@ -1,5 +1,7 @@
 //! `awr derive` output: each branch's `P_i` and `Q_i` in the paper's compact notation
 //! (`c012`, `l0 s12 + l1 s2`), then the assembled block structure. Text, Markdown, LaTeX.
+//! Spatial robots print in product form (`c0 (0.25 s1 + …)`, contact angle `sγ`, `cγ`)
+//! where that is shorter, and, as text, one non-zero entry per line, wrapped.
 
 use crate::ConstraintModel;
 use awr_sym::{Expr, Style, print};
@@ -43,6 +45,27 @@ fn text_matrix(out: &mut String, cells: &[Vec<String>]) {
     }
 }
 
+/// Spatial entries one per line (`P_1[x, wy] = …`), wrapped at term boundaries; zeros
+/// left out.
+fn entry_list(
+    out: &mut String,
+    name: &str,
+    rows: &[String],
+    cols: &[String],
+    cells: &[Vec<String>],
+) {
+    for (r, row) in rows.iter().zip(cells) {
+        for (c, cell) in cols.iter().zip(row) {
+            if cell == "0" {
+                continue;
+            }
+            let head = format!("    {name}[{r}, {c}] = ");
+            let lines = print::break_lines(cell, 110, "        ");
+            let _ = writeln!(out, "{head}{}", lines.join("\n"));
+        }
+    }
+}
+
 fn md_matrix(out: &mut String, head: &[String], rows: &[String], cells: &[Vec<String>]) {
     let _ = writeln!(out, "| | {} |", head.join(" | "));
     let _ = writeln!(out, "|---|{}", "---|".repeat(head.len()));
@@ -58,6 +81,15 @@ fn latex_matrix(cells: &[Vec<String>]) -> String {
         "\\begin{{bmatrix}} {} \\end{{bmatrix}}",
         rows.join(" \\\\ ")
     )
+}
+
+fn kind_word(k: awr_sym::Kind) -> &'static str {
+    match k {
+        awr_sym::Kind::Param => "parameter",
+        awr_sym::Kind::Joint => "joint",
+        awr_sym::Kind::Contact => "contact angle",
+        _ => "symbol",
+    }
 }
 
 /// Render the derivation.
@@ -92,6 +124,22 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
             );
         }
     }
+    let names = model.display_names();
+    if !names.is_empty() {
+        let list: Vec<String> = names
+            .iter()
+            .map(|(s, n)| format!("`{n}` is the {} `{}`", kind_word(s.kind()), s.name()))
+            .collect();
+        let note = format!(
+            "names shared by different kinds of symbol: {}",
+            list.join(", ")
+        );
+        let _ = match format {
+            Format::Text => writeln!(out, "{note}"),
+            Format::Markdown => writeln!(out, "Note: {note}.\n"),
+            Format::Latex => writeln!(out, "% {note}"),
+        };
+    }
     for (i, b) in model.branches.iter().enumerate() {
         let n = i + 1;
         let row_names: Vec<String> = l.row_specs[i]
@@ -101,15 +149,21 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
         let legend: Vec<String> = b
             .labels
             .iter()
-            .map(|(s, lab)| (lab.clone(), s.name().to_string()))
+            .map(|(s, lab)| {
+                let name = names.get(s).map_or(s.name(), String::as_str);
+                (lab.clone(), name.to_string())
+            })
             .collect::<std::collections::BTreeMap<_, _>>()
             .into_iter()
             .map(|(lab, s)| format!("{lab} = {s}"))
             .collect();
+        // Spatial chains print in product form (`c0 s1 …`), planar ones in angle sums.
         let style = match format {
             Format::Latex => Style::latex().compact(b.labels.clone()),
             _ => Style::text().compact(b.labels.clone()),
-        };
+        }
+        .product_form(!l.planar)
+        .names(names.clone());
         let (p, q) = (cells(&b.p, &style), cells(&b.q, &style));
         match format {
             Format::Text => {
@@ -130,9 +184,17 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
                     row_names.join(", "),
                     l.body.join(", ")
                 );
-                text_matrix(&mut out, &p);
+                if l.planar {
+                    text_matrix(&mut out, &p);
+                } else {
+                    entry_list(&mut out, &format!("P_{n}"), &row_names, &l.body, &p);
+                }
                 let _ = writeln!(out, "  Q_{n}  columns [{}]", b.joints.join(", "));
-                text_matrix(&mut out, &q);
+                if l.planar {
+                    text_matrix(&mut out, &q);
+                } else {
+                    entry_list(&mut out, &format!("Q_{n}"), &row_names, &b.joints, &q);
+                }
             }
             Format::Markdown => {
                 let _ = writeln!(out, "## Branch {n}: {} (wheel `{}`)\n", b.name, b.wheel);
@@ -217,4 +279,29 @@ pub fn render(model: &ConstraintModel, format: Format) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(file: &str) -> ConstraintModel {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(file);
+        let robot = awr_model::load(&path, &Default::default()).expect("loads");
+        ConstraintModel::derive(&robot).expect("derives")
+    }
+
+    #[test]
+    fn symbols_sharing_a_name_print_apart() {
+        let m = model("tests/fixtures/names/param_named_like_joint.yaml");
+        let text = render(&m, Format::Text);
+        assert!(text.contains("`hip_1'` is the parameter `hip_1`"), "{text}");
+        assert!(text.contains("hip_1' + l0 c12 + l1 c2"), "{text}");
+        assert!(text.contains("columns [hip_1, steer_1, wheel_1]"), "{text}");
+        let plain = render(&model("robots/roamer.yaml"), Format::Text);
+        assert!(!plain.contains("shared by different kinds"));
+        assert!(!plain.contains('\''));
+    }
 }

@@ -129,6 +129,18 @@ fn rebound(f: &syn::ImplItemFn) -> Vec<String> {
 
 fn check_text(text: &str) -> Result<(), TestCaseError> {
     let file = syn::parse_file(text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
+    // Module-level names are unique per namespace: constants (values), and types with the
+    // robot struct (a braced struct is a type only, so `struct M0` beside `const M0` is fine).
+    let (mut values, mut types) = (BTreeSet::new(), BTreeSet::new());
+    for item in &file.items {
+        let (set, name) = match item {
+            syn::Item::Const(c) => (&mut values, c.ident.to_string()),
+            syn::Item::Struct(s) => (&mut types, s.ident.to_string()),
+            syn::Item::Type(t) => (&mut types, t.ident.to_string()),
+            _ => continue,
+        };
+        prop_assert!(set.insert(name.clone()), "item {name} twice\n{text}");
+    }
     for item in &file.items {
         match item {
             syn::Item::Impl(imp) => {
