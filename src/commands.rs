@@ -102,9 +102,16 @@ pub fn check_report(robot: &Robot) -> String {
             Some(_) => format!(" ({})", w.radius),
             None => String::new(),
         };
+        let kind = match &w.kind {
+            awr_model::WheelKind::Swedish { roller } => format!(
+                ", Swedish wheel, roller {:.4} rad ({roller})",
+                robot.value(roller)
+            ),
+            _ => String::new(),
+        };
         let _ = writeln!(
             s,
-            "  {}: radius {r} m{sym}, from {}, link `{}`",
+            "  {}: radius {r} m{sym}, from {}, link `{}`{kind}",
             j.name, w.radius_source, robot.links[j.child].name
         );
     }

@@ -54,6 +54,7 @@ fn max_diff(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
 
 const ROBOTS: &[&str] = &[
     "robots/roamer.yaml",
+    "robots/mecanum.yaml",
     "robots/roamer.urdf",
     "robots/diffdrive.urdf",
     "robots/tricycle.urdf",
@@ -134,15 +135,14 @@ fn fd_matrices(rb: &Robot, q: &[f64], gamma: &[f64]) -> (DMatrix<f64>, DMatrix<f
     let (motion, links) = rb.frames(&qfun(q));
     let (motion0, _) = rb.frames(&|_| 0.0);
     let planar = rb.is_planar();
-    let rows: Vec<usize> = if planar { vec![0, 1] } else { vec![0, 1, 2] };
     let cols: Vec<usize> = if planar {
         vec![0, 1, 5]
     } else {
         (0..6).collect()
     };
-    let n = rows.len();
-    let mut p = DMatrix::zeros(n * rb.branches.len(), cols.len());
-    let mut qm = DMatrix::zeros(n * rb.branches.len(), joints.len());
+    let nrows = awr_kin::Layout::new(rb).rows.len();
+    let mut p = DMatrix::zeros(nrows, cols.len());
+    let mut qm = DMatrix::zeros(nrows, joints.len());
     let h = 1e-6;
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     let cross = |a: [f64; 3], b: [f64; 3]| {
@@ -174,7 +174,26 @@ fn fd_matrices(rb: &Robot, q: &[f64], gamma: &[f64]) -> (DMatrix<f64>, DMatrix<f
         let wz = fw.rotate(a);
         let cx = cross(cz, wz);
         let cy = cross(cz, cx);
-        let axes = [cx, cy, cz];
+        // The rows this wheel keeps: every contact axis, or for a Swedish wheel only its
+        // roller axis a = cos α c_x + sin α c_y (and c_z when spatial).
+        let axes: Vec<[f64; 3]> = match &w.kind {
+            awr_model::WheelKind::Swedish { roller } => {
+                let al = rb.value(roller);
+                let a: [f64; 3] = std::array::from_fn(|i| al.cos() * cx[i] + al.sin() * cy[i]);
+                if planar { vec![a] } else { vec![a, cz] }
+            }
+            _ if planar => vec![cx, cy],
+            _ => vec![cx, cy, cz],
+        };
+        let row0: usize = rb.branches[..bi]
+            .iter()
+            .map(|b| match (&rb.wheels[b.wheel].kind, planar) {
+                (awr_model::WheelKind::Swedish { .. }, true) => 1,
+                (awr_model::WheelKind::Swedish { .. }, false) => 2,
+                (_, true) => 2,
+                (_, false) => 3,
+            })
+            .sum();
         // Body columns: chassis moved by exp(h V) (central difference).
         for (ci, &c) in cols.iter().enumerate() {
             let mut v = [0.0; 6];
@@ -193,8 +212,8 @@ fn fd_matrices(rb: &Robot, q: &[f64], gamma: &[f64]) -> (DMatrix<f64>, DMatrix<f
             };
             let (xp, xm) = (moved(h), moved(-h));
             let vel: [f64; 3] = std::array::from_fn(|i| (xp[i] - xm[i]) / (2.0 * h));
-            for (ri, &rr) in rows.iter().enumerate() {
-                p[(bi * n + ri, ci)] = dot(axes[rr], vel);
+            for (ri, ax) in axes.iter().enumerate() {
+                p[(row0 + ri, ci)] = dot(*ax, vel);
             }
         }
         // Joint columns: the wheel link's material point at the contact, joints perturbed.
@@ -211,8 +230,8 @@ fn fd_matrices(rb: &Robot, q: &[f64], gamma: &[f64]) -> (DMatrix<f64>, DMatrix<f
             };
             let (xp, xm) = (shifted(h), shifted(-h));
             let vel: [f64; 3] = std::array::from_fn(|i| (xp[i] - xm[i]) / (2.0 * h));
-            for (ri, &rr) in rows.iter().enumerate() {
-                qm[(bi * n + ri, col)] = -dot(axes[rr], vel);
+            for (ri, ax) in axes.iter().enumerate() {
+                qm[(row0 + ri, col)] = -dot(*ax, vel);
             }
         }
     }

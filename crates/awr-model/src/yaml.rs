@@ -153,6 +153,9 @@ struct WheelSpec {
     radius: Scalar,
     #[serde(default)]
     width: Option<f64>,
+    /// Roller angle of a Swedish wheel (mecanum ±π/4, omni 0); absent: conventional.
+    #[serde(default)]
+    roller: Option<Scalar>,
 }
 
 struct Ctx<'a> {
@@ -600,8 +603,14 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                 if let Some(w) = &js.wheel {
                     let radius = ctx.value(&w.radius, line, &el, "wheel.radius");
                     let _ = w.width;
+                    let kind = match &w.roller {
+                        Some(a) => WheelKind::Swedish {
+                            roller: ctx.value(a, line, &el, "wheel.roller"),
+                        },
+                        None => WheelKind::Conventional,
+                    };
                     wheels.push(Wheel {
-                        kind: WheelKind::Conventional,
+                        kind,
                         joint: idx,
                         radius,
                         axle_offset: 0.0,

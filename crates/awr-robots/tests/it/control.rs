@@ -121,16 +121,8 @@ fn generated_steps_equal_generic_steps() {
         let robot = load(b.source);
         let num = NumericModel::new(&robot);
         let generic = GenericController::new(&num);
-        let gctl: &dyn Controller = match b.module {
-            "roamer_yaml" => &roamer_yaml::Roamer::default(),
-            "roamer_urdf" => &awr_robots::roamer_urdf::Roamer::default(),
-            "swerve_urdf" => &awr_robots::swerve_urdf::Swerve::default(),
-            "swerve_yaml" => &awr_robots::swerve_yaml::SwerveYaml::default(),
-            "diffdrive_urdf" => &awr_robots::diffdrive_urdf::Diffdrive::default(),
-            "tricycle_urdf" => &awr_robots::tricycle_urdf::Tricycle::default(),
-            "rocker_bogie_urdf" => &awr_robots::rocker_bogie_urdf::RockerBogie::default(),
-            other => panic!("add {other} here"),
-        };
+        let boxed = (b.controller)();
+        let gctl: &dyn Controller = boxed.as_ref();
         let d = generated.dims();
         let np = generic.structure().posture.len();
         let mut rng = Rng(99);
