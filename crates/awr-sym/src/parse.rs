@@ -13,6 +13,9 @@ pub struct ParseError {
     pub message: String,
 }
 
+/// Largest expansion of `base^n` the parser performs (terms, estimated).
+const MAX_POWER_TERMS: f64 = 5_000.0;
+
 struct P<'a> {
     s: &'a [u8],
     i: usize,
@@ -84,6 +87,15 @@ impl P<'_> {
                 })?;
             if n > 64 {
                 return self.err("exponent too large");
+            }
+            // Expanding a k-term polynomial to the n-th power takes n products and yields up
+            // to C(n+k-1, k-1) terms: refuse what would take seconds (fuzzing found
+            // `(a-b-c-d)^56`, 32 509 terms after 56 ever larger products).
+            let k = base.as_poly().map_or(1, |p| p.len().max(1)) as f64;
+            let terms =
+                (1..=n.max(0) as usize).fold(1.0f64, |c, j| c * (j as f64 + k - 1.0) / j as f64);
+            if terms > MAX_POWER_TERMS {
+                return self.err("power too large to expand");
             }
             return Ok(base.powi(if neg { -n } else { n }));
         }

@@ -157,6 +157,11 @@ fn parse_errors_are_reported() {
     assert!(Expr::parse("a +* b").is_err());
     assert!(Expr::parse("a ^ x").is_err());
     assert!(Expr::parse("(a").is_err());
+    // Found by fuzzing: the expansion took over 10 s before the parser looked further.
+    let t = std::time::Instant::now();
+    assert!(Expr::parse("sin((i-b-c-a)^56*0/3 c1").is_err());
+    assert!(t.elapsed() < std::time::Duration::from_secs(1));
+    assert!(Expr::parse("(a+b)^64").is_ok());
 }
 
 #[test]

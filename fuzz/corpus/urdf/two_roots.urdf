@@ -1,8 +1,0 @@
-<robot name="two_roots">
-  <link name="base"/>
-  <link name="sensor_mount"/>
-  <link name="wheel"><collision><origin rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.1" length="0.02"/></geometry></collision></link>
-  <joint name="spin" type="continuous">
-    <origin xyz="0 0.2 0.1"/><parent link="base"/><child link="wheel"/><axis xyz="0 1 0"/>
-  </joint>
-</robot>

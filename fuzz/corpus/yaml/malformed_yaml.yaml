@@ -1,4 +1,0 @@
-name: broken
-branches:
-  - name: a
-    joints: [ { name: wheel, type: continuous
