@@ -377,7 +377,7 @@ impl Scenario {
             w.push(format!(
                 "dt = {} s is too long for the fastest rate of the loop ({fastest} 1/s): the run may be unstable; use dt ≤ {:.1e} s",
                 self.dt,
-                1.0 / fastest
+                2.0 / fastest
             ));
         }
         w
