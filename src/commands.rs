@@ -375,8 +375,8 @@ pub fn simulate(
         Some(p) => {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| Failure::Input(format!("error: {}: {e}", p.display())))?;
-            let sc =
-                awr_sim::Scenario::parse(&p.to_string_lossy(), &text).map_err(Failure::Input)?;
+            let sc = awr_sim::Scenario::parse(&p.to_string_lossy(), &text)
+                .map_err(|e| Failure::Input(e.to_string()))?;
             for w in sc.warnings() {
                 eprintln!("warning: {}: scenario: {w}", p.display());
             }

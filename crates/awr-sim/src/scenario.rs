@@ -1,6 +1,7 @@
 //! Scenario files (`scenarios/*.yaml`): the path, the posture schedule, and every choice the
 //! paper leaves open — start pose, speed, heading reference, gains, actuator, step.
 
+use awr_model::{Diagnostic, LoadErrors};
 use serde::Deserialize;
 
 /// Circular reference path.
@@ -184,28 +185,20 @@ impl Scenario {
     /// Parse and check a scenario; `file` names it in messages. Every value must be
     /// finite, positive where it must be and within [`LIMITS`]; all problems of the file
     /// are reported together, each with the line of its key when it can be found.
-    pub fn parse(file: &str, text: &str) -> Result<Scenario, String> {
+    pub fn parse(file: &str, text: &str) -> Result<Scenario, LoadErrors> {
         let s: Scenario = serde_yaml::from_str(text).map_err(|e| {
-            let line = e
-                .location()
-                .map(|l| format!(":{}", l.line()))
-                .unwrap_or_default();
-            format!("error: {file}{line}: scenario: {e}")
+            let line = e.location().map(|l| l.line());
+            LoadErrors::single(Diagnostic::error(file, line, "scenario", &e.to_string()))
         })?;
         let problems = s.check();
         if problems.is_empty() {
             return Ok(s);
         }
-        let msgs: Vec<String> = problems
+        let diagnostics = problems
             .iter()
-            .map(|(key, what)| {
-                let line = key_line(text, key)
-                    .map(|l| format!(":{l}"))
-                    .unwrap_or_default();
-                format!("error: {file}{line}: scenario: {what}")
-            })
+            .map(|(key, what)| Diagnostic::error(file, key_line(text, key), "scenario", what))
             .collect();
-        Err(msgs.join("\n"))
+        Err(LoadErrors { diagnostics })
     }
 
     /// Every problem of a parsed scenario: (key path, message).
@@ -447,6 +440,16 @@ mod tests {
     use super::*;
 
     fn with(replace: &[(&str, &str)]) -> Result<Scenario, String> {
+        with_diagnostics(replace).map_err(|e| {
+            e.diagnostics
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join("\n")
+        })
+    }
+
+    fn with_diagnostics(replace: &[(&str, &str)]) -> Result<Scenario, LoadErrors> {
         let mut t = PAPER_CIRCLE.to_string();
         for (a, b) in replace {
             assert!(t.contains(a), "{a}");

@@ -155,9 +155,11 @@ fn scenario_files_are_checked() {
     );
     assert!((sc.posture.amplitude - 2.0 * std::f64::consts::PI / 3.0).abs() < 1e-15);
     let bad = awr_sim::PAPER_CIRCLE.replace("dt: 0.001", "dt: -1");
-    let e = Scenario::parse("my.yaml", &bad).unwrap_err();
+    let e = Scenario::parse("my.yaml", &bad).unwrap_err().to_string();
     assert!(e.contains("my.yaml") && e.contains("dt"), "{e}");
     let unknown = awr_sim::PAPER_CIRCLE.replace("radius: 1.0", "radius: 1.0\n  radios: 2");
-    let e = Scenario::parse("my.yaml", &unknown).unwrap_err();
+    let e = Scenario::parse("my.yaml", &unknown)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("my.yaml:") && e.contains("radios"), "{e}");
 }
