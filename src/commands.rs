@@ -444,7 +444,7 @@ pub fn simulate(
     }
     let files =
         awr_sim::output::write_all(out, &robot.name, &sc.name, sc.transient, &runs, &geometry)
-            .map_err(Failure::Input)?;
+            .map_err(|d| Failure::Input(d.to_string()))?;
     println!(
         "{} ({}, {} model) on scenario `{}`, {} s, dt = {} s",
         robot.name,

@@ -71,8 +71,15 @@ pub fn csv(run: &Run) -> String {
     out
 }
 
-fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> String + '_ {
-    move |e| format!("error: {}: {e}", path.display())
+fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> awr_model::Diagnostic + '_ {
+    move |e| {
+        awr_model::Diagnostic::error(
+            &path.display().to_string(),
+            None,
+            "output file",
+            &format!("cannot write: {e}"),
+        )
+    }
 }
 
 /// Write everything into `dir`; returns the files written.
@@ -83,7 +90,7 @@ pub fn write_all(
     transient: f64,
     runs: &[Run],
     geometry: &Geometry,
-) -> Result<Vec<PathBuf>, String> {
+) -> Result<Vec<PathBuf>, awr_model::Diagnostic> {
     std::fs::create_dir_all(dir).map_err(err(dir))?;
     let mut files = Vec::new();
     let mut summary = serde_json::Map::new();
@@ -94,15 +101,15 @@ pub fn write_all(
         let p = dir.join(format!("{}.csv", run.scheme.key()));
         std::fs::write(&p, csv(run)).map_err(err(&p))?;
         files.push(p);
-        let s = serde_json::to_value(run.summary(transient)).map_err(|e| e.to_string())?;
+        let s = serde_json::to_value(run.summary(transient)).map_err(err(dir))?;
         summary.insert(run.scheme.key().into(), s);
         let p = dir.join(format!("path_{}.svg", run.scheme.key()));
         path_plot(&p, run, geometry).map_err(err(&p))?;
         files.push(p);
     }
     let p = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(&serde_json::Value::Object(summary))
-        .map_err(|e| e.to_string())?;
+    let text =
+        serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(err(&p))?;
     std::fs::write(&p, text + "\n").map_err(err(&p))?;
     files.push(p);
     let p = dir.join("posture_errors.svg");
