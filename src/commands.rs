@@ -11,6 +11,23 @@ pub enum Failure {
     Input(String),
     /// The arguments are wrong.
     Usage(String),
+    /// Standard output was closed by its reader (`awr … | head -1`): stop quietly, exit 0,
+    /// as Unix tools do.
+    Closed,
+}
+
+/// Write `text` to standard output. Every command prints through this (never `print!`,
+/// which panics on a closed pipe): a reader that went away is [`Failure::Closed`], any
+/// other write error is bad output (exit 1).
+pub fn out(text: &str) -> Result<(), Failure> {
+    use std::io::Write as _;
+    let mut o = std::io::stdout().lock();
+    o.write_all(text.as_bytes())
+        .and_then(|()| o.flush())
+        .map_err(|e| match e.kind() {
+            std::io::ErrorKind::BrokenPipe => Failure::Closed,
+            _ => Failure::Input(format!("error: standard output: {e}")),
+        })
 }
 
 /// Output formats of `derive`.
@@ -191,7 +208,7 @@ pub fn check_report(robot: &Robot) -> String {
 
 pub fn check(args: &RobotArgs) -> Result<(), Failure> {
     let robot = load_robot(args)?;
-    print!("{}", check_report(&robot));
+    out(&check_report(&robot))?;
     Ok(())
 }
 
@@ -289,7 +306,7 @@ pub fn constraints(
             "P": prow,
             "Q": qrow,
         });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        out(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"))?;
     } else {
         let mut s = String::new();
         for (name, m, cols) in [("P", &prow, &body), ("Q", &qrow, &joint_names)] {
@@ -299,7 +316,7 @@ pub fn constraints(
                 let _ = writeln!(s, "  {row:<28} {}", cells.join(" "));
             }
         }
-        print!("{s}");
+        out(&s)?;
     }
     Ok(())
 }
@@ -318,7 +335,7 @@ pub fn derive(args: &RobotArgs, format: Format) -> Result<(), Failure> {
         Format::Markdown => awr_kin::print::Format::Markdown,
         Format::Latex => awr_kin::print::Format::Latex,
     };
-    print!("{}", awr_kin::print::render(&model, f));
+    out(&awr_kin::print::render(&model, f))?;
     Ok(())
 }
 
@@ -346,7 +363,7 @@ pub fn generate(
     match output {
         Some(path) => std::fs::write(path, &module.text)
             .map_err(|e| Failure::Input(format!("error: {}: cannot write: {e}", path.display())))?,
-        None => print!("{}", module.text),
+        None => out(&module.text)?,
     }
     Ok(())
 }
@@ -368,7 +385,7 @@ pub fn simulate(
     robot_path: Option<&std::path::Path>,
     scheme: SchemeArg,
     scenario: Option<&std::path::Path>,
-    out: &std::path::Path,
+    out_dir: &std::path::Path,
     interpreted: bool,
 ) -> Result<(), Failure> {
     let sc = match scenario {
@@ -442,10 +459,18 @@ pub fn simulate(
         })?;
         runs.push(run);
     }
-    let files =
-        awr_sim::output::write_all(out, &robot.name, &sc.name, sc.transient, &runs, &geometry)
-            .map_err(Failure::Input)?;
-    println!(
+    let files = awr_sim::output::write_all(
+        out_dir,
+        &robot.name,
+        &sc.name,
+        sc.transient,
+        &runs,
+        &geometry,
+    )
+    .map_err(Failure::Input)?;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
         "{} ({}, {} model) on scenario `{}`, {} s, dt = {} s",
         robot.name,
         robot.file,
@@ -458,12 +483,12 @@ pub fn simulate(
         sc.duration,
         sc.dt
     );
-    println!("{}", awr_sim::output::summary_table(&runs, sc.transient));
-    println!("wrote {}:", out.display());
+    let _ = writeln!(s, "{}", awr_sim::output::summary_table(&runs, sc.transient));
+    let _ = writeln!(s, "wrote {}:", out_dir.display());
     for f in files {
-        println!("  {}", f.display());
+        let _ = writeln!(s, "  {}", f.display());
     }
-    Ok(())
+    out(&s)
 }
 
 /// `awr analyze`.
@@ -490,14 +515,12 @@ pub fn analyze(args: &RobotArgs, json: bool, posture_range: Option<&str>) -> Res
     let robot = load_robot(args)?;
     let a = awr_analyze::analyze(&robot, &options);
     if json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&a).map_err(|e| Failure::Input(format!("error: {e}")))?
-        );
+        let j =
+            serde_json::to_string_pretty(&a).map_err(|e| Failure::Input(format!("error: {e}")))?;
+        out(&(j + "\n"))
     } else {
-        print!("{}", awr_analyze::report::text(&a));
+        out(&awr_analyze::report::text(&a))
     }
-    Ok(())
 }
 
 /// `awr bench`.
@@ -509,13 +532,10 @@ pub fn bench(quick: bool, json: bool) -> Result<(), Failure> {
     }
     let rows = awr_bench::run(quick).map_err(|d| Failure::Input(d.to_string()))?;
     if json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&rows)
-                .map_err(|e| Failure::Input(format!("error: {e}")))?
-        );
+        let j = serde_json::to_string_pretty(&rows)
+            .map_err(|e| Failure::Input(format!("error: {e}")))?;
+        out(&(j + "\n"))
     } else {
-        print!("{}", awr_bench::table(&rows));
+        out(&awr_bench::table(&rows))
     }
-    Ok(())
 }

@@ -154,7 +154,7 @@ fn main() -> ExitCode {
         } => commands::generate(robot, output.as_deref(), *bake_params, sincos),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) | Err(commands::Failure::Closed) => ExitCode::SUCCESS,
         Err(commands::Failure::Input(msg)) => {
             eprintln!("{msg}");
             ExitCode::from(1)

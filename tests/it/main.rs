@@ -5,6 +5,7 @@
 mod analyze;
 mod architecture;
 mod bench;
+mod cli;
 mod common;
 mod constraints;
 mod fuzz_corpus;
