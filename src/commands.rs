@@ -351,7 +351,7 @@ pub fn generate(
     let robot = load_robot(args)?;
     let model = awr_kin::ConstraintModel::derive(&robot)
         .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
-    let source = robot.file.trim_start_matches("./").to_string();
+    let source = header_path(&args.robot);
     let options = awr_codegen::Options {
         source,
         bake_params,
@@ -366,6 +366,31 @@ pub fn generate(
         None => out(&module.text)?,
     }
     Ok(())
+}
+
+/// How `generate` names the description in the header, free of machine paths: the path
+/// relative to the current directory when the file is inside it, else the file name only.
+/// (awr-codegen refuses an absolute source, so generated text never carries one.)
+fn header_path(path: &std::path::Path) -> String {
+    let name = || {
+        path.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "robot".to_string())
+    };
+    let inside = std::env::current_dir().ok().and_then(|cwd| {
+        // The directory is resolved (`..`, symlinks); the file keeps its own name.
+        let abs = cwd.join(path);
+        let dir = abs.parent()?.canonicalize().ok()?;
+        let file = dir.join(abs.file_name()?);
+        let cwd = cwd.canonicalize().ok()?;
+        let rel = file.strip_prefix(&cwd).ok()?;
+        let parts: Vec<String> = rel
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        (!parts.is_empty()).then(|| parts.join("/"))
+    });
+    inside.unwrap_or_else(name)
 }
 
 /// Which schemes `simulate` runs.

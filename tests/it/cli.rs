@@ -2,6 +2,7 @@
 //! with status 0, `generate` takes absolute paths and keeps machine paths out of the header,
 //! and `--q`/`--gamma`/`--wheel` values that cannot mean what the user meant are said so.
 
+use crate::common::awr;
 use std::io::BufRead as _;
 use std::process::{Command, Stdio};
 
@@ -58,4 +59,38 @@ fn a_reader_gone_before_any_output_is_not_an_error() {
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
         assert_eq!(code, Some(0), "{args:?}: {stderr}");
     }
+}
+
+#[test]
+fn generate_takes_absolute_paths_and_writes_no_machine_path() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let abs = format!("{root}/robots/tricycle.urdf");
+    let run = awr(&["generate", &abs]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let first = run.stdout.lines().next().unwrap_or_default();
+    assert!(
+        first.contains(" from robots/tricycle.urdf; "),
+        "inside the current directory: the relative path: {first}"
+    );
+    // The same header as the relative spelling, so the checked-in module is reproduced.
+    assert_eq!(
+        run.stdout,
+        awr(&["generate", "robots/tricycle.urdf"]).stdout
+    );
+    // Outside the current directory: the file name only, never the machine's path.
+    let dir = std::env::temp_dir().join(format!("awr-cli-gen-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let outside = dir.join("tricycle.urdf");
+    std::fs::copy(format!("{root}/robots/tricycle.urdf"), &outside).unwrap();
+    let run = awr(&["generate", outside.to_str().unwrap()]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let first = run.stdout.lines().next().unwrap_or_default();
+    assert!(first.contains(" from tricycle.urdf; "), "{first}");
+    assert!(
+        !run.stdout.contains(dir.to_str().unwrap()),
+        "{}",
+        run.stdout
+    );
+    assert!(!run.stdout.contains(root), "{}", run.stdout);
 }
