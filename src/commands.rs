@@ -234,6 +234,89 @@ fn parse_assignments(items: &[String], what: &str) -> Result<Vec<(String, f64)>,
         .collect()
 }
 
+/// Resolve `--q NAME=VALUE` (`what` = "q", `names` the model's joints) or `--gamma
+/// WHEEL=VALUE` (`what` = "gamma", `names` its wheels) to (index, value) pairs.
+///
+/// A name given twice is bad usage. A movable joint of the robot that is not in `names`
+/// because it is on no wheel branch (an arm, a sensor mast) is a warning and is skipped: it
+/// cannot change the rolling constraints. A value outside the joint's limits is a warning.
+/// Any other name is bad usage.
+fn resolve(
+    robot: &Robot,
+    items: &[String],
+    what: &str,
+    names: &[&str],
+) -> Result<Vec<(usize, f64)>, Failure> {
+    let parsed = parse_assignments(items, what)?;
+    for (k, (n, _)) in parsed.iter().enumerate() {
+        if let Some(first) = parsed[..k].iter().position(|(m, _)| m == n) {
+            return Err(Failure::Usage(format!(
+                "--{what} {n} is given twice (`{}` and `{}`): give each name once",
+                items[first], items[k]
+            )));
+        }
+    }
+    let mut out = Vec::new();
+    for ((n, v), raw) in parsed.into_iter().zip(items) {
+        let ji = robot.joints.iter().position(|j| j.name == n);
+        let joint = ji.map(|i| &robot.joints[i]);
+        let on_branch = ji.is_some_and(|i| robot.branches.iter().any(|b| b.joints.contains(&i)));
+        let warn = |message: String| {
+            let line = joint.and_then(|j| j.line);
+            let d = awr_model::Diagnostic::warning(
+                &robot.file,
+                line,
+                &format!("joint `{n}`"),
+                &format!("--{what} {raw}: {message}"),
+            );
+            eprintln!("{d}");
+        };
+        if let Some(j) = joint.filter(|_| what == "q") {
+            let (lo, hi) = (j.limits.lower, j.limits.upper);
+            if j.kind.is_movable() && (v < lo || v > hi) {
+                warn(format!("outside the joint's limits [{lo}, {hi}]"));
+            }
+        }
+        match (names.iter().position(|x| *x == n), joint) {
+            (Some(i), _) => out.push((i, v)),
+            (None, Some(j)) if !j.kind.is_movable() => {
+                return Err(Failure::Usage(format!(
+                    "--{what} {n}: `{n}` is a {} joint, it has no coordinate",
+                    j.kind.as_str()
+                )));
+            }
+            (None, Some(_)) if !on_branch => {
+                warn(format!(
+                    "`{n}` is not on a wheel branch: it does not affect the rolling constraints"
+                ));
+            }
+            (None, Some(_)) => {
+                // On a branch but not in `names`: `--gamma` on a non-wheel joint.
+                return Err(Failure::Usage(if what == "gamma" {
+                    format!(
+                        "--gamma {n}: `{n}` is not a wheel joint, and a contact angle belongs to a wheel (wheel joints: {})",
+                        names.join(", ")
+                    )
+                } else {
+                    format!(
+                        "--{what} {n}: `{n}` is not a coordinate of the constraint model (joints: {})",
+                        names.join(", ")
+                    )
+                }));
+            }
+            (None, None) => {
+                let kind = if what == "q" { "joint" } else { "wheel joint" };
+                return Err(Failure::Usage(format!(
+                    "--{what} {n}: no such {kind} in the constraint model of {} ({kind}s: {})",
+                    robot.file,
+                    names.join(", ")
+                )));
+            }
+        }
+    }
+    Ok(out)
+}
+
 pub fn constraints(
     args: &RobotArgs,
     q: &[String],
@@ -260,24 +343,17 @@ pub fn constraints(
     };
     let d = system.dims();
     let joint_names: Vec<&str> = (0..d.joints).map(|i| system.joint_name(i)).collect();
+    let wheel_names: Vec<&str> = (0..d.wheels).map(|w| system.wheel_name(w)).collect();
     let mut qv = vec![0.0; d.joints];
-    for (n, v) in parse_assignments(q, "q")? {
-        let i = joint_names.iter().position(|x| *x == n).ok_or_else(|| {
-            Failure::Usage(format!(
-                "--q {n}: no such joint in the constraint model (joints: {})",
-                joint_names.join(", ")
-            ))
-        })?;
+    for (i, v) in resolve(&robot, q, "q", &joint_names)? {
         qv[i] = v;
     }
     let mut gv = vec![0.0; d.wheels];
-    for (n, v) in parse_assignments(gamma, "gamma")? {
-        let w = (0..d.wheels)
-            .position(|w| system.wheel_name(w) == n)
-            .ok_or_else(|| Failure::Usage(format!("--gamma {n}: not a wheel joint")))?;
+    for (w, v) in resolve(&robot, gamma, "gamma", &wheel_names)? {
         if system.planar() {
             return Err(Failure::Usage(format!(
-                "--gamma {n}: `{}` is planar, contact angles are 0 by definition",
+                "--gamma {}: `{}` is planar, contact angles are 0 by definition",
+                wheel_names[w],
                 system.name()
             )));
         }

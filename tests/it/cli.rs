@@ -94,3 +94,121 @@ fn generate_takes_absolute_paths_and_writes_no_machine_path() {
     );
     assert!(!run.stdout.contains(root), "{}", run.stdout);
 }
+
+/// The four-mesh-wheel rover with an arm and a sensor mast, all its wheels given.
+const ROVER: &[&str] = &[
+    "tests/fixtures/good/mesh_rover_arm.urdf",
+    "--wheel",
+    "fl_wheel_joint=0.1",
+    "--wheel",
+    "fr_wheel_joint=0.1",
+    "--wheel",
+    "rl_wheel_joint=0.1",
+    "--wheel",
+    "rr_wheel_joint=0.1",
+];
+
+fn constraints(extra: &[&str]) -> crate::common::Run {
+    let mut args = vec!["constraints"];
+    args.extend_from_slice(ROVER);
+    args.extend_from_slice(extra);
+    awr(&args)
+}
+
+#[test]
+fn q_on_a_joint_off_the_wheel_branches_warns_and_runs() {
+    let plain = constraints(&[]);
+    assert_eq!(plain.code, 0, "{}", plain.stderr);
+    let run = constraints(&["--q", "arm_shoulder=0.3", "--q", "mast_lift=0.2"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert_eq!(run.stdout, plain.stdout, "they cannot change P or Q");
+    for (name, line) in [("arm_shoulder", 23), ("mast_lift", 28)] {
+        assert!(
+            run.stderr.contains(&format!(
+                "warning: tests/fixtures/good/mesh_rover_arm.urdf:{line}: joint `{name}`: --q {name}="
+            )) && run.stderr.contains(&format!(
+                "`{name}` is not on a wheel branch: it does not affect the rolling constraints"
+            )),
+            "{}",
+            run.stderr
+        );
+    }
+    assert!(!run.stderr.contains("no such joint"), "{}", run.stderr);
+    // The same for --gamma (the rover is planar: the value is never used).
+    let run = constraints(&["--gamma", "arm_shoulder=0.3"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("`arm_shoulder` is not on a wheel branch")
+    );
+}
+
+#[test]
+fn unknown_fixed_and_repeated_names_are_usage_errors() {
+    let run = constraints(&["--q", "elbow=0.3"]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert!(
+        run.stderr.contains("--q elbow: no such joint"),
+        "{}",
+        run.stderr
+    );
+    let run = constraints(&["--q", "camera_mount=0.3"]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert!(run.stderr.contains("fixed joint"), "{}", run.stderr);
+    let run = constraints(&["--q", "arm_shoulder=0.3", "--q", "arm_shoulder=0.2"]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert!(
+        run.stderr.contains(
+            "--q arm_shoulder is given twice (`arm_shoulder=0.3` and `arm_shoulder=0.2`)"
+        ),
+        "{}",
+        run.stderr
+    );
+    let run = awr(&[
+        "constraints",
+        "robots/rocker_bogie.urdf",
+        "--q",
+        "bogie_left=0.1",
+        "--q",
+        "bogie_left = 0.1",
+    ]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert!(run.stderr.contains("given twice"), "{}", run.stderr);
+    for gamma in [
+        &["--gamma", "wheel_mr=0.1", "--gamma", "wheel_mr=0.2"][..],
+        &["--gamma", "no_wheel=0.1"],
+        &["--gamma", "bogie_left=0.1"],
+    ] {
+        let mut args = vec!["constraints", "robots/rocker_bogie.urdf"];
+        args.extend_from_slice(gamma);
+        let run = awr(&args);
+        assert_eq!(run.code, 2, "{gamma:?}: {}", run.stderr);
+    }
+}
+
+#[test]
+fn q_outside_the_joint_limits_warns_with_the_limits() {
+    // The mast of the rover: limits [0, 0.4], line 28.
+    let run = constraints(&["--q", "mast_lift=0.6"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stderr.contains(
+            "warning: tests/fixtures/good/mesh_rover_arm.urdf:28: joint `mast_lift`: --q mast_lift=0.6: outside the joint's limits [0, 0.4]"
+        ),
+        "{}",
+        run.stderr
+    );
+    // A joint of the model: ROAMeR's hip limits come from the YAML file.
+    let inside = awr(&["constraints", "robots/roamer.yaml", "--q", "hip_1=0.1"]);
+    assert_eq!(inside.code, 0, "{}", inside.stderr);
+    assert!(!inside.stderr.contains("limits"), "{}", inside.stderr);
+    let outside = awr(&["constraints", "robots/roamer.yaml", "--q", "hip_1=100"]);
+    assert_eq!(outside.code, 0, "{}", outside.stderr);
+    assert!(
+        outside
+            .stderr
+            .contains("joint `hip_1`: --q hip_1=100: outside the joint's limits [-2.2, 2.2]"),
+        "{}",
+        outside.stderr
+    );
+}
