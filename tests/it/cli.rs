@@ -212,3 +212,28 @@ fn q_outside_the_joint_limits_warns_with_the_limits() {
         outside.stderr
     );
 }
+
+#[test]
+fn wheel_radii_for_only_some_mesh_wheels_warn_about_the_rest() {
+    let run = awr(&[
+        "check",
+        "tests/fixtures/good/mesh_rover_arm.urdf",
+        "--wheel",
+        "fl_wheel_joint=0.1",
+        "--wheel",
+        "rr_wheel_joint=0.1",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stderr.contains(
+            "warning: tests/fixtures/good/mesh_rover_arm.urdf: robot: a wheel radius is given for `fl_wheel_joint`, `rr_wheel_joint` only; these rotating joints with mesh geometry only still have none, so they are not wheels: `fr_wheel_joint` (line 13), `rl_wheel_joint` (line 16)"
+        ),
+        "{}",
+        run.stderr
+    );
+    // The arm (limited range) is not a wheel candidate, and all four given: no warning.
+    assert!(!run.stderr.contains("arm_shoulder"), "{}", run.stderr);
+    let all = constraints(&[]);
+    assert_eq!(all.code, 0, "{}", all.stderr);
+    assert!(!all.stderr.contains("warning"), "{}", all.stderr);
+}

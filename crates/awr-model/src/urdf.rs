@@ -961,6 +961,56 @@ fn detect_wheels(
             sink.warn(j.line, &el, format!("not taken as a wheel: {why}"));
         }
     }
+    // Radii given (by --wheel or an overlay) for only some of the mesh-only wheel joints:
+    // the rest are silently not wheels, so name them. A mesh-only joint is a candidate as
+    // the error below counts them, less those that cannot be wheels: joints with a limited
+    // range (an arm) and joints spinning about the vertical (a lidar).
+    if !wheels.is_empty() && !options.wheels.is_empty() {
+        let missing: Vec<String> = joints
+            .iter()
+            .enumerate()
+            .filter(|(ji, j)| {
+                let l = &links[j.child];
+                let mesh_only = !l.collision.is_empty() || !l.visual.is_empty();
+                let mesh_only = mesh_only
+                    && l.collision
+                        .iter()
+                        .chain(&l.visual)
+                        .all(|s| matches!(s.geometry, Geometry::Mesh { .. }));
+                let full_turn = j.kind == JointKind::Continuous
+                    || (j.kind == JointKind::Revolute
+                        && j.limits.upper - j.limits.lower >= std::f64::consts::TAU);
+                mesh_only
+                    && full_turn
+                    && !wheels.iter().any(|w| w.joint == *ji)
+                    && !options.wheels.iter().any(|o| o.joint == j.name)
+                    && !is_vertical_candidate(links, joints, &parent_joint, *ji)
+            })
+            .map(|(_, j)| match j.line {
+                Some(l) => format!("`{}` (line {l})", j.name),
+                None => format!("`{}`", j.name),
+            })
+            .collect();
+        if !missing.is_empty() {
+            let given: Vec<String> = options
+                .wheels
+                .iter()
+                .map(|o| format!("`{}`", o.joint))
+                .collect();
+            let d = crate::Diagnostic::warning(
+                &sink.file,
+                None,
+                "robot",
+                &format!(
+                    "a wheel radius is given for {} only; these rotating joints with mesh geometry only still have none, so they are not wheels: {}",
+                    given.join(", "),
+                    missing.join(", ")
+                ),
+            )
+            .with_help("give each mesh wheel its radius with --wheel JOINT=RADIUS (or an overlay file with `wheels: {JOINT: RADIUS}`)");
+            sink.diags.push(d);
+        }
+    }
     if wheels.is_empty() {
         let meshes: Vec<String> = joints
             .iter()
