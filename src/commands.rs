@@ -328,7 +328,8 @@ pub fn constraints(
     let numeric = awr_kin::NumericModel::new(&robot);
     let builtin;
     let system: &dyn ConstraintSystem = if generated {
-        let key = robot.file.trim_start_matches("./");
+        let key = portable_path(&args.robot);
+        let key = key.as_str();
         let b = awr_robots::builtin(key).ok_or_else(|| {
             let names: Vec<&str> = awr_robots::BUILTIN.iter().map(|b| b.source).collect();
             Failure::Usage(format!(
@@ -427,7 +428,7 @@ pub fn generate(
     let robot = load_robot(args)?;
     let model = awr_kin::ConstraintModel::derive(&robot)
         .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
-    let source = header_path(&args.robot);
+    let source = portable_path(&args.robot);
     let options = awr_codegen::Options {
         source,
         bake_params,
@@ -444,10 +445,11 @@ pub fn generate(
     Ok(())
 }
 
-/// How `generate` names the description in the header, free of machine paths: the path
-/// relative to the current directory when the file is inside it, else the file name only.
-/// (awr-codegen refuses an absolute source, so generated text never carries one.)
-fn header_path(path: &std::path::Path) -> String {
+/// A description's path free of machine paths: relative to the current directory when the
+/// file is inside it, else the file name only. `generate` writes it in the header
+/// (awr-codegen refuses an absolute source, so generated text never carries one), and the
+/// built-in robots are looked up by it, so an absolute path finds them too.
+fn portable_path(path: &std::path::Path) -> String {
     let name = || {
         path.file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -512,7 +514,7 @@ pub fn simulate(
                 posture: Vec::new(),
             };
             let r = load_robot(&args)?;
-            let b = awr_robots::builtin(r.file.trim_start_matches("./"));
+            let b = awr_robots::builtin(&portable_path(p));
             (r, b)
         }
         None => {

@@ -237,3 +237,12 @@ fn wheel_radii_for_only_some_mesh_wheels_warn_about_the_rest() {
     assert_eq!(all.code, 0, "{}", all.stderr);
     assert!(!all.stderr.contains("warning"), "{}", all.stderr);
 }
+
+#[test]
+fn generated_finds_a_built_in_robot_by_absolute_path() {
+    let abs = format!("{}/robots/swerve.urdf", env!("CARGO_MANIFEST_DIR"));
+    let by_abs = awr(&["constraints", &abs, "--generated", "--json"]);
+    assert_eq!(by_abs.code, 0, "{}", by_abs.stderr);
+    let by_rel = awr(&["constraints", "robots/swerve.urdf", "--generated", "--json"]);
+    assert_eq!(by_abs.stdout, by_rel.stdout);
+}
