@@ -11,6 +11,23 @@ pub enum Failure {
     Input(String),
     /// The arguments are wrong.
     Usage(String),
+    /// Standard output was closed by its reader (`awr … | head -1`): stop quietly, exit 0,
+    /// as Unix tools do.
+    Closed,
+}
+
+/// Write `text` to standard output. Every command prints through this (never `print!`,
+/// which panics on a closed pipe): a reader that went away is [`Failure::Closed`], any
+/// other write error is bad output (exit 1).
+pub fn out(text: &str) -> Result<(), Failure> {
+    use std::io::Write as _;
+    let mut o = std::io::stdout().lock();
+    o.write_all(text.as_bytes())
+        .and_then(|()| o.flush())
+        .map_err(|e| match e.kind() {
+            std::io::ErrorKind::BrokenPipe => Failure::Closed,
+            _ => Failure::Input(format!("error: standard output: {e}")),
+        })
 }
 
 /// Output formats of `derive`.
@@ -191,7 +208,7 @@ pub fn check_report(robot: &Robot) -> String {
 
 pub fn check(args: &RobotArgs) -> Result<(), Failure> {
     let robot = load_robot(args)?;
-    print!("{}", check_report(&robot));
+    out(&check_report(&robot))?;
     Ok(())
 }
 
@@ -217,6 +234,89 @@ fn parse_assignments(items: &[String], what: &str) -> Result<Vec<(String, f64)>,
         .collect()
 }
 
+/// Resolve `--q NAME=VALUE` (`what` = "q", `names` the model's joints) or `--gamma
+/// WHEEL=VALUE` (`what` = "gamma", `names` its wheels) to (index, value) pairs.
+///
+/// A name given twice is bad usage. A movable joint of the robot that is not in `names`
+/// because it is on no wheel branch (an arm, a sensor mast) is a warning and is skipped: it
+/// cannot change the rolling constraints. A value outside the joint's limits is a warning.
+/// Any other name is bad usage.
+fn resolve(
+    robot: &Robot,
+    items: &[String],
+    what: &str,
+    names: &[&str],
+) -> Result<Vec<(usize, f64)>, Failure> {
+    let parsed = parse_assignments(items, what)?;
+    for (k, (n, _)) in parsed.iter().enumerate() {
+        if let Some(first) = parsed[..k].iter().position(|(m, _)| m == n) {
+            return Err(Failure::Usage(format!(
+                "--{what} {n} is given twice (`{}` and `{}`): give each name once",
+                items[first], items[k]
+            )));
+        }
+    }
+    let mut out = Vec::new();
+    for ((n, v), raw) in parsed.into_iter().zip(items) {
+        let ji = robot.joints.iter().position(|j| j.name == n);
+        let joint = ji.map(|i| &robot.joints[i]);
+        let on_branch = ji.is_some_and(|i| robot.branches.iter().any(|b| b.joints.contains(&i)));
+        let warn = |message: String| {
+            let line = joint.and_then(|j| j.line);
+            let d = awr_model::Diagnostic::warning(
+                &robot.file,
+                line,
+                &format!("joint `{n}`"),
+                &format!("--{what} {raw}: {message}"),
+            );
+            eprintln!("{d}");
+        };
+        if let Some(j) = joint.filter(|_| what == "q") {
+            let (lo, hi) = (j.limits.lower, j.limits.upper);
+            if j.kind.is_movable() && (v < lo || v > hi) {
+                warn(format!("outside the joint's limits [{lo}, {hi}]"));
+            }
+        }
+        match (names.iter().position(|x| *x == n), joint) {
+            (Some(i), _) => out.push((i, v)),
+            (None, Some(j)) if !j.kind.is_movable() => {
+                return Err(Failure::Usage(format!(
+                    "--{what} {n}: `{n}` is a {} joint, it has no coordinate",
+                    j.kind.as_str()
+                )));
+            }
+            (None, Some(_)) if !on_branch => {
+                warn(format!(
+                    "`{n}` is not on a wheel branch: it does not affect the rolling constraints"
+                ));
+            }
+            (None, Some(_)) => {
+                // On a branch but not in `names`: `--gamma` on a non-wheel joint.
+                return Err(Failure::Usage(if what == "gamma" {
+                    format!(
+                        "--gamma {n}: `{n}` is not a wheel joint, and a contact angle belongs to a wheel (wheel joints: {})",
+                        names.join(", ")
+                    )
+                } else {
+                    format!(
+                        "--{what} {n}: `{n}` is not a coordinate of the constraint model (joints: {})",
+                        names.join(", ")
+                    )
+                }));
+            }
+            (None, None) => {
+                let kind = if what == "q" { "joint" } else { "wheel joint" };
+                return Err(Failure::Usage(format!(
+                    "--{what} {n}: no such {kind} in the constraint model of {} ({kind}s: {})",
+                    robot.file,
+                    names.join(", ")
+                )));
+            }
+        }
+    }
+    Ok(out)
+}
+
 pub fn constraints(
     args: &RobotArgs,
     q: &[String],
@@ -228,7 +328,8 @@ pub fn constraints(
     let numeric = awr_kin::NumericModel::new(&robot);
     let builtin;
     let system: &dyn ConstraintSystem = if generated {
-        let key = robot.file.trim_start_matches("./");
+        let key = portable_path(&args.robot);
+        let key = key.as_str();
         let b = awr_robots::builtin(key).ok_or_else(|| {
             let names: Vec<&str> = awr_robots::BUILTIN.iter().map(|b| b.source).collect();
             Failure::Usage(format!(
@@ -243,24 +344,17 @@ pub fn constraints(
     };
     let d = system.dims();
     let joint_names: Vec<&str> = (0..d.joints).map(|i| system.joint_name(i)).collect();
+    let wheel_names: Vec<&str> = (0..d.wheels).map(|w| system.wheel_name(w)).collect();
     let mut qv = vec![0.0; d.joints];
-    for (n, v) in parse_assignments(q, "q")? {
-        let i = joint_names.iter().position(|x| *x == n).ok_or_else(|| {
-            Failure::Usage(format!(
-                "--q {n}: no such joint in the constraint model (joints: {})",
-                joint_names.join(", ")
-            ))
-        })?;
+    for (i, v) in resolve(&robot, q, "q", &joint_names)? {
         qv[i] = v;
     }
     let mut gv = vec![0.0; d.wheels];
-    for (n, v) in parse_assignments(gamma, "gamma")? {
-        let w = (0..d.wheels)
-            .position(|w| system.wheel_name(w) == n)
-            .ok_or_else(|| Failure::Usage(format!("--gamma {n}: not a wheel joint")))?;
+    for (w, v) in resolve(&robot, gamma, "gamma", &wheel_names)? {
         if system.planar() {
             return Err(Failure::Usage(format!(
-                "--gamma {n}: `{}` is planar, contact angles are 0 by definition",
+                "--gamma {}: `{}` is planar, contact angles are 0 by definition",
+                wheel_names[w],
                 system.name()
             )));
         }
@@ -289,7 +383,7 @@ pub fn constraints(
             "P": prow,
             "Q": qrow,
         });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        out(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"))?;
     } else {
         let mut s = String::new();
         for (name, m, cols) in [("P", &prow, &body), ("Q", &qrow, &joint_names)] {
@@ -299,7 +393,7 @@ pub fn constraints(
                 let _ = writeln!(s, "  {row:<28} {}", cells.join(" "));
             }
         }
-        print!("{s}");
+        out(&s)?;
     }
     Ok(())
 }
@@ -318,7 +412,7 @@ pub fn derive(args: &RobotArgs, format: Format) -> Result<(), Failure> {
         Format::Markdown => awr_kin::print::Format::Markdown,
         Format::Latex => awr_kin::print::Format::Latex,
     };
-    print!("{}", awr_kin::print::render(&model, f));
+    out(&awr_kin::print::render(&model, f))?;
     Ok(())
 }
 
@@ -334,7 +428,7 @@ pub fn generate(
     let robot = load_robot(args)?;
     let model = awr_kin::ConstraintModel::derive(&robot)
         .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
-    let source = robot.file.trim_start_matches("./").to_string();
+    let source = portable_path(&args.robot);
     let options = awr_codegen::Options {
         source,
         bake_params,
@@ -346,9 +440,35 @@ pub fn generate(
     match output {
         Some(path) => std::fs::write(path, &module.text)
             .map_err(|e| Failure::Input(format!("error: {}: cannot write: {e}", path.display())))?,
-        None => print!("{}", module.text),
+        None => out(&module.text)?,
     }
     Ok(())
+}
+
+/// A description's path free of machine paths: relative to the current directory when the
+/// file is inside it, else the file name only. `generate` writes it in the header
+/// (awr-codegen refuses an absolute source, so generated text never carries one), and the
+/// built-in robots are looked up by it, so an absolute path finds them too.
+fn portable_path(path: &std::path::Path) -> String {
+    let name = || {
+        path.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "robot".to_string())
+    };
+    let inside = std::env::current_dir().ok().and_then(|cwd| {
+        // The directory is resolved (`..`, symlinks); the file keeps its own name.
+        let abs = cwd.join(path);
+        let dir = abs.parent()?.canonicalize().ok()?;
+        let file = dir.join(abs.file_name()?);
+        let cwd = cwd.canonicalize().ok()?;
+        let rel = file.strip_prefix(&cwd).ok()?;
+        let parts: Vec<String> = rel
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        (!parts.is_empty()).then(|| parts.join("/"))
+    });
+    inside.unwrap_or_else(name)
 }
 
 /// Which schemes `simulate` runs.
@@ -368,7 +488,7 @@ pub fn simulate(
     robot_path: Option<&std::path::Path>,
     scheme: SchemeArg,
     scenario: Option<&std::path::Path>,
-    out: &std::path::Path,
+    out_dir: &std::path::Path,
     interpreted: bool,
 ) -> Result<(), Failure> {
     let sc = match scenario {
@@ -394,7 +514,7 @@ pub fn simulate(
                 posture: Vec::new(),
             };
             let r = load_robot(&args)?;
-            let b = awr_robots::builtin(r.file.trim_start_matches("./"));
+            let b = awr_robots::builtin(&portable_path(p));
             (r, b)
         }
         None => {
@@ -442,10 +562,18 @@ pub fn simulate(
         })?;
         runs.push(run);
     }
-    let files =
-        awr_sim::output::write_all(out, &robot.name, &sc.name, sc.transient, &runs, &geometry)
-            .map_err(|d| Failure::Input(d.to_string()))?;
-    println!(
+    let files = awr_sim::output::write_all(
+        out_dir,
+        &robot.name,
+        &sc.name,
+        sc.transient,
+        &runs,
+        &geometry,
+    )
+    .map_err(|d| Failure::Input(d.to_string()))?;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
         "{} ({}, {} model) on scenario `{}`, {} s, dt = {} s",
         robot.name,
         robot.file,
@@ -458,12 +586,12 @@ pub fn simulate(
         sc.duration,
         sc.dt
     );
-    println!("{}", awr_sim::output::summary_table(&runs, sc.transient));
-    println!("wrote {}:", out.display());
+    let _ = writeln!(s, "{}", awr_sim::output::summary_table(&runs, sc.transient));
+    let _ = writeln!(s, "wrote {}:", out_dir.display());
     for f in files {
-        println!("  {}", f.display());
+        let _ = writeln!(s, "  {}", f.display());
     }
-    Ok(())
+    out(&s)
 }
 
 /// `awr analyze`.
@@ -490,14 +618,12 @@ pub fn analyze(args: &RobotArgs, json: bool, posture_range: Option<&str>) -> Res
     let robot = load_robot(args)?;
     let a = awr_analyze::analyze(&robot, &options);
     if json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&a).map_err(|e| Failure::Input(format!("error: {e}")))?
-        );
+        let j =
+            serde_json::to_string_pretty(&a).map_err(|e| Failure::Input(format!("error: {e}")))?;
+        out(&(j + "\n"))
     } else {
-        print!("{}", awr_analyze::report::text(&a));
+        out(&awr_analyze::report::text(&a))
     }
-    Ok(())
 }
 
 /// `awr bench`.
@@ -509,13 +635,10 @@ pub fn bench(quick: bool, json: bool) -> Result<(), Failure> {
     }
     let rows = awr_bench::run(quick).map_err(|d| Failure::Input(d.to_string()))?;
     if json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&rows)
-                .map_err(|e| Failure::Input(format!("error: {e}")))?
-        );
+        let j = serde_json::to_string_pretty(&rows)
+            .map_err(|e| Failure::Input(format!("error: {e}")))?;
+        out(&(j + "\n"))
     } else {
-        print!("{}", awr_bench::table(&rows));
+        out(&awr_bench::table(&rows))
     }
-    Ok(())
 }
