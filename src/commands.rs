@@ -7,13 +7,38 @@ use std::fmt::Write as _;
 
 /// Why a command failed: bad input (exit 1) or bad usage (exit 2).
 pub enum Failure {
-    /// The robot file or a value in it is wrong.
-    Input(String),
+    /// The robot file or a value in it is wrong: every diagnostic (file, element, line
+    /// where known), rendered once by `main`.
+    Input(awr_model::LoadErrors),
     /// The arguments are wrong.
     Usage(String),
     /// Standard output was closed by its reader (`awr … | head -1`): stop quietly, exit 0,
     /// as Unix tools do.
     Closed,
+}
+
+impl Failure {
+    /// One input error about `element` of `file`.
+    fn input(file: &str, element: &str, message: impl std::fmt::Display) -> Failure {
+        Failure::Input(awr_model::LoadErrors::single(awr_model::Diagnostic::error(
+            file,
+            None,
+            element,
+            &message.to_string(),
+        )))
+    }
+}
+
+impl From<awr_model::LoadErrors> for Failure {
+    fn from(e: awr_model::LoadErrors) -> Failure {
+        Failure::Input(e)
+    }
+}
+
+impl From<awr_model::Diagnostic> for Failure {
+    fn from(d: awr_model::Diagnostic) -> Failure {
+        Failure::Input(awr_model::LoadErrors::single(d))
+    }
 }
 
 /// Write `text` to standard output. Every command prints through this (never `print!`,
@@ -26,7 +51,7 @@ pub fn out(text: &str) -> Result<(), Failure> {
         .and_then(|()| o.flush())
         .map_err(|e| match e.kind() {
             std::io::ErrorKind::BrokenPipe => Failure::Closed,
-            _ => Failure::Input(format!("error: standard output: {e}")),
+            _ => Failure::input("standard output", "output", e),
         })
 }
 
@@ -47,14 +72,11 @@ pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
     let mut options = match &args.overlay {
         Some(o) => {
             let mut options = LoadOptions::default();
-            options
-                .add_overlay(o)
-                .map_err(|e| Failure::Input(e.to_string()))?;
+            options.add_overlay(o).map_err(Failure::from)?;
             options
         }
         None => {
-            let (options, used) =
-                LoadOptions::for_file(&args.robot).map_err(|e| Failure::Input(e.to_string()))?;
+            let (options, used) = LoadOptions::for_file(&args.robot).map_err(Failure::from)?;
             if let Some(o) = used {
                 eprintln!("note: using the overlay {}", o.display());
             }
@@ -67,8 +89,7 @@ pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
             .push(LoadOptions::parse_wheel_flag(w).map_err(Failure::Usage)?);
     }
     options.posture_joints.extend(args.posture.iter().cloned());
-    let robot =
-        awr_model::load(&args.robot, &options).map_err(|e| Failure::Input(e.to_string()))?;
+    let robot = awr_model::load(&args.robot, &options).map_err(Failure::from)?;
     for w in &robot.warnings {
         eprintln!("{w}");
     }
@@ -363,7 +384,7 @@ pub fn constraints(
     let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
     system
         .eval_into(&qv, &gv, &mut p, &mut qm)
-        .map_err(|e| Failure::Input(format!("error: {e}")))?;
+        .map_err(|e| Failure::input(system.name(), "evaluation", e))?;
     // Column-major slices → rows.
     let rows = |m: &[f64], cols: usize| -> Vec<Vec<f64>> {
         (0..d.rows)
@@ -406,7 +427,7 @@ fn clean(x: f64) -> f64 {
 pub fn derive(args: &RobotArgs, format: Format) -> Result<(), Failure> {
     let robot = load_robot(args)?;
     let model = awr_kin::ConstraintModel::derive(&robot)
-        .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
+        .map_err(|e| Failure::from(e.diagnostic(&robot.file)))?;
     let f = match format {
         Format::Text => awr_kin::print::Format::Text,
         Format::Markdown => awr_kin::print::Format::Markdown,
@@ -424,10 +445,10 @@ pub fn generate(
 ) -> Result<(), Failure> {
     let sincos: awr_codegen::SinCos = sincos
         .parse()
-        .map_err(|e| Failure::Input(format!("error: --sincos: {e}")))?;
+        .map_err(|e| Failure::input("command line", "--sincos", e))?;
     let robot = load_robot(args)?;
     let model = awr_kin::ConstraintModel::derive(&robot)
-        .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
+        .map_err(|e| Failure::from(e.diagnostic(&robot.file)))?;
     let source = portable_path(&args.robot);
     let options = awr_codegen::Options {
         source,
@@ -436,10 +457,15 @@ pub fn generate(
         sincos,
     };
     let module = awr_codegen::generate(&model, &options)
-        .map_err(|e| Failure::Input(format!("error: {}: {e}", robot.file)))?;
+        .map_err(|e| Failure::from(e.diagnostic(&robot.file)))?;
     match output {
-        Some(path) => std::fs::write(path, &module.text)
-            .map_err(|e| Failure::Input(format!("error: {}: cannot write: {e}", path.display())))?,
+        Some(path) => std::fs::write(path, &module.text).map_err(|e| {
+            Failure::input(
+                &path.display().to_string(),
+                "output file",
+                format!("cannot write: {e}"),
+            )
+        })?,
         None => out(&module.text)?,
     }
     Ok(())
@@ -494,9 +520,9 @@ pub fn simulate(
     let sc = match scenario {
         Some(p) => {
             let text = std::fs::read_to_string(p)
-                .map_err(|e| Failure::Input(format!("error: {}: {e}", p.display())))?;
-            let sc = awr_sim::Scenario::parse(&p.to_string_lossy(), &text)
-                .map_err(|e| Failure::Input(e.to_string()))?;
+                .map_err(|e| Failure::input(&p.display().to_string(), "scenario", e))?;
+            let sc =
+                awr_sim::Scenario::parse(&p.to_string_lossy(), &text).map_err(Failure::from)?;
             for w in sc.warnings() {
                 eprintln!("warning: {}: scenario: {w}", p.display());
             }
@@ -518,10 +544,10 @@ pub fn simulate(
             (r, b)
         }
         None => {
-            let b = awr_robots::builtin("robots/roamer.yaml")
-                .ok_or_else(|| Failure::Input("error: the built-in ROAMeR is missing".into()))?;
-            let r = awr_model::load_yaml_str(b.source, b.text)
-                .map_err(|e| Failure::Input(e.to_string()))?;
+            let b = awr_robots::builtin("robots/roamer.yaml").ok_or_else(|| {
+                Failure::input("robots/roamer.yaml", "built-in robot", "is missing")
+            })?;
+            let r = awr_model::load_yaml_str(b.source, b.text).map_err(Failure::from)?;
             (r, Some(b))
         }
     };
@@ -558,7 +584,7 @@ pub fn simulate(
                     .unwrap_or_else(|| e.to_string()),
                 e => e.to_string(),
             };
-            Failure::Input(format!("error: {}: {why}", robot.file))
+            Failure::input(&robot.file, "controller", why)
         })?;
         runs.push(run);
     }
@@ -570,7 +596,7 @@ pub fn simulate(
         &runs,
         &geometry,
     )
-    .map_err(|d| Failure::Input(d.to_string()))?;
+    .map_err(Failure::from)?;
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -619,7 +645,7 @@ pub fn analyze(args: &RobotArgs, json: bool, posture_range: Option<&str>) -> Res
     let a = awr_analyze::analyze(&robot, &options);
     if json {
         let j =
-            serde_json::to_string_pretty(&a).map_err(|e| Failure::Input(format!("error: {e}")))?;
+            serde_json::to_string_pretty(&a).map_err(|e| Failure::input(&robot.file, "JSON", e))?;
         out(&(j + "\n"))
     } else {
         out(&awr_analyze::report::text(&a))
@@ -633,10 +659,10 @@ pub fn bench(quick: bool, json: bool) -> Result<(), Failure> {
             "note: this is a debug build; run `cargo run --release -- bench` for meaningful numbers"
         );
     }
-    let rows = awr_bench::run(quick).map_err(|d| Failure::Input(d.to_string()))?;
+    let rows = awr_bench::run(quick).map_err(Failure::from)?;
     if json {
         let j = serde_json::to_string_pretty(&rows)
-            .map_err(|e| Failure::Input(format!("error: {e}")))?;
+            .map_err(|e| Failure::input("awr bench", "JSON", e))?;
         out(&(j + "\n"))
     } else {
         out(&awr_bench::table(&rows))
