@@ -158,15 +158,12 @@ fn check_scheme1(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
             .filter(|c| !s.posture.contains(c))
             .collect();
         if solved.len() != grows.len() {
-            let joints = match solved.len() {
-                1 => "1 non-posture joint".to_string(),
-                n => format!("{n} non-posture joints"),
-            };
             return Err(format!(
-                "Scheme I does not apply: group {} (rows {:?}) has {} constraint rows but {joints}; Q_C must be square (every branch group needs exactly as many solved joints as rows)",
+                "Scheme I does not apply: group {} (rows {:?}) has {} but {}; Q_C must be square (every branch group needs exactly as many solved joints as rows)",
                 gi + 1,
                 grows,
-                grows.len(),
+                plural(grows.len(), "constraint row"),
+                plural(solved.len(), "non-posture joint"),
             ));
         }
         let b = nalgebra::DMatrix::from_fn(grows.len(), solved.len(), |i, j| {
@@ -191,14 +188,23 @@ fn check_scheme2(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
         });
         if !full_row_rank(&b) {
             return Err(format!(
-                "Scheme II does not apply: Q of group {} ({} rows, {} joints) loses rank at a generic configuration, so QQᵀ is singular: those wheels cannot absorb every body motion (a nonholonomic constraint)",
+                "Scheme II does not apply: Q of group {} ({}, {}) loses rank at a generic configuration, so QQᵀ is singular: those wheels cannot absorb every body motion (a nonholonomic constraint)",
                 gi + 1,
-                grows.len(),
-                gcols.len()
+                plural(grows.len(), "row"),
+                plural(gcols.len(), "joint"),
             ));
         }
     }
     Ok(())
+}
+
+/// `1 row`, `2 rows`.
+fn plural(n: usize, what: &str) -> String {
+    if n == 1 {
+        format!("1 {what}")
+    } else {
+        format!("{n} {what}s")
+    }
 }
 
 fn full_row_rank(b: &nalgebra::DMatrix<f64>) -> bool {
