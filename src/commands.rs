@@ -652,19 +652,29 @@ pub fn analyze(args: &RobotArgs, json: bool, posture_range: Option<&str>) -> Res
     }
 }
 
-/// `awr bench`.
+/// `awr bench`: runs the benchmark binary `awr-bench` (crate awr-bench) with the same
+/// arguments, found beside this executable or on `PATH`, so the CLI itself does not depend
+/// on the benchmarks.
 pub fn bench(quick: bool, json: bool) -> Result<(), Failure> {
-    if cfg!(debug_assertions) {
-        eprintln!(
-            "note: this is a debug build; run `cargo run --release -- bench` for meaningful numbers"
-        );
-    }
-    let rows = awr_bench::run(quick).map_err(Failure::from)?;
-    if json {
-        let j = serde_json::to_string_pretty(&rows)
-            .map_err(|e| Failure::input("awr bench", "JSON", e))?;
-        out(&(j + "\n"))
-    } else {
-        out(&awr_bench::table(&rows))
+    let name = format!("awr-bench{}", std::env::consts::EXE_SUFFIX);
+    let beside = std::env::current_exe()
+        .ok()
+        .and_then(|e| e.parent().map(|d| d.join(&name)))
+        .filter(|p| p.is_file());
+    let program = beside.unwrap_or_else(|| std::path::PathBuf::from(&name));
+    let mut cmd = std::process::Command::new(&program);
+    cmd.args(quick.then_some("--quick"))
+        .args(json.then_some("--json"));
+    match cmd.status() {
+        Ok(status) if status.success() => Ok(()),
+        Ok(status) => Err(Failure::input(
+            "awr-bench",
+            "benchmark run",
+            format!("exited with {status}"),
+        )),
+        Err(e) => Err(Failure::from(
+            awr_model::Diagnostic::error("awr-bench", None, "benchmark binary", &format!("cannot run: {e}"))
+                .with_help("build it first: `cargo build --release -p awr-bench` (or run `cargo run --release -p awr-bench -- --quick`)"),
+        )),
     }
 }

@@ -55,6 +55,7 @@ fn forbidden_dependency_edges_are_absent() {
         ("awr-sim", "awr-sym"),
         ("awr-sim", "awr-analyze"),
         ("awr-sim", "awr-kin"),
+        ("awr", "awr-bench"),
     ] {
         let tree = cargo_tree(package, &[]);
         assert!(

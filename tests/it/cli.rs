@@ -246,3 +246,24 @@ fn generated_finds_a_built_in_robot_by_absolute_path() {
     let by_rel = awr(&["constraints", "robots/swerve.urdf", "--generated", "--json"]);
     assert_eq!(by_abs.stdout, by_rel.stdout);
 }
+
+#[test]
+fn bench_runs_the_benchmark_binary_or_says_how_to_build_it() {
+    // A copy of `awr` alone in a directory, with an empty PATH: no `awr-bench` to run.
+    let dir = std::env::temp_dir().join(format!("awr-bench-missing-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let exe = dir.join("awr");
+    std::fs::copy(env!("CARGO_BIN_EXE_awr"), &exe).unwrap();
+    let out = std::process::Command::new(&exe)
+        .args(["bench", "--quick"])
+        .env("PATH", "")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("awr-bench") && stderr.contains("cargo build --release -p awr-bench"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

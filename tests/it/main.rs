@@ -4,7 +4,6 @@
 
 mod analyze;
 mod architecture;
-mod bench;
 mod cli;
 mod common;
 mod constraints;

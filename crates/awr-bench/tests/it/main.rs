@@ -1,7 +1,26 @@
-//! `awr bench --quick --json` runs and reports every key for every built-in robot (the
-//! numbers themselves are BENCHMARKS.md's business, not a test's).
+//! `awr-bench --quick --json` (what `awr bench --quick --json` runs) reports every key
+//! for every built-in robot (the numbers themselves are BENCHMARKS.md's business, not a
+//! test's).
 
-use crate::common::awr;
+struct Run {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn awr(args: &[&str]) -> Run {
+    // `awr bench ARGS` runs `awr-bench ARGS`; test the binary directly.
+    let args = args.strip_prefix(&["bench"]).unwrap_or(args);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_awr-bench"))
+        .args(args)
+        .output()
+        .expect("awr-bench runs");
+    Run {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
 
 #[test]
 fn bench_quick_json_has_every_key() {
@@ -53,5 +72,16 @@ fn bench_quick_json_has_every_key() {
     assert!(
         diff["generated_scheme2_ns"].is_null(),
         "Scheme II does not apply to a diff drive"
+    );
+}
+
+#[test]
+fn bad_arguments_are_usage_errors() {
+    let r = awr(&["bench", "--fast"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("unknown argument `--fast`"),
+        "{}",
+        r.stderr
     );
 }
