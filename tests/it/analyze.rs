@@ -350,3 +350,180 @@ fn a_ball_castor_is_a_passive_contact() {
         run.stdout
     );
 }
+
+/// Every description in the repository that loads (robots/, the good, analyze and
+/// real-URDF fixtures, each with its overlay as the CLI would use it): its counts add up,
+/// `dof == body_mobility + self_motions == coordinates − constraints`, with no more
+/// independent constraints than rows. The counts used to mix ranks from different samples
+/// (a wheel-legged robot: 10 DOF = "5 + 4").
+#[test]
+fn counts_add_up_on_every_robot_in_the_repo() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut analysed = Vec::new();
+    for dir in [
+        "robots",
+        "tests/fixtures/good",
+        "tests/fixtures/analyze",
+        "tests/fixtures/real-urdf",
+    ] {
+        let mut files: Vec<_> = std::fs::read_dir(root.join(dir))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| {
+                let name = p.file_name().unwrap().to_string_lossy();
+                (name.ends_with(".urdf") || name.ends_with(".yaml"))
+                    && !name.ends_with(".overlay.yaml")
+            })
+            .collect();
+        files.sort();
+        for path in files {
+            let Ok((options, _)) = awr_model::LoadOptions::for_file(&path) else {
+                continue;
+            };
+            let Ok(robot) = awr_model::load(&path, &options) else {
+                continue;
+            };
+            let a = awr_analyze::analyze(&robot, &awr_analyze::Options::default());
+            let c = &a.counts;
+            let name = path.strip_prefix(root).unwrap().display().to_string();
+            assert_eq!(
+                c.dof,
+                c.body_mobility + c.self_motions,
+                "{name}: dof = chassis + self-motions"
+            );
+            assert_eq!(c.dof + c.constraints, c.coordinates, "{name}");
+            assert_eq!(c.coordinates, c.body + c.joints, "{name}");
+            assert!(c.constraints <= c.constraint_rows, "{name}");
+            assert!(c.body_mobility <= c.body, "{name}");
+            analysed.push(name);
+        }
+    }
+    for must in [
+        "robots/roamer.yaml",
+        "robots/rocker_bogie.urdf",
+        "tests/fixtures/good/mesh_wheels.urdf",
+        "tests/fixtures/analyze/wheel_legged.urdf",
+        "tests/fixtures/analyze/rover_offset_steer.yaml",
+        "tests/fixtures/real-urdf/pr2_powered_casters.urdf",
+    ] {
+        assert!(
+            analysed.iter().any(|n| n == must),
+            "{must} not analysed: {analysed:?}"
+        );
+    }
+}
+
+/// A wheel-legged robot (four legs of three joints, cylinder wheels): each leg absorbs any
+/// contact velocity, so every chassis twist is possible and each leg keeps one
+/// self-motion. Used to print "10 (5 of the chassis + 4 self-motions)".
+#[test]
+fn a_wheel_legged_robot_adds_up() {
+    let a = analyze(&["tests/fixtures/analyze/wheel_legged.urdf"]);
+    let c = &a["counts"];
+    for (key, want) in [
+        ("coordinates", 22),
+        ("constraints", 12),
+        ("dof", 10),
+        ("body_mobility", 6),
+        ("self_motions", 4),
+    ] {
+        assert_eq!(c[key].as_u64(), Some(want), "{key}: {c}");
+    }
+    let text = awr(&["analyze", "tests/fixtures/analyze/wheel_legged.urdf"]).stdout;
+    assert!(
+        text.contains("10  (6 of the chassis + 4 self-motions of the joints)"),
+        "{text}"
+    );
+    // The rank-loss search reports its smallest value in words, never "inf".
+    assert!(!text.contains("inf of"), "{text}");
+    assert!(
+        text.contains("times the value at a generic configuration"),
+        "{text}"
+    );
+}
+
+/// A six-wheel rover whose steering axes are 3 mm off the wheel centres (along the axle):
+/// 6 DOF = 0 chassis motions at generic steering + 6 steer/counter-spin self-motions, type
+/// (1,2) once the steering is coordinated.
+#[test]
+fn a_rover_with_offset_steering_axes_adds_up() {
+    let a = analyze(&["tests/fixtures/analyze/rover_offset_steer.yaml"]);
+    let c = &a["counts"];
+    for (key, want) in [
+        ("coordinates", 15),
+        ("constraints", 9),
+        ("dof", 6),
+        ("body_mobility", 0),
+        ("self_motions", 6),
+    ] {
+        assert_eq!(c[key].as_u64(), Some(want), "{key}: {c}");
+    }
+    assert_eq!(
+        (a["delta_m"].as_u64(), a["delta_s"].as_u64()),
+        (Some(1), Some(2))
+    );
+    assert_eq!(a["mobility"]["coordination_required"], true);
+}
+
+/// A locked joint is fixed for the counts: the locked steering of `locked_steer` is no
+/// self-motion (it used to report one).
+#[test]
+fn a_locked_joint_is_no_self_motion() {
+    let a = analyze(&["tests/fixtures/analyze/locked_steer.urdf"]);
+    let c = &a["counts"];
+    for (key, want) in [
+        ("joints", 3),
+        ("locked", 1),
+        ("coordinates", 6),
+        ("constraints", 5),
+        ("dof", 1),
+        ("body_mobility", 1),
+        ("self_motions", 0),
+        ("actuated", 3),
+    ] {
+        assert_eq!(c[key].as_u64(), Some(want), "{key}: {c}");
+    }
+    let text = awr(&["analyze", "tests/fixtures/analyze/locked_steer.urdf"]).stdout;
+    assert!(
+        text.contains("1 locked joint (lower = upper), counted as fixed"),
+        "{text}"
+    );
+}
+
+/// A diff drive's report: counts in correct English, the Scheme I verdict says that no
+/// choice of posture joints helps, and the controller section names the type and says
+/// which families apply (none).
+#[test]
+fn a_diff_drive_report_says_what_applies() {
+    let text = awr(&["analyze", "robots/diffdrive.urdf"]).stdout;
+    assert!(!text.contains("1 joints"), "{text}");
+    assert!(!text.contains("(s)"), "{text}");
+    assert!(
+        text.contains("2 constraint rows but only 1 joint:"),
+        "{text}"
+    );
+    assert!(
+        text.contains("whatever joints are named posture joints"),
+        "{text}"
+    );
+    assert!(!text.contains("choose posture joints"), "{text}");
+    assert!(text.contains("Scheme I: does not apply"), "{text}");
+    assert!(text.contains("Scheme II: does not apply"), "{text}");
+    assert!(
+        text.contains("none applies to this (2,0) differential-drive"),
+        "{text}"
+    );
+    let a = analyze(&["robots/diffdrive.urdf"]);
+    assert!(
+        a["controllers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c["not_applicable"].is_string())
+    );
+    let roamer = awr(&["analyze", "robots/roamer.yaml"]).stdout;
+    assert!(
+        roamer.contains("Scheme I: applies") && roamer.contains("Scheme II: applies"),
+        "{roamer}"
+    );
+}

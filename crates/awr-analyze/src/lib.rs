@@ -23,7 +23,7 @@ pub mod support;
 use awr_kin::{Layout, NumericModel};
 pub use awr_model::geometry::leg_ends;
 use awr_model::{JointKind, Robot};
-use linalg::{Rng, rank, rank_abs};
+use linalg::{Rng, rank_abs};
 use nalgebra::DMatrix;
 pub use singular::{Singularity, Verdict};
 pub use support::Support;
@@ -55,13 +55,16 @@ impl Default for Options {
 pub struct Counts {
     /// Body-twist components (3 planar, 6 spatial).
     pub body: usize,
-    /// Joints on the wheel branches (the columns of `Q`).
+    /// Movable joints on the wheel branches (the columns of `Q`), locked joints excluded.
     pub joints: usize,
+    /// Locked joints on the wheel branches (lower = upper): fixed for the counts.
+    pub locked: usize,
     /// Coordinates: body + joints.
     pub coordinates: usize,
     /// Constraint rows (2 per wheel planar, 3 spatial).
     pub constraint_rows: usize,
-    /// Independent constraints: generic rank of `[P | −Q]`.
+    /// Independent constraints: generic rank of `[P | −Q]`, as `rank Q + rank (I − QQ⁺)P`
+    /// at one generic configuration (so `dof == body_mobility + self_motions`).
     pub constraints: usize,
     /// Degrees of freedom (instantaneous): coordinates − constraints.
     pub dof: usize,
@@ -182,6 +185,17 @@ pub struct Sweep {
     pub margin_range: Option<(f64, f64)>,
 }
 
+/// Whether one controller family applies (awr-kin's check at a generic configuration).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ControllerFit {
+    /// Family name (`scheme1`).
+    pub family: String,
+    /// Name for people (`Scheme I`).
+    pub title: String,
+    /// Why it does not apply (`None`: it applies).
+    pub not_applicable: Option<String>,
+}
+
 /// The whole analysis.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Analysis {
@@ -205,8 +219,15 @@ pub struct Analysis {
     pub support: Support,
     /// Support over the posture range (robots with posture joints).
     pub sweep: Option<Sweep>,
+    /// Which controller families apply.
+    pub controllers: Vec<ControllerFit>,
     /// Things the user should know about this analysis (assumptions, limits).
     pub notes: Vec<String>,
+}
+
+/// `n` and the noun, pluralised: `1 joint`, `2 joints`, `0 joints`.
+pub(crate) fn count_of(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
 }
 
 /// Sampling range of a joint.
@@ -367,38 +388,97 @@ fn stack(ms: &[DMatrix<f64>], cols: usize) -> DMatrix<f64> {
     out
 }
 
-fn counts(ctx: &Ctx) -> Counts {
+/// Ranks of `[P | −Q]` split as `(rank Q, rank (I − QQ⁺)P)` at one configuration, both
+/// from one SVD of `Q` with its columns normalised and the relative rule of
+/// [`linalg::rank_rel`], so that `rank [P | −Q] = rank Q + rank (I − QQ⁺)P` holds exactly.
+fn split_ranks(ctx: &Ctx, p: &DMatrix<f64>, q: &DMatrix<f64>) -> (usize, usize) {
+    let rows = p.nrows();
+    let (r_q, projector) = if q.ncols() == 0 || rows == 0 {
+        (0, DMatrix::identity(rows, rows))
+    } else {
+        let svd = linalg::normalize_columns(q).svd(true, false);
+        let top = svd.singular_values.max().max(1.0);
+        let u = svd.u.expect("requested");
+        let keep: Vec<usize> = (0..svd.singular_values.len())
+            .filter(|&i| svd.singular_values[i] > linalg::STRUCT_TOL * top)
+            .collect();
+        let basis = DMatrix::from_fn(rows, keep.len(), |r, c| u[(r, keep[c])]);
+        (
+            keep.len(),
+            DMatrix::identity(rows, rows) - &basis * basis.transpose(),
+        )
+    };
+    (r_q, linalg::rank_rel(&ctx.scaled(projector * p)))
+}
+
+/// The columns of `q` listed in `cols`.
+fn columns(q: &DMatrix<f64>, cols: &[usize]) -> DMatrix<f64> {
+    DMatrix::from_fn(q.nrows(), cols.len(), |r, c| q[(r, cols[c])])
+}
+
+/// Ranks at one configuration: (rank Q, body restriction, rank Q_passive, body restriction
+/// with the actuated joints fixed).
+type SampleRanks = (usize, usize, usize, usize);
+
+/// The ranks every count uses, from one configuration: the most frequent ranks over the
+/// generic samples (a near-singular sample differs and is outvoted), ties to the larger
+/// rank. Returns the ranks and how many samples agree.
+fn generic_ranks(ctx: &Ctx, free: &[usize], passive: &[usize]) -> (SampleRanks, usize) {
+    let per_sample: Vec<SampleRanks> = ctx
+        .samples
+        .iter()
+        .map(|q| {
+            let (p, qm) = ctx.matrices(q);
+            let (r_q, r_b) = split_ranks(ctx, &p, &columns(&qm, free));
+            let (r_qp, r_bp) = split_ranks(ctx, &p, &columns(&qm, passive));
+            (r_q, r_b, r_qp, r_bp)
+        })
+        .collect();
+    let mut best: Option<(SampleRanks, usize)> = None;
+    for r in &per_sample {
+        let n = per_sample.iter().filter(|x| *x == r).count();
+        let better = match best {
+            None => true,
+            Some((b, bn)) => n > bn || (n == bn && r.0 + r.1 > b.0 + b.1),
+        };
+        if better {
+            best = Some((*r, n));
+        }
+    }
+    best.unwrap_or(((0, 0, 0, 0), 0))
+}
+
+fn counts(ctx: &Ctx, notes: &mut Vec<String>) -> Counts {
     let robot = ctx.robot;
     let body = ctx.layout.body.len();
-    let n = ctx.layout.joints.len();
-    let (mut constraints, mut rank_q, mut body_restrict, mut passive_rank) = (0, 0, 0, 0);
-    let passive_cols: Vec<usize> = (0..n)
+    // A locked joint (lower = upper) is a fixed joint for the counts.
+    let free: Vec<usize> = (0..ctx.layout.joints.len())
+        .filter(|&c| !robot.joints[ctx.layout.joints[c]].locked())
+        .collect();
+    let locked = ctx.layout.joints.len() - free.len();
+    let n = free.len();
+    let passive_cols: Vec<usize> = free
+        .iter()
+        .copied()
         .filter(|&c| !robot.joints[ctx.layout.joints[c]].actuated)
         .collect();
-    for q in &ctx.samples {
-        let (p, qm) = ctx.matrices(q);
-        let mut pq = DMatrix::zeros(p.nrows(), body + n);
-        pq.view_mut((0, 0), (p.nrows(), body)).copy_from(&p);
-        pq.view_mut((0, body), (p.nrows(), n)).copy_from(&(-&qm));
-        constraints = constraints.max(rank(&pq));
-        rank_q = rank_q.max(rank(&qm));
-        body_restrict = body_restrict.max(linalg::rank_abs(
-            &ctx.scaled(linalg::left_null_projector(&qm) * &p),
+    let ((rank_q, body_restrict, rank_qp, body_restrict_p), agree) =
+        generic_ranks(ctx, &free, &passive_cols);
+    if agree < ctx.samples.len() {
+        notes.push(format!(
+            "the counts are the ranks at {agree} of the {} generic configurations sampled; the other {} {} near a singular configuration",
+            ctx.samples.len(),
+            ctx.samples.len() - agree,
+            if ctx.samples.len() - agree == 1 { "is" } else { "are" },
         ));
-        let mut pp = DMatrix::zeros(p.nrows(), body + passive_cols.len());
-        pp.view_mut((0, 0), (p.nrows(), body)).copy_from(&p);
-        for (k, &c) in passive_cols.iter().enumerate() {
-            pp.set_column(body + k, &(-qm.column(c)));
-        }
-        passive_rank = passive_rank.max(rank(&pp));
     }
+    let constraints = rank_q + body_restrict;
+    let passive_rank = rank_qp + body_restrict_p;
     let coordinates = body + n;
     let dof = coordinates - constraints;
-    let actuated = ctx
-        .layout
-        .joints
+    let actuated = free
         .iter()
-        .filter(|&&j| robot.joints[j].actuated)
+        .filter(|&&c| robot.joints[ctx.layout.joints[c]].actuated)
         .count();
     let actuated_off_branches = robot
         .joints
@@ -410,6 +490,7 @@ fn counts(ctx: &Ctx) -> Counts {
     Counts {
         body,
         joints: n,
+        locked,
         coordinates,
         constraint_rows: ctx.layout.rows.len(),
         constraints,
@@ -543,8 +624,8 @@ fn mobility(ctx: &Ctx, notes: &mut Vec<String>) -> Mobility {
         match &c {
             Some(c) if c.body_mobility == delta_m => {}
             Some(c) => notes.push(format!(
-                "the coordinated configuration found allows {} body twist(s), not δm = {delta_m}",
-                c.body_mobility
+                "the coordinated configuration found allows {}, not δm = {delta_m}",
+                count_of(c.body_mobility, "body twist", "body twists")
             )),
             None => {
                 notes.push("no coordinated steering configuration was found numerically".into())
@@ -558,8 +639,8 @@ fn mobility(ctx: &Ctx, notes: &mut Vec<String>) -> Mobility {
     if coordination_required {
         let n_steer: usize = steer.iter().map(|g| ctx.group_wheels(g).len()).sum();
         words.push_str(&format!(
-            ". With {n_steer} steerable wheels and δs = {delta_s}, the steering must be coordinated (every wheel's axle through one instantaneous centre of rotation): at a generic, uncoordinated steering the chassis can make {} motion(s); the type is the one at a coordinated configuration",
-            3 - total
+            ". With {n_steer} steerable wheels and δs = {delta_s}, the steering must be coordinated (every wheel's axle through one instantaneous centre of rotation): at a generic, uncoordinated steering the chassis can make {}; the type is the one at a coordinated configuration",
+            count_of(3 - total, "motion", "motions")
         ));
     }
     Mobility {
@@ -696,7 +777,7 @@ fn sweep(ctx: &Ctx, options: &Options) -> Option<Sweep> {
 pub fn analyze(robot: &Robot, options: &Options) -> Analysis {
     let ctx = Ctx::new(robot, options);
     let mut notes = Vec::new();
-    let counts = counts(&ctx);
+    let counts = counts(&ctx, &mut notes);
     let mobility = if ctx.layout.planar {
         Some(mobility(&ctx, &mut notes))
     } else {
@@ -707,12 +788,12 @@ pub fn analyze(robot: &Robot, options: &Options) -> Analysis {
         notes.push("the counts are at generic, uncoordinated steering; at a coordinated configuration the chassis gains motion (δm), and that is where [P | −Q] loses rank: the rank-loss configurations listed are coordinated steerings".into());
     }
     if counts.actuated_off_branches > 0 {
-        notes.push(format!("{} actuated joint(s) off the wheel branches (arms, head, sensors) do not take part in the rolling constraints", counts.actuated_off_branches));
+        notes.push(format!("{} off the wheel branches (arms, head, sensors) {} not take part in the rolling constraints", count_of(counts.actuated_off_branches, "actuated joint", "actuated joints"), if counts.actuated_off_branches == 1 { "does" } else { "do" }));
     }
     if robot.wheels.len() + robot.passive_contacts.len() < 3 {
-        notes.push(format!("{} wheel(s): the support polygon needs other contacts (a ball caster, a skid) that are not wheels in this description", robot.wheels.len()));
+        notes.push(format!("{}: the support polygon needs other contacts (a ball caster, a skid) that are not wheels in this description", count_of(robot.wheels.len(), "wheel", "wheels")));
     }
-    let singularities = singular::find(&ctx);
+    let singularities = singular::find(&ctx, counts.constraints);
     let n = ctx.layout.joints.len();
     Analysis {
         robot: robot.name.clone(),
@@ -725,6 +806,14 @@ pub fn analyze(robot: &Robot, options: &Options) -> Analysis {
         singularities,
         support: support::support(robot, &vec![0.0; n]),
         sweep: sweep(&ctx, options),
+        controllers: awr_core::Family::ALL
+            .iter()
+            .map(|&f| ControllerFit {
+                family: f.name().to_string(),
+                title: f.title().to_string(),
+                not_applicable: ctx.model.applicability(f).err(),
+            })
+            .collect(),
         notes,
     }
 }

@@ -55,6 +55,15 @@ pub fn rank_abs(m: &DMatrix<f64>) -> usize {
         .count()
 }
 
+/// Relative rank: singular values above [`STRUCT_TOL`] times the largest one (or 1 when
+/// the largest is below 1, so a matrix of rounding noise has rank 0). For a matrix already
+/// scaled to unit-size columns; one rule for every count.
+pub fn rank_rel(m: &DMatrix<f64>) -> usize {
+    let s = singular_values(m);
+    let top = s.first().copied().unwrap_or(0.0).max(1.0);
+    s.iter().filter(|&&x| x > STRUCT_TOL * top).count()
+}
+
 /// Orthonormal basis of the column space (as columns), singular values above `STRUCT_TOL`.
 fn column_basis(m: &DMatrix<f64>) -> DMatrix<f64> {
     if m.nrows() == 0 || m.ncols() == 0 {

@@ -1,6 +1,6 @@
 //! The readable `awr analyze` report (the JSON form is the serialized [`Analysis`]).
 
-use crate::{Analysis, Verdict, WheelKind};
+use crate::{Analysis, Verdict, WheelKind, count_of};
 use std::fmt::Write;
 
 fn deg(x: f64) -> String {
@@ -33,8 +33,18 @@ pub fn text(a: &Analysis) -> String {
     let _ = writeln!(s, "\ncounts (at generic configurations)");
     let _ = writeln!(
         s,
-        "  coordinates            {:>3}  ({} body + {} joints on the wheel branches)",
-        c.coordinates, c.body, c.joints
+        "  coordinates            {:>3}  ({} body + {} on the wheel branches{})",
+        c.coordinates,
+        c.body,
+        count_of(c.joints, "joint", "joints"),
+        if c.locked > 0 {
+            format!(
+                "; {} (lower = upper), counted as fixed",
+                count_of(c.locked, "locked joint", "locked joints")
+            )
+        } else {
+            String::new()
+        }
     );
     let _ = writeln!(
         s,
@@ -43,8 +53,10 @@ pub fn text(a: &Analysis) -> String {
     );
     let _ = writeln!(
         s,
-        "  degrees of freedom     {:>3}  ({} of the chassis + {} self-motion(s) of the joints)",
-        c.dof, c.body_mobility, c.self_motions
+        "  degrees of freedom     {:>3}  ({} of the chassis + {} of the joints)",
+        c.dof,
+        c.body_mobility,
+        count_of(c.self_motions, "self-motion", "self-motions")
     );
     let _ = writeln!(
         s,
@@ -75,8 +87,12 @@ pub fn text(a: &Analysis) -> String {
     if c.undetermined_by_actuators > 0 {
         let _ = writeln!(
             s,
-            "  with every actuated rate fixed, {} motion(s) stay free (passive joints)",
-            c.undetermined_by_actuators
+            "  with every actuated rate fixed, {} free (passive joints)",
+            if c.undetermined_by_actuators == 1 {
+                "1 motion stays".to_string()
+            } else {
+                format!("{} motions stay", c.undetermined_by_actuators)
+            }
         );
     }
     let _ = writeln!(
@@ -91,9 +107,9 @@ pub fn text(a: &Analysis) -> String {
         },
         if c.posture > 0 {
             format!(
-                "; {} w.r.t. body twist + {} posture joints (task {})",
+                "; {} w.r.t. body twist + {} (task {})",
                 signed(c.kinematic_redundancy),
-                c.posture,
+                count_of(c.posture, "posture joint", "posture joints"),
                 c.task
             )
         } else {
@@ -131,8 +147,8 @@ pub fn text(a: &Analysis) -> String {
         if let Some(co) = &m.coordinated {
             let _ = writeln!(
                 s,
-                "  a coordinated configuration (found numerically), allowing {} chassis motion(s):",
-                co.body_mobility
+                "  a coordinated configuration (found numerically), allowing {}:",
+                count_of(co.body_mobility, "chassis motion", "chassis motions")
             );
             for (j, v) in &co.joints {
                 let _ = writeln!(s, "    {j} = {}", deg(*v));
@@ -162,8 +178,8 @@ pub fn text(a: &Analysis) -> String {
             Verdict::NoneFound { searched } => format!("none found ({searched})"),
             Verdict::At { configs, searched } => {
                 let mut t = format!(
-                    "singular; {} configuration(s) found ({searched}){}:",
-                    configs.len(),
+                    "singular; {} found ({searched}){}:",
+                    count_of(configs.len(), "configuration", "configurations"),
                     if configs.len() > 4 {
                         ", the first 4"
                     } else {
@@ -298,6 +314,36 @@ pub fn text(a: &Analysis) -> String {
             range(sw.leg_end_side_range),
             range(sw.contact_side_range),
             range(sw.margin_range)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\ncontrollers (awr's families, checked at a generic configuration)"
+    );
+    for c in &a.controllers {
+        match &c.not_applicable {
+            None => {
+                let _ = writeln!(s, "  {}: applies", c.title);
+            }
+            Some(why) => {
+                // awr-kin's reasons start with "<title> does not apply: ".
+                let why = why
+                    .strip_prefix(&format!("{} does not apply: ", c.title))
+                    .unwrap_or(why);
+                let _ = writeln!(s, "  {}: does not apply: {why}", c.title);
+            }
+        }
+    }
+    if a.controllers.iter().all(|c| c.not_applicable.is_some()) {
+        let kind = a
+            .mobility
+            .as_ref()
+            .map_or("spatial robot".to_string(), |m| {
+                format!("{} robot", m.type_name)
+            });
+        let _ = writeln!(
+            s,
+            "  none applies to this {kind}: the families need joints that absorb the wheels' contact velocities, and naming posture joints cannot change that; drive it through its wheel rates instead"
         );
     }
     if !a.notes.is_empty() {

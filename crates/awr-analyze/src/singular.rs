@@ -7,7 +7,7 @@
 //! joint, random samples + Nelder–Mead for more, each zero refined and reported.
 
 use crate::linalg::{self, Rng, nelder_mead};
-use crate::{Ctx, into_range, joint_range, sub};
+use crate::{Ctx, count_of, into_range, joint_range, sub};
 use awr_sym::{Expr, Symbol};
 use std::collections::BTreeMap;
 
@@ -113,6 +113,7 @@ fn zeros(
         .collect();
     let mut found: Vec<Vec<f64>> = Vec::new();
     let mut smallest = f64::INFINITY;
+    let mut sampled_min = f64::INFINITY;
     let wrap_eq = |a: &[f64], b: &[f64]| {
         a.iter().zip(b).all(|(x, y)| {
             let d = (x - y).rem_euclid(std::f64::consts::TAU);
@@ -163,6 +164,8 @@ fn zeros(
             })
             .collect();
         pts.sort_by(|a, b| a.1.total_cmp(&b.1));
+        // The sampled points are inside the limits: they count towards the smallest value.
+        sampled_min = pts.first().map_or(f64::INFINITY, |p| p.1);
         for (x, _) in pts.iter().take(8) {
             let (y, _) = nelder_mead(f, x, 0.2, 80 * vars.len());
             // The refinement starts from `y`, a vertex of its simplex: never worse.
@@ -189,7 +192,7 @@ fn zeros(
                 .join(", ")
         );
     }
-    (found, smallest, how)
+    (found, smallest.min(sampled_min), how)
 }
 
 /// Evaluate the square-sum determinant numerically from the numeric model's `Q`.
@@ -240,7 +243,13 @@ fn numeric_verdict(
     let (found, smallest, how) = zeros(ctx, &vars, &g, 1e-12);
     if found.is_empty() {
         Verdict::NoneFound {
-            searched: format!("{how}; smallest value met {smallest:.3e} of the typical one"),
+            searched: if smallest.is_finite() {
+                format!(
+                    "{how}; the smallest value met is {smallest:.3e} times the value at a generic configuration"
+                )
+            } else {
+                format!("{how}; no refined configuration stayed inside the joint limits")
+            },
         }
     } else {
         Verdict::At {
@@ -300,7 +309,7 @@ fn symbolic_verdict(
 }
 
 /// Every singularity question for the robot.
-pub(crate) fn find(ctx: &Ctx) -> Vec<Singularity> {
+pub(crate) fn find(ctx: &Ctx, constraints: usize) -> Vec<Singularity> {
     let model = awr_kin::ConstraintModel::derive(ctx.robot).ok();
     let q_sym = model.as_ref().map(|m| m.q());
     let params: BTreeMap<Symbol, f64> = model
@@ -324,7 +333,13 @@ pub(crate) fn find(ctx: &Ctx) -> Vec<Singularity> {
                 what,
                 wheels: wheels.clone(),
                 determinant: None,
-                verdict: Verdict::NotApplicable { reason: format!("{k} constraint rows but only {} joints: Qᵢ Qᵢᵀ is always singular, Scheme II does not apply", g.cols.len()) },
+                verdict: Verdict::NotApplicable {
+                    reason: format!(
+                        "{} but only {}: Qᵢ Qᵢᵀ is always singular, Scheme II does not apply",
+                        count_of(k, "constraint row", "constraint rows"),
+                        count_of(g.cols.len(), "joint", "joints")
+                    ),
+                },
             });
         } else {
             let sym = q_sym
@@ -379,10 +394,19 @@ pub(crate) fn find(ctx: &Ctx) -> Vec<Singularity> {
                 wheels,
                 determinant: None,
                 verdict: Verdict::NotApplicable {
-                    reason: format!(
-                        "{k} rows and {} solved (non-posture) joints: Q_C is not square",
-                        solved.len()
-                    ),
+                    reason: if g.cols.len() < k {
+                        format!(
+                            "{} but only {} in the group: Q_C is never square, whatever joints are named posture joints",
+                            count_of(k, "row", "rows"),
+                            count_of(g.cols.len(), "joint", "joints")
+                        )
+                    } else {
+                        format!(
+                            "{} and {}: Q_C is not square",
+                            count_of(k, "row", "rows"),
+                            count_of(solved.len(), "solved (non-posture) joint", "solved (non-posture) joints")
+                        )
+                    },
                 },
             });
             continue;
@@ -415,29 +439,29 @@ pub(crate) fn find(ctx: &Ctx) -> Vec<Singularity> {
             verdict,
         });
     }
-    out.push(constraint_rank(ctx));
+    out.push(constraint_rank(ctx, constraints));
     out
 }
 
-/// Where `[P | −Q]` drops below its generic rank.
-fn constraint_rank(ctx: &Ctx) -> Singularity {
+/// Where `[P | −Q]` (locked joints fixed) drops below its generic rank `r`, the count of
+/// independent constraints.
+fn constraint_rank(ctx: &Ctx, r: usize) -> Singularity {
     let body = ctx.layout.body.len();
-    let n = ctx.layout.joints.len();
+    let free: Vec<usize> = (0..ctx.layout.joints.len())
+        .filter(|&c| !ctx.robot.joints[ctx.layout.joints[c]].locked())
+        .collect();
+    let n = free.len();
     let pq = |q: &[f64]| {
         let (p, qm) = ctx.matrices(q);
         let mut m = nalgebra::DMatrix::zeros(p.nrows(), body + n);
         m.view_mut((0, 0), (p.nrows(), body)).copy_from(&p);
-        m.view_mut((0, body), (p.nrows(), n)).copy_from(&(-&qm));
+        for (k, &c) in free.iter().enumerate() {
+            m.set_column(body + k, &(-qm.column(c)));
+        }
         linalg::normalize_columns(&m)
     };
-    let r = ctx
-        .samples
-        .iter()
-        .map(|q| linalg::rank_abs(&pq(q)))
-        .max()
-        .unwrap_or(0);
     let what = format!("constraints: rank [P | −Q] below its generic {r}");
-    let cols: Vec<usize> = (0..n).collect();
+    let cols = free.clone();
     let verdict = if r == 0 {
         Verdict::Always {
             reason: "no constraint".into(),
@@ -445,7 +469,8 @@ fn constraint_rank(ctx: &Ctx) -> Singularity {
     } else {
         let f = |q: &[f64]| {
             let s = linalg::singular_values(&pq(q));
-            (s[r - 1] / s[0].max(1e-300)).powi(2)
+            let top = s.first().copied().unwrap_or(0.0).max(1e-300);
+            (s.get(r - 1).copied().unwrap_or(0.0) / top).powi(2)
         };
         numeric_verdict(ctx, &cols, None, &f)
     };

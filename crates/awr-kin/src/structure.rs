@@ -157,16 +157,29 @@ fn check_scheme1(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
             .copied()
             .filter(|c| !s.posture.contains(c))
             .collect();
-        if solved.len() != grows.len() {
-            let joints = match solved.len() {
-                1 => "1 non-posture joint".to_string(),
-                n => format!("{n} non-posture joints"),
-            };
+        if gcols.len() < grows.len() {
+            // No choice of posture joints can help: the group has too few joints at all.
             return Err(format!(
-                "Scheme I does not apply: group {} (rows {:?}) has {} constraint rows but {joints}; Q_C must be square (every branch group needs exactly as many solved joints as rows)",
+                "Scheme I does not apply: group {} (rows {:?}) has {} but only {}, so Q_C is never square whatever joints are posture joints: its wheels cannot absorb every contact velocity (a nonholonomic constraint, as on a fixed or centred steerable wheel)",
                 gi + 1,
                 grows,
-                grows.len(),
+                plural(grows.len(), "constraint row", "constraint rows"),
+                plural(gcols.len(), "joint", "joints"),
+            ));
+        }
+        if solved.len() != grows.len() {
+            return Err(format!(
+                "Scheme I does not apply: group {} (rows {:?}) has {} but {}; Q_C must be square: exactly {} of its joints must be {}",
+                gi + 1,
+                grows,
+                plural(grows.len(), "constraint row", "constraint rows"),
+                plural(solved.len(), "non-posture joint", "non-posture joints"),
+                gcols.len() - grows.len(),
+                if gcols.len() - grows.len() == 1 {
+                    "a posture joint"
+                } else {
+                    "posture joints"
+                },
             ));
         }
         let b = nalgebra::DMatrix::from_fn(grows.len(), solved.len(), |i, j| {
@@ -191,14 +204,19 @@ fn check_scheme2(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
         });
         if !full_row_rank(&b) {
             return Err(format!(
-                "Scheme II does not apply: Q of group {} ({} rows, {} joints) loses rank at a generic configuration, so QQᵀ is singular: those wheels cannot absorb every body motion (a nonholonomic constraint)",
+                "Scheme II does not apply: Q of group {} ({}, {}) loses rank at a generic configuration, so QQᵀ is singular: those wheels cannot absorb every body motion (a nonholonomic constraint)",
                 gi + 1,
-                grows.len(),
-                gcols.len()
+                plural(grows.len(), "row", "rows"),
+                plural(gcols.len(), "joint", "joints"),
             ));
         }
     }
     Ok(())
+}
+
+/// `n` and the noun, pluralised (`1 joint`, `2 joints`).
+fn plural(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
 }
 
 fn full_row_rank(b: &nalgebra::DMatrix<f64>) -> bool {
