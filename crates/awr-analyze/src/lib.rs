@@ -639,7 +639,8 @@ fn mobility(ctx: &Ctx, notes: &mut Vec<String>) -> Mobility {
     if coordination_required {
         let n_steer: usize = steer.iter().map(|g| ctx.group_wheels(g).len()).sum();
         words.push_str(&format!(
-            ". With {n_steer} steerable wheels and δs = {delta_s}, the steering must be coordinated (every wheel's axle through one instantaneous centre of rotation): at a generic, uncoordinated steering the chassis can make {}; the type is the one at a coordinated configuration",
+            ". With {} and δs = {delta_s}, the steering must be coordinated (every wheel's axle through one instantaneous centre of rotation): at a generic, uncoordinated steering the chassis can make {}; the type is the one at a coordinated configuration",
+            count_of(n_steer, "steerable wheel", "steerable wheels"),
             count_of(3 - total, "motion", "motions")
         ));
     }

@@ -180,7 +180,10 @@ fn schemes_that_do_not_apply_say_why() {
     let c = GenericController::new(&num);
     let e = num.applicability(awr_core::Family::Scheme1).unwrap_err();
     assert!(
-        e.contains("Scheme I does not apply") && e.contains("non-posture joint"),
+        // No choice of posture joints helps a diff drive: the message says so.
+        e.contains("Scheme I does not apply")
+            && e.contains("only 1 joint,")
+            && e.contains("whatever joints are posture joints"),
         "{e}"
     );
     let e = num.applicability(awr_core::Family::Scheme2).unwrap_err();
