@@ -157,13 +157,29 @@ fn check_scheme1(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
             .copied()
             .filter(|c| !s.posture.contains(c))
             .collect();
-        if solved.len() != grows.len() {
+        if gcols.len() < grows.len() {
+            // No choice of posture joints can help: the group has too few joints at all.
             return Err(format!(
-                "Scheme I does not apply: group {} (rows {:?}) has {} but {}; Q_C must be square (every branch group needs exactly as many solved joints as rows)",
+                "Scheme I does not apply: group {} (rows {:?}) has {} but only {}, so Q_C is never square whatever joints are posture joints: its wheels cannot absorb every contact velocity (a nonholonomic constraint, as on a fixed or centred steerable wheel)",
                 gi + 1,
                 grows,
-                plural(grows.len(), "constraint row"),
-                plural(solved.len(), "non-posture joint"),
+                plural(grows.len(), "constraint row", "constraint rows"),
+                plural(gcols.len(), "joint", "joints"),
+            ));
+        }
+        if solved.len() != grows.len() {
+            return Err(format!(
+                "Scheme I does not apply: group {} (rows {:?}) has {} but {}; Q_C must be square: exactly {} of its joints must be {}",
+                gi + 1,
+                grows,
+                plural(grows.len(), "constraint row", "constraint rows"),
+                plural(solved.len(), "non-posture joint", "non-posture joints"),
+                gcols.len() - grows.len(),
+                if gcols.len() - grows.len() == 1 {
+                    "a posture joint"
+                } else {
+                    "posture joints"
+                },
             ));
         }
         let b = nalgebra::DMatrix::from_fn(grows.len(), solved.len(), |i, j| {
@@ -190,21 +206,17 @@ fn check_scheme2(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
             return Err(format!(
                 "Scheme II does not apply: Q of group {} ({}, {}) loses rank at a generic configuration, so QQᵀ is singular: those wheels cannot absorb every body motion (a nonholonomic constraint)",
                 gi + 1,
-                plural(grows.len(), "row"),
-                plural(gcols.len(), "joint"),
+                plural(grows.len(), "row", "rows"),
+                plural(gcols.len(), "joint", "joints"),
             ));
         }
     }
     Ok(())
 }
 
-/// `1 row`, `2 rows`.
-fn plural(n: usize, what: &str) -> String {
-    if n == 1 {
-        format!("1 {what}")
-    } else {
-        format!("{n} {what}s")
-    }
+/// `n` and the noun, pluralised (`1 joint`, `2 joints`).
+fn plural(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
 }
 
 fn full_row_rank(b: &nalgebra::DMatrix<f64>) -> bool {
