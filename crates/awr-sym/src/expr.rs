@@ -562,41 +562,94 @@ impl Expr {
     }
     /// Derivative with respect to a symbol.
     pub fn diff(&self, x: &Symbol) -> Expr {
-        match self.view() {
+        self.diff_memo(x, &mut HashMap::new())
+    }
+
+    /// [`Expr::diff`] with every sub-derivative computed once (expressions are DAGs: a
+    /// power `e^64` is a product of 64 equal factors, and nested powers would otherwise
+    /// cost `64^depth`), and equal factors of a product differentiated together:
+    /// `d(f^m · g) = m f^(m−1) f' g + f^m g'`.
+    // An `Expr`'s hash and equality are structural and an arena only ever grows, so the
+    // interior mutability clippy sees never changes a key.
+    #[allow(clippy::mutable_key_type)]
+    fn diff_memo(&self, x: &Symbol, memo: &mut HashMap<Expr, Expr>) -> Expr {
+        if let View::Poly(p) = self.view() {
+            return Expr::poly(p.diff(x));
+        }
+        if let Some(d) = memo.get(self) {
+            return d.clone();
+        }
+        let d = match self.view() {
             View::Poly(p) => Expr::poly(p.diff(x)),
-            View::Add(xs) => xs.iter().fold(Expr::zero(), |acc, e| acc.add(&e.diff(x))),
+            View::Add(xs) => xs
+                .iter()
+                .fold(Expr::zero(), |acc, e| acc.add(&e.diff_memo(x, memo))),
             View::Mul(xs) => {
+                // Distinct factors with their multiplicities, in order.
+                let mut groups: Vec<(Expr, usize)> = Vec::new();
+                for e in xs.iter() {
+                    match groups.iter_mut().find(|(f, _)| f == e) {
+                        Some((_, m)) => *m += 1,
+                        None => groups.push((e.clone(), 1)),
+                    }
+                }
+                let pow = |f: &Expr, m: usize| (0..m).fold(Expr::one(), |acc, _| acc.mul(f));
                 let mut sum = Expr::zero();
-                for i in 0..xs.len() {
-                    let mut term = xs[i].diff(x);
-                    for (j, e) in xs.iter().enumerate() {
+                for (i, (f, m)) in groups.iter().enumerate() {
+                    let df = f.diff_memo(x, memo);
+                    if df.is_zero() {
+                        continue;
+                    }
+                    let mut term = df.scale(*m as f64).mul(&pow(f, m - 1));
+                    for (j, (g, n)) in groups.iter().enumerate() {
                         if j != i {
-                            term = term.mul(e);
+                            term = term.mul(&pow(g, *n));
                         }
                     }
                     sum = sum.add(&term);
                 }
                 sum
             }
-            View::Div(a, b) => a.diff(x).mul(&b).sub(&a.mul(&b.diff(x))).div(&b.mul(&b)),
-            View::Sqrt(a) => a.diff(x).div(&self.scale(2.0)),
-            View::Sin(a) => a.cos().mul(&a.diff(x)),
-            View::Cos(a) => a.sin().neg().mul(&a.diff(x)),
+            View::Div(a, b) => {
+                let (da, db) = (a.diff_memo(x, memo), b.diff_memo(x, memo));
+                da.mul(&b).sub(&a.mul(&db)).div(&b.mul(&b))
+            }
+            View::Sqrt(a) => a.diff_memo(x, memo).div(&self.scale(2.0)),
+            View::Sin(a) => a.cos().mul(&a.diff_memo(x, memo)),
+            View::Cos(a) => a.sin().neg().mul(&a.diff_memo(x, memo)),
             View::Overflow => Expr::overflow(),
-        }
+        };
+        memo.insert(self.clone(), d.clone());
+        d
     }
     /// Evaluate with a lookup for symbol values (NaN for overflow).
     pub fn eval(&self, value: &dyn Fn(&Symbol) -> f64) -> f64 {
-        match self.view() {
-            View::Poly(p) => p.eval(value),
-            View::Add(xs) => xs.iter().map(|e| e.eval(value)).sum(),
-            View::Mul(xs) => xs.iter().map(|e| e.eval(value)).product(),
-            View::Div(a, b) => a.eval(value) / b.eval(value),
-            View::Sqrt(a) => a.eval(value).sqrt(),
-            View::Sin(a) => a.eval(value).sin(),
-            View::Cos(a) => a.eval(value).cos(),
-            View::Overflow => f64::NAN,
+        self.eval_memo(value, &mut HashMap::new())
+    }
+
+    /// [`Expr::eval`] with every shared node evaluated once (a DAG, see [`Expr::diff`]).
+    // An `Expr`'s hash and equality are structural and an arena only ever grows, so the
+    // interior mutability clippy sees never changes a key.
+    #[allow(clippy::mutable_key_type)]
+    fn eval_memo(&self, value: &dyn Fn(&Symbol) -> f64, memo: &mut HashMap<Expr, f64>) -> f64 {
+        if let View::Poly(p) = self.view() {
+            return p.eval(value);
         }
+        if let Some(v) = memo.get(self) {
+            return *v;
+        }
+        let v = match self.view() {
+            View::Poly(p) => p.eval(value),
+            View::Add(xs) => xs.iter().map(|e| e.eval_memo(value, memo)).sum(),
+            View::Mul(xs) => xs.iter().map(|e| e.eval_memo(value, memo)).product(),
+            View::Div(a, b) => a.eval_memo(value, memo) / b.eval_memo(value, memo),
+            View::Sqrt(a) => a.eval_memo(value, memo).sqrt(),
+            View::Sin(a) => a.eval_memo(value, memo).sin(),
+            View::Cos(a) => a.eval_memo(value, memo).cos(),
+            View::Overflow => f64::NAN,
+        };
+        memo.insert(self.clone(), v);
+        v
     }
     /// Number of polynomial terms (a size measure).
     pub fn size(&self) -> usize {

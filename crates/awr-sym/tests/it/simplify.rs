@@ -308,3 +308,29 @@ fn product_form_printing() {
         ["a + sin(b", "  + c + d)", "  - e + f"].map(String::from)
     );
 }
+
+#[test]
+fn nested_powers_differentiate_and_evaluate_in_linear_time() {
+    // Fuzzing found this: three nested `^64` of bases holding an opaque `sin` are 64-fold
+    // product trees; without shared sub-derivatives `diff` took 20 s and evaluating the
+    // derivative 1.6 s. Each shared node is now differentiated and evaluated once.
+    let text = "l5*sin(lbc1*nis*x*c*x*cl5*sin(lbc1*nis*x*c*xc*x*cl5*sin(lbc1*nis*x*c*x*clos + C)^64 +sioo*clos + C)^64 +sioos + C)^64 +sioYl";
+    let e = awr_sym::Expr::parse(text).unwrap();
+    let t = std::time::Instant::now();
+    let x = awr_sym::Symbol::new("x");
+    let d = e.diff(&x);
+    let v = d.eval(&|_| 0.5);
+    assert!(
+        t.elapsed() < std::time::Duration::from_secs(2),
+        "{:?}",
+        t.elapsed()
+    );
+    // The derivative is right: compare with a central difference in x.
+    let at = |xv: f64| e.eval(&|s: &awr_sym::Symbol| if s.name() == "x" { xv } else { 0.5 });
+    let h = 1e-6;
+    let fd = (at(0.5 + h) - at(0.5 - h)) / (2.0 * h);
+    assert!(
+        (v - fd).abs() <= 1e-5 * (1.0 + fd.abs()),
+        "d/dx = {v}, central difference {fd}"
+    );
+}
