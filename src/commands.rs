@@ -510,12 +510,22 @@ pub enum SchemeArg {
     Both,
 }
 
+/// Which plant `simulate` runs on.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum PlantArg {
+    /// awr's kinematic integrator.
+    Kinematic,
+    /// Rigid bodies and friction contact on rapier3d.
+    Rapier,
+}
+
 pub fn simulate(
     robot_path: Option<&std::path::Path>,
     scheme: SchemeArg,
     scenario: Option<&std::path::Path>,
     out_dir: &std::path::Path,
     interpreted: bool,
+    plant_arg: Option<PlantArg>,
 ) -> Result<(), Failure> {
     let sc = match scenario {
         Some(p) => {
@@ -573,9 +583,28 @@ pub fn simulate(
         SchemeArg::Two => vec![awr_sim::Scheme::Two],
         SchemeArg::Both => vec![awr_sim::Scheme::One, awr_sim::Scheme::Two],
     };
+    let choice = match plant_arg {
+        Some(PlantArg::Kinematic) => awr_sim::PlantChoice::Kinematic,
+        Some(PlantArg::Rapier) => awr_sim::PlantChoice::Rapier,
+        None => sc.plant,
+    };
+    let mut physical = match choice {
+        awr_sim::PlantChoice::Kinematic => None,
+        awr_sim::PlantChoice::Rapier => Some(
+            awr_physics::RapierPlant::new(
+                &plant_robot,
+                &awr_physics::PhysicsOptions::from_scenario(&sc),
+            )
+            .map_err(Failure::from)?,
+        ),
+    };
     let mut runs = Vec::new();
     for s in schemes {
-        let run = awr_sim::simulate(plant, controller, &geometry, &sc, s).map_err(|e| {
+        let result = match physical.as_mut() {
+            None => awr_sim::simulate(plant, controller, &geometry, &sc, s),
+            Some(p) => awr_sim::simulate_on(p, plant, controller, &geometry, &sc, s),
+        };
+        let run = result.map_err(|e| {
             // A family that does not apply: the derivation's check says why.
             let why = match e {
                 awr_sim::SimError::Control(awr_core::ControlError::NotApplicable(f)) => numeric
@@ -600,7 +629,7 @@ pub fn simulate(
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{} ({}, {} model) on scenario `{}`, {} s, dt = {} s",
+        "{} ({}, {} model, {} plant) on scenario `{}`, {} s, dt = {} s",
         robot.name,
         robot.file,
         if generated.is_some() {
@@ -608,6 +637,7 @@ pub fn simulate(
         } else {
             "interpreted"
         },
+        choice.key(),
         sc.name,
         sc.duration,
         sc.dt

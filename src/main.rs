@@ -84,6 +84,10 @@ enum Command {
         /// Use the interpreted model even for a built-in robot.
         #[arg(long)]
         interpreted: bool,
+        /// The plant: `kinematic` (awr's integrator) or `rapier` (rigid bodies, friction
+        /// contact; crate awr-physics). Default: the scenario's `plant` key, else kinematic.
+        #[arg(long, value_enum)]
+        plant: Option<commands::PlantArg>,
     },
     /// Time the generated, interpreted, generic and hand-written code side by side.
     Bench {
@@ -139,12 +143,14 @@ fn main() -> ExitCode {
             scenario,
             out,
             interpreted,
+            plant,
         } => commands::simulate(
             robot.as_deref(),
             *scheme,
             scenario.as_deref(),
             out,
             *interpreted,
+            *plant,
         ),
         Command::Generate {
             robot,

@@ -215,6 +215,7 @@ fn simulate_writes_valid_outputs() {
             "posture_error_hip_2",
             "posture_error_hip_3",
             "slip",
+            "residual",
             "side_1",
             "side_2",
             "side_3",
@@ -338,4 +339,60 @@ fn simulate_any_robot_file_and_refuse_what_cannot_work() {
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_file(&scenario);
     let _ = std::fs::remove_file(&bare);
+}
+
+#[test]
+fn simulate_on_the_rapier_plant() {
+    // A short paper run on rapier, chosen by the scenario file and by --plant.
+    let dir = std::env::temp_dir().join(format!("awr-sim-rapier-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-circle.yaml"),
+    )
+    .unwrap()
+    .replace("duration: 7.0", "duration: 0.4")
+    .replace("transient: 2.0", "transient: 0.2");
+    let sc = dir.join("short.yaml");
+    std::fs::write(
+        &sc,
+        format!("{text}\nplant: rapier\nphysics: {{ mu: 0.9 }}\n"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let r = simulate_cli("robots/roamer.yaml", "1", &sc, &out);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("rapier plant"), "{}", r.stdout);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["plant"], "rapier");
+    for key in [
+        "slip_max_after_transient",
+        "slip_rms_mps",
+        "residual_max_after_transient",
+        "torque_max_nm",
+        "fight_rms_nm",
+    ] {
+        assert!(s["scheme1"][key].as_f64().unwrap() > 0.0, "{key}: {s}");
+    }
+    // --plant overrides the file; a bad physics key is refused, naming it.
+    let r = awr(&[
+        "simulate",
+        "--scheme",
+        "1",
+        "--plant",
+        "kinematic",
+        "--scenario",
+        sc.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["plant"], "kinematic");
+    std::fs::write(&sc, format!("{text}\nphysics: {{ mu: -1 }}\n")).unwrap();
+    let r = simulate_cli("robots/roamer.yaml", "1", &sc, &out);
+    assert_eq!(r.code, 1);
+    assert!(r.stderr.contains("physics.mu"), "{}", r.stderr);
+    std::fs::remove_dir_all(&dir).ok();
 }

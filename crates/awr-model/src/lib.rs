@@ -39,7 +39,7 @@ mod yaml;
 
 pub use error::{Diagnostic, LoadErrors, Severity};
 pub use overlay::{LoadOptions, WheelOverride};
-pub use structure::{Frame, axis_angle_deg};
+pub use structure::{Frame, axis_angle_deg, elementary_frame_of};
 pub use value::{Value, parse_value};
 
 use std::path::Path;
@@ -321,6 +321,9 @@ pub struct Limits {
     pub upper: f64,
     /// Rate limit (rad/s or m/s).
     pub velocity: f64,
+    /// Effort limit of the drive (N·m or N; URDF `<limit effort>`, YAML `limits.effort`);
+    /// infinite when the description gives none.
+    pub effort: f64,
 }
 
 impl Default for Limits {
@@ -329,6 +332,7 @@ impl Default for Limits {
             lower: f64::NEG_INFINITY,
             upper: f64::INFINITY,
             velocity: f64::INFINITY,
+            effort: f64::INFINITY,
         }
     }
 }

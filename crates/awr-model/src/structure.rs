@@ -85,6 +85,12 @@ pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// Numeric frame of a product of elementary transforms (a joint's `origin` or `post`), with
+/// `value` giving each scalar (e.g. [`Robot::value`]).
+pub fn elementary_frame_of(elems: &[Elementary], value: &dyn Fn(&crate::Value) -> f64) -> Frame {
+    elementary_frame(elems, value)
+}
+
 /// Numeric frame of a product of elementary transforms with parameter defaults.
 pub(crate) fn elementary_frame(
     elems: &[Elementary],

@@ -71,7 +71,7 @@ struct UJoint {
     child: String,
     axis: [f64; 3],
     /// `<limit>`: lower and upper (as given; absent ones are None), velocity.
-    limit: Option<(Option<f64>, Option<f64>, f64)>,
+    limit: Option<(Option<f64>, Option<f64>, f64, f64)>,
     mimic: Option<String>,
 }
 
@@ -508,7 +508,12 @@ impl Reader<'_, '_> {
             let upper = l
                 .attribute("upper")
                 .map(|_| self.number(l, "upper", Some(0.0)));
-            (lower, upper, self.number(l, "velocity", Some(0.0)))
+            (
+                lower,
+                upper,
+                self.number(l, "velocity", Some(0.0)),
+                self.number(l, "effort", Some(0.0)),
+            )
         });
         let mimic = self.single(node, "mimic").and_then(|m| {
             let j = m.attribute("joint");
@@ -666,11 +671,13 @@ fn convert(file: &str, pre: &Prepass, options: &LoadOptions, sink: &mut Sink) ->
         } else {
             axis = [0.0, 0.0, 1.0];
         }
-        let (lower, upper, vel) = match j.limit {
-            Some((lo, up, v)) => (lo, up, v),
-            None => (None, None, 0.0),
+        let (lower, upper, vel, eff) = match j.limit {
+            Some((lo, up, v, e)) => (lo, up, v, e),
+            None => (None, None, 0.0, 0.0),
         };
         let velocity = if vel > 0.0 { vel } else { f64::INFINITY };
+        // `effort="0"` (or none) means no limit was given, as for the velocity.
+        let effort = if eff > 0.0 { eff } else { f64::INFINITY };
         let limits = match kind {
             JointKind::Revolute | JointKind::Prismatic => {
                 let (lo, up) = (lower.unwrap_or(0.0), upper.unwrap_or(0.0));
@@ -685,10 +692,12 @@ fn convert(file: &str, pre: &Prepass, options: &LoadOptions, sink: &mut Sink) ->
                     lower,
                     upper,
                     velocity,
+                    effort,
                 }
             }
             JointKind::Continuous => Limits {
                 velocity,
+                effort,
                 ..Limits::default()
             },
             _ => Limits::default(),

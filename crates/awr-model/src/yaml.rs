@@ -145,6 +145,8 @@ struct LimitSpec {
     upper: Option<f64>,
     #[serde(default)]
     velocity: Option<f64>,
+    #[serde(default)]
+    effort: Option<f64>,
 }
 
 #[derive(Debug, Deserialize, Clone)]
@@ -566,16 +568,19 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                     limits.lower = l.lower.unwrap_or(f64::NEG_INFINITY);
                     limits.upper = l.upper.unwrap_or(f64::INFINITY);
                     limits.velocity = l.velocity.unwrap_or(f64::INFINITY);
+                    limits.effort = l.effort.unwrap_or(f64::INFINITY);
                     if limits.lower.is_nan()
                         || limits.upper.is_nan()
                         || limits.velocity.is_nan()
+                        || limits.effort.is_nan()
                         || limits.lower > limits.upper
                         || limits.velocity <= 0.0
+                        || limits.effort <= 0.0
                     {
                         ctx.sink.error(
                             line,
                             &el,
-                            "limits must satisfy lower ≤ upper and velocity > 0",
+                            "limits must satisfy lower ≤ upper, velocity > 0 and effort > 0",
                         );
                     }
                 }

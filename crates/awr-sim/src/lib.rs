@@ -8,9 +8,13 @@
 
 mod geometry;
 pub mod output;
+pub mod plant;
 mod scenario;
 mod sim;
 
 pub use geometry::{Geometry, convex_hull, polygon_sides};
-pub use scenario::{ActuatorModel, HeadingMode, LIMITS, Limits, PAPER_CIRCLE, Scenario};
-pub use sim::{Run, Sample, Scheme, SimError, Summary, body_motion, simulate};
+pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw};
+pub use scenario::{
+    ActuatorModel, HeadingMode, LIMITS, Limits, PAPER_CIRCLE, Physics, PlantChoice, Scenario,
+};
+pub use sim::{Run, Sample, Scheme, SimError, Summary, body_motion, simulate, simulate_on};

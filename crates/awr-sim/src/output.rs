@@ -34,6 +34,12 @@ pub fn csv_header(run: &Run) -> Vec<String> {
             .map(|&c| format!("posture_error_{}", run.joint_names[c])),
     );
     h.push("slip".into());
+    h.push("residual".into());
+    h.extend(run.wheel_names.iter().map(|w| format!("slip_{w}")));
+    if run.samples.first().is_some_and(|s| !s.torque.is_empty()) {
+        h.extend(run.joint_names.iter().map(|n| format!("torque_{n}")));
+        h.push("fight".into());
+    }
     let ns = run.samples.first().map_or(0, |s| s.sides.len());
     h.extend((1..=ns).map(|i| format!("side_{i}")));
     let nc = run.samples.first().map_or(0, |s| s.contact_sides.len());
@@ -59,6 +65,12 @@ pub fn csv(run: &Run) -> String {
             .chain(&s.posture_error)
             .for_each(|&x| push(x));
         push(s.slip);
+        push(s.residual);
+        s.wheel_slip.iter().for_each(|&x| push(x));
+        if !s.torque.is_empty() {
+            s.torque.iter().for_each(|&x| push(x));
+            push(s.fight);
+        }
         s.sides
             .iter()
             .chain(&s.contact_sides)
@@ -97,6 +109,9 @@ pub fn write_all(
     summary.insert("robot".into(), robot.into());
     summary.insert("scenario".into(), scenario.into());
     summary.insert("transient_s".into(), transient.into());
+    if let Some(r) = runs.first() {
+        summary.insert("plant".into(), r.plant.into());
+    }
     for run in runs {
         let p = dir.join(format!("{}.csv", run.scheme.key()));
         std::fs::write(&p, csv(run)).map_err(err(&p))?;

@@ -137,6 +137,53 @@ pub struct Scenario {
     /// Relative error of the true wheel radius (plant vs controller model).
     #[serde(default)]
     pub wheel_radius_error: f64,
+    /// Which plant runs the scenario (`kinematic`, the default, or `rapier`); `awr simulate
+    /// --plant` overrides it.
+    #[serde(default)]
+    pub plant: PlantChoice,
+    /// Settings of the rapier plant (ignored by the kinematic plant).
+    #[serde(default)]
+    pub physics: Physics,
+}
+
+/// The plant a scenario runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlantChoice {
+    /// awr's kinematic integrator.
+    #[default]
+    Kinematic,
+    /// The rigid-body plant on rapier3d (crate awr-physics).
+    Rapier,
+}
+
+impl PlantChoice {
+    /// `"kinematic"` / `"rapier"`.
+    pub fn key(self) -> &'static str {
+        match self {
+            PlantChoice::Kinematic => "kinematic",
+            PlantChoice::Rapier => "rapier",
+        }
+    }
+}
+
+/// The rapier plant's settings in a scenario file (`physics:`); absent keys keep
+/// awr-physics' defaults (docs/simulation.md).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Physics {
+    /// Wheel–ground friction coefficient μ.
+    pub mu: Option<f64>,
+    /// Physics substeps per control step.
+    pub substeps: Option<usize>,
+    /// Wheel collider: `sphere` or `cylinder`.
+    pub wheel_shape: Option<String>,
+    /// Extra chassis mass (kg).
+    pub payload: Option<f64>,
+    /// Drive time constant of the rapier plant's joint drives (s); default: `actuator.tau`.
+    pub drive_tau: Option<f64>,
+    /// Reflected rotor inertia of each drive (kg·m²).
+    pub armature: Option<f64>,
 }
 
 /// Bounds of scenario values: beyond these no run is meaningful (and some break the
@@ -271,6 +318,43 @@ impl Scenario {
             "value",
             within(self.heading.value, lim.angle),
             format!("heading.value must be finite, at most {:e} rad", lim.angle),
+        );
+        let ph = &self.physics;
+        need(
+            "mu",
+            ph.mu
+                .is_none_or(|m| m.is_finite() && (0.0..=10.0).contains(&m)),
+            "physics.mu must be in [0, 10]".into(),
+        );
+        need(
+            "substeps",
+            ph.substeps.is_none_or(|n| (1..=1000).contains(&n)),
+            "physics.substeps must be in 1..=1000".into(),
+        );
+        need(
+            "wheel_shape",
+            ph.wheel_shape
+                .as_deref()
+                .is_none_or(|w| w == "sphere" || w == "cylinder"),
+            "physics.wheel_shape must be `sphere` or `cylinder`".into(),
+        );
+        need(
+            "payload",
+            ph.payload
+                .is_none_or(|m| m.is_finite() && (0.0..=1e4).contains(&m)),
+            "physics.payload must be in [0, 1e4] kg".into(),
+        );
+        need(
+            "drive_tau",
+            ph.drive_tau
+                .is_none_or(|g| g.is_finite() && g > 0.0 && g <= 1.0),
+            "physics.drive_tau must be in (0, 1] s".into(),
+        );
+        need(
+            "armature",
+            ph.armature
+                .is_none_or(|a| a.is_finite() && (0.0..=100.0).contains(&a)),
+            "physics.armature must be in [0, 100] kg·m²".into(),
         );
         let [x, y, psi] = self.start.pose;
         need(

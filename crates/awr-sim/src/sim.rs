@@ -3,8 +3,9 @@
 //! allow (least squares on `P Ẋ = Q q̇_actual`, the slip residual recorded); RK4.
 
 use crate::geometry::{Geometry, polygon_sides};
+use crate::plant::{KinematicPlant, Plant, PlantState};
 use crate::scenario::{ActuatorModel, Scenario};
-use awr_control::laws::{path_following, posture_regulation, world_from_body, wrap_angle};
+use awr_control::laws::{path_following, posture_regulation, wrap_angle};
 use awr_control::{Pi, twist_from_rates};
 use awr_core::{ConstraintSystem, Controller, Family, StepInput, StepReport, Structure};
 
@@ -52,8 +53,19 @@ pub struct Sample {
     pub qdot_cmd: Vec<f64>,
     /// Posture errors θ − θ_r, one per posture joint (rad).
     pub posture_error: Vec<f64>,
-    /// Slip residual ‖P V − Q q̇‖ of the actual motion.
+    /// Slip: on the kinematic plant the residual ‖P V − Q q̇‖ of the actual motion (the
+    /// largest over the RK4 stages of the step that led here); on a physical plant the
+    /// largest speed of a wheel's material point at its contact (m/s).
     pub slip: f64,
+    /// The model residual ‖P V − Q q̇‖ of the sampled rates (m/s).
+    pub residual: f64,
+    /// Per wheel, the speed of its material point at the contact (physical plants; m/s).
+    pub wheel_slip: Vec<f64>,
+    /// Joint drive torques (physical plants; N·m).
+    pub torque: Vec<f64>,
+    /// Norm of the part of the torques that does no work on any motion the rolling
+    /// constraints allow: the actuators fighting each other (N·m).
+    pub fight: f64,
     /// Side lengths of the support triangle as the paper draws it: the polygon through the
     /// leg ends (caster steering axes) (m).
     pub sides: Vec<f64>,
@@ -70,10 +82,14 @@ pub struct Sample {
 pub struct Run {
     /// Scheme used.
     pub scheme: Scheme,
+    /// The plant (`"kinematic"`, `"rapier"`).
+    pub plant: &'static str,
     /// Joint names (columns of `q`).
     pub joint_names: Vec<String>,
     /// Posture joints (columns).
     pub posture: Vec<usize>,
+    /// Wheel names (the `slip_…` columns of a physical plant; empty on the kinematic plant).
+    pub wheel_names: Vec<String>,
     /// Samples at every step, t = 0 first.
     pub samples: Vec<Sample>,
 }
@@ -123,46 +139,6 @@ pub fn body_motion(
     Ok(([v[0], v[1], v[2]], slip))
 }
 
-struct State {
-    pose: [f64; 3],
-    q: Vec<f64>,
-    v: Vec<f64>,
-}
-
-/// State derivative with the drive input `u` (ideal drives: the joint rates themselves), and
-/// the slip residual of the motion at this state.
-fn derivative(
-    plant: &dyn ConstraintSystem,
-    s: &State,
-    u: &[f64],
-    sc: &Scenario,
-) -> Result<(State, f64), SimError> {
-    let rates: Vec<f64> = match sc.actuator.model {
-        ActuatorModel::Ideal => u.to_vec(),
-        ActuatorModel::FirstOrder => s.v.clone(),
-    };
-    let (body, slip) = body_motion(plant, &s.q, &rates)?;
-    let w = world_from_body(s.pose[2], body);
-    let vdot = match sc.actuator.model {
-        ActuatorModel::Ideal => vec![0.0; u.len()],
-        ActuatorModel::FirstOrder => u
-            .iter()
-            .zip(&s.v)
-            .map(|(u, v)| {
-                ((u - v) / sc.actuator.tau).clamp(-sc.actuator.accel_limit, sc.actuator.accel_limit)
-            })
-            .collect(),
-    };
-    Ok((
-        State {
-            pose: w,
-            q: rates,
-            v: vdot,
-        },
-        slip,
-    ))
-}
-
 /// The controller's joint-rate command at state `s` and time `t`, with the pose sensed as
 /// `s.pose + pose_noise`.
 /// What the control law needs besides the state: the controller, the robot's structure,
@@ -176,7 +152,7 @@ struct Law<'a> {
 
 fn command(
     law: &Law,
-    s: &State,
+    s: &PlantState,
     t: f64,
     pose_noise: [f64; 3],
     out: &mut [f64],
@@ -233,17 +209,9 @@ fn command(
     })
 }
 
-fn add(s: &State, k: &State, h: f64) -> State {
-    State {
-        pose: std::array::from_fn(|i| s.pose[i] + h * k.pose[i]),
-        q: s.q.iter().zip(&k.q).map(|(a, b)| a + h * b).collect(),
-        v: s.v.iter().zip(&k.v).map(|(a, b)| a + h * b).collect(),
-    }
-}
-
-/// Simulate one scheme. `plant` is the true robot (it may differ from the controller's model,
-/// e.g. by a wheel-radius error); `controller` commands joint rates; `geometry` gives the
-/// support polygon.
+/// Simulate one scheme on the kinematic plant. `plant` is the true robot (it may differ
+/// from the controller's model, e.g. by a wheel-radius error); `controller` commands joint
+/// rates; `geometry` gives the support polygon.
 pub fn simulate(
     plant: &dyn ConstraintSystem,
     controller: &dyn Controller,
@@ -251,21 +219,33 @@ pub fn simulate(
     sc: &Scenario,
     scheme: Scheme,
 ) -> Result<Run, SimError> {
-    if !plant.planar() {
-        return Err(SimError::NotPlanar(plant.name().to_string()));
+    let mut kinematic = KinematicPlant::new(plant, sc);
+    simulate_on(&mut kinematic, plant, controller, geometry, sc, scheme)
+}
+
+/// Simulate one scheme on any [`Plant`]. `model` is the kinematic model the residual
+/// `‖P V − Q q̇‖` and the actuation redundancy are measured with (the plant's own
+/// description; for the kinematic plant, the plant itself).
+pub fn simulate_on(
+    plant: &mut dyn Plant,
+    model: &dyn ConstraintSystem,
+    controller: &dyn Controller,
+    geometry: &Geometry,
+    sc: &Scenario,
+    scheme: Scheme,
+) -> Result<Run, SimError> {
+    if !model.planar() {
+        return Err(SimError::NotPlanar(model.name().to_string()));
     }
-    let d = plant.dims();
-    let st = plant.structure();
+    let d = model.dims();
+    let st = model.structure();
     let n = d.joints;
-    let mut s = State {
-        pose: sc.start.pose,
-        q: vec![0.0; n],
-        v: vec![0.0; n],
-    };
+    let mut q0 = vec![0.0; n];
     let (eta0, _) = sc.posture_reference(0.0);
     for &c in st.posture {
-        s.q[c] = eta0;
+        q0[c] = eta0;
     }
+    plant.reset(sc.start.pose, &q0)?;
     let mut pis: Vec<Pi> = st
         .rate_limits
         .iter()
@@ -276,7 +256,6 @@ pub fn simulate(
     let mut samples = Vec::with_capacity(steps + 1);
     let mut cmd = vec![0.0; n];
     let mut out = vec![0.0; n];
-    let mut stage_slip = 0.0f64;
     let law = Law {
         controller,
         st: &st,
@@ -295,17 +274,16 @@ pub fn simulate(
                 0.0
             }
         });
+        let s = plant.state().clone();
         let report = command(&law, &s, t, pose_noise, &mut out)?;
         // A non-finite reference or command ends the run as a non-finite state does.
         if !(xi_r.iter().chain(&out).all(|x| x.is_finite()) && eta_r.is_finite()) {
             return Err(SimError::Diverged(t));
         }
         cmd.copy_from_slice(&out);
-        let rates: Vec<f64> = match sc.actuator.model {
-            ActuatorModel::Ideal => cmd.clone(),
-            ActuatorModel::FirstOrder => s.v.clone(),
-        };
-        let (_, slip) = body_motion(plant, &s.q, &rates)?;
+        let m = plant.measure(&cmd)?;
+        let (_, residual) = body_motion(model, &s.q, &m.rates)?;
+        let fight = crate::plant::fighting_torque(model, &s.q, &m.torque)?;
         let eta: Vec<f64> = st.posture.iter().map(|&c| s.q[c]).collect();
         let contacts = geometry.contacts(&s.q);
         samples.push(Sample {
@@ -315,10 +293,14 @@ pub fn simulate(
             path_error: ((s.pose[0] - xi_r[0]).powi(2) + (s.pose[1] - xi_r[1]).powi(2)).sqrt(),
             heading_error: wrap_angle(xi_r[2] - s.pose[2]),
             q: s.q.clone(),
-            qdot: rates,
+            qdot: m.rates,
             qdot_cmd: cmd.clone(),
             posture_error: eta.iter().map(|e| e - eta_r).collect(),
-            slip: slip.max(stage_slip),
+            slip: m.slip,
+            residual,
+            wheel_slip: m.wheel_slip,
+            torque: m.torque,
+            fight,
             sides: polygon_sides(&geometry.leg_ends(&s.q)),
             contact_sides: polygon_sides(&contacts),
             damped: report.damped,
@@ -327,11 +309,6 @@ pub fn simulate(
         if k == steps {
             break;
         }
-        // RK4. Ideal drives: the joint rates are the controller's command, evaluated at every
-        // stage (the continuous-time closed loop, so the rates always satisfy the rolling
-        // constraints of the state they act at). First-order drives: the controller and the PI
-        // loop are sampled once per step and the drive input is held over it.
-        let h = sc.dt;
         let u: Vec<f64> = match sc.actuator.model {
             ActuatorModel::Ideal => cmd.clone(),
             ActuatorModel::FirstOrder => (0..n)
@@ -341,40 +318,28 @@ pub fn simulate(
                 })
                 .collect(),
         };
-        let stage_input = |state: &State, tt: f64| -> Result<Vec<f64>, SimError> {
-            match sc.actuator.model {
-                ActuatorModel::Ideal => {
-                    let mut o = vec![0.0; n];
-                    command(&law, state, tt, pose_noise, &mut o)?;
-                    Ok(o)
-                }
-                ActuatorModel::FirstOrder => Ok(u.clone()),
-            }
+        let mut stage = |state: &PlantState, tt: f64| -> Result<Vec<f64>, SimError> {
+            let mut o = vec![0.0; n];
+            command(&law, state, tt, pose_noise, &mut o)?;
+            Ok(o)
         };
-        let (k1, s1) = derivative(plant, &s, &u, sc)?;
-        let x2 = add(&s, &k1, h / 2.0);
-        let (k2, s2) = derivative(plant, &x2, &stage_input(&x2, t + h / 2.0)?, sc)?;
-        let x3 = add(&s, &k2, h / 2.0);
-        let (k3, s3) = derivative(plant, &x3, &stage_input(&x3, t + h / 2.0)?, sc)?;
-        let x4 = add(&s, &k3, h);
-        let (k4, s4) = derivative(plant, &x4, &stage_input(&x4, t + h)?, sc)?;
-        // The slip inside the step is reported with the sample that ends it.
-        stage_slip = s1.max(s2).max(s3).max(s4);
-        s.pose = std::array::from_fn(|i| {
-            s.pose[i] + h / 6.0 * (k1.pose[i] + 2.0 * k2.pose[i] + 2.0 * k3.pose[i] + k4.pose[i])
-        });
-        for j in 0..n {
-            s.q[j] += h / 6.0 * (k1.q[j] + 2.0 * k2.q[j] + 2.0 * k3.q[j] + k4.q[j]);
-            s.v[j] += h / 6.0 * (k1.v[j] + 2.0 * k2.v[j] + 2.0 * k3.v[j] + k4.v[j]);
-        }
-        if !(s.pose.iter().chain(&s.q).chain(&s.v).all(|x| x.is_finite())) {
-            return Err(SimError::Diverged(t + h));
-        }
+        plant.advance(t, sc.dt, &u, &mut stage)?;
     }
     Ok(Run {
         scheme,
-        joint_names: (0..n).map(|i| plant.joint_name(i).to_string()).collect(),
+        plant: plant.kind(),
+        joint_names: (0..n).map(|i| model.joint_name(i).to_string()).collect(),
         posture: st.posture.to_vec(),
+        wheel_names: if samples
+            .first()
+            .is_some_and(|s: &Sample| !s.wheel_slip.is_empty())
+        {
+            (0..d.wheels)
+                .map(|i| model.wheel_name(i).to_string())
+                .collect()
+        } else {
+            Vec::new()
+        },
         samples,
     })
 }
@@ -404,8 +369,19 @@ pub struct Summary {
     pub hip_rms_all_rad: f64,
     /// Largest slip residual over the whole run.
     pub slip_max: f64,
-    /// Largest slip residual after the transient.
+    /// Largest slip after the transient (the residual on the kinematic plant, the physical
+    /// slip on a physical plant).
     pub slip_max_after_transient: f64,
+    /// Slip RMS after the transient (m/s).
+    pub slip_rms_mps: f64,
+    /// Largest model residual ‖P V − Q q̇‖ after the transient (m/s).
+    pub residual_max_after_transient: f64,
+    /// Largest joint torque magnitude after the transient (physical plants; N·m).
+    pub torque_max_nm: f64,
+    /// RMS over joints and samples of the torques after the transient (N·m).
+    pub torque_rms_nm: f64,
+    /// RMS of the fighting torque (see [`Sample::fight`]) after the transient (N·m).
+    pub fight_rms_nm: f64,
     /// Shortest side of the support triangle (leg ends) over the run (m).
     pub triangle_side_min_m: f64,
     /// Longest side of the support triangle (leg ends) over the run (m).
@@ -457,6 +433,11 @@ impl Run {
             hip_rms_all_rad: rms(all().flat_map(|s| s.posture_error.iter().copied())),
             slip_max: max_abs(all().map(|s| s.slip)),
             slip_max_after_transient: max_abs(after().map(|s| s.slip)),
+            slip_rms_mps: rms(after().map(|s| s.slip)),
+            residual_max_after_transient: max_abs(after().map(|s| s.residual)),
+            torque_max_nm: max_abs(after().flat_map(|s| s.torque.iter().copied())),
+            torque_rms_nm: rms(after().flat_map(|s| s.torque.iter().copied())),
+            fight_rms_nm: rms(after().map(|s| s.fight)),
             triangle_side_min_m: sides().fold(f64::INFINITY, f64::min),
             triangle_side_max_m: sides().fold(0.0, f64::max),
             contact_side_min_m: csides().fold(f64::INFINITY, f64::min),

@@ -1,0 +1,718 @@
+//! awr-physics: a rigid-body plant for awr-sim on rapier3d (f64). The robot description
+//! (awr-model) becomes one reduced-coordinate multibody — the chassis a free root, every
+//! joint of the tree a multibody joint (revolute, prismatic or fixed) with the description's
+//! inertias — on a ground plane with Coulomb friction, so the wheels *can* slip. Each
+//! actuated joint has a torque-limited velocity drive: the simulator's PI loop gives the
+//! drive a rate `u`, the drive applies `τ = clamp(K_d (u − v), ±effort)`, recomputed at
+//! every physics substep from the engine's joint rate. Ground truth (pose, joint angles,
+//! rates), the physical slip of every wheel (the velocity of its material point at the
+//! contact, from the engine's bodies) and the torques come back through awr-sim's
+//! [`Plant`] trait. docs/simulation.md ("The rapier plant") gives every choice and value.
+//!
+//! The multibody is built from awr-model directly, not through rapier3d-urdf: the same path
+//! serves YAML and URDF robots, and it uses what awr-model already resolved (D-H rows,
+//! overlays, mesh-wheel radii, the wheel and passive-contact detection) that a URDF importer
+//! would have to redo.
+#![warn(missing_docs)]
+
+use awr_model::{Diagnostic, Frame, Geometry, JointKind, Robot};
+use awr_sim::{Measurement, Plant, PlantState, SimError, StageLaw};
+use rapier3d_f64::prelude::*;
+
+/// Wheel collider shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WheelShape {
+    /// A sphere of the wheel's radius at the wheel centre (one contact point, smooth rolling).
+    Sphere,
+    /// The wheel's disk as a cylinder of its radius and width (rapier's cylinder–plane
+    /// contact).
+    Cylinder,
+}
+
+/// The choices of the rapier plant (defaults: [`PhysicsOptions::default`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhysicsOptions {
+    /// Friction coefficient of wheel–ground contact (the ground's and the wheels'; combined
+    /// by rapier's default average, so this is the pair's μ). Default 0.8.
+    pub mu: f64,
+    /// Physics substeps per control step (default 4: 0.25 ms at the paper's 1 kHz control).
+    pub substeps: usize,
+    /// Wheel collider (default [`WheelShape::Sphere`]).
+    pub wheel_shape: WheelShape,
+    /// Drive time constant τ (s): `K_d = I_j / τ` with `I_j` the joint's inertia (the links
+    /// beyond it about its axis, [`joint_inertias`]), so an unloaded drive is the kinematic
+    /// plant's first-order lag; a loaded one (a wheel pushing the robot) is slower. Default
+    /// 5 ms, the paper scenario's `actuator.tau` (the CLI passes the scenario's).
+    pub drive_tau: f64,
+    /// Reflected rotor inertia of each actuated joint's drive (the motor behind its gearbox),
+    /// added to the joint's dof as rapier's armature (kg·m², kg for prismatic joints; default
+    /// 0.01, e.g. a 1e-6 kg·m² rotor behind a 100:1 gearbox). It makes the drives stiff
+    /// against the load the other joints and the ground put on them, as geared drives are.
+    pub armature: f64,
+    /// Effort limit for a wheel joint whose description gives none (N·m; default 5).
+    pub wheel_effort: f64,
+    /// Effort limit for any other actuated joint whose description gives none (N·m or N;
+    /// default 20).
+    pub joint_effort: f64,
+    /// Extra mass on the chassis at its origin (kg; the payload sweep). Default 0.
+    pub payload: f64,
+    /// Gravity (m/s², default 9.81).
+    pub gravity: f64,
+}
+
+impl Default for PhysicsOptions {
+    fn default() -> Self {
+        PhysicsOptions {
+            mu: 0.8,
+            substeps: 4,
+            wheel_shape: WheelShape::Sphere,
+            drive_tau: 0.005,
+            armature: 0.01,
+            wheel_effort: 5.0,
+            joint_effort: 20.0,
+            payload: 0.0,
+            gravity: 9.81,
+        }
+    }
+}
+
+/// Mass given to a link the description gives no inertial (a massless D-H frame): 1 g, a
+/// 1 cm sphere's inertia, so no body of the multibody is massless.
+pub const MIN_MASS: f64 = 1e-3;
+
+struct WheelInfo {
+    body: RigidBodyHandle,
+    /// Disk centre in the wheel link frame.
+    centre: Vector,
+    /// Axle in the wheel link frame.
+    axle: Vector,
+    radius: f64,
+}
+
+/// The rapier plant of one robot.
+pub struct RapierPlant {
+    world: PhysicsWorld,
+    robot: Robot,
+    options: PhysicsOptions,
+    links: Vec<RigidBodyHandle>,
+    chassis: RigidBodyHandle,
+    /// Per model column: the child body of the joint (its multibody joint handle).
+    columns: Vec<RigidBodyHandle>,
+    /// Per column: prismatic (else revolute).
+    prismatic: Vec<bool>,
+    actuated: Vec<bool>,
+    effort: Vec<f64>,
+    kd: Vec<f64>,
+    wheels: Vec<WheelInfo>,
+    state: PlantState,
+    /// Mean drive torque over the last control step, per column.
+    torque: Vec<f64>,
+}
+
+fn vec3(a: [f64; 3]) -> Vector {
+    Vector::new(a[0], a[1], a[2])
+}
+
+fn pose_of(f: &Frame) -> Pose {
+    let m = Matrix::from_cols(
+        Vector::new(f.r[0][0], f.r[1][0], f.r[2][0]),
+        Vector::new(f.r[0][1], f.r[1][1], f.r[2][1]),
+        Vector::new(f.r[0][2], f.r[1][2], f.r[2][2]),
+    );
+    Pose::from_parts(vec3(f.p), Rotation::from_mat3(&m).normalize())
+}
+
+/// A rotation taking the x axis to `a` (unit).
+fn x_to(a: Vector) -> Rotation {
+    Rotation::from_rotation_arc(Vector::X, a.normalize())
+}
+
+fn diag(file: &str, element: &str, msg: &str) -> Diagnostic {
+    Diagnostic::error(file, None, element, msg)
+}
+
+impl RapierPlant {
+    /// Build the multibody of `robot`. Fails (naming the element) on a joint kind the plant
+    /// cannot build (floating or planar joints inside the tree).
+    pub fn new(robot: &Robot, options: &PhysicsOptions) -> Result<Self, Diagnostic> {
+        let file = robot.file.as_str();
+        let assembled = robot.assembled_joints();
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -options.gravity);
+        world.integration_parameters.dt = 1e-3 / options.substeps.max(1) as f64;
+        // Bodies at the reference configuration with the chassis at the origin; `reset`
+        // places them.
+        let (_, link_frames) = robot.frames(&|_| 0.0);
+        let mut links = Vec::with_capacity(robot.links.len());
+        for (i, l) in robot.links.iter().enumerate() {
+            let mut mp = match &l.inertial {
+                Some(inr) if inr.mass > 0.0 => {
+                    let [ixx, ixy, ixz, iyy, iyz, izz] = inr.inertia;
+                    let i_local = Matrix::from_cols(
+                        Vector::new(ixx, ixy, ixz),
+                        Vector::new(ixy, iyy, iyz),
+                        Vector::new(ixz, iyz, izz),
+                    );
+                    let rot = pose_of(&Frame::from_xyz_rpy([0.0; 3], inr.rpy)).rotation;
+                    let r = Matrix::from_quat(rot);
+                    let inertia = r * i_local * r.transpose();
+                    MassProperties::with_inertia_matrix(vec3(inr.com), inr.mass, inertia)
+                }
+                _ => {
+                    let inertia = 0.4 * MIN_MASS * 0.01 * 0.01;
+                    MassProperties::new(Vector::ZERO, MIN_MASS, Vector::splat(inertia))
+                }
+            };
+            if i == robot.chassis && options.payload > 0.0 {
+                mp += MassProperties::new(Vector::ZERO, options.payload, Vector::ZERO);
+            }
+            let rb = RigidBodyBuilder::dynamic()
+                .pose(pose_of(&link_frames[i]))
+                .additional_mass_properties(mp)
+                .can_sleep(false)
+                .build();
+            links.push(world.insert_body(rb));
+        }
+        let chassis = links[robot.chassis];
+        let value = |v: &awr_model::Value| robot.value(v);
+        let mut columns = Vec::new();
+        let mut prismatic = Vec::new();
+        let mut actuated = Vec::new();
+        let mut effort = Vec::new();
+        // Joints in tree order: a parent before its children (multibody insertion needs the
+        // parent already attached to the root).
+        let mut placed = vec![false; robot.links.len()];
+        placed[robot.chassis] = true;
+        let mut handle_of = vec![None; robot.joints.len()];
+        let mut progress = true;
+        while progress {
+            progress = false;
+            for (ji, j) in robot.joints.iter().enumerate() {
+                if !placed[j.parent] || placed[j.child] {
+                    continue;
+                }
+                let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
+                let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
+                let align = Pose::from_rotation(x_to(vec3(j.axis)));
+                let mask = match j.kind {
+                    JointKind::Revolute | JointKind::Continuous => {
+                        JointAxesMask::LOCKED_REVOLUTE_AXES
+                    }
+                    JointKind::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
+                    JointKind::Fixed => JointAxesMask::LOCKED_FIXED_AXES,
+                    JointKind::Floating | JointKind::Planar => {
+                        return Err(diag(
+                            file,
+                            &format!("joint `{}`", j.name),
+                            &format!(
+                                "the rapier plant cannot build a {} joint inside the robot",
+                                j.kind.as_str()
+                            ),
+                        ));
+                    }
+                };
+                let mut joint = GenericJointBuilder::new(mask)
+                    .local_frame1(origin * align)
+                    .local_frame2(post.inverse() * align)
+                    .contacts_enabled(false)
+                    .build();
+                if j.kind.is_movable() && j.limits.lower.is_finite() && j.limits.upper.is_finite() {
+                    let axis = if j.kind == JointKind::Prismatic {
+                        JointAxis::LinX
+                    } else {
+                        JointAxis::AngX
+                    };
+                    joint.set_limits(axis, [j.limits.lower, j.limits.upper]);
+                }
+                let h = world
+                    .insert_multibody_joint(links[j.parent], links[j.child], joint)
+                    .ok_or_else(|| {
+                        diag(
+                            file,
+                            &format!("joint `{}`", j.name),
+                            "closes a loop: the rapier plant needs a tree of joints",
+                        )
+                    })?;
+                handle_of[ji] = Some(h);
+                placed[j.child] = true;
+                progress = true;
+            }
+        }
+        for &ji in &assembled {
+            let j = &robot.joints[ji];
+            columns.push(links[j.child]);
+            prismatic.push(j.kind == JointKind::Prismatic);
+            actuated.push(j.actuated);
+            let is_wheel = robot.wheels.iter().any(|w| w.joint == ji);
+            effort.push(if j.limits.effort.is_finite() {
+                j.limits.effort
+            } else if is_wheel {
+                options.wheel_effort
+            } else {
+                options.joint_effort
+            });
+        }
+        // Colliders: the wheels (and passive castors, frictionless), nothing else, so legs
+        // and chassis never scrape the ground or each other.
+        let mut wheels = Vec::new();
+        for w in &robot.wheels {
+            let j = &robot.joints[w.joint];
+            let post_inv = pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
+            let axle = post_inv.rotation * vec3(j.axis);
+            let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
+            let radius = robot.value(&w.radius);
+            let width = robot.links[j.child]
+                .collision
+                .iter()
+                .find_map(|s| match s.geometry {
+                    Geometry::Cylinder { length, .. } => Some(length),
+                    _ => None,
+                })
+                .unwrap_or(0.2 * radius);
+            let body = links[j.child];
+            let c = match options.wheel_shape {
+                WheelShape::Sphere => {
+                    ColliderBuilder::ball(radius).position(Pose::from_translation(centre))
+                }
+                // rapier's cylinder is along its local y axis.
+                WheelShape::Cylinder => ColliderBuilder::cylinder(width / 2.0, radius).position(
+                    Pose::from_parts(centre, Rotation::from_rotation_arc(Vector::Y, axle)),
+                ),
+            }
+            .density(0.0)
+            .friction(options.mu)
+            .restitution(0.0);
+            world.insert_collider(c, Some(body));
+            wheels.push(WheelInfo {
+                body,
+                centre,
+                axle,
+                radius,
+            });
+        }
+        for pc in &robot.passive_contacts {
+            let c = ColliderBuilder::ball(pc.radius)
+                .position(Pose::from_translation(vec3(pc.center)))
+                .density(0.0)
+                .friction(0.0)
+                .friction_combine_rule(CoefficientCombineRule::Min);
+            world.insert_collider(c, Some(links[pc.link]));
+        }
+        world.insert_collider(
+            ColliderBuilder::halfspace(rapier3d_f64::na::Unit::new_unchecked(Vector::Z))
+                .friction(options.mu)
+                .restitution(0.0),
+            None,
+        );
+        let n = columns.len();
+        let mut plant = RapierPlant {
+            world,
+            robot: robot.clone(),
+            options: options.clone(),
+            links,
+            chassis,
+            columns,
+            prismatic,
+            actuated,
+            effort,
+            kd: vec![0.0; n],
+            wheels,
+            state: PlantState {
+                pose: [0.0; 3],
+                q: vec![0.0; n],
+                v: vec![0.0; n],
+            },
+            torque: vec![0.0; n],
+        };
+        plant
+            .reset([0.0; 3], &vec![0.0; n])
+            .map_err(|e| diag(file, "rapier plant", &e.to_string()))?;
+        Ok(plant)
+    }
+
+    /// The drive gains `K_d` (N·m·s per column; 0 for passive joints).
+    pub fn drive_gains(&self) -> &[f64] {
+        &self.kd
+    }
+
+    /// The effort limits used (per column).
+    pub fn efforts(&self) -> &[f64] {
+        &self.effort
+    }
+
+    /// The options the plant was built with.
+    pub fn options(&self) -> &PhysicsOptions {
+        &self.options
+    }
+
+    /// The control step the substeps divide (s).
+    fn set_control_dt(&mut self, dt: f64) {
+        self.world.integration_parameters.dt = dt / self.options.substeps.max(1) as f64;
+    }
+
+    fn link_of(&self, body: RigidBodyHandle) -> (&Multibody, usize) {
+        let id = self.world.multibody_joints.rigid_body_link(body).copied();
+        let id = id.expect("every movable joint is a multibody link");
+        let mb = self
+            .world
+            .multibody_joints
+            .get_multibody(id.multibody)
+            .expect("the robot's multibody");
+        (mb, id.id)
+    }
+
+    /// The joint value (the multibody coordinate) and rate (from the bodies: the child's
+    /// velocity relative to the parent along the joint axis).
+    fn joint_state(&self, col: usize) -> (f64, f64) {
+        let child = self.columns[col];
+        let (mb, id) = self.link_of(child);
+        let link = mb.link(id).expect("link");
+        let parent = mb
+            .link(link.parent_id().expect("a joint link has a parent"))
+            .expect("parent")
+            .rigid_body_handle();
+        let frame2 = link.joint().data.local_frame2;
+        let (c, p) = (&self.world.bodies[child], &self.world.bodies[parent]);
+        let jf = c.position() * frame2;
+        let axis = jf.rotation * Vector::X;
+        let v = if self.prismatic[col] {
+            (c.velocity_at_point(jf.translation) - p.velocity_at_point(jf.translation)).dot(axis)
+        } else {
+            (c.angvel() - p.angvel()).dot(axis)
+        };
+        let k = if self.prismatic[col] { 0 } else { 3 };
+        (link.joint().coords()[k], v)
+    }
+
+    /// The chassis pose `[x, y, ψ]` and its height (m).
+    pub fn chassis_pose(&self) -> ([f64; 3], f64) {
+        let p = self.world.bodies[self.chassis].position();
+        let x = p.rotation * Vector::X;
+        (
+            [p.translation.x, p.translation.y, x.y.atan2(x.x)],
+            p.translation.z,
+        )
+    }
+
+    fn read_state(&mut self) {
+        let (pose, _) = self.chassis_pose();
+        // Keep ψ continuous with the previous sample (the kinematic plant integrates it).
+        let prev = self.state.pose[2];
+        let mut psi = pose[2];
+        while psi - prev > std::f64::consts::PI {
+            psi -= std::f64::consts::TAU;
+        }
+        while psi - prev < -std::f64::consts::PI {
+            psi += std::f64::consts::TAU;
+        }
+        self.state.pose = [pose[0], pose[1], psi];
+        for c in 0..self.columns.len() {
+            let (q, v) = self.joint_state(c);
+            self.state.q[c] = q;
+            self.state.v[c] = v;
+        }
+    }
+
+    /// Per wheel, the horizontal velocity of the wheel's material point at its contact (the
+    /// lowest point of the disk), from the engine's bodies (m/s).
+    pub fn wheel_slip_vectors(&self) -> Vec<[f64; 2]> {
+        self.wheels
+            .iter()
+            .map(|w| {
+                let rb = &self.world.bodies[w.body];
+                let pose = rb.position();
+                let c = pose.transform_point(w.centre);
+                let a = (pose.rotation * w.axle).normalize();
+                let down = -Vector::Z;
+                let d = down - a * down.dot(a);
+                let d = if d.length() > 1e-9 {
+                    d.normalize()
+                } else {
+                    down
+                };
+                let v = rb.velocity_at_point(c + d * w.radius);
+                [v.x, v.y]
+            })
+            .collect()
+    }
+
+    /// Joint values and chassis pose of the rigid bodies' current poses (for tests).
+    pub fn body_position(&self, link: usize) -> [f64; 3] {
+        let t = self.world.bodies[self.links[link]].translation();
+        [t.x, t.y, t.z]
+    }
+}
+
+/// Per assembled column, the inertia of the links beyond the joint about its axis (kg·m²;
+/// for a prismatic joint their mass, kg) at joint values `q`, the other joints held.
+pub fn joint_inertias(robot: &Robot, assembled: &[usize], q: &[f64]) -> Vec<f64> {
+    let (motion, link_frames) = robot.frames(&awr_model::geometry::by_joint(assembled, q));
+    // The joint whose child each link is.
+    let mut parent_joint = vec![None; robot.links.len()];
+    for (ji, j) in robot.joints.iter().enumerate() {
+        parent_joint[j.child] = Some(ji);
+    }
+    let beyond = |link: usize, joint: usize| {
+        let mut l = link;
+        let mut depth = 0;
+        while let Some(ji) = parent_joint[l] {
+            if ji == joint {
+                return true;
+            }
+            l = robot.joints[ji].parent;
+            depth += 1;
+            if depth > robot.joints.len() {
+                break;
+            }
+        }
+        false
+    };
+    assembled
+        .iter()
+        .map(|&ji| {
+            let j = &robot.joints[ji];
+            let a = motion[ji].rotate(j.axis);
+            let p = motion[ji].p;
+            let mut total = 0.0;
+            for (li, l) in robot.links.iter().enumerate() {
+                if !beyond(li, ji) {
+                    continue;
+                }
+                let (m, com, i_body) = match &l.inertial {
+                    Some(inr) if inr.mass > 0.0 => (inr.mass, inr.com, Some(inr)),
+                    _ => (MIN_MASS, [0.0; 3], None),
+                };
+                if j.kind == JointKind::Prismatic {
+                    total += m;
+                    continue;
+                }
+                let f = &link_frames[li];
+                let c = f.point(com);
+                let d: [f64; 3] = std::array::from_fn(|k| c[k] - p[k]);
+                let along = d[0] * a[0] + d[1] * a[1] + d[2] * a[2];
+                let r2 = d.iter().map(|x| x * x).sum::<f64>() - along * along;
+                total += m * r2.max(0.0);
+                // aᵀ I a with I in the chassis frame: the axis in the inertia's frame.
+                let axis_link = transpose_rotate(f, a);
+                let iv = match i_body {
+                    Some(inr) => {
+                        let fr = Frame::from_xyz_rpy([0.0; 3], inr.rpy);
+                        let b = transpose_rotate(&fr, axis_link);
+                        let [ixx, ixy, ixz, iyy, iyz, izz] = inr.inertia;
+                        b[0] * (ixx * b[0] + ixy * b[1] + ixz * b[2])
+                            + b[1] * (ixy * b[0] + iyy * b[1] + iyz * b[2])
+                            + b[2] * (ixz * b[0] + iyz * b[1] + izz * b[2])
+                    }
+                    None => 0.4 * MIN_MASS * 1e-4,
+                };
+                total += iv;
+            }
+            total
+        })
+        .collect()
+}
+
+fn transpose_rotate(f: &Frame, v: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|i| (0..3).map(|k| f.r[k][i] * v[k]).sum())
+}
+
+impl Plant for RapierPlant {
+    fn kind(&self) -> &'static str {
+        "rapier"
+    }
+
+    fn reset(&mut self, pose: [f64; 3], q: &[f64]) -> Result<(), SimError> {
+        let robot = &self.robot;
+        let assembled = robot.assembled_joints();
+        // Height: the lowest wheel contact (or castor) on the ground.
+        let contacts = awr_model::geometry::contact_points(robot, q);
+        let passive = awr_model::geometry::passive_points(robot, q);
+        let zmin = contacts
+            .iter()
+            .chain(&passive)
+            .map(|p| p[2])
+            .fold(f64::INFINITY, f64::min);
+        let z0 = if zmin.is_finite() { -zmin } else { 0.0 };
+        let base = Pose::from_parts(
+            Vector::new(pose[0], pose[1], z0),
+            Rotation::from_rotation_z(pose[2]),
+        );
+        let (_, link_frames) = robot.frames(&awr_model::geometry::by_joint(&assembled, q));
+        for (i, h) in self.links.iter().enumerate() {
+            let rb = &mut self.world.bodies[*h];
+            rb.set_position(base * pose_of(&link_frames[i]), true);
+            rb.set_vels(RigidBodyVelocity::zero(), true);
+            rb.reset_forces(true);
+            rb.reset_torques(true);
+        }
+        // Multibody coordinates: the root from the chassis body, the joints displaced from
+        // their current coordinates to `q`.
+        let id = *self
+            .world
+            .multibody_joints
+            .rigid_body_link(self.chassis)
+            .ok_or(SimError::Diverged(0.0))?;
+        let mut disp = Vec::new();
+        let cols: Vec<(usize, usize)> = self
+            .columns
+            .iter()
+            .map(|b| {
+                let l = self.world.multibody_joints.rigid_body_link(*b).copied();
+                l.map_or(usize::MAX, |l| l.id)
+            })
+            .enumerate()
+            .collect();
+        {
+            let mb = self
+                .world
+                .multibody_joints
+                .get_multibody_mut(id.multibody)
+                .ok_or(SimError::Diverged(0.0))?;
+            let root = mb.root_mut();
+            root.joint.data.set_local_frame1(Pose::IDENTITY);
+            disp.resize(mb.ndofs(), 0.0);
+            for &(c, lid) in &cols {
+                let link = mb.link(lid).ok_or(SimError::Diverged(0.0))?;
+                let k = if self.prismatic[c] { 0 } else { 3 };
+                disp[link.assembly_id()] = q[c] - link.joint().coords()[k];
+            }
+            mb.apply_displacements(&disp);
+            // rapier gives every angular multibody dof a viscous damping of 0.1 N·m·s by
+            // default; the drives are the only joint torques here.
+            mb.damping_mut().fill(0.0);
+            for &(c, lid) in &cols {
+                let link = mb.link(lid).ok_or(SimError::Diverged(0.0))?;
+                let k = link.assembly_id();
+                if self.actuated[c] {
+                    mb.armature_mut()[k] = self.options.armature;
+                }
+            }
+            mb.generalized_velocity_mut().fill(0.0);
+            mb.forward_kinematics(&self.world.bodies, true);
+            mb.update_rigid_bodies(&mut self.world.bodies, true);
+        }
+        // Drive gains from each joint's inertia at this configuration: the subtree beyond
+        // it, about its axis, the other joints held (the composite-rigid-body diagonal).
+        let inertia = joint_inertias(robot, &assembled, q);
+        for ((kd, &i), &act) in self.kd.iter_mut().zip(&inertia).zip(&self.actuated) {
+            *kd = if act && i > 0.0 {
+                (i + self.options.armature) / self.options.drive_tau
+            } else {
+                0.0
+            };
+        }
+        self.state.pose = [pose[0], pose[1], pose[2]];
+        self.read_state();
+        self.torque.iter_mut().for_each(|t| *t = 0.0);
+        Ok(())
+    }
+
+    fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    fn measure(&mut self, _cmd: &[f64]) -> Result<Measurement, SimError> {
+        let wheel_slip: Vec<f64> = self
+            .wheel_slip_vectors()
+            .iter()
+            .map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt())
+            .collect();
+        Ok(Measurement {
+            rates: self.state.v.clone(),
+            slip: wheel_slip.iter().copied().fold(0.0, f64::max),
+            wheel_slip,
+            torque: self.torque.clone(),
+        })
+    }
+
+    fn advance(
+        &mut self,
+        t: f64,
+        dt: f64,
+        u: &[f64],
+        _law: &mut StageLaw<'_>,
+    ) -> Result<(), SimError> {
+        let ns = self.options.substeps.max(1);
+        let h = dt / ns as f64;
+        if (self.world.integration_parameters.dt - h).abs() > 1e-15 {
+            self.set_control_dt(dt);
+        }
+        let n = self.columns.len();
+        let mut sum = vec![0.0; n];
+        for _ in 0..ns {
+            for b in &self.links {
+                let rb = &mut self.world.bodies[*b];
+                rb.reset_forces(false);
+                rb.reset_torques(false);
+            }
+            for c in 0..n {
+                if self.kd[c] == 0.0 {
+                    continue;
+                }
+                let (_, v) = self.joint_state(c);
+                let tau = (self.kd[c] * (u[c] - v)).clamp(-self.effort[c], self.effort[c]);
+                sum[c] += tau;
+                let child = self.columns[c];
+                let (mb, id) = self.link_of(child);
+                let link = mb.link(id).expect("link");
+                let parent = mb
+                    .link(link.parent_id().expect("a joint link has a parent"))
+                    .expect("parent")
+                    .rigid_body_handle();
+                // The joint axis in the world: the child's joint frame x axis.
+                let frame2 = link.joint().data.local_frame2;
+                let child_pose = *self.world.bodies[child].position();
+                let axis = (child_pose * frame2).rotation * Vector::X;
+                if self.prismatic[c] {
+                    self.world.bodies[child].add_force(axis * tau, true);
+                    self.world.bodies[parent].add_force(-axis * tau, true);
+                } else {
+                    self.world.bodies[child].add_torque(axis * tau, true);
+                    self.world.bodies[parent].add_torque(-axis * tau, true);
+                }
+            }
+            self.world.step();
+        }
+        for (t, s) in self.torque.iter_mut().zip(&sum) {
+            *t = s / ns as f64;
+        }
+        self.read_state();
+        let s = &self.state;
+        if !(s.pose.iter().chain(&s.q).chain(&s.v).all(|x| x.is_finite())) {
+            return Err(SimError::Diverged(t + dt));
+        }
+        Ok(())
+    }
+}
+
+impl PhysicsOptions {
+    /// The defaults with a scenario's `physics:` settings applied (the scenario checked
+    /// their ranges when it was parsed); the drive time constant is the scenario's
+    /// `actuator.tau` unless `physics.drive_tau` says otherwise.
+    pub fn from_scenario(sc: &awr_sim::Scenario) -> Self {
+        let p = &sc.physics;
+        let mut o = PhysicsOptions {
+            drive_tau: sc.actuator.tau,
+            ..PhysicsOptions::default()
+        };
+        if let Some(m) = p.mu {
+            o.mu = m;
+        }
+        if let Some(n) = p.substeps {
+            o.substeps = n;
+        }
+        if p.wheel_shape.as_deref() == Some("cylinder") {
+            o.wheel_shape = WheelShape::Cylinder;
+        }
+        if let Some(m) = p.payload {
+            o.payload = m;
+        }
+        if let Some(g) = p.drive_tau {
+            o.drive_tau = g;
+        }
+        if let Some(a) = p.armature {
+            o.armature = a;
+        }
+        o
+    }
+}

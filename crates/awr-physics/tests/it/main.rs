@@ -1,0 +1,156 @@
+//! awr-physics tests: validation of the rapier plant itself (driven wheels roll at r·ω, a
+//! diff drive turns in place about its axle centre, a robot at rest stays at rest, runs are
+//! deterministic) and the plant under the controller loop.
+
+use awr_physics::{PhysicsOptions, RapierPlant, WheelShape};
+use awr_sim::{Plant, PlantState, Scenario, SimError};
+
+fn robot(path: &str) -> awr_model::Robot {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../");
+    awr_model::load(
+        &std::path::Path::new(root).join(path),
+        &awr_model::LoadOptions::default(),
+    )
+    .unwrap()
+}
+
+fn column(r: &awr_model::Robot, joint: &str) -> usize {
+    let j = r.joint(joint).unwrap();
+    r.assembled_joints().iter().position(|&c| c == j).unwrap()
+}
+
+/// Drive the plant open loop with drive rates `u` for `steps` control steps of 1 ms.
+fn drive(p: &mut RapierPlant, u: &[f64], steps: usize) {
+    let n = u.len();
+    let mut law = |_: &PlantState, _: f64| -> Result<Vec<f64>, SimError> { Ok(vec![0.0; n]) };
+    for k in 0..steps {
+        p.advance(k as f64 * 1e-3, 1e-3, u, &mut law).unwrap();
+    }
+}
+
+#[test]
+fn driven_wheels_roll_at_r_omega() {
+    for shape in [WheelShape::Sphere, WheelShape::Cylinder] {
+        let r = robot("robots/diffdrive.urdf");
+        let o = PhysicsOptions {
+            wheel_shape: shape,
+            ..PhysicsOptions::default()
+        };
+        let mut p = RapierPlant::new(&r, &o).unwrap();
+        let n = p.state().q.len();
+        let (wl, wr) = (
+            column(&r, "left_wheel_joint"),
+            column(&r, "right_wheel_joint"),
+        );
+        let omega = 5.0;
+        let mut u = vec![0.0; n];
+        u[wl] = omega;
+        u[wr] = omega;
+        drive(&mut p, &u, 500);
+        let (x0, phi0) = (p.state().pose[0], p.state().q[wl]);
+        drive(&mut p, &u, 500);
+        let (dx, dphi) = (p.state().pose[0] - x0, p.state().q[wl] - phi0);
+        // The wheel turned at ω and the chassis moved by r·Δφ (r = 0.08 m), within 1 %.
+        assert!(
+            (dphi / 0.5 - omega).abs() < 0.01 * omega,
+            "{shape:?}: ω {}",
+            dphi / 0.5
+        );
+        assert!(
+            (dx - 0.08 * dphi).abs() < 0.01 * 0.08 * dphi,
+            "{shape:?}: Δx {dx}, r Δφ {}",
+            0.08 * dphi
+        );
+        assert!(p.state().pose[1].abs() < 1e-3 && p.state().pose[2].abs() < 1e-3);
+    }
+}
+
+#[test]
+fn diff_drive_turns_in_place_about_its_axle_centre() {
+    let r = robot("robots/diffdrive.urdf");
+    let mut p = RapierPlant::new(&r, &PhysicsOptions::default()).unwrap();
+    let n = p.state().q.len();
+    let mut u = vec![0.0; n];
+    let omega = 4.0;
+    u[column(&r, "left_wheel_joint")] = -omega;
+    u[column(&r, "right_wheel_joint")] = omega;
+    drive(&mut p, &u, 300);
+    let psi0 = p.state().pose[2];
+    drive(&mut p, &u, 1000);
+    let s = p.state();
+    // Yaw rate 2 r ω / track = 2 · 0.08 · 4 / 0.4 = 1.6 rad/s, within 1 %.
+    let rate = s.pose[2] - psi0;
+    assert!((rate - 1.6).abs() < 0.016, "yaw rate {rate}");
+    // The axle centre (the chassis origin) stays where it was.
+    let drift = (s.pose[0].powi(2) + s.pose[1].powi(2)).sqrt();
+    assert!(drift < 2e-3, "axle centre moved {drift} m");
+}
+
+#[test]
+fn a_robot_at_rest_stays_at_rest() {
+    // The ROAMeR on its wheels for 5 s, every drive commanded to rest through the
+    // simulator's PI velocity loops (the paper scenario's K_p, K_i).
+    let r = robot("robots/roamer.yaml");
+    let sc = Scenario::paper();
+    let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
+    let n = p.state().q.len();
+    let mut pis: Vec<awr_control::Pi> = (0..n)
+        .map(|_| awr_control::Pi::new(sc.actuator.kp, sc.actuator.ki, 60.0))
+        .collect();
+    let mut law = |_: &PlantState, _: f64| -> Result<Vec<f64>, SimError> { Ok(vec![0.0; n]) };
+    for k in 0..5000 {
+        let u: Vec<f64> = (0..n).map(|j| pis[j].step(-p.state().v[j], 1e-3)).collect();
+        p.advance(k as f64 * 1e-3, 1e-3, &u, &mut law).unwrap();
+    }
+    let s = p.state();
+    let drift = (s.pose[0].powi(2) + s.pose[1].powi(2)).sqrt();
+    eprintln!(
+        "at rest, 5 s: drift {drift} m, heading {} rad, joints {:?}",
+        s.pose[2], s.q
+    );
+    assert!(drift < 1e-3, "drift {drift} m in 5 s");
+    // The heading creeps by about 2 mrad in 5 s (the contacts' creep under the drives'
+    // holding torques; measured 1.9 mrad): a leg end 0.5 m out moves < 1.5 mm.
+    assert!(s.pose[2].abs() < 3e-3, "heading drift {}", s.pose[2]);
+    assert!(
+        s.q.iter().all(|q| q.abs() < 1e-2),
+        "joints moved: {:?}",
+        s.q
+    );
+}
+
+fn short_paper_run() -> String {
+    let r = robot("robots/roamer.yaml");
+    let numeric = awr_kin::NumericModel::new(&r);
+    let controller = awr_control::GenericController::new(&numeric);
+    let mut sc = Scenario::paper();
+    sc.duration = 0.3;
+    sc.transient = 0.1;
+    let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
+    let g = awr_sim::Geometry::new(&r);
+    let run =
+        awr_sim::simulate_on(&mut p, &numeric, &controller, &g, &sc, awr_sim::Scheme::One).unwrap();
+    assert_eq!(run.plant, "rapier");
+    awr_sim::output::csv(&run)
+}
+
+#[test]
+fn two_identical_runs_give_identical_output() {
+    let a = short_paper_run();
+    let b = short_paper_run();
+    assert_eq!(a, b);
+    // The physical columns are there: per-wheel slip, torques, the fighting torque.
+    let header = a.lines().next().unwrap();
+    for col in [
+        "slip_wheel_1",
+        "torque_hip_1",
+        "torque_wheel_3",
+        "fight",
+        "residual",
+    ] {
+        assert!(
+            header.split(',').any(|c| c == col),
+            "{col} missing: {header}"
+        );
+    }
+}
