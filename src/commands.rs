@@ -1,6 +1,6 @@
 //! The subcommands: each loads its robot, runs one library stage and prints.
 
-use crate::RobotArgs;
+use crate::{LoadArgs, RobotArgs};
 use awr_core::ConstraintSystem;
 use awr_model::{LoadOptions, Robot};
 use std::fmt::Write as _;
@@ -67,6 +67,11 @@ pub enum Format {
 }
 
 pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
+    load_robot_file(&args.robot, &args.load)
+}
+
+/// Load `path` with the command line's loading options.
+pub fn load_robot_file(path: &std::path::Path, args: &LoadArgs) -> Result<Robot, Failure> {
     // An explicit --overlay wins; otherwise `<file>.overlay.yaml` beside a URDF is used, as
     // awr-build does, so the CLI and the generated modules see the same robot.
     let mut options = match &args.overlay {
@@ -76,7 +81,7 @@ pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
             options
         }
         None => {
-            let (options, used) = LoadOptions::for_file(&args.robot).map_err(Failure::from)?;
+            let (options, used) = LoadOptions::for_file(path).map_err(Failure::from)?;
             if let Some(o) = used {
                 eprintln!("note: using the overlay {}", o.display());
             }
@@ -89,7 +94,7 @@ pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
             .push(LoadOptions::parse_wheel_flag(w).map_err(Failure::Usage)?);
     }
     options.posture_joints.extend(args.posture.iter().cloned());
-    let robot = awr_model::load(&args.robot, &options).map_err(Failure::from)?;
+    let robot = awr_model::load(path, &options).map_err(Failure::from)?;
     for w in &robot.warnings {
         eprintln!("{w}");
     }
@@ -512,34 +517,17 @@ pub enum SchemeArg {
 
 pub fn simulate(
     robot_path: Option<&std::path::Path>,
-    scheme: SchemeArg,
+    load: &LoadArgs,
+    scheme: Option<SchemeArg>,
+    family_names: &[String],
     scenario: Option<&std::path::Path>,
     out_dir: &std::path::Path,
     interpreted: bool,
 ) -> Result<(), Failure> {
-    let sc = match scenario {
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| Failure::input(&p.display().to_string(), "scenario", e))?;
-            let sc =
-                awr_sim::Scenario::parse(&p.to_string_lossy(), &text).map_err(Failure::from)?;
-            for w in sc.warnings() {
-                eprintln!("warning: {}: scenario: {w}", p.display());
-            }
-            sc
-        }
-        None => awr_sim::Scenario::paper(),
-    };
     // The robot: a file (interpreted unless built-in), or the built-in ROAMeR.
     let (robot, builtin) = match robot_path {
         Some(p) => {
-            let args = RobotArgs {
-                robot: p.to_path_buf(),
-                wheels: Vec::new(),
-                overlay: None,
-                posture: Vec::new(),
-            };
-            let r = load_robot(&args)?;
+            let r = load_robot_file(p, load)?;
             let b = awr_robots::builtin(&portable_path(p));
             (r, b)
         }
@@ -553,13 +541,75 @@ pub fn simulate(
     };
     let numeric = awr_kin::NumericModel::new(&robot);
     let generic = awr_control::GenericController::new(&numeric);
-    let generated = builtin.filter(|_| !interpreted);
+    // A built-in module was generated from the file as it is on disk: loading options
+    // change the robot, so they use the interpreted model.
+    let options_given =
+        !(load.wheels.is_empty() && load.overlay.is_none() && load.posture.is_empty());
+    let generated = builtin.filter(|_| !interpreted && !options_given);
     let (gen_sys, gen_ctl) = match generated {
         Some(b) => (Some((b.make)()), Some((b.controller)())),
         None => (None, None),
     };
     let model: &dyn ConstraintSystem = gen_sys.as_deref().unwrap_or(&numeric);
     let controller: &dyn awr_core::Controller = gen_ctl.as_deref().unwrap_or(&generic);
+    // The families: --family, else --scheme, else the robot's defaults.
+    let mut families = Vec::new();
+    for name in family_names {
+        let f = awr_core::Family::from_name(name).ok_or_else(|| {
+            Failure::Usage(format!(
+                "--family {name}: unknown; the families are {}",
+                awr_core::Family::ALL.map(|f| f.name()).join(", ")
+            ))
+        })?;
+        if !families.contains(&f) {
+            families.push(f);
+        }
+    }
+    if let Some(s) = scheme {
+        use awr_core::Family::{Scheme1, Scheme2};
+        families.extend(match s {
+            SchemeArg::One => vec![Scheme1],
+            SchemeArg::Two => vec![Scheme2],
+            SchemeArg::Both => vec![Scheme1, Scheme2],
+        });
+    }
+    if families.is_empty() {
+        families = awr_sim::default_families(&numeric);
+    }
+    if families.is_empty() {
+        let why: Vec<String> = awr_core::Family::ALL
+            .iter()
+            .filter_map(|&f| numeric.applicability(f).err())
+            .collect();
+        return Err(Failure::input(
+            &robot.file,
+            "controller",
+            format!(
+                "no controller family applies to this robot:\n  {}",
+                why.join("\n  ")
+            ),
+        ));
+    }
+    if !robot.is_planar() {
+        return Err(Failure::input(
+            &robot.file,
+            "simulate",
+            "the simulator's chassis moves in the plane; this robot is spatial (terrain simulation of rovers is not implemented yet). `awr constraints`, `generate` and `analyze` work for it",
+        ));
+    }
+    let sc = match scenario {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| Failure::input(&p.display().to_string(), "scenario", e))?;
+            let sc =
+                awr_sim::Scenario::parse(&p.to_string_lossy(), &text).map_err(Failure::from)?;
+            for w in sc.warnings() {
+                eprintln!("warning: {}: scenario: {w}", p.display());
+            }
+            sc
+        }
+        None => awr_sim::default_scenario(&robot, &numeric, families[0]),
+    };
     let plant_robot = sc.plant_robot(&robot);
     let plant_numeric = awr_kin::NumericModel::new(&plant_robot);
     let plant: &dyn ConstraintSystem = if sc.wheel_radius_error == 0.0 {
@@ -568,14 +618,9 @@ pub fn simulate(
         &plant_numeric
     };
     let geometry = awr_sim::Geometry::new(&robot);
-    let schemes: Vec<awr_sim::Scheme> = match scheme {
-        SchemeArg::One => vec![awr_sim::Scheme::One],
-        SchemeArg::Two => vec![awr_sim::Scheme::Two],
-        SchemeArg::Both => vec![awr_sim::Scheme::One, awr_sim::Scheme::Two],
-    };
     let mut runs = Vec::new();
-    for s in schemes {
-        let run = awr_sim::simulate(plant, controller, &geometry, &sc, s).map_err(|e| {
+    for f in families {
+        let run = awr_sim::simulate(plant, controller, &geometry, &sc, f).map_err(|e| {
             // A family that does not apply: the derivation's check says why.
             let why = match e {
                 awr_sim::SimError::Control(awr_core::ControlError::NotApplicable(f)) => numeric
@@ -612,6 +657,13 @@ pub fn simulate(
         sc.duration,
         sc.dt
     );
+    if let Some(f) = runs.iter().find_map(|r| r.tracking) {
+        let _ = writeln!(
+            s,
+            "tracked at ({:.3}, {:.3}) m in the chassis frame, heading {:.3} rad: the point of the fixed wheels' axle nearest the chassis origin (Kanayama's law)",
+            f.point[0], f.point[1], f.alpha
+        );
+    }
     let _ = writeln!(s, "{}", awr_sim::output::summary_table(&runs, sc.transient));
     let _ = writeln!(s, "wrote {}:", out_dir.display());
     for f in files {

@@ -20,6 +20,13 @@ struct Cli {
 pub struct RobotArgs {
     /// Robot description: a .urdf or .yaml file.
     pub robot: PathBuf,
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+/// What a robot file cannot say (every command that reads a robot takes these).
+#[derive(Args, Clone, Default)]
+pub struct LoadArgs {
     /// Radius of a wheel whose URDF link has only mesh geometry (repeatable).
     #[arg(long = "wheel", value_name = "JOINT=RADIUS")]
     pub wheels: Vec<String>,
@@ -68,14 +75,22 @@ enum Command {
         #[arg(long, value_name = "MODE", value_parser = ["scalar", "simd"], default_value_t = awr_codegen::SinCos::default().name().to_string())]
         sincos: String,
     },
-    /// Simulate the controllers (default: the built-in generated ROAMeR on the paper's run).
+    /// Simulate the controllers (default: the built-in generated ROAMeR on the paper's run;
+    /// any other robot runs the controllers its structure admits on a default circle).
     Simulate {
         /// Robot description (default: the built-in ROAMeR, robots/roamer.yaml).
         robot: Option<PathBuf>,
-        /// Which scheme(s).
-        #[arg(long, value_enum, default_value = "both")]
-        scheme: commands::SchemeArg,
-        /// Scenario file (default: the paper's, scenarios/paper-circle.yaml).
+        #[command(flatten)]
+        load: LoadArgs,
+        /// Which of the paper's schemes (robots that Scheme I/II control).
+        #[arg(long, value_enum)]
+        scheme: Option<commands::SchemeArg>,
+        /// A controller family to run (repeatable): scheme1, scheme2, inverse, steered.
+        /// Default: the schemes where they apply, else steered, else inverse.
+        #[arg(long = "family", value_name = "NAME")]
+        families: Vec<String>,
+        /// Scenario file (default: the paper's for the ROAMeR, a circle chosen by the
+        /// robot's type otherwise; docs/simulation.md).
         #[arg(long, value_name = "FILE")]
         scenario: Option<PathBuf>,
         /// Output directory.
@@ -135,13 +150,17 @@ fn main() -> ExitCode {
         } => commands::analyze(robot, *json, posture_range.as_deref()),
         Command::Simulate {
             robot,
+            load,
             scheme,
+            families,
             scenario,
             out,
             interpreted,
         } => commands::simulate(
             robot.as_deref(),
+            load,
             *scheme,
+            families,
             scenario.as_deref(),
             out,
             *interpreted,

@@ -491,8 +491,8 @@ fn a_locked_joint_is_no_self_motion() {
 }
 
 /// A diff drive's report: counts in correct English, the Scheme I verdict says that no
-/// choice of posture joints helps, and the controller section names the type and says
-/// which families apply (none).
+/// choice of posture joints helps, and the controller section says which families apply:
+/// inverse kinematics (wheel rates from the twist), not the schemes or steering.
 #[test]
 fn a_diff_drive_report_says_what_applies() {
     let text = awr(&["analyze", "robots/diffdrive.urdf"]).stdout;
@@ -509,18 +509,22 @@ fn a_diff_drive_report_says_what_applies() {
     assert!(!text.contains("choose posture joints"), "{text}");
     assert!(text.contains("Scheme I: does not apply"), "{text}");
     assert!(text.contains("Scheme II: does not apply"), "{text}");
+    assert!(text.contains("inverse kinematics: applies"), "{text}");
     assert!(
-        text.contains("none applies to this (2,0) differential-drive"),
+        text.contains(
+            "steered-wheel coordination: does not apply: the robot has no steering joint"
+        ),
         "{text}"
     );
     let a = analyze(&["robots/diffdrive.urdf"]);
-    assert!(
-        a["controllers"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .all(|c| c["not_applicable"].is_string())
-    );
+    let applies: Vec<&str> = a["controllers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["not_applicable"].is_null())
+        .map(|c| c["family"].as_str().unwrap_or(""))
+        .collect();
+    assert_eq!(applies, ["inverse"], "{a}");
     let roamer = awr(&["analyze", "robots/roamer.yaml"]).stdout;
     assert!(
         roamer.contains("Scheme I: applies") && roamer.contains("Scheme II: applies"),

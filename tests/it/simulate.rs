@@ -4,8 +4,9 @@
 
 use crate::common::awr;
 use awr_control::GenericController;
+use awr_core::Family;
 use awr_kin::NumericModel;
-use awr_sim::{ActuatorModel, Geometry, Run, Scenario, Scheme, simulate};
+use awr_sim::{ActuatorModel, Geometry, Run, Scenario, simulate};
 use std::path::Path;
 
 /// `awr simulate ROBOT --scheme S --scenario FILE --out DIR`.
@@ -30,7 +31,7 @@ fn roamer() -> awr_model::Robot {
     .unwrap()
 }
 
-fn run(sc: &Scenario, scheme: Scheme, generated: bool) -> Run {
+fn run(sc: &Scenario, scheme: Family, generated: bool) -> Run {
     let robot = roamer();
     let g = Geometry::new(&robot);
     if generated {
@@ -46,7 +47,7 @@ fn run(sc: &Scenario, scheme: Scheme, generated: bool) -> Run {
 #[test]
 fn both_schemes_reach_the_targets_on_the_paper_scenario() {
     let sc = Scenario::paper();
-    for scheme in [Scheme::One, Scheme::Two] {
+    for scheme in [Family::Scheme1, Family::Scheme2] {
         let m = run(&sc, scheme, true).summary(sc.transient);
         assert!(m.path_rms_m < 1e-3, "{scheme:?}: path RMS {}", m.path_rms_m);
         assert!(
@@ -83,7 +84,7 @@ fn both_schemes_reach_the_targets_on_the_paper_scenario() {
 fn generated_and_interpreted_models_give_the_same_trajectory() {
     let mut sc = Scenario::paper();
     sc.duration = 3.0;
-    for scheme in [Scheme::One, Scheme::Two] {
+    for scheme in [Family::Scheme1, Family::Scheme2] {
         let (a, b) = (run(&sc, scheme, true), run(&sc, scheme, false));
         assert_eq!(a.samples.len(), b.samples.len());
         let worst = a
@@ -106,7 +107,7 @@ fn generated_and_interpreted_models_give_the_same_trajectory() {
 fn ideal_actuators_do_not_slip() {
     let mut sc = Scenario::paper();
     sc.actuator.model = ActuatorModel::Ideal;
-    for scheme in [Scheme::One, Scheme::Two] {
+    for scheme in [Family::Scheme1, Family::Scheme2] {
         let m = run(&sc, scheme, true).summary(sc.transient);
         assert!(m.slip_max < 1e-10, "{scheme:?}: {}", m.slip_max);
         assert!(m.path_rms_m < 1e-3);
@@ -338,4 +339,109 @@ fn simulate_any_robot_file_and_refuse_what_cannot_work() {
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_file(&scenario);
     let _ = std::fs::remove_file(&bare);
+}
+
+/// Every robot awr can control simulates with its default controller on its default
+/// scenario and meets the targets after the transient: path RMS < 5 mm (skid-steer: 5 cm)
+/// and slip residual < 10⁻³ m/s (the skid-steer's slip is reported instead, and must be
+/// what its controller expected). The interpreted model and the generic controllers, so
+/// this checks the derivation-driven path end to end.
+#[test]
+fn every_robot_meets_the_targets_with_its_default_controller() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let cases: [(&str, &str); 11] = [
+        ("robots/diffdrive.urdf", "inverse"),
+        ("robots/tricycle.urdf", "steered"),
+        ("robots/swerve.urdf", "steered"),
+        ("robots/swerve.yaml", "steered"),
+        ("robots/mecanum.yaml", "scheme1"),
+        ("robots/roamer.yaml", "scheme1"),
+        (
+            "tests/fixtures/real-urdf/turtlebot3_burger_diffdrive.urdf",
+            "inverse",
+        ),
+        (
+            "tests/fixtures/real-urdf/husky_skidsteer_pybullet.urdf",
+            "inverse",
+        ),
+        (
+            "tests/fixtures/real-urdf/racecar_ackermann_pybullet.urdf",
+            "steered",
+        ),
+        (
+            "tests/fixtures/real-urdf/neobotix_mpo700_steered_modules.urdf",
+            "steered",
+        ),
+        (
+            "tests/fixtures/real-urdf/pr2_powered_casters.urdf",
+            "steered",
+        ),
+    ];
+    for (source, family) in cases {
+        let path = root.join(source);
+        let (o, _) = awr_model::LoadOptions::for_file(&path).unwrap();
+        let robot = awr_model::load(&path, &o).unwrap();
+        let num = NumericModel::new(&robot);
+        let c = GenericController::new(&num);
+        let families = awr_sim::default_families(&num);
+        assert_eq!(families[0].name(), family, "{source}: default family");
+        let sc = awr_sim::default_scenario(&robot, &num, families[0]);
+        let g = Geometry::new(&robot);
+        let run = simulate(&num, &c, &g, &sc, families[0]).unwrap();
+        let m = run.summary(sc.transient);
+        let skid = source.contains("husky");
+        let path_max = if skid { 0.05 } else { 0.005 };
+        assert!(
+            m.path_rms_m < path_max,
+            "{source}: path RMS {}",
+            m.path_rms_m
+        );
+        assert!(
+            m.heading_rms_rad < 0.05,
+            "{source}: heading RMS {}",
+            m.heading_rms_rad
+        );
+        if skid {
+            assert!(
+                m.slip_rms_mps > 1e-3,
+                "{source}: a turning skid-steer slips"
+            );
+            assert!(
+                m.expected_slip_max_after_transient > 1e-3,
+                "{source}: and says so"
+            );
+        } else {
+            // The ROAMeR reconfigures at up to 2 rad/s through 5 ms drive lags on the
+            // paper's run: its slip after the transient peaks at 1.1·10⁻³ m/s (README).
+            let slip_max = if source.contains("roamer") {
+                1.2e-3
+            } else {
+                1e-3
+            };
+            assert!(
+                m.slip_max_after_transient < slip_max,
+                "{source}: slip {}",
+                m.slip_max_after_transient
+            );
+        }
+        // A nonholonomic robot is tracked at a point; a steered or omnidirectional one not.
+        let tracked = source.contains("diffdrive")
+            || source.contains("tricycle")
+            || skid
+            || source.contains("racecar");
+        assert_eq!(run.tracking.is_some(), tracked, "{source}: tracking point");
+    }
+}
+
+/// A robot whose fixed wheels forbid sideways motion cannot hold a constant heading on a
+/// circle: the simulator says so instead of tracking an infeasible reference.
+#[test]
+fn infeasible_heading_is_refused() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let robot = awr_model::load(&root.join("robots/diffdrive.urdf"), &Default::default()).unwrap();
+    let num = NumericModel::new(&robot);
+    let c = GenericController::new(&num);
+    let sc = Scenario::circle(1.0, 0.3, false);
+    let e = simulate(&num, &c, &Geometry::new(&robot), &sc, Family::Inverse).unwrap_err();
+    assert!(e.to_string().contains("heading: {mode: tangent"), "{e}");
 }

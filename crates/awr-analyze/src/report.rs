@@ -343,7 +343,7 @@ pub fn text(a: &Analysis) -> String {
             });
         let _ = writeln!(
             s,
-            "  none applies to this {kind}: the families need joints that absorb the wheels' contact velocities, and naming posture joints cannot change that; drive it through its wheel rates instead"
+            "  none applies to this {kind}: no group of its wheels has joints whose rates the contact velocities determine (least squares) and no steering joint aims a wheel"
         );
     }
     if !a.notes.is_empty() {

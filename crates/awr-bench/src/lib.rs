@@ -544,6 +544,7 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
             xdot: &xd[..d.body],
             eta_dot: &eta,
             z: &zs,
+            k_steer: StepInput::K_STEER,
         };
         let scheme2_applies = sys.structure().supports(Family::Scheme2);
         let scheme1_applies = sys.structure().supports(Family::Scheme1);

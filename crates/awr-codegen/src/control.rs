@@ -150,6 +150,18 @@ pub(crate) fn steps(
                     }
                 });
             }
+            Family::Inverse => {
+                items.extend(inverse(&blocks, &g_param, &gather));
+                arms.extend(quote! {
+                    ::awr_core::Family::Inverse => self.inverse_step(&qa, #g_pass_arg &xa),
+                });
+            }
+            Family::Steered => {
+                items.extend(steered(st, &blocks, &q, &g_param, &gather));
+                arms.extend(quote! {
+                    ::awr_core::Family::Steered => self.steered_step(&qa, #g_pass_arg &xa, input.k_steer),
+                });
+            }
             _ => {}
         }
     }
@@ -232,6 +244,147 @@ fn scheme2(blocks: &[Block], g_param: &TokenStream, gather: &TokenStream) -> Tok
             let mut qdot = *z;
             let mut report = ::awr_core::StepReport::default();
             #body
+            let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
+            (qdot, report)
+        }
+    }
+}
+
+/// Inverse kinematics, group by group through `awr_core::kernels::least_squares_group`.
+fn inverse(blocks: &[Block], g_param: &TokenStream, gather: &TokenStream) -> TokenStream {
+    let mut body = TokenStream::new();
+    for b in blocks {
+        let c = lit(b.cols.len());
+        let cols = lits(&b.cols);
+        let bind = &b.bind;
+        body.extend(quote! {
+            {
+                #bind
+                const BCOLS: [usize; #c] = [#(#cols),*];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += (t - qg * x).norm_squared();
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+        });
+    }
+    quote! {
+        /// Inverse kinematics: every joint rate from the twist by least squares, group by
+        /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
+        /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
+        /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn inverse_step(&self, q: &Joints, #g_param xdot: &Body) -> (Joints, ::awr_core::StepReport) {
+            #gather
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            let mut report = ::awr_core::StepReport::default();
+            let mut res2 = 0.0;
+            #body
+            report.residual = ::awr_core::sqrt(res2);
+            let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
+            (qdot, report)
+        }
+    }
+}
+
+/// Steered wheels: each steering joint aimed by `awr_core::kernels::steering_error`, the
+/// other joints of its group by least squares at the current steering.
+fn steered(
+    st: &StructureBuf,
+    blocks: &[Block],
+    q: &[Vec<Expr>],
+    g_param: &TokenStream,
+    gather: &TokenStream,
+) -> TokenStream {
+    let mut body = TokenStream::new();
+    for b in blocks {
+        let local_row = |r: usize| b.rows.iter().position(|x| *x == r).unwrap_or(0);
+        let local_col = |c: usize| b.cols.iter().position(|x| *x == c).unwrap_or(0);
+        let mut joints: Vec<usize> = st
+            .steering
+            .iter()
+            .map(|e| e.joint)
+            .filter(|j| b.cols.contains(j))
+            .collect();
+        joints.dedup();
+        let drive: Vec<usize> = b
+            .cols
+            .iter()
+            .copied()
+            .filter(|c| !joints.contains(c))
+            .collect();
+        let mut steer = TokenStream::new();
+        let mut moves_rows = false;
+        for &j in &joints {
+            let entries: Vec<_> = st.steering.iter().filter(|e| e.joint == j).collect();
+            let sign = entries[0].sign;
+            let xs: Vec<Literal> = entries.iter().map(|e| lit(local_row(e.rows[0]))).collect();
+            let ys: Vec<Literal> = entries.iter().map(|e| lit(local_row(e.rows[1]))).collect();
+            let col = lit(j);
+            let gain = if sign > 0.0 {
+                quote!(k_steer)
+            } else {
+                quote!(-k_steer)
+            };
+            steer.extend(quote! {
+                qdot[#col] = #gain * ::awr_core::kernels::steering_error(#(t[#xs])+*, #(t[#ys])+*);
+            });
+            // What this steering rate already does to the rows (zero for a wheel centred
+            // on its steering axis; a caster module's wheels move along their x rows).
+            if b.rows.iter().any(|&r| !q[r][j].is_zero()) {
+                moves_rows = true;
+                let lc = lit(local_col(j));
+                steer.extend(quote! {
+                    t -= qg.column(#lc) * qdot[#col];
+                });
+            }
+        }
+        let (r, d) = (lit(b.rows.len()), lit(drive.len()));
+        let dl: Vec<Literal> = drive.iter().map(|&c| lit(local_col(c))).collect();
+        let dg = lits(&drive);
+        let bind = &b.bind;
+        let t_decl = if moves_rows {
+            quote!(let mut t = pg * xd;)
+        } else {
+            quote!(let t = pg * xd;)
+        };
+        body.extend(quote! {
+            {
+                #bind
+                #t_decl
+                #steer
+                const DLOCAL: [usize; #d] = [#(#dl),*];
+                const DCOLS: [usize; #d] = [#(#dg),*];
+                let qd = ::nalgebra::SMatrix::<f64, #r, #d>::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+                res2 += (t - qd * x).norm_squared();
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+        });
+    }
+    quote! {
+        /// Steered wheels: each steering joint turns its wheels towards the direction their
+        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
+        /// `k_steer` times the angle error; the other joints by least squares at the
+        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
+        /// the residual (misalignment slip) is reported. Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn steered_step(&self, q: &Joints, #g_param xdot: &Body, k_steer: f64) -> (Joints, ::awr_core::StepReport) {
+            #gather
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            let mut report = ::awr_core::StepReport::default();
+            let mut res2 = 0.0;
+            #body
+            report.residual = ::awr_core::sqrt(res2);
             let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
             (qdot, report)
         }

@@ -964,6 +964,15 @@ pub(crate) fn module(
         })
         .collect();
     let nfam = lit(families.len());
+    let steering: Vec<TokenStream> = st
+        .steering
+        .iter()
+        .map(|e| {
+            let (j, x, y, sign) = (lit(e.joint), lit(e.rows[0]), lit(e.rows[1]), e.sign);
+            quote!(::awr_core::Steering { joint: #j, sign: #sign, rows: [#x, #y] })
+        })
+        .collect();
+    let nsteer = lit(steering.len());
     let step_items = steps.items;
     let controller_impl = steps.controller_impl;
     let robot_doc = format!(" The rolling constraints of `{name}`, generated from `{source}`.");
@@ -1021,6 +1030,8 @@ pub(crate) fn module(
         pub const GROUP_COL_ENDS: [usize; #ngroups] = [#(#gcol_ends),*];
         /// The controller families that apply to this robot.
         pub const FAMILIES: [::awr_core::Family; #nfam] = [#(#families),*];
+        /// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
+        pub const STEERING: [::awr_core::Steering; #nsteer] = [#(#steering),*];
         #gammas_ty
         #param_consts
         #param_struct
@@ -1059,6 +1070,7 @@ pub(crate) fn module(
                     posture: &POSTURE,
                     rate_limits: &RATE_LIMITS,
                     families: &FAMILIES,
+                    steering: &STEERING,
                 }
             }
             fn eval_into(&self, q: &[f64], #g_name: &[f64], p: &mut [f64], qm: &mut [f64]) -> Result<(), ::awr_core::DimError> {

@@ -2,7 +2,7 @@
 //! group — the same algorithms the generated steps specialise, on the same kernels.
 
 use crate::solve_damped_dyn;
-use awr_core::kernels::finish_step;
+use awr_core::kernels::{finish_step, steering_error};
 use awr_core::{
     ConstraintSystem, ControlError, Controller, Dims, Family, StepInput, StepReport, check_len,
 };
@@ -138,6 +138,102 @@ impl<'a> GenericController<'a> {
     }
 }
 
+impl GenericController<'_> {
+    /// Least squares `Q_g x ≈ t` of one group's columns `cols` (dynamic: normal equations
+    /// on the narrow side, as the kernel), and the squared residual.
+    fn least_squares(
+        qm: &DMatrix<f64>,
+        rows: &[usize],
+        cols: &[usize],
+        t: &DVector<f64>,
+    ) -> (DVector<f64>, f64, bool) {
+        let b = DMatrix::from_fn(rows.len(), cols.len(), |i, j| qm[(rows[i], cols[j])]);
+        let (x, damped) = if cols.len() <= rows.len() {
+            solve_damped_dyn(&(b.transpose() * &b), &(b.transpose() * t))
+        } else {
+            let (y, d) = solve_damped_dyn(&(&b * b.transpose()), t);
+            (b.transpose() * y, d)
+        };
+        let r = (t - &b * &x).norm_squared();
+        (x, r, damped)
+    }
+
+    fn inverse(
+        &self,
+        p: &DMatrix<f64>,
+        qm: &DMatrix<f64>,
+        input: &StepInput<'_>,
+        out: &mut [f64],
+    ) -> Result<StepReport, ControlError> {
+        let st = self.sys.structure();
+        let xd = DVector::from_column_slice(input.xdot);
+        out.iter_mut().for_each(|x| *x = 0.0);
+        let mut report = StepReport::default();
+        let mut res2 = 0.0;
+        for g in st.groups() {
+            let t = DVector::from_fn(g.rows.len(), |i, _| (p.row(g.rows[i]) * &xd)[0]);
+            let (x, r, damped) = Self::least_squares(qm, g.rows, g.cols, &t);
+            for (j, &c) in g.cols.iter().enumerate() {
+                out[c] = x[j];
+            }
+            res2 += r;
+            report.damped |= damped;
+        }
+        report.residual = res2.sqrt();
+        Ok(finish_step(out, st.rate_limits, report))
+    }
+
+    fn steered(
+        &self,
+        p: &DMatrix<f64>,
+        qm: &DMatrix<f64>,
+        input: &StepInput<'_>,
+        out: &mut [f64],
+    ) -> Result<StepReport, ControlError> {
+        let st = self.sys.structure();
+        let xd = DVector::from_column_slice(input.xdot);
+        let t_all = p * &xd;
+        out.iter_mut().for_each(|x| *x = 0.0);
+        // Steering: each joint towards the direction its wheels' contacts must move in.
+        let mut k = 0;
+        while k < st.steering.len() {
+            let joint = st.steering[k].joint;
+            let (mut tx, mut ty) = (0.0, 0.0);
+            let sign = st.steering[k].sign;
+            while k < st.steering.len() && st.steering[k].joint == joint {
+                let [x, y] = st.steering[k].rows;
+                tx += t_all[x];
+                ty += t_all[y];
+                k += 1;
+            }
+            out[joint] = sign * input.k_steer * steering_error(tx, ty);
+        }
+        // The other joints: least squares at the current steering, less what the steering
+        // rates already do.
+        let mut report = StepReport::default();
+        let mut res2 = 0.0;
+        for g in st.groups() {
+            let (steer, drive): (Vec<usize>, Vec<usize>) =
+                g.cols.iter().partition(|&&c| st.is_steering(c));
+            let t = DVector::from_fn(g.rows.len(), |i, _| {
+                t_all[g.rows[i]]
+                    - steer
+                        .iter()
+                        .map(|&c| qm[(g.rows[i], c)] * out[c])
+                        .sum::<f64>()
+            });
+            let (x, r, damped) = Self::least_squares(qm, g.rows, &drive, &t);
+            for (j, &c) in drive.iter().enumerate() {
+                out[c] = x[j];
+            }
+            res2 += r;
+            report.damped |= damped;
+        }
+        report.residual = res2.sqrt();
+        Ok(finish_step(out, st.rate_limits, report))
+    }
+}
+
 impl Controller for GenericController<'_> {
     fn step_into(
         &self,
@@ -154,6 +250,8 @@ impl Controller for GenericController<'_> {
         match family {
             Family::Scheme1 => self.scheme1(&p, &qm, input, out),
             Family::Scheme2 => self.scheme2(&p, &qm, input, out),
+            Family::Inverse => self.inverse(&p, &qm, input, out),
+            Family::Steered => self.steered(&p, &qm, input, out),
             _ => Err(ControlError::NotApplicable(family)),
         }
     }

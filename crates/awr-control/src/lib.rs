@@ -10,6 +10,8 @@
 //!   kernels ([`awr_core::kernels`]) the generated steps specialise.
 //! - [`twist_from_rates`]: the body twist that best explains joint rates (odometry, and the
 //!   simulator's chassis motion) with the slip residual.
+//! - [`TrackingFrame`]: path tracking that respects the robot's type — the tracking point
+//!   of a nonholonomic chassis, derived from the constraints, and Kanayama's law there.
 //! - [`Pi`]: the per-joint PI velocity loop with anti-windup.
 //!
 //! Which families apply to a robot is decided with the derivation (awr-kin's
@@ -20,9 +22,11 @@ mod generic;
 pub mod laws;
 mod pi;
 mod solve;
+pub mod tracking;
 
 pub use awr_core::{ControlError, Controller, Family, Schemes, StepInput, StepReport};
 pub use generic::{GenericController, twist_from_rates};
 pub use laws::posture_gradient;
 pub use pi::Pi;
 pub use solve::solve_damped_dyn;
+pub use tracking::{KanayamaGains, TrackingFrame};

@@ -1,5 +1,6 @@
 //! Controllers as data: a [`Family`] names one way of turning a desired chassis twist into
-//! joint rates (the paper's Scheme I and II today); a robot's [`Structure`](crate::Structure)
+//! joint rates (the paper's Scheme I and II, inverse kinematics, steered-wheel
+//! coordination); a robot's [`Structure`](crate::Structure)
 //! lists the families it admits, and [`Controller::step_into`] runs one step of any of them.
 //! Adding a family adds a variant here and an algorithm in the generator and in awr-control;
 //! no trait method and no existing module changes.
@@ -17,17 +18,37 @@ pub enum Family {
     /// Scheme II (paper Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z` group by group, `Z` the
     /// null-space vector.
     Scheme2,
+    /// Inverse kinematics: every joint rate from the twist by least squares, group by group
+    /// (`q̇_g = Q_g⁺ P_g Ẋ_db`): exact for Swedish and castor wheels, the unique rates of a
+    /// differential drive, and the minimum-slip rates of a skid-steer vehicle (whose
+    /// constraints cannot all hold while it turns; [`StepReport::residual`] says how much
+    /// they fail).
+    Inverse,
+    /// Steered wheels (car-like, tricycle, swerve and caster modules): each steering joint
+    /// turns its wheel towards the direction its contact point must move in (the
+    /// instantaneous centre of rotation, read off the constraint rows), the shorter way —
+    /// reversing the wheel rather than steering more than 90° — at `k_steer` times the
+    /// error; the other joints by least squares at the current steering, so a wheel not yet
+    /// aligned is driven at the cosine of its error.
+    Steered,
 }
 
 impl Family {
     /// Every family, in order.
-    pub const ALL: [Family; 2] = [Family::Scheme1, Family::Scheme2];
+    pub const ALL: [Family; 4] = [
+        Family::Scheme1,
+        Family::Scheme2,
+        Family::Inverse,
+        Family::Steered,
+    ];
     /// Short name (`scheme1`), as in summary.json and on the command line.
     #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
             Family::Scheme1 => "scheme1",
             Family::Scheme2 => "scheme2",
+            Family::Inverse => "inverse",
+            Family::Steered => "steered",
         }
     }
     /// Name for people (`Scheme I`).
@@ -36,6 +57,8 @@ impl Family {
         match self {
             Family::Scheme1 => "Scheme I",
             Family::Scheme2 => "Scheme II",
+            Family::Inverse => "inverse kinematics",
+            Family::Steered => "steered-wheel coordination",
         }
     }
     /// The family with a short name.
@@ -65,6 +88,27 @@ pub struct StepInput<'a> {
     pub eta_dot: &'a [f64],
     /// Scheme II: the null-space vector `Z = −∇V`, one entry per joint.
     pub z: &'a [f64],
+    /// Steered: gain on each steering joint's angle error (1/s); the steering joints turn
+    /// at `k_steer · Δ` (before the common scaling to the rate limits).
+    pub k_steer: f64,
+}
+
+impl<'a> StepInput<'a> {
+    /// The input every family reads (`q`, `gamma`, `xdot`), with no posture rates, no
+    /// null-space vector and the default steering gain [`StepInput::K_STEER`].
+    #[must_use]
+    pub const fn new(q: &'a [f64], gamma: &'a [f64], xdot: &'a [f64]) -> StepInput<'a> {
+        StepInput {
+            q,
+            gamma,
+            xdot,
+            eta_dot: &[],
+            z: &[],
+            k_steer: StepInput::K_STEER,
+        }
+    }
+    /// Default steering gain (1/s).
+    pub const K_STEER: f64 = 20.0;
 }
 
 /// What a control step had to do besides the plain law.
@@ -78,6 +122,11 @@ pub struct StepReport {
     pub scale: f64,
     /// The result was not finite and was replaced by zero rates (non-finite inputs).
     pub degraded: bool,
+    /// Expected slip: `‖P Ẋ_db − Q q̇‖` of the commanded rates before scaling (the unit of
+    /// `Ẋ`, m/s for planar robots). Zero when the twist is feasible; a skid-steer turning
+    /// or a steered wheel not aligned yet shows here instead of being hidden. Reported by
+    /// the inverse and steered families (0 for Schemes I/II, which solve exactly).
+    pub residual: f64,
 }
 
 impl Default for StepReport {
@@ -87,6 +136,7 @@ impl Default for StepReport {
             scaled: false,
             scale: 1.0,
             degraded: false,
+            residual: 0.0,
         }
     }
 }
@@ -146,11 +196,8 @@ pub trait Schemes: Controller {
         out: &mut [f64],
     ) -> Result<StepReport, ControlError> {
         let input = StepInput {
-            q,
-            gamma,
-            xdot,
             eta_dot,
-            z: &[],
+            ..StepInput::new(q, gamma, xdot)
         };
         self.step_into(Family::Scheme1, &input, out)
     }
@@ -164,11 +211,8 @@ pub trait Schemes: Controller {
         out: &mut [f64],
     ) -> Result<StepReport, ControlError> {
         let input = StepInput {
-            q,
-            gamma,
-            xdot,
-            eta_dot: &[],
             z,
+            ..StepInput::new(q, gamma, xdot)
         };
         self.step_into(Family::Scheme2, &input, out)
     }

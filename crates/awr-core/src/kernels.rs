@@ -5,6 +5,8 @@
 //!   `(A + λ²I) y = r` ([`damping`], [`solve_small`], [`solve_damped`]);
 //! - the per-group algorithms of Scheme I and II over static blocks
 //!   ([`scheme1_group`], [`scheme1_group_diagonal`], [`scheme2_group`]);
+//! - inverse kinematics and steering over static blocks ([`least_squares_group`],
+//!   [`steering_error`]);
 //! - the end of every step ([`finish_step`]: non-finite rates → zeros, then uniform scaling
 //!   to the rate limits).
 //!
@@ -219,6 +221,49 @@ pub fn scheme1_group_constant<const R: usize, const H: usize, const B: usize>(
     SVector::<f64, R>::from_fn(|i, _| rhs[i] * inv[i])
 }
 
+/// Least squares in one group: the rates `x` with `Q_g x` closest to `t` (`t = P_g Ẋ`, less
+/// what other joints already do), of least norm among those — by the damped normal
+/// equations `(Q_gᵀQ_g + λ²I) x = Q_gᵀ t` when the group has at most as many joints as rows
+/// (a fixed wheel, a skid-steer's, a castor), else `x = Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ t`. Returns
+/// `(x, damped)`; the residual `t − Q_g x` is the slip the constraints cannot avoid.
+#[must_use]
+pub fn least_squares_group<const R: usize, const C: usize>(
+    qg: &SMatrix<f64, R, C>,
+    t: &SVector<f64, R>,
+) -> (SVector<f64, C>, bool) {
+    if C <= R {
+        solve_damped(&(qg.transpose() * qg), &(qg.transpose() * t))
+    } else {
+        let (y, damped) = solve_damped(&(qg * qg.transpose()), t);
+        (qg.transpose() * y, damped)
+    }
+}
+
+/// Below this squared speed (of the unit of `Ẋ`, so 10⁻⁹ m/s) a wheel is asked not to move
+/// and its steering holds.
+pub const STEER_DEADBAND2: f64 = 1e-18;
+
+/// A steered wheel's angle error: `t_x`, `t_y` are the velocity its contact point must have,
+/// along its rolling and lateral directions (the rows `P Ẋ`, summed over the wheels of one
+/// module); the error is `atan2(t_y, t_x)` folded into `(−π/2, π/2]` — the shorter way,
+/// driving the wheel backwards rather than steering it more than 90° (the WPILib module
+/// optimisation). Zero when the wheel is asked not to move.
+#[must_use]
+pub fn steering_error(tx: f64, ty: f64) -> f64 {
+    if tx * tx + ty * ty <= STEER_DEADBAND2 {
+        return 0.0;
+    }
+    let d = libm::atan2(ty, tx);
+    let half = core::f64::consts::FRAC_PI_2;
+    if d > half {
+        d - core::f64::consts::PI
+    } else if d <= -half {
+        d + core::f64::consts::PI
+    } else {
+        d
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -257,6 +302,32 @@ mod tests {
         let mut r = [f64::NAN, 1.0];
         assert!(finish_step(&mut r, &[1.0; 2], StepReport::default()).degraded);
         assert_eq!(r, [0.0, 0.0]);
+    }
+
+    #[test]
+    fn least_squares_is_exact_when_feasible_and_minimal_otherwise() {
+        // A diff-drive wheel: Q = [−r; 0], rows (x, y). Feasible t: exact; infeasible
+        // (lateral) part left as residual.
+        let q = SMatrix::<f64, 2, 1>::new(-0.1, 0.0);
+        let (x, _) = least_squares_group(&q, &SVector::<f64, 2>::new(0.5, 0.0));
+        assert!((x[0] + 5.0).abs() < 1e-12);
+        let (x, _) = least_squares_group(&q, &SVector::<f64, 2>::new(0.5, 0.3));
+        assert!((x[0] + 5.0).abs() < 1e-12);
+        // Wide: minimum norm (Scheme II with Z = 0).
+        let q = SMatrix::<f64, 1, 2>::new(1.0, 1.0);
+        let (x, _) = least_squares_group(&q, &SVector::<f64, 1>::new(2.0));
+        assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn steering_takes_the_shorter_way() {
+        let pi = core::f64::consts::PI;
+        assert!((steering_error(1.0, 1.0) - pi / 4.0).abs() < 1e-15);
+        // Asked to go backwards-left: turn −45° and drive backwards, not +135°.
+        assert!((steering_error(-1.0, 1.0) + pi / 4.0).abs() < 1e-15);
+        assert!((steering_error(-1.0, 0.0)).abs() < 1e-15);
+        assert_eq!(steering_error(0.0, 0.0), 0.0);
+        assert!((steering_error(0.0, 1.0) - pi / 2.0).abs() < 1e-15);
     }
 
     #[test]

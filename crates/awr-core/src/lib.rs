@@ -26,7 +26,7 @@ pub mod kernels;
 mod structure;
 
 pub use control::{ControlError, Controller, Family, Schemes, StepInput, StepReport};
-pub use structure::{Group, Structure, WheelKind};
+pub use structure::{Group, Steering, Structure, WheelKind};
 
 use core::fmt;
 

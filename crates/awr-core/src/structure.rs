@@ -47,6 +47,21 @@ pub struct Group<'a> {
     pub cols: &'a [usize],
 }
 
+/// One wheel of a steering joint: a joint of a centred steerable wheel (or caster module)
+/// that turns its wheels about the vertical through their contacts without moving them
+/// along their lateral direction — the joint the steered family aims. A joint that turns
+/// several wheels (a caster module with two) has one entry per wheel, consecutive.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Steering {
+    /// The joint (column).
+    pub joint: usize,
+    /// `±1`: a rate `sign · k` of this joint turns the wheel's rolling direction towards a
+    /// positive angle error `Δ = atan2(t_y, t_x)` (read in the wheel's rows) at `k`.
+    pub sign: f64,
+    /// The wheel's `[x row, y row]`.
+    pub rows: [usize; 2],
+}
+
 /// What the controllers need beyond the matrices. Groups are stored compressed: group `g`
 /// has rows `group_rows[row_ends[g-1]..row_ends[g]]` (and likewise columns).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,6 +84,9 @@ pub struct Structure<'a> {
     pub rate_limits: &'a [f64],
     /// The controller families that apply to this robot.
     pub families: &'a [Family],
+    /// Steering joints and the wheels they turn (planar robots with centred steerable
+    /// wheels), ascending by joint.
+    pub steering: &'a [Steering],
 }
 
 impl<'a> Structure<'a> {
@@ -104,6 +122,11 @@ impl<'a> Structure<'a> {
     #[must_use]
     pub fn is_posture(&self, c: usize) -> bool {
         self.posture.contains(&c)
+    }
+    /// Whether column `c` is a steering joint.
+    #[must_use]
+    pub fn is_steering(&self, c: usize) -> bool {
+        self.steering.iter().any(|s| s.joint == c)
     }
     /// Whether a controller family applies.
     #[must_use]

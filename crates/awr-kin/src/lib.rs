@@ -135,6 +135,7 @@ impl Layout {
     /// rate limits (see [`StructureBuf::with_families`]).
     pub fn structure(&self) -> StructureBuf {
         StructureBuf::new(
+            self.planar,
             self.wheel_kinds.clone(),
             &self.branch_rows,
             &self.branch_cols,
@@ -430,14 +431,15 @@ impl ConstraintModel {
     /// The controllers' view: groups, posture joints, rate limits, and the families that
     /// apply (decided at the generic configuration, as for [`NumericModel`]).
     pub fn structure(&self) -> StructureBuf {
+        let gamma = vec![0.1; self.gamma_symbols.len()];
         self.layout
             .structure()
-            .with_families(self.generic_q().as_slice())
+            .with_families(&|q: &[f64]| self.eval(q, &gamma))
     }
 
     /// Why a controller family does not apply, if it does not.
     pub fn applicability(&self, family: awr_core::Family) -> Result<(), String> {
-        let s = self.layout.structure();
+        let s = self.structure();
         check(
             &s,
             family,
@@ -521,11 +523,11 @@ impl<'a> NumericModel<'a> {
             layout,
             down: reference_downs(robot),
         };
-        let (_, q) = m.matrices(
-            &generic_config(m.layout.joints.len()),
-            &vec![0.1; robot.wheels.len()],
-        );
-        m.structure = m.structure.with_families(q.as_slice());
+        let gamma = vec![0.1; robot.wheels.len()];
+        m.structure = m
+            .structure
+            .clone()
+            .with_families(&|q: &[f64]| m.matrices(q, &gamma));
         m
     }
 

@@ -4,7 +4,22 @@
 //! [`StructureBuf`] owns the data; [`StructureBuf::view`] lends it as
 //! [`awr_core::Structure`], the form generated modules hand out as `static` data.
 
-use awr_core::{Family, Structure, WheelKind};
+use awr_core::{Family, Steering, Structure, WheelKind};
+use nalgebra::DMatrix;
+
+/// A steering axis this close to the contact's vertical, relative to the wheel's scale
+/// (its largest `Q` entry, about the radius), counts as centred: real descriptions round
+/// their angles (the MPO-700's caster axes miss the wheel centre by 72 µm of a 90 mm
+/// wheel, 8·10⁻⁴).
+pub const CENTRED: f64 = 1e-3;
+
+/// Smallest singular value, relative to the largest, of a block that has full rank: real
+/// descriptions' rounding leaves singular blocks with ratios up to ~10⁻⁵ (a racecar's
+/// steering knuckles tilted by 4 µrad).
+pub const RANK_TOL: f64 = 1e-4;
+
+/// `q ↦ (P, Q)` (rows × body and rows × joints) of a model at default parameters.
+pub type Evaluator<'a> = dyn Fn(&[f64]) -> (DMatrix<f64>, DMatrix<f64>) + 'a;
 
 /// A group's rows and columns.
 type RowsCols = (Vec<usize>, Vec<usize>);
@@ -24,6 +39,11 @@ pub struct StructureBuf {
     pub rate_limits: Vec<f64>,
     /// Controller families that apply.
     pub families: Vec<Family>,
+    /// Steering joints and the wheels they turn (see [`awr_core::Steering`]).
+    pub steering: Vec<Steering>,
+    planar: bool,
+    branch_rows: Vec<Vec<usize>>,
+    branch_cols: Vec<Vec<usize>>,
     group_rows: Vec<usize>,
     group_row_ends: Vec<usize>,
     group_cols: Vec<usize>,
@@ -32,9 +52,10 @@ pub struct StructureBuf {
 
 impl StructureBuf {
     /// Group branches that share a column (a rocker) — `branch_rows[b]` are branch `b`'s
-    /// rows, `branch_cols[b]` its columns; families are decided later
-    /// ([`StructureBuf::with_families`]).
+    /// rows, `branch_cols[b]` its columns in chain order (the wheel's own joint last);
+    /// families are decided later ([`StructureBuf::with_families`]).
     pub fn new(
+        planar: bool,
         wheel_kinds: Vec<WheelKind>,
         branch_rows: &[Vec<usize>],
         branch_cols: &[Vec<usize>],
@@ -89,6 +110,10 @@ impl StructureBuf {
             posture,
             rate_limits,
             families: Vec::new(),
+            steering: Vec::new(),
+            planar,
+            branch_rows: branch_rows.to_vec(),
+            branch_cols: branch_cols.to_vec(),
             group_rows: Vec::new(),
             group_row_ends: Vec::new(),
             group_cols: Vec::new(),
@@ -103,15 +128,87 @@ impl StructureBuf {
         s
     }
 
-    /// The same structure with the families that apply given `Q` (rows × joints,
-    /// column-major) at a generic configuration ([`generic_config`]).
-    pub fn with_families(mut self, q: &[f64]) -> StructureBuf {
+    /// The same structure with its steering joints and the families that apply, decided
+    /// on `eval(q) = (P, Q)` (rows × body and rows × joints) at a generic configuration
+    /// ([`generic_config`]).
+    pub fn with_families(mut self, eval: &Evaluator<'_>) -> StructureBuf {
+        let q0 = generic_config(self.rate_limits.len());
+        let (p, q) = eval(&q0);
+        self.steering = self.detect_steering(&q0, &p, &q, eval);
         let rows = self.wheel_rows.iter().sum();
         self.families = Family::ALL
             .into_iter()
-            .filter(|&f| check(&self, f, rows, q).is_ok())
+            .filter(|&f| check(&self, f, rows, q.as_slice()).is_ok())
             .collect();
         self
+    }
+
+    /// The steering joints: on a planar robot, a joint of a conventional wheel's branch,
+    /// not the wheel's own joint nor a posture joint, whose `Q` entries in the lateral rows
+    /// (`wheel.y`) of every wheel it carries vanish (it turns the wheel about the vertical
+    /// through its contact) and which turns the wheel's rolling direction at unit rate.
+    fn detect_steering(
+        &self,
+        q0: &[f64],
+        p: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        eval: &Evaluator<'_>,
+    ) -> Vec<Steering> {
+        if !self.planar {
+            return Vec::new();
+        }
+        let n = self.rate_limits.len();
+        // A branch's scale: its largest `Q` entry (about the wheel radius).
+        let scale = |b: usize| {
+            let mut m = 1e-300f64;
+            for &r in &self.branch_rows[b] {
+                for &c in &self.branch_cols[b] {
+                    m = m.max(q[(r, c)].abs());
+                }
+            }
+            m
+        };
+        let mut out = Vec::new();
+        for c in 0..n {
+            if self.posture.contains(&c) {
+                continue;
+            }
+            let carried: Vec<usize> = (0..self.branch_cols.len())
+                .filter(|&b| self.branch_cols[b].contains(&c))
+                .collect();
+            let steers = |b: usize| {
+                self.wheel_kinds[b] == WheelKind::Conventional
+                    && self.branch_rows[b].len() == 2
+                    && self.branch_cols[b].last() != Some(&c)
+                    && q[(self.branch_rows[b][1], c)].abs() <= CENTRED * scale(b)
+            };
+            if carried.is_empty() || !carried.iter().all(|&b| steers(b)) {
+                continue;
+            }
+            let eps = 1e-6;
+            let mut q1 = q0.to_vec();
+            q1[c] += eps;
+            let (p1, _) = eval(&q1);
+            let mut entries = Vec::new();
+            for &b in &carried {
+                let (x, y) = (self.branch_rows[b][0], self.branch_rows[b][1]);
+                let phi = |m: &DMatrix<f64>| m[(x, 1)].atan2(m[(x, 0)]);
+                let d = crate::structure::wrap(phi(&p1) - phi(p)) / eps;
+                let h = p[(x, 0)] * p[(y, 1)] - p[(x, 1)] * p[(y, 0)];
+                if !(0.5..1.5).contains(&d.abs()) || h.abs() < 0.5 {
+                    break;
+                }
+                entries.push(Steering {
+                    joint: c,
+                    sign: d.signum() * h.signum(),
+                    rows: [x, y],
+                });
+            }
+            if entries.len() == carried.len() {
+                out.extend(entries);
+            }
+        }
+        out
     }
 
     /// The borrowed view the runtime uses.
@@ -126,6 +223,7 @@ impl StructureBuf {
             posture: &self.posture,
             rate_limits: &self.rate_limits,
             families: &self.families,
+            steering: &self.steering,
         }
     }
 }
@@ -144,6 +242,8 @@ pub fn check(s: &StructureBuf, family: Family, rows: usize, q: &[f64]) -> Result
     match family {
         Family::Scheme1 => check_scheme1(s, rows, q),
         Family::Scheme2 => check_scheme2(s, rows, q),
+        Family::Inverse => check_inverse(s, rows, q),
+        Family::Steered => check_steered(s, rows, q),
         _ => Err(format!("{family} is not derived by this version")),
     }
 }
@@ -214,6 +314,66 @@ fn check_scheme2(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
     Ok(())
 }
 
+/// Inverse kinematics: every group's `Q_g` has full column rank (least squares has one
+/// solution) or full row rank (every contact velocity is absorbed; least norm).
+fn check_inverse(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String> {
+    for (gi, (grows, gcols)) in s.groups.iter().enumerate() {
+        let b = DMatrix::from_fn(grows.len(), gcols.len(), |i, j| {
+            q[gcols[j] * rows + grows[i]]
+        });
+        if !full_row_rank(&b) && !full_row_rank(&b.transpose()) {
+            return Err(format!(
+                "inverse kinematics does not apply: Q of group {} ({}, {}) has neither full column nor full row rank at a generic configuration, so the wheel rates are not determined by the twist{}",
+                gi + 1,
+                plural(grows.len(), "row", "rows"),
+                plural(gcols.len(), "joint", "joints"),
+                if s.steering.iter().any(|st| gcols.contains(&st.joint)) {
+                    " (a steering joint: the steered family aims it)"
+                } else {
+                    ""
+                },
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Steered wheels: a planar robot with steering joints, and in every group the other
+/// joints' `Q_D` of full column rank (the drive rates follow by least squares).
+fn check_steered(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String> {
+    if !s.planar {
+        return Err("steered-wheel coordination does not apply: it is planar (a spatial robot's steering is not detected)".into());
+    }
+    if s.steering.is_empty() {
+        return Err("steered-wheel coordination does not apply: the robot has no steering joint (a joint that turns a conventional wheel about the vertical through its contact)".into());
+    }
+    for (gi, (grows, gcols)) in s.groups.iter().enumerate() {
+        let drive: Vec<usize> = gcols
+            .iter()
+            .copied()
+            .filter(|c| !s.steering.iter().any(|st| st.joint == *c))
+            .collect();
+        let b = DMatrix::from_fn(grows.len(), drive.len(), |i, j| {
+            q[drive[j] * rows + grows[i]]
+        });
+        if drive.is_empty() || !full_row_rank(&b.transpose()) {
+            return Err(format!(
+                "steered-wheel coordination does not apply: in group {} the joints other than steering joints ({}) do not determine their rates from the contact velocities (Q_D loses column rank)",
+                gi + 1,
+                plural(drive.len(), "joint", "joints"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// An angle in (−π, π].
+pub(crate) fn wrap(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    let w = a - t * ((a + std::f64::consts::PI) / t).floor();
+    if w <= -std::f64::consts::PI { w + t } else { w }
+}
+
 /// `n` and the noun, pluralised (`1 joint`, `2 joints`).
 fn plural(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
@@ -226,7 +386,7 @@ fn full_row_rank(b: &nalgebra::DMatrix<f64>) -> bool {
     let sv = b.clone().svd(false, false).singular_values;
     let max = sv.iter().fold(0.0f64, |a, &x| a.max(x));
     let min = sv.iter().fold(f64::INFINITY, |a, &x| a.min(x));
-    max > 0.0 && min > 1e-9 * max
+    max > 0.0 && min > RANK_TOL * max
 }
 
 #[cfg(test)]
@@ -239,6 +399,7 @@ mod tests {
         let rows = [vec![0, 1], vec![2, 3], vec![4, 5]];
         let cols = [vec![0, 1], vec![2], vec![0, 3]];
         let s = StructureBuf::new(
+            true,
             vec![WheelKind::Conventional; 3],
             &rows,
             &cols,

@@ -33,11 +33,8 @@ pub fn roamer_step(
     let mut qm = [0.0; roamer::NUM_ROWS * roamer::NUM_JOINTS];
     robot.eval_into(q, &[], &mut p, &mut qm)?;
     let input = StepInput {
-        q,
-        gamma: &[],
-        xdot,
         eta_dot,
-        z: &[],
+        ..StepInput::new(q, &[], xdot)
     };
     robot.step_into(Family::Scheme1, &input, out)
 }

@@ -315,7 +315,18 @@ pub const GROUP_COL_ENDS: [usize; 3] = [1, 2, 4];
     unreachable_pub
 )]
 /// The controller families that apply to this robot.
-pub const FAMILIES: [::awr_core::Family; 0] = [];
+pub const FAMILIES: [::awr_core::Family; 1] = [::awr_core::Family::Inverse];
+#[allow(
+    clippy::all,
+    clippy::pedantic,
+    clippy::nursery,
+    clippy::restriction,
+    missing_docs,
+    unused,
+    unreachable_pub
+)]
+/// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
+pub const STEERING: [::awr_core::Steering; 0] = [];
 #[allow(
     clippy::all,
     clippy::pedantic,
@@ -535,6 +546,57 @@ impl Diffdrive {
         q_i[(1, 0)] = -0.03;
         (p_i, q_i)
     }
+    /// Inverse kinematics: every joint rate from the twist by least squares, group by
+    /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
+    /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
+    /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
+    #[must_use]
+    pub fn inverse_step(
+        &self,
+        q: &Joints,
+        xdot: &Body,
+    ) -> (Joints, ::awr_core::StepReport) {
+        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+        let mut qdot = [0.0; NUM_JOINTS];
+        let mut report = ::awr_core::StepReport::default();
+        let mut res2 = 0.0;
+        {
+            let (pg, qg) = self.branch_1(q);
+            const BCOLS: [usize; 1] = [0];
+            let t = pg * xd;
+            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+            res2 += (t - qg * x).norm_squared();
+            for (j, &col) in BCOLS.iter().enumerate() {
+                qdot[col] = x[j];
+            }
+            report.damped |= damped;
+        }
+        {
+            let (pg, qg) = self.branch_2(q);
+            const BCOLS: [usize; 1] = [1];
+            let t = pg * xd;
+            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+            res2 += (t - qg * x).norm_squared();
+            for (j, &col) in BCOLS.iter().enumerate() {
+                qdot[col] = x[j];
+            }
+            report.damped |= damped;
+        }
+        {
+            let (pg, qg) = self.branch_3(q);
+            const BCOLS: [usize; 2] = [2, 3];
+            let t = pg * xd;
+            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+            res2 += (t - qg * x).norm_squared();
+            for (j, &col) in BCOLS.iter().enumerate() {
+                qdot[col] = x[j];
+            }
+            report.damped |= damped;
+        }
+        report.residual = ::awr_core::sqrt(res2);
+        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
+        (qdot, report)
+    }
 }
 #[allow(
     clippy::all,
@@ -545,16 +607,26 @@ impl Diffdrive {
     unused,
     unreachable_pub
 )]
-/// No controller family of this version applies to this robot (see
-/// `awr analyze`); every step says so.
 impl ::awr_core::Controller for Diffdrive {
     fn step_into(
         &self,
         family: ::awr_core::Family,
-        _input: &::awr_core::StepInput<'_>,
-        _out: &mut [f64],
+        input: &::awr_core::StepInput<'_>,
+        out: &mut [f64],
     ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
-        Err(::awr_core::ControlError::NotApplicable(family))
+        ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
+        ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
+        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
+        let mut qa = [0.0; NUM_JOINTS];
+        qa.copy_from_slice(input.q);
+        let mut xa = [0.0; NUM_BODY];
+        xa.copy_from_slice(input.xdot);
+        let (qd, report) = match family {
+            ::awr_core::Family::Inverse => self.inverse_step(&qa, &xa),
+            _ => return Err(::awr_core::ControlError::NotApplicable(family)),
+        };
+        out.copy_from_slice(&qd);
+        Ok(report)
     }
 }
 #[allow(
@@ -604,6 +676,7 @@ impl ::awr_core::ConstraintSystem for Diffdrive {
             posture: &POSTURE,
             rate_limits: &RATE_LIMITS,
             families: &FAMILIES,
+            steering: &STEERING,
         }
     }
     fn eval_into(

@@ -321,10 +321,22 @@ pub const GROUP_COL_ENDS: [usize; 4] = [1, 2, 3, 4];
     unreachable_pub
 )]
 /// The controller families that apply to this robot.
-pub const FAMILIES: [::awr_core::Family; 2] = [
+pub const FAMILIES: [::awr_core::Family; 3] = [
     ::awr_core::Family::Scheme1,
     ::awr_core::Family::Scheme2,
+    ::awr_core::Family::Inverse,
 ];
+#[allow(
+    clippy::all,
+    clippy::pedantic,
+    clippy::nursery,
+    clippy::restriction,
+    missing_docs,
+    unused,
+    unreachable_pub
+)]
+/// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
+pub const STEERING: [::awr_core::Steering; 0] = [];
 #[allow(
     clippy::all,
     clippy::pedantic,
@@ -766,6 +778,68 @@ impl Mecanum {
         let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
         (qdot, report)
     }
+    /// Inverse kinematics: every joint rate from the twist by least squares, group by
+    /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
+    /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
+    /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
+    #[must_use]
+    pub fn inverse_step(
+        &self,
+        q: &Joints,
+        xdot: &Body,
+    ) -> (Joints, ::awr_core::StepReport) {
+        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+        let mut qdot = [0.0; NUM_JOINTS];
+        let mut report = ::awr_core::StepReport::default();
+        let mut res2 = 0.0;
+        {
+            let (pg, qg) = self.branch_1(q);
+            const BCOLS: [usize; 1] = [0];
+            let t = pg * xd;
+            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+            res2 += (t - qg * x).norm_squared();
+            for (j, &col) in BCOLS.iter().enumerate() {
+                qdot[col] = x[j];
+            }
+            report.damped |= damped;
+        }
+        {
+            let (pg, qg) = self.branch_2(q);
+            const BCOLS: [usize; 1] = [1];
+            let t = pg * xd;
+            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+            res2 += (t - qg * x).norm_squared();
+            for (j, &col) in BCOLS.iter().enumerate() {
+                qdot[col] = x[j];
+            }
+            report.damped |= damped;
+        }
+        {
+            let (pg, qg) = self.branch_3(q);
+            const BCOLS: [usize; 1] = [2];
+            let t = pg * xd;
+            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+            res2 += (t - qg * x).norm_squared();
+            for (j, &col) in BCOLS.iter().enumerate() {
+                qdot[col] = x[j];
+            }
+            report.damped |= damped;
+        }
+        {
+            let (pg, qg) = self.branch_4(q);
+            const BCOLS: [usize; 1] = [3];
+            let t = pg * xd;
+            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+            res2 += (t - qg * x).norm_squared();
+            for (j, &col) in BCOLS.iter().enumerate() {
+                qdot[col] = x[j];
+            }
+            report.damped |= damped;
+        }
+        report.residual = ::awr_core::sqrt(res2);
+        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
+        (qdot, report)
+    }
 }
 #[allow(
     clippy::all,
@@ -803,6 +877,7 @@ impl ::awr_core::Controller for Mecanum {
                 za.copy_from_slice(input.z);
                 self.scheme2_step(&qa, &xa, &za)
             }
+            ::awr_core::Family::Inverse => self.inverse_step(&qa, &xa),
             _ => return Err(::awr_core::ControlError::NotApplicable(family)),
         };
         out.copy_from_slice(&qd);
@@ -856,6 +931,7 @@ impl ::awr_core::ConstraintSystem for Mecanum {
             posture: &POSTURE,
             rate_limits: &RATE_LIMITS,
             families: &FAMILIES,
+            steering: &STEERING,
         }
     }
     fn eval_into(

@@ -328,7 +328,39 @@ pub const GROUP_COL_ENDS: [usize; 4] = [2, 4, 6, 8];
     unreachable_pub
 )]
 /// The controller families that apply to this robot.
-pub const FAMILIES: [::awr_core::Family; 0] = [];
+pub const FAMILIES: [::awr_core::Family; 1] = [::awr_core::Family::Steered];
+#[allow(
+    clippy::all,
+    clippy::pedantic,
+    clippy::nursery,
+    clippy::restriction,
+    missing_docs,
+    unused,
+    unreachable_pub
+)]
+/// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
+pub const STEERING: [::awr_core::Steering; 4] = [
+    ::awr_core::Steering {
+        joint: 0,
+        sign: 1f64,
+        rows: [0, 1],
+    },
+    ::awr_core::Steering {
+        joint: 2,
+        sign: 1f64,
+        rows: [2, 3],
+    },
+    ::awr_core::Steering {
+        joint: 4,
+        sign: 1f64,
+        rows: [4, 5],
+    },
+    ::awr_core::Steering {
+        joint: 6,
+        sign: 1f64,
+        rows: [6, 7],
+    },
+];
 #[allow(
     clippy::all,
     clippy::pedantic,
@@ -747,6 +779,99 @@ impl SwerveYaml {
         q_i[(0, 1)] = t7;
         (p_i, q_i)
     }
+    /// Steered wheels: each steering joint turns its wheels towards the direction their
+    /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
+    /// `k_steer` times the angle error; the other joints by least squares at the
+    /// current steering (a wheel not yet aligned is driven at the cosine of its error);
+    /// the residual (misalignment slip) is reported. Rates are scaled to
+    /// [`RATE_LIMITS`]. No allocation.
+    #[must_use]
+    pub fn steered_step(
+        &self,
+        q: &Joints,
+        xdot: &Body,
+        k_steer: f64,
+    ) -> (Joints, ::awr_core::StepReport) {
+        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+        let mut qdot = [0.0; NUM_JOINTS];
+        let mut report = ::awr_core::StepReport::default();
+        let mut res2 = 0.0;
+        {
+            let (pg, qg) = self.branch_1(q);
+            let t = pg * xd;
+            qdot[0] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+            const DLOCAL: [usize; 1] = [1];
+            const DCOLS: [usize; 1] = [1];
+            let qd = ::nalgebra::SMatrix::<
+                f64,
+                2,
+                1,
+            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+            res2 += (t - qd * x).norm_squared();
+            for (j, &col) in DCOLS.iter().enumerate() {
+                qdot[col] = x[j];
+            }
+            report.damped |= damped;
+        }
+        {
+            let (pg, qg) = self.branch_2(q);
+            let t = pg * xd;
+            qdot[2] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+            const DLOCAL: [usize; 1] = [1];
+            const DCOLS: [usize; 1] = [3];
+            let qd = ::nalgebra::SMatrix::<
+                f64,
+                2,
+                1,
+            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+            res2 += (t - qd * x).norm_squared();
+            for (j, &col) in DCOLS.iter().enumerate() {
+                qdot[col] = x[j];
+            }
+            report.damped |= damped;
+        }
+        {
+            let (pg, qg) = self.branch_3(q);
+            let t = pg * xd;
+            qdot[4] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+            const DLOCAL: [usize; 1] = [1];
+            const DCOLS: [usize; 1] = [5];
+            let qd = ::nalgebra::SMatrix::<
+                f64,
+                2,
+                1,
+            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+            res2 += (t - qd * x).norm_squared();
+            for (j, &col) in DCOLS.iter().enumerate() {
+                qdot[col] = x[j];
+            }
+            report.damped |= damped;
+        }
+        {
+            let (pg, qg) = self.branch_4(q);
+            let t = pg * xd;
+            qdot[6] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+            const DLOCAL: [usize; 1] = [1];
+            const DCOLS: [usize; 1] = [7];
+            let qd = ::nalgebra::SMatrix::<
+                f64,
+                2,
+                1,
+            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+            res2 += (t - qd * x).norm_squared();
+            for (j, &col) in DCOLS.iter().enumerate() {
+                qdot[col] = x[j];
+            }
+            report.damped |= damped;
+        }
+        report.residual = ::awr_core::sqrt(res2);
+        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
+        (qdot, report)
+    }
 }
 #[allow(
     clippy::all,
@@ -757,16 +882,26 @@ impl SwerveYaml {
     unused,
     unreachable_pub
 )]
-/// No controller family of this version applies to this robot (see
-/// `awr analyze`); every step says so.
 impl ::awr_core::Controller for SwerveYaml {
     fn step_into(
         &self,
         family: ::awr_core::Family,
-        _input: &::awr_core::StepInput<'_>,
-        _out: &mut [f64],
+        input: &::awr_core::StepInput<'_>,
+        out: &mut [f64],
     ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
-        Err(::awr_core::ControlError::NotApplicable(family))
+        ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
+        ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
+        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
+        let mut qa = [0.0; NUM_JOINTS];
+        qa.copy_from_slice(input.q);
+        let mut xa = [0.0; NUM_BODY];
+        xa.copy_from_slice(input.xdot);
+        let (qd, report) = match family {
+            ::awr_core::Family::Steered => self.steered_step(&qa, &xa, input.k_steer),
+            _ => return Err(::awr_core::ControlError::NotApplicable(family)),
+        };
+        out.copy_from_slice(&qd);
+        Ok(report)
     }
 }
 #[allow(
@@ -816,6 +951,7 @@ impl ::awr_core::ConstraintSystem for SwerveYaml {
             posture: &POSTURE,
             rate_limits: &RATE_LIMITS,
             families: &FAMILIES,
+            steering: &STEERING,
         }
     }
     fn eval_into(

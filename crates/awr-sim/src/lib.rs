@@ -3,14 +3,19 @@
 //! the paper's experiment (§5): the ROAMeR on a circle while it reconfigures.
 //!
 //! A [`Scenario`] (a YAML file) fixes the path, the posture schedule and every open choice.
-//! [`simulate`] runs one scheme; [`output`] writes the CSV, `summary.json` and SVG plots.
+//! [`simulate`] runs one controller family (Scheme I/II, inverse kinematics, steered
+//! wheels; robots whose fixed wheels restrict the twist are tracked with Kanayama's law at
+//! their tracking point); [`default_families`] and [`default_scenario`] choose what a robot
+//! runs when told nothing else; [`output`] writes the CSV, `summary.json` and SVG plots.
 #![warn(missing_docs)]
 
+mod defaults;
 mod geometry;
 pub mod output;
 mod scenario;
 mod sim;
 
+pub use defaults::{default_families, default_scenario};
 pub use geometry::{Geometry, convex_hull, polygon_sides};
 pub use scenario::{ActuatorModel, HeadingMode, LIMITS, Limits, PAPER_CIRCLE, Scenario};
-pub use sim::{Run, Sample, Scheme, SimError, Summary, body_motion, simulate};
+pub use sim::{Run, Sample, SimError, Summary, body_motion, simulate};

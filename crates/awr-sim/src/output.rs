@@ -96,14 +96,22 @@ pub fn write_all(
     let mut summary = serde_json::Map::new();
     summary.insert("robot".into(), robot.into());
     summary.insert("scenario".into(), scenario.into());
+    summary.insert("plant".into(), "kinematic".into());
     summary.insert("transient_s".into(), transient.into());
     for run in runs {
-        let p = dir.join(format!("{}.csv", run.scheme.key()));
+        let key = run.family.name();
+        let p = dir.join(format!("{key}.csv"));
         std::fs::write(&p, csv(run)).map_err(err(&p))?;
         files.push(p);
-        let s = serde_json::to_value(run.summary(transient)).map_err(err(dir))?;
-        summary.insert(run.scheme.key().into(), s);
-        let p = dir.join(format!("path_{}.svg", run.scheme.key()));
+        let mut s = serde_json::to_value(run.summary(transient)).map_err(err(dir))?;
+        if let (Some(obj), Some(f)) = (s.as_object_mut(), run.tracking) {
+            obj.insert(
+                "tracking_point_m".into(),
+                serde_json::json!([f.point[0], f.point[1]]),
+            );
+        }
+        summary.insert(key.into(), s);
+        let p = dir.join(format!("path_{key}.svg"));
         path_plot(&p, run, geometry).map_err(err(&p))?;
         files.push(p);
     }
@@ -112,9 +120,11 @@ pub fn write_all(
         serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(err(&p))?;
     std::fs::write(&p, text + "\n").map_err(err(&p))?;
     files.push(p);
-    let p = dir.join("posture_errors.svg");
-    posture_plot(&p, runs).map_err(err(&p))?;
-    files.push(p);
+    if runs.iter().any(|r| !r.posture.is_empty()) {
+        let p = dir.join("posture_errors.svg");
+        posture_plot(&p, runs).map_err(err(&p))?;
+        files.push(p);
+    }
     let p = dir.join("errors.svg");
     error_plot(&p, runs).map_err(err(&p))?;
     files.push(p);
@@ -264,10 +274,12 @@ pub fn path_plot(path: &Path, run: &Run, g: &Geometry) -> DrawResult {
         ((x1 - x0).max(y1 - y0)) / 2.0 + pad,
     );
     let title = format!(
-        "{}: path following with reconfiguration (robot drawn every 1 s)",
-        match run.scheme.key() {
-            "scheme1" => "Scheme I",
-            _ => "Scheme II",
+        "{}: path following{} (robot drawn every 1 s)",
+        scheme_name(run),
+        if run.posture.is_empty() {
+            ""
+        } else {
+            " with reconfiguration"
         }
     );
     let mut chart = ChartBuilder::on(&root)
@@ -426,10 +438,7 @@ where
 }
 
 fn scheme_name(run: &Run) -> &'static str {
-    match run.scheme.key() {
-        "scheme1" => "Scheme I",
-        _ => "Scheme II",
-    }
+    run.family.title()
 }
 
 /// Posture errors of every scheme, one panel each (paper Fig. 7 and 9).
@@ -491,12 +500,16 @@ pub fn error_plot(path: &Path, runs: &[Run]) -> DrawResult {
             ));
         }
     }
-    series_panel(
-        &panels[1],
-        "support triangle sides (leg ends)",
-        "length [m]",
-        &side_lines,
-    )?;
+    let sides = runs
+        .first()
+        .and_then(|r| r.samples.first())
+        .map_or(0, |s| s.sides.len());
+    let side_title = if sides == 3 {
+        "support triangle sides (leg ends)"
+    } else {
+        "support polygon sides (leg ends)"
+    };
+    series_panel(&panels[1], side_title, "length [m]", &side_lines)?;
     let slip_lines: Vec<(String, Vec<(f64, f64)>)> = runs
         .iter()
         .map(|r| {
@@ -516,31 +529,62 @@ pub fn error_plot(path: &Path, runs: &[Run]) -> DrawResult {
     Ok(())
 }
 
-/// A short text table of the summaries.
+/// A short text table of the summaries. Robots with posture joints (the ROAMeR) get the
+/// paper's columns (hip RMS, support-triangle sides); the others the slip after the
+/// transient, the slip their controller expected, and the least rate scale.
 pub fn summary_table(runs: &[Run], transient: f64) -> String {
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{:<10} {:>12} {:>14} {:>12} {:>11} {:>16}",
-        "scheme", "path RMS", "heading RMS", "hip RMS", "slip max", "triangle side"
-    );
-    for r in runs {
-        let m = r.summary(transient);
+    let posture = runs.iter().any(|r| !r.posture.is_empty());
+    if posture {
         let _ = writeln!(
             s,
-            "{:<10} {:>10.3} mm {:>10.3} mrad {:>8.2e} rad {:>11.2e} {:>6.3}–{:.3} m",
-            r.scheme.key(),
-            m.path_rms_m * 1e3,
-            m.heading_rms_rad * 1e3,
-            m.hip_rms_rad,
-            m.slip_max,
-            m.triangle_side_min_m,
-            m.triangle_side_max_m
+            "{:<10} {:>12} {:>14} {:>12} {:>11} {:>16}",
+            "scheme", "path RMS", "heading RMS", "hip RMS", "slip max", "triangle side"
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "{:<10} {:>12} {:>14} {:>14} {:>14} {:>10}",
+            "family", "path RMS", "heading RMS", "slip RMS", "expected slip", "scale min"
         );
     }
-    let _ = write!(
-        s,
-        "(RMS over t ≥ {transient} s; slip and triangle over the whole run)"
-    );
+    for r in runs {
+        let m = r.summary(transient);
+        if posture {
+            let _ = writeln!(
+                s,
+                "{:<10} {:>10.3} mm {:>10.3} mrad {:>8.2e} rad {:>11.2e} {:>6.3}–{:.3} m",
+                r.family.name(),
+                m.path_rms_m * 1e3,
+                m.heading_rms_rad * 1e3,
+                m.hip_rms_rad,
+                m.slip_max,
+                m.triangle_side_min_m,
+                m.triangle_side_max_m
+            );
+        } else {
+            let _ = writeln!(
+                s,
+                "{:<10} {:>10.3} mm {:>10.3} mrad {:>8.2e} m/s {:>8.2e} m/s {:>10.3}",
+                r.family.name(),
+                m.path_rms_m * 1e3,
+                m.heading_rms_rad * 1e3,
+                m.slip_rms_mps,
+                m.expected_slip_max_after_transient,
+                m.scale_min
+            );
+        }
+    }
+    let _ = if posture {
+        write!(
+            s,
+            "(RMS over t ≥ {transient} s; slip and triangle over the whole run)"
+        )
+    } else {
+        write!(
+            s,
+            "(RMS and expected slip over t ≥ {transient} s; scale min: the least factor the rates were scaled by to respect the joint-rate limits)"
+        )
+    };
     s
 }

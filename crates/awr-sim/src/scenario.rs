@@ -70,6 +70,30 @@ pub struct Gains {
     /// Add the reference posture rate to Z on the posture joints (Scheme II).
     #[serde(default)]
     pub posture_feedforward: bool,
+    /// Kanayama's `[k_x, k_y, k_θ]` (1/s, 1/m², 1/m) for robots whose fixed wheels restrict
+    /// the twist (differential drive, skid-steer, car). Default: critically damped
+    /// cross-track error at 3 rad/s for the path's speed
+    /// (`awr_control::KanayamaGains::critically_damped`).
+    #[serde(default)]
+    pub k_track: Option<[f64; 3]>,
+    /// Steered family: gain on the steering-angle error (1/s).
+    #[serde(default = "default_k_steer")]
+    pub k_steer: f64,
+}
+
+fn default_k_steer() -> f64 {
+    awr_core::StepInput::K_STEER
+}
+
+impl Gains {
+    /// Kanayama's gains of this scenario for a path speed (m/s).
+    #[must_use]
+    pub fn kanayama(&self, speed: f64) -> awr_control::KanayamaGains {
+        match self.k_track {
+            Some([kx, ky, ktheta]) => awr_control::KanayamaGains { kx, ky, ktheta },
+            None => awr_control::KanayamaGains::critically_damped(3.0, speed),
+        }
+    }
 }
 
 /// Joint drive model.
@@ -314,6 +338,16 @@ impl Scenario {
             gain(g.k_v),
             format!("gains.k_v must be in [0, {:e}]", lim.gain),
         );
+        need(
+            "k_track",
+            g.k_track.is_none_or(|k| k.iter().all(|&k| gain(k))),
+            format!("gains.k_track must be three gains in [0, {:e}]", lim.gain),
+        );
+        need(
+            "k_steer",
+            gain(g.k_steer),
+            format!("gains.k_steer must be in [0, {:e}]", lim.gain),
+        );
         let a = &self.actuator;
         if a.model == ActuatorModel::FirstOrder {
             need(
@@ -374,6 +408,48 @@ impl Scenario {
             ));
         }
         w
+    }
+    /// The default scenario of a robot that is not the ROAMeR: one lap of a circle of
+    /// `radius` (m) at `speed` (m/s) counter-clockwise, centred at `(0, radius)` so the
+    /// reference starts at the origin heading along +x, the robot starting 0.1 m behind and
+    /// 0.1 m to the right of it; `tangent` heading (face along the path) or a constant
+    /// heading 0 (omnidirectional robots translate); no posture schedule; the paper's
+    /// drives, step and gains otherwise; metrics after 3 s.
+    #[must_use]
+    pub fn circle(radius: f64, speed: f64, tangent: bool) -> Scenario {
+        let mut s = Scenario::paper();
+        let omega = speed / radius;
+        s.name = format!(
+            "circle-r{radius}-v{speed}{}",
+            if tangent { "-tangent" } else { "" }
+        );
+        s.path = Path {
+            center: [0.0, radius],
+            radius,
+            angular_speed: omega,
+            start_angle: -std::f64::consts::FRAC_PI_2,
+        };
+        s.heading = Heading {
+            mode: if tangent {
+                HeadingMode::Tangent
+            } else {
+                HeadingMode::Constant
+            },
+            value: 0.0,
+        };
+        s.start.pose = [-0.1, -0.1, 0.0];
+        s.posture = Posture {
+            amplitude: 0.0,
+            frequency: 0.0,
+        };
+        s.duration = (std::f64::consts::TAU / omega * 1000.0).round() / 1000.0;
+        s.transient = 3.0_f64.min(s.duration / 2.0);
+        s
+    }
+    /// The path's speed (m/s).
+    #[must_use]
+    pub fn speed(&self) -> f64 {
+        (self.path.radius * self.path.angular_speed).abs()
     }
     /// The paper's scenario.
     pub fn paper() -> Scenario {

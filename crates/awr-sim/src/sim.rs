@@ -5,31 +5,8 @@
 use crate::geometry::{Geometry, polygon_sides};
 use crate::scenario::{ActuatorModel, Scenario};
 use awr_control::laws::{path_following, posture_regulation, world_from_body, wrap_angle};
-use awr_control::{Pi, twist_from_rates};
+use awr_control::{KanayamaGains, Pi, TrackingFrame, twist_from_rates};
 use awr_core::{ConstraintSystem, Controller, Family, StepInput, StepReport, Structure};
-
-/// Which control scheme.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Scheme {
-    /// Scheme I: posture rates prescribed.
-    One,
-    /// Scheme II: pseudo-inverse plus null-space posture regulation.
-    Two,
-}
-
-impl Scheme {
-    /// The controller family.
-    pub fn family(self) -> Family {
-        match self {
-            Scheme::One => Family::Scheme1,
-            Scheme::Two => Family::Scheme2,
-        }
-    }
-    /// `"scheme1"` / `"scheme2"`.
-    pub fn key(self) -> &'static str {
-        self.family().name()
-    }
-}
 
 /// One recorded instant.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,13 +40,19 @@ pub struct Sample {
     pub damped: bool,
     /// The controller scaled rates to the limits in this step.
     pub scaled: bool,
+    /// The scale factor it applied (1 when none).
+    pub scale: f64,
+    /// The slip the controller expected from its command (`StepReport::residual`).
+    pub expected_slip: f64,
 }
 
 /// A whole run.
 #[derive(Debug, Clone)]
 pub struct Run {
-    /// Scheme used.
-    pub scheme: Scheme,
+    /// Controller family used.
+    pub family: Family,
+    /// Where the chassis was tracked, for robots whose fixed wheels restrict the twist.
+    pub tracking: Option<TrackingFrame>,
     /// Joint names (columns of `q`).
     pub joint_names: Vec<String>,
     /// Posture joints (columns).
@@ -91,6 +74,16 @@ pub enum SimError {
     /// The model could not be evaluated.
     #[error("{0}")]
     Model(#[from] awr_core::DimError),
+    /// The heading reference asks for a motion the robot cannot make.
+    #[error(
+        "this robot's fixed wheels keep it moving along its heading (tracked at ({x:.3}, {y:.3}) m in the chassis frame), so it cannot hold a constant heading on a circle: use `heading: {{mode: tangent, value: 0}}`"
+    )]
+    InfeasibleHeading {
+        /// Tracking point x (m).
+        x: f64,
+        /// Tracking point y (m).
+        y: f64,
+    },
     /// The state stopped being finite (a model or scenario far outside its range).
     #[error(
         "the simulation diverged at t = {0} s (the state is no longer finite); check the gains, the step and the actuator limits"
@@ -171,7 +164,25 @@ struct Law<'a> {
     controller: &'a dyn Controller,
     st: &'a Structure<'a>,
     sc: &'a Scenario,
-    scheme: Scheme,
+    family: Family,
+    /// Nonholonomic robots: the tracking frame and Kanayama's gains.
+    tracking: Option<(TrackingFrame, KanayamaGains)>,
+}
+
+impl Law<'_> {
+    /// The chassis reference pose and world velocity at `t`: the scenario's, or for a
+    /// tracked robot the chassis pose whose tracking point follows the scenario's path
+    /// facing along it (a feasible reference).
+    fn reference(&self, t: f64) -> ([f64; 3], [f64; 3]) {
+        let (xi, xi_dot) = self.sc.reference(t);
+        match self.tracking {
+            None => (xi, xi_dot),
+            Some((frame, _)) => {
+                let speed = (xi_dot[0] * xi_dot[0] + xi_dot[1] * xi_dot[1]).sqrt();
+                frame.chassis_reference(xi, speed, xi_dot[2])
+            }
+        }
+    }
 }
 
 fn command(
@@ -185,17 +196,21 @@ fn command(
         controller,
         st,
         sc,
-        scheme,
+        family,
+        tracking,
     } = *law;
     let n = s.q.len();
     let np = st.posture.len();
-    let (xi_r, xi_r_dot) = sc.reference(t);
+    let (xi_r, xi_r_dot) = law.reference(t);
     let (eta_r, eta_r_dot) = sc.posture_reference(t);
     let sensed: [f64; 3] = std::array::from_fn(|i| s.pose[i] + pose_noise[i]);
-    let xdot = path_following(sc.gains.k_xi, sensed, xi_r, xi_r_dot);
+    let xdot = match tracking {
+        None => path_following(sc.gains.k_xi, sensed, xi_r, xi_r_dot),
+        Some((frame, gains)) => frame.twist(gains, sensed, xi_r, xi_r_dot),
+    };
     let eta: Vec<f64> = st.posture.iter().map(|&c| s.q[c]).collect();
-    Ok(match scheme {
-        Scheme::One => {
+    Ok(match family {
+        Family::Scheme1 => {
             let mut eta_dot = vec![0.0; np];
             posture_regulation(
                 sc.gains.k_eta,
@@ -205,15 +220,12 @@ fn command(
                 &mut eta_dot,
             );
             let input = StepInput {
-                q: &s.q,
-                gamma: &[],
-                xdot: &xdot,
                 eta_dot: &eta_dot,
-                z: &[],
+                ..StepInput::new(&s.q, &[], &xdot)
             };
             controller.step_into(Family::Scheme1, &input, out)?
         }
-        Scheme::Two => {
+        Family::Scheme2 => {
             let mut z = vec![0.0; n];
             awr_control::posture_gradient(st, &s.q, &vec![eta_r; np], sc.gains.k_v, &mut z);
             if sc.gains.posture_feedforward {
@@ -222,13 +234,17 @@ fn command(
                 }
             }
             let input = StepInput {
-                q: &s.q,
-                gamma: &[],
-                xdot: &xdot,
-                eta_dot: &[],
                 z: &z,
+                ..StepInput::new(&s.q, &[], &xdot)
             };
             controller.step_into(Family::Scheme2, &input, out)?
+        }
+        f => {
+            let input = StepInput {
+                k_steer: sc.gains.k_steer,
+                ..StepInput::new(&s.q, &[], &xdot)
+            };
+            controller.step_into(f, &input, out)?
         }
     })
 }
@@ -241,7 +257,7 @@ fn add(s: &State, k: &State, h: f64) -> State {
     }
 }
 
-/// Simulate one scheme. `plant` is the true robot (it may differ from the controller's model,
+/// Simulate one controller family. `plant` is the true robot (it may differ from the controller's model,
 /// e.g. by a wheel-radius error); `controller` commands joint rates; `geometry` gives the
 /// support polygon.
 pub fn simulate(
@@ -249,7 +265,7 @@ pub fn simulate(
     controller: &dyn Controller,
     geometry: &Geometry,
     sc: &Scenario,
-    scheme: Scheme,
+    family: Family,
 ) -> Result<Run, SimError> {
     if !plant.planar() {
         return Err(SimError::NotPlanar(plant.name().to_string()));
@@ -277,15 +293,30 @@ pub fn simulate(
     let mut cmd = vec![0.0; n];
     let mut out = vec![0.0; n];
     let mut stage_slip = 0.0f64;
+    // A robot whose fixed wheels restrict its twist is tracked at its tracking point
+    // (Kanayama), on a reference it can follow; the Schemes need no such care.
+    let frame = match family {
+        Family::Scheme1 | Family::Scheme2 => None,
+        _ => TrackingFrame::of(plant, &s.q)?,
+    };
+    if let Some(f) = frame
+        && (sc.heading.mode != crate::scenario::HeadingMode::Tangent || sc.heading.value != 0.0)
+    {
+        return Err(SimError::InfeasibleHeading {
+            x: f.point[0],
+            y: f.point[1],
+        });
+    }
     let law = Law {
         controller,
         st: &st,
         sc,
-        scheme,
+        family,
+        tracking: frame.map(|f| (f, sc.gains.kanayama(sc.speed()))),
     };
     for k in 0..=steps {
         let t = k as f64 * sc.dt;
-        let (xi_r, _) = sc.reference(t);
+        let (xi_r, _) = law.reference(t);
         let (eta_r, _) = sc.posture_reference(t);
         // Sensing: the pose, optionally noisy (one draw per control step).
         let pose_noise: [f64; 3] = std::array::from_fn(|_| {
@@ -323,6 +354,8 @@ pub fn simulate(
             contact_sides: polygon_sides(&contacts),
             damped: report.damped,
             scaled: report.scaled,
+            scale: report.scale,
+            expected_slip: report.residual,
         });
         if k == steps {
             break;
@@ -372,7 +405,8 @@ pub fn simulate(
         }
     }
     Ok(Run {
-        scheme,
+        family,
+        tracking: frame,
         joint_names: (0..n).map(|i| plant.joint_name(i).to_string()).collect(),
         posture: st.posture.to_vec(),
         samples,
@@ -404,8 +438,15 @@ pub struct Summary {
     pub hip_rms_all_rad: f64,
     /// Largest slip residual over the whole run.
     pub slip_max: f64,
-    /// Largest slip residual after the transient.
+    /// Largest slip residual after the transient (m/s for planar robots).
     pub slip_max_after_transient: f64,
+    /// RMS of the slip residual after the transient (m/s).
+    pub slip_rms_mps: f64,
+    /// Largest slip the controller expected from its own command after the transient
+    /// (`StepReport::residual`: a skid-steer turning, steered wheels not aligned yet).
+    pub expected_slip_max_after_transient: f64,
+    /// Least factor the commanded rates were scaled by to respect the joint-rate limits.
+    pub scale_min: f64,
     /// Shortest side of the support triangle (leg ends) over the run (m).
     pub triangle_side_min_m: f64,
     /// Longest side of the support triangle (leg ends) over the run (m).
@@ -457,6 +498,9 @@ impl Run {
             hip_rms_all_rad: rms(all().flat_map(|s| s.posture_error.iter().copied())),
             slip_max: max_abs(all().map(|s| s.slip)),
             slip_max_after_transient: max_abs(after().map(|s| s.slip)),
+            slip_rms_mps: rms(after().map(|s| s.slip)),
+            expected_slip_max_after_transient: max_abs(after().map(|s| s.expected_slip)),
+            scale_min: all().map(|s| s.scale).fold(1.0, f64::min),
             triangle_side_min_m: sides().fold(f64::INFINITY, f64::min),
             triangle_side_max_m: sides().fold(0.0, f64::max),
             contact_side_min_m: csides().fold(f64::INFINITY, f64::min),

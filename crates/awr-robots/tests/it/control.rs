@@ -199,10 +199,14 @@ fn schemes_that_do_not_apply_say_why() {
         err,
         awr_core::ControlError::NotApplicable(awr_core::Family::Scheme2)
     );
-    // The generic path refuses the same way, and the generated module lists no family.
+    // The generic path refuses the same way, and the generated module lists only inverse
+    // kinematics (its wheel rates follow from the twist).
     let generic = c.scheme2_into(&[0.0; 4], &[], &[0.1, 0.0, 0.0], &[0.0; 4], &mut out);
     assert_eq!(generic.unwrap_err(), err);
-    assert!(awr_robots::diffdrive_urdf::FAMILIES.is_empty());
+    assert_eq!(
+        awr_robots::diffdrive_urdf::FAMILIES,
+        [awr_core::Family::Inverse]
+    );
 }
 
 #[test]
@@ -257,4 +261,148 @@ fn rate_limits_scale_without_changing_direction_and_bad_input_never_gives_nan() 
     let a4 = nalgebra::SMatrix::<f64, 4, 4>::from_diagonal_element(0.0);
     let (y, _) = awr_core::kernels::solve_damped(&a4, &nalgebra::SVector::<f64, 4>::repeat(1.0));
     assert!(y.iter().all(|x| x.is_finite()));
+}
+
+/// The new families, generated against generic, on every built-in robot that has them:
+/// rates to 1e-12, the same flags, the same residual.
+#[test]
+fn generated_inverse_and_steered_steps_equal_generic_steps() {
+    use awr_core::{Family, StepInput};
+    let mut compared = [0usize; 2];
+    for b in BUILTIN {
+        let robot = load(b.source);
+        let num = NumericModel::new(&robot);
+        let generic = GenericController::new(&num);
+        let boxed = (b.controller)();
+        let gctl: &dyn Controller = boxed.as_ref();
+        let d = num.dims();
+        let mut rng = Rng(7);
+        for (k, family) in [Family::Inverse, Family::Steered].into_iter().enumerate() {
+            assert_eq!(
+                generic.structure().supports(family),
+                (b.make)().structure().supports(family),
+                "{}: {family} applicability",
+                b.source
+            );
+            for _ in 0..200 {
+                let q = rng.vec(d.joints, 3.0);
+                let g = rng.vec(d.wheels, 0.3);
+                let xdot = rng.vec(d.body, 0.3);
+                let input = StepInput {
+                    k_steer: 7.0,
+                    ..StepInput::new(&q, &g, &xdot)
+                };
+                let (mut a, mut bb) = (vec![0.0; d.joints], vec![0.0; d.joints]);
+                let r1 = generic.step_into(family, &input, &mut a);
+                let r2 = gctl.step_into(family, &input, &mut bb);
+                match (&r1, &r2) {
+                    (Ok(x), Ok(y)) => {
+                        assert_eq!(
+                            (x.damped, x.scaled, x.degraded),
+                            (y.damped, y.scaled, y.degraded)
+                        );
+                        assert!((x.residual - y.residual).abs() < 1e-12, "{}", b.source);
+                        for (u, v) in a.iter().zip(&bb) {
+                            assert!((u - v).abs() < 1e-12, "{} {family}: {u} vs {v}", b.source);
+                        }
+                        compared[k] += 1;
+                    }
+                    (Err(x), Err(y)) => assert_eq!(x, y),
+                    _ => panic!("{}: {family}: {r1:?} vs {r2:?}", b.source),
+                }
+            }
+        }
+    }
+    // diffdrive, rocker-bogie (inverse); tricycle, both swerves (steered).
+    assert!(compared[0] >= 400 && compared[1] >= 600, "{compared:?}");
+}
+
+/// Inverse kinematics against an independent pseudo-inverse: the rates minimise
+/// `‖P Ẋ − Q q̇‖` (their residual is that of `Q⁺ P Ẋ` by SVD), and are exact where the twist
+/// is feasible (any twist for the mecanum base).
+#[test]
+fn inverse_kinematics_is_the_least_squares_solution() {
+    use awr_core::{Family, StepInput};
+    for source in ["robots/mecanum.yaml", "robots/diffdrive.urdf"] {
+        let robot = load(source);
+        let num = NumericModel::new(&robot);
+        let c = GenericController::new(&num);
+        let d = num.dims();
+        let mut rng = Rng(5);
+        let mut out = vec![0.0; d.joints];
+        for _ in 0..100 {
+            let q = rng.vec(d.joints, 3.0);
+            let xdot = rng.vec(3, 0.3);
+            let rep = c
+                .step_into(Family::Inverse, &StepInput::new(&q, &[], &xdot), &mut out)
+                .unwrap();
+            let (p, qm) = num.matrices(&q, &[]);
+            let t = &p * DVector::from_column_slice(&xdot);
+            let best = qm.clone().pseudo_inverse(1e-12).unwrap() * &t;
+            let floor = (&t - &qm * &best).norm();
+            let got = residual(&num, &q, &[], &xdot, &out);
+            assert!((got - floor).abs() < 1e-9, "{source}: {got} vs {floor}");
+            assert!(
+                (rep.residual - got).abs() < 1e-9,
+                "{source}: reported residual"
+            );
+            if source.contains("mecanum") {
+                assert!(got < 1e-10, "mecanum: any twist is feasible");
+            }
+        }
+    }
+}
+
+/// The steered family aims each steering joint at the direction its wheel must roll: one
+/// step of the angle error (`k_steer = 1` for one second) aligns every wheel, after which
+/// the steering holds, the drive rates satisfy every constraint exactly and the expected
+/// slip is zero. Checked through the constraints, so a wrong sign or row cannot pass.
+#[test]
+fn steered_wheels_align_and_then_roll_without_slip() {
+    use awr_core::{Family, StepInput};
+    for source in [
+        "robots/swerve.yaml",
+        "robots/swerve.urdf",
+        "robots/tricycle.urdf",
+    ] {
+        let robot = load(source);
+        let num = NumericModel::new(&robot);
+        let c = GenericController::new(&num);
+        let st = c.structure();
+        let d = num.dims();
+        let mut rng = Rng(11);
+        let mut out = vec![0.0; d.joints];
+        let mut checked = 0;
+        for _ in 0..100 {
+            let q = rng.vec(d.joints, 3.0);
+            let mut xdot = rng.vec(3, 0.3);
+            if source.contains("tricycle") {
+                // A car-like robot: only twists its fixed wheels allow.
+                let f = awr_control::TrackingFrame::of(&num, &q).unwrap().unwrap();
+                xdot[1] = -xdot[2] * f.point[0];
+            }
+            let input = StepInput {
+                k_steer: 1.0,
+                ..StepInput::new(&q, &[], &xdot)
+            };
+            let first = c.step_into(Family::Steered, &input, &mut out).unwrap();
+            let mut aligned = q.clone();
+            for s in st.steering {
+                aligned[s.joint] = q[s.joint] + out[s.joint] / first.scale;
+            }
+            let input = StepInput {
+                k_steer: 1.0,
+                ..StepInput::new(&aligned, &[], &xdot)
+            };
+            let rep = c.step_into(Family::Steered, &input, &mut out).unwrap();
+            for s in st.steering {
+                assert!(out[s.joint].abs() < 1e-9, "{source}: steering holds");
+            }
+            assert!(rep.residual < 1e-9, "{source}: {}", rep.residual);
+            let xs: Vec<f64> = xdot.iter().map(|x| x * rep.scale).collect();
+            assert!(residual(&num, &aligned, &[], &xs, &out) < 1e-9, "{source}");
+            checked += 1;
+        }
+        assert_eq!(checked, 100);
+    }
 }

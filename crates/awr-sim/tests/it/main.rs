@@ -3,8 +3,9 @@
 //! sliding; the support triangle matches its closed form; the reference rates are the time
 //! derivatives of the reference.
 
+use awr_core::Family;
 use awr_kin::NumericModel;
-use awr_sim::{ActuatorModel, Geometry, HeadingMode, Scenario, Scheme, simulate};
+use awr_sim::{ActuatorModel, Geometry, HeadingMode, Scenario, simulate};
 use std::path::Path;
 
 fn roamer() -> awr_model::Robot {
@@ -20,7 +21,7 @@ fn world(pose: [f64; 3], p: [f64; 2]) -> [f64; 2] {
 /// Largest lateral velocity and largest `|v| − r|φ̇|` of the wheel centres over a run, from
 /// finite differences of their world positions (awr-model's forward kinematics of the
 /// integrated pose and joint angles), and the fastest wheel speed seen.
-fn rolling_defects(scheme: Scheme, dt: f64) -> (f64, f64, f64) {
+fn rolling_defects(scheme: Family, dt: f64) -> (f64, f64, f64) {
     let robot = roamer();
     let g = Geometry::new(&robot);
     let model = NumericModel::new(&robot);
@@ -70,7 +71,7 @@ fn rolling_defects(scheme: Scheme, dt: f64) -> (f64, f64, f64) {
 /// as dt² (measured: ×1/15.5 for dt/4): a sliding wheel would leave a defect that does not.
 #[test]
 fn wheels_roll_without_sliding_in_the_integrated_motion() {
-    for scheme in [Scheme::One, Scheme::Two] {
+    for scheme in [Family::Scheme1, Family::Scheme2] {
         let (lat1, roll1, fast) = rolling_defects(scheme, 1e-3);
         let (lat2, roll2, _) = rolling_defects(scheme, 2.5e-4);
         assert!(

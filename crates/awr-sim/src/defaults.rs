@@ -1,0 +1,66 @@
+//! What `awr simulate ROBOT` runs when it is told nothing but the robot: which controller
+//! families ([`default_families`]) and which scenario ([`default_scenario`]), both chosen
+//! from the structure the derivation found — so every robot awr can control simulates out
+//! of the box. Documented in docs/simulation.md ("Default scenarios").
+
+use crate::Scenario;
+use awr_control::TrackingFrame;
+use awr_core::{ConstraintSystem, Family};
+use awr_model::Robot;
+
+/// The families run by default: the paper's two schemes where they apply (the ROAMeR, a
+/// mecanum base), else the steered family (swerve, caster modules, cars, tricycles), else
+/// inverse kinematics (differential drives, skid-steers, omni bases). Empty when none
+/// applies.
+pub fn default_families(sys: &dyn ConstraintSystem) -> Vec<Family> {
+    let st = sys.structure();
+    let schemes: Vec<Family> = [Family::Scheme1, Family::Scheme2]
+        .into_iter()
+        .filter(|&f| st.supports(f))
+        .collect();
+    if !schemes.is_empty() {
+        return schemes;
+    }
+    [Family::Steered, Family::Inverse]
+        .into_iter()
+        .find(|&f| st.supports(f))
+        .into_iter()
+        .collect()
+}
+
+/// The default scenario of a robot: the paper's for a robot with posture joints that
+/// Scheme I or II controls (the ROAMeR); otherwise [`Scenario::circle`] — radius the larger
+/// of 1 m and three times the farthest wheel contact from the chassis origin, speed 0.5 m/s
+/// or half of what the slowest wheel's rate limit allows, facing along the path when the
+/// robot is tracked at a point (fixed wheels) or steers its wheels (so the steering is
+/// constant once on the circle), else translating at a constant heading.
+pub fn default_scenario(robot: &Robot, sys: &dyn ConstraintSystem, family: Family) -> Scenario {
+    let st = sys.structure();
+    if !st.posture.is_empty() && matches!(family, Family::Scheme1 | Family::Scheme2) {
+        return Scenario::paper();
+    }
+    let n = sys.dims().joints;
+    let q0 = vec![0.0; n];
+    let reach = awr_model::geometry::contact_points(robot, &q0)
+        .iter()
+        .map(|p| (p[0] * p[0] + p[1] * p[1]).sqrt())
+        .fold(0.0, f64::max);
+    let radius = (3.0 * reach).max(1.0);
+    let cols = robot.assembled_joints();
+    let mut speed: f64 = 0.5;
+    for w in &robot.wheels {
+        if let Some(c) = cols.iter().position(|&j| j == w.joint) {
+            let limit = st.rate_limits.get(c).copied().unwrap_or(f64::INFINITY);
+            let r = robot.value(&w.radius).abs();
+            if limit.is_finite() && r > 0.0 {
+                speed = speed.min(0.5 * limit * r);
+            }
+        }
+    }
+    let tracked = family != Family::Scheme1
+        && family != Family::Scheme2
+        && TrackingFrame::of(sys, &q0).ok().flatten().is_some();
+    let tangent = tracked || family == Family::Steered;
+    let speed = (speed * 1000.0).round() / 1000.0;
+    Scenario::circle(((radius * 100.0).round() / 100.0).max(1.0), speed, tangent)
+}
