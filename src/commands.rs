@@ -591,11 +591,7 @@ pub fn simulate(
         ));
     }
     if !robot.is_planar() {
-        return Err(Failure::input(
-            &robot.file,
-            "simulate",
-            "the simulator's chassis moves in the plane; this robot is spatial (terrain simulation of rovers is not implemented yet). `awr constraints`, `generate` and `analyze` work for it",
-        ));
+        return simulate_rover(&robot, &numeric, scenario, out_dir);
     }
     let sc = match scenario {
         Some(p) => {
@@ -665,6 +661,67 @@ pub fn simulate(
         );
     }
     let _ = writeln!(s, "{}", awr_sim::output::summary_table(&runs, sc.transient));
+    let _ = writeln!(s, "wrote {}:", out_dir.display());
+    for f in files {
+        let _ = writeln!(s, "  {}", f.display());
+    }
+    out(&s)
+}
+
+/// `awr simulate` of a spatial robot: the rough-ground scenario (default
+/// `scenarios/rover-terrain.yaml`), the naive and the spatial controller.
+fn simulate_rover(
+    robot: &Robot,
+    sys: &dyn ConstraintSystem,
+    scenario: Option<&std::path::Path>,
+    out_dir: &std::path::Path,
+) -> Result<(), Failure> {
+    use awr_sim::rover::{RoverController, RoverScenario, simulate_rover};
+    let sc = match scenario {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| Failure::input(&p.display().to_string(), "scenario", e))?;
+            RoverScenario::parse(&p.to_string_lossy(), &text).map_err(Failure::from)?
+        }
+        None => RoverScenario::shipped(),
+    };
+    let mut runs = Vec::new();
+    for c in [RoverController::Naive, RoverController::Spatial] {
+        let run = simulate_rover(robot, sys, &sc, c)
+            .map_err(|e| Failure::input(&robot.file, "simulate", e))?;
+        runs.push(run);
+    }
+    let files =
+        awr_sim::output::write_rover(out_dir, &robot.name, &sc, &runs).map_err(Failure::from)?;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} ({}, interpreted spatial model) on scenario `{}` (rough ground), {} s, dt = {} s",
+        robot.name, robot.file, sc.name, sc.duration, sc.dt
+    );
+    let _ = writeln!(
+        s,
+        "{:<10} {:>14} {:>14} {:>14} {:>12} {:>10}",
+        "controller", "cross-track", "heading RMS", "slip RMS", "slip max", "progress"
+    );
+    for r in &runs {
+        let m = r.summary(sc.transient);
+        let _ = writeln!(
+            s,
+            "{:<10} {:>11.3} mm {:>9.3} mrad {:>8.2e} m/s {:>8.2e} m/s {:>8.3} m",
+            r.controller.name(),
+            m.path_rms_m * 1e3,
+            m.heading_rms_rad * 1e3,
+            m.slip_rms_mps,
+            m.slip_max_after_transient,
+            m.progress_m
+        );
+    }
+    let _ = writeln!(
+        s,
+        "(after t = {} s; naive: equal wheel speeds, flat Ackermann steering; spatial: the spatial P, Q with the contact angles of the terrain)",
+        sc.transient
+    );
     let _ = writeln!(s, "wrote {}:", out_dir.display());
     for f in files {
         let _ = writeln!(s, "  {}", f.display());

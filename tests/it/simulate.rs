@@ -283,7 +283,8 @@ fn simulate_any_robot_file_and_refuse_what_cannot_work() {
     ]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(r.stdout.contains("interpreted model"));
-    // A diff drive cannot run Scheme II (a clear error, exit 1), a rover is spatial.
+    // A diff drive cannot run Scheme II (a clear error, exit 1); a rover runs the
+    // rough-ground scenario with both of its controllers.
     let d = awr(&[
         "simulate",
         "robots/diffdrive.urdf",
@@ -304,16 +305,29 @@ fn simulate_any_robot_file_and_refuse_what_cannot_work() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(s.code, 1);
-    assert!(s.stderr.contains("spatial"), "{}", s.stderr);
+    assert_eq!(s.code, 0, "{}", s.stderr);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["scenario"], "rover-terrain");
+    assert!(
+        summary["naive"]["slip_rms_mps"].is_number()
+            && summary["spatial"]["slip_rms_mps"].is_number()
+    );
+    assert!(
+        summary["slip_ratio_naive_over_spatial"].as_f64().unwrap() >= 10.0,
+        "{summary}"
+    );
+    roxmltree::Document::parse(&std::fs::read_to_string(out.join("rover_side.svg")).unwrap())
+        .unwrap();
     // Without its overlay the URDF ROAMeR has no posture joints: Scheme II still runs (Z = 0)
-    // and the posture plot is drawn empty; Scheme I needs a square Q_C and says so.
+    // and no (empty) posture plot is drawn; Scheme I needs a square Q_C and says so.
     let bare = out.with_extension("urdf");
     std::fs::copy("robots/roamer.urdf", &bare).unwrap();
-    let b = simulate_cli(bare.to_str().unwrap(), "2", &scenario, &out);
+    let bare_out = out.with_extension("bare");
+    let b = simulate_cli(bare.to_str().unwrap(), "2", &scenario, &bare_out);
     assert_eq!(b.code, 0, "{}", b.stderr);
-    roxmltree::Document::parse(&std::fs::read_to_string(out.join("posture_errors.svg")).unwrap())
-        .unwrap();
+    assert!(!bare_out.join("posture_errors.svg").exists());
+    assert!(bare_out.join("errors.svg").exists());
     let b1 = simulate_cli(bare.to_str().unwrap(), "1", &scenario, &out);
     assert_eq!(b1.code, 1);
     assert!(b1.stderr.contains("Q_C must be square"), "{}", b1.stderr);

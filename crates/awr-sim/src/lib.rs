@@ -12,8 +12,10 @@
 mod defaults;
 mod geometry;
 pub mod output;
+pub mod rover;
 mod scenario;
 mod sim;
+pub mod terrain;
 
 pub use defaults::{default_families, default_scenario};
 pub use geometry::{Geometry, convex_hull, polygon_sides};

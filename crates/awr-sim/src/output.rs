@@ -588,3 +588,179 @@ pub fn summary_table(runs: &[Run], transient: f64) -> String {
     };
     s
 }
+
+/// Outputs of the rough-ground runs: `<controller>.csv` (t, pose, joints, contact angles,
+/// slip), `summary.json` (one object per controller, plus `robot`, `scenario`, `plant`,
+/// `slip_ratio_naive_over_spatial`), `rover_side.svg` (side view of the rover on the
+/// terrain, every 2 s, for each controller) and `rover_slip.svg` (slip over time).
+pub fn write_rover(
+    dir: &Path,
+    robot: &str,
+    sc: &crate::rover::RoverScenario,
+    runs: &[crate::rover::RoverRun],
+) -> Result<Vec<PathBuf>, awr_model::Diagnostic> {
+    std::fs::create_dir_all(dir).map_err(err(dir))?;
+    let mut files = Vec::new();
+    let mut summary = serde_json::Map::new();
+    summary.insert("robot".into(), robot.into());
+    summary.insert("scenario".into(), sc.name.clone().into());
+    summary.insert("plant".into(), "kinematic".into());
+    summary.insert("transient_s".into(), sc.transient.into());
+    for run in runs {
+        let key = run.controller.name();
+        let mut csv = String::from("t,x,y,z,roll,pitch,yaw");
+        for j in &run.joint_names {
+            let _ = write!(csv, ",q_{j}");
+        }
+        for w in 0..run.radii.len() {
+            let _ = write!(csv, ",gamma_{}", w + 1);
+        }
+        csv.push_str(",slip_mps\n");
+        for s in &run.samples {
+            let _ = write!(csv, "{}", s.t);
+            for v in s.pose.iter().chain(&s.q).chain(&s.gamma) {
+                let _ = write!(csv, ",{v:.9}");
+            }
+            let _ = writeln!(csv, ",{:.9}", s.slip);
+        }
+        let p = dir.join(format!("{key}.csv"));
+        std::fs::write(&p, csv).map_err(err(&p))?;
+        files.push(p);
+        let s = serde_json::to_value(run.summary(sc.transient)).map_err(err(dir))?;
+        summary.insert(key.into(), s);
+    }
+    let slip = |c: crate::rover::RoverController| {
+        runs.iter()
+            .find(|r| r.controller == c)
+            .map(|r| r.summary(sc.transient).slip_rms_mps)
+    };
+    if let (Some(a), Some(b)) = (
+        slip(crate::rover::RoverController::Naive),
+        slip(crate::rover::RoverController::Spatial),
+    ) && b > 0.0
+    {
+        summary.insert("slip_ratio_naive_over_spatial".into(), (a / b).into());
+    }
+    let p = dir.join("summary.json");
+    let text =
+        serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(err(&p))?;
+    std::fs::write(&p, text + "\n").map_err(err(&p))?;
+    files.push(p);
+    let p = dir.join("rover_side.svg");
+    rover_side_plot(&p, sc, runs).map_err(err(&p))?;
+    files.push(p);
+    let p = dir.join("rover_slip.svg");
+    let lines: Vec<(String, Vec<(f64, f64)>)> = runs
+        .iter()
+        .map(|r| {
+            (
+                r.controller.name().to_string(),
+                r.samples.iter().map(|s| (s.t, s.slip)).collect(),
+            )
+        })
+        .collect();
+    let draw = || -> DrawResult {
+        let root = SVGBackend::new(&p, (900, 360)).into_drawing_area();
+        root.fill(&WHITE)?;
+        series_panel(
+            &root,
+            "slip ‖P Ẋ − Q q̇‖ of the rover's motion",
+            "slip [m/s]",
+            &lines,
+        )?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(err(&p))?;
+    files.push(p);
+    Ok(files)
+}
+
+/// Side view (x–z) of the terrain and the rover every 2 s: wheel rims, the chassis centre,
+/// one panel per controller.
+fn rover_side_plot(
+    path: &Path,
+    sc: &crate::rover::RoverScenario,
+    runs: &[crate::rover::RoverRun],
+) -> DrawResult {
+    let root = SVGBackend::new(path, (1100, 300 * runs.len().max(1) as u32)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((runs.len().max(1), 1));
+    for (run, area) in runs.iter().zip(&panels) {
+        let xs = run
+            .samples
+            .iter()
+            .flat_map(|s| s.centres.iter().map(|c| c[0]));
+        let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+        let (x0, x1) = if x0.is_finite() {
+            (x0 - 0.3, x1 + 0.3)
+        } else {
+            (-1.0, 1.0)
+        };
+        let zs = run.samples.iter().map(|s| s.pose[2]);
+        let z1 = zs.fold(0.5f64, f64::max) + 0.2;
+        let z0 = -0.1;
+        let mut chart = ChartBuilder::on(area)
+            .caption(
+                format!(
+                    "{} controller: side view on `{}` (every 2 s)",
+                    run.controller.name(),
+                    sc.name
+                ),
+                ("sans-serif", 16),
+            )
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(50)
+            .build_cartesian_2d(x0..x1, z0..z1)?;
+        chart
+            .configure_mesh()
+            .x_desc("x [m]")
+            .y_desc("z [m]")
+            .draw()?;
+        let ground: Vec<(f64, f64)> = (0..=800)
+            .map(|i| {
+                let x = x0 + (x1 - x0) * i as f64 / 800.0;
+                (x, sc.terrain.height(x, 0.0))
+            })
+            .collect();
+        chart
+            .draw_series(LineSeries::new(ground, BLACK.stroke_width(2)))?
+            .label("terrain (y = 0)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+        let every = (2.0 / sc.dt).round().max(1.0) as usize;
+        let c = COLORS[0];
+        for (k, s) in run.samples.iter().step_by(every).enumerate() {
+            for (w, centre) in s.centres.iter().enumerate() {
+                let r = run.radii[w];
+                let rim: Vec<(f64, f64)> = (0..=48)
+                    .map(|i| {
+                        let a = std::f64::consts::TAU * i as f64 / 48.0;
+                        (centre[0] + r * a.cos(), centre[2] + r * a.sin())
+                    })
+                    .collect();
+                let series = chart.draw_series(LineSeries::new(rim, c.stroke_width(1)))?;
+                if k == 0 && w == 0 {
+                    series
+                        .label("wheel rims")
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+                }
+            }
+        }
+        let track: Vec<(f64, f64)> = run.samples.iter().map(|s| (s.pose[0], s.pose[2])).collect();
+        let c2 = COLORS[1 % COLORS.len()];
+        chart
+            .draw_series(LineSeries::new(track, c2.stroke_width(1)))?
+            .label("chassis origin")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c2));
+        chart
+            .configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.8))
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}

@@ -164,3 +164,35 @@ fn scenario_files_are_checked() {
         .to_string();
     assert!(e.contains("my.yaml:") && e.contains("radios"), "{e}");
 }
+
+/// The rocker-bogie on the shipped rough ground: both controllers cross the step, the ramp
+/// and the bumps with the wheels on the ground; the spatial model slips at least 10× less
+/// than equal wheel speeds.
+#[test]
+fn rover_on_rough_ground_spatial_model_slips_ten_times_less() {
+    use awr_sim::rover::{RoverController, RoverScenario, simulate_rover};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let robot =
+        awr_model::load(&root.join("robots/rocker_bogie.urdf"), &Default::default()).unwrap();
+    let num = NumericModel::new(&robot);
+    let sc = RoverScenario::shipped();
+    let naive = simulate_rover(&robot, &num, &sc, RoverController::Naive).unwrap();
+    let spatial = simulate_rover(&robot, &num, &sc, RoverController::Spatial).unwrap();
+    let (a, b) = (naive.summary(sc.transient), spatial.summary(sc.transient));
+    eprintln!("naive {a:?}\nspatial {b:?}");
+    assert!(
+        a.gap_max_m < 1e-6 && b.gap_max_m < 1e-6,
+        "wheels on the ground"
+    );
+    assert!(b.progress_m > 2.8, "crossed the terrain: {}", b.progress_m);
+    assert!(
+        b.pitch_range_rad[1] - b.pitch_range_rad[0] > 0.05,
+        "the chassis pitched"
+    );
+    assert!(
+        a.slip_rms_mps > 10.0 * b.slip_rms_mps,
+        "naive {} vs spatial {}",
+        a.slip_rms_mps,
+        b.slip_rms_mps
+    );
+}

@@ -1,0 +1,522 @@
+//! A spatial robot on rough ground (the paper's framework in 3D, which it lists as future
+//! work): the rover's chassis pose in space, its passive suspension (rockers, bogies)
+//! following the terrain, each wheel's contact angle γ from where it touches, and two
+//! controllers compared on the same run:
+//!
+//! - `naive`: every wheel at the same speed `v / r`, steering by flat-ground Ackermann
+//!   geometry — what a rover without its spatial model does;
+//! - `spatial`: wheel and steering rates from the spatial `P(q, γ)`, `Q(q, γ)` with `Q` split
+//!   into actuated and passive columns, the contact angles from the terrain: the task fixes
+//!   the chassis' `(v_x, v_y, ω_z)`; the actuated rates are solved together with the passive
+//!   rates and the chassis' `(v_z, ω_x, ω_y)` — the motion the terrain allows — from
+//!   `Q_a q̇_a + Q_p q̇_p − P_free Ẋ_free = P_task Ẋ_task` (least norm among the exact
+//!   solutions). Feeding back *measured* passive and pitch rates instead lets the rover's
+//!   free motion (a rocker-bogie without a differential can pitch its chassis freely) loop
+//!   back into the command: it drifted and slipped in our runs.
+//!
+//! The plant is kinematic: given the actuated rates, the chassis twist and the passive rates
+//! are the least-squares solution of `[P | −Q_p] (Ẋ, q̇_p) = Q_a q̇_a` — the motion that
+//! slips least — and the residual is the slip. After each step, the wheels are put back on
+//! the ground (Gauss–Newton on the chassis height, roll, pitch and the passive joints) so
+//! the integration does not drift off the surface. Drives are ideal (joint rates follow the
+//! commands): the comparison is about the model, not the actuators.
+
+use crate::terrain::Terrain;
+use awr_core::ConstraintSystem;
+use awr_model::{Diagnostic, LoadErrors, Robot};
+use nalgebra::{DMatrix, DVector, Rotation3, Vector3};
+use serde::Deserialize;
+
+/// The shipped rough-ground scenario (`scenarios/rover-terrain.yaml`).
+pub const ROVER_TERRAIN: &str = include_str!("../../../scenarios/rover-terrain.yaml");
+
+/// A rough-ground scenario: a straight run along world x over a terrain.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RoverScenario {
+    /// Name.
+    pub name: String,
+    /// Duration (s).
+    pub duration: f64,
+    /// Step (s).
+    pub dt: f64,
+    /// Metrics after this time (s).
+    pub transient: f64,
+    /// Commanded forward speed (m/s, chassis x).
+    pub speed: f64,
+    /// Start position along x (m).
+    pub start_x: f64,
+    /// Cross-track gain (1/s) and heading gain (1/s) of both controllers.
+    pub k_y: f64,
+    /// Heading gain (1/s).
+    pub k_psi: f64,
+    /// Steering-angle gain of the naive controller (1/s).
+    pub k_steer: f64,
+    /// The ground.
+    pub terrain: Terrain,
+}
+
+impl RoverScenario {
+    /// Parse a rough-ground scenario; `file` names it in messages.
+    pub fn parse(file: &str, text: &str) -> Result<RoverScenario, LoadErrors> {
+        let s: RoverScenario = serde_yaml::from_str(text).map_err(|e| {
+            let line = e.location().map(|l| l.line());
+            LoadErrors::single(Diagnostic::error(file, line, "scenario", &e.to_string()))
+        })?;
+        let ok = s.duration > 0.0
+            && s.duration <= 1e4
+            && s.dt > 0.0
+            && s.dt <= s.duration
+            && s.duration / s.dt <= 1e6
+            && s.transient >= 0.0
+            && s.transient < s.duration
+            && s.speed.is_finite()
+            && s.speed.abs() <= 10.0
+            && s.start_x.is_finite()
+            && [s.k_y, s.k_psi, s.k_steer]
+                .iter()
+                .all(|k| k.is_finite() && *k >= 0.0 && *k <= 1e4);
+        if !ok {
+            return Err(LoadErrors::single(Diagnostic::error(
+                file,
+                None,
+                "scenario",
+                "duration, dt (at most 10⁶ steps), transient (< duration), speed (|v| ≤ 10 m/s) and the gains (0 to 10⁴) must be finite and in range",
+            )));
+        }
+        Ok(s)
+    }
+    /// The shipped scenario.
+    #[must_use]
+    pub fn shipped() -> RoverScenario {
+        RoverScenario::parse("scenarios/rover-terrain.yaml", ROVER_TERRAIN)
+            .expect("the shipped scenario is valid")
+    }
+}
+
+/// Which rover controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RoverController {
+    /// Equal wheel speeds, flat Ackermann steering.
+    Naive,
+    /// The spatial model with measured passive rates and terrain contact angles.
+    Spatial,
+}
+
+impl RoverController {
+    /// `naive` / `spatial` (summary.json keys).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            RoverController::Naive => "naive",
+            RoverController::Spatial => "spatial",
+        }
+    }
+}
+
+/// One instant of a rover run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RoverSample {
+    /// Time (s).
+    pub t: f64,
+    /// Chassis `[x, y, z, roll, pitch, yaw]` (m, rad; yaw–pitch–roll).
+    pub pose: [f64; 6],
+    /// Joint values (assembled order).
+    pub q: Vec<f64>,
+    /// Contact angle of each wheel (rad).
+    pub gamma: Vec<f64>,
+    /// Wheel centres in the world (m).
+    pub centres: Vec<[f64; 3]>,
+    /// Slip: `‖P Ẋ − Q q̇‖` of the motion (m/s).
+    pub slip: f64,
+    /// Largest |gap| between a wheel and the ground after the step's projection (m).
+    pub gap: f64,
+}
+
+/// A rover run.
+#[derive(Debug, Clone)]
+pub struct RoverRun {
+    /// Controller.
+    pub controller: RoverController,
+    /// Joint names (assembled order).
+    pub joint_names: Vec<String>,
+    /// Wheel radii (m).
+    pub radii: Vec<f64>,
+    /// The samples.
+    pub samples: Vec<RoverSample>,
+}
+
+/// Metrics of a rover run (summary.json).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RoverSummary {
+    /// Cross-track error RMS after the transient (m).
+    pub path_rms_m: f64,
+    /// Heading (yaw) RMS after the transient (rad).
+    pub heading_rms_rad: f64,
+    /// Largest slip after the transient (m/s).
+    pub slip_max_after_transient: f64,
+    /// Slip RMS after the transient (m/s).
+    pub slip_rms_mps: f64,
+    /// Distance travelled along x (m).
+    pub progress_m: f64,
+    /// Largest |gap| between a wheel and the ground after projection (m).
+    pub gap_max_m: f64,
+    /// Range of the chassis pitch over the run (rad).
+    pub pitch_range_rad: [f64; 2],
+}
+
+impl RoverRun {
+    /// The metrics.
+    #[must_use]
+    pub fn summary(&self, transient: f64) -> RoverSummary {
+        let after: Vec<&RoverSample> = self
+            .samples
+            .iter()
+            .filter(|s| s.t >= transient - 1e-12)
+            .collect();
+        let rms = |f: &dyn Fn(&RoverSample) -> f64| {
+            let n = after.len().max(1) as f64;
+            (after.iter().map(|s| f(s) * f(s)).sum::<f64>() / n).sqrt()
+        };
+        let first = self.samples.first().map_or(0.0, |s| s.pose[0]);
+        let last = self.samples.last().map_or(0.0, |s| s.pose[0]);
+        RoverSummary {
+            path_rms_m: rms(&|s| s.pose[1]),
+            heading_rms_rad: rms(&|s| s.pose[5]),
+            slip_max_after_transient: after.iter().map(|s| s.slip).fold(0.0, f64::max),
+            slip_rms_mps: rms(&|s| s.slip),
+            progress_m: last - first,
+            gap_max_m: self.samples.iter().map(|s| s.gap).fold(0.0, f64::max),
+            pitch_range_rad: [
+                self.samples
+                    .iter()
+                    .map(|s| s.pose[4])
+                    .fold(f64::INFINITY, f64::min),
+                self.samples
+                    .iter()
+                    .map(|s| s.pose[4])
+                    .fold(f64::NEG_INFINITY, f64::max),
+            ],
+        }
+    }
+}
+
+/// What the rover simulation needs of a robot, computed once.
+struct Rig<'a> {
+    robot: &'a Robot,
+    sys: &'a dyn ConstraintSystem,
+    assembled: Vec<usize>,
+    passive: Vec<usize>,
+    wheel_cols: Vec<usize>,
+    steer_cols: Vec<usize>,
+    radii: Vec<f64>,
+    downs: Vec<[f64; 3]>,
+}
+
+fn rotation(pose: &[f64; 6]) -> Rotation3<f64> {
+    Rotation3::from_euler_angles(pose[3], pose[4], pose[5])
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+impl Rig<'_> {
+    /// Per wheel: (gap, contact angle, centre in the world).
+    fn contacts(&self, terrain: &Terrain, pose: &[f64; 6], q: &[f64]) -> Vec<(f64, f64, [f64; 3])> {
+        let (motion, _) = self
+            .robot
+            .frames(&awr_model::geometry::by_joint(&self.assembled, q));
+        let rot = rotation(pose);
+        let p = Vector3::new(pose[0], pose[1], pose[2]);
+        self.robot
+            .wheels
+            .iter()
+            .enumerate()
+            .map(|(i, w)| {
+                let f = &motion[w.joint];
+                let a_local = self.robot.joints[w.joint].axis;
+                let centre_c = f.point(a_local.map(|x| x * w.axle_offset));
+                let axle_c: [f64; 3] =
+                    std::array::from_fn(|k| (0..3).map(|m| f.r[k][m] * a_local[m]).sum());
+                let centre = rot * Vector3::from(centre_c) + p;
+                let axle = rot * Vector3::from(axle_c);
+                let (gap, _, d) = terrain.contact(centre.into(), axle.into(), self.radii[i]);
+                // γ: from the reference down direction to the contact direction, about the
+                // axle (right-hand rule), in the wheel joint's frame.
+                let dc = rot.inverse() * Vector3::from(d);
+                let d_local: [f64; 3] =
+                    std::array::from_fn(|k| (0..3).map(|m| f.r[m][k] * dc[m]).sum());
+                let d0 = self.downs[i];
+                let gamma = dot(cross(d0, d_local), a_local).atan2(dot(d0, d_local));
+                (gap, gamma, centre.into())
+            })
+            .collect()
+    }
+
+    /// `P`, `Q` at `q`, `gamma`.
+    fn matrices(
+        &self,
+        q: &[f64],
+        gamma: &[f64],
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), crate::SimError> {
+        let d = self.sys.dims();
+        let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+        self.sys.eval_into(q, gamma, &mut p, &mut qm)?;
+        Ok((
+            DMatrix::from_vec(d.rows, d.body, p),
+            DMatrix::from_vec(d.rows, d.joints, qm),
+        ))
+    }
+
+    /// Put the wheels back on the ground: Gauss–Newton (least norm) on the chassis height,
+    /// roll, pitch and the passive joints. Returns the largest |gap| left.
+    fn project(&self, terrain: &Terrain, pose: &mut [f64; 6], q: &mut [f64]) -> f64 {
+        let nv = 3 + self.passive.len();
+        let gaps = |pose: &[f64; 6], q: &[f64]| -> Vec<f64> {
+            self.contacts(terrain, pose, q)
+                .iter()
+                .map(|c| c.0)
+                .collect()
+        };
+        let apply = |pose: &mut [f64; 6], q: &mut [f64], u: &[f64]| {
+            pose[2] += u[0];
+            pose[3] += u[1];
+            pose[4] += u[2];
+            for (k, &c) in self.passive.iter().enumerate() {
+                q[c] += u[3 + k];
+            }
+        };
+        let mut g = gaps(pose, q);
+        for _ in 0..30 {
+            if g.iter().all(|x| x.abs() < 1e-9) {
+                break;
+            }
+            let eps = 1e-7;
+            let mut j = DMatrix::zeros(g.len(), nv);
+            for v in 0..nv {
+                let (mut p2, mut q2) = (*pose, q.to_vec());
+                let mut u = vec![0.0; nv];
+                u[v] = eps;
+                apply(&mut p2, &mut q2, &u);
+                let g2 = gaps(&p2, &q2);
+                for w in 0..g.len() {
+                    j[(w, v)] = (g2[w] - g[w]) / eps;
+                }
+            }
+            let Ok(pinv) = j.pseudo_inverse(1e-9) else {
+                break;
+            };
+            let mut du = -(pinv * DVector::from_vec(g.clone()));
+            // Limit the step (the gap is only piecewise smooth at a step's edge).
+            let big = du.amax();
+            if big > 0.02 {
+                du *= 0.02 / big;
+            }
+            apply(pose, q, du.as_slice());
+            g = gaps(pose, q);
+        }
+        g.iter().fold(0.0, |m: f64, x| m.max(x.abs()))
+    }
+}
+
+/// Simulate a spatial robot on a rough-ground scenario with one controller.
+pub fn simulate_rover(
+    robot: &Robot,
+    sys: &dyn ConstraintSystem,
+    sc: &RoverScenario,
+    controller: RoverController,
+) -> Result<RoverRun, crate::SimError> {
+    let assembled = robot.assembled_joints();
+    let n = assembled.len();
+    let wheel_cols: Vec<usize> = robot
+        .wheels
+        .iter()
+        .filter_map(|w| assembled.iter().position(|&j| j == w.joint))
+        .collect();
+    let passive: Vec<usize> = (0..n)
+        .filter(|&c| !robot.joints[assembled[c]].actuated)
+        .collect();
+    let actuated: Vec<usize> = (0..n).filter(|c| !passive.contains(c)).collect();
+    // Steering joints: actuated joints that are not wheel joints, about the chassis z.
+    let steer_cols: Vec<usize> = actuated
+        .iter()
+        .copied()
+        .filter(|c| !wheel_cols.contains(c))
+        .collect();
+    let rig = Rig {
+        robot,
+        sys,
+        passive,
+
+        wheel_cols,
+        steer_cols,
+        radii: robot
+            .wheels
+            .iter()
+            .map(|w| robot.value(&w.radius))
+            .collect(),
+        downs: awr_model::geometry::reference_downs(robot),
+        assembled,
+    };
+    let terrain = &sc.terrain;
+    let mut pose = [sc.start_x, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let mut q = vec![0.0; n];
+    // Start resting on the ground: drop the chassis until the wheels touch.
+    let low = rig
+        .contacts(terrain, &pose, &q)
+        .iter()
+        .map(|c| c.0)
+        .fold(f64::INFINITY, f64::min);
+    pose[2] -= low;
+    let mut gap = rig.project(terrain, &mut pose, &mut q);
+    let steps = (sc.duration / sc.dt).round() as usize;
+    let mut samples = Vec::with_capacity(steps + 1);
+    for k in 0..=steps {
+        let t = k as f64 * sc.dt;
+        let contacts = rig.contacts(terrain, &pose, &q);
+        let gamma: Vec<f64> = contacts.iter().map(|c| c.1).collect();
+        let (p, qm) = rig.matrices(&q, &gamma)?;
+        // The planar task: forward at `speed`, back onto y = 0 at heading 0.
+        let (yaw, y) = (pose[5], pose[1]);
+        let vy = -sc.k_y * y * yaw.cos();
+        let wz = -sc.k_psi * yaw;
+        let mut u = vec![0.0; n];
+        // Steering, both controllers: flat Ackermann — the chassis turns at the heading
+        // and cross-track correction about a point on its y axis.
+        let steer = |u: &mut [f64]| {
+            let w_turn = wz - sc.k_y * y;
+            let centres = awr_model::geometry::wheel_centres(robot, &q);
+            for &c in &rig.steer_cols {
+                let Some(b) = robot
+                    .branches
+                    .iter()
+                    .find(|b| b.joints.contains(&rig.assembled[c]))
+                else {
+                    continue;
+                };
+                let wc = centres[b.wheel];
+                let target = (w_turn * wc[0]).atan2(sc.speed - w_turn * wc[1]);
+                let target = if target.abs() > std::f64::consts::FRAC_PI_2 {
+                    0.0
+                } else {
+                    target
+                };
+                u[c] = sc.k_steer * (target - q[c]);
+            }
+        };
+        match controller {
+            RoverController::Naive => {
+                for (i, &c) in rig.wheel_cols.iter().enumerate() {
+                    u[c] = sc.speed / rig.radii[i];
+                }
+                steer(&mut u);
+            }
+            RoverController::Spatial => {
+                // The steering as the naive controller's; unknowns: the wheel rates, the
+                // chassis rates the task leaves free (vz, wx, wy) and the passive rates; the
+                // task fixes (vx, vy, wz). Least norm among the exact solutions of
+                // `Q_w q̇_w + Q_p q̇_p − P_free Ẋ_free = P_task Ẋ_task − Q_s β̇`.
+                steer(&mut u);
+                let drive = &rig.wheel_cols;
+                let (na, np) = (drive.len(), rig.passive.len());
+                let rows = p.nrows();
+                let mut m = DMatrix::zeros(rows, na + 3 + np);
+                for i in 0..rows {
+                    for (j, &c) in drive.iter().enumerate() {
+                        m[(i, j)] = qm[(i, c)];
+                    }
+                    for (j, &c) in [2usize, 3, 4].iter().enumerate() {
+                        m[(i, na + j)] = -p[(i, c)];
+                    }
+                    for (j, &c) in rig.passive.iter().enumerate() {
+                        m[(i, na + 3 + j)] = qm[(i, c)];
+                    }
+                }
+                let task = DVector::from_fn(rows, |i, _| {
+                    p[(i, 0)] * sc.speed + p[(i, 1)] * vy + p[(i, 5)] * wz
+                        - rig
+                            .steer_cols
+                            .iter()
+                            .map(|&c| qm[(i, c)] * u[c])
+                            .sum::<f64>()
+                });
+                let smax = m.norm();
+                let sol = m
+                    .pseudo_inverse(1e-6 * smax)
+                    .map(|pi| pi * task)
+                    .unwrap_or_else(|_| DVector::zeros(na + 3 + np));
+                for (j, &c) in drive.iter().enumerate() {
+                    u[c] = sol[j];
+                }
+            }
+        }
+        // Plant: the chassis twist and passive rates that slip least.
+        let np = rig.passive.len();
+        let mut a = DMatrix::zeros(p.nrows(), 6 + np);
+        a.view_mut((0, 0), (p.nrows(), 6)).copy_from(&p);
+        for (k2, &c) in rig.passive.iter().enumerate() {
+            for i in 0..p.nrows() {
+                a[(i, 6 + k2)] = -qm[(i, c)];
+            }
+        }
+        let ua = DVector::from_fn(n, |j, _| if rig.passive.contains(&j) { 0.0 } else { u[j] });
+        let b = &qm * ua;
+        let x = a
+            .clone()
+            .pseudo_inverse(1e-10)
+            .map(|pi| pi * &b)
+            .unwrap_or_else(|_| DVector::zeros(6 + np));
+        let slip = (&a * &x - b).norm();
+        samples.push(RoverSample {
+            t,
+            pose,
+            q: q.clone(),
+            gamma,
+            centres: contacts.iter().map(|c| c.2).collect(),
+            slip,
+            gap,
+        });
+        if k == steps || !x.iter().all(|v| v.is_finite()) {
+            if !x.iter().all(|v| v.is_finite()) {
+                return Err(crate::SimError::Diverged(t));
+            }
+            break;
+        }
+        // Integrate: position by the world velocity, yaw–pitch–roll by the body rates.
+        let rot = rotation(&pose);
+        let v = rot * Vector3::new(x[0], x[1], x[2]);
+        let (wx, wy, wz_b) = (x[3], x[4], x[5]);
+        let (sr, cr) = pose[3].sin_cos();
+        let (tp, cp) = (pose[4].tan(), pose[4].cos());
+        let h = sc.dt;
+        pose[0] += h * v[0];
+        pose[1] += h * v[1];
+        pose[2] += h * v[2];
+        pose[3] += h * (wx + sr * tp * wy + cr * tp * wz_b);
+        pose[4] += h * (cr * wy - sr * wz_b);
+        pose[5] += h * (sr / cp * wy + cr / cp * wz_b);
+        for j in 0..n {
+            q[j] += h * if rig.passive.contains(&j) {
+                x[6 + rig.passive.iter().position(|&c| c == j).unwrap_or(0)]
+            } else {
+                u[j]
+            };
+        }
+        gap = rig.project(terrain, &mut pose, &mut q);
+    }
+    Ok(RoverRun {
+        controller,
+        joint_names: (0..n).map(|i| sys.joint_name(i).to_string()).collect(),
+        radii: rig.radii.clone(),
+        samples,
+    })
+}
