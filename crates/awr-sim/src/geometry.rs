@@ -66,6 +66,102 @@ impl<'a> Geometry<'a> {
             })
             .collect()
     }
+    /// The chassis outline as drawn (x, y in the chassis frame, closed): its collision (else
+    /// visual) box as a rectangle turned by its yaw, its cylinder or sphere as a circle; with
+    /// neither (a mesh), the rectangle around the wheel contacts at `q`, 5 cm wider.
+    pub fn chassis_outline(&self, q: &[f64]) -> Vec<[f64; 2]> {
+        let l = &self.robot.links[self.robot.chassis];
+        let shape = l.collision.iter().chain(&l.visual).find(|s| {
+            matches!(
+                s.geometry,
+                awr_model::Geometry::Box { .. }
+                    | awr_model::Geometry::Cylinder { .. }
+                    | awr_model::Geometry::Sphere { .. }
+            )
+        });
+        let circle = |c: [f64; 2], r: f64| -> Vec<[f64; 2]> {
+            (0..=40)
+                .map(|i| {
+                    let a = i as f64 / 40.0 * std::f64::consts::TAU;
+                    [c[0] + r * a.cos(), c[1] + r * a.sin()]
+                })
+                .collect()
+        };
+        let rect = |c: [f64; 2], hx: f64, hy: f64, yaw: f64| -> Vec<[f64; 2]> {
+            let (s, co) = yaw.sin_cos();
+            [
+                (-1.0, -1.0),
+                (1.0, -1.0),
+                (1.0, 1.0),
+                (-1.0, 1.0),
+                (-1.0, -1.0),
+            ]
+            .iter()
+            .map(|&(a, b)| {
+                let (x, y) = (a * hx, b * hy);
+                [c[0] + co * x - s * y, c[1] + s * x + co * y]
+            })
+            .collect()
+        };
+        match shape {
+            Some(sh) => {
+                let c = [sh.xyz[0], sh.xyz[1]];
+                match sh.geometry {
+                    awr_model::Geometry::Box { size } => {
+                        rect(c, 0.5 * size[0], 0.5 * size[1], sh.rpy[2])
+                    }
+                    awr_model::Geometry::Cylinder { radius, .. }
+                    | awr_model::Geometry::Sphere { radius } => circle(c, radius),
+                    _ => circle(c, 0.1),
+                }
+            }
+            None => {
+                let pts = self.contacts(q);
+                let (mut x0, mut x1, mut y0, mut y1) = (-0.05f64, 0.05f64, -0.05f64, 0.05f64);
+                for p in &pts {
+                    x0 = x0.min(p[0]);
+                    x1 = x1.max(p[0]);
+                    y0 = y0.min(p[1]);
+                    y1 = y1.max(p[1]);
+                }
+                rect(
+                    [0.5 * (x0 + x1), 0.5 * (y0 + y1)],
+                    0.5 * (x1 - x0) + 0.05,
+                    0.5 * (y1 - y0) + 0.05,
+                    0.0,
+                )
+            }
+        }
+    }
+    /// Each wheel's footprint as drawn (x, y in the chassis frame, closed): a rectangle
+    /// `2r` long along its rolling direction and `0.4 r` wide, centred on its contact.
+    pub fn wheel_footprints(&self, q: &[f64]) -> Vec<Vec<[f64; 2]>> {
+        self.contacts(q)
+            .iter()
+            .zip(self.wheel_directions(q))
+            .zip(&self.robot.wheels)
+            .map(|((c, d), w)| {
+                let r = self.robot.value(&w.radius).abs();
+                let (hx, hy) = (r, 0.2 * r);
+                let n = [-d[1], d[0]];
+                [
+                    (-1.0, -1.0),
+                    (1.0, -1.0),
+                    (1.0, 1.0),
+                    (-1.0, 1.0),
+                    (-1.0, -1.0),
+                ]
+                .iter()
+                .map(|&(a, b)| {
+                    [
+                        c[0] + a * hx * d[0] + b * hy * n[0],
+                        c[1] + a * hx * d[1] + b * hy * n[1],
+                    ]
+                })
+                .collect()
+            })
+            .collect()
+    }
     /// Radius of the chassis drawing (from its collision cylinder or box, else 0.1 m).
     pub fn chassis_radius(&self) -> f64 {
         let l = &self.robot.links[self.robot.chassis];

@@ -307,21 +307,29 @@ pub fn path_plot(path: &Path, run: &Run, g: &Geometry) -> DrawResult {
         ))?
         .label("chassis track")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-    let r = g.chassis_radius();
     let step = (1.0 / run.samples.get(1).map_or(1.0, |s| s.t).max(1e-9)).round() as usize;
     let shown: Vec<&Sample> = run.samples.iter().step_by(step.max(1)).collect();
+    // The support polygon: through the leg ends (the paper's triangle) for a robot with
+    // posture joints, through the wheel contacts otherwise.
+    let legs = !run.posture.is_empty();
+    let robot_colour = RGBColor(200, 60, 30);
     for (k, s) in shown.iter().enumerate() {
-        let shade = RGBColor(200, 60, 30).mix(0.35 + 0.65 * k as f64 / shown.len().max(1) as f64);
-        let circle: Vec<(f64, f64)> = (0..=40)
-            .map(|i| {
-                let a = i as f64 / 40.0 * std::f64::consts::TAU;
-                to_world(s.pose, [r * a.cos(), r * a.sin()])
-            })
+        let shade = robot_colour.mix(0.35 + 0.65 * k as f64 / shown.len().max(1) as f64);
+        let first = k == 0;
+        let outline: Vec<(f64, f64)> = g
+            .chassis_outline(&s.q)
+            .iter()
+            .map(|&p| to_world(s.pose, p))
             .collect();
-        chart.draw_series(std::iter::once(PathElement::new(
-            circle,
+        let series = chart.draw_series(std::iter::once(PathElement::new(
+            outline,
             shade.stroke_width(1),
         )))?;
+        if first {
+            series
+                .label("chassis and legs (every 1 s)")
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], robot_colour));
+        }
         for chain in g.chains(&s.q) {
             let pts: Vec<(f64, f64)> = chain.iter().map(|&p| to_world(s.pose, p)).collect();
             chart.draw_series(std::iter::once(PathElement::new(
@@ -329,25 +337,43 @@ pub fn path_plot(path: &Path, run: &Run, g: &Geometry) -> DrawResult {
                 shade.stroke_width(2),
             )))?;
         }
-        let mut ends: Vec<(f64, f64)> = crate::geometry::convex_hull(&g.leg_ends(&s.q))
+        let support = if legs {
+            g.leg_ends(&s.q)
+        } else {
+            g.contacts(&s.q)
+        };
+        let mut ends: Vec<(f64, f64)> = crate::geometry::convex_hull(&support)
             .iter()
             .map(|&p| to_world(s.pose, p))
             .collect();
         if let Some(&f) = ends.first() {
             ends.push(f);
         }
-        chart.draw_series(std::iter::once(PathElement::new(
+        let green = GREEN.mix(0.8);
+        let series = chart.draw_series(std::iter::once(PathElement::new(
             ends,
-            GREEN.mix(0.8).stroke_width(1),
+            green.stroke_width(1),
         )))?;
-        for (c, d) in g.contacts(&s.q).iter().zip(g.wheel_directions(&s.q)) {
-            let h = 0.04;
-            let a = to_world(s.pose, [c[0] - h * d[0], c[1] - h * d[1]]);
-            let b = to_world(s.pose, [c[0] + h * d[0], c[1] + h * d[1]]);
-            chart.draw_series(std::iter::once(PathElement::new(
-                vec![a, b],
-                BLACK.stroke_width(3),
+        if first {
+            series
+                .label(if legs {
+                    "support triangle (leg ends)"
+                } else {
+                    "support polygon (contacts)"
+                })
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], green));
+        }
+        for (w, foot) in g.wheel_footprints(&s.q).into_iter().enumerate() {
+            let pts: Vec<(f64, f64)> = foot.iter().map(|&p| to_world(s.pose, p)).collect();
+            let series = chart.draw_series(std::iter::once(PathElement::new(
+                pts,
+                BLACK.stroke_width(2),
             )))?;
+            if first && w == 0 {
+                series
+                    .label("wheels (rolling direction)")
+                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+            }
         }
         let label = format!("{:.0} s", s.t);
         let at = to_world(s.pose, [0.0, 0.0]);
