@@ -14,6 +14,7 @@
 
 pub mod floor;
 pub mod generic;
+pub mod steps;
 
 /// The ROAMeR generated from `robots/roamer.yaml` with baked parameters.
 #[allow(missing_docs)]
@@ -249,7 +250,7 @@ pub fn roamer_robot() -> awr_model::Robot {
 }
 
 /// Load a built-in robot's description as awr-build does (with a URDF's overlay).
-fn load(source: &str) -> Option<awr_model::Robot> {
+pub fn load(source: &str) -> Option<awr_model::Robot> {
     let path = std::path::Path::new(ROBOTS_DIR).join(source.trim_start_matches("robots/"));
     let (options, _) = awr_model::LoadOptions::for_file(&path).ok()?;
     awr_model::load(&path, &options).ok()

@@ -40,6 +40,97 @@ fn permuted_diagonal(q: &[Vec<Expr>], rows: &[usize], cols: &[usize]) -> Option<
     Some(out)
 }
 
+/// The entries of `q[rows × cols]` as numbers, when they are all free of joint angles
+/// (parameters count as numbers only when baked in).
+fn constant_block(
+    model: &ConstraintModel,
+    q: &[Vec<Expr>],
+    rows: &[usize],
+    cols: &[usize],
+    bake: bool,
+) -> Option<nalgebra::DMatrix<f64>> {
+    let params: std::collections::BTreeMap<awr_sym::Symbol, f64> =
+        model.params.iter().cloned().collect();
+    let mut m = nalgebra::DMatrix::zeros(rows.len(), cols.len());
+    for (i, &r) in rows.iter().enumerate() {
+        for (j, &c) in cols.iter().enumerate() {
+            let e = &q[r][c];
+            let v = if bake {
+                e.subs(&|s: &awr_sym::Symbol| params.get(s).copied())
+                    .as_constant()
+            } else {
+                e.as_constant()
+            }?;
+            m[(i, j)] = v;
+        }
+    }
+    Some(m)
+}
+
+/// Least squares with a constant, well-conditioned block, unrolled: `x = Q⁺ t` with the
+/// pseudo-inverse computed here, only its nonzero entries multiplied, and the squared
+/// residual `‖t − Q x‖²` added to `res2`. `t` and `x` are the names of the right-hand side
+/// (an `SVector`) and of the result (`[f64; C]`). `None` when the block is ill-conditioned
+/// (then the run-time damped solve is used).
+fn constant_least_squares(qc: &nalgebra::DMatrix<f64>) -> Option<TokenStream> {
+    let sv = qc.clone().svd(false, false).singular_values;
+    let max = sv.iter().fold(0.0f64, |a, &x| a.max(x));
+    let min = sv.iter().fold(f64::INFINITY, |a, &x| a.min(x));
+    // Damping would stay off (normalised determinant far above its threshold).
+    if !(max > 0.0 && min > 0.1 * max) {
+        return None;
+    }
+    let mut k = qc.clone().pseudo_inverse(1e-12 * max).ok()?;
+    let (r, c) = (qc.nrows(), qc.ncols());
+    // The residual map `I − Q Q⁺`; entries at rounding level are exact zeros.
+    let mut m = nalgebra::DMatrix::<f64>::identity(r, r) - qc * &k;
+    let kmax = k.amax();
+    k.iter_mut().for_each(|v| {
+        if v.abs() <= 1e-12 * kmax {
+            *v = 0.0
+        }
+    });
+    m.iter_mut().for_each(|v| {
+        if v.abs() <= 1e-12 {
+            *v = 0.0
+        }
+    });
+    let sum = |coef: &dyn Fn(usize) -> f64, n: usize| -> Option<TokenStream> {
+        let mut it = (0..n).filter(|&i| coef(i) != 0.0);
+        let first = it.next()?;
+        let (v, il) = (coef(first), lit(first));
+        let mut e = quote!(#v * t[#il]);
+        for i in it {
+            let (v, il) = (coef(i).abs(), lit(i));
+            e = if coef(i) > 0.0 {
+                quote!(#e + #v * t[#il])
+            } else {
+                quote!(#e - #v * t[#il])
+            };
+        }
+        Some(e)
+    };
+    let mut body = TokenStream::new();
+    for j in 0..c {
+        let jl = lit(j);
+        let e = sum(&|i| k[(j, i)], r).unwrap_or(quote!(0.0));
+        body.extend(quote!(x[#jl] = #e;));
+    }
+    for i in 0..r {
+        if let Some(e) = sum(&|kk| m[(i, kk)], r) {
+            body.extend(quote! {
+                let e = #e;
+                res2 += e * e;
+            });
+        }
+    }
+    let cl = lit(c);
+    Some(quote! {
+        let mut x = [0.0; #cl];
+        #body
+    })
+}
+
 /// One group's blocks: where `pg` (rows × body) and `qg` (rows × `cols.len()`) come from.
 struct Block {
     rows: Vec<usize>,
@@ -151,13 +242,13 @@ pub(crate) fn steps(
                 });
             }
             Family::Inverse => {
-                items.extend(inverse(&blocks, &g_param, &gather));
+                items.extend(inverse(model, &blocks, &q, bake, &g_param, &gather));
                 arms.extend(quote! {
                     ::awr_core::Family::Inverse => self.inverse_step(&qa, #g_pass_arg &xa),
                 });
             }
             Family::Steered => {
-                items.extend(steered(st, &blocks, &q, &g_param, &gather));
+                items.extend(steered(model, st, &blocks, &q, bake, &g_param, &gather));
                 arms.extend(quote! {
                     ::awr_core::Family::Steered => self.steered_step(&qa, #g_pass_arg &xa, input.k_steer),
                 });
@@ -250,13 +341,40 @@ fn scheme2(blocks: &[Block], g_param: &TokenStream, gather: &TokenStream) -> Tok
     }
 }
 
-/// Inverse kinematics, group by group through `awr_core::kernels::least_squares_group`.
-fn inverse(blocks: &[Block], g_param: &TokenStream, gather: &TokenStream) -> TokenStream {
+/// Inverse kinematics, group by group through `awr_core::kernels::least_squares_group`, or
+/// unrolled with a pseudo-inverse computed at generation time where the block is constant.
+fn inverse(
+    model: &ConstraintModel,
+    blocks: &[Block],
+    q: &[Vec<Expr>],
+    bake: bool,
+    g_param: &TokenStream,
+    gather: &TokenStream,
+) -> TokenStream {
     let mut body = TokenStream::new();
     for b in blocks {
         let c = lit(b.cols.len());
         let cols = lits(&b.cols);
         let bind = &b.bind;
+        if let Some(solve) = constant_block(model, q, &b.rows, &b.cols, bake)
+            .as_ref()
+            .and_then(constant_least_squares)
+        {
+            body.extend(quote! {
+                {
+                    #bind
+                    let _ = &qg;
+                    const BCOLS: [usize; #c] = [#(#cols),*];
+                    // Q_g is constant here: its pseudo-inverse is computed by the generator.
+                    let t = pg * xd;
+                    #solve
+                    for (j, &col) in BCOLS.iter().enumerate() {
+                        qdot[col] = x[j];
+                    }
+                }
+            });
+            continue;
+        }
         body.extend(quote! {
             {
                 #bind
@@ -271,6 +389,7 @@ fn inverse(blocks: &[Block], g_param: &TokenStream, gather: &TokenStream) -> Tok
             }
         });
     }
+    let report_decl = quote!(let mut report = ::awr_core::StepReport::default(););
     quote! {
         /// Inverse kinematics: every joint rate from the twist by least squares, group by
         /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
@@ -281,7 +400,7 @@ fn inverse(blocks: &[Block], g_param: &TokenStream, gather: &TokenStream) -> Tok
             #gather
             let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
             let mut qdot = [0.0; NUM_JOINTS];
-            let mut report = ::awr_core::StepReport::default();
+            #report_decl
             let mut res2 = 0.0;
             #body
             report.residual = ::awr_core::sqrt(res2);
@@ -294,9 +413,11 @@ fn inverse(blocks: &[Block], g_param: &TokenStream, gather: &TokenStream) -> Tok
 /// Steered wheels: each steering joint aimed by `awr_core::kernels::steering_error`, the
 /// other joints of its group by least squares at the current steering.
 fn steered(
+    model: &ConstraintModel,
     st: &StructureBuf,
     blocks: &[Block],
     q: &[Vec<Expr>],
+    bake: bool,
     g_param: &TokenStream,
     gather: &TokenStream,
 ) -> TokenStream {
@@ -352,6 +473,26 @@ fn steered(
         } else {
             quote!(let t = pg * xd;)
         };
+        if let Some(solve) = constant_block(model, q, &b.rows, &drive, bake)
+            .as_ref()
+            .and_then(constant_least_squares)
+        {
+            body.extend(quote! {
+                {
+                    #bind
+                    #t_decl
+                    #steer
+                    const DCOLS: [usize; #d] = [#(#dg),*];
+                    // The drive block is constant here: its pseudo-inverse is computed by
+                    // the generator.
+                    #solve
+                    for (j, &col) in DCOLS.iter().enumerate() {
+                        qdot[col] = x[j];
+                    }
+                }
+            });
+            continue;
+        }
         body.extend(quote! {
             {
                 #bind

@@ -562,36 +562,41 @@ impl Diffdrive {
         let mut res2 = 0.0;
         {
             let (pg, qg) = self.branch_1(q);
+            let _ = &qg;
             const BCOLS: [usize; 1] = [0];
             let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            let mut x = [0.0; 1];
+            x[0] = -12.5f64 * t[0];
+            let e = 1f64 * t[1];
+            res2 += e * e;
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
-            report.damped |= damped;
         }
         {
             let (pg, qg) = self.branch_2(q);
+            let _ = &qg;
             const BCOLS: [usize; 1] = [1];
             let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            let mut x = [0.0; 1];
+            x[0] = -12.5f64 * t[0];
+            let e = 1f64 * t[1];
+            res2 += e * e;
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
-            report.damped |= damped;
         }
         {
             let (pg, qg) = self.branch_3(q);
+            let _ = &qg;
             const BCOLS: [usize; 2] = [2, 3];
             let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            let mut x = [0.0; 2];
+            x[0] = -33.33333333333334f64 * t[1];
+            x[1] = -33.333333333333336f64 * t[0];
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
-            report.damped |= damped;
         }
         report.residual = ::awr_core::sqrt(res2);
         let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);

@@ -575,54 +575,39 @@ impl Tricycle {
         {
             let (pg, qg) = self.branch_1(q);
             let t = pg * xd;
-            const DLOCAL: [usize; 1] = [0];
             const DCOLS: [usize; 1] = [0];
-            let qd = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                1,
-            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += (t - qd * x).norm_squared();
+            let mut x = [0.0; 1];
+            x[0] = -10f64 * t[0];
+            let e = 1f64 * t[1];
+            res2 += e * e;
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
-            report.damped |= damped;
         }
         {
             let (pg, qg) = self.branch_2(q);
             let t = pg * xd;
-            const DLOCAL: [usize; 1] = [0];
             const DCOLS: [usize; 1] = [1];
-            let qd = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                1,
-            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += (t - qd * x).norm_squared();
+            let mut x = [0.0; 1];
+            x[0] = -10f64 * t[0];
+            let e = 1f64 * t[1];
+            res2 += e * e;
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
-            report.damped |= damped;
         }
         {
             let (pg, qg) = self.branch_3(q);
             let t = pg * xd;
             qdot[2] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
-            const DLOCAL: [usize; 1] = [1];
             const DCOLS: [usize; 1] = [3];
-            let qd = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                1,
-            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += (t - qd * x).norm_squared();
+            let mut x = [0.0; 1];
+            x[0] = -10f64 * t[0];
+            let e = 1f64 * t[1];
+            res2 += e * e;
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
-            report.damped |= damped;
         }
         report.residual = ::awr_core::sqrt(res2);
         let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);

@@ -46,7 +46,8 @@ fn main() -> ExitCode {
             }
         }
     } else {
-        awr_bench::table(&rows)
+        let steps = awr_bench::steps::run_steps(quick, &awr_bench::load);
+        awr_bench::table(&rows) + "\n" + &awr_bench::steps::steps_table(&steps)
     };
     // A closed pipe (`awr-bench | head`) ends quietly.
     match std::io::stdout().lock().write_all(text.as_bytes()) {

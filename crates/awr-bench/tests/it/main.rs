@@ -85,3 +85,31 @@ fn bad_arguments_are_usage_errors() {
         r.stderr
     );
 }
+
+/// The hand-written floors of the controller-step benchmarks compute what the generated
+/// steps compute (rates, residual, scaling), so the timings compare equal work.
+#[test]
+fn step_floors_equal_the_generated_steps() {
+    use awr_bench::steps::{diffdrive_step, swerve_step};
+    let xs = awr_bench::inputs(500, 8, 3);
+    let ts = awr_bench::inputs(500, 3, 4);
+    let dd = awr_robots::diffdrive_urdf::Diffdrive::default();
+    let sw = awr_robots::swerve_urdf::Swerve::default();
+    for (x, t) in xs.iter().zip(&ts) {
+        let t = [0.5 * t[0], 0.5 * t[1], t[2]];
+        let q4: [f64; 4] = x[..4].try_into().unwrap();
+        let (a, ra) = dd.inverse_step(&q4, &t);
+        let (b, rb) = diffdrive_step(&q4, &t);
+        for (u, v) in a.iter().zip(&b) {
+            assert!((u - v).abs() < 1e-12, "diff drive {a:?} vs {b:?}");
+        }
+        assert!((ra.scale - rb.scale).abs() < 1e-12 && (ra.residual - rb.residual).abs() < 1e-12);
+        let q8: [f64; 8] = x[..8].try_into().unwrap();
+        let (a, ra) = sw.steered_step(&q8, &t, 7.0);
+        let (b, rb) = swerve_step(&q8, &t, 7.0);
+        for (u, v) in a.iter().zip(&b) {
+            assert!((u - v).abs() < 1e-12, "swerve {a:?} vs {b:?}");
+        }
+        assert!((ra.scale - rb.scale).abs() < 1e-12 && (ra.residual - rb.residual).abs() < 1e-12);
+    }
+}
