@@ -25,6 +25,7 @@ pub const LAMBDA_MAX2: f64 = 1e-2;
 
 /// `λ²` for a `k×k` SPD matrix with the given determinant and trace.
 #[must_use]
+#[inline]
 pub fn damping(det: f64, trace: f64, k: usize) -> f64 {
     let m = trace / k as f64;
     if m.is_nan() || m <= 0.0 || !m.is_finite() {
@@ -44,6 +45,7 @@ pub fn damping(det: f64, trace: f64, k: usize) -> f64 {
 
 /// The damped solve in closed form for `k ≤ 3` on column-major slices (`a` is `k×k`, `r` and
 /// `y` have `k` entries); `None` for larger `k`. Returns whether damping was applied.
+#[inline]
 pub fn solve_small(k: usize, a: &[f64], r: &[f64], y: &mut [f64]) -> Option<bool> {
     if a.len() < k * k || r.len() < k || y.len() < k {
         return None;
@@ -130,6 +132,7 @@ pub fn solve_damped<const K: usize>(
 
 /// Scale all rates by one factor so none exceeds its limit (the direction of motion is
 /// kept). Returns `(scaled, factor)`.
+#[inline]
 pub fn scale_to_limits(rates: &mut [f64], limits: &[f64]) -> (bool, f64) {
     let mut f: f64 = 1.0;
     for (r, l) in rates.iter().zip(limits) {
@@ -147,6 +150,7 @@ pub fn scale_to_limits(rates: &mut [f64], limits: &[f64]) -> (bool, f64) {
 
 /// The end of every control step: non-finite rates become zeros (`degraded`), then all
 /// rates are scaled by one factor to respect the limits.
+#[inline]
 pub fn finish_step(rates: &mut [f64], limits: &[f64], mut report: StepReport) -> StepReport {
     if !rates.iter().all(|x| x.is_finite()) {
         rates.iter_mut().for_each(|x| *x = 0.0);
@@ -249,6 +253,7 @@ pub const STEER_DEADBAND2: f64 = 1e-18;
 /// driving the wheel backwards rather than steering it more than 90° (the WPILib module
 /// optimisation). Zero when the wheel is asked not to move.
 #[must_use]
+#[inline]
 pub fn steering_error(tx: f64, ty: f64) -> f64 {
     if tx * tx + ty * ty <= STEER_DEADBAND2 {
         return 0.0;
