@@ -88,7 +88,16 @@ pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
             .wheels
             .push(LoadOptions::parse_wheel_flag(w).map_err(Failure::Usage)?);
     }
+    for r in &args.rollers {
+        options
+            .rollers
+            .push(LoadOptions::parse_roller_flag(r).map_err(Failure::Usage)?);
+    }
     options.posture_joints.extend(args.posture.iter().cloned());
+    let mut options = options.with_ros_environment();
+    options
+        .package_paths
+        .extend(args.package_paths.iter().cloned());
     let robot = awr_model::load(&args.robot, &options).map_err(Failure::from)?;
     for w in &robot.warnings {
         eprintln!("{w}");
@@ -455,7 +464,9 @@ pub fn generate(
         bake_params,
         controllers: true,
         sincos,
-    };
+        meshes: Vec::new(),
+    }
+    .measured_meshes(&robot);
     let module = awr_codegen::generate(&model, &options)
         .map_err(|e| Failure::from(e.diagnostic(&robot.file)))?;
     match output {
@@ -538,6 +549,8 @@ pub fn simulate(
                 wheels: Vec::new(),
                 overlay: None,
                 posture: Vec::new(),
+                rollers: Vec::new(),
+                package_paths: Vec::new(),
             };
             let r = load_robot(&args)?;
             let b = awr_robots::builtin(&portable_path(p));

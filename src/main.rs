@@ -29,6 +29,18 @@ pub struct RobotArgs {
     /// A posture joint (repeatable), for URDF files.
     #[arg(long = "posture", value_name = "JOINT")]
     pub posture: Vec<String>,
+    /// A Swedish (mecanum, omni) wheel of a URDF: its roller angle in rad, e.g. pi/4
+    /// (repeatable; 0 omni, ±pi/4 mecanum).
+    #[arg(
+        long = "roller",
+        value_name = "JOINT=ANGLE",
+        allow_hyphen_values = true
+    )]
+    pub rollers: Vec<String>,
+    /// A directory searched for the packages of `package://` meshes, before
+    /// ROS_PACKAGE_PATH and AMENT_PREFIX_PATH (repeatable).
+    #[arg(long = "package-path", value_name = "DIR")]
+    pub package_paths: Vec<PathBuf>,
 }
 
 #[derive(Subcommand)]

@@ -214,7 +214,7 @@ fn q_outside_the_joint_limits_warns_with_the_limits() {
 }
 
 #[test]
-fn wheel_radii_for_only_some_mesh_wheels_warn_about_the_rest() {
+fn wheel_radii_for_only_some_mesh_wheels_name_the_rest() {
     let run = awr(&[
         "check",
         "tests/fixtures/good/mesh_rover_arm.urdf",
@@ -223,14 +223,24 @@ fn wheel_radii_for_only_some_mesh_wheels_warn_about_the_rest() {
         "--wheel",
         "rr_wheel_joint=0.1",
     ]);
-    assert_eq!(run.code, 0, "{}", run.stderr);
-    assert!(
-        run.stderr.contains(
-            "warning: tests/fixtures/good/mesh_rover_arm.urdf: robot: a wheel radius is given for `fl_wheel_joint`, `rr_wheel_joint` only; these rotating joints with mesh geometry only still have none, so they are not wheels: `fr_wheel_joint` (line 13), `rl_wheel_joint` (line 16)"
-        ),
-        "{}",
-        run.stderr
-    );
+    // The other two wheels' meshes are not found (no package path): errors, each naming
+    // the mesh, the link, the line and the joint to give a radius for.
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    for (line, wheel) in [(7, "fr_wheel"), (8, "rl_wheel")] {
+        assert!(
+            run.stderr.contains(&format!(
+                "error: tests/fixtures/good/mesh_rover_arm.urdf:{line}: link `{wheel}`: visual mesh `package://demo/meshes/wheel.dae`: package `demo` not found"
+            )),
+            "{}",
+            run.stderr
+        );
+        assert!(
+            run.stderr
+                .contains(&format!("--wheel {wheel}_joint=RADIUS")),
+            "{}",
+            run.stderr
+        );
+    }
     // The arm (limited range) is not a wheel candidate, and all four given: no warning.
     assert!(!run.stderr.contains("arm_shoulder"), "{}", run.stderr);
     let all = constraints(&[]);

@@ -121,12 +121,36 @@ pub fn generate_text(path: &Path, display: &str, bake_params: bool) -> Result<St
 /// the header): parameters baked or not, scalar or vectorized sines and cosines, controller
 /// steps or the constraints only.
 pub fn generate_text_with(path: &Path, codegen: &awr_codegen::Options) -> Result<String, Error> {
+    generate_with_options(
+        path,
+        codegen,
+        &awr_model::LoadOptions::default().with_ros_environment(),
+    )
+    .map(|(text, _)| text)
+}
+
+/// [`generate_text_with`] with load options (package paths, rollers, …) merged with the
+/// overlay beside the file; returns the text and the mesh files the wheels were measured
+/// from (their paths, for `cargo:rerun-if-changed`). The header lists the meshes' file names.
+pub fn generate_with_options(
+    path: &Path,
+    codegen: &awr_codegen::Options,
+    load: &awr_model::LoadOptions,
+) -> Result<(String, Vec<PathBuf>), Error> {
     let display = codegen.source.as_str();
     // What a URDF cannot say comes from `<file>.overlay.yaml` beside it (posture joints,
     // mesh wheel radii); a YAML description says it itself.
-    let (options, _) = awr_model::LoadOptions::for_file(path).map_err(|e| Error {
+    let (mut options, _) = awr_model::LoadOptions::for_file(path).map_err(|e| Error {
         diagnostics: e.diagnostics,
     })?;
+    options.wheels.extend(load.wheels.iter().cloned());
+    options.rollers.extend(load.rollers.iter().cloned());
+    options
+        .posture_joints
+        .extend(load.posture_joints.iter().cloned());
+    options.package_paths = load.package_paths.clone();
+    options.ros_package_path = load.ros_package_path.clone();
+    options.ament_prefix_path = load.ament_prefix_path.clone();
     let robot = awr_model::load(path, &options).map_err(|e| Error {
         diagnostics: e
             .diagnostics
@@ -139,9 +163,15 @@ pub fn generate_text_with(path: &Path, codegen: &awr_codegen::Options) -> Result
     })?;
     let model =
         awr_kin::ConstraintModel::derive(&robot).map_err(|e| Error::one(e.diagnostic(display)))?;
+    let codegen = codegen.clone().measured_meshes(&robot);
     let module =
-        awr_codegen::generate(&model, codegen).map_err(|e| Error::one(e.diagnostic(display)))?;
-    Ok(module.text)
+        awr_codegen::generate(&model, &codegen).map_err(|e| Error::one(e.diagnostic(display)))?;
+    let meshes = robot
+        .wheels
+        .iter()
+        .filter_map(|w| w.mesh.as_ref().map(|m| m.path.clone()))
+        .collect();
+    Ok((module.text, meshes))
 }
 
 /// Write `text` to `path` unless it already holds exactly that; returns whether it wrote.
@@ -165,6 +195,7 @@ pub struct Builder {
     no_controllers: bool,
     sincos: SinCos,
     quiet: bool,
+    package_paths: Vec<PathBuf>,
 }
 
 impl Builder {
@@ -199,6 +230,13 @@ impl Builder {
         self.sincos = mode;
         self
     }
+    /// A directory searched for the packages of `package://` meshes (repeatable; relative
+    /// to the crate's manifest directory), before `ROS_PACKAGE_PATH` and
+    /// `AMENT_PREFIX_PATH`, which are read from the environment.
+    pub fn package_path(mut self, dir: impl Into<PathBuf>) -> Builder {
+        self.package_paths.push(dir.into());
+        self
+    }
     /// Do not print `cargo:` lines (for use outside build scripts).
     pub fn quiet(mut self, yes: bool) -> Builder {
         self.quiet = yes;
@@ -227,6 +265,11 @@ impl Builder {
         let root = self.root.clone().unwrap_or(manifest.clone());
         let mut out = Vec::new();
         let mut diagnostics = Vec::new();
+        if !self.quiet {
+            // Mesh wheels are searched there.
+            println!("cargo:rerun-if-env-changed=ROS_PACKAGE_PATH");
+            println!("cargo:rerun-if-env-changed=AMENT_PREFIX_PATH");
+        }
         for f in files {
             let f = f.as_ref();
             let abs = if f.is_absolute() {
@@ -253,8 +296,25 @@ impl Builder {
                 sincos: self.sincos,
                 ..awr_codegen::Options::new(display.clone())
             };
-            match generate_text_with(&abs, &options) {
-                Ok(text) => {
+            let mut load = awr_model::LoadOptions::default().with_ros_environment();
+            load.package_paths = self
+                .package_paths
+                .iter()
+                .map(|p| {
+                    if p.is_absolute() {
+                        p.clone()
+                    } else {
+                        manifest.join(p)
+                    }
+                })
+                .collect();
+            match generate_with_options(&abs, &options, &load) {
+                Ok((text, meshes)) => {
+                    if !self.quiet {
+                        for m in &meshes {
+                            println!("cargo:rerun-if-changed={}", m.display());
+                        }
+                    }
                     let module = module_name(f);
                     let path = out_dir.join(format!("{module}.rs"));
                     if let Err(e) = write_if_changed(&path, &text) {

@@ -73,6 +73,9 @@ pub struct Options {
     /// Scalar or vectorized sines and cosines (default: [`SinCos::default`], the faster
     /// on the project's machine, BENCHMARKS.md).
     pub sincos: SinCos,
+    /// Mesh files the wheel radii were measured from, by file name only (no directories:
+    /// the header must not depend on the machine); listed in the header.
+    pub meshes: Vec<String>,
 }
 
 impl Options {
@@ -83,7 +86,21 @@ impl Options {
             bake_params: false,
             controllers: true,
             sincos: SinCos::default(),
+            meshes: Vec::new(),
         }
+    }
+
+    /// These options with [`meshes`](Options::meshes) set to the file names of the meshes
+    /// `robot`'s wheels were measured from.
+    pub fn measured_meshes(mut self, robot: &awr_model::Robot) -> Options {
+        self.meshes.clear();
+        for m in robot.wheels.iter().filter_map(|w| w.mesh.as_ref()) {
+            let name = m.file_name();
+            if !self.meshes.contains(&name) {
+                self.meshes.push(name);
+            }
+        }
+        self
     }
 }
 
@@ -183,6 +200,13 @@ pub fn generate(model: &ConstraintModel, options: &Options) -> Result<Module, Co
             "spatial"
         }
     ));
+    if !options.meshes.is_empty() {
+        let names: Vec<String> = options.meshes.iter().map(|m| safe(m)).collect();
+        text.push_str(&format!(
+            "// Wheel radii measured from the meshes: {}.\n",
+            names.join(", ")
+        ));
+    }
     if options.sincos != SinCos::default() {
         text.push_str(&format!(
             "// Sines and cosines: {} (`--sincos {}`).\n",

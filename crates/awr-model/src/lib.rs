@@ -31,6 +31,7 @@
 mod error;
 pub mod geometry;
 mod locate;
+pub mod mesh;
 mod overlay;
 mod structure;
 mod urdf;
@@ -38,7 +39,7 @@ mod value;
 mod yaml;
 
 pub use error::{Diagnostic, LoadErrors, Severity};
-pub use overlay::{LoadOptions, WheelOverride};
+pub use overlay::{LoadOptions, RollerOverride, WheelOverride};
 pub use structure::{Frame, axis_angle_deg};
 pub use value::{Value, parse_value};
 
@@ -194,10 +195,14 @@ pub enum Geometry {
         /// Length (m).
         length: f64,
     },
-    /// A mesh file (never opened).
+    /// A mesh file, opened only to measure a wheel (`mesh` module).
     Mesh {
-        /// File name as written.
+        /// File name as written (`package://…`, `file://…` or a path).
         filename: String,
+        /// The `scale` attribute (1 1 1 when absent).
+        scale: [f64; 3],
+        /// 1-based line of the `<mesh>` element, when known.
+        line: Option<usize>,
     },
 }
 
@@ -346,6 +351,30 @@ pub struct Wheel {
     pub radius_source: String,
     /// Conventional disk or Swedish wheel.
     pub kind: WheelKind,
+    /// The mesh the radius was measured from, if it was.
+    pub mesh: Option<MeshSource>,
+}
+
+/// A mesh file a wheel was measured from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshSource {
+    /// The URI as written in the URDF.
+    pub uri: String,
+    /// The file it resolved to (a relative path stays relative; never made absolute).
+    pub path: std::path::PathBuf,
+    /// The mesh's `scale`.
+    pub scale: [f64; 3],
+    /// Whether it is a collision (else a visual) mesh.
+    pub collision: bool,
+    /// The wheel's width: the mesh's extent along the axle (m).
+    pub width: f64,
+}
+
+impl MeshSource {
+    /// The file name of the mesh (no directories), as generated headers list it.
+    pub fn file_name(&self) -> String {
+        self.uri.rsplit('/').next().unwrap_or(&self.uri).to_string()
+    }
 }
 
 /// How a wheel touches the ground.

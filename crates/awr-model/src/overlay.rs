@@ -5,8 +5,13 @@
 //! ```yaml
 //! wheels:            # radius of mesh wheels, by wheel joint
 //!   left_wheel_joint: 0.09
+//! rollers:           # Swedish wheels: roller angle (rad), by wheel joint
+//!   front_left_wheel_joint: pi/4
 //! posture_joints: [hip_1, hip_2, hip_3]
 //! ```
+//!
+//! Mesh files are searched in the package paths (`--package-path`) and the ROS environment
+//! ([`LoadOptions::with_ros_environment`]); see the `mesh` module.
 
 use crate::LoadErrors;
 use crate::error::Diagnostic;
@@ -23,13 +28,38 @@ pub struct WheelOverride {
     pub radius: f64,
 }
 
+/// A Swedish (mecanum, omni) wheel declared by the user: a URDF cannot say it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RollerOverride {
+    /// The wheel joint's name.
+    pub joint: String,
+    /// Roller angle α (rad): 0 omni, ±π/4 mecanum (docs/conventions.md).
+    pub angle: f64,
+}
+
 /// Options of a load.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LoadOptions {
     /// Explicit wheels (`--wheel JOINT=RADIUS`, overlay `wheels:`).
     pub wheels: Vec<WheelOverride>,
+    /// Swedish wheels (`--roller JOINT=ANGLE`, overlay `rollers:`).
+    pub rollers: Vec<RollerOverride>,
     /// Posture joints by name (`--posture JOINT`, overlay `posture_joints:`).
     pub posture_joints: Vec<String>,
+    /// Directories searched first for `package://` meshes (`--package-path DIR`), each
+    /// like a `ROS_PACKAGE_PATH` entry.
+    pub package_paths: Vec<std::path::PathBuf>,
+    /// `ROS_PACKAGE_PATH` entries (ROS 1), searched after `package_paths`.
+    pub ros_package_path: Vec<std::path::PathBuf>,
+    /// `AMENT_PREFIX_PATH` prefixes (ROS 2): a package is `PREFIX/share/PKG`.
+    pub ament_prefix_path: Vec<std::path::PathBuf>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum Angle {
+    Number(f64),
+    Text(String),
 }
 
 #[derive(Deserialize)]
@@ -38,7 +68,20 @@ struct OverlayFile {
     #[serde(default)]
     wheels: BTreeMap<String, f64>,
     #[serde(default)]
+    rollers: BTreeMap<String, Angle>,
+    #[serde(default)]
     posture_joints: Vec<String>,
+}
+
+/// A roller angle: a number of radians or a constant such as `pi/4`, `-pi/4`.
+fn parse_angle(text: &str) -> Result<f64, String> {
+    match crate::parse_value(text)? {
+        crate::Value::Const(a) if a.abs() <= std::f64::consts::PI => Ok(a),
+        crate::Value::Const(a) => Err(format!("roller angle {a} rad is outside [-pi, pi]")),
+        crate::Value::Param { .. } => Err(format!(
+            "`{text}`: a roller angle is a number of radians (or pi/4-style), not a parameter"
+        )),
+    }
 }
 
 impl LoadOptions {
@@ -61,6 +104,35 @@ impl LoadOptions {
             joint: j.trim().to_string(),
             radius,
         })
+    }
+
+    /// Parse `JOINT=ANGLE` (radians; `pi/4` and `-pi/4` are accepted).
+    pub fn parse_roller_flag(s: &str) -> Result<RollerOverride, String> {
+        let (j, a) = s
+            .split_once('=')
+            .ok_or_else(|| format!("`{s}`: expected JOINT=ANGLE"))?;
+        let angle = parse_angle(a).map_err(|e| format!("`{s}`: {e}"))?;
+        Ok(RollerOverride {
+            joint: j.trim().to_string(),
+            angle,
+        })
+    }
+
+    /// These options with `ROS_PACKAGE_PATH` and `AMENT_PREFIX_PATH` read from the
+    /// environment (what the CLI and awr-build do; tests set the fields instead).
+    pub fn with_ros_environment(mut self) -> LoadOptions {
+        let split = |name: &str| -> Vec<std::path::PathBuf> {
+            std::env::var_os(name)
+                .map(|v| {
+                    std::env::split_paths(&v)
+                        .filter(|p| !p.as_os_str().is_empty())
+                        .collect()
+                })
+                .unwrap_or_default()
+        };
+        self.ros_package_path = split("ROS_PACKAGE_PATH");
+        self.ament_prefix_path = split("AMENT_PREFIX_PATH");
+        self
     }
 
     /// The options awr-build and the CLI use for a description file: `<file>.overlay.yaml`
@@ -116,12 +188,33 @@ impl LoadOptions {
                 ));
             }
         }
+        let mut rollers = Vec::new();
+        for (joint, angle) in &o.rollers {
+            let a = match angle {
+                Angle::Number(a) if a.is_finite() && a.abs() <= std::f64::consts::PI => Ok(*a),
+                Angle::Number(a) => Err(format!("roller angle {a} rad is outside [-pi, pi]")),
+                Angle::Text(t) => parse_angle(t),
+            };
+            match a {
+                Ok(angle) => rollers.push(RollerOverride {
+                    joint: joint.clone(),
+                    angle,
+                }),
+                Err(m) => bad.push(Diagnostic::error(
+                    file,
+                    lines.word_line(joint, 1),
+                    &format!("joint `{joint}`"),
+                    &format!("overlay roller: {m}"),
+                )),
+            }
+        }
         if !bad.is_empty() {
             return Err(LoadErrors { diagnostics: bad });
         }
         for (joint, radius) in o.wheels {
             self.wheels.push(WheelOverride { joint, radius });
         }
+        self.rollers.extend(rollers);
         self.posture_joints.extend(o.posture_joints);
         Ok(())
     }

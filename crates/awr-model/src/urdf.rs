@@ -16,8 +16,8 @@ use crate::locate::Lines;
 use crate::structure::{Draft, Frame, assemble, dot, norm};
 use crate::{
     ANGLE_TOL, Elementary, Geometry, Inertial, Joint, JointKind, LENGTH_TOL, Limits, Link,
-    LoadErrors, LoadOptions, MAX_LENGTH, MAX_MASS, OriginForm, Robot, Shape, SourceFormat, Value,
-    Wheel, WheelKind,
+    LoadErrors, LoadOptions, MAX_LENGTH, MAX_MASS, MeshSource, OriginForm, Robot, Shape,
+    SourceFormat, Value, Wheel, WheelKind,
 };
 use roxmltree::Node;
 use std::collections::{BTreeMap, BTreeSet};
@@ -46,6 +46,8 @@ struct Prepass {
     /// Joints with no `<axis>` element (URDF default x).
     no_axis: BTreeSet<String>,
     transmission_joints: BTreeSet<String>,
+    /// Gazebo plugins whose name says mecanum or omni: (text, line).
+    swedish_plugins: Vec<(String, usize)>,
     taints: Vec<Taint>,
     name: String,
     links: Vec<ULink>,
@@ -149,6 +151,7 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
         joint_lines: BTreeMap::new(),
         no_axis: BTreeSet::new(),
         transmission_joints: BTreeSet::new(),
+        swedish_plugins: Vec::new(),
         taints: Vec::new(),
         name: root.attribute("name").unwrap_or("").to_string(),
         links: Vec::new(),
@@ -212,6 +215,18 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
                         pre.no_axis.insert(name.to_string());
                     }
                     pre.joints.push(joint);
+                }
+            }
+            "gazebo" => {
+                for p in node.descendants().filter(|d| d.has_tag_name("plugin")) {
+                    let text = [p.attribute("filename"), p.attribute("name")]
+                        .into_iter()
+                        .flatten()
+                        .find(|t| crate::mesh::says_swedish(t));
+                    if let Some(t) = text {
+                        pre.swedish_plugins
+                            .push((t.to_string(), lines.line_of(p.range().start)));
+                    }
                 }
             }
             "transmission" => {
@@ -416,6 +431,8 @@ impl Reader<'_, '_> {
             },
             "mesh" => Geometry::Mesh {
                 filename: k.attribute("filename").unwrap_or("").to_string(),
+                scale: self.numbers(k, "scale", Some([1.0; 3])),
+                line: self.line(k),
             },
             other => {
                 self.sink.error(
@@ -590,7 +607,7 @@ fn convert(file: &str, pre: &Prepass, options: &LoadOptions, sink: &mut Sink) ->
                     nums.extend([*radius, *length])
                 }
                 Geometry::Sphere { radius } => nums.push(*radius),
-                Geometry::Mesh { .. } => {}
+                Geometry::Mesh { scale, .. } => nums.extend(scale),
             }
         }
         if !all_finite(&nums) {
@@ -710,7 +727,8 @@ fn convert(file: &str, pre: &Prepass, options: &LoadOptions, sink: &mut Sink) ->
             line,
         });
     }
-    let wheels = detect_wheels(&links, &joints, &pre.no_axis, options, sink);
+    let mut wheels = detect_wheels(&links, &joints, &pre.no_axis, options, sink);
+    apply_rollers(&mut wheels, &links, &joints, pre, options, sink);
     let mut posture_joints = Vec::new();
     for p in &options.posture_joints {
         match joints.iter().position(|j| &j.name == p) {
@@ -863,6 +881,104 @@ fn vector(v: [f64; 3]) -> String {
     format!("({},{},{})", f(v[0]), f(v[1]), f(v[2]))
 }
 
+/// Whether joint `j` can turn a full revolution (continuous, or revolute over 2π).
+fn full_turn(j: &Joint) -> bool {
+    j.kind == JointKind::Continuous
+        || (j.kind == JointKind::Revolute
+            && j.limits.upper - j.limits.lower >= std::f64::consts::TAU)
+}
+
+/// Whether a joint or its link is named like a wheel (`wheel`, `tire`, `tyre`).
+fn wheelish(j: &Joint, link: &Link) -> bool {
+    [&j.name, &link.name].iter().any(|n| {
+        let n = n.to_ascii_lowercase();
+        n.contains("wheel") || n.contains("tire") || n.contains("tyre")
+    })
+}
+
+/// The mesh shapes of a link: collision ones first, then visual ones.
+fn meshes(link: &Link) -> impl Iterator<Item = (&Shape, bool)> {
+    link.collision
+        .iter()
+        .map(|s| (s, true))
+        .chain(link.visual.iter().map(|s| (s, false)))
+        .filter(|(s, _)| matches!(s.geometry, Geometry::Mesh { .. }))
+}
+
+/// A wheel measured from a mesh of its link.
+struct MeshWheel {
+    radius: f64,
+    along: f64,
+    source: String,
+    mesh: MeshSource,
+}
+
+/// Measure the first mesh of `link` (collision before visual) that is a disk about `axis`.
+/// `Ok(Err(reasons))`: no mesh is a disk, one reason per mesh. `Err((line, message))`: a
+/// mesh could not be found or read (the message names the URI and where it looked).
+fn mesh_wheel(
+    link: &Link,
+    joint: &Joint,
+    options: &LoadOptions,
+    file: &str,
+) -> Result<Result<MeshWheel, Vec<String>>, (Option<usize>, String)> {
+    let mut reasons = Vec::new();
+    for (s, collision) in meshes(link) {
+        let Geometry::Mesh {
+            filename,
+            scale,
+            line,
+        } = &s.geometry
+        else {
+            continue;
+        };
+        let what = if collision { "collision" } else { "visual" };
+        let fail = |m: String| {
+            (
+                line.or(joint.line),
+                format!("{what} mesh `{filename}`: {m}"),
+            )
+        };
+        let path = crate::mesh::resolve(filename, file, options).map_err(|e| fail(e.message()))?;
+        let vertices = crate::mesh::vertices(&path).map_err(|e| fail(e.message()))?;
+        let origin = Frame::from_xyz_rpy(s.xyz, s.rpy);
+        let m = crate::mesh::measure(&vertices, *scale, &origin, joint.axis);
+        match m.not_disk {
+            Some(why) => reasons.push(format!(
+                "its {what} mesh `{filename}` is not a disk about this axle: {why}"
+            )),
+            None => {
+                let scale_text = if scale.iter().all(|&x| x == scale[0]) {
+                    format!("{}", scale[0])
+                } else {
+                    format!("{} {} {}", scale[0], scale[1], scale[2])
+                };
+                return Ok(Ok(MeshWheel {
+                    radius: m.radius,
+                    along: m.along,
+                    source: format!(
+                        "{what} mesh {filename}, scale {scale_text}, width {:.4} m",
+                        m.width
+                    ),
+                    mesh: MeshSource {
+                        uri: filename.clone(),
+                        path,
+                        scale: *scale,
+                        collision,
+                        width: m.width,
+                    },
+                }));
+            }
+        }
+    }
+    Ok(Err(reasons))
+}
+
+/// The radius rules, in order (docs/yaml-format.md, "Wheel radii"): an explicit radius
+/// (`--wheel`, overlay); a cylinder or sphere of the link (collision shapes, or visual
+/// ones when it has none); a mesh of the link that is a disk about the axle (collision
+/// meshes, then visual ones); otherwise the joint is not a wheel, and a full-turn joint with
+/// meshes is named in a warning.
 fn detect_wheels(
     links: &[Link],
     joints: &[Joint],
@@ -873,6 +989,8 @@ fn detect_wheels(
     let mut wheels = Vec::new();
     // Rotating joints with a cylinder child not taken as wheels, and why.
     let mut rejected: Vec<(usize, String)> = Vec::new();
+    // Full-turn joints with meshes none of which is a disk about the axle, and why.
+    let mut skipped: Vec<(usize, String)> = Vec::new();
     // Parent joint of each link (the first, as the tree is not validated yet).
     let mut parent_joint = vec![None; links.len()];
     for (i, j) in joints.iter().enumerate() {
@@ -921,6 +1039,7 @@ fn detect_wheels(
                     radius: Value::Const(o.radius),
                     axle_offset: offset,
                     radius_source: "override".into(),
+                    mesh: None,
                 });
             }
             (None, Err(m)) => sink.error(j.line, &el, m),
@@ -933,6 +1052,7 @@ fn detect_wheels(
                         radius: Value::Const(r),
                         axle_offset: along,
                         radius_source: kind.into(),
+                        mesh: None,
                     });
                 } else {
                     rejected.push((
@@ -944,6 +1064,37 @@ fn detect_wheels(
             (None, Ok(None)) => {
                 if let Some(z) = misaligned_cylinder(link, j.axis) {
                     rejected.push((ji, across(z, j, no_axis)));
+                } else if full_turn(j)
+                    && meshes(link).next().is_some()
+                    && !is_vertical_candidate(links, joints, &parent_joint, ji)
+                {
+                    match mesh_wheel(link, j, options, &sink.file) {
+                        Ok(Ok(m)) => wheels.push(Wheel {
+                            kind: WheelKind::Conventional,
+                            joint: ji,
+                            radius: Value::Const(m.radius),
+                            axle_offset: m.along,
+                            radius_source: m.source,
+                            mesh: Some(m.mesh),
+                        }),
+                        Ok(Err(reasons)) => skipped.push((ji, reasons.join("; "))),
+                        // A joint named as a wheel must have its mesh; another (an arm's
+                        // roll joint) is named below, and fails the load only when the
+                        // robot has no wheel at all.
+                        Err((line, m)) if wheelish(j, link) => sink.error_help(
+                            line,
+                            &format!("link `{}`", link.name),
+                            format!("{m}; it gives the radius of wheel joint `{}`", j.name),
+                            format!(
+                                "give the directory holding the package with --package-path DIR (or set ROS_PACKAGE_PATH / AMENT_PREFIX_PATH), or the radius with --wheel {}=RADIUS",
+                                j.name
+                            ),
+                        ),
+                        Err((line, m)) => {
+                            let line = line.map(|l| format!(" (line {l})")).unwrap_or_default();
+                            skipped.push((ji, format!("its {m}{line}")));
+                        }
+                    }
                 }
             }
         }
@@ -961,79 +1112,126 @@ fn detect_wheels(
             sink.warn(j.line, &el, format!("not taken as a wheel: {why}"));
         }
     }
-    // Radii given (by --wheel or an overlay) for only some of the mesh-only wheel joints:
-    // the rest are silently not wheels, so name them. A mesh-only joint is a candidate as
-    // the error below counts them, less those that cannot be wheels: joints with a limited
-    // range (an arm) and joints spinning about the vertical (a lidar).
-    if !wheels.is_empty() && !options.wheels.is_empty() {
-        let missing: Vec<String> = joints
+    // Never a silently lost wheel: every full-turn joint with meshes that is not a wheel is
+    // named, with how to give its radius.
+    if !skipped.is_empty() {
+        let list: Vec<String> = skipped
             .iter()
-            .enumerate()
-            .filter(|(ji, j)| {
-                let l = &links[j.child];
-                let mesh_only = !l.collision.is_empty() || !l.visual.is_empty();
-                let mesh_only = mesh_only
-                    && l.collision
-                        .iter()
-                        .chain(&l.visual)
-                        .all(|s| matches!(s.geometry, Geometry::Mesh { .. }));
-                let full_turn = j.kind == JointKind::Continuous
-                    || (j.kind == JointKind::Revolute
-                        && j.limits.upper - j.limits.lower >= std::f64::consts::TAU);
-                mesh_only
-                    && full_turn
-                    && !wheels.iter().any(|w| w.joint == *ji)
-                    && !options.wheels.iter().any(|o| o.joint == j.name)
-                    && !is_vertical_candidate(links, joints, &parent_joint, *ji)
-            })
-            .map(|(_, j)| match j.line {
-                Some(l) => format!("`{}` (line {l})", j.name),
-                None => format!("`{}`", j.name),
+            .map(|(ji, why)| {
+                let j = &joints[*ji];
+                match j.line {
+                    Some(l) => format!("`{}` (line {l}): {why}", j.name),
+                    None => format!("`{}`: {why}", j.name),
+                }
             })
             .collect();
-        if !missing.is_empty() {
-            let given: Vec<String> = options
-                .wheels
-                .iter()
-                .map(|o| format!("`{}`", o.joint))
-                .collect();
+        let help = "if one is a wheel, give its radius with --wheel JOINT=RADIUS (or an overlay file with `wheels: {JOINT: RADIUS}`), or the directory of its mesh's package with --package-path DIR";
+        if wheels.is_empty() {
+            sink.error_help(
+                None,
+                "robot",
+                format!(
+                    "no wheel found; these rotating joints have meshes but no wheel radius: {}",
+                    list.join("; ")
+                ),
+                help,
+            );
+        } else {
             let d = crate::Diagnostic::warning(
                 &sink.file,
                 None,
                 "robot",
                 &format!(
-                    "a wheel radius is given for {} only; these rotating joints with mesh geometry only still have none, so they are not wheels: {}",
-                    given.join(", "),
-                    missing.join(", ")
+                    "{} wheel(s) found; these rotating joints with meshes are not taken as wheels: {}",
+                    wheels.len(),
+                    list.join("; ")
                 ),
             )
-            .with_help("give each mesh wheel its radius with --wheel JOINT=RADIUS (or an overlay file with `wheels: {JOINT: RADIUS}`)");
+            .with_help(help);
             sink.diags.push(d);
         }
     }
-    if wheels.is_empty() {
-        let meshes: Vec<String> = joints
-            .iter()
-            .filter(|j| j.kind.is_rotational())
-            .filter(|j| {
-                let l = &links[j.child];
-                l.collision
-                    .iter()
-                    .chain(&l.visual)
-                    .any(|s| matches!(s.geometry, Geometry::Mesh { .. }))
-            })
-            .map(|j| format!("`{}`", j.name))
-            .collect();
-        if !meshes.is_empty() {
-            sink.error_help(
+    wheels
+}
+
+/// Mark the wheels named by `--roller` / overlay `rollers:` as Swedish, and warn when the
+/// file suggests Swedish wheels (a mesh named mecanum/omni, a mecanum/omni Gazebo plugin)
+/// but none was declared.
+fn apply_rollers(
+    wheels: &mut [Wheel],
+    links: &[Link],
+    joints: &[Joint],
+    pre: &Prepass,
+    options: &LoadOptions,
+    sink: &mut Sink,
+) {
+    for o in &options.rollers {
+        let el = format!("joint `{}`", o.joint);
+        match joints.iter().position(|j| j.name == o.joint) {
+            None => sink.error_help(
                 None,
-                "robot",
-                format!("no wheel found; these rotating joints have mesh geometry only: {}", meshes.join(", ")),
-                "give each mesh wheel its radius with --wheel JOINT=RADIUS (or an overlay file with `wheels: {JOINT: RADIUS}`)",
-            );
+                &el,
+                "roller angle names a joint that is not in the URDF",
+                "give --roller JOINT=ANGLE with the name of the wheel's continuous joint",
+            ),
+            Some(ji) => match wheels.iter_mut().find(|w| w.joint == ji) {
+                Some(w) => {
+                    w.kind = WheelKind::Swedish {
+                        roller: Value::Const(o.angle),
+                    }
+                }
+                None => sink.error_help(
+                    joints[ji].line,
+                    &el,
+                    "roller angle on a joint that is not a wheel",
+                    "a Swedish wheel needs a radius too: from its geometry, or --wheel JOINT=RADIUS",
+                ),
+            },
         }
     }
-    wheels
+    let help = "awr takes every wheel as a conventional disk unless told otherwise: give each Swedish wheel's roller angle with --roller JOINT=ANGLE (rad; ±pi/4 mecanum, 0 omni) or an overlay `rollers: {JOINT: ANGLE}`";
+    let mut named = Vec::new();
+    for w in wheels.iter() {
+        if w.kind != WheelKind::Conventional {
+            continue;
+        }
+        let j = &joints[w.joint];
+        let mesh = meshes(&links[j.child]).find_map(|(s, _)| match &s.geometry {
+            Geometry::Mesh { filename, .. } if crate::mesh::says_swedish(filename) => {
+                Some(filename.rsplit('/').next().unwrap_or(filename).to_string())
+            }
+            _ => None,
+        });
+        if let Some(f) = mesh {
+            named.push((j.line, format!("`{}` ({f})", j.name)));
+        }
+    }
+    if let Some((line, _)) = named.first() {
+        let list: Vec<&str> = named.iter().map(|(_, t)| t.as_str()).collect();
+        let d = crate::Diagnostic::warning(
+            &sink.file,
+            *line,
+            "robot",
+            &format!(
+                "wheels with meshes named like mecanum or omni wheels are taken as conventional wheels: {}",
+                list.join(", ")
+            ),
+        )
+        .with_help(help);
+        sink.diags.push(d);
+    }
+    if options.rollers.is_empty() && !wheels.is_empty() {
+        for (text, line) in &pre.swedish_plugins {
+            let d = crate::Diagnostic::warning(
+                &sink.file,
+                Some(*line),
+                "gazebo plugin",
+                &format!("`{text}` is a mecanum or omni drive, but every wheel is taken as a conventional wheel"),
+            )
+            .with_help(help);
+            sink.diags.push(d);
+        }
+    }
 }
 
 /// Whether a candidate's axle is vertical at the reference configuration (all joints at

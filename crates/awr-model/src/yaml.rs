@@ -615,6 +615,7 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                         radius,
                         axle_offset: 0.0,
                         radius_source: "yaml".into(),
+                        mesh: None,
                     });
                     branch_names.push((idx, format!("{}{suffix}", b.name)));
                 }
@@ -657,6 +658,13 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
             None,
             &format!("joint `{}`", o.joint),
             "--wheel overrides are for URDF files; give the radius in the YAML `wheel:` entry",
+        );
+    }
+    for o in &options.rollers {
+        ctx.sink.error(
+            None,
+            &format!("joint `{}`", o.joint),
+            "--roller is for URDF files; give the roller angle in the YAML `wheel: { radius, roller }` entry",
         );
     }
     let link_lines = vec![None; links.len()];
