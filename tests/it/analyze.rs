@@ -527,3 +527,62 @@ fn a_diff_drive_report_says_what_applies() {
         "{roamer}"
     );
 }
+
+/// Which chassis motions the actuators produce (issue 14): a mecanum base drives all three;
+/// an omni base whose axles are all parallel is (3,0) but cannot be pushed sideways; a
+/// diff drive drives the two it has.
+#[test]
+fn actuation_rank_names_the_undrivable_direction() {
+    for (file, admissible, drivable, undrivable) in [
+        ("robots/mecanum.yaml", 3, 3, vec![]),
+        (
+            "tests/fixtures/analyze/omni_parallel.yaml",
+            3,
+            2,
+            vec![vec![0.0, 1.0, 0.0]],
+        ),
+        ("robots/diffdrive.urdf", 2, 2, vec![]),
+    ] {
+        let a = analyze(&[file]);
+        assert_eq!(
+            (a["delta_m"].as_u64(), a["delta_s"].as_u64()),
+            (Some(admissible), Some(0)),
+            "{file}"
+        );
+        let act = &a["actuation"];
+        assert_eq!(act["admissible"].as_u64(), Some(admissible), "{file}");
+        assert_eq!(act["drivable"].as_u64(), Some(drivable), "{file}");
+        let got: Vec<Vec<f64>> = serde_json::from_value(act["undrivable"].clone()).unwrap();
+        assert_eq!(got.len(), undrivable.len(), "{file}: {got:?}");
+        for (g, w) in got.iter().zip(&undrivable) {
+            let d: f64 = g
+                .iter()
+                .zip(w)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(d < 1e-9, "{file}: {got:?}");
+        }
+    }
+    let text = awr(&["analyze", "tests/fixtures/analyze/omni_parallel.yaml"]).stdout;
+    assert!(
+        text.contains(
+            "drivable motions         2  (of 3 allowed; the actuators cannot drive vy (sideways)"
+        ),
+        "{text}"
+    );
+    let text = awr(&["analyze", "robots/mecanum.yaml"]).stdout;
+    assert!(
+        text.contains("the actuators drive every chassis motion the constraints allow: 3"),
+        "{text}"
+    );
+    // A steered wheel held still is a pivot: the chassis may turn about its contact point.
+    let a = analyze(&["tests/fixtures/analyze/omnisteer.yaml"]);
+    let words = a["actuation"]["undrivable_words"][0]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(
+        words.starts_with("turning about the chassis point"),
+        "{words}"
+    );
+}

@@ -93,6 +93,24 @@ pub struct Counts {
     pub kinematic_redundancy_body: i64,
 }
 
+/// Which chassis motions the actuators produce (docs/analysis.md, "Actuation").
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Actuation {
+    /// Chassis twists the constraints allow (dimension; `counts.body_mobility`).
+    pub admissible: usize,
+    /// Of those, the dimension the actuated joint rates determine: admissible −
+    /// undrivable. Equal to `admissible`: every allowed chassis motion can be driven.
+    pub drivable: usize,
+    /// A basis of the chassis twists the constraints allow with every actuated joint at
+    /// rest (body components in the order of `body`, reduced row echelon form, leading
+    /// entry 1): the actuators can neither produce nor stop them. Empty when none.
+    pub undrivable: Vec<Vec<f64>>,
+    /// Each undrivable direction in words, e.g. `vy (sideways)`.
+    pub undrivable_words: Vec<String>,
+    /// The body twist components (`vx, vy, wz` planar).
+    pub body: Vec<String>,
+}
+
 /// How one group of coupled wheels restricts the chassis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -211,6 +229,8 @@ pub struct Analysis {
     pub delta_s: Option<usize>,
     /// Counts.
     pub counts: Counts,
+    /// Which chassis motions the actuators can produce.
+    pub actuation: Actuation,
     /// Mobility type (planar robots).
     pub mobility: Option<Mobility>,
     /// Singularities.
@@ -509,6 +529,186 @@ fn counts(ctx: &Ctx, notes: &mut Vec<String>) -> Counts {
     }
 }
 
+/// The chassis twists allowed with every actuated joint at rest: the null space of
+/// `(I − Q_p Q_p⁺) P` (`Q_p` the passive, unlocked columns), at the generic sample where its
+/// dimension is the most frequent one.
+fn actuation(ctx: &Ctx, admissible: usize) -> Actuation {
+    let robot = ctx.robot;
+    let passive: Vec<usize> = (0..ctx.layout.joints.len())
+        .filter(|&c| {
+            let j = &robot.joints[ctx.layout.joints[c]];
+            !j.locked() && !j.actuated
+        })
+        .collect();
+    let body = ctx.layout.body.len();
+    let per_sample: Vec<Vec<Vec<f64>>> = ctx
+        .samples
+        .iter()
+        .map(|q| {
+            let (p, qm) = ctx.matrices(q);
+            let qp = columns(&qm, &passive);
+            let m = if qp.ncols() == 0 {
+                p
+            } else {
+                linalg::left_null_projector(&qp) * p
+            };
+            let scaled = ctx.scaled(m);
+            // Null space of the scaled matrix (a basis z), back to twists ξ = D⁻¹ z.
+            let svd = scaled.clone().svd(false, true);
+            let v_t = svd.v_t.expect("requested");
+            let top = svd.singular_values.max().max(1.0);
+            let mut basis = Vec::new();
+            for i in 0..body {
+                let sv = if i < svd.singular_values.len() {
+                    svd.singular_values[i]
+                } else {
+                    0.0
+                };
+                if sv <= linalg::STRUCT_TOL * top {
+                    let z: Vec<f64> = (0..body)
+                        .map(|c| if i < v_t.nrows() { v_t[(i, c)] } else { 0.0 })
+                        .collect();
+                    basis.push(z);
+                }
+            }
+            // Rows of V^T past the singular values: complete the basis when body > rows.
+            if svd.singular_values.len() < body {
+                let full = scaled.transpose() * &scaled;
+                let e = nalgebra::SymmetricEigen::new(full);
+                basis.clear();
+                let top = e.eigenvalues.max().max(1.0);
+                for i in 0..body {
+                    if e.eigenvalues[i] <= (linalg::STRUCT_TOL * linalg::STRUCT_TOL) * top {
+                        basis.push(e.eigenvectors.column(i).iter().copied().collect());
+                    }
+                }
+            }
+            basis
+                .into_iter()
+                .map(|z| {
+                    (0..body)
+                        .map(|c| z[c] / ctx.body_scale[c])
+                        .collect::<Vec<f64>>()
+                })
+                .collect()
+        })
+        .collect();
+    let dims: Vec<usize> = per_sample.iter().map(Vec::len).collect();
+    let mode = dims
+        .iter()
+        .copied()
+        .max_by_key(|d| (dims.iter().filter(|x| *x == d).count(), usize::MAX - d))
+        .unwrap_or(0);
+    let basis = per_sample
+        .into_iter()
+        .find(|b| b.len() == mode)
+        .unwrap_or_default();
+    let undrivable = rref(basis);
+    let undrivable_words = undrivable
+        .iter()
+        .map(|v| twist_words(v, &ctx.layout.body))
+        .collect();
+    Actuation {
+        admissible,
+        drivable: admissible.saturating_sub(undrivable.len()),
+        undrivable,
+        undrivable_words,
+        body: ctx.layout.body.clone(),
+    }
+}
+
+/// Reduced row echelon form of a set of vectors (rows), leading entries 1, tiny entries 0.
+fn rref(mut rows: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
+    let n = rows.first().map_or(0, Vec::len);
+    let mut r = 0;
+    for c in 0..n {
+        if r == rows.len() {
+            break;
+        }
+        let Some(piv) =
+            (r..rows.len()).max_by(|&a, &b| rows[a][c].abs().total_cmp(&rows[b][c].abs()))
+        else {
+            break;
+        };
+        if rows[piv][c].abs() < 1e-9 {
+            continue;
+        }
+        rows.swap(r, piv);
+        let lead = rows[r][c];
+        for x in rows[r].iter_mut() {
+            *x /= lead;
+        }
+        for i in 0..rows.len() {
+            if i != r {
+                let f = rows[i][c];
+                let pivot_row = rows[r].clone();
+                for (x, p) in rows[i].iter_mut().zip(&pivot_row) {
+                    *x -= f * p;
+                }
+            }
+        }
+        r += 1;
+    }
+    for row in &mut rows {
+        for x in row.iter_mut() {
+            if x.abs() < 1e-9 {
+                *x = 0.0;
+            }
+        }
+    }
+    rows
+}
+
+/// A chassis twist in words: `vy (sideways)` for a coordinate direction, else the
+/// combination (`vy + 0.25 wz`).
+fn twist_words(v: &[f64], body: &[String]) -> String {
+    let name = |b: &str| match b {
+        "vx" => "vx (forward)",
+        "vy" => "vy (sideways)",
+        "vz" => "vz (vertical)",
+        "wx" => "wx (roll)",
+        "wy" => "wy (pitch)",
+        "wz" => "wz (turning)",
+        _ => "",
+    };
+    let nz: Vec<usize> = (0..v.len()).filter(|&i| v[i] != 0.0).collect();
+    if let [i] = nz[..] {
+        let n = name(&body[i]);
+        return if n.is_empty() {
+            body[i].clone()
+        } else {
+            n.to_string()
+        };
+    }
+    // A planar twist that turns is a rotation about one point: v = −ω × c.
+    if body == ["vx", "vy", "wz"] && v[2] != 0.0 {
+        let (cx, cy) = (-v[1] / v[2], v[0] / v[2]);
+        let z = |x: f64| if x.abs() < 5e-4 { 0.0 } else { x };
+        return format!(
+            "turning about the chassis point ({:.3}, {:.3}) m",
+            z(cx),
+            z(cy)
+        );
+    }
+    let mut s = String::new();
+    for (k, &i) in nz.iter().enumerate() {
+        let c = v[i];
+        let sign = if c < 0.0 { "-" } else { "+" };
+        if k == 0 {
+            if c < 0.0 {
+                s.push('-');
+            }
+        } else {
+            s.push_str(&format!(" {sign} "));
+        }
+        if (c.abs() - 1.0).abs() > 1e-9 {
+            s.push_str(&format!("{:.4} ", c.abs()));
+        }
+        s.push_str(&body[i]);
+    }
+    s
+}
+
 fn type_words(dm: usize, ds: usize) -> (String, String) {
     let (name, words) = match (dm, ds) {
         (3, 0) => (
@@ -795,6 +995,14 @@ pub fn analyze(robot: &Robot, options: &Options) -> Analysis {
         notes.push(format!("{}: the support polygon needs other contacts (a ball caster, a skid) that are not wheels in this description", count_of(robot.wheels.len(), "wheel", "wheels")));
     }
     let singularities = singular::find(&ctx, counts.constraints);
+    let actuation = actuation(&ctx, counts.body_mobility);
+    if !actuation.undrivable.is_empty() {
+        notes.push(format!(
+            "the actuators cannot drive {}: the constraints allow {} with every actuated joint at rest",
+            actuation.undrivable_words.join(", "),
+            if actuation.undrivable.len() == 1 { "this motion" } else { "these motions" }
+        ));
+    }
     let n = ctx.layout.joints.len();
     Analysis {
         robot: robot.name.clone(),
@@ -803,6 +1011,7 @@ pub fn analyze(robot: &Robot, options: &Options) -> Analysis {
         delta_m: mobility.as_ref().map(|m| m.delta_m),
         delta_s: mobility.as_ref().map(|m| m.delta_s),
         counts,
+        actuation,
         mobility,
         singularities,
         support: support::support(robot, &vec![0.0; n]),

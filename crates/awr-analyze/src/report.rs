@@ -95,6 +95,26 @@ pub fn text(a: &Analysis) -> String {
             }
         );
     }
+    let act = &a.actuation;
+    let _ = writeln!(
+        s,
+        "  drivable motions       {:>3}  {}",
+        act.drivable,
+        if act.admissible == 0 {
+            "(the constraints allow no chassis motion at a generic configuration)".to_string()
+        } else if act.undrivable.is_empty() {
+            format!(
+                "(the actuators drive every chassis motion the constraints allow: {})",
+                act.admissible
+            )
+        } else {
+            format!(
+                "(of {} allowed; the actuators cannot drive {}: it moves freely with every actuated joint at rest)",
+                act.admissible,
+                act.undrivable_words.join(", ")
+            )
+        }
+    );
     let _ = writeln!(
         s,
         "  kinematic redundancy   {:>3}  w.r.t. the body twist ({}{}){}",
