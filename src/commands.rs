@@ -150,6 +150,12 @@ pub fn check_report(robot: &Robot) -> String {
     for w in &robot.wheels {
         let j = &robot.joints[w.joint];
         let r = robot.value(&w.radius);
+        // A measured radius carries the mesh's single precision: shown to the micrometre.
+        let r = if w.mesh.is_some() {
+            (r * 1e6).round() / 1e6
+        } else {
+            r
+        };
         let sym = match w.radius.param() {
             Some(_) => format!(" ({})", w.radius),
             None => String::new(),

@@ -923,6 +923,7 @@ fn mesh_wheel(
     file: &str,
 ) -> Result<Result<MeshWheel, Vec<String>>, (Option<usize>, String)> {
     let mut reasons = Vec::new();
+    let mut tried: Vec<&Shape> = Vec::new();
     for (s, collision) in meshes(link) {
         let Geometry::Mesh {
             filename,
@@ -932,6 +933,16 @@ fn mesh_wheel(
         else {
             continue;
         };
+        // A visual mesh that repeats a collision one (same file, scale, origin) says nothing new.
+        let same = |t: &&Shape| {
+            t.xyz == s.xyz
+                && t.rpy == s.rpy
+                && matches!(&t.geometry, Geometry::Mesh { filename: f, scale: k, .. } if f == filename && k == scale)
+        };
+        if tried.iter().any(same) {
+            continue;
+        }
+        tried.push(s);
         let what = if collision { "collision" } else { "visual" };
         let fail = |m: String| {
             (
