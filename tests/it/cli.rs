@@ -264,11 +264,22 @@ fn bench_runs_the_benchmark_binary_or_says_how_to_build_it() {
     std::fs::create_dir_all(&dir).unwrap();
     let exe = dir.join("awr");
     std::fs::copy(env!("CARGO_BIN_EXE_awr"), &exe).unwrap();
-    let out = std::process::Command::new(&exe)
-        .args(["bench", "--quick"])
-        .env("PATH", "")
-        .output()
-        .unwrap();
+    // A process another test forks while the copy is open for writing holds the file until
+    // it execs (Linux ETXTBSY, "Text file busy"): retry briefly.
+    let mut tries = 0;
+    let out = loop {
+        match std::process::Command::new(&exe)
+            .args(["bench", "--quick"])
+            .env("PATH", "")
+            .output()
+        {
+            Err(e) if e.kind() == std::io::ErrorKind::ExecutableFileBusy && tries < 50 => {
+                tries += 1;
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+            r => break r.unwrap(),
+        }
+    };
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(
