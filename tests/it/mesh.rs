@@ -563,3 +563,37 @@ fn urdf_mecanum_base_with_rollers_equals_the_yaml_one() {
         run.stderr
     );
 }
+
+/// A round link on a continuous joint high above the wheels (an arm's wrist roll) is a
+/// disk, but not on the ground: named, not taken as a wheel.
+#[test]
+fn a_round_mesh_above_the_ground_is_no_wheel() {
+    let s = Scratch::new("wrist");
+    s.write("m/wheel.stl", stl_binary(&prism(64, 80.0, 15.0)));
+    s.write("m/wrist.stl", stl_binary(&prism(32, 40.0, 30.0)));
+    let wrist = r#"  <link name="wrist"><visual><geometry><mesh filename="m/wrist.stl" scale="0.001 0.001 0.001"/></geometry></visual></link>
+  <joint name="wrist_roll" type="continuous">
+    <origin xyz="0.1 0 0.5" rpy="0 1.5707963267948966 0"/><parent link="base_link"/><child link="wrist"/><axis xyz="0 0 1"/>
+  </joint>
+</robot>"#;
+    let text = diffdrive_with(&mesh_el("m/wheel.stl", 0.001)).replace("</robot>", wrist);
+    let urdf = s.write("robot.urdf", &text);
+    let robot = awr_model::load(&urdf, &LoadOptions::default()).unwrap();
+    assert_eq!(robot.wheels.len(), 3);
+    assert!(
+        robot
+            .wheels
+            .iter()
+            .all(|w| robot.joints[w.joint].name != "wrist_roll")
+    );
+    let w = robot
+        .warnings
+        .iter()
+        .find(|d| d.message.contains("`wrist_roll`"))
+        .expect("the wrist is named");
+    assert!(
+        w.message
+            .contains("above the lowest wheel's at the reference pose"),
+        "{w}"
+    );
+}

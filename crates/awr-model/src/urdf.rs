@@ -1110,6 +1110,36 @@ fn detect_wheels(
             }
         }
     }
+    // A mesh wheel must touch the ground with the others at the reference pose.
+    let bottom = |w: &Wheel| -> Option<f64> {
+        let j = &joints[w.joint];
+        let f = reference_joint_frame(links, joints, &parent_joint, w.joint)?;
+        let a = f.rotate(j.axis);
+        let c = f.point(j.axis.map(|x| x * w.axle_offset));
+        let r = w.radius.eval(&|_| None);
+        Some(c[2] - r * (1.0 - a[2] * a[2]).max(0.0).sqrt())
+    };
+    let ground = wheels
+        .iter()
+        .filter_map(bottom)
+        .fold(f64::INFINITY, f64::min);
+    let mut kept = Vec::new();
+    for w in std::mem::take(&mut wheels) {
+        let r = w.radius.eval(&|_| None);
+        match (&w.mesh, bottom(&w)) {
+            (Some(m), Some(b)) if b - ground > mesh_ground_tolerance(r) => skipped.push((
+                w.joint,
+                format!(
+                    "its mesh `{}` is a disk of radius {r:.4} m, but its lowest point is {:.3} m above the lowest wheel's at the reference pose (not on the ground)",
+                    m.uri,
+                    b - ground
+                ),
+            )),
+            _ => kept.push(w),
+        }
+    }
+    wheels = kept;
+    skipped.sort_by_key(|s| s.0);
     for (ji, why) in rejected {
         let j = &joints[ji];
         let el = format!("joint `{}`", j.name);
@@ -1254,13 +1284,25 @@ fn is_vertical_candidate(
     parent_joint: &[Option<usize>],
     ji: usize,
 ) -> bool {
+    reference_joint_frame(links, joints, parent_joint, ji)
+        .is_some_and(|f| f.rotate(joints[ji].axis)[2].abs() > ANGLE_TOL.cos())
+}
+
+/// The frame of joint `ji` (after its origin) in its root link's frame at the reference
+/// configuration; None on a cycle.
+fn reference_joint_frame(
+    links: &[Link],
+    joints: &[Joint],
+    parent_joint: &[Option<usize>],
+    ji: usize,
+) -> Option<Frame> {
     let mut f = Frame::IDENTITY;
     let mut chain = Vec::new();
     let mut link = joints[ji].parent;
     while let Some(p) = parent_joint[link] {
         // A cycle makes the walk longer than the number of links.
         if chain.len() > links.len() {
-            return false;
+            return None;
         }
         chain.push(p);
         link = joints[p].parent;
@@ -1268,8 +1310,14 @@ fn is_vertical_candidate(
     for &p in chain.iter().rev() {
         f = f.then(&joint_origin(&joints[p]));
     }
-    let a = f.then(&joint_origin(&joints[ji])).rotate(joints[ji].axis);
-    a[2].abs() > ANGLE_TOL.cos()
+    Some(f.then(&joint_origin(&joints[ji])))
+}
+
+/// How far (m) above the lowest wheel a mesh wheel's lowest point may be at the reference
+/// pose: 2 cm, or a quarter of its radius if more. Higher, a round link on a continuous
+/// joint (an arm's wrist roll) is no wheel.
+fn mesh_ground_tolerance(radius: f64) -> f64 {
+    (0.25 * radius).max(0.02)
 }
 
 fn joint_origin(j: &Joint) -> Frame {
