@@ -481,6 +481,24 @@ fn generated_header_lists_the_measured_meshes_by_name() {
         "a machine path in the output"
     );
     assert_eq!(meshes, vec![s.0.join("pkg/meshes/wheel.stl"); 2]);
+    // The build-script path: Builder::package_path reaches the loader, and the module is
+    // the same text.
+    let out = s.0.join("out");
+    let built = awr_build::Builder::new()
+        .out_dir(&out)
+        .source_root(&s.0)
+        .package_path(&s.0)
+        .quiet(true)
+        .compile(&[&urdf])
+        .unwrap();
+    assert_eq!(built[0].text, text);
+    let err = awr_build::Builder::new()
+        .out_dir(&out)
+        .source_root(&s.0)
+        .quiet(true)
+        .compile(&[&urdf])
+        .unwrap_err();
+    assert!(err.to_string().contains("package `pkg` not found"), "{err}");
 }
 
 /// A URDF mecanum base, declared Swedish by `--roller`, has robots/mecanum.yaml's P and Q;

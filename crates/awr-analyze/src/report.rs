@@ -87,11 +87,16 @@ pub fn text(a: &Analysis) -> String {
     if c.undetermined_by_actuators > 0 {
         let _ = writeln!(
             s,
-            "  with every actuated rate fixed, {} free (passive joints)",
+            "  with every actuated rate fixed, {} free ({})",
             if c.undetermined_by_actuators == 1 {
                 "1 motion stays".to_string()
             } else {
                 format!("{} motions stay", c.undetermined_by_actuators)
+            },
+            match (a.actuation.undrivable.len(), c.passive) {
+                (0, _) => "passive joints",
+                (_, 0) => "undriven chassis directions, below",
+                _ => "passive joints and undriven chassis directions, below",
             }
         );
     }
