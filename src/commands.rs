@@ -93,7 +93,16 @@ pub fn load_robot_file(path: &std::path::Path, args: &LoadArgs) -> Result<Robot,
             .wheels
             .push(LoadOptions::parse_wheel_flag(w).map_err(Failure::Usage)?);
     }
+    for r in &args.rollers {
+        options
+            .rollers
+            .push(LoadOptions::parse_roller_flag(r).map_err(Failure::Usage)?);
+    }
     options.posture_joints.extend(args.posture.iter().cloned());
+    let mut options = options.with_ros_environment();
+    options
+        .package_paths
+        .extend(args.package_paths.iter().cloned());
     let robot = awr_model::load(path, &options).map_err(Failure::from)?;
     for w in &robot.warnings {
         eprintln!("{w}");
@@ -141,6 +150,12 @@ pub fn check_report(robot: &Robot) -> String {
     for w in &robot.wheels {
         let j = &robot.joints[w.joint];
         let r = robot.value(&w.radius);
+        // A measured radius carries the mesh's single precision: shown to the micrometre.
+        let r = if w.mesh.is_some() {
+            (r * 1e6).round() / 1e6
+        } else {
+            r
+        };
         let sym = match w.radius.param() {
             Some(_) => format!(" ({})", w.radius),
             None => String::new(),
@@ -460,7 +475,9 @@ pub fn generate(
         bake_params,
         controllers: true,
         sincos,
-    };
+        meshes: Vec::new(),
+    }
+    .measured_meshes(&robot);
     let module = awr_codegen::generate(&model, &options)
         .map_err(|e| Failure::from(e.diagnostic(&robot.file)))?;
     match output {
