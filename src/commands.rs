@@ -1,6 +1,6 @@
 //! The subcommands: each loads its robot, runs one library stage and prints.
 
-use crate::RobotArgs;
+use crate::{LoadArgs, RobotArgs};
 use awr_core::ConstraintSystem;
 use awr_model::{LoadOptions, Robot};
 use std::fmt::Write as _;
@@ -67,6 +67,11 @@ pub enum Format {
 }
 
 pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
+    load_robot_file(&args.robot, &args.load)
+}
+
+/// Load `path` with the command line's loading options.
+pub fn load_robot_file(path: &std::path::Path, args: &LoadArgs) -> Result<Robot, Failure> {
     // An explicit --overlay wins; otherwise `<file>.overlay.yaml` beside a URDF is used, as
     // awr-build does, so the CLI and the generated modules see the same robot.
     let mut options = match &args.overlay {
@@ -76,7 +81,7 @@ pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
             options
         }
         None => {
-            let (options, used) = LoadOptions::for_file(&args.robot).map_err(Failure::from)?;
+            let (options, used) = LoadOptions::for_file(path).map_err(Failure::from)?;
             if let Some(o) = used {
                 eprintln!("note: using the overlay {}", o.display());
             }
@@ -88,8 +93,17 @@ pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
             .wheels
             .push(LoadOptions::parse_wheel_flag(w).map_err(Failure::Usage)?);
     }
+    for r in &args.rollers {
+        options
+            .rollers
+            .push(LoadOptions::parse_roller_flag(r).map_err(Failure::Usage)?);
+    }
     options.posture_joints.extend(args.posture.iter().cloned());
-    let robot = awr_model::load(&args.robot, &options).map_err(Failure::from)?;
+    let mut options = options.with_ros_environment();
+    options
+        .package_paths
+        .extend(args.package_paths.iter().cloned());
+    let robot = awr_model::load(path, &options).map_err(Failure::from)?;
     for w in &robot.warnings {
         eprintln!("{w}");
     }
@@ -136,6 +150,12 @@ pub fn check_report(robot: &Robot) -> String {
     for w in &robot.wheels {
         let j = &robot.joints[w.joint];
         let r = robot.value(&w.radius);
+        // A measured radius carries the mesh's single precision: shown to the micrometre.
+        let r = if w.mesh.is_some() {
+            (r * 1e6).round() / 1e6
+        } else {
+            r
+        };
         let sym = match w.radius.param() {
             Some(_) => format!(" ({})", w.radius),
             None => String::new(),
@@ -455,7 +475,9 @@ pub fn generate(
         bake_params,
         controllers: true,
         sincos,
-    };
+        meshes: Vec::new(),
+    }
+    .measured_meshes(&robot);
     let module = awr_codegen::generate(&model, &options)
         .map_err(|e| Failure::from(e.diagnostic(&robot.file)))?;
     match output {
@@ -519,37 +541,22 @@ pub enum PlantArg {
     Rapier,
 }
 
+// One argument per `awr simulate` option.
+#[allow(clippy::too_many_arguments)]
 pub fn simulate(
     robot_path: Option<&std::path::Path>,
-    scheme: SchemeArg,
+    load: &LoadArgs,
+    scheme: Option<SchemeArg>,
+    family_names: &[String],
     scenario: Option<&std::path::Path>,
     out_dir: &std::path::Path,
     interpreted: bool,
     plant_arg: Option<PlantArg>,
 ) -> Result<(), Failure> {
-    let sc = match scenario {
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| Failure::input(&p.display().to_string(), "scenario", e))?;
-            let sc =
-                awr_sim::Scenario::parse(&p.to_string_lossy(), &text).map_err(Failure::from)?;
-            for w in sc.warnings() {
-                eprintln!("warning: {}: scenario: {w}", p.display());
-            }
-            sc
-        }
-        None => awr_sim::Scenario::paper(),
-    };
     // The robot: a file (interpreted unless built-in), or the built-in ROAMeR.
     let (robot, builtin) = match robot_path {
         Some(p) => {
-            let args = RobotArgs {
-                robot: p.to_path_buf(),
-                wheels: Vec::new(),
-                overlay: None,
-                posture: Vec::new(),
-            };
-            let r = load_robot(&args)?;
+            let r = load_robot_file(p, load)?;
             let b = awr_robots::builtin(&portable_path(p));
             (r, b)
         }
@@ -563,13 +570,71 @@ pub fn simulate(
     };
     let numeric = awr_kin::NumericModel::new(&robot);
     let generic = awr_control::GenericController::new(&numeric);
-    let generated = builtin.filter(|_| !interpreted);
+    // A built-in module was generated from the file as it is on disk: loading options
+    // change the robot, so they use the interpreted model.
+    let options_given =
+        !(load.wheels.is_empty() && load.overlay.is_none() && load.posture.is_empty());
+    let generated = builtin.filter(|_| !interpreted && !options_given);
     let (gen_sys, gen_ctl) = match generated {
         Some(b) => (Some((b.make)()), Some((b.controller)())),
         None => (None, None),
     };
     let model: &dyn ConstraintSystem = gen_sys.as_deref().unwrap_or(&numeric);
     let controller: &dyn awr_core::Controller = gen_ctl.as_deref().unwrap_or(&generic);
+    // The families: --family, else --scheme, else the robot's defaults.
+    let mut families = Vec::new();
+    for name in family_names {
+        let f = awr_core::Family::from_name(name).ok_or_else(|| {
+            Failure::Usage(format!(
+                "--family {name}: unknown; the families are {}",
+                awr_core::Family::ALL.map(|f| f.name()).join(", ")
+            ))
+        })?;
+        if !families.contains(&f) {
+            families.push(f);
+        }
+    }
+    if let Some(s) = scheme {
+        use awr_core::Family::{Scheme1, Scheme2};
+        families.extend(match s {
+            SchemeArg::One => vec![Scheme1],
+            SchemeArg::Two => vec![Scheme2],
+            SchemeArg::Both => vec![Scheme1, Scheme2],
+        });
+    }
+    if families.is_empty() {
+        families = awr_sim::default_families(&numeric);
+    }
+    if families.is_empty() {
+        let why: Vec<String> = awr_core::Family::ALL
+            .iter()
+            .filter_map(|&f| numeric.applicability(f).err())
+            .collect();
+        return Err(Failure::input(
+            &robot.file,
+            "controller",
+            format!(
+                "no controller family applies to this robot:\n  {}",
+                why.join("\n  ")
+            ),
+        ));
+    }
+    if !robot.is_planar() {
+        return simulate_rover(&robot, &numeric, scenario, out_dir);
+    }
+    let sc = match scenario {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| Failure::input(&p.display().to_string(), "scenario", e))?;
+            let sc =
+                awr_sim::Scenario::parse(&p.to_string_lossy(), &text).map_err(Failure::from)?;
+            for w in sc.warnings() {
+                eprintln!("warning: {}: scenario: {w}", p.display());
+            }
+            sc
+        }
+        None => awr_sim::default_scenario(&robot, &numeric, families[0]),
+    };
     let plant_robot = sc.plant_robot(&robot);
     let plant_numeric = awr_kin::NumericModel::new(&plant_robot);
     let plant: &dyn ConstraintSystem = if sc.wheel_radius_error == 0.0 {
@@ -578,11 +643,6 @@ pub fn simulate(
         &plant_numeric
     };
     let geometry = awr_sim::Geometry::new(&robot);
-    let schemes: Vec<awr_sim::Scheme> = match scheme {
-        SchemeArg::One => vec![awr_sim::Scheme::One],
-        SchemeArg::Two => vec![awr_sim::Scheme::Two],
-        SchemeArg::Both => vec![awr_sim::Scheme::One, awr_sim::Scheme::Two],
-    };
     let choice = match plant_arg {
         Some(PlantArg::Kinematic) => awr_sim::PlantChoice::Kinematic,
         Some(PlantArg::Rapier) => awr_sim::PlantChoice::Rapier,
@@ -599,10 +659,10 @@ pub fn simulate(
         ),
     };
     let mut runs = Vec::new();
-    for s in schemes {
+    for f in families {
         let result = match physical.as_mut() {
-            None => awr_sim::simulate(plant, controller, &geometry, &sc, s),
-            Some(p) => awr_sim::simulate_on(p, plant, controller, &geometry, &sc, s),
+            None => awr_sim::simulate(plant, controller, &geometry, &sc, f),
+            Some(p) => awr_sim::simulate_on(p, plant, controller, &geometry, &sc, f),
         };
         let run = result.map_err(|e| {
             // A family that does not apply: the derivation's check says why.
@@ -642,7 +702,75 @@ pub fn simulate(
         sc.duration,
         sc.dt
     );
+    if let Some(f) = runs.iter().find_map(|r| r.tracking) {
+        let _ = writeln!(
+            s,
+            "tracked at ({:.3}, {:.3}) m in the chassis frame, heading {:.3} rad: the point of the fixed wheels' axle nearest the chassis origin (Kanayama's law)",
+            f.point[0], f.point[1], f.alpha
+        );
+    }
     let _ = writeln!(s, "{}", awr_sim::output::summary_table(&runs, sc.transient));
+    let _ = writeln!(s, "wrote {}:", out_dir.display());
+    for f in files {
+        let _ = writeln!(s, "  {}", f.display());
+    }
+    out(&s)
+}
+
+/// `awr simulate` of a spatial robot: the rough-ground scenario (default
+/// `scenarios/rover-terrain.yaml`), the naive and the spatial controller.
+fn simulate_rover(
+    robot: &Robot,
+    sys: &dyn ConstraintSystem,
+    scenario: Option<&std::path::Path>,
+    out_dir: &std::path::Path,
+) -> Result<(), Failure> {
+    use awr_sim::rover::{RoverController, RoverScenario, simulate_rover};
+    let sc = match scenario {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| Failure::input(&p.display().to_string(), "scenario", e))?;
+            RoverScenario::parse(&p.to_string_lossy(), &text).map_err(Failure::from)?
+        }
+        None => RoverScenario::shipped(),
+    };
+    let mut runs = Vec::new();
+    for c in [RoverController::Naive, RoverController::Spatial] {
+        let run = simulate_rover(robot, sys, &sc, c)
+            .map_err(|e| Failure::input(&robot.file, "simulate", e))?;
+        runs.push(run);
+    }
+    let files =
+        awr_sim::output::write_rover(out_dir, &robot.name, &sc, &runs).map_err(Failure::from)?;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} ({}, interpreted spatial model) on scenario `{}` (rough ground), {} s, dt = {} s",
+        robot.name, robot.file, sc.name, sc.duration, sc.dt
+    );
+    let _ = writeln!(
+        s,
+        "{:<10} {:>14} {:>14} {:>14} {:>12} {:>10}",
+        "controller", "cross-track", "heading RMS", "slip RMS", "slip max", "progress"
+    );
+    for r in &runs {
+        let m = r.summary(sc.transient);
+        let _ = writeln!(
+            s,
+            "{:<10} {:>11.3} mm {:>9.3} mrad {:>8.2e} m/s {:>8.2e} m/s {:>8.3} m",
+            r.controller.name(),
+            m.path_rms_m * 1e3,
+            m.heading_rms_rad * 1e3,
+            m.slip_rms_mps,
+            m.slip_max_after_transient,
+            m.progress_m
+        );
+    }
+    let _ = writeln!(
+        s,
+        "(after t = {} s; naive: equal wheel speeds, flat Ackermann steering; spatial: the spatial P, Q with the contact angles of the terrain)",
+        sc.transient
+    );
     let _ = writeln!(s, "wrote {}:", out_dir.display());
     for f in files {
         let _ = writeln!(s, "  {}", f.display());

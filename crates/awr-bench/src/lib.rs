@@ -14,6 +14,7 @@
 
 pub mod floor;
 pub mod generic;
+pub mod steps;
 
 /// The ROAMeR generated from `robots/roamer.yaml` with baked parameters.
 #[allow(missing_docs)]
@@ -249,7 +250,7 @@ pub fn roamer_robot() -> awr_model::Robot {
 }
 
 /// Load a built-in robot's description as awr-build does (with a URDF's overlay).
-fn load(source: &str) -> Option<awr_model::Robot> {
+pub fn load(source: &str) -> Option<awr_model::Robot> {
     let path = std::path::Path::new(ROBOTS_DIR).join(source.trim_start_matches("robots/"));
     let (options, _) = awr_model::LoadOptions::for_file(&path).ok()?;
     awr_model::load(&path, &options).ok()
@@ -544,6 +545,7 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
             xdot: &xd[..d.body],
             eta_dot: &eta,
             z: &zs,
+            k_steer: StepInput::K_STEER,
         };
         let scheme2_applies = sys.structure().supports(Family::Scheme2);
         let scheme1_applies = sys.structure().supports(Family::Scheme1);

@@ -108,17 +108,23 @@ pub fn write_all(
     let mut summary = serde_json::Map::new();
     summary.insert("robot".into(), robot.into());
     summary.insert("scenario".into(), scenario.into());
+    let plant = runs.first().map_or("kinematic", |r| r.plant);
+    summary.insert("plant".into(), plant.into());
     summary.insert("transient_s".into(), transient.into());
-    if let Some(r) = runs.first() {
-        summary.insert("plant".into(), r.plant.into());
-    }
     for run in runs {
-        let p = dir.join(format!("{}.csv", run.scheme.key()));
+        let key = run.family.name();
+        let p = dir.join(format!("{key}.csv"));
         std::fs::write(&p, csv(run)).map_err(err(&p))?;
         files.push(p);
-        let s = serde_json::to_value(run.summary(transient)).map_err(err(dir))?;
-        summary.insert(run.scheme.key().into(), s);
-        let p = dir.join(format!("path_{}.svg", run.scheme.key()));
+        let mut s = serde_json::to_value(run.summary(transient)).map_err(err(dir))?;
+        if let (Some(obj), Some(f)) = (s.as_object_mut(), run.tracking) {
+            obj.insert(
+                "tracking_point_m".into(),
+                serde_json::json!([f.point[0], f.point[1]]),
+            );
+        }
+        summary.insert(key.into(), s);
+        let p = dir.join(format!("path_{key}.svg"));
         path_plot(&p, run, geometry).map_err(err(&p))?;
         files.push(p);
     }
@@ -127,9 +133,11 @@ pub fn write_all(
         serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(err(&p))?;
     std::fs::write(&p, text + "\n").map_err(err(&p))?;
     files.push(p);
-    let p = dir.join("posture_errors.svg");
-    posture_plot(&p, runs).map_err(err(&p))?;
-    files.push(p);
+    if runs.iter().any(|r| !r.posture.is_empty()) {
+        let p = dir.join("posture_errors.svg");
+        posture_plot(&p, runs).map_err(err(&p))?;
+        files.push(p);
+    }
     let p = dir.join("errors.svg");
     error_plot(&p, runs).map_err(err(&p))?;
     files.push(p);
@@ -279,10 +287,12 @@ pub fn path_plot(path: &Path, run: &Run, g: &Geometry) -> DrawResult {
         ((x1 - x0).max(y1 - y0)) / 2.0 + pad,
     );
     let title = format!(
-        "{}: path following with reconfiguration (robot drawn every 1 s)",
-        match run.scheme.key() {
-            "scheme1" => "Scheme I",
-            _ => "Scheme II",
+        "{}: path following{} (robot drawn every 1 s)",
+        scheme_name(run),
+        if run.posture.is_empty() {
+            ""
+        } else {
+            " with reconfiguration"
         }
     );
     let mut chart = ChartBuilder::on(&root)
@@ -310,21 +320,29 @@ pub fn path_plot(path: &Path, run: &Run, g: &Geometry) -> DrawResult {
         ))?
         .label("chassis track")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-    let r = g.chassis_radius();
     let step = (1.0 / run.samples.get(1).map_or(1.0, |s| s.t).max(1e-9)).round() as usize;
     let shown: Vec<&Sample> = run.samples.iter().step_by(step.max(1)).collect();
+    // The support polygon: through the leg ends (the paper's triangle) for a robot with
+    // posture joints, through the wheel contacts otherwise.
+    let legs = !run.posture.is_empty();
+    let robot_colour = RGBColor(200, 60, 30);
     for (k, s) in shown.iter().enumerate() {
-        let shade = RGBColor(200, 60, 30).mix(0.35 + 0.65 * k as f64 / shown.len().max(1) as f64);
-        let circle: Vec<(f64, f64)> = (0..=40)
-            .map(|i| {
-                let a = i as f64 / 40.0 * std::f64::consts::TAU;
-                to_world(s.pose, [r * a.cos(), r * a.sin()])
-            })
+        let shade = robot_colour.mix(0.35 + 0.65 * k as f64 / shown.len().max(1) as f64);
+        let first = k == 0;
+        let outline: Vec<(f64, f64)> = g
+            .chassis_outline(&s.q)
+            .iter()
+            .map(|&p| to_world(s.pose, p))
             .collect();
-        chart.draw_series(std::iter::once(PathElement::new(
-            circle,
+        let series = chart.draw_series(std::iter::once(PathElement::new(
+            outline,
             shade.stroke_width(1),
         )))?;
+        if first {
+            series
+                .label("chassis and legs (every 1 s)")
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], robot_colour));
+        }
         for chain in g.chains(&s.q) {
             let pts: Vec<(f64, f64)> = chain.iter().map(|&p| to_world(s.pose, p)).collect();
             chart.draw_series(std::iter::once(PathElement::new(
@@ -332,25 +350,43 @@ pub fn path_plot(path: &Path, run: &Run, g: &Geometry) -> DrawResult {
                 shade.stroke_width(2),
             )))?;
         }
-        let mut ends: Vec<(f64, f64)> = crate::geometry::convex_hull(&g.leg_ends(&s.q))
+        let support = if legs {
+            g.leg_ends(&s.q)
+        } else {
+            g.contacts(&s.q)
+        };
+        let mut ends: Vec<(f64, f64)> = crate::geometry::convex_hull(&support)
             .iter()
             .map(|&p| to_world(s.pose, p))
             .collect();
         if let Some(&f) = ends.first() {
             ends.push(f);
         }
-        chart.draw_series(std::iter::once(PathElement::new(
+        let green = GREEN.mix(0.8);
+        let series = chart.draw_series(std::iter::once(PathElement::new(
             ends,
-            GREEN.mix(0.8).stroke_width(1),
+            green.stroke_width(1),
         )))?;
-        for (c, d) in g.contacts(&s.q).iter().zip(g.wheel_directions(&s.q)) {
-            let h = 0.04;
-            let a = to_world(s.pose, [c[0] - h * d[0], c[1] - h * d[1]]);
-            let b = to_world(s.pose, [c[0] + h * d[0], c[1] + h * d[1]]);
-            chart.draw_series(std::iter::once(PathElement::new(
-                vec![a, b],
-                BLACK.stroke_width(3),
+        if first {
+            series
+                .label(if legs {
+                    "support triangle (leg ends)"
+                } else {
+                    "support polygon (contacts)"
+                })
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], green));
+        }
+        for (w, foot) in g.wheel_footprints(&s.q).into_iter().enumerate() {
+            let pts: Vec<(f64, f64)> = foot.iter().map(|&p| to_world(s.pose, p)).collect();
+            let series = chart.draw_series(std::iter::once(PathElement::new(
+                pts,
+                BLACK.stroke_width(2),
             )))?;
+            if first && w == 0 {
+                series
+                    .label("wheels (rolling direction)")
+                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+            }
         }
         let label = format!("{:.0} s", s.t);
         let at = to_world(s.pose, [0.0, 0.0]);
@@ -441,10 +477,7 @@ where
 }
 
 fn scheme_name(run: &Run) -> &'static str {
-    match run.scheme.key() {
-        "scheme1" => "Scheme I",
-        _ => "Scheme II",
-    }
+    run.family.title()
 }
 
 /// Posture errors of every scheme, one panel each (paper Fig. 7 and 9).
@@ -506,12 +539,16 @@ pub fn error_plot(path: &Path, runs: &[Run]) -> DrawResult {
             ));
         }
     }
-    series_panel(
-        &panels[1],
-        "support triangle sides (leg ends)",
-        "length [m]",
-        &side_lines,
-    )?;
+    let sides = runs
+        .first()
+        .and_then(|r| r.samples.first())
+        .map_or(0, |s| s.sides.len());
+    let side_title = if sides == 3 {
+        "support triangle sides (leg ends)"
+    } else {
+        "support polygon sides (leg ends)"
+    };
+    series_panel(&panels[1], side_title, "length [m]", &side_lines)?;
     let slip_lines: Vec<(String, Vec<(f64, f64)>)> = runs
         .iter()
         .map(|r| {
@@ -531,31 +568,238 @@ pub fn error_plot(path: &Path, runs: &[Run]) -> DrawResult {
     Ok(())
 }
 
-/// A short text table of the summaries.
+/// A short text table of the summaries. Robots with posture joints (the ROAMeR) get the
+/// paper's columns (hip RMS, support-triangle sides); the others the slip after the
+/// transient, the slip their controller expected, and the least rate scale.
 pub fn summary_table(runs: &[Run], transient: f64) -> String {
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{:<10} {:>12} {:>14} {:>12} {:>11} {:>16}",
-        "scheme", "path RMS", "heading RMS", "hip RMS", "slip max", "triangle side"
-    );
-    for r in runs {
-        let m = r.summary(transient);
+    let posture = runs.iter().any(|r| !r.posture.is_empty());
+    if posture {
         let _ = writeln!(
             s,
-            "{:<10} {:>10.3} mm {:>10.3} mrad {:>8.2e} rad {:>11.2e} {:>6.3}–{:.3} m",
-            r.scheme.key(),
-            m.path_rms_m * 1e3,
-            m.heading_rms_rad * 1e3,
-            m.hip_rms_rad,
-            m.slip_max,
-            m.triangle_side_min_m,
-            m.triangle_side_max_m
+            "{:<10} {:>12} {:>14} {:>12} {:>11} {:>16}",
+            "scheme", "path RMS", "heading RMS", "hip RMS", "slip max", "triangle side"
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "{:<10} {:>12} {:>14} {:>14} {:>14} {:>10}",
+            "family", "path RMS", "heading RMS", "slip RMS", "expected slip", "scale min"
         );
     }
-    let _ = write!(
-        s,
-        "(RMS over t ≥ {transient} s; slip and triangle over the whole run)"
-    );
+    for r in runs {
+        let m = r.summary(transient);
+        if posture {
+            let _ = writeln!(
+                s,
+                "{:<10} {:>10.3} mm {:>10.3} mrad {:>8.2e} rad {:>11.2e} {:>6.3}–{:.3} m",
+                r.family.name(),
+                m.path_rms_m * 1e3,
+                m.heading_rms_rad * 1e3,
+                m.hip_rms_rad,
+                m.slip_max,
+                m.triangle_side_min_m,
+                m.triangle_side_max_m
+            );
+        } else {
+            let _ = writeln!(
+                s,
+                "{:<10} {:>10.3} mm {:>10.3} mrad {:>8.2e} m/s {:>8.2e} m/s {:>10.3}",
+                r.family.name(),
+                m.path_rms_m * 1e3,
+                m.heading_rms_rad * 1e3,
+                m.slip_rms_mps,
+                m.expected_slip_max_after_transient,
+                m.scale_min
+            );
+        }
+    }
+    let _ = if posture {
+        write!(
+            s,
+            "(RMS over t ≥ {transient} s; slip and triangle over the whole run)"
+        )
+    } else {
+        write!(
+            s,
+            "(RMS and expected slip over t ≥ {transient} s; scale min: the least factor the rates were scaled by to respect the joint-rate limits)"
+        )
+    };
     s
+}
+
+/// Outputs of the rough-ground runs: `<controller>.csv` (t, pose, joints, contact angles,
+/// slip), `summary.json` (one object per controller, plus `robot`, `scenario`, `plant`,
+/// `slip_ratio_naive_over_spatial`), `rover_side.svg` (side view of the rover on the
+/// terrain, every 2 s, for each controller) and `rover_slip.svg` (slip over time).
+pub fn write_rover(
+    dir: &Path,
+    robot: &str,
+    sc: &crate::rover::RoverScenario,
+    runs: &[crate::rover::RoverRun],
+) -> Result<Vec<PathBuf>, awr_model::Diagnostic> {
+    std::fs::create_dir_all(dir).map_err(err(dir))?;
+    let mut files = Vec::new();
+    let mut summary = serde_json::Map::new();
+    summary.insert("robot".into(), robot.into());
+    summary.insert("scenario".into(), sc.name.clone().into());
+    summary.insert("plant".into(), "kinematic".into());
+    summary.insert("transient_s".into(), sc.transient.into());
+    for run in runs {
+        let key = run.controller.name();
+        let mut csv = String::from("t,x,y,z,roll,pitch,yaw");
+        for j in &run.joint_names {
+            let _ = write!(csv, ",q_{j}");
+        }
+        for w in 0..run.radii.len() {
+            let _ = write!(csv, ",gamma_{}", w + 1);
+        }
+        csv.push_str(",slip_mps\n");
+        for s in &run.samples {
+            let _ = write!(csv, "{}", s.t);
+            for v in s.pose.iter().chain(&s.q).chain(&s.gamma) {
+                let _ = write!(csv, ",{v:.9}");
+            }
+            let _ = writeln!(csv, ",{:.9}", s.slip);
+        }
+        let p = dir.join(format!("{key}.csv"));
+        std::fs::write(&p, csv).map_err(err(&p))?;
+        files.push(p);
+        let s = serde_json::to_value(run.summary(sc.transient)).map_err(err(dir))?;
+        summary.insert(key.into(), s);
+    }
+    let slip = |c: crate::rover::RoverController| {
+        runs.iter()
+            .find(|r| r.controller == c)
+            .map(|r| r.summary(sc.transient).slip_rms_mps)
+    };
+    if let (Some(a), Some(b)) = (
+        slip(crate::rover::RoverController::Naive),
+        slip(crate::rover::RoverController::Spatial),
+    ) && b > 0.0
+    {
+        summary.insert("slip_ratio_naive_over_spatial".into(), (a / b).into());
+    }
+    let p = dir.join("summary.json");
+    let text =
+        serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(err(&p))?;
+    std::fs::write(&p, text + "\n").map_err(err(&p))?;
+    files.push(p);
+    let p = dir.join("rover_side.svg");
+    rover_side_plot(&p, sc, runs).map_err(err(&p))?;
+    files.push(p);
+    let p = dir.join("rover_slip.svg");
+    let lines: Vec<(String, Vec<(f64, f64)>)> = runs
+        .iter()
+        .map(|r| {
+            (
+                r.controller.name().to_string(),
+                r.samples.iter().map(|s| (s.t, s.slip)).collect(),
+            )
+        })
+        .collect();
+    let draw = || -> DrawResult {
+        let root = SVGBackend::new(&p, (900, 360)).into_drawing_area();
+        root.fill(&WHITE)?;
+        series_panel(
+            &root,
+            "slip ‖P Ẋ − Q q̇‖ of the rover's motion",
+            "slip [m/s]",
+            &lines,
+        )?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(err(&p))?;
+    files.push(p);
+    Ok(files)
+}
+
+/// Side view (x–z) of the terrain and the rover every 2 s: wheel rims, the chassis centre,
+/// one panel per controller.
+fn rover_side_plot(
+    path: &Path,
+    sc: &crate::rover::RoverScenario,
+    runs: &[crate::rover::RoverRun],
+) -> DrawResult {
+    let root = SVGBackend::new(path, (1100, 300 * runs.len().max(1) as u32)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((runs.len().max(1), 1));
+    for (run, area) in runs.iter().zip(&panels) {
+        let xs = run
+            .samples
+            .iter()
+            .flat_map(|s| s.centres.iter().map(|c| c[0]));
+        let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+        let (x0, x1) = if x0.is_finite() {
+            (x0 - 0.3, x1 + 0.3)
+        } else {
+            (-1.0, 1.0)
+        };
+        let zs = run.samples.iter().map(|s| s.pose[2]);
+        let z1 = zs.fold(0.5f64, f64::max) + 0.2;
+        let z0 = -0.1;
+        let mut chart = ChartBuilder::on(area)
+            .caption(
+                format!(
+                    "{} controller: side view on `{}` (every 2 s)",
+                    run.controller.name(),
+                    sc.name
+                ),
+                ("sans-serif", 16),
+            )
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(50)
+            .build_cartesian_2d(x0..x1, z0..z1)?;
+        chart
+            .configure_mesh()
+            .x_desc("x [m]")
+            .y_desc("z [m]")
+            .draw()?;
+        let ground: Vec<(f64, f64)> = (0..=800)
+            .map(|i| {
+                let x = x0 + (x1 - x0) * i as f64 / 800.0;
+                (x, sc.terrain.height(x, 0.0))
+            })
+            .collect();
+        chart
+            .draw_series(LineSeries::new(ground, BLACK.stroke_width(2)))?
+            .label("terrain (y = 0)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+        let every = (2.0 / sc.dt).round().max(1.0) as usize;
+        let c = COLORS[0];
+        for (k, s) in run.samples.iter().step_by(every).enumerate() {
+            for (w, centre) in s.centres.iter().enumerate() {
+                let r = run.radii[w];
+                let rim: Vec<(f64, f64)> = (0..=48)
+                    .map(|i| {
+                        let a = std::f64::consts::TAU * i as f64 / 48.0;
+                        (centre[0] + r * a.cos(), centre[2] + r * a.sin())
+                    })
+                    .collect();
+                let series = chart.draw_series(LineSeries::new(rim, c.stroke_width(1)))?;
+                if k == 0 && w == 0 {
+                    series
+                        .label("wheel rims")
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+                }
+            }
+        }
+        let track: Vec<(f64, f64)> = run.samples.iter().map(|s| (s.pose[0], s.pose[2])).collect();
+        let c2 = COLORS[1 % COLORS.len()];
+        chart
+            .draw_series(LineSeries::new(track, c2.stroke_width(1)))?
+            .label("chassis origin")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c2));
+        chart
+            .configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.8))
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
 }

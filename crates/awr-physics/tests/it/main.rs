@@ -128,8 +128,15 @@ fn short_paper_run() -> String {
     sc.transient = 0.1;
     let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
     let g = awr_sim::Geometry::new(&r);
-    let run =
-        awr_sim::simulate_on(&mut p, &numeric, &controller, &g, &sc, awr_sim::Scheme::One).unwrap();
+    let run = awr_sim::simulate_on(
+        &mut p,
+        &numeric,
+        &controller,
+        &g,
+        &sc,
+        awr_core::Family::Scheme1,
+    )
+    .unwrap();
     assert_eq!(run.plant, "rapier");
     awr_sim::output::csv(&run)
 }
