@@ -55,6 +55,8 @@ fn forbidden_dependency_edges_are_absent() {
         ("awr-sim", "awr-sym"),
         ("awr-sim", "awr-analyze"),
         ("awr-sim", "awr-kin"),
+        ("awr-sim", "rapier3d-f64"),
+        ("awr-sim", "awr-physics"),
         ("awr", "awr-bench"),
     ] {
         let tree = cargo_tree(package, &[]);

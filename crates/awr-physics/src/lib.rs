@@ -136,6 +136,20 @@ impl RapierPlant {
     /// cannot build (floating or planar joints inside the tree).
     pub fn new(robot: &Robot, options: &PhysicsOptions) -> Result<Self, Diagnostic> {
         let file = robot.file.as_str();
+        // Rollers are not modelled: a Swedish wheel would be a plain disk with friction in
+        // every direction, a different robot from the one the controller drives.
+        if let Some(w) = robot
+            .wheels
+            .iter()
+            .find(|w| w.kind != awr_model::WheelKind::Conventional)
+        {
+            return Err(Diagnostic::error(
+                file,
+                robot.joints[w.joint].line,
+                &format!("wheel joint `{}`", robot.joints[w.joint].name),
+                "is a Swedish wheel: the rapier plant models wheels as rigid disks and does not simulate rollers yet; use --plant kinematic",
+            ));
+        }
         let assembled = robot.assembled_joints();
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -options.gravity);

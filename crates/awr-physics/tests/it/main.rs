@@ -161,3 +161,16 @@ fn two_identical_runs_give_identical_output() {
         );
     }
 }
+
+#[test]
+fn swedish_wheels_are_refused_naming_the_wheel() {
+    let r = robot("robots/mecanum.yaml");
+    let e = RapierPlant::new(&r, &PhysicsOptions::default())
+        .err()
+        .unwrap();
+    let text = e.to_string();
+    assert!(
+        text.contains("mecanum.yaml") && text.contains("Swedish"),
+        "{text}"
+    );
+}
