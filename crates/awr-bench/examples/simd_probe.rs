@@ -12,6 +12,7 @@
 //! `ConstraintSystem::eval_into`).
 
 use awr_bench::{baked, baked_simd, floor, inputs};
+use awr_core::simd::F64x4;
 use awr_robots::{rocker_bogie_urdf as rb, simd, swerve_urdf as sw};
 use std::hint::black_box;
 use std::time::Instant;
@@ -35,16 +36,51 @@ fn data() -> Data {
     }
 }
 
+/// Configurations in groups of four lanes.
+fn lanes<const J: usize>(q: &[[f64; J]]) -> Vec<[F64x4; J]> {
+    q.chunks_exact(4)
+        .map(|c| std::array::from_fn(|j| F64x4([c[0][j], c[1][j], c[2][j], c[3][j]])))
+        .collect()
+}
+
+/// The first lane of a batch entry, or the entry (so one macro reads both kinds).
+trait First {
+    fn first(&self) -> f64;
+}
+impl First for f64 {
+    fn first(&self) -> f64 {
+        *self
+    }
+}
+impl First for F64x4 {
+    fn first(&self) -> f64 {
+        self.0[0]
+    }
+}
+
+/// Zeroed lane matrices.
+trait ZerosLanes {
+    fn zeros_lanes() -> Self;
+}
+impl<const R: usize, const C: usize> ZerosLanes for nalgebra::SMatrix<F64x4, R, C> {
+    fn zeros_lanes() -> Self {
+        Self::from_element(F64x4::ZERO)
+    }
+}
+
 /// Run `calls` configurations of `variant` (a batch variant runs `calls / 1024` batches).
 fn run(variant: &str, d: &Data, calls: usize) -> f64 {
     let mut sink = 0.0;
     macro_rules! one {
         ($f:expr, $xs:expr) => {{
             for i in 0..calls {
-                // The whole result through black_box: an inlined evaluation whose unused
-                // entries were dead code would time less than the work.
-                let (p, q) = black_box($f(black_box(&$xs[i % N]), i));
-                sink += p[(0, 0)] + q[(1, 0)];
+                // The whole result through black_box (by reference: where it was written,
+                // so every store happens; moving the 576-byte value into black_box costs
+                // a memcpy when the evaluation is out of line, which a caller reading
+                // the matrices does not pay).
+                let r = $f(black_box(&$xs[i % N]), i);
+                black_box(&r);
+                sink += r.0[(0, 0)] + r.1[(1, 0)];
             }
         }};
     }
@@ -53,7 +89,7 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
             let mut out = $out;
             for _ in 0..calls / N {
                 $call(&mut out);
-                sink += out[7].0[(0, 0)];
+                sink += out[7].0[(0, 0)].first();
                 black_box(&mut out);
             }
         }};
@@ -69,6 +105,25 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
     let sout = || vec![(sw::PMatrix::zeros(), sw::QMatrix::zeros()); N];
     match variant {
         "floor" => one!(|q, _| floor::pq(q), d.roamer),
+        "sincos6_libm" | "sincos6_portable" | "sincos6_dispatched" => {
+            for i in 0..calls {
+                let x: [f64; 6] = std::array::from_fn(|k| black_box(&d.roamer[i % N])[k]);
+                let (s, c) = match variant {
+                    "sincos6_libm" => {
+                        let mut s = [0.0; 6];
+                        let mut c = [0.0; 6];
+                        for k in 0..6 {
+                            (s[k], c[k]) = libm::sincos(x[k]);
+                        }
+                        (s, c)
+                    }
+                    "sincos6_portable" => awr_core::sin_cos_n_portable(x),
+                    _ => awr_core::sin_cos_n(x),
+                };
+                black_box((s, c));
+                sink += s[0];
+            }
+        }
         "roamer_scalar" => one!(|q, _| rs.constraints(q), d.roamer),
         "roamer_simd" => one!(|q, _| rv.constraints(q), d.roamer),
         "rocker_scalar" => one!(|q, i| bs.constraints(q, &d.gammas[i % N]), d.rocker),
@@ -95,6 +150,46 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
             batch!(|o: &mut Vec<_>| ss.constraints_batch(&d.swerve, o), sout())
         }
         "swerve_batch_simd" => batch!(|o: &mut Vec<_>| sv.constraints_batch(&d.swerve, o), sout()),
+        "roamer_lanes_simd" => {
+            let q = lanes(&d.roamer);
+            batch!(
+                |o: &mut Vec<_>| rv.constraints_batch_lanes(&q, o),
+                vec![
+                    (
+                        baked_simd::PLanes::zeros_lanes(),
+                        baked_simd::QLanes::zeros_lanes()
+                    );
+                    N / 4
+                ]
+            )
+        }
+        "rocker_lanes_simd" => {
+            let q = lanes(&d.rocker);
+            let g = vec![[awr_core::simd::F64x4::ZERO; rb::NUM_WHEELS]; N / 4];
+            batch!(
+                |o: &mut Vec<_>| bv.constraints_batch_lanes(&q, &g, o),
+                vec![
+                    (
+                        simd::rocker_bogie_urdf::PLanes::zeros_lanes(),
+                        simd::rocker_bogie_urdf::QLanes::zeros_lanes()
+                    );
+                    N / 4
+                ]
+            )
+        }
+        "swerve_lanes_simd" => {
+            let q = lanes(&d.swerve);
+            batch!(
+                |o: &mut Vec<_>| sv.constraints_batch_lanes(&q, o),
+                vec![
+                    (
+                        simd::swerve_urdf::PLanes::zeros_lanes(),
+                        simd::swerve_urdf::QLanes::zeros_lanes()
+                    );
+                    N / 4
+                ]
+            )
+        }
         "swerve_scalar_trait" | "swerve_simd_trait" => {
             let sys: Box<dyn awr_core::ConstraintSystem> = if variant == "swerve_simd_trait" {
                 Box::new(sv)
@@ -116,20 +211,26 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
     sink
 }
 
-const VARIANTS: [&str; 15] = [
+const VARIANTS: [&str; 21] = [
     "floor",
+    "sincos6_libm",
+    "sincos6_portable",
+    "sincos6_dispatched",
     "roamer_scalar",
     "roamer_simd",
     "roamer_batch_scalar",
     "roamer_batch_simd",
+    "roamer_lanes_simd",
     "rocker_scalar",
     "rocker_simd",
     "rocker_batch_scalar",
     "rocker_batch_simd",
+    "rocker_lanes_simd",
     "swerve_scalar",
     "swerve_simd",
     "swerve_batch_scalar",
     "swerve_batch_simd",
+    "swerve_lanes_simd",
     "swerve_scalar_trait",
     "swerve_simd_trait",
 ];

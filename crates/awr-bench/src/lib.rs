@@ -104,9 +104,14 @@ pub struct RobotBench {
     /// The same `P`, `Q` as `generated_pq_ns` (same call path) from the module generated
     /// with `--sincos simd`: every angle in one `awr_core::sin_cos_n` call.
     pub generated_simd_pq_ns: Option<f64>,
-    /// `constraints_batch` of the `--sincos simd` module over 1024 configurations (four at a
-    /// time in the vector kernel), per configuration.
+    /// `constraints_batch_lanes` of the `--sincos simd` module over 1024 configurations
+    /// (structure of arrays: four configurations per lane vector in and out; one
+    /// instruction-set dispatch per batch), per configuration.
     pub batch_pq_ns_per_config: Option<f64>,
+    /// `constraints_batch` of the `--sincos simd` module over the same configurations
+    /// (nalgebra's `(PMatrix, QMatrix)` pairs out: the lane results scattered), per
+    /// configuration.
+    pub batch_aos_pq_ns_per_config: Option<f64>,
     /// The same batch from the scalar module (one `constraints` per configuration), per
     /// configuration.
     pub batch_scalar_pq_ns_per_config: Option<f64>,
@@ -351,16 +356,63 @@ macro_rules! batch_of {
     }};
 }
 
+/// Time `constraints_batch_lanes` (structure of arrays, four configurations per lane
+/// vector) of a `--sincos simd` module over `xs` (ns per configuration).
+macro_rules! lanes_of {
+    ($m:path, $robot:expr, $xs:expr, $time:expr, planar) => {{
+        use $m as m;
+        let r = $robot;
+        let q: Vec<m::JointsLanes> = lanes_in($xs);
+        let zero = awr_core::simd::F64x4::ZERO;
+        let mut out = vec![(m::PLanes::from_element(zero), m::QLanes::from_element(zero)); q.len()];
+        let n = (4 * q.len()) as f64;
+        $time(&mut |_| {
+            r.constraints_batch_lanes(black_box(&q), &mut out);
+            black_box(&out);
+        }) / n
+    }};
+    ($m:path, $robot:expr, $xs:expr, $time:expr, spatial) => {{
+        use $m as m;
+        let r = $robot;
+        let q: Vec<m::JointsLanes> = lanes_in($xs);
+        let zero = awr_core::simd::F64x4::ZERO;
+        let g = vec![[zero; m::NUM_WHEELS]; q.len()];
+        let mut out = vec![(m::PLanes::from_element(zero), m::QLanes::from_element(zero)); q.len()];
+        let n = (4 * q.len()) as f64;
+        $time(&mut |_| {
+            r.constraints_batch_lanes(black_box(&q), &g, &mut out);
+            black_box(&out);
+        }) / n
+    }};
+}
+
+/// `xs` (whole groups of four) as lane vectors of `J` joints each.
+fn lanes_in<const J: usize>(xs: &[Vec<f64>]) -> Vec<[awr_core::simd::F64x4; J]> {
+    xs.chunks_exact(4)
+        .map(|c| {
+            std::array::from_fn(|j| awr_core::simd::F64x4([c[0][j], c[1][j], c[2][j], c[3][j]]))
+        })
+        .collect()
+}
+
 /// A timing harness: median ns per call of the closure it is given.
 type Timer<'a> = dyn FnMut(&mut dyn FnMut(usize)) -> f64 + 'a;
 
-/// `constraints_batch` per configuration of the `--sincos simd` and of the scalar module of
-/// a built-in robot (by module name), over `xs`.
-fn batch_ns(module: &str, xs: &[Vec<f64>], time: &mut Timer<'_>) -> Option<(f64, f64)> {
+/// Per configuration: `constraints_batch_lanes` and `constraints_batch` of the `--sincos
+/// simd` module, and `constraints_batch` of the scalar module of a built-in robot (by
+/// module name), over `xs`.
+fn batch_ns(module: &str, xs: &[Vec<f64>], time: &mut Timer<'_>) -> Option<(f64, f64, f64)> {
     use awr_robots as r;
     use awr_robots::simd as s;
     Some(match module {
         "roamer_yaml" => (
+            lanes_of!(
+                crate::baked_simd,
+                crate::baked_simd::Roamer::default(),
+                xs,
+                time,
+                planar
+            ),
             batch_of!(
                 crate::baked_simd,
                 crate::baked_simd::Roamer::default(),
@@ -377,6 +429,13 @@ fn batch_ns(module: &str, xs: &[Vec<f64>], time: &mut Timer<'_>) -> Option<(f64,
             ),
         ),
         "roamer_urdf" => (
+            lanes_of!(
+                s::roamer_urdf,
+                s::roamer_urdf::Roamer::default(),
+                xs,
+                time,
+                planar
+            ),
             batch_of!(
                 s::roamer_urdf,
                 s::roamer_urdf::Roamer::default(),
@@ -393,6 +452,13 @@ fn batch_ns(module: &str, xs: &[Vec<f64>], time: &mut Timer<'_>) -> Option<(f64,
             ),
         ),
         "swerve_urdf" => (
+            lanes_of!(
+                s::swerve_urdf,
+                s::swerve_urdf::Swerve::default(),
+                xs,
+                time,
+                planar
+            ),
             batch_of!(
                 s::swerve_urdf,
                 s::swerve_urdf::Swerve::default(),
@@ -409,6 +475,13 @@ fn batch_ns(module: &str, xs: &[Vec<f64>], time: &mut Timer<'_>) -> Option<(f64,
             ),
         ),
         "swerve_yaml" => (
+            lanes_of!(
+                s::swerve_yaml,
+                s::swerve_yaml::SwerveYaml::default(),
+                xs,
+                time,
+                planar
+            ),
             batch_of!(
                 s::swerve_yaml,
                 s::swerve_yaml::SwerveYaml::default(),
@@ -425,6 +498,13 @@ fn batch_ns(module: &str, xs: &[Vec<f64>], time: &mut Timer<'_>) -> Option<(f64,
             ),
         ),
         "rocker_bogie_urdf" => (
+            lanes_of!(
+                s::rocker_bogie_urdf,
+                s::rocker_bogie_urdf::RockerBogie::default(),
+                xs,
+                time,
+                spatial
+            ),
             batch_of!(
                 s::rocker_bogie_urdf,
                 s::rocker_bogie_urdf::RockerBogie::default(),
@@ -511,7 +591,8 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
             let m = baked::Roamer::default();
             time(&mut |i| {
                 let q: &[f64; 9] = xs[i % 1024][..9].try_into().expect("9 joints");
-                black_box(m.constraints(black_box(q)));
+                let r = m.constraints(black_box(q));
+                black_box(&r);
             })
         } else {
             time(&mut |i| {
@@ -605,10 +686,12 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
             let q9 = |i: usize| -> [f64; 9] { std::array::from_fn(|k| xs[i % 1024][k]) };
             (
                 Some(time(&mut |i| {
-                    black_box(m.constraints(black_box(&q9(i))));
+                    let r = m.constraints(black_box(&q9(i)));
+                    black_box(&r);
                 })),
                 Some(time(&mut |i| {
-                    black_box(floor::pq(black_box(&q9(i))));
+                    let r = floor::pq(black_box(&q9(i)));
+                    black_box(&r);
                 })),
                 Some(time(&mut |i| {
                     black_box(floor::scheme2(
@@ -638,7 +721,8 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
             (
                 Some(time(&mut |i| {
                     let q: &[f64; 9] = xs[i % 1024][..9].try_into().expect("9 joints");
-                    black_box(m.constraints(black_box(q)));
+                    let r = m.constraints(black_box(q));
+                    black_box(&r);
                 })),
                 Some(max_err(&m, &scalar, &xs)),
             )
@@ -664,7 +748,8 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
         out.push(RobotBench {
             generated_simd_pq_ns,
             batch_pq_ns_per_config: batch.map(|b| b.0),
-            batch_scalar_pq_ns_per_config: batch.map(|b| b.1),
+            batch_aos_pq_ns_per_config: batch.map(|b| b.1),
+            batch_scalar_pq_ns_per_config: batch.map(|b| b.2),
             simd_max_abs_err,
             robot: b.source.to_string(),
             generated_pq_ns,
@@ -726,16 +811,17 @@ pub fn table(rows: &[RobotBench]) -> String {
     }
     let _ = writeln!(
         s,
-        "\n{:<26} {:>9} {:>12} {:>12} {:>12}",
-        "ns per call", "SIMD P,Q", "batch SIMD", "batch scalar", "SIMD max err"
+        "\n{:<26} {:>9} {:>12} {:>12} {:>12} {:>12}",
+        "ns per call", "SIMD P,Q", "batch lanes", "batch pairs", "batch scalar", "SIMD max err"
     );
     for r in rows {
         let _ = writeln!(
             s,
-            "{:<26} {:>9} {:>12} {:>12} {:>12}",
+            "{:<26} {:>9} {:>12} {:>12} {:>12} {:>12}",
             r.robot,
             f(r.generated_simd_pq_ns),
             f(r.batch_pq_ns_per_config),
+            f(r.batch_aos_pq_ns_per_config),
             f(r.batch_scalar_pq_ns_per_config),
             r.simd_max_abs_err
                 .map_or("—".to_string(), |e| format!("{e:.1e}"))

@@ -84,8 +84,17 @@ pub(crate) struct SimdTail {
     pub head: TokenStream,
     /// `let [s_a, …] = s; let [c_a, …] = c;`
     pub unpack: TokenStream,
+    /// The lane form of the `sin_cos_n` call: one `simd.sin_cos_x4` per angle,
+    /// `let (s_a, c_a) = simd.sin_cos_x4(F64x4::from(q[0]));`.
+    pub lane_trig: TokenStream,
     /// The remaining statements.
     pub rest: TokenStream,
+    /// The same statements on [`awr_core::simd::F64x4`] lanes (one configuration per lane):
+    /// the operators are the same, `sqrt`/`sin`/`cos` come from `awr_core::simd`.
+    pub rest_lanes: TokenStream,
+    /// The outputs as lane vectors (`F64x4::from`: constants and parameter-only values are
+    /// splat).
+    pub outs_lanes: Vec<TokenStream>,
     pub uses_q: bool,
     pub uses_gamma: bool,
 }
@@ -189,6 +198,7 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
     let mut lets = input_lets(&used);
     let tail_head = input_lets(&used_rest);
     let mut rest = TokenStream::new();
+    let mut rest_lanes = TokenStream::new();
     let trig = hoisted.as_ref().map(|h| {
         let xs: Vec<Ident> = h.angles.iter().map(|&a| ident(&inputs.idents[a])).collect();
         let (ss, cs) = (&h.sin_pats, &h.cos_pats);
@@ -202,6 +212,8 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
             continue;
         }
         let id = ident(&names[i]);
+        // The lane form of a statement, where it differs (function calls).
+        let mut lane_fns: Vec<TokenStream> = Vec::new();
         let stmt = match &inst.op {
             Op::Add(a, b) => {
                 let (a, b) = (operand(a), operand(b));
@@ -225,6 +237,7 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
             }
             Op::Sqrt(a) => {
                 let a = operand(a);
+                lane_fns.push(quote!(let #id = ::awr_core::simd::sqrt(#a);));
                 quote!(let #id = ::awr_core::sqrt(#a);)
             }
             Op::Sin(a) | Op::Cos(a) => {
@@ -240,19 +253,31 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
                         _ => false,
                     });
                 let x = operand(a);
-                match partner {
+                let (stmt, lane) = match partner {
                     Some((j, _)) => {
                         paired[j] = true;
                         let other = ident(&names[j]);
                         let (s, c) = if is_sin { (id, other) } else { (other, id) };
-                        quote!(let (#s, #c) = ::awr_core::sin_cos(#x);)
+                        (
+                            quote!(let (#s, #c) = ::awr_core::sin_cos(#x);),
+                            quote!(let (#s, #c) = ::awr_core::simd::sin_cos(#x);),
+                        )
                     }
-                    None if is_sin => quote!(let #id = ::awr_core::sin(#x);),
-                    None => quote!(let #id = ::awr_core::cos(#x);),
-                }
+                    None if is_sin => (
+                        quote!(let #id = ::awr_core::sin(#x);),
+                        quote!(let #id = ::awr_core::simd::sin(#x);),
+                    ),
+                    None => (
+                        quote!(let #id = ::awr_core::cos(#x);),
+                        quote!(let #id = ::awr_core::simd::cos(#x);),
+                    ),
+                };
+                lane_fns.push(lane);
+                stmt
             }
         };
         lets.extend(stmt.clone());
+        rest_lanes.extend(lane_fns.pop().unwrap_or_else(|| stmt.clone()));
         rest.extend(stmt);
     }
     let uses = |arg: &str| {
@@ -266,6 +291,15 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
             .zip(&inputs.arg)
             .any(|(u, a)| *u && *a == Some(arg))
     };
+    let outs: Vec<TokenStream> = prog
+        .outputs
+        .iter()
+        .map(|o| match o {
+            Operand::Const(c) if *c == 0.0 => TokenStream::new(),
+            Operand::Const(c) => float_with(*c, false),
+            o => operand(o),
+        })
+        .collect();
     let simd = hoisted.map(|h| SimdTail {
         sources: h
             .angles
@@ -277,22 +311,35 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
             let (ss, cs) = (&h.sin_pats, &h.cos_pats);
             quote!(let [#(#ss),*] = s; let [#(#cs),*] = c;)
         },
+        lane_trig: {
+            let mut t = TokenStream::new();
+            for ((&a, sp), cp) in h.angles.iter().zip(&h.sin_pats).zip(&h.cos_pats) {
+                let src = &inputs.sources[a];
+                t.extend(
+                    quote!(let (#sp, #cp) = simd.sin_cos_x4(::awr_core::simd::F64x4::from(#src));),
+                );
+            }
+            t
+        },
         rest,
+        rest_lanes,
+        outs_lanes: outs
+            .iter()
+            .map(|t| {
+                if t.is_empty() {
+                    TokenStream::new()
+                } else {
+                    quote!(::awr_core::simd::F64x4::from(#t))
+                }
+            })
+            .collect(),
         uses_q: uses_rest("q"),
         uses_gamma: uses_rest("gamma"),
     });
     Ok(Body {
         simd,
         lets,
-        outs: prog
-            .outputs
-            .iter()
-            .map(|o| match o {
-                Operand::Const(c) if *c == 0.0 => TokenStream::new(),
-                Operand::Const(c) => float_with(*c, false),
-                o => operand(o),
-            })
-            .collect(),
+        outs,
         counts: prog.counts(),
         uses_q: uses("q"),
         uses_gamma: uses("gamma"),
@@ -372,6 +419,54 @@ fn fill(name: &Ident, ty: &TokenStream, outs: &[TokenStream], cols: usize) -> To
         quote!(let #name = #ty::zeros();)
     } else {
         quote!(let mut #name = #ty::zeros(); #(#sets)*)
+    }
+}
+
+/// [`fill`] for lane matrices (`SMatrix<F64x4, …>`): one array literal, column by column
+/// (nalgebra's storage order), structural zeros `F64x4::ZERO`. (Zeros and then entry
+/// writes, through `from_element`, compiled to overlapping stores that stalled store
+/// forwarding: 240 ns instead of 34 per ROAMeR configuration.)
+fn fill_lanes(name: &Ident, ty: &TokenStream, outs: &[TokenStream], cols: usize) -> TokenStream {
+    let rows = outs.len() / cols.max(1);
+    let columns: Vec<TokenStream> = (0..cols)
+        .map(|j| {
+            let col: Vec<TokenStream> = (0..rows)
+                .map(|i| {
+                    let t = &outs[i * cols + j];
+                    if t.is_empty() {
+                        quote!(::awr_core::simd::F64x4::ZERO)
+                    } else {
+                        t.clone()
+                    }
+                })
+                .collect();
+            quote!([#(#col),*])
+        })
+        .collect();
+    quote!(let #name = #ty::from_array_storage(::nalgebra::ArrayStorage([#(#columns),*]));)
+}
+
+/// Configuration `l` of a lane batch into `out[i + l]`: zeros, then the non-zero entries
+/// (`outs` row-major, as [`fill`] takes them) from the lane matrices `pl`/`ql`.
+fn scatter_lanes(outs: &[TokenStream], nr: usize, nb: usize, nj: usize) -> TokenStream {
+    let mut sets = Vec::new();
+    for (k, t) in outs.iter().enumerate() {
+        if t.is_empty() {
+            continue;
+        }
+        let (m, src, kk, cols) = if k < nr * nb {
+            (quote!(o.0), quote!(pl), k, nb)
+        } else {
+            (quote!(o.1), quote!(ql), k - nr * nb, nj)
+        };
+        let (i, j) = (lit(kk / cols), lit(kk % cols));
+        sets.push(quote!(#m[(#i, #j)] = #src[(#i, #j)].0[l];));
+    }
+    quote! {
+        let o = &mut out[i + l];
+        o.0 = PMatrix::zeros();
+        o.1 = QMatrix::zeros();
+        #(#sets)*
     }
 }
 
@@ -553,6 +648,32 @@ pub(crate) fn module(
     } else {
         quote!()
     };
+    let lane_types = match (&b.simd, planar) {
+        (None, _) => quote!(),
+        (Some(_), planar) => {
+            let g = if planar {
+                quote!()
+            } else {
+                quote! {
+                    /// Contact angles of four configurations, one per lane.
+                    pub type GammasLanes = [::awr_core::simd::F64x4; NUM_WHEELS];
+                }
+            };
+            quote! {
+                /// `P` of four configurations: entry `(i, j)` holds configuration `l`'s value
+                /// in lane `l` (nalgebra's layout for SIMD scalars; `p.map(|e| e.0[l])` is
+                /// configuration `l`'s [`PMatrix`]).
+                pub type PLanes = ::nalgebra::SMatrix<::awr_core::simd::F64x4, NUM_ROWS, NUM_BODY>;
+                /// `Q` of four configurations, as [`PLanes`].
+                pub type QLanes = ::nalgebra::SMatrix<::awr_core::simd::F64x4, NUM_ROWS, NUM_JOINTS>;
+                /// Joint values of four configurations: `q[j].0[l]` is joint `j` of
+                /// configuration `l`.
+                pub type JointsLanes = [::awr_core::simd::F64x4; NUM_JOINTS];
+                #g
+            }
+        }
+    };
+    let simd_mode = b.simd.is_some();
     let (code, batch_code, tail, batch_doc) = match b.simd {
         None => {
             let lets = b.lets;
@@ -575,64 +696,113 @@ pub(crate) fn module(
         }
         Some(t) => {
             let na = t.sources.len();
-            let (nal, n4) = (lit(na), lit(4 * na));
+            let nal = lit(na);
             let srcs = &t.sources;
             let (head, unpack, rest) = (&t.head, &t.unpack, &t.rest);
+            let (rest_lanes, lane_trig) = (&t.rest_lanes, &t.lane_trig);
             let (tqa, tga) = (q_arg(t.uses_q), g_arg(t.uses_gamma));
-            let g_pass_i = |k: TokenStream| {
+            let pfl = fill_lanes(&p_id, &quote!(PLanes), &t.outs_lanes[..nr * nb], nb);
+            let qfl = fill_lanes(&q_id, &quote!(QLanes), &t.outs_lanes[nr * nb..], nj);
+            // The lane kernel reads `q` and `gamma` for its angles too.
+            let (tqa_l, tga_l) = (
+                quote!(q: &JointsLanes),
                 if planar {
                     quote!()
                 } else {
-                    quote!(, &gamma[#k])
-                }
+                    quote!(, gamma: &GammasLanes)
+                },
+            );
+            let robot = &robot_ty;
+            let scatter = scatter_lanes(&t.outs_lanes, nr, nb, nj);
+            let (g_field_ty, g_field, g_self, g_batch_ty, g_batch_self) = if planar {
+                (quote!(), quote!(), quote!(), quote!(), quote!())
+            } else {
+                (
+                    quote!(&'a Gammas,),
+                    quote!(gamma,),
+                    quote!(, self.2),
+                    quote!(&'a [Gammas],),
+                    quote!(self.2,),
+                )
             };
-            let (g0, gk) = (g_pass_i(quote!(i)), g_pass_i(quote!(i + k)));
-            let g_closure = if planar {
+            let out_field = if planar {
+                quote!(self.2)
+            } else {
+                quote!(self.3)
+            };
+            let (g_lanes_ty, g_lanes_arg) = if planar {
+                (quote!(), quote!())
+            } else {
+                (quote!(&'a GammasLanes,), quote!(, gamma: &GammasLanes))
+            };
+            let g_lanes = if planar {
                 quote!()
             } else {
-                quote!(, gamma: &Gammas)
+                quote! {
+                    let gl: GammasLanes = ::core::array::from_fn(|w| {
+                        ::awr_core::simd::F64x4([gamma[i][w], gamma[i + 1][w], gamma[i + 2][w], gamma[i + 3][w]])
+                    });
+                }
             };
-            let lanes: Vec<TokenStream> = (0..4)
-                .map(|k| {
-                    let at = if k == 0 {
-                        quote!(i)
-                    } else {
-                        let k = lit(k);
-                        quote!(i + #k)
-                    };
-                    let g = g_pass_i(at.clone());
-                    quote!(angles(&q[#at] #g))
-                })
-                .collect();
+            let (gl_pass, g_one) = if planar {
+                (quote!(), quote!())
+            } else {
+                (quote!(, &gl), quote!(, &gamma[i]))
+            };
+            let g_soa_arg = if planar {
+                quote!()
+            } else {
+                quote!(gamma: &[GammasLanes],)
+            };
+            let g_soa_check = if planar {
+                quote!()
+            } else {
+                quote!(assert_eq!(gamma.len(), out.len(), "constraints_batch_lanes: gamma and out lengths differ");)
+            };
+            let (g_soa_field_ty, g_soa_field, g_soa_self, g_soa_i) = if planar {
+                (quote!(), quote!(), quote!(), quote!())
+            } else {
+                (
+                    quote!(&'a [GammasLanes],),
+                    quote!(gamma,),
+                    quote!(self.2,),
+                    quote!(, &gamma[i]),
+                )
+            };
+            let g_soa_param = if planar { quote!() } else { quote!(gamma,) };
             (
                 quote! {
-                    let (s, c) = ::awr_core::sin_cos_n([#(#srcs),*]);
-                    self.constraints_tail(q #g_pass, s, c)
-                },
-                quote! {
-                    #[allow(unused_variables)]
-                    let angles = |q: &Joints #g_closure| -> [f64; #nal] { [#(#srcs),*] };
-                    let mut i = 0;
-                    while i + 4 <= out.len() {
-                        let a = [#(#lanes),*];
-                        // Lane 4j + k: angle j of configuration i + k.
-                        let x: [f64; #n4] = ::core::array::from_fn(|n| a[n % 4][n / 4]);
-                        let (s, c) = ::awr_core::sin_cos_n(x);
-                        for k in 0..4 {
-                            out[i + k] = self.constraints_tail(
-                                &q[i + k] #gk,
-                                ::core::array::from_fn(|j| s[4 * j + k]),
-                                ::core::array::from_fn(|j| c[4 * j + k]),
-                            );
+                    struct Kernel<'a>(&'a self::#robot, &'a Joints, #g_field_ty);
+                    impl ::awr_core::simd::Kernel for Kernel<'_> {
+                        type Output = (PMatrix, QMatrix);
+                        #[inline(always)]
+                        fn run<S: ::awr_core::simd::Simd>(self, simd: S) -> Self::Output {
+                            self.0.constraints_with(simd, self.1 #g_self)
                         }
-                        i += 4;
                     }
-                    while i < out.len() {
-                        out[i] = self.constraints(&q[i] #g0);
-                        i += 1;
-                    }
+                    ::awr_core::simd::dispatch(Kernel(self, q, #g_field))
                 },
                 quote! {
+                    struct Kernel<'a>(&'a self::#robot, &'a [Joints], #g_batch_ty &'a mut [(PMatrix, QMatrix)]);
+                    impl ::awr_core::simd::Kernel for Kernel<'_> {
+                        type Output = ();
+                        #[inline(always)]
+                        fn run<S: ::awr_core::simd::Simd>(self, simd: S) {
+                            self.0.constraints_batch_with(simd, self.1, #g_batch_self #out_field);
+                        }
+                    }
+                    ::awr_core::simd::dispatch(Kernel(self, q, #g_field out));
+                },
+                quote! {
+                    /// [`Self::constraints`] with the instruction set `simd` (what
+                    /// [`awr_core::simd::dispatch`] runs; callers that dispatch themselves
+                    /// call this inside their own kernel).
+                    #[inline(always)]
+                    #[must_use]
+                    pub fn constraints_with<S: ::awr_core::simd::Simd>(&self, simd: S, q: &Joints #ga) -> (PMatrix, QMatrix) {
+                        let (s, c) = simd.sin_cos_n([#(#srcs),*]);
+                        self.constraints_tail(q #g_pass, s, c)
+                    }
                     /// [`Self::constraints`] after its `sin_cos_n` call: `s` and `c` are the
                     /// sines and cosines of its angles.
                     #[inline(always)]
@@ -644,10 +814,85 @@ pub(crate) fn module(
                         #qf
                         (#p_id, #q_id)
                     }
+                    /// `P` and `Q` of four configurations at once, one per lane
+                    /// ([`JointsLanes`]: joint `j` of configuration `l` is `q[j].0[l]`),
+                    /// with the instruction set `simd`: the same arithmetic as
+                    /// [`Self::constraints`] lane by lane, so lane `l` equals
+                    /// `constraints` of configuration `l` bit for bit.
+                    #[inline(always)]
+                    #[must_use]
+                    pub fn constraints_lanes_with<S: ::awr_core::simd::Simd>(&self, simd: S, #tqa_l #tga_l) -> (PLanes, QLanes) {
+                        #head
+                        #lane_trig
+                        #rest_lanes
+                        #pfl
+                        #qfl
+                        (#p_id, #q_id)
+                    }
+                    /// [`Self::constraints_lanes_with`] with the best instruction set.
+                    #[must_use]
+                    pub fn constraints_lanes(&self, q: &JointsLanes #g_lanes_arg) -> (PLanes, QLanes) {
+                        struct Kernel<'a>(&'a self::#robot, &'a JointsLanes, #g_lanes_ty);
+                        impl ::awr_core::simd::Kernel for Kernel<'_> {
+                            type Output = (PLanes, QLanes);
+                            #[inline(always)]
+                            fn run<S: ::awr_core::simd::Simd>(self, simd: S) -> Self::Output {
+                                self.0.constraints_lanes_with(simd, self.1 #g_self)
+                            }
+                        }
+                        ::awr_core::simd::dispatch(Kernel(self, q, #g_field))
+                    }
+                    /// Structure-of-arrays batch: `out[i]` is [`Self::constraints_lanes`] of
+                    /// the four configurations in `q[i]`, the instruction set chosen once
+                    /// for the whole batch. No allocation, no transposition: the fastest
+                    /// batch (BENCHMARKS.md), for callers that keep their configurations in
+                    /// lanes.
+                    ///
+                    /// # Panics
+                    ///
+                    /// If the slices' lengths differ.
+                    pub fn constraints_batch_lanes(&self, q: &[JointsLanes], #g_soa_arg out: &mut [(PLanes, QLanes)]) {
+                        assert_eq!(q.len(), out.len(), "constraints_batch_lanes: q and out lengths differ");
+                        #g_soa_check
+                        struct Kernel<'a>(&'a self::#robot, &'a [JointsLanes], #g_soa_field_ty &'a mut [(PLanes, QLanes)]);
+                        impl ::awr_core::simd::Kernel for Kernel<'_> {
+                            type Output = ();
+                            #[inline(always)]
+                            fn run<S: ::awr_core::simd::Simd>(self, simd: S) {
+                                let (robot, q, #g_soa_param out) = (self.0, self.1, #g_soa_self #out_field);
+                                for (i, o) in out.iter_mut().enumerate() {
+                                    *o = robot.constraints_lanes_with(simd, &q[i] #g_soa_i);
+                                }
+                            }
+                        }
+                        ::awr_core::simd::dispatch(Kernel(self, q, #g_soa_field out));
+                    }
+                    /// [`Self::constraints_batch`] with the instruction set `simd`.
+                    #[inline(always)]
+                    fn constraints_batch_with<S: ::awr_core::simd::Simd>(&self, simd: S, q: &[Joints], #g_batch out: &mut [(PMatrix, QMatrix)]) {
+                        let n = out.len();
+                        let mut i = 0;
+                        while i + 4 <= n {
+                            let ql: JointsLanes = ::core::array::from_fn(|j| {
+                                ::awr_core::simd::F64x4([q[i][j], q[i + 1][j], q[i + 2][j], q[i + 3][j]])
+                            });
+                            #g_lanes
+                            let (pl, ql) = self.constraints_lanes_with(simd, &ql #gl_pass);
+                            for l in 0..4 {
+                                #scatter
+                            }
+                            i += 4;
+                        }
+                        while i < n {
+                            out[i] = self.constraints_with(simd, &q[i] #g_one);
+                            i += 1;
+                        }
+                    }
                 },
-                " Four configurations at a time: their angles in one `sin_cos_n` call \
-                 (lanes across configurations), then each configuration's arithmetic; the \
-                 last `len % 4` one by one.",
+                " Four configurations per lane vector ([`Self::constraints_lanes_with`]: their \
+                 angles in one vector `sin`/`cos` call, the arithmetic on four lanes), the \
+                 instruction set chosen once for the whole batch; the last `len % 4` one by \
+                 one, with the same results bit for bit.",
             )
         }
     };
@@ -907,6 +1152,40 @@ pub(crate) fn module(
         quote!(gamma)
     };
     let g_call = if planar { quote!() } else { quote!(, &ga) };
+    // The SIMD form copies into the slices inside the dispatched instance: the matrices
+    // stay in registers instead of crossing the out-of-line call (swerve through the
+    // trait: 57 ns with `constraints` and two copies).
+    let eval_body = if simd_mode {
+        let (gt, gf, gs) = if planar {
+            (quote!(), quote!(), quote!())
+        } else {
+            (quote!(&'a Gammas,), quote!(&ga,), quote!(, self.2))
+        };
+        let (pf, qf) = if planar {
+            (quote!(self.2), quote!(self.3))
+        } else {
+            (quote!(self.3), quote!(self.4))
+        };
+        quote! {
+            struct Kernel<'a>(&'a self::#robot_ty, &'a Joints, #gt &'a mut [f64], &'a mut [f64]);
+            impl ::awr_core::simd::Kernel for Kernel<'_> {
+                type Output = ();
+                #[inline(always)]
+                fn run<S: ::awr_core::simd::Simd>(self, simd: S) {
+                    let (pm, qmm) = self.0.constraints_with(simd, self.1 #gs);
+                    #pf.copy_from_slice(pm.as_slice());
+                    #qf.copy_from_slice(qmm.as_slice());
+                }
+            }
+            ::awr_core::simd::dispatch(Kernel(self, &qa, #gf p, qm));
+        }
+    } else {
+        quote! {
+            let (pm, qmm) = self.constraints(&qa #g_call);
+            p.copy_from_slice(pm.as_slice());
+            qm.copy_from_slice(qmm.as_slice());
+        }
+    };
     let _ = g_pass;
     let st = model.structure();
     let npost = lit(st.posture.len());
@@ -1022,6 +1301,7 @@ pub(crate) fn module(
         /// The controller families that apply to this robot.
         pub const FAMILIES: [::awr_core::Family; #nfam] = [#(#families),*];
         #gammas_ty
+        #lane_types
         #param_consts
         #param_struct
         #[doc = #robot_doc]
@@ -1069,9 +1349,7 @@ pub(crate) fn module(
                 let mut qa = [0.0; NUM_JOINTS];
                 qa.copy_from_slice(q);
                 #gamma_local
-                let (pm, qmm) = self.constraints(&qa #g_call);
-                p.copy_from_slice(pm.as_slice());
-                qm.copy_from_slice(qmm.as_slice());
+                #eval_body
                 Ok(())
             }
         }

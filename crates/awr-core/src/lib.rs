@@ -30,8 +30,9 @@ pub use structure::{Group, Structure, WheelKind};
 
 use core::fmt;
 
+pub mod simd;
 pub mod sincos;
-pub use sincos::{REDUCE_LIMIT, sin_cos_n, sin_cos_slice};
+pub use sincos::{REDUCE_LIMIT, sin_cos_n, sin_cos_n_portable, sin_cos_slice};
 
 /// Sizes of the assembled system `P V_B = Q q̇`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

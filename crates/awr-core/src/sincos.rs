@@ -107,7 +107,13 @@ fn lane(x: f64) -> (f64, f64) {
     let hz = 0.5 * z;
     let one_hz = 1.0 - hz;
     let c = one_hz + (((1.0 - one_hz) - hz) + (z * rc - y0 * y1));
-    // Quadrant n mod 4: (s, c), (c, −s), (−s, −c), (−c, s).
+    quadrant(n, s, c)
+}
+
+/// `(sin, cos)` of `x` from those of the reduced argument, by the quadrant `n mod 4`:
+/// (s, c), (c, −s), (−s, −c), (−c, s); bit masks, no branch.
+#[inline(always)]
+fn quadrant(n: u64, s: f64, c: f64) -> (f64, f64) {
     let swap = 0u64.wrapping_sub(n & 1);
     let (sb, cb) = (s.to_bits(), c.to_bits());
     let sin_bits = (sb & !swap) | (cb & swap);
@@ -136,31 +142,42 @@ fn block(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
 /// branch-free blocks of four lanes (the last padded; `N` a multiple of 4 wastes none) that
 /// LLVM vectorizes, then `libm::sincos` for any lane beyond [`REDUCE_LIMIT`] or not finite.
 ///
-/// On x86_64 built without AVX2 (the default target), the same code compiled with AVX2
-/// enabled is chosen at run time when the CPU has it (four lanes per vector instead of two;
-/// the results are bit-identical, as Rust never contracts `a * b + c` into an FMA).
+/// On x86_64 built without AVX2 and FMA (the default target), the kernel with fused
+/// multiply-adds compiled for AVX2 ([`crate::simd::Avx2Fma`]) is chosen at run time when
+/// the CPU has both (results within the same bound, not bit-identical to the baseline
+/// kernel's). Generated modules call the kernels through [`crate::simd::dispatch`]
+/// instead, so that their whole body is compiled for the chosen instruction set.
 #[inline]
 #[must_use]
 pub fn sin_cos_n<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-    #[cfg(all(target_arch = "x86_64", not(target_feature = "avx2")))]
-    {
-        if dispatch::has_avx2() {
-            // SAFETY: `sin_cos_n_avx2` only needs the CPU to support AVX2, which `has_avx2`
-            // checked (CPUID leaf 7, and XCR0 for the OS saving the AVX state).
-            return unsafe { dispatch::sin_cos_n_avx2(x) };
-        }
-        // Out of line too: a caller that inlined the SSE2 kernel beside the AVX2 call
-        // grew past LLVM's inlining limit (a generated `constraints` stopped being
-        // inlined into `eval_into`, measured 40 → 79 ns for the swerve).
-        dispatch::sin_cos_n_sse2(x)
+    #[cfg(target_arch = "x86_64")]
+    if x86::has_avx2_fma() {
+        // SAFETY: `sin_cos_n_fma` needs AVX2 and FMA, which `has_avx2_fma` checked (CPUID
+        // leaves 1 and 7, and XCR0 for the OS saving the AVX state).
+        return unsafe { x86::sin_cos_n_fma(x) };
     }
-    #[cfg(not(all(target_arch = "x86_64", not(target_feature = "avx2"))))]
+    baseline(x)
+}
+
+/// [`portable`] out of line (a caller that inlined it beside the AVX2 call grew past
+/// LLVM's inlining limit: a generated `constraints` stopped being inlined into
+/// `eval_into`, measured 40 → 79 ns for the swerve).
+#[inline(never)]
+fn baseline<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     portable(x)
 }
 
-/// The kernel itself, inlined into [`sin_cos_n`] and into its AVX2 instance.
+/// The baseline kernel of [`sin_cos_n`] (no fused multiply-add; what [`crate::simd::Portable`]
+/// runs), whatever the CPU: bit-identical on every target.
 #[inline(always)]
-fn portable<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+#[must_use]
+pub fn sin_cos_n_portable<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    portable(x)
+}
+
+/// The kernel itself, inlined into its callers.
+#[inline(always)]
+pub(crate) fn portable<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     let mut s = [0.0; N];
     let mut c = [0.0; N];
     // Full blocks, then the last `N % 4` lanes padded with zeros (fixed sizes after
@@ -179,43 +196,53 @@ fn portable<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
         s[k..].copy_from_slice(&sb[..rem]);
         c[k..].copy_from_slice(&cb[..rem]);
     }
-    if !x.iter().all(|x| reduced(*x)) {
+    if !all_reduced(&x) {
         fix_far(&x, &mut s, &mut c);
     }
     (s, c)
 }
 
-/// Run-time choice of the AVX2 instance (x86_64 builds without AVX2 only), with `core` alone.
-#[cfg(all(target_arch = "x86_64", not(target_feature = "avx2")))]
-mod dispatch {
+/// x86_64: detection of AVX2 and FMA with `core` alone, and the fused-multiply-add kernel.
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod x86 {
+    use super::*;
+    use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
     use core::sync::atomic::{AtomicU8, Ordering::Relaxed};
 
-    /// 0: not yet detected, 1: no AVX2, 2: AVX2.
-    static AVX2: AtomicU8 = AtomicU8::new(0);
+    /// 0: not yet detected, 1: no, 2: AVX2 and FMA.
+    static AVX2_FMA: AtomicU8 = AtomicU8::new(0);
 
-    /// Whether the CPU and the OS support AVX2 (detected once).
-    #[inline]
-    pub(super) fn has_avx2() -> bool {
-        match AVX2.load(Relaxed) {
+    /// Whether the CPU and the OS support AVX2 and FMA (detected once).
+    #[inline(always)]
+    pub(crate) fn has_avx2_fma() -> bool {
+        if cfg!(all(target_feature = "avx2", target_feature = "fma")) {
+            return true;
+        }
+        match AVX2_FMA.load(Relaxed) {
             2 => true,
             1 => false,
             _ => {
                 let yes = detect();
-                AVX2.store(if yes { 2 } else { 1 }, Relaxed);
+                AVX2_FMA.store(if yes { 2 } else { 1 }, Relaxed);
                 yes
             }
         }
     }
 
     #[cold]
+    #[inline(never)]
     fn detect() -> bool {
         use core::arch::x86_64::{__cpuid, __cpuid_count, _xgetbv};
         if __cpuid(0).eax < 7 {
             return false;
         }
         let ecx = __cpuid(1).ecx;
-        let (osxsave, avx) = ((ecx >> 27) & 1 == 1, (ecx >> 28) & 1 == 1);
-        if !(osxsave && avx) {
+        let (fma, osxsave, avx) = (
+            (ecx >> 12) & 1 == 1,
+            (ecx >> 27) & 1 == 1,
+            (ecx >> 28) & 1 == 1,
+        );
+        if !(fma && osxsave && avx) {
             return false;
         }
         // SAFETY: CPUID.1:ECX.OSXSAVE is set, so XGETBV exists and the OS enabled it.
@@ -224,22 +251,135 @@ mod dispatch {
         xcr0 & 6 == 6 && (__cpuid_count(7, 0).ebx >> 5) & 1 == 1
     }
 
-    /// [`super::slice_portable`] compiled for AVX2.
-    #[target_feature(enable = "avx2")]
-    pub(super) fn slice_avx2(x: &[f64], s: &mut [f64], c: &mut [f64]) {
-        super::slice_portable(x, s, c);
+    /// `a·b + c` rounded once. `_mm_fmadd_sd` is LLVM's `fma` intrinsic on lane 0, so the
+    /// loop over lanes still vectorizes (to `vfmadd…pd`).
+    ///
+    /// # Safety
+    /// The CPU must support FMA. (`unsafe fn` rather than `#[target_feature]`, because a
+    /// target-feature function cannot be `#[inline(always)]`, and without it LLVM kept
+    /// the four-lane block out of line: 50 → 72 ns for the ROAMeR.)
+    #[inline(always)]
+    unsafe fn fma(a: f64, b: f64, c: f64) -> f64 {
+        // SAFETY: the caller guarantees FMA.
+        unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c))) }
     }
 
-    /// [`super::portable`] with the baseline features, out of line.
+    /// [`super::lane`] with fused multiply-adds and the polynomials in Estrin's form: the
+    /// same reduction (the products by the 33-bit parts of π/2 are exact either way), a
+    /// dependency chain about a third shorter (what one call of a few angles waits for),
+    /// and fewer instructions.
+    ///
+    /// # Safety
+    /// The CPU must support FMA (it calls [`fma`]).
+    #[inline(always)]
+    unsafe fn lane_fma(x: f64) -> (f64, f64) {
+        // SAFETY (every `fma` call below): the caller guarantees FMA.
+        let fma = |a, b, c| unsafe { fma(a, b, c) };
+        let kx = fma(x, INVPIO2, TOINT);
+        let n = kx.to_bits();
+        let f = kx - TOINT;
+        // Exact, as in `lane`: f·PIO2_1 is exact and so is the difference.
+        let a = fma(-f, PIO2_1, x);
+        let (r, e2) = two_sum(a, -(f * PIO2_2));
+        let (r, e3) = two_sum(r, -(f * PIO2_3));
+        let y0 = r;
+        let y1 = fma(-f, PIO2_3T, e2 + e3);
+        let z = y0 * y0;
+        let z2 = z * z;
+        let hz = 0.5 * z;
+        // sin: y0 + v·S1 + v·z·(S2 + z S3 + z² (S4 + z S5 + z² S6)) + y1 (1 − z/2), v = z·y0
+        // (musl's `__sin` terms, each product rounded once).
+        let rs = fma(z2, fma(z2, S6, fma(z, S5, S4)), fma(z, S3, S2));
+        let v = z * y0;
+        // Written as y0 − (…) with the terms negated, as musl does, so that sin(−0) = −0.
+        let s = y0 - fma(-(v * z), rs, fma(-v, S1, fma(hz, y1, -y1)));
+        // cos: (1 − z/2) + z²·(C1 + z C2 + z² C3 + z³ (C4 + z C5 + z² C6)) − y0·y1, with
+        // musl's compensation of 1 − z/2.
+        let q1 = fma(z2, C3, fma(z, C2, C1));
+        let q2 = fma(z2, C6, fma(z, C5, C4));
+        let zr = fma(z2, fma(z * z2, q2, q1), -(y0 * y1));
+        let one_hz = 1.0 - hz;
+        let c = one_hz + (((1.0 - one_hz) - hz) + zr);
+        quadrant(n, s, c)
+    }
+
+    /// Four lanes of [`lane_fma`] (one AVX2 vector).
+    ///
+    /// # Safety
+    /// The CPU must support FMA.
+    #[inline(always)]
+    unsafe fn block_fma(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        let mut s = [0.0; 4];
+        let mut c = [0.0; 4];
+        for i in 0..4 {
+            // SAFETY: the caller guarantees FMA.
+            (s[i], c[i]) = unsafe { lane_fma(x[i]) };
+        }
+        (s, c)
+    }
+
+    /// [`super::sin_cos_n`] with the fused-multiply-add kernel, out of line.
+    #[target_feature(enable = "avx2,fma")]
     #[inline(never)]
-    pub(super) fn sin_cos_n_sse2<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-        super::portable(x)
+    pub(crate) fn sin_cos_n_fma<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        // SAFETY: this function is compiled for AVX2 and FMA, and only called where the CPU
+        // has them.
+        unsafe { sin_cos_n_fma_inline(x) }
     }
 
-    /// [`super::portable`] compiled for AVX2.
-    #[target_feature(enable = "avx2")]
-    pub(super) fn sin_cos_n_avx2<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-        super::portable(x)
+    /// The same, inlined into its caller ([`crate::simd::Avx2Fma`], inside
+    /// [`crate::simd::dispatch`]'s AVX2+FMA instance: a `#[target_feature]` function
+    /// was not inlined there, 240 ns instead of 34 for a ROAMeR batch).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[inline(always)]
+    pub(crate) unsafe fn sin_cos_n_fma_inline<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        let mut s = [0.0; N];
+        let mut c = [0.0; N];
+        for b in 0..N / 4 {
+            let k = 4 * b;
+            // SAFETY: the caller guarantees FMA.
+            let (sb, cb) = unsafe { block_fma([x[k], x[k + 1], x[k + 2], x[k + 3]]) };
+            s[k..k + 4].copy_from_slice(&sb);
+            c[k..k + 4].copy_from_slice(&cb);
+        }
+        let (k, rem) = (N / 4 * 4, N % 4);
+        if rem != 0 {
+            let mut xb = [0.0; 4];
+            xb[..rem].copy_from_slice(&x[k..]);
+            // SAFETY: as above.
+            let (sb, cb) = unsafe { block_fma(xb) };
+            s[k..].copy_from_slice(&sb[..rem]);
+            c[k..].copy_from_slice(&cb[..rem]);
+        }
+        if !all_reduced(&x) {
+            fix_far(&x, &mut s, &mut c);
+        }
+        (s, c)
+    }
+
+    /// [`super::sin_cos_slice`] with the fused-multiply-add kernel.
+    #[target_feature(enable = "avx2,fma")]
+    pub(crate) fn slice_fma(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+        let n = x.len().min(s.len()).min(c.len());
+        let (x, s, c) = (&x[..n], &mut s[..n], &mut c[..n]);
+        let mut xs = x.chunks_exact(4);
+        let mut ss = s.chunks_exact_mut(4);
+        let mut cs = c.chunks_exact_mut(4);
+        for ((x, s), c) in (&mut xs).zip(&mut ss).zip(&mut cs) {
+            let (a, b) = sin_cos_n_fma([x[0], x[1], x[2], x[3]]);
+            s.copy_from_slice(&a);
+            c.copy_from_slice(&b);
+        }
+        let (x, s, c) = (xs.remainder(), ss.into_remainder(), cs.into_remainder());
+        if !x.is_empty() {
+            let mut buf = [0.0; 4];
+            buf[..x.len()].copy_from_slice(x);
+            let (a, b) = sin_cos_n_fma(buf);
+            s.copy_from_slice(&a[..x.len()]);
+            c.copy_from_slice(&b[..x.len()]);
+        }
     }
 }
 
@@ -247,6 +387,13 @@ mod dispatch {
 #[inline(always)]
 fn reduced(x: f64) -> bool {
     x.abs() <= REDUCE_LIMIT
+}
+
+/// Whether every lane is reduced by the vector path: one comparison per lane and a mask,
+/// without the early exit of `Iterator::all` (which compiled to a compare chain).
+#[inline(always)]
+fn all_reduced(x: &[f64]) -> bool {
+    x.iter().fold(true, |all, x| all & reduced(*x))
 }
 
 /// The lanes the vector path does not reduce, by `libm::sincos`.
@@ -261,13 +408,13 @@ fn fix_far(x: &[f64], s: &mut [f64], c: &mut [f64]) {
 }
 
 /// `(sin, cos)` of every element of `x` into `s` and `c`, four lanes at a time (the tail
-/// padded), with [`sin_cos_n`]'s kernel and its run-time AVX2 choice made once for the
-/// whole slice. The shortest of the three lengths is used.
+/// padded), with [`sin_cos_n`]'s kernel and its run-time choice made once for the whole
+/// slice. The shortest of the three lengths is used.
 pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
-    #[cfg(all(target_arch = "x86_64", not(target_feature = "avx2")))]
-    if dispatch::has_avx2() {
-        // SAFETY: as in `sin_cos_n`: AVX2 support was checked.
-        return unsafe { dispatch::slice_avx2(x, s, c) };
+    #[cfg(target_arch = "x86_64")]
+    if x86::has_avx2_fma() {
+        // SAFETY: as in `sin_cos_n`: AVX2 and FMA support was checked.
+        return unsafe { x86::slice_fma(x, s, c) };
     }
     slice_portable(x, s, c);
 }
@@ -311,7 +458,9 @@ mod tests {
     }
 
     #[test]
-    fn dispatched_equals_portable_bitwise() {
+    fn dispatched_kernel_is_close_to_the_baseline() {
+        // The FMA kernel rounds differently; both are within 1 ulp (tests/it/sincos.rs
+        // measures each against a 320-bit reference), so they differ by at most 2.
         let mut k = 1u64;
         for _ in 0..2000 {
             let x: [f64; 8] = core::array::from_fn(|_| {
@@ -321,8 +470,15 @@ mod tests {
                 ((k >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2e6
             });
             let (a, b) = (sin_cos_n(x), portable(x));
-            assert_eq!(a.0.map(f64::to_bits), b.0.map(f64::to_bits));
-            assert_eq!(a.1.map(f64::to_bits), b.1.map(f64::to_bits));
+            for i in 0..8 {
+                for (u, v) in [(a.0[i], b.0[i]), (a.1[i], b.1[i])] {
+                    assert!(
+                        (u - v).abs() <= 2.0 * f64::EPSILON * v.abs(),
+                        "{} {u} {v}",
+                        x[i]
+                    );
+                }
+            }
         }
     }
 

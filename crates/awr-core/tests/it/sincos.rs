@@ -1,12 +1,14 @@
 //! `awr_core::sin_cos_n` against a 320-bit fixed-point reference (num-bigint: π by Machin's
 //! formula, exact reduction by `kπ/2`, Taylor series), in ulps of the exact value: over
 //! ±10⁶ rad (uniform and log-uniform magnitudes), at the doubles nearest to `kπ/2` and their
-//! neighbours, and on the libm fallback. The bound asserted is 2 ulp (issue 17); the largest
+//! neighbours, and on the libm fallback. Both kernels: the dispatched one (`sin_cos_n`: with
+//! fused multiply-adds where the CPU has AVX2 and FMA) and the baseline one
+//! (`sin_cos_n_portable`, what every other CPU runs). The bound asserted is 2 ulp (issue 17); the largest
 //! error measured is printed (`cargo test -p awr-core -- --nocapture`) and stated in
 //! `crates/awr-core/src/sincos.rs`. `exhaustive_multiples_of_pi_over_2` checks the nearest
 //! double to every `kπ/2` below 2²⁰ (667 544 angles, a few seconds).
 
-use awr_core::{REDUCE_LIMIT, sin_cos_n};
+use awr_core::{REDUCE_LIMIT, sin_cos_n, sin_cos_n_portable};
 use num_bigint::{BigInt, Sign};
 
 /// Fractional bits of the fixed-point reference.
@@ -134,15 +136,25 @@ fn ulps(approx: f64, exact: &BigInt) -> f64 {
     to_f64(&diff) / 2f64.powi((bits - 53) as i32)
 }
 
+type Kernel = fn([f64; 4]) -> ([f64; 4], [f64; 4]);
+
+/// The kernels under test, by name.
+const KERNELS: [(&str, Kernel); 2] = [
+    ("sin_cos_n (dispatched)", sin_cos_n::<4>),
+    ("sin_cos_n_portable", sin_cos_n_portable::<4>),
+];
+
 struct Worst {
+    kernel: Kernel,
     ulp: f64,
     at: f64,
     n: usize,
 }
 
 impl Worst {
-    fn new() -> Self {
+    fn new(kernel: Kernel) -> Self {
         Worst {
+            kernel,
             ulp: 0.0,
             at: 0.0,
             n: 0,
@@ -150,7 +162,7 @@ impl Worst {
     }
     /// Check four angles at once through the vector kernel.
     fn check4(&mut self, r: &Reference, x: [f64; 4]) {
-        let (s, c) = sin_cos_n(x);
+        let (s, c) = (self.kernel)(x);
         for i in 0..4 {
             let (es, ec) = r.sin_cos(x[i]);
             for (a, e) in [(s[i], &es), (c[i], &ec)] {
@@ -202,11 +214,9 @@ const BOUND: f64 = 2.0;
 fn within_2_ulp_over_pm_1e6() {
     let r = Reference::new();
     let mut rng = Rng(0x2545_f491_4f6c_dd1d);
-    let mut w = Worst::new();
     let uniform: Vec<f64> = (0..20_000)
         .map(|_| (rng.next() * 2.0 - 1.0) * 1e6)
         .collect();
-    w.check(&r, &uniform);
     // Log-uniform magnitudes 1e-8 … 1e6, both signs.
     let log: Vec<f64> = (0..20_000)
         .map(|_| {
@@ -214,17 +224,21 @@ fn within_2_ulp_over_pm_1e6() {
             if rng.next() < 0.5 { -m } else { m }
         })
         .collect();
-    w.check(&r, &log);
     // Joint-angle range.
     let small: Vec<f64> = (0..10_000)
         .map(|_| (rng.next() * 2.0 - 1.0) * 7.0)
         .collect();
-    w.check(&r, &small);
-    println!(
-        "sin_cos_n: max error {:.3} ulp at x = {:e} over {} angles",
-        w.ulp, w.at, w.n
-    );
-    assert!(w.ulp <= BOUND, "{} ulp at {:e}", w.ulp, w.at);
+    for (name, k) in KERNELS {
+        let mut w = Worst::new(k);
+        w.check(&r, &uniform);
+        w.check(&r, &log);
+        w.check(&r, &small);
+        println!(
+            "{name}: max error {:.3} ulp at x = {:e} over {} angles",
+            w.ulp, w.at, w.n
+        );
+        assert!(w.ulp <= BOUND, "{name}: {} ulp at {:e}", w.ulp, w.at);
+    }
 }
 
 #[test]
@@ -243,13 +257,15 @@ fn within_2_ulp_near_multiples_of_pi_over_2() {
             xs.push(-x);
         }
     }
-    let mut w = Worst::new();
-    w.check(&r, &xs);
-    println!(
-        "sin_cos_n near kπ/2: max error {:.3} ulp at x = {:e} over {} angles",
-        w.ulp, w.at, w.n
-    );
-    assert!(w.ulp <= BOUND, "{} ulp at {:e}", w.ulp, w.at);
+    for (name, k) in KERNELS {
+        let mut w = Worst::new(k);
+        w.check(&r, &xs);
+        println!(
+            "{name} near kπ/2: max error {:.3} ulp at x = {:e} over {} angles",
+            w.ulp, w.at, w.n
+        );
+        assert!(w.ulp <= BOUND, "{name}: {} ulp at {:e}", w.ulp, w.at);
+    }
 }
 
 #[test]
@@ -257,13 +273,15 @@ fn exhaustive_multiples_of_pi_over_2() {
     let r = Reference::new();
     let kmax = (REDUCE_LIMIT / core::f64::consts::FRAC_PI_2) as u64;
     let xs: Vec<f64> = (1..=kmax).map(|k| nearest_multiple(&r, k)).collect();
-    let mut w = Worst::new();
-    w.check(&r, &xs);
-    println!(
-        "sin_cos_n at every nearest kπ/2 < 2^20: max error {:.3} ulp at x = {:e} over {} angles",
-        w.ulp, w.at, w.n
-    );
-    assert!(w.ulp <= BOUND);
+    for (name, k) in KERNELS {
+        let mut w = Worst::new(k);
+        w.check(&r, &xs);
+        println!(
+            "{name} at every nearest kπ/2 < 2^20: max error {:.3} ulp at x = {:e} over {} angles",
+            w.ulp, w.at, w.n
+        );
+        assert!(w.ulp <= BOUND, "{name}");
+    }
 }
 
 #[test]
@@ -295,6 +313,7 @@ fn fallback_beyond_the_limit_is_libm() {
         f64::NEG_INFINITY,
     ];
     let (s, c) = sin_cos_n(xs);
+    assert_eq!(sin_cos_n_portable(xs).0[2..6], s[2..6]);
     for i in 2..6 {
         assert_eq!((s[i], c[i]), libm::sincos(xs[i]), "{:e}", xs[i]);
     }
@@ -310,9 +329,11 @@ fn tiny_angles() {
     // Below the reference's range of exact inputs: sin x = x and cos x = 1 to double
     // precision for |x| < 2^-27.
     let xs = [1e-300, -1e-200, 5e-324, 2e-9];
-    let (s, c) = sin_cos_n(xs);
-    for i in 0..4 {
-        assert_eq!(s[i], xs[i]);
-        assert_eq!(c[i], 1.0);
+    for (name, k) in KERNELS {
+        let (s, c) = k(xs);
+        for i in 0..4 {
+            assert_eq!(s[i], xs[i], "{name}");
+            assert_eq!(c[i], 1.0, "{name}");
+        }
     }
 }

@@ -151,6 +151,98 @@ fn constraints_batch_equals_one_by_one() {
 }
 
 #[test]
+fn lane_batches_equal_one_by_one_and_the_portable_instance_agrees() {
+    // `constraints_batch_lanes` (four configurations per lane vector) equals
+    // `constraints` of each configuration bit for bit (same kernel per lane, the lane
+    // operators are the scalar ones); the baseline instance (`Portable`, what a CPU without
+    // AVX2 and FMA runs) agrees with the dispatched one to 1e-15 and so to the interpreted
+    // path as well as the scalar module does.
+    use awr_core::simd::{F64x4, Portable};
+    use awr_robots::simd;
+    let mut rng = Rng(5);
+    let mut worst: f64 = 0.0;
+    macro_rules! check {
+        ($m:path, $ty:ident, $j:expr, $g:expr) => {{
+            use $m as m;
+            let r = m::$ty::default();
+            let q: Vec<[f64; $j]> = (0..64)
+                .map(|_| std::array::from_fn(|_| (rng.next() - 0.5) * 20.0))
+                .collect();
+            let g: Vec<[f64; $g]> = (0..64)
+                .map(|_| std::array::from_fn(|_| rng.next() * 0.2))
+                .collect();
+            let lanes = |x: &[[f64; $j]]| -> [F64x4; $j] {
+                std::array::from_fn(|j| F64x4([x[0][j], x[1][j], x[2][j], x[3][j]]))
+            };
+            let glanes = |x: &[[f64; $g]]| -> [F64x4; $g] {
+                std::array::from_fn(|j| F64x4([x[0][j], x[1][j], x[2][j], x[3][j]]))
+            };
+            let ql: Vec<[F64x4; $j]> = q.chunks(4).map(lanes).collect();
+            let gl: Vec<[F64x4; $g]> = g.chunks(4).map(glanes).collect();
+            (r, q, g, ql, gl)
+        }};
+    }
+    {
+        let (r, q, _, ql, _) = check!(simd::roamer_yaml, Roamer, 9, 1);
+        let zero = F64x4::ZERO;
+        let mut out = vec![
+            (
+                simd::roamer_yaml::PLanes::from_element(zero),
+                simd::roamer_yaml::QLanes::from_element(zero)
+            );
+            ql.len()
+        ];
+        r.constraints_batch_lanes(&ql, &mut out);
+        for (k, q) in q.iter().enumerate() {
+            let (p, qm) = r.constraints(q);
+            let (pl, qml) = &out[k / 4];
+            assert_eq!(p, pl.map(|e| e.0[k % 4]), "roamer lane {k}");
+            assert_eq!(qm, qml.map(|e| e.0[k % 4]), "roamer lane {k}");
+            assert_eq!(r.constraints_lanes(&ql[k / 4]), out[k / 4]);
+            let (pp, qp) = r.constraints_with(Portable, q);
+            worst = worst.max((p - pp).amax()).max((qm - qp).amax());
+        }
+    }
+    {
+        let (r, q, _, ql, _) = check!(simd::swerve_urdf, Swerve, 8, 1);
+        let zero = F64x4::ZERO;
+        let mut out = vec![
+            (
+                simd::swerve_urdf::PLanes::from_element(zero),
+                simd::swerve_urdf::QLanes::from_element(zero)
+            );
+            ql.len()
+        ];
+        r.constraints_batch_lanes(&ql, &mut out);
+        for (k, q) in q.iter().enumerate() {
+            let (p, qm) = r.constraints(q);
+            let (pl, qml) = &out[k / 4];
+            assert_eq!(p, pl.map(|e| e.0[k % 4]), "swerve lane {k}");
+            assert_eq!(qm, qml.map(|e| e.0[k % 4]), "swerve lane {k}");
+            let (pp, qp) = r.constraints_with(Portable, q);
+            worst = worst.max((p - pp).amax()).max((qm - qp).amax());
+        }
+    }
+    {
+        use simd::rocker_bogie_urdf as m;
+        let (r, q, g, ql, gl) = check!(m, RockerBogie, { m::NUM_JOINTS }, { m::NUM_WHEELS });
+        let zero = F64x4::ZERO;
+        let mut out =
+            vec![(m::PLanes::from_element(zero), m::QLanes::from_element(zero)); ql.len()];
+        r.constraints_batch_lanes(&ql, &gl, &mut out);
+        for (k, (q, g)) in q.iter().zip(&g).enumerate() {
+            let (p, qm) = r.constraints(q, g);
+            let (pl, qml) = &out[k / 4];
+            assert_eq!(p, pl.map(|e| e.0[k % 4]), "rocker-bogie lane {k}");
+            assert_eq!(qm, qml.map(|e| e.0[k % 4]), "rocker-bogie lane {k}");
+            let (pp, qp) = r.constraints_with(Portable, q, g);
+            worst = worst.max((p - pp).amax()).max((qm - qp).amax());
+        }
+    }
+    assert!(worst <= 1e-15, "portable vs dispatched: {worst:e}");
+}
+
+#[test]
 fn wrong_lengths_are_errors_not_panics() {
     let r = (BUILTIN[0].make)();
     let d = r.dims();

@@ -82,6 +82,15 @@ fn simd_and_batched_evaluation_allocate_nothing() {
         );
         9
     ];
+    let ql = vec![[awr_core::simd::F64x4([0.1, 0.2, 0.3, 0.4]); 9]; 5];
+    let zero = awr_core::simd::F64x4::ZERO;
+    let mut out_l = vec![
+        (
+            simd::roamer_yaml::PLanes::from_element(zero),
+            simd::roamer_yaml::QLanes::from_element(zero)
+        );
+        5
+    ];
     let mut sink = 0.0;
     let n = allocations(|| {
         for k in 0..100 {
@@ -96,6 +105,8 @@ fn simd_and_batched_evaluation_allocate_nothing() {
             roamer.constraints_batch(&qs, &mut out);
             scalar.constraints_batch(&qs, &mut out_s);
             rover.constraints_batch(&qr, &gr, &mut out_r);
+            roamer.constraints_batch_lanes(&ql, &mut out_l);
+            sink += out_l[1].0[(0, 0)].0[2];
             sink += out[66].0[(0, 0)] + out_s[3].1[(1, 0)] + out_r[8].0[(0, 0)];
         }
     });
