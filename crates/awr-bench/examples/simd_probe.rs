@@ -150,6 +150,19 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
             batch!(|o: &mut Vec<_>| ss.constraints_batch(&d.swerve, o), sout())
         }
         "swerve_batch_simd" => batch!(|o: &mut Vec<_>| sv.constraints_batch(&d.swerve, o), sout()),
+        "roamer_scheme2_scalar" | "roamer_scheme2_simd" => {
+            let (xd, z) = ([0.3, -0.2, 0.1], [0.01; 9]);
+            for i in 0..calls {
+                let q = black_box(&d.roamer[i % N]);
+                let r = if variant == "roamer_scheme2_simd" {
+                    rv.scheme2_step(q, &xd, &z)
+                } else {
+                    rs.scheme2_step(q, &xd, &z)
+                };
+                black_box(&r);
+                sink += r.0[0];
+            }
+        }
         "roamer_lanes_simd" => {
             let q = lanes(&d.roamer);
             batch!(
@@ -211,7 +224,7 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
     sink
 }
 
-const VARIANTS: [&str; 21] = [
+const VARIANTS: [&str; 23] = [
     "floor",
     "sincos6_libm",
     "sincos6_portable",
@@ -221,6 +234,8 @@ const VARIANTS: [&str; 21] = [
     "roamer_batch_scalar",
     "roamer_batch_simd",
     "roamer_lanes_simd",
+    "roamer_scheme2_scalar",
+    "roamer_scheme2_simd",
     "rocker_scalar",
     "rocker_simd",
     "rocker_batch_scalar",

@@ -470,13 +470,9 @@ mod tests {
                 ((k >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2e6
             });
             let (a, b) = (sin_cos_n(x), portable(x));
-            for i in 0..8 {
+            for (i, x) in x.iter().enumerate() {
                 for (u, v) in [(a.0[i], b.0[i]), (a.1[i], b.1[i])] {
-                    assert!(
-                        (u - v).abs() <= 2.0 * f64::EPSILON * v.abs(),
-                        "{} {u} {v}",
-                        x[i]
-                    );
+                    assert!((u - v).abs() <= 2.0 * f64::EPSILON * v.abs(), "{x} {u} {v}");
                 }
             }
         }

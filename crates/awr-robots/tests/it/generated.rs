@@ -225,7 +225,7 @@ fn lane_batches_equal_one_by_one_and_the_portable_instance_agrees() {
     }
     {
         use simd::rocker_bogie_urdf as m;
-        let (r, q, g, ql, gl) = check!(m, RockerBogie, { m::NUM_JOINTS }, { m::NUM_WHEELS });
+        let (r, q, g, ql, gl) = check!(m, RockerBogie, m::NUM_JOINTS, m::NUM_WHEELS);
         let zero = F64x4::ZERO;
         let mut out =
             vec![(m::PLanes::from_element(zero), m::QLanes::from_element(zero)); ql.len()];
