@@ -6,10 +6,12 @@
 //!     cargo run --release -p awr-bench --example simd_probe -- time
 //!     valgrind --tool=callgrind target/release/examples/simd_probe count roamer_simd 10240
 //!
-//! Variants: `floor`, `{roamer,rocker,swerve}_{scalar,simd}` (one evaluation),
+//! Variants: `floor`, `sincos6_{libm,portable,dispatched}` (the kernels alone, six
+//! angles), `{roamer,rocker,swerve}_{scalar,simd}` (one evaluation),
 //! `{roamer,rocker,swerve}_batch_{scalar,simd}` (`constraints_batch` of 1024
-//! configurations; counted per configuration), `swerve_{scalar,simd}_trait` (through
-//! `ConstraintSystem::eval_into`).
+//! configurations; counted per configuration), `{roamer,rocker,swerve}_lanes_simd`
+//! (`constraints_batch_lanes`, 256 blocks of four), `roamer_scheme2_{scalar,simd}`,
+//! `swerve_{scalar,simd}_trait` (through `ConstraintSystem::eval_into`).
 
 use awr_bench::{baked, baked_simd, floor, inputs};
 use awr_core::simd::F64x4;

@@ -33,9 +33,13 @@ pub enum SinCos {
     #[default]
     Scalar,
     /// Every angle of a function that is an input (joint, contact angle, parameter) in one
-    /// `awr_core::sin_cos_n` call at the top of the function (SIMD lanes); the angle sums
-    /// built from them by angle addition follow as before. Angles computed inside the
-    /// program (none in today's models) keep the scalar call.
+    /// vector sin/cos call at the top of the function (SIMD lanes); the angle sums built
+    /// from them by angle addition follow as before. Angles computed inside the program
+    /// (none in today's models) keep the scalar call. `constraints`, `constraints_batch`
+    /// and `eval_into` run through `awr_core::simd::dispatch` (the body compiled for AVX2
+    /// and FMA where the CPU has them), and the module gains the lane functions
+    /// `constraints_lanes`, `constraints_lanes_with`, `constraints_batch_lanes` and the
+    /// types `PLanes`, `QLanes`, `JointsLanes` (docs/simd.md).
     Simd,
 }
 

@@ -3,14 +3,21 @@
 //! for any number (batched evaluation).
 //!
 //! Each lane runs the same branch-free code — musl's algorithm with its branches taken
-//! out — so LLVM vectorizes the loop over lanes on stable Rust, the kernel without `unsafe`:
-//! two f64 lanes with the baseline SSE2 of x86_64, four with AVX2. On x86_64 builds without
-//! AVX2 (the default target) the same kernel compiled with `#[target_feature(enable =
-//! "avx2")]` is chosen at run time when CPUID and XCR0 say the CPU and OS support it; that
-//! choice is the module's only `unsafe`: three blocks (calling `_xgetbv` once CPUID reports
-//! OSXSAVE, and calling the two AVX2 instances once AVX2 is detected), each with its
-//! `SAFETY` note. Measured here (`cargo bench -p awr-core`): a 1024-angle slice at 2.6 ns
-//! per angle, against 6.4 ns per scalar `libm::sincos` call.
+//! out — so LLVM vectorizes the loop over lanes on stable Rust: two f64 lanes with the
+//! baseline SSE2 of x86_64, four with AVX2. Two kernels:
+//!
+//! - the **baseline** kernel ([`sin_cos_n_portable`], what [`crate::simd::Portable`] runs),
+//!   bit-identical on every target;
+//! - on x86_64 CPUs with AVX2 and FMA (detected at run time by CPUID and XCR0, once), the
+//!   same reduction with **fused multiply-adds** and the polynomials in Estrin's form: a
+//!   dependency chain about a third shorter and fewer instructions, within the same bound
+//!   (not bit-identical to the baseline). [`sin_cos_n`] and [`sin_cos_slice`] pick it;
+//!   generated modules reach it through [`crate::simd::dispatch`], inlined into their body.
+//!
+//! `unsafe` (each block with its `SAFETY` note, docs/simd.md): calling the
+//! `#[target_feature]` instances once the detection succeeded, the FMA helpers as `unsafe
+//! fn` (so that they can be `#[inline(always)]`), and `_xgetbv` once CPUID reports
+//! OSXSAVE.
 //!
 //! 1. **Range reduction** (musl's `__rem_pio2`, medium case, its three rounds always,
 //!    with TwoSum where musl branches to a Fast2Sum):
@@ -29,11 +36,12 @@
 //! path; NaN and ±∞ give NaN); the vector loop stays branch-free.
 //!
 //! **Error bound**: < 1 ulp for |x| ≤ 2²⁰ (musl's kernels, ≤ 1 ulp, on an argument reduced
-//! to about 151 bits), asserted ≤ 2 ulp (issue 17) by `crates/awr-core/tests/it/sincos.rs`
-//! against a 320-bit fixed-point reference (π by Machin's formula, exact reduction, Taylor
-//! series). Measured: at most **0.74 ulp** over 50 000 angles (uniform in ±10⁶ rad,
-//! log-uniform magnitudes 10⁻⁸…10⁶, and ±7 rad; `libm::sincos` measures 0.71 ulp on the
-//! same reference), **0.50 ulp** at the double nearest to *every* `kπ/2` below 2²⁰
+//! to about 151 bits), asserted ≤ 2 ulp (issue 17) for both kernels by
+//! `crates/awr-core/tests/it/sincos.rs` against a 320-bit fixed-point reference (π by
+//! Machin's formula, exact reduction, Taylor series). Measured over 50 000 angles (uniform
+//! in ±10⁶ rad, log-uniform magnitudes 10⁻⁸…10⁶, and ±7 rad): at most **0.74 ulp**
+//! (baseline) and **0.75 ulp** (FMA); `libm::sincos` measures 0.71 ulp on the same
+//! reference. **0.50 ulp** for both at the double nearest to *every* `kπ/2` below 2²⁰
 //! (667 544 angles, the hardest reductions) and ±2 ulp around 5 000 of them. Uses only
 //! `core` and `libm` (no_std).
 

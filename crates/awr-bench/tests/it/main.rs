@@ -50,6 +50,7 @@ fn bench_quick_json_has_every_key() {
     for key in [
         "generated_simd_pq_ns",
         "batch_pq_ns_per_config",
+        "batch_aos_pq_ns_per_config",
         "batch_scalar_pq_ns_per_config",
         "floor_pq_ns",
         "generated_scheme2_ns",
