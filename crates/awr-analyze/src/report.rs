@@ -87,14 +87,39 @@ pub fn text(a: &Analysis) -> String {
     if c.undetermined_by_actuators > 0 {
         let _ = writeln!(
             s,
-            "  with every actuated rate fixed, {} free (passive joints)",
+            "  with every actuated rate fixed, {} free ({})",
             if c.undetermined_by_actuators == 1 {
                 "1 motion stays".to_string()
             } else {
                 format!("{} motions stay", c.undetermined_by_actuators)
+            },
+            match (a.actuation.undrivable.len(), c.passive) {
+                (0, _) => "passive joints",
+                (_, 0) => "undriven chassis directions, below",
+                _ => "passive joints and undriven chassis directions, below",
             }
         );
     }
+    let act = &a.actuation;
+    let _ = writeln!(
+        s,
+        "  drivable motions       {:>3}  {}",
+        act.drivable,
+        if act.admissible == 0 {
+            "(the constraints allow no chassis motion at a generic configuration)".to_string()
+        } else if act.undrivable.is_empty() {
+            format!(
+                "(the actuators drive every chassis motion the constraints allow: {})",
+                act.admissible
+            )
+        } else {
+            format!(
+                "(of {} allowed; the actuators cannot drive {}: it moves freely with every actuated joint at rest)",
+                act.admissible,
+                act.undrivable_words.join(", ")
+            )
+        }
+    );
     let _ = writeln!(
         s,
         "  kinematic redundancy   {:>3}  w.r.t. the body twist ({}{}){}",
