@@ -560,8 +560,10 @@ pub fn simulate(
     let generic = awr_control::GenericController::new(&numeric);
     // A built-in module was generated from the file as it is on disk: loading options
     // change the robot, so they use the interpreted model.
-    let options_given =
-        !(load.wheels.is_empty() && load.overlay.is_none() && load.posture.is_empty());
+    let options_given = !(load.wheels.is_empty()
+        && load.overlay.is_none()
+        && load.posture.is_empty()
+        && load.rollers.is_empty());
     let generated = builtin.filter(|_| !interpreted && !options_given);
     let (gen_sys, gen_ctl) = match generated {
         Some(b) => (Some((b.make)()), Some((b.controller)())),
