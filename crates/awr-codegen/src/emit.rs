@@ -1013,7 +1013,7 @@ pub(crate) fn module(
         pub const POSTURE: [usize; NUM_POSTURE] = [#(#post),*];
         /// Posture-joint rates in [`POSTURE`] order.
         pub type Posture = [f64; NUM_POSTURE];
-        /// Joint-rate limits from the description (`f64::INFINITY` where none).
+        /// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
         pub const RATE_LIMITS: [f64; NUM_JOINTS] = [#(#limits),*];
         /// Kind of each wheel.
         pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [#(#kinds),*];

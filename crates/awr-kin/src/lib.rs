@@ -32,6 +32,13 @@ use awr_sym::{Expr, Symbol};
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;
 
+/// Rate limit of a revolute or continuous joint whose description gives none (rad/s):
+/// every controller step scales its rates to the limits, so a missing `<limit velocity>`
+/// must not mean "unbounded". 20 rad/s is 190 rpm, 1 m/s on a 5 cm wheel.
+pub const DEFAULT_RATE_LIMIT: f64 = 20.0;
+/// The same for a prismatic joint (m/s).
+pub const DEFAULT_RATE_LIMIT_PRISMATIC: f64 = 0.5;
+
 /// Body-twist names of spatial robots.
 pub const BODY_SPATIAL: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
 /// Body-twist names of planar robots.
@@ -126,7 +133,8 @@ pub struct Layout {
     pub col_sel: Vec<usize>,
     /// Posture joints as column positions (those on a branch), description order.
     pub posture: Vec<usize>,
-    /// Joint-rate limit per column (`f64::INFINITY` where the description gives none).
+    /// Joint-rate limit per column ([`DEFAULT_RATE_LIMIT`] where the description gives
+    /// none).
     pub rate_limits: Vec<f64>,
 }
 
@@ -198,7 +206,16 @@ impl Layout {
             .collect();
         let rate_limits = joints
             .iter()
-            .map(|&j| robot.joints[j].limits.velocity)
+            .map(|&j| {
+                let v = robot.joints[j].limits.velocity;
+                if v.is_finite() && v > 0.0 {
+                    v
+                } else if robot.joints[j].kind == awr_model::JointKind::Prismatic {
+                    DEFAULT_RATE_LIMIT_PRISMATIC
+                } else {
+                    DEFAULT_RATE_LIMIT
+                }
+            })
             .collect();
         Layout {
             posture,

@@ -235,16 +235,16 @@ pub type Posture = [f64; NUM_POSTURE];
     unused,
     unreachable_pub
 )]
-/// Joint-rate limits from the description (`f64::INFINITY` where none).
+/// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
 pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
+    20.0,
+    20.0,
+    20.0,
+    20.0,
+    20.0,
+    20.0,
+    20.0,
+    20.0,
 ];
 #[allow(
     clippy::all,
