@@ -88,9 +88,13 @@ fn distinct(v: Vec<String>) -> Vec<String> {
 
 fn fill(template: &str, robot: &str, params: &[String], joints: &[String]) -> String {
     let mut t = template.replace("\"ROBOT\"", &format!("\"{robot}\""));
+    // Placeholders to sentinels first, then sentinels to names: a name that contains a
+    // placeholder (`P00` for `P0`) is never substituted again.
+    for i in 0..params.len() {
+        t = t.replace(&format!("P{i}"), &format!("\u{1}{i}\u{1}"));
+    }
     for (i, p) in params.iter().enumerate() {
-        t = t.replace(&format!("\"P{i}\""), &format!("\"{p}\""));
-        t = t.replace(&format!("P{i}"), p);
+        t = t.replace(&format!("\u{1}{i}\u{1}"), p);
     }
     for (i, j) in joints.iter().enumerate() {
         // "gamma_J2" must name the wheel J2's contact angle after renaming too.
