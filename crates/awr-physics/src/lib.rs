@@ -565,7 +565,7 @@ impl Plant for RapierPlant {
             .world
             .multibody_joints
             .rigid_body_link(self.chassis)
-            .ok_or(SimError::Diverged(0.0))?;
+            .ok_or_else(|| SimError::Plant("the robot's multibody is incomplete".into()))?;
         let mut disp = Vec::new();
         let cols: Vec<(usize, usize)> = self
             .columns
@@ -581,12 +581,14 @@ impl Plant for RapierPlant {
                 .world
                 .multibody_joints
                 .get_multibody_mut(id.multibody)
-                .ok_or(SimError::Diverged(0.0))?;
+                .ok_or_else(|| SimError::Plant("the robot's multibody is incomplete".into()))?;
             let root = mb.root_mut();
             root.joint.data.set_local_frame1(Pose::IDENTITY);
             disp.resize(mb.ndofs(), 0.0);
             for &(c, lid) in &cols {
-                let link = mb.link(lid).ok_or(SimError::Diverged(0.0))?;
+                let link = mb
+                    .link(lid)
+                    .ok_or_else(|| SimError::Plant("the robot's multibody is incomplete".into()))?;
                 let k = if self.prismatic[c] { 0 } else { 3 };
                 disp[link.assembly_id()] = q[c] - link.joint().coords()[k];
             }
@@ -595,7 +597,9 @@ impl Plant for RapierPlant {
             // default; the drives are the only joint torques here.
             mb.damping_mut().fill(0.0);
             for &(c, lid) in &cols {
-                let link = mb.link(lid).ok_or(SimError::Diverged(0.0))?;
+                let link = mb
+                    .link(lid)
+                    .ok_or_else(|| SimError::Plant("the robot's multibody is incomplete".into()))?;
                 let k = link.assembly_id();
                 if self.actuated[c] {
                     mb.armature_mut()[k] = self.options.armature;

@@ -228,10 +228,13 @@ pub fn fighting_torque(
     let tol_p = 1e-10 * svd_p.singular_values.max().max(1.0);
     let pinv = svd_p
         .pseudo_inverse(tol_p)
-        .map_err(|_| SimError::Diverged(f64::NAN))?;
+        .map_err(|e| SimError::Plant(format!("pseudo-inverse of P: {e}")))?;
     let m = (DMatrix::identity(d.rows, d.rows) - &p * pinv) * qm;
     let svd = m.svd(false, true);
-    let vt = svd.v_t.as_ref().ok_or(SimError::Diverged(f64::NAN))?;
+    let vt = svd
+        .v_t
+        .as_ref()
+        .ok_or_else(|| SimError::Plant("SVD without V".into()))?;
     let tol = 1e-9 * svd.singular_values.max().max(1e-300);
     let t = DVector::from_column_slice(tau);
     let mut s2 = 0.0;

@@ -105,6 +105,9 @@ pub enum SimError {
         "the simulation diverged at t = {0} s (the state is no longer finite); check the gains, the step and the actuator limits"
     )]
     Diverged(f64),
+    /// A plant could not do what was asked (an engine's internal structure missing).
+    #[error("the plant failed: {0}")]
+    Plant(String),
 }
 
 /// Deterministic Gaussian noise (xorshift + Box–Muller).
