@@ -342,15 +342,20 @@ pub fn simulate_rover(
         .iter()
         .filter_map(|w| assembled.iter().position(|&j| j == w.joint))
         .collect();
-    let passive: Vec<usize> = (0..n)
-        .filter(|&c| !robot.joints[assembled[c]].actuated)
+    // Steering joints turn about the chassis z at the reference configuration; every other
+    // joint that is not a wheel's is passive suspension (a rocker, a bogie) — whatever
+    // transmissions the description declares for a simulator, the terrain moves them.
+    let (motion, _) = robot.frames(&|_| 0.0);
+    let vertical = |c: usize| {
+        let j = assembled[c];
+        let a = motion[j].rotate(robot.joints[j].axis);
+        a[2].abs() > 0.99
+    };
+    let steer_cols: Vec<usize> = (0..n)
+        .filter(|&c| !wheel_cols.contains(&c) && vertical(c))
         .collect();
-    let actuated: Vec<usize> = (0..n).filter(|c| !passive.contains(c)).collect();
-    // Steering joints: actuated joints that are not wheel joints, about the chassis z.
-    let steer_cols: Vec<usize> = actuated
-        .iter()
-        .copied()
-        .filter(|c| !wheel_cols.contains(c))
+    let passive: Vec<usize> = (0..n)
+        .filter(|&c| !wheel_cols.contains(&c) && !vertical(c))
         .collect();
     let rig = Rig {
         robot,
