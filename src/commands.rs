@@ -704,6 +704,16 @@ pub fn simulate(
         sc.duration,
         sc.dt
     );
+    for r in &runs {
+        let m = r.summary(sc.transient);
+        if m.scale_min < 0.5 {
+            eprintln!(
+                "warning: {}: the joint-rate limits scaled the commanded rates down to {:.2} of what the path asks for (slowest joint at its limit): the reference is faster than this robot can go; slow the scenario down",
+                r.family.name(),
+                m.scale_min
+            );
+        }
+    }
     if let Some(f) = runs.iter().find_map(|r| r.tracking) {
         let _ = writeln!(
             s,
