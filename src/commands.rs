@@ -637,6 +637,14 @@ pub fn simulate(
         }
         None => awr_sim::default_scenario(&robot, &numeric, families[0]),
     };
+    let undrivable =
+        awr_sim::undrivable_twists(&robot, &numeric, &vec![0.0; numeric.dims().joints]);
+    if undrivable > 0 {
+        eprintln!(
+            "warning: {}: the actuators cannot produce {undrivable} of the chassis motions the wheels allow (`awr analyze` names them under \"drivable motions\"): a path that needs them is not followed",
+            robot.file
+        );
+    }
     let plant_robot = sc.plant_robot(&robot);
     let plant_numeric = awr_kin::NumericModel::new(&plant_robot);
     let plant: &dyn ConstraintSystem = if sc.wheel_radius_error == 0.0 {

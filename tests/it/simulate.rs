@@ -516,3 +516,39 @@ fn infeasible_heading_is_refused() {
     let e = simulate(&num, &c, &Geometry::new(&robot), &sc, Family::Inverse).unwrap_err();
     assert!(e.to_string().contains("heading: {mode: tangent"), "{e}");
 }
+
+/// An omni base whose axles are all parallel allows sideways motion its wheels cannot
+/// drive: `undrivable_twists` counts it (awr-analyze's actuation section names it) and
+/// `awr simulate` warns; a mecanum base and a diff drive (whose castor is passive) have none.
+#[test]
+fn undrivable_chassis_motions_are_counted_and_warned_about() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (source, want) in [
+        ("tests/fixtures/analyze/omni_parallel.yaml", 1),
+        ("robots/mecanum.yaml", 0),
+        ("robots/diffdrive.urdf", 0),
+        ("robots/roamer.yaml", 0),
+    ] {
+        let robot = awr_model::load(&root.join(source), &Default::default()).unwrap();
+        let num = NumericModel::new(&robot);
+        let q = vec![0.0; awr_core::ConstraintSystem::dims(&num).joints];
+        assert_eq!(
+            awr_sim::undrivable_twists(&robot, &num, &q),
+            want,
+            "{source}"
+        );
+    }
+    let out = std::env::temp_dir().join("awr-undrivable");
+    let r = awr(&[
+        "simulate",
+        "tests/fixtures/analyze/omni_parallel.yaml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("cannot produce 1 of the chassis motions"),
+        "{}",
+        r.stderr
+    );
+}

@@ -64,3 +64,54 @@ pub fn default_scenario(robot: &Robot, sys: &dyn ConstraintSystem, family: Famil
     let speed = (speed * 1000.0).round() / 1000.0;
     Scenario::circle(((radius * 100.0).round() / 100.0).max(1.0), speed, tangent)
 }
+
+/// How many chassis twist directions the actuators cannot produce at `q`: the twists the
+/// constraints allow with every actuated joint at rest (`P V = Q_p q̇_p` for some passive
+/// rates). An omni base whose axles are all parallel has one (sideways); such a robot is
+/// "(3,0)" yet cannot be driven along it, and a path that needs it fails. awr-analyze's
+/// "Actuation" section says which directions; this is the count, cheap enough to check
+/// before every run.
+pub fn undrivable_twists(robot: &Robot, sys: &dyn ConstraintSystem, q: &[f64]) -> usize {
+    let d = sys.dims();
+    let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+    if sys
+        .eval_into(
+            q,
+            &vec![0.0; if sys.planar() { 0 } else { d.wheels }],
+            &mut p,
+            &mut qm,
+        )
+        .is_err()
+    {
+        return 0;
+    }
+    let assembled = robot.assembled_joints();
+    let passive: Vec<usize> = (0..d.joints)
+        .filter(|&c| assembled.get(c).is_some_and(|&j| !robot.joints[j].actuated))
+        .collect();
+    let a = nalgebra::DMatrix::from_fn(d.rows, d.body + passive.len(), |i, j| {
+        if j < d.body {
+            p[j * d.rows + i]
+        } else {
+            qm[passive[j - d.body] * d.rows + i]
+        }
+    });
+    // Null space of [P | Q_p], from the (square) normal matrix so that it is whole even
+    // when there are more columns than rows.
+    let svd = (a.transpose() * &a).svd(false, true);
+    let Some(vt) = svd.v_t else { return 0 };
+    let smax = svd
+        .singular_values
+        .iter()
+        .fold(0.0f64, |m, x| m.max(*x))
+        .max(1e-300);
+    let null: Vec<Vec<f64>> = (0..vt.nrows())
+        .filter(|&k| svd.singular_values[k] <= 1e-12 * smax)
+        .map(|k| (0..d.body).map(|j| vt[(k, j)]).collect())
+        .collect();
+    if null.is_empty() {
+        return 0;
+    }
+    let m = nalgebra::DMatrix::from_fn(null.len(), d.body, |i, j| null[i][j]);
+    m.rank(1e-9)
+}

@@ -18,7 +18,7 @@ mod scenario;
 mod sim;
 pub mod terrain;
 
-pub use defaults::{default_families, default_scenario};
+pub use defaults::{default_families, default_scenario, undrivable_twists};
 pub use geometry::{Geometry, convex_hull, polygon_sides};
 pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw};
 pub use scenario::{
