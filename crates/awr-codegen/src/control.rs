@@ -98,14 +98,26 @@ fn constant_least_squares(qc: &nalgebra::DMatrix<f64>) -> Option<TokenStream> {
     let sum = |coef: &dyn Fn(usize) -> f64, n: usize| -> Option<TokenStream> {
         let mut it = (0..n).filter(|&i| coef(i) != 0.0);
         let first = it.next()?;
-        let (v, il) = (coef(first), lit(first));
-        let mut e = quote!(#v * t[#il]);
-        for i in it {
-            let (v, il) = (coef(i).abs(), lit(i));
-            e = if coef(i) > 0.0 {
-                quote!(#e + #v * t[#il])
+        // `c · t[i]`, a unit coefficient written as the sign alone.
+        let term = |v: f64, il: Literal| {
+            if v == 1.0 {
+                quote!(t[#il])
             } else {
-                quote!(#e - #v * t[#il])
+                quote!(#v * t[#il])
+            }
+        };
+        let (v, il) = (coef(first), lit(first));
+        let mut e = if v == -1.0 {
+            quote!(-t[#il])
+        } else {
+            term(v, il)
+        };
+        for i in it {
+            let (v, t_i) = (coef(i), term(coef(i).abs(), lit(i)));
+            e = if v > 0.0 {
+                quote!(#e + #t_i)
+            } else {
+                quote!(#e - #t_i)
             };
         }
         Some(e)
@@ -577,17 +589,14 @@ fn scheme1(
             Some(perm) => {
                 // With baked parameters, a diagonal entry free of joint angles is a known
                 // nonzero number: multiply by its reciprocal, no damping needed.
-                let params: std::collections::BTreeMap<awr_sym::Symbol, f64> =
-                    model.params.iter().cloned().collect();
                 let known: Option<Vec<f64>> = bake
                     .then(|| {
                         b.rows
                             .iter()
                             .zip(&perm)
                             .map(|(&r, &c)| {
-                                q[r][c]
-                                    .subs(&|s: &awr_sym::Symbol| params.get(s).copied())
-                                    .as_constant()
+                                constant_block(model, q, &[r], &[c], true)
+                                    .map(|m| m[(0, 0)])
                                     .filter(|v| v.abs() > 1e-9)
                             })
                             .collect()

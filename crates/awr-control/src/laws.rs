@@ -40,12 +40,7 @@ pub fn posture_regulation(
     }
 }
 
-/// An angle in (−π, π].
-pub fn wrap_angle(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    let w = a - t * ((a + std::f64::consts::PI) / t).floor();
-    if w <= -std::f64::consts::PI { w + t } else { w }
-}
+pub use awr_core::wrap_angle;
 
 /// `Z = −∇V` for `V = K Σ (η_i − η_i^d)²` (Eq. 24): `−2K(η_i − η_i^d)` on posture joints,
 /// zero elsewhere.

@@ -13,7 +13,7 @@
 use awr_core::{ConstraintSystem, ControlError};
 use nalgebra::DMatrix;
 
-use crate::laws::{body_from_world, wrap_angle};
+use crate::laws::{body_from_world, world_from_body, wrap_angle};
 
 /// Where and how a nonholonomic chassis is tracked.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,14 +54,16 @@ impl KanayamaGains {
     }
 }
 
+/// `p` (chassis frame) in world axes for a chassis at heading `psi`.
+fn rotated(psi: f64, p: [f64; 2]) -> (f64, f64) {
+    let [x, y, _] = world_from_body(psi, [p[0], p[1], 0.0]);
+    (x, y)
+}
+
 /// Pose `[x, y, ψ]` of a frame at `p`, heading `alpha` in a chassis at `pose`.
 fn compose(pose: [f64; 3], p: [f64; 2], alpha: f64) -> [f64; 3] {
-    let (s, c) = pose[2].sin_cos();
-    [
-        pose[0] + c * p[0] - s * p[1],
-        pose[1] + s * p[0] + c * p[1],
-        pose[2] + alpha,
-    ]
+    let (x, y) = rotated(pose[2], p);
+    [pose[0] + x, pose[1] + y, pose[2] + alpha]
 }
 
 impl TrackingFrame {
@@ -159,11 +161,7 @@ impl TrackingFrame {
         omega: f64,
     ) -> ([f64; 3], [f64; 3]) {
         let psi = frame[2] - self.alpha;
-        let (s, c) = psi.sin_cos();
-        let (px, py) = (
-            c * self.point[0] - s * self.point[1],
-            s * self.point[0] + c * self.point[1],
-        );
+        let (px, py) = rotated(psi, self.point);
         let pose = [frame[0] - px, frame[1] - py, psi];
         let (sf, cf) = frame[2].sin_cos();
         // ṗ_chassis = ṗ_frame − ω × (R p).
@@ -185,11 +183,7 @@ impl TrackingFrame {
         let t = self.pose_of(pose);
         let tr = self.pose_of(reference);
         // The reference frame's world velocity: ṗ_r + ψ̇_r × (R(ψ_r) p).
-        let (s, c) = reference[2].sin_cos();
-        let (px, py) = (
-            c * self.point[0] - s * self.point[1],
-            s * self.point[0] + c * self.point[1],
-        );
+        let (px, py) = rotated(reference[2], self.point);
         let w_r = reference_rate[2];
         let vel = [reference_rate[0] - w_r * py, reference_rate[1] + w_r * px];
         let (sr, cr) = tr[2].sin_cos();

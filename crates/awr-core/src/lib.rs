@@ -96,6 +96,19 @@ pub fn cos(x: f64) -> f64 {
     libm::cos(x)
 }
 
+/// An angle in (−π, π] (libm's `floor`, so `no_std`).
+#[inline]
+#[must_use]
+pub fn wrap_angle(a: f64) -> f64 {
+    let t = core::f64::consts::TAU;
+    let w = a - t * libm::floor((a + core::f64::consts::PI) / t);
+    if w <= -core::f64::consts::PI {
+        w + t
+    } else {
+        w
+    }
+}
+
 /// `√x` (correctly rounded; `core` has no `f64::sqrt` without `std`).
 #[inline]
 #[must_use]

@@ -193,7 +193,7 @@ impl StructureBuf {
             for &b in &carried {
                 let (x, y) = (self.branch_rows[b][0], self.branch_rows[b][1]);
                 let phi = |m: &DMatrix<f64>| m[(x, 1)].atan2(m[(x, 0)]);
-                let d = crate::structure::wrap(phi(&p1) - phi(p)) / eps;
+                let d = awr_core::wrap_angle(phi(&p1) - phi(p)) / eps;
                 let h = p[(x, 0)] * p[(y, 1)] - p[(x, 1)] * p[(y, 0)];
                 if !(0.5..1.5).contains(&d.abs()) || h.abs() < 0.5 {
                     break;
@@ -365,13 +365,6 @@ fn check_steered(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
         }
     }
     Ok(())
-}
-
-/// An angle in (−π, π].
-pub(crate) fn wrap(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    let w = a - t * ((a + std::f64::consts::PI) / t).floor();
-    if w <= -std::f64::consts::PI { w + t } else { w }
 }
 
 /// `n` and the noun, pluralised (`1 joint`, `2 joints`).

@@ -567,7 +567,7 @@ impl Diffdrive {
             let t = pg * xd;
             let mut x = [0.0; 1];
             x[0] = -12.5f64 * t[0];
-            let e = 1f64 * t[1];
+            let e = t[1];
             res2 += e * e;
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
@@ -580,7 +580,7 @@ impl Diffdrive {
             let t = pg * xd;
             let mut x = [0.0; 1];
             x[0] = -12.5f64 * t[0];
-            let e = 1f64 * t[1];
+            let e = t[1];
             res2 += e * e;
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];

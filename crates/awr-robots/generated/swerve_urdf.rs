@@ -718,7 +718,7 @@ impl Swerve {
             const DCOLS: [usize; 1] = [1];
             let mut x = [0.0; 1];
             x[0] = -20f64 * t[0];
-            let e = 1f64 * t[1];
+            let e = t[1];
             res2 += e * e;
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
@@ -731,7 +731,7 @@ impl Swerve {
             const DCOLS: [usize; 1] = [3];
             let mut x = [0.0; 1];
             x[0] = -20f64 * t[0];
-            let e = 1f64 * t[1];
+            let e = t[1];
             res2 += e * e;
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
@@ -744,7 +744,7 @@ impl Swerve {
             const DCOLS: [usize; 1] = [5];
             let mut x = [0.0; 1];
             x[0] = -20f64 * t[0];
-            let e = 1f64 * t[1];
+            let e = t[1];
             res2 += e * e;
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
@@ -757,7 +757,7 @@ impl Swerve {
             const DCOLS: [usize; 1] = [7];
             let mut x = [0.0; 1];
             x[0] = -20f64 * t[0];
-            let e = 1f64 * t[1];
+            let e = t[1];
             res2 += e * e;
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];

@@ -578,7 +578,7 @@ impl Tricycle {
             const DCOLS: [usize; 1] = [0];
             let mut x = [0.0; 1];
             x[0] = -10f64 * t[0];
-            let e = 1f64 * t[1];
+            let e = t[1];
             res2 += e * e;
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
@@ -590,7 +590,7 @@ impl Tricycle {
             const DCOLS: [usize; 1] = [1];
             let mut x = [0.0; 1];
             x[0] = -10f64 * t[0];
-            let e = 1f64 * t[1];
+            let e = t[1];
             res2 += e * e;
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
@@ -603,7 +603,7 @@ impl Tricycle {
             const DCOLS: [usize; 1] = [3];
             let mut x = [0.0; 1];
             x[0] = -10f64 * t[0];
-            let e = 1f64 * t[1];
+            let e = t[1];
             res2 += e * e;
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];

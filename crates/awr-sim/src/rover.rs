@@ -217,18 +217,6 @@ fn rotation(pose: &[f64; 6]) -> Rotation3<f64> {
     Rotation3::from_euler_angles(pose[3], pose[4], pose[5])
 }
 
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 impl Rig<'_> {
     /// Per wheel: (gap, contact angle, centre in the world).
     fn contacts(&self, terrain: &Terrain, pose: &[f64; 6], q: &[f64]) -> Vec<(f64, f64, [f64; 3])> {
@@ -255,8 +243,12 @@ impl Rig<'_> {
                 let dc = rot.inverse() * Vector3::from(d);
                 let d_local: [f64; 3] =
                     std::array::from_fn(|k| (0..3).map(|m| f.r[m][k] * dc[m]).sum());
-                let d0 = self.downs[i];
-                let gamma = dot(cross(d0, d_local), a_local).atan2(dot(d0, d_local));
+                let (d0, dl, al) = (
+                    Vector3::from(self.downs[i]),
+                    Vector3::from(d_local),
+                    Vector3::from(a_local),
+                );
+                let gamma = d0.cross(&dl).dot(&al).atan2(d0.dot(&dl));
                 (gap, gamma, centre.into())
             })
             .collect()

@@ -372,7 +372,6 @@ fn steered_wheels_align_and_then_roll_without_slip() {
         let d = num.dims();
         let mut rng = Rng(11);
         let mut out = vec![0.0; d.joints];
-        let mut checked = 0;
         for _ in 0..100 {
             let q = rng.vec(d.joints, 3.0);
             let mut xdot = rng.vec(3, 0.3);
@@ -401,8 +400,6 @@ fn steered_wheels_align_and_then_roll_without_slip() {
             assert!(rep.residual < 1e-9, "{source}: {}", rep.residual);
             let xs: Vec<f64> = xdot.iter().map(|x| x * rep.scale).collect();
             assert!(residual(&num, &aligned, &[], &xs, &out) < 1e-9, "{source}");
-            checked += 1;
         }
-        assert_eq!(checked, 100);
     }
 }
