@@ -15,6 +15,8 @@
 //! would have to redo.
 #![warn(missing_docs)]
 
+mod swedish;
+
 use awr_model::{Diagnostic, Frame, Geometry, JointKind, Robot};
 use awr_sim::{Measurement, Plant, PlantState, SimError, StageLaw};
 use rapier3d_f64::prelude::*;
@@ -76,6 +78,10 @@ impl Default for PhysicsOptions {
     }
 }
 
+/// Solver iterations per substep for a robot with Swedish wheels (rapier's default is 4;
+/// see [`swedish`]).
+pub const SWEDISH_SOLVER_ITERATIONS: usize = 16;
+
 /// Mass given to a link the description gives no inertial (a massless D-H frame): 1 g, a
 /// 1 cm sphere's inertia, so no body of the multibody is massless.
 pub const MIN_MASS: f64 = 1e-3;
@@ -87,6 +93,9 @@ struct WheelInfo {
     /// Axle in the wheel link frame.
     axle: Vector,
     radius: f64,
+    /// A Swedish wheel's sphere: it tumbles with the rollers, so its contact is the point
+    /// straight below its centre, not the lowest point of a disk about `axle`.
+    sphere: bool,
 }
 
 /// The rapier plant of one robot.
@@ -104,6 +113,8 @@ pub struct RapierPlant {
     effort: Vec<f64>,
     kd: Vec<f64>,
     wheels: Vec<WheelInfo>,
+    /// Per column: the spherical joint of a Swedish wheel ([`swedish`]).
+    swedish: Vec<Option<swedish::SwedishJoint>>,
     state: PlantState,
     /// Mean drive torque over the last control step, per column.
     torque: Vec<f64>,
@@ -127,39 +138,113 @@ fn x_to(a: Vector) -> Rotation {
     Rotation::from_rotation_arc(Vector::X, a.normalize())
 }
 
+/// A wheel's width: its collision cylinder's length, else a fifth of its radius.
+fn wheel_width(robot: &Robot, w: &awr_model::Wheel) -> f64 {
+    robot.links[robot.joints[w.joint].child]
+        .collision
+        .iter()
+        .find_map(|s| match s.geometry {
+            Geometry::Cylinder { length, .. } => Some(length),
+            _ => None,
+        })
+        .unwrap_or(0.2 * robot.value(&w.radius))
+}
+
 fn diag(file: &str, element: &str, msg: &str) -> Diagnostic {
     Diagnostic::error(file, None, element, msg)
 }
 
 impl RapierPlant {
     /// Build the multibody of `robot`. Fails (naming the element) on a joint kind the plant
-    /// cannot build (floating or planar joints inside the tree).
+    /// cannot build (floating or planar joints inside the tree) and on a Swedish wheel it
+    /// cannot model ([`swedish`]: rollers along the axle, a vertical axle, links carried by
+    /// the wheel).
     pub fn new(robot: &Robot, options: &PhysicsOptions) -> Result<Self, Diagnostic> {
         let file = robot.file.as_str();
-        // Rollers are not modelled: a Swedish wheel would be a plain disk with friction in
-        // every direction, a different robot from the one the controller drives.
-        if let Some(w) = robot
-            .wheels
-            .iter()
-            .find(|w| w.kind != awr_model::WheelKind::Conventional)
-        {
-            return Err(Diagnostic::error(
-                file,
-                robot.joints[w.joint].line,
-                &format!("wheel joint `{}`", robot.joints[w.joint].name),
-                "is a Swedish wheel: the rapier plant models wheels as rigid disks and does not simulate rollers yet; use --plant kinematic",
-            ));
+        let value = |v: &awr_model::Value| robot.value(v);
+        // Swedish wheels: a sphere on a spherical joint per wheel joint (see `swedish`).
+        let mut swedish_of = vec![None; robot.joints.len()];
+        for w in &robot.wheels {
+            let awr_model::WheelKind::Swedish { roller } = &w.kind else {
+                continue;
+            };
+            let j = &robot.joints[w.joint];
+            let element = format!("wheel joint `{}`", j.name);
+            if let Some(c) = robot.joints.iter().find(|c| c.parent == j.child) {
+                return Err(Diagnostic::error(
+                    file,
+                    c.line,
+                    &format!("joint `{}`", c.name),
+                    &format!(
+                        "is carried by the Swedish wheel `{}`: the rapier plant models a Swedish wheel as one sphere that turns with its rollers, which cannot carry other links; use --plant kinematic",
+                        j.name
+                    ),
+                ));
+            }
+            let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
+            let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
+            let sw = swedish::SwedishJoint::new(
+                robot,
+                w.joint,
+                robot.value(roller),
+                w.axle_offset,
+                origin,
+                post,
+            )
+            .map_err(|m| {
+                Diagnostic::error(
+                    file,
+                    j.line,
+                    &element,
+                    &format!("is a Swedish wheel that {m}"),
+                )
+            })?;
+            swedish_of[w.joint] = Some(sw);
         }
         let assembled = robot.assembled_joints();
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -options.gravity);
         world.integration_parameters.dt = 1e-3 / options.substeps.max(1) as f64;
+        if swedish_of.iter().any(Option::is_some) {
+            // The rollers' free coordinates: with friction solved only in the unbiased pass
+            // (rapier's default), positions are integrated with frictionless velocities and
+            // the sphere's roller turns at a rate its contact does not allow (measured: the
+            // orientation's change disagreed with the final velocities by 5 rad/s and the
+            // rollers slid at 0.1 m/s). Solving friction in both passes keeps them rolling,
+            // and the light roller coordinates need more iterations than rapier's 4 to settle
+            // (a mecanum base turning while it translates: roller slip 0.04 m/s at 8, 2 mm/s
+            // at 16).
+            world.integration_parameters.friction_in_bias_pass = true;
+            world.integration_parameters.num_solver_iterations = SWEDISH_SOLVER_ITERATIONS;
+        }
         // Bodies at the reference configuration with the chassis at the origin; `reset`
         // places them.
         let (_, link_frames) = robot.frames(&|_| 0.0);
         let mut links = Vec::with_capacity(robot.links.len());
         for (i, l) in robot.links.iter().enumerate() {
+            let sphere = robot
+                .joints
+                .iter()
+                .position(|j| j.child == i)
+                .filter(|&ji| swedish_of[ji].is_some())
+                .and_then(|ji| robot.wheels.iter().find(|w| w.joint == ji));
             let mut mp = match &l.inertial {
+                // A Swedish wheel's sphere: isotropic inertia about its centre.
+                _ if sphere.is_some() => {
+                    let w = sphere.expect("a Swedish wheel");
+                    let j = &robot.joints[w.joint];
+                    let post_inv =
+                        pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
+                    let axle = post_inv.rotation * vec3(j.axis);
+                    let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
+                    swedish::sphere_mass(l, centre, axle).unwrap_or_else(|| {
+                        swedish::default_sphere_mass(
+                            centre,
+                            robot.value(&w.radius),
+                            wheel_width(robot, w),
+                        )
+                    })
+                }
                 Some(inr) if inr.mass > 0.0 => {
                     let [ixx, ixy, ixz, iyy, iyz, izz] = inr.inertia;
                     let i_local = Matrix::from_cols(
@@ -188,7 +273,6 @@ impl RapierPlant {
             links.push(world.insert_body(rb));
         }
         let chassis = links[robot.chassis];
-        let value = |v: &awr_model::Value| robot.value(v);
         let mut columns = Vec::new();
         let mut prismatic = Vec::new();
         let mut actuated = Vec::new();
@@ -207,6 +291,21 @@ impl RapierPlant {
                 }
                 let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
                 let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
+                if let Some(sw) = &swedish_of[ji] {
+                    let h = world
+                        .insert_multibody_joint(links[j.parent], links[j.child], sw.joint())
+                        .ok_or_else(|| {
+                            diag(
+                                file,
+                                &format!("joint `{}`", j.name),
+                                "closes a loop: the rapier plant needs a tree of joints",
+                            )
+                        })?;
+                    handle_of[ji] = Some(h);
+                    placed[j.child] = true;
+                    progress = true;
+                    continue;
+                }
                 let align = Pose::from_rotation(x_to(vec3(j.axis)));
                 let mask = match j.kind {
                     JointKind::Revolute | JointKind::Continuous => {
@@ -252,8 +351,10 @@ impl RapierPlant {
                 progress = true;
             }
         }
+        let mut swedish = Vec::new();
         for &ji in &assembled {
             let j = &robot.joints[ji];
+            swedish.push(swedish_of[ji].take());
             columns.push(links[j.child]);
             prismatic.push(j.kind == JointKind::Prismatic);
             actuated.push(j.actuated);
@@ -275,16 +376,16 @@ impl RapierPlant {
             let axle = post_inv.rotation * vec3(j.axis);
             let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
             let radius = robot.value(&w.radius);
-            let width = robot.links[j.child]
-                .collision
-                .iter()
-                .find_map(|s| match s.geometry {
-                    Geometry::Cylinder { length, .. } => Some(length),
-                    _ => None,
-                })
-                .unwrap_or(0.2 * radius);
+            let width = wheel_width(robot, w);
             let body = links[j.child];
-            let c = match options.wheel_shape {
+            // A Swedish wheel is always its sphere.
+            let sphere = !matches!(w.kind, awr_model::WheelKind::Conventional);
+            let shape = if sphere {
+                WheelShape::Sphere
+            } else {
+                options.wheel_shape
+            };
+            let c = match shape {
                 WheelShape::Sphere => {
                     ColliderBuilder::ball(radius).position(Pose::from_translation(centre))
                 }
@@ -302,6 +403,7 @@ impl RapierPlant {
                 centre,
                 axle,
                 radius,
+                sphere,
             });
         }
         for pc in &robot.passive_contacts {
@@ -331,6 +433,7 @@ impl RapierPlant {
             effort,
             kd: vec![0.0; n],
             wheels,
+            swedish,
             state: PlantState {
                 pose: [0.0; 3],
                 q: vec![0.0; n],
@@ -385,8 +488,15 @@ impl RapierPlant {
             .link(link.parent_id().expect("a joint link has a parent"))
             .expect("parent")
             .rigid_body_handle();
-        let frame2 = link.joint().data.local_frame2;
+        if let Some(sw) = &self.swedish[col] {
+            // From the multibody's coordinates: the bodies' velocities lag them by a substep
+            // (rapier refreshes them at the start of the next step).
+            let k = link.assembly_id();
+            let g = mb.generalized_velocity();
+            return (sw.angle, sw.rate(&g.as_slice()[k..k + 3]));
+        }
         let (c, p) = (&self.world.bodies[child], &self.world.bodies[parent]);
+        let frame2 = link.joint().data.local_frame2;
         let jf = c.position() * frame2;
         let axis = jf.rotation * Vector::X;
         let v = if self.prismatic[col] {
@@ -433,6 +543,9 @@ impl RapierPlant {
         self.wheels
             .iter()
             .map(|w| {
+                if w.sphere {
+                    return self.sphere_contact_velocity(w);
+                }
                 let rb = &self.world.bodies[w.body];
                 let pose = rb.position();
                 let c = pose.transform_point(w.centre);
@@ -448,6 +561,32 @@ impl RapierPlant {
                 [v.x, v.y]
             })
             .collect()
+    }
+
+    /// The horizontal velocity of a Swedish wheel's sphere at its lowest point (the roller's
+    /// material point at the contact), from the multibody's current coordinates: its body
+    /// jacobian times the generalized velocities.
+    fn sphere_contact_velocity(&self, w: &WheelInfo) -> [f64; 2] {
+        let (mb, id) = self.link_of(w.body);
+        let v = mb.body_jacobian(id) * mb.generalized_velocity();
+        let (lin, ang) = (Vector::new(v[0], v[1], v[2]), Vector::new(v[3], v[4], v[5]));
+        // The jacobian's linear rows are the velocity of the link's centre of mass, which
+        // for the sphere is its centre.
+        let u = lin + ang.cross(-Vector::Z * w.radius);
+        [u.x, u.y]
+    }
+
+    /// Advance the Swedish wheels' angles by a substep `h` at their rates after it (as
+    /// rapier integrates its own coordinates).
+    fn integrate_swedish(&mut self, h: f64) {
+        for c in 0..self.columns.len() {
+            if self.swedish[c].is_some() {
+                let (_, v) = self.joint_state(c);
+                if let Some(sw) = self.swedish[c].as_mut() {
+                    sw.angle += v * h;
+                }
+            }
+        }
     }
 
     /// Joint values and chassis pose of the rigid bodies' current poses (for tests).
@@ -589,6 +728,12 @@ impl Plant for RapierPlant {
                 let link = mb
                     .link(lid)
                     .ok_or_else(|| SimError::Plant("the robot's multibody is incomplete".into()))?;
+                if let Some(sw) = self.swedish[c].as_mut() {
+                    let d = sw.displacement_to(link.joint().joint_rot(), q[c]);
+                    disp[link.assembly_id()..link.assembly_id() + 3].copy_from_slice(&d);
+                    sw.angle = q[c];
+                    continue;
+                }
                 let k = if self.prismatic[c] { 0 } else { 3 };
                 disp[link.assembly_id()] = q[c] - link.joint().coords()[k];
             }
@@ -601,8 +746,15 @@ impl Plant for RapierPlant {
                     .link(lid)
                     .ok_or_else(|| SimError::Plant("the robot's multibody is incomplete".into()))?;
                 let k = link.assembly_id();
-                if self.actuated[c] {
-                    mb.armature_mut()[k] = self.options.armature;
+                if !self.actuated[c] {
+                    continue;
+                }
+                match &self.swedish[c] {
+                    Some(sw) => {
+                        mb.armature_mut()[k + swedish::DRIVE_DOF] =
+                            sw.armature(self.options.armature);
+                    }
+                    None => mb.armature_mut()[k] = self.options.armature,
                 }
             }
             mb.generalized_velocity_mut().fill(0.0);
@@ -612,8 +764,13 @@ impl Plant for RapierPlant {
         // Drive gains from each joint's inertia at this configuration: the subtree beyond
         // it, about its axis, the other joints held (the composite-rigid-body diagonal).
         let inertia = joint_inertias(robot, &assembled, q);
-        for ((kd, &i), &act) in self.kd.iter_mut().zip(&inertia).zip(&self.actuated) {
-            *kd = if act && i > 0.0 {
+        for (c, (kd, &i)) in self.kd.iter_mut().zip(&inertia).enumerate() {
+            // A Swedish wheel's drive moves its sphere only along `n` (the roller free).
+            let i = match &self.swedish[c] {
+                Some(sw) => sw.drive_inertia(i),
+                None => i,
+            };
+            *kd = if self.actuated[c] && i > 0.0 {
                 (i + self.options.armature) / self.options.drive_tau
             } else {
                 0.0
@@ -677,6 +834,12 @@ impl Plant for RapierPlant {
                     .link(link.parent_id().expect("a joint link has a parent"))
                     .expect("parent")
                     .rigid_body_handle();
+                if let Some(sw) = &self.swedish[c] {
+                    let t = sw.torque(self.world.bodies[parent].position(), tau);
+                    self.world.bodies[child].add_torque(t, true);
+                    self.world.bodies[parent].add_torque(-t, true);
+                    continue;
+                }
                 // The joint axis in the world: the child's joint frame x axis.
                 let frame2 = link.joint().data.local_frame2;
                 let child_pose = *self.world.bodies[child].position();
@@ -690,6 +853,7 @@ impl Plant for RapierPlant {
                 }
             }
             self.world.step();
+            self.integrate_swedish(h);
         }
         for (t, s) in self.torque.iter_mut().zip(&sum) {
             *t = s / ns as f64;

@@ -2,6 +2,8 @@
 //! diff drive turns in place about its axle centre, a robot at rest stays at rest, runs are
 //! deterministic) and the plant under the controller loop.
 
+mod swedish;
+
 use awr_physics::{PhysicsOptions, RapierPlant, WheelShape};
 use awr_sim::{Plant, PlantState, Scenario, SimError};
 
@@ -160,17 +162,4 @@ fn two_identical_runs_give_identical_output() {
             "{col} missing: {header}"
         );
     }
-}
-
-#[test]
-fn swedish_wheels_are_refused_naming_the_wheel() {
-    let r = robot("robots/mecanum.yaml");
-    let e = RapierPlant::new(&r, &PhysicsOptions::default())
-        .err()
-        .unwrap();
-    let text = e.to_string();
-    assert!(
-        text.contains("mecanum.yaml") && text.contains("Swedish"),
-        "{text}"
-    );
 }

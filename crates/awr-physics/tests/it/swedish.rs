@@ -1,0 +1,140 @@
+//! Swedish wheels on rapier: a mecanum base driven open loop with the wheel rates the
+//! kinematic model gives for a chassis twist moves with that twist; robots the sphere model
+//! cannot represent are refused naming the wheel.
+
+use super::{drive, robot};
+use awr_core::ConstraintSystem;
+use awr_physics::{PhysicsOptions, RapierPlant};
+use awr_sim::Plant;
+use rapier3d_f64::na::{DMatrix, DVector};
+
+/// The wheel rates `q̇` with `Q q̇ = P V` for the body twist `v` at `q` (least squares).
+fn rates_for(sys: &dyn ConstraintSystem, q: &[f64], v: [f64; 3]) -> Vec<f64> {
+    let d = sys.dims();
+    let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+    sys.eval_into(q, &[], &mut p, &mut qm).unwrap();
+    let p = DMatrix::from_vec(d.rows, d.body, p);
+    let qm = DMatrix::from_vec(d.rows, d.joints, qm);
+    let rhs = &p * DVector::from_column_slice(&v);
+    let x = qm.svd(true, true).solve(&rhs, 1e-12).unwrap();
+    x.iter().copied().collect()
+}
+
+#[test]
+fn a_mecanum_base_moves_with_the_kinematic_models_twist() {
+    let r = robot("robots/mecanum.yaml");
+    let numeric = awr_kin::NumericModel::new(&r);
+    // Sideways (the motion only the rollers allow), forward, and sideways while turning.
+    for v in [[0.0, 0.3, 0.0], [0.3, 0.0, 0.0], [0.0, 0.2, 0.5]] {
+        let mut p = RapierPlant::new(&r, &PhysicsOptions::default()).unwrap();
+        let n = p.state().q.len();
+        let u = rates_for(&numeric, &vec![0.0; n], v);
+        drive(&mut p, &u, 300);
+        let (s0, q0) = (p.state().pose, p.state().q.clone());
+        drive(&mut p, &u, 500);
+        let s = p.state();
+        // The chassis twist over the last 0.5 s, in the chassis frame at its mean heading.
+        let psi = 0.5 * (s.pose[2] + s0[2]);
+        let (dx, dy) = (s.pose[0] - s0[0], s.pose[1] - s0[1]);
+        let (sn, cs) = psi.sin_cos();
+        let measured = [
+            (cs * dx + sn * dy) / 0.5,
+            (-sn * dx + cs * dy) / 0.5,
+            (s.pose[2] - s0[2]) / 0.5,
+        ];
+        // The kinematic model's twist for the wheel rates the engine actually turned.
+        let rates: Vec<f64> = s.q.iter().zip(&q0).map(|(a, b)| (a - b) / 0.5).collect();
+        let (model, _) = awr_control::twist_from_rates(&numeric, &s.q, &[], &rates).unwrap();
+        let speed = (v[0] * v[0] + v[1] * v[1]).sqrt();
+        eprintln!("commanded {v:?}: measured {measured:?}, model of the wheel rates {model:?}");
+        for k in 0..2 {
+            assert!(
+                (measured[k] - model[k]).abs() < 0.02 * speed,
+                "{v:?}: component {k}: measured {} against the model's {}",
+                measured[k],
+                model[k]
+            );
+            assert!(
+                (measured[k] - v[k]).abs() < 0.03 * speed,
+                "{v:?}: component {k}: measured {} against the commanded {}",
+                measured[k],
+                v[k]
+            );
+        }
+        assert!(
+            (measured[2] - v[2]).abs() < 0.03 * v[2].abs().max(0.1),
+            "{v:?}: yaw rate {} against {}",
+            measured[2],
+            v[2]
+        );
+        // The wheels turn at the commanded rates (the drives keep up).
+        for (c, (&w, &cmd)) in rates.iter().zip(&u).enumerate() {
+            assert!(
+                (w - cmd).abs() < 0.03 * cmd.abs().max(1.0),
+                "wheel {c}: {w} against {cmd}"
+            );
+        }
+        // The rollers' contacts do not slip.
+        let slip: Vec<f64> = p
+            .wheel_slip_vectors()
+            .iter()
+            .map(|s| (s[0] * s[0] + s[1] * s[1]).sqrt())
+            .collect();
+        eprintln!("  slip {slip:?}");
+        for (k, m) in slip.iter().enumerate() {
+            assert!(*m < 0.01 * speed, "{v:?}: wheel {k} slips at {m} m/s");
+        }
+    }
+}
+
+#[test]
+fn swedish_wheels_with_rollers_along_the_axle_are_refused_naming_the_wheel() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../robots/mecanum.yaml"
+    ))
+    .unwrap()
+    .replacen("roller: -pi/4", "roller: pi/2", 1);
+    let r = awr_model::load_yaml_str("mecanum_bad.yaml", &text).unwrap();
+    let e = RapierPlant::new(&r, &PhysicsOptions::default())
+        .err()
+        .unwrap();
+    let text = e.to_string();
+    assert!(
+        text.contains("mecanum_bad.yaml") && text.contains("wheel_fl") && text.contains("axle"),
+        "{text}"
+    );
+}
+
+#[test]
+fn the_mecanum_base_tracks_its_default_scenario_on_rapier() {
+    // `awr simulate robots/mecanum.yaml --plant rapier`, Scheme I, cut to 3.5 s (metrics
+    // after the default 3 s transient; the whole lap is in docs/simulation.md).
+    let r = robot("robots/mecanum.yaml");
+    let numeric = awr_kin::NumericModel::new(&r);
+    let controller = awr_control::GenericController::new(&numeric);
+    let mut sc = awr_sim::default_scenario(&r, &numeric, awr_core::Family::Scheme1);
+    sc.duration = 3.5;
+    let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
+    let g = awr_sim::Geometry::new(&r);
+    let run = awr_sim::simulate_on(
+        &mut p,
+        &numeric,
+        &controller,
+        &g,
+        &sc,
+        awr_core::Family::Scheme1,
+    )
+    .unwrap();
+    let m = run.summary(sc.transient);
+    eprintln!(
+        "mecanum on rapier: path RMS {} m, heading RMS {} rad, slip RMS {} m/s",
+        m.path_rms_m, m.heading_rms_rad, m.slip_rms_mps
+    );
+    assert!(m.path_rms_m < 1e-3, "path RMS {} m", m.path_rms_m);
+    assert!(
+        m.heading_rms_rad < 1e-3,
+        "heading RMS {} rad",
+        m.heading_rms_rad
+    );
+}
