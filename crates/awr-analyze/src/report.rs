@@ -48,7 +48,7 @@ pub fn text(a: &Analysis) -> String {
     );
     let _ = writeln!(
         s,
-        "  independent constraints{:>4}  (rank of [P | −Q], {} rows)",
+        "  independent constraints{:>3}  (rank of [P | −Q], {} rows)",
         c.constraints, c.constraint_rows
     );
     let _ = writeln!(
