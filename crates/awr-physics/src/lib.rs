@@ -1,7 +1,9 @@
 //! awr-physics: a rigid-body plant for awr-sim on rapier3d (f64). The robot description
 //! (awr-model) becomes one reduced-coordinate multibody — the chassis a free root, every
-//! joint of the tree a multibody joint (revolute, prismatic or fixed) with the description's
-//! inertias — on a ground plane with Coulomb friction, so the wheels *can* slip. Each
+//! joint of the tree a multibody joint (revolute, prismatic or fixed; a Swedish wheel a
+//! sphere on a spherical joint, [`swedish`]; joints on no branch held fixed) with the
+//! description's inertias — on a ground plane with Coulomb friction, so the wheels *can*
+//! slip. Each
 //! actuated joint has a torque-limited velocity drive: the simulator's PI loop gives the
 //! drive a rate `u`, the drive applies `τ = clamp(K_d (u − v), ±effort)`, recomputed at
 //! every physics substep from the engine's joint rate. Ground truth (pose, joint angles,
@@ -51,7 +53,9 @@ pub struct PhysicsOptions {
     /// 0.01, e.g. a 1e-6 kg·m² rotor behind a 100:1 gearbox). It makes the drives stiff
     /// against the load the other joints and the ground put on them, as geared drives are.
     pub armature: f64,
-    /// Effort limit for a wheel joint whose description gives none (N·m; default 5).
+    /// Effort limit for a wheel joint whose description gives none (N·m; default 5), raised
+    /// to twice the torque that slips a wheel under its share of the weight where that is
+    /// more ([`default_wheel_effort`]).
     pub wheel_effort: f64,
     /// Effort limit for any other actuated joint whose description gives none (N·m or N;
     /// default 20).
@@ -148,6 +152,84 @@ fn wheel_width(robot: &Robot, w: &awr_model::Wheel) -> f64 {
             _ => None,
         })
         .unwrap_or(0.2 * robot.value(&w.radius))
+}
+
+/// The effort limit of a wheel whose description gives none: [`PhysicsOptions::wheel_effort`],
+/// or twice the torque that slips a wheel carrying an equal share of the robot's weight,
+/// `2 μ m g r / n` (mean radius), whichever is larger — a drive sized for traction.
+pub fn default_wheel_effort(robot: &Robot, options: &PhysicsOptions) -> f64 {
+    let n = robot.wheels.len();
+    if n == 0 {
+        return options.wheel_effort;
+    }
+    let mass: f64 = robot
+        .links
+        .iter()
+        .map(|l| match &l.inertial {
+            Some(i) if i.mass > 0.0 => i.mass,
+            _ => MIN_MASS,
+        })
+        .sum::<f64>()
+        + options.payload;
+    let r = robot
+        .wheels
+        .iter()
+        .map(|w| robot.value(&w.radius))
+        .sum::<f64>()
+        / n as f64;
+    let slip = options.mu * mass * options.gravity * r / n as f64;
+    options.wheel_effort.max(2.0 * slip)
+}
+
+/// Collision boxes of links on fixed joints whose lowest corner is within 5 mm of the
+/// wheels' ground plane at the reference configuration (a TurtleBot's skid): `(link, centre
+/// in the link frame, rotation in the link frame, half extents)`. awr-model counts spheres
+/// and cylinders as passive contacts; a box only matters to the rigid-body plant, which
+/// would otherwise let the robot tip over onto nothing.
+fn box_skids(robot: &Robot) -> Vec<(usize, Vector, Rotation, Vector)> {
+    let wheel_links: Vec<usize> = robot
+        .wheels
+        .iter()
+        .map(|w| robot.joints[w.joint].child)
+        .collect();
+    let q0 = vec![0.0; robot.assembled_joints().len()];
+    let ground = awr_model::geometry::contact_points(robot, &q0)
+        .iter()
+        .map(|p| p[2])
+        .fold(f64::INFINITY, f64::min);
+    if !ground.is_finite() {
+        return Vec::new();
+    }
+    let (_, frames) = robot.frames(&|_| 0.0);
+    let mut out = Vec::new();
+    for j in &robot.joints {
+        if j.kind != JointKind::Fixed || wheel_links.contains(&j.child) {
+            continue;
+        }
+        let link_pose = pose_of(&frames[j.child]);
+        for s in &robot.links[j.child].collision {
+            let Geometry::Box { size } = s.geometry else {
+                continue;
+            };
+            let local = pose_of(&Frame::from_xyz_rpy(s.xyz, s.rpy));
+            let half = vec3(size) * 0.5;
+            let world = link_pose * local;
+            let low = (0..8)
+                .map(|k| {
+                    let c = Vector::new(
+                        if k & 1 == 0 { -half.x } else { half.x },
+                        if k & 2 == 0 { -half.y } else { half.y },
+                        if k & 4 == 0 { -half.z } else { half.z },
+                    );
+                    world.transform_point(c).z
+                })
+                .fold(f64::INFINITY, f64::min);
+            if (low - ground).abs() <= 5e-3 {
+                out.push((j.child, local.translation, local.rotation, half));
+            }
+        }
+    }
+    out
 }
 
 fn diag(file: &str, element: &str, msg: &str) -> Diagnostic {
@@ -307,7 +389,14 @@ impl RapierPlant {
                     continue;
                 }
                 let align = Pose::from_rotation(x_to(vec3(j.axis)));
-                let mask = match j.kind {
+                // A movable joint on no branch (an arm, a torso lift, a sensor mount) has no
+                // column in the model and no command: it is held at its reference value.
+                let kind = if j.kind.is_movable() && !assembled.contains(&ji) {
+                    JointKind::Fixed
+                } else {
+                    j.kind
+                };
+                let mask = match kind {
                     JointKind::Revolute | JointKind::Continuous => {
                         JointAxesMask::LOCKED_REVOLUTE_AXES
                     }
@@ -329,7 +418,7 @@ impl RapierPlant {
                     .local_frame2(post.inverse() * align)
                     .contacts_enabled(false)
                     .build();
-                if j.kind.is_movable() && j.limits.lower.is_finite() && j.limits.upper.is_finite() {
+                if kind.is_movable() && j.limits.lower.is_finite() && j.limits.upper.is_finite() {
                     let axis = if j.kind == JointKind::Prismatic {
                         JointAxis::LinX
                     } else {
@@ -352,6 +441,7 @@ impl RapierPlant {
             }
         }
         let mut swedish = Vec::new();
+        let wheel_effort = default_wheel_effort(robot, options);
         for &ji in &assembled {
             let j = &robot.joints[ji];
             swedish.push(swedish_of[ji].take());
@@ -362,7 +452,7 @@ impl RapierPlant {
             effort.push(if j.limits.effort.is_finite() {
                 j.limits.effort
             } else if is_wheel {
-                options.wheel_effort
+                wheel_effort
             } else {
                 options.joint_effort
             });
@@ -413,6 +503,14 @@ impl RapierPlant {
                 .friction(0.0)
                 .friction_combine_rule(CoefficientCombineRule::Min);
             world.insert_collider(c, Some(links[pc.link]));
+        }
+        for (link, centre, rot, half) in box_skids(robot) {
+            let c = ColliderBuilder::cuboid(half.x, half.y, half.z)
+                .position(Pose::from_parts(centre, rot))
+                .density(0.0)
+                .friction(0.0)
+                .friction_combine_rule(CoefficientCombineRule::Min);
+            world.insert_collider(c, Some(links[link]));
         }
         world.insert_collider(
             ColliderBuilder::halfspace(rapier3d_f64::na::Unit::new_unchecked(Vector::Z))

@@ -163,3 +163,72 @@ fn two_identical_runs_give_identical_output() {
         );
     }
 }
+
+#[test]
+fn a_turtlebot_rests_on_its_skid_and_rolls_at_r_omega() {
+    // Two wheels and a collision box at the back (a fixed skid, which awr-model does not
+    // count as a castor): on rapier the box is a frictionless contact, so the robot neither
+    // tips over nor drags it.
+    let r = robot("tests/fixtures/real-urdf/turtlebot3_burger_diffdrive.urdf");
+    let mut p = RapierPlant::new(&r, &PhysicsOptions::default()).unwrap();
+    let n = p.state().q.len();
+    let (wl, wr) = (
+        column(&r, "wheel_left_joint"),
+        column(&r, "wheel_right_joint"),
+    );
+    let mut u = vec![0.0; n];
+    u[wl] = 5.0;
+    u[wr] = 5.0;
+    drive(&mut p, &u, 500);
+    let (x0, phi0, (_, z0)) = (p.state().pose[0], p.state().q[wl], p.chassis_pose());
+    drive(&mut p, &u, 500);
+    let (dx, dphi) = (p.state().pose[0] - x0, p.state().q[wl] - phi0);
+    let (_, z1) = p.chassis_pose();
+    // r = 0.033 m.
+    assert!(
+        (dx - 0.033 * dphi).abs() < 0.02 * 0.033 * dphi,
+        "Δx {dx}, r Δφ {}",
+        0.033 * dphi
+    );
+    assert!(
+        (z1 - z0).abs() < 1e-3,
+        "the chassis moved vertically by {}",
+        z1 - z0
+    );
+    assert!(
+        p.state().pose[2].abs() < 1e-2,
+        "heading {}",
+        p.state().pose[2]
+    );
+}
+
+#[test]
+fn wheels_without_an_effort_limit_get_one_sized_for_traction() {
+    // The Husky's URDF gives no effort: 2 μ m g r / n (m from its inertials, 44.0 kg).
+    let r = robot("tests/fixtures/real-urdf/husky_skidsteer_pybullet.urdf");
+    let o = PhysicsOptions::default();
+    let p = RapierPlant::new(&r, &o).unwrap();
+    let mass: f64 = r
+        .links
+        .iter()
+        .map(|l| {
+            l.inertial
+                .as_ref()
+                .map_or(awr_physics::MIN_MASS, |i| i.mass)
+        })
+        .sum();
+    assert!((mass - 44.0).abs() < 0.1, "mass {mass}");
+    let radius = r.value(&r.wheels[0].radius);
+    let want = 2.0 * o.mu * mass * o.gravity * radius / 4.0;
+    eprintln!("husky: wheel radius {radius} m, wheel effort {want} N·m");
+    for w in &r.wheels {
+        let c = column(&r, &r.joints[w.joint].name);
+        assert!((p.efforts()[c] - want).abs() < 1e-9, "{}", p.efforts()[c]);
+    }
+    // The ROAMeR (a light robot on three 5 cm wheels) keeps the 5 N·m floor.
+    let r = robot("robots/roamer.yaml");
+    let p = RapierPlant::new(&r, &o).unwrap();
+    for w in &r.wheels {
+        assert_eq!(p.efforts()[column(&r, &r.joints[w.joint].name)], 5.0);
+    }
+}
