@@ -29,14 +29,39 @@ pub enum WheelShape {
     Cylinder,
 }
 
+/// How the joint drives apply their torque `τ = clamp(K_d (u − v), ±effort)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DriveModel {
+    /// rapier's multibody joint velocity motor (force-based: damping `K_d`, target rate `u`,
+    /// max force the effort limit), solved inside the constraint solver with the contacts,
+    /// so `v` is the rate at the end of each solver substep (implicit in `v`).
+    Implicit,
+    /// Torques computed by awr from the engine's joint rate at the start of every physics
+    /// substep and applied to the two bodies as external torques (explicit in `v`).
+    Explicit,
+}
+
 /// The choices of the rapier plant (defaults: [`PhysicsOptions::default`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PhysicsOptions {
     /// Friction coefficient of wheel–ground contact (the ground's and the wheels'; combined
     /// by rapier's default average, so this is the pair's μ). Default 0.8.
     pub mu: f64,
-    /// Physics substeps per control step (default 4: 0.25 ms at the paper's 1 kHz control).
+    /// Physics steps (`PhysicsWorld::step` calls) per control step (default 1).
     pub substeps: usize,
+    /// rapier's solver iterations per physics step (`num_solver_iterations`: each is a
+    /// substep of the TGS solver, with the multibody's mass matrix recomputed; default 4).
+    pub solver_iterations: usize,
+    /// Projected Gauss–Seidel sweeps inside each solver iteration
+    /// (`num_internal_pgs_iterations`; default 1).
+    pub pgs_iterations: usize,
+    /// How the drives apply their torque (default [`DriveModel::Implicit`]).
+    pub drive: DriveModel,
+    /// Solve friction in the biased (position-correcting) pass of each solver iteration too,
+    /// not only in the relaxation pass (rapier's `friction_in_bias_pass`; default true: with
+    /// one physics step per control step, friction solved once per iteration lets the drives
+    /// push the wheels through it, and the wheels slide).
+    pub friction_in_bias_pass: bool,
     /// Wheel collider (default [`WheelShape::Sphere`]).
     pub wheel_shape: WheelShape,
     /// Drive time constant τ (s): `K_d = I_j / τ` with `I_j` the joint's inertia (the links
@@ -64,7 +89,11 @@ impl Default for PhysicsOptions {
     fn default() -> Self {
         PhysicsOptions {
             mu: 0.8,
-            substeps: 4,
+            substeps: 1,
+            solver_iterations: 3,
+            pgs_iterations: 2,
+            drive: DriveModel::Implicit,
+            friction_in_bias_pass: true,
             wheel_shape: WheelShape::Sphere,
             drive_tau: 0.005,
             armature: 0.01,
@@ -98,6 +127,8 @@ pub struct RapierPlant {
     chassis: RigidBodyHandle,
     /// Per model column: the child body of the joint (its multibody joint handle).
     columns: Vec<RigidBodyHandle>,
+    /// Per column: the multibody joint (its motor is the implicit drive).
+    joints: Vec<MultibodyJointHandle>,
     /// Per column: prismatic (else revolute).
     prismatic: Vec<bool>,
     actuated: Vec<bool>,
@@ -154,6 +185,9 @@ impl RapierPlant {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -options.gravity);
         world.integration_parameters.dt = 1e-3 / options.substeps.max(1) as f64;
+        world.integration_parameters.num_solver_iterations = options.solver_iterations.max(1);
+        world.integration_parameters.num_internal_pgs_iterations = options.pgs_iterations.max(1);
+        world.integration_parameters.friction_in_bias_pass = options.friction_in_bias_pass;
         // Bodies at the reference configuration with the chassis at the origin; `reset`
         // places them.
         let (_, link_frames) = robot.frames(&|_| 0.0);
@@ -190,6 +224,7 @@ impl RapierPlant {
         let chassis = links[robot.chassis];
         let value = |v: &awr_model::Value| robot.value(v);
         let mut columns = Vec::new();
+        let mut joints = Vec::new();
         let mut prismatic = Vec::new();
         let mut actuated = Vec::new();
         let mut effort = Vec::new();
@@ -255,6 +290,13 @@ impl RapierPlant {
         for &ji in &assembled {
             let j = &robot.joints[ji];
             columns.push(links[j.child]);
+            joints.push(handle_of[ji].ok_or_else(|| {
+                diag(
+                    file,
+                    &format!("joint `{}`", j.name),
+                    "is not connected to the chassis",
+                )
+            })?);
             prismatic.push(j.kind == JointKind::Prismatic);
             actuated.push(j.actuated);
             let is_wheel = robot.wheels.iter().any(|w| w.joint == ji);
@@ -326,6 +368,7 @@ impl RapierPlant {
             links,
             chassis,
             columns,
+            joints,
             prismatic,
             actuated,
             effort,
@@ -357,6 +400,37 @@ impl RapierPlant {
     /// The options the plant was built with.
     pub fn options(&self) -> &PhysicsOptions {
         &self.options
+    }
+
+    /// Read the state after a control step ending at `t_end`; a state that is not finite
+    /// ends the run.
+    fn finish_step(&mut self, t_end: f64) -> Result<(), SimError> {
+        self.read_state();
+        let s = &self.state;
+        if !(s.pose.iter().chain(&s.q).chain(&s.v).all(|x| x.is_finite())) {
+            return Err(SimError::Diverged(t_end));
+        }
+        Ok(())
+    }
+
+    /// The multibody axis a column's drive acts on.
+    fn drive_axis(&self, col: usize) -> JointAxis {
+        if self.prismatic[col] {
+            JointAxis::LinX
+        } else {
+            JointAxis::AngX
+        }
+    }
+
+    /// The joint description of a column inside the multibody (motor settings).
+    fn joint_data_mut(&mut self, col: usize) -> Result<&mut GenericJoint, SimError> {
+        let missing = || SimError::Plant("the robot's multibody is incomplete".into());
+        let (mb, id) = self
+            .world
+            .multibody_joints
+            .get_mut(self.joints[col])
+            .ok_or_else(missing)?;
+        Ok(&mut mb.link_mut(id).ok_or_else(missing)?.joint.data)
     }
 
     /// The control step the substeps divide (s).
@@ -619,6 +693,18 @@ impl Plant for RapierPlant {
                 0.0
             };
         }
+        if self.options.drive == DriveModel::Implicit {
+            for c in 0..self.columns.len() {
+                let axis = self.drive_axis(c);
+                let (kd, effort) = (self.kd[c], self.effort[c]);
+                if kd > 0.0 {
+                    self.joint_data_mut(c)?
+                        .set_motor_model(axis, MotorModel::ForceBased)
+                        .set_motor_velocity(axis, 0.0, kd)
+                        .set_motor_max_force(axis, effort);
+                }
+            }
+        }
         self.state.pose = [pose[0], pose[1], pose[2]];
         self.read_state();
         self.torque.iter_mut().for_each(|t| *t = 0.0);
@@ -656,6 +742,31 @@ impl Plant for RapierPlant {
             self.set_control_dt(dt);
         }
         let n = self.columns.len();
+        if self.options.drive == DriveModel::Implicit {
+            for (c, &uc) in u.iter().enumerate().take(n) {
+                let kd = self.kd[c];
+                if kd == 0.0 {
+                    continue;
+                }
+                let axis = self.drive_axis(c);
+                self.joint_data_mut(c)?.set_motor_velocity(axis, uc, kd);
+            }
+            self.torque.iter_mut().for_each(|t| *t = 0.0);
+            for _ in 0..ns {
+                self.world.step();
+                // The motor's impulse is not written back by rapier for multibody joints: its
+                // torque is the drive law at the rate the step ended with.
+                for (c, &uc) in u.iter().enumerate().take(n) {
+                    if self.kd[c] == 0.0 {
+                        continue;
+                    }
+                    let (_, v) = self.joint_state(c);
+                    self.torque[c] +=
+                        (self.kd[c] * (uc - v)).clamp(-self.effort[c], self.effort[c]) / ns as f64;
+                }
+            }
+            return self.finish_step(t + dt);
+        }
         let mut sum = vec![0.0; n];
         for _ in 0..ns {
             for b in &self.links {
@@ -694,12 +805,7 @@ impl Plant for RapierPlant {
         for (t, s) in self.torque.iter_mut().zip(&sum) {
             *t = s / ns as f64;
         }
-        self.read_state();
-        let s = &self.state;
-        if !(s.pose.iter().chain(&s.q).chain(&s.v).all(|x| x.is_finite())) {
-            return Err(SimError::Diverged(t + dt));
-        }
-        Ok(())
+        self.finish_step(t + dt)
     }
 }
 
@@ -730,6 +836,18 @@ impl PhysicsOptions {
         }
         if let Some(a) = p.armature {
             o.armature = a;
+        }
+        if let Some(n) = p.solver_iterations {
+            o.solver_iterations = n;
+        }
+        if let Some(n) = p.pgs_iterations {
+            o.pgs_iterations = n;
+        }
+        if p.drive.as_deref() == Some("explicit") {
+            o.drive = DriveModel::Explicit;
+        }
+        if let Some(b) = p.friction_in_bias_pass {
+            o.friction_in_bias_pass = b;
         }
         o
     }

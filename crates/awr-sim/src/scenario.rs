@@ -208,6 +208,14 @@ pub struct Physics {
     pub drive_tau: Option<f64>,
     /// Reflected rotor inertia of each drive (kg·m²).
     pub armature: Option<f64>,
+    /// rapier's solver iterations per physics step.
+    pub solver_iterations: Option<usize>,
+    /// Gauss–Seidel sweeps inside each solver iteration.
+    pub pgs_iterations: Option<usize>,
+    /// Drive model: `implicit` (rapier's joint motors) or `explicit` (awr's torques).
+    pub drive: Option<String>,
+    /// Solve friction in the solver's biased pass too (rapier's `friction_in_bias_pass`).
+    pub friction_in_bias_pass: Option<bool>,
 }
 
 /// Bounds of scenario values: beyond these no run is meaningful (and some break the
@@ -379,6 +387,23 @@ impl Scenario {
             ph.armature
                 .is_none_or(|a| a.is_finite() && (0.0..=100.0).contains(&a)),
             "physics.armature must be in [0, 100] kg·m²".into(),
+        );
+        need(
+            "solver_iterations",
+            ph.solver_iterations.is_none_or(|n| (1..=100).contains(&n)),
+            "physics.solver_iterations must be in 1..=100".into(),
+        );
+        need(
+            "pgs_iterations",
+            ph.pgs_iterations.is_none_or(|n| (1..=100).contains(&n)),
+            "physics.pgs_iterations must be in 1..=100".into(),
+        );
+        need(
+            "drive",
+            ph.drive
+                .as_deref()
+                .is_none_or(|d| d == "implicit" || d == "explicit"),
+            "physics.drive must be `implicit` or `explicit`".into(),
         );
         let [x, y, psi] = self.start.pose;
         need(
