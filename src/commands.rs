@@ -541,6 +541,15 @@ pub enum PlantArg {
     Rapier,
 }
 
+/// Which pose `simulate` feeds back to the controller.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum FeedbackArg {
+    /// The plant's true pose.
+    Truth,
+    /// awr's odometry from the joint encoders.
+    Odometry,
+}
+
 // One argument per `awr simulate` option.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
@@ -552,6 +561,7 @@ pub fn simulate(
     out_dir: &std::path::Path,
     interpreted: bool,
     plant_arg: Option<PlantArg>,
+    feedback_arg: Option<FeedbackArg>,
 ) -> Result<(), Failure> {
     // The robot: a file (interpreted unless built-in), or the built-in ROAMeR.
     let (robot, builtin) = match robot_path {
@@ -624,7 +634,7 @@ pub fn simulate(
     if !robot.is_planar() {
         return simulate_rover(&robot, &numeric, scenario, out_dir);
     }
-    let sc = match scenario {
+    let mut sc = match scenario {
         Some(p) => {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| Failure::input(&p.display().to_string(), "scenario", e))?;
@@ -644,6 +654,11 @@ pub fn simulate(
             "warning: {}: the actuators cannot produce {undrivable} of the chassis motions the wheels allow (`awr analyze` names them under \"drivable motions\"): a path that needs them is not followed",
             robot.file
         );
+    }
+    match feedback_arg {
+        Some(FeedbackArg::Truth) => sc.feedback = awr_sim::Feedback::Truth,
+        Some(FeedbackArg::Odometry) => sc.feedback = awr_sim::Feedback::Odometry,
+        None => {}
     }
     let plant_robot = sc.plant_robot(&robot);
     let plant_numeric = awr_kin::NumericModel::new(&plant_robot);
@@ -699,7 +714,7 @@ pub fn simulate(
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{} ({}, {} model, {} plant) on scenario `{}`, {} s, dt = {} s",
+        "{} ({}, {} model, {} plant, {} feedback) on scenario `{}`, {} s, dt = {} s",
         robot.name,
         robot.file,
         if generated.is_some() {
@@ -708,6 +723,7 @@ pub fn simulate(
             "interpreted"
         },
         choice.key(),
+        sc.feedback.key(),
         sc.name,
         sc.duration,
         sc.dt
@@ -730,6 +746,26 @@ pub fn simulate(
         );
     }
     let _ = writeln!(s, "{}", awr_sim::output::summary_table(&runs, sc.transient));
+    let drift: Vec<String> = runs
+        .iter()
+        .map(|r| {
+            let m = r.summary(sc.transient);
+            format!(
+                "{} {:.3} mm, {:.3} mrad ({:.3} mm, {:.3} mrad after the transient, restarted there)",
+                r.family.name(),
+                m.odometry_drift_max_m * 1e3,
+                m.odometry_heading_drift_max_rad * 1e3,
+                m.odometry_drift_after_transient_m * 1e3,
+                m.odometry_heading_drift_after_transient_rad * 1e3
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        "odometry drift max over the run ({} fed back): {}",
+        sc.feedback.key(),
+        drift.join("; ")
+    );
     let _ = writeln!(s, "wrote {}:", out_dir.display());
     for f in files {
         let _ = writeln!(s, "  {}", f.display());

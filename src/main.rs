@@ -115,6 +115,11 @@ enum Command {
         /// contact; crate awr-physics). Default: the scenario's `plant` key, else kinematic.
         #[arg(long, value_enum)]
         plant: Option<commands::PlantArg>,
+        /// The chassis pose the controller is fed back: `truth` (the plant's) or `odometry`
+        /// (awr's, from the joint encoders). Default: the scenario's `feedback` key, else
+        /// truth. Every run records the odometry's drift either way.
+        #[arg(long, value_enum)]
+        feedback: Option<commands::FeedbackArg>,
     },
     /// Time the generated, interpreted, generic and hand-written code side by side.
     Bench {
@@ -173,6 +178,7 @@ fn main() -> ExitCode {
             out,
             interpreted,
             plant,
+            feedback,
         } => commands::simulate(
             robot.as_deref(),
             load,
@@ -182,6 +188,7 @@ fn main() -> ExitCode {
             out,
             *interpreted,
             *plant,
+            *feedback,
         ),
         Command::Generate {
             robot,

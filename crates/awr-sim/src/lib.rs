@@ -22,6 +22,7 @@ pub use defaults::{default_families, default_scenario, undrivable_twists};
 pub use geometry::{Geometry, convex_hull, polygon_sides};
 pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw};
 pub use scenario::{
-    ActuatorModel, HeadingMode, LIMITS, Limits, PAPER_CIRCLE, Physics, PlantChoice, Scenario,
+    ActuatorModel, Feedback, HeadingMode, LIMITS, Limits, PAPER_CIRCLE, Physics, PlantChoice,
+    Scenario,
 };
-pub use sim::{Run, Sample, SimError, Summary, body_motion, simulate, simulate_on};
+pub use sim::{Run, Sample, SimError, Summary, body_motion, odometry_step, simulate, simulate_on};

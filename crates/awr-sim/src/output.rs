@@ -40,6 +40,19 @@ pub fn csv_header(run: &Run) -> Vec<String> {
         h.extend(run.joint_names.iter().map(|n| format!("torque_{n}")));
         h.push("fight".into());
     }
+    h.extend(
+        [
+            "odo_x",
+            "odo_y",
+            "odo_psi",
+            "odo_drift",
+            "odo_heading_drift",
+            "odo_drift_after_transient",
+            "odo_heading_drift_after_transient",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
     let ns = run.samples.first().map_or(0, |s| s.sides.len());
     h.extend((1..=ns).map(|i| format!("side_{i}")));
     let nc = run.samples.first().map_or(0, |s| s.contact_sides.len());
@@ -71,6 +84,11 @@ pub fn csv(run: &Run) -> String {
             s.torque.iter().for_each(|&x| push(x));
             push(s.fight);
         }
+        s.odometry.iter().for_each(|&x| push(x));
+        push(s.odometry_drift);
+        push(s.odometry_heading_drift);
+        push(s.steady_odometry_drift);
+        push(s.steady_odometry_heading_drift);
         s.sides
             .iter()
             .chain(&s.contact_sides)
@@ -110,6 +128,8 @@ pub fn write_all(
     summary.insert("scenario".into(), scenario.into());
     let plant = runs.first().map_or("kinematic", |r| r.plant);
     summary.insert("plant".into(), plant.into());
+    let feedback = runs.first().map_or("truth", |r| r.feedback.key());
+    summary.insert("feedback".into(), feedback.into());
     summary.insert("transient_s".into(), transient.into());
     for run in runs {
         let key = run.family.name();

@@ -168,6 +168,32 @@ pub struct Scenario {
     /// Settings of the rapier plant (ignored by the kinematic plant).
     #[serde(default)]
     pub physics: Physics,
+    /// Where the controller's chassis pose comes from (`truth`, the default, or
+    /// `odometry`); `awr simulate --feedback` overrides it.
+    #[serde(default)]
+    pub feedback: Feedback,
+}
+
+/// The chassis pose the controller is fed back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Feedback {
+    /// The plant's ground truth (with the scenario's pose noise).
+    #[default]
+    Truth,
+    /// awr's odometry: the chassis twist estimated from the joint encoders by least squares
+    /// on the rolling constraints, integrated from the start pose.
+    Odometry,
+}
+
+impl Feedback {
+    /// `"truth"` / `"odometry"`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Feedback::Truth => "truth",
+            Feedback::Odometry => "odometry",
+        }
+    }
 }
 
 /// The plant a scenario runs on.

@@ -1,10 +1,12 @@
 //! The simulator: chassis pose in the world and joint states, each joint driven by its PI
 //! velocity loop around an actuator model; the chassis moves as the rolling constraints
-//! allow (least squares on `P Ẋ = Q q̇_actual`, the slip residual recorded); RK4.
+//! allow (least squares on `P Ẋ = Q q̇_actual`, the slip residual recorded); RK4. The
+//! controller is fed back the true chassis pose or awr's odometry ([`odometry_step`]),
+//! whose drift from the truth every run records.
 
 use crate::geometry::{Geometry, polygon_sides};
 use crate::plant::{KinematicPlant, Plant, PlantState, StageLaw};
-use crate::scenario::{ActuatorModel, Scenario};
+use crate::scenario::{ActuatorModel, Feedback, Scenario};
 use awr_control::laws::{path_following, posture_regulation, wrap_angle};
 use awr_control::{KanayamaGains, Pi, TrackingFrame, twist_from_rates};
 use awr_core::{ConstraintSystem, Controller, Family, StepInput, StepReport, Structure};
@@ -56,6 +58,17 @@ pub struct Sample {
     pub scale: f64,
     /// The slip the controller expected from its command (`StepReport::residual`).
     pub expected_slip: f64,
+    /// The odometry's chassis pose `[x, y, ψ]` ([`odometry_step`] from the start pose).
+    pub odometry: [f64; 3],
+    /// Odometry drift: ‖(x, y)_odometry − (x, y)_true‖ (m).
+    pub odometry_drift: f64,
+    /// Odometry heading drift ψ_odometry − ψ_true, wrapped (rad).
+    pub odometry_heading_drift: f64,
+    /// The drift of a second odometry restarted from the true pose at the end of the
+    /// transient (the drift of the tracking phase alone; 0 before it) (m).
+    pub steady_odometry_drift: f64,
+    /// Its heading drift (rad).
+    pub steady_odometry_heading_drift: f64,
 }
 
 /// A whole run.
@@ -67,6 +80,8 @@ pub struct Run {
     pub tracking: Option<TrackingFrame>,
     /// The plant (`"kinematic"`, `"rapier"`).
     pub plant: &'static str,
+    /// The pose the controller was fed back.
+    pub feedback: Feedback,
     /// Joint names (columns of `q`).
     pub joint_names: Vec<String>,
     /// Posture joints (columns).
@@ -133,6 +148,51 @@ pub fn body_motion(
 ) -> Result<([f64; 3], f64), SimError> {
     let (v, slip) = twist_from_rates(plant, q, &[], qdot)?;
     Ok(([v[0], v[1], v[2]], slip))
+}
+
+/// One step of awr's odometry: the chassis pose `pose` advanced over a control step `dt` in
+/// which the joint encoders went from `q0` to `q1`. The mean joint rates `(q1 − q0)/dt` at
+/// the midpoint configuration give the body twist by least squares on `P V = Q q̇`
+/// ([`twist_from_rates`], the motion that slips least), integrated at the midpoint heading
+/// (second order in `dt`). Wheels that slide make it drift: it only sees the joints.
+pub fn odometry_step(
+    model: &dyn ConstraintSystem,
+    pose: [f64; 3],
+    q0: &[f64],
+    q1: &[f64],
+    dt: f64,
+) -> Result<[f64; 3], SimError> {
+    Ok(integrate_twist(
+        pose,
+        odometry_twist(model, q0, q1, dt)?,
+        dt,
+    ))
+}
+
+/// The body twist odometry reads from an encoder step (see [`odometry_step`]).
+fn odometry_twist(
+    model: &dyn ConstraintSystem,
+    q0: &[f64],
+    q1: &[f64],
+    dt: f64,
+) -> Result<[f64; 3], SimError> {
+    let mid: Vec<f64> = q0.iter().zip(q1).map(|(a, b)| 0.5 * (a + b)).collect();
+    let rates: Vec<f64> = q0.iter().zip(q1).map(|(a, b)| (b - a) / dt).collect();
+    Ok(body_motion(model, &mid, &rates)?.0)
+}
+
+/// `pose` moved by the body twist `v` over `dt`, at the midpoint heading.
+fn integrate_twist(pose: [f64; 3], v: [f64; 3], dt: f64) -> [f64; 3] {
+    let w = awr_control::laws::world_from_body(pose[2] + 0.5 * dt * v[2], v);
+    std::array::from_fn(|i| pose[i] + dt * w[i])
+}
+
+/// Position and heading drift of an odometry pose from the true one.
+fn drift(odometry: [f64; 3], truth: [f64; 3]) -> (f64, f64) {
+    (
+        ((odometry[0] - truth[0]).powi(2) + (odometry[1] - truth[1]).powi(2)).sqrt(),
+        wrap_angle(odometry[2] - truth[2]),
+    )
 }
 
 /// The controller's joint-rate command at state `s` and time `t`, with the pose sensed as
@@ -297,6 +357,10 @@ pub fn simulate_on(
         family,
         tracking: frame.map(|f| (f, sc.gains.kanayama(sc.speed()))),
     };
+    // Odometry starts at the start pose (known) and integrates the encoder increments.
+    let mut odometry = plant_.state().pose;
+    let mut steady: Option<[f64; 3]> = None;
+    let mut q_prev = plant_.state().q.clone();
     for k in 0..=steps {
         let t = k as f64 * sc.dt;
         let (xi_r, _) = law.reference(t);
@@ -310,7 +374,22 @@ pub fn simulate_on(
             }
         });
         let s = plant_.state().clone();
-        let report = command(&law, &s, t, pose_noise, &mut out)?;
+        if k > 0 {
+            let v = odometry_twist(plant, &q_prev, &s.q, sc.dt)?;
+            odometry = integrate_twist(odometry, v, sc.dt);
+            steady = steady.map(|p| integrate_twist(p, v, sc.dt));
+            q_prev.copy_from_slice(&s.q);
+        }
+        if steady.is_none() && t >= sc.transient - 1e-12 {
+            steady = Some(s.pose);
+        }
+        // The pose fed back: the truth (plus the pose sensor's noise), or the odometry (no
+        // pose sensor, so no noise); held as an offset from the truth inside the step.
+        let (offset, pose_noise) = match sc.feedback {
+            Feedback::Truth => ([0.0; 3], pose_noise),
+            Feedback::Odometry => (std::array::from_fn(|i| odometry[i] - s.pose[i]), [0.0; 3]),
+        };
+        let report = command(&law, &s, t, add3(pose_noise, offset), &mut out)?;
         // A non-finite reference or command ends the run as a non-finite state does.
         if !(xi_r.iter().chain(&out).all(|x| x.is_finite()) && eta_r.is_finite()) {
             return Err(SimError::Diverged(t));
@@ -342,6 +421,11 @@ pub fn simulate_on(
             scaled: report.scaled,
             scale: report.scale,
             expected_slip: report.residual,
+            odometry,
+            odometry_drift: drift(odometry, s.pose).0,
+            odometry_heading_drift: drift(odometry, s.pose).1,
+            steady_odometry_drift: steady.map_or(0.0, |p| drift(p, s.pose).0),
+            steady_odometry_heading_drift: steady.map_or(0.0, |p| drift(p, s.pose).1),
         });
         if k == steps {
             break;
@@ -357,7 +441,7 @@ pub fn simulate_on(
         };
         let mut stage = |state: &PlantState, tt: f64| -> Result<Vec<f64>, SimError> {
             let mut o = vec![0.0; n];
-            command(&law, state, tt, pose_noise, &mut o)?;
+            command(&law, state, tt, add3(pose_noise, offset), &mut o)?;
             Ok(o)
         };
         let stage: &mut StageLaw = &mut stage;
@@ -367,6 +451,7 @@ pub fn simulate_on(
         family,
         tracking: frame,
         plant: plant_.kind(),
+        feedback: sc.feedback,
         joint_names: (0..n).map(|i| plant.joint_name(i).to_string()).collect(),
         posture: st.posture.to_vec(),
         wheel_names: if samples
@@ -437,6 +522,19 @@ pub struct Summary {
     pub scaled_steps: usize,
     /// Steps where damping was active.
     pub damped_steps: usize,
+    /// Largest odometry drift ‖(x, y)_odometry − (x, y)_true‖ over the whole run (m).
+    pub odometry_drift_max_m: f64,
+    /// Largest odometry heading drift |ψ_odometry − ψ_true| over the whole run (rad).
+    pub odometry_heading_drift_max_rad: f64,
+    /// Largest drift after the transient of an odometry restarted from the true pose at the
+    /// transient (the tracking phase alone) (m).
+    pub odometry_drift_after_transient_m: f64,
+    /// Its largest heading drift (rad).
+    pub odometry_heading_drift_after_transient_rad: f64,
+}
+
+fn add3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|i| a[i] + b[i])
 }
 
 fn rms(xs: impl Iterator<Item = f64>) -> f64 {
@@ -489,6 +587,12 @@ impl Run {
             contact_side_max_m: csides().fold(0.0, f64::max),
             scaled_steps: all().filter(|s| s.scaled).count(),
             damped_steps: all().filter(|s| s.damped).count(),
+            odometry_drift_max_m: max_abs(all().map(|s| s.odometry_drift)),
+            odometry_heading_drift_max_rad: max_abs(all().map(|s| s.odometry_heading_drift)),
+            odometry_drift_after_transient_m: max_abs(after().map(|s| s.steady_odometry_drift)),
+            odometry_heading_drift_after_transient_rad: max_abs(
+                after().map(|s| s.steady_odometry_heading_drift),
+            ),
         }
     }
 }

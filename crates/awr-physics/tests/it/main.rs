@@ -109,8 +109,9 @@ fn a_robot_at_rest_stays_at_rest() {
         s.pose[2], s.q
     );
     assert!(drift < 1e-3, "drift {drift} m in 5 s");
-    // The heading creeps by about 2 mrad in 5 s (the contacts' creep under the drives'
-    // holding torques; measured 1.9 mrad): a leg end 0.5 m out moves < 1.5 mm.
+    // Measured with the implicit drives: 3.5 µm and 5.5 µrad in 5 s (the explicit drives
+    // of the first version let the heading creep by 1.9 mrad); a leg end 0.5 m out at
+    // 3 mrad would move 1.5 mm.
     assert!(s.pose[2].abs() < 3e-3, "heading drift {}", s.pose[2]);
     assert!(
         s.q.iter().all(|q| q.abs() < 1e-2),
@@ -173,4 +174,74 @@ fn swedish_wheels_are_refused_naming_the_wheel() {
         text.contains("mecanum.yaml") && text.contains("Swedish"),
         "{text}"
     );
+}
+
+/// A short paper run (Scheme I, the interpreted model) with the odometry fed back, on the
+/// kinematic plant (`None`) or the rapier plant.
+fn odometry_run(rapier: bool, feedback: awr_sim::Feedback) -> awr_sim::Run {
+    let r = robot("robots/roamer.yaml");
+    let numeric = awr_kin::NumericModel::new(&r);
+    let controller = awr_control::GenericController::new(&numeric);
+    let mut sc = Scenario::paper();
+    sc.duration = 0.4;
+    sc.transient = 0.3;
+    sc.feedback = feedback;
+    let g = awr_sim::Geometry::new(&r);
+    let family = awr_core::Family::Scheme1;
+    if rapier {
+        let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
+        awr_sim::simulate_on(&mut p, &numeric, &controller, &g, &sc, family).unwrap()
+    } else {
+        awr_sim::simulate(&numeric, &controller, &g, &sc, family).unwrap()
+    }
+}
+
+#[test]
+fn odometry_feedback_drifts_only_where_wheels_slide() {
+    // The scenario key.
+    let text = format!("{}\nfeedback: odometry\n", awr_sim::PAPER_CIRCLE);
+    let sc = Scenario::parse("odometry.yaml", &text).unwrap();
+    assert_eq!(sc.feedback, awr_sim::Feedback::Odometry);
+    // Kinematic plant: the odometry integrates the same least-squares twist the plant
+    // moves by, so it drifts only by its quadrature error, even through the initial caster
+    // swing where the model residual is 1 m/s.
+    let run = odometry_run(false, awr_sim::Feedback::Odometry);
+    assert_eq!(run.feedback, awr_sim::Feedback::Odometry);
+    let m = run.summary(0.3);
+    eprintln!(
+        "kinematic: drift {} m, {} rad",
+        m.odometry_drift_max_m, m.odometry_heading_drift_max_rad
+    );
+    assert!(m.slip_max > 0.5, "the transient slides: {}", m.slip_max);
+    assert!(m.odometry_drift_max_m < 1e-5, "{}", m.odometry_drift_max_m);
+    assert!(m.odometry_heading_drift_max_rad < 1e-5);
+    // rapier: the wheels slide during the caster swing and the odometry cannot see it; it
+    // drifts by centimetres, not metres, and the controller followed the odometry (its run
+    // differs from the one fed the truth).
+    let run = odometry_run(true, awr_sim::Feedback::Odometry);
+    let m = run.summary(0.3);
+    eprintln!(
+        "rapier: drift {} m, {} rad; restarted at 0.3 s: {} m",
+        m.odometry_drift_max_m,
+        m.odometry_heading_drift_max_rad,
+        m.odometry_drift_after_transient_m
+    );
+    assert!(
+        (0.01..0.5).contains(&m.odometry_drift_max_m),
+        "{}",
+        m.odometry_drift_max_m
+    );
+    assert!(m.odometry_heading_drift_max_rad < 0.5);
+    // After the swing the wheels roll: an odometry restarted at 0.3 s drifts < 1 mm in 0.1 s.
+    assert!(m.odometry_drift_after_transient_m < 1e-3);
+    let last = run.samples.last().unwrap();
+    let (dx, dy) = (
+        last.odometry[0] - last.pose[0],
+        last.odometry[1] - last.pose[1],
+    );
+    assert!(((dx * dx + dy * dy).sqrt() - last.odometry_drift).abs() < 1e-12);
+    let truth = odometry_run(true, awr_sim::Feedback::Truth);
+    assert_eq!(truth.feedback, awr_sim::Feedback::Truth);
+    let d = (truth.samples.last().unwrap().pose[0] - last.pose[0]).abs();
+    assert!(d > 1e-3, "odometry feedback changed nothing: {d}");
 }
