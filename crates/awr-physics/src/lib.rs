@@ -3,8 +3,9 @@
 //! joint of the tree a multibody joint (revolute, prismatic or fixed) with the description's
 //! inertias — on a ground plane with Coulomb friction, so the wheels *can* slip. Each
 //! actuated joint has a torque-limited velocity drive: the simulator's PI loop gives the
-//! drive a rate `u`, the drive applies `τ = clamp(K_d (u − v), ±effort)`, recomputed at
-//! every physics substep from the engine's joint rate. Ground truth (pose, joint angles,
+//! drive a rate `u`, the drive applies `τ = clamp(K_d (u − v), ±effort)`: by default as
+//! rapier's multibody joint motor, solved implicitly with the contacts, so one physics step
+//! per 1 ms control step is stable ([`DriveModel`]). Ground truth (pose, joint angles,
 //! rates), the physical slip of every wheel (the velocity of its material point at the
 //! contact, from the engine's bodies) and the torques come back through awr-sim's
 //! [`Plant`] trait. docs/simulation.md ("The rapier plant") gives every choice and value.

@@ -163,6 +163,31 @@ fn scenario_files_are_checked() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("my.yaml:") && e.contains("radios"), "{e}");
+    // The rapier plant's solver keys and the feedback choice.
+    let good = format!(
+        "{}\nfeedback: odometry\nphysics: {{ drive: explicit, solver_iterations: 4, pgs_iterations: 1, friction_in_bias_pass: false }}\n",
+        awr_sim::PAPER_CIRCLE
+    );
+    let sc = Scenario::parse("my.yaml", &good).unwrap();
+    assert_eq!(sc.feedback, awr_sim::Feedback::Odometry);
+    assert_eq!(sc.physics.drive.as_deref(), Some("explicit"));
+    assert_eq!(sc.physics.friction_in_bias_pass, Some(false));
+    for (bad, key) in [
+        ("physics: { drive: magic }", "physics.drive"),
+        (
+            "physics: { solver_iterations: 0 }",
+            "physics.solver_iterations",
+        ),
+        (
+            "physics: { pgs_iterations: 1000 }",
+            "physics.pgs_iterations",
+        ),
+        ("feedback: gps", "feedback"),
+    ] {
+        let text = format!("{}\n{bad}\n", awr_sim::PAPER_CIRCLE);
+        let e = Scenario::parse("my.yaml", &text).unwrap_err().to_string();
+        assert!(e.contains("my.yaml") && e.contains(key), "{bad}: {e}");
+    }
 }
 
 /// The rocker-bogie on the shipped rough ground: both controllers cross the step, the ramp
