@@ -57,6 +57,9 @@ pub(crate) struct SwedishJoint {
 /// The index of the drive's coordinate among the joint's three (`[a, n, c_z]`).
 pub(crate) const DRIVE_DOF: usize = 1;
 
+/// The joint axis of the drive's coordinate (rapier's motor axis).
+pub(crate) const DRIVE_AXIS: JointAxis = JointAxis::AngY;
+
 fn v3(a: [f64; 3]) -> Vector {
     Vector::new(a[0], a[1], a[2])
 }
