@@ -539,6 +539,8 @@ pub enum PlantArg {
     Kinematic,
     /// Rigid bodies and friction contact on rapier3d.
     Rapier,
+    /// Both, on the same scenario and controllers, their figures overlaid.
+    Both,
 }
 
 // One argument per `awr simulate` option.
@@ -552,6 +554,7 @@ pub fn simulate(
     out_dir: &std::path::Path,
     interpreted: bool,
     plant_arg: Option<PlantArg>,
+    sweep_specs: &[String],
 ) -> Result<(), Failure> {
     // The robot: a file (interpreted unless built-in), or the built-in ROAMeR.
     let (robot, builtin) = match robot_path {
@@ -622,6 +625,12 @@ pub fn simulate(
         ));
     }
     if !robot.is_planar() {
+        if !sweep_specs.is_empty() {
+            return Err(Failure::Usage(format!(
+                "--sweep: {} is spatial; sweeps run the planar simulator's rapier plant",
+                robot.file
+            )));
+        }
         return simulate_rover(&robot, &numeric, scenario, out_dir);
     }
     let sc = match scenario {
@@ -653,61 +662,166 @@ pub fn simulate(
         &plant_numeric
     };
     let geometry = awr_sim::Geometry::new(&robot);
-    let choice = match plant_arg {
-        Some(PlantArg::Kinematic) => awr_sim::PlantChoice::Kinematic,
-        Some(PlantArg::Rapier) => awr_sim::PlantChoice::Rapier,
-        None => sc.plant,
+    let sweeps = sweep_specs
+        .iter()
+        .map(|s| {
+            awr_sim::sweep::Sweep::parse(s).map_err(|e| Failure::Usage(format!("--sweep {e}")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    use awr_sim::PlantChoice;
+    let plants = match plant_arg {
+        Some(PlantArg::Kinematic) => vec![PlantChoice::Kinematic],
+        Some(PlantArg::Rapier) => vec![PlantChoice::Rapier],
+        Some(PlantArg::Both) => vec![PlantChoice::Kinematic, PlantChoice::Rapier],
+        None => vec![sc.plant],
     };
-    let mut physical = match choice {
-        awr_sim::PlantChoice::Kinematic => None,
-        awr_sim::PlantChoice::Rapier => Some(
-            awr_physics::RapierPlant::new(
-                &plant_robot,
-                &awr_physics::PhysicsOptions::from_scenario(&sc),
-            )
-            .map_err(Failure::from)?,
-        ),
-    };
-    let mut runs = Vec::new();
-    for f in families {
-        let result = match physical.as_mut() {
-            None => awr_sim::simulate(plant, controller, &geometry, &sc, f),
-            Some(p) => awr_sim::simulate_on(p, plant, controller, &geometry, &sc, f),
+    // Every family on one plant, under the scenario `sc`.
+    let run_on = |sc: &awr_sim::Scenario,
+                  choice: PlantChoice|
+     -> Result<Vec<awr_sim::Run>, Failure> {
+        let mut physical = match choice {
+            PlantChoice::Kinematic => None,
+            PlantChoice::Rapier => Some(
+                awr_physics::RapierPlant::new(
+                    &plant_robot,
+                    &awr_physics::PhysicsOptions::from_scenario(sc),
+                )
+                .map_err(Failure::from)?,
+            ),
         };
-        let run = result.map_err(|e| {
-            // A family that does not apply: the derivation's check says why.
-            let why = match e {
-                awr_sim::SimError::Control(awr_core::ControlError::NotApplicable(f)) => numeric
-                    .applicability(f)
-                    .err()
-                    .unwrap_or_else(|| e.to_string()),
-                e => e.to_string(),
+        let mut runs = Vec::new();
+        for &f in &families {
+            let result = match physical.as_mut() {
+                None => awr_sim::simulate(plant, controller, &geometry, sc, f),
+                Some(p) => awr_sim::simulate_on(p, plant, controller, &geometry, sc, f),
             };
-            Failure::input(&robot.file, "controller", why)
-        })?;
-        runs.push(run);
+            let run = result.map_err(|e| {
+                // A family that does not apply: the derivation's check says why.
+                let why = match e {
+                    awr_sim::SimError::Control(awr_core::ControlError::NotApplicable(f)) => numeric
+                        .applicability(f)
+                        .err()
+                        .unwrap_or_else(|| e.to_string()),
+                    e => e.to_string(),
+                };
+                Failure::input(&robot.file, "controller", why)
+            })?;
+            runs.push(run);
+        }
+        Ok(runs)
+    };
+    let model_kind = if generated.is_some() {
+        "generated"
+    } else {
+        "interpreted"
+    };
+    if !sweeps.is_empty() {
+        if matches!(plant_arg, Some(PlantArg::Kinematic)) {
+            return Err(Failure::Usage(
+                "--sweep varies the rapier plant's physics settings: it cannot run with --plant kinematic".into(),
+            ));
+        }
+        // Every value is checked before anything runs.
+        let mut scenarios = Vec::new();
+        for sw in &sweeps {
+            let mut per = Vec::new();
+            for &v in &sw.values {
+                per.push(
+                    sw.key
+                        .apply(&sc, v)
+                        .map_err(|e| Failure::Usage(format!("--sweep {e}")))?,
+                );
+            }
+            scenarios.push(per);
+        }
+        let reference = run_on(&sc, PlantChoice::Kinematic)?;
+        let targets = !numeric.structure().posture.is_empty();
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{} ({}, {model_kind} model) on scenario `{}`, {} s, dt = {} s: sweeps on the rapier plant (metrics after t = {} s)",
+            robot.name, robot.file, sc.name, sc.duration, sc.dt, sc.transient
+        );
+        let mut files = Vec::new();
+        for (sw, per) in sweeps.iter().zip(&scenarios) {
+            let mut points = Vec::new();
+            for (&v, scv) in sw.values.iter().zip(per) {
+                for run in run_on(scv, PlantChoice::Rapier)? {
+                    let m = run.summary(sc.transient);
+                    eprintln!(
+                        "sweep {}: {}: path RMS {:.4} mm, slip max {:.3e} m/s",
+                        sw.key.setting(v),
+                        run.family.name(),
+                        m.path_rms_m * 1e3,
+                        m.slip_max_after_transient
+                    );
+                    points.push(awr_sim::sweep::SweepPoint {
+                        value: Some(v),
+                        plant: run.plant,
+                        family: run.family,
+                        summary: m,
+                    });
+                }
+            }
+            for run in &reference {
+                points.push(awr_sim::sweep::SweepPoint {
+                    value: None,
+                    plant: run.plant,
+                    family: run.family,
+                    summary: run.summary(sc.transient),
+                });
+            }
+            let title = format!(
+                "{} on `{}`: {} swept on the rapier plant (the kinematic plant dashed)",
+                robot.name,
+                sc.name,
+                sw.key.title()
+            );
+            files.extend(
+                awr_sim::sweep::write(out_dir, &title, sw.key, &points, targets)
+                    .map_err(Failure::from)?,
+            );
+            let _ = writeln!(s, "\n{}", awr_sim::sweep::table(sw.key, &points));
+        }
+        let _ = writeln!(s, "wrote {}:", out_dir.display());
+        for f in files {
+            let _ = writeln!(s, "  {}", f.display());
+        }
+        return out(&s);
     }
-    let files = awr_sim::output::write_all(
-        out_dir,
-        &robot.name,
-        &sc.name,
-        sc.transient,
-        &runs,
-        &geometry,
-    )
+    let mut runs = Vec::new();
+    for &choice in &plants {
+        runs.extend(run_on(&sc, choice)?);
+    }
+    let files = if plants.len() > 1 {
+        awr_sim::output::write_comparison(
+            out_dir,
+            &robot.name,
+            &sc.name,
+            sc.transient,
+            &runs,
+            &geometry,
+        )
+    } else {
+        awr_sim::output::write_all(
+            out_dir,
+            &robot.name,
+            &sc.name,
+            sc.transient,
+            &runs,
+            &geometry,
+        )
+    }
     .map_err(Failure::from)?;
     let mut s = String::new();
+    let plant_names: Vec<&str> = plants.iter().map(|p| p.key()).collect();
     let _ = writeln!(
         s,
-        "{} ({}, {} model, {} plant) on scenario `{}`, {} s, dt = {} s",
+        "{} ({}, {model_kind} model, {} plant{}) on scenario `{}`, {} s, dt = {} s",
         robot.name,
         robot.file,
-        if generated.is_some() {
-            "generated"
-        } else {
-            "interpreted"
-        },
-        choice.key(),
+        plant_names.join(" and "),
+        if plants.len() > 1 { "s" } else { "" },
         sc.name,
         sc.duration,
         sc.dt
@@ -729,7 +843,17 @@ pub fn simulate(
             f.point[0], f.point[1], f.alpha
         );
     }
-    let _ = writeln!(s, "{}", awr_sim::output::summary_table(&runs, sc.transient));
+    for &choice in &plants {
+        let own: Vec<awr_sim::Run> = runs
+            .iter()
+            .filter(|r| r.plant == choice.key())
+            .cloned()
+            .collect();
+        if plants.len() > 1 {
+            let _ = writeln!(s, "{} plant:", choice.key());
+        }
+        let _ = writeln!(s, "{}", awr_sim::output::summary_table(&own, sc.transient));
+    }
     let _ = writeln!(s, "wrote {}:", out_dir.display());
     for f in files {
         let _ = writeln!(s, "  {}", f.display());

@@ -111,10 +111,18 @@ enum Command {
         /// Use the interpreted model even for a built-in robot.
         #[arg(long)]
         interpreted: bool,
-        /// The plant: `kinematic` (awr's integrator) or `rapier` (rigid bodies, friction
-        /// contact; crate awr-physics). Default: the scenario's `plant` key, else kinematic.
+        /// The plant: `kinematic` (awr's integrator), `rapier` (rigid bodies, friction
+        /// contact; crate awr-physics) or `both` (the two on the same scenario and
+        /// controllers, figures and animation overlaid). Default: the scenario's `plant`
+        /// key, else kinematic.
         #[arg(long, value_enum)]
         plant: Option<commands::PlantArg>,
+        /// Sweep a physics setting on the rapier plant (repeatable): KEY=V1,V2,… with KEY
+        /// one of mu, payload, substeps, drive_tau, armature. Writes sweep_KEY.csv, .md and
+        /// .svg (path RMS and slip max against the value, the kinematic plant for reference)
+        /// instead of the single run's outputs.
+        #[arg(long = "sweep", value_name = "KEY=V1,V2,…")]
+        sweeps: Vec<String>,
     },
     /// Time the generated, interpreted, generic and hand-written code side by side.
     Bench {
@@ -173,6 +181,7 @@ fn main() -> ExitCode {
             out,
             interpreted,
             plant,
+            sweeps,
         } => commands::simulate(
             robot.as_deref(),
             load,
@@ -182,6 +191,7 @@ fn main() -> ExitCode {
             out,
             *interpreted,
             *plant,
+            sweeps,
         ),
         Command::Generate {
             robot,

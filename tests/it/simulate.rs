@@ -142,6 +142,42 @@ fn wheel_radius_error_and_noise_are_tolerated() {
     std::fs::remove_file(&scenario).unwrap();
 }
 
+/// The JSON data of an animation page.
+fn animation_data(html: &str) -> serde_json::Value {
+    let start = html
+        .find(r#"<script id="data" type="application/json">"#)
+        .unwrap();
+    let body = &html[start..];
+    let data = &body[body.find('>').unwrap() + 1..body.find("</script>").unwrap()];
+    serde_json::from_str(data).unwrap()
+}
+
+/// A parsed SVG file with at least `min` drawn elements, and its text.
+fn svg(path: &Path, min: usize) -> String {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    let drawn = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline") || n.has_tag_name("path") || n.has_tag_name("line"))
+        .count();
+    assert!(drawn >= min, "{path:?}: {drawn} elements");
+    text
+}
+
+/// The paper scenario cut to `duration` s (transient half of it), as a file in `dir`.
+fn short_paper(dir: &Path, duration: &str, transient: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-circle.yaml"),
+    )
+    .unwrap()
+    .replace("duration: 7.0", &format!("duration: {duration}"))
+    .replace("transient: 2.0", &format!("transient: {transient}"));
+    let p = dir.join("short.yaml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
 #[test]
 fn simulate_writes_valid_outputs() {
     let out = std::env::temp_dir().join(format!("awr-sim-out-{}", std::process::id()));
@@ -179,15 +215,14 @@ fn simulate_writes_valid_outputs() {
         !html.contains("http://") && !html.contains("https://"),
         "no network"
     );
-    let start = html
-        .find(r#"<script id="data" type="application/json">"#)
-        .unwrap();
-    let body = &html[start..];
-    let data = &body[body.find('>').unwrap() + 1..body.find("</script>").unwrap()];
-    let v: serde_json::Value = serde_json::from_str(data).unwrap();
-    assert_eq!(v["runs"].as_array().unwrap().len(), 2);
-    assert_eq!(v["runs"][0]["frames"].as_array().unwrap().len(), 351);
-    assert_eq!(v["runs"][1]["frames"][350]["t"].as_f64(), Some(7.0));
+    let v = animation_data(&html);
+    let views = v["views"].as_array().unwrap();
+    assert_eq!(views.len(), 2);
+    assert_eq!(views[0]["layers"].as_array().unwrap().len(), 1);
+    assert_eq!(views[0]["layers"][0]["plant"], "kinematic");
+    let frames = |i: usize| &views[i]["layers"][0]["frames"];
+    assert_eq!(frames(0).as_array().unwrap().len(), 351);
+    assert_eq!(frames(1)[350]["t"].as_f64(), Some(7.0));
     let csv = std::fs::read_to_string(out.join("scheme1.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let joints = [
@@ -551,4 +586,153 @@ fn undrivable_chassis_motions_are_counted_and_warned_about() {
         "{}",
         r.stderr
     );
+}
+
+#[test]
+fn plant_both_overlays_the_kinematic_and_the_rapier_run() {
+    let dir = std::env::temp_dir().join(format!("awr-sim-both-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sc = short_paper(&dir, "0.3", "0.1");
+    let out = dir.join("out");
+    let r = awr(&[
+        "simulate",
+        "--scheme",
+        "1",
+        "--plant",
+        "both",
+        "--scenario",
+        sc.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("kinematic and rapier plants")
+            && r.stdout.contains("kinematic plant:")
+            && r.stdout.contains("rapier plant:"),
+        "{}",
+        r.stdout
+    );
+    // Each plant's own output, its summary saying which plant it is.
+    let json = |p: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    for plant in ["kinematic", "rapier"] {
+        let s = json(&out.join(plant).join("summary.json"));
+        assert_eq!(s["plant"], plant);
+        assert!(s["scheme1"]["path_rms_m"].is_number(), "{s}");
+        assert!(out.join(plant).join("scheme1.csv").is_file());
+    }
+    // The comparison: both summaries, and the overlays name both plants.
+    let s = json(&out.join("summary.json"));
+    assert_eq!(s["plants"], serde_json::json!(["kinematic", "rapier"]));
+    let (k, rp) = (&s["kinematic"]["scheme1"], &s["rapier"]["scheme1"]);
+    assert!(
+        k["path_rms_m"].is_number() && rp["path_rms_m"].is_number(),
+        "{s}"
+    );
+    assert_eq!(k["torque_max_nm"].as_f64(), Some(0.0));
+    assert!(rp["torque_max_nm"].as_f64().unwrap() > 0.0, "{s}");
+    for (f, labels) in [
+        ("errors.svg", ["Scheme I, kinematic", "Scheme I, rapier"]),
+        (
+            "path_scheme1.svg",
+            ["chassis track (kinematic)", "chassis track (rapier)"],
+        ),
+        (
+            "posture_errors.svg",
+            [
+                "hip_1 − reference (kinematic)",
+                "hip_1 − reference (rapier)",
+            ],
+        ),
+    ] {
+        let text = svg(&out.join(f), 10);
+        for l in labels {
+            assert!(text.contains(l), "{f}: no `{l}`");
+        }
+    }
+    // One view with both robots on one timeline; the rapier run is its own, not a copy.
+    let v = animation_data(&std::fs::read_to_string(out.join("animation.html")).unwrap());
+    let layers = v["views"][0]["layers"].as_array().unwrap();
+    assert_eq!(layers.len(), 2);
+    assert_eq!(
+        (&layers[0]["plant"], &layers[1]["plant"]),
+        (&"kinematic".into(), &"rapier".into())
+    );
+    let (fk, fr) = (
+        layers[0]["frames"].as_array().unwrap(),
+        layers[1]["frames"].as_array().unwrap(),
+    );
+    assert_eq!(fk.len(), 16);
+    assert_eq!(fk.len(), fr.len());
+    assert_ne!(fk[15]["pose"], fr[15]["pose"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn sweeps_write_a_figure_a_table_and_a_csv() {
+    let dir = std::env::temp_dir().join(format!("awr-sim-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sc = short_paper(&dir, "0.25", "0.1");
+    let out = dir.join("out");
+    let sweep = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "--scheme",
+            "1",
+            "--scenario",
+            sc.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        awr(&args)
+    };
+    let r = sweep(&["--sweep", "mu=0.9,0.05"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("| μ = 0.05 | Scheme I |"), "{}", r.stdout);
+    let csv = std::fs::read_to_string(out.join("sweep_mu.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    assert_eq!(rows.len(), 3, "{csv}");
+    assert_eq!(
+        rows.iter().map(|r| (r[1], r[2])).collect::<Vec<_>>(),
+        [("0.9", "rapier"), ("0.05", "rapier"), ("", "kinematic")]
+    );
+    // At μ = 0.05 the wheels cannot carry the start's accelerations: they slide more.
+    let slip = |r: &Vec<&str>| r[col("slip_max_after_transient")].parse::<f64>().unwrap();
+    assert!(slip(&rows[1]) > slip(&rows[0]), "{csv}");
+    assert!(
+        std::fs::read_to_string(out.join("sweep_mu.md"))
+            .unwrap()
+            .starts_with("| setting | family | path RMS |")
+    );
+    let text = svg(&out.join("sweep_mu.svg"), 10);
+    for l in [
+        "Scheme I, rapier",
+        "Scheme I, kinematic plant",
+        "target of the paper run",
+    ] {
+        assert!(text.contains(l), "sweep_mu.svg: no `{l}`");
+    }
+    // Bad sweeps are refused before anything runs, saying why.
+    for (args, says) in [
+        (&["--sweep", "mu=-1"][..], "physics.mu must be in [0, 10]"),
+        (&["--sweep", "grip=1"][..], "unknown key `grip`"),
+        (
+            &["--sweep", "mu=0.5", "--plant", "kinematic"][..],
+            "--plant kinematic",
+        ),
+    ] {
+        let r = sweep(args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(says), "{args:?}: {}", r.stderr);
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }

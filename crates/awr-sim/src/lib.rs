@@ -6,7 +6,8 @@
 //! [`simulate`] runs one controller family (Scheme I/II, inverse kinematics, steered
 //! wheels; robots whose fixed wheels restrict the twist are tracked with Kanayama's law at
 //! their tracking point); [`default_families`] and [`default_scenario`] choose what a robot
-//! runs when told nothing else; [`output`] writes the CSV, `summary.json` and SVG plots.
+//! runs when told nothing else; [`output`] writes the CSV, `summary.json` and SVG plots
+//! (also of two plants overlaid); [`sweep`] the parameter sweeps' table and figure.
 #![warn(missing_docs)]
 
 mod defaults;
@@ -16,6 +17,7 @@ pub mod plant;
 pub mod rover;
 mod scenario;
 mod sim;
+pub mod sweep;
 pub mod terrain;
 
 pub use defaults::{default_families, default_scenario, undrivable_twists};

@@ -1,7 +1,8 @@
 //! Outputs of a simulation: a CSV time series per scheme, `summary.json`, and SVG plots
 //! (plotters, no fonts needed): the path view with the robot drawn once a second (paper
 //! Fig. 6, 8), the posture errors of both schemes (Fig. 7, 9), and path error, support
-//! triangle and slip residual over time.
+//! triangle and slip residual over time; the same figures with the runs of two plants
+//! overlaid ([`write_comparison`]); `animation.html`.
 
 use crate::geometry::Geometry;
 use crate::sim::{Run, Sample};
@@ -147,6 +148,88 @@ pub fn write_all(
     Ok(files)
 }
 
+/// Write the runs of several plants on the same scenario and controllers (`awr simulate
+/// --plant both`) into `dir`: each plant's complete single-plant output in `dir/<plant>/`
+/// ([`write_all`]: CSVs, its own summary.json, figures, animation), and in `dir` itself
+/// the overlays — `path_<family>.svg` (both tracks and robots), `posture_errors.svg`,
+/// `errors.svg` ([`compare_error_plot`]), `animation.html` (one view per family, the
+/// plants' robots drawn over each other on one timeline) — and a `summary.json` with every
+/// plant's summaries under its name (`"plants"` lists them). Returns the files written.
+pub fn write_comparison(
+    dir: &Path,
+    robot: &str,
+    scenario: &str,
+    transient: f64,
+    runs: &[Run],
+    geometry: &Geometry,
+) -> Result<Vec<PathBuf>, awr_model::Diagnostic> {
+    std::fs::create_dir_all(dir).map_err(err(dir))?;
+    let plants = plants_of(runs);
+    let mut files = Vec::new();
+    let mut summary = serde_json::Map::new();
+    summary.insert("robot".into(), robot.into());
+    summary.insert("scenario".into(), scenario.into());
+    summary.insert("plants".into(), serde_json::json!(plants));
+    summary.insert("transient_s".into(), transient.into());
+    for &plant in &plants {
+        let own: Vec<Run> = runs.iter().filter(|r| r.plant == plant).cloned().collect();
+        files.extend(write_all(
+            &dir.join(plant),
+            robot,
+            scenario,
+            transient,
+            &own,
+            geometry,
+        )?);
+        let mut per = serde_json::Map::new();
+        for run in &own {
+            let mut s = serde_json::to_value(run.summary(transient)).map_err(err(dir))?;
+            if let (Some(obj), Some(f)) = (s.as_object_mut(), run.tracking) {
+                obj.insert(
+                    "tracking_point_m".into(),
+                    serde_json::json!([f.point[0], f.point[1]]),
+                );
+            }
+            per.insert(run.family.name().into(), s);
+        }
+        summary.insert(plant.into(), serde_json::Value::Object(per));
+    }
+    // One group per family, its runs in plant order.
+    let mut groups: Vec<Vec<&Run>> = Vec::new();
+    for run in runs {
+        match groups.iter_mut().find(|g| g[0].family == run.family) {
+            Some(g) => g.push(run),
+            None => groups.push(vec![run]),
+        }
+    }
+    for g in &mut groups {
+        g.sort_by_key(|r| plants.iter().position(|&p| p == r.plant));
+    }
+    for group in &groups {
+        let p = dir.join(format!("path_{}.svg", group[0].family.name()));
+        path_plot_runs(&p, group, geometry).map_err(err(&p))?;
+        files.push(p);
+    }
+    let p = dir.join("summary.json");
+    let text =
+        serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(err(&p))?;
+    std::fs::write(&p, text + "\n").map_err(err(&p))?;
+    files.push(p);
+    if runs.iter().any(|r| !r.posture.is_empty()) {
+        let p = dir.join("posture_errors.svg");
+        posture_plot_groups(&p, &groups).map_err(err(&p))?;
+        files.push(p);
+    }
+    let ordered: Vec<&Run> = groups.iter().flatten().copied().collect();
+    let p = dir.join("errors.svg");
+    compare_error_plot(&p, &ordered).map_err(err(&p))?;
+    files.push(p);
+    let p = dir.join("animation.html");
+    std::fs::write(&p, animation_html_views(robot, &groups, geometry)).map_err(err(&p))?;
+    files.push(p);
+    Ok(files)
+}
+
 /// Frames of the animation: every `step`-th sample, world coordinates rounded to 0.1 mm.
 fn frames(run: &Run, g: &Geometry, every: f64) -> serde_json::Value {
     let dt = run
@@ -185,16 +268,33 @@ fn frames(run: &Run, g: &Geometry, every: f64) -> serde_json::Value {
             })
         })
         .collect();
-    serde_json::json!({ "scheme": scheme_name(run), "frames": frames })
+    serde_json::json!({ "plant": run.plant, "frames": frames })
 }
 
 /// A static page (no network) that animates every run: chassis, legs, support triangle,
 /// reference and track, with play/pause and a time slider.
 pub fn animation_html(robot: &str, runs: &[Run], g: &Geometry) -> String {
+    let views: Vec<Vec<&Run>> = runs.iter().map(|r| vec![r]).collect();
+    animation_html_views(robot, &views, g)
+}
+
+/// The animation page with one view per entry of `views`; a view with several runs (one
+/// family on several plants) draws them over each other, on one timeline.
+fn animation_html_views(robot: &str, views: &[Vec<&Run>], g: &Geometry) -> String {
+    let views: Vec<serde_json::Value> = views
+        .iter()
+        .filter_map(|v| {
+            let first = v.first()?;
+            Some(serde_json::json!({
+                "title": scheme_name(first),
+                "layers": v.iter().map(|r| frames(r, g, 0.02)).collect::<Vec<_>>(),
+            }))
+        })
+        .collect();
     let data = serde_json::json!({
         "robot": robot,
         "radius": g.chassis_radius(),
-        "runs": runs.iter().map(|r| frames(r, g, 0.02)).collect::<Vec<_>>(),
+        "views": views,
     });
     ANIMATION_TEMPLATE
         .replace("__TITLE__", &format!("{robot}: awr simulate"))
@@ -212,35 +312,46 @@ const ANIMATION_TEMPLATE: &str = r#"<!DOCTYPE html>
 <script id="data" type="application/json">__DATA__</script>
 <script>
 const D = JSON.parse(document.getElementById('data').textContent);
-const views = D.runs.map(run => {
+// Per layer (plant): track and robot colours; the first are a single run's.
+const COLOURS = [{track: '#1f5fd0', robot: '#c33'}, {track: '#e08a00', robot: '#7a3fc0'}];
+const views = D.views.map(view => {
   const c = document.createElement('canvas'); c.width = 520; c.height = 560;
   document.getElementById('views').appendChild(c);
   let xs = [], ys = [];
-  run.frames.forEach(f => { xs.push(f.pose[0], f.ref[0]); ys.push(f.pose[1], f.ref[1]); });
+  view.layers.forEach(l => l.frames.forEach(f => { xs.push(f.pose[0], f.ref[0]); ys.push(f.pose[1], f.ref[1]); }));
   const pad = 0.8, x0 = Math.min(...xs) - pad, x1 = Math.max(...xs) + pad;
   const y0 = Math.min(...ys) - pad, y1 = Math.max(...ys) + pad;
   const s = Math.min(500 / (x1 - x0), 500 / (y1 - y0));
   const P = p => [10 + (p[0] - x0) * s, 550 - (p[1] - y0) * s];
-  return {run, ctx: c.getContext('2d'), P, s};
+  return {view, ctx: c.getContext('2d'), P, s};
 });
-const n = Math.max(...D.runs.map(r => r.frames.length));
+const n = Math.max(...D.views.flatMap(v => v.layers.map(l => l.frames.length)));
 const slider = document.getElementById('t'); slider.max = n - 1;
 function line(ctx, pts, color, w) {
   ctx.strokeStyle = color; ctx.lineWidth = w; ctx.beginPath();
   pts.forEach((p, i) => i ? ctx.lineTo(p[0], p[1]) : ctx.moveTo(p[0], p[1])); ctx.stroke();
 }
 function draw(k) {
-  views.forEach(({run, ctx, P, s}) => {
-    const f = run.frames[Math.min(k, run.frames.length - 1)];
+  views.forEach(({view, ctx, P, s}) => {
     ctx.clearRect(0, 0, 520, 560);
-    ctx.fillStyle = '#000'; ctx.font = '14px sans-serif';
-    ctx.fillText(run.scheme + '  t = ' + f.t.toFixed(2) + ' s  path error ' + (1000 * f.path_error).toFixed(2) + ' mm', 10, 18);
-    line(ctx, run.frames.map(g => P(g.ref)), '#999', 1);
-    line(ctx, run.frames.slice(0, k + 1).map(g => P(g.pose)), '#1f5fd0', 2);
-    const tri = f.triangle.map(P); if (tri.length > 2) { line(ctx, tri.concat([tri[0]]), '#2a2', 1); }
-    const c = P(f.pose); ctx.strokeStyle = '#c33'; ctx.lineWidth = 1.5; ctx.beginPath();
-    ctx.arc(c[0], c[1], D.radius * s, 0, 2 * Math.PI); ctx.stroke();
-    f.chains.forEach(ch => line(ctx, ch.map(P), '#c33', 3));
+    ctx.font = '14px sans-serif';
+    const f0 = view.layers[0].frames[Math.min(k, view.layers[0].frames.length - 1)];
+    ctx.fillStyle = '#000';
+    ctx.fillText(view.title + '  t = ' + f0.t.toFixed(2) + ' s', 10, 18);
+    line(ctx, view.layers[0].frames.map(g => P(g.ref)), '#999', 1);
+    view.layers.forEach((layer, li) => {
+      const col = COLOURS[li % COLOURS.length];
+      const f = layer.frames[Math.min(k, layer.frames.length - 1)];
+      ctx.globalAlpha = li ? 0.75 : 1;
+      ctx.fillStyle = col.robot;
+      ctx.fillText(layer.plant + ': path error ' + (1000 * f.path_error).toFixed(2) + ' mm, slip ' + f.slip.toExponential(1) + ' m/s', 10, 36 + 18 * li);
+      line(ctx, layer.frames.slice(0, k + 1).map(g => P(g.pose)), col.track, 2);
+      const tri = f.triangle.map(P); if (tri.length > 2) { line(ctx, tri.concat([tri[0]]), '#2a2', 1); }
+      const c = P(f.pose); ctx.strokeStyle = col.robot; ctx.lineWidth = 1.5; ctx.beginPath();
+      ctx.arc(c[0], c[1], D.radius * s, 0, 2 * Math.PI); ctx.stroke();
+      f.chains.forEach(ch => line(ctx, ch.map(P), col.robot, 3));
+      ctx.globalAlpha = 1;
+    });
   });
   document.getElementById('label').textContent = 'frame ' + k + ' / ' + (n - 1);
 }
@@ -261,15 +372,43 @@ type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
 /// Path view: reference circle, chassis track, the robot at t = 0, 1, 2, … s.
 pub fn path_plot(path: &Path, run: &Run, g: &Geometry) -> DrawResult {
+    path_plot_runs(path, &[run], g)
+}
+
+/// Colours of the chassis track and the robot drawings of the first and further plants of
+/// a comparison (the first are the single-plant figures' colours).
+const TRACKS: [RGBColor; 2] = [BLUE, RGBColor(230, 130, 0)];
+const ROBOTS: [RGBColor; 2] = [RGBColor(200, 60, 30), RGBColor(120, 60, 200)];
+
+/// The plants of `runs`, in order of first appearance.
+fn plants_of<'a>(runs: impl IntoIterator<Item = &'a Run>) -> Vec<&'static str> {
+    let mut plants = Vec::new();
+    for r in runs {
+        if !plants.contains(&r.plant) {
+            plants.push(r.plant);
+        }
+    }
+    plants
+}
+
+/// Path view of one family's runs on one or more plants, overlaid: the reference, each
+/// plant's chassis track and its robot at t = 0, 1, 2, … s (the first plant in the
+/// single-plant colours, the second in its own).
+pub fn path_plot_runs(path: &Path, runs: &[&Run], g: &Geometry) -> DrawResult {
     let root = SVGBackend::new(path, (800, 800)).into_drawing_area();
     root.fill(&WHITE)?;
+    let Some(&run) = runs.first() else {
+        root.present()?;
+        return Ok(());
+    };
+    let multi = runs.len() > 1;
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
         f64::INFINITY,
         f64::NEG_INFINITY,
     );
-    for s in &run.samples {
+    for s in runs.iter().flat_map(|r| &r.samples) {
         for p in [s.pose, s.reference] {
             x0 = x0.min(p[0]);
             x1 = x1.max(p[0]);
@@ -287,12 +426,17 @@ pub fn path_plot(path: &Path, run: &Run, g: &Geometry) -> DrawResult {
         ((x1 - x0).max(y1 - y0)) / 2.0 + pad,
     );
     let title = format!(
-        "{}: path following{} (robot drawn every 1 s)",
+        "{}: path following{}{} (robot drawn every 1 s)",
         scheme_name(run),
         if run.posture.is_empty() {
             ""
         } else {
             " with reconfiguration"
+        },
+        if multi {
+            format!(", {} plants", plants_of(runs.iter().copied()).join(" and "))
+        } else {
+            String::new()
         }
     );
     let mut chart = ChartBuilder::on(&root)
@@ -313,84 +457,101 @@ pub fn path_plot(path: &Path, run: &Run, g: &Geometry) -> DrawResult {
         ))?
         .label("reference")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.5)));
-    chart
-        .draw_series(LineSeries::new(
-            run.samples.iter().map(|s| (s.pose[0], s.pose[1])),
-            BLUE.stroke_width(2),
-        ))?
-        .label("chassis track")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-    let step = (1.0 / run.samples.get(1).map_or(1.0, |s| s.t).max(1e-9)).round() as usize;
-    let shown: Vec<&Sample> = run.samples.iter().step_by(step.max(1)).collect();
+    for (i, r) in runs.iter().enumerate() {
+        let c = TRACKS[i % TRACKS.len()];
+        chart
+            .draw_series(LineSeries::new(
+                r.samples.iter().map(|s| (s.pose[0], s.pose[1])),
+                c.stroke_width(2),
+            ))?
+            .label(if multi {
+                format!("chassis track ({})", r.plant)
+            } else {
+                "chassis track".to_string()
+            })
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+    }
     // The support polygon: through the leg ends (the paper's triangle) for a robot with
     // posture joints, through the wheel contacts otherwise.
     let legs = !run.posture.is_empty();
-    let robot_colour = RGBColor(200, 60, 30);
-    for (k, s) in shown.iter().enumerate() {
-        let shade = robot_colour.mix(0.35 + 0.65 * k as f64 / shown.len().max(1) as f64);
-        let first = k == 0;
-        let outline: Vec<(f64, f64)> = g
-            .chassis_outline(&s.q)
-            .iter()
-            .map(|&p| to_world(s.pose, p))
-            .collect();
-        let series = chart.draw_series(std::iter::once(PathElement::new(
-            outline,
-            shade.stroke_width(1),
-        )))?;
-        if first {
-            series
-                .label("chassis and legs (every 1 s)")
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], robot_colour));
-        }
-        for chain in g.chains(&s.q) {
-            let pts: Vec<(f64, f64)> = chain.iter().map(|&p| to_world(s.pose, p)).collect();
-            chart.draw_series(std::iter::once(PathElement::new(
-                pts,
-                shade.stroke_width(2),
-            )))?;
-        }
-        let support = if legs {
-            g.leg_ends(&s.q)
-        } else {
-            g.contacts(&s.q)
-        };
-        let mut ends: Vec<(f64, f64)> = crate::geometry::convex_hull(&support)
-            .iter()
-            .map(|&p| to_world(s.pose, p))
-            .collect();
-        if let Some(&f) = ends.first() {
-            ends.push(f);
-        }
-        let green = GREEN.mix(0.8);
-        let series = chart.draw_series(std::iter::once(PathElement::new(
-            ends,
-            green.stroke_width(1),
-        )))?;
-        if first {
-            series
-                .label(if legs {
-                    "support triangle (leg ends)"
-                } else {
-                    "support polygon (contacts)"
-                })
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], green));
-        }
-        for (w, foot) in g.wheel_footprints(&s.q).into_iter().enumerate() {
-            let pts: Vec<(f64, f64)> = foot.iter().map(|&p| to_world(s.pose, p)).collect();
+    for (i, r) in runs.iter().enumerate() {
+        let step = (1.0 / r.samples.get(1).map_or(1.0, |s| s.t).max(1e-9)).round() as usize;
+        let shown: Vec<&Sample> = r.samples.iter().step_by(step.max(1)).collect();
+        let robot_colour = ROBOTS[i % ROBOTS.len()];
+        for (k, s) in shown.iter().enumerate() {
+            let shade = robot_colour.mix(0.35 + 0.65 * k as f64 / shown.len().max(1) as f64);
+            let first = k == 0;
+            let outline: Vec<(f64, f64)> = g
+                .chassis_outline(&s.q)
+                .iter()
+                .map(|&p| to_world(s.pose, p))
+                .collect();
             let series = chart.draw_series(std::iter::once(PathElement::new(
-                pts,
-                BLACK.stroke_width(2),
+                outline,
+                shade.stroke_width(1),
             )))?;
-            if first && w == 0 {
+            if first {
                 series
-                    .label("wheels (rolling direction)")
-                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+                    .label(if multi {
+                        format!("{}: chassis and legs (every 1 s)", r.plant)
+                    } else {
+                        "chassis and legs (every 1 s)".to_string()
+                    })
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], robot_colour)
+                    });
+            }
+            for chain in g.chains(&s.q) {
+                let pts: Vec<(f64, f64)> = chain.iter().map(|&p| to_world(s.pose, p)).collect();
+                chart.draw_series(std::iter::once(PathElement::new(
+                    pts,
+                    shade.stroke_width(2),
+                )))?;
+            }
+            let support = if legs {
+                g.leg_ends(&s.q)
+            } else {
+                g.contacts(&s.q)
+            };
+            let mut ends: Vec<(f64, f64)> = crate::geometry::convex_hull(&support)
+                .iter()
+                .map(|&p| to_world(s.pose, p))
+                .collect();
+            if let Some(&f) = ends.first() {
+                ends.push(f);
+            }
+            let green = GREEN.mix(0.8);
+            let series = chart.draw_series(std::iter::once(PathElement::new(
+                ends,
+                green.stroke_width(1),
+            )))?;
+            if first && i == 0 {
+                series
+                    .label(if legs {
+                        "support triangle (leg ends)"
+                    } else {
+                        "support polygon (contacts)"
+                    })
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], green));
+            }
+            for (w, foot) in g.wheel_footprints(&s.q).into_iter().enumerate() {
+                let pts: Vec<(f64, f64)> = foot.iter().map(|&p| to_world(s.pose, p)).collect();
+                let series = chart.draw_series(std::iter::once(PathElement::new(
+                    pts,
+                    BLACK.stroke_width(2),
+                )))?;
+                if first && w == 0 && i == 0 {
+                    series
+                        .label("wheels (rolling direction)")
+                        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+                }
+            }
+            if i == 0 {
+                let label = format!("{:.0} s", s.t);
+                let at = to_world(s.pose, [0.0, 0.0]);
+                chart.draw_series(std::iter::once(Text::new(label, at, ("sans-serif", 12))))?;
             }
         }
-        let label = format!("{:.0} s", s.t);
-        let at = to_world(s.pose, [0.0, 0.0]);
-        chart.draw_series(std::iter::once(Text::new(label, at, ("sans-serif", 12))))?;
     }
     chart
         .configure_series_labels()
@@ -410,6 +571,26 @@ const COLORS: [RGBColor; 6] = [
     RGBColor(140, 86, 75),
 ];
 
+/// The y axis of a time-series panel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Scale {
+    /// Linear, signed values.
+    Linear,
+    /// Logarithmic, of the magnitudes (zeros drawn at the bottom of the axis).
+    Log,
+}
+
+/// At most ~1500 points per line: the pictures stay small, the shape stays exact enough.
+fn thin(v: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let k = (v.len() / 1500).max(1);
+    v.iter()
+        .copied()
+        .enumerate()
+        .filter(|(i, _)| i % k == 0 || *i + 1 == v.len())
+        .map(|(_, p)| p)
+        .collect()
+}
+
 fn series_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
@@ -419,60 +600,110 @@ fn series_panel<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
+    scaled_panel(area, title, y_desc, lines, Scale::Linear)
+}
+
+fn scaled_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    y_desc: &str,
+    lines: &[(String, Vec<(f64, f64)>)],
+    scale: Scale,
+) -> Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
     let t1 = lines
         .iter()
         .flat_map(|(_, v)| v.last().map(|p| p.0))
         .fold(0.0, f64::max);
     let t1 = if t1 > 0.0 { t1 } else { 1.0 };
-    // At most ~1500 points per line: the pictures stay small, the shape stays exact enough.
-    let thin = |v: &[(f64, f64)]| -> Vec<(f64, f64)> {
-        let k = (v.len() / 1500).max(1);
-        v.iter()
-            .copied()
-            .enumerate()
-            .filter(|(i, _)| i % k == 0 || *i + 1 == v.len())
-            .map(|(_, p)| p)
-            .collect()
-    };
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for (_, v) in lines {
         for &(_, y) in v {
-            if y.is_finite() {
+            let y = if scale == Scale::Log { y.abs() } else { y };
+            if y.is_finite() && (scale == Scale::Linear || y > 0.0) {
                 lo = lo.min(y);
                 hi = hi.max(y);
             }
         }
     }
-    // No finite data (a robot without posture joints): a unit range; a flat line: ±1 around it.
-    if !(lo.is_finite() && hi.is_finite()) {
-        (lo, hi) = (-1.0, 1.0);
-    } else if hi - lo < 1e-12 {
-        (lo, hi) = (lo - 1.0, hi + 1.0);
-    }
-    let m = 0.05 * (hi - lo);
-    let mut chart = ChartBuilder::on(area)
+    let mut builder = ChartBuilder::on(area);
+    builder
         .caption(title, ("sans-serif", 16))
         .margin(10)
         .x_label_area_size(30)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..t1, (lo - m)..(hi + m))?;
-    chart
-        .configure_mesh()
-        .x_desc("t [s]")
-        .y_desc(y_desc)
-        .draw()?;
+        .y_label_area_size(70);
+    match scale {
+        Scale::Linear => {
+            // No finite data (a robot without posture joints): a unit range; a flat line:
+            // ±1 around it.
+            if !(lo.is_finite() && hi.is_finite()) {
+                (lo, hi) = (-1.0, 1.0);
+            } else if hi - lo < 1e-12 {
+                (lo, hi) = (lo - 1.0, hi + 1.0);
+            }
+            let m = 0.05 * (hi - lo);
+            let chart = builder.build_cartesian_2d(0.0..t1, (lo - m)..(hi + m))?;
+            draw_lines(chart, y_desc, lines, |y| y, None)
+        }
+        Scale::Log => {
+            // Six decades at most below the largest value; zeros and smaller values (a
+            // sign change of the heading error) sit on the bottom of the axis.
+            if !(lo.is_finite() && hi.is_finite()) {
+                (lo, hi) = (1e-6, 1.0);
+            }
+            let lo = lo.max(hi * 1e-6) / 1.5;
+            let hi = hi * 1.5;
+            let chart = builder.build_cartesian_2d(0.0..t1, (lo..hi).log_scale())?;
+            // Powers of ten as `1e-3`, not the axis' `9.999999e-4`.
+            let label = |y: &f64| format!("{y:.0e}");
+            draw_lines(
+                chart,
+                y_desc,
+                lines,
+                move |y: f64| {
+                    if y.is_finite() { y.abs().max(lo) } else { y }
+                },
+                Some(&label),
+            )
+        }
+    }
+}
+
+fn draw_lines<'a, DB, Y>(
+    mut chart: ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>,
+    y_desc: &str,
+    lines: &[(String, Vec<(f64, f64)>)],
+    map: impl Fn(f64) -> f64,
+    y_labels: Option<&dyn Fn(&f64) -> String>,
+) -> Result<(), Box<dyn std::error::Error>>
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    Y: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
+{
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc("t [s]").y_desc(y_desc);
+    if let Some(f) = y_labels {
+        mesh.y_label_formatter(f);
+    }
+    mesh.draw()?;
     for (i, (name, v)) in lines.iter().enumerate() {
         let c = COLORS[i % COLORS.len()];
+        let pts: Vec<(f64, f64)> = thin(v).into_iter().map(|(t, y)| (t, map(y))).collect();
         chart
-            .draw_series(LineSeries::new(thin(v), c.stroke_width(1)))?
+            .draw_series(LineSeries::new(pts, c.stroke_width(1)))?
             .label(name.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
     }
-    chart
-        .configure_series_labels()
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.8))
-        .draw()?;
+    let mut legend = chart.configure_series_labels();
+    legend.border_style(BLACK).background_style(WHITE.mix(0.8));
+    if y_labels.is_some() {
+        // Log panels: the data decay from the top left; the top right is free.
+        legend.position(SeriesLabelPosition::UpperRight);
+    }
+    legend.draw()?;
     Ok(())
 }
 
@@ -482,33 +713,69 @@ fn scheme_name(run: &Run) -> &'static str {
 
 /// Posture errors of every scheme, one panel each (paper Fig. 7 and 9).
 pub fn posture_plot(path: &Path, runs: &[Run]) -> DrawResult {
-    let root = SVGBackend::new(path, (900, 330 * runs.len().max(1) as u32)).into_drawing_area();
+    let groups: Vec<Vec<&Run>> = runs.iter().map(|r| vec![r]).collect();
+    posture_plot_groups(path, &groups)
+}
+
+/// The name of a run in a legend: its family, and its plant when several are shown.
+fn run_label(run: &Run, multi: bool) -> String {
+    if multi {
+        format!("{}, {}", scheme_name(run), run.plant)
+    } else {
+        scheme_name(run).to_string()
+    }
+}
+
+/// Posture errors, one panel per family; each panel overlays the family's runs (one per
+/// plant).
+fn posture_plot_groups(path: &Path, groups: &[Vec<&Run>]) -> DrawResult {
+    let root = SVGBackend::new(path, (900, 330 * groups.len().max(1) as u32)).into_drawing_area();
     root.fill(&WHITE)?;
-    let panels = root.split_evenly((runs.len().max(1), 1));
-    for (run, area) in runs.iter().zip(&panels) {
-        let lines: Vec<(String, Vec<(f64, f64)>)> = run
-            .posture
-            .iter()
-            .enumerate()
-            .map(|(k, &c)| {
-                (
-                    format!("{} − reference", run.joint_names[c]),
+    let panels = root.split_evenly((groups.len().max(1), 1));
+    for (group, area) in groups.iter().zip(&panels) {
+        let Some(first) = group.first() else { continue };
+        let multi = group.len() > 1;
+        let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+        for run in group {
+            for (k, &c) in run.posture.iter().enumerate() {
+                lines.push((
+                    if multi {
+                        format!("{} − reference ({})", run.joint_names[c], run.plant)
+                    } else {
+                        format!("{} − reference", run.joint_names[c])
+                    },
                     run.samples
                         .iter()
                         .map(|s| (s.t, s.posture_error[k]))
                         .collect(),
-                )
-            })
-            .collect();
-        series_panel(
-            area,
-            &format!("{}: posture (hip) errors", scheme_name(run)),
-            "error [rad]",
-            &lines,
-        )?;
+                ));
+            }
+        }
+        let title = if multi {
+            format!(
+                "{}: posture (hip) errors, {} plants",
+                scheme_name(first),
+                plants_of(group.iter().copied()).join(" and ")
+            )
+        } else {
+            format!("{}: posture (hip) errors", scheme_name(first))
+        };
+        series_panel(area, &title, "error [rad]", &lines)?;
     }
     root.present()?;
     Ok(())
+}
+
+/// The title of a slip panel: what `slip` is on the plants shown.
+fn slip_title(runs: &[&Run]) -> &'static str {
+    let plants = plants_of(runs.iter().copied());
+    match (plants.contains(&"kinematic"), plants.len()) {
+        (true, 1) => "slip residual ‖P V − Q q̇‖ of the actual joint rates",
+        (false, _) => "physical slip: largest speed of a wheel's material point at its contact",
+        (true, _) => {
+            "slip: residual ‖P V − Q q̇‖ (kinematic), wheel contact-point speed (physical plants)"
+        }
+    }
 }
 
 /// Path error, support-triangle sides and slip residual over time.
@@ -526,29 +793,13 @@ pub fn error_plot(path: &Path, runs: &[Run]) -> DrawResult {
         })
         .collect();
     series_panel(&panels[0], "path position error", "error [m]", &path_lines)?;
-    let mut side_lines = Vec::new();
-    if let Some(r) = runs.first() {
-        let n = r.samples.first().map_or(0, |s| s.sides.len());
-        for i in 0..n {
-            side_lines.push((
-                format!("{}: side {}", scheme_name(r), i + 1),
-                r.samples
-                    .iter()
-                    .map(|s| (s.t, s.sides.get(i).copied().unwrap_or(f64::NAN)))
-                    .collect(),
-            ));
-        }
-    }
-    let sides = runs
-        .first()
-        .and_then(|r| r.samples.first())
-        .map_or(0, |s| s.sides.len());
-    let side_title = if sides == 3 {
-        "support triangle sides (leg ends)"
-    } else {
-        "support polygon sides (leg ends)"
-    };
-    series_panel(&panels[1], side_title, "length [m]", &side_lines)?;
+    let first: Vec<&Run> = runs.iter().take(1).collect();
+    series_panel(
+        &panels[1],
+        side_title(runs.first()),
+        "length [m]",
+        &side_lines(&first),
+    )?;
     let slip_lines: Vec<(String, Vec<(f64, f64)>)> = runs
         .iter()
         .map(|r| {
@@ -558,11 +809,85 @@ pub fn error_plot(path: &Path, runs: &[Run]) -> DrawResult {
             )
         })
         .collect();
-    series_panel(
+    let all: Vec<&Run> = runs.iter().collect();
+    let kinematic = plants_of(runs.iter()) == ["kinematic"];
+    let unit = if kinematic {
+        "residual [m/s]"
+    } else {
+        "slip [m/s]"
+    };
+    series_panel(&panels[2], slip_title(&all), unit, &slip_lines)?;
+    root.present()?;
+    Ok(())
+}
+
+fn side_title(run: Option<&Run>) -> &'static str {
+    let sides = run
+        .and_then(|r| r.samples.first())
+        .map_or(0, |s| s.sides.len());
+    if sides == 3 {
+        "support triangle sides (leg ends)"
+    } else {
+        "support polygon sides (leg ends)"
+    }
+}
+
+/// The support-polygon sides of `runs` (one line per side and run).
+fn side_lines(runs: &[&Run]) -> Vec<(String, Vec<(f64, f64)>)> {
+    let mut lines = Vec::new();
+    for r in runs {
+        let n = r.samples.first().map_or(0, |s| s.sides.len());
+        for i in 0..n {
+            lines.push((
+                format!("{}: side {}", scheme_name(r), i + 1),
+                r.samples
+                    .iter()
+                    .map(|s| (s.t, s.sides.get(i).copied().unwrap_or(f64::NAN)))
+                    .collect(),
+            ));
+        }
+    }
+    lines
+}
+
+/// The runs of several plants overlaid (`errors.svg` of `awr simulate --plant both`): path
+/// position error, heading error and slip, on log axes (their magnitudes: the transient
+/// and the sub-millimetre tracking after it in one picture).
+pub fn compare_error_plot(path: &Path, runs: &[&Run]) -> DrawResult {
+    let root = SVGBackend::new(path, (900, 1000)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((3, 1));
+    let series = |f: &dyn Fn(&Sample) -> f64| -> Vec<(String, Vec<(f64, f64)>)> {
+        runs.iter()
+            .map(|r| {
+                (
+                    run_label(r, true),
+                    r.samples.iter().map(|s| (s.t, f(s))).collect(),
+                )
+            })
+            .collect()
+    };
+    let plants = plants_of(runs.iter().copied()).join(" and ");
+    scaled_panel(
+        &panels[0],
+        &format!("path position error, {plants} plants"),
+        "error [m]",
+        &series(&|s| s.path_error),
+        Scale::Log,
+    )?;
+    scaled_panel(
+        &panels[1],
+        "heading error |ψ_r − ψ|",
+        "error [rad]",
+        &series(&|s| s.heading_error),
+        Scale::Log,
+    )?;
+    scaled_panel(
         &panels[2],
-        "slip residual ‖P V − Q q̇‖ of the actual joint rates",
-        "residual [m/s]",
-        &slip_lines,
+        slip_title(runs),
+        "slip [m/s]",
+        &series(&|s| s.slip),
+        Scale::Log,
     )?;
     root.present()?;
     Ok(())

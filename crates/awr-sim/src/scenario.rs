@@ -273,7 +273,7 @@ impl Scenario {
     }
 
     /// Every problem of a parsed scenario: (key path, message).
-    fn check(&self) -> Vec<(&'static str, String)> {
+    pub(crate) fn check(&self) -> Vec<(&'static str, String)> {
         let mut bad = Vec::new();
         let mut need = |key: &'static str, ok: bool, what: String| {
             if !ok {
