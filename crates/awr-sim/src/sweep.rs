@@ -75,6 +75,7 @@ impl SweepKey {
         match self {
             SweepKey::Mu => format!("μ = {v}"),
             SweepKey::Payload => format!("payload {v} kg"),
+            SweepKey::Substeps if v == 1.0 => "1 substep".to_string(),
             SweepKey::Substeps => format!("{v} substeps"),
             SweepKey::DriveTau => format!("drive τ = {v} s"),
             SweepKey::Armature => format!("armature {v} kg·m²"),
