@@ -721,6 +721,18 @@ fn sweeps_write_a_figure_a_table_and_a_csv() {
     ] {
         assert!(text.contains(l), "sweep_mu.svg: no `{l}`");
     }
+    // Deterministic: the same sweep again gives the same bytes.
+    let first: Vec<Vec<u8>> = ["sweep_mu.csv", "sweep_mu.md", "sweep_mu.svg"]
+        .iter()
+        .map(|f| std::fs::read(out.join(f)).unwrap())
+        .collect();
+    assert_eq!(sweep(&["--sweep", "mu=0.9,0.05"]).code, 0);
+    for (f, bytes) in ["sweep_mu.csv", "sweep_mu.md", "sweep_mu.svg"]
+        .iter()
+        .zip(&first)
+    {
+        assert!(std::fs::read(out.join(f)).unwrap() == *bytes, "{f} differs");
+    }
     // Bad sweeps are refused before anything runs, saying why.
     for (args, says) in [
         (&["--sweep", "mu=-1"][..], "physics.mu must be in [0, 10]"),
