@@ -543,6 +543,15 @@ pub enum PlantArg {
     Both,
 }
 
+/// Which pose `simulate` feeds back to the controller.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum FeedbackArg {
+    /// The plant's true pose.
+    Truth,
+    /// awr's odometry from the joint encoders.
+    Odometry,
+}
+
 // One argument per `awr simulate` option.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
@@ -555,6 +564,7 @@ pub fn simulate(
     interpreted: bool,
     plant_arg: Option<PlantArg>,
     sweep_specs: &[String],
+    feedback_arg: Option<FeedbackArg>,
 ) -> Result<(), Failure> {
     // The robot: a file (interpreted unless built-in), or the built-in ROAMeR.
     let (robot, builtin) = match robot_path {
@@ -633,7 +643,7 @@ pub fn simulate(
         }
         return simulate_rover(&robot, &numeric, scenario, out_dir);
     }
-    let sc = match scenario {
+    let mut sc = match scenario {
         Some(p) => {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| Failure::input(&p.display().to_string(), "scenario", e))?;
@@ -653,6 +663,11 @@ pub fn simulate(
             "warning: {}: the actuators cannot produce {undrivable} of the chassis motions the wheels allow (`awr analyze` names them under \"drivable motions\"): a path that needs them is not followed",
             robot.file
         );
+    }
+    match feedback_arg {
+        Some(FeedbackArg::Truth) => sc.feedback = awr_sim::Feedback::Truth,
+        Some(FeedbackArg::Odometry) => sc.feedback = awr_sim::Feedback::Odometry,
+        None => {}
     }
     let plant_robot = sc.plant_robot(&robot);
     let plant_numeric = awr_kin::NumericModel::new(&plant_robot);
@@ -817,11 +832,12 @@ pub fn simulate(
     let plant_names: Vec<&str> = plants.iter().map(|p| p.key()).collect();
     let _ = writeln!(
         s,
-        "{} ({}, {model_kind} model, {} plant{}) on scenario `{}`, {} s, dt = {} s",
+        "{} ({}, {model_kind} model, {} plant{}, {} feedback) on scenario `{}`, {} s, dt = {} s",
         robot.name,
         robot.file,
         plant_names.join(" and "),
         if plants.len() > 1 { "s" } else { "" },
+        sc.feedback.key(),
         sc.name,
         sc.duration,
         sc.dt
@@ -853,6 +869,26 @@ pub fn simulate(
             let _ = writeln!(s, "{} plant:", choice.key());
         }
         let _ = writeln!(s, "{}", awr_sim::output::summary_table(&own, sc.transient));
+        let drift: Vec<String> = own
+            .iter()
+            .map(|r| {
+                let m = r.summary(sc.transient);
+                format!(
+                    "{} {:.3} mm, {:.3} mrad ({:.3} mm, {:.3} mrad after the transient, restarted there)",
+                    r.family.name(),
+                    m.odometry_drift_max_m * 1e3,
+                    m.odometry_heading_drift_max_rad * 1e3,
+                    m.odometry_drift_after_transient_m * 1e3,
+                    m.odometry_heading_drift_after_transient_rad * 1e3
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            "odometry drift max over the run ({} fed back): {}",
+            sc.feedback.key(),
+            drift.join("; ")
+        );
     }
     let _ = writeln!(s, "wrote {}:", out_dir.display());
     for f in files {

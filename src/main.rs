@@ -118,11 +118,17 @@ enum Command {
         #[arg(long, value_enum)]
         plant: Option<commands::PlantArg>,
         /// Sweep a physics setting on the rapier plant (repeatable): KEY=V1,V2,… with KEY
-        /// one of mu, payload, substeps, drive_tau, armature. Writes sweep_KEY.csv, .md and
+        /// one of mu, payload, substeps, drive_tau, armature,
+        /// solver_iterations, pgs_iterations. Writes sweep_KEY.csv, .md and
         /// .svg (path RMS and slip max against the value, the kinematic plant for reference)
         /// instead of the single run's outputs.
         #[arg(long = "sweep", value_name = "KEY=V1,V2,…")]
         sweeps: Vec<String>,
+        /// The chassis pose the controller is fed back: `truth` (the plant's) or `odometry`
+        /// (awr's, from the joint encoders). Default: the scenario's `feedback` key, else
+        /// truth. Every run records the odometry's drift either way.
+        #[arg(long, value_enum)]
+        feedback: Option<commands::FeedbackArg>,
     },
     /// Time the generated, interpreted, generic and hand-written code side by side.
     Bench {
@@ -182,6 +188,7 @@ fn main() -> ExitCode {
             interpreted,
             plant,
             sweeps,
+            feedback,
         } => commands::simulate(
             robot.as_deref(),
             load,
@@ -192,6 +199,7 @@ fn main() -> ExitCode {
             *interpreted,
             *plant,
             sweeps,
+            *feedback,
         ),
         Command::Generate {
             robot,

@@ -25,16 +25,22 @@ pub enum SweepKey {
     DriveTau,
     /// Reflected rotor inertia of each drive (`physics.armature`, kg·m²).
     Armature,
+    /// rapier's solver iterations per physics step (`physics.solver_iterations`).
+    SolverIterations,
+    /// Gauss–Seidel sweeps per solver iteration (`physics.pgs_iterations`).
+    PgsIterations,
 }
 
 impl SweepKey {
     /// Every key, in the order the messages list them.
-    pub const ALL: [SweepKey; 5] = [
+    pub const ALL: [SweepKey; 7] = [
         SweepKey::Mu,
         SweepKey::Payload,
         SweepKey::Substeps,
         SweepKey::DriveTau,
         SweepKey::Armature,
+        SweepKey::SolverIterations,
+        SweepKey::PgsIterations,
     ];
 
     /// The key as written (`mu`, `payload`, …): the scenario's `physics.<key>`.
@@ -45,7 +51,17 @@ impl SweepKey {
             SweepKey::Substeps => "substeps",
             SweepKey::DriveTau => "drive_tau",
             SweepKey::Armature => "armature",
+            SweepKey::SolverIterations => "solver_iterations",
+            SweepKey::PgsIterations => "pgs_iterations",
         }
+    }
+
+    /// Whether the setting is a count (its values must be whole numbers).
+    fn integer(self) -> bool {
+        matches!(
+            self,
+            SweepKey::Substeps | SweepKey::SolverIterations | SweepKey::PgsIterations
+        )
     }
 
     /// What the key is, in a title.
@@ -56,6 +72,8 @@ impl SweepKey {
             SweepKey::Substeps => "substeps",
             SweepKey::DriveTau => "drive time constant",
             SweepKey::Armature => "drive armature",
+            SweepKey::SolverIterations => "solver iterations",
+            SweepKey::PgsIterations => "Gauss–Seidel sweeps",
         }
     }
 
@@ -67,6 +85,8 @@ impl SweepKey {
             SweepKey::Substeps => "physics substeps per control step",
             SweepKey::DriveTau => "drive time constant [s]",
             SweepKey::Armature => "drive armature [kg·m²]",
+            SweepKey::SolverIterations => "solver iterations per physics step",
+            SweepKey::PgsIterations => "Gauss–Seidel sweeps per solver iteration",
         }
     }
 
@@ -79,6 +99,8 @@ impl SweepKey {
             SweepKey::Substeps => format!("{v} substeps"),
             SweepKey::DriveTau => format!("drive τ = {v} s"),
             SweepKey::Armature => format!("armature {v} kg·m²"),
+            SweepKey::SolverIterations => format!("{v} solver iterations"),
+            SweepKey::PgsIterations => format!("{v} PGS sweeps"),
         }
     }
 
@@ -87,19 +109,26 @@ impl SweepKey {
     pub fn apply(self, sc: &Scenario, v: f64) -> Result<Scenario, String> {
         let mut s = sc.clone();
         let p = &mut s.physics;
+        // A count: a whole number (its range is the scenario check's).
+        let n = if v.fract() == 0.0 && (0.0..=1e6).contains(&v) {
+            v as usize
+        } else if self.integer() {
+            return Err(format!(
+                "{}={v}: physics.{} is a count (a whole number)",
+                self.name(),
+                self.name()
+            ));
+        } else {
+            0
+        };
         match self {
             SweepKey::Mu => p.mu = Some(v),
             SweepKey::Payload => p.payload = Some(v),
-            SweepKey::Substeps => {
-                if !(v.fract() == 0.0 && (1.0..=1000.0).contains(&v)) {
-                    return Err(format!(
-                        "substeps={v}: physics.substeps must be in 1..=1000"
-                    ));
-                }
-                p.substeps = Some(v as usize);
-            }
+            SweepKey::Substeps => p.substeps = Some(n),
             SweepKey::DriveTau => p.drive_tau = Some(v),
             SweepKey::Armature => p.armature = Some(v),
+            SweepKey::SolverIterations => p.solver_iterations = Some(n),
+            SweepKey::PgsIterations => p.pgs_iterations = Some(n),
         }
         match s.check().into_iter().find(|(k, _)| *k == self.name()) {
             Some((_, what)) => Err(format!("{}={v}: {what}", self.name())),
@@ -485,7 +514,20 @@ mod tests {
         let e = SweepKey::Mu.apply(&sc, -1.0).unwrap_err();
         assert!(e.contains("physics.mu must be in [0, 10]"), "{e}");
         let e = SweepKey::Substeps.apply(&sc, 1.5).unwrap_err();
-        assert!(e.contains("physics.substeps"), "{e}");
+        assert!(e.contains("physics.substeps is a count"), "{e}");
+        let e = SweepKey::SolverIterations.apply(&sc, 0.0).unwrap_err();
+        assert!(
+            e.contains("physics.solver_iterations must be in 1..=100"),
+            "{e}"
+        );
+        assert_eq!(
+            SweepKey::PgsIterations
+                .apply(&sc, 3.0)
+                .unwrap()
+                .physics
+                .pgs_iterations,
+            Some(3)
+        );
         let e = SweepKey::Payload.apply(&sc, 2e4).unwrap_err();
         assert!(e.contains("physics.payload"), "{e}");
     }
