@@ -633,6 +633,7 @@ fn plant_both_overlays_the_kinematic_and_the_rapier_run() {
     // The comparison: both summaries, and the overlays name both plants.
     let s = json(&out.join("summary.json"));
     assert_eq!(s["plants"], serde_json::json!(["kinematic", "rapier"]));
+    assert_eq!(s["feedback"], "truth");
     let (k, rp) = (&s["kinematic"]["scheme1"], &s["rapier"]["scheme1"]);
     assert!(
         k["path_rms_m"].is_number() && rp["path_rms_m"].is_number(),

@@ -174,7 +174,8 @@ pub fn write_all(
 /// the overlays — `path_<family>.svg` (both tracks and robots), `posture_errors.svg`,
 /// `errors.svg` ([`compare_error_plot`]), `animation.html` (one view per family, the
 /// plants' robots drawn over each other on one timeline) — and a `summary.json` with every
-/// plant's summaries under its name (`"plants"` lists them). Returns the files written.
+/// plant's summaries under its name (`"plants"` lists them; `"feedback"` as in
+/// [`write_all`]). Returns the files written.
 pub fn write_comparison(
     dir: &Path,
     robot: &str,
@@ -190,6 +191,8 @@ pub fn write_comparison(
     summary.insert("robot".into(), robot.into());
     summary.insert("scenario".into(), scenario.into());
     summary.insert("plants".into(), serde_json::json!(plants));
+    let feedback = runs.first().map_or("truth", |r| r.feedback.key());
+    summary.insert("feedback".into(), feedback.into());
     summary.insert("transient_s".into(), transient.into());
     for &plant in &plants {
         let own: Vec<Run> = runs.iter().filter(|r| r.plant == plant).cloned().collect();
