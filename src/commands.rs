@@ -641,7 +641,7 @@ pub fn simulate(
                 robot.file
             )));
         }
-        return simulate_rover(&robot, &numeric, scenario, out_dir);
+        return simulate_rover(&robot, &numeric, scenario, out_dir, plant_arg);
     }
     let mut sc = match scenario {
         Some(p) => {
@@ -898,14 +898,19 @@ pub fn simulate(
 }
 
 /// `awr simulate` of a spatial robot: the rough-ground scenario (default
-/// `scenarios/rover-terrain.yaml`), the naive and the spatial controller.
+/// `scenarios/rover-terrain.yaml`), the naive and the spatial controller, on the kinematic
+/// rover plant (default), on rapier (the terrain a heightfield) or both (`DIR/kinematic/`,
+/// `DIR/rapier/`).
 fn simulate_rover(
     robot: &Robot,
     sys: &dyn ConstraintSystem,
     scenario: Option<&std::path::Path>,
     out_dir: &std::path::Path,
+    plant_arg: Option<PlantArg>,
 ) -> Result<(), Failure> {
-    use awr_sim::rover::{RoverController, RoverScenario, simulate_rover};
+    use awr_sim::rover::{
+        KinematicRover, RoverController, RoverPlant, RoverScenario, simulate_rover_on,
+    };
     let sc = match scenario {
         Some(p) => {
             let text = std::fs::read_to_string(p)
@@ -914,46 +919,82 @@ fn simulate_rover(
         }
         None => RoverScenario::shipped(),
     };
-    let mut runs = Vec::new();
-    for c in [RoverController::Naive, RoverController::Spatial] {
-        let run = simulate_rover(robot, sys, &sc, c)
-            .map_err(|e| Failure::input(&robot.file, "simulate", e))?;
-        runs.push(run);
-    }
-    let files =
-        awr_sim::output::write_rover(out_dir, &robot.name, &sc, &runs).map_err(Failure::from)?;
+    let plants: &[&str] = match plant_arg {
+        None | Some(PlantArg::Kinematic) => &["kinematic"],
+        Some(PlantArg::Rapier) => &["rapier"],
+        Some(PlantArg::Both) => &["kinematic", "rapier"],
+    };
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{} ({}, interpreted spatial model) on scenario `{}` (rough ground), {} s, dt = {} s",
-        robot.name, robot.file, sc.name, sc.duration, sc.dt
-    );
-    let _ = writeln!(
-        s,
-        "{:<10} {:>14} {:>14} {:>14} {:>12} {:>10}",
-        "controller", "cross-track", "heading RMS", "slip RMS", "slip max", "progress"
-    );
-    for r in &runs {
-        let m = r.summary(sc.transient);
+    for &kind in plants {
+        let dir = if plants.len() > 1 {
+            out_dir.join(kind)
+        } else {
+            out_dir.to_path_buf()
+        };
+        let mut runs = Vec::new();
+        for c in [RoverController::Naive, RoverController::Spatial] {
+            let mut plant: Box<dyn RoverPlant> = if kind == "rapier" {
+                Box::new(
+                    awr_physics::rover::RapierRover::new(
+                        robot,
+                        &awr_physics::PhysicsOptions::default(),
+                        &sc,
+                    )
+                    .map_err(Failure::from)?,
+                )
+            } else {
+                Box::new(KinematicRover::new(robot, sys, &sc))
+            };
+            let run = simulate_rover_on(robot, sys, &sc, c, plant.as_mut())
+                .map_err(|e| Failure::input(&robot.file, "simulate", e))?;
+            runs.push(run);
+        }
+        let files = awr_sim::output::write_rover(&dir, &robot.name, &sc, kind, &runs)
+            .map_err(Failure::from)?;
         let _ = writeln!(
             s,
-            "{:<10} {:>11.3} mm {:>9.3} mrad {:>8.2e} m/s {:>8.2e} m/s {:>8.3} m",
-            r.controller.name(),
-            m.path_rms_m * 1e3,
-            m.heading_rms_rad * 1e3,
-            m.slip_rms_mps,
-            m.slip_max_after_transient,
-            m.progress_m
+            "{} ({}, interpreted spatial model) on scenario `{}` (rough ground), {} plant, {} s, dt = {} s",
+            robot.name, robot.file, sc.name, kind, sc.duration, sc.dt
         );
-    }
-    let _ = writeln!(
-        s,
-        "(after t = {} s; naive: equal wheel speeds, flat Ackermann steering; spatial: the spatial P, Q with the contact angles of the terrain)",
-        sc.transient
-    );
-    let _ = writeln!(s, "wrote {}:", out_dir.display());
-    for f in files {
-        let _ = writeln!(s, "  {}", f.display());
+        let _ = writeln!(
+            s,
+            "{:<10} {:>14} {:>14} {:>14} {:>12} {:>10} {:>10}",
+            "controller",
+            "cross-track",
+            "heading RMS",
+            "slip RMS",
+            "slip max",
+            "progress",
+            "gap max"
+        );
+        for r in &runs {
+            let m = r.summary(sc.transient);
+            let _ = writeln!(
+                s,
+                "{:<10} {:>11.3} mm {:>9.3} mrad {:>8.2e} m/s {:>8.2e} m/s {:>8.3} m {:>7.2} mm",
+                r.controller.name(),
+                m.path_rms_m * 1e3,
+                m.heading_rms_rad * 1e3,
+                m.slip_rms_mps,
+                m.slip_max_after_transient,
+                m.progress_m,
+                m.gap_max_m * 1e3
+            );
+        }
+        let _ = writeln!(
+            s,
+            "(after t = {} s; naive: equal wheel speeds, flat Ackermann steering; spatial: the spatial P, Q with the contact angles of the terrain{})",
+            sc.transient,
+            if kind == "rapier" {
+                "; slip: the wheels' contact velocities on the engine's bodies"
+            } else {
+                "; slip: the least-squares residual"
+            }
+        );
+        let _ = writeln!(s, "wrote {}:", dir.display());
+        for f in files {
+            let _ = writeln!(s, "  {}", f.display());
+        }
     }
     out(&s)
 }

@@ -18,6 +18,7 @@
 //! would have to redo.
 #![warn(missing_docs)]
 
+pub mod rover;
 mod swedish;
 
 use awr_model::{Diagnostic, Frame, Geometry, JointKind, Robot};
@@ -279,6 +280,15 @@ impl RapierPlant {
     /// cannot model ([`swedish`]: rollers along the axle, a vertical axle, links carried by
     /// the wheel).
     pub fn new(robot: &Robot, options: &PhysicsOptions) -> Result<Self, Diagnostic> {
+        Self::build(robot, options, None)
+    }
+
+    /// [`Self::new`] on `ground` (a heightfield) instead of the plane z = 0.
+    fn build(
+        robot: &Robot,
+        options: &PhysicsOptions,
+        ground: Option<ColliderBuilder>,
+    ) -> Result<Self, Diagnostic> {
         let file = robot.file.as_str();
         let value = |v: &awr_model::Value| robot.value(v);
         // Swedish wheels: a sphere on a spherical joint per wheel joint (see `swedish`).
@@ -565,12 +575,10 @@ impl RapierPlant {
                 .friction_combine_rule(CoefficientCombineRule::Min);
             world.insert_collider(c, Some(links[link]));
         }
-        world.insert_collider(
+        let ground = ground.unwrap_or_else(|| {
             ColliderBuilder::halfspace(rapier3d_f64::na::Unit::new_unchecked(Vector::Z))
-                .friction(options.mu)
-                .restitution(0.0),
-            None,
-        );
+        });
+        world.insert_collider(ground.friction(options.mu).restitution(0.0), None);
         let n = columns.len();
         let mut plant = RapierPlant {
             world,
@@ -884,6 +892,41 @@ impl Plant for RapierPlant {
     }
 
     fn reset(&mut self, pose: [f64; 3], q: &[f64]) -> Result<(), SimError> {
+        self.reset_on(pose, q, 0.0)
+    }
+
+    fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    fn measure(&mut self, _cmd: &[f64]) -> Result<Measurement, SimError> {
+        let wheel_slip: Vec<f64> = self
+            .wheel_slip_vectors()
+            .iter()
+            .map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt())
+            .collect();
+        Ok(Measurement {
+            rates: self.state.v.clone(),
+            slip: wheel_slip.iter().copied().fold(0.0, f64::max),
+            wheel_slip,
+            torque: self.torque.clone(),
+        })
+    }
+
+    fn advance(
+        &mut self,
+        t: f64,
+        dt: f64,
+        u: &[f64],
+        _law: &mut StageLaw<'_>,
+    ) -> Result<(), SimError> {
+        self.advance_drives(t, dt, u)
+    }
+}
+
+impl RapierPlant {
+    /// [`Plant::reset`] with the lowest wheel contact at height `ground_z`.
+    fn reset_on(&mut self, pose: [f64; 3], q: &[f64], ground_z: f64) -> Result<(), SimError> {
         let robot = &self.robot;
         let assembled = robot.assembled_joints();
         // Height: the lowest wheel contact (or castor) on the ground.
@@ -894,7 +937,7 @@ impl Plant for RapierPlant {
             .chain(&passive)
             .map(|p| p[2])
             .fold(f64::INFINITY, f64::min);
-        let z0 = if zmin.is_finite() { -zmin } else { 0.0 };
+        let z0 = ground_z + if zmin.is_finite() { -zmin } else { 0.0 };
         let base = Pose::from_parts(
             Vector::new(pose[0], pose[1], z0),
             Rotation::from_rotation_z(pose[2]),
@@ -1003,31 +1046,8 @@ impl Plant for RapierPlant {
         Ok(())
     }
 
-    fn state(&self) -> &PlantState {
-        &self.state
-    }
-
-    fn measure(&mut self, _cmd: &[f64]) -> Result<Measurement, SimError> {
-        let wheel_slip: Vec<f64> = self
-            .wheel_slip_vectors()
-            .iter()
-            .map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt())
-            .collect();
-        Ok(Measurement {
-            rates: self.state.v.clone(),
-            slip: wheel_slip.iter().copied().fold(0.0, f64::max),
-            wheel_slip,
-            torque: self.torque.clone(),
-        })
-    }
-
-    fn advance(
-        &mut self,
-        t: f64,
-        dt: f64,
-        u: &[f64],
-        _law: &mut StageLaw<'_>,
-    ) -> Result<(), SimError> {
+    /// One control step `dt` with the drive rates `u` held ([`Plant::advance`]).
+    fn advance_drives(&mut self, t: f64, dt: f64, u: &[f64]) -> Result<(), SimError> {
         let ns = self.options.substeps.max(1);
         let h = dt / ns as f64;
         if (self.world.integration_parameters.dt - h).abs() > 1e-15 {

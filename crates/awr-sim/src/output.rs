@@ -984,6 +984,7 @@ pub fn write_rover(
     dir: &Path,
     robot: &str,
     sc: &crate::rover::RoverScenario,
+    plant: &str,
     runs: &[crate::rover::RoverRun],
 ) -> Result<Vec<PathBuf>, awr_model::Diagnostic> {
     std::fs::create_dir_all(dir).map_err(err(dir))?;
@@ -991,7 +992,7 @@ pub fn write_rover(
     let mut summary = serde_json::Map::new();
     summary.insert("robot".into(), robot.into());
     summary.insert("scenario".into(), sc.name.clone().into());
-    summary.insert("plant".into(), "kinematic".into());
+    summary.insert("plant".into(), plant.into());
     summary.insert("transient_s".into(), sc.transient.into());
     for run in runs {
         let key = run.controller.name();

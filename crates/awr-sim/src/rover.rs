@@ -14,7 +14,12 @@
 //!   free motion (a rocker-bogie without a differential can pitch its chassis freely) loop
 //!   back into the command: it drifted and slipped in our runs.
 //!
-//! The plant is kinematic: given the actuated rates, the chassis twist and the passive rates
+//! The loop runs against a [`RoverPlant`]: the ground truth (chassis pose in space, joint
+//! values) comes from it, the contact angles from the terrain at the wheels' actual
+//! positions. [`KinematicRover`] is awr's own; awr-physics has a rigid-body one on rapier
+//! (a heightfield ground, gravity holding the suspension on it).
+//!
+//! The kinematic plant: given the actuated rates, the chassis twist and the passive rates
 //! are the least-squares solution of `[P | −Q_p] (Ẋ, q̇_p) = Q_a q̇_a` — the motion that
 //! slips least — and the residual is the slip. After each step, the wheels are put back on
 //! the ground (Gauss–Newton on the chassis height, roll, pitch and the passive joints) so
@@ -201,7 +206,65 @@ impl RoverRun {
     }
 }
 
+/// The plant a rover run drives: ground truth, the slip it measures, one step.
+pub trait RoverPlant {
+    /// `"kinematic"` or the engine's name (summary.json's `"plant"`).
+    fn kind(&self) -> &'static str;
+    /// Chassis `[x, y, z, roll, pitch, yaw]` (m, rad; yaw–pitch–roll) now.
+    fn pose(&self) -> [f64; 6];
+    /// Joint values now (assembled order).
+    fn q(&self) -> Vec<f64>;
+    /// The slip at the current sample under the joint-rate command `u` (m/s; the kinematic
+    /// plant's least-squares residual, a physical plant's contact velocities) and the
+    /// largest |gap| between a wheel and the ground (m).
+    fn measure(&mut self, u: &[f64]) -> Result<(f64, f64), crate::SimError>;
+    /// Advance `dt` with the joint-rate command `u` held (passive columns ignored).
+    fn advance(&mut self, dt: f64, u: &[f64]) -> Result<(), crate::SimError>;
+}
+
+/// A rover's columns (assembled order) by role.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RoverColumns {
+    /// The wheels' columns (in wheel order).
+    pub wheels: Vec<usize>,
+    /// Steering joints: turning about the chassis z at the reference configuration.
+    pub steering: Vec<usize>,
+    /// Every other joint: passive suspension (rockers, bogies) that the terrain moves,
+    /// whatever transmissions the description declares for a simulator.
+    pub passive: Vec<usize>,
+}
+
+/// Split a spatial robot's columns into wheels, steering and passive suspension.
+#[must_use]
+pub fn rover_columns(robot: &Robot) -> RoverColumns {
+    let assembled = robot.assembled_joints();
+    let n = assembled.len();
+    let wheels: Vec<usize> = robot
+        .wheels
+        .iter()
+        .filter_map(|w| assembled.iter().position(|&j| j == w.joint))
+        .collect();
+    let (motion, _) = robot.frames(&|_| 0.0);
+    let vertical = |c: usize| {
+        let j = assembled[c];
+        let a = motion[j].rotate(robot.joints[j].axis);
+        a[2].abs() > 0.99
+    };
+    let steering = (0..n)
+        .filter(|&c| !wheels.contains(&c) && vertical(c))
+        .collect();
+    let passive = (0..n)
+        .filter(|&c| !wheels.contains(&c) && !vertical(c))
+        .collect();
+    RoverColumns {
+        wheels,
+        steering,
+        passive,
+    }
+}
+
 /// What the rover simulation needs of a robot, computed once.
+#[derive(Clone)]
 struct Rig<'a> {
     robot: &'a Robot,
     sys: &'a dyn ConstraintSystem,
@@ -217,7 +280,25 @@ fn rotation(pose: &[f64; 6]) -> Rotation3<f64> {
     Rotation3::from_euler_angles(pose[3], pose[4], pose[5])
 }
 
-impl Rig<'_> {
+impl<'a> Rig<'a> {
+    fn new(robot: &'a Robot, sys: &'a dyn ConstraintSystem) -> Self {
+        let cols = rover_columns(robot);
+        Rig {
+            robot,
+            sys,
+            passive: cols.passive,
+            wheel_cols: cols.wheels,
+            steer_cols: cols.steering,
+            radii: robot
+                .wheels
+                .iter()
+                .map(|w| robot.value(&w.radius))
+                .collect(),
+            downs: awr_model::geometry::reference_downs(robot),
+            assembled: robot.assembled_joints(),
+        }
+    }
+
     /// Per wheel: (gap, contact angle, centre in the world).
     fn contacts(&self, terrain: &Terrain, pose: &[f64; 6], q: &[f64]) -> Vec<(f64, f64, [f64; 3])> {
         let (motion, _) = self
@@ -320,65 +401,145 @@ impl Rig<'_> {
     }
 }
 
-/// Simulate a spatial robot on a rough-ground scenario with one controller.
+/// awr's kinematic rover plant: the least-squares motion of `[P | −Q_p] (Ẋ, q̇_p) = Q_a q̇_a`
+/// (ideal drives), an explicit step, then every wheel put back on the ground.
+pub struct KinematicRover<'a> {
+    rig: Rig<'a>,
+    terrain: &'a Terrain,
+    pose: [f64; 6],
+    q: Vec<f64>,
+    gap: f64,
+}
+
+impl<'a> KinematicRover<'a> {
+    /// The rover at rest on the scenario's terrain at `start_x`, heading along x.
+    pub fn new(robot: &'a Robot, sys: &'a dyn ConstraintSystem, sc: &'a RoverScenario) -> Self {
+        let rig = Rig::new(robot, sys);
+        let terrain = &sc.terrain;
+        let mut pose = [sc.start_x, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let mut q = vec![0.0; rig.assembled.len()];
+        // Drop the chassis until the wheels touch, then put every wheel on the ground.
+        let low = rig
+            .contacts(terrain, &pose, &q)
+            .iter()
+            .map(|c| c.0)
+            .fold(f64::INFINITY, f64::min);
+        pose[2] -= low;
+        let gap = rig.project(terrain, &mut pose, &mut q);
+        KinematicRover {
+            rig,
+            terrain,
+            pose,
+            q,
+            gap,
+        }
+    }
+
+    /// The chassis twist and passive rates that slip least under `u`, and the residual.
+    fn solve(&self, u: &[f64]) -> Result<(DVector<f64>, f64), crate::SimError> {
+        let rig = &self.rig;
+        let contacts = rig.contacts(self.terrain, &self.pose, &self.q);
+        let gamma: Vec<f64> = contacts.iter().map(|c| c.1).collect();
+        let (p, qm) = rig.matrices(&self.q, &gamma)?;
+        let np = rig.passive.len();
+        let mut a = DMatrix::zeros(p.nrows(), 6 + np);
+        a.view_mut((0, 0), (p.nrows(), 6)).copy_from(&p);
+        for (k2, &c) in rig.passive.iter().enumerate() {
+            for i in 0..p.nrows() {
+                a[(i, 6 + k2)] = -qm[(i, c)];
+            }
+        }
+        let n = self.q.len();
+        let ua = DVector::from_fn(n, |j, _| if rig.passive.contains(&j) { 0.0 } else { u[j] });
+        let b = &qm * ua;
+        let x = a
+            .clone()
+            .pseudo_inverse(1e-10)
+            .map(|pi| pi * &b)
+            .unwrap_or_else(|_| DVector::zeros(6 + np));
+        let slip = (&a * &x - b).norm();
+        Ok((x, slip))
+    }
+}
+
+impl RoverPlant for KinematicRover<'_> {
+    fn kind(&self) -> &'static str {
+        "kinematic"
+    }
+    fn pose(&self) -> [f64; 6] {
+        self.pose
+    }
+    fn q(&self) -> Vec<f64> {
+        self.q.clone()
+    }
+    fn measure(&mut self, u: &[f64]) -> Result<(f64, f64), crate::SimError> {
+        let (_, slip) = self.solve(u)?;
+        Ok((slip, self.gap))
+    }
+    fn advance(&mut self, h: f64, u: &[f64]) -> Result<(), crate::SimError> {
+        let (x, _) = self.solve(u)?;
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(crate::SimError::Diverged(0.0));
+        }
+        // Integrate: position by the world velocity, yaw–pitch–roll by the body rates.
+        let pose = &mut self.pose;
+        let rot = rotation(pose);
+        let v = rot * Vector3::new(x[0], x[1], x[2]);
+        let (wx, wy, wz_b) = (x[3], x[4], x[5]);
+        let (sr, cr) = pose[3].sin_cos();
+        let (tp, cp) = (pose[4].tan(), pose[4].cos());
+        pose[0] += h * v[0];
+        pose[1] += h * v[1];
+        pose[2] += h * v[2];
+        pose[3] += h * (wx + sr * tp * wy + cr * tp * wz_b);
+        pose[4] += h * (cr * wy - sr * wz_b);
+        pose[5] += h * (sr / cp * wy + cr / cp * wz_b);
+        let passive = &self.rig.passive;
+        for (j, (qj, uj)) in self.q.iter_mut().zip(u).enumerate() {
+            *qj += h * match passive.iter().position(|&c| c == j) {
+                Some(k) => x[6 + k],
+                None => *uj,
+            };
+        }
+        self.gap = self.rig.project(self.terrain, &mut self.pose, &mut self.q);
+        Ok(())
+    }
+}
+
+/// Simulate a spatial robot on a rough-ground scenario with one controller, on the
+/// kinematic plant ([`KinematicRover`]).
 pub fn simulate_rover(
     robot: &Robot,
     sys: &dyn ConstraintSystem,
     sc: &RoverScenario,
     controller: RoverController,
 ) -> Result<RoverRun, crate::SimError> {
-    let assembled = robot.assembled_joints();
-    let n = assembled.len();
-    let wheel_cols: Vec<usize> = robot
-        .wheels
-        .iter()
-        .filter_map(|w| assembled.iter().position(|&j| j == w.joint))
-        .collect();
-    // Steering joints turn about the chassis z at the reference configuration; every other
-    // joint that is not a wheel's is passive suspension (a rocker, a bogie) — whatever
-    // transmissions the description declares for a simulator, the terrain moves them.
-    let (motion, _) = robot.frames(&|_| 0.0);
-    let vertical = |c: usize| {
-        let j = assembled[c];
-        let a = motion[j].rotate(robot.joints[j].axis);
-        a[2].abs() > 0.99
-    };
-    let steer_cols: Vec<usize> = (0..n)
-        .filter(|&c| !wheel_cols.contains(&c) && vertical(c))
-        .collect();
-    let passive: Vec<usize> = (0..n)
-        .filter(|&c| !wheel_cols.contains(&c) && !vertical(c))
-        .collect();
-    let rig = Rig {
-        robot,
-        sys,
-        passive,
+    let mut plant = KinematicRover::new(robot, sys, sc);
+    simulate_rover_on(robot, sys, sc, controller, &mut plant)
+}
 
-        wheel_cols,
-        steer_cols,
-        radii: robot
-            .wheels
-            .iter()
-            .map(|w| robot.value(&w.radius))
-            .collect(),
-        downs: awr_model::geometry::reference_downs(robot),
-        assembled,
-    };
+/// Simulate a spatial robot on a rough-ground scenario with one controller on `plant`
+/// (already at its start): every `dt` the controller reads the plant's pose and joint
+/// values, takes the contact angles from the terrain where the wheels are, and commands
+/// the joint rates, held over the step.
+pub fn simulate_rover_on(
+    robot: &Robot,
+    sys: &dyn ConstraintSystem,
+    sc: &RoverScenario,
+    controller: RoverController,
+    plant: &mut dyn RoverPlant,
+) -> Result<RoverRun, crate::SimError> {
+    let rig = Rig::new(robot, sys);
+    let n = rig.assembled.len();
     let terrain = &sc.terrain;
-    let mut pose = [sc.start_x, 0.0, 0.0, 0.0, 0.0, 0.0];
-    let mut q = vec![0.0; n];
-    // Start resting on the ground: drop the chassis until the wheels touch.
-    let low = rig
-        .contacts(terrain, &pose, &q)
-        .iter()
-        .map(|c| c.0)
-        .fold(f64::INFINITY, f64::min);
-    pose[2] -= low;
-    let mut gap = rig.project(terrain, &mut pose, &mut q);
     let steps = (sc.duration / sc.dt).round() as usize;
     let mut samples = Vec::with_capacity(steps + 1);
     for k in 0..=steps {
         let t = k as f64 * sc.dt;
+        let (pose, q) = (plant.pose(), plant.q());
+        if !pose.iter().chain(&q).all(|v| v.is_finite()) {
+            return Err(crate::SimError::Diverged(t));
+        }
         let contacts = rig.contacts(terrain, &pose, &q);
         let gamma: Vec<f64> = contacts.iter().map(|c| c.1).collect();
         let (p, qm) = rig.matrices(&q, &gamma)?;
@@ -456,23 +617,7 @@ pub fn simulate_rover(
                 }
             }
         }
-        // Plant: the chassis twist and passive rates that slip least.
-        let np = rig.passive.len();
-        let mut a = DMatrix::zeros(p.nrows(), 6 + np);
-        a.view_mut((0, 0), (p.nrows(), 6)).copy_from(&p);
-        for (k2, &c) in rig.passive.iter().enumerate() {
-            for i in 0..p.nrows() {
-                a[(i, 6 + k2)] = -qm[(i, c)];
-            }
-        }
-        let ua = DVector::from_fn(n, |j, _| if rig.passive.contains(&j) { 0.0 } else { u[j] });
-        let b = &qm * ua;
-        let x = a
-            .clone()
-            .pseudo_inverse(1e-10)
-            .map(|pi| pi * &b)
-            .unwrap_or_else(|_| DVector::zeros(6 + np));
-        let slip = (&a * &x - b).norm();
+        let (slip, gap) = plant.measure(&u)?;
         samples.push(RoverSample {
             t,
             pose,
@@ -482,33 +627,13 @@ pub fn simulate_rover(
             slip,
             gap,
         });
-        if k == steps || !x.iter().all(|v| v.is_finite()) {
-            if !x.iter().all(|v| v.is_finite()) {
-                return Err(crate::SimError::Diverged(t));
-            }
+        if k == steps {
             break;
         }
-        // Integrate: position by the world velocity, yaw–pitch–roll by the body rates.
-        let rot = rotation(&pose);
-        let v = rot * Vector3::new(x[0], x[1], x[2]);
-        let (wx, wy, wz_b) = (x[3], x[4], x[5]);
-        let (sr, cr) = pose[3].sin_cos();
-        let (tp, cp) = (pose[4].tan(), pose[4].cos());
-        let h = sc.dt;
-        pose[0] += h * v[0];
-        pose[1] += h * v[1];
-        pose[2] += h * v[2];
-        pose[3] += h * (wx + sr * tp * wy + cr * tp * wz_b);
-        pose[4] += h * (cr * wy - sr * wz_b);
-        pose[5] += h * (sr / cp * wy + cr / cp * wz_b);
-        for j in 0..n {
-            q[j] += h * if rig.passive.contains(&j) {
-                x[6 + rig.passive.iter().position(|&c| c == j).unwrap_or(0)]
-            } else {
-                u[j]
-            };
-        }
-        gap = rig.project(terrain, &mut pose, &mut q);
+        plant.advance(sc.dt, &u).map_err(|e| match e {
+            crate::SimError::Diverged(_) => crate::SimError::Diverged(t),
+            e => e,
+        })?;
     }
     Ok(RoverRun {
         controller,

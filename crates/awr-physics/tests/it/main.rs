@@ -2,6 +2,7 @@
 //! diff drive turns in place about its axle centre, a robot at rest stays at rest, runs are
 //! deterministic) and the plant under the controller loop.
 
+mod rover;
 mod swedish;
 
 use awr_physics::{PhysicsOptions, RapierPlant, WheelShape};
