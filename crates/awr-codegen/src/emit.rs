@@ -84,8 +84,11 @@ pub(crate) struct SimdTail {
     pub head: TokenStream,
     /// `let [s_a, …] = s; let [c_a, …] = c;`
     pub unpack: TokenStream,
-    /// The lane form of the `sin_cos_n` call: one `simd.sin_cos_x4` per angle,
-    /// `let (s_a, c_a) = simd.sin_cos_x4(F64x4::from(q[0]));`.
+    /// The lane form's angles, `let lane_angles = [F64x4::from(q[0]), …];` (tested once
+    /// for lanes beyond the vector kernel's range, `Simd::reduced_x4`).
+    pub lane_angles: TokenStream,
+    /// The lane form of the `sin_cos_n` call: one `simd.sin_cos_x4_reduced` per angle,
+    /// `let (s_a, c_a) = simd.sin_cos_x4_reduced(lane_angles[0]);`.
     pub lane_trig: TokenStream,
     /// The remaining statements.
     pub rest: TokenStream,
@@ -311,13 +314,15 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
             let (ss, cs) = (&h.sin_pats, &h.cos_pats);
             quote!(let [#(#ss),*] = s; let [#(#cs),*] = c;)
         },
+        lane_angles: {
+            let srcs = h.angles.iter().map(|&a| &inputs.sources[a]);
+            quote!(let lane_angles = [#(::awr_core::simd::F64x4::from(#srcs)),*];)
+        },
         lane_trig: {
             let mut t = TokenStream::new();
-            for ((&a, sp), cp) in h.angles.iter().zip(&h.sin_pats).zip(&h.cos_pats) {
-                let src = &inputs.sources[a];
-                t.extend(
-                    quote!(let (#sp, #cp) = simd.sin_cos_x4(::awr_core::simd::F64x4::from(#src));),
-                );
+            for (k, (sp, cp)) in h.sin_pats.iter().zip(&h.cos_pats).enumerate() {
+                let k = lit(k);
+                t.extend(quote!(let (#sp, #cp) = simd.sin_cos_x4_reduced(lane_angles[#k]);));
             }
             t
         },
@@ -699,7 +704,8 @@ pub(crate) fn module(
             let nal = lit(na);
             let srcs = &t.sources;
             let (head, unpack, rest) = (&t.head, &t.unpack, &t.rest);
-            let (rest_lanes, lane_trig) = (&t.rest_lanes, &t.lane_trig);
+            let (rest_lanes, lane_trig, lane_angles) =
+                (&t.rest_lanes, &t.lane_trig, &t.lane_angles);
             let (tqa, tga) = (q_arg(t.uses_q), g_arg(t.uses_gamma));
             let pfl = fill_lanes(&p_id, &quote!(PLanes), &t.outs_lanes[..nr * nb], nb);
             let qfl = fill_lanes(&q_id, &quote!(QLanes), &t.outs_lanes[nr * nb..], nj);
@@ -770,6 +776,16 @@ pub(crate) fn module(
                 )
             };
             let g_soa_param = if planar { quote!() } else { quote!(gamma,) };
+            let (g_far_pass, g_far_lane, g_far_one, g_far_bind) = if planar {
+                (quote!(), quote!(), quote!(), quote!())
+            } else {
+                (
+                    quote!(, gamma),
+                    quote!(let gl: Gammas = ::core::array::from_fn(|w| gamma[w].0[l]);),
+                    quote!(, &gl),
+                    quote!(let gamma = self.2;),
+                )
+            };
             (
                 quote! {
                     struct Kernel<'a>(&'a self::#robot, &'a Joints, #g_field_ty);
@@ -822,12 +838,64 @@ pub(crate) fn module(
                     #[inline(always)]
                     #[must_use]
                     pub fn constraints_lanes_with<S: ::awr_core::simd::Simd>(&self, simd: S, #tqa_l #tga_l) -> (PLanes, QLanes) {
+                        let mut out = (
+                            PLanes::from_element(::awr_core::simd::F64x4::ZERO),
+                            QLanes::from_element(::awr_core::simd::F64x4::ZERO),
+                        );
+                        self.constraints_lanes_into(simd, q #g_far_pass, &mut out);
+                        out
+                    }
+                    /// [`Self::constraints_lanes_with`] written into `out` (what the batch
+                    /// runs: one test of all the angles, then the kernels without a branch
+                    /// between them, the results stored straight into `out`).
+                    #[inline(always)]
+                    pub fn constraints_lanes_into<S: ::awr_core::simd::Simd>(&self, simd: S, #tqa_l #tga_l, out: &mut (PLanes, QLanes)) {
                         #head
+                        #lane_angles
+                        if !simd.reduced_x4(&lane_angles) {
+                            *out = self.constraints_lanes_far(simd, q #g_far_pass);
+                            return;
+                        }
                         #lane_trig
                         #rest_lanes
                         #pfl
                         #qfl
-                        (#p_id, #q_id)
+                        *out = (#p_id, #q_id);
+                    }
+                    /// [`Self::constraints_lanes_with`] when some angle is beyond the vector
+                    /// kernel's exact range (|x| > `awr_core::REDUCE_LIMIT` or not finite):
+                    /// configuration by configuration through [`Self::constraints_with`],
+                    /// whose kernel computes those lanes with `libm` and the others as the
+                    /// lanes would, bit for bit.
+                    #[cold]
+                    #[inline(never)]
+                    fn constraints_lanes_far<S: ::awr_core::simd::Simd>(&self, simd: S, #tqa_l #tga_l) -> (PLanes, QLanes) {
+                        struct Kernel<'a>(&'a self::#robot, &'a JointsLanes, #g_lanes_ty);
+                        impl ::awr_core::simd::Kernel for Kernel<'_> {
+                            type Output = (PLanes, QLanes);
+                            #[inline(always)]
+                            fn run<S: ::awr_core::simd::Simd>(self, simd: S) -> Self::Output {
+                                let (robot, q) = (self.0, self.1);
+                                #g_far_bind
+                                let mut p = PLanes::from_element(::awr_core::simd::F64x4::ZERO);
+                                let mut q_mat = QLanes::from_element(::awr_core::simd::F64x4::ZERO);
+                                for l in 0..4 {
+                                    let ql: Joints = ::core::array::from_fn(|j| q[j].0[l]);
+                                    #g_far_lane
+                                    let (pl, qml) = robot.constraints_with(simd, &ql #g_far_one);
+                                    for (d, v) in p.iter_mut().zip(pl.iter()) {
+                                        d.0[l] = *v;
+                                    }
+                                    for (d, v) in q_mat.iter_mut().zip(qml.iter()) {
+                                        d.0[l] = *v;
+                                    }
+                                }
+                                (p, q_mat)
+                            }
+                        }
+                        // Back into the token's compiled instance (this function is out of
+                        // line, without its target features).
+                        simd.run_instance(Kernel(self, q #g_far_pass))
                     }
                     /// [`Self::constraints_lanes_with`] with the best instruction set.
                     #[must_use]
@@ -861,7 +929,7 @@ pub(crate) fn module(
                             fn run<S: ::awr_core::simd::Simd>(self, simd: S) {
                                 let (robot, q, #g_soa_param out) = (self.0, self.1, #g_soa_self #out_field);
                                 for (i, o) in out.iter_mut().enumerate() {
-                                    *o = robot.constraints_lanes_with(simd, &q[i] #g_soa_i);
+                                    robot.constraints_lanes_into(simd, &q[i] #g_soa_i, o);
                                 }
                             }
                         }

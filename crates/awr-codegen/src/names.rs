@@ -33,7 +33,21 @@ const KEYWORDS: &[&str] = &[
 /// Identifiers the generator uses inside the functions whose bodies hold description-derived
 /// locals (`constraints`, `p`, `q`, `branch_k`): arguments, outputs, `self`.
 pub const FN_RESERVED: &[&str] = &[
-    "self", "q", "_q", "gamma", "_gamma", "p", "q_mat", "m", "p_i", "q_i", "ga", "qa", "pm", "qmm",
+    "self",
+    "q",
+    "_q",
+    "gamma",
+    "_gamma",
+    "p",
+    "q_mat",
+    "m",
+    "p_i",
+    "q_i",
+    "ga",
+    "qa",
+    "pm",
+    "qmm",
+    "lane_angles",
 ];
 
 /// Module-level constants the generator emits (baked parameters must not collide with them).

@@ -3,15 +3,19 @@
 //! instruction set, picked when it is called.
 //!
 //! - [`Simd`]: a token proving which instruction set is usable, with the kernels compiled
-//!   for it ([`Simd::sin_cos_n`]). [`Portable`] is always available; [`Avx2Fma`] only from
-//!   [`Avx2Fma::detect`] (x86_64 with AVX2 and FMA, checked by CPUID and XCR0 once).
+//!   for it ([`Simd::sin_cos_n`], [`Simd::sin_cos_x4`], and for lane functions
+//!   [`Simd::reduced_x4`] + [`Simd::sin_cos_x4_reduced`]: one range test for all angles,
+//!   then the kernels without a branch between them). [`Portable`] is always available;
+//!   [`Avx2Fma`] only from [`Avx2Fma::detect`] (x86_64 with AVX2 and FMA, checked by CPUID
+//!   and XCR0 once); [`Avx512`] from [`Avx512::detect`] (AVX-512 F/DQ/VL besides: the same
+//!   kernel on 512-bit vectors, the same bits).
 //! - [`Kernel`] and [`dispatch`]: a computation generic over the token, run with the best
-//!   one. The AVX2+FMA instance is a `#[target_feature(enable = "avx2,fma")]` function
-//!   that calls [`Kernel::run`]: LLVM inlines the kernel into it, so the *whole* body —
-//!   the vector `sin`/`cos`, the arithmetic, the stores — is compiled with 256-bit
-//!   registers, and the detection is one relaxed atomic load per call. Without it, a
-//!   generated function called an out-of-line `sin_cos_n` whose arrays went through memory
-//!   and whose arithmetic stayed 128-bit.
+//!   one — [`Avx2Fma`] where the CPU has it (not [`Avx512`]: measured slower on this
+//!   project's machine, BENCHMARKS.md), else [`Portable`]; [`dispatch_with`] runs a given
+//!   token's instance. The AVX2+FMA instance is a `#[target_feature(enable = "avx2,fma")]`
+//!   function that calls [`Kernel::run`]: LLVM inlines the kernel into it, so the *whole*
+//!   body — the vector `sin`/`cos`, the arithmetic, the stores — is compiled with 256-bit
+//!   registers, and the detection is one relaxed atomic load per call.
 //! - [`F64x4`]: four `f64` lanes with the arithmetic operators (lane by lane; LLVM turns
 //!   them into one AVX2 or two SSE2 instructions), for the batched functions that run one
 //!   configuration per lane (`constraints_batch`), and the lane versions of [`sqrt`],
@@ -19,15 +23,20 @@
 //!   for angles that are not inputs, which the vector kernel covers).
 //!
 //! The only `unsafe` is in this module and in [`crate::sincos`]: calling the
-//! `#[target_feature]` instances, sound because an [`Avx2Fma`] value exists only after the
-//! detection succeeded (its field is private), and the detection's `_xgetbv`, called only
-//! when CPUID reports OSXSAVE. Generated code has none.
+//! `#[target_feature]` instances, sound because an [`Avx2Fma`] or [`Avx512`] value exists
+//! only after the detection succeeded (their field is private), the kernels' intrinsics,
+//! and the detection's `_xgetbv`, called only when CPUID reports OSXSAVE. Generated code
+//! has none.
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
 /// An instruction set known to be usable, and the kernels compiled for it. Sealed: the
 /// implementations are [`Portable`] and [`Avx2Fma`].
 pub trait Simd: Copy + sealed::Sealed {
+    /// Run `k` inside this token's instance: a function compiled for its instruction set
+    /// (what [`dispatch`] calls for the best token; [`dispatch_with`] for a given one).
+    fn run_instance<K: Kernel>(self, k: K) -> K::Output;
+
     /// `(sin x, cos x)` of `N` angles (see [`crate::sin_cos_n`] for the accuracy).
     fn sin_cos_n<const N: usize>(self, x: [f64; N]) -> ([f64; N], [f64; N]);
 
@@ -38,6 +47,38 @@ pub trait Simd: Copy + sealed::Sealed {
     fn sin_cos_x4(self, x: F64x4) -> (F64x4, F64x4) {
         let (s, c) = self.sin_cos_n(x.0);
         (F64x4(s), F64x4(c))
+    }
+
+    /// Whether every lane of `x` is finite and within the vector kernel's exact range
+    /// (|x| ≤ [`crate::REDUCE_LIMIT`]): one test for all the angles of a lane function,
+    /// which then calls [`Simd::sin_cos_x4_reduced`] for each (the generated lane
+    /// functions; otherwise they take their out-of-line path through `libm`).
+    #[inline(always)]
+    fn reduced_x4<const N: usize>(self, x: &[F64x4; N]) -> bool {
+        let mut ok = true;
+        for v in x {
+            for e in v.0 {
+                ok &= e.abs() <= crate::REDUCE_LIMIT;
+            }
+        }
+        ok
+    }
+
+    /// [`Simd::sin_cos_x4`] without the `libm` fallback: exact (within the kernel's bound)
+    /// where |x| ≤ [`crate::REDUCE_LIMIT`], unspecified (but no undefined behaviour) for
+    /// lanes beyond or not finite — callers test [`Simd::reduced_x4`] first. Lets a lane
+    /// function run all its angles' kernels without a branch between them.
+    #[inline(always)]
+    fn sin_cos_x4_reduced(self, x: F64x4) -> (F64x4, F64x4) {
+        self.sin_cos_x4(x)
+    }
+
+    /// `(sin, cos)` of two lane vectors: two [`Simd::sin_cos_x4`], or with [`Avx512`] one
+    /// kernel on a 512-bit vector holding both (the same bits either way). The generated
+    /// lane functions pair their angles through this.
+    #[inline(always)]
+    fn sin_cos_x4x2(self, a: F64x4, b: F64x4) -> [(F64x4, F64x4); 2] {
+        [self.sin_cos_x4(a), self.sin_cos_x4(b)]
     }
 
     /// `(sin, cos)` of `N` lane vectors: [`Simd::sin_cos_n`] of their `4·N` values.
@@ -62,6 +103,8 @@ mod sealed {
     impl Sealed for super::Portable {}
     #[cfg(target_arch = "x86_64")]
     impl Sealed for super::Avx2Fma {}
+    #[cfg(target_arch = "x86_64")]
+    impl Sealed for super::Avx512 {}
 }
 
 /// The baseline instruction set of the build target (SSE2 on x86_64): the branch-free
@@ -70,6 +113,17 @@ mod sealed {
 pub struct Portable;
 
 impl Simd for Portable {
+    #[inline(always)]
+    fn run_instance<K: Kernel>(self, k: K) -> K::Output {
+        run_portable(k)
+    }
+
+    #[inline(always)]
+    fn sin_cos_x4_reduced(self, x: F64x4) -> (F64x4, F64x4) {
+        let (s, c) = crate::sincos::block(x.0);
+        (F64x4(s), F64x4(c))
+    }
+
     #[inline(always)]
     fn sin_cos_n<const N: usize>(self, x: [f64; N]) -> ([f64; N], [f64; N]) {
         crate::sincos::portable(x)
@@ -96,9 +150,97 @@ impl Avx2Fma {
 #[cfg(target_arch = "x86_64")]
 impl Simd for Avx2Fma {
     #[inline(always)]
+    fn run_instance<K: Kernel>(self, k: K) -> K::Output {
+        // SAFETY: `run_avx2_fma` needs AVX2 and FMA, which the token's existence proves.
+        unsafe { run_avx2_fma(self, k) }
+    }
+
+    #[inline(always)]
     fn sin_cos_n<const N: usize>(self, x: [f64; N]) -> ([f64; N], [f64; N]) {
         // SAFETY: an `Avx2Fma` exists only when `detect` found AVX2 and FMA.
         unsafe { crate::sincos::x86::sin_cos_n_fma_inline(x) }
+    }
+
+    #[inline(always)]
+    fn sin_cos_x4(self, x: F64x4) -> (F64x4, F64x4) {
+        // SAFETY: as above.
+        let ([s], [c]) = unsafe { crate::sincos::x86::lanes_x4([x]) };
+        (s, c)
+    }
+
+    #[inline(always)]
+    fn reduced_x4<const N: usize>(self, x: &[F64x4; N]) -> bool {
+        // SAFETY: as above.
+        unsafe { crate::sincos::x86::reduced_x4(x) }
+    }
+
+    #[inline(always)]
+    fn sin_cos_x4_reduced(self, x: F64x4) -> (F64x4, F64x4) {
+        // SAFETY: as above.
+        unsafe { crate::sincos::x86::x4_reduced(x) }
+    }
+}
+
+/// AVX-512 (F, DQ, VL) besides AVX2 and FMA are usable (x86_64): the same fused
+/// multiply-add kernel as [`Avx2Fma`] — the same bits — on 512-bit vectors where there are
+/// eight lanes to fill ([`Simd::sin_cos_n`] of more than four angles,
+/// [`Simd::sin_cos_x4x2`]), and the whole dispatched body compiled with AVX-512 (32 vector
+/// registers, constants broadcast from memory inside the arithmetic instructions). Only
+/// [`Avx512::detect`] makes one.
+#[cfg(target_arch = "x86_64")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Avx512(());
+
+#[cfg(target_arch = "x86_64")]
+impl Avx512 {
+    /// The token when the CPU and the OS support AVX2, FMA and AVX-512 F, DQ and VL
+    /// (CPUID and XCR0, detected once, then one relaxed atomic load).
+    #[inline(always)]
+    #[must_use]
+    pub fn detect() -> Option<Self> {
+        crate::sincos::x86::has_avx512().then_some(Avx512(()))
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Simd for Avx512 {
+    #[inline(always)]
+    fn run_instance<K: Kernel>(self, k: K) -> K::Output {
+        // SAFETY: `run_avx512` needs AVX2, FMA and AVX-512 F/DQ/VL, which the token's
+        // existence proves.
+        unsafe { run_avx512(self, k) }
+    }
+
+    #[inline(always)]
+    fn sin_cos_n<const N: usize>(self, x: [f64; N]) -> ([f64; N], [f64; N]) {
+        // SAFETY: an `Avx512` exists only when `detect` found AVX2, FMA and AVX-512.
+        unsafe { crate::sincos::x86::sin_cos_n_avx512_inline(x) }
+    }
+
+    #[inline(always)]
+    fn sin_cos_x4(self, x: F64x4) -> (F64x4, F64x4) {
+        // SAFETY: as above (AVX2 and FMA included).
+        let ([s], [c]) = unsafe { crate::sincos::x86::lanes_x4([x]) };
+        (s, c)
+    }
+
+    #[inline(always)]
+    fn sin_cos_x4x2(self, a: F64x4, b: F64x4) -> [(F64x4, F64x4); 2] {
+        // SAFETY: as above.
+        let ([sa, sb], [ca, cb]) = unsafe { crate::sincos::x86::lanes_x8([a, b]) };
+        [(sa, ca), (sb, cb)]
+    }
+
+    #[inline(always)]
+    fn reduced_x4<const N: usize>(self, x: &[F64x4; N]) -> bool {
+        // SAFETY: as above.
+        unsafe { crate::sincos::x86::reduced_x4(x) }
+    }
+
+    #[inline(always)]
+    fn sin_cos_x4_reduced(self, x: F64x4) -> (F64x4, F64x4) {
+        // SAFETY: as above.
+        unsafe { crate::sincos::x86::x4_reduced(x) }
     }
 }
 
@@ -113,14 +255,25 @@ pub trait Kernel {
 
 /// Run `k` with [`Avx2Fma`] when the CPU has it, else with [`Portable`]. Each instance is
 /// a function of its own (the caller stays small); the choice costs one atomic load.
+///
+/// [`Avx512`] is not chosen, even where the CPU has it: on the machine of BENCHMARKS.md
+/// its instance of the generated functions runs fewer instructions but takes longer
+/// (ROAMeR batch 17.7 against 15.3 ns per configuration, one evaluation 27.5 against
+/// 25.2 ns). Callers who measure otherwise on theirs use [`dispatch_with`].
 #[inline(always)]
 pub fn dispatch<K: Kernel>(k: K) -> K::Output {
     #[cfg(target_arch = "x86_64")]
     if let Some(t) = Avx2Fma::detect() {
-        // SAFETY: `run_avx2_fma` needs AVX2 and FMA, which the token's existence proves.
-        return unsafe { run_avx2_fma(t, k) };
+        return t.run_instance(k);
     }
     run_portable(k)
+}
+
+/// Run `k` with the given token's instance (what [`dispatch`] does with the best one):
+/// for tests and benchmarks that compare the instruction sets.
+#[inline(always)]
+pub fn dispatch_with<K: Kernel, S: Simd>(simd: S, k: K) -> K::Output {
+    simd.run_instance(k)
 }
 
 #[inline(never)]
@@ -134,6 +287,14 @@ fn run_portable<K: Kernel>(k: K) -> K::Output {
 #[target_feature(enable = "avx2,fma")]
 #[inline(never)]
 fn run_avx2_fma<K: Kernel>(t: Avx2Fma, k: K) -> K::Output {
+    k.run(t)
+}
+
+/// `k` compiled for AVX2, FMA and AVX-512 F/DQ/VL, as [`run_avx2_fma`].
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512dq,avx512vl")]
+#[inline(never)]
+fn run_avx512<K: Kernel>(t: Avx512, k: K) -> K::Output {
     k.run(t)
 }
 
@@ -274,6 +435,92 @@ mod tests {
         #[inline(always)]
         fn run<S: Simd>(self, simd: S) -> Self::Output {
             simd.sin_cos_n(self.0)
+        }
+    }
+
+    struct Eight([f64; 8]);
+    impl Kernel for Eight {
+        type Output = ([f64; 8], [f64; 8]);
+        #[inline(always)]
+        fn run<S: Simd>(self, simd: S) -> Self::Output {
+            simd.sin_cos_n(self.0)
+        }
+    }
+
+    /// Angles over ±2²⁰ rad from a fixed LCG, a far one now and then.
+    fn angles(k: &mut u64) -> [f64; 8] {
+        core::array::from_fn(|i| {
+            *k = k
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (*k >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            if i == 7 && (*k).is_multiple_of(13) {
+                u * 1e9
+            } else {
+                u * 2.1e6
+            }
+        })
+    }
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn avx512_is_bit_identical_to_avx2_fma() {
+        // Both widths run the same operations per lane: the same bits, far lanes included.
+        let (Some(a2), Some(a5)) = (Avx2Fma::detect(), Avx512::detect()) else {
+            return; // this machine lacks one of them: nothing to compare
+        };
+        let mut k = 3u64;
+        for _ in 0..5000 {
+            let x = angles(&mut k);
+            let (s2, c2) = dispatch_with(a2, Eight(x));
+            let (s5, c5) = dispatch_with(a5, Eight(x));
+            for i in 0..8 {
+                assert_eq!(s2[i].to_bits(), s5[i].to_bits(), "{}", x[i]);
+                assert_eq!(c2[i].to_bits(), c5[i].to_bits(), "{}", x[i]);
+            }
+            let (a, b) = (
+                F64x4(x[..4].try_into().unwrap()),
+                F64x4(x[4..].try_into().unwrap()),
+            );
+            let pairs = a5.sin_cos_x4x2(a, b);
+            assert_eq!(pairs, [a2.sin_cos_x4(a), a2.sin_cos_x4(b)]);
+        }
+    }
+
+    #[test]
+    fn reduced_lanes_match_the_checked_kernel() {
+        // `sin_cos_x4_reduced` is `sin_cos_x4` wherever `reduced_x4` holds; the test
+        // itself is false for a far, infinite or NaN lane.
+        fn check<S: Simd>(simd: S) {
+            let mut k = 11u64;
+            for _ in 0..2000 {
+                let x = angles(&mut k);
+                let v = [
+                    F64x4(x[..4].try_into().unwrap()),
+                    F64x4(x[4..].try_into().unwrap()),
+                ];
+                let all = x.iter().all(|x| x.abs() <= crate::REDUCE_LIMIT);
+                assert_eq!(simd.reduced_x4(&v), all);
+                if all {
+                    for v in v {
+                        assert_eq!(simd.sin_cos_x4_reduced(v), simd.sin_cos_x4(v));
+                    }
+                }
+            }
+            for bad in [f64::NAN, f64::INFINITY, -f64::INFINITY, -1.1e6] {
+                assert!(!simd.reduced_x4(&[F64x4([0.0, 1.0, bad, 2.0])]), "{bad}");
+            }
+            assert!(simd.reduced_x4(&[F64x4::splat(crate::REDUCE_LIMIT), F64x4::splat(-0.0)]));
+        }
+        check(Portable);
+        #[cfg(target_arch = "x86_64")]
+        {
+            if let Some(t) = Avx2Fma::detect() {
+                check(t);
+            }
+            if let Some(t) = Avx512::detect() {
+                check(t);
+            }
         }
     }
 

@@ -2,22 +2,27 @@
 //! angles (what generated modules call with every angle of a function), [`sin_cos_slice`]
 //! for any number (batched evaluation).
 //!
-//! Each lane runs the same branch-free code — musl's algorithm with its branches taken
-//! out — so LLVM vectorizes the loop over lanes on stable Rust: two f64 lanes with the
-//! baseline SSE2 of x86_64, four with AVX2. Two kernels:
+//! Two branch-free kernels:
 //!
 //! - the **baseline** kernel ([`sin_cos_n_portable`], what [`crate::simd::Portable`] runs),
-//!   bit-identical on every target;
+//!   bit-identical on every target: each lane runs the same scalar code — musl's algorithm
+//!   with its branches taken out — so LLVM vectorizes the loop over lanes on stable Rust
+//!   (two f64 lanes with the baseline SSE2 of x86_64). Described below.
 //! - on x86_64 CPUs with AVX2 and FMA (detected at run time by CPUID and XCR0, once), the
-//!   same reduction with **fused multiply-adds** and the polynomials in Estrin's form: a
-//!   dependency chain about a third shorter and fewer instructions, within the same bound
-//!   (not bit-identical to the baseline). [`sin_cos_n`] and [`sin_cos_slice`] pick it;
-//!   generated modules reach it through [`crate::simd::dispatch`], inlined into their body.
+//!   **fused-multiply-add** kernel (`x86.rs`: explicit 256-bit intrinsics, and the same
+//!   operations on 512-bit vectors for [`crate::simd::Avx512`], bit-identical): a
+//!   Cody–Waite reduction with FMAs and Fast2Sum (ten operations instead of eighteen), the
+//!   same polynomials in Estrin's form, ≈ 45 vector instructions per four or eight lanes;
+//!   within the same bound, not bit-identical to the baseline. [`sin_cos_n`] and
+//!   [`sin_cos_slice`] pick it; generated modules reach it through
+//!   [`crate::simd::dispatch`], inlined into their body.
 //!
 //! `unsafe` (each block with its `SAFETY` note, docs/simd.md): calling the
-//! `#[target_feature]` instances once the detection succeeded, the FMA helpers as `unsafe
-//! fn` (so that they can be `#[inline(always)]`), and `_xgetbv` once CPUID reports
+//! `#[target_feature]` instances once the detection succeeded, the FMA kernel's helpers as
+//! `unsafe fn` (so that they can be `#[inline(always)]`), and `_xgetbv` once CPUID reports
 //! OSXSAVE.
+//!
+//! The baseline kernel:
 //!
 //! 1. **Range reduction** (musl's `__rem_pio2`, medium case, its three rounds always,
 //!    with TwoSum where musl branches to a Fast2Sum):
@@ -33,17 +38,17 @@
 //!
 //! Lanes with `|x| > REDUCE_LIMIT` (2²⁰ rad, where `n` would need more than 20 bits) or
 //! not finite are recomputed afterwards with `libm::sincos` (same results as the scalar
-//! path; NaN and ±∞ give NaN); the vector loop stays branch-free.
+//! path; NaN and ±∞ give NaN), after one test of all lanes; the vector code stays
+//! branch-free.
 //!
-//! **Error bound**: < 1 ulp for |x| ≤ 2²⁰ (musl's kernels, ≤ 1 ulp, on an argument reduced
-//! to about 151 bits), asserted ≤ 2 ulp (issue 17) for both kernels by
-//! `crates/awr-core/tests/it/sincos.rs` against a 320-bit fixed-point reference (π by
-//! Machin's formula, exact reduction, Taylor series). Measured over 50 000 angles (uniform
-//! in ±10⁶ rad, log-uniform magnitudes 10⁻⁸…10⁶, and ±7 rad): at most **0.74 ulp**
-//! (baseline) and **0.75 ulp** (FMA); `libm::sincos` measures 0.71 ulp on the same
-//! reference. **0.50 ulp** for both at the double nearest to *every* `kπ/2` below 2²⁰
-//! (667 544 angles, the hardest reductions) and ±2 ulp around 5 000 of them. Uses only
-//! `core` and `libm` (no_std).
+//! **Error bound**: < 1 ulp for |x| ≤ 2²⁰, asserted ≤ 2 ulp (issue 17) for every kernel
+//! and instruction set the machine has by `crates/awr-core/tests/it/sincos.rs`, against a
+//! 320-bit fixed-point reference (π by Machin's formula, exact reduction, Taylor series).
+//! Measured over 50 000 angles (uniform in ±10⁶ rad, log-uniform magnitudes 10⁻⁸…10⁶, and
+//! ±7 rad): at most **0.74 ulp** (baseline) and **0.70 ulp** (FMA kernel, AVX2 and AVX-512
+//! alike); `libm::sincos` measures 0.71 ulp on the same reference. **0.50 ulp** for both at
+//! the double nearest to *every* `kπ/2` below 2²⁰ (667 544 angles, the hardest reductions)
+//! and ±2 ulp around 5 000 of them. Uses only `core` and `libm` (no_std).
 
 /// Largest |x| the vector path reduces itself (2²⁰ rad ≈ 1.05·10⁶); beyond, `libm::sincos`.
 pub const REDUCE_LIMIT: f64 = 1_048_576.0;
@@ -136,7 +141,7 @@ fn quadrant(n: u64, s: f64, c: f64) -> (f64, f64) {
 
 /// Four lanes: a fixed-width block LLVM turns into two SSE2 or one AVX2 vector.
 #[inline(always)]
-fn block(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+pub(crate) fn block(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     let mut s = [0.0; 4];
     let mut c = [0.0; 4];
     for i in 0..4 {
@@ -210,186 +215,10 @@ pub(crate) fn portable<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     (s, c)
 }
 
-/// x86_64: detection of AVX2 and FMA with `core` alone, and the fused-multiply-add kernel.
+/// x86_64: detection of AVX2+FMA and AVX-512 with `core` alone, and the fused-multiply-add
+/// kernel (`x86.rs`).
 #[cfg(target_arch = "x86_64")]
-pub(crate) mod x86 {
-    use super::*;
-    use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
-    use core::sync::atomic::{AtomicU8, Ordering::Relaxed};
-
-    /// 0: not yet detected, 1: no, 2: AVX2 and FMA.
-    static AVX2_FMA: AtomicU8 = AtomicU8::new(0);
-
-    /// Whether the CPU and the OS support AVX2 and FMA (detected once).
-    #[inline(always)]
-    pub(crate) fn has_avx2_fma() -> bool {
-        if cfg!(all(target_feature = "avx2", target_feature = "fma")) {
-            return true;
-        }
-        match AVX2_FMA.load(Relaxed) {
-            2 => true,
-            1 => false,
-            _ => {
-                let yes = detect();
-                AVX2_FMA.store(if yes { 2 } else { 1 }, Relaxed);
-                yes
-            }
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn detect() -> bool {
-        use core::arch::x86_64::{__cpuid, __cpuid_count, _xgetbv};
-        if __cpuid(0).eax < 7 {
-            return false;
-        }
-        let ecx = __cpuid(1).ecx;
-        let (fma, osxsave, avx) = (
-            (ecx >> 12) & 1 == 1,
-            (ecx >> 27) & 1 == 1,
-            (ecx >> 28) & 1 == 1,
-        );
-        if !(fma && osxsave && avx) {
-            return false;
-        }
-        // SAFETY: CPUID.1:ECX.OSXSAVE is set, so XGETBV exists and the OS enabled it.
-        let xcr0 = unsafe { _xgetbv(0) };
-        // The OS saves the SSE and AVX register state, and the CPU has AVX2.
-        xcr0 & 6 == 6 && (__cpuid_count(7, 0).ebx >> 5) & 1 == 1
-    }
-
-    /// `a·b + c` rounded once. `_mm_fmadd_sd` is LLVM's `fma` intrinsic on lane 0, so the
-    /// loop over lanes still vectorizes (to `vfmadd…pd`).
-    ///
-    /// # Safety
-    /// The CPU must support FMA. (`unsafe fn` rather than `#[target_feature]`, because a
-    /// target-feature function cannot be `#[inline(always)]`, and without it LLVM kept
-    /// the four-lane block out of line: 50 → 72 ns for the ROAMeR.)
-    #[inline(always)]
-    unsafe fn fma(a: f64, b: f64, c: f64) -> f64 {
-        // SAFETY: the caller guarantees FMA.
-        unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c))) }
-    }
-
-    /// [`super::lane`] with fused multiply-adds and the polynomials in Estrin's form: the
-    /// same reduction (the products by the 33-bit parts of π/2 are exact either way), a
-    /// dependency chain about a third shorter (what one call of a few angles waits for),
-    /// and fewer instructions.
-    ///
-    /// # Safety
-    /// The CPU must support FMA (it calls [`fma`]).
-    #[inline(always)]
-    unsafe fn lane_fma(x: f64) -> (f64, f64) {
-        // SAFETY (every `fma` call below): the caller guarantees FMA.
-        let fma = |a, b, c| unsafe { fma(a, b, c) };
-        let kx = fma(x, INVPIO2, TOINT);
-        let n = kx.to_bits();
-        let f = kx - TOINT;
-        // Exact, as in `lane`: f·PIO2_1 is exact and so is the difference.
-        let a = fma(-f, PIO2_1, x);
-        let (r, e2) = two_sum(a, -(f * PIO2_2));
-        let (r, e3) = two_sum(r, -(f * PIO2_3));
-        let y0 = r;
-        let y1 = fma(-f, PIO2_3T, e2 + e3);
-        let z = y0 * y0;
-        let z2 = z * z;
-        let hz = 0.5 * z;
-        // sin: y0 + v·S1 + v·z·(S2 + z S3 + z² (S4 + z S5 + z² S6)) + y1 (1 − z/2), v = z·y0
-        // (musl's `__sin` terms, each product rounded once).
-        let rs = fma(z2, fma(z2, S6, fma(z, S5, S4)), fma(z, S3, S2));
-        let v = z * y0;
-        // Written as y0 − (…) with the terms negated, as musl does, so that sin(−0) = −0.
-        let s = y0 - fma(-(v * z), rs, fma(-v, S1, fma(hz, y1, -y1)));
-        // cos: (1 − z/2) + z²·(C1 + z C2 + z² C3 + z³ (C4 + z C5 + z² C6)) − y0·y1, with
-        // musl's compensation of 1 − z/2.
-        let q1 = fma(z2, C3, fma(z, C2, C1));
-        let q2 = fma(z2, C6, fma(z, C5, C4));
-        let zr = fma(z2, fma(z * z2, q2, q1), -(y0 * y1));
-        let one_hz = 1.0 - hz;
-        let c = one_hz + (((1.0 - one_hz) - hz) + zr);
-        quadrant(n, s, c)
-    }
-
-    /// Four lanes of [`lane_fma`] (one AVX2 vector).
-    ///
-    /// # Safety
-    /// The CPU must support FMA.
-    #[inline(always)]
-    unsafe fn block_fma(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        let mut s = [0.0; 4];
-        let mut c = [0.0; 4];
-        for i in 0..4 {
-            // SAFETY: the caller guarantees FMA.
-            (s[i], c[i]) = unsafe { lane_fma(x[i]) };
-        }
-        (s, c)
-    }
-
-    /// [`super::sin_cos_n`] with the fused-multiply-add kernel, out of line.
-    #[target_feature(enable = "avx2,fma")]
-    #[inline(never)]
-    pub(crate) fn sin_cos_n_fma<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-        // SAFETY: this function is compiled for AVX2 and FMA, and only called where the CPU
-        // has them.
-        unsafe { sin_cos_n_fma_inline(x) }
-    }
-
-    /// The same, inlined into its caller ([`crate::simd::Avx2Fma`], inside
-    /// [`crate::simd::dispatch`]'s AVX2+FMA instance: a `#[target_feature]` function
-    /// was not inlined there, 240 ns instead of 34 for a ROAMeR batch).
-    ///
-    /// # Safety
-    /// The CPU must support AVX2 and FMA.
-    #[inline(always)]
-    pub(crate) unsafe fn sin_cos_n_fma_inline<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-        let mut s = [0.0; N];
-        let mut c = [0.0; N];
-        for b in 0..N / 4 {
-            let k = 4 * b;
-            // SAFETY: the caller guarantees FMA.
-            let (sb, cb) = unsafe { block_fma([x[k], x[k + 1], x[k + 2], x[k + 3]]) };
-            s[k..k + 4].copy_from_slice(&sb);
-            c[k..k + 4].copy_from_slice(&cb);
-        }
-        let (k, rem) = (N / 4 * 4, N % 4);
-        if rem != 0 {
-            let mut xb = [0.0; 4];
-            xb[..rem].copy_from_slice(&x[k..]);
-            // SAFETY: as above.
-            let (sb, cb) = unsafe { block_fma(xb) };
-            s[k..].copy_from_slice(&sb[..rem]);
-            c[k..].copy_from_slice(&cb[..rem]);
-        }
-        if !all_reduced(&x) {
-            fix_far(&x, &mut s, &mut c);
-        }
-        (s, c)
-    }
-
-    /// [`super::sin_cos_slice`] with the fused-multiply-add kernel.
-    #[target_feature(enable = "avx2,fma")]
-    pub(crate) fn slice_fma(x: &[f64], s: &mut [f64], c: &mut [f64]) {
-        let n = x.len().min(s.len()).min(c.len());
-        let (x, s, c) = (&x[..n], &mut s[..n], &mut c[..n]);
-        let mut xs = x.chunks_exact(4);
-        let mut ss = s.chunks_exact_mut(4);
-        let mut cs = c.chunks_exact_mut(4);
-        for ((x, s), c) in (&mut xs).zip(&mut ss).zip(&mut cs) {
-            let (a, b) = sin_cos_n_fma([x[0], x[1], x[2], x[3]]);
-            s.copy_from_slice(&a);
-            c.copy_from_slice(&b);
-        }
-        let (x, s, c) = (xs.remainder(), ss.into_remainder(), cs.into_remainder());
-        if !x.is_empty() {
-            let mut buf = [0.0; 4];
-            buf[..x.len()].copy_from_slice(x);
-            let (a, b) = sin_cos_n_fma(buf);
-            s.copy_from_slice(&a[..x.len()]);
-            c.copy_from_slice(&b[..x.len()]);
-        }
-    }
-}
+pub(crate) mod x86;
 
 /// Whether the vector path reduces `x` (false for NaN and ±∞).
 #[inline(always)]

@@ -8,6 +8,7 @@
 //! `crates/awr-core/src/sincos.rs`. `exhaustive_multiples_of_pi_over_2` checks the nearest
 //! double to every `kπ/2` below 2²⁰ (667 544 angles, a few seconds).
 
+use awr_core::simd::{F64x4, Portable, Simd, dispatch_with};
 use awr_core::{REDUCE_LIMIT, sin_cos_n, sin_cos_n_portable};
 use num_bigint::{BigInt, Sign};
 
@@ -138,11 +139,79 @@ fn ulps(approx: f64, exact: &BigInt) -> f64 {
 
 type Kernel = fn([f64; 4]) -> ([f64; 4], [f64; 4]);
 
-/// The kernels under test, by name.
-const KERNELS: [(&str, Kernel); 2] = [
-    ("sin_cos_n (dispatched)", sin_cos_n::<4>),
-    ("sin_cos_n_portable", sin_cos_n_portable::<4>),
-];
+/// Four angles through one instruction set's instance, as generated code runs them.
+struct Four([f64; 4]);
+impl awr_core::simd::Kernel for Four {
+    type Output = ([f64; 4], [f64; 4]);
+    fn run<S: Simd>(self, simd: S) -> Self::Output {
+        simd.sin_cos_n(self.0)
+    }
+}
+
+/// Four angles as two pairs of lanes through `sin_cos_x4x2` (one 512-bit kernel with
+/// AVX-512).
+struct Pairs([f64; 4]);
+impl awr_core::simd::Kernel for Pairs {
+    type Output = ([f64; 4], [f64; 4]);
+    fn run<S: Simd>(self, simd: S) -> Self::Output {
+        let x = self.0;
+        let [(sa, ca), (sb, cb)] =
+            simd.sin_cos_x4x2(F64x4([x[0], x[1], 0.0, 0.0]), F64x4([x[2], x[3], 0.5, 0.5]));
+        (
+            [sa.0[0], sa.0[1], sb.0[0], sb.0[1]],
+            [ca.0[0], ca.0[1], cb.0[0], cb.0[1]],
+        )
+    }
+}
+
+/// The kernels under test, by name: every instruction set this machine has, and the
+/// baseline (a machine without AVX-512 or AVX2 tests what it has and says what it skipped).
+fn kernels() -> Vec<(&'static str, Kernel)> {
+    let mut k: Vec<(&'static str, Kernel)> = vec![
+        ("sin_cos_n (dispatched)", sin_cos_n::<4>),
+        ("sin_cos_n_portable", sin_cos_n_portable::<4>),
+        ("Portable token", |x| dispatch_with(Portable, Four(x))),
+    ];
+    #[cfg(target_arch = "x86_64")]
+    {
+        use awr_core::simd::{Avx2Fma, Avx512};
+        if Avx2Fma::detect().is_some() {
+            k.push(("Avx2Fma token", |x| {
+                dispatch_with(Avx2Fma::detect().expect("detected"), Four(x))
+            }));
+            k.push(("Avx2Fma pairs", |x| {
+                dispatch_with(Avx2Fma::detect().expect("detected"), Pairs(x))
+            }));
+        } else {
+            println!("no AVX2+FMA on this machine: its kernel not tested");
+        }
+        if Avx512::detect().is_some() {
+            k.push(("Avx512 token (8 lanes)", |x| {
+                // Eight lanes: the four angles twice, so the 512-bit block is used.
+                let (s, c) = dispatch_with(
+                    Avx512::detect().expect("detected"),
+                    Eight([x[0], x[1], x[2], x[3], x[3], x[2], x[1], x[0]]),
+                );
+                ([s[0], s[1], s[2], s[3]], [c[0], c[1], c[2], c[3]])
+            }));
+            k.push(("Avx512 pairs", |x| {
+                dispatch_with(Avx512::detect().expect("detected"), Pairs(x))
+            }));
+        } else {
+            println!("no AVX-512 on this machine: its kernel not tested");
+        }
+    }
+    k
+}
+
+/// Eight angles through one instance.
+struct Eight([f64; 8]);
+impl awr_core::simd::Kernel for Eight {
+    type Output = ([f64; 8], [f64; 8]);
+    fn run<S: Simd>(self, simd: S) -> Self::Output {
+        simd.sin_cos_n(self.0)
+    }
+}
 
 struct Worst {
     kernel: Kernel,
@@ -228,7 +297,7 @@ fn within_2_ulp_over_pm_1e6() {
     let small: Vec<f64> = (0..10_000)
         .map(|_| (rng.next() * 2.0 - 1.0) * 7.0)
         .collect();
-    for (name, k) in KERNELS {
+    for (name, k) in kernels() {
         let mut w = Worst::new(k);
         w.check(&r, &uniform);
         w.check(&r, &log);
@@ -257,7 +326,7 @@ fn within_2_ulp_near_multiples_of_pi_over_2() {
             xs.push(-x);
         }
     }
-    for (name, k) in KERNELS {
+    for (name, k) in kernels() {
         let mut w = Worst::new(k);
         w.check(&r, &xs);
         println!(
@@ -273,7 +342,7 @@ fn exhaustive_multiples_of_pi_over_2() {
     let r = Reference::new();
     let kmax = (REDUCE_LIMIT / core::f64::consts::FRAC_PI_2) as u64;
     let xs: Vec<f64> = (1..=kmax).map(|k| nearest_multiple(&r, k)).collect();
-    for (name, k) in KERNELS {
+    for (name, k) in kernels() {
         let mut w = Worst::new(k);
         w.check(&r, &xs);
         println!(
@@ -329,7 +398,7 @@ fn tiny_angles() {
     // Below the reference's range of exact inputs: sin x = x and cos x = 1 to double
     // precision for |x| < 2^-27.
     let xs = [1e-300, -1e-200, 5e-324, 2e-9];
-    for (name, k) in KERNELS {
+    for (name, k) in kernels() {
         let (s, c) = k(xs);
         for i in 0..4 {
             assert_eq!(s[i], xs[i], "{name}");

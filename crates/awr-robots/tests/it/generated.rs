@@ -243,6 +243,98 @@ fn lane_batches_equal_one_by_one_and_the_portable_instance_agrees() {
 }
 
 #[test]
+fn lanes_with_far_angles_and_every_instance_equal_one_by_one() {
+    // A lane beyond the vector kernel's range (|x| > 2^20 rad, or not finite) sends the
+    // lane function down its out-of-line path; every lane still equals `constraints_with`
+    // of its configuration with the same instruction set, bit for bit — for the baseline
+    // instance, AVX2+FMA and AVX-512, whichever this machine has.
+    use awr_core::simd::{F64x4, Kernel, Portable, Simd, dispatch_with};
+    use awr_robots::simd::{roamer_yaml as ro, rocker_bogie_urdf as rb};
+    // Equal bits, or both NaN (an infinite angle; NaN payloads are not specified).
+    fn same(x: f64, y: f64) -> bool {
+        x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan())
+    }
+    struct Check<'a>(&'a [[f64; ro::NUM_JOINTS]], &'a [[f64; rb::NUM_JOINTS]]);
+    impl Kernel for Check<'_> {
+        type Output = usize;
+        fn run<S: Simd>(self, simd: S) -> usize {
+            let (r, b) = (ro::Roamer::default(), rb::RockerBogie::default());
+            let mut far_blocks = 0;
+            for c in self.0.chunks_exact(4) {
+                let ql: ro::JointsLanes =
+                    std::array::from_fn(|j| F64x4([c[0][j], c[1][j], c[2][j], c[3][j]]));
+                far_blocks +=
+                    usize::from(c.iter().flatten().any(|x| x.is_nan() || x.abs() > 1.1e6));
+                let (pl, qml) = r.constraints_lanes_with(simd, &ql);
+                for (l, q) in c.iter().enumerate() {
+                    let (p, qm) = r.constraints_with(simd, q);
+                    let (a, b) = (pl.map(|e| e.0[l]), qml.map(|e| e.0[l]));
+                    assert!(
+                        p.iter()
+                            .zip(a.iter())
+                            .chain(qm.iter().zip(b.iter()))
+                            .all(|(x, y)| same(*x, *y)),
+                        "roamer lane {l} of {c:?}"
+                    );
+                }
+            }
+            let g: rb::GammasLanes = std::array::from_fn(|w| F64x4::splat(0.01 * w as f64));
+            let gs: rb::Gammas = std::array::from_fn(|w| 0.01 * w as f64);
+            for c in self.1.chunks_exact(4) {
+                let ql: rb::JointsLanes =
+                    std::array::from_fn(|j| F64x4([c[0][j], c[1][j], c[2][j], c[3][j]]));
+                let (pl, qml) = b.constraints_lanes_with(simd, &ql, &g);
+                for (l, q) in c.iter().enumerate() {
+                    let (p, qm) = b.constraints_with(simd, q, &gs);
+                    let (x, y) = (pl.map(|e| e.0[l]), qml.map(|e| e.0[l]));
+                    assert!(
+                        p.iter()
+                            .zip(x.iter())
+                            .chain(qm.iter().zip(y.iter()))
+                            .all(|(u, v)| same(*u, *v)),
+                        "rocker-bogie lane {l}"
+                    );
+                }
+            }
+            far_blocks
+        }
+    }
+    let mut rng = Rng(17);
+    let mut gen_q = |n: usize| -> Vec<f64> {
+        (0..n)
+            .map(|i| match i % 211 {
+                5 => 3.0e7,
+                100 => -f64::INFINITY,
+                170 => 1.048_577e6,
+                _ => (rng.next() - 0.5) * 40.0,
+            })
+            .collect()
+    };
+    let rq: Vec<[f64; ro::NUM_JOINTS]> = gen_q(64 * ro::NUM_JOINTS)
+        .chunks_exact(ro::NUM_JOINTS)
+        .map(|c| c.try_into().expect("chunk"))
+        .collect();
+    let bq: Vec<[f64; rb::NUM_JOINTS]> = gen_q(32 * rb::NUM_JOINTS)
+        .chunks_exact(rb::NUM_JOINTS)
+        .map(|c| c.try_into().expect("chunk"))
+        .collect();
+    let far = dispatch_with(Portable, Check(&rq, &bq));
+    assert!(
+        far > 2 && far < 12,
+        "{far} blocks with a far value: both paths exercised"
+    );
+    #[cfg(target_arch = "x86_64")]
+    {
+        if let Some(t) = awr_core::simd::Avx2Fma::detect() {
+            dispatch_with(t, Check(&rq, &bq));
+        }
+        if let Some(t) = awr_core::simd::Avx512::detect() {
+            dispatch_with(t, Check(&rq, &bq));
+        }
+    }
+}
+
+#[test]
 fn wrong_lengths_are_errors_not_panics() {
     let r = (BUILTIN[0].make)();
     let d = r.dims();
