@@ -451,6 +451,22 @@ fn fill_lanes(name: &Ident, ty: &TokenStream, outs: &[TokenStream], cols: usize)
     quote!(let #name = #ty::from_array_storage(::nalgebra::ArrayStorage([#(#columns),*]));)
 }
 
+/// `dst[(i, j)] = …;` for every entry of a lane matrix (`outs` row-major; structural zeros
+/// written as zeros): direct stores into the caller's matrix, no temporary to copy (a
+/// whole-matrix assignment was copied with `memcpy` for the rocker-bogie's 11 KB).
+fn store_lanes(dst: &TokenStream, outs: &[TokenStream], cols: usize) -> TokenStream {
+    let sets = outs.iter().enumerate().map(|(k, t)| {
+        let (i, j) = (lit(k / cols.max(1)), lit(k % cols.max(1)));
+        let v = if t.is_empty() {
+            quote!(::awr_core::simd::F64x4::ZERO)
+        } else {
+            t.clone()
+        };
+        quote!(#dst[(#i, #j)] = #v;)
+    });
+    quote!(#(#sets)*)
+}
+
 /// Configuration `l` of a lane batch into `out[i + l]`: zeros, then the non-zero entries
 /// (`outs` row-major, as [`fill`] takes them) from the lane matrices `pl`/`ql`.
 fn scatter_lanes(outs: &[TokenStream], nr: usize, nb: usize, nj: usize) -> TokenStream {
@@ -709,6 +725,8 @@ pub(crate) fn module(
             let (tqa, tga) = (q_arg(t.uses_q), g_arg(t.uses_gamma));
             let pfl = fill_lanes(&p_id, &quote!(PLanes), &t.outs_lanes[..nr * nb], nb);
             let qfl = fill_lanes(&q_id, &quote!(QLanes), &t.outs_lanes[nr * nb..], nj);
+            let spl = store_lanes(&quote!(out.0), &t.outs_lanes[..nr * nb], nb);
+            let sql = store_lanes(&quote!(out.1), &t.outs_lanes[nr * nb..], nj);
             // The lane kernel reads `q` and `gamma` for its angles too.
             let (tqa_l, tga_l) = (
                 quote!(q: &JointsLanes),
@@ -750,10 +768,10 @@ pub(crate) fn module(
                     });
                 }
             };
-            let (gl_pass, g_one) = if planar {
-                (quote!(), quote!())
+            let (gl_pass, g_one, g_one_l) = if planar {
+                (quote!(), quote!(), quote!())
             } else {
-                (quote!(, &gl), quote!(, &gamma[i]))
+                (quote!(, &gl), quote!(, &gamma[i]), quote!(, &gamma[i + l]))
             };
             let g_soa_arg = if planar {
                 quote!()
@@ -776,6 +794,18 @@ pub(crate) fn module(
                 )
             };
             let g_soa_param = if planar { quote!() } else { quote!(gamma,) };
+            // The far path takes the lanes by value: a reference would make the caller keep
+            // them in memory (a batch that gathers them would then reload what it just
+            // stored, stalling store-to-load forwarding).
+            let (g_far_val, g_far_arg, g_far_ref) = if planar {
+                (quote!(), quote!(), quote!())
+            } else {
+                (
+                    quote!(, *gamma),
+                    quote!(, gamma: GammasLanes),
+                    quote!(, &gamma),
+                )
+            };
             let (g_far_pass, g_far_lane, g_far_one, g_far_bind) = if planar {
                 (quote!(), quote!(), quote!(), quote!())
             } else {
@@ -853,14 +883,35 @@ pub(crate) fn module(
                         #head
                         #lane_angles
                         if !simd.reduced_x4(&lane_angles) {
-                            *out = self.constraints_lanes_far(simd, q #g_far_pass);
+                            *out = self.constraints_lanes_far(simd, *q #g_far_val);
                             return;
                         }
                         #lane_trig
                         #rest_lanes
+                        #spl
+                        #sql
+                    }
+                    /// Whether every angle of the four configurations is within the
+                    /// vector kernel's exact range (what [`Self::constraints_lanes_reduced`]
+                    /// needs).
+                    #[inline(always)]
+                    fn lanes_reduced<S: ::awr_core::simd::Simd>(&self, simd: S, #tqa_l #tga_l) -> bool {
+                        #head
+                        #lane_angles
+                        simd.reduced_x4(&lane_angles)
+                    }
+                    /// The body of [`Self::constraints_lanes_into`] by value, for four
+                    /// configurations whose angles [`Self::lanes_reduced`] accepted (the
+                    /// nalgebra-pair batch: its values stay in registers to be scattered).
+                    #[inline(always)]
+                    fn constraints_lanes_reduced<S: ::awr_core::simd::Simd>(&self, simd: S, #tqa_l #tga_l) -> (PLanes, QLanes) {
+                        #head
+                        #lane_angles
+                        #lane_trig
+                        #rest_lanes
                         #pfl
                         #qfl
-                        *out = (#p_id, #q_id);
+                        (#p_id, #q_id)
                     }
                     /// [`Self::constraints_lanes_with`] when some angle is beyond the vector
                     /// kernel's exact range (|x| > `awr_core::REDUCE_LIMIT` or not finite):
@@ -869,7 +920,7 @@ pub(crate) fn module(
                     /// lanes would, bit for bit.
                     #[cold]
                     #[inline(never)]
-                    fn constraints_lanes_far<S: ::awr_core::simd::Simd>(&self, simd: S, #tqa_l #tga_l) -> (PLanes, QLanes) {
+                    fn constraints_lanes_far<S: ::awr_core::simd::Simd>(&self, simd: S, q: JointsLanes #g_far_arg) -> (PLanes, QLanes) {
                         struct Kernel<'a>(&'a self::#robot, &'a JointsLanes, #g_lanes_ty);
                         impl ::awr_core::simd::Kernel for Kernel<'_> {
                             type Output = (PLanes, QLanes);
@@ -895,7 +946,7 @@ pub(crate) fn module(
                         }
                         // Back into the token's compiled instance (this function is out of
                         // line, without its target features).
-                        simd.run_instance(Kernel(self, q #g_far_pass))
+                        simd.run_instance(Kernel(self, &q #g_far_ref))
                     }
                     /// [`Self::constraints_lanes_with`] with the best instruction set.
                     #[must_use]
@@ -945,7 +996,15 @@ pub(crate) fn module(
                                 ::awr_core::simd::F64x4([q[i][j], q[i + 1][j], q[i + 2][j], q[i + 3][j]])
                             });
                             #g_lanes
-                            let (pl, ql) = self.constraints_lanes_with(simd, &ql #gl_pass);
+                            if !self.lanes_reduced(simd, &ql #gl_pass) {
+                                // An angle beyond the kernel's range: these four one by one.
+                                for l in 0..4 {
+                                    out[i + l] = self.constraints_with(simd, &q[i + l] #g_one_l);
+                                }
+                                i += 4;
+                                continue;
+                            }
+                            let (pl, ql) = self.constraints_lanes_reduced(simd, &ql #gl_pass);
                             for l in 0..4 {
                                 #scatter
                             }

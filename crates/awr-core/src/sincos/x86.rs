@@ -348,19 +348,40 @@ pub(crate) unsafe fn kernel<V: Vf64>(x: V) -> (V, V) {
     }
 }
 
-/// A lane vector as a register value (the same 32 bytes).
+/// A lane vector as a register value, built from its four values (not through memory:
+/// a vector load of four values just stored one by one stalls store-to-load forwarding,
+/// measured +4 ns on a swerve evaluation; LLVM turns this into one load where the values
+/// sit in memory side by side).
+///
+/// # Safety
+/// The CPU must support AVX.
 #[inline(always)]
-fn m256(x: F64x4) -> __m256d {
-    // SAFETY: `F64x4` is `[f64; 4]` (32 bytes, `repr(C)`), `__m256d` is four `f64`; every
-    // bit pattern is valid for both.
-    unsafe { core::mem::transmute::<F64x4, __m256d>(x) }
+unsafe fn m256(x: F64x4) -> __m256d {
+    let [a, b, c, d] = x.0;
+    // SAFETY: the caller guarantees AVX.
+    unsafe { _mm256_set_pd(d, c, b, a) }
+}
+
+/// Four values of an array as a register value, as [`m256`].
+///
+/// # Safety
+/// The CPU must support AVX.
+#[inline(always)]
+unsafe fn m256_at(x: &[f64], k: usize) -> __m256d {
+    // SAFETY: the caller guarantees AVX.
+    unsafe { _mm256_set_pd(x[k + 3], x[k + 2], x[k + 1], x[k]) }
 }
 
 /// The register as a lane vector.
+///
+/// # Safety
+/// The CPU must support AVX.
 #[inline(always)]
-fn lanes(x: __m256d) -> F64x4 {
-    // SAFETY: as in `m256`.
-    unsafe { core::mem::transmute::<__m256d, F64x4>(x) }
+unsafe fn lanes(x: __m256d) -> F64x4 {
+    let mut o = F64x4::ZERO;
+    // SAFETY: the caller guarantees AVX; `o` holds four `f64`.
+    unsafe { _mm256_storeu_pd(o.0.as_mut_ptr(), x) };
+    o
 }
 
 /// `N` lane vectors with AVX2+FMA, one kernel per vector and one "any lane far?" test for
@@ -498,7 +519,7 @@ pub(crate) unsafe fn sin_cos_n_fma_inline<const N: usize>(x: [f64; N]) -> ([f64;
     unsafe {
         for b in 0..N / 4 {
             let k = 4 * b;
-            let v = V4(_mm256_loadu_pd(x[k..k + 4].as_ptr()));
+            let v = V4(m256_at(&x, k));
             far |= v.any_far();
             let (sv, cv) = kernel(v);
             _mm256_storeu_pd(s[k..k + 4].as_mut_ptr(), sv.0);
@@ -510,7 +531,7 @@ pub(crate) unsafe fn sin_cos_n_fma_inline<const N: usize>(x: [f64; N]) -> ([f64;
             // variable-length tail copy measured 25 % slower for N = 6).
             let mut xb = [0.0; 4];
             xb[..rem].copy_from_slice(&x[k..]);
-            let v = V4(_mm256_loadu_pd(xb.as_ptr()));
+            let v = V4(m256_at(&xb, 0));
             far |= v.any_far();
             let (sv, cv) = kernel(v);
             let (mut sb, mut cb) = ([0.0; 4], [0.0; 4]);
@@ -521,8 +542,17 @@ pub(crate) unsafe fn sin_cos_n_fma_inline<const N: usize>(x: [f64; N]) -> ([f64;
         }
     }
     if far {
-        fix_far(&x, &mut s, &mut c);
+        return fix_n(x, s, c);
     }
+    (s, c)
+}
+
+/// The lanes of `x` beyond [`REDUCE_LIMIT`] or not finite, by `libm::sincos`: by value,
+/// so that the arrays stay in registers on the common path.
+#[cold]
+#[inline(never)]
+fn fix_n<const N: usize>(x: [f64; N], mut s: [f64; N], mut c: [f64; N]) -> ([f64; N], [f64; N]) {
+    fix_far(&x, &mut s, &mut c);
     (s, c)
 }
 
@@ -573,7 +603,7 @@ pub(crate) unsafe fn sin_cos_n_avx512_inline<const N: usize>(x: [f64; N]) -> ([f
         }
     }
     if far {
-        fix_far(&x, &mut s, &mut c);
+        return fix_n(x, s, c);
     }
     (s, c)
 }

@@ -117,9 +117,12 @@ fn constraints_batch_equals_one_by_one() {
         ($m:path, $ty:ident, planar) => {{
             use $m as m;
             let r = m::$ty::default();
-            let q: Vec<m::Joints> = (0..1027)
+            let mut q: Vec<m::Joints> = (0..1027)
                 .map(|_| std::array::from_fn(|_| rng.next() * 3.0))
                 .collect();
+            // Beyond the vector kernel's range: those blocks go one by one.
+            q[5] = [3.0e7; m::NUM_JOINTS];
+            q[602] = [-2.0e6; m::NUM_JOINTS];
             let mut out = vec![(m::PMatrix::zeros(), m::QMatrix::zeros()); q.len()];
             r.constraints_batch(&q, &mut out);
             for (q, o) in q.iter().zip(&out) {
@@ -129,9 +132,10 @@ fn constraints_batch_equals_one_by_one() {
         ($m:path, $ty:ident, spatial) => {{
             use $m as m;
             let r = m::$ty::default();
-            let q: Vec<m::Joints> = (0..1027)
+            let mut q: Vec<m::Joints> = (0..1027)
                 .map(|_| std::array::from_fn(|_| rng.next()))
                 .collect();
+            q[9] = [3.0e7; m::NUM_JOINTS];
             let g: Vec<m::Gammas> = (0..1027)
                 .map(|_| std::array::from_fn(|_| rng.next() * 0.2))
                 .collect();
