@@ -45,7 +45,7 @@
 //! and instruction set the machine has by `crates/awr-core/tests/it/sincos.rs`, against a
 //! 320-bit fixed-point reference (π by Machin's formula, exact reduction, Taylor series).
 //! Measured over 50 000 angles (uniform in ±10⁶ rad, log-uniform magnitudes 10⁻⁸…10⁶, and
-//! ±7 rad): at most **0.74 ulp** (baseline) and **0.70 ulp** (FMA kernel, AVX2 and AVX-512
+//! ±7 rad): at most **0.74 ulp** (baseline) and **0.85 ulp** (FMA kernel, AVX2 and AVX-512
 //! alike); `libm::sincos` measures 0.71 ulp on the same reference. **0.50 ulp** for both at
 //! the double nearest to *every* `kπ/2` below 2²⁰ (667 544 angles, the hardest reductions)
 //! and ±2 ulp around 5 000 of them. Uses only `core` and `libm` (no_std).
