@@ -1,14 +1,15 @@
 //! `awr_core::sin_cos_n` against a 320-bit fixed-point reference (num-bigint: π by Machin's
 //! formula, exact reduction by `kπ/2`, Taylor series), in ulps of the exact value: over
 //! ±10⁶ rad (uniform and log-uniform magnitudes), at the doubles nearest to `kπ/2` and their
-//! neighbours, and on the libm fallback. Both kernels: the dispatched one (`sin_cos_n`: with
-//! fused multiply-adds where the CPU has AVX2 and FMA) and the baseline one
-//! (`sin_cos_n_portable`, what every other CPU runs). The bound asserted is 2 ulp (issue 17); the largest
+//! neighbours, and on the libm fallback. Every kernel: the dispatched one (`sin_cos_n`: with
+//! fused multiply-adds where the CPU has AVX2 and FMA), the baseline one
+//! (`sin_cos_n_portable`, what every other CPU runs) and, where the CPU has it, the AVX-512
+//! instance (`simd::Avx512`). The bound asserted is 2 ulp (issue 17); the largest
 //! error measured is printed (`cargo test -p awr-core -- --nocapture`) and stated in
 //! `crates/awr-core/src/sincos.rs`. `exhaustive_multiples_of_pi_over_2` checks the nearest
 //! double to every `kπ/2` below 2²⁰ (667 544 angles, a few seconds).
 
-use awr_core::simd::{F64x4, Portable, Simd, dispatch_with};
+use awr_core::simd::{Simd, dispatch_with};
 use awr_core::{REDUCE_LIMIT, sin_cos_n, sin_cos_n_portable};
 use num_bigint::{BigInt, Sign};
 
@@ -139,50 +140,20 @@ fn ulps(approx: f64, exact: &BigInt) -> f64 {
 
 type Kernel = fn([f64; 4]) -> ([f64; 4], [f64; 4]);
 
-/// Four angles through one instruction set's instance, as generated code runs them.
-struct Four([f64; 4]);
-impl awr_core::simd::Kernel for Four {
-    type Output = ([f64; 4], [f64; 4]);
-    fn run<S: Simd>(self, simd: S) -> Self::Output {
-        simd.sin_cos_n(self.0)
-    }
-}
-
-/// Four angles as two pairs of lanes through `sin_cos_x4x2` (one 512-bit kernel with
-/// AVX-512).
-struct Pairs([f64; 4]);
-impl awr_core::simd::Kernel for Pairs {
-    type Output = ([f64; 4], [f64; 4]);
-    fn run<S: Simd>(self, simd: S) -> Self::Output {
-        let x = self.0;
-        let [(sa, ca), (sb, cb)] =
-            simd.sin_cos_x4x2(F64x4([x[0], x[1], 0.0, 0.0]), F64x4([x[2], x[3], 0.5, 0.5]));
-        (
-            [sa.0[0], sa.0[1], sb.0[0], sb.0[1]],
-            [ca.0[0], ca.0[1], cb.0[0], cb.0[1]],
-        )
-    }
-}
-
 /// The kernels under test, by name: every instruction set this machine has, and the
 /// baseline (a machine without AVX-512 or AVX2 tests what it has and says what it skipped).
 fn kernels() -> Vec<(&'static str, Kernel)> {
+    // `sin_cos_n` runs the AVX2+FMA kernel where the CPU has it (else the baseline one);
+    // AVX-512 runs the same operations on 512-bit vectors (bit-identical to AVX2+FMA, a
+    // unit test checks that too) and is measured here on its own.
     let mut k: Vec<(&'static str, Kernel)> = vec![
         ("sin_cos_n (dispatched)", sin_cos_n::<4>),
         ("sin_cos_n_portable", sin_cos_n_portable::<4>),
-        ("Portable token", |x| dispatch_with(Portable, Four(x))),
     ];
     #[cfg(target_arch = "x86_64")]
     {
         use awr_core::simd::{Avx2Fma, Avx512};
-        if Avx2Fma::detect().is_some() {
-            k.push(("Avx2Fma token", |x| {
-                dispatch_with(Avx2Fma::detect().expect("detected"), Four(x))
-            }));
-            k.push(("Avx2Fma pairs", |x| {
-                dispatch_with(Avx2Fma::detect().expect("detected"), Pairs(x))
-            }));
-        } else {
+        if Avx2Fma::detect().is_none() {
             println!("no AVX2+FMA on this machine: its kernel not tested");
         }
         if Avx512::detect().is_some() {
@@ -193,9 +164,6 @@ fn kernels() -> Vec<(&'static str, Kernel)> {
                     Eight([x[0], x[1], x[2], x[3], x[3], x[2], x[1], x[0]]),
                 );
                 ([s[0], s[1], s[2], s[3]], [c[0], c[1], c[2], c[3]])
-            }));
-            k.push(("Avx512 pairs", |x| {
-                dispatch_with(Avx512::detect().expect("detected"), Pairs(x))
             }));
         } else {
             println!("no AVX-512 on this machine: its kernel not tested");
