@@ -111,10 +111,19 @@ enum Command {
         /// Use the interpreted model even for a built-in robot.
         #[arg(long)]
         interpreted: bool,
-        /// The plant: `kinematic` (awr's integrator) or `rapier` (rigid bodies, friction
-        /// contact; crate awr-physics). Default: the scenario's `plant` key, else kinematic.
+        /// The plant: `kinematic` (awr's integrator), `rapier` (rigid bodies, friction
+        /// contact; crate awr-physics) or `both` (the two on the same scenario and
+        /// controllers, figures and animation overlaid). Default: the scenario's `plant`
+        /// key, else kinematic.
         #[arg(long, value_enum)]
         plant: Option<commands::PlantArg>,
+        /// Sweep a physics setting on the rapier plant (repeatable): KEY=V1,V2,… with KEY
+        /// one of mu, payload, substeps, drive_tau, armature,
+        /// solver_iterations, pgs_iterations. Writes sweep_KEY.csv, .md and
+        /// .svg (path RMS and slip max against the value, the kinematic plant for reference)
+        /// instead of the single run's outputs.
+        #[arg(long = "sweep", value_name = "KEY=V1,V2,…")]
+        sweeps: Vec<String>,
         /// The chassis pose the controller is fed back: `truth` (the plant's) or `odometry`
         /// (awr's, from the joint encoders). Default: the scenario's `feedback` key, else
         /// truth. Every run records the odometry's drift either way.
@@ -178,6 +187,7 @@ fn main() -> ExitCode {
             out,
             interpreted,
             plant,
+            sweeps,
             feedback,
         } => commands::simulate(
             robot.as_deref(),
@@ -188,6 +198,7 @@ fn main() -> ExitCode {
             out,
             *interpreted,
             *plant,
+            sweeps,
             *feedback,
         ),
         Command::Generate {

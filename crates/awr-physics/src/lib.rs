@@ -1,7 +1,9 @@
 //! awr-physics: a rigid-body plant for awr-sim on rapier3d (f64). The robot description
 //! (awr-model) becomes one reduced-coordinate multibody — the chassis a free root, every
-//! joint of the tree a multibody joint (revolute, prismatic or fixed) with the description's
-//! inertias — on a ground plane with Coulomb friction, so the wheels *can* slip. Each
+//! joint of the tree a multibody joint (revolute, prismatic or fixed; a Swedish wheel a
+//! sphere on a spherical joint, [`swedish`]; joints on no branch held fixed) with the
+//! description's inertias — on a ground plane with Coulomb friction, so the wheels *can*
+//! slip. Each
 //! actuated joint has a torque-limited velocity drive: the simulator's PI loop gives the
 //! drive a rate `u`, the drive applies `τ = clamp(K_d (u − v), ±effort)`: by default as
 //! rapier's multibody joint motor, solved implicitly with the contacts, so one physics step
@@ -15,6 +17,8 @@
 //! overlays, mesh-wheel radii, the wheel and passive-contact detection) that a URDF importer
 //! would have to redo.
 #![warn(missing_docs)]
+
+mod swedish;
 
 use awr_model::{Diagnostic, Frame, Geometry, JointKind, Robot};
 use awr_sim::{Measurement, Plant, PlantState, SimError, StageLaw};
@@ -75,7 +79,9 @@ pub struct PhysicsOptions {
     /// 0.01, e.g. a 1e-6 kg·m² rotor behind a 100:1 gearbox). It makes the drives stiff
     /// against the load the other joints and the ground put on them, as geared drives are.
     pub armature: f64,
-    /// Effort limit for a wheel joint whose description gives none (N·m; default 5).
+    /// Effort limit for a wheel joint whose description gives none (N·m; default 5), raised
+    /// to twice the torque that slips a wheel under its share of the weight where that is
+    /// more ([`default_wheel_effort`]).
     pub wheel_effort: f64,
     /// Effort limit for any other actuated joint whose description gives none (N·m or N;
     /// default 20).
@@ -106,6 +112,15 @@ impl Default for PhysicsOptions {
     }
 }
 
+/// Solver iterations per substep for a robot with Swedish wheels (rapier's default is 4;
+/// see [`swedish`]).
+pub const SWEDISH_SOLVER_ITERATIONS: usize = 16;
+
+/// Physics steps per control step at least, for a robot with Swedish wheels (the default
+/// for other robots is 1; see [`swedish`]): at one 1 ms step the rollers' contacts of a
+/// mecanum base driven sideways slid at 0.12 m/s, at four 0.25 ms steps at < 1 mm/s.
+pub const SWEDISH_SUBSTEPS: usize = 4;
+
 /// Mass given to a link the description gives no inertial (a massless D-H frame): 1 g, a
 /// 1 cm sphere's inertia, so no body of the multibody is massless.
 pub const MIN_MASS: f64 = 1e-3;
@@ -117,6 +132,9 @@ struct WheelInfo {
     /// Axle in the wheel link frame.
     axle: Vector,
     radius: f64,
+    /// A Swedish wheel's sphere: it tumbles with the rollers, so its contact is the point
+    /// straight below its centre, not the lowest point of a disk about `axle`.
+    sphere: bool,
 }
 
 /// The rapier plant of one robot.
@@ -136,6 +154,8 @@ pub struct RapierPlant {
     effort: Vec<f64>,
     kd: Vec<f64>,
     wheels: Vec<WheelInfo>,
+    /// Per column: the spherical joint of a Swedish wheel ([`swedish`]).
+    swedish: Vec<Option<swedish::SwedishJoint>>,
     state: PlantState,
     /// Mean drive torque over the last control step, per column.
     torque: Vec<f64>,
@@ -159,28 +179,146 @@ fn x_to(a: Vector) -> Rotation {
     Rotation::from_rotation_arc(Vector::X, a.normalize())
 }
 
+/// A wheel's width: its collision cylinder's length, else a fifth of its radius.
+fn wheel_width(robot: &Robot, w: &awr_model::Wheel) -> f64 {
+    robot.links[robot.joints[w.joint].child]
+        .collision
+        .iter()
+        .find_map(|s| match s.geometry {
+            Geometry::Cylinder { length, .. } => Some(length),
+            _ => None,
+        })
+        .unwrap_or(0.2 * robot.value(&w.radius))
+}
+
+/// The effort limit of a wheel whose description gives none: [`PhysicsOptions::wheel_effort`],
+/// or twice the torque that slips a wheel carrying an equal share of the robot's weight,
+/// `2 μ m g r / n` (mean radius), whichever is larger — a drive sized for traction.
+pub fn default_wheel_effort(robot: &Robot, options: &PhysicsOptions) -> f64 {
+    let n = robot.wheels.len();
+    if n == 0 {
+        return options.wheel_effort;
+    }
+    let mass: f64 = robot
+        .links
+        .iter()
+        .map(|l| match &l.inertial {
+            Some(i) if i.mass > 0.0 => i.mass,
+            _ => MIN_MASS,
+        })
+        .sum::<f64>()
+        + options.payload;
+    let r = robot
+        .wheels
+        .iter()
+        .map(|w| robot.value(&w.radius))
+        .sum::<f64>()
+        / n as f64;
+    let slip = options.mu * mass * options.gravity * r / n as f64;
+    options.wheel_effort.max(2.0 * slip)
+}
+
+/// Collision boxes of links on fixed joints whose lowest corner is within 5 mm of the
+/// wheels' ground plane at the reference configuration (a TurtleBot's skid): `(link, centre
+/// in the link frame, rotation in the link frame, half extents)`. awr-model counts spheres
+/// and cylinders as passive contacts; a box only matters to the rigid-body plant, which
+/// would otherwise let the robot tip over onto nothing.
+fn box_skids(robot: &Robot) -> Vec<(usize, Vector, Rotation, Vector)> {
+    let wheel_links: Vec<usize> = robot
+        .wheels
+        .iter()
+        .map(|w| robot.joints[w.joint].child)
+        .collect();
+    let q0 = vec![0.0; robot.assembled_joints().len()];
+    let ground = awr_model::geometry::contact_points(robot, &q0)
+        .iter()
+        .map(|p| p[2])
+        .fold(f64::INFINITY, f64::min);
+    if !ground.is_finite() {
+        return Vec::new();
+    }
+    let (_, frames) = robot.frames(&|_| 0.0);
+    let mut out = Vec::new();
+    for j in &robot.joints {
+        if j.kind != JointKind::Fixed || wheel_links.contains(&j.child) {
+            continue;
+        }
+        let link_pose = pose_of(&frames[j.child]);
+        for s in &robot.links[j.child].collision {
+            let Geometry::Box { size } = s.geometry else {
+                continue;
+            };
+            let local = pose_of(&Frame::from_xyz_rpy(s.xyz, s.rpy));
+            let half = vec3(size) * 0.5;
+            let world = link_pose * local;
+            let low = (0..8)
+                .map(|k| {
+                    let c = Vector::new(
+                        if k & 1 == 0 { -half.x } else { half.x },
+                        if k & 2 == 0 { -half.y } else { half.y },
+                        if k & 4 == 0 { -half.z } else { half.z },
+                    );
+                    world.transform_point(c).z
+                })
+                .fold(f64::INFINITY, f64::min);
+            if (low - ground).abs() <= 5e-3 {
+                out.push((j.child, local.translation, local.rotation, half));
+            }
+        }
+    }
+    out
+}
+
 fn diag(file: &str, element: &str, msg: &str) -> Diagnostic {
     Diagnostic::error(file, None, element, msg)
 }
 
 impl RapierPlant {
     /// Build the multibody of `robot`. Fails (naming the element) on a joint kind the plant
-    /// cannot build (floating or planar joints inside the tree).
+    /// cannot build (floating or planar joints inside the tree) and on a Swedish wheel it
+    /// cannot model ([`swedish`]: rollers along the axle, a vertical axle, links carried by
+    /// the wheel).
     pub fn new(robot: &Robot, options: &PhysicsOptions) -> Result<Self, Diagnostic> {
         let file = robot.file.as_str();
-        // Rollers are not modelled: a Swedish wheel would be a plain disk with friction in
-        // every direction, a different robot from the one the controller drives.
-        if let Some(w) = robot
-            .wheels
-            .iter()
-            .find(|w| w.kind != awr_model::WheelKind::Conventional)
-        {
-            return Err(Diagnostic::error(
-                file,
-                robot.joints[w.joint].line,
-                &format!("wheel joint `{}`", robot.joints[w.joint].name),
-                "is a Swedish wheel: the rapier plant models wheels as rigid disks and does not simulate rollers yet; use --plant kinematic",
-            ));
+        let value = |v: &awr_model::Value| robot.value(v);
+        // Swedish wheels: a sphere on a spherical joint per wheel joint (see `swedish`).
+        let mut swedish_of = vec![None; robot.joints.len()];
+        for w in &robot.wheels {
+            let awr_model::WheelKind::Swedish { roller } = &w.kind else {
+                continue;
+            };
+            let j = &robot.joints[w.joint];
+            let element = format!("wheel joint `{}`", j.name);
+            if let Some(c) = robot.joints.iter().find(|c| c.parent == j.child) {
+                return Err(Diagnostic::error(
+                    file,
+                    c.line,
+                    &format!("joint `{}`", c.name),
+                    &format!(
+                        "is carried by the Swedish wheel `{}`: the rapier plant models a Swedish wheel as one sphere that turns with its rollers, which cannot carry other links; use --plant kinematic",
+                        j.name
+                    ),
+                ));
+            }
+            let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
+            let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
+            let sw = swedish::SwedishJoint::new(
+                robot,
+                w.joint,
+                robot.value(roller),
+                w.axle_offset,
+                origin,
+                post,
+            )
+            .map_err(|m| {
+                Diagnostic::error(
+                    file,
+                    j.line,
+                    &element,
+                    &format!("is a Swedish wheel that {m}"),
+                )
+            })?;
+            swedish_of[w.joint] = Some(sw);
         }
         let assembled = robot.assembled_joints();
         let mut world = PhysicsWorld::new();
@@ -189,12 +327,51 @@ impl RapierPlant {
         world.integration_parameters.num_solver_iterations = options.solver_iterations.max(1);
         world.integration_parameters.num_internal_pgs_iterations = options.pgs_iterations.max(1);
         world.integration_parameters.friction_in_bias_pass = options.friction_in_bias_pass;
+        let any_swedish = swedish_of.iter().any(Option::is_some);
+        if any_swedish {
+            // The rollers' free coordinates: with friction solved only in the unbiased pass,
+            // positions are integrated with frictionless velocities and the sphere's roller
+            // turns at a rate its contact does not allow (measured with 4 substeps: the
+            // orientation's change disagreed with the final velocities by 5 rad/s and the
+            // rollers slid at 0.1 m/s), so friction is solved in both passes whatever the
+            // options say; the light roller coordinates need more solver iterations than
+            // the other robots to settle (`SWEDISH_SOLVER_ITERATIONS`), one Gauss–Seidel
+            // sweep each (with the default two the rollers of a mecanum base driven
+            // sideways slid at 0.028 m/s, with one at < 1 mm/s) and short steps
+            // (`SWEDISH_SUBSTEPS`).
+            world.integration_parameters.friction_in_bias_pass = true;
+            world.integration_parameters.num_solver_iterations =
+                options.solver_iterations.max(SWEDISH_SOLVER_ITERATIONS);
+            world.integration_parameters.num_internal_pgs_iterations = 1;
+        }
         // Bodies at the reference configuration with the chassis at the origin; `reset`
         // places them.
         let (_, link_frames) = robot.frames(&|_| 0.0);
         let mut links = Vec::with_capacity(robot.links.len());
         for (i, l) in robot.links.iter().enumerate() {
+            let sphere = robot
+                .joints
+                .iter()
+                .position(|j| j.child == i)
+                .filter(|&ji| swedish_of[ji].is_some())
+                .and_then(|ji| robot.wheels.iter().find(|w| w.joint == ji));
             let mut mp = match &l.inertial {
+                // A Swedish wheel's sphere: isotropic inertia about its centre.
+                _ if sphere.is_some() => {
+                    let w = sphere.expect("a Swedish wheel");
+                    let j = &robot.joints[w.joint];
+                    let post_inv =
+                        pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
+                    let axle = post_inv.rotation * vec3(j.axis);
+                    let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
+                    swedish::sphere_mass(l, centre, axle).unwrap_or_else(|| {
+                        swedish::default_sphere_mass(
+                            centre,
+                            robot.value(&w.radius),
+                            wheel_width(robot, w),
+                        )
+                    })
+                }
                 Some(inr) if inr.mass > 0.0 => {
                     let [ixx, ixy, ixz, iyy, iyz, izz] = inr.inertia;
                     let i_local = Matrix::from_cols(
@@ -223,7 +400,6 @@ impl RapierPlant {
             links.push(world.insert_body(rb));
         }
         let chassis = links[robot.chassis];
-        let value = |v: &awr_model::Value| robot.value(v);
         let mut columns = Vec::new();
         let mut joints = Vec::new();
         let mut prismatic = Vec::new();
@@ -243,8 +419,30 @@ impl RapierPlant {
                 }
                 let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
                 let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
+                if let Some(sw) = &swedish_of[ji] {
+                    let h = world
+                        .insert_multibody_joint(links[j.parent], links[j.child], sw.joint())
+                        .ok_or_else(|| {
+                            diag(
+                                file,
+                                &format!("joint `{}`", j.name),
+                                "closes a loop: the rapier plant needs a tree of joints",
+                            )
+                        })?;
+                    handle_of[ji] = Some(h);
+                    placed[j.child] = true;
+                    progress = true;
+                    continue;
+                }
                 let align = Pose::from_rotation(x_to(vec3(j.axis)));
-                let mask = match j.kind {
+                // A movable joint on no branch (an arm, a torso lift, a sensor mount) has no
+                // column in the model and no command: it is held at its reference value.
+                let kind = if j.kind.is_movable() && !assembled.contains(&ji) {
+                    JointKind::Fixed
+                } else {
+                    j.kind
+                };
+                let mask = match kind {
                     JointKind::Revolute | JointKind::Continuous => {
                         JointAxesMask::LOCKED_REVOLUTE_AXES
                     }
@@ -266,7 +464,7 @@ impl RapierPlant {
                     .local_frame2(post.inverse() * align)
                     .contacts_enabled(false)
                     .build();
-                if j.kind.is_movable() && j.limits.lower.is_finite() && j.limits.upper.is_finite() {
+                if kind.is_movable() && j.limits.lower.is_finite() && j.limits.upper.is_finite() {
                     let axis = if j.kind == JointKind::Prismatic {
                         JointAxis::LinX
                     } else {
@@ -288,8 +486,11 @@ impl RapierPlant {
                 progress = true;
             }
         }
+        let mut swedish = Vec::new();
+        let wheel_effort = default_wheel_effort(robot, options);
         for &ji in &assembled {
             let j = &robot.joints[ji];
+            swedish.push(swedish_of[ji].take());
             columns.push(links[j.child]);
             joints.push(handle_of[ji].ok_or_else(|| {
                 diag(
@@ -304,7 +505,7 @@ impl RapierPlant {
             effort.push(if j.limits.effort.is_finite() {
                 j.limits.effort
             } else if is_wheel {
-                options.wheel_effort
+                wheel_effort
             } else {
                 options.joint_effort
             });
@@ -318,16 +519,16 @@ impl RapierPlant {
             let axle = post_inv.rotation * vec3(j.axis);
             let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
             let radius = robot.value(&w.radius);
-            let width = robot.links[j.child]
-                .collision
-                .iter()
-                .find_map(|s| match s.geometry {
-                    Geometry::Cylinder { length, .. } => Some(length),
-                    _ => None,
-                })
-                .unwrap_or(0.2 * radius);
+            let width = wheel_width(robot, w);
             let body = links[j.child];
-            let c = match options.wheel_shape {
+            // A Swedish wheel is always its sphere.
+            let sphere = !matches!(w.kind, awr_model::WheelKind::Conventional);
+            let shape = if sphere {
+                WheelShape::Sphere
+            } else {
+                options.wheel_shape
+            };
+            let c = match shape {
                 WheelShape::Sphere => {
                     ColliderBuilder::ball(radius).position(Pose::from_translation(centre))
                 }
@@ -345,6 +546,7 @@ impl RapierPlant {
                 centre,
                 axle,
                 radius,
+                sphere,
             });
         }
         for pc in &robot.passive_contacts {
@@ -354,6 +556,14 @@ impl RapierPlant {
                 .friction(0.0)
                 .friction_combine_rule(CoefficientCombineRule::Min);
             world.insert_collider(c, Some(links[pc.link]));
+        }
+        for (link, centre, rot, half) in box_skids(robot) {
+            let c = ColliderBuilder::cuboid(half.x, half.y, half.z)
+                .position(Pose::from_parts(centre, rot))
+                .density(0.0)
+                .friction(0.0)
+                .friction_combine_rule(CoefficientCombineRule::Min);
+            world.insert_collider(c, Some(links[link]));
         }
         world.insert_collider(
             ColliderBuilder::halfspace(rapier3d_f64::na::Unit::new_unchecked(Vector::Z))
@@ -365,7 +575,14 @@ impl RapierPlant {
         let mut plant = RapierPlant {
             world,
             robot: robot.clone(),
-            options: options.clone(),
+            options: if any_swedish {
+                PhysicsOptions {
+                    substeps: options.substeps.max(SWEDISH_SUBSTEPS),
+                    ..options.clone()
+                }
+            } else {
+                options.clone()
+            },
             links,
             chassis,
             columns,
@@ -375,6 +592,7 @@ impl RapierPlant {
             effort,
             kd: vec![0.0; n],
             wheels,
+            swedish,
             state: PlantState {
                 pose: [0.0; 3],
                 q: vec![0.0; n],
@@ -416,10 +634,29 @@ impl RapierPlant {
 
     /// The multibody axis a column's drive acts on.
     fn drive_axis(&self, col: usize) -> JointAxis {
-        if self.prismatic[col] {
+        if self.swedish[col].is_some() {
+            swedish::DRIVE_AXIS
+        } else if self.prismatic[col] {
             JointAxis::LinX
         } else {
             JointAxis::AngX
+        }
+    }
+
+    /// The implicit drive of a column as rapier's motor sees it, for the drive rate `u`:
+    /// `(target velocity, damping, max force)` on [`Self::drive_axis`]. A Swedish wheel's
+    /// motor acts on its joint's `n` coordinate, `ω_n = θ̇ (w · n)`: the wheel law
+    /// `τ = K_d (u − θ̇)` is there `τ_n = K_d s² (u / s − ω_n)` with `s = 1 / (w · n)`, its
+    /// limit `|s|` times the wheel's.
+    fn motor(&self, col: usize, u: f64) -> (f64, f64, f64) {
+        let (kd, effort) = (self.kd[col], self.effort[col]);
+        match &self.swedish[col] {
+            Some(sw) => (
+                u / sw.scale,
+                kd * sw.scale * sw.scale,
+                effort * sw.scale.abs(),
+            ),
+            None => (u, kd, effort),
         }
     }
 
@@ -460,8 +697,15 @@ impl RapierPlant {
             .link(link.parent_id().expect("a joint link has a parent"))
             .expect("parent")
             .rigid_body_handle();
-        let frame2 = link.joint().data.local_frame2;
+        if let Some(sw) = &self.swedish[col] {
+            // From the multibody's coordinates: the bodies' velocities lag them by a substep
+            // (rapier refreshes them at the start of the next step).
+            let k = link.assembly_id();
+            let g = mb.generalized_velocity();
+            return (sw.angle, sw.rate(&g.as_slice()[k..k + 3]));
+        }
         let (c, p) = (&self.world.bodies[child], &self.world.bodies[parent]);
+        let frame2 = link.joint().data.local_frame2;
         let jf = c.position() * frame2;
         let axis = jf.rotation * Vector::X;
         let v = if self.prismatic[col] {
@@ -508,6 +752,9 @@ impl RapierPlant {
         self.wheels
             .iter()
             .map(|w| {
+                if w.sphere {
+                    return self.sphere_contact_velocity(w);
+                }
                 let rb = &self.world.bodies[w.body];
                 let pose = rb.position();
                 let c = pose.transform_point(w.centre);
@@ -523,6 +770,32 @@ impl RapierPlant {
                 [v.x, v.y]
             })
             .collect()
+    }
+
+    /// The horizontal velocity of a Swedish wheel's sphere at its lowest point (the roller's
+    /// material point at the contact), from the multibody's current coordinates: its body
+    /// jacobian times the generalized velocities.
+    fn sphere_contact_velocity(&self, w: &WheelInfo) -> [f64; 2] {
+        let (mb, id) = self.link_of(w.body);
+        let v = mb.body_jacobian(id) * mb.generalized_velocity();
+        let (lin, ang) = (Vector::new(v[0], v[1], v[2]), Vector::new(v[3], v[4], v[5]));
+        // The jacobian's linear rows are the velocity of the link's centre of mass, which
+        // for the sphere is its centre.
+        let u = lin + ang.cross(-Vector::Z * w.radius);
+        [u.x, u.y]
+    }
+
+    /// Advance the Swedish wheels' angles by a substep `h` at their rates after it (as
+    /// rapier integrates its own coordinates).
+    fn integrate_swedish(&mut self, h: f64) {
+        for c in 0..self.columns.len() {
+            if self.swedish[c].is_some() {
+                let (_, v) = self.joint_state(c);
+                if let Some(sw) = self.swedish[c].as_mut() {
+                    sw.angle += v * h;
+                }
+            }
+        }
     }
 
     /// Joint values and chassis pose of the rigid bodies' current poses (for tests).
@@ -664,6 +937,12 @@ impl Plant for RapierPlant {
                 let link = mb
                     .link(lid)
                     .ok_or_else(|| SimError::Plant("the robot's multibody is incomplete".into()))?;
+                if let Some(sw) = self.swedish[c].as_mut() {
+                    let d = sw.displacement_to(link.joint().joint_rot(), q[c]);
+                    disp[link.assembly_id()..link.assembly_id() + 3].copy_from_slice(&d);
+                    sw.angle = q[c];
+                    continue;
+                }
                 let k = if self.prismatic[c] { 0 } else { 3 };
                 disp[link.assembly_id()] = q[c] - link.joint().coords()[k];
             }
@@ -676,8 +955,15 @@ impl Plant for RapierPlant {
                     .link(lid)
                     .ok_or_else(|| SimError::Plant("the robot's multibody is incomplete".into()))?;
                 let k = link.assembly_id();
-                if self.actuated[c] {
-                    mb.armature_mut()[k] = self.options.armature;
+                if !self.actuated[c] {
+                    continue;
+                }
+                match &self.swedish[c] {
+                    Some(sw) => {
+                        mb.armature_mut()[k + swedish::DRIVE_DOF] =
+                            sw.armature(self.options.armature);
+                    }
+                    None => mb.armature_mut()[k] = self.options.armature,
                 }
             }
             mb.generalized_velocity_mut().fill(0.0);
@@ -687,8 +973,13 @@ impl Plant for RapierPlant {
         // Drive gains from each joint's inertia at this configuration: the subtree beyond
         // it, about its axis, the other joints held (the composite-rigid-body diagonal).
         let inertia = joint_inertias(robot, &assembled, q);
-        for ((kd, &i), &act) in self.kd.iter_mut().zip(&inertia).zip(&self.actuated) {
-            *kd = if act && i > 0.0 {
+        for (c, (kd, &i)) in self.kd.iter_mut().zip(&inertia).enumerate() {
+            // A Swedish wheel's drive moves its sphere only along `n` (the roller free).
+            let i = match &self.swedish[c] {
+                Some(sw) => sw.drive_inertia(i),
+                None => i,
+            };
+            *kd = if self.actuated[c] && i > 0.0 {
                 (i + self.options.armature) / self.options.drive_tau
             } else {
                 0.0
@@ -697,7 +988,7 @@ impl Plant for RapierPlant {
         if self.options.drive == DriveModel::Implicit {
             for c in 0..self.columns.len() {
                 let axis = self.drive_axis(c);
-                let (kd, effort) = (self.kd[c], self.effort[c]);
+                let (_, kd, effort) = self.motor(c, 0.0);
                 if kd > 0.0 {
                     self.joint_data_mut(c)?
                         .set_motor_model(axis, MotorModel::ForceBased)
@@ -750,11 +1041,14 @@ impl Plant for RapierPlant {
                     continue;
                 }
                 let axis = self.drive_axis(c);
-                self.joint_data_mut(c)?.set_motor_velocity(axis, uc, kd);
+                let (target, damping, _) = self.motor(c, uc);
+                self.joint_data_mut(c)?
+                    .set_motor_velocity(axis, target, damping);
             }
             self.torque.iter_mut().for_each(|t| *t = 0.0);
             for _ in 0..ns {
                 self.world.step();
+                self.integrate_swedish(h);
                 // The motor's impulse is not written back by rapier for multibody joints: its
                 // torque is the drive law at the rate the step ended with.
                 for (c, &uc) in u.iter().enumerate().take(n) {
@@ -789,6 +1083,12 @@ impl Plant for RapierPlant {
                     .link(link.parent_id().expect("a joint link has a parent"))
                     .expect("parent")
                     .rigid_body_handle();
+                if let Some(sw) = &self.swedish[c] {
+                    let t = sw.torque(self.world.bodies[parent].position(), tau);
+                    self.world.bodies[child].add_torque(t, true);
+                    self.world.bodies[parent].add_torque(-t, true);
+                    continue;
+                }
                 // The joint axis in the world: the child's joint frame x axis.
                 let frame2 = link.joint().data.local_frame2;
                 let child_pose = *self.world.bodies[child].position();
@@ -802,6 +1102,7 @@ impl Plant for RapierPlant {
                 }
             }
             self.world.step();
+            self.integrate_swedish(h);
         }
         for (t, s) in self.torque.iter_mut().zip(&sum) {
             *t = s / ns as f64;
