@@ -31,7 +31,8 @@ const KEYWORDS: &[&str] = &[
 ];
 
 /// Identifiers the generator uses inside the functions whose bodies hold description-derived
-/// locals (`constraints`, `p`, `q`, `branch_k`): arguments, outputs, `self`.
+/// locals (`constraints`, its SIMD lane and batch forms, `p`, `q`, `branch_k`): arguments,
+/// outputs, `self`, the instruction-set token `simd` and the kernels' `s`, `c`.
 pub const FN_RESERVED: &[&str] = &[
     "self",
     "q",
@@ -48,6 +49,10 @@ pub const FN_RESERVED: &[&str] = &[
     "pm",
     "qmm",
     "lane_angles",
+    "out",
+    "simd",
+    "s",
+    "c",
 ];
 
 /// Module-level constants the generator emits (baked parameters must not collide with them).

@@ -50,9 +50,49 @@ branches:
 "#;
 
 const NASTY: &[&str] = &[
-    "p_i", "q_i", "q_mat", "m", "t0", "t1", "p", "q", "gamma", "qa", "ga", "pm", "qmm", "self",
-    "Self", "type", "fn", "match", "crate", "super", "_", "_q", "_gamma", "s_j", "c_j", "v_type",
-    "θ", "Θ", "λ_1", "é", "ü", "v", "v_", "NAME", "PLANAR", "Params", "Result", "hip_1",
+    "p_i",
+    "q_i",
+    "q_mat",
+    "m",
+    "t0",
+    "t1",
+    "p",
+    "q",
+    "gamma",
+    "qa",
+    "ga",
+    "pm",
+    "qmm",
+    "self",
+    "Self",
+    "type",
+    "fn",
+    "match",
+    "crate",
+    "super",
+    "_",
+    "_q",
+    "_gamma",
+    "s_j",
+    "c_j",
+    "v_type",
+    "θ",
+    "Θ",
+    "λ_1",
+    "é",
+    "ü",
+    "v",
+    "v_",
+    "NAME",
+    "PLANAR",
+    "Params",
+    "Result",
+    "hip_1",
+    "out",
+    "simd",
+    "s",
+    "c",
+    "lane_angles",
 ];
 
 fn ident_name() -> impl Strategy<Value = String> {
@@ -150,8 +190,12 @@ fn check_text(text: &str) -> Result<(), TestCaseError> {
             syn::Item::Impl(imp) => {
                 for it in &imp.items {
                     if let syn::ImplItem::Fn(f) = it {
+                        // The functions that paste description-derived locals
+                        // (`constraints*` with the SIMD lane forms, `lanes_reduced`, `p`,
+                        // `q`, `branch_*`) must not shadow an argument or bind a name twice.
                         let name = f.sig.ident.to_string();
-                        if ["constraints", "p", "q"].contains(&name.as_str())
+                        if ["p", "q", "lanes_reduced"].contains(&name.as_str())
+                            || name.starts_with("constraints")
                             || name.starts_with("branch_")
                         {
                             let dup = rebound(f);
@@ -220,9 +264,15 @@ fn run(
             );
         }
     }
-    for bake in [false, true] {
+    for (bake, sincos) in [
+        (false, awr_codegen::SinCos::Scalar),
+        (true, awr_codegen::SinCos::Scalar),
+        (false, awr_codegen::SinCos::Simd),
+        (true, awr_codegen::SinCos::Simd),
+    ] {
         let opts = awr_codegen::Options {
             bake_params: bake,
+            sincos,
             ..awr_codegen::Options::new("renamed.yaml")
         };
         let m = awr_codegen::generate(&model, &opts)
