@@ -707,8 +707,16 @@ pub fn simulate(
         let mut runs = Vec::new();
         for &f in &families {
             let result = match physical.as_mut() {
-                None => awr_sim::simulate(plant, controller, &geometry, sc, f),
-                Some(p) => awr_sim::simulate_on(p, plant, controller, &geometry, sc, f),
+                None => awr_sim::simulate_on(
+                    &mut awr_sim::KinematicPlant::new(plant, sc),
+                    plant,
+                    model,
+                    controller,
+                    &geometry,
+                    sc,
+                    f,
+                ),
+                Some(p) => awr_sim::simulate_on(p, plant, model, controller, &geometry, sc, f),
             };
             let run = result.map_err(|e| {
                 // A family that does not apply: the derivation's check says why.
@@ -737,8 +745,27 @@ pub fn simulate(
             ));
         }
         // Every value is checked before anything runs.
+        let swedish = robot
+            .wheels
+            .iter()
+            .any(|w| w.kind != awr_model::WheelKind::Conventional);
         let mut scenarios = Vec::new();
         for sw in &sweeps {
+            use awr_sim::sweep::SweepKey;
+            if swedish
+                && matches!(
+                    sw.key,
+                    SweepKey::Substeps | SweepKey::SolverIterations | SweepKey::PgsIterations
+                )
+            {
+                eprintln!(
+                    "warning: --sweep {}: {} has Swedish wheels, for which the rapier plant runs at least {} substeps and {} solver iterations of one Gauss–Seidel sweep: values below those change nothing",
+                    sw.key.name(),
+                    robot.file,
+                    awr_physics::SWEDISH_SUBSTEPS,
+                    awr_physics::SWEDISH_SOLVER_ITERATIONS
+                );
+            }
             let mut per = Vec::new();
             for &v in &sw.values {
                 per.push(
@@ -750,7 +777,9 @@ pub fn simulate(
             scenarios.push(per);
         }
         let reference = run_on(&sc, PlantChoice::Kinematic)?;
-        let targets = !numeric.structure().posture.is_empty();
+        // The paper run's targets, drawn for the paper scenario on a robot with posture
+        // joints (the ROAMeR's).
+        let targets = !numeric.structure().posture.is_empty() && sc.name == "paper-circle";
         let mut s = String::new();
         let _ = writeln!(
             s,

@@ -31,7 +31,7 @@
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
 /// An instruction set known to be usable, and the kernels compiled for it. Sealed: the
-/// implementations are [`Portable`] and [`Avx2Fma`].
+/// implementations are [`Portable`], [`Avx2Fma`] and [`Avx512`].
 pub trait Simd: Copy + sealed::Sealed {
     /// Run `k` inside this token's instance: a function compiled for its instruction set
     /// (what [`dispatch`] calls for the best token; [`dispatch_with`] for a given one).
@@ -71,14 +71,6 @@ pub trait Simd: Copy + sealed::Sealed {
     #[inline(always)]
     fn sin_cos_x4_reduced(self, x: F64x4) -> (F64x4, F64x4) {
         self.sin_cos_x4(x)
-    }
-
-    /// `(sin, cos)` of two lane vectors: two [`Simd::sin_cos_x4`], or with [`Avx512`] one
-    /// kernel on a 512-bit vector holding both (the same bits either way). The generated
-    /// lane functions pair their angles through this.
-    #[inline(always)]
-    fn sin_cos_x4x2(self, a: F64x4, b: F64x4) -> [(F64x4, F64x4); 2] {
-        [self.sin_cos_x4(a), self.sin_cos_x4(b)]
     }
 
     /// `(sin, cos)` of `N` lane vectors: [`Simd::sin_cos_n`] of their `4·N` values.
@@ -183,8 +175,7 @@ impl Simd for Avx2Fma {
 
 /// AVX-512 (F, DQ, VL) besides AVX2 and FMA are usable (x86_64): the same fused
 /// multiply-add kernel as [`Avx2Fma`] — the same bits — on 512-bit vectors where there are
-/// eight lanes to fill ([`Simd::sin_cos_n`] of more than four angles,
-/// [`Simd::sin_cos_x4x2`]), and the whole dispatched body compiled with AVX-512 (32 vector
+/// eight lanes to fill ([`Simd::sin_cos_n`] of more than four angles), and the whole dispatched body compiled with AVX-512 (32 vector
 /// registers, constants broadcast from memory inside the arithmetic instructions). Only
 /// [`Avx512::detect`] makes one.
 #[cfg(target_arch = "x86_64")]
@@ -225,13 +216,6 @@ impl Simd for Avx512 {
     }
 
     #[inline(always)]
-    fn sin_cos_x4x2(self, a: F64x4, b: F64x4) -> [(F64x4, F64x4); 2] {
-        // SAFETY: as above.
-        let ([sa, sb], [ca, cb]) = unsafe { crate::sincos::x86::lanes_x8([a, b]) };
-        [(sa, ca), (sb, cb)]
-    }
-
-    #[inline(always)]
     fn reduced_x4<const N: usize>(self, x: &[F64x4; N]) -> bool {
         // SAFETY: as above.
         unsafe { crate::sincos::x86::reduced_x4(x) }
@@ -258,8 +242,8 @@ pub trait Kernel {
 ///
 /// [`Avx512`] is not chosen, even where the CPU has it: on the machine of BENCHMARKS.md
 /// its instance of the generated functions runs fewer instructions but takes longer
-/// (ROAMeR batch 17.7 against 15.3 ns per configuration, one evaluation 27.5 against
-/// 25.2 ns). Callers who measure otherwise on theirs use [`dispatch_with`].
+/// (ROAMeR batch 17.7–18.1 against 15.0–15.3 ns per configuration, one evaluation 27.5
+/// against 23.5 ns). Callers who measure otherwise on theirs use [`dispatch_with`].
 #[inline(always)]
 pub fn dispatch<K: Kernel>(k: K) -> K::Output {
     #[cfg(target_arch = "x86_64")]
@@ -478,12 +462,6 @@ mod tests {
                 assert_eq!(s2[i].to_bits(), s5[i].to_bits(), "{}", x[i]);
                 assert_eq!(c2[i].to_bits(), c5[i].to_bits(), "{}", x[i]);
             }
-            let (a, b) = (
-                F64x4(x[..4].try_into().unwrap()),
-                F64x4(x[4..].try_into().unwrap()),
-            );
-            let pairs = a5.sin_cos_x4x2(a, b);
-            assert_eq!(pairs, [a2.sin_cos_x4(a), a2.sin_cos_x4(b)]);
         }
     }
 

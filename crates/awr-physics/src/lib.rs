@@ -55,10 +55,10 @@ pub struct PhysicsOptions {
     /// Physics steps (`PhysicsWorld::step` calls) per control step (default 1).
     pub substeps: usize,
     /// rapier's solver iterations per physics step (`num_solver_iterations`: each is a
-    /// substep of the TGS solver, with the multibody's mass matrix recomputed; default 4).
+    /// substep of the TGS solver, with the multibody's mass matrix recomputed; default 3).
     pub solver_iterations: usize,
     /// Projected Gauss–Seidel sweeps inside each solver iteration
-    /// (`num_internal_pgs_iterations`; default 1).
+    /// (`num_internal_pgs_iterations`; default 2).
     pub pgs_iterations: usize,
     /// How the drives apply their torque (default [`DriveModel::Implicit`]).
     pub drive: DriveModel,
@@ -578,6 +578,9 @@ impl RapierPlant {
             options: if any_swedish {
                 PhysicsOptions {
                     substeps: options.substeps.max(SWEDISH_SUBSTEPS),
+                    solver_iterations: options.solver_iterations.max(SWEDISH_SOLVER_ITERATIONS),
+                    pgs_iterations: 1,
+                    friction_in_bias_pass: true,
                     ..options.clone()
                 }
             } else {
@@ -616,7 +619,9 @@ impl RapierPlant {
         &self.effort
     }
 
-    /// The options the plant was built with.
+    /// The options the plant runs with: the ones it was built with, except where a robot
+    /// with Swedish wheels raises the substeps and solver iterations and sets one
+    /// Gauss–Seidel sweep with friction in the biased pass (see [`RapierPlant::new`]).
     pub fn options(&self) -> &PhysicsOptions {
         &self.options
     }

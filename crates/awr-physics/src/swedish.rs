@@ -185,7 +185,7 @@ pub(crate) fn sphere_mass(
 /// a uniform disk of its radius and width at this density (a 0.1 m × 0.05 m mecanum wheel:
 /// 0.2 kg). Its free roller coordinate needs a real inertia: with the 1 g default of other
 /// massless links, rapier's solver leaves the roller spinning against the ground.
-pub const DEFAULT_WHEEL_DENSITY: f64 = 500.0;
+pub(crate) const DEFAULT_WHEEL_DENSITY: f64 = 500.0;
 
 /// The default sphere of a wheel without an inertial: a disk of radius `r`, width `width`
 /// at [`DEFAULT_WHEEL_DENSITY`], its mass at the centre and its axle inertia `m r² / 2` about

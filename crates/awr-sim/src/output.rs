@@ -102,7 +102,7 @@ pub fn csv(run: &Run) -> String {
     out
 }
 
-fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> awr_model::Diagnostic + '_ {
+pub(crate) fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> awr_model::Diagnostic + '_ {
     move |e| {
         awr_model::Diagnostic::error(
             &path.display().to_string(),
@@ -111,6 +111,35 @@ fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> awr_model::Diagnostic
             &format!("cannot write: {e}"),
         )
     }
+}
+
+/// One run's summary.json object: [`Run::summary`] and, for a tracked robot, its
+/// tracking point.
+fn run_summary(
+    run: &Run,
+    transient: f64,
+    dir: &Path,
+) -> Result<serde_json::Value, awr_model::Diagnostic> {
+    let mut s = serde_json::to_value(run.summary(transient)).map_err(err(dir))?;
+    if let (Some(obj), Some(f)) = (s.as_object_mut(), run.tracking) {
+        obj.insert(
+            "tracking_point_m".into(),
+            serde_json::json!([f.point[0], f.point[1]]),
+        );
+    }
+    Ok(s)
+}
+
+/// Write `summary` as `dir/summary.json` (pretty, one trailing newline); returns its path.
+fn write_summary(
+    dir: &Path,
+    summary: serde_json::Map<String, serde_json::Value>,
+) -> Result<PathBuf, awr_model::Diagnostic> {
+    let p = dir.join("summary.json");
+    let text =
+        serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(err(&p))?;
+    std::fs::write(&p, text + "\n").map_err(err(&p))?;
+    Ok(p)
 }
 
 /// Write everything into `dir`; returns the files written.
@@ -137,23 +166,12 @@ pub fn write_all(
         let p = dir.join(format!("{key}.csv"));
         std::fs::write(&p, csv(run)).map_err(err(&p))?;
         files.push(p);
-        let mut s = serde_json::to_value(run.summary(transient)).map_err(err(dir))?;
-        if let (Some(obj), Some(f)) = (s.as_object_mut(), run.tracking) {
-            obj.insert(
-                "tracking_point_m".into(),
-                serde_json::json!([f.point[0], f.point[1]]),
-            );
-        }
-        summary.insert(key.into(), s);
+        summary.insert(key.into(), run_summary(run, transient, dir)?);
         let p = dir.join(format!("path_{key}.svg"));
         path_plot(&p, run, geometry).map_err(err(&p))?;
         files.push(p);
     }
-    let p = dir.join("summary.json");
-    let text =
-        serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(err(&p))?;
-    std::fs::write(&p, text + "\n").map_err(err(&p))?;
-    files.push(p);
+    files.push(write_summary(dir, summary)?);
     if runs.iter().any(|r| !r.posture.is_empty()) {
         let p = dir.join("posture_errors.svg");
         posture_plot(&p, runs).map_err(err(&p))?;
@@ -206,14 +224,7 @@ pub fn write_comparison(
         )?);
         let mut per = serde_json::Map::new();
         for run in &own {
-            let mut s = serde_json::to_value(run.summary(transient)).map_err(err(dir))?;
-            if let (Some(obj), Some(f)) = (s.as_object_mut(), run.tracking) {
-                obj.insert(
-                    "tracking_point_m".into(),
-                    serde_json::json!([f.point[0], f.point[1]]),
-                );
-            }
-            per.insert(run.family.name().into(), s);
+            per.insert(run.family.name().into(), run_summary(run, transient, dir)?);
         }
         summary.insert(plant.into(), serde_json::Value::Object(per));
     }
@@ -233,11 +244,7 @@ pub fn write_comparison(
         path_plot_runs(&p, group, geometry).map_err(err(&p))?;
         files.push(p);
     }
-    let p = dir.join("summary.json");
-    let text =
-        serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(err(&p))?;
-    std::fs::write(&p, text + "\n").map_err(err(&p))?;
-    files.push(p);
+    files.push(write_summary(dir, summary)?);
     if runs.iter().any(|r| !r.posture.is_empty()) {
         let p = dir.join("posture_errors.svg");
         posture_plot_groups(&p, &groups).map_err(err(&p))?;
@@ -1028,11 +1035,7 @@ pub fn write_rover(
     {
         summary.insert("slip_ratio_naive_over_spatial".into(), (a / b).into());
     }
-    let p = dir.join("summary.json");
-    let text =
-        serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(err(&p))?;
-    std::fs::write(&p, text + "\n").map_err(err(&p))?;
-    files.push(p);
+    files.push(write_summary(dir, summary)?);
     let p = dir.join("rover_side.svg");
     rover_side_plot(&p, sc, runs).map_err(err(&p))?;
     files.push(p);

@@ -162,23 +162,10 @@ pub fn odometry_step(
     q1: &[f64],
     dt: f64,
 ) -> Result<[f64; 3], SimError> {
-    Ok(integrate_twist(
-        pose,
-        odometry_twist(model, q0, q1, dt)?,
-        dt,
-    ))
-}
-
-/// The body twist odometry reads from an encoder step (see [`odometry_step`]).
-fn odometry_twist(
-    model: &dyn ConstraintSystem,
-    q0: &[f64],
-    q1: &[f64],
-    dt: f64,
-) -> Result<[f64; 3], SimError> {
     let mid: Vec<f64> = q0.iter().zip(q1).map(|(a, b)| 0.5 * (a + b)).collect();
     let rates: Vec<f64> = q0.iter().zip(q1).map(|(a, b)| (b - a) / dt).collect();
-    Ok(body_motion(model, &mid, &rates)?.0)
+    let v = body_motion(model, &mid, &rates)?.0;
+    Ok(integrate_twist(pose, v, dt))
 }
 
 /// `pose` moved by the body twist `v` over `dt`, at the midpoint heading.
@@ -288,9 +275,10 @@ fn command(
     })
 }
 
-/// Simulate one controller family. `plant` is the true robot (it may differ from the controller's model,
-/// e.g. by a wheel-radius error); `controller` commands joint rates; `geometry` gives the
-/// support polygon.
+/// Simulate one controller family on the kinematic plant of `plant`, the robot the
+/// controller was derived from; `controller` commands joint rates; `geometry` gives the
+/// support polygon. (A plant that differs from the controller's model, e.g. by a
+/// wheel-radius error: [`simulate_on`] with a [`KinematicPlant`] of the true robot.)
 pub fn simulate(
     plant: &dyn ConstraintSystem,
     controller: &dyn Controller,
@@ -299,15 +287,26 @@ pub fn simulate(
     family: Family,
 ) -> Result<Run, SimError> {
     let mut kinematic = KinematicPlant::new(plant, sc);
-    simulate_on(&mut kinematic, plant, controller, geometry, sc, family)
+    simulate_on(
+        &mut kinematic,
+        plant,
+        plant,
+        controller,
+        geometry,
+        sc,
+        family,
+    )
 }
 
 /// Simulate one controller family on any [`Plant`]. `model` is the kinematic model of the
-/// plant's robot: the tracking frame, the residual `‖P V − Q q̇‖` and the actuation
-/// redundancy are measured with it (for the kinematic plant, the plant itself).
+/// plant's true robot: the residual `‖P V − Q q̇‖` and the actuators' fighting torque are
+/// measured with it (for the kinematic plant, the plant itself). `nominal` is the model the
+/// controller knows (the description, without the scenario's wheel-radius error): the
+/// tracking frame and awr's odometry ([`odometry_step`]) use it, as on a real robot.
 pub fn simulate_on(
     plant_: &mut dyn Plant,
     model: &dyn ConstraintSystem,
+    nominal: &dyn ConstraintSystem,
     controller: &dyn Controller,
     geometry: &Geometry,
     sc: &Scenario,
@@ -340,7 +339,7 @@ pub fn simulate_on(
     // (Kanayama), on a reference it can follow; the Schemes need no such care.
     let frame = match family {
         Family::Scheme1 | Family::Scheme2 => None,
-        _ => TrackingFrame::of(plant, &q0)?,
+        _ => TrackingFrame::of(nominal, &q0)?,
     };
     if let Some(f) = frame
         && (sc.heading.mode != crate::scenario::HeadingMode::Tangent || sc.heading.value != 0.0)
@@ -375,9 +374,10 @@ pub fn simulate_on(
         });
         let s = plant_.state().clone();
         if k > 0 {
-            let v = odometry_twist(plant, &q_prev, &s.q, sc.dt)?;
-            odometry = integrate_twist(odometry, v, sc.dt);
-            steady = steady.map(|p| integrate_twist(p, v, sc.dt));
+            odometry = odometry_step(nominal, odometry, &q_prev, &s.q, sc.dt)?;
+            if let Some(p) = steady {
+                steady = Some(odometry_step(nominal, p, &q_prev, &s.q, sc.dt)?);
+            }
             q_prev.copy_from_slice(&s.q);
         }
         if steady.is_none() && t >= sc.transient - 1e-12 {

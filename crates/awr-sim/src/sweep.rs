@@ -5,6 +5,7 @@
 //! axes, with the kinematic plant's values and the paper run's targets as lines).
 //! Running the plants is the caller's (the CLI): awr-sim does not compile the engine.
 
+use crate::output::err;
 use crate::scenario::Scenario;
 use crate::sim::Summary;
 use awr_core::Family;
@@ -287,9 +288,14 @@ const COLORS: [RGBColor; 4] = [
     RGBColor(214, 39, 40),
 ];
 
-/// Targets of the paper run on the physical plant (issue: after the 2 s transient).
-const PATH_TARGET_M: f64 = 2e-3;
-const SLIP_TARGET_MPS: f64 = 0.01;
+/// The paper run's targets on a physical plant, after the 2 s transient: path position
+/// error RMS (m).
+pub const PAPER_PATH_RMS_MAX_M: f64 = 2e-3;
+/// The paper run's heading error RMS target on a physical plant (rad).
+pub const PAPER_HEADING_RMS_MAX_RAD: f64 = 5e-3;
+/// The paper run's physical slip target on a physical plant: the largest wheel
+/// contact-point speed after the transient (m/s).
+pub const PAPER_SLIP_MAX_MPS: f64 = 0.01;
 
 /// The sweep figure: path RMS and slip max after the transient against the value, one line
 /// per family (log axes), the kinematic plant's value of each family dashed, and, when
@@ -336,13 +342,13 @@ pub fn figure(
             "path position error RMS after the transient",
             "path RMS [m]",
             |m| m.path_rms_m,
-            PATH_TARGET_M,
+            PAPER_PATH_RMS_MAX_M,
         ),
         (
             "slip max after the transient (physical on rapier; residual on the kinematic plant)",
             "slip max [m/s]",
             |m| m.slip_max_after_transient,
-            SLIP_TARGET_MPS,
+            PAPER_SLIP_MAX_MPS,
         ),
     ];
     for ((caption, y_desc, metric, target), area) in metrics.iter().zip(&panels) {
@@ -460,24 +466,16 @@ pub fn write(
     points: &[SweepPoint],
     targets: bool,
 ) -> Result<Vec<PathBuf>, awr_model::Diagnostic> {
-    let err = |p: &Path, e: &dyn std::fmt::Display| {
-        awr_model::Diagnostic::error(
-            &p.display().to_string(),
-            None,
-            "output file",
-            &format!("cannot write: {e}"),
-        )
-    };
-    std::fs::create_dir_all(dir).map_err(|e| err(dir, &e))?;
+    std::fs::create_dir_all(dir).map_err(err(dir))?;
     let mut files = Vec::new();
     let p = dir.join(format!("sweep_{}.csv", key.name()));
-    std::fs::write(&p, csv(key, points)).map_err(|e| err(&p, &e))?;
+    std::fs::write(&p, csv(key, points)).map_err(err(&p))?;
     files.push(p);
     let p = dir.join(format!("sweep_{}.md", key.name()));
-    std::fs::write(&p, table(key, points)).map_err(|e| err(&p, &e))?;
+    std::fs::write(&p, table(key, points)).map_err(err(&p))?;
     files.push(p);
     let p = dir.join(format!("sweep_{}.svg", key.name()));
-    figure(&p, title, key, points, targets).map_err(|e| err(&p, &e))?;
+    figure(&p, title, key, points, targets).map_err(err(&p))?;
     files.push(p);
     Ok(files)
 }

@@ -12,9 +12,10 @@ use std::time::Instant;
 const USAGE: &str = "usage: rapier-speed [--repeat N] [--scenario FILE] [--json]";
 
 /// The targets of the paper run on rapier (after the transient).
-const PATH_RMS_MAX: f64 = 2e-3;
-const HEADING_RMS_MAX: f64 = 5e-3;
-const SLIP_MAX: f64 = 0.01;
+use awr_sim::sweep::{
+    PAPER_HEADING_RMS_MAX_RAD as HEADING_RMS_MAX, PAPER_PATH_RMS_MAX_M as PATH_RMS_MAX,
+    PAPER_SLIP_MAX_MPS as SLIP_MAX,
+};
 const SPEED_MIN: f64 = 5.0;
 
 /// CPU time of this process so far (user + system, s), from `getrusage`.
@@ -111,6 +112,7 @@ fn run(repeat: usize, scenario: Option<&str>, json: bool) -> Result<bool, String
         for f in families {
             let run = awr_sim::simulate_on(
                 &mut plant,
+                model.as_ref(),
                 model.as_ref(),
                 controller.as_ref(),
                 &geometry,

@@ -410,44 +410,6 @@ pub(crate) unsafe fn lanes_x4<const N: usize>(x: [F64x4; N]) -> ([F64x4; N], [F6
     }
 }
 
-/// `N` lane vectors with AVX-512F: consecutive pairs in one 512-bit kernel, an odd last
-/// one in a 256-bit kernel; bit-identical to [`lanes_x4`].
-///
-/// # Safety
-/// The CPU must support AVX2, FMA and AVX-512F.
-#[inline(always)]
-pub(crate) unsafe fn lanes_x8<const N: usize>(x: [F64x4; N]) -> ([F64x4; N], [F64x4; N]) {
-    // SAFETY: the caller guarantees AVX2, FMA and AVX-512F.
-    unsafe {
-        let mut s = [F64x4::ZERO; N];
-        let mut c = [F64x4::ZERO; N];
-        let mut far: __mmask8 = 0;
-        for p in 0..N / 2 {
-            let (i, j) = (2 * p, 2 * p + 1);
-            let v = V8(_mm512_insertf64x4::<1>(
-                _mm512_castpd256_pd512(m256(x[i])),
-                m256(x[j]),
-            ));
-            far |= v.far_mask();
-            let (a, b) = kernel(v);
-            s[i] = lanes(_mm512_castpd512_pd256(a.0));
-            c[i] = lanes(_mm512_castpd512_pd256(b.0));
-            s[j] = lanes(_mm512_extractf64x4_pd::<1>(a.0));
-            c[j] = lanes(_mm512_extractf64x4_pd::<1>(b.0));
-        }
-        if N % 2 == 1 {
-            let v = V4(m256(x[N - 1]));
-            far |= (_mm256_movemask_pd(v.far_mask()) != 0) as __mmask8;
-            let (a, b) = kernel(v);
-            (s[N - 1], c[N - 1]) = (lanes(a.0), lanes(b.0));
-        }
-        if far != 0 {
-            return fix_lanes(x, s, c);
-        }
-        (s, c)
-    }
-}
-
 /// The lanes of `x` beyond [`REDUCE_LIMIT`] or not finite, by `libm::sincos`.
 #[cold]
 #[inline(never)]

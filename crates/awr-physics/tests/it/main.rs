@@ -110,11 +110,11 @@ fn a_robot_at_rest_stays_at_rest() {
         "at rest, 5 s: drift {drift} m, heading {} rad, joints {:?}",
         s.pose[2], s.q
     );
-    assert!(drift < 1e-3, "drift {drift} m in 5 s");
-    // Measured with the implicit drives: 3.5 µm and 5.5 µrad in 5 s (the explicit drives
-    // of the first version let the heading creep by 1.9 mrad); a leg end 0.5 m out at
-    // 3 mrad would move 1.5 mm.
-    assert!(s.pose[2].abs() < 3e-3, "heading drift {}", s.pose[2]);
+    // The bound is 1 mm; measured with the implicit drives: 3.5 µm and 5.5 µrad in
+    // 5 s (the explicit drives of the first version let the heading creep by 1.9 mrad), so
+    // the test holds 0.1 mm and 0.1 mrad to catch a drive that starts to creep.
+    assert!(drift < 1e-4, "drift {drift} m in 5 s");
+    assert!(s.pose[2].abs() < 1e-4, "heading drift {}", s.pose[2]);
     assert!(
         s.q.iter().all(|q| q.abs() < 1e-2),
         "joints moved: {:?}",
@@ -133,6 +133,7 @@ fn short_paper_run() -> String {
     let g = awr_sim::Geometry::new(&r);
     let run = awr_sim::simulate_on(
         &mut p,
+        &numeric,
         &numeric,
         &controller,
         &g,
@@ -247,7 +248,7 @@ fn odometry_run(rapier: bool, feedback: awr_sim::Feedback) -> awr_sim::Run {
     let family = awr_core::Family::Scheme1;
     if rapier {
         let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
-        awr_sim::simulate_on(&mut p, &numeric, &controller, &g, &sc, family).unwrap()
+        awr_sim::simulate_on(&mut p, &numeric, &numeric, &controller, &g, &sc, family).unwrap()
     } else {
         awr_sim::simulate(&numeric, &controller, &g, &sc, family).unwrap()
     }

@@ -49,20 +49,20 @@ fn a_mecanum_base_moves_with_the_kinematic_models_twist() {
         eprintln!("commanded {v:?}: measured {measured:?}, model of the wheel rates {model:?}");
         for k in 0..2 {
             assert!(
-                (measured[k] - model[k]).abs() < 0.02 * speed,
+                (measured[k] - model[k]).abs() < 0.01 * speed,
                 "{v:?}: component {k}: measured {} against the model's {}",
                 measured[k],
                 model[k]
             );
             assert!(
-                (measured[k] - v[k]).abs() < 0.03 * speed,
+                (measured[k] - v[k]).abs() < 0.01 * speed,
                 "{v:?}: component {k}: measured {} against the commanded {}",
                 measured[k],
                 v[k]
             );
         }
         assert!(
-            (measured[2] - v[2]).abs() < 0.03 * v[2].abs().max(0.1),
+            (measured[2] - v[2]).abs() < 0.01 * v[2].abs().max(0.1),
             "{v:?}: yaw rate {} against {}",
             measured[2],
             v[2]
@@ -119,6 +119,7 @@ fn the_mecanum_base_tracks_its_default_scenario_on_rapier() {
     let g = awr_sim::Geometry::new(&r);
     let run = awr_sim::simulate_on(
         &mut p,
+        &numeric,
         &numeric,
         &controller,
         &g,

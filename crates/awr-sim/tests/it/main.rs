@@ -221,3 +221,52 @@ fn rover_on_rough_ground_spatial_model_slips_ten_times_less() {
         b.slip_rms_mps
     );
 }
+
+/// awr's odometry integrates the controller's nominal model, not the plant's: with the
+/// wheels 2 % larger than the description says, the odometry under-reads the distance by
+/// about e/(1 + e) of it, while with exact wheels it drifts only by the integration error.
+#[test]
+fn odometry_reads_the_nominal_wheels_not_the_true_ones() {
+    let robot = roamer();
+    let g = Geometry::new(&robot);
+    let nominal = NumericModel::new(&robot);
+    let controller = awr_control::GenericController::new(&nominal);
+    let drift = |e: f64| {
+        let mut sc = Scenario::paper();
+        sc.duration = 3.0;
+        sc.transient = 1.0;
+        sc.wheel_radius_error = e;
+        let true_robot = sc.plant_robot(&robot);
+        let truth = NumericModel::new(&true_robot);
+        let mut plant = awr_sim::KinematicPlant::new(&truth, &sc);
+        let run = awr_sim::simulate_on(
+            &mut plant,
+            &truth,
+            &nominal,
+            &controller,
+            &g,
+            &sc,
+            Family::Scheme1,
+        )
+        .unwrap();
+        let travelled: f64 = run
+            .samples
+            .windows(2)
+            .filter(|w| w[0].t >= 1.0)
+            .map(|w| {
+                let (a, b) = (w[0].pose, w[1].pose);
+                ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
+            })
+            .sum();
+        let last = run.samples.last().unwrap();
+        (last.steady_odometry_drift, travelled)
+    };
+    let (exact, d) = drift(0.0);
+    let (wrong, _) = drift(0.02);
+    let expected = 0.02 / 1.02 * d;
+    assert!(exact < 1e-5, "odometry of exact wheels drifted {exact} m");
+    assert!(
+        (0.8 * expected..1.2 * expected).contains(&wrong),
+        "2 % larger wheels: odometry drift {wrong} m over {d} m travelled, expected ≈ {expected}"
+    );
+}
