@@ -362,6 +362,45 @@ fn simulate_any_robot_file_and_refuse_what_cannot_work() {
     );
     roxmltree::Document::parse(&std::fs::read_to_string(out.join("rover_side.svg")).unwrap())
         .unwrap();
+    assert_eq!(summary["plant"], "kinematic");
+    // The same outputs on rapier (a short run: 0.3 s after the 0.5 s settling).
+    let short = out.with_extension("rover.yaml");
+    std::fs::write(
+        &short,
+        awr_sim::rover::ROVER_TERRAIN
+            .replace("duration: 16.0", "duration: 0.3")
+            .replace("transient: 0.5", "transient: 0.1"),
+    )
+    .unwrap();
+    let rapier_out = out.with_extension("rapier");
+    let r = awr(&[
+        "simulate",
+        "robots/rocker_bogie.urdf",
+        "--plant",
+        "rapier",
+        "--scenario",
+        short.to_str().unwrap(),
+        "--out",
+        rapier_out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("rapier plant"), "{}", r.stdout);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(rapier_out.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["plant"], "rapier");
+    assert!(
+        summary["spatial"]["gap_max_m"].as_f64().unwrap() < 5e-3,
+        "{summary}"
+    );
+    for f in [
+        "naive.csv",
+        "spatial.csv",
+        "rover_side.svg",
+        "rover_slip.svg",
+    ] {
+        assert!(rapier_out.join(f).exists(), "{f}");
+    }
     // Without its overlay the URDF ROAMeR has no posture joints: Scheme II still runs (Z = 0)
     // and no (empty) posture plot is drawn; Scheme I needs a square Q_C and says so.
     let bare = out.with_extension("urdf");
