@@ -9,8 +9,10 @@
 //! rapier's multibody joint motor, solved implicitly with the contacts, so one physics step
 //! per 1 ms control step is stable ([`DriveModel`]). Ground truth (pose, joint angles,
 //! rates), the physical slip of every wheel (the velocity of its material point at the
-//! contact, from the engine's bodies) and the torques come back through awr-sim's
-//! [`Plant`] trait. docs/simulation.md ("The rapier plant") gives every choice and value.
+//! contact) and the torques come back through awr-sim's
+//! [`Plant`] trait; rates and slip are finite differences of the engine's poses over each
+//! control step ([`RapierPlant::wheel_slip_vectors`] says why). docs/simulation.md ("The
+//! rapier plant") gives every choice and value.
 //!
 //! The multibody is built from awr-model directly, not through rapier3d-urdf: the same path
 //! serves YAML and URDF robots, and it uses what awr-model already resolved (D-H rows,
@@ -159,6 +161,24 @@ pub struct RapierPlant {
     state: PlantState,
     /// Mean drive torque over the last control step, per column.
     torque: Vec<f64>,
+    /// What the measurement needs from the start of the control step ([`StepStart`]).
+    start: StepStart,
+    /// Per wheel, the horizontal velocity of its material point at the contact over the last
+    /// control step (m/s; zero after `reset`).
+    slip: Vec<[f64; 2]>,
+}
+
+/// The engine's state at the start of a control step, for the finite differences that give
+/// the measured rates and slip at its end.
+#[derive(Default)]
+struct StepStart {
+    /// Per column, the joint value (a Swedish wheel's integrated angle).
+    q: Vec<f64>,
+    /// Per column, a Swedish wheel's sphere rotation relative to its carrier.
+    rel: Vec<Rotation>,
+    /// Per wheel, the material point at the contact: in the wheel body's frame and in the
+    /// world.
+    contact: Vec<(Vector, Vector)>,
 }
 
 fn vec3(a: [f64; 3]) -> Vector {
@@ -599,6 +619,8 @@ impl RapierPlant {
                 v: vec![0.0; n],
             },
             torque: vec![0.0; n],
+            start: StepStart::default(),
+            slip: Vec::new(),
         };
         plant
             .reset([0.0; 3], &vec![0.0; n])
@@ -621,15 +643,77 @@ impl RapierPlant {
         &self.options
     }
 
-    /// Read the state after a control step ending at `t_end`; a state that is not finite
-    /// ends the run.
-    fn finish_step(&mut self, t_end: f64) -> Result<(), SimError> {
-        self.read_state();
+    /// Read the state after a control step of `dt` ending at `t_end` (the measured rates and
+    /// slip: finite differences over the step, [`Self::wheel_slip_vectors`]); a state that
+    /// is not finite ends the run.
+    fn finish_step(&mut self, t_end: f64, dt: f64) -> Result<(), SimError> {
+        for c in 0..self.columns.len() {
+            let v = match self.swedish[c].as_ref() {
+                Some(sw) => {
+                    // The relative rotation's increment over the step, in the carrier's
+                    // frame, then in the joint's `[a, n, c_z]`.
+                    let d = self.swedish_rotation(c) * self.start.rel[c].inverse();
+                    let w = sw.frame1.rotation.inverse() * d.to_scaled_axis() / dt;
+                    sw.rate(&[w.x, w.y, w.z])
+                }
+                None => (self.joint_state(c).0 - self.start.q[c]) / dt,
+            };
+            if let Some(sw) = self.swedish[c].as_mut() {
+                sw.angle = self.start.q[c] + v * dt;
+            }
+            self.state.v[c] = v;
+        }
+        for (i, s) in self.slip.iter_mut().enumerate() {
+            let (local, x0) = self.start.contact[i];
+            let x1 = self.world.bodies[self.wheels[i].body]
+                .position()
+                .transform_point(local);
+            *s = [(x1.x - x0.x) / dt, (x1.y - x0.y) / dt];
+        }
+        self.read_pose_and_values();
         let s = &self.state;
         if !(s.pose.iter().chain(&s.q).chain(&s.v).all(|x| x.is_finite())) {
             return Err(SimError::Diverged(t_end));
         }
         Ok(())
+    }
+
+    /// Record the joint values, the Swedish wheels' relative rotations and the wheels'
+    /// material points at their contacts at the start of a control step.
+    fn start_step(&mut self) {
+        let n = self.columns.len();
+        self.start.q = (0..n).map(|c| self.joint_state(c).0).collect();
+        self.start.rel = (0..n)
+            .map(|c| {
+                if self.swedish[c].is_some() {
+                    self.swedish_rotation(c)
+                } else {
+                    Rotation::IDENTITY
+                }
+            })
+            .collect();
+        self.start.contact = (0..self.wheels.len())
+            .map(|i| {
+                let x = self.contact_point(i);
+                let local = self.world.bodies[self.wheels[i].body]
+                    .position()
+                    .inverse_transform_point(x);
+                (local, x)
+            })
+            .collect();
+    }
+
+    /// A Swedish wheel's sphere rotation relative to its carrier (the joint's parent).
+    fn swedish_rotation(&self, col: usize) -> Rotation {
+        let child = self.columns[col];
+        let (mb, id) = self.link_of(child);
+        let link = mb.link(id).expect("link");
+        let parent = mb
+            .link(link.parent_id().expect("a joint link has a parent"))
+            .expect("parent")
+            .rigid_body_handle();
+        let (c, p) = (&self.world.bodies[child], &self.world.bodies[parent]);
+        p.position().rotation.inverse() * c.position().rotation
     }
 
     /// The multibody axis a column's drive acts on.
@@ -727,7 +811,9 @@ impl RapierPlant {
         )
     }
 
-    fn read_state(&mut self) {
+    /// The chassis pose and joint values from the engine (the rates are set by
+    /// [`Self::finish_step`] and `reset`).
+    fn read_pose_and_values(&mut self) {
         let (pose, _) = self.chassis_pose();
         // Keep ψ continuous with the previous sample (the kinematic plant integrates it).
         let prev = self.state.pose[2];
@@ -740,62 +826,63 @@ impl RapierPlant {
         }
         self.state.pose = [pose[0], pose[1], psi];
         for c in 0..self.columns.len() {
-            let (q, v) = self.joint_state(c);
-            self.state.q[c] = q;
-            self.state.v[c] = v;
+            self.state.q[c] = self.joint_state(c).0;
         }
     }
 
-    /// Per wheel, the horizontal velocity of the wheel's material point at its contact (the
-    /// lowest point of the disk), from the engine's bodies (m/s).
+    /// Per wheel, the horizontal velocity of the wheel's material point at its contact over
+    /// the last control step (m/s): the point at the contact at the step's start (the disk's
+    /// lowest point; a Swedish wheel's sphere's point straight below its centre), its world
+    /// position from the wheel body's pose at the start and the end of the step, differenced.
+    /// Zero after `reset`.
+    ///
+    /// Finite differences of the engine's poses, not its velocities: rapier integrates each
+    /// solver substep's positions with the velocities of the biased pass, then corrects the
+    /// velocities in the relaxation pass, and writes a multibody link's body velocities only
+    /// at the next substep's start (none after the last one), so neither the bodies'
+    /// velocities nor the generalized ones are the motion the bodies made (docs/simulation.md,
+    /// "What is measured", gives the measured disagreement). A rolling point's horizontal
+    /// position is cubic in the turn, so the difference of a wheel turning at ω over `dt`
+    /// reads `r ω³ dt² / 6` of slip that is not there (5·10⁻⁸ m/s for a 0.05 m wheel at
+    /// 5 rad/s and 1 ms).
     pub fn wheel_slip_vectors(&self) -> Vec<[f64; 2]> {
-        self.wheels
-            .iter()
-            .map(|w| {
-                if w.sphere {
-                    return self.sphere_contact_velocity(w);
-                }
-                let rb = &self.world.bodies[w.body];
-                let pose = rb.position();
-                let c = pose.transform_point(w.centre);
-                let a = (pose.rotation * w.axle).normalize();
-                let down = -Vector::Z;
-                let d = down - a * down.dot(a);
-                let d = if d.length() > 1e-9 {
-                    d.normalize()
-                } else {
-                    down
-                };
-                let v = rb.velocity_at_point(c + d * w.radius);
-                [v.x, v.y]
-            })
-            .collect()
+        self.slip.clone()
     }
 
-    /// The horizontal velocity of a Swedish wheel's sphere at its lowest point (the roller's
-    /// material point at the contact), from the multibody's current coordinates: its body
-    /// jacobian times the generalized velocities.
-    fn sphere_contact_velocity(&self, w: &WheelInfo) -> [f64; 2] {
-        let (mb, id) = self.link_of(w.body);
-        let v = mb.body_jacobian(id) * mb.generalized_velocity();
-        let (lin, ang) = (Vector::new(v[0], v[1], v[2]), Vector::new(v[3], v[4], v[5]));
-        // The jacobian's linear rows are the velocity of the link's centre of mass, which
-        // for the sphere is its centre.
-        let u = lin + ang.cross(-Vector::Z * w.radius);
-        [u.x, u.y]
+    /// The world position of wheel `i`'s contact point now: the lowest point of its disk
+    /// (of its sphere for a Swedish wheel).
+    pub fn wheel_contact_point(&self, i: usize) -> [f64; 3] {
+        let p = self.contact_point(i);
+        [p.x, p.y, p.z]
     }
 
-    /// Advance the Swedish wheels' angles by a substep `h` at their rates after it (as
-    /// rapier integrates its own coordinates).
-    fn integrate_swedish(&mut self, h: f64) {
-        for c in 0..self.columns.len() {
-            if self.swedish[c].is_some() {
-                let (_, v) = self.joint_state(c);
-                if let Some(sw) = self.swedish[c].as_mut() {
-                    sw.angle += v * h;
-                }
-            }
+    /// The pose of wheel `i`'s body now: its origin and rotation matrix (rows) in the world.
+    pub fn wheel_body_pose(&self, i: usize) -> ([f64; 3], [[f64; 3]; 3]) {
+        let p = self.world.bodies[self.wheels[i].body].position();
+        let m = Matrix::from_quat(p.rotation);
+        let t = p.translation;
+        (
+            [t.x, t.y, t.z],
+            std::array::from_fn(|r| std::array::from_fn(|c| m.col(c)[r])),
+        )
+    }
+
+    fn contact_point(&self, i: usize) -> Vector {
+        let w = &self.wheels[i];
+        let pose = self.world.bodies[w.body].position();
+        let c = pose.transform_point(w.centre);
+        if w.sphere {
+            return c - Vector::Z * w.radius;
         }
+        let a = (pose.rotation * w.axle).normalize();
+        let down = -Vector::Z;
+        let d = down - a * down.dot(a);
+        let d = if d.length() > 1e-9 {
+            d.normalize()
+        } else {
+            down
+        };
+        c + d * w.radius
     }
 
     /// Joint values and chassis pose of the rigid bodies' current poses (for tests).
@@ -998,7 +1085,9 @@ impl Plant for RapierPlant {
             }
         }
         self.state.pose = [pose[0], pose[1], pose[2]];
-        self.read_state();
+        self.read_pose_and_values();
+        self.state.v.iter_mut().for_each(|v| *v = 0.0);
+        self.slip = vec![[0.0; 2]; self.wheels.len()];
         self.torque.iter_mut().for_each(|t| *t = 0.0);
         Ok(())
     }
@@ -1034,6 +1123,7 @@ impl Plant for RapierPlant {
             self.set_control_dt(dt);
         }
         let n = self.columns.len();
+        self.start_step();
         if self.options.drive == DriveModel::Implicit {
             for (c, &uc) in u.iter().enumerate().take(n) {
                 let kd = self.kd[c];
@@ -1048,7 +1138,6 @@ impl Plant for RapierPlant {
             self.torque.iter_mut().for_each(|t| *t = 0.0);
             for _ in 0..ns {
                 self.world.step();
-                self.integrate_swedish(h);
                 // The motor's impulse is not written back by rapier for multibody joints: its
                 // torque is the drive law at the rate the step ended with.
                 for (c, &uc) in u.iter().enumerate().take(n) {
@@ -1060,7 +1149,7 @@ impl Plant for RapierPlant {
                         (self.kd[c] * (uc - v)).clamp(-self.effort[c], self.effort[c]) / ns as f64;
                 }
             }
-            return self.finish_step(t + dt);
+            return self.finish_step(t + dt, dt);
         }
         let mut sum = vec![0.0; n];
         for _ in 0..ns {
@@ -1102,12 +1191,11 @@ impl Plant for RapierPlant {
                 }
             }
             self.world.step();
-            self.integrate_swedish(h);
         }
         for (t, s) in self.torque.iter_mut().zip(&sum) {
             *t = s / ns as f64;
         }
-        self.finish_step(t + dt)
+        self.finish_step(t + dt, dt)
     }
 }
 

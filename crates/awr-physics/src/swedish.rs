@@ -50,7 +50,7 @@ pub(crate) struct SwedishJoint {
     pub scale: f64,
     /// The axle in `frame1` coordinates (for placing the sphere at a wheel angle).
     pub axle: Vector,
-    /// The wheel angle (rad), integrated from `θ̇` at every substep.
+    /// The wheel angle (rad), integrated from the measured `θ̇` at every control step.
     pub angle: f64,
 }
 

@@ -1,13 +1,15 @@
 //! awr-physics tests: validation of the rapier plant itself (driven wheels roll at r·ω, a
 //! diff drive turns in place about its axle centre, a robot at rest stays at rest, runs are
-//! deterministic) and the plant under the controller loop.
+//! deterministic, the measured rates and slip are finite differences of the poses) and the
+//! plant under the controller loop.
 
+mod measurement;
 mod swedish;
 
 use awr_physics::{PhysicsOptions, RapierPlant, WheelShape};
 use awr_sim::{Plant, PlantState, Scenario, SimError};
 
-fn robot(path: &str) -> awr_model::Robot {
+pub(crate) fn robot(path: &str) -> awr_model::Robot {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../");
     awr_model::load(
         &std::path::Path::new(root).join(path),
@@ -16,7 +18,7 @@ fn robot(path: &str) -> awr_model::Robot {
     .unwrap()
 }
 
-fn column(r: &awr_model::Robot, joint: &str) -> usize {
+pub(crate) fn column(r: &awr_model::Robot, joint: &str) -> usize {
     let j = r.joint(joint).unwrap();
     r.assembled_joints().iter().position(|&c| c == j).unwrap()
 }
