@@ -113,7 +113,7 @@ fn a_robot_at_rest_stays_at_rest() {
         s.pose[2], s.q
     );
     assert!(drift < 1e-3, "drift {drift} m in 5 s");
-    // Measured with the implicit drives: 3.5 µm and 5.5 µrad in 5 s (the explicit drives
+    // Measured with the implicit drives: 5.0 µm and 10 µrad in 5 s (the explicit drives
     // of the first version let the heading creep by 1.9 mrad); a leg end 0.5 m out at
     // 3 mrad would move 1.5 mm.
     assert!(s.pose[2].abs() < 3e-3, "heading drift {}", s.pose[2]);
