@@ -91,6 +91,7 @@ fn measured_rates_and_slip_are_finite_differences_of_the_poses() {
     let run = awr_sim::simulate_on(
         &mut c,
         &numeric,
+        &numeric,
         &controller,
         &g,
         &sc,
