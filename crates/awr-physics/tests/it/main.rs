@@ -1,14 +1,16 @@
 //! awr-physics tests: validation of the rapier plant itself (driven wheels roll at r·ω, a
 //! diff drive turns in place about its axle centre, a robot at rest stays at rest, runs are
-//! deterministic) and the plant under the controller loop.
+//! deterministic, the measured rates and slip are finite differences of the poses) and the
+//! plant under the controller loop.
 
+mod measurement;
 mod rover;
 mod swedish;
 
 use awr_physics::{PhysicsOptions, RapierPlant, WheelShape};
 use awr_sim::{Plant, PlantState, Scenario, SimError};
 
-fn robot(path: &str) -> awr_model::Robot {
+pub(crate) fn robot(path: &str) -> awr_model::Robot {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../");
     awr_model::load(
         &std::path::Path::new(root).join(path),
@@ -17,7 +19,7 @@ fn robot(path: &str) -> awr_model::Robot {
     .unwrap()
 }
 
-fn column(r: &awr_model::Robot, joint: &str) -> usize {
+pub(crate) fn column(r: &awr_model::Robot, joint: &str) -> usize {
     let j = r.joint(joint).unwrap();
     r.assembled_joints().iter().position(|&c| c == j).unwrap()
 }
@@ -111,7 +113,7 @@ fn a_robot_at_rest_stays_at_rest() {
         "at rest, 5 s: drift {drift} m, heading {} rad, joints {:?}",
         s.pose[2], s.q
     );
-    // The bound is 1 mm; measured with the implicit drives: 3.5 µm and 5.5 µrad in
+    // The bound is 1 mm; measured with the implicit drives: 5.0 µm and 10 µrad in
     // 5 s (the explicit drives of the first version let the heading creep by 1.9 mrad), so
     // the test holds 0.1 mm and 0.1 mrad to catch a drive that starts to creep.
     assert!(drift < 1e-4, "drift {drift} m in 5 s");
