@@ -1015,7 +1015,7 @@ fn simulate_rover(
             "(after t = {} s; naive: equal wheel speeds, flat Ackermann steering; spatial: the spatial P, Q with the contact angles of the terrain{})",
             sc.transient,
             if kind == "rapier" {
-                "; slip: the wheels' contact velocities on the engine's bodies"
+                "; slip: each wheel's material point at its contact, its displacement over the step on the engine's bodies"
             } else {
                 "; slip: the least-squares residual"
             }

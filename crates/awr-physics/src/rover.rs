@@ -80,6 +80,11 @@ pub struct RapierRover {
     /// The rockers' columns and the sign `s` of the differential's `q_l + s q_r`.
     differential: Option<(usize, usize, f64)>,
     t: f64,
+    /// Per wheel, the velocity of the material point that was at its terrain contact when
+    /// the last control step began: its displacement over the step / the step (finite
+    /// differences of the engine's poses, as the planar plant measures slip — rapier's
+    /// body velocities lag the poses).
+    contact_velocity: Vec<[f64; 3]>,
 }
 
 impl RapierRover {
@@ -142,6 +147,7 @@ impl RapierRover {
             terrain: sc.terrain.clone(),
             differential,
             t: -SETTLE_S,
+            contact_velocity: Vec::new(),
         };
         let fail = |e: SimError| Diagnostic::error(file, None, "rapier rover", &e.to_string());
         rover
@@ -186,21 +192,21 @@ impl RapierRover {
         Ok(())
     }
 
-    /// Per wheel: (gap, velocity of its material point at the terrain contact).
-    fn wheel_contacts(&self) -> Vec<(f64, [f64; 3])> {
+    /// Per wheel: (gap, its terrain contact point in the world, the same point in the
+    /// wheel body's frame).
+    fn wheel_contacts(&self) -> Vec<(f64, Vector, Vector)> {
         self.plant
             .wheels
             .iter()
             .map(|w| {
-                let rb = &self.plant.world.bodies[w.body];
-                let pose = rb.position();
+                let pose = self.plant.world.bodies[w.body].position();
                 let c = pose.transform_point(w.centre);
                 let a = (pose.rotation * w.axle).normalize();
                 let (gap, p, _) = self
                     .terrain
                     .contact([c.x, c.y, c.z], [a.x, a.y, a.z], w.radius);
-                let v = rb.velocity_at_point(Vector::new(p[0], p[1], p[2]));
-                (gap, [v.x, v.y, v.z])
+                let p = Vector::new(p[0], p[1], p[2]);
+                (gap, p, pose.inverse_transform_point(p))
             })
             .collect()
     }
@@ -242,9 +248,10 @@ impl RoverPlant for RapierRover {
     fn measure(&mut self, _u: &[f64]) -> Result<(f64, f64), SimError> {
         let mut sq = 0.0;
         let mut gap = 0.0f64;
-        for (g, v) in self.wheel_contacts() {
+        for (k, (g, _, _)) in self.wheel_contacts().into_iter().enumerate() {
             gap = gap.max(g.abs());
             if g < CONTACT_TOL {
+                let v = self.contact_velocity.get(k).copied().unwrap_or([0.0; 3]);
                 sq += v.iter().map(|x| x * x).sum::<f64>();
             }
         }
@@ -254,11 +261,23 @@ impl RoverPlant for RapierRover {
     fn advance(&mut self, dt: f64, u: &[f64]) -> Result<(), SimError> {
         let n = ((dt / PHYSICS_DT).ceil() as usize).max(1);
         let h = dt / n as f64;
+        let start = self.wheel_contacts();
         for _ in 0..n {
             self.update_differential()?;
             self.plant.advance_drives(self.t, h, u)?;
             self.t += h;
         }
+        self.contact_velocity = start
+            .iter()
+            .zip(&self.plant.wheels)
+            .map(|((_, p, local), w)| {
+                let moved = self.plant.world.bodies[w.body]
+                    .position()
+                    .transform_point(*local);
+                let v = (moved - *p) / dt;
+                [v.x, v.y, v.z]
+            })
+            .collect();
         Ok(())
     }
 }
