@@ -145,6 +145,8 @@ pub struct RapierPlant {
     world: PhysicsWorld,
     robot: Robot,
     options: PhysicsOptions,
+    /// The ground it was built on (`None`: the plane z = 0), for [`Plant::reset`]'s rebuild.
+    ground: Option<ColliderBuilder>,
     links: Vec<RigidBodyHandle>,
     chassis: RigidBodyHandle,
     /// Per model column: the child body of the joint (its multibody joint handle).
@@ -595,6 +597,7 @@ impl RapierPlant {
                 .friction_combine_rule(CoefficientCombineRule::Min);
             world.insert_collider(c, Some(links[link]));
         }
+        let built_on = ground.clone();
         let ground = ground.unwrap_or_else(|| {
             ColliderBuilder::halfspace(rapier3d_f64::na::Unit::new_unchecked(Vector::Z))
         });
@@ -602,6 +605,7 @@ impl RapierPlant {
         let n = columns.len();
         let mut plant = RapierPlant {
             world,
+            ground: built_on,
             robot: robot.clone(),
             options: if any_swedish {
                 PhysicsOptions {
@@ -634,7 +638,7 @@ impl RapierPlant {
             slip: Vec::new(),
         };
         plant
-            .reset([0.0; 3], &vec![0.0; n])
+            .reset_on([0.0; 3], &vec![0.0; n], 0.0)
             .map_err(|e| diag(file, "rapier plant", &e.to_string()))?;
         Ok(plant)
     }
@@ -984,6 +988,12 @@ impl Plant for RapierPlant {
     }
 
     fn reset(&mut self, pose: [f64; 3], q: &[f64]) -> Result<(), SimError> {
+        // A fresh world first: placing the bodies does not clear rapier's contact pairs,
+        // their warm-start impulses or the islands, so a plant reused for a second run
+        // started from the first run's contact state (the paper run's Scheme II differed
+        // from line 3 of its CSV when run after Scheme I). Rebuilding costs milliseconds.
+        *self = RapierPlant::build(&self.robot, &self.options, self.ground.clone())
+            .map_err(|d| SimError::Plant(d.to_string()))?;
         self.reset_on(pose, q, 0.0)
     }
 

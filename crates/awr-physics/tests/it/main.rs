@@ -126,6 +126,12 @@ fn a_robot_at_rest_stays_at_rest() {
 }
 
 fn short_paper_run() -> String {
+    short_paper_runs(&[awr_core::Family::Scheme1]).remove(0)
+}
+
+/// The paper scenario's first 0.3 s, `families` one after the other on one plant: each
+/// run's CSV.
+fn short_paper_runs(families: &[awr_core::Family]) -> Vec<String> {
     let r = robot("robots/roamer.yaml");
     let numeric = awr_kin::NumericModel::new(&r);
     let controller = awr_control::GenericController::new(&numeric);
@@ -134,18 +140,29 @@ fn short_paper_run() -> String {
     sc.transient = 0.1;
     let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
     let g = awr_sim::Geometry::new(&r);
-    let run = awr_sim::simulate_on(
-        &mut p,
-        &numeric,
-        &numeric,
-        &controller,
-        &g,
-        &sc,
-        awr_core::Family::Scheme1,
-    )
-    .unwrap();
-    assert_eq!(run.plant, "rapier");
-    awr_sim::output::csv(&run)
+    families
+        .iter()
+        .map(|&f| {
+            let run =
+                awr_sim::simulate_on(&mut p, &numeric, &numeric, &controller, &g, &sc, f).unwrap();
+            assert_eq!(run.plant, "rapier");
+            awr_sim::output::csv(&run)
+        })
+        .collect()
+}
+
+/// `reset` leaves nothing of a previous run behind (rapier's contact pairs and their
+/// warm-start impulses survive placing the bodies): Scheme II after Scheme I on one plant
+/// is Scheme II on a fresh plant, byte for byte.
+#[test]
+fn a_reused_plant_runs_as_a_fresh_one() {
+    use awr_core::Family::{Scheme1, Scheme2};
+    let after = short_paper_runs(&[Scheme1, Scheme2]).remove(1);
+    let fresh = short_paper_runs(&[Scheme2]).remove(0);
+    assert!(
+        after == fresh,
+        "Scheme II after Scheme I differs from a fresh run"
+    );
 }
 
 #[test]
