@@ -497,6 +497,45 @@ pub fn generate(
 /// file is inside it, else the file name only. `generate` writes it in the header
 /// (awr-codegen refuses an absolute source, so generated text never carries one), and the
 /// built-in robots are looked up by it, so an absolute path finds them too.
+/// The built-in robot a file outside the repository's `robots/` (an absolute path, a copy)
+/// describes: one of the same file name whose generated module has the loaded robot's names,
+/// sizes and structure (posture joints, rate limits, families, steering) and equals its
+/// interpreted `P`, `Q` to 1e-12 at a few configurations (so a copy without its overlay, or
+/// an edited one, is not taken for the built-in robot).
+fn same_builtin(path: &std::path::Path, robot: &Robot) -> Option<&'static awr_robots::Builtin> {
+    let name = path.file_name()?.to_string_lossy().into_owned();
+    let numeric = awr_kin::NumericModel::new(robot);
+    awr_robots::BUILTIN.iter().find(|b| {
+        if std::path::Path::new(b.source).file_name() != Some(std::ffi::OsStr::new(&name)) {
+            return false;
+        }
+        let generated = (b.make)();
+        let d = numeric.dims();
+        if generated.dims() != d
+            || generated.planar() != numeric.planar()
+            || generated.structure() != numeric.structure()
+            || (0..d.joints).any(|j| generated.joint_name(j) != numeric.joint_name(j))
+        {
+            return false;
+        }
+        let (mut p0, mut q0) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+        let (mut p1, mut q1) = (p0.clone(), q0.clone());
+        (0..3).all(|k| {
+            let q: Vec<f64> = (0..d.joints)
+                .map(|j| 0.37 * (j as f64 + 1.0) - 0.8 * k as f64)
+                .collect();
+            let g: Vec<f64> = (0..d.wheels).map(|w| 0.05 * (w + k) as f64).collect();
+            generated.eval_into(&q, &g, &mut p0, &mut q0).is_ok()
+                && numeric.eval_into(&q, &g, &mut p1, &mut q1).is_ok()
+                && p0
+                    .iter()
+                    .chain(&q0)
+                    .zip(p1.iter().chain(&q1))
+                    .all(|(a, b)| (a - b).abs() <= 1e-12)
+        })
+    })
+}
+
 fn portable_path(path: &std::path::Path) -> String {
     let name = || {
         path.file_name()
@@ -570,7 +609,7 @@ pub fn simulate(
     let (robot, builtin) = match robot_path {
         Some(p) => {
             let r = load_robot_file(p, load)?;
-            let b = awr_robots::builtin(&portable_path(p));
+            let b = awr_robots::builtin(&portable_path(p)).or_else(|| same_builtin(p, &r));
             (r, b)
         }
         None => {
@@ -872,12 +911,21 @@ pub fn simulate(
         sc.dt
     );
     for r in &runs {
-        let m = r.summary(sc.transient);
-        if m.scale_min < 0.5 {
+        // The start transient (wheels and casters swinging round to the path) may saturate
+        // the drives by design; saturation after it means the path is too fast.
+        let steady = r
+            .samples
+            .iter()
+            .filter(|s| s.t >= sc.transient - 1e-12)
+            .map(|s| s.scale)
+            .fold(1.0, f64::min);
+        if steady < 0.5 {
             eprintln!(
-                "warning: {}: the joint-rate limits scaled the commanded rates down to {:.2} of what the path asks for (slowest joint at its limit): the reference is faster than this robot can go; slow the scenario down",
+                "warning: {} ({} plant): after the {} s transient the joint-rate limits scaled the commanded rates down to {:.2} of what the path asks for (slowest joint at its limit): the reference is faster than this robot can go; slow the scenario down",
                 r.family.name(),
-                m.scale_min
+                r.plant,
+                sc.transient,
+                steady
             );
         }
     }

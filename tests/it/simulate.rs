@@ -795,3 +795,76 @@ fn sweeps_write_a_figure_a_table_and_a_csv() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A built-in robot runs through its generated module wherever its file is (a copy outside
+/// the repository here, which the path alone does not name); a copy that differs from it
+/// (the ROAMeR URDF without the overlay that names its posture joints) runs on the
+/// interpreted model.
+#[test]
+fn a_builtin_robot_is_recognised_by_what_it_is_not_how_its_path_is_spelled() {
+    let dir = std::env::temp_dir().join(format!("awr-builtin-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sc = short_paper(&dir, "0.05", "0.02");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = dir.join("out");
+    for (file, model) in [
+        ("mecanum.yaml", "generated model"),
+        ("roamer.urdf", "interpreted model"),
+    ] {
+        let copy = dir.join(file);
+        std::fs::copy(root.join("robots").join(file), &copy).unwrap();
+        let r = awr(&[
+            "simulate",
+            copy.to_str().unwrap(),
+            "--scenario",
+            sc.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(r.code, 0, "{file}: {}", r.stderr);
+        assert!(r.stdout.contains(model), "{file}: {}", r.stdout);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The rate-limit warning speaks of the path, so it looks after the start transient: the
+/// paper run's casters saturate only while they swing round (t < 0.07 s), a diff drive on
+/// a 30 rad/s circle saturates for good.
+#[test]
+fn the_rate_limit_warning_ignores_the_start_transient() {
+    let dir = std::env::temp_dir().join(format!("awr-ratewarn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out");
+    let paper = short_paper(&dir, "0.3", "0.1");
+    let r = awr(&[
+        "simulate",
+        "--scenario",
+        paper.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(!r.stderr.contains("joint-rate limits"), "{}", r.stderr);
+    let fast = dir.join("fast.yaml");
+    let text = std::fs::read_to_string(paper)
+        .unwrap()
+        .replace("mode: constant", "mode: tangent")
+        .replace("angular_speed: 0.8975979010256552", "angular_speed: 30.0");
+    std::fs::write(&fast, text).unwrap();
+    let r = awr(&[
+        "simulate",
+        "robots/diffdrive.urdf",
+        "--scenario",
+        fast.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("after the 0.1 s transient the joint-rate limits"),
+        "{}",
+        r.stderr
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
