@@ -722,6 +722,16 @@ pub fn simulate(
             awr_sim::sweep::Sweep::parse(s).map_err(|e| Failure::Usage(format!("--sweep {e}")))
         })
         .collect::<Result<Vec<_>, _>>()?;
+    // One set of files per key: a key given twice would overwrite its first sweep's.
+    for (i, sw) in sweeps.iter().enumerate() {
+        if sweeps[..i].iter().any(|o| o.key == sw.key) {
+            return Err(Failure::Usage(format!(
+                "--sweep: `{}` is swept twice; give all its values in one --sweep {}=V1,V2,…",
+                sw.key.name(),
+                sw.key.name()
+            )));
+        }
+    }
     use awr_sim::PlantChoice;
     let plants = match plant_arg {
         Some(PlantArg::Kinematic) => vec![PlantChoice::Kinematic],

@@ -785,6 +785,10 @@ fn sweeps_write_a_figure_a_table_and_a_csv() {
         (&["--sweep", "mu=-1"][..], "physics.mu must be in [0, 10]"),
         (&["--sweep", "grip=1"][..], "unknown key `grip`"),
         (
+            &["--sweep", "mu=0.4", "--sweep", "mu=0.8"][..],
+            "`mu` is swept twice",
+        ),
+        (
             &["--sweep", "mu=0.5", "--plant", "kinematic"][..],
             "--plant kinematic",
         ),
