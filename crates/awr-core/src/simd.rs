@@ -208,23 +208,29 @@ impl Simd for Avx512 {
         unsafe { crate::sincos::x86::sin_cos_n_avx512_inline(x) }
     }
 
+    // One lane vector: the AVX2+FMA kernels (the same bits); `Avx512` proves AVX2 and FMA.
     #[inline(always)]
     fn sin_cos_x4(self, x: F64x4) -> (F64x4, F64x4) {
-        // SAFETY: as above (AVX2 and FMA included).
-        let ([s], [c]) = unsafe { crate::sincos::x86::lanes_x4([x]) };
-        (s, c)
+        self.avx2().sin_cos_x4(x)
     }
 
     #[inline(always)]
     fn reduced_x4<const N: usize>(self, x: &[F64x4; N]) -> bool {
-        // SAFETY: as above.
-        unsafe { crate::sincos::x86::reduced_x4(x) }
+        self.avx2().reduced_x4(x)
     }
 
     #[inline(always)]
     fn sin_cos_x4_reduced(self, x: F64x4) -> (F64x4, F64x4) {
-        // SAFETY: as above.
-        unsafe { crate::sincos::x86::x4_reduced(x) }
+        self.avx2().sin_cos_x4_reduced(x)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Avx512 {
+    /// The AVX2+FMA token: [`Avx512::detect`] checked AVX2 and FMA too.
+    #[inline(always)]
+    fn avx2(self) -> Avx2Fma {
+        Avx2Fma(())
     }
 }
 

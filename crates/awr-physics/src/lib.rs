@@ -1240,40 +1240,27 @@ impl PhysicsOptions {
     /// `actuator.tau` unless `physics.drive_tau` says otherwise.
     pub fn from_scenario(sc: &awr_sim::Scenario) -> Self {
         let p = &sc.physics;
-        let mut o = PhysicsOptions {
-            drive_tau: sc.actuator.tau,
-            ..PhysicsOptions::default()
-        };
-        if let Some(m) = p.mu {
-            o.mu = m;
+        let d = PhysicsOptions::default();
+        PhysicsOptions {
+            mu: p.mu.unwrap_or(d.mu),
+            substeps: p.substeps.unwrap_or(d.substeps),
+            wheel_shape: if p.wheel_shape.as_deref() == Some("cylinder") {
+                WheelShape::Cylinder
+            } else {
+                d.wheel_shape
+            },
+            payload: p.payload.unwrap_or(d.payload),
+            drive_tau: p.drive_tau.unwrap_or(sc.actuator.tau),
+            armature: p.armature.unwrap_or(d.armature),
+            solver_iterations: p.solver_iterations.unwrap_or(d.solver_iterations),
+            pgs_iterations: p.pgs_iterations.unwrap_or(d.pgs_iterations),
+            drive: if p.drive.as_deref() == Some("explicit") {
+                DriveModel::Explicit
+            } else {
+                d.drive
+            },
+            friction_in_bias_pass: p.friction_in_bias_pass.unwrap_or(d.friction_in_bias_pass),
+            ..d
         }
-        if let Some(n) = p.substeps {
-            o.substeps = n;
-        }
-        if p.wheel_shape.as_deref() == Some("cylinder") {
-            o.wheel_shape = WheelShape::Cylinder;
-        }
-        if let Some(m) = p.payload {
-            o.payload = m;
-        }
-        if let Some(g) = p.drive_tau {
-            o.drive_tau = g;
-        }
-        if let Some(a) = p.armature {
-            o.armature = a;
-        }
-        if let Some(n) = p.solver_iterations {
-            o.solver_iterations = n;
-        }
-        if let Some(n) = p.pgs_iterations {
-            o.pgs_iterations = n;
-        }
-        if p.drive.as_deref() == Some("explicit") {
-            o.drive = DriveModel::Explicit;
-        }
-        if let Some(b) = p.friction_in_bias_pass {
-            o.friction_in_bias_pass = b;
-        }
-        o
     }
 }

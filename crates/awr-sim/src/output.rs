@@ -813,15 +813,18 @@ pub fn error_plot(path: &Path, runs: &[Run]) -> DrawResult {
     let root = SVGBackend::new(path, (900, 1000)).into_drawing_area();
     root.fill(&WHITE)?;
     let panels = root.split_evenly((3, 1));
-    let path_lines: Vec<(String, Vec<(f64, f64)>)> = runs
-        .iter()
-        .map(|r| {
-            (
-                scheme_name(r).to_string(),
-                r.samples.iter().map(|s| (s.t, s.path_error)).collect(),
-            )
-        })
-        .collect();
+    // One line per run of `f` over time.
+    let lines = |f: fn(&Sample) -> f64| -> Vec<(String, Vec<(f64, f64)>)> {
+        runs.iter()
+            .map(|r| {
+                (
+                    scheme_name(r).to_string(),
+                    r.samples.iter().map(|s| (s.t, f(s))).collect(),
+                )
+            })
+            .collect()
+    };
+    let path_lines = lines(|s| s.path_error);
     series_panel(&panels[0], "path position error", "error [m]", &path_lines)?;
     let first: Vec<&Run> = runs.iter().take(1).collect();
     series_panel(
@@ -830,15 +833,7 @@ pub fn error_plot(path: &Path, runs: &[Run]) -> DrawResult {
         "length [m]",
         &side_lines(&first),
     )?;
-    let slip_lines: Vec<(String, Vec<(f64, f64)>)> = runs
-        .iter()
-        .map(|r| {
-            (
-                scheme_name(r).to_string(),
-                r.samples.iter().map(|s| (s.t, s.slip)).collect(),
-            )
-        })
-        .collect();
+    let slip_lines = lines(|s| s.slip);
     let all: Vec<&Run> = runs.iter().collect();
     let kinematic = plants_of(runs.iter()) == ["kinematic"];
     let unit = if kinematic {
