@@ -10,7 +10,9 @@
 //! angles), `{roamer,rocker,swerve}_{scalar,simd}` (one evaluation),
 //! `{roamer,rocker,swerve}_batch_{scalar,simd}` (`constraints_batch` of 1024
 //! configurations; counted per configuration), `{roamer,rocker,swerve}_lanes_simd`
-//! (`constraints_batch_lanes`, 256 blocks of four), `roamer_scheme2_{scalar,simd}`,
+//! (`constraints_batch_lanes`, 256 blocks of four), `roamer_scheme{1,2}_{scalar,simd}`
+//! (one step), `roamer_scheme{1,2}_lanes` (`scheme…_step_lanes`, four configurations per
+//! call; counted per configuration),
 //! `swerve_{scalar,simd}_trait` (through `ConstraintSystem::eval_into`).
 
 use awr_bench::{baked, baked_simd, floor, inputs};
@@ -165,6 +167,35 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
                 sink += r.0[0];
             }
         }
+        "roamer_scheme2_lanes" | "roamer_scheme1_lanes" => {
+            // Four configurations per call; counted per configuration.
+            let q = lanes(&d.roamer);
+            let xd = [0.3, -0.2, 0.1].map(F64x4::splat);
+            let (z, e) = ([F64x4::splat(0.01); 9], [F64x4::splat(0.05); 3]);
+            for i in 0..calls / 4 {
+                let ql = black_box(&q[i % (N / 4)]);
+                let r = if variant == "roamer_scheme2_lanes" {
+                    rv.scheme2_step_lanes(ql, &xd, &z)
+                } else {
+                    rv.scheme1_step_lanes(ql, &xd, &e)
+                };
+                black_box(&r);
+                sink += r.0[0].0[0];
+            }
+        }
+        "roamer_scheme1_scalar" | "roamer_scheme1_simd" => {
+            let (xd, e) = ([0.3, -0.2, 0.1], [0.05; 3]);
+            for i in 0..calls {
+                let q = black_box(&d.roamer[i % N]);
+                let r = if variant == "roamer_scheme1_simd" {
+                    rv.scheme1_step(q, &xd, &e)
+                } else {
+                    rs.scheme1_step(q, &xd, &e)
+                };
+                black_box(&r);
+                sink += r.0[0];
+            }
+        }
         "roamer_lanes_simd" => {
             let q = lanes(&d.roamer);
             batch!(
@@ -226,7 +257,7 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
     sink
 }
 
-const VARIANTS: [&str; 23] = [
+const VARIANTS: [&str; 27] = [
     "floor",
     "sincos6_libm",
     "sincos6_portable",
@@ -238,6 +269,10 @@ const VARIANTS: [&str; 23] = [
     "roamer_lanes_simd",
     "roamer_scheme2_scalar",
     "roamer_scheme2_simd",
+    "roamer_scheme2_lanes",
+    "roamer_scheme1_scalar",
+    "roamer_scheme1_simd",
+    "roamer_scheme1_lanes",
     "rocker_scalar",
     "rocker_simd",
     "rocker_batch_scalar",

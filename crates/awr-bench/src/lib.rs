@@ -119,6 +119,11 @@ pub struct RobotBench {
     /// Largest |difference| of the `P`, `Q` entries of the `--sincos simd` module against
     /// the scalar (libm) module over the benchmark's 1024 configurations.
     pub simd_max_abs_err: Option<f64>,
+    /// ROAMeR: `scheme2_step_lanes` of the `--sincos simd` module (four configurations per
+    /// call, one dispatch each) over the 1024 configurations, per configuration.
+    pub lanes_scheme2_ns_per_config: Option<f64>,
+    /// ROAMeR: `scheme1_step_lanes`, as `lanes_scheme2_ns_per_config`.
+    pub lanes_scheme1_ns_per_config: Option<f64>,
 }
 
 impl RobotBench {
@@ -746,6 +751,27 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
             (None, None)
         };
         let batch = batch_ns(b.module, &xs, &mut |f| time(f));
+        let (lanes_scheme2_ns_per_config, lanes_scheme1_ns_per_config) = if roamer {
+            let m = baked_simd::Roamer::default();
+            let ql: Vec<baked_simd::JointsLanes> = lanes_in(&xs);
+            let xd4 = [0.3, -0.2, 0.1].map(awr_core::simd::F64x4::splat);
+            let z4 = [awr_core::simd::F64x4::splat(0.01); 9];
+            let e4 = [awr_core::simd::F64x4::splat(0.05); 3];
+            (
+                Some(
+                    time(&mut |i| {
+                        black_box(m.scheme2_step_lanes(black_box(&ql[i % ql.len()]), &xd4, &z4));
+                    }) / 4.0,
+                ),
+                Some(
+                    time(&mut |i| {
+                        black_box(m.scheme1_step_lanes(black_box(&ql[i % ql.len()]), &xd4, &e4));
+                    }) / 4.0,
+                ),
+            )
+        } else {
+            (None, None)
+        };
         let path = std::path::Path::new(ROBOTS_DIR).join(b.source.trim_start_matches("robots/"));
         out.push(RobotBench {
             generated_simd_pq_ns,
@@ -753,6 +779,8 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
             batch_aos_pq_ns_per_config: batch.map(|b| b.1),
             batch_scalar_pq_ns_per_config: batch.map(|b| b.2),
             simd_max_abs_err,
+            lanes_scheme2_ns_per_config,
+            lanes_scheme1_ns_per_config,
             robot: b.source.to_string(),
             generated_pq_ns,
             generated_params_pq_ns,
@@ -813,20 +841,29 @@ pub fn table(rows: &[RobotBench]) -> String {
     }
     let _ = writeln!(
         s,
-        "\n{:<26} {:>9} {:>12} {:>12} {:>12} {:>12}",
-        "ns per call", "SIMD P,Q", "batch lanes", "batch pairs", "batch scalar", "SIMD max err"
+        "\n{:<26} {:>9} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "ns per call",
+        "SIMD P,Q",
+        "batch lanes",
+        "batch pairs",
+        "batch scalar",
+        "SIMD max err",
+        "S-II lanes",
+        "S-I lanes"
     );
     for r in rows {
         let _ = writeln!(
             s,
-            "{:<26} {:>9} {:>12} {:>12} {:>12} {:>12}",
+            "{:<26} {:>9} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
             r.robot,
             f(r.generated_simd_pq_ns),
             f(r.batch_pq_ns_per_config),
             f(r.batch_aos_pq_ns_per_config),
             f(r.batch_scalar_pq_ns_per_config),
             r.simd_max_abs_err
-                .map_or("—".to_string(), |e| format!("{e:.1e}"))
+                .map_or("—".to_string(), |e| format!("{e:.1e}")),
+            f(r.lanes_scheme2_ns_per_config),
+            f(r.lanes_scheme1_ns_per_config),
         );
     }
     let _ = writeln!(s, "\nfile → module text (load, derive, generate, format):");

@@ -12,7 +12,7 @@ use awr_core::Family;
 use awr_kin::{ConstraintModel, StructureBuf};
 use awr_sym::Expr;
 use proc_macro2::{Literal, TokenStream};
-use quote::{format_ident, quote};
+use quote::{ToTokens, format_ident, quote};
 
 fn lit(n: usize) -> Literal {
     Literal::usize_unsuffixed(n)
@@ -20,6 +20,171 @@ fn lit(n: usize) -> Literal {
 
 fn lits(v: &[usize]) -> Vec<Literal> {
     v.iter().map(|&x| lit(x)).collect()
+}
+
+/// The scalar form of the steps (`f64`, one configuration) or their lane form (`F64x4`,
+/// four configurations, `--sincos simd` modules): the tokens that differ between them. The
+/// algorithm — blocks, kernels, order of operations — is the same, so lane `l` of a lane
+/// step computes the scalar step of configuration `l`.
+#[derive(Clone, Copy)]
+struct Ctx<'a> {
+    lanes: bool,
+    robot: &'a proc_macro2::Ident,
+}
+
+/// A step's parameter: name, type, and whether it is passed by reference.
+type Param = (&'static str, TokenStream, bool);
+
+impl Ctx<'_> {
+    /// The number type.
+    fn real(self) -> TokenStream {
+        if self.lanes {
+            quote!(::awr_core::simd::F64x4)
+        } else {
+            quote!(f64)
+        }
+    }
+    fn zero(self) -> TokenStream {
+        if self.lanes {
+            quote!(::awr_core::simd::F64x4::ZERO)
+        } else {
+            quote!(0.0)
+        }
+    }
+    /// A module's array type (`Joints`, `Body`, `Posture`, `Gammas`) in this form.
+    fn ty(self, base: &str) -> proc_macro2::Ident {
+        format_ident!("{}{}", base, if self.lanes { "Lanes" } else { "" })
+    }
+    fn report_ty(self) -> TokenStream {
+        if self.lanes {
+            quote!([::awr_core::StepReport; 4])
+        } else {
+            quote!(::awr_core::StepReport)
+        }
+    }
+    fn report_default(self) -> TokenStream {
+        if self.lanes {
+            quote!([::awr_core::StepReport::default(); 4])
+        } else {
+            quote!(::awr_core::StepReport::default())
+        }
+    }
+    fn note_damped(self) -> TokenStream {
+        if self.lanes {
+            quote!(::awr_core::kernels::note_damped_lanes(&mut report, damped);)
+        } else {
+            quote!(report.damped |= damped;)
+        }
+    }
+    fn note_residual(self) -> TokenStream {
+        if self.lanes {
+            quote!(::awr_core::kernels::note_residual_lanes(&mut report, res2);)
+        } else {
+            quote!(report.residual = ::awr_core::sqrt(res2);)
+        }
+    }
+    fn finish(self) -> TokenStream {
+        if self.lanes {
+            quote!(let report = ::awr_core::kernels::finish_step_lanes(&mut qdot, &RATE_LIMITS, report);)
+        } else {
+            quote!(let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);)
+        }
+    }
+    /// `‖v‖²` of a vector expression.
+    fn norm2(self, v: TokenStream) -> TokenStream {
+        if self.lanes {
+            quote!(::awr_core::kernels::norm_squared_lanes(&(#v)))
+        } else {
+            quote!((#v).norm_squared())
+        }
+    }
+    fn steering_error(self) -> TokenStream {
+        if self.lanes {
+            quote!(::awr_core::kernels::steering_error_lanes)
+        } else {
+            quote!(::awr_core::kernels::steering_error)
+        }
+    }
+    /// A vector expression times a scalar of this form.
+    fn scaled(self, v: TokenStream, s: TokenStream) -> TokenStream {
+        if self.lanes {
+            quote!(#v.map(|e| e * #s))
+        } else {
+            quote!(#v * #s)
+        }
+    }
+    /// `P`, `Q` of the configuration(s), for the blocks gathered from them.
+    fn gather(self, g_pass: &TokenStream) -> TokenStream {
+        if self.lanes {
+            quote!(let (p, qm) = self.constraints_lanes_with(simd, q #g_pass);)
+        } else {
+            quote!(let (p, qm) = self.constraints(q #g_pass);)
+        }
+    }
+    /// The step method: `pub fn name(&self, params) -> (Joints, StepReport) { body }`; in
+    /// lane form `name_lanes_with<S: Simd>(&self, simd: S, …)` (inlined into the caller's
+    /// instance) and `name_lanes(…)`, which dispatches to the best instruction set.
+    fn method(self, doc: &str, name: &str, params: &[Param], body: TokenStream) -> TokenStream {
+        let (joints, report) = (self.ty("Joints"), self.report_ty());
+        let names: Vec<proc_macro2::Ident> = params
+            .iter()
+            .map(|(n, _, _)| format_ident!("{n}"))
+            .collect();
+        let tys: Vec<TokenStream> = params
+            .iter()
+            .map(|(_, t, r)| if *r { quote!(&#t) } else { quote!(#t) })
+            .collect();
+        let doc: Vec<&str> = doc.split('\n').collect();
+        if !self.lanes {
+            let f = format_ident!("{name}");
+            return quote! {
+                #(#[doc = #doc])*
+                #[must_use]
+                pub fn #f(&self, #(#names: #tys),*) -> (#joints, #report) {
+                    #body
+                }
+            };
+        }
+        let (with, plain) = (
+            format_ident!("{name}_lanes_with"),
+            format_ident!("{name}_lanes"),
+        );
+        let with_doc = format!(
+            " [`Self::{name}`] of four configurations, one per lane (argument `j` of \
+             configuration `l` in lane `l`), with the instruction set `simd`: lane `l` of \
+             the result is [`Self::{name}`] of configuration `l` (tested to 1e-12), and \
+             each configuration has its own report. `P`, `Q` come from one \
+             [`Self::constraints_lanes_with`]. No allocation."
+        );
+        let plain_doc = format!(" [`Self::{name}_lanes_with`] with the best instruction set.");
+        let fields: Vec<TokenStream> = params
+            .iter()
+            .map(|(_, t, r)| if *r { quote!(&'a #t) } else { quote!(#t) })
+            .collect();
+        let idx: Vec<syn::Index> = (1..=params.len()).map(syn::Index::from).collect();
+        let robot = self.robot;
+        quote! {
+            #[doc = #with_doc]
+            #[inline(always)]
+            #[must_use]
+            pub fn #with<S: ::awr_core::simd::Simd>(&self, simd: S, #(#names: #tys),*) -> (#joints, #report) {
+                #body
+            }
+            #[doc = #plain_doc]
+            #[must_use]
+            pub fn #plain(&self, #(#names: #tys),*) -> (#joints, #report) {
+                struct Kernel<'a>(&'a self::#robot, #(#fields),*);
+                impl ::awr_core::simd::Kernel for Kernel<'_> {
+                    type Output = (#joints, #report);
+                    #[inline(always)]
+                    fn run<S: ::awr_core::simd::Simd>(self, simd: S) -> Self::Output {
+                        self.0.#with(simd, #(self.#idx),*)
+                    }
+                }
+                ::awr_core::simd::dispatch(Kernel(self, #(#names),*))
+            }
+        }
+    }
 }
 
 /// If `rows × cols` of `q` has exactly one structural non-zero per row, in distinct columns,
@@ -72,7 +237,7 @@ fn constant_block(
 /// residual `‖t − Q x‖²` added to `res2`. `t` and `x` are the names of the right-hand side
 /// (an `SVector`) and of the result (`[f64; C]`). `None` when the block is ill-conditioned
 /// (then the run-time damped solve is used).
-fn constant_least_squares(qc: &nalgebra::DMatrix<f64>) -> Option<TokenStream> {
+fn constant_least_squares(qc: &nalgebra::DMatrix<f64>, zero: &TokenStream) -> Option<TokenStream> {
     let sv = qc.clone().svd(false, false).singular_values;
     let max = sv.iter().fold(0.0f64, |a, &x| a.max(x));
     let min = sv.iter().fold(f64::INFINITY, |a, &x| a.min(x));
@@ -125,7 +290,7 @@ fn constant_least_squares(qc: &nalgebra::DMatrix<f64>) -> Option<TokenStream> {
     let mut body = TokenStream::new();
     for j in 0..c {
         let jl = lit(j);
-        let e = sum(&|i| k[(j, i)], r).unwrap_or(quote!(0.0));
+        let e = sum(&|i| k[(j, i)], r).unwrap_or(zero.clone());
         body.extend(quote!(x[#jl] = #e;));
     }
     for i in 0..r {
@@ -138,7 +303,7 @@ fn constant_least_squares(qc: &nalgebra::DMatrix<f64>) -> Option<TokenStream> {
     }
     let cl = lit(c);
     Some(quote! {
-        let mut x = [0.0; #cl];
+        let mut x = [#zero; #cl];
         #body
     })
 }
@@ -154,8 +319,16 @@ struct Block {
     gathers: bool,
 }
 
-fn blocks(model: &ConstraintModel, st: &StructureBuf, g_pass: &TokenStream) -> Vec<Block> {
+/// In lane form every block is gathered from one `constraints_lanes_with` (its lanes are
+/// computed together; the branch functions are scalar).
+fn blocks(
+    model: &ConstraintModel,
+    st: &StructureBuf,
+    g_pass: &TokenStream,
+    ctx: Ctx,
+) -> Vec<Block> {
     let l = &model.layout;
+    let real = ctx.real();
     st.groups
         .iter()
         .map(|(rows, cols)| {
@@ -166,7 +339,7 @@ fn blocks(model: &ConstraintModel, st: &StructureBuf, g_pass: &TokenStream) -> V
                 .filter(|&b| {
                     let mut c = l.branch_cols[b].clone();
                     c.sort_unstable();
-                    c == *cols
+                    !ctx.lanes && c == *cols
                 });
             match single {
                 Some(b) => {
@@ -187,8 +360,8 @@ fn blocks(model: &ConstraintModel, st: &StructureBuf, g_pass: &TokenStream) -> V
                         bind: quote! {
                             const ROWS: [usize; #r] = [#(#rl),*];
                             const COLS: [usize; #c] = [#(#cl),*];
-                            let pg = ::nalgebra::SMatrix::<f64, #r, NUM_BODY>::from_fn(|i, j| p[(ROWS[i], j)]);
-                            let qg = ::nalgebra::SMatrix::<f64, #r, #c>::from_fn(|i, j| qm[(ROWS[i], COLS[j])]);
+                            let pg = ::nalgebra::SMatrix::<#real, #r, NUM_BODY>::from_fn(|i, j| p[(ROWS[i], j)]);
+                            let qg = ::nalgebra::SMatrix::<#real, #r, #c>::from_fn(|i, j| qm[(ROWS[i], COLS[j])]);
                         },
                         gathers: true,
                     }
@@ -212,27 +385,48 @@ pub(crate) fn steps(
     st: &StructureBuf,
     robot_ty: &proc_macro2::Ident,
     bake: bool,
+    lanes: bool,
 ) -> Steps {
     let planar = model.layout.planar;
-    let (g_param, g_pass) = if planar {
-        (quote!(), quote!())
-    } else {
-        (quote!(gamma: &Gammas,), quote!(, gamma))
-    };
-    let blocks = blocks(model, st, &g_pass);
-    let gather = if blocks.iter().any(|b| b.gathers) {
-        quote!(let (p, qm) = self.constraints(q #g_pass);)
-    } else {
-        quote!()
-    };
+    let g_pass = if planar { quote!() } else { quote!(, gamma) };
     let g_pass_arg = if planar { quote!() } else { quote!(&ga,) };
     let mut items = TokenStream::new();
     let mut arms = TokenStream::new();
     let q = model.q();
+    let forms: &[bool] = if lanes { &[false, true] } else { &[false] };
+    for &lanes in forms {
+        let ctx = Ctx {
+            lanes,
+            robot: robot_ty,
+        };
+        let blocks = blocks(model, st, &g_pass, ctx);
+        let gather = if blocks.iter().any(|b| b.gathers) {
+            ctx.gather(&g_pass)
+        } else {
+            quote!()
+        };
+        let f = Gen {
+            model,
+            st,
+            blocks: &blocks,
+            q: &q,
+            bake,
+            gather: &gather,
+            ctx,
+        };
+        for &family in &st.families {
+            items.extend(match family {
+                Family::Scheme1 => f.scheme1(),
+                Family::Scheme2 => f.scheme2(),
+                Family::Inverse => f.inverse(),
+                Family::Steered => f.steered(),
+                _ => TokenStream::new(),
+            });
+        }
+    }
     for &family in &st.families {
         match family {
             Family::Scheme1 => {
-                items.extend(scheme1(model, st, &blocks, &q, bake, &g_param, &gather));
                 arms.extend(quote! {
                     ::awr_core::Family::Scheme1 => {
                         ::awr_core::check_len("eta_dot", input.eta_dot.len(), NUM_POSTURE)?;
@@ -243,7 +437,6 @@ pub(crate) fn steps(
                 });
             }
             Family::Scheme2 => {
-                items.extend(scheme2(&blocks, &g_param, &gather));
                 arms.extend(quote! {
                     ::awr_core::Family::Scheme2 => {
                         ::awr_core::check_len("z", input.z.len(), NUM_JOINTS)?;
@@ -254,13 +447,11 @@ pub(crate) fn steps(
                 });
             }
             Family::Inverse => {
-                items.extend(inverse(model, &blocks, &q, bake, &g_param, &gather));
                 arms.extend(quote! {
                     ::awr_core::Family::Inverse => self.inverse_step(&qa, #g_pass_arg &xa),
                 });
             }
             Family::Steered => {
-                items.extend(steered(model, st, &blocks, &q, bake, &g_param, &gather));
                 arms.extend(quote! {
                     ::awr_core::Family::Steered => self.steered_step(&qa, #g_pass_arg &xa, input.k_steer),
                 });
@@ -315,370 +506,425 @@ pub(crate) fn steps(
     }
 }
 
-/// Scheme II (Eq. 23–24), group by group through `awr_core::kernels::scheme2_group`.
-fn scheme2(blocks: &[Block], g_param: &TokenStream, gather: &TokenStream) -> TokenStream {
-    let mut body = TokenStream::new();
-    for b in blocks {
-        let c = lit(b.cols.len());
-        let cols = lits(&b.cols);
-        let bind = &b.bind;
-        body.extend(quote! {
-            {
-                #bind
-                const BCOLS: [usize; #c] = [#(#cols),*];
-                let zg = ::nalgebra::SVector::<f64, #c>::from_fn(|j, _| z[BCOLS[j]]);
-                let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-                for (j, &col) in BCOLS.iter().enumerate() {
-                    qdot[col] += dq[j];
-                }
-                report.damped |= damped;
-            }
-        });
-    }
-    quote! {
-        /// Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group
-        /// as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from
-        /// singularities (damping schedule in docs/control.md). Rates are scaled to
-        /// [`RATE_LIMITS`]. No allocation.
-        #[must_use]
-        pub fn scheme2_step(&self, q: &Joints, #g_param xdot: &Body, z: &Joints) -> (Joints, ::awr_core::StepReport) {
-            #gather
-            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-            let mut qdot = *z;
-            let mut report = ::awr_core::StepReport::default();
-            #body
-            let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-            (qdot, report)
-        }
-    }
+/// What the step emitters share: the model, its structure and blocks, and the form.
+struct Gen<'a> {
+    model: &'a ConstraintModel,
+    st: &'a StructureBuf,
+    blocks: &'a [Block],
+    q: &'a [Vec<Expr>],
+    bake: bool,
+    gather: &'a TokenStream,
+    ctx: Ctx<'a>,
 }
 
-/// Inverse kinematics, group by group through `awr_core::kernels::least_squares_group`, or
-/// unrolled with a pseudo-inverse computed at generation time where the block is constant.
-fn inverse(
-    model: &ConstraintModel,
-    blocks: &[Block],
-    q: &[Vec<Expr>],
-    bake: bool,
-    g_param: &TokenStream,
-    gather: &TokenStream,
-) -> TokenStream {
-    let mut body = TokenStream::new();
-    for b in blocks {
-        let c = lit(b.cols.len());
-        let cols = lits(&b.cols);
-        let bind = &b.bind;
-        if let Some(solve) = constant_block(model, q, &b.rows, &b.cols, bake)
-            .as_ref()
-            .and_then(constant_least_squares)
-        {
+impl Gen<'_> {
+    /// The leading parameters of every step: `q`, `gamma` for spatial robots, `xdot`.
+    fn params(&self, more: &[Param]) -> Vec<Param> {
+        let c = self.ctx;
+        let mut v: Vec<Param> = vec![("q", c.ty("Joints").into_token_stream(), true)];
+        if !self.model.layout.planar {
+            v.push(("gamma", c.ty("Gammas").into_token_stream(), true));
+        }
+        v.push(("xdot", c.ty("Body").into_token_stream(), true));
+        v.extend(more.iter().cloned());
+        v
+    }
+
+    /// A step that solves by least squares and reports its residual (inverse, steered):
+    /// zero rates, the groups' `body`, `√res2` into the report, the step's end.
+    fn residual_step(
+        &self,
+        doc: &str,
+        name: &str,
+        params: &[Param],
+        body: TokenStream,
+    ) -> TokenStream {
+        let (ctx, gather) = (self.ctx, self.gather);
+        let (real, zero, report_default, note_residual, finish) = (
+            ctx.real(),
+            ctx.zero(),
+            ctx.report_default(),
+            ctx.note_residual(),
+            ctx.finish(),
+        );
+        ctx.method(
+            doc,
+            name,
+            params,
+            quote! {
+                #gather
+                let xd = ::nalgebra::SVector::<#real, NUM_BODY>::from_column_slice(xdot);
+                let mut qdot = [#zero; NUM_JOINTS];
+                let mut report = #report_default;
+                let mut res2 = #zero;
+                #body
+                #note_residual
+                #finish
+                (qdot, report)
+            },
+        )
+    }
+
+    /// Scheme II (Eq. 23–24), group by group through `awr_core::kernels::scheme2_group`.
+    fn scheme2(&self) -> TokenStream {
+        let (ctx, gather) = (self.ctx, self.gather);
+        let (real, note_damped, report_default, finish) = (
+            ctx.real(),
+            ctx.note_damped(),
+            ctx.report_default(),
+            ctx.finish(),
+        );
+        let mut body = TokenStream::new();
+        for b in self.blocks {
+            let c = lit(b.cols.len());
+            let cols = lits(&b.cols);
+            let bind = &b.bind;
             body.extend(quote! {
                 {
                     #bind
-                    let _ = &qg;
                     const BCOLS: [usize; #c] = [#(#cols),*];
-                    // Q_g is constant here: its pseudo-inverse is computed by the generator.
+                    let zg = ::nalgebra::SVector::<#real, #c>::from_fn(|j, _| z[BCOLS[j]]);
+                    let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
+                    for (j, &col) in BCOLS.iter().enumerate() {
+                        qdot[col] += dq[j];
+                    }
+                    #note_damped
+                }
+            });
+        }
+        let params = self.params(&[("z", ctx.ty("Joints").into_token_stream(), true)]);
+        ctx.method(
+            " Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group\n \
+         as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from\n \
+         singularities (damping schedule in docs/control.md). Rates are scaled to\n \
+         [`RATE_LIMITS`]. No allocation.",
+            "scheme2_step",
+            &params,
+            quote! {
+                #gather
+                let xd = ::nalgebra::SVector::<#real, NUM_BODY>::from_column_slice(xdot);
+                let mut qdot = *z;
+                let mut report = #report_default;
+                #body
+                #finish
+                (qdot, report)
+            },
+        )
+    }
+
+    /// Inverse kinematics, group by group through `awr_core::kernels::least_squares_group`, or
+    /// unrolled with a pseudo-inverse computed at generation time where the block is constant.
+    fn inverse(&self) -> TokenStream {
+        let ctx = self.ctx;
+        let (zero, note_damped) = (ctx.zero(), ctx.note_damped());
+        let mut body = TokenStream::new();
+        for b in self.blocks {
+            let c = lit(b.cols.len());
+            let cols = lits(&b.cols);
+            let bind = &b.bind;
+            if let Some(solve) = constant_block(self.model, self.q, &b.rows, &b.cols, self.bake)
+                .as_ref()
+                .and_then(|m| constant_least_squares(m, &zero))
+            {
+                body.extend(quote! {
+                    {
+                        #bind
+                        let _ = &qg;
+                        const BCOLS: [usize; #c] = [#(#cols),*];
+                        // Q_g is constant here: its pseudo-inverse is computed by the generator.
+                        let t = pg * xd;
+                        #solve
+                        for (j, &col) in BCOLS.iter().enumerate() {
+                            qdot[col] = x[j];
+                        }
+                    }
+                });
+                continue;
+            }
+            let res = ctx.norm2(quote!(t - qg * x));
+            body.extend(quote! {
+                {
+                    #bind
+                    const BCOLS: [usize; #c] = [#(#cols),*];
                     let t = pg * xd;
-                    #solve
+                    let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                    res2 += #res;
                     for (j, &col) in BCOLS.iter().enumerate() {
                         qdot[col] = x[j];
                     }
+                    #note_damped
                 }
             });
-            continue;
         }
-        body.extend(quote! {
-            {
-                #bind
-                const BCOLS: [usize; #c] = [#(#cols),*];
-                let t = pg * xd;
-                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-                res2 += (t - qg * x).norm_squared();
-                for (j, &col) in BCOLS.iter().enumerate() {
-                    qdot[col] = x[j];
-                }
-                report.damped |= damped;
-            }
-        });
+        self.residual_step(
+            " Inverse kinematics: every joint rate from the twist by least squares, group by\n \
+         group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual\n \
+         `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)\n \
+         is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.",
+            "inverse_step",
+            &self.params(&[]),
+            body,
+        )
     }
-    let report_decl = quote!(let mut report = ::awr_core::StepReport::default(););
-    quote! {
-        /// Inverse kinematics: every joint rate from the twist by least squares, group by
-        /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
-        /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
-        /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
-        #[must_use]
-        pub fn inverse_step(&self, q: &Joints, #g_param xdot: &Body) -> (Joints, ::awr_core::StepReport) {
-            #gather
-            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-            let mut qdot = [0.0; NUM_JOINTS];
-            #report_decl
-            let mut res2 = 0.0;
-            #body
-            report.residual = ::awr_core::sqrt(res2);
-            let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-            (qdot, report)
-        }
-    }
-}
 
-/// Steered wheels: each steering joint aimed by `awr_core::kernels::steering_error`, the
-/// other joints of its group by least squares at the current steering.
-fn steered(
-    model: &ConstraintModel,
-    st: &StructureBuf,
-    blocks: &[Block],
-    q: &[Vec<Expr>],
-    bake: bool,
-    g_param: &TokenStream,
-    gather: &TokenStream,
-) -> TokenStream {
-    let mut body = TokenStream::new();
-    for b in blocks {
-        let local_row = |r: usize| b.rows.iter().position(|x| *x == r).unwrap_or(0);
-        let local_col = |c: usize| b.cols.iter().position(|x| *x == c).unwrap_or(0);
-        let mut joints: Vec<usize> = st
-            .steering
-            .iter()
-            .map(|e| e.joint)
-            .filter(|j| b.cols.contains(j))
-            .collect();
-        joints.dedup();
-        let drive: Vec<usize> = b
-            .cols
-            .iter()
-            .copied()
-            .filter(|c| !joints.contains(c))
-            .collect();
-        let mut steer = TokenStream::new();
-        let mut moves_rows = false;
-        for &j in &joints {
-            let entries: Vec<_> = st.steering.iter().filter(|e| e.joint == j).collect();
-            let sign = entries[0].sign;
-            let xs: Vec<Literal> = entries.iter().map(|e| lit(local_row(e.rows[0]))).collect();
-            let ys: Vec<Literal> = entries.iter().map(|e| lit(local_row(e.rows[1]))).collect();
-            let col = lit(j);
-            let gain = if sign > 0.0 {
-                quote!(k_steer)
-            } else {
-                quote!(-k_steer)
-            };
-            steer.extend(quote! {
-                qdot[#col] = #gain * ::awr_core::kernels::steering_error(#(t[#xs])+*, #(t[#ys])+*);
-            });
-            // What this steering rate already does to the rows (zero for a wheel centred
-            // on its steering axis; a caster module's wheels move along their x rows).
-            if b.rows.iter().any(|&r| !q[r][j].is_zero()) {
-                moves_rows = true;
-                let lc = lit(local_col(j));
+    /// Steered wheels: each steering joint aimed by `awr_core::kernels::steering_error`, the
+    /// other joints of its group by least squares at the current steering.
+    fn steered(&self) -> TokenStream {
+        let (ctx, st, q) = (self.ctx, self.st, self.q);
+        let (real, zero, note_damped, steering_error) = (
+            ctx.real(),
+            ctx.zero(),
+            ctx.note_damped(),
+            ctx.steering_error(),
+        );
+        let mut body = TokenStream::new();
+        for b in self.blocks {
+            let local_row = |r: usize| b.rows.iter().position(|x| *x == r).unwrap_or(0);
+            let local_col = |c: usize| b.cols.iter().position(|x| *x == c).unwrap_or(0);
+            let mut joints: Vec<usize> = st
+                .steering
+                .iter()
+                .map(|e| e.joint)
+                .filter(|j| b.cols.contains(j))
+                .collect();
+            joints.dedup();
+            let drive: Vec<usize> = b
+                .cols
+                .iter()
+                .copied()
+                .filter(|c| !joints.contains(c))
+                .collect();
+            let mut steer = TokenStream::new();
+            let mut moves_rows = false;
+            for &j in &joints {
+                let entries: Vec<_> = st.steering.iter().filter(|e| e.joint == j).collect();
+                let sign = entries[0].sign;
+                let xs: Vec<Literal> = entries.iter().map(|e| lit(local_row(e.rows[0]))).collect();
+                let ys: Vec<Literal> = entries.iter().map(|e| lit(local_row(e.rows[1]))).collect();
+                let col = lit(j);
+                let gain = if sign > 0.0 {
+                    quote!(k_steer)
+                } else {
+                    quote!(-k_steer)
+                };
                 steer.extend(quote! {
-                    t -= qg.column(#lc) * qdot[#col];
+                    qdot[#col] = #gain * #steering_error(#(t[#xs])+*, #(t[#ys])+*);
                 });
-            }
-        }
-        let (r, d) = (lit(b.rows.len()), lit(drive.len()));
-        let dl: Vec<Literal> = drive.iter().map(|&c| lit(local_col(c))).collect();
-        let dg = lits(&drive);
-        let bind = &b.bind;
-        let t_decl = if moves_rows {
-            quote!(let mut t = pg * xd;)
-        } else {
-            quote!(let t = pg * xd;)
-        };
-        if let Some(solve) = constant_block(model, q, &b.rows, &drive, bake)
-            .as_ref()
-            .and_then(constant_least_squares)
-        {
-            body.extend(quote! {
-                {
-                    #bind
-                    #t_decl
-                    #steer
-                    const DCOLS: [usize; #d] = [#(#dg),*];
-                    // The drive block is constant here: its pseudo-inverse is computed by
-                    // the generator.
-                    #solve
-                    for (j, &col) in DCOLS.iter().enumerate() {
-                        qdot[col] = x[j];
-                    }
+                // What this steering rate already does to the rows (zero for a wheel centred
+                // on its steering axis; a caster module's wheels move along their x rows).
+                if b.rows.iter().any(|&r| !q[r][j].is_zero()) {
+                    moves_rows = true;
+                    let lc = lit(local_col(j));
+                    let moved = ctx.scaled(quote!(qg.column(#lc)), quote!(qdot[#col]));
+                    steer.extend(quote! {
+                        t -= #moved;
+                    });
                 }
-            });
-            continue;
-        }
-        body.extend(quote! {
+            }
+            let (r, d) = (lit(b.rows.len()), lit(drive.len()));
+            let dl: Vec<Literal> = drive.iter().map(|&c| lit(local_col(c))).collect();
+            let dg = lits(&drive);
+            let bind = &b.bind;
+            let t_decl = if moves_rows {
+                quote!(let mut t = pg * xd;)
+            } else {
+                quote!(let t = pg * xd;)
+            };
+            if let Some(solve) = constant_block(self.model, q, &b.rows, &drive, self.bake)
+                .as_ref()
+                .and_then(|m| constant_least_squares(m, &zero))
+            {
+                body.extend(quote! {
+                    {
+                        #bind
+                        #t_decl
+                        #steer
+                        const DCOLS: [usize; #d] = [#(#dg),*];
+                        // The drive block is constant here: its pseudo-inverse is computed by
+                        // the generator.
+                        #solve
+                        for (j, &col) in DCOLS.iter().enumerate() {
+                            qdot[col] = x[j];
+                        }
+                    }
+                });
+                continue;
+            }
+            let res = ctx.norm2(quote!(t - qd * x));
+            body.extend(quote! {
             {
                 #bind
                 #t_decl
                 #steer
                 const DLOCAL: [usize; #d] = [#(#dl),*];
                 const DCOLS: [usize; #d] = [#(#dg),*];
-                let qd = ::nalgebra::SMatrix::<f64, #r, #d>::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+                let qd = ::nalgebra::SMatrix::<#real, #r, #d>::from_fn(|i, j| qg[(i, DLOCAL[j])]);
                 let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-                res2 += (t - qd * x).norm_squared();
+                res2 += #res;
                 for (j, &col) in DCOLS.iter().enumerate() {
                     qdot[col] = x[j];
                 }
-                report.damped |= damped;
+                #note_damped
             }
         });
-    }
-    quote! {
-        /// Steered wheels: each steering joint turns its wheels towards the direction their
-        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
-        /// `k_steer` times the angle error; the other joints by least squares at the
-        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
-        /// the residual (misalignment slip) is reported. Rates are scaled to
-        /// [`RATE_LIMITS`]. No allocation.
-        #[must_use]
-        pub fn steered_step(&self, q: &Joints, #g_param xdot: &Body, k_steer: f64) -> (Joints, ::awr_core::StepReport) {
-            #gather
-            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-            let mut qdot = [0.0; NUM_JOINTS];
-            let mut report = ::awr_core::StepReport::default();
-            let mut res2 = 0.0;
-            #body
-            report.residual = ::awr_core::sqrt(res2);
-            let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-            (qdot, report)
         }
+        self.residual_step(
+            " Steered wheels: each steering joint turns its wheels towards the direction their\n \
+         contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at\n \
+         `k_steer` times the angle error; the other joints by least squares at the\n \
+         current steering (a wheel not yet aligned is driven at the cosine of its error);\n \
+         the residual (misalignment slip) is reported. Rates are scaled to\n \
+         [`RATE_LIMITS`]. No allocation.",
+            "steered_step",
+            &self.params(&[("k_steer", quote!(f64), false)]),
+            body,
+        )
     }
-}
 
-/// Scheme I (Eq. 17–21), group by group: the posture joints move at `eta_dot`, the others
-/// solve `Q_C q̇_C = P_g Ẋ − Q_H η̇` with the kernel the block's structure allows.
-fn scheme1(
-    model: &ConstraintModel,
-    st: &StructureBuf,
-    blocks: &[Block],
-    q: &[Vec<Expr>],
-    bake: bool,
-    g_param: &TokenStream,
-    gather: &TokenStream,
-) -> TokenStream {
-    let mut body = TokenStream::new();
-    let mut damps = false;
-    for b in blocks {
-        let local = |c: &usize| b.cols.iter().position(|x| x == c).unwrap_or(0);
-        let solved: Vec<usize> = b
-            .cols
-            .iter()
-            .copied()
-            .filter(|c| !st.posture.contains(c))
-            .collect();
-        let posture: Vec<usize> = b
-            .cols
-            .iter()
-            .copied()
-            .filter(|c| st.posture.contains(c))
-            .collect();
-        let pidx: Vec<usize> = posture
-            .iter()
-            .map(|c| st.posture.iter().position(|x| x == c).unwrap_or(0))
-            .collect();
-        let (r, h) = (lit(b.rows.len()), lit(posture.len()));
-        let hl: Vec<Literal> = posture.iter().map(|c| lit(local(c))).collect();
-        let pidx = lits(&pidx);
-        let bind = &b.bind;
-        let posture_part = quote! {
-            const HCOLS: [usize; #h] = [#(#hl),*];
-            const PIDX: [usize; #h] = [#(#pidx),*];
-            let qh = ::nalgebra::SMatrix::<f64, #r, #h>::from_fn(|i, j| qg[(i, HCOLS[j])]);
-            let eh = ::nalgebra::SVector::<f64, #h>::from_fn(|j, _| eta_dot[PIDX[j]]);
-        };
-        let solve = match permuted_diagonal(q, &b.rows, &solved) {
-            Some(perm) => {
-                // With baked parameters, a diagonal entry free of joint angles is a known
-                // nonzero number: multiply by its reciprocal, no damping needed.
-                let known: Option<Vec<f64>> = bake
-                    .then(|| {
-                        b.rows
-                            .iter()
-                            .zip(&perm)
-                            .map(|(&r, &c)| {
-                                constant_block(model, q, &[r], &[c], true)
-                                    .map(|m| m[(0, 0)])
-                                    .filter(|v| v.abs() > 1e-9)
-                            })
-                            .collect()
-                    })
-                    .flatten();
-                let dl: Vec<Literal> = perm.iter().map(|c| lit(local(c))).collect();
-                let perm = lits(&perm);
-                match known {
-                    Some(vals) => {
-                        let inv: Vec<f64> = vals.iter().map(|v| 1.0 / v).collect();
-                        quote! {
-                            // Q_C is a permuted diagonal of constants here.
-                            const SOLVED: [usize; #r] = [#(#perm),*];
-                            const INV: [f64; #r] = [#(#inv),*];
-                            let x = ::awr_core::kernels::scheme1_group_constant(&pg, &INV, &qh, &xd, &eh);
-                            for (i, &col) in SOLVED.iter().enumerate() {
-                                qdot[col] = x[i];
+    /// Scheme I (Eq. 17–21), group by group: the posture joints move at `eta_dot`, the others
+    /// solve `Q_C q̇_C = P_g Ẋ − Q_H η̇` with the kernel the block's structure allows.
+    fn scheme1(&self) -> TokenStream {
+        let (ctx, gather, st, q, model, bake) = (
+            self.ctx,
+            self.gather,
+            self.st,
+            self.q,
+            self.model,
+            self.bake,
+        );
+        let (real, zero, note_damped, report_default, finish) = (
+            ctx.real(),
+            ctx.zero(),
+            ctx.note_damped(),
+            ctx.report_default(),
+            ctx.finish(),
+        );
+        let mut body = TokenStream::new();
+        let mut damps = false;
+        for b in self.blocks {
+            let local = |c: &usize| b.cols.iter().position(|x| x == c).unwrap_or(0);
+            let solved: Vec<usize> = b
+                .cols
+                .iter()
+                .copied()
+                .filter(|c| !st.posture.contains(c))
+                .collect();
+            let posture: Vec<usize> = b
+                .cols
+                .iter()
+                .copied()
+                .filter(|c| st.posture.contains(c))
+                .collect();
+            let pidx: Vec<usize> = posture
+                .iter()
+                .map(|c| st.posture.iter().position(|x| x == c).unwrap_or(0))
+                .collect();
+            let (r, h) = (lit(b.rows.len()), lit(posture.len()));
+            let hl: Vec<Literal> = posture.iter().map(|c| lit(local(c))).collect();
+            let pidx = lits(&pidx);
+            let bind = &b.bind;
+            let posture_part = quote! {
+                const HCOLS: [usize; #h] = [#(#hl),*];
+                const PIDX: [usize; #h] = [#(#pidx),*];
+                let qh = ::nalgebra::SMatrix::<#real, #r, #h>::from_fn(|i, j| qg[(i, HCOLS[j])]);
+                let eh = ::nalgebra::SVector::<#real, #h>::from_fn(|j, _| eta_dot[PIDX[j]]);
+            };
+            let solve = match permuted_diagonal(q, &b.rows, &solved) {
+                Some(perm) => {
+                    // With baked parameters, a diagonal entry free of joint angles is a known
+                    // nonzero number: multiply by its reciprocal, no damping needed.
+                    let known: Option<Vec<f64>> = bake
+                        .then(|| {
+                            b.rows
+                                .iter()
+                                .zip(&perm)
+                                .map(|(&r, &c)| {
+                                    constant_block(model, q, &[r], &[c], true)
+                                        .map(|m| m[(0, 0)])
+                                        .filter(|v| v.abs() > 1e-9)
+                                })
+                                .collect()
+                        })
+                        .flatten();
+                    let dl: Vec<Literal> = perm.iter().map(|c| lit(local(c))).collect();
+                    let perm = lits(&perm);
+                    match known {
+                        Some(vals) => {
+                            let inv: Vec<f64> = vals.iter().map(|v| 1.0 / v).collect();
+                            quote! {
+                                // Q_C is a permuted diagonal of constants here.
+                                const SOLVED: [usize; #r] = [#(#perm),*];
+                                const INV: [f64; #r] = [#(#inv),*];
+                                let x = ::awr_core::kernels::scheme1_group_constant(&pg, &INV, &qh, &xd, &eh);
+                                for (i, &col) in SOLVED.iter().enumerate() {
+                                    qdot[col] = x[i];
+                                }
+                            }
+                        }
+                        None => {
+                            damps = true;
+                            quote! {
+                                // Q_C is a permuted diagonal here: one division per row.
+                                const SOLVED: [usize; #r] = [#(#perm),*];
+                                const DIAG: [usize; #r] = [#(#dl),*];
+                                let d = ::nalgebra::SVector::<#real, #r>::from_fn(|i, _| qg[(i, DIAG[i])]);
+                                let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(&pg, &d, &qh, &xd, &eh);
+                                for (i, &col) in SOLVED.iter().enumerate() {
+                                    qdot[col] = x[i];
+                                }
+                                #note_damped
                             }
                         }
                     }
-                    None => {
-                        damps = true;
-                        quote! {
-                            // Q_C is a permuted diagonal here: one division per row.
-                            const SOLVED: [usize; #r] = [#(#perm),*];
-                            const DIAG: [usize; #r] = [#(#dl),*];
-                            let d = ::nalgebra::SVector::<f64, #r>::from_fn(|i, _| qg[(i, DIAG[i])]);
-                            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(&pg, &d, &qh, &xd, &eh);
-                            for (i, &col) in SOLVED.iter().enumerate() {
-                                qdot[col] = x[i];
-                            }
-                            report.damped |= damped;
+                }
+                None => {
+                    damps = true;
+                    let sl: Vec<Literal> = solved.iter().map(|c| lit(local(c))).collect();
+                    let sc = lits(&solved);
+                    quote! {
+                        const SOLVED: [usize; #r] = [#(#sc),*];
+                        const SCOLS: [usize; #r] = [#(#sl),*];
+                        let qc = ::nalgebra::SMatrix::<#real, #r, #r>::from_fn(|i, j| qg[(i, SCOLS[j])]);
+                        let (x, damped) = ::awr_core::kernels::scheme1_group(&pg, &qc, &qh, &xd, &eh);
+                        for (j, &col) in SOLVED.iter().enumerate() {
+                            qdot[col] = x[j];
                         }
+                        #note_damped
                     }
                 }
-            }
-            None => {
-                damps = true;
-                let sl: Vec<Literal> = solved.iter().map(|c| lit(local(c))).collect();
-                let sc = lits(&solved);
-                quote! {
-                    const SOLVED: [usize; #r] = [#(#sc),*];
-                    const SCOLS: [usize; #r] = [#(#sl),*];
-                    let qc = ::nalgebra::SMatrix::<f64, #r, #r>::from_fn(|i, j| qg[(i, SCOLS[j])]);
-                    let (x, damped) = ::awr_core::kernels::scheme1_group(&pg, &qc, &qh, &xd, &eh);
-                    for (j, &col) in SOLVED.iter().enumerate() {
-                        qdot[col] = x[j];
-                    }
-                    report.damped |= damped;
+            };
+            body.extend(quote! {
+                {
+                    #bind
+                    #posture_part
+                    #solve
                 }
-            }
-        };
-        body.extend(quote! {
-            {
-                #bind
-                #posture_part
-                #solve
-            }
-        });
-    }
-    let report_decl = if damps {
-        quote!(let mut report = ::awr_core::StepReport::default();)
-    } else {
-        quote!(let report = ::awr_core::StepReport::default();)
-    };
-    quote! {
-        /// Scheme I (Eq. 17–21): the posture joints move at `eta_dot` (in [`POSTURE`]
-        /// order); the other joints solve `P_C Ẋ = Q_C q̇_C` group by group, by division
-        /// where `Q_C` is a permuted diagonal. Damped near singularities; rates scaled to
-        /// [`RATE_LIMITS`]. No allocation.
-        #[must_use]
-        pub fn scheme1_step(&self, q: &Joints, #g_param xdot: &Body, eta_dot: &Posture) -> (Joints, ::awr_core::StepReport) {
-            #gather
-            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-            let mut qdot = [0.0; NUM_JOINTS];
-            for (k, &col) in POSTURE.iter().enumerate() {
-                qdot[col] = eta_dot[k];
-            }
-            #report_decl
-            #body
-            let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-            (qdot, report)
+            });
         }
+        let report_decl = if damps {
+            quote!(let mut report = #report_default;)
+        } else {
+            quote!(let report = #report_default;)
+        };
+        ctx.method(
+            " Scheme I (Eq. 17–21): the posture joints move at `eta_dot` (in [`POSTURE`]\n \
+         order); the other joints solve `P_C Ẋ = Q_C q̇_C` group by group, by division\n \
+         where `Q_C` is a permuted diagonal. Damped near singularities; rates scaled to\n \
+         [`RATE_LIMITS`]. No allocation.",
+            "scheme1_step",
+            &self.params(&[("eta_dot", ctx.ty("Posture").into_token_stream(), true)]),
+            quote! {
+                #gather
+                let xd = ::nalgebra::SVector::<#real, NUM_BODY>::from_column_slice(xdot);
+                let mut qdot = [#zero; NUM_JOINTS];
+                for (k, &col) in POSTURE.iter().enumerate() {
+                    qdot[col] = eta_dot[k];
+                }
+                #report_decl
+                #body
+                #finish
+                (qdot, report)
+            },
+        )
     }
 }

@@ -691,6 +691,11 @@ pub(crate) fn module(
                 /// configuration `l`.
                 pub type JointsLanes = [::awr_core::simd::F64x4; NUM_JOINTS];
                 #g
+                /// Chassis twists of four configurations, one per lane (the lane steps).
+                pub type BodyLanes = [::awr_core::simd::F64x4; NUM_BODY];
+                /// Posture-joint rates of four configurations, one per lane, in
+                /// [`POSTURE`] order.
+                pub type PostureLanes = [::awr_core::simd::F64x4; NUM_POSTURE];
             }
         }
     };
@@ -1329,7 +1334,7 @@ pub(crate) fn module(
         })
         .collect();
     let steps = if options.controllers {
-        crate::control::steps(model, &st, &robot_ty, options.bake_params)
+        crate::control::steps(model, &st, &robot_ty, options.bake_params, simd_mode)
     } else {
         crate::control::Steps {
             items: TokenStream::new(),

@@ -15,8 +15,126 @@
 //! for `μ ≥ μ₀`, else `λ² = λ²_max (1 − μ/μ₀)² m`. Scale-free: `λ²` is relative to the size
 //! of `A`. `μ₀ = 10⁻³`, `λ²_max = 10⁻²`.
 
+//!
+//! Every kernel is generic over [`Real`]: `f64` (one configuration) or
+//! [`F64x4`](crate::simd::F64x4) (four configurations, one per lane, what the generated
+//! `…_step_lanes` functions of `--sincos simd` modules run). Lane by lane, the `F64x4`
+//! instance computes the `f64` instance's operations in the same order — the damping
+//! schedule lane by lane, each test a select — so lane `l` of a lane step equals the
+//! scalar step of configuration `l`. The `_lanes` functions ([`finish_step_lanes`],
+//! [`steering_error_lanes`], [`note_damped_lanes`], [`note_residual_lanes`]) are the lane
+//! forms of the end of a step.
+
 use crate::StepReport;
-use nalgebra::{SMatrix, SVector};
+use crate::simd::{F64x4, Mask4};
+use core::ops::{Div, Mul, Neg};
+use nalgebra::{ClosedAddAssign, ClosedMulAssign, ClosedSubAssign, SMatrix, SVector, Scalar};
+use num_traits::{One, Zero};
+
+/// The number type of the kernels: `f64`, or [`F64x4`] for four configurations at once.
+/// Sealed: implemented by those two.
+pub trait Real:
+    Scalar
+    + Copy
+    + Zero
+    + One
+    + ClosedAddAssign
+    + ClosedSubAssign
+    + ClosedMulAssign
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Mul<f64, Output = Self>
+    + sealed::Sealed
+{
+    /// A truth value per configuration (`bool`, or [`Mask4`] for lanes).
+    type Mask: Copy + Default + core::ops::BitOr<Output = Self::Mask> + core::ops::BitOrAssign;
+    /// Configurations in one value (1 or 4).
+    const LANES: usize;
+    /// [`damping`] of each configuration.
+    fn damping(det: Self, trace: Self, k: usize) -> Self;
+    /// `self > 0` per configuration.
+    fn positive(self) -> Self::Mask;
+    /// `a` where `m` holds, else `b`, per configuration.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// Configuration `l`'s value.
+    fn lane(self, l: usize) -> f64;
+    /// Set configuration `l`'s value.
+    fn set_lane(&mut self, l: usize, v: f64);
+    /// A mask with configuration `l` set to `f(l)`.
+    fn mask_from(f: impl Fn(usize) -> bool) -> Self::Mask;
+}
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for f64 {}
+    impl Sealed for super::F64x4 {}
+}
+
+impl Real for f64 {
+    type Mask = bool;
+    const LANES: usize = 1;
+    #[inline(always)]
+    fn damping(det: f64, trace: f64, k: usize) -> f64 {
+        damping(det, trace, k)
+    }
+    #[inline(always)]
+    fn positive(self) -> bool {
+        self > 0.0
+    }
+    #[inline(always)]
+    fn select(m: bool, a: f64, b: f64) -> f64 {
+        if m { a } else { b }
+    }
+    #[inline(always)]
+    fn lane(self, _l: usize) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, _l: usize, v: f64) {
+        *self = v;
+    }
+    #[inline(always)]
+    fn mask_from(f: impl Fn(usize) -> bool) -> bool {
+        f(0)
+    }
+}
+
+impl Real for F64x4 {
+    type Mask = Mask4;
+    const LANES: usize = 4;
+    #[inline(always)]
+    fn damping(det: F64x4, trace: F64x4, k: usize) -> F64x4 {
+        let (d, t) = (det.0, trace.0);
+        F64x4([
+            damping(d[0], t[0], k),
+            damping(d[1], t[1], k),
+            damping(d[2], t[2], k),
+            damping(d[3], t[3], k),
+        ])
+    }
+    #[inline(always)]
+    fn positive(self) -> Mask4 {
+        let x = self.0;
+        Mask4([x[0] > 0.0, x[1] > 0.0, x[2] > 0.0, x[3] > 0.0])
+    }
+    #[inline(always)]
+    fn select(m: Mask4, a: F64x4, b: F64x4) -> F64x4 {
+        let s = |l: usize| if m.0[l] { a.0[l] } else { b.0[l] };
+        F64x4([s(0), s(1), s(2), s(3)])
+    }
+    #[inline(always)]
+    fn lane(self, l: usize) -> f64 {
+        self.0[l]
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, l: usize, v: f64) {
+        self.0[l] = v;
+    }
+    #[inline(always)]
+    fn mask_from(f: impl Fn(usize) -> bool) -> Mask4 {
+        Mask4([f(0), f(1), f(2), f(3)])
+    }
+}
 
 /// Below this normalised determinant the damping starts.
 pub const MU0: f64 = 1e-3;
@@ -25,7 +143,7 @@ pub const LAMBDA_MAX2: f64 = 1e-2;
 
 /// `λ²` for a `k×k` SPD matrix with the given determinant and trace.
 #[must_use]
-#[inline]
+#[inline(always)]
 pub fn damping(det: f64, trace: f64, k: usize) -> f64 {
     let m = trace / k as f64;
     if m.is_nan() || m <= 0.0 || !m.is_finite() {
@@ -44,79 +162,94 @@ pub fn damping(det: f64, trace: f64, k: usize) -> f64 {
 }
 
 /// The damped solve in closed form for `k ≤ 3` on column-major slices (`a` is `k×k`, `r` and
-/// `y` have `k` entries); `None` for larger `k`. Returns whether damping was applied.
-#[inline]
-pub fn solve_small(k: usize, a: &[f64], r: &[f64], y: &mut [f64]) -> Option<bool> {
+/// `y` have `k` entries); `None` for larger `k`. Returns whether damping was applied. A
+/// system whose damped determinant is not positive gets `y = 0`.
+#[inline(always)]
+pub fn solve_small<T: Real>(k: usize, a: &[T], r: &[T], y: &mut [T]) -> Option<T::Mask> {
     if a.len() < k * k || r.len() < k || y.len() < k {
         return None;
     }
     let at = |i: usize, j: usize| a[j * k + i];
+    let zero = T::zero();
     match k {
-        0 => Some(false),
+        0 => Some(T::Mask::default()),
         1 => {
             let d = at(0, 0);
-            let l = damping(d, d, 1);
+            let l = T::damping(d, d, 1);
             let s = d + l;
-            y[0] = if s > 0.0 { r[0] / s } else { 0.0 };
-            Some(l > 0.0)
+            y[0] = T::select(s.positive(), r[0] / s, zero);
+            Some(l.positive())
         }
         2 => {
             let (a00, a01, a10, a11) = (at(0, 0), at(0, 1), at(1, 0), at(1, 1));
-            let l = damping(a00 * a11 - a01 * a10, a00 + a11, 2);
+            let l = T::damping(a00 * a11 - a01 * a10, a00 + a11, 2);
             let (b00, b11) = (a00 + l, a11 + l);
             let det = b00 * b11 - a01 * a10;
-            if det > 0.0 {
-                y[0] = (b11 * r[0] - a01 * r[1]) / det;
-                y[1] = (b00 * r[1] - a10 * r[0]) / det;
-            } else {
-                y[0] = 0.0;
-                y[1] = 0.0;
-            }
-            Some(l > 0.0)
+            let ok = det.positive();
+            y[0] = T::select(ok, (b11 * r[0] - a01 * r[1]) / det, zero);
+            y[1] = T::select(ok, (b00 * r[1] - a10 * r[0]) / det, zero);
+            Some(l.positive())
         }
         3 => {
-            let det3 = |b: &dyn Fn(usize, usize) -> f64| {
+            let det3 = |b: &dyn Fn(usize, usize) -> T| {
                 b(0, 0) * (b(1, 1) * b(2, 2) - b(1, 2) * b(2, 1))
                     - b(0, 1) * (b(1, 0) * b(2, 2) - b(1, 2) * b(2, 0))
                     + b(0, 2) * (b(1, 0) * b(2, 1) - b(1, 1) * b(2, 0))
             };
-            let l = damping(det3(&at), at(0, 0) + at(1, 1) + at(2, 2), 3);
+            let l = T::damping(det3(&at), at(0, 0) + at(1, 1) + at(2, 2), 3);
             let b = |i: usize, j: usize| if i == j { at(i, j) + l } else { at(i, j) };
             let det = det3(&b);
-            if det > 0.0 {
-                // Cramer's rule with the adjugate.
-                let c = |i: usize, j: usize| {
-                    let (r0, r1) = ([1, 0, 0][i], [2, 2, 1][i]);
-                    let (c0, c1) = ([1, 0, 0][j], [2, 2, 1][j]);
-                    let minor = b(r0, c0) * b(r1, c1) - b(r0, c1) * b(r1, c0);
-                    if (i + j).is_multiple_of(2) {
-                        minor
-                    } else {
-                        -minor
-                    }
-                };
-                for (i, yi) in y.iter_mut().enumerate().take(3) {
-                    *yi = (0..3).map(|j| c(j, i) * r[j]).sum::<f64>() / det;
+            let ok = det.positive();
+            // Cramer's rule with the adjugate.
+            let c = |i: usize, j: usize| {
+                let (r0, r1) = ([1, 0, 0][i], [2, 2, 1][i]);
+                let (c0, c1) = ([1, 0, 0][j], [2, 2, 1][j]);
+                let minor = b(r0, c0) * b(r1, c1) - b(r0, c1) * b(r1, c0);
+                if (i + j).is_multiple_of(2) {
+                    minor
+                } else {
+                    -minor
                 }
-            } else {
-                y.iter_mut().take(3).for_each(|v| *v = 0.0);
+            };
+            for (i, yi) in y.iter_mut().enumerate().take(3) {
+                let sum = (0..3).fold(zero, |acc, j| acc + c(j, i) * r[j]);
+                *yi = T::select(ok, sum / det, zero);
             }
-            Some(l > 0.0)
+            Some(l.positive())
         }
         _ => None,
     }
 }
 
 /// Damped solve for a static `K×K` SPD matrix; no allocation. Returns `(y, damped)`.
+/// `K ≤ 3` in closed form ([`solve_small`]); larger `K` by Cholesky, configuration by
+/// configuration.
 #[must_use]
-pub fn solve_damped<const K: usize>(
-    a: &SMatrix<f64, K, K>,
-    r: &SVector<f64, K>,
-) -> (SVector<f64, K>, bool) {
-    let mut y = SVector::<f64, K>::zeros();
+#[inline(always)]
+pub fn solve_damped<T: Real, const K: usize>(
+    a: &SMatrix<T, K, K>,
+    r: &SVector<T, K>,
+) -> (SVector<T, K>, T::Mask) {
+    let mut y = SVector::<T, K>::zeros();
     if let Some(d) = solve_small(K, a.as_slice(), r.as_slice(), y.as_mut_slice()) {
         return (y, d);
     }
+    let mut damped = [false; 4];
+    for (l, d) in damped.iter_mut().enumerate().take(T::LANES) {
+        let (yl, dl) = cholesky_damped(&a.map(|e| e.lane(l)), &r.map(|e| e.lane(l)));
+        for (dst, v) in y.iter_mut().zip(yl.iter()) {
+            dst.set_lane(l, *v);
+        }
+        *d = dl;
+    }
+    (y, T::mask_from(|l| damped[l]))
+}
+
+/// [`solve_damped`] of one configuration by Cholesky (any `K`).
+fn cholesky_damped<const K: usize>(
+    a: &SMatrix<f64, K, K>,
+    r: &SVector<f64, K>,
+) -> (SVector<f64, K>, bool) {
     // det of an SPD matrix from its Cholesky factor (0 when it is not positive definite).
     let det = a.cholesky().map_or(0.0, |c| {
         let p = c.l_dirty().diagonal().product();
@@ -132,7 +265,7 @@ pub fn solve_damped<const K: usize>(
 
 /// Scale all rates by one factor so none exceeds its limit (the direction of motion is
 /// kept). Returns `(scaled, factor)`.
-#[inline]
+#[inline(always)]
 pub fn scale_to_limits(rates: &mut [f64], limits: &[f64]) -> (bool, f64) {
     let mut f: f64 = 1.0;
     for (r, l) in rates.iter().zip(limits) {
@@ -150,7 +283,7 @@ pub fn scale_to_limits(rates: &mut [f64], limits: &[f64]) -> (bool, f64) {
 
 /// The end of every control step: non-finite rates become zeros (`degraded`), then all
 /// rates are scaled by one factor to respect the limits.
-#[inline]
+#[inline(always)]
 pub fn finish_step(rates: &mut [f64], limits: &[f64], mut report: StepReport) -> StepReport {
     if !rates.iter().all(|x| x.is_finite()) {
         rates.iter_mut().for_each(|x| *x = 0.0);
@@ -167,12 +300,13 @@ pub fn finish_step(rates: &mut [f64], limits: &[f64], mut report: StepReport) ->
 /// twist and `Z_g`, the correction `Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ − Q_g Z_g)` to add to
 /// `Z_g`, and whether damping was active.
 #[must_use]
-pub fn scheme2_group<const R: usize, const C: usize, const B: usize>(
-    pg: &SMatrix<f64, R, B>,
-    qg: &SMatrix<f64, R, C>,
-    xd: &SVector<f64, B>,
-    zg: &SVector<f64, C>,
-) -> (SVector<f64, C>, bool) {
+#[inline(always)]
+pub fn scheme2_group<T: Real, const R: usize, const C: usize, const B: usize>(
+    pg: &SMatrix<T, R, B>,
+    qg: &SMatrix<T, R, C>,
+    xd: &SVector<T, B>,
+    zg: &SVector<T, C>,
+) -> (SVector<T, C>, T::Mask) {
     let (y, damped) = solve_damped(&(qg * qg.transpose()), &(pg * xd - qg * zg));
     (qg.transpose() * y, damped)
 }
@@ -181,13 +315,14 @@ pub fn scheme2_group<const R: usize, const C: usize, const B: usize>(
 /// `Q_C q̇_C = P_g Ẋ − Q_H η̇` (`Q_C` R×R square, `Q_H` the group's posture columns), by the
 /// damped normal equations; and whether damping was active.
 #[must_use]
-pub fn scheme1_group<const R: usize, const H: usize, const B: usize>(
-    pg: &SMatrix<f64, R, B>,
-    qc: &SMatrix<f64, R, R>,
-    qh: &SMatrix<f64, R, H>,
-    xd: &SVector<f64, B>,
-    eh: &SVector<f64, H>,
-) -> (SVector<f64, R>, bool) {
+#[inline(always)]
+pub fn scheme1_group<T: Real, const R: usize, const H: usize, const B: usize>(
+    pg: &SMatrix<T, R, B>,
+    qc: &SMatrix<T, R, R>,
+    qh: &SMatrix<T, R, H>,
+    xd: &SVector<T, B>,
+    eh: &SVector<T, H>,
+) -> (SVector<T, R>, T::Mask) {
     let rhs = pg * xd - qh * eh;
     let (y, damped) = solve_damped(&(qc * qc.transpose()), &rhs);
     (qc.transpose() * y, damped)
@@ -197,32 +332,34 @@ pub fn scheme1_group<const R: usize, const H: usize, const B: usize>(
 /// `d` holds the diagonal entry of each row, solved row by row with the damping of
 /// `diag(d²)`; and whether damping was active.
 #[must_use]
-pub fn scheme1_group_diagonal<const R: usize, const H: usize, const B: usize>(
-    pg: &SMatrix<f64, R, B>,
-    d: &SVector<f64, R>,
-    qh: &SMatrix<f64, R, H>,
-    xd: &SVector<f64, B>,
-    eh: &SVector<f64, H>,
-) -> (SVector<f64, R>, bool) {
+#[inline(always)]
+pub fn scheme1_group_diagonal<T: Real, const R: usize, const H: usize, const B: usize>(
+    pg: &SMatrix<T, R, B>,
+    d: &SVector<T, R>,
+    qh: &SMatrix<T, R, H>,
+    xd: &SVector<T, B>,
+    eh: &SVector<T, H>,
+) -> (SVector<T, R>, T::Mask) {
     let rhs = pg * xd - qh * eh;
     let a = d.component_mul(d);
-    let lambda = damping(a.product(), a.sum(), R);
-    let x = SVector::<f64, R>::from_fn(|i, _| d[i] * rhs[i] / (a[i] + lambda));
-    (x, lambda > 0.0)
+    let lambda = T::damping(a.product(), a.sum(), R);
+    let x = SVector::<T, R>::from_fn(|i, _| d[i] * rhs[i] / (a[i] + lambda));
+    (x, lambda.positive())
 }
 
 /// Scheme I in one group whose `Q_C` is a permuted diagonal of known constants: `inv` holds
 /// the reciprocal of each row's entry, so each rate is one multiplication.
 #[must_use]
-pub fn scheme1_group_constant<const R: usize, const H: usize, const B: usize>(
-    pg: &SMatrix<f64, R, B>,
+#[inline(always)]
+pub fn scheme1_group_constant<T: Real, const R: usize, const H: usize, const B: usize>(
+    pg: &SMatrix<T, R, B>,
     inv: &[f64; R],
-    qh: &SMatrix<f64, R, H>,
-    xd: &SVector<f64, B>,
-    eh: &SVector<f64, H>,
-) -> SVector<f64, R> {
+    qh: &SMatrix<T, R, H>,
+    xd: &SVector<T, B>,
+    eh: &SVector<T, H>,
+) -> SVector<T, R> {
     let rhs = pg * xd - qh * eh;
-    SVector::<f64, R>::from_fn(|i, _| rhs[i] * inv[i])
+    SVector::<T, R>::from_fn(|i, _| rhs[i] * inv[i])
 }
 
 /// Least squares in one group: the rates `x` with `Q_g x` closest to `t` (`t = P_g Ẋ`, less
@@ -231,10 +368,11 @@ pub fn scheme1_group_constant<const R: usize, const H: usize, const B: usize>(
 /// (a fixed wheel, a skid-steer's, a castor), else `x = Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ t`. Returns
 /// `(x, damped)`; the residual `t − Q_g x` is the slip the constraints cannot avoid.
 #[must_use]
-pub fn least_squares_group<const R: usize, const C: usize>(
-    qg: &SMatrix<f64, R, C>,
-    t: &SVector<f64, R>,
-) -> (SVector<f64, C>, bool) {
+#[inline(always)]
+pub fn least_squares_group<T: Real, const R: usize, const C: usize>(
+    qg: &SMatrix<T, R, C>,
+    t: &SVector<T, R>,
+) -> (SVector<T, C>, T::Mask) {
     if C <= R {
         solve_damped(&(qg.transpose() * qg), &(qg.transpose() * t))
     } else {
@@ -267,6 +405,60 @@ pub fn steering_error(tx: f64, ty: f64) -> f64 {
     } else {
         d
     }
+}
+
+/// [`steering_error`] of four configurations.
+#[must_use]
+#[inline(always)]
+pub fn steering_error_lanes(tx: F64x4, ty: F64x4) -> F64x4 {
+    let e = |l: usize| steering_error(tx.0[l], ty.0[l]);
+    F64x4([e(0), e(1), e(2), e(3)])
+}
+
+/// [`finish_step`] of four configurations: `rates[j].0[l]` is joint `j`'s rate of
+/// configuration `l`, each configuration checked and scaled on its own.
+#[inline(always)]
+pub fn finish_step_lanes<const N: usize>(
+    rates: &mut [F64x4; N],
+    limits: &[f64; N],
+    reports: [StepReport; 4],
+) -> [StepReport; 4] {
+    let mut out = reports;
+    for (l, report) in out.iter_mut().enumerate() {
+        let mut r = [0.0; N];
+        for (dst, v) in r.iter_mut().zip(rates.iter()) {
+            *dst = v.0[l];
+        }
+        *report = finish_step(&mut r, limits, *report);
+        for (dst, v) in rates.iter_mut().zip(r) {
+            dst.0[l] = v;
+        }
+    }
+    out
+}
+
+/// `report.damped |= damped` for each of four configurations.
+#[inline(always)]
+pub fn note_damped_lanes(reports: &mut [StepReport; 4], damped: Mask4) {
+    for (r, d) in reports.iter_mut().zip(damped.0) {
+        r.damped |= d;
+    }
+}
+
+/// `report.residual = √res2` for each of four configurations.
+#[inline(always)]
+pub fn note_residual_lanes(reports: &mut [StepReport; 4], res2: F64x4) {
+    for (r, v) in reports.iter_mut().zip(res2.0) {
+        r.residual = libm::sqrt(v);
+    }
+}
+
+/// `‖v‖²` of a lane vector, summed in index order (what the lane steps use for the
+/// residual).
+#[must_use]
+#[inline(always)]
+pub fn norm_squared_lanes<const R: usize>(v: &SVector<F64x4, R>) -> F64x4 {
+    v.iter().fold(F64x4::ZERO, |acc, e| acc + *e * *e)
 }
 
 #[cfg(test)]
@@ -333,6 +525,68 @@ mod tests {
         assert!((steering_error(-1.0, 0.0)).abs() < 1e-15);
         assert_eq!(steering_error(0.0, 0.0), 0.0);
         assert!((steering_error(0.0, 1.0) - pi / 2.0).abs() < 1e-15);
+    }
+
+    /// `A = M Mᵀ` of size `K` per lane: lane 0 regular, lane 1 singular (a zero row), lane 2
+    /// nearly singular (damped), lane 3 zero.
+    fn lane_system<const K: usize>(seed: f64) -> (SMatrix<F64x4, K, K>, SVector<F64x4, K>) {
+        let m = |l: usize| {
+            SMatrix::<f64, K, K>::from_fn(|i, j| {
+                let v = ((i * 7 + j * 3) as f64 + seed).sin() + if i == j { 1.5 } else { 0.0 };
+                match (l, i) {
+                    (1, 0) => 0.0,
+                    (2, 0) => 1e-4 * v,
+                    (3, _) => 0.0,
+                    _ => v,
+                }
+            })
+        };
+        let a: [SMatrix<f64, K, K>; 4] = core::array::from_fn(|l| m(l) * m(l).transpose());
+        let r = SVector::<F64x4, K>::from_fn(|i, _| F64x4::splat(1.0 + i as f64));
+        (
+            SMatrix::from_fn(|i, j| F64x4(core::array::from_fn(|l| a[l][(i, j)]))),
+            r,
+        )
+    }
+
+    fn lanes_equal_scalar<const K: usize>(seed: f64) -> usize {
+        let (a, r) = lane_system::<K>(seed);
+        let (y, d) = solve_damped(&a, &r);
+        for l in 0..4 {
+            let (yl, dl) = solve_damped(&a.map(|e| e.0[l]), &r.map(|e| e.0[l]));
+            assert_eq!(d.0[l], dl, "K {K} lane {l}");
+            for i in 0..K {
+                assert_eq!(
+                    y[i].0[l].to_bits(),
+                    yl[i].to_bits(),
+                    "K {K} lane {l} entry {i}"
+                );
+            }
+        }
+        d.0.iter().filter(|x| **x).count()
+    }
+
+    #[test]
+    fn lane_kernels_equal_the_scalar_kernels_lane_by_lane() {
+        // Closed forms (K ≤ 3) and Cholesky (K = 4), regular, singular, damped and zero
+        // systems side by side: every lane is the scalar solve bit for bit.
+        let mut damped = 0;
+        for seed in [0.1, 0.7, 2.3] {
+            damped += lanes_equal_scalar::<1>(seed)
+                + lanes_equal_scalar::<2>(seed)
+                + lanes_equal_scalar::<3>(seed)
+                + lanes_equal_scalar::<4>(seed);
+        }
+        assert!(damped >= 12, "{damped}");
+        // The step's end per lane: lane 1 scaled, lane 2 degraded.
+        let mut rates = [
+            F64x4([0.5, 4.0, f64::NAN, -1.0]),
+            F64x4([0.1, -1.0, 0.0, 0.2]),
+        ];
+        let reps = finish_step_lanes(&mut rates, &[1.0, 2.0], [StepReport::default(); 4]);
+        assert!(!reps[0].scaled && reps[1].scaled && reps[2].degraded && !reps[3].scaled);
+        assert_eq!(rates[0].0, [0.5, 1.0, 0.0, -1.0]);
+        assert_eq!(rates[1].0, [0.1, -0.25, 0.0, 0.2]);
     }
 
     #[test]

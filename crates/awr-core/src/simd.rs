@@ -28,7 +28,9 @@
 //! and the detection's `_xgetbv`, called only when CPUID reports OSXSAVE. Generated code
 //! has none.
 
-use core::ops::{Add, Div, Mul, Neg, Sub};
+use core::ops::{
+    Add, AddAssign, BitOr, BitOrAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign,
+};
 
 /// An instruction set known to be usable, and the kernels compiled for it. Sealed: the
 /// implementations are [`Portable`], [`Avx2Fma`] and [`Avx512`].
@@ -353,6 +355,60 @@ lane_op!(Add, add, +);
 lane_op!(Sub, sub, -);
 lane_op!(Mul, mul, *);
 lane_op!(Div, div, /);
+
+macro_rules! lane_assign {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl $tr for F64x4 {
+            #[inline(always)]
+            fn $f(&mut self, b: F64x4) {
+                *self = *self $op b;
+            }
+        }
+    };
+}
+
+lane_assign!(AddAssign, add_assign, +);
+lane_assign!(SubAssign, sub_assign, -);
+lane_assign!(MulAssign, mul_assign, *);
+lane_assign!(DivAssign, div_assign, /);
+
+impl num_traits::Zero for F64x4 {
+    #[inline(always)]
+    fn zero() -> Self {
+        F64x4::ZERO
+    }
+    #[inline(always)]
+    fn is_zero(&self) -> bool {
+        self.0.iter().all(|x| *x == 0.0)
+    }
+}
+
+impl num_traits::One for F64x4 {
+    #[inline(always)]
+    fn one() -> Self {
+        F64x4::splat(1.0)
+    }
+}
+
+/// A truth value per lane of an [`F64x4`] (the lane kernels' "damping was active" flags).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Mask4(pub [bool; 4]);
+
+impl BitOr for Mask4 {
+    type Output = Mask4;
+    #[inline(always)]
+    fn bitor(self, b: Mask4) -> Mask4 {
+        let (a, b) = (self.0, b.0);
+        Mask4([a[0] | b[0], a[1] | b[1], a[2] | b[2], a[3] | b[3]])
+    }
+}
+
+impl BitOrAssign for Mask4 {
+    #[inline(always)]
+    fn bitor_assign(&mut self, b: Mask4) {
+        *self = *self | b;
+    }
+}
 
 impl Neg for F64x4 {
     type Output = F64x4;

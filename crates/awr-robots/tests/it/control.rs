@@ -403,3 +403,131 @@ fn steered_wheels_align_and_then_roll_without_slip() {
         }
     }
 }
+
+/// Lane `l` of a lane step against the scalar step of configuration `l`: rates to 1e-12
+/// (relative), reports equal (flags exactly, scale and residual to 1e-12).
+fn same_step(
+    lanes: (&[awr_core::simd::F64x4], &[awr_core::StepReport; 4]),
+    l: usize,
+    one: (&[f64], &awr_core::StepReport),
+    what: &str,
+) {
+    let close = |a: f64, b: f64| {
+        a == b || (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-12 * b.abs().max(1.0)
+    };
+    for (j, (a, b)) in lanes.0.iter().zip(one.0).enumerate() {
+        assert!(
+            close(a.0[l], *b),
+            "{what} lane {l} joint {j}: {} vs {b}",
+            a.0[l]
+        );
+    }
+    let (a, b) = (lanes.1[l], one.1);
+    assert_eq!(
+        (a.damped, a.scaled, a.degraded),
+        (b.damped, b.scaled, b.degraded),
+        "{what} lane {l}"
+    );
+    assert!(
+        close(a.scale, b.scale) && close(a.residual, b.residual),
+        "{what} lane {l}: {a:?} vs {b:?}"
+    );
+}
+
+#[test]
+fn lane_steps_equal_the_scalar_steps() {
+    // Every family's lane step of every `--sincos simd` module that has one, at random
+    // configurations (some lanes far beyond the vector kernel's range, some not finite, some
+    // asking for rates far over the limits), against the same module's scalar step.
+    use awr_core::simd::F64x4;
+    use awr_robots::simd;
+    let mut rng = Rng(0x5eed_1a2e);
+    let lanes = |n: usize, s: f64, rng: &mut Rng| -> Vec<F64x4> {
+        (0..n)
+            .map(|_| F64x4(std::array::from_fn(|_| s * rng.next())))
+            .collect()
+    };
+    let (mut scaled, mut far, mut degraded) = (0, 0, 0);
+    for trial in 0..300 {
+        // Lane 1 of every tenth trial far out (a continuous joint after many turns), lane 2
+        // of every 37th NaN; every fifth trial asks for 50× the speed.
+        let speed = if trial % 5 == 0 { 50.0 } else { 1.0 };
+        let fix = |v: &mut Vec<F64x4>| {
+            if trial % 10 == 3 {
+                v[0].0[1] += 3.0e6;
+            }
+            if trial % 37 == 5 {
+                let k = 1 % v.len();
+                v[k].0[2] = f64::NAN;
+            }
+        };
+        macro_rules! check {
+            ($m:ident, $ty:ident) => {{
+                use simd::$m as m;
+                let r = m::$ty::default();
+                let mut q: m::JointsLanes = lanes(m::NUM_JOINTS, 3.0, &mut rng).try_into().unwrap();
+                let mut qv = q.to_vec();
+                fix(&mut qv);
+                q.copy_from_slice(&qv);
+                let xd: m::BodyLanes = lanes(m::NUM_BODY, speed, &mut rng).try_into().unwrap();
+                let one =
+                    |v: &[F64x4], l: usize| -> Vec<f64> { v.iter().map(|x| x.0[l]).collect() };
+                (r, q, xd, one)
+            }};
+        }
+        {
+            let (r, q, xd, one) = check!(roamer_yaml, Roamer);
+            let z: simd::roamer_yaml::JointsLanes = lanes(9, speed, &mut rng).try_into().unwrap();
+            let e: simd::roamer_yaml::PostureLanes = lanes(3, speed, &mut rng).try_into().unwrap();
+            let (a2, r2) = r.scheme2_step_lanes(&q, &xd, &z);
+            let (a1, r1) = r.scheme1_step_lanes(&q, &xd, &e);
+            let (ai, ri) = r.inverse_step_lanes(&q, &xd);
+            for l in 0..4 {
+                let ql: [f64; 9] = one(&q, l).try_into().unwrap();
+                let xl: [f64; 3] = one(&xd, l).try_into().unwrap();
+                let (b2, s2) = r.scheme2_step(&ql, &xl, &one(&z, l).try_into().unwrap());
+                same_step((&a2, &r2), l, (&b2, &s2), "roamer scheme2");
+                let (b1, s1) = r.scheme1_step(&ql, &xl, &one(&e, l).try_into().unwrap());
+                same_step((&a1, &r1), l, (&b1, &s1), "roamer scheme1");
+                let (bi, si) = r.inverse_step(&ql, &xl);
+                same_step((&ai, &ri), l, (&bi, &si), "roamer inverse");
+                scaled += usize::from(s2.scaled);
+                far += usize::from(ql.iter().any(|x| x.abs() > awr_core::REDUCE_LIMIT));
+                degraded += usize::from(s2.degraded);
+            }
+        }
+        {
+            let (r, q, xd, one) = check!(swerve_urdf, Swerve);
+            let (a, rep) = r.steered_step_lanes(&q, &xd, 20.0);
+            for l in 0..4 {
+                let (b, s) = r.steered_step(
+                    &one(&q, l).try_into().unwrap(),
+                    &one(&xd, l).try_into().unwrap(),
+                    20.0,
+                );
+                same_step((&a, &rep), l, (&b, &s), "swerve steered");
+            }
+        }
+        {
+            let (r, q, xd, one) = check!(rocker_bogie_urdf, RockerBogie);
+            let g: simd::rocker_bogie_urdf::GammasLanes =
+                lanes(simd::rocker_bogie_urdf::NUM_WHEELS, 0.5, &mut rng)
+                    .try_into()
+                    .unwrap();
+            let (a, rep) = r.inverse_step_lanes(&q, &g, &xd);
+            for l in 0..4 {
+                let (b, s) = r.inverse_step(
+                    &one(&q, l).try_into().unwrap(),
+                    &one(&g, l).try_into().unwrap(),
+                    &one(&xd, l).try_into().unwrap(),
+                );
+                same_step((&a, &rep), l, (&b, &s), "rocker-bogie inverse");
+            }
+        }
+    }
+    // The cases above were all reached.
+    assert!(
+        scaled > 20 && far > 20 && degraded > 0,
+        "{scaled} {far} {degraded}"
+    );
+}

@@ -108,6 +108,16 @@ fn simd_and_batched_evaluation_allocate_nothing() {
             roamer.constraints_batch_lanes(&ql, &mut out_l);
             sink += out_l[1].0[(0, 0)].0[2];
             sink += out[66].0[(0, 0)] + out_s[3].1[(1, 0)] + out_r[8].0[(0, 0)];
+            // The lane controller steps.
+            let v = |x: f64| awr_core::simd::F64x4([x, -x, 0.5 * x, 2.0]);
+            let (r2, _) = roamer.scheme2_step_lanes(&ql[0], &[v(0.3), v(0.1), v(x)], &[v(0.01); 9]);
+            let (r1, _) = roamer.scheme1_step_lanes(&ql[1], &[v(0.3), v(0.1), v(x)], &[v(0.05); 3]);
+            let (ri, _) = rover.inverse_step_lanes(
+                &[v(0.1); rocker_bogie_urdf::NUM_JOINTS],
+                &[v(0.05); rocker_bogie_urdf::NUM_WHEELS],
+                &[v(0.3), v(0.0), v(0.0), v(0.0), v(0.0), v(0.1)],
+            );
+            sink += r2[0].0[1] + r1[2].0[0] + ri[0].0[3];
         }
     });
     assert_eq!(n, 0, "allocations during SIMD or batched evaluation");
