@@ -104,6 +104,8 @@ impl Real for F64x4 {
     const LANES: usize = 4;
     #[inline(always)]
     fn damping(det: F64x4, trace: F64x4, k: usize) -> F64x4 {
+        // Lane by lane: a vector form of the schedule (its branches as selects) measured
+        // slower, 51 against 46 ns per configuration for the ROAMeR's Scheme II lanes.
         let (d, t) = (det.0, trace.0);
         F64x4([
             damping(d[0], t[0], k),
@@ -423,6 +425,9 @@ pub fn finish_step_lanes<const N: usize>(
     limits: &[f64; N],
     reports: [StepReport; 4],
 ) -> [StepReport; 4] {
+    // Configuration by configuration: a vector form (the finiteness test, the scale and the
+    // multiplication as selects across lanes) measured slower, 28.7 against 24.3 ns per
+    // configuration for the ROAMeR's Scheme I lanes.
     let mut out = reports;
     for (l, report) in out.iter_mut().enumerate() {
         let mut r = [0.0; N];
@@ -578,6 +583,21 @@ mod tests {
                 + lanes_equal_scalar::<4>(seed);
         }
         assert!(damped >= 12, "{damped}");
+        // The lane damping schedule at its edges: NaN, infinite, negative, zero and
+        // well-conditioned inputs, each lane the scalar value bit for bit.
+        let edge = [f64::NAN, f64::INFINITY, -1.0, 0.0, 1e-9, 0.5, 2.0, -0.0];
+        for k in 1..=4 {
+            for w in edge.windows(4) {
+                for t in [1.0, 0.0, -2.0, f64::NAN, f64::INFINITY, 3e-4] {
+                    let det = F64x4(w.try_into().unwrap());
+                    let lanes = <F64x4 as Real>::damping(det, F64x4::splat(t), k);
+                    for l in 0..4 {
+                        let want = damping(det.0[l], t, k);
+                        assert_eq!(lanes.0[l].to_bits(), want.to_bits(), "{} {t} {k}", det.0[l]);
+                    }
+                }
+            }
+        }
         // The step's end per lane: lane 1 scaled, lane 2 degraded.
         let mut rates = [
             F64x4([0.5, 4.0, f64::NAN, -1.0]),
@@ -587,6 +607,19 @@ mod tests {
         assert!(!reps[0].scaled && reps[1].scaled && reps[2].degraded && !reps[3].scaled);
         assert_eq!(rates[0].0, [0.5, 1.0, 0.0, -1.0]);
         assert_eq!(rates[1].0, [0.1, -0.25, 0.0, 0.2]);
+        // Each lane as the scalar `finish_step` of that configuration.
+        let mut rates = [
+            F64x4([0.5, 4.0, f64::NAN, -3.0]),
+            F64x4([2.5, -1.0, 0.0, 0.2]),
+        ];
+        let lims = [1.0, 2.0];
+        let reps = finish_step_lanes(&mut rates, &lims, [StepReport::default(); 4]);
+        let before = [[0.5, 2.5], [4.0, -1.0], [f64::NAN, 0.0], [-3.0, 0.2]];
+        for (l, b) in before.iter().enumerate() {
+            let mut r = *b;
+            assert_eq!(reps[l], finish_step(&mut r, &lims, StepReport::default()));
+            assert_eq!([rates[0].0[l], rates[1].0[l]], r);
+        }
     }
 
     #[test]
