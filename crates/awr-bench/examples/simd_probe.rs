@@ -12,7 +12,8 @@
 //! configurations; counted per configuration), `{roamer,rocker,swerve}_lanes_simd`
 //! (`constraints_batch_lanes`, 256 blocks of four), `roamer_scheme{1,2}_{scalar,simd}`
 //! (one step), `roamer_scheme{1,2}_lanes` (`scheme…_step_lanes`, four configurations per
-//! call; counted per configuration),
+//! call; counted per configuration), `swerve_steered_{scalar,lanes}`,
+//! `rocker_inverse_{scalar,lanes}` (the same for those robots' families),
 //! `swerve_{scalar,simd}_trait` (through `ConstraintSystem::eval_into`).
 
 use awr_bench::{baked, baked_simd, floor, inputs};
@@ -196,6 +197,43 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
                 sink += r.0[0];
             }
         }
+        "swerve_steered_scalar" | "swerve_steered_lanes" => {
+            let xd = [0.3, -0.2, 0.1];
+            if variant == "swerve_steered_scalar" {
+                for i in 0..calls {
+                    let r = ss.steered_step(black_box(&d.swerve[i % N]), &xd, 20.0);
+                    black_box(&r);
+                    sink += r.0[0];
+                }
+            } else {
+                let q = lanes(&d.swerve);
+                let xl = xd.map(F64x4::splat);
+                for i in 0..calls / 4 {
+                    let r = sv.steered_step_lanes(black_box(&q[i % (N / 4)]), &xl, 20.0);
+                    black_box(&r);
+                    sink += r.0[0].0[0];
+                }
+            }
+        }
+        "rocker_inverse_scalar" | "rocker_inverse_lanes" => {
+            let xd = [0.3, 0.0, 0.0, 0.0, 0.0, 0.1];
+            if variant == "rocker_inverse_scalar" {
+                for i in 0..calls {
+                    let r = bs.inverse_step(black_box(&d.rocker[i % N]), &d.gammas[i % N], &xd);
+                    black_box(&r);
+                    sink += r.0[0];
+                }
+            } else {
+                let q = lanes(&d.rocker);
+                let g = [F64x4::ZERO; rb::NUM_WHEELS];
+                let xl = xd.map(F64x4::splat);
+                for i in 0..calls / 4 {
+                    let r = bv.inverse_step_lanes(black_box(&q[i % (N / 4)]), &g, &xl);
+                    black_box(&r);
+                    sink += r.0[0].0[0];
+                }
+            }
+        }
         "roamer_lanes_simd" => {
             let q = lanes(&d.roamer);
             batch!(
@@ -257,7 +295,7 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
     sink
 }
 
-const VARIANTS: [&str; 27] = [
+const VARIANTS: [&str; 31] = [
     "floor",
     "sincos6_libm",
     "sincos6_portable",
@@ -273,6 +311,10 @@ const VARIANTS: [&str; 27] = [
     "roamer_scheme1_scalar",
     "roamer_scheme1_simd",
     "roamer_scheme1_lanes",
+    "swerve_steered_scalar",
+    "swerve_steered_lanes",
+    "rocker_inverse_scalar",
+    "rocker_inverse_lanes",
     "rocker_scalar",
     "rocker_simd",
     "rocker_batch_scalar",

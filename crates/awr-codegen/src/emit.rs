@@ -873,12 +873,14 @@ pub(crate) fn module(
                     #[inline(always)]
                     #[must_use]
                     pub fn constraints_lanes_with<S: ::awr_core::simd::Simd>(&self, simd: S, #tqa_l #tga_l) -> (PLanes, QLanes) {
-                        let mut out = (
-                            PLanes::from_element(::awr_core::simd::F64x4::ZERO),
-                            QLanes::from_element(::awr_core::simd::F64x4::ZERO),
-                        );
-                        self.constraints_lanes_into(simd, q #g_far_pass, &mut out);
-                        out
+                        // By value from one array literal per matrix: zeroing a
+                        // `from_element` matrix first and then writing it cost store-forwarding
+                        // stalls per entry (the rocker-bogie's 8 KB `Q`: its lane step was
+                        // twice as slow as four scalar steps).
+                        if !self.lanes_reduced(simd, q #g_far_pass) {
+                            return self.constraints_lanes_far(simd, *q #g_far_val);
+                        }
+                        self.constraints_lanes_reduced(simd, q #g_far_pass)
                     }
                     /// [`Self::constraints_lanes_with`] written into `out` (what the batch
                     /// runs: one test of all the angles, then the kernels without a branch

@@ -47,21 +47,19 @@ pub trait Real:
     + sealed::Sealed
 {
     /// A truth value per configuration (`bool`, or [`Mask4`] for lanes).
-    type Mask: Copy + Default + core::ops::BitOr<Output = Self::Mask> + core::ops::BitOrAssign;
-    /// Configurations in one value (1 or 4).
-    const LANES: usize;
+    type Mask: Copy
+        + Default
+        + core::ops::BitOr<Output = Self::Mask>
+        + core::ops::BitOrAssign
+        + core::ops::Not<Output = Self::Mask>;
     /// [`damping`] of each configuration.
     fn damping(det: Self, trace: Self, k: usize) -> Self;
     /// `self > 0` per configuration.
     fn positive(self) -> Self::Mask;
     /// `a` where `m` holds, else `b`, per configuration.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
-    /// Configuration `l`'s value.
-    fn lane(self, l: usize) -> f64;
-    /// Set configuration `l`'s value.
-    fn set_lane(&mut self, l: usize, v: f64);
-    /// A mask with configuration `l` set to `f(l)`.
-    fn mask_from(f: impl Fn(usize) -> bool) -> Self::Mask;
+    /// `√self` per configuration (correctly rounded).
+    fn sqrt(self) -> Self;
 }
 
 mod sealed {
@@ -72,7 +70,6 @@ mod sealed {
 
 impl Real for f64 {
     type Mask = bool;
-    const LANES: usize = 1;
     #[inline(always)]
     fn damping(det: f64, trace: f64, k: usize) -> f64 {
         damping(det, trace, k)
@@ -86,22 +83,13 @@ impl Real for f64 {
         if m { a } else { b }
     }
     #[inline(always)]
-    fn lane(self, _l: usize) -> f64 {
-        self
-    }
-    #[inline(always)]
-    fn set_lane(&mut self, _l: usize, v: f64) {
-        *self = v;
-    }
-    #[inline(always)]
-    fn mask_from(f: impl Fn(usize) -> bool) -> bool {
-        f(0)
+    fn sqrt(self) -> f64 {
+        libm::sqrt(self)
     }
 }
 
 impl Real for F64x4 {
     type Mask = Mask4;
-    const LANES: usize = 4;
     #[inline(always)]
     fn damping(det: F64x4, trace: F64x4, k: usize) -> F64x4 {
         // Lane by lane: a vector form of the schedule (its branches as selects) measured
@@ -125,16 +113,8 @@ impl Real for F64x4 {
         F64x4([s(0), s(1), s(2), s(3)])
     }
     #[inline(always)]
-    fn lane(self, l: usize) -> f64 {
-        self.0[l]
-    }
-    #[inline(always)]
-    fn set_lane(&mut self, l: usize, v: f64) {
-        self.0[l] = v;
-    }
-    #[inline(always)]
-    fn mask_from(f: impl Fn(usize) -> bool) -> Mask4 {
-        Mask4([f(0), f(1), f(2), f(3)])
+    fn sqrt(self) -> F64x4 {
+        crate::simd::sqrt(self)
     }
 }
 
@@ -224,45 +204,87 @@ pub fn solve_small<T: Real>(k: usize, a: &[T], r: &[T], y: &mut [T]) -> Option<T
 }
 
 /// Damped solve for a static `K×K` SPD matrix; no allocation. Returns `(y, damped)`.
-/// `K ≤ 3` in closed form ([`solve_small`]); larger `K` by Cholesky, configuration by
-/// configuration.
+/// `K ≤ 3` in closed form ([`solve_small`]); larger `K` by Cholesky ([`cholesky`]): the
+/// determinant from the factor (0 where it is not positive definite), the damping, then the
+/// factor of `A + λ²I` and two triangular solves; `y = 0` (and `damped`) where that factor
+/// fails too.
 #[must_use]
 #[inline(always)]
 pub fn solve_damped<T: Real, const K: usize>(
     a: &SMatrix<T, K, K>,
     r: &SVector<T, K>,
 ) -> (SVector<T, K>, T::Mask) {
-    let mut y = SVector::<T, K>::zeros();
+    let mut y = zeros::<T, K, 1>();
     if let Some(d) = solve_small(K, a.as_slice(), r.as_slice(), y.as_mut_slice()) {
         return (y, d);
     }
-    let mut damped = [false; 4];
-    for (l, d) in damped.iter_mut().enumerate().take(T::LANES) {
-        let (yl, dl) = cholesky_damped(&a.map(|e| e.lane(l)), &r.map(|e| e.lane(l)));
-        for (dst, v) in y.iter_mut().zip(yl.iter()) {
-            dst.set_lane(l, *v);
-        }
-        *d = dl;
+    let (l0, bad0) = cholesky(a);
+    let mut p = T::one();
+    for i in 0..K {
+        p *= l0[(i, i)];
     }
-    (y, T::mask_from(|l| damped[l]))
+    let det = T::select(bad0, T::zero(), p * p);
+    let lambda = T::damping(det, a.trace(), K);
+    let mut b = *a;
+    for i in 0..K {
+        b[(i, i)] += lambda;
+    }
+    let (l, bad) = cholesky(&b);
+    // L z = r, then Lᵀ y = z.
+    for i in 0..K {
+        let mut v = r[i];
+        for k in 0..i {
+            v -= l[(i, k)] * y[k];
+        }
+        y[i] = v / l[(i, i)];
+    }
+    for i in (0..K).rev() {
+        let mut v = y[i];
+        for k in i + 1..K {
+            v -= l[(k, i)] * y[k];
+        }
+        y[i] = v / l[(i, i)];
+    }
+    (
+        y.map(|v| T::select(bad, T::zero(), v)),
+        lambda.positive() | bad,
+    )
 }
 
-/// [`solve_damped`] of one configuration by Cholesky (any `K`).
-fn cholesky_damped<const K: usize>(
-    a: &SMatrix<f64, K, K>,
-    r: &SVector<f64, K>,
-) -> (SVector<f64, K>, bool) {
-    // det of an SPD matrix from its Cholesky factor (0 when it is not positive definite).
-    let det = a.cholesky().map_or(0.0, |c| {
-        let p = c.l_dirty().diagonal().product();
-        p * p
-    });
-    let l = damping(det, a.trace(), K);
-    let b = a + SMatrix::<f64, K, K>::identity() * l;
-    match b.cholesky() {
-        Some(c) => (c.solve(r), l > 0.0),
-        None => (SVector::zeros(), true),
+/// A zero matrix from one array literal (nalgebra's `zeros` fills a lane matrix entry by entry
+/// through a temporary, with a store-forwarding stall per entry).
+#[must_use]
+#[inline(always)]
+fn zeros<T: Real, const R: usize, const C: usize>() -> SMatrix<T, R, C> {
+    SMatrix::from_array_storage(nalgebra::ArrayStorage([[T::zero(); R]; C]))
+}
+
+/// The Cholesky factor `L` (lower triangular, `A = L Lᵀ`) of a symmetric `K×K` matrix, and
+/// where a pivot was not positive (there `L` is unspecified: the matrix is not positive
+/// definite). Column by column, as the textbook algorithm; the same operations for `f64`
+/// and for each lane.
+#[must_use]
+#[inline(always)]
+pub fn cholesky<T: Real, const K: usize>(a: &SMatrix<T, K, K>) -> (SMatrix<T, K, K>, T::Mask) {
+    let mut l = zeros::<T, K, K>();
+    let mut bad = T::Mask::default();
+    for j in 0..K {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * l[(j, k)];
+        }
+        bad |= !d.positive();
+        let s = d.sqrt();
+        l[(j, j)] = s;
+        for i in j + 1..K {
+            let mut v = a[(i, j)];
+            for k in 0..j {
+                v -= l[(i, k)] * l[(j, k)];
+            }
+            l[(i, j)] = v / s;
+        }
     }
+    (l, bad)
 }
 
 /// Scale all rates by one factor so none exceeds its limit (the direction of motion is
@@ -483,6 +505,19 @@ mod tests {
         let a4 = SMatrix::<f64, 4, 4>::identity() * 2.0;
         let (y4, _) = solve_damped(&a4, &SVector::<f64, 4>::repeat(1.0));
         assert!((y4 - SVector::<f64, 4>::repeat(0.5)).norm() < 1e-15);
+        // Larger systems: the kernel's own Cholesky against nalgebra's, undamped.
+        let m = SMatrix::<f64, 6, 6>::from_fn(|i, j| ((i * 5 + j * 2) as f64).cos());
+        let a6 = m * m.transpose() + SMatrix::<f64, 6, 6>::identity();
+        let r6 = SVector::<f64, 6>::from_fn(|i, _| 1.0 - 0.3 * i as f64);
+        let (y6, damped) = solve_damped(&a6, &r6);
+        let want = a6.cholesky().unwrap().solve(&r6);
+        assert!(!damped);
+        assert!((y6 - want).norm() < 1e-12 * want.norm(), "{y6} vs {want}");
+        let (l, bad) = cholesky(&a6);
+        assert!(!bad && (l * l.transpose() - a6).norm() < 1e-13);
+        // Not positive definite: the factor says so, the solve damps and stays finite.
+        let (_, bad) = cholesky(&(a6 - SMatrix::<f64, 6, 6>::identity() * 50.0));
+        assert!(bad);
     }
 
     #[test]

@@ -29,7 +29,7 @@
 //! has none.
 
 use core::ops::{
-    Add, AddAssign, BitOr, BitOrAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign,
+    Add, AddAssign, BitOr, BitOrAssign, Div, DivAssign, Mul, MulAssign, Neg, Not, Sub, SubAssign,
 };
 
 /// An instruction set known to be usable, and the kernels compiled for it. Sealed: the
@@ -403,6 +403,15 @@ impl BitOr for Mask4 {
     }
 }
 
+impl Not for Mask4 {
+    type Output = Mask4;
+    #[inline(always)]
+    fn not(self) -> Mask4 {
+        let a = self.0;
+        Mask4([!a[0], !a[1], !a[2], !a[3]])
+    }
+}
+
 impl BitOrAssign for Mask4 {
     #[inline(always)]
     fn bitor_assign(&mut self, b: Mask4) {
@@ -422,7 +431,31 @@ impl Neg for F64x4 {
 #[inline(always)]
 #[must_use]
 pub fn sqrt(x: F64x4) -> F64x4 {
-    x.map(libm::sqrt)
+    // x86_64: two SSE2 `sqrtpd`, which LLVM keeps in registers (one `vsqrtpd` in an AVX
+    // instance); `libm::sqrt` per lane wrote each lane to the stack and reloaded the
+    // vector, a store-forwarding stall per call (the rocker-bogie's lane step spent most of
+    // its time there).
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    {
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_set_pd, _mm_sqrt_pd, _mm_unpackhi_pd};
+        let v = x.0;
+        // SAFETY: SSE2 is enabled for this build (the `cfg` above; it is part of every
+        // x86_64 target's baseline), which is all these intrinsics require.
+        unsafe {
+            let lo = _mm_sqrt_pd(_mm_set_pd(v[1], v[0]));
+            let hi = _mm_sqrt_pd(_mm_set_pd(v[3], v[2]));
+            F64x4([
+                _mm_cvtsd_f64(lo),
+                _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo)),
+                _mm_cvtsd_f64(hi),
+                _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi)),
+            ])
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    {
+        x.map(libm::sqrt)
+    }
 }
 
 /// `sin x` lane by lane (libm).
