@@ -6,7 +6,9 @@
 //! group's blocks — straight from the branch function where a group is one branch, gathered
 //! from `constraints` where branches share joints — and picks the kernel from the structure
 //! it knows (`Q_C` a permuted diagonal: division per row, or one multiplication when the
-//! entries are baked-in constants).
+//! entries are baked-in constants). In `--sincos simd` modules the same emitters also run in
+//! lane form ([`Ctx`]): `…_step_lanes` / `…_step_lanes_with`, four configurations per call
+//! on `F64x4`, every block gathered from one `constraints_lanes_with`.
 
 use awr_core::Family;
 use awr_kin::{ConstraintModel, StructureBuf};
@@ -90,14 +92,6 @@ impl Ctx<'_> {
             quote!(let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);)
         }
     }
-    /// `‖v‖²` of a vector expression.
-    fn norm2(self, v: TokenStream) -> TokenStream {
-        if self.lanes {
-            quote!(::awr_core::kernels::norm_squared_lanes(&(#v)))
-        } else {
-            quote!((#v).norm_squared())
-        }
-    }
     fn steering_error(self) -> TokenStream {
         if self.lanes {
             quote!(::awr_core::kernels::steering_error_lanes)
@@ -149,13 +143,19 @@ impl Ctx<'_> {
             format_ident!("{name}_lanes_with"),
             format_ident!("{name}_lanes"),
         );
-        let with_doc = format!(
-            " [`Self::{name}`] of four configurations, one per lane (argument `j` of \
-             configuration `l` in lane `l`), with the instruction set `simd`: lane `l` of \
-             the result is [`Self::{name}`] of configuration `l` (tested to 1e-12), and \
-             each configuration has its own report. `P`, `Q` come from one \
-             [`Self::constraints_lanes_with`]. No allocation."
-        );
+        let mut with_doc = vec![
+            format!(" [`Self::{name}`] of four configurations, one per lane (argument `j` of"),
+            " configuration `l` in lane `l`), with the instruction set `simd`: lane `l` of the"
+                .to_string(),
+            format!(" result is [`Self::{name}`] of configuration `l` (tested to 1e-12), and each"),
+            " configuration has its own report. `P`, `Q` come from one".to_string(),
+            " [`Self::constraints_lanes_with`]. No allocation.".to_string(),
+        ];
+        for (n, _, by_ref) in params {
+            if !by_ref {
+                with_doc.push(format!(" `{n}` is one value for all four."));
+            }
+        }
         let plain_doc = format!(" [`Self::{name}_lanes_with`] with the best instruction set.");
         let fields: Vec<TokenStream> = params
             .iter()
@@ -164,7 +164,7 @@ impl Ctx<'_> {
         let idx: Vec<syn::Index> = (1..=params.len()).map(syn::Index::from).collect();
         let robot = self.robot;
         quote! {
-            #[doc = #with_doc]
+            #(#[doc = #with_doc])*
             #[inline(always)]
             #[must_use]
             pub fn #with<S: ::awr_core::simd::Simd>(&self, simd: S, #(#names: #tys),*) -> (#joints, #report) {
@@ -235,8 +235,9 @@ fn constant_block(
 /// Least squares with a constant, well-conditioned block, unrolled: `x = Q⁺ t` with the
 /// pseudo-inverse computed here, only its nonzero entries multiplied, and the squared
 /// residual `‖t − Q x‖²` added to `res2`. `t` and `x` are the names of the right-hand side
-/// (an `SVector`) and of the result (`[f64; C]`). `None` when the block is ill-conditioned
-/// (then the run-time damped solve is used).
+/// (an `SVector`) and of the result (an array of `C` numbers starting at `zero`: `0.0`, or
+/// the lane zero in lane form). `None` when the block is ill-conditioned (then the run-time
+/// damped solve is used).
 fn constant_least_squares(qc: &nalgebra::DMatrix<f64>, zero: &TokenStream) -> Option<TokenStream> {
     let sv = qc.clone().svd(false, false).singular_values;
     let max = sv.iter().fold(0.0f64, |a, &x| a.max(x));
@@ -339,10 +340,10 @@ fn blocks(
                 .filter(|&b| {
                     let mut c = l.branch_cols[b].clone();
                     c.sort_unstable();
-                    !ctx.lanes && c == *cols
+                    c == *cols
                 });
             match single {
-                Some(b) => {
+                Some(b) if !ctx.lanes => {
                     let f = format_ident!("branch_{}", b + 1);
                     Block {
                         rows: rows.clone(),
@@ -351,7 +352,10 @@ fn blocks(
                         gathers: false,
                     }
                 }
-                None => {
+                _ => {
+                    // A single branch keeps its own column order (that of `branch_k`, so
+                    // both forms sum in the same order).
+                    let cols = single.map_or(cols, |b| &l.branch_cols[b]);
                     let (r, c) = (lit(rows.len()), lit(cols.len()));
                     let (rl, cl) = (lits(rows), lits(cols));
                     Block {
@@ -379,13 +383,14 @@ pub(crate) struct Steps {
 }
 
 /// The steps of every family in `st.families`. `bake`: parameters are baked in, so a `Q_C`
-/// entry free of joint angles is a known number.
+/// entry free of joint angles is a known number. `simd_module`: the module has the lane
+/// form of `constraints` (`--sincos simd`), so the steps get their lane forms too.
 pub(crate) fn steps(
     model: &ConstraintModel,
     st: &StructureBuf,
     robot_ty: &proc_macro2::Ident,
     bake: bool,
-    lanes: bool,
+    simd_module: bool,
 ) -> Steps {
     let planar = model.layout.planar;
     let g_pass = if planar { quote!() } else { quote!(, gamma) };
@@ -393,7 +398,11 @@ pub(crate) fn steps(
     let mut items = TokenStream::new();
     let mut arms = TokenStream::new();
     let q = model.q();
-    let forms: &[bool] = if lanes { &[false, true] } else { &[false] };
+    let forms: &[bool] = if simd_module {
+        &[false, true]
+    } else {
+        &[false]
+    };
     for &lanes in forms {
         let ctx = Ctx {
             lanes,
@@ -641,7 +650,7 @@ impl Gen<'_> {
                 });
                 continue;
             }
-            let res = ctx.norm2(quote!(t - qg * x));
+            let res = quote!(::awr_core::kernels::norm_squared(&(t - qg * x)));
             body.extend(quote! {
                 {
                     #bind
@@ -750,7 +759,7 @@ impl Gen<'_> {
                 });
                 continue;
             }
-            let res = ctx.norm2(quote!(t - qd * x));
+            let res = quote!(::awr_core::kernels::norm_squared(&(t - qd * x)));
             body.extend(quote! {
             {
                 #bind

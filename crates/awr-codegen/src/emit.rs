@@ -909,7 +909,8 @@ pub(crate) fn module(
                     }
                     /// The body of [`Self::constraints_lanes_into`] by value, for four
                     /// configurations whose angles [`Self::lanes_reduced`] accepted (the
-                    /// nalgebra-pair batch: its values stay in registers to be scattered).
+                    /// nalgebra-pair batch: its values stay in registers to be scattered;
+                    /// and [`Self::constraints_lanes_with`]).
                     #[inline(always)]
                     fn constraints_lanes_reduced<S: ::awr_core::simd::Simd>(&self, simd: S, #tqa_l #tga_l) -> (PLanes, QLanes) {
                         #head

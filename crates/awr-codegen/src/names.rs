@@ -89,6 +89,8 @@ pub const TYPE_RESERVED: &[&str] = &[
     "QLanes",
     "JointsLanes",
     "GammasLanes",
+    "BodyLanes",
+    "PostureLanes",
     "Result",
     "Default",
     "Option",
@@ -235,6 +237,41 @@ impl Namer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_type_a_module_defines_is_reserved() {
+        // The robot struct must not be named like any type the module defines: the SIMD
+        // ROAMeR (lane types, steps) and the spatial rocker-bogie (contact angles) define
+        // them all; each one besides the robot struct is in TYPE_RESERVED.
+        let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+        for file in ["robots/roamer.yaml", "robots/rocker_bogie.urdf"] {
+            let path = std::path::Path::new(root).join(file);
+            let (o, _) = awr_model::LoadOptions::for_file(&path).unwrap();
+            let robot = awr_model::load(&path, &o).unwrap();
+            let model = awr_kin::ConstraintModel::derive(&robot).unwrap();
+            let opts = crate::Options {
+                sincos: crate::SinCos::Simd,
+                ..crate::Options::new(file)
+            };
+            let text = crate::generate(&model, &opts).unwrap().text;
+            let robot_ty = camel(&model.robot);
+            let f = syn::parse_file(&text).unwrap();
+            let mut seen = 0;
+            for item in &f.items {
+                let name = match item {
+                    syn::Item::Type(t) => t.ident.to_string(),
+                    syn::Item::Struct(s) => s.ident.to_string(),
+                    _ => continue,
+                };
+                seen += 1;
+                assert!(
+                    name == robot_ty || TYPE_RESERVED.contains(&name.as_str()),
+                    "{file}: `{name}` is not reserved"
+                );
+            }
+            assert!(seen >= 8, "{file}: {seen}");
+        }
+    }
 
     #[test]
     fn mangling_table() {

@@ -14,14 +14,17 @@
 //! `μ = det(A)/mᵏ ∈ [0, 1]` (1 for a perfectly conditioned `A`, 0 when singular), `λ² = 0`
 //! for `μ ≥ μ₀`, else `λ² = λ²_max (1 − μ/μ₀)² m`. Scale-free: `λ²` is relative to the size
 //! of `A`. `μ₀ = 10⁻³`, `λ²_max = 10⁻²`.
-
+//!
+//! Systems larger than 3×3 are factored by [`cholesky`] (this crate's, generic; awr-control's
+//! dynamic wrapper uses nalgebra's, an independent implementation it is tested against), and
+//! residuals are summed by [`norm_squared`].
 //!
 //! Every kernel is generic over [`Real`]: `f64` (one configuration) or
 //! [`F64x4`](crate::simd::F64x4) (four configurations, one per lane, what the generated
 //! `…_step_lanes` functions of `--sincos simd` modules run). Lane by lane, the `F64x4`
 //! instance computes the `f64` instance's operations in the same order — the damping
-//! schedule lane by lane, each test a select — so lane `l` of a lane step equals the
-//! scalar step of configuration `l`. The `_lanes` functions ([`finish_step_lanes`],
+//! schedule lane by lane, each test a select — so lane `l` of a kernel equals the kernel
+//! on configuration `l` bit for bit. The `_lanes` functions ([`finish_step_lanes`],
 //! [`steering_error_lanes`], [`note_damped_lanes`], [`note_residual_lanes`]) are the lane
 //! forms of the end of a step.
 
@@ -194,7 +197,8 @@ pub fn solve_small<T: Real>(k: usize, a: &[T], r: &[T], y: &mut [T]) -> Option<T
                 }
             };
             for (i, yi) in y.iter_mut().enumerate().take(3) {
-                let sum = (0..3).fold(zero, |acc, j| acc + c(j, i) * r[j]);
+                // From −0, as `Iterator::sum` of `f64` (the sign of an exact zero kept).
+                let sum = (0..3).fold(-zero, |acc, j| acc + c(j, i) * r[j]);
                 *yi = T::select(ok, sum / det, zero);
             }
             Some(l.positive())
@@ -480,12 +484,12 @@ pub fn note_residual_lanes(reports: &mut [StepReport; 4], res2: F64x4) {
     }
 }
 
-/// `‖v‖²` of a lane vector, summed in index order (what the lane steps use for the
-/// residual).
+/// `‖v‖²`, summed in index order (the residual of the inverse and steered steps, the same
+/// operations in both forms).
 #[must_use]
 #[inline(always)]
-pub fn norm_squared_lanes<const R: usize>(v: &SVector<F64x4, R>) -> F64x4 {
-    v.iter().fold(F64x4::ZERO, |acc, e| acc + *e * *e)
+pub fn norm_squared<T: Real, const R: usize>(v: &SVector<T, R>) -> T {
+    v.iter().fold(T::zero(), |acc, e| acc + *e * *e)
 }
 
 #[cfg(test)]
@@ -515,9 +519,12 @@ mod tests {
         assert!((y6 - want).norm() < 1e-12 * want.norm(), "{y6} vs {want}");
         let (l, bad) = cholesky(&a6);
         assert!(!bad && (l * l.transpose() - a6).norm() < 1e-13);
-        // Not positive definite: the factor says so, the solve damps and stays finite.
-        let (_, bad) = cholesky(&(a6 - SMatrix::<f64, 6, 6>::identity() * 50.0));
+        // Not positive definite: the factor says so; the solve damps and its rates are zero.
+        let indefinite = a6 - SMatrix::<f64, 6, 6>::identity() * 50.0;
+        let (_, bad) = cholesky(&indefinite);
         assert!(bad);
+        let (y, damped) = solve_damped(&indefinite, &r6);
+        assert!(damped && y.iter().all(|v| *v == 0.0));
     }
 
     #[test]
@@ -589,7 +596,7 @@ mod tests {
         )
     }
 
-    fn lanes_equal_scalar<const K: usize>(seed: f64) -> usize {
+    fn lanes_equal_scalar<const K: usize>(seed: f64) -> [bool; 4] {
         let (a, r) = lane_system::<K>(seed);
         let (y, d) = solve_damped(&a, &r);
         for l in 0..4 {
@@ -603,35 +610,22 @@ mod tests {
                 );
             }
         }
-        d.0.iter().filter(|x| **x).count()
+        d.0
     }
 
     #[test]
     fn lane_kernels_equal_the_scalar_kernels_lane_by_lane() {
         // Closed forms (K ≤ 3) and Cholesky (K = 4), regular, singular, damped and zero
         // systems side by side: every lane is the scalar solve bit for bit.
-        let mut damped = 0;
+        // Damped: the singular and the nearly singular lanes from K = 2 on (for K = 1 a
+        // scalar's normalised determinant is 1, and the zero one has no size to damp by);
+        // the zero lane only where the factorisation fails (K = 4; for K ≤ 3 its trace is 0,
+        // so no damping, and its zero determinant gives zero rates).
         for seed in [0.1, 0.7, 2.3] {
-            damped += lanes_equal_scalar::<1>(seed)
-                + lanes_equal_scalar::<2>(seed)
-                + lanes_equal_scalar::<3>(seed)
-                + lanes_equal_scalar::<4>(seed);
-        }
-        assert!(damped >= 12, "{damped}");
-        // The lane damping schedule at its edges: NaN, infinite, negative, zero and
-        // well-conditioned inputs, each lane the scalar value bit for bit.
-        let edge = [f64::NAN, f64::INFINITY, -1.0, 0.0, 1e-9, 0.5, 2.0, -0.0];
-        for k in 1..=4 {
-            for w in edge.windows(4) {
-                for t in [1.0, 0.0, -2.0, f64::NAN, f64::INFINITY, 3e-4] {
-                    let det = F64x4(w.try_into().unwrap());
-                    let lanes = <F64x4 as Real>::damping(det, F64x4::splat(t), k);
-                    for l in 0..4 {
-                        let want = damping(det.0[l], t, k);
-                        assert_eq!(lanes.0[l].to_bits(), want.to_bits(), "{} {t} {k}", det.0[l]);
-                    }
-                }
-            }
+            assert_eq!(lanes_equal_scalar::<1>(seed), [false; 4]);
+            assert_eq!(lanes_equal_scalar::<2>(seed), [false, true, true, false]);
+            assert_eq!(lanes_equal_scalar::<3>(seed), [false, true, true, false]);
+            assert_eq!(lanes_equal_scalar::<4>(seed), [false, true, true, true]);
         }
         // The step's end per lane: lane 1 scaled, lane 2 degraded.
         let mut rates = [

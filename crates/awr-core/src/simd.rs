@@ -18,15 +18,16 @@
 //!   registers, and the detection is one relaxed atomic load per call.
 //! - [`F64x4`]: four `f64` lanes with the arithmetic operators (lane by lane; LLVM turns
 //!   them into one AVX2 or two SSE2 instructions), for the batched functions that run one
-//!   configuration per lane (`constraints_batch`), and the lane versions of [`sqrt`],
-//!   [`sin`], [`cos`], [`sin_cos`] (scalar libm per lane: generated code only needs them
-//!   for angles that are not inputs, which the vector kernel covers).
+//!   configuration per lane (`constraints_batch`, the lane steps), the lane versions of
+//!   [`sqrt`] (SSE2 `sqrtpd` on x86_64) and [`sin`], [`cos`], [`sin_cos`] (scalar libm per
+//!   lane: generated code only needs them for angles that are not inputs, which the vector
+//!   kernel covers), and [`Mask4`], a truth value per lane.
 //!
 //! The only `unsafe` is in this module and in [`crate::sincos`]: calling the
 //! `#[target_feature]` instances, sound because an [`Avx2Fma`] or [`Avx512`] value exists
 //! only after the detection succeeded (their field is private), the kernels' intrinsics,
-//! and the detection's `_xgetbv`, called only when CPUID reports OSXSAVE. Generated code
-//! has none.
+//! the detection's `_xgetbv`, called only when CPUID reports OSXSAVE, and [`sqrt`]'s SSE2
+//! intrinsics, compiled only where the build enables SSE2. Generated code has none.
 
 use core::ops::{
     Add, AddAssign, BitOr, BitOrAssign, Div, DivAssign, Mul, MulAssign, Neg, Not, Sub, SubAssign,
@@ -506,6 +507,16 @@ mod tests {
         assert_eq!((a - 1.0).0[0], 0.5);
         assert_eq!((-a).0[2], -3.25);
         assert_eq!(sqrt(F64x4::splat(4.0)), F64x4::splat(2.0));
+        // Each lane its own correctly rounded root, special values included.
+        for v in [
+            [2.0, 3.0, 1e-300, 7.5],
+            [-0.0, -1.0, f64::NAN, f64::INFINITY],
+            [0.0, f64::MIN_POSITIVE, 1e300, 0.1],
+        ] {
+            for (r, x) in sqrt(F64x4(v)).0.iter().zip(v) {
+                assert_eq!(r.to_bits(), libm::sqrt(x).to_bits(), "{x}");
+            }
+        }
     }
 
     struct Probe([f64; 5]);

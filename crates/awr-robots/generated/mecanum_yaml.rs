@@ -792,7 +792,7 @@ impl Mecanum {
             const BCOLS: [usize; 1] = [0];
             let t = pg * xd;
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
@@ -803,7 +803,7 @@ impl Mecanum {
             const BCOLS: [usize; 1] = [1];
             let t = pg * xd;
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
@@ -814,7 +814,7 @@ impl Mecanum {
             const BCOLS: [usize; 1] = [2];
             let t = pg * xd;
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
@@ -825,7 +825,7 @@ impl Mecanum {
             const BCOLS: [usize; 1] = [3];
             let t = pg * xd;
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }

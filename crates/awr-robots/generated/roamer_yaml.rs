@@ -1000,7 +1000,7 @@ impl Roamer {
             const BCOLS: [usize; 3] = [0, 1, 2];
             let t = pg * xd;
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
@@ -1011,7 +1011,7 @@ impl Roamer {
             const BCOLS: [usize; 3] = [3, 4, 5];
             let t = pg * xd;
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
@@ -1022,7 +1022,7 @@ impl Roamer {
             const BCOLS: [usize; 3] = [6, 7, 8];
             let t = pg * xd;
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }

@@ -3254,7 +3254,7 @@ impl RockerBogie {
             const BCOLS: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
             let t = pg * xd;
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
@@ -3276,7 +3276,7 @@ impl RockerBogie {
             const BCOLS: [usize; 7] = [7, 8, 9, 10, 11, 12, 13];
             let t = pg * xd;
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += (t - qg * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
             for (j, &col) in BCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }

@@ -808,7 +808,7 @@ impl SwerveYaml {
                 1,
             >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += (t - qd * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
@@ -826,7 +826,7 @@ impl SwerveYaml {
                 1,
             >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += (t - qd * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
@@ -844,7 +844,7 @@ impl SwerveYaml {
                 1,
             >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += (t - qd * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }
@@ -862,7 +862,7 @@ impl SwerveYaml {
                 1,
             >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
             let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += (t - qd * x).norm_squared();
+            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
             for (j, &col) in DCOLS.iter().enumerate() {
                 qdot[col] = x[j];
             }

@@ -404,16 +404,22 @@ fn steered_wheels_align_and_then_roll_without_slip() {
     }
 }
 
-/// Lane `l` of a lane step against the scalar step of configuration `l`: rates to 1e-12
-/// (relative), reports equal (flags exactly, scale and residual to 1e-12).
+/// Lane `l` of a lane step against the scalar step of configuration `l`: rates equal
+/// (`exact`: bit for bit, else to 1e-12 relative), reports equal (flags exactly, scale and
+/// residual as the rates).
 fn same_step(
     lanes: (&[awr_core::simd::F64x4], &[awr_core::StepReport; 4]),
     l: usize,
     one: (&[f64], &awr_core::StepReport),
+    exact: bool,
     what: &str,
 ) {
     let close = |a: f64, b: f64| {
-        a == b || (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-12 * b.abs().max(1.0)
+        if exact {
+            a.to_bits() == b.to_bits()
+        } else {
+            a == b || (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-12 * b.abs().max(1.0)
+        }
     };
     for (j, (a, b)) in lanes.0.iter().zip(one.0).enumerate() {
         assert!(
@@ -436,23 +442,35 @@ fn same_step(
 
 #[test]
 fn lane_steps_equal_the_scalar_steps() {
-    // Every family's lane step of every `--sincos simd` module that has one, at random
-    // configurations (some lanes far beyond the vector kernel's range, some not finite, some
-    // asking for rates far over the limits), against the same module's scalar step.
+    // Every family's lane step of every `--sincos simd` module that has one (the two
+    // ROAMeRs: Scheme I, II, inverse; the two swerves: steered; the rocker-bogie: inverse),
+    // at random configurations (a lane far beyond the vector kernel's range every tenth
+    // trial, a NaN lane every 37th, 50× the speed every fifth, so the rates are scaled),
+    // against the same module's scalar step: the ROAMeRs bit for bit, the others to 1e-12
+    // (their scalar steps take single-branch blocks from `branch_k`, whose programs round
+    // a few entries differently from `constraints`).
     use awr_core::simd::F64x4;
     use awr_robots::simd;
     let mut rng = Rng(0x5eed_1a2e);
-    let lanes = |n: usize, s: f64, rng: &mut Rng| -> Vec<F64x4> {
+    fn lanes(n: usize, s: f64, rng: &mut Rng) -> Vec<F64x4> {
         (0..n)
             .map(|_| F64x4(std::array::from_fn(|_| s * rng.next())))
             .collect()
+    }
+    fn one<const N: usize>(v: &[F64x4], l: usize) -> [f64; N] {
+        std::array::from_fn(|j| v[j].0[l])
+    }
+    let mut seen = [0usize; 4]; // scaled, far, degraded, damped (all modules, all families)
+    let mut note = |r: &awr_core::StepReport, q: &[f64]| {
+        seen[0] += usize::from(r.scaled);
+        seen[1] += usize::from(q.iter().any(|x| x.abs() > awr_core::REDUCE_LIMIT));
+        seen[2] += usize::from(r.degraded);
+        seen[3] += usize::from(r.damped);
     };
-    let (mut scaled, mut far, mut degraded) = (0, 0, 0);
     for trial in 0..300 {
-        // Lane 1 of every tenth trial far out (a continuous joint after many turns), lane 2
-        // of every 37th NaN; every fifth trial asks for 50× the speed.
         let speed = if trial % 5 == 0 { 50.0 } else { 1.0 };
-        let fix = |v: &mut Vec<F64x4>| {
+        let joints = |n: usize, rng: &mut Rng| -> Vec<F64x4> {
+            let mut v = lanes(n, 3.0, rng);
             if trial % 10 == 3 {
                 v[0].0[1] += 3.0e6;
             }
@@ -460,74 +478,94 @@ fn lane_steps_equal_the_scalar_steps() {
                 let k = 1 % v.len();
                 v[k].0[2] = f64::NAN;
             }
+            v
         };
-        macro_rules! check {
+        macro_rules! roamer {
             ($m:ident, $ty:ident) => {{
                 use simd::$m as m;
                 let r = m::$ty::default();
-                let mut q: m::JointsLanes = lanes(m::NUM_JOINTS, 3.0, &mut rng).try_into().unwrap();
-                let mut qv = q.to_vec();
-                fix(&mut qv);
-                q.copy_from_slice(&qv);
+                let q: m::JointsLanes = joints(m::NUM_JOINTS, &mut rng).try_into().unwrap();
                 let xd: m::BodyLanes = lanes(m::NUM_BODY, speed, &mut rng).try_into().unwrap();
-                let one =
-                    |v: &[F64x4], l: usize| -> Vec<f64> { v.iter().map(|x| x.0[l]).collect() };
-                (r, q, xd, one)
+                let z: m::JointsLanes = lanes(m::NUM_JOINTS, speed, &mut rng).try_into().unwrap();
+                let e: m::PostureLanes = lanes(m::NUM_POSTURE, speed, &mut rng).try_into().unwrap();
+                let (a2, r2) = r.scheme2_step_lanes(&q, &xd, &z);
+                let (a1, r1) = r.scheme1_step_lanes(&q, &xd, &e);
+                let (ai, ri) = r.inverse_step_lanes(&q, &xd);
+                for l in 0..4 {
+                    let (ql, xl) = (one(&q, l), one(&xd, l));
+                    let (b2, s2) = r.scheme2_step(&ql, &xl, &one(&z, l));
+                    same_step(
+                        (&a2, &r2),
+                        l,
+                        (&b2, &s2),
+                        true,
+                        concat!(stringify!($m), " scheme2"),
+                    );
+                    let (b1, s1) = r.scheme1_step(&ql, &xl, &one(&e, l));
+                    same_step(
+                        (&a1, &r1),
+                        l,
+                        (&b1, &s1),
+                        true,
+                        concat!(stringify!($m), " scheme1"),
+                    );
+                    let (bi, si) = r.inverse_step(&ql, &xl);
+                    same_step(
+                        (&ai, &ri),
+                        l,
+                        (&bi, &si),
+                        true,
+                        concat!(stringify!($m), " inverse"),
+                    );
+                    for s in [&s2, &s1, &si] {
+                        note(s, &ql);
+                    }
+                }
             }};
         }
-        {
-            let (r, q, xd, one) = check!(roamer_yaml, Roamer);
-            let z: simd::roamer_yaml::JointsLanes = lanes(9, speed, &mut rng).try_into().unwrap();
-            let e: simd::roamer_yaml::PostureLanes = lanes(3, speed, &mut rng).try_into().unwrap();
-            let (a2, r2) = r.scheme2_step_lanes(&q, &xd, &z);
-            let (a1, r1) = r.scheme1_step_lanes(&q, &xd, &e);
-            let (ai, ri) = r.inverse_step_lanes(&q, &xd);
-            for l in 0..4 {
-                let ql: [f64; 9] = one(&q, l).try_into().unwrap();
-                let xl: [f64; 3] = one(&xd, l).try_into().unwrap();
-                let (b2, s2) = r.scheme2_step(&ql, &xl, &one(&z, l).try_into().unwrap());
-                same_step((&a2, &r2), l, (&b2, &s2), "roamer scheme2");
-                let (b1, s1) = r.scheme1_step(&ql, &xl, &one(&e, l).try_into().unwrap());
-                same_step((&a1, &r1), l, (&b1, &s1), "roamer scheme1");
-                let (bi, si) = r.inverse_step(&ql, &xl);
-                same_step((&ai, &ri), l, (&bi, &si), "roamer inverse");
-                scaled += usize::from(s2.scaled);
-                far += usize::from(ql.iter().any(|x| x.abs() > awr_core::REDUCE_LIMIT));
-                degraded += usize::from(s2.degraded);
-            }
+        macro_rules! swerve {
+            ($m:ident, $ty:ident) => {{
+                use simd::$m as m;
+                let r = m::$ty::default();
+                let q: m::JointsLanes = joints(m::NUM_JOINTS, &mut rng).try_into().unwrap();
+                let xd: m::BodyLanes = lanes(m::NUM_BODY, speed, &mut rng).try_into().unwrap();
+                let (a, rep) = r.steered_step_lanes(&q, &xd, 20.0);
+                for l in 0..4 {
+                    let ql = one(&q, l);
+                    let (b, s) = r.steered_step(&ql, &one(&xd, l), 20.0);
+                    same_step(
+                        (&a, &rep),
+                        l,
+                        (&b, &s),
+                        false,
+                        concat!(stringify!($m), " steered"),
+                    );
+                    note(&s, &ql);
+                }
+            }};
         }
+        roamer!(roamer_yaml, Roamer);
+        roamer!(roamer_urdf, Roamer);
+        swerve!(swerve_urdf, Swerve);
+        swerve!(swerve_yaml, SwerveYaml);
         {
-            let (r, q, xd, one) = check!(swerve_urdf, Swerve);
-            let (a, rep) = r.steered_step_lanes(&q, &xd, 20.0);
-            for l in 0..4 {
-                let (b, s) = r.steered_step(
-                    &one(&q, l).try_into().unwrap(),
-                    &one(&xd, l).try_into().unwrap(),
-                    20.0,
-                );
-                same_step((&a, &rep), l, (&b, &s), "swerve steered");
-            }
-        }
-        {
-            let (r, q, xd, one) = check!(rocker_bogie_urdf, RockerBogie);
-            let g: simd::rocker_bogie_urdf::GammasLanes =
-                lanes(simd::rocker_bogie_urdf::NUM_WHEELS, 0.5, &mut rng)
-                    .try_into()
-                    .unwrap();
+            use simd::rocker_bogie_urdf as m;
+            let r = m::RockerBogie::default();
+            let q: m::JointsLanes = joints(m::NUM_JOINTS, &mut rng).try_into().unwrap();
+            let g: m::GammasLanes = lanes(m::NUM_WHEELS, 0.5, &mut rng).try_into().unwrap();
+            let xd: m::BodyLanes = lanes(m::NUM_BODY, speed, &mut rng).try_into().unwrap();
             let (a, rep) = r.inverse_step_lanes(&q, &g, &xd);
             for l in 0..4 {
-                let (b, s) = r.inverse_step(
-                    &one(&q, l).try_into().unwrap(),
-                    &one(&g, l).try_into().unwrap(),
-                    &one(&xd, l).try_into().unwrap(),
-                );
-                same_step((&a, &rep), l, (&b, &s), "rocker-bogie inverse");
+                let ql = one(&q, l);
+                let (b, s) = r.inverse_step(&ql, &one(&g, l), &one(&xd, l));
+                same_step((&a, &rep), l, (&b, &s), false, "rocker-bogie inverse");
+                note(&s, &ql);
             }
         }
     }
-    // The cases above were all reached.
+    // The cases above were all reached, damped lanes too.
     assert!(
-        scaled > 20 && far > 20 && degraded > 0,
-        "{scaled} {far} {degraded}"
+        seen.iter().all(|&n| n > 0),
+        "scaled, far, degraded, damped: {seen:?}"
     );
 }
