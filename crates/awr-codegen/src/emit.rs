@@ -98,6 +98,9 @@ pub(crate) struct SimdTail {
     /// The outputs as lane vectors (`F64x4::from`: constants and parameter-only values are
     /// splat).
     pub outs_lanes: Vec<TokenStream>,
+    /// Whether each output is a constant (structural zeros included): what
+    /// [`store_lanes`] orders its stores by.
+    pub outs_const: Vec<bool>,
     pub uses_q: bool,
     pub uses_gamma: bool,
 }
@@ -338,6 +341,11 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
                 }
             })
             .collect(),
+        outs_const: prog
+            .outputs
+            .iter()
+            .map(|o| matches!(o, Operand::Const(_)))
+            .collect(),
         uses_q: uses_rest("q"),
         uses_gamma: uses_rest("gamma"),
     });
@@ -454,9 +462,32 @@ fn fill_lanes(name: &Ident, ty: &TokenStream, outs: &[TokenStream], cols: usize)
 /// `dst[(i, j)] = …;` for every entry of a lane matrix (`outs` row-major; structural zeros
 /// written as zeros): direct stores into the caller's matrix, no temporary to copy (a
 /// whole-matrix assignment was copied with `memcpy` for the rocker-bogie's 11 KB).
-fn store_lanes(dst: &TokenStream, outs: &[TokenStream], cols: usize) -> TokenStream {
-    let sets = outs.iter().enumerate().map(|(k, t)| {
-        let (i, j) = (lit(k / cols.max(1)), lit(k % cols.max(1)));
+///
+/// The order of the stores is chosen by measurement (BENCHMARKS.md, "Third pass"): a
+/// matrix with computed entries is written in storage order (nalgebra's column-major, each
+/// cache line by consecutive stores: ROAMeR batch −5 %, rocker-bogie −20 % against row by
+/// row), a matrix whose every entry is a constant (`consts`: the swerve's `Q`, all zeros
+/// and wheel radii) row by row (the swerve batch was 9 % slower with it in storage order).
+fn store_lanes(
+    dst: &TokenStream,
+    outs: &[TokenStream],
+    consts: &[bool],
+    cols: usize,
+) -> TokenStream {
+    let cols = cols.max(1);
+    let rows = outs.len() / cols;
+    let order: Vec<(usize, usize)> = if consts.iter().all(|&c| c) {
+        (0..rows)
+            .flat_map(|i| (0..cols).map(move |j| (i, j)))
+            .collect()
+    } else {
+        (0..cols)
+            .flat_map(|j| (0..rows).map(move |i| (i, j)))
+            .collect()
+    };
+    let sets = order.into_iter().map(|(i, j)| {
+        let t = &outs[i * cols + j];
+        let (i, j) = (lit(i), lit(j));
         let v = if t.is_empty() {
             quote!(::awr_core::simd::F64x4::ZERO)
         } else {
@@ -725,8 +756,18 @@ pub(crate) fn module(
             let (tqa, tga) = (q_arg(t.uses_q), g_arg(t.uses_gamma));
             let pfl = fill_lanes(&p_id, &quote!(PLanes), &t.outs_lanes[..nr * nb], nb);
             let qfl = fill_lanes(&q_id, &quote!(QLanes), &t.outs_lanes[nr * nb..], nj);
-            let spl = store_lanes(&quote!(out.0), &t.outs_lanes[..nr * nb], nb);
-            let sql = store_lanes(&quote!(out.1), &t.outs_lanes[nr * nb..], nj);
+            let spl = store_lanes(
+                &quote!(out.0),
+                &t.outs_lanes[..nr * nb],
+                &t.outs_const[..nr * nb],
+                nb,
+            );
+            let sql = store_lanes(
+                &quote!(out.1),
+                &t.outs_lanes[nr * nb..],
+                &t.outs_const[nr * nb..],
+                nj,
+            );
             // The lane kernel reads `q` and `gamma` for its angles too.
             let (tqa_l, tga_l) = (
                 quote!(q: &JointsLanes),
