@@ -480,6 +480,14 @@ pub fn generate(
     .measured_meshes(&robot);
     let module = awr_codegen::generate(&model, &options)
         .map_err(|e| Failure::from(e.diagnostic(&robot.file)))?;
+    if sincos == awr_codegen::SinCos::Simd && !module.lanes {
+        eprintln!(
+            "note: {}: no function has two or more input angles, so `--sincos simd` changes \
+             nothing: the module keeps the scalar `sin_cos` and has no lane functions \
+             (docs/simd.md)",
+            robot.file
+        );
+    }
     match output {
         Some(path) => std::fs::write(path, &module.text).map_err(|e| {
             Failure::input(

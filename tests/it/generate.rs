@@ -105,4 +105,15 @@ fn generate_sincos_simd_prints_the_built_simd_module() {
     let bad = awr(&["generate", "robots/roamer.yaml", "--sincos", "fast"]);
     assert_ne!(bad.code, 0);
     assert!(bad.stderr.contains("--sincos"), "{}", bad.stderr);
+    assert!(run.stdout.contains("lane functions") && !run.stderr.contains("changes nothing"));
+    // A robot with fewer than two input angles: said in the header and on standard error.
+    let few = awr(&["generate", "robots/tricycle.urdf", "--sincos", "simd"]);
+    assert_eq!(few.code, 0, "{}", few.stderr);
+    assert!(
+        few.stdout.contains("there are no lane functions"),
+        "{}",
+        few.stdout
+    );
+    assert!(!few.stdout.contains("fn constraints_lanes"));
+    assert!(few.stderr.contains("changes nothing"), "{}", few.stderr);
 }

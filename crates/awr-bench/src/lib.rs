@@ -842,7 +842,7 @@ pub fn table(rows: &[RobotBench]) -> String {
     let _ = writeln!(
         s,
         "\n{:<26} {:>9} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
-        "ns per call",
+        "ns (batch/lanes: per conf.)",
         "SIMD P,Q",
         "batch lanes",
         "batch pairs",

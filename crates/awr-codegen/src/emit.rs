@@ -577,10 +577,17 @@ fn entries_text(m: &[Vec<Expr>], rows: &[String], cols: &[String], style: &Style
     out
 }
 
-pub(crate) fn module(
-    model: &ConstraintModel,
-    options: &Options,
-) -> Result<(TokenStream, Vec<(String, OpCounts)>), CodegenError> {
+/// What [`module`] emits.
+pub(crate) struct Emitted {
+    pub tokens: TokenStream,
+    /// Operation counts per function.
+    pub counts: Vec<(String, OpCounts)>,
+    /// The module has the lane functions (`--sincos simd` with two or more input angles).
+    pub lanes: bool,
+}
+
+/// The module's tokens, operation counts and whether it has the lane functions.
+pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitted, CodegenError> {
     let l = &model.layout;
     let (nr, nb, nj, nw) = (
         l.rows.len(),
@@ -748,7 +755,8 @@ pub(crate) fn module(
                 },
                 quote!(),
                 " One [`Self::constraints`] per configuration (the scalar `sin_cos` path: \
-                 `--sincos simd` evaluates four configurations' angles in SIMD lanes).",
+                 `--sincos simd` evaluates four configurations' angles in SIMD lanes, for \
+                 robots with two or more input angles).",
             )
         }
         Some(t) => {
@@ -1542,5 +1550,9 @@ pub(crate) fn module(
             }
         }
     };
-    Ok((tokens, counts))
+    Ok(Emitted {
+        tokens,
+        counts,
+        lanes: simd_mode,
+    })
 }

@@ -143,6 +143,9 @@ pub struct Module {
     pub text: String,
     /// Operation counts per generated function.
     pub counts: Vec<(String, OpCounts)>,
+    /// The module has the lane functions (`constraints_lanes`, `…_step_lanes`): asked for
+    /// with [`SinCos::Simd`] and the robot has two or more input angles.
+    pub lanes: bool,
 }
 
 /// The generator's name and version, as written in headers.
@@ -154,7 +157,11 @@ pub fn generate(model: &ConstraintModel, options: &Options) -> Result<Module, Co
     if src.starts_with('/') || src.contains(":\\") || src.starts_with('\\') {
         return Err(CodegenError::AbsolutePath(src.clone()));
     }
-    let (tokens, counts) = emit::module(model, options)?;
+    let emit::Emitted {
+        tokens,
+        counts,
+        lanes,
+    } = emit::module(model, options)?;
     // Names reach the `//` header verbatim; a control character (a newline) must not end
     // the comment.
     let safe = |s: &str| -> String {
@@ -214,9 +221,12 @@ pub fn generate(model: &ConstraintModel, options: &Options) -> Result<Module, Co
     if options.sincos != SinCos::default() {
         text.push_str(&format!(
             "// Sines and cosines: {} (`--sincos {}`).\n",
-            match options.sincos {
-                SinCos::Scalar => "one `awr_core::sin_cos` per angle",
-                SinCos::Simd => "one `awr_core::sin_cos_n` per function",
+            match (options.sincos, lanes) {
+                (SinCos::Scalar, _) => "one `awr_core::sin_cos` per angle",
+                (SinCos::Simd, true) => "one `awr_core::sin_cos_n` per function, lane functions",
+                (SinCos::Simd, false) =>
+                    "no function has two or more input angles, so each keeps the scalar \
+                     `awr_core::sin_cos` and there are no lane functions",
             },
             options.sincos.name()
         ));
@@ -227,7 +237,11 @@ pub fn generate(model: &ConstraintModel, options: &Options) -> Result<Module, Co
     }
     text.push('\n');
     text.push_str(&body);
-    Ok(Module { text, counts })
+    Ok(Module {
+        text,
+        counts,
+        lanes,
+    })
 }
 
 /// The attributes of an item, for the kinds the generator emits.

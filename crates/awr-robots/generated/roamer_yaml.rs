@@ -565,7 +565,7 @@ impl Roamer {
     /// structure-of-arrays layout would save the stores of the structural zeros, but
     /// every caller would have to transpose in and out).
     ///
-    /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes).
+    /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
     ///
     /// # Panics
     ///
