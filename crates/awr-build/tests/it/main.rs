@@ -128,6 +128,7 @@ fn controllers_can_be_left_out() {
     // The constraints and the structure (with the families that apply) are still there.
     assert!(b.contains("pub fn constraints") && b.contains("pub const FAMILIES"));
     syn_free_parse_check(b);
+    std::fs::remove_dir_all(&out).unwrap();
 }
 
 /// The text is a Rust file (balanced braces and the header): a cheap check that needs no
