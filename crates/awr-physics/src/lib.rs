@@ -451,59 +451,50 @@ impl RapierPlant {
                 }
                 let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
                 let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
-                if let Some(sw) = &swedish_of[ji] {
-                    let h = world
-                        .insert_multibody_joint(links[j.parent], links[j.child], sw.joint())
-                        .ok_or_else(|| {
-                            diag(
+                let joint = if let Some(sw) = &swedish_of[ji] {
+                    sw.joint()
+                } else {
+                    let align = Pose::from_rotation(x_to(vec3(j.axis)));
+                    // A movable joint on no branch (an arm, a torso lift, a sensor mount) has no
+                    // column in the model and no command: it is held at its reference value.
+                    let kind = if j.kind.is_movable() && !assembled.contains(&ji) {
+                        JointKind::Fixed
+                    } else {
+                        j.kind
+                    };
+                    let mask = match kind {
+                        JointKind::Revolute | JointKind::Continuous => {
+                            JointAxesMask::LOCKED_REVOLUTE_AXES
+                        }
+                        JointKind::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
+                        JointKind::Fixed => JointAxesMask::LOCKED_FIXED_AXES,
+                        JointKind::Floating | JointKind::Planar => {
+                            return Err(diag(
                                 file,
                                 &format!("joint `{}`", j.name),
-                                "closes a loop: the rapier plant needs a tree of joints",
-                            )
-                        })?;
-                    handle_of[ji] = Some(h);
-                    placed[j.child] = true;
-                    progress = true;
-                    continue;
-                }
-                let align = Pose::from_rotation(x_to(vec3(j.axis)));
-                // A movable joint on no branch (an arm, a torso lift, a sensor mount) has no
-                // column in the model and no command: it is held at its reference value.
-                let kind = if j.kind.is_movable() && !assembled.contains(&ji) {
-                    JointKind::Fixed
-                } else {
-                    j.kind
-                };
-                let mask = match kind {
-                    JointKind::Revolute | JointKind::Continuous => {
-                        JointAxesMask::LOCKED_REVOLUTE_AXES
-                    }
-                    JointKind::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
-                    JointKind::Fixed => JointAxesMask::LOCKED_FIXED_AXES,
-                    JointKind::Floating | JointKind::Planar => {
-                        return Err(diag(
-                            file,
-                            &format!("joint `{}`", j.name),
-                            &format!(
-                                "the rapier plant cannot build a {} joint inside the robot",
-                                j.kind.as_str()
-                            ),
-                        ));
-                    }
-                };
-                let mut joint = GenericJointBuilder::new(mask)
-                    .local_frame1(origin * align)
-                    .local_frame2(post.inverse() * align)
-                    .contacts_enabled(false)
-                    .build();
-                if kind.is_movable() && j.limits.lower.is_finite() && j.limits.upper.is_finite() {
-                    let axis = if j.kind == JointKind::Prismatic {
-                        JointAxis::LinX
-                    } else {
-                        JointAxis::AngX
+                                &format!(
+                                    "the rapier plant cannot build a {} joint inside the robot",
+                                    j.kind.as_str()
+                                ),
+                            ));
+                        }
                     };
-                    joint.set_limits(axis, [j.limits.lower, j.limits.upper]);
-                }
+                    let mut joint = GenericJointBuilder::new(mask)
+                        .local_frame1(origin * align)
+                        .local_frame2(post.inverse() * align)
+                        .contacts_enabled(false)
+                        .build();
+                    if kind.is_movable() && j.limits.lower.is_finite() && j.limits.upper.is_finite()
+                    {
+                        let axis = if j.kind == JointKind::Prismatic {
+                            JointAxis::LinX
+                        } else {
+                            JointAxis::AngX
+                        };
+                        joint.set_limits(axis, [j.limits.lower, j.limits.upper]);
+                    }
+                    joint
+                };
                 let h = world
                     .insert_multibody_joint(links[j.parent], links[j.child], joint)
                     .ok_or_else(|| {

@@ -125,26 +125,42 @@ fn a_robot_at_rest_stays_at_rest() {
     );
 }
 
+/// `family` of the interpreted model's generic controller, run on `plant` through the
+/// simulator's loop (the model is also the nominal one: odometry, tracking frame).
+fn run_on(
+    plant: &mut dyn Plant,
+    r: &awr_model::Robot,
+    sc: &Scenario,
+    family: awr_core::Family,
+) -> awr_sim::Run {
+    let numeric = awr_kin::NumericModel::new(r);
+    let controller = awr_control::GenericController::new(&numeric);
+    let g = awr_sim::Geometry::new(r);
+    awr_sim::simulate_on(plant, &numeric, &numeric, &controller, &g, sc, family).unwrap()
+}
+
 fn short_paper_run() -> String {
     short_paper_runs(&[awr_core::Family::Scheme1]).remove(0)
+}
+
+/// The paper scenario's first 0.3 s (metrics after 0.1 s).
+fn short_paper_scenario() -> Scenario {
+    let mut sc = Scenario::paper();
+    sc.duration = 0.3;
+    sc.transient = 0.1;
+    sc
 }
 
 /// The paper scenario's first 0.3 s, `families` one after the other on one plant: each
 /// run's CSV.
 fn short_paper_runs(families: &[awr_core::Family]) -> Vec<String> {
     let r = robot("robots/roamer.yaml");
-    let numeric = awr_kin::NumericModel::new(&r);
-    let controller = awr_control::GenericController::new(&numeric);
-    let mut sc = Scenario::paper();
-    sc.duration = 0.3;
-    sc.transient = 0.1;
+    let sc = short_paper_scenario();
     let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
-    let g = awr_sim::Geometry::new(&r);
     families
         .iter()
         .map(|&f| {
-            let run =
-                awr_sim::simulate_on(&mut p, &numeric, &numeric, &controller, &g, &sc, f).unwrap();
+            let run = run_on(&mut p, &r, &sc, f);
             assert_eq!(run.plant, "rapier");
             awr_sim::output::csv(&run)
         })
@@ -258,18 +274,18 @@ fn wheels_without_an_effort_limit_get_one_sized_for_traction() {
 /// kinematic plant (`None`) or the rapier plant.
 fn odometry_run(rapier: bool, feedback: awr_sim::Feedback) -> awr_sim::Run {
     let r = robot("robots/roamer.yaml");
-    let numeric = awr_kin::NumericModel::new(&r);
-    let controller = awr_control::GenericController::new(&numeric);
     let mut sc = Scenario::paper();
     sc.duration = 0.4;
     sc.transient = 0.3;
     sc.feedback = feedback;
-    let g = awr_sim::Geometry::new(&r);
     let family = awr_core::Family::Scheme1;
     if rapier {
         let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
-        awr_sim::simulate_on(&mut p, &numeric, &numeric, &controller, &g, &sc, family).unwrap()
+        run_on(&mut p, &r, &sc, family)
     } else {
+        let numeric = awr_kin::NumericModel::new(&r);
+        let controller = awr_control::GenericController::new(&numeric);
+        let g = awr_sim::Geometry::new(&r);
         awr_sim::simulate(&numeric, &controller, &g, &sc, family).unwrap()
     }
 }

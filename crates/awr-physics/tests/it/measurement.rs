@@ -5,7 +5,7 @@
 //! wheel's material point that was at the contact at the step's start, computed here from
 //! the wheel bodies' poses.
 use awr_physics::{PhysicsOptions, RapierPlant};
-use awr_sim::{Measurement, Plant, PlantState, Scenario, SimError, StageLaw};
+use awr_sim::{Measurement, Plant, PlantState, SimError, StageLaw};
 
 /// A plant that checks every step of the plant it wraps against finite differences.
 struct Checked<'a> {
@@ -77,27 +77,13 @@ impl Plant for Checked<'_> {
 fn measured_rates_and_slip_are_finite_differences_of_the_poses() {
     // Conventional wheels under the controller loop.
     let r = super::robot("robots/roamer.yaml");
-    let numeric = awr_kin::NumericModel::new(&r);
-    let controller = awr_control::GenericController::new(&numeric);
-    let mut sc = Scenario::paper();
-    sc.duration = 0.3;
-    sc.transient = 0.1;
+    let sc = super::short_paper_scenario();
     let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
-    let g = awr_sim::Geometry::new(&r);
     let mut c = Checked {
         p: &mut p,
         err: [0.0; 3],
     };
-    let run = awr_sim::simulate_on(
-        &mut c,
-        &numeric,
-        &numeric,
-        &controller,
-        &g,
-        &sc,
-        awr_core::Family::Scheme1,
-    )
-    .unwrap();
+    let run = super::run_on(&mut c, &r, &sc, awr_core::Family::Scheme1);
     eprintln!(
         "ROAMeR: rate err {:.2e} rad/s, slip err {:.2e} m/s, slip max {:.3} m/s",
         c.err[0], c.err[1], c.err[2]
