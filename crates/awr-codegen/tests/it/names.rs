@@ -136,9 +136,13 @@ fn fill(template: &str, robot: &str, params: &[String], joints: &[String]) -> St
     for (i, p) in params.iter().enumerate() {
         t = t.replace(&format!("\u{1}{i}\u{1}"), p);
     }
+    // The same for joints: a joint named like another's placeholder (`J1` for `J0`) stays.
+    for i in 0..joints.len() {
+        t = t.replace(&format!("\"J{i}\""), &format!("\"\u{2}{i}\u{2}\""));
+    }
     for (i, j) in joints.iter().enumerate() {
         // "gamma_J2" must name the wheel J2's contact angle after renaming too.
-        t = t.replace(&format!("\"J{i}\""), &format!("\"{j}\""));
+        t = t.replace(&format!("\"\u{2}{i}\u{2}\""), &format!("\"{j}\""));
     }
     t
 }
