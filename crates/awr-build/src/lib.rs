@@ -263,15 +263,29 @@ impl Builder {
             }
         };
         let root = self.root.clone().unwrap_or(manifest.clone());
+        let root_abs = if root.is_absolute() {
+            root.clone()
+        } else {
+            manifest.join(&root)
+        };
         let mut out = Vec::new();
-        let mut diagnostics = Vec::new();
+        // Two files with one module name would write one `OUT_DIR` file: neither is
+        // generated, and the diagnostic names both.
+        let abs: Vec<PathBuf> = files
+            .iter()
+            .map(|f| normalize(&manifest.join(f.as_ref())))
+            .collect();
+        let (mut diagnostics, colliding) = module_collisions(&abs, &root_abs);
         if !self.quiet {
             // Mesh wheels are searched there.
             println!("cargo:rerun-if-env-changed=ROS_PACKAGE_PATH");
             println!("cargo:rerun-if-env-changed=AMENT_PREFIX_PATH");
         }
-        for f in files {
+        for (i, f) in files.iter().enumerate() {
             let f = f.as_ref();
+            if colliding.contains(&i) {
+                continue;
+            }
             let abs = if f.is_absolute() {
                 f.to_path_buf()
             } else {
@@ -284,11 +298,6 @@ impl Builder {
                     println!("cargo:rerun-if-changed={}", overlay.display());
                 }
             }
-            let root_abs = if root.is_absolute() {
-                root.clone()
-            } else {
-                manifest.join(&root)
-            };
             let display = display_path(&normalize(&abs), &normalize(&root_abs));
             let options = awr_codegen::Options {
                 bake_params: self.bake_params,
@@ -341,6 +350,50 @@ impl Builder {
             Err(Error { diagnostics })
         }
     }
+}
+
+/// Files whose module names clash (`a/x.yaml` and `b/x.yaml`, `my-robot.yaml` and
+/// `my_robot.yaml`: [`module_name`] maps both to one name, so one would overwrite the
+/// other's generated file): an error per clash naming both files (shown relative to
+/// `root`), and the indices of every file involved. The same file listed twice is no clash.
+fn module_collisions(files: &[PathBuf], root: &Path) -> (Vec<Diagnostic>, Vec<usize>) {
+    let mut groups: std::collections::BTreeMap<String, Vec<usize>> = Default::default();
+    for (i, f) in files.iter().enumerate() {
+        groups.entry(module_name(f)).or_default().push(i);
+    }
+    let (mut diagnostics, mut colliding) = (Vec::new(), Vec::new());
+    for (module, members) in groups {
+        let first = &files[members[0]];
+        let mut others: Vec<&PathBuf> = Vec::new();
+        for &i in &members[1..] {
+            if files[i] != *first && !others.contains(&&files[i]) {
+                others.push(&files[i]);
+            }
+        }
+        if others.is_empty() {
+            continue;
+        }
+        let a = display_path(first, root);
+        for other in others {
+            let b = display_path(other, root);
+            diagnostics.push(
+                Diagnostic::error(
+                    &b,
+                    None,
+                    &format!("generated module `{module}`"),
+                    &format!(
+                        "`{a}` and `{b}` both generate `{module}.rs`: one would overwrite the other"
+                    ),
+                )
+                .with_help(
+                    "rename one of the files (the module name is the file name with every character other than a letter or digit made `_`)",
+                ),
+            );
+        }
+        colliding.extend(members);
+    }
+    colliding.sort_unstable();
+    (diagnostics, colliding)
 }
 
 /// Resolve `.` and `..` lexically (no filesystem access, so no symlink surprises).
@@ -397,9 +450,14 @@ pub fn sync(robots: &Path, root: &Path, dest: &Path, mode: SyncMode) -> Result<V
     };
     let files = descriptions_in(robots).map_err(|e| io(e, robots))?;
     let mut stale = Vec::new();
-    let mut diagnostics = Vec::new();
+    let normalized: Vec<PathBuf> = files.iter().map(|f| normalize(f)).collect();
+    let (mut diagnostics, colliding) = module_collisions(&normalized, &normalize(root));
     let mut expected = Vec::new();
-    for f in &files {
+    for (_, f) in files
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !colliding.contains(i))
+    {
         let display = display_path(&normalize(f), &normalize(root));
         let text = match generate_text(f, &display, false) {
             Ok(t) => t,

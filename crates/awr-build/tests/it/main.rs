@@ -137,3 +137,53 @@ fn syn_free_parse_check(text: &str) {
     assert!(text.starts_with("// @generated"));
     assert_eq!(text.matches('{').count(), text.matches('}').count());
 }
+
+/// Two files with one module name (`a/x.yaml` and `b/x.yaml`; `my-robot.yaml` and
+/// `my_robot.yaml`) would write one `OUT_DIR` file: both are refused, the message names
+/// both, and the other files are still generated. `sync` (one directory) refuses the same.
+#[test]
+fn files_with_one_module_name_are_refused_naming_both() {
+    let dir = temp("clash");
+    let robot = std::fs::read_to_string(root().join("robots/swerve.yaml")).unwrap();
+    for f in ["a/x.yaml", "b/x.yaml", "my-robot.yaml", "my_robot.yaml"] {
+        let p = dir.join(f);
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        std::fs::write(p, &robot).unwrap();
+    }
+    let out = dir.join("out");
+    let files = [
+        dir.join("a/x.yaml"),
+        dir.join("my-robot.yaml"),
+        root().join("robots/tricycle.urdf"),
+        dir.join("b/x.yaml"),
+        dir.join("my_robot.yaml"),
+        dir.join("a/../a/x.yaml"), // the same file again: no clash
+    ];
+    let e = awr_build::Builder::new()
+        .out_dir(&out)
+        .source_root(&dir)
+        .quiet(true)
+        .compile(&files)
+        .unwrap_err();
+    let text = e.to_string();
+    assert_eq!(e.diagnostics.len(), 2, "{text}");
+    assert!(
+        text.contains(
+            "error: b/x.yaml: generated module `x_yaml`: `a/x.yaml` and `b/x.yaml` both generate `x_yaml.rs`"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains("`my-robot.yaml` and `my_robot.yaml` both generate `my_robot_yaml.rs`"),
+        "{text}"
+    );
+    assert!(out.join("tricycle_urdf.rs").is_file());
+    assert!(!out.join("x_yaml.rs").exists() && !out.join("my_robot_yaml.rs").exists());
+    let e = awr_build::sync(&dir, &dir, &out, awr_build::SyncMode::Check).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("`my-robot.yaml` and `my_robot.yaml` both generate"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
