@@ -369,12 +369,19 @@ pub fn constraints(
     let numeric = awr_kin::NumericModel::new(&robot);
     let builtin;
     let system: &dyn ConstraintSystem = if generated {
-        let key = portable_path(&args.robot);
-        let key = key.as_str();
-        let b = awr_robots::builtin(key).ok_or_else(|| {
+        if load_options_given(&args.load) {
+            return Err(Failure::Usage(
+                "--generated evaluates a built-in module, generated from its file as it is: \
+                 it takes no --wheel, --roller, --posture, --overlay or --package-path"
+                    .into(),
+            ));
+        }
+        let b = builtin_for(&args.robot, &robot, &args.load).ok_or_else(|| {
             let names: Vec<&str> = awr_robots::BUILTIN.iter().map(|b| b.source).collect();
             Failure::Usage(format!(
-                "--generated: `{key}` is not a built-in robot (built-in: {})",
+                "--generated: {} is not a built-in robot: its text (and the overlay beside \
+                 it) differ from every built-in description as it was built ({})",
+                robot.file,
                 names.join(", ")
             ))
         })?;
@@ -501,20 +508,35 @@ pub fn generate(
     Ok(())
 }
 
-/// A description's path free of machine paths: relative to the current directory when the
-/// file is inside it, else the file name only. `generate` writes it in the header
-/// (awr-codegen refuses an absolute source, so generated text never carries one), and the
-/// built-in robots are looked up by it, so an absolute path finds them too.
-/// The built-in robot a file outside the repository's `robots/` (an absolute path, a copy)
-/// describes: one of the same file name whose generated module has the loaded robot's names,
-/// sizes and structure (posture joints, rate limits, families, steering) and equals its
-/// interpreted `P`, `Q` to 1e-12 at a few configurations (so a copy without its overlay, or
-/// an edited one, is not taken for the built-in robot).
-fn same_builtin(path: &std::path::Path, robot: &Robot) -> Option<&'static awr_robots::Builtin> {
-    let name = path.file_name()?.to_string_lossy().into_owned();
+/// Whether any loading option (`--wheel`, `--roller`, `--posture`, `--overlay`,
+/// `--package-path`) was given: each can change the robot a file describes.
+fn load_options_given(load: &LoadArgs) -> bool {
+    !(load.wheels.is_empty()
+        && load.overlay.is_none()
+        && load.posture.is_empty()
+        && load.rollers.is_empty()
+        && load.package_paths.is_empty())
+}
+
+/// The built-in robot the file at `path` is, decided by content only, never by how the
+/// path is spelled (an edited `robots/roamer.yaml`, or another project's file of that name,
+/// is no built-in robot): no loading option given, the file's text is exactly the text the
+/// module was generated from, and the module has the loaded robot's names, sizes and
+/// structure (posture joints, rate limits, families, steering) and equals its interpreted
+/// `P`, `Q` to 1e-12 at a few configurations (so a copy without the overlay beside it, or
+/// with another one, or with other meshes, is not taken for the built-in robot either).
+fn builtin_for(
+    path: &std::path::Path,
+    robot: &Robot,
+    load: &LoadArgs,
+) -> Option<&'static awr_robots::Builtin> {
+    if load_options_given(load) {
+        return None;
+    }
+    let text = std::fs::read_to_string(path).ok()?;
     let numeric = awr_kin::NumericModel::new(robot);
     awr_robots::BUILTIN.iter().find(|b| {
-        if std::path::Path::new(b.source).file_name() != Some(std::ffi::OsStr::new(&name)) {
+        if b.text != text {
             return false;
         }
         let generated = (b.make)();
@@ -544,6 +566,9 @@ fn same_builtin(path: &std::path::Path, robot: &Robot) -> Option<&'static awr_ro
     })
 }
 
+/// A description's path free of machine paths: relative to the current directory when the
+/// file is inside it, else the file name only. `generate` writes it in the header
+/// (awr-codegen refuses an absolute source, so generated text never carries one).
 fn portable_path(path: &std::path::Path) -> String {
     let name = || {
         path.file_name()
@@ -617,7 +642,7 @@ pub fn simulate(
     let (robot, builtin) = match robot_path {
         Some(p) => {
             let r = load_robot_file(p, load)?;
-            let b = awr_robots::builtin(&portable_path(p)).or_else(|| same_builtin(p, &r));
+            let b = builtin_for(p, &r, load);
             (r, b)
         }
         None => {
@@ -630,19 +655,46 @@ pub fn simulate(
     };
     let numeric = awr_kin::NumericModel::new(&robot);
     let generic = awr_control::GenericController::new(&numeric);
-    // A built-in module was generated from the file as it is on disk: loading options
-    // change the robot, so they use the interpreted model.
-    let options_given = !(load.wheels.is_empty()
-        && load.overlay.is_none()
-        && load.posture.is_empty()
-        && load.rollers.is_empty());
-    let generated = builtin.filter(|_| !interpreted && !options_given);
+    let generated = builtin.filter(|_| !interpreted);
     let (gen_sys, gen_ctl) = match generated {
         Some(b) => (Some((b.make)()), Some((b.controller)())),
         None => (None, None),
     };
     let model: &dyn ConstraintSystem = gen_sys.as_deref().unwrap_or(&numeric);
     let controller: &dyn awr_core::Controller = gen_ctl.as_deref().unwrap_or(&generic);
+    let model_kind = if generated.is_some() {
+        "generated"
+    } else {
+        "interpreted"
+    };
+    if !robot.is_planar() {
+        // The rover loop: its own two controllers on the plant's true pose; every flag it
+        // cannot apply is refused, never dropped.
+        let refuse = |flag: &str, why: &str| -> Result<(), Failure> {
+            Err(Failure::Usage(format!(
+                "{flag}: {} is spatial: {why}",
+                robot.file
+            )))
+        };
+        let controllers = "the rover loop compares its own two controllers, naive and spatial \
+                           (docs/simulation.md), not the planar families";
+        if !family_names.is_empty() {
+            return refuse("--family", controllers);
+        }
+        if scheme.is_some() {
+            return refuse("--scheme", controllers);
+        }
+        if matches!(feedback_arg, Some(FeedbackArg::Odometry)) {
+            return refuse(
+                "--feedback odometry",
+                "the rover loop feeds its controllers the plant's true pose (awr has no spatial odometry)",
+            );
+        }
+        if !sweep_specs.is_empty() {
+            return refuse("--sweep", "sweeps run the planar simulator's rapier plant");
+        }
+        return simulate_rover(&robot, model, model_kind, scenario, out_dir, plant_arg);
+    }
     // The families: --family, else --scheme, else the robot's defaults.
     let mut families = Vec::new();
     for name in family_names {
@@ -681,15 +733,6 @@ pub fn simulate(
             ),
         ));
     }
-    if !robot.is_planar() {
-        if !sweep_specs.is_empty() {
-            return Err(Failure::Usage(format!(
-                "--sweep: {} is spatial; sweeps run the planar simulator's rapier plant",
-                robot.file
-            )));
-        }
-        return simulate_rover(&robot, &numeric, scenario, out_dir, plant_arg);
-    }
     let mut sc = match scenario {
         Some(p) => {
             let text = std::fs::read_to_string(p)
@@ -701,7 +744,7 @@ pub fn simulate(
             }
             sc
         }
-        None => awr_sim::default_scenario(&robot, &numeric, families[0]),
+        None => awr_sim::default_scenario(&robot, &numeric, families[0]).map_err(Failure::from)?,
     };
     let undrivable =
         awr_sim::undrivable_twists(&robot, &numeric, &vec![0.0; numeric.dims().joints]);
@@ -789,11 +832,6 @@ pub fn simulate(
             runs.push(run);
         }
         Ok(runs)
-    };
-    let model_kind = if generated.is_some() {
-        "generated"
-    } else {
-        "interpreted"
     };
     if !sweeps.is_empty() {
         if matches!(plant_arg, Some(PlantArg::Kinematic)) {
@@ -999,6 +1037,7 @@ pub fn simulate(
 fn simulate_rover(
     robot: &Robot,
     sys: &dyn ConstraintSystem,
+    model_kind: &str,
     scenario: Option<&std::path::Path>,
     out_dir: &std::path::Path,
     plant_arg: Option<PlantArg>,
@@ -1048,7 +1087,7 @@ fn simulate_rover(
             .map_err(Failure::from)?;
         let _ = writeln!(
             s,
-            "{} ({}, interpreted spatial model) on scenario `{}` (rough ground), {} plant, {} s, dt = {} s",
+            "{} ({}, {model_kind} spatial model) on scenario `{}` (rough ground), {} plant, {} s, dt = {} s",
             robot.name, robot.file, sc.name, kind, sc.duration, sc.dt
         );
         let _ = writeln!(
@@ -1126,29 +1165,14 @@ pub fn analyze(args: &RobotArgs, json: bool, posture_range: Option<&str>) -> Res
     }
 }
 
-/// `awr bench`: runs the benchmark binary `awr-bench` (crate awr-bench) with the same
-/// arguments, found beside this executable or on `PATH`, so the CLI itself does not depend
-/// on the benchmarks.
+/// `awr bench`: the benchmarks (crate awr-bench) linked into the CLI, so they measure the
+/// code this `awr` was built from: no second binary to build, find or keep current.
 pub fn bench(quick: bool, json: bool) -> Result<(), Failure> {
-    let name = format!("awr-bench{}", std::env::consts::EXE_SUFFIX);
-    let beside = std::env::current_exe()
-        .ok()
-        .and_then(|e| e.parent().map(|d| d.join(&name)))
-        .filter(|p| p.is_file());
-    let program = beside.unwrap_or_else(|| std::path::PathBuf::from(&name));
-    let mut cmd = std::process::Command::new(&program);
-    cmd.args(quick.then_some("--quick"))
-        .args(json.then_some("--json"));
-    match cmd.status() {
-        Ok(status) if status.success() => Ok(()),
-        Ok(status) => Err(Failure::input(
-            "awr-bench",
-            "benchmark run",
-            format!("exited with {status}"),
-        )),
-        Err(e) => Err(Failure::from(
-            awr_model::Diagnostic::error("awr-bench", None, "benchmark binary", &format!("cannot run: {e}"))
-                .with_help("build it first: `cargo build --release -p awr-bench` (or run `cargo run --release -p awr-bench -- --quick`)"),
-        )),
+    if cfg!(debug_assertions) {
+        eprintln!(
+            "note: this is a debug build; build with `cargo build --release` for meaningful numbers"
+        );
     }
+    let text = awr_bench::report(quick, json).map_err(Failure::from)?;
+    out(&text)
 }

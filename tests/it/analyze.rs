@@ -559,11 +559,7 @@ fn actuation_rank_names_the_undrivable_direction() {
         let got: Vec<Vec<f64>> = serde_json::from_value(act["undrivable"].clone()).unwrap();
         assert_eq!(got.len(), undrivable.len(), "{file}: {got:?}");
         for (g, w) in got.iter().zip(&undrivable) {
-            let d: f64 = g
-                .iter()
-                .zip(w)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
+            let d = awr_approx::max_abs_diff(g, w);
             assert!(d < 1e-9, "{file}: {got:?}");
         }
     }

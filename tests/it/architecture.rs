@@ -57,7 +57,6 @@ fn forbidden_dependency_edges_are_absent() {
         ("awr-sim", "awr-kin"),
         ("awr-sim", "rapier3d-f64"),
         ("awr-sim", "awr-physics"),
-        ("awr", "awr-bench"),
     ] {
         let tree = cargo_tree(package, &[]);
         assert!(
@@ -67,6 +66,18 @@ fn forbidden_dependency_edges_are_absent() {
             "{package} depends on {forbidden}:\n{tree}"
         );
     }
+}
+
+/// `awr bench` runs the benchmarks linked into the CLI: the README's `cargo build --release`
+/// then gives a working `awr bench` that measures the code it was built from (a separate
+/// `awr-bench` binary was not built by it, and a stale one ran silently).
+#[test]
+fn the_cli_links_the_benchmarks() {
+    let tree = cargo_tree("awr", &["--depth", "1"]);
+    assert!(
+        tree.lines().any(|l| l.starts_with("awr-bench ")),
+        "awr does not depend on awr-bench:\n{tree}"
+    );
 }
 
 /// The crate names of a `[section]` in a Cargo.toml-like text (lines `name = …`).

@@ -257,10 +257,13 @@ fn generated_finds_a_built_in_robot_by_absolute_path() {
     assert_eq!(by_abs.stdout, by_rel.stdout);
 }
 
+/// `awr bench` needs no second binary: a copy of `awr` alone in a directory, with an empty
+/// `PATH` (where it used to fail, finding no `awr-bench`), runs the benchmarks linked into
+/// it — one JSON object per built-in robot, every implementation checked against the
+/// others before it is timed.
 #[test]
-fn bench_runs_the_benchmark_binary_or_says_how_to_build_it() {
-    // A copy of `awr` alone in a directory, with an empty PATH: no `awr-bench` to run.
-    let dir = std::env::temp_dir().join(format!("awr-bench-missing-{}", std::process::id()));
+fn bench_runs_the_benchmarks_linked_in() {
+    let dir = std::env::temp_dir().join(format!("awr-bench-alone-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let exe = dir.join("awr");
     std::fs::copy(env!("CARGO_BIN_EXE_awr"), &exe).unwrap();
@@ -269,7 +272,7 @@ fn bench_runs_the_benchmark_binary_or_says_how_to_build_it() {
     let mut tries = 0;
     let out = loop {
         match std::process::Command::new(&exe)
-            .args(["bench", "--quick"])
+            .args(["bench", "--quick", "--json"])
             .env("PATH", "")
             .output()
         {
@@ -281,10 +284,12 @@ fn bench_runs_the_benchmark_binary_or_says_how_to_build_it() {
         }
     };
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(
-        stderr.contains("awr-bench") && stderr.contains("cargo build --release -p awr-bench"),
-        "{stderr}"
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        rows.as_array().map(Vec::len),
+        Some(awr_robots::BUILTIN.len()),
+        "{rows}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -13,9 +13,14 @@ pub struct Run {
 
 /// Run `awr ARGS…` in the workspace root (so paths in messages stay relative).
 pub fn awr(args: &[&str]) -> Run {
+    awr_in(std::path::Path::new(env!("CARGO_MANIFEST_DIR")), args)
+}
+
+/// Run `awr ARGS…` in `dir` (for files whose relative path matters).
+pub fn awr_in(dir: &std::path::Path, args: &[&str]) -> Run {
     let out = Command::new(env!("CARGO_BIN_EXE_awr"))
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(dir)
         .output()
         .expect("awr binary runs");
     Run {

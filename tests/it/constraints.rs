@@ -48,8 +48,7 @@ fn random_config(robot: &Robot, rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
 }
 
 fn max_diff(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
-    assert_eq!(a.shape(), b.shape());
-    (a - b).abs().max()
+    awr_approx::max_abs_diff_matrix(a, b)
 }
 
 const ROBOTS: &[&str] = &[

@@ -66,16 +66,14 @@ fn constraints_generated_equals_interpreted() {
             assert_eq!(a[key], b[key], "{file}: {key}");
         }
         for key in ["P", "Q"] {
-            let (ra, rb) = (a[key].as_array().unwrap(), b[key].as_array().unwrap());
-            for (x, y) in ra
-                .iter()
-                .flat_map(|r| r.as_array().unwrap())
-                .zip(rb.iter().flat_map(|r| r.as_array().unwrap()))
-            {
-                assert!(
-                    (x.as_f64().unwrap() - y.as_f64().unwrap()).abs() < 1e-12,
-                    "{file} {key}"
-                );
+            // Row by row: a missing row or entry fails, as a NaN does.
+            let rows = |m: &serde_json::Value| -> Vec<Vec<f64>> {
+                serde_json::from_value(m[key].clone()).unwrap()
+            };
+            let (ra, rb) = (rows(&a), rows(&b));
+            assert_eq!(ra.len(), rb.len(), "{file} {key}");
+            for (x, y) in ra.iter().zip(&rb) {
+                assert!(awr_approx::max_abs_diff(x, y) < 1e-12, "{file} {key}");
             }
         }
     }

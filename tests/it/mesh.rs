@@ -178,7 +178,9 @@ fn pq_difference(a: &Robot, b: &Robot) -> f64 {
         let g = vec![0.0; a.wheels.len()];
         let (pa, qa) = na.matrices(&q, &g);
         let (pb, qb) = nb.matrices(&q, &g);
-        worst = worst.max((pa - pb).abs().max()).max((qa - qb).abs().max());
+        worst = worst
+            .max(awr_approx::max_abs_diff_matrix(&pa, &pb))
+            .max(awr_approx::max_abs_diff_matrix(&qa, &qb));
     }
     worst
 }

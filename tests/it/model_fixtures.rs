@@ -31,6 +31,7 @@ bad! {
     flat_axle => "flat_axle.yaml",
     huge_numbers => "huge_numbers.urdf",
     huge_numbers_yaml => "huge_numbers.yaml",
+    inf_limit => "inf_limit.yaml",
     floating_in_branch => "floating_in_branch.urdf",
     malformed_xml => "malformed_xml.urdf",
     malformed_yaml => "malformed_yaml.yaml",
@@ -39,10 +40,13 @@ bad! {
     missing_joint_type => "missing_joint_type.urdf",
     missing_name => "missing_name.urdf",
     missing_radius => "missing_radius.urdf",
+    nan_limit => "nan_limit.urdf",
     nan_origin => "nan_origin.urdf",
     nan_radius => "nan_radius.urdf",
     no_axis_wheel => "no_axis_wheel.urdf",
+    negative_mass => "negative_mass.urdf",
     no_wheel => "no_wheel.urdf",
+    roller_along_axle => "roller_along_axle.yaml",
     two_parents => "two_parents.urdf",
     typo_joint_type => "typo_joint_type.urdf",
     two_roots => "two_roots.urdf",
@@ -218,6 +222,63 @@ good! {
     tricopy => ["tests/fixtures/good/tricopy.yaml"],
     roamer_urdf => ["robots/roamer.urdf"],
     roamer_yaml => ["robots/roamer.yaml"],
+}
+
+/// Good fixtures that load with a warning: exit 0, the warnings (standard error) snapshotted.
+macro_rules! warned {
+    ($($name:ident => $file:literal,)*) => {
+        $(
+            #[test]
+            fn $name() {
+                let path = concat!("tests/fixtures/good/", $file);
+                let run = awr(&["check", path]);
+                assert_eq!(run.code, 0, "{path}: {}", run.stderr);
+                assert!(run.stderr.contains("warning:"), "{path}: {}", run.stderr);
+                insta::assert_snapshot!(concat!("warned_", stringify!($name)), run.stderr);
+            }
+        )*
+    };
+}
+
+warned! {
+    millimetres => "millimetres.urdf",
+    impossible_inertia => "impossible_inertia.urdf",
+}
+
+/// A roller angle along the axle is refused wherever it is given: an overlay (bad input,
+/// naming the overlay) and `--roller` (bad usage); the YAML `roller:` is a bad fixture.
+#[test]
+fn a_roller_along_the_axle_is_refused_in_overlays_and_flags() {
+    let dir = std::env::temp_dir().join(format!("awr-roller-axle-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let overlay = dir.join("rollers.overlay.yaml");
+    std::fs::write(&overlay, "rollers:\n  left_wheel_joint: pi/2\n").unwrap();
+    let run = awr(&[
+        "check",
+        "robots/diffdrive.urdf",
+        "--overlay",
+        overlay.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    assert!(
+        run.stderr.contains("rollers.overlay.yaml") && run.stderr.contains("along the axle"),
+        "{}",
+        run.stderr
+    );
+    for angle in ["pi/2", "-1.5708"] {
+        let flag = format!("left_wheel_joint={angle}");
+        let run = awr(&["check", "robots/diffdrive.urdf", "--roller", &flag]);
+        assert_eq!(run.code, 2, "{}", run.stderr);
+        assert!(run.stderr.contains("along the axle"), "{}", run.stderr);
+    }
+    let run = awr(&[
+        "check",
+        "robots/diffdrive.urdf",
+        "--roller",
+        "left_wheel_joint=pi/4",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

@@ -91,12 +91,8 @@ fn generated_and_interpreted_models_give_the_same_trajectory() {
             .samples
             .iter()
             .zip(&b.samples)
-            .flat_map(|(x, y)| {
-                x.pose
-                    .iter()
-                    .zip(&y.pose)
-                    .chain(x.q.iter().zip(&y.q))
-                    .map(|(u, v)| (u - v).abs())
+            .map(|(x, y)| {
+                awr_approx::max_abs_diff(&x.pose, &y.pose).max(awr_approx::max_abs_diff(&x.q, &y.q))
             })
             .fold(0.0, f64::max);
         assert!(worst < 1e-9, "{scheme:?}: {worst}");
@@ -537,7 +533,7 @@ fn every_robot_meets_the_targets_with_its_default_controller() {
         let c = GenericController::new(&num);
         let families = awr_sim::default_families(&num);
         assert_eq!(families[0].name(), family, "{source}: default family");
-        let sc = awr_sim::default_scenario(&robot, &num, families[0]);
+        let sc = awr_sim::default_scenario(&robot, &num, families[0]).unwrap();
         let g = Geometry::new(&robot);
         let run = simulate(&num, &c, &g, &sc, families[0]).unwrap();
         let m = run.summary(sc.transient);
@@ -827,6 +823,161 @@ fn a_builtin_robot_is_recognised_by_what_it_is_not_how_its_path_is_spelled() {
         ]);
         assert_eq!(r.code, 0, "{file}: {}", r.stderr);
         assert!(r.stdout.contains(model), "{file}: {}", r.stdout);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The built-in module is chosen by content only: in another directory, a file spelled
+/// `robots/mecanum.yaml` runs generated only when it is the built-in text; edited (another
+/// wheel radius) it runs interpreted, and so does the built-in text with a loading option
+/// (`--package-path` among them). `constraints --generated` refuses both.
+#[test]
+fn a_builtin_module_is_never_chosen_by_the_path_alone() {
+    let dir = std::env::temp_dir().join(format!("awr-builtin-path-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("robots")).unwrap();
+    let sc = short_paper(&dir, "0.05", "0.02");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let original = std::fs::read_to_string(root.join("robots/mecanum.yaml")).unwrap();
+    let edited = original.replace("r: 0.05 ", "r: 0.06 ");
+    assert_ne!(edited, original);
+    let file = dir.join("robots/mecanum.yaml");
+    let sim = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "robots/mecanum.yaml",
+            "--scenario",
+            sc.to_str().unwrap(),
+            "--out",
+            "out",
+        ];
+        args.extend(extra);
+        crate::common::awr_in(&dir, &args)
+    };
+    let generated = |extra: &[&str]| {
+        let mut args = vec!["constraints", "robots/mecanum.yaml", "--generated"];
+        args.extend(extra);
+        crate::common::awr_in(&dir, &args)
+    };
+    std::fs::write(&file, &original).unwrap();
+    let r = sim(&[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("generated model"), "{}", r.stdout);
+    assert_eq!(generated(&[]).code, 0);
+    let r = sim(&["--package-path", "."]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("interpreted model"), "{}", r.stdout);
+    let r = generated(&["--package-path", "."]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("--package-path"), "{}", r.stderr);
+    std::fs::write(&file, &edited).unwrap();
+    let r = sim(&[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("interpreted model"), "{}", r.stdout);
+    let r = generated(&[]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("robots/mecanum.yaml is not a built-in robot"),
+        "{}",
+        r.stderr
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A robot written in millimetres gets a default circle a thousand times too large: it is
+/// refused as a scenario file of that size is (more than 5 million steps), with the
+/// loader's warning, instead of running for minutes.
+#[test]
+fn the_default_scenario_is_capped_like_a_scenario_file() {
+    let out = std::env::temp_dir().join(format!("awr-mm-{}", std::process::id()));
+    let r = awr(&[
+        "simulate",
+        "tests/fixtures/good/millimetres.urdf",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("is the file in millimetres?"),
+        "{}",
+        r.stderr
+    );
+    assert!(
+        r.stderr
+            .contains("error: tests/fixtures/good/millimetres.urdf: default scenario `circle-r")
+            && r.stderr.contains("more than 5 million steps"),
+        "{}",
+        r.stderr
+    );
+    assert!(!out.exists(), "nothing was written");
+}
+
+/// A spatial robot runs the rover loop: `--interpreted` applies (the built-in rover runs on
+/// its generated module unless given, with the same results), `--feedback truth` is what it
+/// does; `--family`, `--scheme` and `--feedback odometry` mean nothing there and are bad
+/// usage naming the flag, never dropped.
+#[test]
+fn spatial_simulate_applies_or_refuses_every_flag() {
+    let dir = std::env::temp_dir().join(format!("awr-rover-flags-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let short = dir.join("rover.yaml");
+    std::fs::write(
+        &short,
+        awr_sim::rover::ROVER_TERRAIN
+            .replace("duration: 16.0", "duration: 0.3")
+            .replace("transient: 0.5", "transient: 0.1"),
+    )
+    .unwrap();
+    let run = |out: &str, extra: &[&str]| {
+        let out = dir.join(out);
+        let mut args = vec![
+            "simulate",
+            "robots/rocker_bogie.urdf",
+            "--scenario",
+            short.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        (awr(&args), out)
+    };
+    for (extra, flag) in [
+        (&["--family", "steered"][..], "--family"),
+        (&["--scheme", "1"][..], "--scheme"),
+        (&["--feedback", "odometry"][..], "--feedback odometry"),
+    ] {
+        let (r, _) = run("refused", extra);
+        assert_eq!(r.code, 2, "{extra:?}: {}", r.stderr);
+        assert!(
+            r.stderr.contains(&format!(
+                "error: {flag}: robots/rocker_bogie.urdf is spatial"
+            )),
+            "{extra:?}: {}",
+            r.stderr
+        );
+    }
+    let (g, g_out) = run("generated", &["--feedback", "truth"]);
+    assert_eq!(g.code, 0, "{}", g.stderr);
+    assert!(g.stdout.contains("generated spatial model"), "{}", g.stdout);
+    let (i, i_out) = run("interpreted", &["--interpreted"]);
+    assert_eq!(i.code, 0, "{}", i.stderr);
+    assert!(
+        i.stdout.contains("interpreted spatial model"),
+        "{}",
+        i.stdout
+    );
+    let summary = |d: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap()
+    };
+    let (a, b) = (summary(&g_out), summary(&i_out));
+    for c in ["naive", "spatial"] {
+        for k in ["path_rms_m", "slip_rms_mps", "progress_m"] {
+            let (x, y) = (a[c][k].as_f64().unwrap(), b[c][k].as_f64().unwrap());
+            assert!(
+                (x - y).abs() <= 1e-9 * (1.0 + x.abs()),
+                "{c} {k}: {x} vs {y}"
+            );
+        }
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

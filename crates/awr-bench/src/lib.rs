@@ -7,7 +7,9 @@
 //! - [`baked`]: the ROAMeR generated with its parameters baked in (awr-build's
 //!   `bake_params`), beside awr-robots' `Params` version;
 //! - [`run`]: the short measurement `awr bench` prints (medians of batches; inputs vary per
-//!   call), with every implementation checked against the others before it is timed.
+//!   call), with every implementation checked against the others before it is timed;
+//!   [`report`] its text. The `awr` CLI links this crate, so `awr bench` always measures
+//!   the code it was built with.
 //!
 //! The divan benches (`cargo bench -p awr-bench`) cover the same rows and the sweeps.
 #![warn(missing_docs)]
@@ -194,12 +196,7 @@ impl RobotBench {
     }
 }
 
-fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
-}
+use awr_approx::max_abs_diff as max_diff;
 
 /// Check the implementations agree on `inputs` (panics with the worst difference if not):
 /// the benchmark only times code that computes the same numbers.
@@ -796,6 +793,23 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
         });
     }
     Ok(out)
+}
+
+/// What `awr bench` (and the `awr-bench` binary) prints: [`run`]'s rows as JSON (one
+/// object per built-in robot), or its table followed by the control-step table.
+///
+/// # Errors
+/// As [`run`]'s; a row that cannot be written as JSON.
+pub fn report(quick: bool, json: bool) -> Result<String, awr_model::Diagnostic> {
+    let rows = run(quick)?;
+    if json {
+        serde_json::to_string_pretty(&rows)
+            .map(|j| j + "\n")
+            .map_err(|e| awr_model::Diagnostic::error("awr bench", None, "JSON", &e.to_string()))
+    } else {
+        let steps = steps::run_steps(quick, &load);
+        Ok(table(&rows) + "\n" + &steps::steps_table(&steps))
+    }
 }
 
 /// The `awr bench` table.

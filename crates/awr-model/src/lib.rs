@@ -33,6 +33,7 @@ pub mod geometry;
 mod locate;
 pub mod mesh;
 mod overlay;
+mod physical;
 mod structure;
 mod urdf;
 mod value;
@@ -40,6 +41,7 @@ mod yaml;
 
 pub use error::{Diagnostic, LoadErrors, Severity};
 pub use overlay::{LoadOptions, RollerOverride, WheelOverride};
+pub use physical::{LARGE_WHEEL_RADIUS, principal_moments, roller_problem};
 pub use structure::{Frame, axis_angle_deg, elementary_frame_of};
 pub use value::{Value, parse_value};
 

@@ -76,7 +76,11 @@ struct OverlayFile {
 /// A roller angle: a number of radians or a constant such as `pi/4`, `-pi/4`.
 fn parse_angle(text: &str) -> Result<f64, String> {
     match crate::parse_value(text)? {
-        crate::Value::Const(a) if a.abs() <= std::f64::consts::PI => Ok(a),
+        crate::Value::Const(a) if a.abs() <= std::f64::consts::PI => match crate::roller_problem(a)
+        {
+            Some(why) => Err(why),
+            None => Ok(a),
+        },
         crate::Value::Const(a) => Err(format!("roller angle {a} rad is outside [-pi, pi]")),
         crate::Value::Param { .. } => Err(format!(
             "`{text}`: a roller angle is a number of radians (or pi/4-style), not a parameter"

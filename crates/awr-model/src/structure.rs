@@ -320,6 +320,7 @@ pub(crate) fn assemble(draft: Draft, sink: &mut Sink) -> Option<Robot> {
         warnings: Vec::new(),
     };
     check_wheels(&robot, sink);
+    crate::physical::check_inertials(&robot.links, &draft.link_lines, sink);
     let mut robot = robot;
     robot.passive_contacts = passive_contacts(&robot, &parent_of);
     Some(robot)
@@ -453,6 +454,21 @@ fn check_wheels(robot: &Robot, sink: &mut Sink) {
                 &el,
                 format!("wheel radius must be a positive finite number, got {r}"),
             );
+        } else if r > crate::LARGE_WHEEL_RADIUS {
+            sink.warn(
+                j.line,
+                &el,
+                format!(
+                    "wheel radius {r} m ({}): is the file in millimetres? Lengths are metres, and no wheel is larger than {} m",
+                    w.radius_source,
+                    crate::LARGE_WHEEL_RADIUS
+                ),
+            );
+        }
+        if let crate::WheelKind::Swedish { roller } = &w.kind
+            && let Some(why) = crate::roller_problem(robot.value(roller))
+        {
+            sink.error(j.line, &el, why);
         }
         if !j.kind.is_rotational() {
             sink.error(

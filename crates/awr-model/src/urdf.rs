@@ -525,12 +525,32 @@ impl Reader<'_, '_> {
             let upper = l
                 .attribute("upper")
                 .map(|_| self.number(l, "upper", Some(0.0)));
-            (
-                lower,
-                upper,
-                self.number(l, "velocity", Some(0.0)),
-                self.number(l, "effort", Some(0.0)),
-            )
+            let velocity = self.number(l, "velocity", Some(0.0));
+            let effort = self.number(l, "effort", Some(0.0));
+            // NaN or an infinity would silently read as "no limit", a negative rate or
+            // effort as well: neither is a limit a joint can have.
+            for (attr, v, rate) in [
+                ("lower", lower, false),
+                ("upper", upper, false),
+                ("velocity", Some(velocity), true),
+                ("effort", Some(effort), true),
+            ] {
+                let Some(v) = v else { continue };
+                let why = if !v.is_finite() {
+                    "is not a finite number; leave the attribute out for no limit"
+                } else if rate && v < 0.0 {
+                    "is negative; 0 (or no attribute) means no limit"
+                } else {
+                    continue;
+                };
+                let written = l.attribute(attr).unwrap_or_default();
+                self.sink.error(
+                    self.line(l),
+                    &self.el,
+                    format!("<limit {attr}=\"{written}\"> {why}"),
+                );
+            }
+            (lower, upper, velocity, effort)
         });
         let mimic = self.single(node, "mimic").and_then(|m| {
             let j = m.attribute("joint");

@@ -569,10 +569,9 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                     limits.upper = l.upper.unwrap_or(f64::INFINITY);
                     limits.velocity = l.velocity.unwrap_or(f64::INFINITY);
                     limits.effort = l.effort.unwrap_or(f64::INFINITY);
-                    if limits.lower.is_nan()
-                        || limits.upper.is_nan()
-                        || limits.velocity.is_nan()
-                        || limits.effort.is_nan()
+                    // `.inf`/`.nan` would silently read as "no limit": leave the key out.
+                    let given = [l.lower, l.upper, l.velocity, l.effort];
+                    if given.iter().flatten().any(|x| !x.is_finite())
                         || limits.lower > limits.upper
                         || limits.velocity <= 0.0
                         || limits.effort <= 0.0
@@ -580,7 +579,7 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                         ctx.sink.error(
                             line,
                             &el,
-                            "limits must satisfy lower ≤ upper, velocity > 0 and effort > 0",
+                            "limits must be finite (leave a key out for no limit) and satisfy lower ≤ upper, velocity > 0 and effort > 0",
                         );
                     }
                 }

@@ -6,7 +6,7 @@
 use crate::Scenario;
 use awr_control::TrackingFrame;
 use awr_core::{ConstraintSystem, Family};
-use awr_model::Robot;
+use awr_model::{LoadErrors, Robot};
 
 /// The families run by default: the paper's two schemes where they apply (the ROAMeR, a
 /// mecanum base), else the steered family (swerve, caster modules, cars, tricycles), else
@@ -34,10 +34,19 @@ pub fn default_families(sys: &dyn ConstraintSystem) -> Vec<Family> {
 /// or half of what the slowest wheel's rate limit allows, facing along the path when the
 /// robot is tracked at a point (fixed wheels) or steers its wheels (so the steering is
 /// constant once on the circle), else translating at a constant heading.
-pub fn default_scenario(robot: &Robot, sys: &dyn ConstraintSystem, family: Family) -> Scenario {
+///
+/// # Errors
+/// The scenario is checked as a scenario file is ([`Scenario::checked`]): a robot so large
+/// that its circle needs more than 5 million steps (a URDF written in millimetres) is
+/// refused, naming the robot's file, instead of running for minutes.
+pub fn default_scenario(
+    robot: &Robot,
+    sys: &dyn ConstraintSystem,
+    family: Family,
+) -> Result<Scenario, LoadErrors> {
     let st = sys.structure();
     if !st.posture.is_empty() && matches!(family, Family::Scheme1 | Family::Scheme2) {
-        return Scenario::paper();
+        return Ok(Scenario::paper());
     }
     let n = sys.dims().joints;
     let q0 = vec![0.0; n];
@@ -63,6 +72,7 @@ pub fn default_scenario(robot: &Robot, sys: &dyn ConstraintSystem, family: Famil
     let tangent = tracked || family == Family::Steered;
     let speed = (speed * 1000.0).round() / 1000.0;
     Scenario::circle(((radius * 100.0).round() / 100.0).max(1.0), speed, tangent)
+        .checked(&robot.file, "default scenario")
 }
 
 /// How many chassis twist directions the actuators cannot produce at `q`: the twists the

@@ -306,6 +306,27 @@ impl Scenario {
         Err(LoadErrors { diagnostics })
     }
 
+    /// The same checks as [`Scenario::parse`]'s, for a scenario made in code (the default
+    /// one a robot gets, a sweep's): `Err` names `file` and `what` (`default scenario
+    /// `circle-r3-v0.5``), so a scenario no file could hold — more than 5 million steps,
+    /// a path beyond [`LIMITS`] — never runs.
+    pub fn checked(self, file: &str, what: &str) -> Result<Scenario, LoadErrors> {
+        let problems = self.check();
+        if problems.is_empty() {
+            return Ok(self);
+        }
+        let element = format!("{what} `{}`", self.name);
+        let diagnostics = problems
+            .iter()
+            .map(|(_, m)| {
+                Diagnostic::error(file, None, &element, m).with_help(
+                    "give a scenario of your own with --scenario FILE (docs/simulation.md)",
+                )
+            })
+            .collect();
+        Err(LoadErrors { diagnostics })
+    }
+
     /// Every problem of a parsed scenario: (key path, message).
     pub(crate) fn check(&self) -> Vec<(&'static str, String)> {
         let mut bad = Vec::new();

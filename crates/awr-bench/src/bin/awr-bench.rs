@@ -1,6 +1,6 @@
 //! `awr-bench [--quick] [--json]`: time the generated, interpreted, generic-nalgebra and
-//! hand-written code side by side for the built-in robots (BENCHMARKS.md). `awr bench`
-//! runs this binary, so the CLI itself does not depend on the benchmarks.
+//! hand-written code side by side for the built-in robots (BENCHMARKS.md); the same
+//! measurement as `awr bench` (`awr_bench::report`), without the rest of the CLI.
 
 use std::io::Write as _;
 use std::process::ExitCode;
@@ -30,24 +30,12 @@ fn main() -> ExitCode {
             "note: this is a debug build; run `cargo run --release -p awr-bench` for meaningful numbers"
         );
     }
-    let rows = match awr_bench::run(quick) {
-        Ok(r) => r,
+    let text = match awr_bench::report(quick, json) {
+        Ok(t) => t,
         Err(d) => {
             eprintln!("{d}");
             return ExitCode::from(1);
         }
-    };
-    let text = if json {
-        match serde_json::to_string_pretty(&rows) {
-            Ok(j) => j + "\n",
-            Err(e) => {
-                eprintln!("error: awr-bench: JSON: {e}");
-                return ExitCode::from(1);
-            }
-        }
-    } else {
-        let steps = awr_bench::steps::run_steps(quick, &awr_bench::load);
-        awr_bench::table(&rows) + "\n" + &awr_bench::steps::steps_table(&steps)
     };
     // A closed pipe (`awr-bench | head`) ends quietly.
     match std::io::stdout().lock().write_all(text.as_bytes()) {

@@ -261,12 +261,9 @@ fn run(
         prop_assert_eq!(&pa, &pb);
         prop_assert_eq!(&qa, &qb);
         let (ps, qs) = model.eval(&q, &g);
-        for (x, y) in ps.iter().zip(pa.iter()).chain(qs.iter().zip(qa.iter())) {
-            prop_assert!(
-                (x - y).abs() < 1e-12,
-                "symbolic {x} vs interpreted {y}\n{text}"
-            );
-        }
+        let worst = awr_approx::max_abs_diff_matrix(&ps, &pa)
+            .max(awr_approx::max_abs_diff_matrix(&qs, &qa));
+        prop_assert!(worst < 1e-12, "symbolic vs interpreted: {worst}\n{text}");
     }
     for (bake, sincos) in [
         (false, awr_codegen::SinCos::Scalar),

@@ -35,16 +35,21 @@ impl Checked<'_> {
         let x0: Vec<[f64; 3]> = (0..nw).map(|i| self.p.wheel_contact_point(i)).collect();
         self.p.advance(t, dt, u, law)?;
         let m = self.p.measure(&[])?;
-        for ((a, b), v) in q0.iter().zip(&self.p.state().q).zip(&m.rates) {
-            self.err[0] = self.err[0].max((v - (b - a) / dt).abs());
-        }
-        for i in 0..nw {
-            let x1 = world(self.p, i, local[i]);
-            let fd = [(x1[0] - x0[i][0]) / dt, (x1[1] - x0[i][1]) / dt];
-            let s = m.wheel_slip[i];
-            self.err[1] = self.err[1].max((s - fd[0].hypot(fd[1])).abs());
-            self.err[2] = self.err[2].max(s);
-        }
+        let rates: Vec<f64> = q0
+            .iter()
+            .zip(&self.p.state().q)
+            .map(|(a, b)| (b - a) / dt)
+            .collect();
+        self.err[0] = self.err[0].max(awr_approx::max_abs_diff(&m.rates, &rates));
+        let slip: Vec<f64> = (0..nw)
+            .map(|i| {
+                let x1 = world(self.p, i, local[i]);
+                ((x1[0] - x0[i][0]) / dt).hypot((x1[1] - x0[i][1]) / dt)
+            })
+            .collect();
+        self.err[1] = self.err[1].max(awr_approx::max_abs_diff(&m.wheel_slip, &slip));
+        // The largest slip, failing on NaN as the differences do.
+        self.err[2] = self.err[2].max(awr_approx::max_abs_diff(&m.wheel_slip, &vec![0.0; nw]));
         Ok(())
     }
 }

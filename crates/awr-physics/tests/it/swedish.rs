@@ -112,7 +112,7 @@ fn the_mecanum_base_tracks_its_default_scenario_on_rapier() {
     // after the default 3 s transient; the whole lap is in docs/simulation.md).
     let r = robot("robots/mecanum.yaml");
     let numeric = awr_kin::NumericModel::new(&r);
-    let mut sc = awr_sim::default_scenario(&r, &numeric, awr_core::Family::Scheme1);
+    let mut sc = awr_sim::default_scenario(&r, &numeric, awr_core::Family::Scheme1).unwrap();
     sc.duration = 3.5;
     let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
     let run = super::run_on(&mut p, &r, &sc, awr_core::Family::Scheme1);

@@ -4,6 +4,7 @@
 //! `awr_robots::adversarial`, and held equal to the interpreted model and to the symbolic
 //! model's own evaluation.
 
+use awr_approx::max_abs_diff;
 use awr_core::ConstraintSystem;
 use awr_kin::{ConstraintModel, NumericModel};
 use awr_robots::adversarial::ALL;
@@ -55,12 +56,11 @@ fn compiled_fixtures_equal_the_interpreted_model() {
             generated.eval_into(&q, &g, &mut p1, &mut q1).unwrap();
             num.eval_into(&q, &g, &mut p2, &mut q2).unwrap();
             let (ps, qs) = sym.eval(&q, &g);
-            for (a, b) in p1.iter().zip(&p2).chain(q1.iter().zip(&q2)) {
-                worst = worst.max((a - b).abs());
-            }
-            for (a, b) in ps.iter().zip(&p2).chain(qs.iter().zip(&q2)) {
-                worst = worst.max((a - b).abs());
-            }
+            worst = worst
+                .max(max_abs_diff(&p1, &p2))
+                .max(max_abs_diff(&q1, &q2))
+                .max(max_abs_diff(ps.as_slice(), &p2))
+                .max(max_abs_diff(qs.as_slice(), &q2));
         }
         assert!(
             worst < 1e-12,
@@ -93,11 +93,8 @@ fn a_parameter_named_like_a_joint_changes_no_number() {
         let d = generated.dims();
         let (mut pg, mut qg) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
         generated.eval_into(&q, &[], &mut pg, &mut qg).unwrap();
-        for (x, y) in pa.iter().zip(pb.iter()).chain(qa.iter().zip(qb.iter())) {
-            assert_eq!(x, y);
-        }
-        for (x, y) in pg.iter().zip(pb.iter()).chain(qg.iter().zip(qb.iter())) {
-            assert!((x - y).abs() < 1e-12);
-        }
+        assert_eq!((&pa, &qa), (&pb, &qb));
+        assert!(max_abs_diff(&pg, pb.as_slice()) < 1e-12);
+        assert!(max_abs_diff(&qg, qb.as_slice()) < 1e-12);
     }
 }

@@ -3,6 +3,7 @@
 //! absolute paths, and identical to the checked-in copies in `generated/` (which are the
 //! snapshots of the generated code: stored once, checked by `cargo xtask generate --check`).
 
+use awr_approx::{max_abs_diff, max_abs_diff_matrix};
 use awr_core::ConstraintSystem;
 use awr_kin::NumericModel;
 use awr_robots::BUILTIN;
@@ -57,9 +58,9 @@ fn generated_equals_interpreted_at_1000_configurations() {
             let g: Vec<f64> = (0..d.wheels).map(|_| rng.next() * 0.2).collect();
             generated.eval_into(&q, &g, &mut p1, &mut q1).unwrap();
             num.eval_into(&q, &g, &mut p2, &mut q2).unwrap();
-            for (a, b) in p1.iter().zip(&p2).chain(q1.iter().zip(&q2)) {
-                worst = worst.max((a - b).abs());
-            }
+            worst = worst
+                .max(max_abs_diff(&p1, &p2))
+                .max(max_abs_diff(&q1, &q2));
         }
         assert!(worst < 1e-12, "{}: max difference {worst}", b.source);
     }
@@ -88,15 +89,12 @@ fn simd_sin_cos_equals_interpreted_and_scalar_at_1000_configurations() {
             simd.eval_into(&q, &g, &mut p1, &mut q1).unwrap();
             num.eval_into(&q, &g, &mut p2, &mut q2).unwrap();
             scalar.eval_into(&q, &g, &mut p3, &mut q3).unwrap();
-            for ((a, b), c) in p1
-                .iter()
-                .zip(&p2)
-                .zip(&p3)
-                .chain(q1.iter().zip(&q2).zip(&q3))
-            {
-                worst = worst.max((a - b).abs());
-                vs_scalar = vs_scalar.max((a - c).abs());
-            }
+            worst = worst
+                .max(max_abs_diff(&p1, &p2))
+                .max(max_abs_diff(&q1, &q2));
+            vs_scalar = vs_scalar
+                .max(max_abs_diff(&p1, &p3))
+                .max(max_abs_diff(&q1, &q3));
         }
         assert!(worst < 1e-12, "{}: max difference {worst}", b.source);
         assert!(
@@ -204,7 +202,9 @@ fn lane_batches_equal_one_by_one_and_the_portable_instance_agrees() {
             assert_eq!(qm, qml.map(|e| e.0[k % 4]), "roamer lane {k}");
             assert_eq!(r.constraints_lanes(&ql[k / 4]), out[k / 4]);
             let (pp, qp) = r.constraints_with(Portable, q);
-            worst = worst.max((p - pp).amax()).max((qm - qp).amax());
+            worst = worst
+                .max(max_abs_diff_matrix(&p, &pp))
+                .max(max_abs_diff_matrix(&qm, &qp));
         }
     }
     {
@@ -224,7 +224,9 @@ fn lane_batches_equal_one_by_one_and_the_portable_instance_agrees() {
             assert_eq!(p, pl.map(|e| e.0[k % 4]), "swerve lane {k}");
             assert_eq!(qm, qml.map(|e| e.0[k % 4]), "swerve lane {k}");
             let (pp, qp) = r.constraints_with(Portable, q);
-            worst = worst.max((p - pp).amax()).max((qm - qp).amax());
+            worst = worst
+                .max(max_abs_diff_matrix(&p, &pp))
+                .max(max_abs_diff_matrix(&qm, &qp));
         }
     }
     {
@@ -240,7 +242,9 @@ fn lane_batches_equal_one_by_one_and_the_portable_instance_agrees() {
             assert_eq!(p, pl.map(|e| e.0[k % 4]), "rocker-bogie lane {k}");
             assert_eq!(qm, qml.map(|e| e.0[k % 4]), "rocker-bogie lane {k}");
             let (pp, qp) = r.constraints_with(Portable, q, g);
-            worst = worst.max((p - pp).amax()).max((qm - qp).amax());
+            worst = worst
+                .max(max_abs_diff_matrix(&p, &pp))
+                .max(max_abs_diff_matrix(&qm, &qp));
         }
     }
     assert!(worst <= 1e-15, "portable vs dispatched: {worst:e}");

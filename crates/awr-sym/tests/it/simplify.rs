@@ -157,10 +157,9 @@ fn parse_errors_are_reported() {
     assert!(Expr::parse("a +* b").is_err());
     assert!(Expr::parse("a ^ x").is_err());
     assert!(Expr::parse("(a").is_err());
-    // Found by fuzzing: the expansion took over 10 s before the parser looked further.
-    let t = std::time::Instant::now();
+    // Found by fuzzing: the expansion took over 10 s before the parser looked further (its
+    // time is benchmarked in benches/canonical.rs, `fuzz_parse_error`).
     assert!(Expr::parse("sin((i-b-c-a)^56*0/3 c1").is_err());
-    assert!(t.elapsed() < std::time::Duration::from_secs(1));
     assert!(Expr::parse("(a+b)^64").is_ok());
 }
 
@@ -226,10 +225,11 @@ fn nan_never_vanishes() {
     assert!(p.eval(&[1.0])[0].is_nan());
 }
 
-/// `Poly::subs` is linear in the number of terms (it was quadratic: 20 000 terms took
-/// minutes, now milliseconds; the bound leaves room for a slow machine).
+/// `Poly::subs` of a 19 999-term polynomial is right (it was quadratic: 20 000 terms took
+/// minutes; its time, now milliseconds, is benchmarked in benches/canonical.rs,
+/// `substitution`).
 #[test]
-fn substitution_is_linear() {
+fn substitution_of_many_terms() {
     use awr_sym::{Poly, Symbol};
     let (a, b) = (Symbol::new("a"), Symbol::new("b"));
     let mut p = Poly::zero();
@@ -241,9 +241,7 @@ fn substitution_is_linear() {
         );
     }
     assert_eq!(p.len(), 19_999);
-    let start = std::time::Instant::now();
     let s = p.subs(&|s| (s.name() == "b").then_some(2.0));
-    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
     assert_eq!(s.len(), 19_999);
     let (x, y) = (
         s.eval(&|_| 0.3),
@@ -310,21 +308,16 @@ fn product_form_printing() {
 }
 
 #[test]
-fn nested_powers_differentiate_and_evaluate_in_linear_time() {
+fn nested_powers_differentiate_and_evaluate() {
     // Fuzzing found this: three nested `^64` of bases holding an opaque `sin` are 64-fold
     // product trees; without shared sub-derivatives `diff` took 20 s and evaluating the
-    // derivative 1.6 s. Each shared node is now differentiated and evaluated once.
+    // derivative 1.6 s. Each shared node is now differentiated and evaluated once (the
+    // time is benchmarked in benches/canonical.rs, `nested_powers_diff_eval`).
     let text = "l5*sin(lbc1*nis*x*c*x*cl5*sin(lbc1*nis*x*c*xc*x*cl5*sin(lbc1*nis*x*c*x*clos + C)^64 +sioo*clos + C)^64 +sioos + C)^64 +sioYl";
     let e = awr_sym::Expr::parse(text).unwrap();
-    let t = std::time::Instant::now();
     let x = awr_sym::Symbol::new("x");
     let d = e.diff(&x);
     let v = d.eval(&|_| 0.5);
-    assert!(
-        t.elapsed() < std::time::Duration::from_secs(2),
-        "{:?}",
-        t.elapsed()
-    );
     // The derivative is right: compare with a central difference in x.
     let at = |xv: f64| e.eval(&|s: &awr_sym::Symbol| if s.name() == "x" { xv } else { 0.5 });
     let h = 1e-6;
