@@ -890,6 +890,11 @@ pub fn simulate(
         }
         return out(&s);
     }
+    if plants.contains(&PlantChoice::Rapier) {
+        for w in awr_physics::physical_warnings(&plant_robot) {
+            eprintln!("warning: {}: {w}", robot.file);
+        }
+    }
     let mut runs = Vec::new();
     for &choice in &plants {
         runs.extend(run_on(&sc, choice)?);

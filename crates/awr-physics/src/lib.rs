@@ -128,6 +128,18 @@ pub const SWEDISH_SUBSTEPS: usize = 4;
 /// 1 cm sphere's inertia, so no body of the multibody is massless.
 pub const MIN_MASS: f64 = 1e-3;
 
+/// The robot's colliders (wheels, castor balls, skids) touch the ground only, never each
+/// other: the two wheels of a PR2 caster are spheres of radius 0.079 m whose centres are
+/// 0.098 m apart, and overlapping they rubbed against each other with the wheels' friction,
+/// which locked the wheels' differential and with it the caster's steering
+/// (docs/simulation.md).
+const ROBOT_GROUPS: InteractionGroups =
+    InteractionGroups::new(Group::GROUP_1, Group::GROUP_2, InteractionTestMode::And);
+
+/// The ground's collision groups: it touches the robot's colliders.
+const GROUND_GROUPS: InteractionGroups =
+    InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+
 struct WheelInfo {
     body: RigidBodyHandle,
     /// Disk centre in the wheel link frame.
@@ -292,6 +304,137 @@ fn box_skids(robot: &Robot) -> Vec<(usize, Vector, Rotation, Vector)> {
     out
 }
 
+/// What keeps `robot` from tracking on the rapier plant, found before it runs: each a
+/// sentence naming the joint or link and the reason (the CLI prints them as warnings).
+///
+/// - The centre of mass (at the reference configuration, from the inertials) on the edge
+///   of the support polygon of the wheels and castors, or outside it, or a support that is
+///   a line: the rigid body tips over (`tests/fixtures/analyze/twosteer.yaml`, two steered
+///   wheels on the chassis axis and one castor at the side, rolled over on rapier and drove
+///   on upside down; docs/simulation.md).
+/// - A wheel whose contact is more than 5 mm above the lowest one at the reference
+///   configuration: it does not reach the ground.
+pub fn physical_warnings(robot: &Robot) -> Vec<String> {
+    use awr_model::geometry as g;
+    let mut out = Vec::new();
+    let q0 = vec![0.0; robot.assembled_joints().len()];
+    let contacts = g::contact_points(robot, &q0);
+    let passive = g::passive_points(robot, &q0);
+    let ground = contacts
+        .iter()
+        .chain(&passive)
+        .map(|p| p[2])
+        .fold(f64::INFINITY, f64::min);
+    for (w, c) in robot.wheels.iter().zip(&contacts) {
+        let gap = c[2] - ground;
+        if gap > 5e-3 {
+            out.push(format!(
+                "wheel joint `{}`: its contact is {:.1} mm above the lowest contact at the reference configuration, so on the rapier plant it does not reach the ground and cannot drive or steer the robot",
+                robot.joints[w.joint].name,
+                gap * 1e3
+            ));
+        }
+    }
+    // The contacts on the ground, named: wheels by their joint, castors by their link.
+    let named: Vec<([f64; 2], String)> = robot
+        .wheels
+        .iter()
+        .zip(&contacts)
+        .filter(|(_, c)| c[2] - ground <= 5e-3)
+        .map(|(w, c)| {
+            (
+                [c[0], c[1]],
+                format!("wheel joint `{}`", robot.joints[w.joint].name),
+            )
+        })
+        .chain(robot.passive_contacts.iter().zip(&passive).map(|(pc, c)| {
+            (
+                [c[0], c[1]],
+                format!("castor `{}`", robot.links[pc.link].name),
+            )
+        }))
+        .collect();
+    let xy: Vec<[f64; 2]> = named.iter().map(|(p, _)| *p).collect();
+    let hull = g::convex_hull(&xy);
+    let Some((_, com)) = g::center_of_mass(robot, &q0) else {
+        return out;
+    };
+    let name_of = |p: [f64; 2]| {
+        named
+            .iter()
+            .find(|(c, _)| (c[0] - p[0]).abs() < 1e-9 && (c[1] - p[1]).abs() < 1e-9)
+            .map_or_else(|| "a contact".to_string(), |(_, n)| n.clone())
+    };
+    match g::stability_margin(&hull, [com[0], com[1]]) {
+        None if !xy.is_empty() => out.push(format!(
+            "the robot touches the ground along one line only ({}): on the rapier plant it tips over; add a castor off that line",
+            named.iter().map(|(_, n)| n.as_str()).collect::<Vec<_>>().join(", ")
+        )),
+        Some(m) if m <= 1e-3 => {
+            // The edge nearest the centre of mass.
+            let k = hull.len();
+            let dist = |i: usize| {
+                let (a, b) = (hull[i], hull[(i + 1) % k]);
+                let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+                let len = (ex * ex + ey * ey).sqrt().max(1e-12);
+                ((com[0] - a[0]) * ey - (com[1] - a[1]) * ex).abs() / len
+            };
+            let i = (0..k)
+                .min_by(|&a, &b| dist(a).total_cmp(&dist(b)))
+                .unwrap_or(0);
+            out.push(format!(
+                "the centre of mass ({:.3}, {:.3}) m is {} the support polygon of the wheels and castors (stability margin {:.3} m, at the edge from the {} to the {}): on the rapier plant the robot tips over; add a castor beyond that edge or move the mass",
+                com[0],
+                com[1],
+                if m < -1e-3 { "outside" } else { "on the edge of" },
+                m,
+                name_of(hull[i]),
+                name_of(hull[(i + 1) % k])
+            ));
+        }
+        _ => {}
+    }
+    out
+}
+
+/// `robot` with a uniform disk (its radius and width at 500 kg/m³, the default Swedish
+/// wheel's density) as the inertial of every conventional wheel link the description gives
+/// none. With the 1 g of other massless links a wheel is 10⁴ times lighter than the chassis
+/// it carries: rapier's solver then spins a passive wheel against the ground (a castor of
+/// `tests/fixtures/analyze/twosteer.yaml` turned at 800 rad/s and pushed the robot off its
+/// path; docs/simulation.md). A Swedish wheel's sphere has its own default ([`swedish`]).
+fn with_default_wheel_inertials(robot: &Robot) -> Robot {
+    let mut out = robot.clone();
+    let value = |v: &awr_model::Value| robot.value(v);
+    for w in &robot.wheels {
+        if w.kind != awr_model::WheelKind::Conventional {
+            continue;
+        }
+        let j = &robot.joints[w.joint];
+        let link = &mut out.links[j.child];
+        if link.inertial.as_ref().is_some_and(|i| i.mass > 0.0) {
+            continue;
+        }
+        let post_inv = pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
+        let a = (post_inv.rotation * vec3(j.axis)).normalize();
+        let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
+        let (r, width) = (robot.value(&w.radius), wheel_width(robot, w));
+        let m = swedish::DEFAULT_WHEEL_DENSITY * std::f64::consts::PI * r * r * width;
+        let (along, across) = (0.5 * m * r * r, m * (0.25 * r * r + width * width / 12.0));
+        let i = |p: usize, q: usize| {
+            let d = if p == q { across } else { 0.0 };
+            d + (along - across) * a[p] * a[q]
+        };
+        link.inertial = Some(awr_model::Inertial {
+            mass: m,
+            com: [centre.x, centre.y, centre.z],
+            rpy: [0.0; 3],
+            inertia: [i(0, 0), i(0, 1), i(0, 2), i(1, 1), i(1, 2), i(2, 2)],
+        });
+    }
+    out
+}
+
 fn diag(file: &str, element: &str, msg: &str) -> Diagnostic {
     Diagnostic::error(file, None, element, msg)
 }
@@ -311,6 +454,7 @@ impl RapierPlant {
         options: &PhysicsOptions,
         ground: Option<ColliderBuilder>,
     ) -> Result<Self, Diagnostic> {
+        let robot = &with_default_wheel_inertials(robot);
         let file = robot.file.as_str();
         let value = |v: &awr_model::Value| robot.value(v);
         // Swedish wheels: a sphere on a spherical joint per wheel joint (see `swedish`).
@@ -563,7 +707,7 @@ impl RapierPlant {
             .density(0.0)
             .friction(options.mu)
             .restitution(0.0);
-            world.insert_collider(c, Some(body));
+            world.insert_collider(c.collision_groups(ROBOT_GROUPS), Some(body));
             wheels.push(WheelInfo {
                 body,
                 centre,
@@ -578,7 +722,7 @@ impl RapierPlant {
                 .density(0.0)
                 .friction(0.0)
                 .friction_combine_rule(CoefficientCombineRule::Min);
-            world.insert_collider(c, Some(links[pc.link]));
+            world.insert_collider(c.collision_groups(ROBOT_GROUPS), Some(links[pc.link]));
         }
         for (link, centre, rot, half) in box_skids(robot) {
             let c = ColliderBuilder::cuboid(half.x, half.y, half.z)
@@ -586,13 +730,19 @@ impl RapierPlant {
                 .density(0.0)
                 .friction(0.0)
                 .friction_combine_rule(CoefficientCombineRule::Min);
-            world.insert_collider(c, Some(links[link]));
+            world.insert_collider(c.collision_groups(ROBOT_GROUPS), Some(links[link]));
         }
         let built_on = ground.clone();
         let ground = ground.unwrap_or_else(|| {
             ColliderBuilder::halfspace(rapier3d_f64::na::Unit::new_unchecked(Vector::Z))
         });
-        world.insert_collider(ground.friction(options.mu).restitution(0.0), None);
+        world.insert_collider(
+            ground
+                .friction(options.mu)
+                .restitution(0.0)
+                .collision_groups(GROUND_GROUPS),
+            None,
+        );
         let n = columns.len();
         let mut plant = RapierPlant {
             world,
@@ -682,6 +832,15 @@ impl RapierPlant {
         let s = &self.state;
         if !(s.pose.iter().chain(&s.q).chain(&s.v).all(|x| x.is_finite())) {
             return Err(SimError::Diverged(t_end));
+        }
+        // A chassis tilted past 60° has tipped over: its wheels no longer carry it as the
+        // planar model assumes, and a run that went on would wander off silently.
+        let up = self.world.bodies[self.chassis].position().rotation * Vector::Z;
+        if up.z < 0.5 {
+            return Err(SimError::Plant(format!(
+                "the robot tipped over at t = {t_end:.3} s (its chassis is {:.0}° from upright): its centre of mass is not inside the support polygon of its wheels and castors, or the drives' torques lift it (`awr analyze` gives the stability margin)",
+                up.z.clamp(-1.0, 1.0).acos().to_degrees()
+            )));
         }
         Ok(())
     }

@@ -339,3 +339,105 @@ fn odometry_feedback_drifts_only_where_wheels_slide() {
     let d = (truth.samples.last().unwrap().pose[0] - last.pose[0]).abs();
     assert!(d > 1e-3, "odometry feedback changed nothing: {d}");
 }
+
+/// The two wheels of a PR2 caster (spheres of radius 0.079 m, centres 0.098 m apart) do not
+/// touch each other, only the ground: driven differentially, they turn the caster about its
+/// rotation joint at `r (φ̇_r − φ̇_l) / (2 · 0.049)` with its own drive at rest. While the
+/// overlapping spheres collided, they rubbed against each other and the caster stayed put
+/// (the PR2 drifted 1.69 m off its path on rapier).
+#[test]
+fn a_pr2_caster_is_steered_by_its_wheels_differential() {
+    let r = robot("tests/fixtures/real-urdf/pr2_powered_casters.urdf");
+    let mut p = RapierPlant::new(&r, &PhysicsOptions::default()).unwrap();
+    let n = p.state().q.len();
+    let (steer, left, right) = (
+        column(&r, "fl_caster_rotation_joint"),
+        column(&r, "fl_caster_l_wheel_joint"),
+        column(&r, "fl_caster_r_wheel_joint"),
+    );
+    let mut u = vec![0.0; n];
+    u[left] = -2.0;
+    u[right] = 2.0;
+    drive(&mut p, &u, 100);
+    let s0 = p.state().q[steer];
+    drive(&mut p, &u, 200);
+    let s = p.state();
+    let radius = r.value(&r.wheels[0].radius);
+    let want = radius * (s.v[right] - s.v[left]) / (2.0 * 0.049);
+    let turned = (s.q[steer] - s0) / 0.2;
+    eprintln!(
+        "caster rate {turned} rad/s, wheels {} {}, expected {want}",
+        s.v[left], s.v[right]
+    );
+    assert!(
+        want > 1.0,
+        "the wheels did not turn: {} {}",
+        s.v[left],
+        s.v[right]
+    );
+    assert!(
+        (turned - want).abs() < 0.05 * want,
+        "caster rate {turned}, expected {want}"
+    );
+}
+
+/// A two-steered-wheel base whose centre of mass lies on the line of its two steered wheels
+/// (one castor at the side): a warning names the edge before it runs, and when it tips over
+/// the run ends with an error saying so, instead of driving on upside down (6.6 m off).
+#[test]
+fn a_robot_that_tips_over_is_warned_of_and_stopped() {
+    let r = robot("tests/fixtures/analyze/twosteer.yaml");
+    let w = awr_physics::physical_warnings(&r);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("stability margin 0.000 m")
+            && w[0].contains("`front`")
+            && w[0].contains("`back`"),
+        "{}",
+        w[0]
+    );
+    // Its castors on both sides: no warning.
+    let good = robot("tests/fixtures/good/twosteer_base.urdf");
+    assert!(awr_physics::physical_warnings(&good).is_empty());
+    let mut sc = awr_sim::default_scenario(
+        &r,
+        &awr_kin::NumericModel::new(&r),
+        awr_core::Family::Steered,
+    );
+    sc.duration = 1.0;
+    let mut p = RapierPlant::new(&r, &PhysicsOptions::from_scenario(&sc)).unwrap();
+    let numeric = awr_kin::NumericModel::new(&r);
+    let controller = awr_control::GenericController::new(&numeric);
+    let g = awr_sim::Geometry::new(&r);
+    let e = awr_sim::simulate_on(
+        &mut p,
+        &numeric,
+        &numeric,
+        &controller,
+        &g,
+        &sc,
+        awr_core::Family::Steered,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("tipped over at t = 0."), "{e}");
+}
+
+/// A conventional wheel link without an inertial is a uniform disk of its radius and width
+/// at 500 kg/m³ (not the 1 g of other massless links, 10⁴ times lighter than the chassis,
+/// which rapier's solver spun against the ground): its drive gain is
+/// `(m r² / 2 + armature) / τ`.
+#[test]
+fn a_wheel_without_an_inertial_is_a_disk() {
+    let r = robot("tests/fixtures/analyze/twosteer.yaml");
+    let o = PhysicsOptions::default();
+    let p = RapierPlant::new(&r, &o).unwrap();
+    let c = column(&r, "front");
+    // r = 0.05 m, no collision cylinder: width r / 5.
+    let (radius, width) = (0.05, 0.01);
+    let m = 500.0 * std::f64::consts::PI * radius * radius * width;
+    let axle = p.drive_gains()[c] * o.drive_tau - o.armature;
+    assert!(
+        (axle - 0.5 * m * radius * radius).abs() < 1e-9,
+        "axle inertia {axle}"
+    );
+}
