@@ -255,10 +255,13 @@ pub fn default_wheel_effort(robot: &Robot, options: &PhysicsOptions) -> f64 {
 
 /// Collision boxes of links on fixed joints whose lowest corner is within 5 mm of the
 /// wheels' ground plane at the reference configuration (a TurtleBot's skid): `(link, centre
-/// in the link frame, rotation in the link frame, half extents)`. awr-model counts spheres
+/// in the link frame, rotation in the link frame, half extents, the corners within 5 mm of
+/// the ground in the chassis frame)`. awr-model counts spheres
 /// and cylinders as passive contacts; a box only matters to the rigid-body plant, which
 /// would otherwise let the robot tip over onto nothing.
-fn box_skids(robot: &Robot) -> Vec<(usize, Vector, Rotation, Vector)> {
+type BoxSkid = (usize, Vector, Rotation, Vector, Vec<[f64; 3]>);
+
+fn box_skids(robot: &Robot) -> Vec<BoxSkid> {
     let wheel_links: Vec<usize> = robot
         .wheels
         .iter()
@@ -286,18 +289,24 @@ fn box_skids(robot: &Robot) -> Vec<(usize, Vector, Rotation, Vector)> {
             let local = pose_of(&Frame::from_xyz_rpy(s.xyz, s.rpy));
             let half = vec3(size) * 0.5;
             let world = link_pose * local;
-            let low = (0..8)
+            let corners: Vec<Vector> = (0..8)
                 .map(|k| {
                     let c = Vector::new(
                         if k & 1 == 0 { -half.x } else { half.x },
                         if k & 2 == 0 { -half.y } else { half.y },
                         if k & 4 == 0 { -half.z } else { half.z },
                     );
-                    world.transform_point(c).z
+                    world.transform_point(c)
                 })
-                .fold(f64::INFINITY, f64::min);
+                .collect();
+            let low = corners.iter().map(|c| c.z).fold(f64::INFINITY, f64::min);
             if (low - ground).abs() <= 5e-3 {
-                out.push((j.child, local.translation, local.rotation, half));
+                let down = corners
+                    .iter()
+                    .filter(|c| c.z - low <= 5e-3)
+                    .map(|c| [c.x, c.y, c.z])
+                    .collect();
+                out.push((j.child, local.translation, local.rotation, half, down));
             }
         }
     }
@@ -308,7 +317,7 @@ fn box_skids(robot: &Robot) -> Vec<(usize, Vector, Rotation, Vector)> {
 /// sentence naming the joint or link and the reason (the CLI prints them as warnings).
 ///
 /// - The centre of mass (at the reference configuration, from the inertials) on the edge
-///   of the support polygon of the wheels and castors, or outside it, or a support that is
+///   of the support polygon of the wheels, castors and box skids, or outside it, or a support that is
 ///   a line: the rigid body tips over (`tests/fixtures/analyze/twosteer.yaml`, two steered
 ///   wheels on the chassis axis and one castor at the side, rolled over on rapier and drove
 ///   on upside down; docs/simulation.md).
@@ -353,6 +362,14 @@ pub fn physical_warnings(robot: &Robot) -> Vec<String> {
                 format!("castor `{}`", robot.links[pc.link].name),
             )
         }))
+        .chain(
+            box_skids(robot)
+                .into_iter()
+                .flat_map(|(link, _, _, _, down)| {
+                    let name = format!("skid `{}`", robot.links[link].name);
+                    down.into_iter().map(move |c| ([c[0], c[1]], name.clone()))
+                }),
+        )
         .collect();
     let xy: Vec<[f64; 2]> = named.iter().map(|(p, _)| *p).collect();
     let hull = g::convex_hull(&xy);
@@ -724,7 +741,7 @@ impl RapierPlant {
                 .friction_combine_rule(CoefficientCombineRule::Min);
             world.insert_collider(c.collision_groups(ROBOT_GROUPS), Some(links[pc.link]));
         }
-        for (link, centre, rot, half) in box_skids(robot) {
+        for (link, centre, rot, half, _) in box_skids(robot) {
             let c = ColliderBuilder::cuboid(half.x, half.y, half.z)
                 .position(Pose::from_parts(centre, rot))
                 .density(0.0)

@@ -396,9 +396,25 @@ fn a_robot_that_tips_over_is_warned_of_and_stopped() {
         "{}",
         w[0]
     );
-    // Its castors on both sides: no warning.
-    let good = robot("tests/fixtures/good/twosteer_base.urdf");
-    assert!(awr_physics::physical_warnings(&good).is_empty());
+    // Its castors on both sides: no warning; nor for the robots that track on rapier (the
+    // TurtleBot stands on its two wheels and a box skid).
+    for path in [
+        "tests/fixtures/good/twosteer_base.urdf",
+        "tests/fixtures/good/tricycle_offset.urdf",
+        "robots/roamer.yaml",
+        "robots/diffdrive.urdf",
+        "robots/tricycle.urdf",
+        "robots/swerve.yaml",
+        "robots/mecanum.yaml",
+        "tests/fixtures/real-urdf/turtlebot3_burger_diffdrive.urdf",
+        "tests/fixtures/real-urdf/husky_skidsteer_pybullet.urdf",
+        "tests/fixtures/real-urdf/racecar_ackermann_pybullet.urdf",
+        "tests/fixtures/real-urdf/neobotix_mpo700_steered_modules.urdf",
+        "tests/fixtures/real-urdf/pr2_powered_casters.urdf",
+    ] {
+        let w = awr_physics::physical_warnings(&robot(path));
+        assert!(w.is_empty(), "{path}: {w:?}");
+    }
     let mut sc = awr_sim::default_scenario(
         &r,
         &awr_kin::NumericModel::new(&r),
