@@ -1,6 +1,7 @@
 //! Architecture invariants that a refactoring could silently break, checked with cargo's own
 //! view of the workspace: the no_std proof crate's dependency tree has no `std` feature, the
-//! dependency edges ARCHITECTURE.md forbids are absent, and the README's downstream recipe
+//! dependency edges ARCHITECTURE.md forbids are absent (and the one it requires, awr →
+//! awr-bench, present), and the README's downstream recipe
 //! lists exactly the dependencies `examples/downstream` uses.
 
 use std::process::Command;

@@ -44,19 +44,23 @@ fn run(sc: &Scenario, scheme: Family, generated: bool) -> Run {
     }
 }
 
+/// The paper's targets are path < 1 mm, heading < 1 mrad, hips < 0.01 rad; the bounds here
+/// are 3–6× the README's figures (measured: path 0.0347 / 0.0338 mm, heading 0.0668 /
+/// 0.0661 mrad, hips 1.73e-5 / 4.86e-3 rad, slip after the transient 1.10e-3 / 1.09e-3 m/s
+/// for Scheme I / II), so a regression far inside the targets still fails.
 #[test]
 fn both_schemes_reach_the_targets_on_the_paper_scenario() {
     let sc = Scenario::paper();
-    for scheme in [Family::Scheme1, Family::Scheme2] {
+    for (scheme, hip_max) in [(Family::Scheme1, 1e-4), (Family::Scheme2, 0.01)] {
         let m = run(&sc, scheme, true).summary(sc.transient);
-        assert!(m.path_rms_m < 1e-3, "{scheme:?}: path RMS {}", m.path_rms_m);
+        assert!(m.path_rms_m < 2e-4, "{scheme:?}: path RMS {}", m.path_rms_m);
         assert!(
-            m.heading_rms_rad < 1e-3,
+            m.heading_rms_rad < 3e-4,
             "{scheme:?}: heading RMS {}",
             m.heading_rms_rad
         );
         assert!(
-            m.hip_rms_rad < 0.01,
+            m.hip_rms_rad < hip_max,
             "{scheme:?}: hip RMS {}",
             m.hip_rms_rad
         );
@@ -73,7 +77,7 @@ fn both_schemes_reach_the_targets_on_the_paper_scenario() {
             m.triangle_side_min_m
         );
         assert!(
-            m.slip_max_after_transient < 0.05,
+            m.slip_max_after_transient < 5e-3,
             "{}",
             m.slip_max_after_transient
         );
@@ -490,42 +494,72 @@ fn simulate_on_the_rapier_plant() {
 }
 
 /// Every robot awr can control simulates with its default controller on its default
-/// scenario and meets the targets after the transient: path RMS < 5 mm (skid-steer: 5 cm)
-/// and slip residual < 10⁻³ m/s (the skid-steer's slip is reported instead, and must be
-/// what its controller expected). The interpreted model and the generic controllers, so
-/// this checks the derivation-driven path end to end.
+/// scenario, after the transient, within bounds of about 5× what it measured (path RMS,
+/// heading RMS, slip residual max; the figures in the comments, kinematic plant, interpreted
+/// model; docs/simulation.md has the table). Slips at rounding level (1e-16) are bounded by
+/// 1e-12. The skid-steer's slip is reported instead, and must be what its controller
+/// expected. The interpreted model and the generic controllers, so this checks the
+/// derivation-driven path end to end.
 #[test]
 fn every_robot_meets_the_targets_with_its_default_controller() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let cases: [(&str, &str); 11] = [
-        ("robots/diffdrive.urdf", "inverse"),
-        ("robots/tricycle.urdf", "steered"),
-        ("robots/swerve.urdf", "steered"),
-        ("robots/swerve.yaml", "steered"),
-        ("robots/mecanum.yaml", "scheme1"),
-        ("robots/roamer.yaml", "scheme1"),
+    // (file, default family, path RMS m, heading RMS rad, slip max m/s after the transient)
+    let cases: [(&str, &str, f64, f64, f64); 11] = [
+        // measured 3.88e-6 m, 1.86e-5 rad, 5.07e-7 m/s
+        ("robots/diffdrive.urdf", "inverse", 2e-5, 1e-4, 3e-6),
+        // 2.27e-5, 2.59e-4, 1.52e-4
+        ("robots/tricycle.urdf", "steered", 1e-4, 1.5e-3, 1e-3),
+        // 8.22e-8, 7.90e-8, 1.75e-7
+        ("robots/swerve.urdf", "steered", 5e-7, 5e-7, 1e-6),
+        // 8.31e-8, 8.06e-8, 1.69e-7
+        ("robots/swerve.yaml", "steered", 5e-7, 5e-7, 1e-6),
+        // 3.49e-6, 5.2e-19, 3.3e-16
+        ("robots/mecanum.yaml", "scheme1", 2e-5, 1e-12, 1e-12),
+        // 3.47e-5, 6.68e-5, 1.096e-3 (the casters' reconfiguration through 5 ms drive
+        // lags: the README's 1.1e-3 m/s, bounded as the README states it)
+        ("robots/roamer.yaml", "scheme1", 2e-4, 3e-4, 1.2e-3),
+        // 4.16e-6, 1.16e-5, 2.0e-16
         (
             "tests/fixtures/real-urdf/turtlebot3_burger_diffdrive.urdf",
             "inverse",
+            2e-5,
+            1e-4,
+            1e-12,
         ),
+        // 1.88e-2, 2.43e-3, slip reported (0.30 m/s)
         (
             "tests/fixtures/real-urdf/husky_skidsteer_pybullet.urdf",
             "inverse",
+            0.06,
+            0.015,
+            f64::INFINITY,
         ),
+        // 5.33e-6, 1.32e-5, 1.75e-5
         (
             "tests/fixtures/real-urdf/racecar_ackermann_pybullet.urdf",
             "steered",
+            3e-5,
+            1e-4,
+            1e-4,
         ),
+        // 7.40e-8, 7.95e-8, 1.67e-7
         (
             "tests/fixtures/real-urdf/neobotix_mpo700_steered_modules.urdf",
             "steered",
+            5e-7,
+            5e-7,
+            1e-6,
         ),
+        // 8.20e-8, 7.78e-8, 2.18e-7
         (
             "tests/fixtures/real-urdf/pr2_powered_casters.urdf",
             "steered",
+            5e-7,
+            5e-7,
+            1.5e-6,
         ),
     ];
-    for (source, family) in cases {
+    for (source, family, path_max, heading_max, slip_max) in cases {
         let path = root.join(source);
         let (o, _) = awr_model::LoadOptions::for_file(&path).unwrap();
         let robot = awr_model::load(&path, &o).unwrap();
@@ -538,14 +572,13 @@ fn every_robot_meets_the_targets_with_its_default_controller() {
         let run = simulate(&num, &c, &g, &sc, families[0]).unwrap();
         let m = run.summary(sc.transient);
         let skid = source.contains("husky");
-        let path_max = if skid { 0.05 } else { 0.005 };
         assert!(
             m.path_rms_m < path_max,
             "{source}: path RMS {}",
             m.path_rms_m
         );
         assert!(
-            m.heading_rms_rad < 0.05,
+            m.heading_rms_rad < heading_max,
             "{source}: heading RMS {}",
             m.heading_rms_rad
         );
@@ -559,13 +592,6 @@ fn every_robot_meets_the_targets_with_its_default_controller() {
                 "{source}: and says so"
             );
         } else {
-            // The ROAMeR reconfigures at up to 2 rad/s through 5 ms drive lags on the
-            // paper's run: its slip after the transient peaks at 1.1·10⁻³ m/s (README).
-            let slip_max = if source.contains("roamer") {
-                1.2e-3
-            } else {
-                1e-3
-            };
             assert!(
                 m.slip_max_after_transient < slip_max,
                 "{source}: slip {}",

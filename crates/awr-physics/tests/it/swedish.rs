@@ -95,7 +95,21 @@ fn swedish_wheels_with_rollers_along_the_axle_are_refused_naming_the_wheel() {
     ))
     .unwrap()
     .replacen("roller: -pi/4", "roller: pi/2", 1);
-    let r = awr_model::load_yaml_str("mecanum_bad.yaml", &text).unwrap();
+    // The loader refuses such a wheel (its spin moves no constrained direction) …
+    let e = awr_model::load_yaml_str("mecanum_bad.yaml", &text).unwrap_err();
+    assert!(
+        e.to_string().contains("joint `wheel_fl`: roller angle"),
+        "{e}"
+    );
+    // … and so does the rapier plant, for a robot built another way.
+    let mut r = awr_model::load_yaml_str(
+        "mecanum_bad.yaml",
+        &text.replacen("roller: pi/2", "roller: -pi/4", 1),
+    )
+    .unwrap();
+    r.wheels[0].kind = awr_model::WheelKind::Swedish {
+        roller: awr_model::Value::Const(std::f64::consts::FRAC_PI_2),
+    };
     let e = RapierPlant::new(&r, &PhysicsOptions::default())
         .err()
         .unwrap();
