@@ -13,3 +13,4 @@ mod mesh;
 mod model_fixtures;
 mod real_urdf;
 mod simulate;
+mod urdf_interop;

@@ -33,6 +33,7 @@ pub mod geometry;
 mod locate;
 pub mod mesh;
 mod overlay;
+pub mod spans;
 mod structure;
 mod urdf;
 mod value;
@@ -41,6 +42,11 @@ mod yaml;
 pub use error::{Diagnostic, LoadErrors, Severity};
 pub use overlay::{LoadOptions, RollerOverride, WheelOverride};
 pub use structure::{Frame, axis_angle_deg, elementary_frame_of};
+#[cfg(feature = "urdf-rs")]
+pub use urdf::interop::from_urdf_rs;
+/// The urdf-rs crate [`from_urdf_rs`] takes robots from (feature `urdf-rs`).
+#[cfg(feature = "urdf-rs")]
+pub use urdf_rs;
 pub use value::{Value, parse_value};
 
 use std::path::Path;

@@ -15,6 +15,7 @@
 
 use crate::LoadErrors;
 use crate::error::Diagnostic;
+use crate::spans::{Entries, line_of};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -66,9 +67,9 @@ enum Angle {
 #[serde(deny_unknown_fields)]
 struct OverlayFile {
     #[serde(default)]
-    wheels: BTreeMap<String, f64>,
+    wheels: Entries<f64>,
     #[serde(default)]
-    rollers: BTreeMap<String, Angle>,
+    rollers: Entries<Angle>,
     #[serde(default)]
     posture_joints: Vec<String>,
 }
@@ -165,21 +166,28 @@ impl LoadOptions {
     /// Merge overlay text into these options; `file` names it in messages. Every radius
     /// must be a positive length of at most [`MAX_LENGTH`](crate::MAX_LENGTH) metres.
     pub fn add_overlay_str(&mut self, file: &str, text: &str) -> Result<(), LoadErrors> {
-        let o: OverlayFile = serde_yaml::from_str(text).map_err(|e| {
-            LoadErrors::single(Diagnostic::error(
-                file,
-                e.location().map(|l| l.line()),
-                "overlay",
-                &e.to_string(),
-            ))
+        let o: OverlayFile = crate::spans::from_str(text).map_err(|e| {
+            LoadErrors::single(Diagnostic::error(file, e.line, "overlay", &e.message))
         })?;
-        let lines = crate::locate::Lines::new(text);
         let mut bad = Vec::new();
-        for (joint, &radius) in &o.wheels {
+        // By joint name, the order the options always had.
+        let wheels: BTreeMap<&str, (f64, Option<usize>)> = o
+            .wheels
+            .0
+            .iter()
+            .map(|(k, r)| (k.value.as_str(), (*r, line_of(k))))
+            .collect();
+        let angles: BTreeMap<&str, (&Angle, Option<usize>)> = o
+            .rollers
+            .0
+            .iter()
+            .map(|(k, a)| (k.value.as_str(), (a, line_of(k))))
+            .collect();
+        for (joint, &(radius, line)) in &wheels {
             if !(radius > 0.0 && radius <= crate::MAX_LENGTH) {
                 bad.push(Diagnostic::error(
                     file,
-                    lines.word_line(joint, 1),
+                    line,
                     &format!("joint `{joint}`"),
                     &format!(
                         "overlay wheel radius {radius} must be positive and at most {:e} m",
@@ -189,7 +197,7 @@ impl LoadOptions {
             }
         }
         let mut rollers = Vec::new();
-        for (joint, angle) in &o.rollers {
+        for (joint, &(angle, line)) in &angles {
             let a = match angle {
                 Angle::Number(a) if a.is_finite() && a.abs() <= std::f64::consts::PI => Ok(*a),
                 Angle::Number(a) => Err(format!("roller angle {a} rad is outside [-pi, pi]")),
@@ -197,12 +205,12 @@ impl LoadOptions {
             };
             match a {
                 Ok(angle) => rollers.push(RollerOverride {
-                    joint: joint.clone(),
+                    joint: joint.to_string(),
                     angle,
                 }),
                 Err(m) => bad.push(Diagnostic::error(
                     file,
-                    lines.word_line(joint, 1),
+                    line,
                     &format!("joint `{joint}`"),
                     &format!("overlay roller: {m}"),
                 )),
@@ -211,8 +219,11 @@ impl LoadOptions {
         if !bad.is_empty() {
             return Err(LoadErrors { diagnostics: bad });
         }
-        for (joint, radius) in o.wheels {
-            self.wheels.push(WheelOverride { joint, radius });
+        for (joint, (radius, _)) in wheels {
+            self.wheels.push(WheelOverride {
+                joint: joint.to_string(),
+                radius,
+            });
         }
         self.rollers.extend(rollers);
         self.posture_joints.extend(o.posture_joints);

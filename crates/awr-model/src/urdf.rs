@@ -22,6 +22,9 @@ use crate::{
 use roxmltree::Node;
 use std::collections::{BTreeMap, BTreeSet};
 
+#[cfg(feature = "urdf-rs")]
+pub(crate) mod interop;
+
 /// The xacro namespace URIs in use (ros.org and the older wiki address).
 const XACRO_NS: [&str; 3] = [
     "http://www.ros.org/wiki/xacro",
@@ -52,6 +55,23 @@ struct Prepass {
     name: String,
     links: Vec<ULink>,
     joints: Vec<UJoint>,
+}
+
+impl Prepass {
+    /// Nothing read yet of robot `name`.
+    fn named(name: &str) -> Self {
+        Prepass {
+            link_lines: BTreeMap::new(),
+            joint_lines: BTreeMap::new(),
+            no_axis: BTreeSet::new(),
+            transmission_joints: BTreeSet::new(),
+            swedish_plugins: Vec::new(),
+            taints: Vec::new(),
+            name: name.to_string(),
+            links: Vec::new(),
+            joints: Vec::new(),
+        }
+    }
 }
 
 /// A link as read from the file.
@@ -94,14 +114,27 @@ pub(crate) fn load_urdf_str(
     let Some(pre) = prepass(text, &mut sink) else {
         return Err(sink.finish().unwrap_err());
     };
+    finish(file, &pre, options, sink)
+}
+
+/// Check references, convert, assemble and report what the file read into `pre` holds:
+/// the one validation path of URDF content, whichever parser read it (roxmltree here, or
+/// urdf-rs through `from_urdf_rs`).
+fn finish(
+    file: &str,
+    pre: &Prepass,
+    options: &LoadOptions,
+    mut sink: Sink,
+) -> Result<Robot, LoadErrors> {
+    check_references(pre, &mut sink);
     if sink.has_errors() {
         return Err(sink.finish().unwrap_err());
     }
-    let draft = convert(file, &pre, options, &mut sink);
+    let draft = convert(file, pre, options, &mut sink);
     let robot = draft.and_then(|d| assemble(d, &mut sink));
     if let Some(r) = &robot {
-        report_taints(r, &pre, &mut sink);
-        report_unused_cylinders(r, &pre, &mut sink);
+        report_taints(r, pre, &mut sink);
+        report_unused_cylinders(r, pre, &mut sink);
     }
     let warnings = sink.finish()?;
     let mut robot = robot.expect("no errors implies a robot");
@@ -146,18 +179,7 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
         );
         return None;
     }
-    let mut pre = Prepass {
-        link_lines: BTreeMap::new(),
-        joint_lines: BTreeMap::new(),
-        no_axis: BTreeSet::new(),
-        transmission_joints: BTreeSet::new(),
-        swedish_plugins: Vec::new(),
-        taints: Vec::new(),
-        name: root.attribute("name").unwrap_or("").to_string(),
-        links: Vec::new(),
-        joints: Vec::new(),
-    };
-    let mut joint_refs = Vec::new();
+    let mut pre = Prepass::named(root.attribute("name").unwrap_or(""));
     for node in root.children().filter(|n| n.is_element()) {
         let line = lines.line_of(node.range().start);
         let tag = node.tag_name().name();
@@ -208,7 +230,7 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
                     pre.links.push(link);
                 } else {
                     // A bad type was reported (and read as fixed, to check the rest).
-                    let joint = r.joint(node, name, line, &mut joint_refs);
+                    let joint = r.joint(node, name, line);
                     if joint.kind.is_some_and(|k| k.is_movable())
                         && !node.children().any(|c| c.has_tag_name("axis"))
                     {
@@ -239,16 +261,24 @@ fn prepass(text: &str, sink: &mut Sink) -> Option<Prepass> {
             _ => {}
         }
     }
-    for (joint, rel, link, line) in joint_refs {
-        if !pre.link_lines.contains_key(&link) {
-            sink.error(
-                Some(line),
-                &format!("joint `{joint}`"),
-                format!("{rel} link `{link}` does not exist"),
-            );
+    Some(pre)
+}
+
+/// Every joint's parent and child name a link (a missing `<parent>`/`<child>` element is
+/// reported where it is read).
+fn check_references(pre: &Prepass, sink: &mut Sink) {
+    let links: BTreeSet<&str> = pre.links.iter().map(|l| l.name.as_str()).collect();
+    for j in &pre.joints {
+        for (rel, link) in [("parent", &j.parent), ("child", &j.child)] {
+            if !link.is_empty() && !links.contains(link.as_str()) {
+                sink.error(
+                    pre.joint_lines.get(&j.name).copied(),
+                    &format!("joint `{}`", j.name),
+                    format!("{rel} link `{link}` does not exist"),
+                );
+            }
         }
     }
-    Some(pre)
 }
 
 /// Reads one `<link>` or `<joint>` element, reporting into the sink with lines.
@@ -446,13 +476,7 @@ impl Reader<'_, '_> {
         Some(Shape { xyz, rpy, geometry })
     }
 
-    fn joint(
-        &mut self,
-        node: Node,
-        name: &str,
-        line: usize,
-        refs: &mut Vec<(String, &'static str, String, usize)>,
-    ) -> UJoint {
+    fn joint(&mut self, node: Node, name: &str, line: usize) -> UJoint {
         let kind = match node.attribute("type") {
             Some("revolute") => Some(JointKind::Revolute),
             Some("continuous") => Some(JointKind::Continuous),
@@ -485,12 +509,9 @@ impl Reader<'_, '_> {
                 Some(JointKind::Fixed)
             }
         };
-        let mut rel = |r: &mut Self, tag: &'static str| -> String {
+        let rel = |r: &mut Self, tag: &'static str| -> String {
             match r.single(node, tag).and_then(|c| c.attribute("link")) {
-                Some(l) => {
-                    refs.push((name.to_string(), tag, l.to_string(), line));
-                    l.to_string()
-                }
+                Some(l) => l.to_string(),
                 None => {
                     r.sink
                         .error(Some(line), &r.el, format!("missing <{tag} link=\"…\"/>"));

@@ -3,7 +3,7 @@
 //! chassis z axis, shared joints through `from:`, actuated and posture flags, wheel radius.
 
 use crate::error::Sink;
-use crate::locate::Lines;
+use crate::spans::{Entries, KeyLines, line_of};
 use crate::structure::{Draft, assemble, norm};
 use crate::value::is_identifier;
 use crate::{
@@ -21,12 +21,21 @@ enum Scalar {
     Text(String),
 }
 
+/// A parameter's value as written: anything but a number or a constant is reported.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum ParamValue {
+    Num(f64),
+    Text(String),
+    Other(serde::de::IgnoredAny),
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct File {
     name: String,
     #[serde(default)]
-    parameters: serde_yaml::Mapping,
+    parameters: Entries<ParamValue>,
     #[serde(default)]
     chassis: Option<LinkSpec>,
     branches: Vec<BranchSpec>,
@@ -160,8 +169,11 @@ struct WheelSpec {
     roller: Option<Scalar>,
 }
 
-struct Ctx<'a> {
-    lines: Lines<'a>,
+struct Ctx {
+    /// The line of every node of the file, by path.
+    keys: KeyLines,
+    /// Path of the joint being read (`branches.0.joints.1`), for the lines of its values.
+    at: String,
     sink: Sink,
     params: Vec<Param>,
     /// Names in `params`, for lookups that stay fast with thousands of parameters.
@@ -170,12 +182,15 @@ struct Ctx<'a> {
     rename: Option<(String, String)>,
 }
 
-impl Ctx<'_> {
+impl Ctx {
     fn add_param(&mut self, p: Param) {
         self.param_names.insert(p.name.clone(), p.value);
         self.params.push(p);
     }
+    /// The value `what` (`dh.a`, `wheel.radius`) of the joint being read; problems are
+    /// reported at the value's line (`line`, the joint's, when it has none).
     fn value(&mut self, s: &Scalar, line: Option<usize>, el: &str, what: &str) -> Value {
+        let line = self.keys.line(&format!("{}.{what}", self.at)).or(line);
         let v = match s {
             Scalar::Num(n) if n.is_finite() => Value::Const(*n),
             Scalar::Num(n) => {
@@ -198,10 +213,9 @@ impl Ctx<'_> {
                     _ => name,
                 };
                 if !self.param_names.contains_key(&name) {
-                    let l = self.lines.word_line(&name, line.unwrap_or(1)).or(line);
                     let known: Vec<&str> = self.params.iter().map(|p| p.name.as_str()).collect();
                     self.sink.error_help(
-                        l,
+                        line,
                         el,
                         format!("{what} names unknown parameter `{name}`"),
                         format!(
@@ -249,16 +263,20 @@ pub(crate) fn load_yaml_str(
         );
         return Err(sink.finish().unwrap_err());
     }
-    let f: File = match serde_yaml::from_str(text) {
+    let f: File = match crate::spans::from_str(text) {
         Ok(f) => f,
         Err(e) => {
-            let line = e.location().map(|l| l.line());
-            sink.error(line, "yaml", format!("malformed robot description: {e}"));
+            sink.error(
+                e.line,
+                "yaml",
+                format!("malformed robot description: {}", e.message),
+            );
             return Err(sink.finish().unwrap_err());
         }
     };
     let mut ctx = Ctx {
-        lines: Lines::new(text),
+        keys: KeyLines::new(text),
+        at: String::new(),
         sink,
         params: Vec::new(),
         param_names: BTreeMap::new(),
@@ -279,16 +297,9 @@ pub(crate) fn load_yaml_str(
 }
 
 fn read_parameters(f: &File, ctx: &mut Ctx) {
-    // Parameters are searched in file order, each from the line of the one before.
-    let mut from = 1;
-    for (k, v) in &f.parameters {
-        let Some(name) = k.as_str() else {
-            ctx.sink
-                .error(None, "parameters", "parameter names must be strings");
-            continue;
-        };
-        let line = ctx.lines.word_line(name, from);
-        from = line.unwrap_or(from);
+    for (k, v) in &f.parameters.0 {
+        let name = k.value.as_str();
+        let line = line_of(k);
         let el = format!("parameter `{name}`");
         if !is_identifier(name) || name.eq_ignore_ascii_case("pi") {
             ctx.sink.error(
@@ -299,12 +310,12 @@ fn read_parameters(f: &File, ctx: &mut Ctx) {
             continue;
         }
         let value = match v {
-            serde_yaml::Value::Number(n) => n.as_f64(),
-            serde_yaml::Value::String(s) => match parse_value(s) {
+            ParamValue::Num(n) => Some(*n),
+            ParamValue::Text(s) => match parse_value(s) {
                 Ok(Value::Const(c)) => Some(c),
                 _ => None,
             },
-            _ => None,
+            ParamValue::Other(_) => None,
         };
         match value {
             Some(x) if x.is_finite() && x.abs() > MAX_LENGTH => ctx.sink.error(
@@ -399,7 +410,7 @@ fn link_from(spec: &LinkSpec, default_name: String) -> Link {
 fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
     let chassis_spec = f.chassis.clone().unwrap_or_default();
     let mut links = vec![link_from(&chassis_spec, "chassis".into())];
-    let chassis_line = ctx.lines.yaml_key_line("chassis", "", 1);
+    let chassis_line = ctx.keys.line("chassis");
     check_magnitudes(&links[0], chassis_line, "chassis", &mut ctx.sink);
     let mut joints: Vec<Joint> = Vec::new();
     let mut wheels = Vec::new();
@@ -408,11 +419,8 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
     // Joint name → index and link names, for duplicate checks and `from:`.
     let mut joint_index: BTreeMap<String, usize> = BTreeMap::new();
     let mut link_names: BTreeSet<String> = BTreeSet::from([links[0].name.clone()]);
-    // Branches are searched in file order, each from the line of the one before.
-    let mut branch_from = 1;
-    for b in &f.branches {
-        let bline = ctx.lines.yaml_key_line("name", &b.name, branch_from);
-        branch_from = bline.unwrap_or(branch_from);
+    for (bi, b) in f.branches.iter().enumerate() {
+        let bline = ctx.keys.line(&format!("branches.{bi}.name"));
         let bel = format!("branch `{}`", b.name);
         let count = b.copies.as_ref().map_or(1, |c| c.count);
         if count == 0 || count > 64 {
@@ -475,12 +483,10 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                     ),
                 }
             }
-            // Joints are searched in file order, each from the line of the one before.
-            let mut joint_from = bline.unwrap_or(1);
             for (ji, js) in b.joints.iter().enumerate() {
                 let name = format!("{}{suffix}", js.name);
-                let line = ctx.lines.yaml_key_line("name", &js.name, joint_from);
-                joint_from = line.unwrap_or(joint_from);
+                ctx.at = format!("branches.{bi}.joints.{ji}");
+                let line = ctx.keys.line(&format!("{}.name", ctx.at));
                 let el = format!("joint `{name}`");
                 let duplicate = joint_index.contains_key(&name);
                 if duplicate {
@@ -647,12 +653,18 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
         }
     }
     ctx.rename = None;
-    for p in f.posture_joints.iter().chain(&options.posture_joints) {
+    let in_file = f
+        .posture_joints
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (Some(i), p));
+    let given = options.posture_joints.iter().map(|p| (None, p));
+    for (i, p) in in_file.chain(given) {
         match joints.iter().position(|j| &j.name == p) {
             Some(i) if !posture.contains(&i) => posture.push(i),
             Some(_) => {}
             None => {
-                let line = ctx.lines.word_line(p, 1);
+                let line = i.and_then(|i| ctx.keys.line(&format!("posture_joints.{i}")));
                 ctx.sink
                     .error(line, &format!("joint `{p}`"), "posture joint not found");
             }

@@ -64,9 +64,8 @@ pub struct RoverScenario {
 impl RoverScenario {
     /// Parse a rough-ground scenario; `file` names it in messages.
     pub fn parse(file: &str, text: &str) -> Result<RoverScenario, LoadErrors> {
-        let s: RoverScenario = serde_yaml::from_str(text).map_err(|e| {
-            let line = e.location().map(|l| l.line());
-            LoadErrors::single(Diagnostic::error(file, line, "scenario", &e.to_string()))
+        let s: RoverScenario = awr_model::spans::from_str(text).map_err(|e| {
+            LoadErrors::single(Diagnostic::error(file, e.line, "scenario", &e.message))
         })?;
         let ok = s.duration > 0.0
             && s.duration <= 1e4

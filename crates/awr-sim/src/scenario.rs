@@ -272,17 +272,6 @@ pub const LIMITS: Limits = Limits {
     gain: 1e6,
 };
 
-/// Line of the first `key:` at the start of a line (after indentation or `- `).
-fn key_line(text: &str, key: &str) -> Option<usize> {
-    text.lines()
-        .position(|l| {
-            let t = l.trim_start().trim_start_matches("- ");
-            t.strip_prefix(key)
-                .is_some_and(|r| r.trim_start().starts_with(':'))
-        })
-        .map(|i| i + 1)
-}
-
 /// The paper's scenario, as shipped in `scenarios/paper-circle.yaml`.
 pub const PAPER_CIRCLE: &str = include_str!("../../../scenarios/paper-circle.yaml");
 
@@ -291,22 +280,22 @@ impl Scenario {
     /// finite, positive where it must be and within [`LIMITS`]; all problems of the file
     /// are reported together, each with the line of its key when it can be found.
     pub fn parse(file: &str, text: &str) -> Result<Scenario, LoadErrors> {
-        let s: Scenario = serde_yaml::from_str(text).map_err(|e| {
-            let line = e.location().map(|l| l.line());
-            LoadErrors::single(Diagnostic::error(file, line, "scenario", &e.to_string()))
+        let s: Scenario = awr_model::spans::from_str(text).map_err(|e| {
+            LoadErrors::single(Diagnostic::error(file, e.line, "scenario", &e.message))
         })?;
         let problems = s.check();
         if problems.is_empty() {
             return Ok(s);
         }
+        let keys = awr_model::spans::KeyLines::new(text);
         let diagnostics = problems
             .iter()
-            .map(|(key, what)| Diagnostic::error(file, key_line(text, key), "scenario", what))
+            .map(|(key, what)| Diagnostic::error(file, keys.line(key), "scenario", what))
             .collect();
         Err(LoadErrors { diagnostics })
     }
 
-    /// Every problem of a parsed scenario: (key path, message).
+    /// Every problem of a parsed scenario: (key path, e.g. `path.radius`, message).
     pub(crate) fn check(&self) -> Vec<(&'static str, String)> {
         let mut bad = Vec::new();
         let mut need = |key: &'static str, ok: bool, what: String| {
@@ -341,7 +330,7 @@ impl Scenario {
         );
         let p = &self.path;
         need(
-            "center",
+            "path.center",
             p.center.iter().all(|&c| within(c, lim.length)),
             format!(
                 "path.center must be finite, at most {:e} m from the origin",
@@ -349,7 +338,7 @@ impl Scenario {
             ),
         );
         need(
-            "radius",
+            "path.radius",
             p.radius > 0.0 && p.radius <= lim.length,
             format!(
                 "path.radius must be positive and at most {:e} m",
@@ -357,7 +346,7 @@ impl Scenario {
             ),
         );
         need(
-            "angular_speed",
+            "path.angular_speed",
             within(p.angular_speed, lim.rate) && (p.angular_speed * p.radius).abs() <= lim.speed,
             format!(
                 "path.angular_speed must be finite, at most {:e} rad/s, and radius · angular_speed at most {:e} m/s",
@@ -365,7 +354,7 @@ impl Scenario {
             ),
         );
         need(
-            "start_angle",
+            "path.start_angle",
             within(p.start_angle, lim.angle),
             format!(
                 "path.start_angle must be finite, at most {:e} rad",
@@ -373,59 +362,59 @@ impl Scenario {
             ),
         );
         need(
-            "value",
+            "heading.value",
             within(self.heading.value, lim.angle),
             format!("heading.value must be finite, at most {:e} rad", lim.angle),
         );
         let ph = &self.physics;
         need(
-            "mu",
+            "physics.mu",
             ph.mu
                 .is_none_or(|m| m.is_finite() && (0.0..=10.0).contains(&m)),
             "physics.mu must be in [0, 10]".into(),
         );
         need(
-            "substeps",
+            "physics.substeps",
             ph.substeps.is_none_or(|n| (1..=1000).contains(&n)),
             "physics.substeps must be in 1..=1000".into(),
         );
         need(
-            "wheel_shape",
+            "physics.wheel_shape",
             ph.wheel_shape
                 .as_deref()
                 .is_none_or(|w| w == "sphere" || w == "cylinder"),
             "physics.wheel_shape must be `sphere` or `cylinder`".into(),
         );
         need(
-            "payload",
+            "physics.payload",
             ph.payload
                 .is_none_or(|m| m.is_finite() && (0.0..=1e4).contains(&m)),
             "physics.payload must be in [0, 1e4] kg".into(),
         );
         need(
-            "drive_tau",
+            "physics.drive_tau",
             ph.drive_tau
                 .is_none_or(|g| g.is_finite() && g > 0.0 && g <= 1.0),
             "physics.drive_tau must be in (0, 1] s".into(),
         );
         need(
-            "armature",
+            "physics.armature",
             ph.armature
                 .is_none_or(|a| a.is_finite() && (0.0..=100.0).contains(&a)),
             "physics.armature must be in [0, 100] kg·m²".into(),
         );
         need(
-            "solver_iterations",
+            "physics.solver_iterations",
             ph.solver_iterations.is_none_or(|n| (1..=100).contains(&n)),
             "physics.solver_iterations must be in 1..=100".into(),
         );
         need(
-            "pgs_iterations",
+            "physics.pgs_iterations",
             ph.pgs_iterations.is_none_or(|n| (1..=100).contains(&n)),
             "physics.pgs_iterations must be in 1..=100".into(),
         );
         need(
-            "drive",
+            "physics.drive",
             ph.drive
                 .as_deref()
                 .is_none_or(|d| d == "implicit" || d == "explicit"),
@@ -433,7 +422,7 @@ impl Scenario {
         );
         let [x, y, psi] = self.start.pose;
         need(
-            "pose",
+            "start.pose",
             within(x, lim.length) && within(y, lim.length) && within(psi, lim.angle),
             format!(
                 "start.pose must be finite: x, y at most {:e} m, ψ at most {:e} rad",
@@ -441,7 +430,7 @@ impl Scenario {
             ),
         );
         need(
-            "amplitude",
+            "posture.amplitude",
             within(self.posture.amplitude, lim.angle),
             format!(
                 "posture.amplitude must be finite, at most {:e} rad",
@@ -449,7 +438,7 @@ impl Scenario {
             ),
         );
         need(
-            "frequency",
+            "posture.frequency",
             within(self.posture.frequency, lim.rate),
             format!(
                 "posture.frequency must be finite, at most {:e} rad/s",
@@ -459,56 +448,56 @@ impl Scenario {
         let g = &self.gains;
         let gain = |k: f64| k >= 0.0 && k <= lim.gain;
         need(
-            "k_xi",
+            "gains.k_xi",
             g.k_xi.iter().all(|&k| gain(k)),
             format!("gains.k_xi must be in [0, {:e}]", lim.gain),
         );
         need(
-            "k_eta",
+            "gains.k_eta",
             gain(g.k_eta),
             format!("gains.k_eta must be in [0, {:e}]", lim.gain),
         );
         need(
-            "k_v",
+            "gains.k_v",
             gain(g.k_v),
             format!("gains.k_v must be in [0, {:e}]", lim.gain),
         );
         need(
-            "k_track",
+            "gains.k_track",
             g.k_track.is_none_or(|k| k.iter().all(|&k| gain(k))),
             format!("gains.k_track must be three gains in [0, {:e}]", lim.gain),
         );
         need(
-            "k_steer",
+            "gains.k_steer",
             gain(g.k_steer),
             format!("gains.k_steer must be in [0, {:e}]", lim.gain),
         );
         let a = &self.actuator;
         if a.model == ActuatorModel::FirstOrder {
             need(
-                "tau",
+                "actuator.tau",
                 a.tau > 0.0 && a.tau <= lim.duration,
                 "actuator.tau and actuator.accel_limit must be positive".into(),
             );
             need(
-                "accel_limit",
+                "actuator.accel_limit",
                 a.accel_limit > 0.0 && a.accel_limit.is_finite(),
                 "actuator.tau and actuator.accel_limit must be positive".into(),
             );
         } else {
             need(
-                "tau",
+                "actuator.tau",
                 a.tau.is_finite() && a.accel_limit.is_finite(),
                 "actuator.tau and actuator.accel_limit must be finite".into(),
             );
         }
         need(
-            "kp",
+            "actuator.kp",
             gain(a.kp) && gain(a.ki),
             format!("actuator.kp and actuator.ki must be in [0, {:e}]", lim.gain),
         );
         need(
-            "pose_sigma",
+            "noise.pose_sigma",
             self.noise.pose_sigma >= 0.0 && self.noise.pose_sigma <= lim.length,
             "noise.pose_sigma must be ≥ 0 and wheel_radius_error > -1".into(),
         );

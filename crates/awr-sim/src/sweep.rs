@@ -131,7 +131,8 @@ impl SweepKey {
             SweepKey::SolverIterations => p.solver_iterations = Some(n),
             SweepKey::PgsIterations => p.pgs_iterations = Some(n),
         }
-        match s.check().into_iter().find(|(k, _)| *k == self.name()) {
+        let key = format!("physics.{}", self.name());
+        match s.check().into_iter().find(|(k, _)| *k == key) {
             Some((_, what)) => Err(format!("{}={v}: {what}", self.name())),
             None => Ok(s),
         }

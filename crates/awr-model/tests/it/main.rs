@@ -3,6 +3,7 @@
 
 mod big;
 mod load_speed;
+mod yaml_features;
 
 use awr_model::{LoadOptions, load_urdf_str, load_yaml_str};
 use proptest::prelude::*;

@@ -190,6 +190,35 @@ fn scenario_files_are_checked() {
     }
 }
 
+/// Each problem of a scenario is reported at its key's line, found from the parser's
+/// spans by the key's path: in flow mappings too (the text search before found only keys
+/// that start a line).
+#[test]
+fn scenario_problems_are_at_their_keys_lines() {
+    let line_of =
+        |text: &str, needle: &str| text.lines().position(|l| l.contains(needle)).map(|i| i + 1);
+    let text = format!(
+        "{}physics: {{ substeps: 4, drive: magic }}\n",
+        awr_sim::PAPER_CIRCLE
+    );
+    let e = Scenario::parse("my.yaml", &text).unwrap_err();
+    assert_eq!(e.diagnostics.len(), 1, "{e}");
+    assert_eq!(e.diagnostics[0].line, line_of(&text, "drive: magic"), "{e}");
+    let text = awr_sim::PAPER_CIRCLE.replace("dt: 0.001", "dt: -1");
+    let e = Scenario::parse("my.yaml", &text).unwrap_err();
+    assert_eq!(e.diagnostics[0].line, Some(6), "{e}");
+    // Unknown keys: the parser's own line, and where the key is.
+    let text = awr_sim::PAPER_CIRCLE.replace("radius: 1.0", "radius: 1.0\n  radios: 2");
+    let e = Scenario::parse("my.yaml", &text).unwrap_err();
+    assert_eq!(e.diagnostics[0].line, Some(11), "{e}");
+    assert!(
+        e.diagnostics[0]
+            .message
+            .starts_with("path: unknown field `radios`"),
+        "{e}"
+    );
+}
+
 /// The rocker-bogie on the shipped rough ground: both controllers cross the step, the ramp
 /// and the bumps with the wheels on the ground; the spatial model slips at least 10× less
 /// than equal wheel speeds.
