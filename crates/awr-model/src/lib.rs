@@ -34,6 +34,7 @@ mod locate;
 pub mod mesh;
 mod overlay;
 mod physical;
+pub mod spans;
 mod structure;
 mod urdf;
 mod value;
@@ -43,6 +44,11 @@ pub use error::{Diagnostic, LoadErrors, Severity};
 pub use overlay::{LoadOptions, RollerOverride, WheelOverride};
 pub use physical::{LARGE_WHEEL_RADIUS, principal_moments, roller_problem};
 pub use structure::{Frame, axis_angle_deg, elementary_frame_of};
+#[cfg(feature = "urdf-rs")]
+pub use urdf::interop::from_urdf_rs;
+/// The urdf-rs crate [`from_urdf_rs`] takes robots from (feature `urdf-rs`).
+#[cfg(feature = "urdf-rs")]
+pub use urdf_rs;
 pub use value::{Value, parse_value};
 
 use std::path::Path;
