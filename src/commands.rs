@@ -15,6 +15,9 @@ pub enum Failure {
     /// Standard output was closed by its reader (`awr … | head -1`): stop quietly, exit 0,
     /// as Unix tools do.
     Closed,
+    /// Everything ran and was printed, but a run missed the targets `--require` gave
+    /// (exit 3): the message names the runs.
+    Missed(String),
 }
 
 impl Failure {
@@ -612,7 +615,13 @@ pub fn simulate(
     plant_arg: Option<PlantArg>,
     sweep_specs: &[String],
     feedback_arg: Option<FeedbackArg>,
+    require: Option<&str>,
 ) -> Result<(), Failure> {
+    let targets = match require {
+        Some(spec) => awr_sim::verdict::Targets::parse(spec)
+            .map_err(|e| Failure::Usage(format!("--require {e}")))?,
+        None => awr_sim::verdict::Targets::default(),
+    };
     // The robot: a file (interpreted unless built-in), or the built-in ROAMeR.
     let (robot, builtin) = match robot_path {
         Some(p) => {
@@ -666,6 +675,10 @@ pub fn simulate(
     }
     if families.is_empty() {
         families = awr_sim::default_families(&numeric);
+        // The paper run (no robot named) is the paper's two schemes.
+        if robot_path.is_none() {
+            families.retain(|f| matches!(f, awr_core::Family::Scheme1 | awr_core::Family::Scheme2));
+        }
     }
     if families.is_empty() {
         let why: Vec<String> = awr_core::Family::ALL
@@ -788,6 +801,8 @@ pub fn simulate(
             })?;
             runs.push(run);
         }
+        let efforts = physical.as_ref().map_or(&[][..], |p| p.efforts());
+        awr_sim::verdict::judge_all(&mut runs, sc.transient, &targets, efforts);
         Ok(runs)
     };
     let model_kind = if generated.is_some() {
@@ -929,6 +944,19 @@ pub fn simulate(
         sc.dt
     );
     for r in &runs {
+        // A joint at a position limit is named with the time it got there: it is the cause
+        // of whatever follows (rates scaled, path lost), not the reference's speed.
+        for h in &r.limit_hits {
+            eprintln!(
+                "warning: {} ({} plant): {} reached its {} limit {} at t = {:.3} s; the controller holds it there and the other joints take over what they can",
+                r.family.name(),
+                r.plant,
+                h.joint,
+                h.side,
+                h.limit,
+                h.t
+            );
+        }
         // The start transient (wheels and casters swinging round to the path) may saturate
         // the drives by design; saturation after it means the path is too fast.
         let steady = r
@@ -937,7 +965,7 @@ pub fn simulate(
             .filter(|s| s.t >= sc.transient - 1e-12)
             .map(|s| s.scale)
             .fold(1.0, f64::min);
-        if steady < 0.5 {
+        if steady < 0.5 && r.limit_hits.is_empty() {
             eprintln!(
                 "warning: {} ({} plant): after the {} s transient the joint-rate limits scaled the commanded rates down to {:.2} of what the path asks for (slowest joint at its limit): the reference is faster than this robot can go; slow the scenario down",
                 r.family.name(),
@@ -964,6 +992,7 @@ pub fn simulate(
             let _ = writeln!(s, "{} plant:", choice.key());
         }
         let _ = writeln!(s, "{}", awr_sim::output::summary_table(&own, sc.transient));
+        let _ = writeln!(s, "{}", verdict_lines(&own, &targets));
         let drift: Vec<String> = own
             .iter()
             .map(|r| {
@@ -989,7 +1018,44 @@ pub fn simulate(
     for f in files {
         let _ = writeln!(s, "  {}", f.display());
     }
-    out(&s)
+    out(&s)?;
+    let missed: Vec<String> = runs
+        .iter()
+        .filter(|r| r.verdict.as_ref().is_some_and(|v| !v.tracks))
+        .map(|r| format!("{} ({} plant)", r.family.name(), r.plant))
+        .collect();
+    if require.is_some() && !missed.is_empty() {
+        return Err(Failure::Missed(format!(
+            "--require {}: {} did not meet the targets",
+            require.unwrap_or_default(),
+            missed.join(", ")
+        )));
+    }
+    Ok(())
+}
+
+/// The verdict of each run, one line each, the default marked.
+fn verdict_lines(runs: &[awr_sim::Run], targets: &awr_sim::verdict::Targets) -> String {
+    let mut s = format!(
+        "verdict (after the transient: path RMS ≤ {} mm, heading RMS ≤ {} mrad{}):",
+        targets.path_rms_m * 1e3,
+        targets.heading_rms_rad * 1e3,
+        targets
+            .slip_rms_mps
+            .map_or(String::new(), |v| format!(", slip RMS ≤ {v} m/s"))
+    );
+    for r in runs {
+        if let Some(v) = &r.verdict {
+            let _ = write!(
+                s,
+                "\n  {:<10} {}{}",
+                r.family.name(),
+                v.describe(),
+                if v.default { "  [default]" } else { "" }
+            );
+        }
+    }
+    s
 }
 
 /// `awr simulate` of a spatial robot: the rough-ground scenario (default

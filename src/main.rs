@@ -98,7 +98,9 @@ enum Command {
         #[arg(long, value_enum)]
         scheme: Option<commands::SchemeArg>,
         /// A controller family to run (repeatable): scheme1, scheme2, inverse, steered.
-        /// Default: the schemes where they apply, else steered, else inverse.
+        /// Default: every family the robot's structure admits (the built-in ROAMeR's
+        /// paper run: Scheme I and II); the first that tracks within the joints' limits
+        /// is marked the default.
         #[arg(long = "family", value_name = "NAME")]
         families: Vec<String>,
         /// Scenario file (default: the paper's for the ROAMeR, a circle chosen by the
@@ -129,6 +131,12 @@ enum Command {
         /// truth. Every run records the odometry's drift either way.
         #[arg(long, value_enum)]
         feedback: Option<commands::FeedbackArg>,
+        /// Targets every run must meet after the transient, KEY=VALUE[,…] with KEY one of
+        /// path_rms (e.g. 2mm), heading_rms (5mrad), slip_rms (0.01m/s): the verdicts are
+        /// judged by them and a run that misses one makes the exit status 3. Without it
+        /// the verdicts use 2 mm and 5 mrad and the exit status does not depend on them.
+        #[arg(long, value_name = "TARGETS")]
+        require: Option<String>,
     },
     /// Time the generated, interpreted, generic and hand-written code side by side.
     Bench {
@@ -189,6 +197,7 @@ fn main() -> ExitCode {
             plant,
             sweeps,
             feedback,
+            require,
         } => commands::simulate(
             robot.as_deref(),
             load,
@@ -200,6 +209,7 @@ fn main() -> ExitCode {
             *plant,
             sweeps,
             *feedback,
+            require.as_deref(),
         ),
         Command::Generate {
             robot,
@@ -217,6 +227,10 @@ fn main() -> ExitCode {
         Err(commands::Failure::Usage(msg)) => {
             eprintln!("error: {msg}");
             ExitCode::from(2)
+        }
+        Err(commands::Failure::Missed(msg)) => {
+            eprintln!("{msg}");
+            ExitCode::from(3)
         }
     }
 }

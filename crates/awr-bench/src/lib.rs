@@ -35,14 +35,17 @@ use std::time::{Duration, Instant};
 /// The workspace's `robots/` directory (the benches read the description files).
 pub const ROBOTS_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots");
 
-/// Deterministic inputs: `n` configurations of `dim` values in [−π, π).
+/// Deterministic inputs: `n` configurations of `dim` values in [−1.1, 1.1) rad — inside
+/// every built-in robot's position limits (the four-legged base's hips ±1.2 rad), so the
+/// steps timed and checked are the plain laws, not the limit handling
+/// (`awr_core::kernels::keep_within_limits`).
 pub fn inputs(n: usize, dim: usize, seed: u64) -> Vec<Vec<f64>> {
     let mut s = seed.max(1);
     let mut next = || {
         s ^= s << 13;
         s ^= s >> 7;
         s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64 * std::f64::consts::TAU - std::f64::consts::PI
+        ((s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * 1.1
     };
     (0..n).map(|_| (0..dim).map(|_| next()).collect()).collect()
 }

@@ -85,13 +85,6 @@ impl Ctx<'_> {
             quote!(report.residual = ::awr_core::sqrt(res2);)
         }
     }
-    fn finish(self) -> TokenStream {
-        if self.lanes {
-            quote!(let report = ::awr_core::kernels::finish_step_lanes(&mut qdot, &RATE_LIMITS, report);)
-        } else {
-            quote!(let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);)
-        }
-    }
     fn steering_error(self) -> TokenStream {
         if self.lanes {
             quote!(::awr_core::kernels::steering_error_lanes)
@@ -527,6 +520,63 @@ struct Gen<'a> {
 }
 
 impl Gen<'_> {
+    /// The end of every step: the position limits kept where the description has any
+    /// (`awr_core::kernels::crosses_limits`, then `keep_within_limits` on the whole `Q` of
+    /// the configuration, evaluated only then), passive joints not commanded where there
+    /// are any, the rate limits.
+    fn finish(&self) -> TokenStream {
+        let (ctx, st) = (self.ctx, self.st);
+        let g_pass = if self.model.layout.planar {
+            quote!()
+        } else {
+            quote!(, gamma)
+        };
+        let limits = if !self.bounded() {
+            quote!()
+        } else if ctx.lanes {
+            quote! {
+                let crosses = ::awr_core::kernels::crosses_limits(&qdot, q, &LOWER_LIMITS, &UPPER_LIMITS);
+                if <::awr_core::simd::F64x4 as ::awr_core::kernels::Real>::any(crosses) {
+                    let (_, qm_all) = self.constraints_lanes_with(simd, q #g_pass);
+                    let held = ::awr_core::kernels::keep_within_limits(&mut qdot, q, &qm_all, &LOWER_LIMITS, &UPPER_LIMITS);
+                    ::awr_core::kernels::note_limited_lanes(&mut report, held);
+                }
+            }
+        } else {
+            quote! {
+                if ::awr_core::kernels::crosses_limits(&qdot, q, &LOWER_LIMITS, &UPPER_LIMITS) {
+                    let (_, qm_all) = self.constraints(q #g_pass);
+                    report.limited = ::awr_core::kernels::keep_within_limits(&mut qdot, q, &qm_all, &LOWER_LIMITS, &UPPER_LIMITS);
+                }
+            }
+        };
+        let passive = st.actuated.iter().any(|a| !a);
+        let end = match (ctx.lanes, passive) {
+            (true, true) => {
+                quote!(let report = ::awr_core::kernels::finish_step_actuated_lanes(&mut qdot, &RATE_LIMITS, &ACTUATED, report);)
+            }
+            (true, false) => {
+                quote!(let report = ::awr_core::kernels::finish_step_lanes(&mut qdot, &RATE_LIMITS, report);)
+            }
+            (false, true) => {
+                quote!(let report = ::awr_core::kernels::finish_step_actuated(&mut qdot, &RATE_LIMITS, &ACTUATED, report);)
+            }
+            (false, false) => {
+                quote!(let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);)
+            }
+        };
+        quote!(#limits #end)
+    }
+
+    /// Whether some joint has a finite position limit.
+    fn bounded(&self) -> bool {
+        self.st
+            .lower_limits
+            .iter()
+            .chain(&self.st.upper_limits)
+            .any(|v| v.is_finite())
+    }
+
     /// The leading parameters of every step: `q`, `gamma` for spatial robots, `xdot`.
     fn params(&self, more: &[Param]) -> Vec<Param> {
         let c = self.ctx;
@@ -554,7 +604,7 @@ impl Gen<'_> {
             ctx.zero(),
             ctx.report_default(),
             ctx.note_residual(),
-            ctx.finish(),
+            self.finish(),
         );
         ctx.method(
             doc,
@@ -581,7 +631,7 @@ impl Gen<'_> {
             ctx.real(),
             ctx.note_damped(),
             ctx.report_default(),
-            ctx.finish(),
+            self.finish(),
         );
         let mut body = TokenStream::new();
         for b in self.blocks {
@@ -806,7 +856,7 @@ impl Gen<'_> {
             ctx.zero(),
             ctx.note_damped(),
             ctx.report_default(),
-            ctx.finish(),
+            self.finish(),
         );
         let mut body = TokenStream::new();
         let mut damps = false;
@@ -910,7 +960,7 @@ impl Gen<'_> {
                 }
             });
         }
-        let report_decl = if damps {
+        let report_decl = if damps || self.bounded() {
             quote!(let mut report = #report_default;)
         } else {
             quote!(let report = #report_default;)

@@ -1385,6 +1385,18 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
             }
         })
         .collect();
+    let bound = |v: f64| {
+        if v == f64::INFINITY {
+            quote!(f64::INFINITY)
+        } else if v == f64::NEG_INFINITY {
+            quote!(f64::NEG_INFINITY)
+        } else {
+            float_with(v, false)
+        }
+    };
+    let lower_limits: Vec<TokenStream> = st.lower_limits.iter().map(|&v| bound(v)).collect();
+    let upper_limits: Vec<TokenStream> = st.upper_limits.iter().map(|&v| bound(v)).collect();
+    let actuated = &st.actuated;
     let steps = if options.controllers {
         crate::control::steps(model, &st, &robot_ty, options.bake_params, simd_mode)
     } else {
@@ -1478,6 +1490,12 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
         pub type Posture = [f64; NUM_POSTURE];
         /// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
         pub const RATE_LIMITS: [f64; NUM_JOINTS] = [#(#limits),*];
+        /// Lower position limits from the description (`-∞` where none, or continuous).
+        pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [#(#lower_limits),*];
+        /// Upper position limits from the description (`+∞` where none, or continuous).
+        pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [#(#upper_limits),*];
+        /// Whether each joint is driven by an actuator (the steps never command the others).
+        pub const ACTUATED: [bool; NUM_JOINTS] = [#(#actuated),*];
         /// Kind of each wheel.
         pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [#(#kinds),*];
         /// Constraint rows of each wheel.
@@ -1533,6 +1551,9 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
                     group_col_ends: &GROUP_COL_ENDS,
                     posture: &POSTURE,
                     rate_limits: &RATE_LIMITS,
+                    lower_limits: &LOWER_LIMITS,
+                    upper_limits: &UPPER_LIMITS,
+                    actuated: &ACTUATED,
                     families: &FAMILIES,
                     steering: &STEERING,
                 }

@@ -2,7 +2,7 @@
 //! group — the same algorithms the generated steps specialise, on the same kernels.
 
 use crate::solve_damped_dyn;
-use awr_core::kernels::{finish_step, steering_error};
+use awr_core::kernels::{LIMIT_GAIN, crosses_limits, finish_step_actuated, steering_error};
 use awr_core::{
     ConstraintSystem, ControlError, Controller, Dims, Family, StepInput, StepReport, check_len,
 };
@@ -46,6 +46,74 @@ pub fn twist_from_rates(
     Ok((v.iter().copied().collect(), residual))
 }
 
+/// awr-core's `kernels::keep_within_limits` for dynamic matrices: every rate outside the
+/// position-limit bounds (`LIMIT_GAIN` times the distance to the limit) reduced to its
+/// bound and held, the change taken over by the free joints (least norm, damped), pass by
+/// pass, then a last reduction. Returns whether some joint was held.
+pub fn keep_within_limits_dyn(
+    qdot: &mut [f64],
+    q: &[f64],
+    qm: &DMatrix<f64>,
+    lower: &[f64],
+    upper: &[f64],
+) -> bool {
+    let n = qdot.len();
+    let mut held = vec![false; n];
+    let mut any = false;
+    for pass in 0..=n {
+        let mut delta = DVector::zeros(n);
+        let mut new = false;
+        for j in 0..n {
+            let (lo, hi) = (
+                (lower[j] - q[j]) * LIMIT_GAIN,
+                (upper[j] - q[j]) * LIMIT_GAIN,
+            );
+            let (over, under) = (qdot[j] - hi > 0.0, lo - qdot[j] > 0.0);
+            let target = if over {
+                hi
+            } else if under {
+                lo
+            } else {
+                qdot[j]
+            };
+            delta[j] = target - qdot[j];
+            qdot[j] = target;
+            held[j] |= over || under;
+            new |= over || under;
+        }
+        any |= new;
+        if pass == n || !new {
+            break;
+        }
+        let qw = DMatrix::from_fn(qm.nrows(), n, |i, j| if held[j] { 0.0 } else { qm[(i, j)] });
+        // Scaled to a unit diagonal, as the kernel.
+        let a = &qw * qm.transpose();
+        let r = qm * delta;
+        let k = a.nrows();
+        let top = (0..k).fold(
+            0.0,
+            |m: f64, i| if a[(i, i)] - m > 0.0 { a[(i, i)] } else { m },
+        );
+        let live: Vec<bool> = (0..k).map(|i| a[(i, i)] - top * 1e-12 > 0.0).collect();
+        let sc: Vec<f64> = (0..k)
+            .map(|i| if live[i] { a[(i, i)].sqrt() } else { 1.0 })
+            .collect();
+        let a = DMatrix::from_fn(k, k, |i, j| match (live[i], live[j]) {
+            (true, true) => a[(i, j)] / (sc[i] * sc[j]),
+            (false, _) if i == j => 1.0,
+            _ => 0.0,
+        });
+        let r = DVector::from_fn(k, |i, _| if live[i] { r[i] / sc[i] } else { 0.0 });
+        let (y, _) = solve_damped_dyn(&a, &r);
+        let y = DVector::from_fn(k, |i, _| y[i] / sc[i]);
+        let d = qw.transpose() * y;
+        for j in 0..n {
+            qdot[j] -= d[j];
+        }
+    }
+    any
+}
+
 impl<'a> GenericController<'a> {
     /// The controllers of a robot.
     pub fn new(sys: &'a dyn ConstraintSystem) -> Self {
@@ -68,6 +136,22 @@ impl<'a> GenericController<'a> {
         qdot: &[f64],
     ) -> Result<(Vec<f64>, f64), ControlError> {
         twist_from_rates(self.sys, q, gamma, qdot)
+    }
+
+    /// The end of every family's step: the position limits kept (the redundancy taking over
+    /// what a held joint no longer does), passive joints not commanded, the rate limits.
+    fn finish(
+        &self,
+        qm: &DMatrix<f64>,
+        q: &[f64],
+        out: &mut [f64],
+        mut report: StepReport,
+    ) -> StepReport {
+        let st = self.sys.structure();
+        if crosses_limits(out, q, st.lower_limits, st.upper_limits) {
+            report.limited = keep_within_limits_dyn(out, q, qm, st.lower_limits, st.upper_limits);
+        }
+        finish_step_actuated(out, st.rate_limits, st.actuated, report)
     }
 
     fn scheme1(
@@ -104,7 +188,7 @@ impl<'a> GenericController<'a> {
             }
             report.damped |= damped;
         }
-        Ok(finish_step(out, st.rate_limits, report))
+        Ok(self.finish(qm, input.q, out, report))
     }
 
     fn scheme2(
@@ -134,7 +218,7 @@ impl<'a> GenericController<'a> {
             }
             report.damped |= damped;
         }
-        Ok(finish_step(out, st.rate_limits, report))
+        Ok(self.finish(qm, input.q, out, report))
     }
 }
 
@@ -180,7 +264,7 @@ impl GenericController<'_> {
             report.damped |= damped;
         }
         report.residual = res2.sqrt();
-        Ok(finish_step(out, st.rate_limits, report))
+        Ok(self.finish(qm, input.q, out, report))
     }
 
     fn steered(
@@ -230,7 +314,7 @@ impl GenericController<'_> {
             report.damped |= damped;
         }
         report.residual = res2.sqrt();
-        Ok(finish_step(out, st.rate_limits, report))
+        Ok(self.finish(qm, input.q, out, report))
     }
 }
 

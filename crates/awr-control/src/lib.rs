@@ -25,7 +25,7 @@ mod solve;
 pub mod tracking;
 
 pub use awr_core::{ControlError, Controller, Family, Schemes, StepInput, StepReport};
-pub use generic::{GenericController, twist_from_rates};
+pub use generic::{GenericController, keep_within_limits_dyn, twist_from_rates};
 pub use laws::posture_gradient;
 pub use pi::Pi;
 pub use solve::solve_damped_dyn;

@@ -122,6 +122,10 @@ pub struct StepReport {
     pub scale: f64,
     /// The result was not finite and was replaced by zero rates (non-finite inputs).
     pub degraded: bool,
+    /// A rate that would have carried its joint across a position limit was reduced
+    /// (`awr_core::kernels::keep_within_limits`), the other joints taking over what they
+    /// could.
+    pub limited: bool,
     /// Expected slip: `‖P Ẋ_db − Q q̇‖` of the commanded rates before scaling (the unit of
     /// `Ẋ`, m/s for planar robots). Zero when the twist is feasible; a skid-steer turning
     /// or a steered wheel not aligned yet shows here instead of being hidden. Reported by
@@ -136,6 +140,7 @@ impl Default for StepReport {
             scaled: false,
             scale: 1.0,
             degraded: false,
+            limited: false,
             residual: 0.0,
         }
     }

@@ -7,8 +7,11 @@
 //!   ([`scheme1_group`], [`scheme1_group_diagonal`], [`scheme2_group`]);
 //! - inverse kinematics and steering over static blocks ([`least_squares_group`],
 //!   [`steering_error`]);
+//! - the joints' position limits ([`crosses_limits`], [`keep_within_limits`]: a rate that
+//!   would carry a joint across a limit is reduced to the brake [`LIMIT_GAIN`] allows, and
+//!   the other joints take over what it no longer does, through the redundancy);
 //! - the end of every step ([`finish_step`]: non-finite rates → zeros, then uniform scaling
-//!   to the rate limits).
+//!   to the rate limits; [`finish_step_actuated`]: passive joints are not commanded).
 //!
 //! Damping schedule (docs/control.md): with `m = tr(A)/k` and the normalised determinant
 //! `μ = det(A)/mᵏ ∈ [0, 1]` (1 for a perfectly conditioned `A`, 0 when singular), `λ² = 0`
@@ -63,6 +66,8 @@ pub trait Real:
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
     /// `√self` per configuration (correctly rounded).
     fn sqrt(self) -> Self;
+    /// Whether `m` holds for some configuration.
+    fn any(m: Self::Mask) -> bool;
 }
 
 mod sealed {
@@ -88,6 +93,10 @@ impl Real for f64 {
     #[inline(always)]
     fn sqrt(self) -> f64 {
         libm::sqrt(self)
+    }
+    #[inline(always)]
+    fn any(m: bool) -> bool {
+        m
     }
 }
 
@@ -118,6 +127,10 @@ impl Real for F64x4 {
     #[inline(always)]
     fn sqrt(self) -> F64x4 {
         crate::simd::sqrt(self)
+    }
+    #[inline(always)]
+    fn any(m: Mask4) -> bool {
+        m.0.iter().any(|&b| b)
     }
 }
 
@@ -322,6 +335,152 @@ pub fn finish_step(rates: &mut [f64], limits: &[f64], mut report: StepReport) ->
     report.scaled = scaled;
     report.scale = f;
     report
+}
+
+/// The end of a step of a robot with passive joints: when every rate is finite, the rates
+/// of the joints that are not `actuated` are set to zero — a controller never commands a
+/// passive joint, the constraints move it — then [`finish_step`].
+#[inline(always)]
+pub fn finish_step_actuated(
+    rates: &mut [f64],
+    limits: &[f64],
+    actuated: &[bool],
+    report: StepReport,
+) -> StepReport {
+    if rates.iter().all(|x| x.is_finite()) {
+        for (r, a) in rates.iter_mut().zip(actuated) {
+            if !a {
+                *r = 0.0;
+            }
+        }
+    }
+    finish_step(rates, limits, report)
+}
+
+/// [`finish_step_actuated`] of four configurations (each checked and scaled on its own).
+#[inline(always)]
+pub fn finish_step_actuated_lanes<const N: usize>(
+    rates: &mut [F64x4; N],
+    limits: &[f64; N],
+    actuated: &[bool; N],
+    reports: [StepReport; 4],
+) -> [StepReport; 4] {
+    let mut out = reports;
+    for (l, report) in out.iter_mut().enumerate() {
+        let mut r = [0.0; N];
+        for (dst, v) in r.iter_mut().zip(rates.iter()) {
+            *dst = v.0[l];
+        }
+        *report = finish_step_actuated(&mut r, limits, actuated, *report);
+        for (dst, v) in rates.iter_mut().zip(r) {
+            dst.0[l] = v;
+        }
+    }
+    out
+}
+
+/// Gain of the joint-limit brake (1/s): a joint may move towards a position limit at most
+/// at `LIMIT_GAIN` times its distance from it, so it approaches the limit exponentially
+/// (time constant 50 ms) and never crosses it; a joint found outside its limits is driven
+/// back at that gain.
+pub const LIMIT_GAIN: f64 = 20.0;
+
+/// The rate bounds `[LIMIT_GAIN (lower − q), LIMIT_GAIN (upper − q)]` of a joint at `q`
+/// (infinite where the limit is).
+#[inline(always)]
+fn limit_bounds<T: Real>(q: T, lower: f64, upper: f64) -> (T, T) {
+    (
+        (T::one() * lower - q) * LIMIT_GAIN,
+        (T::one() * upper - q) * LIMIT_GAIN,
+    )
+}
+
+/// Whether some rate `qdot[j]` leaves the bounds of [`LIMIT_GAIN`] at `q[j]` (it would carry
+/// its joint across a position limit): then [`keep_within_limits`] is needed. Cheap, so a
+/// step calls it every time and evaluates `Q` again only when it holds.
+#[must_use]
+#[inline(always)]
+pub fn crosses_limits<T: Real>(qdot: &[T], q: &[T], lower: &[f64], upper: &[f64]) -> T::Mask {
+    let mut m = T::Mask::default();
+    for (((&v, &qj), &lo), &up) in qdot.iter().zip(q).zip(lower).zip(upper) {
+        let (lo, hi) = limit_bounds(qj, lo, up);
+        m |= (v - hi).positive() | (lo - v).positive();
+    }
+    m
+}
+
+/// The joint rates `qdot` (of a step at `q`, with the whole `Q` of that configuration, rows
+/// × joints) kept within the position limits, using the redundancy: pass by pass, every
+/// rate outside its bounds ([`LIMIT_GAIN`]) is reduced to the bound and the joint held
+/// there; the change `δ` this makes is taken over by the free joints, the least-norm `δ_F`
+/// with `Q_F δ_F = −Q_H δ_H` (`δ_F = −W Qᵀ (Q W Qᵀ + λ²I)⁻¹ Q δ`, `W` the free joints'
+/// mask, `Q W Qᵀ` scaled to a unit diagonal for the damping schedule of [`solve_damped`])
+/// — exact where the free joints can absorb
+/// it (a hip held, the others of its leg take over), the least slip where they cannot. At
+/// most `N` passes (each holds one more joint or ends), then a last reduction, so no rate
+/// leaves its bounds. Returns whether some joint was held. A configuration with no rate
+/// outside its bounds is returned unchanged, bit for bit.
+#[inline(always)]
+pub fn keep_within_limits<T: Real, const R: usize, const N: usize>(
+    qdot: &mut [T; N],
+    q: &[T; N],
+    qm: &SMatrix<T, R, N>,
+    lower: &[f64; N],
+    upper: &[f64; N],
+) -> T::Mask {
+    let mut held = [T::Mask::default(); N];
+    let mut any = T::Mask::default();
+    for pass in 0..=N {
+        let mut delta = zeros::<T, N, 1>();
+        let mut new = T::Mask::default();
+        for j in 0..N {
+            let (lo, hi) = limit_bounds(q[j], lower[j], upper[j]);
+            let (over, under) = ((qdot[j] - hi).positive(), (lo - qdot[j]).positive());
+            let target = T::select(over, hi, T::select(under, lo, qdot[j]));
+            delta[j] = target - qdot[j];
+            qdot[j] = target;
+            held[j] |= over | under;
+            new |= over | under;
+        }
+        any |= new;
+        if pass == N || !T::any(new) {
+            break;
+        }
+        let qw = SMatrix::<T, R, N>::from_fn(|i, j| T::select(held[j], T::zero(), qm[(i, j)]));
+        // Jacobi-scaled (unit diagonal), so the damping schedule sees each row at its own
+        // scale: a leg whose hip is held keeps a well-conditioned block however small its
+        // wheel's entries are beside another leg's. A row no free joint reaches (its
+        // diagonal at rounding level) is left out: what the held joints did there is slip.
+        let a = qw * qm.transpose();
+        let r = qm * delta;
+        let mut top = T::zero();
+        for i in 0..R {
+            top = T::select((a[(i, i)] - top).positive(), a[(i, i)], top);
+        }
+        let live: [T::Mask; R] = core::array::from_fn(|i| (a[(i, i)] - top * 1e-12).positive());
+        let sc = SVector::<T, R>::from_fn(|i, _| T::select(live[i], a[(i, i)].sqrt(), T::one()));
+        let a = SMatrix::<T, R, R>::from_fn(|i, j| {
+            let v = a[(i, j)] / (sc[i] * sc[j]);
+            let one = if i == j { T::one() } else { T::zero() };
+            T::select(live[i], T::select(live[j], v, T::zero()), one)
+        });
+        let r = SVector::<T, R>::from_fn(|i, _| T::select(live[i], r[i] / sc[i], T::zero()));
+        let (y, _) = solve_damped(&a, &r);
+        let y = SVector::<T, R>::from_fn(|i, _| y[i] / sc[i]);
+        let d = qw.transpose() * y;
+        for j in 0..N {
+            qdot[j] -= d[j];
+        }
+    }
+    any
+}
+
+/// `report.limited |= held` for each of four configurations.
+#[inline(always)]
+pub fn note_limited_lanes(reports: &mut [StepReport; 4], held: Mask4) {
+    for (r, d) in reports.iter_mut().zip(held.0) {
+        r.limited |= d;
+    }
 }
 
 /// Scheme II in one group (Eq. 23 rearranged): with `P_g` (R×B), `Q_g` (R×C), the desired

@@ -1,5 +1,6 @@
 //! The block structure of a robot's constraints, as the controllers see it: rows per wheel
-//! (by wheel kind), groups of coupled branches, posture joints, rate limits, and the
+//! (by wheel kind), groups of coupled branches, posture joints, rate and position limits,
+//! which joints are actuated, and the
 //! controller families that apply. A borrowed view over slices, so generated modules return
 //! `static` data and nothing is rebuilt per call.
 
@@ -82,6 +83,13 @@ pub struct Structure<'a> {
     pub posture: &'a [usize],
     /// Joint-rate limit per column (`f64::INFINITY` where none).
     pub rate_limits: &'a [f64],
+    /// Lower position limit per column (`f64::NEG_INFINITY` where none).
+    pub lower_limits: &'a [f64],
+    /// Upper position limit per column (`f64::INFINITY` where none).
+    pub upper_limits: &'a [f64],
+    /// Whether each column is driven by an actuator; the controllers never command a
+    /// passive column (its rate is left to the constraints).
+    pub actuated: &'a [bool],
     /// The controller families that apply to this robot.
     pub families: &'a [Family],
     /// Steering joints and the wheels they turn (planar robots with centred steerable
@@ -127,6 +135,11 @@ impl<'a> Structure<'a> {
     #[must_use]
     pub fn is_steering(&self, c: usize) -> bool {
         self.steering.iter().any(|s| s.joint == c)
+    }
+    /// Whether column `c` is driven by an actuator (a column past the end is not).
+    #[must_use]
+    pub fn is_actuated(&self, c: usize) -> bool {
+        self.actuated.get(c).copied().unwrap_or(false)
     }
     /// Whether a controller family applies.
     #[must_use]

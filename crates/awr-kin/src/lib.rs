@@ -136,6 +136,13 @@ pub struct Layout {
     /// Joint-rate limit per column ([`DEFAULT_RATE_LIMIT`] where the description gives
     /// none).
     pub rate_limits: Vec<f64>,
+    /// Lower position limit per column (`-∞` for a continuous joint or none given).
+    pub lower_limits: Vec<f64>,
+    /// Upper position limit per column (`+∞` for a continuous joint or none given).
+    pub upper_limits: Vec<f64>,
+    /// Whether each column is driven by an actuator (a URDF transmission or YAML
+    /// `actuated:`).
+    pub actuated: Vec<bool>,
 }
 
 impl Layout {
@@ -150,6 +157,12 @@ impl Layout {
             self.posture.clone(),
             self.rate_limits.clone(),
         )
+        .with_joints(
+            self.lower_limits.clone(),
+            self.upper_limits.clone(),
+            self.actuated.clone(),
+        )
+        .with_names(self.joint_names.clone())
     }
 
     /// The layout of a robot.
@@ -217,7 +230,29 @@ impl Layout {
                 }
             })
             .collect();
+        // Position limits of revolute and prismatic joints (a continuous joint turns freely
+        // whatever its description says).
+        let limit = |j: usize, upper: bool| {
+            let jt = &robot.joints[j];
+            let v = if upper {
+                jt.limits.upper
+            } else {
+                jt.limits.lower
+            };
+            let bounded = matches!(
+                jt.kind,
+                awr_model::JointKind::Revolute | awr_model::JointKind::Prismatic
+            );
+            match (bounded && !v.is_nan(), upper) {
+                (true, _) => v,
+                (false, true) => f64::INFINITY,
+                (false, false) => f64::NEG_INFINITY,
+            }
+        };
         Layout {
+            lower_limits: joints.iter().map(|&j| limit(j, false)).collect(),
+            upper_limits: joints.iter().map(|&j| limit(j, true)).collect(),
+            actuated: joints.iter().map(|&j| robot.joints[j].actuated).collect(),
             posture,
             rate_limits,
             planar,

@@ -37,11 +37,19 @@ pub struct StructureBuf {
     pub posture: Vec<usize>,
     /// Joint-rate limit per column.
     pub rate_limits: Vec<f64>,
+    /// Lower position limit per column (`-∞` where none).
+    pub lower_limits: Vec<f64>,
+    /// Upper position limit per column (`+∞` where none).
+    pub upper_limits: Vec<f64>,
+    /// Whether each column is driven by an actuator.
+    pub actuated: Vec<bool>,
     /// Controller families that apply.
     pub families: Vec<Family>,
     /// Steering joints and the wheels they turn (see [`awr_core::Steering`]).
     pub steering: Vec<Steering>,
     planar: bool,
+    /// Column names, for messages (empty: columns are named by number).
+    joint_names: Vec<String>,
     branch_rows: Vec<Vec<usize>>,
     branch_cols: Vec<Vec<usize>>,
     group_rows: Vec<usize>,
@@ -103,15 +111,20 @@ impl StructureBuf {
                 (r, c)
             })
             .collect();
+        let n_cols = rate_limits.len();
         let mut s = StructureBuf {
             wheel_rows: branch_rows.iter().map(Vec::len).collect(),
             wheel_kinds,
             groups,
             posture,
             rate_limits,
+            lower_limits: vec![f64::NEG_INFINITY; n_cols],
+            upper_limits: vec![f64::INFINITY; n_cols],
+            actuated: vec![true; n_cols],
             families: Vec::new(),
             steering: Vec::new(),
             planar,
+            joint_names: Vec::new(),
             branch_rows: branch_rows.to_vec(),
             branch_cols: branch_cols.to_vec(),
             group_rows: Vec::new(),
@@ -124,6 +137,122 @@ impl StructureBuf {
             s.group_row_ends.push(s.group_rows.len());
             s.group_cols.extend(c);
             s.group_col_ends.push(s.group_cols.len());
+        }
+        s
+    }
+
+    /// The same structure with the joints' position limits and actuation (one entry per
+    /// column; by default no limits and every joint actuated).
+    pub fn with_joints(
+        mut self,
+        lower: Vec<f64>,
+        upper: Vec<f64>,
+        actuated: Vec<bool>,
+    ) -> StructureBuf {
+        self.lower_limits = lower;
+        self.upper_limits = upper;
+        self.actuated = actuated;
+        self
+    }
+
+    /// The same structure with its columns' names (used in the applicability messages).
+    pub fn with_names(mut self, names: Vec<String>) -> StructureBuf {
+        self.joint_names = names;
+        self
+    }
+
+    /// Column `c`'s name (`column c` when unnamed).
+    fn name(&self, c: usize) -> String {
+        self.joint_names
+            .get(c)
+            .cloned()
+            .unwrap_or_else(|| format!("column {c}"))
+    }
+
+    /// For every group, the posture joints that make Scheme I apply: `k = cols − rows` of
+    /// its joints, none a wheel's own joint, the rest forming a non-singular `Q_C` at the
+    /// generic configuration — the first such choice in column order (`None` for a group
+    /// with none), and the candidate joints that are in no such choice.
+    fn posture_choices(&self, rows: usize, q: &[f64]) -> Vec<(Option<Vec<usize>>, Vec<usize>)> {
+        let wheels: Vec<usize> = self
+            .branch_cols
+            .iter()
+            .filter_map(|c| c.last().copied())
+            .collect();
+        self.groups
+            .iter()
+            .map(|(grows, gcols)| {
+                let cand: Vec<usize> = gcols
+                    .iter()
+                    .copied()
+                    .filter(|c| !wheels.contains(c))
+                    .collect();
+                let Some(k) = gcols.len().checked_sub(grows.len()) else {
+                    return (None, Vec::new());
+                };
+                let mut first = None;
+                let mut good: Vec<usize> = Vec::new();
+                // k-subsets of the candidates in lexicographic order (at most 4096 tried).
+                let mut idx: Vec<usize> = (0..k).collect();
+                let mut tried = 0;
+                while k <= cand.len() && tried < 4096 {
+                    tried += 1;
+                    let pick: Vec<usize> = idx.iter().map(|&i| cand[i]).collect();
+                    let solved: Vec<usize> = gcols
+                        .iter()
+                        .copied()
+                        .filter(|c| !pick.contains(c))
+                        .collect();
+                    let b = DMatrix::from_fn(grows.len(), solved.len(), |i, j| {
+                        q[solved[j] * rows + grows[i]]
+                    });
+                    if full_row_rank(&b) {
+                        good.extend(&pick);
+                        first.get_or_insert(pick);
+                    }
+                    // Next subset.
+                    let mut i = k;
+                    while i > 0 && idx[i - 1] == cand.len() - k + i - 1 {
+                        i -= 1;
+                    }
+                    if i == 0 {
+                        break;
+                    }
+                    idx[i - 1] += 1;
+                    for m in i..k {
+                        idx[m] = idx[m - 1] + 1;
+                    }
+                }
+                let singular = cand.iter().copied().filter(|c| !good.contains(c)).collect();
+                (first, singular)
+            })
+            .collect()
+    }
+
+    /// A hint naming posture joints that make Scheme I apply (never a singular choice),
+    /// and the joints that would leave `Q_C` singular.
+    fn posture_hint(&self, rows: usize, q: &[f64]) -> String {
+        let choices = self.posture_choices(rows, q);
+        if choices.iter().any(|(c, _)| c.is_none()) {
+            return " (no choice of posture joints gives a non-singular Q_C in every group)".into();
+        }
+        let pick: Vec<String> = choices
+            .iter()
+            .flat_map(|(c, _)| c.iter().flatten().map(|&j| self.name(j)))
+            .collect();
+        let singular: Vec<String> = choices
+            .iter()
+            .flat_map(|(_, s)| s.iter().map(|&j| self.name(j)))
+            .collect();
+        let mut s = format!(
+            "; posture joints that give a non-singular Q_C: {} (`--posture NAME` each, or `posture_joints:` in an overlay)",
+            pick.join(", ")
+        );
+        if !singular.is_empty() {
+            s += &format!(
+                "; as posture joints {} would leave Q_C singular",
+                singular.join(", ")
+            );
         }
         s
     }
@@ -222,6 +351,9 @@ impl StructureBuf {
             group_col_ends: &self.group_col_ends,
             posture: &self.posture,
             rate_limits: &self.rate_limits,
+            lower_limits: &self.lower_limits,
+            upper_limits: &self.upper_limits,
+            actuated: &self.actuated,
             families: &self.families,
             steering: &self.steering,
         }
@@ -269,7 +401,7 @@ fn check_scheme1(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
         }
         if solved.len() != grows.len() {
             return Err(format!(
-                "Scheme I does not apply: group {} (rows {:?}) has {} but {}; Q_C must be square: exactly {} of its joints must be {}",
+                "Scheme I does not apply: group {} (rows {:?}) has {} but {}; Q_C must be square: exactly {} of its joints must be {}{}",
                 gi + 1,
                 grows,
                 plural(grows.len(), "constraint row", "constraint rows"),
@@ -280,6 +412,7 @@ fn check_scheme1(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
                 } else {
                     "posture joints"
                 },
+                s.posture_hint(rows, q),
             ));
         }
         let b = nalgebra::DMatrix::from_fn(grows.len(), solved.len(), |i, j| {
@@ -287,8 +420,9 @@ fn check_scheme1(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
         });
         if !full_row_rank(&b) {
             return Err(format!(
-                "Scheme I does not apply: Q_C of group {} is singular at a generic configuration",
-                gi + 1
+                "Scheme I does not apply: Q_C of group {} is singular at a generic configuration{}",
+                gi + 1,
+                s.posture_hint(rows, q),
             ));
         }
     }

@@ -243,6 +243,49 @@ pub const RATE_LIMITS: [f64; NUM_JOINTS] = [20.0, 20.0, 20.0, 20.0];
     unused,
     unreachable_pub
 )]
+/// Lower position limits from the description (`-∞` where none, or continuous).
+pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+];
+#[allow(
+    clippy::all,
+    clippy::pedantic,
+    clippy::nursery,
+    clippy::restriction,
+    missing_docs,
+    unused,
+    unreachable_pub
+)]
+/// Upper position limits from the description (`+∞` where none, or continuous).
+pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+];
+#[allow(
+    clippy::all,
+    clippy::pedantic,
+    clippy::nursery,
+    clippy::restriction,
+    missing_docs,
+    unused,
+    unreachable_pub
+)]
+/// Whether each joint is driven by an actuator (the steps never command the others).
+pub const ACTUATED: [bool; NUM_JOINTS] = [true, true, true, true];
+#[allow(
+    clippy::all,
+    clippy::pedantic,
+    clippy::nursery,
+    clippy::restriction,
+    missing_docs,
+    unused,
+    unreachable_pub
+)]
 /// Kind of each wheel.
 pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
     ::awr_core::WheelKind::Swedish,
@@ -925,6 +968,9 @@ impl ::awr_core::ConstraintSystem for Mecanum {
             group_col_ends: &GROUP_COL_ENDS,
             posture: &POSTURE,
             rate_limits: &RATE_LIMITS,
+            lower_limits: &LOWER_LIMITS,
+            upper_limits: &UPPER_LIMITS,
+            actuated: &ACTUATED,
             families: &FAMILIES,
             steering: &STEERING,
         }

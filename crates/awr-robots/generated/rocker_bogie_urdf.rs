@@ -286,6 +286,72 @@ pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
     unused,
     unreachable_pub
 )]
+/// Lower position limits from the description (`-∞` where none, or continuous).
+pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
+    f64::NEG_INFINITY,
+    -1.0,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    -1.0,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    -1.0,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    -1.0,
+    f64::NEG_INFINITY,
+];
+#[allow(
+    clippy::all,
+    clippy::pedantic,
+    clippy::nursery,
+    clippy::restriction,
+    missing_docs,
+    unused,
+    unreachable_pub
+)]
+/// Upper position limits from the description (`+∞` where none, or continuous).
+pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
+    f64::INFINITY,
+    1.0,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    1.0,
+    f64::INFINITY,
+    f64::INFINITY,
+    1.0,
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    1.0,
+    f64::INFINITY,
+];
+#[allow(
+    clippy::all,
+    clippy::pedantic,
+    clippy::nursery,
+    clippy::restriction,
+    missing_docs,
+    unused,
+    unreachable_pub
+)]
+/// Whether each joint is driven by an actuator (the steps never command the others).
+pub const ACTUATED: [bool; NUM_JOINTS] = [
+    false, true, true, false, true, true, true, false, true, true, false, true, true,
+    true,
+];
+#[allow(
+    clippy::all,
+    clippy::pedantic,
+    clippy::nursery,
+    clippy::restriction,
+    missing_docs,
+    unused,
+    unreachable_pub
+)]
 /// Kind of each wheel.
 pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
     ::awr_core::WheelKind::Conventional,
@@ -3283,7 +3349,22 @@ impl RockerBogie {
             report.damped |= damped;
         }
         report.residual = ::awr_core::sqrt(res2);
-        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
+        if ::awr_core::kernels::crosses_limits(&qdot, q, &LOWER_LIMITS, &UPPER_LIMITS) {
+            let (_, qm_all) = self.constraints(q, gamma);
+            report.limited = ::awr_core::kernels::keep_within_limits(
+                &mut qdot,
+                q,
+                &qm_all,
+                &LOWER_LIMITS,
+                &UPPER_LIMITS,
+            );
+        }
+        let report = ::awr_core::kernels::finish_step_actuated(
+            &mut qdot,
+            &RATE_LIMITS,
+            &ACTUATED,
+            report,
+        );
         (qdot, report)
     }
 }
@@ -3367,6 +3448,9 @@ impl ::awr_core::ConstraintSystem for RockerBogie {
             group_col_ends: &GROUP_COL_ENDS,
             posture: &POSTURE,
             rate_limits: &RATE_LIMITS,
+            lower_limits: &LOWER_LIMITS,
+            upper_limits: &UPPER_LIMITS,
+            actuated: &ACTUATED,
             families: &FAMILIES,
             steering: &STEERING,
         }

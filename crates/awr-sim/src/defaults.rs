@@ -8,24 +8,23 @@ use awr_control::TrackingFrame;
 use awr_core::{ConstraintSystem, Family};
 use awr_model::Robot;
 
-/// The families run by default: the paper's two schemes where they apply (the ROAMeR, a
-/// mecanum base), else the steered family (swerve, caster modules, cars, tricycles), else
-/// inverse kinematics (differential drives, skid-steers, omni bases). Empty when none
-/// applies.
+/// The families run by default: every family the robot's structure admits, in the order
+/// Scheme I, Scheme II (the paper's, where they apply: the ROAMeR, a mecanum base), steered
+/// wheels (swerve, caster modules, cars, tricycles, legged bases with steered wheels),
+/// inverse kinematics (differential drives, skid-steers, omni bases). `awr simulate` runs
+/// them all and marks as its default the first that tracks within the joints' limits
+/// ([`crate::verdict::judge_all`]). Empty when none applies.
 pub fn default_families(sys: &dyn ConstraintSystem) -> Vec<Family> {
     let st = sys.structure();
-    let schemes: Vec<Family> = [Family::Scheme1, Family::Scheme2]
-        .into_iter()
-        .filter(|&f| st.supports(f))
-        .collect();
-    if !schemes.is_empty() {
-        return schemes;
-    }
-    [Family::Steered, Family::Inverse]
-        .into_iter()
-        .find(|&f| st.supports(f))
-        .into_iter()
-        .collect()
+    [
+        Family::Scheme1,
+        Family::Scheme2,
+        Family::Steered,
+        Family::Inverse,
+    ]
+    .into_iter()
+    .filter(|&f| st.supports(f))
+    .collect()
 }
 
 /// The default scenario of a robot: the paper's for a robot with posture joints that

@@ -19,12 +19,16 @@ mod scenario;
 mod sim;
 pub mod sweep;
 pub mod terrain;
+pub mod verdict;
 
 pub use defaults::{default_families, default_scenario, undrivable_twists};
 pub use geometry::{Geometry, convex_hull, polygon_sides};
-pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw};
+pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw, joint_motion};
 pub use scenario::{
     ActuatorModel, Feedback, HeadingMode, LIMITS, Limits, PAPER_CIRCLE, Physics, PlantChoice,
     Scenario,
 };
-pub use sim::{Run, Sample, SimError, Summary, body_motion, odometry_step, simulate, simulate_on};
+pub use sim::{
+    LIMIT_REACHED, LimitHit, Run, Sample, SimError, Summary, body_motion, odometry_step, simulate,
+    simulate_on,
+};

@@ -113,7 +113,8 @@ pub(crate) fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> awr_model:
     }
 }
 
-/// One run's summary.json object: [`Run::summary`] and, for a tracked robot, its
+/// One run's summary.json object: [`Run::summary`], the joints that reached a position
+/// limit (`limit_hits`), the verdict when the run was judged, and for a tracked robot its
 /// tracking point.
 fn run_summary(
     run: &Run,
@@ -126,6 +127,15 @@ fn run_summary(
             "tracking_point_m".into(),
             serde_json::json!([f.point[0], f.point[1]]),
         );
+    }
+    if let Some(obj) = s.as_object_mut() {
+        obj.insert(
+            "limit_hits".into(),
+            serde_json::to_value(&run.limit_hits).map_err(err(dir))?,
+        );
+        if let Some(v) = &run.verdict {
+            obj.insert("verdict".into(), serde_json::to_value(v).map_err(err(dir))?);
+        }
     }
     Ok(s)
 }

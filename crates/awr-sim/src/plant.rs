@@ -63,7 +63,9 @@ pub trait Plant {
 
 /// awr's kinematic plant: the chassis moves as the rolling constraints allow
 /// (`V = (PᵀP)⁻¹PᵀQ v` with the actual joint rates), the drives are first-order lags or
-/// ideal (the scenario's `actuator`), RK4 over pose, joint angles and drive rates.
+/// ideal (the scenario's `actuator`), RK4 over pose, joint angles and drive rates. Passive
+/// joints move as the constraints require and position limits are hard stops
+/// ([`joint_motion`]), as on a physical plant.
 pub struct KinematicPlant<'a> {
     sys: &'a dyn ConstraintSystem,
     sc: &'a Scenario,
@@ -101,7 +103,7 @@ fn derivative(
         ActuatorModel::Ideal => u.to_vec(),
         ActuatorModel::FirstOrder => s.v.clone(),
     };
-    let (body, slip) = body_motion(plant, &s.q, &rates)?;
+    let (body, rates, slip) = joint_motion(plant, &s.q, &rates)?;
     let w = world_from_body(s.pose[2], body);
     let vdot = match sc.actuator.model {
         ActuatorModel::Ideal => vec![0.0; u.len()],
@@ -121,6 +123,80 @@ fn derivative(
         },
         slip,
     ))
+}
+
+/// Whether a joint at `q` moving at `rate` pushes against one of its position limits
+/// (it sits at or past the limit and moves outwards): a hard stop holds it.
+fn stopped(st: &awr_core::Structure<'_>, q: &[f64], j: usize, rate: f64) -> bool {
+    let (lo, up) = (st.lower_limits[j], st.upper_limits[j]);
+    (q[j] >= up && rate > 0.0) || (q[j] <= lo && rate < 0.0)
+}
+
+/// The motion the kinematic plant makes at `q` when its drives turn at `drive`: a joint
+/// pushing against a position limit is held there (rate 0, as an engine's joint limit
+/// does); passive joints (no actuator) move as the rolling constraints require, solved with
+/// the chassis twist by least squares, `[P | −Q_p] [V; q̇_p] = Q_a q̇_a` (a passive joint
+/// that reaches a limit is held too, and the rest solved again). Returns the body twist,
+/// every joint's rate and the slip residual. A robot with every joint actuated and none at
+/// a limit moves by [`body_motion`] of the drive rates, exactly.
+pub fn joint_motion(
+    sys: &dyn ConstraintSystem,
+    q: &[f64],
+    drive: &[f64],
+) -> Result<([f64; 3], Vec<f64>, f64), SimError> {
+    use nalgebra::{DMatrix, DVector};
+    let st = sys.structure();
+    let n = drive.len();
+    let mut rates = drive.to_vec();
+    for (j, r) in rates.iter_mut().enumerate() {
+        if st.is_actuated(j) && stopped(&st, q, j, *r) {
+            *r = 0.0;
+        }
+    }
+    let passive: Vec<usize> = (0..n).filter(|&j| !st.is_actuated(j)).collect();
+    if passive.is_empty() {
+        let (body, slip) = body_motion(sys, q, &rates)?;
+        return Ok((body, rates, slip));
+    }
+    let d = sys.dims();
+    let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+    sys.eval_into(q, &[], &mut p, &mut qm)?;
+    let p = DMatrix::from_vec(d.rows, d.body, p);
+    let qm = DMatrix::from_vec(d.rows, d.joints, qm);
+    let mut free = passive.clone();
+    loop {
+        for &j in &passive {
+            rates[j] = 0.0;
+        }
+        let b = &qm * DVector::from_column_slice(&rates);
+        let a = DMatrix::from_fn(d.rows, d.body + free.len(), |i, k| {
+            if k < d.body {
+                p[(i, k)]
+            } else {
+                -qm[(i, free[k - d.body])]
+            }
+        });
+        // Undamped least squares (SVD): the passive columns' scale (a castor's radius) is
+        // far from the chassis columns', which a damping schedule would misread.
+        let svd = a.clone().svd(true, true);
+        let tol = 1e-12 * svd.singular_values.max().max(1e-300);
+        let x = svd
+            .solve(&b, tol)
+            .map_err(|e| SimError::Plant(format!("passive joints' least squares: {e}")))?;
+        let slip = (&a * &x - &b).norm();
+        for (k, &j) in free.iter().enumerate() {
+            rates[j] = x[d.body + k];
+        }
+        let held: Vec<usize> = free
+            .iter()
+            .copied()
+            .filter(|&j| stopped(&st, q, j, rates[j]))
+            .collect();
+        if held.is_empty() {
+            return Ok(([x[0], x[1], x[2]], rates, slip));
+        }
+        free.retain(|j| !held.contains(j));
+    }
 }
 
 fn add(s: &PlantState, k: &PlantState, h: f64) -> PlantState {
@@ -153,7 +229,7 @@ impl Plant for KinematicPlant<'_> {
             ActuatorModel::Ideal => cmd.to_vec(),
             ActuatorModel::FirstOrder => self.s.v.clone(),
         };
-        let (_, slip) = body_motion(self.sys, &self.s.q, &rates)?;
+        let (_, rates, slip) = joint_motion(self.sys, &self.s.q, &rates)?;
         Ok(Measurement {
             rates,
             // The slip inside the step is reported with the sample that ends it.
@@ -199,6 +275,18 @@ impl Plant for KinematicPlant<'_> {
         }
         if !(s.pose.iter().chain(&s.q).chain(&s.v).all(|x| x.is_finite())) {
             return Err(SimError::Diverged(t + h));
+        }
+        // The position limits are hard stops: a joint the step carried past one sits at it,
+        // its drive stopped against it.
+        let st = sys.structure();
+        for j in 0..s.q.len() {
+            let (lo, up) = (st.lower_limits[j], st.upper_limits[j]);
+            if s.q[j] > up || s.q[j] < lo {
+                s.q[j] = s.q[j].max(lo).min(up);
+                if stopped(&st, &s.q, j, s.v[j]) {
+                    s.v[j] = 0.0;
+                }
+            }
         }
         Ok(())
     }

@@ -54,6 +54,9 @@ pub struct Sample {
     pub damped: bool,
     /// The controller scaled rates to the limits in this step.
     pub scaled: bool,
+    /// The controller reduced a rate that would have carried its joint across a position
+    /// limit in this step (`StepReport::limited`).
+    pub limited: bool,
     /// The scale factor it applied (1 when none).
     pub scale: f64,
     /// The slip the controller expected from its command (`StepReport::residual`).
@@ -90,6 +93,28 @@ pub struct Run {
     pub wheel_names: Vec<String>,
     /// Samples at every step, t = 0 first.
     pub samples: Vec<Sample>,
+    /// Every time a joint reached one of its position limits (within [`LIMIT_REACHED`]),
+    /// in time order: the joints the run could not move further.
+    pub limit_hits: Vec<LimitHit>,
+    /// Whether the run tracked its path and if not why ([`crate::verdict`]); `None` until
+    /// it is judged.
+    pub verdict: Option<crate::verdict::Verdict>,
+}
+
+/// A joint within this distance of a position limit (rad, or m) has reached it.
+pub const LIMIT_REACHED: f64 = 1e-3;
+
+/// A joint reaching one of its position limits in a run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LimitHit {
+    /// The joint's name.
+    pub joint: String,
+    /// When it reached the limit (s).
+    pub t: f64,
+    /// The limit (rad, or m).
+    pub limit: f64,
+    /// `"upper"` or `"lower"`.
+    pub side: &'static str,
 }
 
 /// Why a simulation cannot run.
@@ -360,6 +385,9 @@ pub fn simulate_on(
     let mut odometry = plant_.state().pose;
     let mut steady: Option<[f64; 3]> = None;
     let mut q_prev = plant_.state().q.clone();
+    let mut limit_hits: Vec<LimitHit> = Vec::new();
+    // Per joint: at a limit at the previous sample (a hit is recorded when it gets there).
+    let mut at_limit = vec![false; n];
     for k in 0..=steps {
         let t = k as f64 * sc.dt;
         let (xi_r, _) = law.reference(t);
@@ -373,6 +401,28 @@ pub fn simulate_on(
             }
         });
         let s = plant_.state().clone();
+        for (j, was_at_limit) in at_limit.iter_mut().enumerate() {
+            let (lo, up) = (st.lower_limits[j], st.upper_limits[j]);
+            // A locked joint (equal limits) sits at its value by design.
+            let side = if lo == up {
+                None
+            } else if s.q[j] >= up - LIMIT_REACHED {
+                Some(("upper", up))
+            } else if s.q[j] <= lo + LIMIT_REACHED {
+                Some(("lower", lo))
+            } else {
+                None
+            };
+            if let (Some((side, limit)), false) = (side, *was_at_limit) {
+                limit_hits.push(LimitHit {
+                    joint: plant.joint_name(j).to_string(),
+                    t,
+                    limit,
+                    side,
+                });
+            }
+            *was_at_limit = side.is_some();
+        }
         if k > 0 {
             odometry = odometry_step(nominal, odometry, &q_prev, &s.q, sc.dt)?;
             if let Some(p) = steady {
@@ -419,6 +469,7 @@ pub fn simulate_on(
             contact_sides: polygon_sides(&contacts),
             damped: report.damped,
             scaled: report.scaled,
+            limited: report.limited,
             scale: report.scale,
             expected_slip: report.residual,
             odometry,
@@ -465,6 +516,8 @@ pub fn simulate_on(
             Vec::new()
         },
         samples,
+        limit_hits,
+        verdict: None,
     })
 }
 

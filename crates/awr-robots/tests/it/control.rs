@@ -52,7 +52,11 @@ fn roamer_schemes_satisfy_the_constraints() {
         let mut rng = Rng(42);
         let mut out = vec![0.0; 9];
         for _ in 0..500 {
-            let q = rng.vec(9, 3.0);
+            // Hips well inside their ±2.2 rad limits (the limits: the tests below).
+            let mut q = rng.vec(9, 3.0);
+            for c in [0, 3, 6] {
+                q[c] *= 0.5;
+            }
             let xdot = rng.vec(3, 0.3);
             let eta = rng.vec(3, 0.5);
             let rep = c.scheme1_into(&q, &[], &xdot, &eta, &mut out).unwrap();
@@ -216,7 +220,10 @@ fn odometry_recovers_the_body_twist_and_reports_slip() {
     let c = GenericController::new(&num);
     let mut rng = Rng(5);
     for _ in 0..200 {
-        let q = rng.vec(9, 3.0);
+        let mut q = rng.vec(9, 3.0);
+        for c in [0, 3, 6] {
+            q[c] *= 0.5;
+        }
         let xdot = rng.vec(3, 0.3);
         let mut qdot = vec![0.0; 9];
         let rep = c
@@ -340,6 +347,15 @@ fn inverse_kinematics_is_the_least_squares_solution() {
             let t = &p * DVector::from_column_slice(&xdot);
             let best = qm.clone().pseudo_inverse(1e-12).unwrap() * &t;
             let floor = (&t - &qm * &best).norm();
+            // Passive joints (the differential drive's castor) are not commanded; the
+            // motion solved for them is the least-squares one.
+            let st = c.structure();
+            for j in 0..d.joints {
+                if !st.is_actuated(j) {
+                    assert_eq!(out[j], 0.0, "{source}: passive joint {j} commanded");
+                    out[j] = best[j];
+                }
+            }
             let got = residual(&num, &q, &[], &xdot, &out);
             assert!((got - floor).abs() < 1e-9, "{source}: {got} vs {floor}");
             assert!(
@@ -372,9 +388,21 @@ fn steered_wheels_align_and_then_roll_without_slip() {
         let d = num.dims();
         let mut rng = Rng(11);
         let mut out = vec![0.0; d.joints];
-        for _ in 0..100 {
+        let mut checked = 0;
+        // Steering inside its position limits with a margin (the tricycle's ±1.2 rad: at a
+        // limit the steering is held, the limits' own tests below).
+        let inside = |q: &[f64]| {
+            st.steering.iter().all(|s| {
+                q[s.joint] > st.lower_limits[s.joint] + 0.1
+                    && q[s.joint] < st.upper_limits[s.joint] - 0.1
+            })
+        };
+        for _ in 0..300 {
             let q = rng.vec(d.joints, 3.0);
             let mut xdot = rng.vec(3, 0.3);
+            if !inside(&q) {
+                continue;
+            }
             if source.contains("tricycle") {
                 // A car-like robot: only twists its fixed wheels allow.
                 let f = awr_control::TrackingFrame::of(&num, &q).unwrap().unwrap();
@@ -389,6 +417,10 @@ fn steered_wheels_align_and_then_roll_without_slip() {
             for s in st.steering {
                 aligned[s.joint] = q[s.joint] + out[s.joint] / first.scale;
             }
+            if first.limited || !inside(&aligned) {
+                continue;
+            }
+            checked += 1;
             let input = StepInput {
                 k_steer: 1.0,
                 ..StepInput::new(&aligned, &[], &xdot)
@@ -399,8 +431,17 @@ fn steered_wheels_align_and_then_roll_without_slip() {
             }
             assert!(rep.residual < 1e-9, "{source}: {}", rep.residual);
             let xs: Vec<f64> = xdot.iter().map(|x| x * rep.scale).collect();
-            assert!(residual(&num, &aligned, &[], &xs, &out) < 1e-9, "{source}");
+            // The tricycle's rear wheels are passive, never commanded: for it the expected
+            // slip above (of the rates solved for every joint) is the check.
+            if st.actuated.iter().all(|a| *a) {
+                assert!(residual(&num, &aligned, &[], &xs, &out) < 1e-9, "{source}");
+            } else {
+                for (j, v) in out.iter().enumerate() {
+                    assert!(st.is_actuated(j) || *v == 0.0, "{source}: passive {j}");
+                }
+            }
         }
+        assert!(checked >= 20, "{source}: {checked}");
     }
 }
 
@@ -568,4 +609,147 @@ fn lane_steps_equal_the_scalar_steps() {
         seen.iter().all(|&n| n > 0),
         "scaled, far, degraded, damped: {seen:?}"
     );
+}
+
+/// A passive joint (no transmission: the differential drive's castor swivel and castor
+/// wheel) is never commanded, by the generated step nor the generic one; the actuated
+/// wheels still get the rates the twist asks for.
+#[test]
+fn passive_joints_are_never_commanded() {
+    use awr_core::{Family, StepInput};
+    use awr_robots::diffdrive_urdf as m;
+    let robot = load("robots/diffdrive.urdf");
+    let num = NumericModel::new(&robot);
+    let generic = GenericController::new(&num);
+    let generated = m::Diffdrive::default();
+    assert_eq!(m::ACTUATED, [true, true, false, false]);
+    assert_eq!(generic.structure().actuated, &m::ACTUATED);
+    let mut rng = Rng(5);
+    for _ in 0..50 {
+        let q = rng.vec(4, 3.0);
+        let xdot = [0.3 * rng.next(), 0.0, 0.5 * rng.next()];
+        let input = StepInput::new(&q, &[], &xdot);
+        let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+        generic.step_into(Family::Inverse, &input, &mut a).unwrap();
+        generated
+            .step_into(Family::Inverse, &input, &mut b)
+            .unwrap();
+        for c in 0..4 {
+            assert!((a[c] - b[c]).abs() < 1e-12, "{a:?} vs {b:?}");
+            if !m::ACTUATED[c] {
+                assert_eq!(a[c], 0.0, "passive column {c} commanded: {a:?}");
+            }
+        }
+        assert!(a[0].abs() + a[1].abs() > 0.0);
+    }
+}
+
+/// Position limits: a rate that would carry a joint across its limit is reduced to the
+/// brake's bound (`LIMIT_GAIN` times the distance left) and the other joints of its leg take
+/// over what it no longer does — on the ROAMeR (whose steering and wheel absorb any contact
+/// velocity) exactly, so the constraints still hold; generated equal to generic.
+#[test]
+fn position_limits_are_kept_through_the_redundancy() {
+    use awr_core::kernels::LIMIT_GAIN;
+    let robot = load("robots/roamer.yaml");
+    let num = NumericModel::new(&robot);
+    let generic = GenericController::new(&num);
+    let generated = roamer_yaml::Roamer::default();
+    let upper = roamer_yaml::UPPER_LIMITS;
+    assert_eq!(upper[0], 2.2);
+    assert_eq!(generic.structure().upper_limits, &upper);
+    // Hip 1 a thousandth below its upper limit; Z pushes it outwards at 5 rad/s.
+    let mut q = [0.3; 9];
+    q[0] = 2.199;
+    let mut z = [0.0; 9];
+    z[0] = 5.0;
+    let xdot = [0.1, -0.05, 0.2];
+    let (mut a, mut b) = ([0.0; 9], [0.0; 9]);
+    let ra = generic.scheme2_into(&q, &[], &xdot, &z, &mut a).unwrap();
+    let rb = generated.scheme2_into(&q, &[], &xdot, &z, &mut b).unwrap();
+    assert!(ra.limited && rb.limited, "{ra:?} {rb:?}");
+    for c in 0..9 {
+        assert!((a[c] - b[c]).abs() < 1e-12, "{a:?} vs {b:?}");
+    }
+    let bound = LIMIT_GAIN * (2.2 - 2.199);
+    assert!(a[0] <= bound * (1.0 + 1e-12), "hip 1 at {} > {bound}", a[0]);
+    assert!(
+        (a[0] - bound * ra.scale).abs() < 1e-9,
+        "held at the bound: {}",
+        a[0]
+    );
+    let xs: Vec<f64> = xdot.iter().map(|x| x * ra.scale).collect();
+    let res = residual(&num, &q, &[], &xs, &a);
+    assert!(
+        res < 1e-6,
+        "the steering and wheel took over: residual {res}"
+    );
+    // Without the limit close, nothing changes: the same step as the unlimited law.
+    q[0] = 0.3;
+    let rc = generic.scheme2_into(&q, &[], &xdot, &z, &mut a).unwrap();
+    assert!(!rc.limited);
+    // A joint already past its limit is driven back.
+    q[0] = 2.3;
+    generic.scheme2_into(&q, &[], &xdot, &z, &mut a).unwrap();
+    assert!(a[0] < 0.0, "driven back: {}", a[0]);
+}
+
+/// The four-legged base (hips limited to ±1.2 rad): every family's step keeps every hip
+/// within its bounds at configurations near and past the limits, generated equal to
+/// generic (flags included).
+#[test]
+fn quad_base_steps_keep_the_hips_within_their_limits() {
+    use awr_core::kernels::LIMIT_GAIN;
+    use awr_core::{Family, StepInput};
+    use awr_robots::quad_roamer_urdf as m;
+    let robot = load("robots/quad_roamer.urdf");
+    let num = NumericModel::new(&robot);
+    let generic = GenericController::new(&num);
+    let generated = m::QuadRoamer::default();
+    assert_eq!(
+        generic.structure().families,
+        &[Family::Scheme2, Family::Inverse, Family::Steered]
+    );
+    let mut rng = Rng(23);
+    let mut limited = 0;
+    for _ in 0..300 {
+        let mut q = rng.vec(12, 3.0);
+        for c in [0, 3, 6, 9] {
+            q[c] = 1.25 * rng.next();
+        }
+        let xdot = rng.vec(3, 0.5);
+        let z = rng.vec(12, 2.0);
+        for family in [Family::Scheme2, Family::Inverse, Family::Steered] {
+            let input = awr_core::StepInput {
+                z: &z,
+                ..StepInput::new(&q, &[], &xdot)
+            };
+            let (mut a, mut b) = ([0.0; 12], [0.0; 12]);
+            let ra = generic.step_into(family, &input, &mut a).unwrap();
+            let rb = generated.step_into(family, &input, &mut b).unwrap();
+            assert_eq!(ra.limited, rb.limited);
+            limited += usize::from(ra.limited);
+            for c in 0..12 {
+                assert!((a[c] - b[c]).abs() < 1e-10, "{family:?}: {a:?} vs {b:?}");
+            }
+            for c in [0, 3, 6, 9] {
+                let (lo, hi) = (
+                    LIMIT_GAIN * (m::LOWER_LIMITS[c] - q[c]),
+                    LIMIT_GAIN * (m::UPPER_LIMITS[c] - q[c]),
+                );
+                // Within the bounds (scaling to the rate limits only slows a joint driven
+                // back from outside them).
+                assert!(
+                    a[c] <= hi.max(0.0) + 1e-12
+                        && a[c] >= lo.min(0.0) - 1e-12
+                        && (hi >= 0.0 || a[c] < 0.0)
+                        && (lo <= 0.0 || a[c] > 0.0),
+                    "{family:?}: hip {c} at {} rad moves at {}, bounds [{lo}, {hi}]",
+                    q[c],
+                    a[c]
+                );
+            }
+        }
+    }
+    assert!(limited > 100, "{limited}");
 }
