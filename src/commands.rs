@@ -1078,10 +1078,11 @@ fn simulate_rover(
         }
         let _ = writeln!(
             s,
-            "(after t = {} s; naive: equal wheel speeds, flat Ackermann steering; spatial: the spatial P, Q with the contact angles of the terrain{})",
+            "(after t = {} s; naive: equal wheel speeds, flat Ackermann steering; spatial: the spatial P, Q, contact angles: {}{})",
             sc.transient,
+            sc.contact_angles.name(),
             if kind == "rapier" {
-                "; slip: each wheel's material point at its contact, its displacement over the step on the engine's bodies"
+                "; slip: each wheel's material point at its contact, its velocity by central differences of the engine's bodies over the step"
             } else {
                 "; slip: the least-squares residual"
             }

@@ -1,12 +1,15 @@
-//! The rover's rough ground on rapier: awr-sim's terrain ([`awr_sim::terrain::Terrain`]) as a
-//! rapier heightfield, the rover as the rapier plant's multibody on it with its suspension
-//! (rockers, bogies) passive — gravity keeps every wheel on the ground — and an
-//! [`awr_sim::rover::RoverPlant`] over it, so the rover loop (`awr_sim::rover`) drives it
+//! The rover's rough ground on rapier: awr-sim's terrain ([`awr_sim::terrain::Terrain`]) as
+//! the ground the engine's wheels touch, the rover as the rapier plant's multibody on it with
+//! its suspension (rockers, bogies) passive — gravity keeps every wheel on the ground — and
+//! an [`awr_sim::rover::RoverPlant`] over it, so the rover loop (`awr_sim::rover`) drives it
 //! with the same controllers as the kinematic rover plant.
 //!
-//! - Ground: the height field sampled every [`CELL_X`] along x and [`CELL_Y`] across, over
-//!   the run's reach plus [`MARGIN`]; the rounded step, the ramp and the bumps are smooth,
-//!   so a heightfield (no vertical faces) represents them.
+//! - Ground: every ball's (wheel's) contacts come from the analytic height field
+//!   ([`TerrainDispatcher`]); the collider is a heightfield sampled every [`CELL_X`] along x
+//!   and [`CELL_Y`] across, over the run's reach plus [`MARGIN`], for the broad phase and any
+//!   other collider. Contacts are recomputed every step (rapier's contact recycling off: it
+//!   kept a rolling wheel's contact point on the wheel as it rose with the rim, and the
+//!   rover crept).
 //! - A rocker-bogie whose two rockers hang on the chassis with parallel axes and nothing
 //!   else holds the chassis (a description without its differential: the URDF tree cannot
 //!   close the loop) would let the chassis swing about the rocker axis under gravity; the
@@ -17,16 +20,23 @@
 //! - Start: resting on the ground at the scenario's `start_x`, after [`SETTLE_S`] of
 //!   settling under gravity with the drives holding zero rates.
 //! - Slip: per wheel touching the ground (gap below [`CONTACT_TOL`]), the velocity of the
-//!   wheel's material point where its rim touches the terrain (awr-sim's contact point, the
-//!   one the contact angle γ is taken at), from the engine's bodies; the sample's slip is
-//!   the norm of them all stacked, as the kinematic plant's residual `‖P Ẋ − Q q̇‖` is.
+//!   wheel's material point where it meets the terrain (awr-sim's contact point, the one the
+//!   contact angle γ is taken at, moved up to the surface by the wheel's sinkage), by central
+//!   differences of the engine's poses over the control step; the sample's slip is the norm
+//!   of them all stacked, as the kinematic plant's residual `‖P Ẋ − Q q̇‖` is.
+//! - Sensed contacts ([`RoverPlant::sensed_contacts`]): the direction of the normal
+//!   impulses of each wheel's contacts with the ground in the last physics step.
 
 use crate::{PhysicsOptions, RapierPlant};
 use awr_model::{Diagnostic, Robot};
 use awr_sim::SimError;
 use awr_sim::rover::{RoverPlant, RoverScenario, rover_columns};
 use awr_sim::terrain::Terrain;
+use rapier3d_f64::parry::query::{DefaultQueryDispatcher, QueryDispatcher};
 use rapier3d_f64::prelude::*;
+
+mod ground;
+pub use ground::TerrainDispatcher;
 
 /// Heightfield cell along x (m).
 pub const CELL_X: f64 = 0.01;
@@ -67,10 +77,15 @@ pub fn heightfield(terrain: &Terrain, x: [f64; 2], y: [f64; 2]) -> ColliderBuild
         Vector::new(lx, 1.0, ly),
         HeightFieldFlags::empty(),
     )
-    .position(Pose::from_parts(
-        Vector::new(cx, cy, 0.0),
+    .position(heightfield_pose(x, y))
+}
+
+/// The pose of [`heightfield`]'s collider over `x` × `y`.
+fn heightfield_pose(x: [f64; 2], y: [f64; 2]) -> Pose {
+    Pose::from_parts(
+        Vector::new(0.5 * (x[0] + x[1]), 0.5 * (y[0] + y[1]), 0.0),
         Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2),
-    ))
+    )
 }
 
 /// The rover on rapier over the scenario's terrain.
@@ -117,6 +132,23 @@ impl RapierRover {
 
         let ground = heightfield(&sc.terrain, x, y);
         let mut plant = RapierPlant::build(robot, &options, Some(ground))?;
+        // Every step a full contact update: rapier's contact recycling (a pair that moved
+        // less than 5 cm keeps its points) keeps a rolling wheel's contact point fixed on
+        // the wheel, so it rises off the ground with the rim, and the rover crept 6 %
+        // behind its wheels on flat ground.
+        plant.world.integration_parameters.contact_recycling = false;
+        // Each ball–ground pair keeps its (at most two) manifolds apart: rapier's contact
+        // clustering rebuilds merged lists whose length changes under its solver graph.
+        plant.world.integration_parameters.contact_clustering = false;
+        // Before the first step (no contact pair exists yet): the balls' contacts with the
+        // ground from the analytic terrain.
+        plant.world.narrow_phase = NarrowPhase::with_query_dispatcher(
+            TerrainDispatcher {
+                terrain: sc.terrain.clone(),
+                ground: heightfield_pose(x, y),
+            }
+            .chain(DefaultQueryDispatcher),
+        );
         let cols = rover_columns(robot);
         for &c in &cols.passive {
             plant.actuated[c] = false;
@@ -202,10 +234,14 @@ impl RapierRover {
                 let pose = self.plant.world.bodies[w.body].position();
                 let c = pose.transform_point(w.centre);
                 let a = (pose.rotation * w.axle).normalize();
-                let (gap, p, _) = self
+                let (gap, p, d) = self
                     .terrain
                     .contact([c.x, c.y, c.z], [a.x, a.y, a.z], w.radius);
-                let p = Vector::new(p[0], p[1], p[2]);
+                // A wheel pressed into the ground (the contact's compliance) touches it at
+                // the surface, above its rim: the material point there is the one that
+                // must not move.
+                let sink = (-gap).max(0.0);
+                let p = Vector::new(p[0], p[1], p[2]) - Vector::new(d[0], d[1], d[2]) * sink;
                 (gap, p, pose.inverse_transform_point(p))
             })
             .collect()
@@ -258,23 +294,62 @@ impl RoverPlant for RapierRover {
         Ok((sq.sqrt(), gap))
     }
 
+    fn sensed_contacts(&self) -> Vec<Option<[f64; 3]>> {
+        // The normal impulses of the last physics step summed over each wheel's contacts
+        // with the ground: the direction the ground pushes the wheel, reversed.
+        let world = &self.plant.world;
+        let Some((ground, _)) = world.colliders.iter().find(|(_, c)| c.parent().is_none()) else {
+            return vec![None; self.plant.wheels.len()];
+        };
+        self.plant
+            .wheels
+            .iter()
+            .map(|w| {
+                let collider = *world.bodies[w.body].colliders().first()?;
+                let pair = world.narrow_phase.contact_pair(collider, ground)?;
+                // The manifolds' normals point from collider1 to collider2.
+                let f = pair.total_impulse()
+                    * if pair.collider1 == collider {
+                        1.0
+                    } else {
+                        -1.0
+                    };
+                let n = f.length();
+                (n > 1e-9).then(|| [f.x / n, f.y / n, f.z / n])
+            })
+            .collect()
+    }
+
     fn advance(&mut self, dt: f64, u: &[f64]) -> Result<(), SimError> {
         let n = ((dt / PHYSICS_DT).ceil() as usize).max(1);
         let h = dt / n as f64;
         let start = self.wheel_contacts();
+        let poses: Vec<Pose> = self
+            .plant
+            .wheels
+            .iter()
+            .map(|w| *self.plant.world.bodies[w.body].position())
+            .collect();
         for _ in 0..n {
             self.update_differential()?;
             self.plant.advance_drives(self.t, h, u)?;
             self.t += h;
         }
+        // Central differences: the material point at the contact when the step began,
+        // moved forward, and the one at the contact when it ended, moved back. Either
+        // alone carries the rim's centripetal acceleration `ω² r dt / 2` (a rolling wheel's
+        // contact point leaves the ground on a cycloid: 2·10⁻³ m/s per wheel at 0.2 m/s and
+        // 10 ms); the mean cancels it.
+        let end = self.wheel_contacts();
         self.contact_velocity = start
             .iter()
-            .zip(&self.plant.wheels)
-            .map(|((_, p, local), w)| {
-                let moved = self.plant.world.bodies[w.body]
-                    .position()
-                    .transform_point(*local);
-                let v = (moved - *p) / dt;
+            .zip(&end)
+            .zip(self.plant.wheels.iter().zip(&poses))
+            .map(|(((_, p0, local0), (_, p1, local1)), (w, pose0))| {
+                let pose1 = self.plant.world.bodies[w.body].position();
+                let forward = pose1.transform_point(*local0) - *p0;
+                let back = *p1 - pose0.transform_point(*local1);
+                let v = (forward + back) / (2.0 * dt);
                 [v.x, v.y, v.z]
             })
             .collect();

@@ -29,7 +29,7 @@
 use crate::terrain::Terrain;
 use awr_core::ConstraintSystem;
 use awr_model::{Diagnostic, LoadErrors, Robot};
-use nalgebra::{DMatrix, DVector, Rotation3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
 use serde::Deserialize;
 
 /// The shipped rough-ground scenario (`scenarios/rover-terrain.yaml`).
@@ -57,8 +57,51 @@ pub struct RoverScenario {
     pub k_psi: f64,
     /// Steering-angle gain of the naive controller (1/s).
     pub k_steer: f64,
+    /// Where the spatial controller's contact angles come from (default `terrain`).
+    #[serde(default)]
+    pub contact_angles: ContactAngles,
+    /// The fastest the controller's contact angles may change (rad/s; 0: no limit): where
+    /// a wheel meets a step's edge its contact jumps round the rim, and the command follows
+    /// it at this rate, not in one step. Unset: the plant's
+    /// ([`RoverPlant::default_gamma_rate`]: none on the kinematic plant, whose ideal drives
+    /// follow any command; [`DEFAULT_GAMMA_RATE`] on a physical one).
+    #[serde(default)]
+    pub gamma_rate: Option<f64>,
     /// The ground.
     pub terrain: Terrain,
+}
+
+/// The contact angles' rate limit on a physical plant when the scenario sets none
+/// ([`RoverScenario::gamma_rate`], rad/s).
+pub const DEFAULT_GAMMA_RATE: f64 = 5.0;
+
+/// Where the spatial controller's contact angles come from (scenario key `contact_angles`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactAngles {
+    /// The terrain model at the wheels' measured positions (the map is known).
+    #[default]
+    Terrain,
+    /// Sensed: the direction of the ground's normal force on each wheel, as a force sensor
+    /// on the wheel axle reads it (the plant's [`RoverPlant::sensed_contacts`]).
+    Sensed,
+    /// Estimated from the measured chassis pose and suspension angles: a wheel that rolls
+    /// moves its centre along the ground, so its contact lies across the centre's velocity
+    /// (finite differences over a control step), in the wheel plane, below the axle; held
+    /// while the wheel barely moves.
+    Estimated,
+}
+
+impl ContactAngles {
+    /// `terrain` / `sensed` / `estimated`.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            ContactAngles::Terrain => "terrain",
+            ContactAngles::Sensed => "sensed",
+            ContactAngles::Estimated => "estimated",
+        }
+    }
 }
 
 impl RoverScenario {
@@ -78,7 +121,7 @@ impl RoverScenario {
             && s.speed.is_finite()
             && s.speed.abs() <= 10.0
             && s.start_x.is_finite()
-            && [s.k_y, s.k_psi, s.k_steer]
+            && [s.k_y, s.k_psi, s.k_steer, s.gamma_rate.unwrap_or(0.0)]
                 .iter()
                 .all(|k| k.is_finite() && *k >= 0.0 && *k <= 1e4);
         if !ok {
@@ -86,7 +129,7 @@ impl RoverScenario {
                 file,
                 None,
                 "scenario",
-                "duration, dt (at most 10⁶ steps), transient (< duration), speed (|v| ≤ 10 m/s) and the gains (0 to 10⁴) must be finite and in range",
+                "duration, dt (at most 10⁶ steps), transient (< duration), speed (|v| ≤ 10 m/s), the gains and gamma_rate (0 to 10⁴) must be finite and in range",
             )));
         }
         Ok(s)
@@ -128,8 +171,13 @@ pub struct RoverSample {
     pub pose: [f64; 6],
     /// Joint values (assembled order).
     pub q: Vec<f64>,
-    /// Contact angle of each wheel (rad).
+    /// Contact angle of each wheel the controller used (rad; the scenario's
+    /// `contact_angles` source, rate-limited).
     pub gamma: Vec<f64>,
+    /// Contact angle of each wheel from the terrain where it is (rad).
+    pub gamma_terrain: Vec<f64>,
+    /// The joint-rate command held over the next step (assembled order; rad/s, m/s).
+    pub command: Vec<f64>,
     /// Wheel centres in the world (m).
     pub centres: Vec<[f64; 3]>,
     /// Slip: `‖P Ẋ − Q q̇‖` of the motion (m/s).
@@ -147,6 +195,8 @@ pub struct RoverRun {
     pub joint_names: Vec<String>,
     /// Wheel radii (m).
     pub radii: Vec<f64>,
+    /// The wheels' columns (assembled order).
+    pub wheel_cols: Vec<usize>,
     /// The samples.
     pub samples: Vec<RoverSample>,
 }
@@ -168,6 +218,13 @@ pub struct RoverSummary {
     pub gap_max_m: f64,
     /// Range of the chassis pitch over the run (rad).
     pub pitch_range_rad: [f64; 2],
+    /// RMS after the transient, over the wheels, of the controller's contact angle less
+    /// the terrain's where the wheel is (rad): 0 with `contact_angles: terrain` and no rate
+    /// limit.
+    pub gamma_error_rms_rad: f64,
+    /// Largest change of a wheel's rate command from one control step to the next after
+    /// the transient (rad/s).
+    pub wheel_rate_jump_max_radps: f64,
 }
 
 impl RoverRun {
@@ -202,6 +259,28 @@ impl RoverRun {
                     .map(|s| s.pose[4])
                     .fold(f64::NEG_INFINITY, f64::max),
             ],
+            gamma_error_rms_rad: rms(&|s| {
+                let n = s.gamma.len().max(1) as f64;
+                let sq: f64 = s
+                    .gamma
+                    .iter()
+                    .zip(&s.gamma_terrain)
+                    .map(|(a, b)| {
+                        let e = (a - b + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                            - std::f64::consts::PI;
+                        e * e
+                    })
+                    .sum();
+                (sq / n).sqrt()
+            }),
+            wheel_rate_jump_max_radps: after
+                .windows(2)
+                .flat_map(|w| {
+                    self.wheel_cols
+                        .iter()
+                        .map(move |&c| (w[1].command[c] - w[0].command[c]).abs())
+                })
+                .fold(0.0, f64::max),
         }
     }
 }
@@ -220,6 +299,15 @@ pub trait RoverPlant {
     fn measure(&mut self, u: &[f64]) -> Result<(f64, f64), crate::SimError>;
     /// Advance `dt` with the joint-rate command `u` held (passive columns ignored).
     fn advance(&mut self, dt: f64, u: &[f64]) -> Result<(), crate::SimError>;
+    /// Per wheel, the unit direction (world) from the wheel's centre to where the ground
+    /// pushes on it as the plant senses it — a force sensor on the wheel axle — or `None`
+    /// for a wheel off the ground.
+    fn sensed_contacts(&self) -> Vec<Option<[f64; 3]>>;
+    /// The contact angles' rate limit when the scenario sets none (rad/s, 0: none): a
+    /// physical plant's drives cannot follow a jump ([`DEFAULT_GAMMA_RATE`]).
+    fn default_gamma_rate(&self) -> f64 {
+        DEFAULT_GAMMA_RATE
+    }
 }
 
 /// A rover's columns (assembled order) by role.
@@ -263,6 +351,22 @@ pub fn rover_columns(robot: &Robot) -> RoverColumns {
     }
 }
 
+/// A wheel's placement in the world ([`Rig::wheels`]).
+struct WheelPose {
+    centre: Vector3<f64>,
+    axle: Vector3<f64>,
+    /// Wheel joint frame → world.
+    joint: Matrix3<f64>,
+}
+
+/// Where a wheel touches the terrain ([`Rig::contacts`]).
+struct WheelContact {
+    gap: f64,
+    gamma: f64,
+    centre: [f64; 3],
+    direction: [f64; 3],
+}
+
 /// What the rover simulation needs of a robot, computed once.
 #[derive(Clone)]
 struct Rig<'a> {
@@ -299,8 +403,9 @@ impl<'a> Rig<'a> {
         }
     }
 
-    /// Per wheel: (gap, contact angle, centre in the world).
-    fn contacts(&self, terrain: &Terrain, pose: &[f64; 6], q: &[f64]) -> Vec<(f64, f64, [f64; 3])> {
+    /// Per wheel at `pose`, `q`: its centre and axle in the world and the rotation from its
+    /// wheel joint's frame to the world.
+    fn wheels(&self, pose: &[f64; 6], q: &[f64]) -> Vec<WheelPose> {
         let (motion, _) = self
             .robot
             .frames(&awr_model::geometry::by_joint(&self.assembled, q));
@@ -309,28 +414,44 @@ impl<'a> Rig<'a> {
         self.robot
             .wheels
             .iter()
-            .enumerate()
-            .map(|(i, w)| {
+            .map(|w| {
                 let f = &motion[w.joint];
                 let a_local = self.robot.joints[w.joint].axis;
                 let centre_c = f.point(a_local.map(|x| x * w.axle_offset));
-                let axle_c: [f64; 3] =
-                    std::array::from_fn(|k| (0..3).map(|m| f.r[k][m] * a_local[m]).sum());
-                let centre = rot * Vector3::from(centre_c) + p;
-                let axle = rot * Vector3::from(axle_c);
-                let (gap, _, d) = terrain.contact(centre.into(), axle.into(), self.radii[i]);
-                // γ: from the reference down direction to the contact direction, about the
-                // axle (right-hand rule), in the wheel joint's frame.
-                let dc = rot.inverse() * Vector3::from(d);
-                let d_local: [f64; 3] =
-                    std::array::from_fn(|k| (0..3).map(|m| f.r[m][k] * dc[m]).sum());
-                let (d0, dl, al) = (
-                    Vector3::from(self.downs[i]),
-                    Vector3::from(d_local),
-                    Vector3::from(a_local),
-                );
-                let gamma = d0.cross(&dl).dot(&al).atan2(d0.dot(&dl));
-                (gap, gamma, centre.into())
+                let joint = rot.matrix() * Matrix3::from_fn(|k, m| f.r[k][m]);
+                WheelPose {
+                    centre: rot * Vector3::from(centre_c) + p,
+                    axle: joint * Vector3::from(a_local),
+                    joint,
+                }
+            })
+            .collect()
+    }
+
+    /// Wheel `i`'s contact angle for the world direction `d` from its centre to the
+    /// contact: from the reference down direction to `d`, about the axle (right-hand rule),
+    /// in the wheel joint's frame.
+    fn gamma(&self, i: usize, w: &WheelPose, d: [f64; 3]) -> f64 {
+        let dl = w.joint.transpose() * Vector3::from(d);
+        let d0 = Vector3::from(self.downs[i]);
+        let al = Vector3::from(self.robot.joints[self.robot.wheels[i].joint].axis);
+        d0.cross(&dl).dot(&al).atan2(d0.dot(&dl))
+    }
+
+    /// Per wheel: (gap, contact angle, centre in the world, unit direction from the centre
+    /// to the contact in the world), where the terrain says it touches.
+    fn contacts(&self, terrain: &Terrain, pose: &[f64; 6], q: &[f64]) -> Vec<WheelContact> {
+        self.wheels(pose, q)
+            .iter()
+            .enumerate()
+            .map(|(i, w)| {
+                let (gap, _, d) = terrain.contact(w.centre.into(), w.axle.into(), self.radii[i]);
+                WheelContact {
+                    gap,
+                    gamma: self.gamma(i, w, d),
+                    centre: w.centre.into(),
+                    direction: d,
+                }
             })
             .collect()
     }
@@ -357,7 +478,7 @@ impl<'a> Rig<'a> {
         let gaps = |pose: &[f64; 6], q: &[f64]| -> Vec<f64> {
             self.contacts(terrain, pose, q)
                 .iter()
-                .map(|c| c.0)
+                .map(|c| c.gap)
                 .collect()
         };
         let apply = |pose: &mut [f64; 6], q: &mut [f64], u: &[f64]| {
@@ -422,7 +543,7 @@ impl<'a> KinematicRover<'a> {
         let low = rig
             .contacts(terrain, &pose, &q)
             .iter()
-            .map(|c| c.0)
+            .map(|c| c.gap)
             .fold(f64::INFINITY, f64::min);
         pose[2] -= low;
         let gap = rig.project(terrain, &mut pose, &mut q);
@@ -439,7 +560,7 @@ impl<'a> KinematicRover<'a> {
     fn solve(&self, u: &[f64]) -> Result<(DVector<f64>, f64), crate::SimError> {
         let rig = &self.rig;
         let contacts = rig.contacts(self.terrain, &self.pose, &self.q);
-        let gamma: Vec<f64> = contacts.iter().map(|c| c.1).collect();
+        let gamma: Vec<f64> = contacts.iter().map(|c| c.gamma).collect();
         let (p, qm) = rig.matrices(&self.q, &gamma)?;
         let np = rig.passive.len();
         let mut a = DMatrix::zeros(p.nrows(), 6 + np);
@@ -475,6 +596,18 @@ impl RoverPlant for KinematicRover<'_> {
     fn measure(&mut self, u: &[f64]) -> Result<(f64, f64), crate::SimError> {
         let (_, slip) = self.solve(u)?;
         Ok((slip, self.gap))
+    }
+    fn default_gamma_rate(&self) -> f64 {
+        // Ideal drives: the rates follow the command, jumps included.
+        0.0
+    }
+    fn sensed_contacts(&self) -> Vec<Option<[f64; 3]>> {
+        // The wheels are on the terrain (projected): they touch where it says.
+        self.rig
+            .contacts(self.terrain, &self.pose, &self.q)
+            .iter()
+            .map(|c| (c.gap.abs() < 1e-3).then_some(c.direction))
+            .collect()
     }
     fn advance(&mut self, h: f64, u: &[f64]) -> Result<(), crate::SimError> {
         let (x, _) = self.solve(u)?;
@@ -534,6 +667,11 @@ pub fn simulate_rover_on(
     let terrain = &sc.terrain;
     let steps = (sc.duration / sc.dt).round() as usize;
     let mut samples = Vec::with_capacity(steps + 1);
+    // The contact-angle source's last values, the controller's last contact angles and
+    // the wheel centres at the last sample.
+    let (mut held, mut used): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+    let mut centres_before: Vec<Vector3<f64>> = Vec::new();
+    let gamma_rate = sc.gamma_rate.unwrap_or_else(|| plant.default_gamma_rate());
     for k in 0..=steps {
         let t = k as f64 * sc.dt;
         let (pose, q) = (plant.pose(), plant.q());
@@ -541,7 +679,55 @@ pub fn simulate_rover_on(
             return Err(crate::SimError::Diverged(t));
         }
         let contacts = rig.contacts(terrain, &pose, &q);
-        let gamma: Vec<f64> = contacts.iter().map(|c| c.1).collect();
+        let gamma_terrain: Vec<f64> = contacts.iter().map(|c| c.gamma).collect();
+        let wheels = rig.wheels(&pose, &q);
+        let source = match sc.contact_angles {
+            ContactAngles::Terrain => gamma_terrain.clone(),
+            ContactAngles::Sensed => {
+                let sensed = plant.sensed_contacts();
+                (0..wheels.len())
+                    .map(|i| match sensed.get(i).copied().flatten() {
+                        Some(d) => rig.gamma(i, &wheels[i], d),
+                        None => held.get(i).copied().unwrap_or(0.0),
+                    })
+                    .collect()
+            }
+            ContactAngles::Estimated => (0..wheels.len())
+                .map(|i| {
+                    let last = held.get(i).copied().unwrap_or(0.0);
+                    let Some(before) = centres_before.get(i) else {
+                        return last;
+                    };
+                    let w = &wheels[i];
+                    let v = (w.centre - before) / sc.dt;
+                    let a = w.axle.normalize();
+                    let v = v - a * v.dot(&a);
+                    if v.norm() < 0.25 * sc.speed.abs() || v.norm() < 1e-6 {
+                        return last;
+                    }
+                    // Across the centre's velocity in the wheel plane, below the axle.
+                    let mut d = a.cross(&v).normalize();
+                    if d[2] > 0.0 {
+                        d = -d;
+                    }
+                    rig.gamma(i, w, d.into())
+                })
+                .collect(),
+        };
+        // The contact angles the controller uses: the source's, changing at most
+        // `gamma_rate`.
+        let gamma: Vec<f64> = if k == 0 || gamma_rate == 0.0 {
+            source.clone()
+        } else {
+            let step = gamma_rate * sc.dt;
+            used.iter()
+                .zip(&source)
+                .map(|(g0, g)| g0 + (g - g0).clamp(-step, step))
+                .collect()
+        };
+        held = source;
+        used.clone_from(&gamma);
+        centres_before = wheels.iter().map(|w| w.centre).collect();
         let (p, qm) = rig.matrices(&q, &gamma)?;
         // The planar task: forward at `speed`, back onto y = 0 at heading 0.
         let (yaw, y) = (pose[5], pose[1]);
@@ -623,7 +809,9 @@ pub fn simulate_rover_on(
             pose,
             q: q.clone(),
             gamma,
-            centres: contacts.iter().map(|c| c.2).collect(),
+            gamma_terrain,
+            command: u.clone(),
+            centres: contacts.iter().map(|c| c.centre).collect(),
             slip,
             gap,
         });
@@ -639,6 +827,7 @@ pub fn simulate_rover_on(
         controller,
         joint_names: (0..n).map(|i| sys.joint_name(i).to_string()).collect(),
         radii: rig.radii.clone(),
+        wheel_cols: rig.wheel_cols.clone(),
         samples,
     })
 }

@@ -1,5 +1,6 @@
-//! The rover on rapier over a heightfield: gravity keeps the passive suspension on the
-//! ground, and on the bumps the spatial controller slips less than equal wheel speeds.
+//! The rover on rapier over the analytic terrain: gravity keeps the passive suspension on
+//! the ground, on flat ground it does not creep, and on the bumps the spatial controller
+//! slips less than equal wheel speeds.
 
 use awr_physics::PhysicsOptions;
 use awr_physics::rover::RapierRover;
@@ -50,4 +51,24 @@ fn rover_on_rapier_bumps_stays_on_the_ground_and_spatial_slips_less() {
         a.slip_rms_mps,
         b.slip_rms_mps
     );
+}
+
+/// On flat ground the rover's wheels roll without creeping: the ground's contacts come
+/// from the analytic terrain, every step (no contact recycling), and the slip is measured by
+/// central differences. Each of the three alone left 4·10⁻³ to 3·10⁻² m/s.
+#[test]
+fn rover_on_rapier_flat_ground_does_not_creep() {
+    let robot = super::robot("robots/rocker_bogie.urdf");
+    let num = awr_kin::NumericModel::new(&robot);
+    let mut sc = RoverScenario::shipped();
+    sc.duration = 1.5;
+    sc.terrain.features.clear();
+    let mut plant = RapierRover::new(&robot, &PhysicsOptions::default(), &sc).unwrap();
+    let run = simulate_rover_on(&robot, &num, &sc, RoverController::Naive, &mut plant).unwrap();
+    let m = run.summary(sc.transient);
+    eprintln!("{m:?}");
+    assert!(m.slip_rms_mps < 1e-3, "creeps: {m:?}");
+    // The chassis keeps up with its wheels.
+    let commanded = sc.speed * sc.duration;
+    assert!(m.progress_m > 0.97 * commanded, "{m:?}");
 }

@@ -222,6 +222,71 @@ fn rover_on_rough_ground_spatial_model_slips_ten_times_less() {
     );
 }
 
+/// The contact angles' sources and their rate limit on the kinematic plant, over the
+/// shipped step (3 s from x = 0.3 m): sensed contacts are the terrain's there; the
+/// estimate from the wheel centres' motion follows them after the edge; a rate limit
+/// bounds the jump of the wheel commands at the edge that the terrain's angle makes.
+#[test]
+fn rover_contact_angles_sensed_estimated_and_rate_limited() {
+    use awr_sim::rover::{ContactAngles, RoverController, RoverScenario, simulate_rover};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let robot =
+        awr_model::load(&root.join("robots/rocker_bogie.urdf"), &Default::default()).unwrap();
+    let num = NumericModel::new(&robot);
+    let mut sc = RoverScenario::shipped();
+    sc.duration = 3.0;
+    sc.start_x = 0.3;
+    sc.terrain
+        .features
+        .retain(|f| matches!(f, awr_sim::terrain::Feature::Step { .. }));
+    let run = |c: ContactAngles, rate: Option<f64>| {
+        let mut sc = sc.clone();
+        sc.contact_angles = c;
+        sc.gamma_rate = rate;
+        simulate_rover(&robot, &num, &sc, RoverController::Spatial)
+            .unwrap()
+            .summary(sc.transient)
+    };
+    let terrain = run(ContactAngles::Terrain, None);
+    let sensed = run(ContactAngles::Sensed, None);
+    let estimated = run(ContactAngles::Estimated, None);
+    let limited = run(ContactAngles::Terrain, Some(5.0));
+    eprintln!(
+        "terrain {terrain:?}\nsensed {sensed:?}\nestimated {estimated:?}\nlimited {limited:?}"
+    );
+    assert!(terrain.gamma_error_rms_rad == 0.0 && sensed.gamma_error_rms_rad < 1e-9);
+    assert!(estimated.gamma_error_rms_rad < 0.1, "{estimated:?}");
+    // On the kinematic plant's ideal drives the terrain's angles are exact: no slip.
+    assert!(terrain.slip_rms_mps < 1e-6, "{terrain:?}");
+    // At the edge the terrain's angle jumps and the command with it; limited, it ramps.
+    assert!(
+        limited.wheel_rate_jump_max_radps < 0.5 * terrain.wheel_rate_jump_max_radps,
+        "{} vs {}",
+        limited.wheel_rate_jump_max_radps,
+        terrain.wheel_rate_jump_max_radps
+    );
+    assert!(limited.gamma_error_rms_rad > 0.0);
+}
+
+/// The rover scenario's contact-angle keys: a source by name, a rate limit ≥ 0; anything
+/// else is a clear error naming the file (and the line, for an unknown source).
+#[test]
+fn rover_scenario_contact_angle_keys_are_checked() {
+    use awr_sim::rover::{ContactAngles, ROVER_TERRAIN, RoverScenario};
+    let with = |extra: &str| {
+        let text = ROVER_TERRAIN.replace("k_steer: 10.0", &format!("k_steer: 10.0\n{extra}"));
+        RoverScenario::parse("s.yaml", &text)
+    };
+    let sc = with("contact_angles: estimated\ngamma_rate: 3.0").unwrap();
+    assert_eq!(sc.contact_angles, ContactAngles::Estimated);
+    assert_eq!(sc.gamma_rate, Some(3.0));
+    assert_eq!(RoverScenario::shipped().gamma_rate, None);
+    let e = with("gamma_rate: -1.0").unwrap_err().to_string();
+    assert!(e.contains("s.yaml") && e.contains("gamma_rate"), "{e}");
+    let e = with("contact_angles: guessed").unwrap_err().to_string();
+    assert!(e.contains("s.yaml:") && e.contains("guessed"), "{e}");
+}
+
 /// awr's odometry integrates the controller's nominal model, not the plant's: with the
 /// wheels 2 % larger than the description says, the odometry under-reads the distance by
 /// about e/(1 + e) of it, while with exact wheels it drifts only by the integration error.
