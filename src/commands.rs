@@ -72,37 +72,29 @@ pub fn load_robot(args: &RobotArgs) -> Result<Robot, Failure> {
 
 /// Load `path` with the command line's loading options.
 pub fn load_robot_file(path: &std::path::Path, args: &LoadArgs) -> Result<Robot, Failure> {
-    // An explicit --overlay wins; otherwise `<file>.overlay.yaml` beside a URDF is used, as
-    // awr-build does, so the CLI and the generated modules see the same robot.
-    let mut options = match &args.overlay {
-        Some(o) => {
-            let mut options = LoadOptions::default();
-            options.add_overlay(o).map_err(Failure::from)?;
-            options
-        }
-        None => {
-            let (options, used) = LoadOptions::for_file(path).map_err(Failure::from)?;
-            if let Some(o) = used {
-                eprintln!("note: using the overlay {}", o.display());
-            }
-            options
-        }
-    };
+    // The flags, merged with the overlay (an explicit --overlay, else `<file>.overlay.yaml`
+    // beside a URDF) in awr-model's one order, as awr-build does, so the CLI and the
+    // generated modules see the same robot: the flags win for a joint both name.
+    let mut explicit = LoadOptions::default().with_ros_environment();
     for w in &args.wheels {
-        options
+        explicit
             .wheels
             .push(LoadOptions::parse_wheel_flag(w).map_err(Failure::Usage)?);
     }
     for r in &args.rollers {
-        options
+        explicit
             .rollers
             .push(LoadOptions::parse_roller_flag(r).map_err(Failure::Usage)?);
     }
-    options.posture_joints.extend(args.posture.iter().cloned());
-    let mut options = options.with_ros_environment();
-    options
+    explicit.posture_joints.extend(args.posture.iter().cloned());
+    explicit
         .package_paths
         .extend(args.package_paths.iter().cloned());
+    let (options, used) = LoadOptions::merged_for_file(path, args.overlay.as_deref(), &explicit)
+        .map_err(Failure::from)?;
+    if let (Some(o), None) = (&used, &args.overlay) {
+        eprintln!("note: using the overlay {}", o.display());
+    }
     let robot = awr_model::load(path, &options).map_err(Failure::from)?;
     for w in &robot.warnings {
         eprintln!("{w}");
@@ -461,11 +453,8 @@ pub fn generate(
     args: &RobotArgs,
     output: Option<&std::path::Path>,
     bake_params: bool,
-    sincos: &str,
+    SinCosArg(sincos): SinCosArg,
 ) -> Result<(), Failure> {
-    let sincos: awr_codegen::SinCos = sincos
-        .parse()
-        .map_err(|e| Failure::input("command line", "--sincos", e))?;
     let robot = load_robot(args)?;
     let model = awr_kin::ConstraintModel::derive(&robot)
         .map_err(|e| Failure::from(e.diagnostic(&robot.file)))?;
@@ -579,6 +568,50 @@ pub enum SchemeArg {
     Both,
 }
 
+/// A controller family on the command line (`--family`): its values are
+/// [`awr_core::Family::ALL`] under their [`awr_core::Family::name`]s, so a new family is a
+/// new value here without a second list of names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FamilyArg(pub awr_core::Family);
+
+/// Every family, in [`awr_core::Family::ALL`]'s order (a family added there and not here
+/// fails to compile: the array lengths differ).
+static FAMILY_ARGS: [FamilyArg; 4] = {
+    let a = awr_core::Family::ALL;
+    [
+        FamilyArg(a[0]),
+        FamilyArg(a[1]),
+        FamilyArg(a[2]),
+        FamilyArg(a[3]),
+    ]
+};
+
+impl clap::ValueEnum for FamilyArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        &FAMILY_ARGS
+    }
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.0.name()).help(self.0.title()))
+    }
+}
+
+/// How generated code evaluates sines and cosines on the command line (`--sincos`): the
+/// values are [`awr_codegen::SinCos`]'s names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct SinCosArg(pub awr_codegen::SinCos);
+
+impl clap::ValueEnum for SinCosArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[
+            SinCosArg(awr_codegen::SinCos::Scalar),
+            SinCosArg(awr_codegen::SinCos::Simd),
+        ]
+    }
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.0.name()))
+    }
+}
+
 /// Which plant `simulate` runs on.
 #[derive(Clone, Copy, clap::ValueEnum)]
 pub enum PlantArg {
@@ -605,7 +638,7 @@ pub fn simulate(
     robot_path: Option<&std::path::Path>,
     load: &LoadArgs,
     scheme: Option<SchemeArg>,
-    family_names: &[String],
+    family_args: &[FamilyArg],
     scenario: Option<&std::path::Path>,
     out_dir: &std::path::Path,
     interpreted: bool,
@@ -645,13 +678,7 @@ pub fn simulate(
     let controller: &dyn awr_core::Controller = gen_ctl.as_deref().unwrap_or(&generic);
     // The families: --family, else --scheme, else the robot's defaults.
     let mut families = Vec::new();
-    for name in family_names {
-        let f = awr_core::Family::from_name(name).ok_or_else(|| {
-            Failure::Usage(format!(
-                "--family {name}: unknown; the families are {}",
-                awr_core::Family::ALL.map(|f| f.name()).join(", ")
-            ))
-        })?;
+    for &FamilyArg(f) in family_args {
         if !families.contains(&f) {
             families.push(f);
         }
@@ -671,6 +698,7 @@ pub fn simulate(
         let why: Vec<String> = awr_core::Family::ALL
             .iter()
             .filter_map(|&f| numeric.applicability(f).err())
+            .map(|why| why.to_string())
             .collect();
         return Err(Failure::input(
             &robot.file,
@@ -781,7 +809,7 @@ pub fn simulate(
                     awr_sim::SimError::Control(awr_core::ControlError::NotApplicable(f)) => numeric
                         .applicability(f)
                         .err()
-                        .unwrap_or_else(|| e.to_string()),
+                        .map_or_else(|| e.to_string(), |why| why.to_string()),
                     e => e.to_string(),
                 };
                 Failure::input(&robot.file, "controller", why)
@@ -955,11 +983,7 @@ pub fn simulate(
         );
     }
     for &choice in &plants {
-        let own: Vec<awr_sim::Run> = runs
-            .iter()
-            .filter(|r| r.plant == choice.key())
-            .cloned()
-            .collect();
+        let own: Vec<awr_sim::Run> = runs.iter().filter(|r| r.plant == choice).cloned().collect();
         if plants.len() > 1 {
             let _ = writeln!(s, "{} plant:", choice.key());
         }
@@ -1014,21 +1038,22 @@ fn simulate_rover(
         }
         None => RoverScenario::shipped(),
     };
-    let plants: &[&str] = match plant_arg {
-        None | Some(PlantArg::Kinematic) => &["kinematic"],
-        Some(PlantArg::Rapier) => &["rapier"],
-        Some(PlantArg::Both) => &["kinematic", "rapier"],
+    use awr_sim::PlantChoice;
+    let plants: &[PlantChoice] = match plant_arg {
+        None | Some(PlantArg::Kinematic) => &[PlantChoice::Kinematic],
+        Some(PlantArg::Rapier) => &[PlantChoice::Rapier],
+        Some(PlantArg::Both) => &[PlantChoice::Kinematic, PlantChoice::Rapier],
     };
     let mut s = String::new();
     for &kind in plants {
         let dir = if plants.len() > 1 {
-            out_dir.join(kind)
+            out_dir.join(kind.key())
         } else {
             out_dir.to_path_buf()
         };
         let mut runs = Vec::new();
         for c in [RoverController::Naive, RoverController::Spatial] {
-            let mut plant: Box<dyn RoverPlant> = if kind == "rapier" {
+            let mut plant: Box<dyn RoverPlant> = if kind == PlantChoice::Rapier {
                 Box::new(
                     awr_physics::rover::RapierRover::new(
                         robot,
@@ -1080,7 +1105,7 @@ fn simulate_rover(
             s,
             "(after t = {} s; naive: equal wheel speeds, flat Ackermann steering; spatial: the spatial P, Q with the contact angles of the terrain{})",
             sc.transient,
-            if kind == "rapier" {
+            if kind == PlantChoice::Rapier {
                 "; slip: each wheel's material point at its contact, its displacement over the step on the engine's bodies"
             } else {
                 "; slip: the least-squares residual"

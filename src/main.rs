@@ -84,8 +84,8 @@ enum Command {
         bake_params: bool,
         /// Sines and cosines: `scalar` (one libm `sincos` per angle) or `simd` (every angle
         /// of a function in one vectorized `awr_core::sin_cos_n` call).
-        #[arg(long, value_name = "MODE", value_parser = ["scalar", "simd"], default_value_t = awr_codegen::SinCos::default().name().to_string())]
-        sincos: String,
+        #[arg(long, value_name = "MODE", value_enum, default_value_t)]
+        sincos: commands::SinCosArg,
     },
     /// Simulate the controllers (default: the built-in generated ROAMeR on the paper's run;
     /// any other robot runs the controllers its structure admits on a default circle).
@@ -99,8 +99,8 @@ enum Command {
         scheme: Option<commands::SchemeArg>,
         /// A controller family to run (repeatable): scheme1, scheme2, inverse, steered.
         /// Default: the schemes where they apply, else steered, else inverse.
-        #[arg(long = "family", value_name = "NAME")]
-        families: Vec<String>,
+        #[arg(long = "family", value_name = "NAME", value_enum)]
+        families: Vec<commands::FamilyArg>,
         /// Scenario file (default: the paper's for the ROAMeR, a circle chosen by the
         /// robot's type otherwise; docs/simulation.md).
         #[arg(long, value_name = "FILE")]
@@ -206,7 +206,7 @@ fn main() -> ExitCode {
             output,
             bake_params,
             sincos,
-        } => commands::generate(robot, output.as_deref(), *bake_params, sincos),
+        } => commands::generate(robot, output.as_deref(), *bake_params, *sincos),
     };
     match result {
         Ok(()) | Err(commands::Failure::Closed) => ExitCode::SUCCESS,

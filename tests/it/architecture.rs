@@ -58,6 +58,9 @@ fn forbidden_dependency_edges_are_absent() {
         ("awr-sim", "rapier3d-f64"),
         ("awr-sim", "awr-physics"),
         ("awr", "awr-bench"),
+        // Test fixtures stay out of what the CLI compiles.
+        ("awr", "awr-fixtures"),
+        ("awr-robots", "awr-fixtures"),
     ] {
         let tree = cargo_tree(package, &[]);
         assert!(

@@ -16,16 +16,15 @@ fn robot(path: &str) -> Robot {
 }
 
 /// Small deterministic generator (no dependency on test order).
-struct Rng(u64);
+/// The tests' seeded generator (fastrand's wyrand: the same values on every run).
+struct Rng(fastrand::Rng);
 impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    fn new(seed: u64) -> Self {
+        Rng(fastrand::Rng::with_seed(seed))
     }
+    /// Uniform in `[a, b)`.
     fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
+        a + (b - a) * self.0.f64()
     }
 }
 
@@ -85,7 +84,7 @@ fn roamer_matches_the_closed_form_of_spec() {
                 "wheel_3"
             ]
         );
-        let mut rng = Rng(0x5eed_1234);
+        let mut rng = Rng::new(0x5eed_1234);
         for _ in 0..200 {
             let (q, g) = random_config(&rb, &mut rng);
             let mut p = DMatrix::zeros(6, 3);
@@ -105,8 +104,8 @@ fn roamer_matches_the_closed_form_of_spec() {
                 qm[(2 * i + 1, 3 * i)] = -l1 * t2.cos() - l2;
                 qm[(2 * i + 1, 3 * i + 1)] = -l2;
             }
-            let (pn, qn) = num.matrices(&q, &g);
-            let (ps, qs) = sym.eval(&q, &g);
+            let (pn, qn) = num.matrices(&q, &g).unwrap();
+            let (ps, qs) = sym.eval(&q, &g).unwrap();
             for (name, got, want) in [
                 ("P numeric", &pn, &p),
                 ("Q numeric", &qn, &qm),
@@ -243,10 +242,10 @@ fn every_robot_matches_finite_differences_of_forward_kinematics() {
     for file in ROBOTS {
         let rb = robot(file);
         let num = NumericModel::new(&rb);
-        let mut rng = Rng(0xfeed_0001);
+        let mut rng = Rng::new(0xfeed_0001);
         for _ in 0..100 {
             let (q, g) = random_config(&rb, &mut rng);
-            let (p, qm) = num.matrices(&q, &g);
+            let (p, qm) = num.matrices(&q, &g).unwrap();
             let (pf, qf) = fd_matrices(&rb, &q, &g);
             assert!(
                 max_diff(&p, &pf) < 1e-7,
@@ -268,11 +267,11 @@ fn symbolic_model_equals_numeric_path() {
         let rb = robot(file);
         let num = NumericModel::new(&rb);
         let sym = ConstraintModel::derive(&rb).unwrap_or_else(|e| panic!("{file}: {e}"));
-        let mut rng = Rng(0xabcd_0002);
+        let mut rng = Rng::new(0xabcd_0002);
         for _ in 0..100 {
             let (q, g) = random_config(&rb, &mut rng);
-            let (p, qm) = num.matrices(&q, &g);
-            let (ps, qs) = sym.eval(&q, &g);
+            let (p, qm) = num.matrices(&q, &g).unwrap();
+            let (ps, qs) = sym.eval(&q, &g).unwrap();
             assert!(max_diff(&p, &ps) < 1e-12, "{file} P: {}", max_diff(&p, &ps));
             assert!(
                 max_diff(&qm, &qs) < 1e-12,
@@ -288,11 +287,11 @@ fn roamer_urdf_and_yaml_give_identical_matrices() {
     let (u, y) = (robot("robots/roamer.urdf"), robot("robots/roamer.yaml"));
     let (nu, ny) = (NumericModel::new(&u), NumericModel::new(&y));
     assert_eq!(nu.layout, ny.layout);
-    let mut rng = Rng(0x1111_2222);
+    let mut rng = Rng::new(0x1111_2222);
     for _ in 0..200 {
         let (q, g) = random_config(&u, &mut rng);
-        let (pu, qu) = nu.matrices(&q, &g);
-        let (py, qy) = ny.matrices(&q, &g);
+        let (pu, qu) = nu.matrices(&q, &g).unwrap();
+        let (py, qy) = ny.matrices(&q, &g).unwrap();
         assert!(max_diff(&pu, &py) < 1e-12 && max_diff(&qu, &qy) < 1e-12);
     }
 }

@@ -92,7 +92,7 @@ fn constraints_generated_equals_interpreted() {
 
 #[test]
 fn generate_sincos_simd_prints_the_built_simd_module() {
-    // `--sincos simd` is what awr-robots' build script compiles as `awr_robots::simd::*`
+    // `--sincos simd` is what awr-fixtures' build script compiles as `awr_fixtures::simd::*`
     // (tested there); the default is scalar and prints the checked-in module (above).
     let run = awr(&["generate", "robots/roamer.yaml", "--sincos", "simd"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
@@ -103,8 +103,12 @@ fn generate_sincos_simd_prints_the_built_simd_module() {
     assert_eq!(scalar.code, 0, "{}", scalar.stderr);
     assert!(scalar.stdout.contains("::awr_core::sin_cos(steer_1)"));
     let bad = awr(&["generate", "robots/roamer.yaml", "--sincos", "fast"]);
-    assert_ne!(bad.code, 0);
-    assert!(bad.stderr.contains("--sincos"), "{}", bad.stderr);
+    assert_eq!(bad.code, 2, "{}", bad.stderr);
+    assert!(
+        bad.stderr.contains("--sincos") && bad.stderr.contains("[possible values: scalar, simd]"),
+        "{}",
+        bad.stderr
+    );
     assert!(run.stdout.contains("lane functions") && !run.stderr.contains("changes nothing"));
     // A robot with fewer than two input angles: said in the header and on standard error.
     let few = awr(&["generate", "robots/tricycle.urdf", "--sincos", "simd"]);

@@ -176,8 +176,8 @@ fn pq_difference(a: &Robot, b: &Robot) -> f64 {
             .map(|i| ((k * 7 + i * 3) as f64 * 0.37).sin() * 2.0)
             .collect();
         let g = vec![0.0; a.wheels.len()];
-        let (pa, qa) = na.matrices(&q, &g);
-        let (pb, qb) = nb.matrices(&q, &g);
+        let (pa, qa) = na.matrices(&q, &g).unwrap();
+        let (pb, qb) = nb.matrices(&q, &g).unwrap();
         worst = worst.max((pa - pb).abs().max()).max((qa - qb).abs().max());
     }
     worst

@@ -872,3 +872,17 @@ fn the_rate_limit_warning_ignores_the_start_transient() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_unknown_family_is_a_usage_error_listing_the_families() {
+    // `--family` takes clap values made from `Family::ALL`: refused before any work.
+    let bad = awr(&["simulate", "robots/roamer.yaml", "--family", "scheme3"]);
+    assert_eq!(bad.code, 2, "{}", bad.stderr);
+    let list = Family::ALL.map(|f| f.name()).join(", ");
+    assert!(
+        bad.stderr.contains("--family")
+            && bad.stderr.contains(&format!("[possible values: {list}]")),
+        "{}",
+        bad.stderr
+    );
+}

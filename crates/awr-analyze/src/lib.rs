@@ -328,7 +328,9 @@ impl<'a> Ctx<'a> {
             .filter_map(|w| layout.joints.iter().position(|&j| j == w.joint))
             .collect();
         let model = NumericModel::new(robot);
-        let (p0, _) = model.matrices(&samples[0], &vec![0.0; robot.wheels.len()]);
+        let (p0, _) = model
+            .matrices(&samples[0], &vec![0.0; robot.wheels.len()])
+            .expect("samples have one value per assembled joint");
         let body_scale = (0..p0.ncols())
             .map(|c| p0.column(c).norm().max(1e-12))
             .collect();
@@ -355,8 +357,13 @@ impl<'a> Ctx<'a> {
         }
         m
     }
+    /// `P`, `Q` at `q`: every configuration the analysis makes (samples, scans, the
+    /// minimizer's points) has one value per assembled joint, so the lengths check cannot
+    /// fail here.
     pub fn matrices(&self, q: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
-        self.model.matrices(q, &vec![0.0; self.robot.wheels.len()])
+        self.model
+            .matrices(q, &vec![0.0; self.robot.wheels.len()])
+            .expect("analysis configurations have one value per assembled joint")
     }
     /// Wheel joint names of a group (from its rows).
     pub fn group_wheels(&self, g: &Group) -> Vec<String> {
@@ -1021,7 +1028,7 @@ pub fn analyze(robot: &Robot, options: &Options) -> Analysis {
             .map(|&f| ControllerFit {
                 family: f.name().to_string(),
                 title: f.title().to_string(),
-                not_applicable: ctx.model.applicability(f).err(),
+                not_applicable: ctx.model.applicability(f).err().map(|why| why.to_string()),
             })
             .collect(),
         notes,

@@ -18,7 +18,8 @@
 
 use awr_bench::{baked, baked_simd, floor, inputs};
 use awr_core::simd::F64x4;
-use awr_robots::{rocker_bogie_urdf as rb, simd, swerve_urdf as sw};
+use awr_fixtures::simd;
+use awr_robots::{rocker_bogie_urdf as rb, swerve_urdf as sw};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -136,25 +137,37 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
         "swerve_scalar" => one!(|q, _| ss.constraints(q), d.swerve),
         "swerve_simd" => one!(|q, _| sv.constraints(q), d.swerve),
         "roamer_batch_scalar" => {
-            batch!(|o: &mut Vec<_>| rs.constraints_batch(&d.roamer, o), rout())
+            batch!(
+                |o: &mut Vec<_>| rs.constraints_batch(&d.roamer, o).unwrap(),
+                rout()
+            )
         }
-        "roamer_batch_simd" => batch!(|o: &mut Vec<_>| rv.constraints_batch(&d.roamer, o), rout()),
+        "roamer_batch_simd" => batch!(
+            |o: &mut Vec<_>| rv.constraints_batch(&d.roamer, o).unwrap(),
+            rout()
+        ),
         "rocker_batch_scalar" => {
             batch!(
-                |o: &mut Vec<_>| bs.constraints_batch(&d.rocker, &d.gammas, o),
+                |o: &mut Vec<_>| bs.constraints_batch(&d.rocker, &d.gammas, o).unwrap(),
                 bout()
             )
         }
         "rocker_batch_simd" => {
             batch!(
-                |o: &mut Vec<_>| bv.constraints_batch(&d.rocker, &d.gammas, o),
+                |o: &mut Vec<_>| bv.constraints_batch(&d.rocker, &d.gammas, o).unwrap(),
                 bout()
             )
         }
         "swerve_batch_scalar" => {
-            batch!(|o: &mut Vec<_>| ss.constraints_batch(&d.swerve, o), sout())
+            batch!(
+                |o: &mut Vec<_>| ss.constraints_batch(&d.swerve, o).unwrap(),
+                sout()
+            )
         }
-        "swerve_batch_simd" => batch!(|o: &mut Vec<_>| sv.constraints_batch(&d.swerve, o), sout()),
+        "swerve_batch_simd" => batch!(
+            |o: &mut Vec<_>| sv.constraints_batch(&d.swerve, o).unwrap(),
+            sout()
+        ),
         "roamer_scheme2_scalar" | "roamer_scheme2_simd" => {
             let (xd, z) = ([0.3, -0.2, 0.1], [0.01; 9]);
             for i in 0..calls {
@@ -237,7 +250,7 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
         "roamer_lanes_simd" => {
             let q = lanes(&d.roamer);
             batch!(
-                |o: &mut Vec<_>| rv.constraints_batch_lanes(&q, o),
+                |o: &mut Vec<_>| rv.constraints_batch_lanes(&q, o).unwrap(),
                 vec![
                     (
                         baked_simd::PLanes::zeros_lanes(),
@@ -251,7 +264,7 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
             let q = lanes(&d.rocker);
             let g = vec![[awr_core::simd::F64x4::ZERO; rb::NUM_WHEELS]; N / 4];
             batch!(
-                |o: &mut Vec<_>| bv.constraints_batch_lanes(&q, &g, o),
+                |o: &mut Vec<_>| bv.constraints_batch_lanes(&q, &g, o).unwrap(),
                 vec![
                     (
                         simd::rocker_bogie_urdf::PLanes::zeros_lanes(),
@@ -264,7 +277,7 @@ fn run(variant: &str, d: &Data, calls: usize) -> f64 {
         "swerve_lanes_simd" => {
             let q = lanes(&d.swerve);
             batch!(
-                |o: &mut Vec<_>| sv.constraints_batch_lanes(&q, o),
+                |o: &mut Vec<_>| sv.constraints_batch_lanes(&q, o).unwrap(),
                 vec![
                     (
                         simd::swerve_urdf::PLanes::zeros_lanes(),

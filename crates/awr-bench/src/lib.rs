@@ -221,7 +221,7 @@ pub fn check_roamer(inputs: &[Vec<f64>]) {
                 "{name} vs floor"
             );
         }
-        let (pn, qn) = num.matrices(&q, &[0.0; 3]);
+        let (pn, qn) = num.matrices(&q, &[0.0; 3]).expect("a ROAMeR configuration");
         let (pg, qg) = generic::pq(&robot, &q);
         assert!(
             max_diff(pn.as_slice(), pf.as_slice()) < 1e-12
@@ -344,7 +344,7 @@ macro_rules! batch_of {
         let mut out = vec![(m::PMatrix::zeros(), m::QMatrix::zeros()); q.len()];
         let n = q.len() as f64;
         $time(&mut |_| {
-            r.constraints_batch(black_box(&q), &mut out);
+            r.constraints_batch(black_box(&q), &mut out).unwrap();
             black_box(&out);
         }) / n
     }};
@@ -356,7 +356,7 @@ macro_rules! batch_of {
         let mut out = vec![(m::PMatrix::zeros(), m::QMatrix::zeros()); q.len()];
         let n = q.len() as f64;
         $time(&mut |_| {
-            r.constraints_batch(black_box(&q), &g, &mut out);
+            r.constraints_batch(black_box(&q), &g, &mut out).unwrap();
             black_box(&out);
         }) / n
     }};
@@ -373,7 +373,7 @@ macro_rules! lanes_of {
         let mut out = vec![(m::PLanes::from_element(zero), m::QLanes::from_element(zero)); q.len()];
         let n = (4 * q.len()) as f64;
         $time(&mut |_| {
-            r.constraints_batch_lanes(black_box(&q), &mut out);
+            r.constraints_batch_lanes(black_box(&q), &mut out).unwrap();
             black_box(&out);
         }) / n
     }};
@@ -386,7 +386,8 @@ macro_rules! lanes_of {
         let mut out = vec![(m::PLanes::from_element(zero), m::QLanes::from_element(zero)); q.len()];
         let n = (4 * q.len()) as f64;
         $time(&mut |_| {
-            r.constraints_batch_lanes(black_box(&q), &g, &mut out);
+            r.constraints_batch_lanes(black_box(&q), &g, &mut out)
+                .unwrap();
             black_box(&out);
         }) / n
     }};
@@ -408,8 +409,8 @@ type Timer<'a> = dyn FnMut(&mut dyn FnMut(usize)) -> f64 + 'a;
 /// simd` module, and `constraints_batch` of the scalar module of a built-in robot (by
 /// module name), over `xs`.
 fn batch_ns(module: &str, xs: &[Vec<f64>], time: &mut Timer<'_>) -> Option<(f64, f64, f64)> {
+    use awr_fixtures::simd as s;
     use awr_robots as r;
-    use awr_robots::simd as s;
     Some(match module {
         "roamer_yaml" => (
             lanes_of!(
@@ -615,7 +616,7 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
         let num = awr_kin::NumericModel::new(&robot);
         let g0 = vec![0.0; d.wheels];
         let interpreted_pq_ns = time(&mut |i| {
-            black_box(num.matrices(black_box(&xs[i % 1024][..d.joints]), &g0));
+            let _ = black_box(num.matrices(black_box(&xs[i % 1024][..d.joints]), &g0));
         });
         let generic_pq_ns = time(&mut |i| {
             black_box(generic::pq(&robot, black_box(&xs[i % 1024][..d.joints])));
@@ -718,7 +719,7 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
         } else {
             (None, None, None, None)
         };
-        let simd_sys = awr_robots::simd::ROBOTS
+        let simd_sys = awr_fixtures::simd::ROBOTS
             .iter()
             .find(|(m, _)| *m == b.module)
             .map(|(_, make)| make());
@@ -906,7 +907,9 @@ mod tests {
             let num = awr_kin::NumericModel::new(&robot);
             let n = awr_kin::Layout::new(&robot).joints.len();
             for x in super::inputs(20, n, 11) {
-                let (pn, qn) = num.matrices(&x, &vec![0.0; robot.wheels.len()]);
+                let (pn, qn) = num
+                    .matrices(&x, &vec![0.0; robot.wheels.len()])
+                    .expect("inputs of the layout's length");
                 let (pg, qg) = super::generic::pq(&robot, &x);
                 let d = super::max_diff(pn.as_slice(), pg.as_slice())
                     .max(super::max_diff(qn.as_slice(), qg.as_slice()));

@@ -68,6 +68,21 @@ pub struct Generated {
     pub text: String,
 }
 
+impl Generated {
+    /// The robot struct's name in the module (`Roamer`; what `::default()` builds), for
+    /// build scripts that list the modules they generate.
+    pub fn robot_type(&self) -> &str {
+        self.text
+            .lines()
+            .find_map(|l| {
+                l.strip_prefix("pub struct ")
+                    .and_then(|r| r.split_whitespace().next())
+                    .filter(|t| *t != "Params")
+            })
+            .unwrap_or("Robot")
+    }
+}
+
 /// The module name of a description file: `roamer.yaml` → `roamer_yaml`.
 pub fn module_name(path: &Path) -> String {
     let name = path
@@ -139,18 +154,12 @@ pub fn generate_with_options(
 ) -> Result<(String, Vec<PathBuf>), Error> {
     let display = codegen.source.as_str();
     // What a URDF cannot say comes from `<file>.overlay.yaml` beside it (posture joints,
-    // mesh wheel radii); a YAML description says it itself.
-    let (mut options, _) = awr_model::LoadOptions::for_file(path).map_err(|e| Error {
-        diagnostics: e.diagnostics,
-    })?;
-    options.wheels.extend(load.wheels.iter().cloned());
-    options.rollers.extend(load.rollers.iter().cloned());
-    options
-        .posture_joints
-        .extend(load.posture_joints.iter().cloned());
-    options.package_paths = load.package_paths.clone();
-    options.ros_package_path = load.ros_package_path.clone();
-    options.ament_prefix_path = load.ament_prefix_path.clone();
+    // mesh wheel radii); a YAML description says it itself. `load` merged over it in
+    // awr-model's one order (the CLI's).
+    let (options, _) =
+        awr_model::LoadOptions::merged_for_file(path, None, load).map_err(|e| Error {
+            diagnostics: e.diagnostics,
+        })?;
     let robot = awr_model::load(path, &options).map_err(|e| Error {
         diagnostics: e
             .diagnostics

@@ -688,7 +688,7 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
     let batch_check = if planar {
         quote!()
     } else {
-        quote!(assert_eq!(gamma.len(), out.len(), "constraints_batch: gamma and out lengths differ");)
+        quote!(::awr_core::check_len("gamma", gamma.len(), q.len())?;)
     };
     let batch_head = format!(
         " [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`{}. No \
@@ -835,7 +835,7 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
             let g_soa_check = if planar {
                 quote!()
             } else {
-                quote!(assert_eq!(gamma.len(), out.len(), "constraints_batch_lanes: gamma and out lengths differ");)
+                quote!(::awr_core::check_len("gamma", gamma.len(), q.len())?;)
             };
             let (g_soa_field_ty, g_soa_field, g_soa_self, g_soa_i) = if planar {
                 (quote!(), quote!(), quote!(), quote!())
@@ -1024,11 +1024,12 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
                     /// batch (BENCHMARKS.md), for callers that keep their configurations in
                     /// lanes.
                     ///
-                    /// # Panics
+                    /// # Errors
                     ///
-                    /// If the slices' lengths differ.
-                    pub fn constraints_batch_lanes(&self, q: &[JointsLanes], #g_soa_arg out: &mut [(PLanes, QLanes)]) {
-                        assert_eq!(q.len(), out.len(), "constraints_batch_lanes: q and out lengths differ");
+                    /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`;
+                    /// nothing is written then.
+                    pub fn constraints_batch_lanes(&self, q: &[JointsLanes], #g_soa_arg out: &mut [(PLanes, QLanes)]) -> Result<(), ::awr_core::DimError> {
+                        ::awr_core::check_len("out", out.len(), q.len())?;
                         #g_soa_check
                         struct Kernel<'a>(&'a self::#robot, &'a [JointsLanes], #g_soa_field_ty &'a mut [(PLanes, QLanes)]);
                         impl ::awr_core::simd::Kernel for Kernel<'_> {
@@ -1042,6 +1043,7 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
                             }
                         }
                         ::awr_core::simd::dispatch(Kernel(self, q, #g_soa_field out));
+                        Ok(())
                     }
                     /// [`Self::constraints_batch`] with the instruction set `simd`.
                     #[inline(always)]
@@ -1101,13 +1103,15 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
         #[doc = ""]
         #[doc = #batch_doc]
         ///
-        /// # Panics
+        /// # Errors
         ///
-        /// If the slices' lengths differ.
-        pub fn constraints_batch(&self, q: &[Joints], #g_batch out: &mut [(PMatrix, QMatrix)]) {
-            assert_eq!(q.len(), out.len(), "constraints_batch: q and out lengths differ");
+        /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
+        /// written then.
+        pub fn constraints_batch(&self, q: &[Joints], #g_batch out: &mut [(PMatrix, QMatrix)]) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("out", out.len(), q.len())?;
             #batch_check
             #batch_code
+            Ok(())
         }
     });
     for (name, exprs, ty, cols, doc) in [

@@ -42,7 +42,7 @@ fn slice_1024(b: divan::Bencher) {
     let x: Vec<f64> = (0..1024).map(|i| (i % 97) as f64 * 0.0647 - 3.1).collect();
     let (mut s, mut c) = (vec![0.0; 1024], vec![0.0; 1024]);
     b.bench_local(|| {
-        awr_core::sin_cos_slice(black_box(&x), &mut s, &mut c);
+        awr_core::sin_cos_slice(black_box(&x), &mut s, &mut c).unwrap();
         black_box((&s, &c));
     });
 }

@@ -30,7 +30,12 @@ pub use structure::{Group, Steering, Structure, WheelKind};
 
 use core::fmt;
 
+// The workspace denies `unsafe_code`; the SIMD modules are the exception: calling the
+// `#[target_feature]` instances after the CPU detection, and the vector intrinsics (each
+// block with its `SAFETY` note; docs/simd.md).
+#[allow(unsafe_code)]
 pub mod simd;
+#[allow(unsafe_code)]
 pub mod sincos;
 pub use sincos::{REDUCE_LIMIT, sin_cos_n, sin_cos_n_portable, sin_cos_slice};
 

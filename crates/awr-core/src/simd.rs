@@ -7,7 +7,7 @@
 //!   [`Simd::reduced_x4`] + [`Simd::sin_cos_x4_reduced`]: one range test for all angles,
 //!   then the kernels without a branch between them). [`Portable`] is always available;
 //!   [`Avx2Fma`] only from [`Avx2Fma::detect`] (x86_64 with AVX2 and FMA, checked by CPUID
-//!   and XCR0 once); [`Avx512`] from [`Avx512::detect`] (AVX-512 F/DQ/VL besides: the same
+//!   and XCR0 once, by the `cpufeatures` crate); [`Avx512`] from [`Avx512::detect`] (AVX-512 F/DQ/VL besides: the same
 //!   kernel on 512-bit vectors, the same bits).
 //! - [`Kernel`] and [`dispatch`]: a computation generic over the token, run with the best
 //!   one — [`Avx2Fma`] where the CPU has it (not [`Avx512`]: measured slower on this
@@ -26,8 +26,9 @@
 //! The only `unsafe` is in this module and in [`crate::sincos`]: calling the
 //! `#[target_feature]` instances, sound because an [`Avx2Fma`] or [`Avx512`] value exists
 //! only after the detection succeeded (their field is private), the kernels' intrinsics,
-//! the detection's `_xgetbv`, called only when CPUID reports OSXSAVE, and [`sqrt`]'s SSE2
-//! intrinsics, compiled only where the build enables SSE2. Generated code has none.
+//! and [`sqrt`]'s SSE2 intrinsics, compiled only where the build enables SSE2. Generated
+//! code has none. The workspace lints deny `unsafe_code`; this module and
+//! [`crate::sincos`] allow it.
 
 use core::ops::{
     Add, AddAssign, BitOr, BitOrAssign, Div, DivAssign, Mul, MulAssign, Neg, Not, Sub, SubAssign,

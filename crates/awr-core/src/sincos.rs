@@ -8,7 +8,8 @@
 //!   bit-identical on every target: each lane runs the same scalar code — musl's algorithm
 //!   with its branches taken out — so LLVM vectorizes the loop over lanes on stable Rust
 //!   (two f64 lanes with the baseline SSE2 of x86_64). Described below.
-//! - on x86_64 CPUs with AVX2 and FMA (detected at run time by CPUID and XCR0, once), the
+//! - on x86_64 CPUs with AVX2 and FMA (detected at run time by CPUID and XCR0, once, with
+//!   the `cpufeatures` crate), the
 //!   **fused-multiply-add** kernel (`x86.rs`: explicit 256-bit intrinsics, and the same
 //!   operations on 512-bit vectors for [`crate::simd::Avx512`], bit-identical): a
 //!   Cody–Waite reduction with FMAs and Fast2Sum (ten operations instead of eighteen), the
@@ -18,9 +19,10 @@
 //!   [`crate::simd::dispatch`], inlined into their body.
 //!
 //! `unsafe` (each block with its `SAFETY` note, docs/simd.md): calling the
-//! `#[target_feature]` instances once the detection succeeded, the FMA kernel's helpers as
-//! `unsafe fn` (so that they can be `#[inline(always)]`), and `_xgetbv` once CPUID reports
-//! OSXSAVE.
+//! `#[target_feature]` instances once the detection succeeded, and the FMA kernel's helpers
+//! as `unsafe fn` (so that they can be `#[inline(always)]`). This module, `x86.rs` and
+//! [`crate::simd`] are the only places in the workspace where `unsafe_code` is allowed (the
+//! workspace lints deny it everywhere else).
 //!
 //! The baseline kernel:
 //!
@@ -49,6 +51,8 @@
 //! alike); `libm::sincos` measures 0.71 ulp on the same reference. **0.50 ulp** for both at
 //! the double nearest to *every* `kπ/2` below 2²⁰ (667 544 angles, the hardest reductions)
 //! and ±2 ulp around 5 000 of them. Uses only `core` and `libm` (no_std).
+
+use crate::{DimError, check_len};
 
 /// Largest |x| the vector path reduces itself (2²⁰ rad ≈ 1.05·10⁶); beyond, `libm::sincos`.
 pub const REDUCE_LIMIT: f64 = 1_048_576.0;
@@ -215,7 +219,7 @@ pub(crate) fn portable<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     (s, c)
 }
 
-/// x86_64: detection of AVX2+FMA and AVX-512 with `core` alone, and the fused-multiply-add
+/// x86_64: detection of AVX2+FMA and AVX-512 (`cpufeatures`), and the fused-multiply-add
 /// kernel (`x86.rs`).
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod x86;
@@ -246,14 +250,23 @@ fn fix_far(x: &[f64], s: &mut [f64], c: &mut [f64]) {
 
 /// `(sin, cos)` of every element of `x` into `s` and `c`, four lanes at a time (the tail
 /// padded), with [`sin_cos_n`]'s kernel and its run-time choice made once for the whole
-/// slice. The shortest of the three lengths is used.
-pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+/// slice.
+///
+/// # Errors
+///
+/// [`DimError`] if `s` or `c` is not as long as `x` (nothing is written then): the
+/// crate's one policy for wrong lengths, no truncation, no panic.
+pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) -> Result<(), DimError> {
+    check_len("s", s.len(), x.len())?;
+    check_len("c", c.len(), x.len())?;
     #[cfg(target_arch = "x86_64")]
     if x86::has_avx2_fma() {
         // SAFETY: as in `sin_cos_n`: AVX2 and FMA support was checked.
-        return unsafe { x86::slice_fma(x, s, c) };
+        unsafe { x86::slice_fma(x, s, c) };
+        return Ok(());
     }
     slice_portable(x, s, c);
+    Ok(())
 }
 
 #[inline(always)]
@@ -319,8 +332,28 @@ mod tests {
     fn slice_matches_array() {
         let x: [f64; 11] = core::array::from_fn(|i| i as f64 * 0.7 - 3.0);
         let (mut s, mut c) = ([0.0; 11], [0.0; 11]);
-        sin_cos_slice(&x, &mut s, &mut c);
+        sin_cos_slice(&x, &mut s, &mut c).unwrap();
         let (s2, c2) = sin_cos_n(x);
         assert_eq!((s, c), (s2, c2));
+    }
+
+    #[test]
+    fn slice_lengths_must_agree() {
+        let x = [0.5; 5];
+        let (mut s, mut c, mut short) = ([7.0; 5], [7.0; 5], [7.0; 4]);
+        let e = sin_cos_slice(&x, &mut short, &mut c).unwrap_err();
+        assert_eq!(
+            e,
+            DimError {
+                argument: "s",
+                expected: 5,
+                got: 4
+            }
+        );
+        let e = sin_cos_slice(&x, &mut s, &mut [7.0; 6]).unwrap_err();
+        assert_eq!((e.argument, e.expected, e.got), ("c", 5, 6));
+        // Nothing written on error.
+        assert_eq!((s, c, short), ([7.0; 5], [7.0; 5], [7.0; 4]));
+        assert!(sin_cos_slice(&[], &mut [], &mut []).is_ok());
     }
 }

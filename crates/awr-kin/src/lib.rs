@@ -24,7 +24,7 @@ mod transform;
 pub use awr_model::geometry::{reference_down, reference_downs};
 pub use derive::{BranchMatrices, Inputs, derive_branch};
 pub use scalar::Scalar;
-pub use structure::{StructureBuf, check, generic_config};
+pub use structure::{NotApplicable, StructureBuf, check, generic_config};
 pub use transform::Transform;
 
 use awr_model::{Robot, Value};
@@ -451,11 +451,11 @@ impl ConstraintModel {
         let gamma = vec![0.1; self.gamma_symbols.len()];
         self.layout
             .structure()
-            .with_families(&|q: &[f64]| self.eval(q, &gamma))
+            .with_families(&|q: &[f64]| self.eval_unchecked(q, &gamma))
     }
 
     /// Why a controller family does not apply, if it does not.
-    pub fn applicability(&self, family: awr_core::Family) -> Result<(), String> {
+    pub fn applicability(&self, family: awr_core::Family) -> Result<(), NotApplicable> {
         let s = self.structure();
         check(
             &s,
@@ -467,7 +467,8 @@ impl ConstraintModel {
 
     fn generic_q(&self) -> DMatrix<f64> {
         let q0 = generic_config(self.layout.joints.len());
-        self.eval(&q0, &vec![0.1; self.gamma_symbols.len()]).1
+        self.eval_unchecked(&q0, &vec![0.1; self.gamma_symbols.len()])
+            .1
     }
 
     /// The assembled `P` (rows × body).
@@ -496,7 +497,29 @@ impl ConstraintModel {
 
     /// Evaluate at joint values `q` (assembled order) and contact angles `gamma` (per wheel;
     /// ignored for planar robots), with the parameters' default values.
-    pub fn eval(&self, q: &[f64], gamma: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
+    ///
+    /// # Errors
+    ///
+    /// [`awr_core::DimError`] if `q` does not have one value per assembled joint, or (for a
+    /// spatial robot) `gamma` one per wheel: the lengths rule of
+    /// [`awr_core::ConstraintSystem::eval_into`].
+    pub fn eval(
+        &self,
+        q: &[f64],
+        gamma: &[f64],
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), awr_core::DimError> {
+        check_inputs(
+            q,
+            gamma,
+            self.layout.joints.len(),
+            self.gamma_symbols.len(),
+            self.layout.planar,
+        )?;
+        Ok(self.eval_unchecked(q, gamma))
+    }
+
+    /// [`Self::eval`] with lengths the caller made right.
+    fn eval_unchecked(&self, q: &[f64], gamma: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
         let mut env: BTreeMap<Symbol, f64> = self.params.iter().cloned().collect();
         env.extend(self.joint_symbols.iter().cloned().zip(q.iter().copied()));
         env.extend(
@@ -544,13 +567,13 @@ impl<'a> NumericModel<'a> {
         m.structure = m
             .structure
             .clone()
-            .with_families(&|q: &[f64]| m.matrices(q, &gamma));
+            .with_families(&|q: &[f64]| m.matrices_unchecked(q, &gamma));
         m
     }
 
     /// Why a controller family does not apply to this robot, if it does not.
-    pub fn applicability(&self, family: awr_core::Family) -> Result<(), String> {
-        let (_, q) = self.matrices(
+    pub fn applicability(&self, family: awr_core::Family) -> Result<(), NotApplicable> {
+        let (_, q) = self.matrices_unchecked(
             &generic_config(self.layout.joints.len()),
             &vec![0.1; self.robot.wheels.len()],
         );
@@ -564,7 +587,28 @@ impl<'a> NumericModel<'a> {
 
     /// `P` and `Q` at joint values `q` (assembled order) and contact angles `gamma` (per
     /// wheel; ignored for planar robots).
-    pub fn matrices(&self, q: &[f64], gamma: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
+    ///
+    /// # Errors
+    ///
+    /// [`awr_core::DimError`] if `q` does not have one value per assembled joint, or (for a
+    /// spatial robot) `gamma` one per wheel, as [`awr_core::ConstraintSystem::eval_into`].
+    pub fn matrices(
+        &self,
+        q: &[f64],
+        gamma: &[f64],
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), awr_core::DimError> {
+        check_inputs(
+            q,
+            gamma,
+            self.layout.joints.len(),
+            self.robot.wheels.len(),
+            self.layout.planar,
+        )?;
+        Ok(self.matrices_unchecked(q, gamma))
+    }
+
+    /// [`Self::matrices`] with lengths the caller made right.
+    fn matrices_unchecked(&self, q: &[f64], gamma: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
         let robot = self.robot;
         let pos: BTreeMap<usize, usize> = self
             .layout
@@ -573,18 +617,10 @@ impl<'a> NumericModel<'a> {
             .enumerate()
             .map(|(i, &j)| (j, i))
             .collect();
-        let qf = |j: usize| {
-            pos.get(&j)
-                .map_or(0.0, |&i| q.get(i).copied().unwrap_or(0.0))
-        };
+        // Joints outside the assembled set (none move a wheel) stay at 0.
+        let qf = |j: usize| pos.get(&j).map_or(0.0, |&i| q[i]);
         let planar = self.layout.planar;
-        let gf = |w: usize| {
-            if planar {
-                0.0
-            } else {
-                gamma.get(w).copied().unwrap_or(0.0)
-            }
-        };
+        let gf = |w: usize| if planar { 0.0 } else { gamma[w] };
         let vf = |v: &Value| robot.value(v);
         let inputs = Inputs {
             q: &qf,
@@ -654,15 +690,84 @@ impl awr_core::ConstraintSystem for NumericModel<'_> {
         qm: &mut [f64],
     ) -> Result<(), awr_core::DimError> {
         let d = self.dims();
-        awr_core::check_len("q", q.len(), d.joints)?;
-        if !self.layout.planar {
-            awr_core::check_len("gamma", gamma.len(), d.wheels)?;
-        }
+        check_inputs(q, gamma, d.joints, d.wheels, self.layout.planar)?;
         awr_core::check_len("p", p.len(), d.rows * d.body)?;
         awr_core::check_len("qm", qm.len(), d.rows * d.joints)?;
-        let (pm, qmm) = self.matrices(q, gamma);
+        let (pm, qmm) = self.matrices_unchecked(q, gamma);
         p.copy_from_slice(pm.as_slice());
         qm.copy_from_slice(qmm.as_slice());
         Ok(())
+    }
+}
+
+/// The lengths rule of every evaluation: one joint value per assembled joint, and for a
+/// spatial robot one contact angle per wheel (a planar robot ignores `gamma`).
+fn check_inputs(
+    q: &[f64],
+    gamma: &[f64],
+    joints: usize,
+    wheels: usize,
+    planar: bool,
+) -> Result<(), awr_core::DimError> {
+    awr_core::check_len("q", q.len(), joints)?;
+    if !planar {
+        awr_core::check_len("gamma", gamma.len(), wheels)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use awr_core::{ConstraintSystem, DimError};
+
+    fn robot(file: &str) -> Robot {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../robots");
+        awr_model::load(&path.join(file), &Default::default()).unwrap()
+    }
+
+    #[test]
+    fn every_evaluation_refuses_wrong_lengths_alike() {
+        // A planar robot (gamma ignored) and a spatial one (gamma checked).
+        for (file, planar) in [("roamer.yaml", true), ("rocker_bogie.urdf", false)] {
+            let r = robot(file);
+            let num = NumericModel::new(&r);
+            let sym = ConstraintModel::derive(&r).unwrap();
+            let d = num.dims();
+            assert_eq!(num.layout.planar, planar);
+            let (q, g) = (vec![0.2; d.joints], vec![0.1; d.wheels]);
+            let short_q = DimError {
+                argument: "q",
+                expected: d.joints,
+                got: d.joints - 1,
+            };
+            assert_eq!(num.matrices(&q[1..], &g).unwrap_err(), short_q, "{file}");
+            assert_eq!(sym.eval(&q[1..], &g).unwrap_err(), short_q, "{file}");
+            let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+            assert_eq!(num.eval_into(&q[1..], &g, &mut p, &mut qm), Err(short_q));
+            let no_gamma = (num.matrices(&q, &[]), sym.eval(&q, &[]));
+            if planar {
+                // Planar robots ignore gamma, whatever its length.
+                assert!(no_gamma.0.is_ok() && no_gamma.1.is_ok(), "{file}");
+            } else {
+                let e = DimError {
+                    argument: "gamma",
+                    expected: d.wheels,
+                    got: 0,
+                };
+                assert_eq!(no_gamma.0.unwrap_err(), e, "{file}");
+                assert_eq!(no_gamma.1.unwrap_err(), e, "{file}");
+                assert_eq!(num.eval_into(&q, &[], &mut p, &mut qm), Err(e));
+            }
+            // Right lengths: the three agree.
+            let (pn, qn) = num.matrices(&q, &g).unwrap();
+            let (ps, qs) = sym.eval(&q, &g).unwrap();
+            num.eval_into(&q, &g, &mut p, &mut qm).unwrap();
+            assert!(
+                (&pn - &ps).amax() < 1e-12 && (&qn - &qs).amax() < 1e-12,
+                "{file}"
+            );
+            assert_eq!((pn.as_slice(), qn.as_slice()), (&p[..], &qm[..]));
+        }
     }
 }

@@ -5,6 +5,7 @@
 //! [`awr_core::Structure`], the form generated modules hand out as `static` data.
 
 use awr_core::{Family, Steering, Structure, WheelKind};
+use core::fmt;
 use nalgebra::DMatrix;
 
 /// A steering axis this close to the contact's vertical, relative to the wheel's scale
@@ -236,21 +237,208 @@ pub fn generic_config(n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Why a controller family does not apply to a robot: the typed result of [`check`], which
+/// the CLI, the analysis report and bindings can match on; [`fmt::Display`] gives the
+/// sentence `awr analyze` and `awr simulate` print, and [`NotApplicable::code`] a stable
+/// kebab-case name (docs/control.md lists them). Groups are numbered from 1.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum NotApplicable {
+    /// Scheme I: a group has fewer joints than constraint rows, so no choice of posture
+    /// joints makes `Q_C` square (a nonholonomic constraint).
+    FewerJointsThanRows {
+        /// The group (from 1).
+        group: usize,
+        /// Its constraint rows.
+        rows: Vec<usize>,
+        /// How many joints it has.
+        joints: usize,
+    },
+    /// Scheme I: a group's non-posture joints are not as many as its rows.
+    PostureCount {
+        /// The group (from 1).
+        group: usize,
+        /// Its constraint rows.
+        rows: Vec<usize>,
+        /// How many of its joints are not posture joints.
+        solved: usize,
+        /// How many joints it has.
+        joints: usize,
+    },
+    /// Scheme I: `Q_C` of a group is singular at a generic configuration.
+    SingularQc {
+        /// The group (from 1).
+        group: usize,
+    },
+    /// Scheme II: `Q` of a group loses row rank, so `QQᵀ` is singular.
+    RowRankLoss {
+        /// The group (from 1).
+        group: usize,
+        /// Its row count.
+        rows: usize,
+        /// Its joint count.
+        joints: usize,
+    },
+    /// Inverse kinematics: `Q` of a group has neither full column nor full row rank.
+    RankDeficient {
+        /// The group (from 1).
+        group: usize,
+        /// Its row count.
+        rows: usize,
+        /// Its joint count.
+        joints: usize,
+        /// Whether the group has a steering joint (the steered family aims it).
+        steering: bool,
+    },
+    /// Steered wheels: the robot is spatial.
+    Spatial,
+    /// Steered wheels: the robot has no steering joint.
+    NoSteeringJoint,
+    /// Steered wheels: the joints other than steering joints do not determine their rates
+    /// (`Q_D` loses column rank).
+    DriveRankLoss {
+        /// The group (from 1).
+        group: usize,
+        /// How many joints are not steering joints.
+        drive_joints: usize,
+    },
+    /// A family this version of awr-kin does not derive.
+    NotDerived(Family),
+}
+
+impl NotApplicable {
+    /// The family this reason is about.
+    #[must_use]
+    pub fn family(&self) -> Family {
+        match self {
+            Self::FewerJointsThanRows { .. }
+            | Self::PostureCount { .. }
+            | Self::SingularQc { .. } => Family::Scheme1,
+            Self::RowRankLoss { .. } => Family::Scheme2,
+            Self::RankDeficient { .. } => Family::Inverse,
+            Self::Spatial | Self::NoSteeringJoint | Self::DriveRankLoss { .. } => Family::Steered,
+            Self::NotDerived(f) => *f,
+        }
+    }
+
+    /// A stable kebab-case name of the reason (`fewer-joints-than-rows`, …).
+    #[must_use]
+    pub fn code(&self) -> &'static str {
+        match self {
+            Self::FewerJointsThanRows { .. } => "fewer-joints-than-rows",
+            Self::PostureCount { .. } => "posture-count",
+            Self::SingularQc { .. } => "singular-q-c",
+            Self::RowRankLoss { .. } => "row-rank-loss",
+            Self::RankDeficient { .. } => "rank-deficient",
+            Self::Spatial => "spatial",
+            Self::NoSteeringJoint => "no-steering-joint",
+            Self::DriveRankLoss { .. } => "drive-rank-loss",
+            Self::NotDerived(_) => "not-derived",
+        }
+    }
+}
+
+impl fmt::Display for NotApplicable {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::FewerJointsThanRows {
+                group,
+                rows,
+                joints,
+            } => write!(
+                f,
+                "Scheme I does not apply: group {group} (rows {rows:?}) has {} but only {}, so Q_C is never square whatever joints are posture joints: its wheels cannot absorb every contact velocity (a nonholonomic constraint, as on a fixed or centred steerable wheel)",
+                plural(rows.len(), "constraint row", "constraint rows"),
+                plural(*joints, "joint", "joints"),
+            ),
+            Self::PostureCount {
+                group,
+                rows,
+                solved,
+                joints,
+            } => write!(
+                f,
+                "Scheme I does not apply: group {group} (rows {rows:?}) has {} but {}; Q_C must be square: exactly {} of its joints must be {}",
+                plural(rows.len(), "constraint row", "constraint rows"),
+                plural(*solved, "non-posture joint", "non-posture joints"),
+                joints - rows.len(),
+                if joints - rows.len() == 1 {
+                    "a posture joint"
+                } else {
+                    "posture joints"
+                },
+            ),
+            Self::SingularQc { group } => write!(
+                f,
+                "Scheme I does not apply: Q_C of group {group} is singular at a generic configuration"
+            ),
+            Self::RowRankLoss {
+                group,
+                rows,
+                joints,
+            } => write!(
+                f,
+                "Scheme II does not apply: Q of group {group} ({}, {}) loses rank at a generic configuration, so QQᵀ is singular: those wheels cannot absorb every body motion (a nonholonomic constraint)",
+                plural(*rows, "row", "rows"),
+                plural(*joints, "joint", "joints"),
+            ),
+            Self::RankDeficient {
+                group,
+                rows,
+                joints,
+                steering,
+            } => write!(
+                f,
+                "inverse kinematics does not apply: Q of group {group} ({}, {}) has neither full column nor full row rank at a generic configuration, so the wheel rates are not determined by the twist{}",
+                plural(*rows, "row", "rows"),
+                plural(*joints, "joint", "joints"),
+                if *steering {
+                    " (a steering joint: the steered family aims it)"
+                } else {
+                    ""
+                },
+            ),
+            Self::Spatial => f.write_str(
+                "steered-wheel coordination does not apply: it is planar (a spatial robot's steering is not detected)",
+            ),
+            Self::NoSteeringJoint => f.write_str(
+                "steered-wheel coordination does not apply: the robot has no steering joint (a joint that turns a conventional wheel about the vertical through its contact)",
+            ),
+            Self::DriveRankLoss {
+                group,
+                drive_joints,
+            } => write!(
+                f,
+                "steered-wheel coordination does not apply: in group {group} the joints other than steering joints ({}) do not determine their rates from the contact velocities (Q_D loses column rank)",
+                plural(*drive_joints, "joint", "joints"),
+            ),
+            Self::NotDerived(family) => write!(f, "{family} is not derived by this version"),
+        }
+    }
+}
+
+impl std::error::Error for NotApplicable {}
+
 /// Why `family` does not apply, if it does not, given `Q` (rows × joints, column-major) at a
 /// generic configuration.
-pub fn check(s: &StructureBuf, family: Family, rows: usize, q: &[f64]) -> Result<(), String> {
+pub fn check(
+    s: &StructureBuf,
+    family: Family,
+    rows: usize,
+    q: &[f64],
+) -> Result<(), NotApplicable> {
     match family {
         Family::Scheme1 => check_scheme1(s, rows, q),
         Family::Scheme2 => check_scheme2(s, rows, q),
         Family::Inverse => check_inverse(s, rows, q),
         Family::Steered => check_steered(s, rows, q),
-        _ => Err(format!("{family} is not derived by this version")),
+        _ => Err(NotApplicable::NotDerived(family)),
     }
 }
 
 /// Scheme I: each group needs as many solved (non-posture) joints as constraint rows, and a
 /// non-singular `Q_C` block.
-fn check_scheme1(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String> {
+fn check_scheme1(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), NotApplicable> {
     for (gi, (grows, gcols)) in s.groups.iter().enumerate() {
         let solved: Vec<usize> = gcols
             .iter()
@@ -259,37 +447,25 @@ fn check_scheme1(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
             .collect();
         if gcols.len() < grows.len() {
             // No choice of posture joints can help: the group has too few joints at all.
-            return Err(format!(
-                "Scheme I does not apply: group {} (rows {:?}) has {} but only {}, so Q_C is never square whatever joints are posture joints: its wheels cannot absorb every contact velocity (a nonholonomic constraint, as on a fixed or centred steerable wheel)",
-                gi + 1,
-                grows,
-                plural(grows.len(), "constraint row", "constraint rows"),
-                plural(gcols.len(), "joint", "joints"),
-            ));
+            return Err(NotApplicable::FewerJointsThanRows {
+                group: gi + 1,
+                rows: grows.clone(),
+                joints: gcols.len(),
+            });
         }
         if solved.len() != grows.len() {
-            return Err(format!(
-                "Scheme I does not apply: group {} (rows {:?}) has {} but {}; Q_C must be square: exactly {} of its joints must be {}",
-                gi + 1,
-                grows,
-                plural(grows.len(), "constraint row", "constraint rows"),
-                plural(solved.len(), "non-posture joint", "non-posture joints"),
-                gcols.len() - grows.len(),
-                if gcols.len() - grows.len() == 1 {
-                    "a posture joint"
-                } else {
-                    "posture joints"
-                },
-            ));
+            return Err(NotApplicable::PostureCount {
+                group: gi + 1,
+                rows: grows.clone(),
+                solved: solved.len(),
+                joints: gcols.len(),
+            });
         }
         let b = nalgebra::DMatrix::from_fn(grows.len(), solved.len(), |i, j| {
             q[solved[j] * rows + grows[i]]
         });
         if !full_row_rank(&b) {
-            return Err(format!(
-                "Scheme I does not apply: Q_C of group {} is singular at a generic configuration",
-                gi + 1
-            ));
+            return Err(NotApplicable::SingularQc { group: gi + 1 });
         }
     }
     Ok(())
@@ -297,18 +473,17 @@ fn check_scheme1(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
 
 /// Scheme II: every group's `Q_g` needs full row rank (`Q Qᵀ` invertible), i.e. the joints
 /// can absorb any body motion.
-fn check_scheme2(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String> {
+fn check_scheme2(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), NotApplicable> {
     for (gi, (grows, gcols)) in s.groups.iter().enumerate() {
         let b = nalgebra::DMatrix::from_fn(grows.len(), gcols.len(), |i, j| {
             q[gcols[j] * rows + grows[i]]
         });
         if !full_row_rank(&b) {
-            return Err(format!(
-                "Scheme II does not apply: Q of group {} ({}, {}) loses rank at a generic configuration, so QQᵀ is singular: those wheels cannot absorb every body motion (a nonholonomic constraint)",
-                gi + 1,
-                plural(grows.len(), "row", "rows"),
-                plural(gcols.len(), "joint", "joints"),
-            ));
+            return Err(NotApplicable::RowRankLoss {
+                group: gi + 1,
+                rows: grows.len(),
+                joints: gcols.len(),
+            });
         }
     }
     Ok(())
@@ -316,23 +491,18 @@ fn check_scheme2(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
 
 /// Inverse kinematics: every group's `Q_g` has full column rank (least squares has one
 /// solution) or full row rank (every contact velocity is absorbed; least norm).
-fn check_inverse(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String> {
+fn check_inverse(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), NotApplicable> {
     for (gi, (grows, gcols)) in s.groups.iter().enumerate() {
         let b = DMatrix::from_fn(grows.len(), gcols.len(), |i, j| {
             q[gcols[j] * rows + grows[i]]
         });
         if !full_row_rank(&b) && !full_row_rank(&b.transpose()) {
-            return Err(format!(
-                "inverse kinematics does not apply: Q of group {} ({}, {}) has neither full column nor full row rank at a generic configuration, so the wheel rates are not determined by the twist{}",
-                gi + 1,
-                plural(grows.len(), "row", "rows"),
-                plural(gcols.len(), "joint", "joints"),
-                if s.steering.iter().any(|st| gcols.contains(&st.joint)) {
-                    " (a steering joint: the steered family aims it)"
-                } else {
-                    ""
-                },
-            ));
+            return Err(NotApplicable::RankDeficient {
+                group: gi + 1,
+                rows: grows.len(),
+                joints: gcols.len(),
+                steering: s.steering.iter().any(|st| gcols.contains(&st.joint)),
+            });
         }
     }
     Ok(())
@@ -340,12 +510,12 @@ fn check_inverse(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
 
 /// Steered wheels: a planar robot with steering joints, and in every group the other
 /// joints' `Q_D` of full column rank (the drive rates follow by least squares).
-fn check_steered(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String> {
+fn check_steered(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), NotApplicable> {
     if !s.planar {
-        return Err("steered-wheel coordination does not apply: it is planar (a spatial robot's steering is not detected)".into());
+        return Err(NotApplicable::Spatial);
     }
     if s.steering.is_empty() {
-        return Err("steered-wheel coordination does not apply: the robot has no steering joint (a joint that turns a conventional wheel about the vertical through its contact)".into());
+        return Err(NotApplicable::NoSteeringJoint);
     }
     for (gi, (grows, gcols)) in s.groups.iter().enumerate() {
         let drive: Vec<usize> = gcols
@@ -357,11 +527,10 @@ fn check_steered(s: &StructureBuf, rows: usize, q: &[f64]) -> Result<(), String>
             q[drive[j] * rows + grows[i]]
         });
         if drive.is_empty() || !full_row_rank(&b.transpose()) {
-            return Err(format!(
-                "steered-wheel coordination does not apply: in group {} the joints other than steering joints ({}) do not determine their rates from the contact velocities (Q_D loses column rank)",
-                gi + 1,
-                plural(drive.len(), "joint", "joints"),
-            ));
+            return Err(NotApplicable::DriveRankLoss {
+                group: gi + 1,
+                drive_joints: drive.len(),
+            });
         }
     }
     Ok(())

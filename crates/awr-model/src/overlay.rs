@@ -148,6 +148,50 @@ impl LoadOptions {
         Ok((options, None))
     }
 
+    /// The options for loading `path`, merged in the one order the CLI and awr-build
+    /// share (docs/yaml-format.md, "Overlays for URDF files"):
+    ///
+    /// 1. the overlay: `overlay` when given, else `<file>.overlay.yaml` beside a URDF
+    ///    ([`Self::for_file`]);
+    /// 2. `explicit`'s wheel radii and roller angles over the overlay's: a joint named in
+    ///    both keeps `explicit`'s value (the command line wins over a file);
+    /// 3. posture joints: the overlay's, then `explicit`'s that it does not list;
+    /// 4. mesh search paths: `explicit`'s package paths, `ROS_PACKAGE_PATH` and
+    ///    `AMENT_PREFIX_PATH` entries (an overlay has none).
+    ///
+    /// Returns the overlay used, if any.
+    pub fn merged_for_file(
+        path: &Path,
+        overlay: Option<&Path>,
+        explicit: &LoadOptions,
+    ) -> Result<(LoadOptions, Option<std::path::PathBuf>), LoadErrors> {
+        let (mut options, used) = match overlay {
+            Some(o) => {
+                let mut options = LoadOptions::default();
+                options.add_overlay(o)?;
+                (options, Some(o.to_path_buf()))
+            }
+            None => LoadOptions::for_file(path)?,
+        };
+        options
+            .wheels
+            .retain(|w| !explicit.wheels.iter().any(|e| e.joint == w.joint));
+        options.wheels.extend(explicit.wheels.iter().cloned());
+        options
+            .rollers
+            .retain(|r| !explicit.rollers.iter().any(|e| e.joint == r.joint));
+        options.rollers.extend(explicit.rollers.iter().cloned());
+        for j in &explicit.posture_joints {
+            if !options.posture_joints.contains(j) {
+                options.posture_joints.push(j.clone());
+            }
+        }
+        options.package_paths = explicit.package_paths.clone();
+        options.ros_package_path = explicit.ros_package_path.clone();
+        options.ament_prefix_path = explicit.ament_prefix_path.clone();
+        Ok((options, used))
+    }
+
     /// Merge an overlay file into these options.
     pub fn add_overlay(&mut self, path: &Path) -> Result<(), LoadErrors> {
         let display = path.to_string_lossy().into_owned();

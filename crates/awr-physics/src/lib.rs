@@ -20,6 +20,7 @@
 //! would have to redo.
 #![warn(missing_docs)]
 
+mod merge;
 pub mod rover;
 mod swedish;
 
@@ -147,7 +148,11 @@ pub struct RapierPlant {
     options: PhysicsOptions,
     /// The ground it was built on (`None`: the plane z = 0), for [`Plant::reset`]'s rebuild.
     ground: Option<ColliderBuilder>,
+    /// Per link, the rigid body that carries it (its own, or its parent's when it is held
+    /// fixed: [`merge`]).
     links: Vec<RigidBodyHandle>,
+    /// Which links own their bodies, and every link's pose in its body.
+    bodies: merge::LinkBodies,
     chassis: RigidBodyHandle,
     /// Per model column: the child body of the joint (its multibody joint handle).
     columns: Vec<RigidBodyHandle>,
@@ -379,7 +384,9 @@ impl RapierPlant {
         // Bodies at the reference configuration with the chassis at the origin; `reset`
         // places them.
         let (_, link_frames) = robot.frames(&|_| 0.0);
-        let mut links = Vec::with_capacity(robot.links.len());
+        let keep: Vec<bool> = swedish_of.iter().map(Option::is_some).collect();
+        let bodies = merge::link_bodies(robot, &assembled, &keep, &link_frames);
+        let mut link_mass = Vec::with_capacity(robot.links.len());
         for (i, l) in robot.links.iter().enumerate() {
             let sphere = robot
                 .joints
@@ -396,13 +403,13 @@ impl RapierPlant {
                         pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
                     let axle = post_inv.rotation * vec3(j.axis);
                     let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
-                    swedish::sphere_mass(l, centre, axle).unwrap_or_else(|| {
+                    Some(swedish::sphere_mass(l, centre, axle).unwrap_or_else(|| {
                         swedish::default_sphere_mass(
                             centre,
                             robot.value(&w.radius),
                             wheel_width(robot, w),
                         )
-                    })
+                    }))
                 }
                 Some(inr) if inr.mass > 0.0 => {
                     let [ixx, ixy, ixz, iyy, iyz, izz] = inr.inertia;
@@ -414,23 +421,38 @@ impl RapierPlant {
                     let rot = pose_of(&Frame::from_xyz_rpy([0.0; 3], inr.rpy)).rotation;
                     let r = Matrix::from_quat(rot);
                     let inertia = r * i_local * r.transpose();
-                    MassProperties::with_inertia_matrix(vec3(inr.com), inr.mass, inertia)
+                    Some(MassProperties::with_inertia_matrix(
+                        vec3(inr.com),
+                        inr.mass,
+                        inertia,
+                    ))
                 }
-                _ => {
-                    let inertia = 0.4 * MIN_MASS * 0.01 * 0.01;
-                    MassProperties::new(Vector::ZERO, MIN_MASS, Vector::splat(inertia))
-                }
+                _ => None,
             };
             if i == robot.chassis && options.payload > 0.0 {
-                mp += MassProperties::new(Vector::ZERO, options.payload, Vector::ZERO);
+                let payload = MassProperties::new(Vector::ZERO, options.payload, Vector::ZERO);
+                mp = Some(mp.map_or(payload, |m| m + payload));
             }
+            link_mass.push(mp);
+        }
+        let min_inertia = 0.4 * MIN_MASS * 0.01 * 0.01;
+        let fallback = MassProperties::new(Vector::ZERO, MIN_MASS, Vector::splat(min_inertia));
+        let body_mass = merge::body_masses(&bodies, &link_mass, fallback);
+        let mut own = vec![None; robot.links.len()];
+        for (i, mp) in body_mass.iter().enumerate() {
+            let Some(mp) = mp else { continue };
             let rb = RigidBodyBuilder::dynamic()
                 .pose(pose_of(&link_frames[i]))
-                .additional_mass_properties(mp)
+                .additional_mass_properties(*mp)
                 .can_sleep(false)
                 .build();
-            links.push(world.insert_body(rb));
+            own[i] = Some(world.insert_body(rb));
         }
+        let links: Vec<RigidBodyHandle> = bodies
+            .body_link
+            .iter()
+            .map(|&b| own[b].expect("every body link owns a body"))
+            .collect();
         let chassis = links[robot.chassis];
         let mut columns = Vec::new();
         let mut joints = Vec::new();
@@ -449,6 +471,12 @@ impl RapierPlant {
                 if !placed[j.parent] || placed[j.child] {
                     continue;
                 }
+                if !bodies.owns_body(j.child) {
+                    // Merged into its parent's body: no joint.
+                    placed[j.child] = true;
+                    progress = true;
+                    continue;
+                }
                 let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
                 let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
                 let joint = if let Some(sw) = &swedish_of[ji] {
@@ -456,8 +484,9 @@ impl RapierPlant {
                 } else {
                     let align = Pose::from_rotation(x_to(vec3(j.axis)));
                     // A movable joint on no branch (an arm, a torso lift, a sensor mount) has no
-                    // column in the model and no command: it is held at its reference value.
-                    let kind = if j.kind.is_movable() && !assembled.contains(&ji) {
+                    // column in the model and no command: it is held at its reference value
+                    // (such a joint is merged away unless its child closes a loop).
+                    let kind = if merge::held_fixed(robot, ji, &assembled) {
                         JointKind::Fixed
                     } else {
                         j.kind
@@ -480,7 +509,7 @@ impl RapierPlant {
                         }
                     };
                     let mut joint = GenericJointBuilder::new(mask)
-                        .local_frame1(origin * align)
+                        .local_frame1(bodies.offset[j.parent] * origin * align)
                         .local_frame2(post.inverse() * align)
                         .contacts_enabled(false)
                         .build();
@@ -538,7 +567,9 @@ impl RapierPlant {
         let mut wheels = Vec::new();
         for w in &robot.wheels {
             let j = &robot.joints[w.joint];
-            let post_inv = pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
+            // The wheel link's frame in its body's (the identity: a wheel joint moves).
+            let post_inv = bodies.offset[j.child]
+                * pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
             let axle = post_inv.rotation * vec3(j.axis);
             let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
             let radius = robot.value(&w.radius);
@@ -574,7 +605,7 @@ impl RapierPlant {
         }
         for pc in &robot.passive_contacts {
             let c = ColliderBuilder::ball(pc.radius)
-                .position(Pose::from_translation(vec3(pc.center)))
+                .position(bodies.offset[pc.link] * Pose::from_translation(vec3(pc.center)))
                 .density(0.0)
                 .friction(0.0)
                 .friction_combine_rule(CoefficientCombineRule::Min);
@@ -582,7 +613,7 @@ impl RapierPlant {
         }
         for (link, centre, rot, half) in box_skids(robot) {
             let c = ColliderBuilder::cuboid(half.x, half.y, half.z)
-                .position(Pose::from_parts(centre, rot))
+                .position(bodies.offset[link] * Pose::from_parts(centre, rot))
                 .density(0.0)
                 .friction(0.0)
                 .friction_combine_rule(CoefficientCombineRule::Min);
@@ -610,6 +641,7 @@ impl RapierPlant {
                 options.clone()
             },
             links,
+            bodies,
             chassis,
             columns,
             joints,
@@ -713,13 +745,7 @@ impl RapierPlant {
 
     /// A Swedish wheel's sphere rotation relative to its carrier (the joint's parent).
     fn swedish_rotation(&self, col: usize) -> Rotation {
-        let child = self.columns[col];
-        let (mb, id) = self.link_of(child);
-        let link = mb.link(id).expect("link");
-        let parent = mb
-            .link(link.parent_id().expect("a joint link has a parent"))
-            .expect("parent")
-            .rigid_body_handle();
+        let (_, child, parent) = self.column_bodies(col);
         let (c, p) = (&self.world.bodies[child], &self.world.bodies[parent]);
         p.position().rotation.inverse() * c.position().rotation
     }
@@ -768,6 +794,27 @@ impl RapierPlant {
         self.world.integration_parameters.dt = dt / self.options.substeps.max(1) as f64;
     }
 
+    /// Column `col`'s multibody link (its joint), and the rigid bodies the joint connects:
+    /// the child (the column's link) and the parent (the body the joint hangs from, which
+    /// may carry merged fixed links).
+    fn column_bodies(
+        &self,
+        col: usize,
+    ) -> (
+        &rapier3d_f64::dynamics::MultibodyLink,
+        RigidBodyHandle,
+        RigidBodyHandle,
+    ) {
+        let child = self.columns[col];
+        let (mb, id) = self.link_of(child);
+        let link = mb.link(id).expect("link");
+        let parent = mb
+            .link(link.parent_id().expect("a joint link has a parent"))
+            .expect("parent")
+            .rigid_body_handle();
+        (link, child, parent)
+    }
+
     fn link_of(&self, body: RigidBodyHandle) -> (&Multibody, usize) {
         let id = self.world.multibody_joints.rigid_body_link(body).copied();
         let id = id.expect("every movable joint is a multibody link");
@@ -782,18 +829,12 @@ impl RapierPlant {
     /// The joint value (the multibody coordinate) and rate (from the bodies: the child's
     /// velocity relative to the parent along the joint axis).
     fn joint_state(&self, col: usize) -> (f64, f64) {
-        let child = self.columns[col];
-        let (mb, id) = self.link_of(child);
-        let link = mb.link(id).expect("link");
-        let parent = mb
-            .link(link.parent_id().expect("a joint link has a parent"))
-            .expect("parent")
-            .rigid_body_handle();
+        let (link, child, parent) = self.column_bodies(col);
         if let Some(sw) = &self.swedish[col] {
             // From the multibody's coordinates: the bodies' velocities lag them by a substep
             // (rapier refreshes them at the start of the next step).
             let k = link.assembly_id();
-            let g = mb.generalized_velocity();
+            let g = self.link_of(child).0.generalized_velocity();
             return (sw.angle, sw.rate(&g.as_slice()[k..k + 3]));
         }
         let (c, p) = (&self.world.bodies[child], &self.world.bodies[parent]);
@@ -893,10 +934,19 @@ impl RapierPlant {
         c + d * w.radius
     }
 
-    /// Joint values and chassis pose of the rigid bodies' current poses (for tests).
+    /// The world position of link `link`'s frame (its body's pose and, for a link merged
+    /// into its parent's body, its pose in that body).
     pub fn body_position(&self, link: usize) -> [f64; 3] {
-        let t = self.world.bodies[self.links[link]].translation();
+        let t = (*self.world.bodies[self.links[link]].position() * self.bodies.offset[link])
+            .translation;
         [t.x, t.y, t.z]
+    }
+
+    /// How many rigid bodies the robot is (links held fixed share their parent's body).
+    pub fn body_count(&self) -> usize {
+        (0..self.links.len())
+            .filter(|&i| self.bodies.owns_body(i))
+            .count()
     }
 }
 
@@ -974,8 +1024,8 @@ fn transpose_rotate(f: &Frame, v: [f64; 3]) -> [f64; 3] {
 }
 
 impl Plant for RapierPlant {
-    fn kind(&self) -> &'static str {
-        "rapier"
+    fn kind(&self) -> awr_sim::PlantChoice {
+        awr_sim::PlantChoice::Rapier
     }
 
     fn reset(&mut self, pose: [f64; 3], q: &[f64]) -> Result<(), SimError> {
@@ -1037,6 +1087,9 @@ impl RapierPlant {
         );
         let (_, link_frames) = robot.frames(&awr_model::geometry::by_joint(&assembled, q));
         for (i, h) in self.links.iter().enumerate() {
+            if !self.bodies.owns_body(i) {
+                continue;
+            }
             let rb = &mut self.world.bodies[*h];
             rb.set_position(base * pose_of(&link_frames[i]), true);
             rb.set_vels(RigidBodyVelocity::zero(), true);
@@ -1179,7 +1232,10 @@ impl RapierPlant {
         }
         let mut sum = vec![0.0; n];
         for _ in 0..ns {
-            for b in &self.links {
+            for (i, b) in self.links.iter().enumerate() {
+                if !self.bodies.owns_body(i) {
+                    continue;
+                }
                 let rb = &mut self.world.bodies[*b];
                 rb.reset_forces(false);
                 rb.reset_torques(false);
@@ -1191,13 +1247,8 @@ impl RapierPlant {
                 let (_, v) = self.joint_state(c);
                 let tau = (self.kd[c] * (u[c] - v)).clamp(-self.effort[c], self.effort[c]);
                 sum[c] += tau;
-                let child = self.columns[c];
-                let (mb, id) = self.link_of(child);
-                let link = mb.link(id).expect("link");
-                let parent = mb
-                    .link(link.parent_id().expect("a joint link has a parent"))
-                    .expect("parent")
-                    .rigid_body_handle();
+                let (link, child, parent) = self.column_bodies(c);
+                let frame2 = link.joint().data.local_frame2;
                 if let Some(sw) = &self.swedish[c] {
                     let t = sw.torque(self.world.bodies[parent].position(), tau);
                     self.world.bodies[child].add_torque(t, true);
@@ -1205,7 +1256,6 @@ impl RapierPlant {
                     continue;
                 }
                 // The joint axis in the world: the child's joint frame x axis.
-                let frame2 = link.joint().data.local_frame2;
                 let child_pose = *self.world.bodies[child].position();
                 let axis = (child_pose * frame2).rotation * Vector::X;
                 if self.prismatic[c] {

@@ -219,8 +219,8 @@ impl RapierRover {
 }
 
 impl RoverPlant for RapierRover {
-    fn kind(&self) -> &'static str {
-        "rapier"
+    fn kind(&self) -> awr_sim::PlantChoice {
+        awr_sim::PlantChoice::Rapier
     }
 
     fn pose(&self) -> [f64; 6] {

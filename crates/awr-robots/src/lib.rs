@@ -35,16 +35,6 @@ pub type MakeSystem = fn() -> Box<dyn ConstraintSystem>;
 
 include!(concat!(env!("OUT_DIR"), "/robots.rs"));
 
-/// The adversarial-name fixtures of `tests/fixtures/names/` (parameters named like joints,
-/// like generator locals, like keywords; Unicode and dashes), generated with runtime and
-/// with baked parameters. For the tests that compile them and compare them with the
-/// interpreted model; not part of the API.
-#[doc(hidden)]
-#[allow(missing_docs)]
-pub mod adversarial {
-    include!(concat!(env!("OUT_DIR"), "/adversarial.rs"));
-}
-
 /// The built-in robot generated from a description file (`robots/roamer.yaml`) or with a
 /// module name (`roamer_yaml`).
 pub fn builtin(key: &str) -> Option<&'static Builtin> {

@@ -5,6 +5,7 @@
 //! overlaid ([`write_comparison`]); `animation.html`.
 
 use crate::geometry::Geometry;
+use crate::scenario::PlantChoice;
 use crate::sim::{Run, Sample};
 use plotters::prelude::*;
 use std::fmt::Write as _;
@@ -156,7 +157,7 @@ pub fn write_all(
     let mut summary = serde_json::Map::new();
     summary.insert("robot".into(), robot.into());
     summary.insert("scenario".into(), scenario.into());
-    let plant = runs.first().map_or("kinematic", |r| r.plant);
+    let plant = runs.first().map_or("kinematic", |r| r.plant.key());
     summary.insert("plant".into(), plant.into());
     let feedback = runs.first().map_or("truth", |r| r.feedback.key());
     summary.insert("feedback".into(), feedback.into());
@@ -208,14 +209,17 @@ pub fn write_comparison(
     let mut summary = serde_json::Map::new();
     summary.insert("robot".into(), robot.into());
     summary.insert("scenario".into(), scenario.into());
-    summary.insert("plants".into(), serde_json::json!(plants));
+    summary.insert(
+        "plants".into(),
+        serde_json::json!(plants.iter().map(|p| p.key()).collect::<Vec<_>>()),
+    );
     let feedback = runs.first().map_or("truth", |r| r.feedback.key());
     summary.insert("feedback".into(), feedback.into());
     summary.insert("transient_s".into(), transient.into());
     for &plant in &plants {
         let own: Vec<Run> = runs.iter().filter(|r| r.plant == plant).cloned().collect();
         files.extend(write_all(
-            &dir.join(plant),
+            &dir.join(plant.key()),
             robot,
             scenario,
             transient,
@@ -226,7 +230,7 @@ pub fn write_comparison(
         for run in &own {
             per.insert(run.family.name().into(), run_summary(run, transient, dir)?);
         }
-        summary.insert(plant.into(), serde_json::Value::Object(per));
+        summary.insert(plant.key().into(), serde_json::Value::Object(per));
     }
     // One group per family, its runs in plant order.
     let mut groups: Vec<Vec<&Run>> = Vec::new();
@@ -298,7 +302,7 @@ fn frames(run: &Run, g: &Geometry, every: f64) -> serde_json::Value {
             })
         })
         .collect();
-    serde_json::json!({ "plant": run.plant, "frames": frames })
+    serde_json::json!({ "plant": run.plant.key(), "frames": frames })
 }
 
 /// A static page (no network) that animates every run: chassis, legs, support triangle,
@@ -411,7 +415,7 @@ const TRACKS: [RGBColor; 2] = [BLUE, RGBColor(230, 130, 0)];
 const ROBOTS: [RGBColor; 2] = [RGBColor(200, 60, 30), RGBColor(120, 60, 200)];
 
 /// The plants of `runs`, in order of first appearance.
-fn plants_of<'a>(runs: impl IntoIterator<Item = &'a Run>) -> Vec<&'static str> {
+fn plants_of<'a>(runs: impl IntoIterator<Item = &'a Run>) -> Vec<PlantChoice> {
     let mut plants = Vec::new();
     for r in runs {
         if !plants.contains(&r.plant) {
@@ -419,6 +423,15 @@ fn plants_of<'a>(runs: impl IntoIterator<Item = &'a Run>) -> Vec<&'static str> {
         }
     }
     plants
+}
+
+/// `kinematic and rapier`: the plants' keys for titles.
+fn plant_list(plants: &[PlantChoice]) -> String {
+    plants
+        .iter()
+        .map(|p| p.key())
+        .collect::<Vec<_>>()
+        .join(" and ")
 }
 
 /// Path view of one family's runs on one or more plants, overlaid: the reference, each
@@ -464,7 +477,7 @@ pub fn path_plot_runs(path: &Path, runs: &[&Run], g: &Geometry) -> DrawResult {
             " with reconfiguration"
         },
         if multi {
-            format!(", {} plants", plants_of(runs.iter().copied()).join(" and "))
+            format!(", {} plants", plant_list(&plants_of(runs.iter().copied())))
         } else {
             String::new()
         }
@@ -785,7 +798,7 @@ fn posture_plot_groups(path: &Path, groups: &[Vec<&Run>]) -> DrawResult {
             format!(
                 "{}: posture (hip) errors, {} plants",
                 scheme_name(first),
-                plants_of(group.iter().copied()).join(" and ")
+                plant_list(&plants_of(group.iter().copied()))
             )
         } else {
             format!("{}: posture (hip) errors", scheme_name(first))
@@ -799,7 +812,7 @@ fn posture_plot_groups(path: &Path, groups: &[Vec<&Run>]) -> DrawResult {
 /// The title of a slip panel: what `slip` is on the plants shown.
 fn slip_title(runs: &[&Run]) -> &'static str {
     let plants = plants_of(runs.iter().copied());
-    match (plants.contains(&"kinematic"), plants.len()) {
+    match (plants.contains(&PlantChoice::Kinematic), plants.len()) {
         (true, 1) => "slip residual ‖P V − Q q̇‖ of the actual joint rates",
         (false, _) => "physical slip: largest speed of a wheel's material point at its contact",
         (true, _) => {
@@ -835,7 +848,7 @@ pub fn error_plot(path: &Path, runs: &[Run]) -> DrawResult {
     )?;
     let slip_lines = lines(|s| s.slip);
     let all: Vec<&Run> = runs.iter().collect();
-    let kinematic = plants_of(runs.iter()) == ["kinematic"];
+    let kinematic = plants_of(runs.iter()) == [PlantChoice::Kinematic];
     let unit = if kinematic {
         "residual [m/s]"
     } else {
@@ -892,7 +905,7 @@ pub fn compare_error_plot(path: &Path, runs: &[&Run]) -> DrawResult {
             })
             .collect()
     };
-    let plants = plants_of(runs.iter().copied()).join(" and ");
+    let plants = plant_list(&plants_of(runs.iter().copied()));
     scaled_panel(
         &panels[0],
         &format!("path position error, {plants} plants"),
@@ -986,7 +999,7 @@ pub fn write_rover(
     dir: &Path,
     robot: &str,
     sc: &crate::rover::RoverScenario,
-    plant: &str,
+    plant: PlantChoice,
     runs: &[crate::rover::RoverRun],
 ) -> Result<Vec<PathBuf>, awr_model::Diagnostic> {
     std::fs::create_dir_all(dir).map_err(err(dir))?;
@@ -994,7 +1007,7 @@ pub fn write_rover(
     let mut summary = serde_json::Map::new();
     summary.insert("robot".into(), robot.into());
     summary.insert("scenario".into(), sc.name.clone().into());
-    summary.insert("plant".into(), plant.into());
+    summary.insert("plant".into(), plant.key().into());
     summary.insert("transient_s".into(), sc.transient.into());
     for run in runs {
         let key = run.controller.name();

@@ -4,7 +4,7 @@
 //! by least squares, first-order or ideal drives, RK4); awr-physics implements the trait on
 //! a rigid-body engine (rapier3d), so awr-sim never compiles one.
 
-use crate::scenario::{ActuatorModel, Scenario};
+use crate::scenario::{ActuatorModel, PlantChoice, Scenario};
 use crate::sim::{SimError, body_motion};
 use awr_control::laws::world_from_body;
 use awr_core::ConstraintSystem;
@@ -40,8 +40,8 @@ pub struct Measurement {
 
 /// A plant: the robot the controllers act on.
 pub trait Plant {
-    /// `"kinematic"` or the engine's name (summary.json's `"plant"`).
-    fn kind(&self) -> &'static str;
+    /// Which plant this is (summary.json's `"plant"` is its key).
+    fn kind(&self) -> PlantChoice;
     /// Put the robot at rest at chassis pose `pose` with joint values `q`.
     fn reset(&mut self, pose: [f64; 3], q: &[f64]) -> Result<(), SimError>;
     /// The true state (ground truth).
@@ -132,8 +132,8 @@ fn add(s: &PlantState, k: &PlantState, h: f64) -> PlantState {
 }
 
 impl Plant for KinematicPlant<'_> {
-    fn kind(&self) -> &'static str {
-        "kinematic"
+    fn kind(&self) -> PlantChoice {
+        PlantChoice::Kinematic
     }
 
     fn reset(&mut self, pose: [f64; 3], q: &[f64]) -> Result<(), SimError> {

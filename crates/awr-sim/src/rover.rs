@@ -208,8 +208,8 @@ impl RoverRun {
 
 /// The plant a rover run drives: ground truth, the slip it measures, one step.
 pub trait RoverPlant {
-    /// `"kinematic"` or the engine's name (summary.json's `"plant"`).
-    fn kind(&self) -> &'static str;
+    /// Which plant this is (summary.json's `"plant"` is its key).
+    fn kind(&self) -> crate::PlantChoice;
     /// Chassis `[x, y, z, roll, pitch, yaw]` (m, rad; yaw–pitch–roll) now.
     fn pose(&self) -> [f64; 6];
     /// Joint values now (assembled order).
@@ -463,8 +463,8 @@ impl<'a> KinematicRover<'a> {
 }
 
 impl RoverPlant for KinematicRover<'_> {
-    fn kind(&self) -> &'static str {
-        "kinematic"
+    fn kind(&self) -> crate::PlantChoice {
+        crate::PlantChoice::Kinematic
     }
     fn pose(&self) -> [f64; 6] {
         self.pose

@@ -196,7 +196,8 @@ impl Feedback {
     }
 }
 
-/// The plant a scenario runs on.
+/// The plant a scenario runs on, and the plant a run ran on ([`crate::Run::plant`],
+/// `Plant::kind`); its [`PlantChoice::key`] is summary.json's `"plant"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PlantChoice {
@@ -214,6 +215,12 @@ impl PlantChoice {
             PlantChoice::Kinematic => "kinematic",
             PlantChoice::Rapier => "rapier",
         }
+    }
+}
+
+impl std::fmt::Display for PlantChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
     }
 }
 

@@ -78,8 +78,8 @@ pub struct Run {
     pub family: Family,
     /// Where the chassis was tracked, for robots whose fixed wheels restrict the twist.
     pub tracking: Option<TrackingFrame>,
-    /// The plant (`"kinematic"`, `"rapier"`).
-    pub plant: &'static str,
+    /// The plant the run ran on.
+    pub plant: crate::PlantChoice,
     /// The pose the controller was fed back.
     pub feedback: Feedback,
     /// Joint names (columns of `q`).

@@ -182,8 +182,8 @@ pub struct SweepPoint {
     /// The value of the swept setting; `None` for the kinematic plant's reference run
     /// (which no physics setting changes).
     pub value: Option<f64>,
-    /// The plant (`"rapier"`, `"kinematic"`).
-    pub plant: &'static str,
+    /// The plant.
+    pub plant: crate::PlantChoice,
     /// The controller family.
     pub family: Family,
     /// Its metrics.
@@ -260,7 +260,7 @@ pub fn table(key: SweepKey, points: &[SweepPoint]) -> String {
         };
         // A plant without torques (the kinematic one) has none to show.
         let torque = |x: f64| {
-            if p.plant == "kinematic" {
+            if p.plant == crate::PlantChoice::Kinematic {
                 "—".to_string()
             } else {
                 format!("{} N·m", sig(x))
@@ -388,7 +388,7 @@ pub fn figure(
             let plant = points
                 .iter()
                 .find(|p| p.value.is_some())
-                .map_or("physical", |p| p.plant);
+                .map_or("physical", |p| p.plant.key());
             chart
                 .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))?
                 .label(format!("{}, {plant}", f.title()))

@@ -5,26 +5,21 @@
 use std::io::Write as _;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: awr-bench [--quick] [--json]";
+/// Time the generated, interpreted, generic-nalgebra and hand-written code side by side
+/// for the built-in robots (BENCHMARKS.md).
+#[derive(clap::Parser)]
+#[command(name = "awr-bench")]
+struct Args {
+    /// A short run (a few seconds).
+    #[arg(long)]
+    quick: bool,
+    /// One object per built-in robot.
+    #[arg(long)]
+    json: bool,
+}
 
 fn main() -> ExitCode {
-    let (mut quick, mut json) = (false, false);
-    for a in std::env::args().skip(1) {
-        match a.as_str() {
-            "--quick" => quick = true,
-            "--json" => json = true,
-            "-h" | "--help" => {
-                println!(
-                    "{USAGE}\n  --quick  a short run (a few seconds)\n  --json   one object per built-in robot"
-                );
-                return ExitCode::SUCCESS;
-            }
-            other => {
-                eprintln!("error: unknown argument `{other}`\n{USAGE}");
-                return ExitCode::from(2);
-            }
-        }
-    }
+    let Args { quick, json } = clap::Parser::parse();
     if cfg!(debug_assertions) {
         eprintln!(
             "note: this is a debug build; run `cargo run --release -p awr-bench` for meaningful numbers"

@@ -9,8 +9,6 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-const USAGE: &str = "usage: rapier-speed [--repeat N] [--scenario FILE] [--json]";
-
 /// The targets of the paper run on rapier (after the transient).
 use awr_sim::sweep::{
     PAPER_HEADING_RMS_MAX_RAD as HEADING_RMS_MAX, PAPER_PATH_RMS_MAX_M as PATH_RMS_MAX,
@@ -18,17 +16,11 @@ use awr_sim::sweep::{
 };
 const SPEED_MIN: f64 = 5.0;
 
-/// CPU time of this process so far (user + system, s), from `getrusage`.
+/// CPU time of this process so far (user + system of every thread, s): the
+/// `CLOCK_PROCESS_CPUTIME_ID` clock, through rustix (no `unsafe` here).
 fn cpu_seconds() -> f64 {
-    // SAFETY: `getrusage` writes one `rusage` into the zeroed struct we own and reads
-    // nothing else; RUSAGE_SELF is always a valid `who`.
-    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
-    let rc = unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) };
-    if rc != 0 {
-        return f64::NAN;
-    }
-    let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-    tv(u.ru_utime) + tv(u.ru_stime)
+    let t = rustix::time::clock_gettime(rustix::time::ClockId::ProcessCPUTime);
+    t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
 }
 
 struct Timing {
@@ -36,40 +28,29 @@ struct Timing {
     cpu: f64,
 }
 
+/// Time the paper's run on the rapier plant and print the real-time factor, wall and CPU,
+/// beside the tracking figures the speed must not cost.
+#[derive(clap::Parser)]
+#[command(name = "rapier-speed")]
+struct Args {
+    /// Repetitions; the minimum is reported.
+    #[arg(long, value_name = "N", default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..))]
+    repeat: u64,
+    /// A scenario instead of the paper's (its physics: settings apply).
+    #[arg(long, value_name = "FILE")]
+    scenario: Option<String>,
+    /// One JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
 fn main() -> ExitCode {
-    let mut repeat = 3usize;
-    let mut scenario: Option<String> = None;
-    let mut json = false;
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--repeat" => match args.next().and_then(|n| n.parse().ok()) {
-                Some(n) if n > 0 => repeat = n,
-                _ => {
-                    eprintln!("error: --repeat needs a positive count\n{USAGE}");
-                    return ExitCode::from(2);
-                }
-            },
-            "--scenario" => match args.next() {
-                Some(p) => scenario = Some(p),
-                None => {
-                    eprintln!("error: --scenario needs a file\n{USAGE}");
-                    return ExitCode::from(2);
-                }
-            },
-            "--json" => json = true,
-            "-h" | "--help" => {
-                println!(
-                    "{USAGE}\n  --repeat N       repetitions, the minimum is reported (default 3)\n  --scenario FILE  a scenario instead of the paper's (its physics: settings apply)\n  --json           one JSON object"
-                );
-                return ExitCode::SUCCESS;
-            }
-            other => {
-                eprintln!("error: unknown argument `{other}`\n{USAGE}");
-                return ExitCode::from(2);
-            }
-        }
-    }
+    let Args {
+        repeat,
+        scenario,
+        json,
+    } = clap::Parser::parse();
+    let repeat = repeat as usize;
     if cfg!(debug_assertions) {
         eprintln!(
             "note: this is a debug build; run `cargo run --release -p awr-bench --bin rapier-speed` for meaningful numbers"

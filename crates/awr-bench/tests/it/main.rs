@@ -77,11 +77,11 @@ fn bench_quick_json_has_every_key() {
 }
 
 #[test]
-fn bad_arguments_are_usage_errors() {
+fn an_unknown_argument_is_a_usage_error() {
     let r = awr(&["bench", "--fast"]);
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(
-        r.stderr.contains("unknown argument `--fast`"),
+        r.stderr.contains("unexpected argument '--fast'"),
         "{}",
         r.stderr
     );
@@ -113,4 +113,34 @@ fn step_floors_equal_the_generated_steps() {
         }
         assert!((ra.scale - rb.scale).abs() < 1e-12 && (ra.residual - rb.residual).abs() < 1e-12);
     }
+}
+
+#[test]
+fn bad_arguments_are_usage_errors() {
+    // The binaries parse their arguments with clap: unknown flags and out-of-range values
+    // exit 2 naming the flag, before any work; --help exits 0.
+    for (bin, args, flag) in [
+        (env!("CARGO_BIN_EXE_awr-bench"), &["--fast"][..], "--fast"),
+        (
+            env!("CARGO_BIN_EXE_rapier-speed"),
+            &["--repeat", "0"][..],
+            "--repeat",
+        ),
+        (
+            env!("CARGO_BIN_EXE_rapier-speed"),
+            &["--scenario"][..],
+            "--scenario",
+        ),
+    ] {
+        let out = std::process::Command::new(bin).args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{bin} {args:?}: {err}");
+        assert!(err.contains(flag) && err.contains("Usage:"), "{err}");
+    }
+    let help = std::process::Command::new(env!("CARGO_BIN_EXE_awr-bench"))
+        .arg("--help")
+        .output()
+        .unwrap();
+    assert_eq!(help.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&help.stdout).contains("--quick"));
 }

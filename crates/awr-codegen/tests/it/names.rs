@@ -256,11 +256,11 @@ fn run(
         let g: Vec<f64> = (0..base.wheels.len())
             .map(|w| 0.05 * (w + k) as f64)
             .collect();
-        let (pa, qa) = a.matrices(&q, &g);
-        let (pb, qb) = b.matrices(&q, &g);
+        let (pa, qa) = a.matrices(&q, &g).unwrap();
+        let (pb, qb) = b.matrices(&q, &g).unwrap();
         prop_assert_eq!(&pa, &pb);
         prop_assert_eq!(&qa, &qb);
-        let (ps, qs) = model.eval(&q, &g);
+        let (ps, qs) = model.eval(&q, &g).unwrap();
         for (x, y) in ps.iter().zip(pa.iter()).chain(qs.iter().zip(qa.iter())) {
             prop_assert!(
                 (x - y).abs() < 1e-12,

@@ -1,5 +1,5 @@
-//! x86_64: run-time detection of AVX2+FMA and of AVX-512 with `core` alone (CPUID and
-//! XCR0, once), and the fused-multiply-add kernel written with explicit vector intrinsics:
+//! x86_64: run-time detection of AVX2+FMA and of AVX-512 (the `cpufeatures` crate: CPUID
+//! and XCR0, once, `no_std`), and the fused-multiply-add kernel written with explicit vector intrinsics:
 //! one generic body ([`kernel`]) over a lane type ([`Vf64`]), instantiated for 256-bit
 //! vectors ([`V4`], AVX2+FMA) and 512-bit vectors ([`V8`], AVX-512F). Every lane operation
 //! of the body is one IEEE operation (add, subtract, multiply, fused multiply-add) or an
@@ -47,7 +47,6 @@ use super::fix_far;
 use super::{C1, C2, C3, C4, C5, C6, INVPIO2, REDUCE_LIMIT, S1, S2, S3, S4, S5, S6, TOINT};
 use crate::simd::F64x4;
 use core::arch::x86_64::*;
-use core::sync::atomic::{AtomicU8, Ordering::Relaxed};
 
 /// π/2 rounded to 53 bits.
 const PIO2_HI: f64 = f64::from_bits(0x3FF9_21FB_5444_2D18);
@@ -56,81 +55,29 @@ const PIO2_MID: f64 = f64::from_bits(0x3C91_A626_3314_5C07);
 /// π/2 − `PIO2_HI` − `PIO2_MID`, rounded (what remains is ≈ 5.6·10⁻⁵⁰).
 const PIO2_LO: f64 = f64::from_bits(0xB91F_1976_B7ED_8FBC);
 
-/// 0: not yet detected, 1: no, 2: yes.
-static AVX2_FMA: AtomicU8 = AtomicU8::new(0);
-/// The same for AVX-512 (F, DQ, VL with the OS saving the ZMM and mask state).
-static AVX512: AtomicU8 = AtomicU8::new(0);
-
-#[inline(always)]
-fn cached(flag: &AtomicU8, detect: fn() -> bool) -> bool {
-    match flag.load(Relaxed) {
-        2 => true,
-        1 => false,
-        _ => {
-            let yes = detect();
-            flag.store(if yes { 2 } else { 1 }, Relaxed);
-            yes
-        }
-    }
-}
+// CPU detection by the `cpufeatures` crate (CPUID and, for the OS's register state, XGETBV;
+// detected once, cached in an atomic; `no_std`); a build with the target features enabled
+// skips it.
+cpufeatures::new!(cpuid_avx2_fma, "avx2", "fma");
+cpufeatures::new!(
+    cpuid_avx512,
+    "avx2",
+    "fma",
+    "avx512f",
+    "avx512dq",
+    "avx512vl"
+);
 
 /// Whether the CPU and the OS support AVX2 and FMA (detected once).
 #[inline(always)]
 pub(crate) fn has_avx2_fma() -> bool {
-    if cfg!(all(target_feature = "avx2", target_feature = "fma")) {
-        return true;
-    }
-    cached(&AVX2_FMA, detect_avx2_fma)
+    cpuid_avx2_fma::get()
 }
 
 /// Whether the CPU and the OS support AVX2, FMA and AVX-512 F, DQ and VL (detected once).
 #[inline(always)]
 pub(crate) fn has_avx512() -> bool {
-    if cfg!(all(
-        target_feature = "avx2",
-        target_feature = "fma",
-        target_feature = "avx512f",
-        target_feature = "avx512dq",
-        target_feature = "avx512vl"
-    )) {
-        return true;
-    }
-    cached(&AVX512, detect_avx512)
-}
-
-/// XCR0 when CPUID reports the instructions AVX needs (OSXSAVE, AVX, FMA) and leaf 7.
-fn xcr0_for_avx() -> Option<u64> {
-    if __cpuid(0).eax < 7 {
-        return None;
-    }
-    let ecx = __cpuid(1).ecx;
-    let (fma, osxsave, avx) = (
-        (ecx >> 12) & 1 == 1,
-        (ecx >> 27) & 1 == 1,
-        (ecx >> 28) & 1 == 1,
-    );
-    if !(fma && osxsave && avx) {
-        return None;
-    }
-    // SAFETY: CPUID.1:ECX.OSXSAVE is set, so XGETBV exists and the OS enabled it.
-    Some(unsafe { _xgetbv(0) })
-}
-
-#[cold]
-#[inline(never)]
-fn detect_avx2_fma() -> bool {
-    // The OS saves the SSE and AVX register state, and the CPU has AVX2.
-    xcr0_for_avx().is_some_and(|x| x & 6 == 6) && (__cpuid_count(7, 0).ebx >> 5) & 1 == 1
-}
-
-#[cold]
-#[inline(never)]
-fn detect_avx512() -> bool {
-    let ebx = __cpuid_count(7, 0).ebx;
-    let bit = |b: u32| (ebx >> b) & 1 == 1;
-    // AVX2 (5), AVX512F (16), AVX512DQ (17), AVX512VL (31); the OS saves SSE, AVX,
-    // opmask, ZMM_Hi256 and Hi16_ZMM state (XCR0 bits 1, 2, 5, 6, 7).
-    xcr0_for_avx().is_some_and(|x| x & 0xE6 == 0xE6) && bit(5) && bit(16) && bit(17) && bit(31)
+    cpuid_avx512::get()
 }
 
 /// A vector of `f64` lanes and the operations [`kernel`] needs, each one IEEE operation

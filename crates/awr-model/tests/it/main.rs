@@ -3,6 +3,7 @@
 
 mod big;
 mod load_speed;
+mod overlay;
 
 use awr_model::{LoadOptions, load_urdf_str, load_yaml_str};
 use proptest::prelude::*;

@@ -161,7 +161,7 @@ fn short_paper_runs(families: &[awr_core::Family]) -> Vec<String> {
         .iter()
         .map(|&f| {
             let run = run_on(&mut p, &r, &sc, f);
-            assert_eq!(run.plant, "rapier");
+            assert_eq!(run.plant, awr_sim::PlantChoice::Rapier);
             awr_sim::output::csv(&run)
         })
         .collect()
@@ -338,4 +338,73 @@ fn odometry_feedback_drifts_only_where_wheels_slide() {
     assert_eq!(truth.feedback, awr_sim::Feedback::Truth);
     let d = (truth.samples.last().unwrap().pose[0] - last.pose[0]).abs();
     assert!(d > 1e-3, "odometry feedback changed nothing: {d}");
+}
+
+/// The ROAMeR URDF with `n` extra massless fixed frames: `n - 1` leaves on the chassis and
+/// on a leg, and one inside leg 1's chain (the steering joint re-parented to a frame fixed
+/// to the leg at an offset and a yaw, its origin expressed in that frame, so the geometry
+/// is the same).
+fn roamer_with_fixed_frames(n: usize) -> awr_model::Robot {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../");
+    let text =
+        std::fs::read_to_string(std::path::Path::new(root).join("robots/roamer.urdf")).unwrap();
+    let mut extra = String::new();
+    for k in 1..n {
+        let (parent, z) = if k % 2 == 0 {
+            ("chassis", 0.01 * k as f64)
+        } else {
+            ("leg_2", -0.001 * k as f64)
+        };
+        extra += &format!(
+            "<link name=\"frame_{k}\"/><joint name=\"frame_{k}\" type=\"fixed\"><origin xyz=\"0.01 0.02 {z}\" rpy=\"0.1 0.2 0.3\"/><parent link=\"{parent}\"/><child link=\"frame_{k}\"/></joint>\n"
+        );
+    }
+    let mut text = text.replace("</robot>", &format!("{extra}</robot>"));
+    if n > 0 {
+        // steer_1: origin (0.3, 0, 0) in leg_1; the frame at (0.1, 0, 0) yawed by 0.3.
+        let (s, c) = 0.3f64.sin_cos();
+        let (x, y) = (0.2 * c, -0.2 * s);
+        let old = "<joint name=\"steer_1\" type=\"continuous\">\n    <origin xyz=\"0.3 0 0\"/>\n    <parent link=\"leg_1\"/>";
+        assert!(text.contains(old));
+        text = text.replace(
+            old,
+            &format!(
+                "<link name=\"mid_1\"/><joint name=\"mid_1\" type=\"fixed\"><origin xyz=\"0.1 0 0\" rpy=\"0 0 0.3\"/><parent link=\"leg_1\"/><child link=\"mid_1\"/></joint>\n  <joint name=\"steer_1\" type=\"continuous\">\n    <origin xyz=\"{x} {y} 0\" rpy=\"0 0 -0.3\"/>\n    <parent link=\"mid_1\"/>"
+            ),
+        );
+    }
+    let options = awr_model::LoadOptions {
+        posture_joints: vec!["hip_1".into(), "hip_2".into(), "hip_3".into()],
+        ..Default::default()
+    };
+    awr_model::load_urdf_str("roamer-frames.urdf", &text, &options).unwrap()
+}
+
+/// Fixed links are merged into their parents' bodies: extra massless fixed frames (leaves,
+/// and one inside a leg's chain) change neither the body count nor the trajectory.
+#[test]
+fn fixed_frames_are_merged_into_their_parents() {
+    let sc = short_paper_scenario();
+    let options = PhysicsOptions::from_scenario(&sc);
+    let run = |r: &awr_model::Robot| {
+        let mut p = RapierPlant::new(r, &options).unwrap();
+        let bodies = p.body_count();
+        (bodies, run_on(&mut p, r, &sc, awr_core::Family::Scheme1))
+    };
+    let (plain, with) = (roamer_with_fixed_frames(0), roamer_with_fixed_frames(40));
+    assert_eq!(with.links.len(), plain.links.len() + 40);
+    let ((nb0, r0), (nb1, r1)) = (run(&plain), run(&with));
+    // Chassis (with its three fixed mounts), and per leg: leg, caster, wheel.
+    assert_eq!((nb0, nb1), (10, 10));
+    assert_eq!(r0.samples.len(), r1.samples.len());
+    let mut worst: f64 = 0.0;
+    for (a, b) in r0.samples.iter().zip(&r1.samples) {
+        for (x, y) in a.pose.iter().zip(&b.pose).chain(a.q.iter().zip(&b.q)) {
+            assert!(x.is_finite() && y.is_finite());
+            worst = worst.max((x - y).abs());
+        }
+    }
+    // Measured: see docs/simulation.md ("Fixed links").
+    assert!(worst < 1e-9, "trajectories differ by {worst:e}");
+    eprintln!("fixed frames: largest pose/joint difference {worst:e}");
 }

@@ -50,8 +50,8 @@ impl Checked<'_> {
 }
 
 impl Plant for Checked<'_> {
-    fn kind(&self) -> &'static str {
-        "rapier"
+    fn kind(&self) -> awr_sim::PlantChoice {
+        awr_sim::PlantChoice::Rapier
     }
     fn reset(&mut self, pose: [f64; 3], q: &[f64]) -> Result<(), SimError> {
         self.p.reset(pose, q)

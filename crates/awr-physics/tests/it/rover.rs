@@ -25,7 +25,7 @@ fn rover_on_rapier_bumps_stays_on_the_ground_and_spatial_slips_less() {
     let sc = bumps();
     let run = |c| {
         let mut plant = RapierRover::new(&robot, &PhysicsOptions::default(), &sc).unwrap();
-        assert_eq!(plant.kind(), "rapier");
+        assert_eq!(plant.kind(), awr_sim::PlantChoice::Rapier);
         simulate_rover_on(&robot, &num, &sc, c, &mut plant).unwrap()
     };
     let naive = run(RoverController::Naive);

@@ -3,6 +3,7 @@
 //! generated steps equal the generic ones, odometry inverts the constraints, and robots
 //! where a scheme cannot apply get a clear error.
 
+use crate::Rng;
 use awr_control::{Controller, GenericController, Schemes, posture_gradient};
 use awr_core::ConstraintSystem;
 use awr_kin::NumericModel;
@@ -18,19 +19,6 @@ fn load(source: &str) -> awr_model::Robot {
     let path = root().join(source);
     let (o, _) = awr_model::LoadOptions::for_file(&path).unwrap();
     awr_model::load(&path, &o).unwrap()
-}
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    fn vec(&mut self, n: usize, s: f64) -> Vec<f64> {
-        (0..n).map(|_| s * self.next()).collect()
-    }
 }
 
 fn residual(sys: &dyn ConstraintSystem, q: &[f64], g: &[f64], xdot: &[f64], qdot: &[f64]) -> f64 {
@@ -49,7 +37,7 @@ fn roamer_schemes_satisfy_the_constraints() {
         let num = NumericModel::new(&robot);
         let c = GenericController::new(&num);
         assert_eq!(c.structure().posture, vec![0, 3, 6], "{source}");
-        let mut rng = Rng(42);
+        let mut rng = Rng::new(42);
         let mut out = vec![0.0; 9];
         for _ in 0..500 {
             let q = rng.vec(9, 3.0);
@@ -85,7 +73,7 @@ fn null_space_motion_moves_no_body_and_lowers_v() {
     let num = NumericModel::new(&robot);
     let c = GenericController::new(&num);
     let st = c.structure();
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let k = 2.0;
     let v = |q: &[f64], t: &[f64]| {
         st.posture
@@ -125,7 +113,7 @@ fn generated_steps_equal_generic_steps() {
         let gctl: &dyn Controller = boxed.as_ref();
         let d = generated.dims();
         let np = generic.structure().posture.len();
-        let mut rng = Rng(99);
+        let mut rng = Rng::new(99);
         for _ in 0..200 {
             let q = rng.vec(d.joints, 3.0);
             let g = rng.vec(d.wheels, 0.3);
@@ -178,7 +166,21 @@ fn schemes_that_do_not_apply_say_why() {
     let robot = load("robots/diffdrive.urdf");
     let num = NumericModel::new(&robot);
     let c = GenericController::new(&num);
-    let e = num.applicability(awr_core::Family::Scheme1).unwrap_err();
+    let why = num.applicability(awr_core::Family::Scheme1).unwrap_err();
+    // A typed reason: the diff drive's one group has 2 rows and 1 joint.
+    assert_eq!(
+        why,
+        awr_kin::NotApplicable::FewerJointsThanRows {
+            group: 1,
+            rows: vec![0, 1],
+            joints: 1
+        }
+    );
+    assert_eq!(
+        (why.family(), why.code()),
+        (awr_core::Family::Scheme1, "fewer-joints-than-rows")
+    );
+    let e = why.to_string();
     assert!(
         // No choice of posture joints helps a diff drive: the message says so.
         e.contains("Scheme I does not apply")
@@ -186,7 +188,12 @@ fn schemes_that_do_not_apply_say_why() {
             && e.contains("whatever joints are posture joints"),
         "{e}"
     );
-    let e = num.applicability(awr_core::Family::Scheme2).unwrap_err();
+    let why = num.applicability(awr_core::Family::Scheme2).unwrap_err();
+    assert!(matches!(
+        why,
+        awr_kin::NotApplicable::RowRankLoss { group: 1, .. }
+    ));
+    let e = why.to_string();
     assert!(
         e.contains("Scheme II does not apply") && e.contains("nonholonomic"),
         "{e}"
@@ -214,7 +221,7 @@ fn odometry_recovers_the_body_twist_and_reports_slip() {
     let robot = load("robots/roamer.yaml");
     let num = NumericModel::new(&robot);
     let c = GenericController::new(&num);
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     for _ in 0..200 {
         let q = rng.vec(9, 3.0);
         let xdot = rng.vec(3, 0.3);
@@ -276,7 +283,7 @@ fn generated_inverse_and_steered_steps_equal_generic_steps() {
         let boxed = (b.controller)();
         let gctl: &dyn Controller = boxed.as_ref();
         let d = num.dims();
-        let mut rng = Rng(7);
+        let mut rng = Rng::new(7);
         for (k, family) in [Family::Inverse, Family::Steered].into_iter().enumerate() {
             assert_eq!(
                 generic.structure().supports(family),
@@ -328,7 +335,7 @@ fn inverse_kinematics_is_the_least_squares_solution() {
         let num = NumericModel::new(&robot);
         let c = GenericController::new(&num);
         let d = num.dims();
-        let mut rng = Rng(5);
+        let mut rng = Rng::new(5);
         let mut out = vec![0.0; d.joints];
         for _ in 0..100 {
             let q = rng.vec(d.joints, 3.0);
@@ -336,7 +343,7 @@ fn inverse_kinematics_is_the_least_squares_solution() {
             let rep = c
                 .step_into(Family::Inverse, &StepInput::new(&q, &[], &xdot), &mut out)
                 .unwrap();
-            let (p, qm) = num.matrices(&q, &[]);
+            let (p, qm) = num.matrices(&q, &[]).unwrap();
             let t = &p * DVector::from_column_slice(&xdot);
             let best = qm.clone().pseudo_inverse(1e-12).unwrap() * &t;
             let floor = (&t - &qm * &best).norm();
@@ -370,7 +377,7 @@ fn steered_wheels_align_and_then_roll_without_slip() {
         let c = GenericController::new(&num);
         let st = c.structure();
         let d = num.dims();
-        let mut rng = Rng(11);
+        let mut rng = Rng::new(11);
         let mut out = vec![0.0; d.joints];
         for _ in 0..100 {
             let q = rng.vec(d.joints, 3.0);
@@ -450,11 +457,11 @@ fn lane_steps_equal_the_scalar_steps() {
     // (their scalar steps take single-branch blocks from `branch_k`, whose programs round
     // a few entries differently from `constraints`).
     use awr_core::simd::F64x4;
-    use awr_robots::simd;
-    let mut rng = Rng(0x5eed_1a2e);
+    use awr_fixtures::simd;
+    let mut rng = Rng::new(0x5eed_1a2e);
     fn lanes(n: usize, s: f64, rng: &mut Rng) -> Vec<F64x4> {
         (0..n)
-            .map(|_| F64x4(std::array::from_fn(|_| s * rng.next())))
+            .map(|_| F64x4(std::array::from_fn(|_| s * rng.range(-1.0, 1.0))))
             .collect()
     }
     fn one<const N: usize>(v: &[F64x4], l: usize) -> [f64; N] {

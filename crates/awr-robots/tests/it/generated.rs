@@ -3,6 +3,7 @@
 //! absolute paths, and identical to the checked-in copies in `generated/` (which are the
 //! snapshots of the generated code: stored once, checked by `cargo xtask generate --check`).
 
+use crate::Rng;
 use awr_core::ConstraintSystem;
 use awr_kin::NumericModel;
 use awr_robots::BUILTIN;
@@ -13,16 +14,6 @@ fn root() -> PathBuf {
         .join("../..")
         .canonicalize()
         .unwrap()
-}
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 6.2 - 3.1
-    }
 }
 
 #[test]
@@ -48,13 +39,13 @@ fn generated_equals_interpreted_at_1000_configurations() {
         for i in 0..d.rows {
             assert_eq!(generated.row_name(i), num.row_name(i));
         }
-        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut rng = Rng::new(0x9e37_79b9_7f4a_7c15);
         let (mut p1, mut q1) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
         let (mut p2, mut q2) = (p1.clone(), q1.clone());
         let mut worst: f64 = 0.0;
         for _ in 0..1000 {
-            let q: Vec<f64> = (0..d.joints).map(|_| rng.next()).collect();
-            let g: Vec<f64> = (0..d.wheels).map(|_| rng.next() * 0.2).collect();
+            let q: Vec<f64> = (0..d.joints).map(|_| rng.range(-3.1, 3.1)).collect();
+            let g: Vec<f64> = (0..d.wheels).map(|_| rng.range(-3.1, 3.1) * 0.2).collect();
             generated.eval_into(&q, &g, &mut p1, &mut q1).unwrap();
             num.eval_into(&q, &g, &mut p2, &mut q2).unwrap();
             for (a, b) in p1.iter().zip(&p2).chain(q1.iter().zip(&q2)) {
@@ -69,22 +60,22 @@ fn generated_equals_interpreted_at_1000_configurations() {
 fn simd_sin_cos_equals_interpreted_and_scalar_at_1000_configurations() {
     // The `--sincos simd` modules: the same 1e-12 to the interpreted path as the scalar
     // ones, and within a few ulps of the scalar generated code (same program, other sin/cos).
-    assert_eq!(awr_robots::simd::ROBOTS.len(), BUILTIN.len());
-    for (b, (module, make)) in BUILTIN.iter().zip(awr_robots::simd::ROBOTS) {
+    assert_eq!(awr_fixtures::simd::ROBOTS.len(), BUILTIN.len());
+    for (b, (module, make)) in BUILTIN.iter().zip(awr_fixtures::simd::ROBOTS) {
         assert_eq!(b.module, *module);
         let (simd, scalar) = (make(), (b.make)());
         let robot = awr_model::load(&root().join(b.source), &Default::default()).unwrap();
         let num = NumericModel::new(&robot);
         let d = simd.dims();
         assert_eq!(d, num.dims(), "{}", b.source);
-        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut rng = Rng::new(0x9e37_79b9_7f4a_7c15);
         let (mut p1, mut q1) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
         let (mut p2, mut q2) = (p1.clone(), q1.clone());
         let (mut p3, mut q3) = (p1.clone(), q1.clone());
         let (mut worst, mut vs_scalar): (f64, f64) = (0.0, 0.0);
         for _ in 0..1000 {
-            let q: Vec<f64> = (0..d.joints).map(|_| rng.next()).collect();
-            let g: Vec<f64> = (0..d.wheels).map(|_| rng.next() * 0.2).collect();
+            let q: Vec<f64> = (0..d.joints).map(|_| rng.range(-3.1, 3.1)).collect();
+            let g: Vec<f64> = (0..d.wheels).map(|_| rng.range(-3.1, 3.1) * 0.2).collect();
             simd.eval_into(&q, &g, &mut p1, &mut q1).unwrap();
             num.eval_into(&q, &g, &mut p2, &mut q2).unwrap();
             scalar.eval_into(&q, &g, &mut p3, &mut q3).unwrap();
@@ -111,20 +102,21 @@ fn simd_sin_cos_equals_interpreted_and_scalar_at_1000_configurations() {
 fn constraints_batch_equals_one_by_one() {
     // Bit for bit: the same kernel per lane and the same arithmetic per configuration; 1027
     // configurations exercise the 4-at-a-time loop and the remainder.
-    use awr_robots::{roamer_yaml, rocker_bogie_urdf, simd, swerve_urdf};
-    let mut rng = Rng(3);
+    use awr_fixtures::simd;
+    use awr_robots::{roamer_yaml, rocker_bogie_urdf, swerve_urdf};
+    let mut rng = Rng::new(3);
     macro_rules! check {
         ($m:path, $ty:ident, planar) => {{
             use $m as m;
             let r = m::$ty::default();
             let mut q: Vec<m::Joints> = (0..1027)
-                .map(|_| std::array::from_fn(|_| rng.next() * 3.0))
+                .map(|_| std::array::from_fn(|_| rng.range(-3.1, 3.1) * 3.0))
                 .collect();
             // Beyond the vector kernel's range: those blocks go one by one.
             q[5] = [3.0e7; m::NUM_JOINTS];
             q[602] = [-2.0e6; m::NUM_JOINTS];
             let mut out = vec![(m::PMatrix::zeros(), m::QMatrix::zeros()); q.len()];
-            r.constraints_batch(&q, &mut out);
+            r.constraints_batch(&q, &mut out).unwrap();
             for (q, o) in q.iter().zip(&out) {
                 assert_eq!(*o, r.constraints(q), "{}", m::SOURCE);
             }
@@ -133,14 +125,14 @@ fn constraints_batch_equals_one_by_one() {
             use $m as m;
             let r = m::$ty::default();
             let mut q: Vec<m::Joints> = (0..1027)
-                .map(|_| std::array::from_fn(|_| rng.next()))
+                .map(|_| std::array::from_fn(|_| rng.range(-3.1, 3.1)))
                 .collect();
             q[9] = [3.0e7; m::NUM_JOINTS];
             let g: Vec<m::Gammas> = (0..1027)
-                .map(|_| std::array::from_fn(|_| rng.next() * 0.2))
+                .map(|_| std::array::from_fn(|_| rng.range(-3.1, 3.1) * 0.2))
                 .collect();
             let mut out = vec![(m::PMatrix::zeros(), m::QMatrix::zeros()); q.len()];
-            r.constraints_batch(&q, &g, &mut out);
+            r.constraints_batch(&q, &g, &mut out).unwrap();
             for ((q, g), o) in q.iter().zip(&g).zip(&out) {
                 assert_eq!(*o, r.constraints(q, g), "{}", m::SOURCE);
             }
@@ -155,6 +147,82 @@ fn constraints_batch_equals_one_by_one() {
 }
 
 #[test]
+fn batches_refuse_mismatched_lengths_without_writing() {
+    // The one lengths policy: a `DimError` naming the argument, nothing written, no panic;
+    // for the scalar and the SIMD modules, planar and spatial, nalgebra pairs and lanes.
+    use awr_core::DimError;
+    use awr_core::simd::F64x4;
+    use awr_fixtures::simd;
+    use awr_robots::{roamer_yaml, rocker_bogie_urdf};
+    let err = |argument, expected, got| {
+        Err(DimError {
+            argument,
+            expected,
+            got,
+        })
+    };
+    macro_rules! planar {
+        ($m:path, $ty:ident) => {{
+            use $m as m;
+            let r = m::$ty::default();
+            let q = vec![[0.3; m::NUM_JOINTS]; 5];
+            let sentinel = (m::PMatrix::repeat(7.0), m::QMatrix::repeat(7.0));
+            let mut out = vec![sentinel; 4];
+            assert_eq!(r.constraints_batch(&q, &mut out), err("out", 5, 4));
+            assert!(out.iter().all(|o| *o == sentinel));
+            assert_eq!(r.constraints_batch(&q[..4], &mut out), Ok(()));
+        }};
+    }
+    planar!(roamer_yaml, Roamer);
+    planar!(simd::roamer_yaml, Roamer);
+    macro_rules! spatial {
+        ($m:path, $ty:ident) => {{
+            use $m as m;
+            let r = m::$ty::default();
+            let q = vec![[0.3; m::NUM_JOINTS]; 3];
+            let g = vec![[0.1; m::NUM_WHEELS]; 2];
+            let sentinel = (m::PMatrix::repeat(7.0), m::QMatrix::repeat(7.0));
+            let mut out = vec![sentinel; 3];
+            assert_eq!(r.constraints_batch(&q, &g, &mut out), err("gamma", 3, 2));
+            assert_eq!(r.constraints_batch(&q, &g, &mut out[..2]), err("out", 3, 2));
+            assert!(out.iter().all(|o| *o == sentinel));
+            assert_eq!(r.constraints_batch(&q[..2], &g, &mut out[..2]), Ok(()));
+        }};
+    }
+    spatial!(rocker_bogie_urdf, RockerBogie);
+    spatial!(simd::rocker_bogie_urdf, RockerBogie);
+    {
+        use simd::roamer_yaml as m;
+        let r = m::Roamer::default();
+        let ql = vec![[F64x4::splat(0.3); m::NUM_JOINTS]; 2];
+        let mut out = vec![(
+            m::PLanes::from_element(F64x4::ZERO),
+            m::QLanes::from_element(F64x4::ZERO),
+        )];
+        assert_eq!(r.constraints_batch_lanes(&ql, &mut out), err("out", 2, 1));
+        assert_eq!(out[0].0[(0, 0)], F64x4::ZERO);
+    }
+    {
+        use simd::rocker_bogie_urdf as m;
+        let r = m::RockerBogie::default();
+        let ql = vec![[F64x4::splat(0.3); m::NUM_JOINTS]; 2];
+        let gl = vec![[F64x4::splat(0.1); m::NUM_WHEELS]; 1];
+        let mut out = vec![
+            (
+                m::PLanes::from_element(F64x4::ZERO),
+                m::QLanes::from_element(F64x4::ZERO)
+            );
+            2
+        ];
+        assert_eq!(
+            r.constraints_batch_lanes(&ql, &gl, &mut out),
+            err("gamma", 2, 1)
+        );
+        assert_eq!(out[1].1[(0, 0)], F64x4::ZERO);
+    }
+}
+
+#[test]
 fn lane_batches_equal_one_by_one_and_the_portable_instance_agrees() {
     // `constraints_batch_lanes` (four configurations per lane vector) equals
     // `constraints` of each configuration bit for bit (same kernel per lane, the lane
@@ -162,18 +230,18 @@ fn lane_batches_equal_one_by_one_and_the_portable_instance_agrees() {
     // AVX2 and FMA runs) agrees with the dispatched one to 1e-15 and so to the interpreted
     // path as well as the scalar module does.
     use awr_core::simd::{F64x4, Portable};
-    use awr_robots::simd;
-    let mut rng = Rng(5);
+    use awr_fixtures::simd;
+    let mut rng = Rng::new(5);
     let mut worst: f64 = 0.0;
     macro_rules! check {
         ($m:path, $ty:ident, $j:expr, $g:expr) => {{
             use $m as m;
             let r = m::$ty::default();
             let q: Vec<[f64; $j]> = (0..64)
-                .map(|_| std::array::from_fn(|_| (rng.next() - 0.5) * 20.0))
+                .map(|_| std::array::from_fn(|_| (rng.range(-3.1, 3.1) - 0.5) * 20.0))
                 .collect();
             let g: Vec<[f64; $g]> = (0..64)
-                .map(|_| std::array::from_fn(|_| rng.next() * 0.2))
+                .map(|_| std::array::from_fn(|_| rng.range(-3.1, 3.1) * 0.2))
                 .collect();
             let lanes = |x: &[[f64; $j]]| -> [F64x4; $j] {
                 std::array::from_fn(|j| F64x4([x[0][j], x[1][j], x[2][j], x[3][j]]))
@@ -196,7 +264,7 @@ fn lane_batches_equal_one_by_one_and_the_portable_instance_agrees() {
             );
             ql.len()
         ];
-        r.constraints_batch_lanes(&ql, &mut out);
+        r.constraints_batch_lanes(&ql, &mut out).unwrap();
         for (k, q) in q.iter().enumerate() {
             let (p, qm) = r.constraints(q);
             let (pl, qml) = &out[k / 4];
@@ -217,7 +285,7 @@ fn lane_batches_equal_one_by_one_and_the_portable_instance_agrees() {
             );
             ql.len()
         ];
-        r.constraints_batch_lanes(&ql, &mut out);
+        r.constraints_batch_lanes(&ql, &mut out).unwrap();
         for (k, q) in q.iter().enumerate() {
             let (p, qm) = r.constraints(q);
             let (pl, qml) = &out[k / 4];
@@ -233,7 +301,7 @@ fn lane_batches_equal_one_by_one_and_the_portable_instance_agrees() {
         let zero = F64x4::ZERO;
         let mut out =
             vec![(m::PLanes::from_element(zero), m::QLanes::from_element(zero)); ql.len()];
-        r.constraints_batch_lanes(&ql, &gl, &mut out);
+        r.constraints_batch_lanes(&ql, &gl, &mut out).unwrap();
         for (k, (q, g)) in q.iter().zip(&g).enumerate() {
             let (p, qm) = r.constraints(q, g);
             let (pl, qml) = &out[k / 4];
@@ -253,7 +321,7 @@ fn lanes_with_far_angles_and_every_instance_equal_one_by_one() {
     // of its configuration with the same instruction set, bit for bit — for the baseline
     // instance, AVX2+FMA and AVX-512, whichever this machine has.
     use awr_core::simd::{F64x4, Kernel, Portable, Simd, dispatch_with};
-    use awr_robots::simd::{roamer_yaml as ro, rocker_bogie_urdf as rb};
+    use awr_fixtures::simd::{roamer_yaml as ro, rocker_bogie_urdf as rb};
     // Equal bits, or both NaN (an infinite angle; NaN payloads are not specified).
     fn same(x: f64, y: f64) -> bool {
         x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan())
@@ -303,14 +371,14 @@ fn lanes_with_far_angles_and_every_instance_equal_one_by_one() {
             far_blocks
         }
     }
-    let mut rng = Rng(17);
+    let mut rng = Rng::new(17);
     let mut gen_q = |n: usize| -> Vec<f64> {
         (0..n)
             .map(|i| match i % 211 {
                 5 => 3.0e7,
                 100 => -f64::INFINITY,
                 170 => 1.048_577e6,
-                _ => (rng.next() - 0.5) * 40.0,
+                _ => (rng.range(-3.1, 3.1) - 0.5) * 40.0,
             })
             .collect()
     };

@@ -9,6 +9,9 @@ thread_local! {
     static ALLOCS: Cell<usize> = const { Cell::new(0) };
 }
 
+// The workspace denies `unsafe_code`; a global allocator cannot be written without it (the
+// trait is `unsafe`): this test-only wrapper forwards to `System` and counts.
+#[allow(unsafe_code)]
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
         ALLOCS.with(|c| c.set(c.get() + 1));
@@ -65,7 +68,8 @@ fn generated_evaluation_allocates_nothing() {
 
 #[test]
 fn simd_and_batched_evaluation_allocate_nothing() {
-    use awr_robots::{roamer_yaml, rocker_bogie_urdf, simd};
+    use awr_fixtures::simd;
+    use awr_robots::{roamer_yaml, rocker_bogie_urdf};
     let roamer = simd::roamer_yaml::Roamer::default();
     let rover = simd::rocker_bogie_urdf::RockerBogie::default();
     let scalar = roamer_yaml::Roamer::default();
@@ -102,10 +106,10 @@ fn simd_and_batched_evaluation_allocate_nothing() {
                 &[x; rocker_bogie_urdf::NUM_WHEELS],
             );
             sink += p[(0, 0)];
-            roamer.constraints_batch(&qs, &mut out);
-            scalar.constraints_batch(&qs, &mut out_s);
-            rover.constraints_batch(&qr, &gr, &mut out_r);
-            roamer.constraints_batch_lanes(&ql, &mut out_l);
+            roamer.constraints_batch(&qs, &mut out).unwrap();
+            scalar.constraints_batch(&qs, &mut out_s).unwrap();
+            rover.constraints_batch(&qr, &gr, &mut out_r).unwrap();
+            roamer.constraints_batch_lanes(&ql, &mut out_l).unwrap();
             sink += out_l[1].0[(0, 0)].0[2];
             sink += out[66].0[(0, 0)] + out_s[3].1[(1, 0)] + out_r[8].0[(0, 0)];
             // The lane controller steps.
