@@ -144,8 +144,8 @@ fn urdf_rs_robots_equal_awrs_own_reading() {
                 .map(|i| 3.0 * (1.7 * i as f64 + 0.9 * k as f64 + 0.3).sin())
                 .collect();
             let g: Vec<f64> = (0..nw).map(|i| (0.7 * i as f64 + k as f64).cos()).collect();
-            let (pa, qa) = na.matrices(&q, &g);
-            let (pb, qb) = nb.matrices(&q, &g);
+            let (pa, qa) = na.matrices(&q, &g).unwrap();
+            let (pb, qb) = nb.matrices(&q, &g).unwrap();
             worst = worst.max(difference(&pa, &pb)).max(difference(&qa, &qb));
         }
         if worst > 1e-12 {

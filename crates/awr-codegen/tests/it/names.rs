@@ -256,11 +256,11 @@ fn run(
         let g: Vec<f64> = (0..base.wheels.len())
             .map(|w| 0.05 * (w + k) as f64)
             .collect();
-        let (pa, qa) = a.matrices(&q, &g);
-        let (pb, qb) = b.matrices(&q, &g);
+        let (pa, qa) = a.matrices(&q, &g).unwrap();
+        let (pb, qb) = b.matrices(&q, &g).unwrap();
         prop_assert_eq!(&pa, &pb);
         prop_assert_eq!(&qa, &qb);
-        let (ps, qs) = model.eval(&q, &g);
+        let (ps, qs) = model.eval(&q, &g).unwrap();
         let worst = awr_approx::max_abs_diff_matrix(&ps, &pa)
             .max(awr_approx::max_abs_diff_matrix(&qs, &qa));
         prop_assert!(worst < 1e-12, "symbolic vs interpreted: {worst}\n{text}");
