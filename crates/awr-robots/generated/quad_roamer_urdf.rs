@@ -610,14 +610,20 @@ impl QuadRoamer {
     ///
     /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
     ///
-    /// # Panics
+    /// # Errors
     ///
-    /// If the slices' lengths differ.
-    pub fn constraints_batch(&self, q: &[Joints], out: &mut [(PMatrix, QMatrix)]) {
-        assert_eq!(q.len(), out.len(), "constraints_batch: q and out lengths differ");
+    /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
+    /// written then.
+    pub fn constraints_batch(
+        &self,
+        q: &[Joints],
+        out: &mut [(PMatrix, QMatrix)],
+    ) -> Result<(), ::awr_core::DimError> {
+        ::awr_core::check_len("out", out.len(), q.len())?;
         for (i, o) in out.iter_mut().enumerate() {
             *o = self.constraints(&q[i]);
         }
+        Ok(())
     }
     ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
     ///
