@@ -43,7 +43,14 @@ pub fn diffdrive_step(q: &[f64; 4], xd: &[f64; 3]) -> ([f64; 4], StepReport) {
         residual: libm::sqrt(2.0 * vy * vy),
         ..StepReport::default()
     };
-    let report = finish_step(&mut out, &LIMITS, report);
+    // The castor is passive: solved for (its rates are the motion the constraints make),
+    // never commanded, as the generated step (`finish_step_actuated`).
+    let report = awr_core::kernels::finish_step_actuated(
+        &mut out,
+        &LIMITS,
+        &[true, true, false, false],
+        report,
+    );
     (out, report)
 }
 
