@@ -9,6 +9,7 @@ mod common;
 mod constraints;
 mod fuzz_corpus;
 mod generate;
+mod hostile;
 mod mesh;
 mod model_fixtures;
 mod real_urdf;

@@ -63,10 +63,9 @@ pub fn csv_header(run: &Run) -> Vec<String> {
     h
 }
 
-/// The CSV text of a run.
-pub fn csv(run: &Run) -> String {
-    let mut out = csv_header(run).join(",");
-    out.push('\n');
+/// The CSV text of a run (RFC 4180: a name with a comma or a quote is quoted).
+pub fn csv(run: &Run) -> Result<String, csv::Error> {
+    let mut rows = vec![csv_header(run)];
     for s in &run.samples {
         let mut row: Vec<String> = vec![format!("{:.4}", s.t)];
         let mut push = |x: f64| row.push(format!("{x:.9e}"));
@@ -96,10 +95,53 @@ pub fn csv(run: &Run) -> String {
             .for_each(|&x| push(x));
         row.push((s.damped as u8).to_string());
         row.push((s.scaled as u8).to_string());
-        out.push_str(&row.join(","));
-        out.push('\n');
+        rows.push(row);
+    }
+    csv_text(&rows)
+}
+
+/// `rows` (the header first) as CSV text with the `csv` crate: fields quoted where RFC
+/// 4180 needs it (a comma, a quote, a line break), `\n` after every record.
+pub(crate) fn csv_text<R: AsRef<[String]>>(rows: &[R]) -> Result<String, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        w.write_record(row.as_ref())?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| csv::Error::from(e.into_error()))?;
+    // Every field is a `&str`, so the text is UTF-8.
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// `text` as HTML character data or an attribute value: `&`, `<`, `>`, `"` and `'` as
+/// character references, so a name from a description file (`x</title><script>…`) stays
+/// text.
+pub fn escape_html(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
     }
     out
+}
+
+/// A JSON document to embed in a `<script type="application/json">` block: `<`, `>` and
+/// `&` written as the JSON escapes `\u003c`, `\u003e`, `\u0026` (the same document to a
+/// JSON parser), so no text in it — `</script>`, `<!--` in a name — can end the block or
+/// change how the page parses it.
+pub fn script_json(value: &serde_json::Value) -> String {
+    value
+        .to_string()
+        .replace('<', "\\u003c")
+        .replace('>', "\\u003e")
+        .replace('&', "\\u0026")
 }
 
 pub(crate) fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> awr_model::Diagnostic + '_ {
@@ -164,7 +206,7 @@ pub fn write_all(
     for run in runs {
         let key = run.family.name();
         let p = dir.join(format!("{key}.csv"));
-        std::fs::write(&p, csv(run)).map_err(err(&p))?;
+        std::fs::write(&p, csv(run).map_err(err(&p))?).map_err(err(&p))?;
         files.push(p);
         summary.insert(key.into(), run_summary(run, transient, dir)?);
         let p = dir.join(format!("path_{key}.svg"));
@@ -326,9 +368,14 @@ fn animation_html_views(robot: &str, views: &[Vec<&Run>], g: &Geometry) -> Strin
         "radius": g.chassis_radius(),
         "views": views,
     });
+    // One pass over the template: neither value is searched for the other's marker (a
+    // robot named `__DATA__` stays its name).
+    let title = escape_html(&format!("{robot}: awr simulate"));
     ANIMATION_TEMPLATE
-        .replace("__TITLE__", &format!("{robot}: awr simulate"))
-        .replace("__DATA__", &data.to_string().replace("</", "<\\/"))
+        .split("__DATA__")
+        .map(|part| part.replace("__TITLE__", &title))
+        .collect::<Vec<_>>()
+        .join(&script_json(&data))
 }
 
 const ANIMATION_TEMPLATE: &str = r#"<!DOCTYPE html>
@@ -918,8 +965,9 @@ pub fn compare_error_plot(path: &Path, runs: &[&Run]) -> DrawResult {
     Ok(())
 }
 
-/// A short text table of the summaries. Robots with posture joints (the ROAMeR) get the
-/// paper's columns (hip RMS, support-triangle sides); the others the slip after the
+/// A short text table of the summaries, every value with its unit. Robots with posture
+/// joints (the ROAMeR) get the paper's columns (posture-joint RMS, slip max, the range of
+/// the support polygon's sides through the leg ends); the others the slip after the
 /// transient, the slip their controller expected, and the least rate scale.
 pub fn summary_table(runs: &[Run], transient: f64) -> String {
     let mut s = String::new();
@@ -927,8 +975,8 @@ pub fn summary_table(runs: &[Run], transient: f64) -> String {
     if posture {
         let _ = writeln!(
             s,
-            "{:<10} {:>12} {:>14} {:>12} {:>11} {:>16}",
-            "scheme", "path RMS", "heading RMS", "hip RMS", "slip max", "triangle side"
+            "{:<10} {:>12} {:>14} {:>12} {:>12} {:>15}",
+            "scheme", "path RMS", "heading RMS", "posture RMS", "slip max", "support side"
         );
     } else {
         let _ = writeln!(
@@ -942,7 +990,7 @@ pub fn summary_table(runs: &[Run], transient: f64) -> String {
         if posture {
             let _ = writeln!(
                 s,
-                "{:<10} {:>10.3} mm {:>10.3} mrad {:>8.2e} rad {:>11.2e} {:>6.3}–{:.3} m",
+                "{:<10} {:>10.3} mm {:>10.3} mrad {:>8.2e} rad {:>8.2e} m/s {:>6.3}–{:.3} m",
                 r.family.name(),
                 m.path_rms_m * 1e3,
                 m.heading_rms_rad * 1e3,
@@ -967,7 +1015,7 @@ pub fn summary_table(runs: &[Run], transient: f64) -> String {
     let _ = if posture {
         write!(
             s,
-            "(RMS over t ≥ {transient} s; slip and triangle over the whole run)"
+            "(RMS over t ≥ {transient} s; slip and support sides over the whole run)"
         )
     } else {
         write!(
@@ -998,23 +1046,28 @@ pub fn write_rover(
     summary.insert("transient_s".into(), sc.transient.into());
     for run in runs {
         let key = run.controller.name();
-        let mut csv = String::from("t,x,y,z,roll,pitch,yaw");
-        for j in &run.joint_names {
-            let _ = write!(csv, ",q_{j}");
-        }
-        for w in 0..run.radii.len() {
-            let _ = write!(csv, ",gamma_{}", w + 1);
-        }
-        csv.push_str(",slip_mps\n");
+        let mut header: Vec<String> = ["t", "x", "y", "z", "roll", "pitch", "yaw"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        header.extend(run.joint_names.iter().map(|j| format!("q_{j}")));
+        header.extend((1..=run.radii.len()).map(|w| format!("gamma_{w}")));
+        header.push("slip_mps".into());
+        let mut rows = vec![header];
         for s in &run.samples {
-            let _ = write!(csv, "{}", s.t);
-            for v in s.pose.iter().chain(&s.q).chain(&s.gamma) {
-                let _ = write!(csv, ",{v:.9}");
-            }
-            let _ = writeln!(csv, ",{:.9}", s.slip);
+            let mut row = vec![s.t.to_string()];
+            row.extend(
+                s.pose
+                    .iter()
+                    .chain(&s.q)
+                    .chain(&s.gamma)
+                    .map(|v| format!("{v:.9}")),
+            );
+            row.push(format!("{:.9}", s.slip));
+            rows.push(row);
         }
         let p = dir.join(format!("{key}.csv"));
-        std::fs::write(&p, csv).map_err(err(&p))?;
+        std::fs::write(&p, csv_text(&rows).map_err(err(&p))?).map_err(err(&p))?;
         files.push(p);
         let s = serde_json::to_value(run.summary(sc.transient)).map_err(err(dir))?;
         summary.insert(key.into(), s);
@@ -1149,4 +1202,39 @@ fn rover_side_plot(
     }
     root.present()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_fields_with_commas_quotes_and_newlines_read_back() {
+        let rows = vec![
+            vec!["t".to_string(), "q_a,\"b\"".into(), "q_c\nd".into()],
+            vec!["0".to_string(), "1.5".into(), "-2".into()],
+        ];
+        let text = csv_text(&rows).unwrap();
+        assert_eq!(text, "t,\"q_a,\"\"b\"\"\",\"q_c\nd\"\n0,1.5,-2\n");
+        let mut r = csv::Reader::from_reader(text.as_bytes());
+        let header: Vec<&str> = r.headers().unwrap().iter().collect();
+        assert_eq!(header, rows[0]);
+        let values: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+        assert_eq!(values.len(), 1);
+        assert_eq!(values[0].iter().collect::<Vec<_>>(), rows[1]);
+    }
+
+    #[test]
+    fn embedded_json_cannot_end_its_script_block() {
+        let name = "</script><!--<script>&'\"";
+        let v = serde_json::json!({ "robot": name });
+        let text = script_json(&v);
+        assert!(!text.contains('<') && !text.contains('>') && !text.contains('&'));
+        let back: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(back["robot"], name);
+        assert_eq!(
+            escape_html(name),
+            "&lt;/script&gt;&lt;!--&lt;script&gt;&amp;&#39;&quot;"
+        );
+    }
 }

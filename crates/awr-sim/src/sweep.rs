@@ -190,40 +190,54 @@ pub struct SweepPoint {
     pub summary: Summary,
 }
 
-const CSV_HEADER: &str = "key,value,plant,family,path_rms_m,path_max_m,heading_rms_rad,hip_rms_rad,slip_max_after_transient,slip_rms_mps,residual_max_after_transient,torque_max_nm,torque_rms_nm,fight_rms_nm";
+const CSV_HEADER: [&str; 14] = [
+    "key",
+    "value",
+    "plant",
+    "family",
+    "path_rms_m",
+    "path_max_m",
+    "heading_rms_rad",
+    "hip_rms_rad",
+    "slip_max_after_transient",
+    "slip_rms_mps",
+    "residual_max_after_transient",
+    "torque_max_nm",
+    "torque_rms_nm",
+    "fight_rms_nm",
+];
 
 /// The CSV of a sweep: one row per point (the kinematic reference rows have an empty
 /// value).
-pub fn csv(key: SweepKey, points: &[SweepPoint]) -> String {
-    let mut out = String::from(CSV_HEADER);
-    out.push('\n');
+pub fn csv(key: SweepKey, points: &[SweepPoint]) -> Result<String, csv::Error> {
+    let mut rows = vec![CSV_HEADER.map(String::from).to_vec()];
     for p in points {
         let m = &p.summary;
-        let _ = write!(
-            out,
-            "{},{},{},{}",
-            key.name(),
+        let mut row = vec![
+            key.name().to_string(),
             p.value.map_or(String::new(), |v| v.to_string()),
-            p.plant,
-            p.family.name()
+            p.plant.to_string(),
+            p.family.name().to_string(),
+        ];
+        row.extend(
+            [
+                m.path_rms_m,
+                m.path_max_m,
+                m.heading_rms_rad,
+                m.hip_rms_rad,
+                m.slip_max_after_transient,
+                m.slip_rms_mps,
+                m.residual_max_after_transient,
+                m.torque_max_nm,
+                m.torque_rms_nm,
+                m.fight_rms_nm,
+            ]
+            .iter()
+            .map(|x| format!("{x:.6e}")),
         );
-        for x in [
-            m.path_rms_m,
-            m.path_max_m,
-            m.heading_rms_rad,
-            m.hip_rms_rad,
-            m.slip_max_after_transient,
-            m.slip_rms_mps,
-            m.residual_max_after_transient,
-            m.torque_max_nm,
-            m.torque_rms_nm,
-            m.fight_rms_nm,
-        ] {
-            let _ = write!(out, ",{x:.6e}");
-        }
-        out.push('\n');
+        rows.push(row);
     }
-    out
+    crate::output::csv_text(&rows)
 }
 
 /// Three significant digits, plain below 10⁵ and from 10⁻³, else scientific.
@@ -469,7 +483,7 @@ pub fn write(
     std::fs::create_dir_all(dir).map_err(err(dir))?;
     let mut files = Vec::new();
     let p = dir.join(format!("sweep_{}.csv", key.name()));
-    std::fs::write(&p, csv(key, points)).map_err(err(&p))?;
+    std::fs::write(&p, csv(key, points).map_err(err(&p))?).map_err(err(&p))?;
     files.push(p);
     let p = dir.join(format!("sweep_{}.md", key.name()));
     std::fs::write(&p, table(key, points)).map_err(err(&p))?;

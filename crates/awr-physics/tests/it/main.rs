@@ -162,7 +162,7 @@ fn short_paper_runs(families: &[awr_core::Family]) -> Vec<String> {
         .map(|&f| {
             let run = run_on(&mut p, &r, &sc, f);
             assert_eq!(run.plant, "rapier");
-            awr_sim::output::csv(&run)
+            awr_sim::output::csv(&run).unwrap()
         })
         .collect()
 }
@@ -187,7 +187,10 @@ fn two_identical_runs_give_identical_output() {
     let b = short_paper_run();
     assert_eq!(a, b);
     // The physical columns are there: per-wheel slip, torques, the fighting torque.
-    let header = a.lines().next().unwrap();
+    let header = csv::Reader::from_reader(a.as_bytes())
+        .headers()
+        .unwrap()
+        .clone();
     for col in [
         "slip_wheel_1",
         "torque_hip_1",
@@ -195,10 +198,7 @@ fn two_identical_runs_give_identical_output() {
         "fight",
         "residual",
     ] {
-        assert!(
-            header.split(',').any(|c| c == col),
-            "{col} missing: {header}"
-        );
+        assert!(header.iter().any(|c| c == col), "{col} missing: {header:?}");
     }
 }
 
