@@ -78,12 +78,12 @@ fn generate_takes_absolute_paths_and_writes_no_machine_path() {
         awr(&["generate", "robots/tricycle.urdf"]).stdout
     );
     // Outside the current directory: the file name only, never the machine's path.
-    let dir = std::env::temp_dir().join(format!("awr-cli-gen-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-cli-gen");
     std::fs::create_dir_all(&dir).unwrap();
     let outside = dir.join("tricycle.urdf");
     std::fs::copy(format!("{root}/robots/tricycle.urdf"), &outside).unwrap();
     let run = awr(&["generate", outside.to_str().unwrap()]);
-    std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(run.code, 0, "{}", run.stderr);
     let first = run.stdout.lines().next().unwrap_or_default();
     assert!(first.contains(" from tricycle.urdf; "), "{first}");
@@ -260,7 +260,8 @@ fn generated_finds_a_built_in_robot_by_absolute_path() {
 #[test]
 fn bench_runs_the_benchmark_binary_or_says_how_to_build_it() {
     // A copy of `awr` alone in a directory, with an empty PATH: no `awr-bench` to run.
-    let dir = std::env::temp_dir().join(format!("awr-bench-missing-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-bench-missing");
     std::fs::create_dir_all(&dir).unwrap();
     let exe = dir.join("awr");
     std::fs::copy(env!("CARGO_BIN_EXE_awr"), &exe).unwrap();
@@ -286,5 +287,4 @@ fn bench_runs_the_benchmark_binary_or_says_how_to_build_it() {
         stderr.contains("awr-bench") && stderr.contains("cargo build --release -p awr-bench"),
         "{stderr}"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }

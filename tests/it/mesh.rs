@@ -10,27 +10,22 @@ use awr_model::{LoadOptions, Robot, load_urdf_str};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// A scratch directory removed on drop.
-struct Scratch(PathBuf);
+/// A scratch directory, removed when dropped (also when the test fails).
+struct Scratch(PathBuf, #[allow(dead_code)] tempfile::TempDir);
 
 impl Scratch {
     fn new(name: &str) -> Scratch {
-        let d = std::env::temp_dir().join(format!("awr-mesh-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        Scratch(d)
+        let d = tempfile::Builder::new()
+            .prefix(&format!("awr-mesh-{name}-"))
+            .tempdir()
+            .unwrap();
+        Scratch(d.path().to_path_buf(), d)
     }
     fn write(&self, rel: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
         let p = self.0.join(rel);
         std::fs::create_dir_all(p.parent().unwrap()).unwrap();
         std::fs::write(&p, bytes).unwrap();
         p
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
     }
 }
 

@@ -168,7 +168,8 @@ fn many_errors_are_all_reported() {
 
 #[test]
 fn oversized_file_is_refused() {
-    let dir = std::env::temp_dir().join(format!("awr-big-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-big");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("big.urdf");
     let mut text = String::from("<robot name=\"big\">\n");
@@ -178,7 +179,6 @@ fn oversized_file_is_refused() {
     text.push_str("</robot>\n");
     std::fs::write(&path, text).unwrap();
     let run = awr(&["check", path.to_str().unwrap()]);
-    std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(run.code, 1);
     assert!(run.stderr.contains("16 MiB limit"), "{}", run.stderr);
 }

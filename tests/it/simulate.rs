@@ -116,7 +116,8 @@ fn ideal_actuators_do_not_slip() {
 
 #[test]
 fn wheel_radius_error_and_noise_are_tolerated() {
-    let out = std::env::temp_dir().join(format!("awr-sim-robust-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("awr-sim-robust");
     let scenario = out.with_extension("yaml");
     let text = awr_sim::PAPER_CIRCLE
         .replace("wheel_radius_error: 0.0", "wheel_radius_error: 0.02")
@@ -138,8 +139,6 @@ fn wheel_radius_error_and_noise_are_tolerated() {
     assert!(path < 0.01, "{path}");
     // The plant's larger wheels make the commanded rates inconsistent with the true motion.
     assert!(s["scheme1"]["slip_max_after_transient"].as_f64().unwrap() > 1e-6);
-    std::fs::remove_dir_all(&out).unwrap();
-    std::fs::remove_file(&scenario).unwrap();
 }
 
 /// The JSON data of an animation page.
@@ -180,7 +179,8 @@ fn short_paper(dir: &Path, duration: &str, transient: &str) -> std::path::PathBu
 
 #[test]
 fn simulate_writes_valid_outputs() {
-    let out = std::env::temp_dir().join(format!("awr-sim-out-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("awr-sim-out");
     let r = awr(&["simulate", "--out", out.to_str().unwrap()]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(
@@ -223,8 +223,7 @@ fn simulate_writes_valid_outputs() {
     let frames = |i: usize| &views[i]["layers"][0]["frames"];
     assert_eq!(frames(0).as_array().unwrap().len(), 351);
     assert_eq!(frames(1)[350]["t"].as_f64(), Some(7.0));
-    let csv = std::fs::read_to_string(out.join("scheme1.csv")).unwrap();
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let (header, rows) = crate::common::read_csv(&out.join("scheme1.csv"));
     let joints = [
         "hip_1", "steer_1", "wheel_1", "hip_2", "steer_2", "wheel_2", "hip_3", "steer_3", "wheel_3",
     ];
@@ -278,12 +277,8 @@ fn simulate_writes_valid_outputs() {
         .map(|s| s.to_string()),
     );
     assert_eq!(header, expect);
-    assert_eq!(csv.lines().count(), 1 + 7001);
-    assert!(
-        csv.lines()
-            .skip(1)
-            .all(|l| l.split(',').count() == expect.len())
-    );
+    assert_eq!(rows.len(), 7001);
+    assert!(rows.iter().all(|r| r.len() == expect.len()));
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     for scheme in ["scheme1", "scheme2"] {
@@ -298,12 +293,12 @@ fn simulate_writes_valid_outputs() {
             assert!(s[scheme][key].is_number(), "{scheme}.{key}");
         }
     }
-    std::fs::remove_dir_all(&out).unwrap();
 }
 
 #[test]
 fn simulate_any_robot_file_and_refuse_what_cannot_work() {
-    let out = std::env::temp_dir().join(format!("awr-sim-any-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("awr-sim-any");
     // The URDF ROAMeR, interpreted (its overlay names the posture joints), on a short run.
     let scenario = out.with_extension("yaml");
     std::fs::write(
@@ -432,15 +427,13 @@ fn simulate_any_robot_file_and_refuse_what_cannot_work() {
         "{}",
         t.stderr
     );
-    let _ = std::fs::remove_dir_all(&out);
-    let _ = std::fs::remove_file(&scenario);
-    let _ = std::fs::remove_file(&bare);
 }
 
 #[test]
 fn simulate_on_the_rapier_plant() {
     // A short paper run on rapier, chosen by the scenario file and by --plant.
-    let dir = std::env::temp_dir().join(format!("awr-sim-rapier-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-sim-rapier");
     std::fs::create_dir_all(&dir).unwrap();
     let text = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-circle.yaml"),
@@ -490,7 +483,6 @@ fn simulate_on_the_rapier_plant() {
     let r = simulate_cli("robots/roamer.yaml", "1", &sc, &out);
     assert_eq!(r.code, 1);
     assert!(r.stderr.contains("physics.mu"), "{}", r.stderr);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// Every robot awr can control simulates with its default controller on its default
@@ -619,7 +611,8 @@ fn undrivable_chassis_motions_are_counted_and_warned_about() {
             "{source}"
         );
     }
-    let out = std::env::temp_dir().join("awr-undrivable");
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("awr-undrivable");
     let r = awr(&[
         "simulate",
         "tests/fixtures/analyze/omni_parallel.yaml",
@@ -636,7 +629,8 @@ fn undrivable_chassis_motions_are_counted_and_warned_about() {
 
 #[test]
 fn plant_both_overlays_the_kinematic_and_the_rapier_run() {
-    let dir = std::env::temp_dir().join(format!("awr-sim-both-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-sim-both");
     std::fs::create_dir_all(&dir).unwrap();
     let sc = short_paper(&dir, "0.3", "0.1");
     let out = dir.join("out");
@@ -714,12 +708,12 @@ fn plant_both_overlays_the_kinematic_and_the_rapier_run() {
     assert_eq!(fk.len(), 16);
     assert_eq!(fk.len(), fr.len());
     assert_ne!(fk[15]["pose"], fr[15]["pose"]);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn sweeps_write_a_figure_a_table_and_a_csv() {
-    let dir = std::env::temp_dir().join(format!("awr-sim-sweep-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-sim-sweep");
     std::fs::create_dir_all(&dir).unwrap();
     let sc = short_paper(&dir, "0.25", "0.1");
     let out = dir.join("out");
@@ -739,22 +733,18 @@ fn sweeps_write_a_figure_a_table_and_a_csv() {
     let r = sweep(&["--sweep", "mu=0.9,0.05"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(r.stdout.contains("| μ = 0.05 | Scheme I |"), "{}", r.stdout);
-    let csv = std::fs::read_to_string(out.join("sweep_mu.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').collect())
-        .collect();
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let (header, rows) = crate::common::read_csv(&out.join("sweep_mu.csv"));
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    assert_eq!(rows.len(), 3, "{csv}");
+    assert_eq!(rows.len(), 3, "{rows:?}");
     assert_eq!(
-        rows.iter().map(|r| (r[1], r[2])).collect::<Vec<_>>(),
+        rows.iter()
+            .map(|r| (r[1].as_str(), r[2].as_str()))
+            .collect::<Vec<_>>(),
         [("0.9", "rapier"), ("0.05", "rapier"), ("", "kinematic")]
     );
     // At μ = 0.05 the wheels cannot carry the start's accelerations: they slide more.
-    let slip = |r: &Vec<&str>| r[col("slip_max_after_transient")].parse::<f64>().unwrap();
-    assert!(slip(&rows[1]) > slip(&rows[0]), "{csv}");
+    let slip = |r: &Vec<String>| r[col("slip_max_after_transient")].parse::<f64>().unwrap();
+    assert!(slip(&rows[1]) > slip(&rows[0]), "{rows:?}");
     assert!(
         std::fs::read_to_string(out.join("sweep_mu.md"))
             .unwrap()
@@ -797,7 +787,6 @@ fn sweeps_write_a_figure_a_table_and_a_csv() {
         assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
         assert!(r.stderr.contains(says), "{args:?}: {}", r.stderr);
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// A built-in robot runs through its generated module wherever its file is (a copy outside
@@ -806,7 +795,8 @@ fn sweeps_write_a_figure_a_table_and_a_csv() {
 /// interpreted model.
 #[test]
 fn a_builtin_robot_is_recognised_by_what_it_is_not_how_its_path_is_spelled() {
-    let dir = std::env::temp_dir().join(format!("awr-builtin-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-builtin");
     std::fs::create_dir_all(&dir).unwrap();
     let sc = short_paper(&dir, "0.05", "0.02");
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -828,7 +818,6 @@ fn a_builtin_robot_is_recognised_by_what_it_is_not_how_its_path_is_spelled() {
         assert_eq!(r.code, 0, "{file}: {}", r.stderr);
         assert!(r.stdout.contains(model), "{file}: {}", r.stdout);
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// The rate-limit warning speaks of the path, so it looks after the start transient: the
@@ -836,7 +825,8 @@ fn a_builtin_robot_is_recognised_by_what_it_is_not_how_its_path_is_spelled() {
 /// a 30 rad/s circle saturates for good.
 #[test]
 fn the_rate_limit_warning_ignores_the_start_transient() {
-    let dir = std::env::temp_dir().join(format!("awr-ratewarn-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-ratewarn");
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("out");
     let paper = short_paper(&dir, "0.3", "0.1");
@@ -870,5 +860,4 @@ fn the_rate_limit_warning_ignores_the_start_transient() {
         "{}",
         r.stderr
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -7,16 +7,18 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-fn temp(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("awr-build-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A scratch directory, removed when dropped (also when the test fails).
+fn temp(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("awr-build-{tag}-"))
+        .tempdir()
+        .unwrap()
 }
 
 #[test]
 fn writes_modules_once_and_keeps_unchanged_files() {
-    let out = temp("ok");
+    let tmp = temp("ok");
+    let out = tmp.path().to_path_buf();
     let files = [
         root().join("robots/tricycle.urdf"),
         root().join("robots/swerve.yaml"),
@@ -44,12 +46,12 @@ fn writes_modules_once_and_keeps_unchanged_files() {
         std::fs::metadata(&path).unwrap().modified().unwrap(),
         before
     );
-    std::fs::remove_dir_all(&out).unwrap();
 }
 
 #[test]
 fn all_errors_of_all_files_are_reported_with_file_and_line() {
-    let out = temp("bad");
+    let tmp = temp("bad");
+    let out = tmp.path().to_path_buf();
     let bad = [
         root().join("tests/fixtures/bad/unknown_parameter.yaml"),
         root().join("robots/tricycle.urdf"),
@@ -75,7 +77,6 @@ fn all_errors_of_all_files_are_reported_with_file_and_line() {
         "{text}"
     );
     assert_eq!(e.diagnostics.len(), 4, "{text}");
-    std::fs::remove_dir_all(&out).unwrap();
 }
 
 #[test]
@@ -107,7 +108,8 @@ fn names_and_paths() {
 
 #[test]
 fn controllers_can_be_left_out() {
-    let out = temp("noctl");
+    let tmp = temp("noctl");
+    let out = tmp.path().to_path_buf();
     let files = [root().join("robots/roamer.yaml")];
     let with = awr_build::Builder::new()
         .out_dir(&out)
@@ -128,7 +130,6 @@ fn controllers_can_be_left_out() {
     // The constraints and the structure (with the families that apply) are still there.
     assert!(b.contains("pub fn constraints") && b.contains("pub const FAMILIES"));
     syn_free_parse_check(b);
-    std::fs::remove_dir_all(&out).unwrap();
 }
 
 /// The text is a Rust file (balanced braces and the header): a cheap check that needs no
@@ -136,4 +137,56 @@ fn controllers_can_be_left_out() {
 fn syn_free_parse_check(text: &str) {
     assert!(text.starts_with("// @generated"));
     assert_eq!(text.matches('{').count(), text.matches('}').count());
+}
+
+/// `sync` (what `cargo xtask generate` runs) tells a missing copy from a stale one and an
+/// extra file, and in write mode fixes each, after which there is nothing to do.
+#[test]
+fn sync_names_missing_stale_and_extra_copies() {
+    use awr_build::{SyncMode, SyncReport, sync};
+    let tmp = temp("sync");
+    let robots = tmp.path().join("robots");
+    let dest = tmp.path().join("generated");
+    std::fs::create_dir_all(&robots).unwrap();
+    for f in ["diffdrive.urdf", "tricycle.urdf"] {
+        std::fs::copy(root().join("robots").join(f), robots.join(f)).unwrap();
+    }
+    let check = || sync(&robots, tmp.path(), &dest, SyncMode::Check).unwrap();
+    let missing = check();
+    assert_eq!(
+        missing,
+        SyncReport {
+            modules: 2,
+            missing: vec!["diffdrive_urdf.rs".into(), "tricycle_urdf.rs".into()],
+            ..SyncReport::default()
+        }
+    );
+    assert_eq!(
+        missing.lines(SyncMode::Check),
+        ["missing: diffdrive_urdf.rs, tricycle_urdf.rs"]
+    );
+    assert!(!dest.exists(), "check mode wrote");
+    let wrote = sync(&robots, tmp.path(), &dest, SyncMode::Write).unwrap();
+    assert_eq!(wrote.missing.len(), 2);
+    assert!(check().is_current());
+    assert!(check().lines(SyncMode::Check).is_empty());
+    std::fs::write(dest.join("tricycle_urdf.rs"), "// edited\n").unwrap();
+    std::fs::write(dest.join("old_robot.rs"), "// gone\n").unwrap();
+    let report = check();
+    assert_eq!(
+        report.lines(SyncMode::Check),
+        [
+            "stale: tricycle_urdf.rs",
+            "extra (no description produces it): old_robot.rs"
+        ]
+    );
+    let fixed = sync(&robots, tmp.path(), &dest, SyncMode::Write).unwrap();
+    assert_eq!(
+        fixed.lines(SyncMode::Write),
+        [
+            "rewrote (stale): tricycle_urdf.rs",
+            "removed (no description produces it): old_robot.rs"
+        ]
+    );
+    assert!(check().is_current() && !dest.join("old_robot.rs").exists());
 }
