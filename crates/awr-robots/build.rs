@@ -126,7 +126,8 @@ fn adversarial(root: &std::path::Path, out_dir: &std::path::Path) {
                 .text
                 .lines()
                 .find_map(|l| {
-                    l.strip_prefix("pub struct ")
+                    l.trim_start()
+                        .strip_prefix("pub struct ")
                         .and_then(|r| r.split_whitespace().next())
                         .filter(|t| *t != "Params")
                 })
@@ -162,7 +163,8 @@ fn adversarial(root: &std::path::Path, out_dir: &std::path::Path) {
 fn type_name(text: &str) -> &str {
     text.lines()
         .find_map(|l| {
-            l.strip_prefix("pub struct ")
+            l.trim_start()
+                .strip_prefix("pub struct ")
                 .and_then(|r| r.split_whitespace().next())
                 .filter(|t| *t != "Params")
         })

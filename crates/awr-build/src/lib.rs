@@ -383,10 +383,52 @@ pub enum SyncMode {
     Check,
 }
 
+/// What [`sync`] found: the checked-in copies that differ from what the generator writes
+/// now, those that do not exist, and files no description produces. In
+/// [`SyncMode::Write`] mode each has been fixed (written, or the extra one removed).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct SyncReport {
+    /// Generated modules compared (one per description).
+    pub modules: usize,
+    /// Copies whose text differs from the generator's.
+    pub stale: Vec<String>,
+    /// Copies that do not exist.
+    pub missing: Vec<String>,
+    /// `.rs` files in the destination that no description produces.
+    pub extra: Vec<String>,
+}
+
+impl SyncReport {
+    /// Every copy exists and is current, and there is nothing extra.
+    pub fn is_current(&self) -> bool {
+        self.stale.is_empty() && self.missing.is_empty() && self.extra.is_empty()
+    }
+
+    /// One line per kind of difference, in the words of `mode`: `stale: a.rs` /
+    /// `missing: b.rs` / `extra (no description produces it): c.rs` when checking;
+    /// `rewrote` / `wrote` / `removed` when writing. Empty when current.
+    pub fn lines(&self, mode: SyncMode) -> Vec<String> {
+        let words = match mode {
+            SyncMode::Check => ["stale", "missing", "extra (no description produces it)"],
+            SyncMode::Write => [
+                "rewrote (stale)",
+                "wrote (missing)",
+                "removed (no description produces it)",
+            ],
+        };
+        [&self.stale, &self.missing, &self.extra]
+            .iter()
+            .zip(words)
+            .filter(|(files, _)| !files.is_empty())
+            .map(|(files, word)| format!("{word}: {}", files.join(", ")))
+            .collect()
+    }
+}
+
 /// Keep checked-in copies of the generated modules of every description in `robots` in
-/// `dest` (`cargo xtask generate`). Returns the stale (or rewritten) file names; in `Check`
-/// mode also extra files in `dest` that no description produces.
-pub fn sync(robots: &Path, root: &Path, dest: &Path, mode: SyncMode) -> Result<Vec<String>, Error> {
+/// `dest` (`cargo xtask generate`): compare each with the generator's text and, in
+/// [`SyncMode::Write`] mode, write the stale and missing ones and remove the extra ones.
+pub fn sync(robots: &Path, root: &Path, dest: &Path, mode: SyncMode) -> Result<SyncReport, Error> {
     let io = |e: std::io::Error, p: &Path| {
         Error::one(Diagnostic::error(
             &p.display().to_string(),
@@ -396,7 +438,7 @@ pub fn sync(robots: &Path, root: &Path, dest: &Path, mode: SyncMode) -> Result<V
         ))
     };
     let files = descriptions_in(robots).map_err(|e| io(e, robots))?;
-    let mut stale = Vec::new();
+    let mut report = SyncReport::default();
     let mut diagnostics = Vec::new();
     let mut expected = Vec::new();
     for f in &files {
@@ -411,12 +453,21 @@ pub fn sync(robots: &Path, root: &Path, dest: &Path, mode: SyncMode) -> Result<V
         let name = format!("{}.rs", module_name(f));
         let path = dest.join(&name);
         expected.push(name.clone());
-        let same = std::fs::read(&path).is_ok_and(|old| old == text.as_bytes());
-        if !same {
-            stale.push(name);
-            if mode == SyncMode::Write {
-                write_if_changed(&path, &text).map_err(|e| io(e, &path))?;
+        report.modules += 1;
+        let differs = match std::fs::read(&path) {
+            Ok(old) if old == text.as_bytes() => false,
+            Ok(_) => {
+                report.stale.push(name);
+                true
             }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                report.missing.push(name);
+                true
+            }
+            Err(e) => return Err(io(e, &path)),
+        };
+        if differs && mode == SyncMode::Write {
+            write_if_changed(&path, &text).map_err(|e| io(e, &path))?;
         }
     }
     if let Ok(entries) = std::fs::read_dir(dest) {
@@ -427,13 +478,14 @@ pub fn sync(robots: &Path, root: &Path, dest: &Path, mode: SyncMode) -> Result<V
         extra.sort();
         for n in extra {
             if mode == SyncMode::Write {
-                let _ = std::fs::remove_file(dest.join(&n));
+                let p = dest.join(&n);
+                std::fs::remove_file(&p).map_err(|e| io(e, &p))?;
             }
-            stale.push(n);
+            report.extra.push(n);
         }
     }
     if diagnostics.is_empty() {
-        Ok(stale)
+        Ok(report)
     } else {
         Err(Error { diagnostics })
     }

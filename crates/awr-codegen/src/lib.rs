@@ -148,6 +148,10 @@ pub struct Module {
     pub lanes: bool,
 }
 
+/// The private module of a generated file that holds its items (re-exported with
+/// `pub use self::awr_generated::*`), so one lint allow covers them all.
+pub const INNER_MODULE: &str = "awr_generated";
+
 /// The generator's name and version, as written in headers.
 pub const GENERATOR: &str = concat!("awr-codegen ", env!("CARGO_PKG_VERSION"));
 
@@ -178,22 +182,32 @@ pub fn generate(model: &ConstraintModel, options: &Options) -> Result<Module, Co
     let src = &safe(src);
     let mut file: syn::File =
         syn::parse2(tokens).map_err(|e| CodegenError::Syntax(e.to_string()))?;
-    // A blanket lint allow on every item, as prost and bindgen output carries, so a crate
-    // that `include!`s the module can lint itself pedantically.
-    let allow: syn::Attribute = syn::parse_quote!(#[allow(
-        clippy::all,
-        clippy::pedantic,
-        clippy::nursery,
-        clippy::restriction,
-        missing_docs,
-        unused,
-        unreachable_pub
-    )]);
-    for item in &mut file.items {
-        if let Some(attrs) = item_attrs(item) {
-            attrs.insert(0, allow.clone());
-        }
-    }
+    // One blanket lint allow for the whole module, so a crate that `include!`s it can lint
+    // itself pedantically. An `include!`d file cannot carry an inner `#![allow]`, so the
+    // items live in one private module with the allow on it, re-exported: the including
+    // module sees exactly the items it would see without the wrapper.
+    let items = std::mem::take(&mut file.items);
+    let inner = syn::Ident::new(INNER_MODULE, proc_macro2::Span::call_site());
+    file.items = vec![
+        syn::parse_quote! {
+            #[allow(
+                clippy::all,
+                clippy::pedantic,
+                clippy::nursery,
+                clippy::restriction,
+                missing_docs,
+                unused,
+                unreachable_pub
+            )]
+            mod #inner {
+                #(#items)*
+            }
+        },
+        syn::parse_quote! {
+            #[allow(unused_imports)]
+            pub use self::#inner::*;
+        },
+    ];
     let body = prettyplease::unparse(&file);
     let mut text = String::new();
     text.push_str(&format!(
@@ -242,18 +256,4 @@ pub fn generate(model: &ConstraintModel, options: &Options) -> Result<Module, Co
         counts,
         lanes,
     })
-}
-
-/// The attributes of an item, for the kinds the generator emits.
-fn item_attrs(item: &mut syn::Item) -> Option<&mut Vec<syn::Attribute>> {
-    match item {
-        syn::Item::Const(i) => Some(&mut i.attrs),
-        syn::Item::Struct(i) => Some(&mut i.attrs),
-        syn::Item::Impl(i) => Some(&mut i.attrs),
-        syn::Item::Type(i) => Some(&mut i.attrs),
-        syn::Item::Fn(i) => Some(&mut i.attrs),
-        syn::Item::Static(i) => Some(&mut i.attrs),
-        syn::Item::Enum(i) => Some(&mut i.attrs),
-        _ => None,
-    }
 }

@@ -256,8 +256,12 @@ mod tests {
             let text = crate::generate(&model, &opts).unwrap().text;
             let robot_ty = camel(&model.robot);
             let f = syn::parse_file(&text).unwrap();
+            // The items are in the module that carries the lint allow.
+            let Some(syn::Item::Mod(m)) = f.items.first() else {
+                panic!("{file}: no module first")
+            };
             let mut seen = 0;
-            for item in &f.items {
+            for item in &m.content.as_ref().unwrap().1 {
                 let name = match item {
                     syn::Item::Type(t) => t.ident.to_string(),
                     syn::Item::Struct(s) => s.ident.to_string(),

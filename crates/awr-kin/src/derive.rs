@@ -128,6 +128,14 @@ pub fn derive_branch<S: Scalar>(
         .iter()
         .map(|(j, f)| {
             let joint = &robot.joints[*j];
+            if *j == wheel.joint && joint.kind.is_rotational() {
+                // The wheel's own column in closed form: spinning about the axle a moves
+                // the contact point p = a·offset + r d (d ⊥ a, unit) at a × p = r (a × d),
+                // which is r c_x, so the column is [−r, 0, 0]. Composing the chain's
+                // transforms and their inverse would give the same up to rounding, and turn
+                // the file's `0.09` into `0.08999999999999998`.
+                return [r.neg(), k(0.0), k(0.0)];
+            }
             let ax: V3<S> = joint.axis.map(k);
             let zero = || [k(0.0), k(0.0), k(0.0)];
             let (v, w) = if joint.kind == JointKind::Prismatic {

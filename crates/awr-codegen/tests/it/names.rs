@@ -177,10 +177,22 @@ fn rebound(f: &syn::ImplItemFn) -> Vec<String> {
 
 fn check_text(text: &str) -> Result<(), TestCaseError> {
     let file = syn::parse_file(text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
+    // The items sit in the one module that carries the lint allow.
+    let items = match file.items.as_slice() {
+        [syn::Item::Mod(m), syn::Item::Use(_)] if m.ident == awr_codegen::INNER_MODULE => {
+            &m.content.as_ref().expect("an inline module").1
+        }
+        other => {
+            return Err(TestCaseError::fail(format!(
+                "{} items, not the module and its re-export\n{text}",
+                other.len()
+            )));
+        }
+    };
     // Module-level names are unique per namespace: constants (values), and types with the
     // robot struct (a braced struct is a type only, so `struct M0` beside `const M0` is fine).
     let (mut values, mut types) = (BTreeSet::new(), BTreeSet::new());
-    for item in &file.items {
+    for item in items {
         let (set, name) = match item {
             syn::Item::Const(c) => (&mut values, c.ident.to_string()),
             syn::Item::Struct(s) => (&mut types, s.ident.to_string()),
@@ -189,7 +201,7 @@ fn check_text(text: &str) -> Result<(), TestCaseError> {
         };
         prop_assert!(set.insert(name.clone()), "item {name} twice\n{text}");
     }
-    for item in &file.items {
+    for item in items {
         match item {
             syn::Item::Impl(imp) => {
                 for it in &imp.items {

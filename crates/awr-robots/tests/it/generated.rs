@@ -446,7 +446,7 @@ fn build_script_output_equals_checked_in_copies() {
 #[test]
 fn checked_in_generated_code_is_fresh() {
     let root = root();
-    let stale = awr_build::sync(
+    let report = awr_build::sync(
         &root.join("robots"),
         &root,
         &root.join("crates/awr-robots/generated"),
@@ -454,8 +454,9 @@ fn checked_in_generated_code_is_fresh() {
     )
     .unwrap();
     assert!(
-        stale.is_empty(),
-        "stale generated code: {stale:?}; run `cargo xtask generate` and commit the result"
+        report.is_current(),
+        "generated code: {}; run `cargo xtask generate` and commit the result",
+        report.lines(awr_build::SyncMode::Check).join("; ")
     );
 }
 
