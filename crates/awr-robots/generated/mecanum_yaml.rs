@@ -19,983 +19,720 @@
     unused,
     unreachable_pub
 )]
-/// Robot name.
-pub const NAME: &str = "mecanum";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Description file this module was generated from.
-pub const SOURCE: &str = "robots/mecanum.yaml";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
-pub const PLANAR: bool = true;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows.
-pub const NUM_ROWS: usize = 4;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist components.
-pub const NUM_BODY: usize = 3;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Assembled joints (columns of `Q`).
-pub const NUM_JOINTS: usize = 4;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheels.
-pub const NUM_WHEELS: usize = 4;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist component names.
-pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "wz"];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Row names, wheel by wheel.
-pub const ROW_NAMES: [&str; NUM_ROWS] = [
-    "wheel_fl.a",
-    "wheel_fr.a",
-    "wheel_rl.a",
-    "wheel_rr.a",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint names, in the order of `q` and of the columns of `Q`.
-pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
-    "wheel_fl",
-    "wheel_fr",
-    "wheel_rl",
-    "wheel_rr",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheel joint names.
-pub const WHEEL_NAMES: [&str; NUM_WHEELS] = [
-    "wheel_fl",
-    "wheel_fr",
-    "wheel_rl",
-    "wheel_rr",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `P`: rows × body.
-pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `Q`: rows × joints.
-pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint values in [`JOINT_NAMES`] order.
-pub type Joints = [f64; NUM_JOINTS];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// A body twist in [`BODY_NAMES`] order.
-pub type Body = [f64; NUM_BODY];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture joints (controllers regulate them).
-pub const NUM_POSTURE: usize = 0;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Columns of the posture joints, description order.
-pub const POSTURE: [usize; NUM_POSTURE] = [];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture-joint rates in [`POSTURE`] order.
-pub type Posture = [f64; NUM_POSTURE];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
-pub const RATE_LIMITS: [f64; NUM_JOINTS] = [20.0, 20.0, 20.0, 20.0];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Lower position limits from the description (`-∞` where none, or continuous).
-pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Upper position limits from the description (`+∞` where none, or continuous).
-pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Whether each joint is driven by an actuator (the steps never command the others).
-pub const ACTUATED: [bool; NUM_JOINTS] = [true, true, true, true];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Kind of each wheel.
-pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
-    ::awr_core::WheelKind::Swedish,
-    ::awr_core::WheelKind::Swedish,
-    ::awr_core::WheelKind::Swedish,
-    ::awr_core::WheelKind::Swedish,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows of each wheel.
-pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [1, 1, 1, 1];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
-/// concatenated, and where each group's rows end.
-pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's rows in [`GROUP_ROWS`].
-pub const GROUP_ROW_ENDS: [usize; 4] = [1, 2, 3, 4];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Each group's joint columns, concatenated.
-pub const GROUP_COLS: [usize; 4] = [0, 1, 2, 3];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's columns in [`GROUP_COLS`].
-pub const GROUP_COL_ENDS: [usize; 4] = [1, 2, 3, 4];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The controller families that apply to this robot.
-pub const FAMILIES: [::awr_core::Family; 3] = [
-    ::awr_core::Family::Scheme1,
-    ::awr_core::Family::Scheme2,
-    ::awr_core::Family::Inverse,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
-pub const STEERING: [::awr_core::Steering; 0] = [];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Named parameters of the description; `Default` gives the description's values.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Params {
-    /// Parameter `a`.
-    pub a: f64,
-    /// Parameter `b`.
-    pub b: f64,
-    /// Parameter `r`.
-    pub r: f64,
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl Default for Params {
-    fn default() -> Self {
-        Self { a: 0.25, b: 0.2, r: 0.05 }
+mod awr_generated {
+    /// Robot name.
+    pub const NAME: &str = "mecanum";
+    /// Description file this module was generated from.
+    pub const SOURCE: &str = "robots/mecanum.yaml";
+    /// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
+    pub const PLANAR: bool = true;
+    /// Constraint rows.
+    pub const NUM_ROWS: usize = 4;
+    /// Body-twist components.
+    pub const NUM_BODY: usize = 3;
+    /// Assembled joints (columns of `Q`).
+    pub const NUM_JOINTS: usize = 4;
+    /// Wheels.
+    pub const NUM_WHEELS: usize = 4;
+    /// Body-twist component names.
+    pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "wz"];
+    /// Row names, wheel by wheel.
+    pub const ROW_NAMES: [&str; NUM_ROWS] = [
+        "wheel_fl.a",
+        "wheel_fr.a",
+        "wheel_rl.a",
+        "wheel_rr.a",
+    ];
+    /// Joint names, in the order of `q` and of the columns of `Q`.
+    pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
+        "wheel_fl",
+        "wheel_fr",
+        "wheel_rl",
+        "wheel_rr",
+    ];
+    /// Wheel joint names.
+    pub const WHEEL_NAMES: [&str; NUM_WHEELS] = [
+        "wheel_fl",
+        "wheel_fr",
+        "wheel_rl",
+        "wheel_rr",
+    ];
+    /// `P`: rows × body.
+    pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
+    /// `Q`: rows × joints.
+    pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
+    /// Joint values in [`JOINT_NAMES`] order.
+    pub type Joints = [f64; NUM_JOINTS];
+    /// A body twist in [`BODY_NAMES`] order.
+    pub type Body = [f64; NUM_BODY];
+    /// Posture joints (controllers regulate them).
+    pub const NUM_POSTURE: usize = 0;
+    /// Columns of the posture joints, description order.
+    pub const POSTURE: [usize; NUM_POSTURE] = [];
+    /// Posture-joint rates in [`POSTURE`] order.
+    pub type Posture = [f64; NUM_POSTURE];
+    /// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
+    pub const RATE_LIMITS: [f64; NUM_JOINTS] = [20.0, 20.0, 20.0, 20.0];
+    /// Lower position limits from the description (`-∞` where none, or continuous).
+    pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    /// Upper position limits from the description (`+∞` where none, or continuous).
+    pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+    ];
+    /// Whether each joint is driven by an actuator (the steps never command the others).
+    pub const ACTUATED: [bool; NUM_JOINTS] = [true, true, true, true];
+    /// Kind of each wheel.
+    pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
+        ::awr_core::WheelKind::Swedish,
+        ::awr_core::WheelKind::Swedish,
+        ::awr_core::WheelKind::Swedish,
+        ::awr_core::WheelKind::Swedish,
+    ];
+    /// Constraint rows of each wheel.
+    pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [1, 1, 1, 1];
+    /// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
+    /// concatenated, and where each group's rows end.
+    pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3];
+    /// End of each group's rows in [`GROUP_ROWS`].
+    pub const GROUP_ROW_ENDS: [usize; 4] = [1, 2, 3, 4];
+    /// Each group's joint columns, concatenated.
+    pub const GROUP_COLS: [usize; 4] = [0, 1, 2, 3];
+    /// End of each group's columns in [`GROUP_COLS`].
+    pub const GROUP_COL_ENDS: [usize; 4] = [1, 2, 3, 4];
+    /// The controller families that apply to this robot.
+    pub const FAMILIES: [::awr_core::Family; 3] = [
+        ::awr_core::Family::Scheme1,
+        ::awr_core::Family::Scheme2,
+        ::awr_core::Family::Inverse,
+    ];
+    /// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
+    pub const STEERING: [::awr_core::Steering; 0] = [];
+    /// Named parameters of the description; `Default` gives the description's values.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Params {
+        /// Parameter `a`.
+        pub a: f64,
+        /// Parameter `b`.
+        pub b: f64,
+        /// Parameter `r`.
+        pub r: f64,
     }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The rolling constraints of `mecanum`, generated from `robots/mecanum.yaml`.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Mecanum {
-    /// The parameters used by every evaluation.
-    pub params: Params,
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl Mecanum {
-    /// A robot with the given parameters.
-    #[must_use]
-    pub const fn new(params: Params) -> Self {
-        Self { params }
-    }
-    /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
-    /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
-    ///
-    /// Operation counts: 4 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos.
-    #[must_use]
-    pub fn constraints(&self, _q: &Joints) -> (PMatrix, QMatrix) {
-        let a = self.params.a;
-        let b = self.params.b;
-        let r = self.params.r;
-        let t0 = 0.7071067811865475 * a;
-        let t1 = ::core::f64::consts::FRAC_1_SQRT_2 * b;
-        let t2 = t0 + t1;
-        let t3 = -t0;
-        let t4 = t3 - t1;
-        let t5 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
-        let t6 = -t5;
-        let mut p = PMatrix::zeros();
-        p[(0, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
-        p[(0, 1)] = 0.7071067811865475;
-        p[(0, 2)] = t2;
-        p[(1, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
-        p[(1, 1)] = -0.7071067811865475;
-        p[(1, 2)] = t4;
-        p[(2, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
-        p[(2, 1)] = -0.7071067811865475;
-        p[(2, 2)] = t2;
-        p[(3, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
-        p[(3, 1)] = 0.7071067811865475;
-        p[(3, 2)] = t4;
-        let mut q_mat = QMatrix::zeros();
-        q_mat[(0, 0)] = t6;
-        q_mat[(1, 1)] = t6;
-        q_mat[(2, 2)] = t6;
-        q_mat[(3, 3)] = t6;
-        (p, q_mat)
-    }
-    /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`. No allocation.
-    ///
-    /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
-    /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
-    /// MPC loop that holds configurations and matrices keeps them as they are (a
-    /// structure-of-arrays layout would save the stores of the structural zeros, but
-    /// every caller would have to transpose in and out).
-    ///
-    /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
-    ///
-    /// # Errors
-    ///
-    /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
-    /// written then.
-    pub fn constraints_batch(
-        &self,
-        q: &[Joints],
-        out: &mut [(PMatrix, QMatrix)],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("out", out.len(), q.len())?;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.constraints(&q[i]);
+    impl Default for Params {
+        fn default() -> Self {
+            Self { a: 0.25, b: 0.2, r: 0.05 }
         }
-        Ok(())
     }
-    ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
-    ///
-    /// ```text
-    /// [ -0.707106781187   0.707106781187    0.707106781187*a + 0.707106781187*b  ]
-    /// [ -0.707106781187   -0.707106781187   -0.707106781187*a - 0.707106781187*b ]
-    /// [ -0.707106781187   -0.707106781187   0.707106781187*a + 0.707106781187*b  ]
-    /// [ -0.707106781187   0.707106781187    -0.707106781187*a - 0.707106781187*b ]
-    /// ```
-    ///
-    /// Computed by [`Self::constraints`]; operation counts as there.
-    #[must_use]
-    pub fn p(&self, q: &Joints) -> PMatrix {
-        self.constraints(q).0
+    /// The rolling constraints of `mecanum`, generated from `robots/mecanum.yaml`.
+    #[derive(Debug, Clone, Copy, Default, PartialEq)]
+    pub struct Mecanum {
+        /// The parameters used by every evaluation.
+        pub params: Params,
     }
-    ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
-    ///
-    /// ```text
-    /// [ -0.707106781187*r   0                   0                   0                 ]
-    /// [ 0                   -0.707106781187*r   0                   0                 ]
-    /// [ 0                   0                   -0.707106781187*r   0                 ]
-    /// [ 0                   0                   0                   -0.707106781187*r ]
-    /// ```
-    ///
-    /// Operation counts: 1 add, 1 mul, 0 div, 0 sqrt, 0 sin_cos.
-    #[must_use]
-    pub fn q(&self, _q: &Joints) -> QMatrix {
-        let r = self.params.r;
-        let t0 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
-        let t1 = -t0;
-        let mut m = QMatrix::zeros();
-        m[(0, 0)] = t1;
-        m[(1, 1)] = t1;
-        m[(2, 2)] = t1;
-        m[(3, 3)] = t1;
-        m
-    }
-    /// Branch `front_left` (wheel `wheel_fl`): `P_1 V_B = Q_1 q̇_1`, Q columns [wheel_fl].
-    ///
-    /// ```text
-    /// P_1 =
-    /// [ -0.707106781187   0.707106781187   0.707106781187*a + 0.707106781187*b ]
-    /// Q_1 =
-    /// [ -0.707106781187*r ]
-    /// ```
-    ///
-    /// Operation counts: 2 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos.
-    #[must_use]
-    pub fn branch_1(
-        &self,
-        _q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 1, 3>, ::nalgebra::SMatrix<f64, 1, 1>) {
-        let a = self.params.a;
-        let b = self.params.b;
-        let r = self.params.r;
-        let t0 = 0.7071067811865475 * a;
-        let t1 = ::core::f64::consts::FRAC_1_SQRT_2 * b;
-        let t2 = t0 + t1;
-        let t3 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
-        let t4 = -t3;
-        let mut p_i = <::nalgebra::SMatrix<f64, 1, 3>>::zeros();
-        p_i[(0, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
-        p_i[(0, 1)] = 0.7071067811865475;
-        p_i[(0, 2)] = t2;
-        let mut q_i = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
-        q_i[(0, 0)] = t4;
-        (p_i, q_i)
-    }
-    /// Branch `front_right` (wheel `wheel_fr`): `P_2 V_B = Q_2 q̇_2`, Q columns [wheel_fr].
-    ///
-    /// ```text
-    /// P_2 =
-    /// [ -0.707106781187   -0.707106781187   -0.707106781187*a - 0.707106781187*b ]
-    /// Q_2 =
-    /// [ -0.707106781187*r ]
-    /// ```
-    ///
-    /// Operation counts: 3 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos.
-    #[must_use]
-    pub fn branch_2(
-        &self,
-        _q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 1, 3>, ::nalgebra::SMatrix<f64, 1, 1>) {
-        let a = self.params.a;
-        let b = self.params.b;
-        let r = self.params.r;
-        let t0 = 0.7071067811865475 * a;
-        let t1 = -t0;
-        let t2 = ::core::f64::consts::FRAC_1_SQRT_2 * b;
-        let t3 = t1 - t2;
-        let t4 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
-        let t5 = -t4;
-        let mut p_i = <::nalgebra::SMatrix<f64, 1, 3>>::zeros();
-        p_i[(0, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
-        p_i[(0, 1)] = -0.7071067811865475;
-        p_i[(0, 2)] = t3;
-        let mut q_i = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
-        q_i[(0, 0)] = t5;
-        (p_i, q_i)
-    }
-    /// Branch `rear_left` (wheel `wheel_rl`): `P_3 V_B = Q_3 q̇_3`, Q columns [wheel_rl].
-    ///
-    /// ```text
-    /// P_3 =
-    /// [ -0.707106781187   -0.707106781187   0.707106781187*a + 0.707106781187*b ]
-    /// Q_3 =
-    /// [ -0.707106781187*r ]
-    /// ```
-    ///
-    /// Operation counts: 2 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos.
-    #[must_use]
-    pub fn branch_3(
-        &self,
-        _q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 1, 3>, ::nalgebra::SMatrix<f64, 1, 1>) {
-        let a = self.params.a;
-        let b = self.params.b;
-        let r = self.params.r;
-        let t0 = 0.7071067811865475 * a;
-        let t1 = ::core::f64::consts::FRAC_1_SQRT_2 * b;
-        let t2 = t0 + t1;
-        let t3 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
-        let t4 = -t3;
-        let mut p_i = <::nalgebra::SMatrix<f64, 1, 3>>::zeros();
-        p_i[(0, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
-        p_i[(0, 1)] = -0.7071067811865475;
-        p_i[(0, 2)] = t2;
-        let mut q_i = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
-        q_i[(0, 0)] = t4;
-        (p_i, q_i)
-    }
-    /// Branch `rear_right` (wheel `wheel_rr`): `P_4 V_B = Q_4 q̇_4`, Q columns [wheel_rr].
-    ///
-    /// ```text
-    /// P_4 =
-    /// [ -0.707106781187   0.707106781187   -0.707106781187*a - 0.707106781187*b ]
-    /// Q_4 =
-    /// [ -0.707106781187*r ]
-    /// ```
-    ///
-    /// Operation counts: 3 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos.
-    #[must_use]
-    pub fn branch_4(
-        &self,
-        _q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 1, 3>, ::nalgebra::SMatrix<f64, 1, 1>) {
-        let a = self.params.a;
-        let b = self.params.b;
-        let r = self.params.r;
-        let t0 = 0.7071067811865475 * a;
-        let t1 = -t0;
-        let t2 = ::core::f64::consts::FRAC_1_SQRT_2 * b;
-        let t3 = t1 - t2;
-        let t4 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
-        let t5 = -t4;
-        let mut p_i = <::nalgebra::SMatrix<f64, 1, 3>>::zeros();
-        p_i[(0, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
-        p_i[(0, 1)] = 0.7071067811865475;
-        p_i[(0, 2)] = t3;
-        let mut q_i = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
-        q_i[(0, 0)] = t5;
-        (p_i, q_i)
-    }
-    /// Scheme I (Eq. 17–21): the posture joints move at `eta_dot` (in [`POSTURE`]
-    /// order); the other joints solve `P_C Ẋ = Q_C q̇_C` group by group, by division
-    /// where `Q_C` is a permuted diagonal. Damped near singularities; rates scaled to
-    /// [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn scheme1_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-        eta_dot: &Posture,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = [0.0; NUM_JOINTS];
-        for (k, &col) in POSTURE.iter().enumerate() {
-            qdot[col] = eta_dot[k];
+    impl Mecanum {
+        /// A robot with the given parameters.
+        #[must_use]
+        pub const fn new(params: Params) -> Self {
+            Self { params }
         }
-        let mut report = ::awr_core::StepReport::default();
-        {
-            let (pg, qg) = self.branch_1(q);
-            const HCOLS: [usize; 0] = [];
-            const PIDX: [usize; 0] = [];
-            let qh = ::nalgebra::SMatrix::<f64, 1, 0>::from_fn(|i, j| qg[(i, HCOLS[j])]);
-            let eh = ::nalgebra::SVector::<f64, 0>::from_fn(|j, _| eta_dot[PIDX[j]]);
-            const SOLVED: [usize; 1] = [0];
-            const DIAG: [usize; 1] = [0];
-            let d = ::nalgebra::SVector::<f64, 1>::from_fn(|i, _| qg[(i, DIAG[i])]);
-            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
-                &pg,
-                &d,
-                &qh,
-                &xd,
-                &eh,
+        /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
+        /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
+        ///
+        /// Operation counts: 4 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos.
+        #[must_use]
+        pub fn constraints(&self, _q: &Joints) -> (PMatrix, QMatrix) {
+            let a = self.params.a;
+            let b = self.params.b;
+            let r = self.params.r;
+            let t0 = 0.7071067811865475 * a;
+            let t1 = ::core::f64::consts::FRAC_1_SQRT_2 * b;
+            let t2 = t0 + t1;
+            let t3 = -t0;
+            let t4 = t3 - t1;
+            let t5 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
+            let t6 = -t5;
+            let mut p = PMatrix::zeros();
+            p[(0, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
+            p[(0, 1)] = 0.7071067811865475;
+            p[(0, 2)] = t2;
+            p[(1, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
+            p[(1, 1)] = -0.7071067811865475;
+            p[(1, 2)] = t4;
+            p[(2, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
+            p[(2, 1)] = -0.7071067811865475;
+            p[(2, 2)] = t2;
+            p[(3, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
+            p[(3, 1)] = 0.7071067811865475;
+            p[(3, 2)] = t4;
+            let mut q_mat = QMatrix::zeros();
+            q_mat[(0, 0)] = t6;
+            q_mat[(1, 1)] = t6;
+            q_mat[(2, 2)] = t6;
+            q_mat[(3, 3)] = t6;
+            (p, q_mat)
+        }
+        /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`. No allocation.
+        ///
+        /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
+        /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
+        /// MPC loop that holds configurations and matrices keeps them as they are (a
+        /// structure-of-arrays layout would save the stores of the structural zeros, but
+        /// every caller would have to transpose in and out).
+        ///
+        /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
+        ///
+        /// # Errors
+        ///
+        /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
+        /// written then.
+        pub fn constraints_batch(
+            &self,
+            q: &[Joints],
+            out: &mut [(PMatrix, QMatrix)],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("out", out.len(), q.len())?;
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = self.constraints(&q[i]);
+            }
+            Ok(())
+        }
+        ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
+        ///
+        /// ```text
+        /// [ -0.707106781187   0.707106781187    0.707106781187*a + 0.707106781187*b  ]
+        /// [ -0.707106781187   -0.707106781187   -0.707106781187*a - 0.707106781187*b ]
+        /// [ -0.707106781187   -0.707106781187   0.707106781187*a + 0.707106781187*b  ]
+        /// [ -0.707106781187   0.707106781187    -0.707106781187*a - 0.707106781187*b ]
+        /// ```
+        ///
+        /// Computed by [`Self::constraints`]; operation counts as there.
+        #[must_use]
+        pub fn p(&self, q: &Joints) -> PMatrix {
+            self.constraints(q).0
+        }
+        ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
+        ///
+        /// ```text
+        /// [ -0.707106781187*r   0                   0                   0                 ]
+        /// [ 0                   -0.707106781187*r   0                   0                 ]
+        /// [ 0                   0                   -0.707106781187*r   0                 ]
+        /// [ 0                   0                   0                   -0.707106781187*r ]
+        /// ```
+        ///
+        /// Operation counts: 1 add, 1 mul, 0 div, 0 sqrt, 0 sin_cos.
+        #[must_use]
+        pub fn q(&self, _q: &Joints) -> QMatrix {
+            let r = self.params.r;
+            let t0 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
+            let t1 = -t0;
+            let mut m = QMatrix::zeros();
+            m[(0, 0)] = t1;
+            m[(1, 1)] = t1;
+            m[(2, 2)] = t1;
+            m[(3, 3)] = t1;
+            m
+        }
+        /// Branch `front_left` (wheel `wheel_fl`): `P_1 V_B = Q_1 q̇_1`, Q columns [wheel_fl].
+        ///
+        /// ```text
+        /// P_1 =
+        /// [ -0.707106781187   0.707106781187   0.707106781187*a + 0.707106781187*b ]
+        /// Q_1 =
+        /// [ -0.707106781187*r ]
+        /// ```
+        ///
+        /// Operation counts: 2 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos.
+        #[must_use]
+        pub fn branch_1(
+            &self,
+            _q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 1, 3>, ::nalgebra::SMatrix<f64, 1, 1>) {
+            let a = self.params.a;
+            let b = self.params.b;
+            let r = self.params.r;
+            let t0 = 0.7071067811865475 * a;
+            let t1 = ::core::f64::consts::FRAC_1_SQRT_2 * b;
+            let t2 = t0 + t1;
+            let t3 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
+            let t4 = -t3;
+            let mut p_i = <::nalgebra::SMatrix<f64, 1, 3>>::zeros();
+            p_i[(0, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
+            p_i[(0, 1)] = 0.7071067811865475;
+            p_i[(0, 2)] = t2;
+            let mut q_i = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
+            q_i[(0, 0)] = t4;
+            (p_i, q_i)
+        }
+        /// Branch `front_right` (wheel `wheel_fr`): `P_2 V_B = Q_2 q̇_2`, Q columns [wheel_fr].
+        ///
+        /// ```text
+        /// P_2 =
+        /// [ -0.707106781187   -0.707106781187   -0.707106781187*a - 0.707106781187*b ]
+        /// Q_2 =
+        /// [ -0.707106781187*r ]
+        /// ```
+        ///
+        /// Operation counts: 3 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos.
+        #[must_use]
+        pub fn branch_2(
+            &self,
+            _q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 1, 3>, ::nalgebra::SMatrix<f64, 1, 1>) {
+            let a = self.params.a;
+            let b = self.params.b;
+            let r = self.params.r;
+            let t0 = 0.7071067811865475 * a;
+            let t1 = -t0;
+            let t2 = ::core::f64::consts::FRAC_1_SQRT_2 * b;
+            let t3 = t1 - t2;
+            let t4 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
+            let t5 = -t4;
+            let mut p_i = <::nalgebra::SMatrix<f64, 1, 3>>::zeros();
+            p_i[(0, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
+            p_i[(0, 1)] = -0.7071067811865475;
+            p_i[(0, 2)] = t3;
+            let mut q_i = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
+            q_i[(0, 0)] = t5;
+            (p_i, q_i)
+        }
+        /// Branch `rear_left` (wheel `wheel_rl`): `P_3 V_B = Q_3 q̇_3`, Q columns [wheel_rl].
+        ///
+        /// ```text
+        /// P_3 =
+        /// [ -0.707106781187   -0.707106781187   0.707106781187*a + 0.707106781187*b ]
+        /// Q_3 =
+        /// [ -0.707106781187*r ]
+        /// ```
+        ///
+        /// Operation counts: 2 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos.
+        #[must_use]
+        pub fn branch_3(
+            &self,
+            _q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 1, 3>, ::nalgebra::SMatrix<f64, 1, 1>) {
+            let a = self.params.a;
+            let b = self.params.b;
+            let r = self.params.r;
+            let t0 = 0.7071067811865475 * a;
+            let t1 = ::core::f64::consts::FRAC_1_SQRT_2 * b;
+            let t2 = t0 + t1;
+            let t3 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
+            let t4 = -t3;
+            let mut p_i = <::nalgebra::SMatrix<f64, 1, 3>>::zeros();
+            p_i[(0, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
+            p_i[(0, 1)] = -0.7071067811865475;
+            p_i[(0, 2)] = t2;
+            let mut q_i = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
+            q_i[(0, 0)] = t4;
+            (p_i, q_i)
+        }
+        /// Branch `rear_right` (wheel `wheel_rr`): `P_4 V_B = Q_4 q̇_4`, Q columns [wheel_rr].
+        ///
+        /// ```text
+        /// P_4 =
+        /// [ -0.707106781187   0.707106781187   -0.707106781187*a - 0.707106781187*b ]
+        /// Q_4 =
+        /// [ -0.707106781187*r ]
+        /// ```
+        ///
+        /// Operation counts: 3 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos.
+        #[must_use]
+        pub fn branch_4(
+            &self,
+            _q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 1, 3>, ::nalgebra::SMatrix<f64, 1, 1>) {
+            let a = self.params.a;
+            let b = self.params.b;
+            let r = self.params.r;
+            let t0 = 0.7071067811865475 * a;
+            let t1 = -t0;
+            let t2 = ::core::f64::consts::FRAC_1_SQRT_2 * b;
+            let t3 = t1 - t2;
+            let t4 = ::core::f64::consts::FRAC_1_SQRT_2 * r;
+            let t5 = -t4;
+            let mut p_i = <::nalgebra::SMatrix<f64, 1, 3>>::zeros();
+            p_i[(0, 0)] = -::core::f64::consts::FRAC_1_SQRT_2;
+            p_i[(0, 1)] = 0.7071067811865475;
+            p_i[(0, 2)] = t3;
+            let mut q_i = <::nalgebra::SMatrix<f64, 1, 1>>::zeros();
+            q_i[(0, 0)] = t5;
+            (p_i, q_i)
+        }
+        /// Scheme I (Eq. 17–21): the posture joints move at `eta_dot` (in [`POSTURE`]
+        /// order); the other joints solve `P_C Ẋ = Q_C q̇_C` group by group, by division
+        /// where `Q_C` is a permuted diagonal. Damped near singularities; rates scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn scheme1_step(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            eta_dot: &Posture,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            for (k, &col) in POSTURE.iter().enumerate() {
+                qdot[col] = eta_dot[k];
+            }
+            let mut report = ::awr_core::StepReport::default();
+            {
+                let (pg, qg) = self.branch_1(q);
+                const HCOLS: [usize; 0] = [];
+                const PIDX: [usize; 0] = [];
+                let qh = ::nalgebra::SMatrix::<
+                    f64,
+                    1,
+                    0,
+                >::from_fn(|i, j| qg[(i, HCOLS[j])]);
+                let eh = ::nalgebra::SVector::<f64, 0>::from_fn(|j, _| eta_dot[PIDX[j]]);
+                const SOLVED: [usize; 1] = [0];
+                const DIAG: [usize; 1] = [0];
+                let d = ::nalgebra::SVector::<f64, 1>::from_fn(|i, _| qg[(i, DIAG[i])]);
+                let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
+                    &pg,
+                    &d,
+                    &qh,
+                    &xd,
+                    &eh,
+                );
+                for (i, &col) in SOLVED.iter().enumerate() {
+                    qdot[col] = x[i];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_2(q);
+                const HCOLS: [usize; 0] = [];
+                const PIDX: [usize; 0] = [];
+                let qh = ::nalgebra::SMatrix::<
+                    f64,
+                    1,
+                    0,
+                >::from_fn(|i, j| qg[(i, HCOLS[j])]);
+                let eh = ::nalgebra::SVector::<f64, 0>::from_fn(|j, _| eta_dot[PIDX[j]]);
+                const SOLVED: [usize; 1] = [1];
+                const DIAG: [usize; 1] = [0];
+                let d = ::nalgebra::SVector::<f64, 1>::from_fn(|i, _| qg[(i, DIAG[i])]);
+                let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
+                    &pg,
+                    &d,
+                    &qh,
+                    &xd,
+                    &eh,
+                );
+                for (i, &col) in SOLVED.iter().enumerate() {
+                    qdot[col] = x[i];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_3(q);
+                const HCOLS: [usize; 0] = [];
+                const PIDX: [usize; 0] = [];
+                let qh = ::nalgebra::SMatrix::<
+                    f64,
+                    1,
+                    0,
+                >::from_fn(|i, j| qg[(i, HCOLS[j])]);
+                let eh = ::nalgebra::SVector::<f64, 0>::from_fn(|j, _| eta_dot[PIDX[j]]);
+                const SOLVED: [usize; 1] = [2];
+                const DIAG: [usize; 1] = [0];
+                let d = ::nalgebra::SVector::<f64, 1>::from_fn(|i, _| qg[(i, DIAG[i])]);
+                let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
+                    &pg,
+                    &d,
+                    &qh,
+                    &xd,
+                    &eh,
+                );
+                for (i, &col) in SOLVED.iter().enumerate() {
+                    qdot[col] = x[i];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_4(q);
+                const HCOLS: [usize; 0] = [];
+                const PIDX: [usize; 0] = [];
+                let qh = ::nalgebra::SMatrix::<
+                    f64,
+                    1,
+                    0,
+                >::from_fn(|i, j| qg[(i, HCOLS[j])]);
+                let eh = ::nalgebra::SVector::<f64, 0>::from_fn(|j, _| eta_dot[PIDX[j]]);
+                const SOLVED: [usize; 1] = [3];
+                const DIAG: [usize; 1] = [0];
+                let d = ::nalgebra::SVector::<f64, 1>::from_fn(|i, _| qg[(i, DIAG[i])]);
+                let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
+                    &pg,
+                    &d,
+                    &qh,
+                    &xd,
+                    &eh,
+                );
+                for (i, &col) in SOLVED.iter().enumerate() {
+                    qdot[col] = x[i];
+                }
+                report.damped |= damped;
+            }
+            let report = ::awr_core::kernels::finish_step(
+                &mut qdot,
+                &RATE_LIMITS,
+                report,
             );
-            for (i, &col) in SOLVED.iter().enumerate() {
-                qdot[col] = x[i];
-            }
-            report.damped |= damped;
+            (qdot, report)
         }
-        {
-            let (pg, qg) = self.branch_2(q);
-            const HCOLS: [usize; 0] = [];
-            const PIDX: [usize; 0] = [];
-            let qh = ::nalgebra::SMatrix::<f64, 1, 0>::from_fn(|i, j| qg[(i, HCOLS[j])]);
-            let eh = ::nalgebra::SVector::<f64, 0>::from_fn(|j, _| eta_dot[PIDX[j]]);
-            const SOLVED: [usize; 1] = [1];
-            const DIAG: [usize; 1] = [0];
-            let d = ::nalgebra::SVector::<f64, 1>::from_fn(|i, _| qg[(i, DIAG[i])]);
-            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
-                &pg,
-                &d,
-                &qh,
-                &xd,
-                &eh,
+        /// Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group
+        /// as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from
+        /// singularities (damping schedule in docs/control.md). Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn scheme2_step(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            z: &Joints,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = *z;
+            let mut report = ::awr_core::StepReport::default();
+            {
+                let (pg, qg) = self.branch_1(q);
+                const BCOLS: [usize; 1] = [0];
+                let zg = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(
+                    &pg,
+                    &qg,
+                    &xd,
+                    &zg,
+                );
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_2(q);
+                const BCOLS: [usize; 1] = [1];
+                let zg = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(
+                    &pg,
+                    &qg,
+                    &xd,
+                    &zg,
+                );
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_3(q);
+                const BCOLS: [usize; 1] = [2];
+                let zg = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(
+                    &pg,
+                    &qg,
+                    &xd,
+                    &zg,
+                );
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_4(q);
+                const BCOLS: [usize; 1] = [3];
+                let zg = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(
+                    &pg,
+                    &qg,
+                    &xd,
+                    &zg,
+                );
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
+            }
+            let report = ::awr_core::kernels::finish_step(
+                &mut qdot,
+                &RATE_LIMITS,
+                report,
             );
-            for (i, &col) in SOLVED.iter().enumerate() {
-                qdot[col] = x[i];
-            }
-            report.damped |= damped;
+            (qdot, report)
         }
-        {
-            let (pg, qg) = self.branch_3(q);
-            const HCOLS: [usize; 0] = [];
-            const PIDX: [usize; 0] = [];
-            let qh = ::nalgebra::SMatrix::<f64, 1, 0>::from_fn(|i, j| qg[(i, HCOLS[j])]);
-            let eh = ::nalgebra::SVector::<f64, 0>::from_fn(|j, _| eta_dot[PIDX[j]]);
-            const SOLVED: [usize; 1] = [2];
-            const DIAG: [usize; 1] = [0];
-            let d = ::nalgebra::SVector::<f64, 1>::from_fn(|i, _| qg[(i, DIAG[i])]);
-            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
-                &pg,
-                &d,
-                &qh,
-                &xd,
-                &eh,
+        /// Inverse kinematics: every joint rate from the twist by least squares, group by
+        /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
+        /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
+        /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn inverse_step(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            let mut report = ::awr_core::StepReport::default();
+            let mut res2 = 0.0;
+            {
+                let (pg, qg) = self.branch_1(q);
+                const BCOLS: [usize; 1] = [0];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_2(q);
+                const BCOLS: [usize; 1] = [1];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_3(q);
+                const BCOLS: [usize; 1] = [2];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_4(q);
+                const BCOLS: [usize; 1] = [3];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            report.residual = ::awr_core::sqrt(res2);
+            let report = ::awr_core::kernels::finish_step(
+                &mut qdot,
+                &RATE_LIMITS,
+                report,
             );
-            for (i, &col) in SOLVED.iter().enumerate() {
-                qdot[col] = x[i];
-            }
-            report.damped |= damped;
+            (qdot, report)
         }
-        {
-            let (pg, qg) = self.branch_4(q);
-            const HCOLS: [usize; 0] = [];
-            const PIDX: [usize; 0] = [];
-            let qh = ::nalgebra::SMatrix::<f64, 1, 0>::from_fn(|i, j| qg[(i, HCOLS[j])]);
-            let eh = ::nalgebra::SVector::<f64, 0>::from_fn(|j, _| eta_dot[PIDX[j]]);
-            const SOLVED: [usize; 1] = [3];
-            const DIAG: [usize; 1] = [0];
-            let d = ::nalgebra::SVector::<f64, 1>::from_fn(|i, _| qg[(i, DIAG[i])]);
-            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
-                &pg,
-                &d,
-                &qh,
-                &xd,
-                &eh,
-            );
-            for (i, &col) in SOLVED.iter().enumerate() {
-                qdot[col] = x[i];
-            }
-            report.damped |= damped;
-        }
-        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-        (qdot, report)
     }
-    /// Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group
-    /// as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from
-    /// singularities (damping schedule in docs/control.md). Rates are scaled to
-    /// [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn scheme2_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-        z: &Joints,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = *z;
-        let mut report = ::awr_core::StepReport::default();
-        {
-            let (pg, qg) = self.branch_1(q);
-            const BCOLS: [usize; 1] = [0];
-            let zg = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| z[BCOLS[j]]);
-            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] += dq[j];
-            }
-            report.damped |= damped;
+    impl ::awr_core::Controller for Mecanum {
+        fn step_into(
+            &self,
+            family: ::awr_core::Family,
+            input: &::awr_core::StepInput<'_>,
+            out: &mut [f64],
+        ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+            ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
+            ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(input.q);
+            let mut xa = [0.0; NUM_BODY];
+            xa.copy_from_slice(input.xdot);
+            let (qd, report) = match family {
+                ::awr_core::Family::Scheme1 => {
+                    ::awr_core::check_len("eta_dot", input.eta_dot.len(), NUM_POSTURE)?;
+                    let mut ea = [0.0; NUM_POSTURE];
+                    ea.copy_from_slice(input.eta_dot);
+                    self.scheme1_step(&qa, &xa, &ea)
+                }
+                ::awr_core::Family::Scheme2 => {
+                    ::awr_core::check_len("z", input.z.len(), NUM_JOINTS)?;
+                    let mut za = [0.0; NUM_JOINTS];
+                    za.copy_from_slice(input.z);
+                    self.scheme2_step(&qa, &xa, &za)
+                }
+                ::awr_core::Family::Inverse => self.inverse_step(&qa, &xa),
+                _ => return Err(::awr_core::ControlError::NotApplicable(family)),
+            };
+            out.copy_from_slice(&qd);
+            Ok(report)
         }
-        {
-            let (pg, qg) = self.branch_2(q);
-            const BCOLS: [usize; 1] = [1];
-            let zg = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| z[BCOLS[j]]);
-            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] += dq[j];
-            }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_3(q);
-            const BCOLS: [usize; 1] = [2];
-            let zg = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| z[BCOLS[j]]);
-            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] += dq[j];
-            }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_4(q);
-            const BCOLS: [usize; 1] = [3];
-            let zg = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| z[BCOLS[j]]);
-            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] += dq[j];
-            }
-            report.damped |= damped;
-        }
-        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-        (qdot, report)
     }
-    /// Inverse kinematics: every joint rate from the twist by least squares, group by
-    /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
-    /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
-    /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn inverse_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = [0.0; NUM_JOINTS];
-        let mut report = ::awr_core::StepReport::default();
-        let mut res2 = 0.0;
-        {
-            let (pg, qg) = self.branch_1(q);
-            const BCOLS: [usize; 1] = [0];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
-            }
-            report.damped |= damped;
+    impl ::awr_core::ConstraintSystem for Mecanum {
+        fn name(&self) -> &str {
+            NAME
         }
-        {
-            let (pg, qg) = self.branch_2(q);
-            const BCOLS: [usize; 1] = [1];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
-            }
-            report.damped |= damped;
+        fn planar(&self) -> bool {
+            PLANAR
         }
-        {
-            let (pg, qg) = self.branch_3(q);
-            const BCOLS: [usize; 1] = [2];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+        fn dims(&self) -> ::awr_core::Dims {
+            ::awr_core::Dims {
+                rows: NUM_ROWS,
+                body: NUM_BODY,
+                joints: NUM_JOINTS,
+                wheels: NUM_WHEELS,
             }
-            report.damped |= damped;
         }
-        {
-            let (pg, qg) = self.branch_4(q);
-            const BCOLS: [usize; 1] = [3];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+        fn body_name(&self, i: usize) -> &str {
+            BODY_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn row_name(&self, i: usize) -> &str {
+            ROW_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn joint_name(&self, i: usize) -> &str {
+            JOINT_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn wheel_name(&self, i: usize) -> &str {
+            WHEEL_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn structure(&self) -> ::awr_core::Structure<'_> {
+            ::awr_core::Structure {
+                wheel_kinds: &WHEEL_KINDS,
+                wheel_rows: &WHEEL_ROWS,
+                group_rows: &GROUP_ROWS,
+                group_row_ends: &GROUP_ROW_ENDS,
+                group_cols: &GROUP_COLS,
+                group_col_ends: &GROUP_COL_ENDS,
+                posture: &POSTURE,
+                rate_limits: &RATE_LIMITS,
+                lower_limits: &LOWER_LIMITS,
+                upper_limits: &UPPER_LIMITS,
+                actuated: &ACTUATED,
+                families: &FAMILIES,
+                steering: &STEERING,
             }
-            report.damped |= damped;
         }
-        report.residual = ::awr_core::sqrt(res2);
-        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-        (qdot, report)
+        fn eval_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            p: &mut [f64],
+            qm: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let (pm, qmm) = self.constraints(&qa);
+            p.copy_from_slice(pm.as_slice());
+            qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
     }
 }
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::Controller for Mecanum {
-    fn step_into(
-        &self,
-        family: ::awr_core::Family,
-        input: &::awr_core::StepInput<'_>,
-        out: &mut [f64],
-    ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
-        ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
-        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(input.q);
-        let mut xa = [0.0; NUM_BODY];
-        xa.copy_from_slice(input.xdot);
-        let (qd, report) = match family {
-            ::awr_core::Family::Scheme1 => {
-                ::awr_core::check_len("eta_dot", input.eta_dot.len(), NUM_POSTURE)?;
-                let mut ea = [0.0; NUM_POSTURE];
-                ea.copy_from_slice(input.eta_dot);
-                self.scheme1_step(&qa, &xa, &ea)
-            }
-            ::awr_core::Family::Scheme2 => {
-                ::awr_core::check_len("z", input.z.len(), NUM_JOINTS)?;
-                let mut za = [0.0; NUM_JOINTS];
-                za.copy_from_slice(input.z);
-                self.scheme2_step(&qa, &xa, &za)
-            }
-            ::awr_core::Family::Inverse => self.inverse_step(&qa, &xa),
-            _ => return Err(::awr_core::ControlError::NotApplicable(family)),
-        };
-        out.copy_from_slice(&qd);
-        Ok(report)
-    }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::ConstraintSystem for Mecanum {
-    fn name(&self) -> &str {
-        NAME
-    }
-    fn planar(&self) -> bool {
-        PLANAR
-    }
-    fn dims(&self) -> ::awr_core::Dims {
-        ::awr_core::Dims {
-            rows: NUM_ROWS,
-            body: NUM_BODY,
-            joints: NUM_JOINTS,
-            wheels: NUM_WHEELS,
-        }
-    }
-    fn body_name(&self, i: usize) -> &str {
-        BODY_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn row_name(&self, i: usize) -> &str {
-        ROW_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn joint_name(&self, i: usize) -> &str {
-        JOINT_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn wheel_name(&self, i: usize) -> &str {
-        WHEEL_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn structure(&self) -> ::awr_core::Structure<'_> {
-        ::awr_core::Structure {
-            wheel_kinds: &WHEEL_KINDS,
-            wheel_rows: &WHEEL_ROWS,
-            group_rows: &GROUP_ROWS,
-            group_row_ends: &GROUP_ROW_ENDS,
-            group_cols: &GROUP_COLS,
-            group_col_ends: &GROUP_COL_ENDS,
-            posture: &POSTURE,
-            rate_limits: &RATE_LIMITS,
-            lower_limits: &LOWER_LIMITS,
-            upper_limits: &UPPER_LIMITS,
-            actuated: &ACTUATED,
-            families: &FAMILIES,
-            steering: &STEERING,
-        }
-    }
-    fn eval_into(
-        &self,
-        q: &[f64],
-        _gamma: &[f64],
-        p: &mut [f64],
-        qm: &mut [f64],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
-        ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(q);
-        let (pm, qmm) = self.constraints(&qa);
-        p.copy_from_slice(pm.as_slice());
-        qm.copy_from_slice(qmm.as_slice());
-        Ok(())
-    }
-}
+#[allow(unused_imports)]
+pub use self::awr_generated::*;

@@ -19,1240 +19,990 @@
     unused,
     unreachable_pub
 )]
-/// Robot name.
-pub const NAME: &str = "quad_roamer";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Description file this module was generated from.
-pub const SOURCE: &str = "robots/quad_roamer.urdf";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
-pub const PLANAR: bool = true;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows.
-pub const NUM_ROWS: usize = 8;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist components.
-pub const NUM_BODY: usize = 3;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Assembled joints (columns of `Q`).
-pub const NUM_JOINTS: usize = 12;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheels.
-pub const NUM_WHEELS: usize = 4;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist component names.
-pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "wz"];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Row names, wheel by wheel.
-pub const ROW_NAMES: [&str; NUM_ROWS] = [
-    "wheel_f.x",
-    "wheel_f.y",
-    "wheel_l.x",
-    "wheel_l.y",
-    "wheel_b.x",
-    "wheel_b.y",
-    "wheel_r.x",
-    "wheel_r.y",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint names, in the order of `q` and of the columns of `Q`.
-pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
-    "hip_f",
-    "steer_f",
-    "wheel_f",
-    "hip_l",
-    "steer_l",
-    "wheel_l",
-    "hip_b",
-    "steer_b",
-    "wheel_b",
-    "hip_r",
-    "steer_r",
-    "wheel_r",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheel joint names.
-pub const WHEEL_NAMES: [&str; NUM_WHEELS] = ["wheel_f", "wheel_l", "wheel_b", "wheel_r"];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `P`: rows × body.
-pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `Q`: rows × joints.
-pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint values in [`JOINT_NAMES`] order.
-pub type Joints = [f64; NUM_JOINTS];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// A body twist in [`BODY_NAMES`] order.
-pub type Body = [f64; NUM_BODY];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture joints (controllers regulate them).
-pub const NUM_POSTURE: usize = 0;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Columns of the posture joints, description order.
-pub const POSTURE: [usize; NUM_POSTURE] = [];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture-joint rates in [`POSTURE`] order.
-pub type Posture = [f64; NUM_POSTURE];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
-pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
-    3.0,
-    30.0,
-    60.0,
-    3.0,
-    30.0,
-    60.0,
-    3.0,
-    30.0,
-    60.0,
-    3.0,
-    30.0,
-    60.0,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Lower position limits from the description (`-∞` where none, or continuous).
-pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
-    -1.2,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    -1.2,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    -1.2,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    -1.2,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Upper position limits from the description (`+∞` where none, or continuous).
-pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
-    1.2,
-    f64::INFINITY,
-    f64::INFINITY,
-    1.2,
-    f64::INFINITY,
-    f64::INFINITY,
-    1.2,
-    f64::INFINITY,
-    f64::INFINITY,
-    1.2,
-    f64::INFINITY,
-    f64::INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Whether each joint is driven by an actuator (the steps never command the others).
-pub const ACTUATED: [bool; NUM_JOINTS] = [
-    true, true, true, true, true, true, true, true, true, true, true, true,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Kind of each wheel.
-pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows of each wheel.
-pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [2, 2, 2, 2];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
-/// concatenated, and where each group's rows end.
-pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3, 4, 5, 6, 7];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's rows in [`GROUP_ROWS`].
-pub const GROUP_ROW_ENDS: [usize; 4] = [2, 4, 6, 8];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Each group's joint columns, concatenated.
-pub const GROUP_COLS: [usize; 12] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's columns in [`GROUP_COLS`].
-pub const GROUP_COL_ENDS: [usize; 4] = [3, 6, 9, 12];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The controller families that apply to this robot.
-pub const FAMILIES: [::awr_core::Family; 3] = [
-    ::awr_core::Family::Scheme2,
-    ::awr_core::Family::Inverse,
-    ::awr_core::Family::Steered,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
-pub const STEERING: [::awr_core::Steering; 4] = [
-    ::awr_core::Steering {
-        joint: 1,
-        sign: 1f64,
-        rows: [0, 1],
-    },
-    ::awr_core::Steering {
-        joint: 4,
-        sign: 1f64,
-        rows: [2, 3],
-    },
-    ::awr_core::Steering {
-        joint: 7,
-        sign: 1f64,
-        rows: [4, 5],
-    },
-    ::awr_core::Steering {
-        joint: 10,
-        sign: 1f64,
-        rows: [6, 7],
-    },
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The description has no named parameters (URDF numbers are constants).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Params {}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The rolling constraints of `quad_roamer`, generated from `robots/quad_roamer.urdf`.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct QuadRoamer {
-    /// The parameters used by every evaluation.
-    pub params: Params,
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl QuadRoamer {
-    /// A robot with the given parameters.
-    #[must_use]
-    pub const fn new(params: Params) -> Self {
-        Self { params }
+mod awr_generated {
+    /// Robot name.
+    pub const NAME: &str = "quad_roamer";
+    /// Description file this module was generated from.
+    pub const SOURCE: &str = "robots/quad_roamer.urdf";
+    /// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
+    pub const PLANAR: bool = true;
+    /// Constraint rows.
+    pub const NUM_ROWS: usize = 8;
+    /// Body-twist components.
+    pub const NUM_BODY: usize = 3;
+    /// Assembled joints (columns of `Q`).
+    pub const NUM_JOINTS: usize = 12;
+    /// Wheels.
+    pub const NUM_WHEELS: usize = 4;
+    /// Body-twist component names.
+    pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "wz"];
+    /// Row names, wheel by wheel.
+    pub const ROW_NAMES: [&str; NUM_ROWS] = [
+        "wheel_f.x",
+        "wheel_f.y",
+        "wheel_l.x",
+        "wheel_l.y",
+        "wheel_b.x",
+        "wheel_b.y",
+        "wheel_r.x",
+        "wheel_r.y",
+    ];
+    /// Joint names, in the order of `q` and of the columns of `Q`.
+    pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
+        "hip_f",
+        "steer_f",
+        "wheel_f",
+        "hip_l",
+        "steer_l",
+        "wheel_l",
+        "hip_b",
+        "steer_b",
+        "wheel_b",
+        "hip_r",
+        "steer_r",
+        "wheel_r",
+    ];
+    /// Wheel joint names.
+    pub const WHEEL_NAMES: [&str; NUM_WHEELS] = [
+        "wheel_f",
+        "wheel_l",
+        "wheel_b",
+        "wheel_r",
+    ];
+    /// `P`: rows × body.
+    pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
+    /// `Q`: rows × joints.
+    pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
+    /// Joint values in [`JOINT_NAMES`] order.
+    pub type Joints = [f64; NUM_JOINTS];
+    /// A body twist in [`BODY_NAMES`] order.
+    pub type Body = [f64; NUM_BODY];
+    /// Posture joints (controllers regulate them).
+    pub const NUM_POSTURE: usize = 0;
+    /// Columns of the posture joints, description order.
+    pub const POSTURE: [usize; NUM_POSTURE] = [];
+    /// Posture-joint rates in [`POSTURE`] order.
+    pub type Posture = [f64; NUM_POSTURE];
+    /// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
+    pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
+        3.0,
+        30.0,
+        60.0,
+        3.0,
+        30.0,
+        60.0,
+        3.0,
+        30.0,
+        60.0,
+        3.0,
+        30.0,
+        60.0,
+    ];
+    /// Lower position limits from the description (`-∞` where none, or continuous).
+    pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
+        -1.2,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        -1.2,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        -1.2,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        -1.2,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    /// Upper position limits from the description (`+∞` where none, or continuous).
+    pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
+        1.2,
+        f64::INFINITY,
+        f64::INFINITY,
+        1.2,
+        f64::INFINITY,
+        f64::INFINITY,
+        1.2,
+        f64::INFINITY,
+        f64::INFINITY,
+        1.2,
+        f64::INFINITY,
+        f64::INFINITY,
+    ];
+    /// Whether each joint is driven by an actuator (the steps never command the others).
+    pub const ACTUATED: [bool; NUM_JOINTS] = [
+        true, true, true, true, true, true, true, true, true, true, true, true,
+    ];
+    /// Kind of each wheel.
+    pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+    ];
+    /// Constraint rows of each wheel.
+    pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [2, 2, 2, 2];
+    /// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
+    /// concatenated, and where each group's rows end.
+    pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3, 4, 5, 6, 7];
+    /// End of each group's rows in [`GROUP_ROWS`].
+    pub const GROUP_ROW_ENDS: [usize; 4] = [2, 4, 6, 8];
+    /// Each group's joint columns, concatenated.
+    pub const GROUP_COLS: [usize; 12] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
+    /// End of each group's columns in [`GROUP_COLS`].
+    pub const GROUP_COL_ENDS: [usize; 4] = [3, 6, 9, 12];
+    /// The controller families that apply to this robot.
+    pub const FAMILIES: [::awr_core::Family; 3] = [
+        ::awr_core::Family::Scheme2,
+        ::awr_core::Family::Inverse,
+        ::awr_core::Family::Steered,
+    ];
+    /// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
+    pub const STEERING: [::awr_core::Steering; 4] = [
+        ::awr_core::Steering {
+            joint: 1,
+            sign: 1f64,
+            rows: [0, 1],
+        },
+        ::awr_core::Steering {
+            joint: 4,
+            sign: 1f64,
+            rows: [2, 3],
+        },
+        ::awr_core::Steering {
+            joint: 7,
+            sign: 1f64,
+            rows: [4, 5],
+        },
+        ::awr_core::Steering {
+            joint: 10,
+            sign: 1f64,
+            rows: [6, 7],
+        },
+    ];
+    /// The description has no named parameters (URDF numbers are constants).
+    #[derive(Debug, Clone, Copy, Default, PartialEq)]
+    pub struct Params {}
+    /// The rolling constraints of `quad_roamer`, generated from `robots/quad_roamer.urdf`.
+    #[derive(Debug, Clone, Copy, Default, PartialEq)]
+    pub struct QuadRoamer {
+        /// The parameters used by every evaluation.
+        pub params: Params,
     }
-    /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
-    /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
-    ///
-    /// Operation counts: 30 add, 32 mul, 0 div, 0 sqrt, 8 sin_cos.
-    #[must_use]
-    pub fn constraints(&self, q: &Joints) -> (PMatrix, QMatrix) {
-        let hip_f = q[0];
-        let steer_f = q[1];
-        let hip_l = q[3];
-        let steer_l = q[4];
-        let hip_b = q[6];
-        let steer_b = q[7];
-        let hip_r = q[9];
-        let steer_r = q[10];
-        let (s_steer_f, c_steer_f) = ::awr_core::sin_cos(steer_f);
-        let (s_hip_f, c_hip_f) = ::awr_core::sin_cos(hip_f);
-        let t0 = s_steer_f * c_hip_f;
-        let t1 = c_steer_f * s_hip_f;
-        let t2 = c_steer_f * c_hip_f;
-        let t3 = s_steer_f * s_hip_f;
-        let s_hip_f_steer_f = t0 + t1;
-        let c_hip_f_steer_f = t2 - t3;
-        let t4 = 0.25 * s_hip_f_steer_f;
-        let t5 = 0.3 * s_steer_f;
-        let t6 = t4 + t5;
-        let t7 = -s_hip_f_steer_f;
-        let t8 = 0.25 * c_hip_f_steer_f;
-        let t9 = 0.3 * c_steer_f;
-        let t10 = t8 + t9;
-        let (s_steer_l, c_steer_l) = ::awr_core::sin_cos(steer_l);
-        let (s_hip_l, c_hip_l) = ::awr_core::sin_cos(hip_l);
-        let t11 = s_steer_l * c_hip_l;
-        let t12 = c_steer_l * s_hip_l;
-        let t13 = c_steer_l * c_hip_l;
-        let t14 = s_steer_l * s_hip_l;
-        let s_hip_l_steer_l = t11 + t12;
-        let c_hip_l_steer_l = t13 - t14;
-        let t15 = -s_hip_l_steer_l;
-        let t16 = 0.25 * s_hip_l_steer_l;
-        let t17 = 0.3 * s_steer_l;
-        let t18 = t16 + t17;
-        let t19 = -c_hip_l_steer_l;
-        let t20 = 0.25 * c_hip_l_steer_l;
-        let t21 = 0.3 * c_steer_l;
-        let t22 = t20 + t21;
-        let (s_steer_b, c_steer_b) = ::awr_core::sin_cos(steer_b);
-        let (s_hip_b, c_hip_b) = ::awr_core::sin_cos(hip_b);
-        let t23 = s_steer_b * c_hip_b;
-        let t24 = c_steer_b * s_hip_b;
-        let t25 = c_steer_b * c_hip_b;
-        let t26 = s_steer_b * s_hip_b;
-        let s_hip_b_steer_b = t23 + t24;
-        let c_hip_b_steer_b = t25 - t26;
-        let t27 = -c_hip_b_steer_b;
-        let t28 = -s_hip_b_steer_b;
-        let t29 = 0.25 * s_hip_b_steer_b;
-        let t30 = 0.3 * s_steer_b;
-        let t31 = t29 + t30;
-        let t32 = 0.25 * c_hip_b_steer_b;
-        let t33 = 0.3 * c_steer_b;
-        let t34 = t32 + t33;
-        let (s_steer_r, c_steer_r) = ::awr_core::sin_cos(steer_r);
-        let (s_hip_r, c_hip_r) = ::awr_core::sin_cos(hip_r);
-        let t35 = s_steer_r * c_hip_r;
-        let t36 = c_steer_r * s_hip_r;
-        let t37 = c_steer_r * c_hip_r;
-        let t38 = s_steer_r * s_hip_r;
-        let s_hip_r_steer_r = t35 + t36;
-        let c_hip_r_steer_r = t37 - t38;
-        let t39 = -c_hip_r_steer_r;
-        let t40 = 0.25 * s_hip_r_steer_r;
-        let t41 = 0.3 * s_steer_r;
-        let t42 = t40 + t41;
-        let t43 = 0.25 * c_hip_r_steer_r;
-        let t44 = 0.3 * c_steer_r;
-        let t45 = t43 + t44;
-        let t46 = -t5;
-        let t47 = -t9;
-        let t48 = -t17;
-        let t49 = -t21;
-        let t50 = -t30;
-        let t51 = -t33;
-        let t52 = -t41;
-        let t53 = -t44;
-        let mut p = PMatrix::zeros();
-        p[(0, 0)] = c_hip_f_steer_f;
-        p[(0, 1)] = s_hip_f_steer_f;
-        p[(0, 2)] = t6;
-        p[(1, 0)] = t7;
-        p[(1, 1)] = c_hip_f_steer_f;
-        p[(1, 2)] = t10;
-        p[(2, 0)] = t15;
-        p[(2, 1)] = c_hip_l_steer_l;
-        p[(2, 2)] = t18;
-        p[(3, 0)] = t19;
-        p[(3, 1)] = t15;
-        p[(3, 2)] = t22;
-        p[(4, 0)] = t27;
-        p[(4, 1)] = t28;
-        p[(4, 2)] = t31;
-        p[(5, 0)] = s_hip_b_steer_b;
-        p[(5, 1)] = t27;
-        p[(5, 2)] = t34;
-        p[(6, 0)] = s_hip_r_steer_r;
-        p[(6, 1)] = t39;
-        p[(6, 2)] = t42;
-        p[(7, 0)] = c_hip_r_steer_r;
-        p[(7, 1)] = s_hip_r_steer_r;
-        p[(7, 2)] = t45;
-        let mut q_mat = QMatrix::zeros();
-        q_mat[(0, 0)] = t46;
-        q_mat[(0, 2)] = -0.05000000000000002;
-        q_mat[(1, 0)] = t47;
-        q_mat[(2, 3)] = t48;
-        q_mat[(2, 5)] = -0.05000000000000002;
-        q_mat[(3, 3)] = t49;
-        q_mat[(4, 6)] = t50;
-        q_mat[(4, 8)] = -0.05000000000000002;
-        q_mat[(5, 6)] = t51;
-        q_mat[(6, 9)] = t52;
-        q_mat[(6, 11)] = -0.05000000000000002;
-        q_mat[(7, 9)] = t53;
-        (p, q_mat)
-    }
-    /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`. No allocation.
-    ///
-    /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
-    /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
-    /// MPC loop that holds configurations and matrices keeps them as they are (a
-    /// structure-of-arrays layout would save the stores of the structural zeros, but
-    /// every caller would have to transpose in and out).
-    ///
-    /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
-    ///
-    /// # Errors
-    ///
-    /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
-    /// written then.
-    pub fn constraints_batch(
-        &self,
-        q: &[Joints],
-        out: &mut [(PMatrix, QMatrix)],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("out", out.len(), q.len())?;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.constraints(&q[i]);
+    impl QuadRoamer {
+        /// A robot with the given parameters.
+        #[must_use]
+        pub const fn new(params: Params) -> Self {
+            Self { params }
         }
-        Ok(())
-    }
-    ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
-    ///
-    /// ```text
-    /// [ cos(hip_f + steer_f)    sin(hip_f + steer_f)    0.25*sin(hip_f + steer_f) + 0.3*sin(steer_f) ]
-    /// [ -sin(hip_f + steer_f)   cos(hip_f + steer_f)    0.25*cos(hip_f + steer_f) + 0.3*cos(steer_f) ]
-    /// [ -sin(hip_l + steer_l)   cos(hip_l + steer_l)    0.25*sin(hip_l + steer_l) + 0.3*sin(steer_l) ]
-    /// [ -cos(hip_l + steer_l)   -sin(hip_l + steer_l)   0.25*cos(hip_l + steer_l) + 0.3*cos(steer_l) ]
-    /// [ -cos(hip_b + steer_b)   -sin(hip_b + steer_b)   0.25*sin(hip_b + steer_b) + 0.3*sin(steer_b) ]
-    /// [ sin(hip_b + steer_b)    -cos(hip_b + steer_b)   0.25*cos(hip_b + steer_b) + 0.3*cos(steer_b) ]
-    /// [ sin(hip_r + steer_r)    -cos(hip_r + steer_r)   0.25*sin(hip_r + steer_r) + 0.3*sin(steer_r) ]
-    /// [ cos(hip_r + steer_r)    sin(hip_r + steer_r)    0.25*cos(hip_r + steer_r) + 0.3*cos(steer_r) ]
-    /// ```
-    ///
-    /// Computed by [`Self::constraints`]; operation counts as there.
-    #[must_use]
-    pub fn p(&self, q: &Joints) -> PMatrix {
-        self.constraints(q).0
-    }
-    ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
-    ///
-    /// ```text
-    /// [ -0.3*sin(steer_f)   0   -0.05   0                   0   0       0                   0   0       0                   0   0     ]
-    /// [ -0.3*cos(steer_f)   0   0       0                   0   0       0                   0   0       0                   0   0     ]
-    /// [ 0                   0   0       -0.3*sin(steer_l)   0   -0.05   0                   0   0       0                   0   0     ]
-    /// [ 0                   0   0       -0.3*cos(steer_l)   0   0       0                   0   0       0                   0   0     ]
-    /// [ 0                   0   0       0                   0   0       -0.3*sin(steer_b)   0   -0.05   0                   0   0     ]
-    /// [ 0                   0   0       0                   0   0       -0.3*cos(steer_b)   0   0       0                   0   0     ]
-    /// [ 0                   0   0       0                   0   0       0                   0   0       -0.3*sin(steer_r)   0   -0.05 ]
-    /// [ 0                   0   0       0                   0   0       0                   0   0       -0.3*cos(steer_r)   0   0     ]
-    /// ```
-    ///
-    /// Operation counts: 8 add, 8 mul, 0 div, 0 sqrt, 4 sin_cos.
-    #[must_use]
-    pub fn q(&self, q: &Joints) -> QMatrix {
-        let steer_f = q[1];
-        let steer_l = q[4];
-        let steer_b = q[7];
-        let steer_r = q[10];
-        let (s_steer_f, c_steer_f) = ::awr_core::sin_cos(steer_f);
-        let t0 = 0.3 * s_steer_f;
-        let t1 = -t0;
-        let t2 = 0.3 * c_steer_f;
-        let t3 = -t2;
-        let (s_steer_l, c_steer_l) = ::awr_core::sin_cos(steer_l);
-        let t4 = 0.3 * s_steer_l;
-        let t5 = -t4;
-        let t6 = 0.3 * c_steer_l;
-        let t7 = -t6;
-        let (s_steer_b, c_steer_b) = ::awr_core::sin_cos(steer_b);
-        let t8 = 0.3 * s_steer_b;
-        let t9 = -t8;
-        let t10 = 0.3 * c_steer_b;
-        let t11 = -t10;
-        let (s_steer_r, c_steer_r) = ::awr_core::sin_cos(steer_r);
-        let t12 = 0.3 * s_steer_r;
-        let t13 = -t12;
-        let t14 = 0.3 * c_steer_r;
-        let t15 = -t14;
-        let mut m = QMatrix::zeros();
-        m[(0, 0)] = t1;
-        m[(0, 2)] = -0.05000000000000002;
-        m[(1, 0)] = t3;
-        m[(2, 3)] = t5;
-        m[(2, 5)] = -0.05000000000000002;
-        m[(3, 3)] = t7;
-        m[(4, 6)] = t9;
-        m[(4, 8)] = -0.05000000000000002;
-        m[(5, 6)] = t11;
-        m[(6, 9)] = t13;
-        m[(6, 11)] = -0.05000000000000002;
-        m[(7, 9)] = t15;
-        m
-    }
-    /// Branch `wheel_f` (wheel `wheel_f`): `P_1 V_B = Q_1 q̇_1`, Q columns [hip_f, steer_f, wheel_f].
-    ///
-    /// ```text
-    /// P_1 =
-    /// [ c01    s01   0.25 s01 + 0.3 s1 ]
-    /// [ -s01   c01   0.25 c01 + 0.3 c1 ]
-    /// Q_1 =
-    /// [ -0.3 s1   0   -0.05 ]
-    /// [ -0.3 c1   0   0     ]
-    /// ```
-    ///
-    /// Compact angles: 0 = hip_f, 1 = steer_f.
-    ///
-    /// Operation counts: 7 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos.
-    #[must_use]
-    pub fn branch_1(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
-        let hip_f = q[0];
-        let steer_f = q[1];
-        let (s_steer_f, c_steer_f) = ::awr_core::sin_cos(steer_f);
-        let (s_hip_f, c_hip_f) = ::awr_core::sin_cos(hip_f);
-        let t0 = s_steer_f * c_hip_f;
-        let t1 = c_steer_f * s_hip_f;
-        let t2 = c_steer_f * c_hip_f;
-        let t3 = s_steer_f * s_hip_f;
-        let s_hip_f_steer_f = t0 + t1;
-        let c_hip_f_steer_f = t2 - t3;
-        let t4 = 0.25 * s_hip_f_steer_f;
-        let t5 = 0.3 * s_steer_f;
-        let t6 = t4 + t5;
-        let t7 = -s_hip_f_steer_f;
-        let t8 = 0.25 * c_hip_f_steer_f;
-        let t9 = 0.3 * c_steer_f;
-        let t10 = t8 + t9;
-        let t11 = -t5;
-        let t12 = -t9;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = c_hip_f_steer_f;
-        p_i[(0, 1)] = s_hip_f_steer_f;
-        p_i[(0, 2)] = t6;
-        p_i[(1, 0)] = t7;
-        p_i[(1, 1)] = c_hip_f_steer_f;
-        p_i[(1, 2)] = t10;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        q_i[(0, 0)] = t11;
-        q_i[(0, 2)] = -0.05000000000000002;
-        q_i[(1, 0)] = t12;
-        (p_i, q_i)
-    }
-    /// Branch `wheel_l` (wheel `wheel_l`): `P_2 V_B = Q_2 q̇_2`, Q columns [hip_l, steer_l, wheel_l].
-    ///
-    /// ```text
-    /// P_2 =
-    /// [ -s01   c01    0.25 s01 + 0.3 s1 ]
-    /// [ -c01   -s01   0.25 c01 + 0.3 c1 ]
-    /// Q_2 =
-    /// [ -0.3 s1   0   -0.05 ]
-    /// [ -0.3 c1   0   0     ]
-    /// ```
-    ///
-    /// Compact angles: 0 = hip_l, 1 = steer_l.
-    ///
-    /// Operation counts: 8 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos.
-    #[must_use]
-    pub fn branch_2(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
-        let hip_l = q[3];
-        let steer_l = q[4];
-        let (s_steer_l, c_steer_l) = ::awr_core::sin_cos(steer_l);
-        let (s_hip_l, c_hip_l) = ::awr_core::sin_cos(hip_l);
-        let t0 = s_steer_l * c_hip_l;
-        let t1 = c_steer_l * s_hip_l;
-        let t2 = c_steer_l * c_hip_l;
-        let t3 = s_steer_l * s_hip_l;
-        let s_hip_l_steer_l = t0 + t1;
-        let c_hip_l_steer_l = t2 - t3;
-        let t4 = -s_hip_l_steer_l;
-        let t5 = 0.25 * s_hip_l_steer_l;
-        let t6 = 0.3 * s_steer_l;
-        let t7 = t5 + t6;
-        let t8 = -c_hip_l_steer_l;
-        let t9 = 0.25 * c_hip_l_steer_l;
-        let t10 = 0.3 * c_steer_l;
-        let t11 = t9 + t10;
-        let t12 = -t6;
-        let t13 = -t10;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = t4;
-        p_i[(0, 1)] = c_hip_l_steer_l;
-        p_i[(0, 2)] = t7;
-        p_i[(1, 0)] = t8;
-        p_i[(1, 1)] = t4;
-        p_i[(1, 2)] = t11;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        q_i[(0, 0)] = t12;
-        q_i[(0, 2)] = -0.05000000000000002;
-        q_i[(1, 0)] = t13;
-        (p_i, q_i)
-    }
-    /// Branch `wheel_b` (wheel `wheel_b`): `P_3 V_B = Q_3 q̇_3`, Q columns [hip_b, steer_b, wheel_b].
-    ///
-    /// ```text
-    /// P_3 =
-    /// [ -c01   -s01   0.25 s01 + 0.3 s1 ]
-    /// [ s01    -c01   0.25 c01 + 0.3 c1 ]
-    /// Q_3 =
-    /// [ -0.3 s1   0   -0.05 ]
-    /// [ -0.3 c1   0   0     ]
-    /// ```
-    ///
-    /// Compact angles: 0 = hip_b, 1 = steer_b.
-    ///
-    /// Operation counts: 8 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos.
-    #[must_use]
-    pub fn branch_3(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
-        let hip_b = q[6];
-        let steer_b = q[7];
-        let (s_steer_b, c_steer_b) = ::awr_core::sin_cos(steer_b);
-        let (s_hip_b, c_hip_b) = ::awr_core::sin_cos(hip_b);
-        let t0 = s_steer_b * c_hip_b;
-        let t1 = c_steer_b * s_hip_b;
-        let t2 = c_steer_b * c_hip_b;
-        let t3 = s_steer_b * s_hip_b;
-        let s_hip_b_steer_b = t0 + t1;
-        let c_hip_b_steer_b = t2 - t3;
-        let t4 = -c_hip_b_steer_b;
-        let t5 = -s_hip_b_steer_b;
-        let t6 = 0.25 * s_hip_b_steer_b;
-        let t7 = 0.3 * s_steer_b;
-        let t8 = t6 + t7;
-        let t9 = 0.25 * c_hip_b_steer_b;
-        let t10 = 0.3 * c_steer_b;
-        let t11 = t9 + t10;
-        let t12 = -t7;
-        let t13 = -t10;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = t4;
-        p_i[(0, 1)] = t5;
-        p_i[(0, 2)] = t8;
-        p_i[(1, 0)] = s_hip_b_steer_b;
-        p_i[(1, 1)] = t4;
-        p_i[(1, 2)] = t11;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        q_i[(0, 0)] = t12;
-        q_i[(0, 2)] = -0.05000000000000002;
-        q_i[(1, 0)] = t13;
-        (p_i, q_i)
-    }
-    /// Branch `wheel_r` (wheel `wheel_r`): `P_4 V_B = Q_4 q̇_4`, Q columns [hip_r, steer_r, wheel_r].
-    ///
-    /// ```text
-    /// P_4 =
-    /// [ s01   -c01   0.25 s01 + 0.3 s1 ]
-    /// [ c01   s01    0.25 c01 + 0.3 c1 ]
-    /// Q_4 =
-    /// [ -0.3 s1   0   -0.05 ]
-    /// [ -0.3 c1   0   0     ]
-    /// ```
-    ///
-    /// Compact angles: 0 = hip_r, 1 = steer_r.
-    ///
-    /// Operation counts: 7 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos.
-    #[must_use]
-    pub fn branch_4(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
-        let hip_r = q[9];
-        let steer_r = q[10];
-        let (s_steer_r, c_steer_r) = ::awr_core::sin_cos(steer_r);
-        let (s_hip_r, c_hip_r) = ::awr_core::sin_cos(hip_r);
-        let t0 = s_steer_r * c_hip_r;
-        let t1 = c_steer_r * s_hip_r;
-        let t2 = c_steer_r * c_hip_r;
-        let t3 = s_steer_r * s_hip_r;
-        let s_hip_r_steer_r = t0 + t1;
-        let c_hip_r_steer_r = t2 - t3;
-        let t4 = -c_hip_r_steer_r;
-        let t5 = 0.25 * s_hip_r_steer_r;
-        let t6 = 0.3 * s_steer_r;
-        let t7 = t5 + t6;
-        let t8 = 0.25 * c_hip_r_steer_r;
-        let t9 = 0.3 * c_steer_r;
-        let t10 = t8 + t9;
-        let t11 = -t6;
-        let t12 = -t9;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = s_hip_r_steer_r;
-        p_i[(0, 1)] = t4;
-        p_i[(0, 2)] = t7;
-        p_i[(1, 0)] = c_hip_r_steer_r;
-        p_i[(1, 1)] = s_hip_r_steer_r;
-        p_i[(1, 2)] = t10;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        q_i[(0, 0)] = t11;
-        q_i[(0, 2)] = -0.05000000000000002;
-        q_i[(1, 0)] = t12;
-        (p_i, q_i)
-    }
-    /// Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group
-    /// as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from
-    /// singularities (damping schedule in docs/control.md). Rates are scaled to
-    /// [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn scheme2_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-        z: &Joints,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = *z;
-        let mut report = ::awr_core::StepReport::default();
-        {
-            let (pg, qg) = self.branch_1(q);
-            const BCOLS: [usize; 3] = [0, 1, 2];
-            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
-            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] += dq[j];
+        /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
+        /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
+        ///
+        /// Operation counts: 30 add, 32 mul, 0 div, 0 sqrt, 8 sin_cos.
+        #[must_use]
+        pub fn constraints(&self, q: &Joints) -> (PMatrix, QMatrix) {
+            let hip_f = q[0];
+            let steer_f = q[1];
+            let hip_l = q[3];
+            let steer_l = q[4];
+            let hip_b = q[6];
+            let steer_b = q[7];
+            let hip_r = q[9];
+            let steer_r = q[10];
+            let (s_steer_f, c_steer_f) = ::awr_core::sin_cos(steer_f);
+            let (s_hip_f, c_hip_f) = ::awr_core::sin_cos(hip_f);
+            let t0 = s_steer_f * c_hip_f;
+            let t1 = c_steer_f * s_hip_f;
+            let t2 = c_steer_f * c_hip_f;
+            let t3 = s_steer_f * s_hip_f;
+            let s_hip_f_steer_f = t0 + t1;
+            let c_hip_f_steer_f = t2 - t3;
+            let t4 = 0.25 * s_hip_f_steer_f;
+            let t5 = 0.3 * s_steer_f;
+            let t6 = t4 + t5;
+            let t7 = -s_hip_f_steer_f;
+            let t8 = 0.25 * c_hip_f_steer_f;
+            let t9 = 0.3 * c_steer_f;
+            let t10 = t8 + t9;
+            let (s_steer_l, c_steer_l) = ::awr_core::sin_cos(steer_l);
+            let (s_hip_l, c_hip_l) = ::awr_core::sin_cos(hip_l);
+            let t11 = s_steer_l * c_hip_l;
+            let t12 = c_steer_l * s_hip_l;
+            let t13 = c_steer_l * c_hip_l;
+            let t14 = s_steer_l * s_hip_l;
+            let s_hip_l_steer_l = t11 + t12;
+            let c_hip_l_steer_l = t13 - t14;
+            let t15 = -s_hip_l_steer_l;
+            let t16 = 0.25 * s_hip_l_steer_l;
+            let t17 = 0.3 * s_steer_l;
+            let t18 = t16 + t17;
+            let t19 = -c_hip_l_steer_l;
+            let t20 = 0.25 * c_hip_l_steer_l;
+            let t21 = 0.3 * c_steer_l;
+            let t22 = t20 + t21;
+            let (s_steer_b, c_steer_b) = ::awr_core::sin_cos(steer_b);
+            let (s_hip_b, c_hip_b) = ::awr_core::sin_cos(hip_b);
+            let t23 = s_steer_b * c_hip_b;
+            let t24 = c_steer_b * s_hip_b;
+            let t25 = c_steer_b * c_hip_b;
+            let t26 = s_steer_b * s_hip_b;
+            let s_hip_b_steer_b = t23 + t24;
+            let c_hip_b_steer_b = t25 - t26;
+            let t27 = -c_hip_b_steer_b;
+            let t28 = -s_hip_b_steer_b;
+            let t29 = 0.25 * s_hip_b_steer_b;
+            let t30 = 0.3 * s_steer_b;
+            let t31 = t29 + t30;
+            let t32 = 0.25 * c_hip_b_steer_b;
+            let t33 = 0.3 * c_steer_b;
+            let t34 = t32 + t33;
+            let (s_steer_r, c_steer_r) = ::awr_core::sin_cos(steer_r);
+            let (s_hip_r, c_hip_r) = ::awr_core::sin_cos(hip_r);
+            let t35 = s_steer_r * c_hip_r;
+            let t36 = c_steer_r * s_hip_r;
+            let t37 = c_steer_r * c_hip_r;
+            let t38 = s_steer_r * s_hip_r;
+            let s_hip_r_steer_r = t35 + t36;
+            let c_hip_r_steer_r = t37 - t38;
+            let t39 = -c_hip_r_steer_r;
+            let t40 = 0.25 * s_hip_r_steer_r;
+            let t41 = 0.3 * s_steer_r;
+            let t42 = t40 + t41;
+            let t43 = 0.25 * c_hip_r_steer_r;
+            let t44 = 0.3 * c_steer_r;
+            let t45 = t43 + t44;
+            let t46 = -t5;
+            let t47 = -t9;
+            let t48 = -t17;
+            let t49 = -t21;
+            let t50 = -t30;
+            let t51 = -t33;
+            let t52 = -t41;
+            let t53 = -t44;
+            let mut p = PMatrix::zeros();
+            p[(0, 0)] = c_hip_f_steer_f;
+            p[(0, 1)] = s_hip_f_steer_f;
+            p[(0, 2)] = t6;
+            p[(1, 0)] = t7;
+            p[(1, 1)] = c_hip_f_steer_f;
+            p[(1, 2)] = t10;
+            p[(2, 0)] = t15;
+            p[(2, 1)] = c_hip_l_steer_l;
+            p[(2, 2)] = t18;
+            p[(3, 0)] = t19;
+            p[(3, 1)] = t15;
+            p[(3, 2)] = t22;
+            p[(4, 0)] = t27;
+            p[(4, 1)] = t28;
+            p[(4, 2)] = t31;
+            p[(5, 0)] = s_hip_b_steer_b;
+            p[(5, 1)] = t27;
+            p[(5, 2)] = t34;
+            p[(6, 0)] = s_hip_r_steer_r;
+            p[(6, 1)] = t39;
+            p[(6, 2)] = t42;
+            p[(7, 0)] = c_hip_r_steer_r;
+            p[(7, 1)] = s_hip_r_steer_r;
+            p[(7, 2)] = t45;
+            let mut q_mat = QMatrix::zeros();
+            q_mat[(0, 0)] = t46;
+            q_mat[(0, 2)] = -0.05;
+            q_mat[(1, 0)] = t47;
+            q_mat[(2, 3)] = t48;
+            q_mat[(2, 5)] = -0.05;
+            q_mat[(3, 3)] = t49;
+            q_mat[(4, 6)] = t50;
+            q_mat[(4, 8)] = -0.05;
+            q_mat[(5, 6)] = t51;
+            q_mat[(6, 9)] = t52;
+            q_mat[(6, 11)] = -0.05;
+            q_mat[(7, 9)] = t53;
+            (p, q_mat)
+        }
+        /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`. No allocation.
+        ///
+        /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
+        /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
+        /// MPC loop that holds configurations and matrices keeps them as they are (a
+        /// structure-of-arrays layout would save the stores of the structural zeros, but
+        /// every caller would have to transpose in and out).
+        ///
+        /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
+        ///
+        /// # Errors
+        ///
+        /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
+        /// written then.
+        pub fn constraints_batch(
+            &self,
+            q: &[Joints],
+            out: &mut [(PMatrix, QMatrix)],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("out", out.len(), q.len())?;
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = self.constraints(&q[i]);
             }
-            report.damped |= damped;
+            Ok(())
         }
-        {
-            let (pg, qg) = self.branch_2(q);
-            const BCOLS: [usize; 3] = [3, 4, 5];
-            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
-            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] += dq[j];
+        ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
+        ///
+        /// ```text
+        /// [ cos(hip_f + steer_f)    sin(hip_f + steer_f)    0.25*sin(hip_f + steer_f) + 0.3*sin(steer_f) ]
+        /// [ -sin(hip_f + steer_f)   cos(hip_f + steer_f)    0.25*cos(hip_f + steer_f) + 0.3*cos(steer_f) ]
+        /// [ -sin(hip_l + steer_l)   cos(hip_l + steer_l)    0.25*sin(hip_l + steer_l) + 0.3*sin(steer_l) ]
+        /// [ -cos(hip_l + steer_l)   -sin(hip_l + steer_l)   0.25*cos(hip_l + steer_l) + 0.3*cos(steer_l) ]
+        /// [ -cos(hip_b + steer_b)   -sin(hip_b + steer_b)   0.25*sin(hip_b + steer_b) + 0.3*sin(steer_b) ]
+        /// [ sin(hip_b + steer_b)    -cos(hip_b + steer_b)   0.25*cos(hip_b + steer_b) + 0.3*cos(steer_b) ]
+        /// [ sin(hip_r + steer_r)    -cos(hip_r + steer_r)   0.25*sin(hip_r + steer_r) + 0.3*sin(steer_r) ]
+        /// [ cos(hip_r + steer_r)    sin(hip_r + steer_r)    0.25*cos(hip_r + steer_r) + 0.3*cos(steer_r) ]
+        /// ```
+        ///
+        /// Computed by [`Self::constraints`]; operation counts as there.
+        #[must_use]
+        pub fn p(&self, q: &Joints) -> PMatrix {
+            self.constraints(q).0
+        }
+        ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
+        ///
+        /// ```text
+        /// [ -0.3*sin(steer_f)   0   -0.05   0                   0   0       0                   0   0       0                   0   0     ]
+        /// [ -0.3*cos(steer_f)   0   0       0                   0   0       0                   0   0       0                   0   0     ]
+        /// [ 0                   0   0       -0.3*sin(steer_l)   0   -0.05   0                   0   0       0                   0   0     ]
+        /// [ 0                   0   0       -0.3*cos(steer_l)   0   0       0                   0   0       0                   0   0     ]
+        /// [ 0                   0   0       0                   0   0       -0.3*sin(steer_b)   0   -0.05   0                   0   0     ]
+        /// [ 0                   0   0       0                   0   0       -0.3*cos(steer_b)   0   0       0                   0   0     ]
+        /// [ 0                   0   0       0                   0   0       0                   0   0       -0.3*sin(steer_r)   0   -0.05 ]
+        /// [ 0                   0   0       0                   0   0       0                   0   0       -0.3*cos(steer_r)   0   0     ]
+        /// ```
+        ///
+        /// Operation counts: 8 add, 8 mul, 0 div, 0 sqrt, 4 sin_cos.
+        #[must_use]
+        pub fn q(&self, q: &Joints) -> QMatrix {
+            let steer_f = q[1];
+            let steer_l = q[4];
+            let steer_b = q[7];
+            let steer_r = q[10];
+            let (s_steer_f, c_steer_f) = ::awr_core::sin_cos(steer_f);
+            let t0 = 0.3 * s_steer_f;
+            let t1 = -t0;
+            let t2 = 0.3 * c_steer_f;
+            let t3 = -t2;
+            let (s_steer_l, c_steer_l) = ::awr_core::sin_cos(steer_l);
+            let t4 = 0.3 * s_steer_l;
+            let t5 = -t4;
+            let t6 = 0.3 * c_steer_l;
+            let t7 = -t6;
+            let (s_steer_b, c_steer_b) = ::awr_core::sin_cos(steer_b);
+            let t8 = 0.3 * s_steer_b;
+            let t9 = -t8;
+            let t10 = 0.3 * c_steer_b;
+            let t11 = -t10;
+            let (s_steer_r, c_steer_r) = ::awr_core::sin_cos(steer_r);
+            let t12 = 0.3 * s_steer_r;
+            let t13 = -t12;
+            let t14 = 0.3 * c_steer_r;
+            let t15 = -t14;
+            let mut m = QMatrix::zeros();
+            m[(0, 0)] = t1;
+            m[(0, 2)] = -0.05;
+            m[(1, 0)] = t3;
+            m[(2, 3)] = t5;
+            m[(2, 5)] = -0.05;
+            m[(3, 3)] = t7;
+            m[(4, 6)] = t9;
+            m[(4, 8)] = -0.05;
+            m[(5, 6)] = t11;
+            m[(6, 9)] = t13;
+            m[(6, 11)] = -0.05;
+            m[(7, 9)] = t15;
+            m
+        }
+        /// Branch `wheel_f` (wheel `wheel_f`): `P_1 V_B = Q_1 q̇_1`, Q columns [hip_f, steer_f, wheel_f].
+        ///
+        /// ```text
+        /// P_1 =
+        /// [ c01    s01   0.25 s01 + 0.3 s1 ]
+        /// [ -s01   c01   0.25 c01 + 0.3 c1 ]
+        /// Q_1 =
+        /// [ -0.3 s1   0   -0.05 ]
+        /// [ -0.3 c1   0   0     ]
+        /// ```
+        ///
+        /// Compact angles: 0 = hip_f, 1 = steer_f.
+        ///
+        /// Operation counts: 7 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos.
+        #[must_use]
+        pub fn branch_1(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
+            let hip_f = q[0];
+            let steer_f = q[1];
+            let (s_steer_f, c_steer_f) = ::awr_core::sin_cos(steer_f);
+            let (s_hip_f, c_hip_f) = ::awr_core::sin_cos(hip_f);
+            let t0 = s_steer_f * c_hip_f;
+            let t1 = c_steer_f * s_hip_f;
+            let t2 = c_steer_f * c_hip_f;
+            let t3 = s_steer_f * s_hip_f;
+            let s_hip_f_steer_f = t0 + t1;
+            let c_hip_f_steer_f = t2 - t3;
+            let t4 = 0.25 * s_hip_f_steer_f;
+            let t5 = 0.3 * s_steer_f;
+            let t6 = t4 + t5;
+            let t7 = -s_hip_f_steer_f;
+            let t8 = 0.25 * c_hip_f_steer_f;
+            let t9 = 0.3 * c_steer_f;
+            let t10 = t8 + t9;
+            let t11 = -t5;
+            let t12 = -t9;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = c_hip_f_steer_f;
+            p_i[(0, 1)] = s_hip_f_steer_f;
+            p_i[(0, 2)] = t6;
+            p_i[(1, 0)] = t7;
+            p_i[(1, 1)] = c_hip_f_steer_f;
+            p_i[(1, 2)] = t10;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            q_i[(0, 0)] = t11;
+            q_i[(0, 2)] = -0.05;
+            q_i[(1, 0)] = t12;
+            (p_i, q_i)
+        }
+        /// Branch `wheel_l` (wheel `wheel_l`): `P_2 V_B = Q_2 q̇_2`, Q columns [hip_l, steer_l, wheel_l].
+        ///
+        /// ```text
+        /// P_2 =
+        /// [ -s01   c01    0.25 s01 + 0.3 s1 ]
+        /// [ -c01   -s01   0.25 c01 + 0.3 c1 ]
+        /// Q_2 =
+        /// [ -0.3 s1   0   -0.05 ]
+        /// [ -0.3 c1   0   0     ]
+        /// ```
+        ///
+        /// Compact angles: 0 = hip_l, 1 = steer_l.
+        ///
+        /// Operation counts: 8 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos.
+        #[must_use]
+        pub fn branch_2(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
+            let hip_l = q[3];
+            let steer_l = q[4];
+            let (s_steer_l, c_steer_l) = ::awr_core::sin_cos(steer_l);
+            let (s_hip_l, c_hip_l) = ::awr_core::sin_cos(hip_l);
+            let t0 = s_steer_l * c_hip_l;
+            let t1 = c_steer_l * s_hip_l;
+            let t2 = c_steer_l * c_hip_l;
+            let t3 = s_steer_l * s_hip_l;
+            let s_hip_l_steer_l = t0 + t1;
+            let c_hip_l_steer_l = t2 - t3;
+            let t4 = -s_hip_l_steer_l;
+            let t5 = 0.25 * s_hip_l_steer_l;
+            let t6 = 0.3 * s_steer_l;
+            let t7 = t5 + t6;
+            let t8 = -c_hip_l_steer_l;
+            let t9 = 0.25 * c_hip_l_steer_l;
+            let t10 = 0.3 * c_steer_l;
+            let t11 = t9 + t10;
+            let t12 = -t6;
+            let t13 = -t10;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = t4;
+            p_i[(0, 1)] = c_hip_l_steer_l;
+            p_i[(0, 2)] = t7;
+            p_i[(1, 0)] = t8;
+            p_i[(1, 1)] = t4;
+            p_i[(1, 2)] = t11;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            q_i[(0, 0)] = t12;
+            q_i[(0, 2)] = -0.05;
+            q_i[(1, 0)] = t13;
+            (p_i, q_i)
+        }
+        /// Branch `wheel_b` (wheel `wheel_b`): `P_3 V_B = Q_3 q̇_3`, Q columns [hip_b, steer_b, wheel_b].
+        ///
+        /// ```text
+        /// P_3 =
+        /// [ -c01   -s01   0.25 s01 + 0.3 s1 ]
+        /// [ s01    -c01   0.25 c01 + 0.3 c1 ]
+        /// Q_3 =
+        /// [ -0.3 s1   0   -0.05 ]
+        /// [ -0.3 c1   0   0     ]
+        /// ```
+        ///
+        /// Compact angles: 0 = hip_b, 1 = steer_b.
+        ///
+        /// Operation counts: 8 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos.
+        #[must_use]
+        pub fn branch_3(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
+            let hip_b = q[6];
+            let steer_b = q[7];
+            let (s_steer_b, c_steer_b) = ::awr_core::sin_cos(steer_b);
+            let (s_hip_b, c_hip_b) = ::awr_core::sin_cos(hip_b);
+            let t0 = s_steer_b * c_hip_b;
+            let t1 = c_steer_b * s_hip_b;
+            let t2 = c_steer_b * c_hip_b;
+            let t3 = s_steer_b * s_hip_b;
+            let s_hip_b_steer_b = t0 + t1;
+            let c_hip_b_steer_b = t2 - t3;
+            let t4 = -c_hip_b_steer_b;
+            let t5 = -s_hip_b_steer_b;
+            let t6 = 0.25 * s_hip_b_steer_b;
+            let t7 = 0.3 * s_steer_b;
+            let t8 = t6 + t7;
+            let t9 = 0.25 * c_hip_b_steer_b;
+            let t10 = 0.3 * c_steer_b;
+            let t11 = t9 + t10;
+            let t12 = -t7;
+            let t13 = -t10;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = t4;
+            p_i[(0, 1)] = t5;
+            p_i[(0, 2)] = t8;
+            p_i[(1, 0)] = s_hip_b_steer_b;
+            p_i[(1, 1)] = t4;
+            p_i[(1, 2)] = t11;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            q_i[(0, 0)] = t12;
+            q_i[(0, 2)] = -0.05;
+            q_i[(1, 0)] = t13;
+            (p_i, q_i)
+        }
+        /// Branch `wheel_r` (wheel `wheel_r`): `P_4 V_B = Q_4 q̇_4`, Q columns [hip_r, steer_r, wheel_r].
+        ///
+        /// ```text
+        /// P_4 =
+        /// [ s01   -c01   0.25 s01 + 0.3 s1 ]
+        /// [ c01   s01    0.25 c01 + 0.3 c1 ]
+        /// Q_4 =
+        /// [ -0.3 s1   0   -0.05 ]
+        /// [ -0.3 c1   0   0     ]
+        /// ```
+        ///
+        /// Compact angles: 0 = hip_r, 1 = steer_r.
+        ///
+        /// Operation counts: 7 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos.
+        #[must_use]
+        pub fn branch_4(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
+            let hip_r = q[9];
+            let steer_r = q[10];
+            let (s_steer_r, c_steer_r) = ::awr_core::sin_cos(steer_r);
+            let (s_hip_r, c_hip_r) = ::awr_core::sin_cos(hip_r);
+            let t0 = s_steer_r * c_hip_r;
+            let t1 = c_steer_r * s_hip_r;
+            let t2 = c_steer_r * c_hip_r;
+            let t3 = s_steer_r * s_hip_r;
+            let s_hip_r_steer_r = t0 + t1;
+            let c_hip_r_steer_r = t2 - t3;
+            let t4 = -c_hip_r_steer_r;
+            let t5 = 0.25 * s_hip_r_steer_r;
+            let t6 = 0.3 * s_steer_r;
+            let t7 = t5 + t6;
+            let t8 = 0.25 * c_hip_r_steer_r;
+            let t9 = 0.3 * c_steer_r;
+            let t10 = t8 + t9;
+            let t11 = -t6;
+            let t12 = -t9;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = s_hip_r_steer_r;
+            p_i[(0, 1)] = t4;
+            p_i[(0, 2)] = t7;
+            p_i[(1, 0)] = c_hip_r_steer_r;
+            p_i[(1, 1)] = s_hip_r_steer_r;
+            p_i[(1, 2)] = t10;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            q_i[(0, 0)] = t11;
+            q_i[(0, 2)] = -0.05;
+            q_i[(1, 0)] = t12;
+            (p_i, q_i)
+        }
+        /// Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group
+        /// as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from
+        /// singularities (damping schedule in docs/control.md). Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn scheme2_step(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            z: &Joints,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = *z;
+            let mut report = ::awr_core::StepReport::default();
+            {
+                let (pg, qg) = self.branch_1(q);
+                const BCOLS: [usize; 3] = [0, 1, 2];
+                let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(
+                    &pg,
+                    &qg,
+                    &xd,
+                    &zg,
+                );
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
             }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_3(q);
-            const BCOLS: [usize; 3] = [6, 7, 8];
-            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
-            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] += dq[j];
+            {
+                let (pg, qg) = self.branch_2(q);
+                const BCOLS: [usize; 3] = [3, 4, 5];
+                let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(
+                    &pg,
+                    &qg,
+                    &xd,
+                    &zg,
+                );
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
             }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_4(q);
-            const BCOLS: [usize; 3] = [9, 10, 11];
-            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
-            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] += dq[j];
+            {
+                let (pg, qg) = self.branch_3(q);
+                const BCOLS: [usize; 3] = [6, 7, 8];
+                let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(
+                    &pg,
+                    &qg,
+                    &xd,
+                    &zg,
+                );
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
             }
-            report.damped |= damped;
-        }
-        if ::awr_core::kernels::crosses_limits(&qdot, q, &LOWER_LIMITS, &UPPER_LIMITS) {
-            let (_, qm_all) = self.constraints(q);
-            report.limited = ::awr_core::kernels::keep_within_limits(
-                &mut qdot,
+            {
+                let (pg, qg) = self.branch_4(q);
+                const BCOLS: [usize; 3] = [9, 10, 11];
+                let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(
+                    &pg,
+                    &qg,
+                    &xd,
+                    &zg,
+                );
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
+            }
+            if ::awr_core::kernels::crosses_limits(
+                &qdot,
                 q,
-                &qm_all,
                 &LOWER_LIMITS,
                 &UPPER_LIMITS,
-            );
-        }
-        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-        (qdot, report)
-    }
-    /// Inverse kinematics: every joint rate from the twist by least squares, group by
-    /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
-    /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
-    /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn inverse_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = [0.0; NUM_JOINTS];
-        let mut report = ::awr_core::StepReport::default();
-        let mut res2 = 0.0;
-        {
-            let (pg, qg) = self.branch_1(q);
-            const BCOLS: [usize; 3] = [0, 1, 2];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+            ) {
+                let (_, qm_all) = self.constraints(q);
+                report.limited = ::awr_core::kernels::keep_within_limits(
+                    &mut qdot,
+                    q,
+                    &qm_all,
+                    &LOWER_LIMITS,
+                    &UPPER_LIMITS,
+                );
             }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_2(q);
-            const BCOLS: [usize; 3] = [3, 4, 5];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
-            }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_3(q);
-            const BCOLS: [usize; 3] = [6, 7, 8];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
-            }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_4(q);
-            const BCOLS: [usize; 3] = [9, 10, 11];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
-            }
-            report.damped |= damped;
-        }
-        report.residual = ::awr_core::sqrt(res2);
-        if ::awr_core::kernels::crosses_limits(&qdot, q, &LOWER_LIMITS, &UPPER_LIMITS) {
-            let (_, qm_all) = self.constraints(q);
-            report.limited = ::awr_core::kernels::keep_within_limits(
+            let report = ::awr_core::kernels::finish_step(
                 &mut qdot,
+                &RATE_LIMITS,
+                report,
+            );
+            (qdot, report)
+        }
+        /// Inverse kinematics: every joint rate from the twist by least squares, group by
+        /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
+        /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
+        /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn inverse_step(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            let mut report = ::awr_core::StepReport::default();
+            let mut res2 = 0.0;
+            {
+                let (pg, qg) = self.branch_1(q);
+                const BCOLS: [usize; 3] = [0, 1, 2];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_2(q);
+                const BCOLS: [usize; 3] = [3, 4, 5];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_3(q);
+                const BCOLS: [usize; 3] = [6, 7, 8];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_4(q);
+                const BCOLS: [usize; 3] = [9, 10, 11];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            report.residual = ::awr_core::sqrt(res2);
+            if ::awr_core::kernels::crosses_limits(
+                &qdot,
                 q,
-                &qm_all,
                 &LOWER_LIMITS,
                 &UPPER_LIMITS,
-            );
-        }
-        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-        (qdot, report)
-    }
-    /// Steered wheels: each steering joint turns its wheels towards the direction their
-    /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
-    /// `k_steer` times the angle error; the other joints by least squares at the
-    /// current steering (a wheel not yet aligned is driven at the cosine of its error);
-    /// the residual (misalignment slip) is reported. Rates are scaled to
-    /// [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn steered_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-        k_steer: f64,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = [0.0; NUM_JOINTS];
-        let mut report = ::awr_core::StepReport::default();
-        let mut res2 = 0.0;
-        {
-            let (pg, qg) = self.branch_1(q);
-            let t = pg * xd;
-            qdot[1] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
-            const DLOCAL: [usize; 2] = [0, 2];
-            const DCOLS: [usize; 2] = [0, 2];
-            let qd = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                2,
-            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
-            for (j, &col) in DCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+            ) {
+                let (_, qm_all) = self.constraints(q);
+                report.limited = ::awr_core::kernels::keep_within_limits(
+                    &mut qdot,
+                    q,
+                    &qm_all,
+                    &LOWER_LIMITS,
+                    &UPPER_LIMITS,
+                );
             }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_2(q);
-            let t = pg * xd;
-            qdot[4] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
-            const DLOCAL: [usize; 2] = [0, 2];
-            const DCOLS: [usize; 2] = [3, 5];
-            let qd = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                2,
-            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
-            for (j, &col) in DCOLS.iter().enumerate() {
-                qdot[col] = x[j];
-            }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_3(q);
-            let t = pg * xd;
-            qdot[7] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
-            const DLOCAL: [usize; 2] = [0, 2];
-            const DCOLS: [usize; 2] = [6, 8];
-            let qd = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                2,
-            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
-            for (j, &col) in DCOLS.iter().enumerate() {
-                qdot[col] = x[j];
-            }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_4(q);
-            let t = pg * xd;
-            qdot[10] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
-            const DLOCAL: [usize; 2] = [0, 2];
-            const DCOLS: [usize; 2] = [9, 11];
-            let qd = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                2,
-            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
-            for (j, &col) in DCOLS.iter().enumerate() {
-                qdot[col] = x[j];
-            }
-            report.damped |= damped;
-        }
-        report.residual = ::awr_core::sqrt(res2);
-        if ::awr_core::kernels::crosses_limits(&qdot, q, &LOWER_LIMITS, &UPPER_LIMITS) {
-            let (_, qm_all) = self.constraints(q);
-            report.limited = ::awr_core::kernels::keep_within_limits(
+            let report = ::awr_core::kernels::finish_step(
                 &mut qdot,
+                &RATE_LIMITS,
+                report,
+            );
+            (qdot, report)
+        }
+        /// Steered wheels: each steering joint turns its wheels towards the direction their
+        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
+        /// `k_steer` times the angle error; the other joints by least squares at the
+        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
+        /// the residual (misalignment slip) is reported. Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn steered_step(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            k_steer: f64,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            let mut report = ::awr_core::StepReport::default();
+            let mut res2 = 0.0;
+            {
+                let (pg, qg) = self.branch_1(q);
+                let t = pg * xd;
+                qdot[1] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                const DLOCAL: [usize; 2] = [0, 2];
+                const DCOLS: [usize; 2] = [0, 2];
+                let qd = ::nalgebra::SMatrix::<
+                    f64,
+                    2,
+                    2,
+                >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_2(q);
+                let t = pg * xd;
+                qdot[4] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                const DLOCAL: [usize; 2] = [0, 2];
+                const DCOLS: [usize; 2] = [3, 5];
+                let qd = ::nalgebra::SMatrix::<
+                    f64,
+                    2,
+                    2,
+                >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_3(q);
+                let t = pg * xd;
+                qdot[7] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                const DLOCAL: [usize; 2] = [0, 2];
+                const DCOLS: [usize; 2] = [6, 8];
+                let qd = ::nalgebra::SMatrix::<
+                    f64,
+                    2,
+                    2,
+                >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_4(q);
+                let t = pg * xd;
+                qdot[10] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                const DLOCAL: [usize; 2] = [0, 2];
+                const DCOLS: [usize; 2] = [9, 11];
+                let qd = ::nalgebra::SMatrix::<
+                    f64,
+                    2,
+                    2,
+                >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            report.residual = ::awr_core::sqrt(res2);
+            if ::awr_core::kernels::crosses_limits(
+                &qdot,
                 q,
-                &qm_all,
                 &LOWER_LIMITS,
                 &UPPER_LIMITS,
-            );
-        }
-        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-        (qdot, report)
-    }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::Controller for QuadRoamer {
-    fn step_into(
-        &self,
-        family: ::awr_core::Family,
-        input: &::awr_core::StepInput<'_>,
-        out: &mut [f64],
-    ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
-        ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
-        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(input.q);
-        let mut xa = [0.0; NUM_BODY];
-        xa.copy_from_slice(input.xdot);
-        let (qd, report) = match family {
-            ::awr_core::Family::Scheme2 => {
-                ::awr_core::check_len("z", input.z.len(), NUM_JOINTS)?;
-                let mut za = [0.0; NUM_JOINTS];
-                za.copy_from_slice(input.z);
-                self.scheme2_step(&qa, &xa, &za)
+            ) {
+                let (_, qm_all) = self.constraints(q);
+                report.limited = ::awr_core::kernels::keep_within_limits(
+                    &mut qdot,
+                    q,
+                    &qm_all,
+                    &LOWER_LIMITS,
+                    &UPPER_LIMITS,
+                );
             }
-            ::awr_core::Family::Inverse => self.inverse_step(&qa, &xa),
-            ::awr_core::Family::Steered => self.steered_step(&qa, &xa, input.k_steer),
-            _ => return Err(::awr_core::ControlError::NotApplicable(family)),
-        };
-        out.copy_from_slice(&qd);
-        Ok(report)
-    }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::ConstraintSystem for QuadRoamer {
-    fn name(&self) -> &str {
-        NAME
-    }
-    fn planar(&self) -> bool {
-        PLANAR
-    }
-    fn dims(&self) -> ::awr_core::Dims {
-        ::awr_core::Dims {
-            rows: NUM_ROWS,
-            body: NUM_BODY,
-            joints: NUM_JOINTS,
-            wheels: NUM_WHEELS,
+            let report = ::awr_core::kernels::finish_step(
+                &mut qdot,
+                &RATE_LIMITS,
+                report,
+            );
+            (qdot, report)
         }
     }
-    fn body_name(&self, i: usize) -> &str {
-        BODY_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn row_name(&self, i: usize) -> &str {
-        ROW_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn joint_name(&self, i: usize) -> &str {
-        JOINT_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn wheel_name(&self, i: usize) -> &str {
-        WHEEL_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn structure(&self) -> ::awr_core::Structure<'_> {
-        ::awr_core::Structure {
-            wheel_kinds: &WHEEL_KINDS,
-            wheel_rows: &WHEEL_ROWS,
-            group_rows: &GROUP_ROWS,
-            group_row_ends: &GROUP_ROW_ENDS,
-            group_cols: &GROUP_COLS,
-            group_col_ends: &GROUP_COL_ENDS,
-            posture: &POSTURE,
-            rate_limits: &RATE_LIMITS,
-            lower_limits: &LOWER_LIMITS,
-            upper_limits: &UPPER_LIMITS,
-            actuated: &ACTUATED,
-            families: &FAMILIES,
-            steering: &STEERING,
+    impl ::awr_core::Controller for QuadRoamer {
+        fn step_into(
+            &self,
+            family: ::awr_core::Family,
+            input: &::awr_core::StepInput<'_>,
+            out: &mut [f64],
+        ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+            ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
+            ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(input.q);
+            let mut xa = [0.0; NUM_BODY];
+            xa.copy_from_slice(input.xdot);
+            let (qd, report) = match family {
+                ::awr_core::Family::Scheme2 => {
+                    ::awr_core::check_len("z", input.z.len(), NUM_JOINTS)?;
+                    let mut za = [0.0; NUM_JOINTS];
+                    za.copy_from_slice(input.z);
+                    self.scheme2_step(&qa, &xa, &za)
+                }
+                ::awr_core::Family::Inverse => self.inverse_step(&qa, &xa),
+                ::awr_core::Family::Steered => self.steered_step(&qa, &xa, input.k_steer),
+                _ => return Err(::awr_core::ControlError::NotApplicable(family)),
+            };
+            out.copy_from_slice(&qd);
+            Ok(report)
         }
     }
-    fn eval_into(
-        &self,
-        q: &[f64],
-        _gamma: &[f64],
-        p: &mut [f64],
-        qm: &mut [f64],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
-        ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(q);
-        let (pm, qmm) = self.constraints(&qa);
-        p.copy_from_slice(pm.as_slice());
-        qm.copy_from_slice(qmm.as_slice());
-        Ok(())
+    impl ::awr_core::ConstraintSystem for QuadRoamer {
+        fn name(&self) -> &str {
+            NAME
+        }
+        fn planar(&self) -> bool {
+            PLANAR
+        }
+        fn dims(&self) -> ::awr_core::Dims {
+            ::awr_core::Dims {
+                rows: NUM_ROWS,
+                body: NUM_BODY,
+                joints: NUM_JOINTS,
+                wheels: NUM_WHEELS,
+            }
+        }
+        fn body_name(&self, i: usize) -> &str {
+            BODY_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn row_name(&self, i: usize) -> &str {
+            ROW_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn joint_name(&self, i: usize) -> &str {
+            JOINT_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn wheel_name(&self, i: usize) -> &str {
+            WHEEL_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn structure(&self) -> ::awr_core::Structure<'_> {
+            ::awr_core::Structure {
+                wheel_kinds: &WHEEL_KINDS,
+                wheel_rows: &WHEEL_ROWS,
+                group_rows: &GROUP_ROWS,
+                group_row_ends: &GROUP_ROW_ENDS,
+                group_cols: &GROUP_COLS,
+                group_col_ends: &GROUP_COL_ENDS,
+                posture: &POSTURE,
+                rate_limits: &RATE_LIMITS,
+                lower_limits: &LOWER_LIMITS,
+                upper_limits: &UPPER_LIMITS,
+                actuated: &ACTUATED,
+                families: &FAMILIES,
+                steering: &STEERING,
+            }
+        }
+        fn eval_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            p: &mut [f64],
+            qm: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let (pm, qmm) = self.constraints(&qa);
+            p.copy_from_slice(pm.as_slice());
+            qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
     }
 }
+#[allow(unused_imports)]
+pub use self::awr_generated::*;

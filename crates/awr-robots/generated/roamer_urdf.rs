@@ -18,1125 +18,877 @@
     unused,
     unreachable_pub
 )]
-/// Robot name.
-pub const NAME: &str = "roamer";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Description file this module was generated from.
-pub const SOURCE: &str = "robots/roamer.urdf";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
-pub const PLANAR: bool = true;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows.
-pub const NUM_ROWS: usize = 6;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist components.
-pub const NUM_BODY: usize = 3;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Assembled joints (columns of `Q`).
-pub const NUM_JOINTS: usize = 9;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheels.
-pub const NUM_WHEELS: usize = 3;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist component names.
-pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "wz"];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Row names, wheel by wheel.
-pub const ROW_NAMES: [&str; NUM_ROWS] = [
-    "wheel_1.x",
-    "wheel_1.y",
-    "wheel_2.x",
-    "wheel_2.y",
-    "wheel_3.x",
-    "wheel_3.y",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint names, in the order of `q` and of the columns of `Q`.
-pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
-    "hip_1",
-    "steer_1",
-    "wheel_1",
-    "hip_2",
-    "steer_2",
-    "wheel_2",
-    "hip_3",
-    "steer_3",
-    "wheel_3",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheel joint names.
-pub const WHEEL_NAMES: [&str; NUM_WHEELS] = ["wheel_1", "wheel_2", "wheel_3"];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `P`: rows × body.
-pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `Q`: rows × joints.
-pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint values in [`JOINT_NAMES`] order.
-pub type Joints = [f64; NUM_JOINTS];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// A body twist in [`BODY_NAMES`] order.
-pub type Body = [f64; NUM_BODY];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture joints (controllers regulate them).
-pub const NUM_POSTURE: usize = 3;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Columns of the posture joints, description order.
-pub const POSTURE: [usize; NUM_POSTURE] = [0, 3, 6];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture-joint rates in [`POSTURE`] order.
-pub type Posture = [f64; NUM_POSTURE];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
-pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
-    3.0,
-    30.0,
-    60.0,
-    3.0,
-    30.0,
-    60.0,
-    3.0,
-    30.0,
-    60.0,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Lower position limits from the description (`-∞` where none, or continuous).
-pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
-    -2.2,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    -2.2,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    -2.2,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Upper position limits from the description (`+∞` where none, or continuous).
-pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
-    2.2,
-    f64::INFINITY,
-    f64::INFINITY,
-    2.2,
-    f64::INFINITY,
-    f64::INFINITY,
-    2.2,
-    f64::INFINITY,
-    f64::INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Whether each joint is driven by an actuator (the steps never command the others).
-pub const ACTUATED: [bool; NUM_JOINTS] = [
-    true, true, true, true, true, true, true, true, true,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Kind of each wheel.
-pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows of each wheel.
-pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [2, 2, 2];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
-/// concatenated, and where each group's rows end.
-pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3, 4, 5];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's rows in [`GROUP_ROWS`].
-pub const GROUP_ROW_ENDS: [usize; 3] = [2, 4, 6];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Each group's joint columns, concatenated.
-pub const GROUP_COLS: [usize; 9] = [0, 1, 2, 3, 4, 5, 6, 7, 8];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's columns in [`GROUP_COLS`].
-pub const GROUP_COL_ENDS: [usize; 3] = [3, 6, 9];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The controller families that apply to this robot.
-pub const FAMILIES: [::awr_core::Family; 3] = [
-    ::awr_core::Family::Scheme1,
-    ::awr_core::Family::Scheme2,
-    ::awr_core::Family::Inverse,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
-pub const STEERING: [::awr_core::Steering; 0] = [];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The description has no named parameters (URDF numbers are constants).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Params {}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The rolling constraints of `roamer`, generated from `robots/roamer.urdf`.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Roamer {
-    /// The parameters used by every evaluation.
-    pub params: Params,
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl Roamer {
-    /// A robot with the given parameters.
-    #[must_use]
-    pub const fn new(params: Params) -> Self {
-        Self { params }
+mod awr_generated {
+    /// Robot name.
+    pub const NAME: &str = "roamer";
+    /// Description file this module was generated from.
+    pub const SOURCE: &str = "robots/roamer.urdf";
+    /// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
+    pub const PLANAR: bool = true;
+    /// Constraint rows.
+    pub const NUM_ROWS: usize = 6;
+    /// Body-twist components.
+    pub const NUM_BODY: usize = 3;
+    /// Assembled joints (columns of `Q`).
+    pub const NUM_JOINTS: usize = 9;
+    /// Wheels.
+    pub const NUM_WHEELS: usize = 3;
+    /// Body-twist component names.
+    pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "wz"];
+    /// Row names, wheel by wheel.
+    pub const ROW_NAMES: [&str; NUM_ROWS] = [
+        "wheel_1.x",
+        "wheel_1.y",
+        "wheel_2.x",
+        "wheel_2.y",
+        "wheel_3.x",
+        "wheel_3.y",
+    ];
+    /// Joint names, in the order of `q` and of the columns of `Q`.
+    pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
+        "hip_1",
+        "steer_1",
+        "wheel_1",
+        "hip_2",
+        "steer_2",
+        "wheel_2",
+        "hip_3",
+        "steer_3",
+        "wheel_3",
+    ];
+    /// Wheel joint names.
+    pub const WHEEL_NAMES: [&str; NUM_WHEELS] = ["wheel_1", "wheel_2", "wheel_3"];
+    /// `P`: rows × body.
+    pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
+    /// `Q`: rows × joints.
+    pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
+    /// Joint values in [`JOINT_NAMES`] order.
+    pub type Joints = [f64; NUM_JOINTS];
+    /// A body twist in [`BODY_NAMES`] order.
+    pub type Body = [f64; NUM_BODY];
+    /// Posture joints (controllers regulate them).
+    pub const NUM_POSTURE: usize = 3;
+    /// Columns of the posture joints, description order.
+    pub const POSTURE: [usize; NUM_POSTURE] = [0, 3, 6];
+    /// Posture-joint rates in [`POSTURE`] order.
+    pub type Posture = [f64; NUM_POSTURE];
+    /// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
+    pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
+        3.0,
+        30.0,
+        60.0,
+        3.0,
+        30.0,
+        60.0,
+        3.0,
+        30.0,
+        60.0,
+    ];
+    /// Lower position limits from the description (`-∞` where none, or continuous).
+    pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
+        -2.2,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        -2.2,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        -2.2,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    /// Upper position limits from the description (`+∞` where none, or continuous).
+    pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
+        2.2,
+        f64::INFINITY,
+        f64::INFINITY,
+        2.2,
+        f64::INFINITY,
+        f64::INFINITY,
+        2.2,
+        f64::INFINITY,
+        f64::INFINITY,
+    ];
+    /// Whether each joint is driven by an actuator (the steps never command the others).
+    pub const ACTUATED: [bool; NUM_JOINTS] = [
+        true, true, true, true, true, true, true, true, true,
+    ];
+    /// Kind of each wheel.
+    pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+    ];
+    /// Constraint rows of each wheel.
+    pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [2, 2, 2];
+    /// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
+    /// concatenated, and where each group's rows end.
+    pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3, 4, 5];
+    /// End of each group's rows in [`GROUP_ROWS`].
+    pub const GROUP_ROW_ENDS: [usize; 3] = [2, 4, 6];
+    /// Each group's joint columns, concatenated.
+    pub const GROUP_COLS: [usize; 9] = [0, 1, 2, 3, 4, 5, 6, 7, 8];
+    /// End of each group's columns in [`GROUP_COLS`].
+    pub const GROUP_COL_ENDS: [usize; 3] = [3, 6, 9];
+    /// The controller families that apply to this robot.
+    pub const FAMILIES: [::awr_core::Family; 3] = [
+        ::awr_core::Family::Scheme1,
+        ::awr_core::Family::Scheme2,
+        ::awr_core::Family::Inverse,
+    ];
+    /// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
+    pub const STEERING: [::awr_core::Steering; 0] = [];
+    /// The description has no named parameters (URDF numbers are constants).
+    #[derive(Debug, Clone, Copy, Default, PartialEq)]
+    pub struct Params {}
+    /// The rolling constraints of `roamer`, generated from `robots/roamer.urdf`.
+    #[derive(Debug, Clone, Copy, Default, PartialEq)]
+    pub struct Roamer {
+        /// The parameters used by every evaluation.
+        pub params: Params,
     }
-    /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
-    /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
-    ///
-    /// Operation counts: 30 add, 32 mul, 0 div, 0 sqrt, 6 sin_cos.
-    #[must_use]
-    pub fn constraints(&self, q: &Joints) -> (PMatrix, QMatrix) {
-        let hip_1 = q[0];
-        let steer_1 = q[1];
-        let hip_2 = q[3];
-        let steer_2 = q[4];
-        let hip_3 = q[6];
-        let steer_3 = q[7];
-        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
-        let (s_hip_1, c_hip_1) = ::awr_core::sin_cos(hip_1);
-        let t0 = s_steer_1 * c_hip_1;
-        let t1 = c_steer_1 * s_hip_1;
-        let t2 = c_steer_1 * c_hip_1;
-        let t3 = s_steer_1 * s_hip_1;
-        let s_hip_1_steer_1 = t0 + t1;
-        let c_hip_1_steer_1 = t2 - t3;
-        let t4 = 0.2 * s_hip_1_steer_1;
-        let t5 = 0.3 * s_steer_1;
-        let t6 = t4 + t5;
-        let t7 = -s_hip_1_steer_1;
-        let t8 = 0.2 * c_hip_1_steer_1;
-        let t9 = 0.05 + t8;
-        let t10 = 0.3 * c_steer_1;
-        let t11 = t9 + t10;
-        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
-        let (s_hip_2, c_hip_2) = ::awr_core::sin_cos(hip_2);
-        let t12 = s_steer_2 * c_hip_2;
-        let t13 = c_steer_2 * s_hip_2;
-        let t14 = c_steer_2 * c_hip_2;
-        let t15 = s_steer_2 * s_hip_2;
-        let s_hip_2_steer_2 = t12 + t13;
-        let c_hip_2_steer_2 = t14 - t15;
-        let t16 = 0.5 * c_hip_2_steer_2;
-        let t17 = -t16;
-        let t18 = 0.8660254037844386 * s_hip_2_steer_2;
-        let t19 = t17 - t18;
-        let t20 = 0.8660254037844386 * c_hip_2_steer_2;
-        let t21 = 0.5 * s_hip_2_steer_2;
-        let t22 = t20 - t21;
-        let t23 = 0.2 * s_hip_2_steer_2;
-        let t24 = 0.3 * s_steer_2;
-        let t25 = t23 + t24;
-        let t26 = t21 - t20;
-        let t27 = 0.2 * c_hip_2_steer_2;
-        let t28 = 0.05 + t27;
-        let t29 = 0.3 * c_steer_2;
-        let t30 = t28 + t29;
-        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
-        let (s_hip_3, c_hip_3) = ::awr_core::sin_cos(hip_3);
-        let t31 = s_steer_3 * c_hip_3;
-        let t32 = c_steer_3 * s_hip_3;
-        let t33 = c_steer_3 * c_hip_3;
-        let t34 = s_steer_3 * s_hip_3;
-        let s_hip_3_steer_3 = t31 + t32;
-        let c_hip_3_steer_3 = t33 - t34;
-        let t35 = 0.8660254037844386 * s_hip_3_steer_3;
-        let t36 = 0.5 * c_hip_3_steer_3;
-        let t37 = t35 - t36;
-        let t38 = 0.8660254037844386 * c_hip_3_steer_3;
-        let t39 = -t38;
-        let t40 = 0.5 * s_hip_3_steer_3;
-        let t41 = t39 - t40;
-        let t42 = 0.19999999999999998 * s_hip_3_steer_3;
-        let t43 = 0.3 * s_steer_3;
-        let t44 = t42 + t43;
-        let t45 = t38 + t40;
-        let t46 = 0.19999999999999998 * c_hip_3_steer_3;
-        let t47 = 0.05 + t46;
-        let t48 = 0.3 * c_steer_3;
-        let t49 = t47 + t48;
-        let t50 = -t5;
-        let t51 = (-0.05) - t10;
-        let t52 = -t24;
-        let t53 = (-0.05) - t29;
-        let t54 = -t43;
-        let t55 = (-0.05) - t48;
-        let mut p = PMatrix::zeros();
-        p[(0, 0)] = c_hip_1_steer_1;
-        p[(0, 1)] = s_hip_1_steer_1;
-        p[(0, 2)] = t6;
-        p[(1, 0)] = t7;
-        p[(1, 1)] = c_hip_1_steer_1;
-        p[(1, 2)] = t11;
-        p[(2, 0)] = t19;
-        p[(2, 1)] = t22;
-        p[(2, 2)] = t25;
-        p[(3, 0)] = t26;
-        p[(3, 1)] = t19;
-        p[(3, 2)] = t30;
-        p[(4, 0)] = t37;
-        p[(4, 1)] = t41;
-        p[(4, 2)] = t44;
-        p[(5, 0)] = t45;
-        p[(5, 1)] = t37;
-        p[(5, 2)] = t49;
-        let mut q_mat = QMatrix::zeros();
-        q_mat[(0, 0)] = t50;
-        q_mat[(0, 2)] = -0.05000000000000002;
-        q_mat[(1, 0)] = t51;
-        q_mat[(1, 1)] = -0.05;
-        q_mat[(2, 3)] = t52;
-        q_mat[(2, 5)] = -0.05000000000000001;
-        q_mat[(3, 3)] = t53;
-        q_mat[(3, 4)] = -0.05;
-        q_mat[(4, 6)] = t54;
-        q_mat[(4, 8)] = -0.05000000000000001;
-        q_mat[(5, 6)] = t55;
-        q_mat[(5, 7)] = -0.05;
-        (p, q_mat)
-    }
-    /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`. No allocation.
-    ///
-    /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
-    /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
-    /// MPC loop that holds configurations and matrices keeps them as they are (a
-    /// structure-of-arrays layout would save the stores of the structural zeros, but
-    /// every caller would have to transpose in and out).
-    ///
-    /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
-    ///
-    /// # Errors
-    ///
-    /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
-    /// written then.
-    pub fn constraints_batch(
-        &self,
-        q: &[Joints],
-        out: &mut [(PMatrix, QMatrix)],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("out", out.len(), q.len())?;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.constraints(&q[i]);
+    impl Roamer {
+        /// A robot with the given parameters.
+        #[must_use]
+        pub const fn new(params: Params) -> Self {
+            Self { params }
         }
-        Ok(())
-    }
-    ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
-    ///
-    /// ```text
-    /// [ cos(hip_1 + steer_1)                                              sin(hip_1 + steer_1)                                              0.2*sin(hip_1 + steer_1) + 0.3*sin(steer_1)        ]
-    /// [ -sin(hip_1 + steer_1)                                             cos(hip_1 + steer_1)                                              0.05 + 0.2*cos(hip_1 + steer_1) + 0.3*cos(steer_1) ]
-    /// [ -0.5*cos(hip_2 + steer_2) - 0.866025403784*sin(hip_2 + steer_2)   0.866025403784*cos(hip_2 + steer_2) - 0.5*sin(hip_2 + steer_2)    0.2*sin(hip_2 + steer_2) + 0.3*sin(steer_2)        ]
-    /// [ -0.866025403784*cos(hip_2 + steer_2) + 0.5*sin(hip_2 + steer_2)   -0.5*cos(hip_2 + steer_2) - 0.866025403784*sin(hip_2 + steer_2)   0.05 + 0.2*cos(hip_2 + steer_2) + 0.3*cos(steer_2) ]
-    /// [ -0.5*cos(hip_3 + steer_3) + 0.866025403784*sin(hip_3 + steer_3)   -0.866025403784*cos(hip_3 + steer_3) - 0.5*sin(hip_3 + steer_3)   0.2*sin(hip_3 + steer_3) + 0.3*sin(steer_3)        ]
-    /// [ 0.866025403784*cos(hip_3 + steer_3) + 0.5*sin(hip_3 + steer_3)    -0.5*cos(hip_3 + steer_3) + 0.866025403784*sin(hip_3 + steer_3)   0.05 + 0.2*cos(hip_3 + steer_3) + 0.3*cos(steer_3) ]
-    /// ```
-    ///
-    /// Computed by [`Self::constraints`]; operation counts as there.
-    #[must_use]
-    pub fn p(&self, q: &Joints) -> PMatrix {
-        self.constraints(q).0
-    }
-    ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
-    ///
-    /// ```text
-    /// [ -0.3*sin(steer_1)          0       -0.05   0                          0       0       0                          0       0     ]
-    /// [ -0.05 - 0.3*cos(steer_1)   -0.05   0       0                          0       0       0                          0       0     ]
-    /// [ 0                          0       0       -0.3*sin(steer_2)          0       -0.05   0                          0       0     ]
-    /// [ 0                          0       0       -0.05 - 0.3*cos(steer_2)   -0.05   0       0                          0       0     ]
-    /// [ 0                          0       0       0                          0       0       -0.3*sin(steer_3)          0       -0.05 ]
-    /// [ 0                          0       0       0                          0       0       -0.05 - 0.3*cos(steer_3)   -0.05   0     ]
-    /// ```
-    ///
-    /// Operation counts: 6 add, 6 mul, 0 div, 0 sqrt, 3 sin_cos.
-    #[must_use]
-    pub fn q(&self, q: &Joints) -> QMatrix {
-        let steer_1 = q[1];
-        let steer_2 = q[4];
-        let steer_3 = q[7];
-        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
-        let t0 = 0.3 * s_steer_1;
-        let t1 = -t0;
-        let t2 = 0.3 * c_steer_1;
-        let t3 = (-0.05) - t2;
-        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
-        let t4 = 0.3 * s_steer_2;
-        let t5 = -t4;
-        let t6 = 0.3 * c_steer_2;
-        let t7 = (-0.05) - t6;
-        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
-        let t8 = 0.3 * s_steer_3;
-        let t9 = -t8;
-        let t10 = 0.3 * c_steer_3;
-        let t11 = (-0.05) - t10;
-        let mut m = QMatrix::zeros();
-        m[(0, 0)] = t1;
-        m[(0, 2)] = -0.05000000000000002;
-        m[(1, 0)] = t3;
-        m[(1, 1)] = -0.05;
-        m[(2, 3)] = t5;
-        m[(2, 5)] = -0.05000000000000001;
-        m[(3, 3)] = t7;
-        m[(3, 4)] = -0.05;
-        m[(4, 6)] = t9;
-        m[(4, 8)] = -0.05000000000000001;
-        m[(5, 6)] = t11;
-        m[(5, 7)] = -0.05;
-        m
-    }
-    /// Branch `wheel_1` (wheel `wheel_1`): `P_1 V_B = Q_1 q̇_1`, Q columns [hip_1, steer_1, wheel_1].
-    ///
-    /// ```text
-    /// P_1 =
-    /// [ c01    s01   0.2 s01 + 0.3 s1        ]
-    /// [ -s01   c01   0.05 + 0.2 c01 + 0.3 c1 ]
-    /// Q_1 =
-    /// [ -0.3 s1          0       -0.05 ]
-    /// [ -0.05 - 0.3 c1   -0.05   0     ]
-    /// ```
-    ///
-    /// Compact angles: 0 = hip_1, 1 = steer_1.
-    ///
-    /// Operation counts: 8 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos.
-    #[must_use]
-    pub fn branch_1(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
-        let hip_1 = q[0];
-        let steer_1 = q[1];
-        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
-        let (s_hip_1, c_hip_1) = ::awr_core::sin_cos(hip_1);
-        let t0 = s_steer_1 * c_hip_1;
-        let t1 = c_steer_1 * s_hip_1;
-        let t2 = c_steer_1 * c_hip_1;
-        let t3 = s_steer_1 * s_hip_1;
-        let s_hip_1_steer_1 = t0 + t1;
-        let c_hip_1_steer_1 = t2 - t3;
-        let t4 = 0.2 * s_hip_1_steer_1;
-        let t5 = 0.3 * s_steer_1;
-        let t6 = t4 + t5;
-        let t7 = -s_hip_1_steer_1;
-        let t8 = 0.2 * c_hip_1_steer_1;
-        let t9 = 0.05 + t8;
-        let t10 = 0.3 * c_steer_1;
-        let t11 = t9 + t10;
-        let t12 = -t5;
-        let t13 = (-0.05) - t10;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = c_hip_1_steer_1;
-        p_i[(0, 1)] = s_hip_1_steer_1;
-        p_i[(0, 2)] = t6;
-        p_i[(1, 0)] = t7;
-        p_i[(1, 1)] = c_hip_1_steer_1;
-        p_i[(1, 2)] = t11;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        q_i[(0, 0)] = t12;
-        q_i[(0, 2)] = -0.05000000000000002;
-        q_i[(1, 0)] = t13;
-        q_i[(1, 1)] = -0.05;
-        (p_i, q_i)
-    }
-    /// Branch `wheel_2` (wheel `wheel_2`): `P_2 V_B = Q_2 q̇_2`, Q columns [hip_2, steer_2, wheel_2].
-    ///
-    /// ```text
-    /// P_2 =
-    /// [ -0.5 c01 - 0.866025403784 s01   0.866025403784 c01 - 0.5 s01    0.2 s01 + 0.3 s1        ]
-    /// [ -0.866025403784 c01 + 0.5 s01   -0.5 c01 - 0.866025403784 s01   0.05 + 0.2 c01 + 0.3 c1 ]
-    /// Q_2 =
-    /// [ -0.3 s1          0       -0.05 ]
-    /// [ -0.05 - 0.3 c1   -0.05   0     ]
-    /// ```
-    ///
-    /// Compact angles: 0 = hip_2, 1 = steer_2.
-    ///
-    /// Operation counts: 11 add, 12 mul, 0 div, 0 sqrt, 2 sin_cos.
-    #[must_use]
-    pub fn branch_2(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
-        let hip_2 = q[3];
-        let steer_2 = q[4];
-        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
-        let (s_hip_2, c_hip_2) = ::awr_core::sin_cos(hip_2);
-        let t0 = s_steer_2 * c_hip_2;
-        let t1 = c_steer_2 * s_hip_2;
-        let t2 = c_steer_2 * c_hip_2;
-        let t3 = s_steer_2 * s_hip_2;
-        let s_hip_2_steer_2 = t0 + t1;
-        let c_hip_2_steer_2 = t2 - t3;
-        let t4 = 0.5 * c_hip_2_steer_2;
-        let t5 = -t4;
-        let t6 = 0.8660254037844386 * s_hip_2_steer_2;
-        let t7 = t5 - t6;
-        let t8 = 0.8660254037844386 * c_hip_2_steer_2;
-        let t9 = 0.5 * s_hip_2_steer_2;
-        let t10 = t8 - t9;
-        let t11 = 0.2 * s_hip_2_steer_2;
-        let t12 = 0.3 * s_steer_2;
-        let t13 = t11 + t12;
-        let t14 = t9 - t8;
-        let t15 = 0.2 * c_hip_2_steer_2;
-        let t16 = 0.05 + t15;
-        let t17 = 0.3 * c_steer_2;
-        let t18 = t16 + t17;
-        let t19 = -t12;
-        let t20 = (-0.05) - t17;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = t7;
-        p_i[(0, 1)] = t10;
-        p_i[(0, 2)] = t13;
-        p_i[(1, 0)] = t14;
-        p_i[(1, 1)] = t7;
-        p_i[(1, 2)] = t18;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        q_i[(0, 0)] = t19;
-        q_i[(0, 2)] = -0.05000000000000001;
-        q_i[(1, 0)] = t20;
-        q_i[(1, 1)] = -0.05;
-        (p_i, q_i)
-    }
-    /// Branch `wheel_3` (wheel `wheel_3`): `P_3 V_B = Q_3 q̇_3`, Q columns [hip_3, steer_3, wheel_3].
-    ///
-    /// ```text
-    /// P_3 =
-    /// [ -0.5 c01 + 0.866025403784 s01   -0.866025403784 c01 - 0.5 s01   0.2 s01 + 0.3 s1        ]
-    /// [ 0.866025403784 c01 + 0.5 s01    -0.5 c01 + 0.866025403784 s01   0.05 + 0.2 c01 + 0.3 c1 ]
-    /// Q_3 =
-    /// [ -0.3 s1          0       -0.05 ]
-    /// [ -0.05 - 0.3 c1   -0.05   0     ]
-    /// ```
-    ///
-    /// Compact angles: 0 = hip_3, 1 = steer_3.
-    ///
-    /// Operation counts: 11 add, 12 mul, 0 div, 0 sqrt, 2 sin_cos.
-    #[must_use]
-    pub fn branch_3(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
-        let hip_3 = q[6];
-        let steer_3 = q[7];
-        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
-        let (s_hip_3, c_hip_3) = ::awr_core::sin_cos(hip_3);
-        let t0 = s_steer_3 * c_hip_3;
-        let t1 = c_steer_3 * s_hip_3;
-        let t2 = c_steer_3 * c_hip_3;
-        let t3 = s_steer_3 * s_hip_3;
-        let s_hip_3_steer_3 = t0 + t1;
-        let c_hip_3_steer_3 = t2 - t3;
-        let t4 = 0.8660254037844386 * s_hip_3_steer_3;
-        let t5 = 0.5 * c_hip_3_steer_3;
-        let t6 = t4 - t5;
-        let t7 = 0.8660254037844386 * c_hip_3_steer_3;
-        let t8 = -t7;
-        let t9 = 0.5 * s_hip_3_steer_3;
-        let t10 = t8 - t9;
-        let t11 = 0.19999999999999998 * s_hip_3_steer_3;
-        let t12 = 0.3 * s_steer_3;
-        let t13 = t11 + t12;
-        let t14 = t7 + t9;
-        let t15 = 0.19999999999999998 * c_hip_3_steer_3;
-        let t16 = 0.05 + t15;
-        let t17 = 0.3 * c_steer_3;
-        let t18 = t16 + t17;
-        let t19 = -t12;
-        let t20 = (-0.05) - t17;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = t6;
-        p_i[(0, 1)] = t10;
-        p_i[(0, 2)] = t13;
-        p_i[(1, 0)] = t14;
-        p_i[(1, 1)] = t6;
-        p_i[(1, 2)] = t18;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        q_i[(0, 0)] = t19;
-        q_i[(0, 2)] = -0.05000000000000001;
-        q_i[(1, 0)] = t20;
-        q_i[(1, 1)] = -0.05;
-        (p_i, q_i)
-    }
-    /// Scheme I (Eq. 17–21): the posture joints move at `eta_dot` (in [`POSTURE`]
-    /// order); the other joints solve `P_C Ẋ = Q_C q̇_C` group by group, by division
-    /// where `Q_C` is a permuted diagonal. Damped near singularities; rates scaled to
-    /// [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn scheme1_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-        eta_dot: &Posture,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = [0.0; NUM_JOINTS];
-        for (k, &col) in POSTURE.iter().enumerate() {
-            qdot[col] = eta_dot[k];
+        /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
+        /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
+        ///
+        /// Operation counts: 30 add, 32 mul, 0 div, 0 sqrt, 6 sin_cos.
+        #[must_use]
+        pub fn constraints(&self, q: &Joints) -> (PMatrix, QMatrix) {
+            let hip_1 = q[0];
+            let steer_1 = q[1];
+            let hip_2 = q[3];
+            let steer_2 = q[4];
+            let hip_3 = q[6];
+            let steer_3 = q[7];
+            let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+            let (s_hip_1, c_hip_1) = ::awr_core::sin_cos(hip_1);
+            let t0 = s_steer_1 * c_hip_1;
+            let t1 = c_steer_1 * s_hip_1;
+            let t2 = c_steer_1 * c_hip_1;
+            let t3 = s_steer_1 * s_hip_1;
+            let s_hip_1_steer_1 = t0 + t1;
+            let c_hip_1_steer_1 = t2 - t3;
+            let t4 = 0.2 * s_hip_1_steer_1;
+            let t5 = 0.3 * s_steer_1;
+            let t6 = t4 + t5;
+            let t7 = -s_hip_1_steer_1;
+            let t8 = 0.2 * c_hip_1_steer_1;
+            let t9 = 0.05 + t8;
+            let t10 = 0.3 * c_steer_1;
+            let t11 = t9 + t10;
+            let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+            let (s_hip_2, c_hip_2) = ::awr_core::sin_cos(hip_2);
+            let t12 = s_steer_2 * c_hip_2;
+            let t13 = c_steer_2 * s_hip_2;
+            let t14 = c_steer_2 * c_hip_2;
+            let t15 = s_steer_2 * s_hip_2;
+            let s_hip_2_steer_2 = t12 + t13;
+            let c_hip_2_steer_2 = t14 - t15;
+            let t16 = 0.5 * c_hip_2_steer_2;
+            let t17 = -t16;
+            let t18 = 0.8660254037844386 * s_hip_2_steer_2;
+            let t19 = t17 - t18;
+            let t20 = 0.8660254037844386 * c_hip_2_steer_2;
+            let t21 = 0.5 * s_hip_2_steer_2;
+            let t22 = t20 - t21;
+            let t23 = 0.2 * s_hip_2_steer_2;
+            let t24 = 0.3 * s_steer_2;
+            let t25 = t23 + t24;
+            let t26 = t21 - t20;
+            let t27 = 0.2 * c_hip_2_steer_2;
+            let t28 = 0.05 + t27;
+            let t29 = 0.3 * c_steer_2;
+            let t30 = t28 + t29;
+            let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+            let (s_hip_3, c_hip_3) = ::awr_core::sin_cos(hip_3);
+            let t31 = s_steer_3 * c_hip_3;
+            let t32 = c_steer_3 * s_hip_3;
+            let t33 = c_steer_3 * c_hip_3;
+            let t34 = s_steer_3 * s_hip_3;
+            let s_hip_3_steer_3 = t31 + t32;
+            let c_hip_3_steer_3 = t33 - t34;
+            let t35 = 0.8660254037844386 * s_hip_3_steer_3;
+            let t36 = 0.5 * c_hip_3_steer_3;
+            let t37 = t35 - t36;
+            let t38 = 0.8660254037844386 * c_hip_3_steer_3;
+            let t39 = -t38;
+            let t40 = 0.5 * s_hip_3_steer_3;
+            let t41 = t39 - t40;
+            let t42 = 0.19999999999999998 * s_hip_3_steer_3;
+            let t43 = 0.3 * s_steer_3;
+            let t44 = t42 + t43;
+            let t45 = t38 + t40;
+            let t46 = 0.19999999999999998 * c_hip_3_steer_3;
+            let t47 = 0.05 + t46;
+            let t48 = 0.3 * c_steer_3;
+            let t49 = t47 + t48;
+            let t50 = -t5;
+            let t51 = (-0.05) - t10;
+            let t52 = -t24;
+            let t53 = (-0.05) - t29;
+            let t54 = -t43;
+            let t55 = (-0.05) - t48;
+            let mut p = PMatrix::zeros();
+            p[(0, 0)] = c_hip_1_steer_1;
+            p[(0, 1)] = s_hip_1_steer_1;
+            p[(0, 2)] = t6;
+            p[(1, 0)] = t7;
+            p[(1, 1)] = c_hip_1_steer_1;
+            p[(1, 2)] = t11;
+            p[(2, 0)] = t19;
+            p[(2, 1)] = t22;
+            p[(2, 2)] = t25;
+            p[(3, 0)] = t26;
+            p[(3, 1)] = t19;
+            p[(3, 2)] = t30;
+            p[(4, 0)] = t37;
+            p[(4, 1)] = t41;
+            p[(4, 2)] = t44;
+            p[(5, 0)] = t45;
+            p[(5, 1)] = t37;
+            p[(5, 2)] = t49;
+            let mut q_mat = QMatrix::zeros();
+            q_mat[(0, 0)] = t50;
+            q_mat[(0, 2)] = -0.05;
+            q_mat[(1, 0)] = t51;
+            q_mat[(1, 1)] = -0.05;
+            q_mat[(2, 3)] = t52;
+            q_mat[(2, 5)] = -0.05;
+            q_mat[(3, 3)] = t53;
+            q_mat[(3, 4)] = -0.05;
+            q_mat[(4, 6)] = t54;
+            q_mat[(4, 8)] = -0.05;
+            q_mat[(5, 6)] = t55;
+            q_mat[(5, 7)] = -0.05;
+            (p, q_mat)
         }
-        let mut report = ::awr_core::StepReport::default();
-        {
-            let (pg, qg) = self.branch_1(q);
-            const HCOLS: [usize; 1] = [0];
-            const PIDX: [usize; 1] = [0];
-            let qh = ::nalgebra::SMatrix::<f64, 2, 1>::from_fn(|i, j| qg[(i, HCOLS[j])]);
-            let eh = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| eta_dot[PIDX[j]]);
-            const SOLVED: [usize; 2] = [2, 1];
-            const DIAG: [usize; 2] = [2, 1];
-            let d = ::nalgebra::SVector::<f64, 2>::from_fn(|i, _| qg[(i, DIAG[i])]);
-            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
-                &pg,
-                &d,
-                &qh,
-                &xd,
-                &eh,
-            );
-            for (i, &col) in SOLVED.iter().enumerate() {
-                qdot[col] = x[i];
+        /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`. No allocation.
+        ///
+        /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
+        /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
+        /// MPC loop that holds configurations and matrices keeps them as they are (a
+        /// structure-of-arrays layout would save the stores of the structural zeros, but
+        /// every caller would have to transpose in and out).
+        ///
+        /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
+        ///
+        /// # Errors
+        ///
+        /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
+        /// written then.
+        pub fn constraints_batch(
+            &self,
+            q: &[Joints],
+            out: &mut [(PMatrix, QMatrix)],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("out", out.len(), q.len())?;
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = self.constraints(&q[i]);
             }
-            report.damped |= damped;
+            Ok(())
         }
-        {
-            let (pg, qg) = self.branch_2(q);
-            const HCOLS: [usize; 1] = [0];
-            const PIDX: [usize; 1] = [1];
-            let qh = ::nalgebra::SMatrix::<f64, 2, 1>::from_fn(|i, j| qg[(i, HCOLS[j])]);
-            let eh = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| eta_dot[PIDX[j]]);
-            const SOLVED: [usize; 2] = [5, 4];
-            const DIAG: [usize; 2] = [2, 1];
-            let d = ::nalgebra::SVector::<f64, 2>::from_fn(|i, _| qg[(i, DIAG[i])]);
-            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
-                &pg,
-                &d,
-                &qh,
-                &xd,
-                &eh,
-            );
-            for (i, &col) in SOLVED.iter().enumerate() {
-                qdot[col] = x[i];
+        ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
+        ///
+        /// ```text
+        /// [ cos(hip_1 + steer_1)                                              sin(hip_1 + steer_1)                                              0.2*sin(hip_1 + steer_1) + 0.3*sin(steer_1)        ]
+        /// [ -sin(hip_1 + steer_1)                                             cos(hip_1 + steer_1)                                              0.05 + 0.2*cos(hip_1 + steer_1) + 0.3*cos(steer_1) ]
+        /// [ -0.5*cos(hip_2 + steer_2) - 0.866025403784*sin(hip_2 + steer_2)   0.866025403784*cos(hip_2 + steer_2) - 0.5*sin(hip_2 + steer_2)    0.2*sin(hip_2 + steer_2) + 0.3*sin(steer_2)        ]
+        /// [ -0.866025403784*cos(hip_2 + steer_2) + 0.5*sin(hip_2 + steer_2)   -0.5*cos(hip_2 + steer_2) - 0.866025403784*sin(hip_2 + steer_2)   0.05 + 0.2*cos(hip_2 + steer_2) + 0.3*cos(steer_2) ]
+        /// [ -0.5*cos(hip_3 + steer_3) + 0.866025403784*sin(hip_3 + steer_3)   -0.866025403784*cos(hip_3 + steer_3) - 0.5*sin(hip_3 + steer_3)   0.2*sin(hip_3 + steer_3) + 0.3*sin(steer_3)        ]
+        /// [ 0.866025403784*cos(hip_3 + steer_3) + 0.5*sin(hip_3 + steer_3)    -0.5*cos(hip_3 + steer_3) + 0.866025403784*sin(hip_3 + steer_3)   0.05 + 0.2*cos(hip_3 + steer_3) + 0.3*cos(steer_3) ]
+        /// ```
+        ///
+        /// Computed by [`Self::constraints`]; operation counts as there.
+        #[must_use]
+        pub fn p(&self, q: &Joints) -> PMatrix {
+            self.constraints(q).0
+        }
+        ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
+        ///
+        /// ```text
+        /// [ -0.3*sin(steer_1)          0       -0.05   0                          0       0       0                          0       0     ]
+        /// [ -0.05 - 0.3*cos(steer_1)   -0.05   0       0                          0       0       0                          0       0     ]
+        /// [ 0                          0       0       -0.3*sin(steer_2)          0       -0.05   0                          0       0     ]
+        /// [ 0                          0       0       -0.05 - 0.3*cos(steer_2)   -0.05   0       0                          0       0     ]
+        /// [ 0                          0       0       0                          0       0       -0.3*sin(steer_3)          0       -0.05 ]
+        /// [ 0                          0       0       0                          0       0       -0.05 - 0.3*cos(steer_3)   -0.05   0     ]
+        /// ```
+        ///
+        /// Operation counts: 6 add, 6 mul, 0 div, 0 sqrt, 3 sin_cos.
+        #[must_use]
+        pub fn q(&self, q: &Joints) -> QMatrix {
+            let steer_1 = q[1];
+            let steer_2 = q[4];
+            let steer_3 = q[7];
+            let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+            let t0 = 0.3 * s_steer_1;
+            let t1 = -t0;
+            let t2 = 0.3 * c_steer_1;
+            let t3 = (-0.05) - t2;
+            let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+            let t4 = 0.3 * s_steer_2;
+            let t5 = -t4;
+            let t6 = 0.3 * c_steer_2;
+            let t7 = (-0.05) - t6;
+            let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+            let t8 = 0.3 * s_steer_3;
+            let t9 = -t8;
+            let t10 = 0.3 * c_steer_3;
+            let t11 = (-0.05) - t10;
+            let mut m = QMatrix::zeros();
+            m[(0, 0)] = t1;
+            m[(0, 2)] = -0.05;
+            m[(1, 0)] = t3;
+            m[(1, 1)] = -0.05;
+            m[(2, 3)] = t5;
+            m[(2, 5)] = -0.05;
+            m[(3, 3)] = t7;
+            m[(3, 4)] = -0.05;
+            m[(4, 6)] = t9;
+            m[(4, 8)] = -0.05;
+            m[(5, 6)] = t11;
+            m[(5, 7)] = -0.05;
+            m
+        }
+        /// Branch `wheel_1` (wheel `wheel_1`): `P_1 V_B = Q_1 q̇_1`, Q columns [hip_1, steer_1, wheel_1].
+        ///
+        /// ```text
+        /// P_1 =
+        /// [ c01    s01   0.2 s01 + 0.3 s1        ]
+        /// [ -s01   c01   0.05 + 0.2 c01 + 0.3 c1 ]
+        /// Q_1 =
+        /// [ -0.3 s1          0       -0.05 ]
+        /// [ -0.05 - 0.3 c1   -0.05   0     ]
+        /// ```
+        ///
+        /// Compact angles: 0 = hip_1, 1 = steer_1.
+        ///
+        /// Operation counts: 8 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos.
+        #[must_use]
+        pub fn branch_1(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
+            let hip_1 = q[0];
+            let steer_1 = q[1];
+            let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+            let (s_hip_1, c_hip_1) = ::awr_core::sin_cos(hip_1);
+            let t0 = s_steer_1 * c_hip_1;
+            let t1 = c_steer_1 * s_hip_1;
+            let t2 = c_steer_1 * c_hip_1;
+            let t3 = s_steer_1 * s_hip_1;
+            let s_hip_1_steer_1 = t0 + t1;
+            let c_hip_1_steer_1 = t2 - t3;
+            let t4 = 0.2 * s_hip_1_steer_1;
+            let t5 = 0.3 * s_steer_1;
+            let t6 = t4 + t5;
+            let t7 = -s_hip_1_steer_1;
+            let t8 = 0.2 * c_hip_1_steer_1;
+            let t9 = 0.05 + t8;
+            let t10 = 0.3 * c_steer_1;
+            let t11 = t9 + t10;
+            let t12 = -t5;
+            let t13 = (-0.05) - t10;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = c_hip_1_steer_1;
+            p_i[(0, 1)] = s_hip_1_steer_1;
+            p_i[(0, 2)] = t6;
+            p_i[(1, 0)] = t7;
+            p_i[(1, 1)] = c_hip_1_steer_1;
+            p_i[(1, 2)] = t11;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            q_i[(0, 0)] = t12;
+            q_i[(0, 2)] = -0.05;
+            q_i[(1, 0)] = t13;
+            q_i[(1, 1)] = -0.05;
+            (p_i, q_i)
+        }
+        /// Branch `wheel_2` (wheel `wheel_2`): `P_2 V_B = Q_2 q̇_2`, Q columns [hip_2, steer_2, wheel_2].
+        ///
+        /// ```text
+        /// P_2 =
+        /// [ -0.5 c01 - 0.866025403784 s01   0.866025403784 c01 - 0.5 s01    0.2 s01 + 0.3 s1        ]
+        /// [ -0.866025403784 c01 + 0.5 s01   -0.5 c01 - 0.866025403784 s01   0.05 + 0.2 c01 + 0.3 c1 ]
+        /// Q_2 =
+        /// [ -0.3 s1          0       -0.05 ]
+        /// [ -0.05 - 0.3 c1   -0.05   0     ]
+        /// ```
+        ///
+        /// Compact angles: 0 = hip_2, 1 = steer_2.
+        ///
+        /// Operation counts: 11 add, 12 mul, 0 div, 0 sqrt, 2 sin_cos.
+        #[must_use]
+        pub fn branch_2(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
+            let hip_2 = q[3];
+            let steer_2 = q[4];
+            let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+            let (s_hip_2, c_hip_2) = ::awr_core::sin_cos(hip_2);
+            let t0 = s_steer_2 * c_hip_2;
+            let t1 = c_steer_2 * s_hip_2;
+            let t2 = c_steer_2 * c_hip_2;
+            let t3 = s_steer_2 * s_hip_2;
+            let s_hip_2_steer_2 = t0 + t1;
+            let c_hip_2_steer_2 = t2 - t3;
+            let t4 = 0.5 * c_hip_2_steer_2;
+            let t5 = -t4;
+            let t6 = 0.8660254037844386 * s_hip_2_steer_2;
+            let t7 = t5 - t6;
+            let t8 = 0.8660254037844386 * c_hip_2_steer_2;
+            let t9 = 0.5 * s_hip_2_steer_2;
+            let t10 = t8 - t9;
+            let t11 = 0.2 * s_hip_2_steer_2;
+            let t12 = 0.3 * s_steer_2;
+            let t13 = t11 + t12;
+            let t14 = t9 - t8;
+            let t15 = 0.2 * c_hip_2_steer_2;
+            let t16 = 0.05 + t15;
+            let t17 = 0.3 * c_steer_2;
+            let t18 = t16 + t17;
+            let t19 = -t12;
+            let t20 = (-0.05) - t17;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = t7;
+            p_i[(0, 1)] = t10;
+            p_i[(0, 2)] = t13;
+            p_i[(1, 0)] = t14;
+            p_i[(1, 1)] = t7;
+            p_i[(1, 2)] = t18;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            q_i[(0, 0)] = t19;
+            q_i[(0, 2)] = -0.05;
+            q_i[(1, 0)] = t20;
+            q_i[(1, 1)] = -0.05;
+            (p_i, q_i)
+        }
+        /// Branch `wheel_3` (wheel `wheel_3`): `P_3 V_B = Q_3 q̇_3`, Q columns [hip_3, steer_3, wheel_3].
+        ///
+        /// ```text
+        /// P_3 =
+        /// [ -0.5 c01 + 0.866025403784 s01   -0.866025403784 c01 - 0.5 s01   0.2 s01 + 0.3 s1        ]
+        /// [ 0.866025403784 c01 + 0.5 s01    -0.5 c01 + 0.866025403784 s01   0.05 + 0.2 c01 + 0.3 c1 ]
+        /// Q_3 =
+        /// [ -0.3 s1          0       -0.05 ]
+        /// [ -0.05 - 0.3 c1   -0.05   0     ]
+        /// ```
+        ///
+        /// Compact angles: 0 = hip_3, 1 = steer_3.
+        ///
+        /// Operation counts: 11 add, 12 mul, 0 div, 0 sqrt, 2 sin_cos.
+        #[must_use]
+        pub fn branch_3(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 3>) {
+            let hip_3 = q[6];
+            let steer_3 = q[7];
+            let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+            let (s_hip_3, c_hip_3) = ::awr_core::sin_cos(hip_3);
+            let t0 = s_steer_3 * c_hip_3;
+            let t1 = c_steer_3 * s_hip_3;
+            let t2 = c_steer_3 * c_hip_3;
+            let t3 = s_steer_3 * s_hip_3;
+            let s_hip_3_steer_3 = t0 + t1;
+            let c_hip_3_steer_3 = t2 - t3;
+            let t4 = 0.8660254037844386 * s_hip_3_steer_3;
+            let t5 = 0.5 * c_hip_3_steer_3;
+            let t6 = t4 - t5;
+            let t7 = 0.8660254037844386 * c_hip_3_steer_3;
+            let t8 = -t7;
+            let t9 = 0.5 * s_hip_3_steer_3;
+            let t10 = t8 - t9;
+            let t11 = 0.19999999999999998 * s_hip_3_steer_3;
+            let t12 = 0.3 * s_steer_3;
+            let t13 = t11 + t12;
+            let t14 = t7 + t9;
+            let t15 = 0.19999999999999998 * c_hip_3_steer_3;
+            let t16 = 0.05 + t15;
+            let t17 = 0.3 * c_steer_3;
+            let t18 = t16 + t17;
+            let t19 = -t12;
+            let t20 = (-0.05) - t17;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = t6;
+            p_i[(0, 1)] = t10;
+            p_i[(0, 2)] = t13;
+            p_i[(1, 0)] = t14;
+            p_i[(1, 1)] = t6;
+            p_i[(1, 2)] = t18;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            q_i[(0, 0)] = t19;
+            q_i[(0, 2)] = -0.05;
+            q_i[(1, 0)] = t20;
+            q_i[(1, 1)] = -0.05;
+            (p_i, q_i)
+        }
+        /// Scheme I (Eq. 17–21): the posture joints move at `eta_dot` (in [`POSTURE`]
+        /// order); the other joints solve `P_C Ẋ = Q_C q̇_C` group by group, by division
+        /// where `Q_C` is a permuted diagonal. Damped near singularities; rates scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn scheme1_step(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            eta_dot: &Posture,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            for (k, &col) in POSTURE.iter().enumerate() {
+                qdot[col] = eta_dot[k];
             }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_3(q);
-            const HCOLS: [usize; 1] = [0];
-            const PIDX: [usize; 1] = [2];
-            let qh = ::nalgebra::SMatrix::<f64, 2, 1>::from_fn(|i, j| qg[(i, HCOLS[j])]);
-            let eh = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| eta_dot[PIDX[j]]);
-            const SOLVED: [usize; 2] = [8, 7];
-            const DIAG: [usize; 2] = [2, 1];
-            let d = ::nalgebra::SVector::<f64, 2>::from_fn(|i, _| qg[(i, DIAG[i])]);
-            let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
-                &pg,
-                &d,
-                &qh,
-                &xd,
-                &eh,
-            );
-            for (i, &col) in SOLVED.iter().enumerate() {
-                qdot[col] = x[i];
+            let mut report = ::awr_core::StepReport::default();
+            {
+                let (pg, qg) = self.branch_1(q);
+                const HCOLS: [usize; 1] = [0];
+                const PIDX: [usize; 1] = [0];
+                let qh = ::nalgebra::SMatrix::<
+                    f64,
+                    2,
+                    1,
+                >::from_fn(|i, j| qg[(i, HCOLS[j])]);
+                let eh = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| eta_dot[PIDX[j]]);
+                const SOLVED: [usize; 2] = [2, 1];
+                const DIAG: [usize; 2] = [2, 1];
+                let d = ::nalgebra::SVector::<f64, 2>::from_fn(|i, _| qg[(i, DIAG[i])]);
+                let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
+                    &pg,
+                    &d,
+                    &qh,
+                    &xd,
+                    &eh,
+                );
+                for (i, &col) in SOLVED.iter().enumerate() {
+                    qdot[col] = x[i];
+                }
+                report.damped |= damped;
             }
-            report.damped |= damped;
-        }
-        if ::awr_core::kernels::crosses_limits(&qdot, q, &LOWER_LIMITS, &UPPER_LIMITS) {
-            let (_, qm_all) = self.constraints(q);
-            report.limited = ::awr_core::kernels::keep_within_limits(
-                &mut qdot,
+            {
+                let (pg, qg) = self.branch_2(q);
+                const HCOLS: [usize; 1] = [0];
+                const PIDX: [usize; 1] = [1];
+                let qh = ::nalgebra::SMatrix::<
+                    f64,
+                    2,
+                    1,
+                >::from_fn(|i, j| qg[(i, HCOLS[j])]);
+                let eh = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| eta_dot[PIDX[j]]);
+                const SOLVED: [usize; 2] = [5, 4];
+                const DIAG: [usize; 2] = [2, 1];
+                let d = ::nalgebra::SVector::<f64, 2>::from_fn(|i, _| qg[(i, DIAG[i])]);
+                let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
+                    &pg,
+                    &d,
+                    &qh,
+                    &xd,
+                    &eh,
+                );
+                for (i, &col) in SOLVED.iter().enumerate() {
+                    qdot[col] = x[i];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_3(q);
+                const HCOLS: [usize; 1] = [0];
+                const PIDX: [usize; 1] = [2];
+                let qh = ::nalgebra::SMatrix::<
+                    f64,
+                    2,
+                    1,
+                >::from_fn(|i, j| qg[(i, HCOLS[j])]);
+                let eh = ::nalgebra::SVector::<f64, 1>::from_fn(|j, _| eta_dot[PIDX[j]]);
+                const SOLVED: [usize; 2] = [8, 7];
+                const DIAG: [usize; 2] = [2, 1];
+                let d = ::nalgebra::SVector::<f64, 2>::from_fn(|i, _| qg[(i, DIAG[i])]);
+                let (x, damped) = ::awr_core::kernels::scheme1_group_diagonal(
+                    &pg,
+                    &d,
+                    &qh,
+                    &xd,
+                    &eh,
+                );
+                for (i, &col) in SOLVED.iter().enumerate() {
+                    qdot[col] = x[i];
+                }
+                report.damped |= damped;
+            }
+            if ::awr_core::kernels::crosses_limits(
+                &qdot,
                 q,
-                &qm_all,
                 &LOWER_LIMITS,
                 &UPPER_LIMITS,
-            );
-        }
-        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-        (qdot, report)
-    }
-    /// Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group
-    /// as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from
-    /// singularities (damping schedule in docs/control.md). Rates are scaled to
-    /// [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn scheme2_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-        z: &Joints,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = *z;
-        let mut report = ::awr_core::StepReport::default();
-        {
-            let (pg, qg) = self.branch_1(q);
-            const BCOLS: [usize; 3] = [0, 1, 2];
-            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
-            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] += dq[j];
+            ) {
+                let (_, qm_all) = self.constraints(q);
+                report.limited = ::awr_core::kernels::keep_within_limits(
+                    &mut qdot,
+                    q,
+                    &qm_all,
+                    &LOWER_LIMITS,
+                    &UPPER_LIMITS,
+                );
             }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_2(q);
-            const BCOLS: [usize; 3] = [3, 4, 5];
-            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
-            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] += dq[j];
-            }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_3(q);
-            const BCOLS: [usize; 3] = [6, 7, 8];
-            let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
-            let (dq, damped) = ::awr_core::kernels::scheme2_group(&pg, &qg, &xd, &zg);
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] += dq[j];
-            }
-            report.damped |= damped;
-        }
-        if ::awr_core::kernels::crosses_limits(&qdot, q, &LOWER_LIMITS, &UPPER_LIMITS) {
-            let (_, qm_all) = self.constraints(q);
-            report.limited = ::awr_core::kernels::keep_within_limits(
+            let report = ::awr_core::kernels::finish_step(
                 &mut qdot,
+                &RATE_LIMITS,
+                report,
+            );
+            (qdot, report)
+        }
+        /// Scheme II (Eq. 23–24): `q̇ = Q# P Ẋ_db + (I − Q# Q) Z`, computed group by group
+        /// as `q̇ = Z + Q_gᵀ (Q_g Q_gᵀ + λ²I)⁻¹ (P_g Ẋ_db − Q_g Z)`; `λ² = 0` away from
+        /// singularities (damping schedule in docs/control.md). Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn scheme2_step(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            z: &Joints,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = *z;
+            let mut report = ::awr_core::StepReport::default();
+            {
+                let (pg, qg) = self.branch_1(q);
+                const BCOLS: [usize; 3] = [0, 1, 2];
+                let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(
+                    &pg,
+                    &qg,
+                    &xd,
+                    &zg,
+                );
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_2(q);
+                const BCOLS: [usize; 3] = [3, 4, 5];
+                let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(
+                    &pg,
+                    &qg,
+                    &xd,
+                    &zg,
+                );
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_3(q);
+                const BCOLS: [usize; 3] = [6, 7, 8];
+                let zg = ::nalgebra::SVector::<f64, 3>::from_fn(|j, _| z[BCOLS[j]]);
+                let (dq, damped) = ::awr_core::kernels::scheme2_group(
+                    &pg,
+                    &qg,
+                    &xd,
+                    &zg,
+                );
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] += dq[j];
+                }
+                report.damped |= damped;
+            }
+            if ::awr_core::kernels::crosses_limits(
+                &qdot,
                 q,
-                &qm_all,
                 &LOWER_LIMITS,
                 &UPPER_LIMITS,
-            );
-        }
-        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-        (qdot, report)
-    }
-    /// Inverse kinematics: every joint rate from the twist by least squares, group by
-    /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
-    /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
-    /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn inverse_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = [0.0; NUM_JOINTS];
-        let mut report = ::awr_core::StepReport::default();
-        let mut res2 = 0.0;
-        {
-            let (pg, qg) = self.branch_1(q);
-            const BCOLS: [usize; 3] = [0, 1, 2];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+            ) {
+                let (_, qm_all) = self.constraints(q);
+                report.limited = ::awr_core::kernels::keep_within_limits(
+                    &mut qdot,
+                    q,
+                    &qm_all,
+                    &LOWER_LIMITS,
+                    &UPPER_LIMITS,
+                );
             }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_2(q);
-            const BCOLS: [usize; 3] = [3, 4, 5];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
-            }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_3(q);
-            const BCOLS: [usize; 3] = [6, 7, 8];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
-            }
-            report.damped |= damped;
-        }
-        report.residual = ::awr_core::sqrt(res2);
-        if ::awr_core::kernels::crosses_limits(&qdot, q, &LOWER_LIMITS, &UPPER_LIMITS) {
-            let (_, qm_all) = self.constraints(q);
-            report.limited = ::awr_core::kernels::keep_within_limits(
+            let report = ::awr_core::kernels::finish_step(
                 &mut qdot,
+                &RATE_LIMITS,
+                report,
+            );
+            (qdot, report)
+        }
+        /// Inverse kinematics: every joint rate from the twist by least squares, group by
+        /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
+        /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
+        /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn inverse_step(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            let mut report = ::awr_core::StepReport::default();
+            let mut res2 = 0.0;
+            {
+                let (pg, qg) = self.branch_1(q);
+                const BCOLS: [usize; 3] = [0, 1, 2];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_2(q);
+                const BCOLS: [usize; 3] = [3, 4, 5];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_3(q);
+                const BCOLS: [usize; 3] = [6, 7, 8];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            report.residual = ::awr_core::sqrt(res2);
+            if ::awr_core::kernels::crosses_limits(
+                &qdot,
                 q,
-                &qm_all,
                 &LOWER_LIMITS,
                 &UPPER_LIMITS,
+            ) {
+                let (_, qm_all) = self.constraints(q);
+                report.limited = ::awr_core::kernels::keep_within_limits(
+                    &mut qdot,
+                    q,
+                    &qm_all,
+                    &LOWER_LIMITS,
+                    &UPPER_LIMITS,
+                );
+            }
+            let report = ::awr_core::kernels::finish_step(
+                &mut qdot,
+                &RATE_LIMITS,
+                report,
             );
+            (qdot, report)
         }
-        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-        (qdot, report)
     }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::Controller for Roamer {
-    fn step_into(
-        &self,
-        family: ::awr_core::Family,
-        input: &::awr_core::StepInput<'_>,
-        out: &mut [f64],
-    ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
-        ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
-        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(input.q);
-        let mut xa = [0.0; NUM_BODY];
-        xa.copy_from_slice(input.xdot);
-        let (qd, report) = match family {
-            ::awr_core::Family::Scheme1 => {
-                ::awr_core::check_len("eta_dot", input.eta_dot.len(), NUM_POSTURE)?;
-                let mut ea = [0.0; NUM_POSTURE];
-                ea.copy_from_slice(input.eta_dot);
-                self.scheme1_step(&qa, &xa, &ea)
+    impl ::awr_core::Controller for Roamer {
+        fn step_into(
+            &self,
+            family: ::awr_core::Family,
+            input: &::awr_core::StepInput<'_>,
+            out: &mut [f64],
+        ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+            ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
+            ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(input.q);
+            let mut xa = [0.0; NUM_BODY];
+            xa.copy_from_slice(input.xdot);
+            let (qd, report) = match family {
+                ::awr_core::Family::Scheme1 => {
+                    ::awr_core::check_len("eta_dot", input.eta_dot.len(), NUM_POSTURE)?;
+                    let mut ea = [0.0; NUM_POSTURE];
+                    ea.copy_from_slice(input.eta_dot);
+                    self.scheme1_step(&qa, &xa, &ea)
+                }
+                ::awr_core::Family::Scheme2 => {
+                    ::awr_core::check_len("z", input.z.len(), NUM_JOINTS)?;
+                    let mut za = [0.0; NUM_JOINTS];
+                    za.copy_from_slice(input.z);
+                    self.scheme2_step(&qa, &xa, &za)
+                }
+                ::awr_core::Family::Inverse => self.inverse_step(&qa, &xa),
+                _ => return Err(::awr_core::ControlError::NotApplicable(family)),
+            };
+            out.copy_from_slice(&qd);
+            Ok(report)
+        }
+    }
+    impl ::awr_core::ConstraintSystem for Roamer {
+        fn name(&self) -> &str {
+            NAME
+        }
+        fn planar(&self) -> bool {
+            PLANAR
+        }
+        fn dims(&self) -> ::awr_core::Dims {
+            ::awr_core::Dims {
+                rows: NUM_ROWS,
+                body: NUM_BODY,
+                joints: NUM_JOINTS,
+                wheels: NUM_WHEELS,
             }
-            ::awr_core::Family::Scheme2 => {
-                ::awr_core::check_len("z", input.z.len(), NUM_JOINTS)?;
-                let mut za = [0.0; NUM_JOINTS];
-                za.copy_from_slice(input.z);
-                self.scheme2_step(&qa, &xa, &za)
+        }
+        fn body_name(&self, i: usize) -> &str {
+            BODY_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn row_name(&self, i: usize) -> &str {
+            ROW_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn joint_name(&self, i: usize) -> &str {
+            JOINT_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn wheel_name(&self, i: usize) -> &str {
+            WHEEL_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn structure(&self) -> ::awr_core::Structure<'_> {
+            ::awr_core::Structure {
+                wheel_kinds: &WHEEL_KINDS,
+                wheel_rows: &WHEEL_ROWS,
+                group_rows: &GROUP_ROWS,
+                group_row_ends: &GROUP_ROW_ENDS,
+                group_cols: &GROUP_COLS,
+                group_col_ends: &GROUP_COL_ENDS,
+                posture: &POSTURE,
+                rate_limits: &RATE_LIMITS,
+                lower_limits: &LOWER_LIMITS,
+                upper_limits: &UPPER_LIMITS,
+                actuated: &ACTUATED,
+                families: &FAMILIES,
+                steering: &STEERING,
             }
-            ::awr_core::Family::Inverse => self.inverse_step(&qa, &xa),
-            _ => return Err(::awr_core::ControlError::NotApplicable(family)),
-        };
-        out.copy_from_slice(&qd);
-        Ok(report)
-    }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::ConstraintSystem for Roamer {
-    fn name(&self) -> &str {
-        NAME
-    }
-    fn planar(&self) -> bool {
-        PLANAR
-    }
-    fn dims(&self) -> ::awr_core::Dims {
-        ::awr_core::Dims {
-            rows: NUM_ROWS,
-            body: NUM_BODY,
-            joints: NUM_JOINTS,
-            wheels: NUM_WHEELS,
+        }
+        fn eval_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            p: &mut [f64],
+            qm: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let (pm, qmm) = self.constraints(&qa);
+            p.copy_from_slice(pm.as_slice());
+            qm.copy_from_slice(qmm.as_slice());
+            Ok(())
         }
     }
-    fn body_name(&self, i: usize) -> &str {
-        BODY_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn row_name(&self, i: usize) -> &str {
-        ROW_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn joint_name(&self, i: usize) -> &str {
-        JOINT_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn wheel_name(&self, i: usize) -> &str {
-        WHEEL_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn structure(&self) -> ::awr_core::Structure<'_> {
-        ::awr_core::Structure {
-            wheel_kinds: &WHEEL_KINDS,
-            wheel_rows: &WHEEL_ROWS,
-            group_rows: &GROUP_ROWS,
-            group_row_ends: &GROUP_ROW_ENDS,
-            group_cols: &GROUP_COLS,
-            group_col_ends: &GROUP_COL_ENDS,
-            posture: &POSTURE,
-            rate_limits: &RATE_LIMITS,
-            lower_limits: &LOWER_LIMITS,
-            upper_limits: &UPPER_LIMITS,
-            actuated: &ACTUATED,
-            families: &FAMILIES,
-            steering: &STEERING,
-        }
-    }
-    fn eval_into(
-        &self,
-        q: &[f64],
-        _gamma: &[f64],
-        p: &mut [f64],
-        qm: &mut [f64],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
-        ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(q);
-        let (pm, qmm) = self.constraints(&qa);
-        p.copy_from_slice(pm.as_slice());
-        qm.copy_from_slice(qmm.as_slice());
-        Ok(())
-    }
 }
+#[allow(unused_imports)]
+pub use self::awr_generated::*;

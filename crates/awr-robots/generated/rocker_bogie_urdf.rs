@@ -21,3458 +21,3188 @@
     unused,
     unreachable_pub
 )]
-/// Robot name.
-pub const NAME: &str = "rocker_bogie";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Description file this module was generated from.
-pub const SOURCE: &str = "robots/rocker_bogie.urdf";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
-pub const PLANAR: bool = false;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows.
-pub const NUM_ROWS: usize = 18;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist components.
-pub const NUM_BODY: usize = 6;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Assembled joints (columns of `Q`).
-pub const NUM_JOINTS: usize = 14;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheels.
-pub const NUM_WHEELS: usize = 6;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist component names.
-pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "vz", "wx", "wy", "wz"];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Row names, wheel by wheel.
-pub const ROW_NAMES: [&str; NUM_ROWS] = [
-    "wheel_fl.x",
-    "wheel_fl.y",
-    "wheel_fl.z",
-    "wheel_ml.x",
-    "wheel_ml.y",
-    "wheel_ml.z",
-    "wheel_bl.x",
-    "wheel_bl.y",
-    "wheel_bl.z",
-    "wheel_fr.x",
-    "wheel_fr.y",
-    "wheel_fr.z",
-    "wheel_mr.x",
-    "wheel_mr.y",
-    "wheel_mr.z",
-    "wheel_br.x",
-    "wheel_br.y",
-    "wheel_br.z",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint names, in the order of `q` and of the columns of `Q`.
-pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
-    "rocker_left",
-    "steer_fl",
-    "wheel_fl",
-    "bogie_left",
-    "wheel_ml",
-    "steer_bl",
-    "wheel_bl",
-    "rocker_right",
-    "steer_fr",
-    "wheel_fr",
-    "bogie_right",
-    "wheel_mr",
-    "steer_br",
-    "wheel_br",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheel joint names.
-pub const WHEEL_NAMES: [&str; NUM_WHEELS] = [
-    "wheel_fl",
-    "wheel_ml",
-    "wheel_bl",
-    "wheel_fr",
-    "wheel_mr",
-    "wheel_br",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `P`: rows × body.
-pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `Q`: rows × joints.
-pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint values in [`JOINT_NAMES`] order.
-pub type Joints = [f64; NUM_JOINTS];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// A body twist in [`BODY_NAMES`] order.
-pub type Body = [f64; NUM_BODY];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture joints (controllers regulate them).
-pub const NUM_POSTURE: usize = 0;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Columns of the posture joints, description order.
-pub const POSTURE: [usize; NUM_POSTURE] = [];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture-joint rates in [`POSTURE`] order.
-pub type Posture = [f64; NUM_POSTURE];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
-pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
-    20.0,
-    2.0,
-    20.0,
-    20.0,
-    20.0,
-    2.0,
-    20.0,
-    20.0,
-    2.0,
-    20.0,
-    20.0,
-    20.0,
-    2.0,
-    20.0,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Lower position limits from the description (`-∞` where none, or continuous).
-pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
-    f64::NEG_INFINITY,
-    -1.0,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    -1.0,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    -1.0,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    -1.0,
-    f64::NEG_INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Upper position limits from the description (`+∞` where none, or continuous).
-pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
-    f64::INFINITY,
-    1.0,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    1.0,
-    f64::INFINITY,
-    f64::INFINITY,
-    1.0,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    1.0,
-    f64::INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Whether each joint is driven by an actuator (the steps never command the others).
-pub const ACTUATED: [bool; NUM_JOINTS] = [
-    false, true, true, false, true, true, true, false, true, true, false, true, true,
-    true,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Kind of each wheel.
-pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows of each wheel.
-pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [3, 3, 3, 3, 3, 3];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
-/// concatenated, and where each group's rows end.
-pub const GROUP_ROWS: [usize; NUM_ROWS] = [
-    0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's rows in [`GROUP_ROWS`].
-pub const GROUP_ROW_ENDS: [usize; 2] = [9, 18];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Each group's joint columns, concatenated.
-pub const GROUP_COLS: [usize; 14] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's columns in [`GROUP_COLS`].
-pub const GROUP_COL_ENDS: [usize; 2] = [7, 14];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The controller families that apply to this robot.
-pub const FAMILIES: [::awr_core::Family; 1] = [::awr_core::Family::Inverse];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
-pub const STEERING: [::awr_core::Steering; 0] = [];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Contact angles, one per wheel (see [`WHEEL_NAMES`]).
-pub type Gammas = [f64; NUM_WHEELS];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The description has no named parameters (URDF numbers are constants).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Params {}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The rolling constraints of `rocker_bogie`, generated from `robots/rocker_bogie.urdf`.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct RockerBogie {
-    /// The parameters used by every evaluation.
-    pub params: Params,
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl RockerBogie {
-    /// A robot with the given parameters.
-    #[must_use]
-    pub const fn new(params: Params) -> Self {
-        Self { params }
+mod awr_generated {
+    /// Robot name.
+    pub const NAME: &str = "rocker_bogie";
+    /// Description file this module was generated from.
+    pub const SOURCE: &str = "robots/rocker_bogie.urdf";
+    /// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
+    pub const PLANAR: bool = false;
+    /// Constraint rows.
+    pub const NUM_ROWS: usize = 18;
+    /// Body-twist components.
+    pub const NUM_BODY: usize = 6;
+    /// Assembled joints (columns of `Q`).
+    pub const NUM_JOINTS: usize = 14;
+    /// Wheels.
+    pub const NUM_WHEELS: usize = 6;
+    /// Body-twist component names.
+    pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "vz", "wx", "wy", "wz"];
+    /// Row names, wheel by wheel.
+    pub const ROW_NAMES: [&str; NUM_ROWS] = [
+        "wheel_fl.x",
+        "wheel_fl.y",
+        "wheel_fl.z",
+        "wheel_ml.x",
+        "wheel_ml.y",
+        "wheel_ml.z",
+        "wheel_bl.x",
+        "wheel_bl.y",
+        "wheel_bl.z",
+        "wheel_fr.x",
+        "wheel_fr.y",
+        "wheel_fr.z",
+        "wheel_mr.x",
+        "wheel_mr.y",
+        "wheel_mr.z",
+        "wheel_br.x",
+        "wheel_br.y",
+        "wheel_br.z",
+    ];
+    /// Joint names, in the order of `q` and of the columns of `Q`.
+    pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
+        "rocker_left",
+        "steer_fl",
+        "wheel_fl",
+        "bogie_left",
+        "wheel_ml",
+        "steer_bl",
+        "wheel_bl",
+        "rocker_right",
+        "steer_fr",
+        "wheel_fr",
+        "bogie_right",
+        "wheel_mr",
+        "steer_br",
+        "wheel_br",
+    ];
+    /// Wheel joint names.
+    pub const WHEEL_NAMES: [&str; NUM_WHEELS] = [
+        "wheel_fl",
+        "wheel_ml",
+        "wheel_bl",
+        "wheel_fr",
+        "wheel_mr",
+        "wheel_br",
+    ];
+    /// `P`: rows × body.
+    pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
+    /// `Q`: rows × joints.
+    pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
+    /// Joint values in [`JOINT_NAMES`] order.
+    pub type Joints = [f64; NUM_JOINTS];
+    /// A body twist in [`BODY_NAMES`] order.
+    pub type Body = [f64; NUM_BODY];
+    /// Posture joints (controllers regulate them).
+    pub const NUM_POSTURE: usize = 0;
+    /// Columns of the posture joints, description order.
+    pub const POSTURE: [usize; NUM_POSTURE] = [];
+    /// Posture-joint rates in [`POSTURE`] order.
+    pub type Posture = [f64; NUM_POSTURE];
+    /// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
+    pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
+        20.0,
+        2.0,
+        20.0,
+        20.0,
+        20.0,
+        2.0,
+        20.0,
+        20.0,
+        2.0,
+        20.0,
+        20.0,
+        20.0,
+        2.0,
+        20.0,
+    ];
+    /// Lower position limits from the description (`-∞` where none, or continuous).
+    pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
+        f64::NEG_INFINITY,
+        -1.0,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        -1.0,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        -1.0,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        -1.0,
+        f64::NEG_INFINITY,
+    ];
+    /// Upper position limits from the description (`+∞` where none, or continuous).
+    pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
+        f64::INFINITY,
+        1.0,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+        1.0,
+        f64::INFINITY,
+        f64::INFINITY,
+        1.0,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+        1.0,
+        f64::INFINITY,
+    ];
+    /// Whether each joint is driven by an actuator (the steps never command the others).
+    pub const ACTUATED: [bool; NUM_JOINTS] = [
+        false, true, true, false, true, true, true, false, true, true, false, true, true,
+        true,
+    ];
+    /// Kind of each wheel.
+    pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+    ];
+    /// Constraint rows of each wheel.
+    pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [3, 3, 3, 3, 3, 3];
+    /// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
+    /// concatenated, and where each group's rows end.
+    pub const GROUP_ROWS: [usize; NUM_ROWS] = [
+        0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17,
+    ];
+    /// End of each group's rows in [`GROUP_ROWS`].
+    pub const GROUP_ROW_ENDS: [usize; 2] = [9, 18];
+    /// Each group's joint columns, concatenated.
+    pub const GROUP_COLS: [usize; 14] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13];
+    /// End of each group's columns in [`GROUP_COLS`].
+    pub const GROUP_COL_ENDS: [usize; 2] = [7, 14];
+    /// The controller families that apply to this robot.
+    pub const FAMILIES: [::awr_core::Family; 1] = [::awr_core::Family::Inverse];
+    /// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
+    pub const STEERING: [::awr_core::Steering; 0] = [];
+    /// Contact angles, one per wheel (see [`WHEEL_NAMES`]).
+    pub type Gammas = [f64; NUM_WHEELS];
+    /// The description has no named parameters (URDF numbers are constants).
+    #[derive(Debug, Clone, Copy, Default, PartialEq)]
+    pub struct Params {}
+    /// The rolling constraints of `rocker_bogie`, generated from `robots/rocker_bogie.urdf`.
+    #[derive(Debug, Clone, Copy, Default, PartialEq)]
+    pub struct RockerBogie {
+        /// The parameters used by every evaluation.
+        pub params: Params,
     }
-    /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
-    /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
-    ///
-    /// Operation counts: 415 add, 442 mul, 0 div, 0 sqrt, 14 sin_cos.
-    #[must_use]
-    pub fn constraints(&self, q: &Joints, gamma: &Gammas) -> (PMatrix, QMatrix) {
-        let rocker_left = q[0];
-        let steer_fl = q[1];
-        let bogie_left = q[3];
-        let steer_bl = q[5];
-        let rocker_right = q[7];
-        let steer_fr = q[8];
-        let bogie_right = q[10];
-        let steer_br = q[12];
-        let gamma_wheel_fl = gamma[0];
-        let gamma_wheel_ml = gamma[1];
-        let gamma_wheel_bl = gamma[2];
-        let gamma_wheel_fr = gamma[3];
-        let gamma_wheel_mr = gamma[4];
-        let gamma_wheel_br = gamma[5];
-        let (s_gamma_wheel_fl, c_gamma_wheel_fl) = ::awr_core::sin_cos(gamma_wheel_fl);
-        let (s_rocker_left, c_rocker_left) = ::awr_core::sin_cos(rocker_left);
-        let t0 = s_gamma_wheel_fl * s_rocker_left;
-        let t1 = c_gamma_wheel_fl * c_rocker_left;
-        let (s_steer_fl, c_steer_fl) = ::awr_core::sin_cos(steer_fl);
-        let t2 = t1 * c_steer_fl;
-        let t3 = t0 - t2;
-        let t4 = s_steer_fl * c_gamma_wheel_fl;
-        let t5 = -t4;
-        let t6 = s_gamma_wheel_fl * c_rocker_left;
-        let t7 = s_rocker_left * c_gamma_wheel_fl;
-        let t8 = t7 * c_steer_fl;
-        let t9 = t6 + t8;
-        let t10 = 0.3 * s_rocker_left;
-        let t11 = -t10;
-        let t12 = 0.25 * c_rocker_left;
-        let t13 = t11 - t12;
-        let t14 = c_gamma_wheel_fl * t13;
-        let t15 = 0.1 * c_rocker_left;
-        let t16 = -t15;
-        let t17 = t14 + t16;
-        let t18 = s_steer_fl * t17;
-        let t19 = 0.3 * t6;
-        let t20 = 0.30000000000000004 * t8;
-        let t21 = t19 + t20;
-        let t22 = t18 + t21;
-        let t23 = 0.05 * s_rocker_left;
-        let t24 = 0.25 - t23;
-        let t25 = c_gamma_wheel_fl * t24;
-        let t26 = t25 + 0.1;
-        let t27 = c_steer_fl * t26;
-        let t28 = 0.05 * c_rocker_left;
-        let t29 = (-0.3) - t28;
-        let t30 = s_gamma_wheel_fl * t29;
-        let t31 = t27 + t30;
-        let t32 = 0.25 * s_rocker_left;
-        let t33 = t32 - 0.05;
-        let t34 = 0.3 * c_rocker_left;
-        let t35 = t33 - t34;
-        let t36 = c_gamma_wheel_fl * t35;
-        let t37 = 0.1 * s_rocker_left;
-        let t38 = t36 + t37;
-        let t39 = s_steer_fl * t38;
-        let t40 = 0.30000000000000004 * t2;
-        let t41 = 0.3 * t0;
-        let t42 = t40 - t41;
-        let t43 = t39 + t42;
-        let t44 = s_steer_fl * c_rocker_left;
-        let t45 = -c_steer_fl;
-        let t46 = s_rocker_left * s_steer_fl;
-        let t47 = -t46;
-        let t48 = 0.1 * s_gamma_wheel_fl;
-        let t49 = 0.30000000000000004 * s_steer_fl;
-        let t50 = t48 - t49;
-        let t51 = 0.3 * c_steer_fl;
-        let t52 = t50 - t51;
-        let t53 = s_rocker_left * t52;
-        let t54 = 0.1 * c_gamma_wheel_fl;
-        let t55 = -t54;
-        let t56 = t55 - 0.25;
-        let t57 = c_steer_fl * t56;
-        let t58 = c_rocker_left * t57;
-        let t59 = t53 + t58;
-        let t60 = t23 - 0.25;
-        let t61 = t60 - t54;
-        let t62 = s_steer_fl * t61;
-        let t63 = t54 + 0.25;
-        let t64 = s_rocker_left * t63;
-        let t65 = -t34;
-        let t66 = t65 - 0.049999999999999996;
-        let t67 = t64 + t66;
-        let t68 = c_steer_fl * t67;
-        let t69 = c_rocker_left * t50;
-        let t70 = t68 + t69;
-        let t71 = t6 * c_steer_fl;
-        let t72 = t71 + t7;
-        let t73 = s_gamma_wheel_fl * s_steer_fl;
-        let t74 = t0 * c_steer_fl;
-        let t75 = t1 - t74;
-        let t76 = 0.3 * s_steer_fl;
-        let t77 = 0.30000000000000004 * c_steer_fl;
-        let t78 = t76 - t77;
-        let t79 = s_rocker_left * t78;
-        let t80 = 0.25 * t44;
-        let t81 = t79 + t80;
-        let t82 = s_gamma_wheel_fl * t81;
-        let t83 = 0.3 * t1;
-        let t84 = t82 + t83;
-        let t85 = c_steer_fl * t60;
-        let t86 = s_gamma_wheel_fl * t85;
-        let t87 = c_gamma_wheel_fl * t29;
-        let t88 = t86 + t87;
-        let t89 = 0.05 + t34;
-        let t90 = t89 - t32;
-        let t91 = s_steer_fl * t90;
-        let t92 = c_rocker_left * c_steer_fl;
-        let t93 = 0.30000000000000004 * t92;
-        let t94 = -t93;
-        let t95 = t91 + t94;
-        let t96 = s_gamma_wheel_fl * t95;
-        let t97 = 0.3 * t7;
-        let t98 = -t97;
-        let t99 = t96 + t98;
-        let (s_gamma_wheel_ml, c_gamma_wheel_ml) = ::awr_core::sin_cos(gamma_wheel_ml);
-        let t100 = s_gamma_wheel_ml * c_rocker_left;
-        let t101 = s_rocker_left * c_gamma_wheel_ml;
-        let t102 = t100 + t101;
-        let (s_bogie_left, c_bogie_left) = ::awr_core::sin_cos(bogie_left);
-        let t103 = s_bogie_left * t102;
-        let t104 = s_gamma_wheel_ml * s_rocker_left;
-        let t105 = c_gamma_wheel_ml * c_rocker_left;
-        let t106 = t104 - t105;
-        let t107 = c_bogie_left * t106;
-        let t108 = t103 + t107;
-        let t109 = t105 - t104;
-        let t110 = s_bogie_left * t109;
-        let t111 = c_bogie_left * t102;
-        let t112 = t110 + t111;
-        let t113 = 0.3 * t105;
-        let t114 = 0.3 * t104;
-        let t115 = t113 - t114;
-        let t116 = s_bogie_left * t115;
-        let t117 = 0.3 * t100;
-        let t118 = 0.3 * t101;
-        let t119 = t117 + t118;
-        let t120 = c_bogie_left * t119;
-        let t121 = t116 + t120;
-        let t122 = t23 - 0.1;
-        let t123 = s_bogie_left * t122;
-        let t124 = 0.15 - t28;
-        let t125 = c_bogie_left * t124;
-        let t126 = t125 + (-0.12);
-        let t127 = t123 + t126;
-        let t128 = s_gamma_wheel_ml * t127;
-        let t129 = s_bogie_left * t124;
-        let t130 = 0.1 - t23;
-        let t131 = c_bogie_left * t130;
-        let t132 = t131 + 0.15;
-        let t133 = t129 + t132;
-        let t134 = c_gamma_wheel_ml * t133;
-        let t135 = t134 + 0.1;
-        let t136 = t128 + t135;
-        let t137 = -t117;
-        let t138 = t137 - t118;
-        let t139 = s_bogie_left * t138;
-        let t140 = c_bogie_left * t115;
-        let t141 = t139 + t140;
-        let t142 = 0.1 * c_gamma_wheel_ml;
-        let t143 = 0.15 + t142;
-        let t144 = s_bogie_left * t143;
-        let t145 = 0.1 * s_gamma_wheel_ml;
-        let t146 = t145 - 0.12;
-        let t147 = c_bogie_left * t146;
-        let t148 = t147 + 0.15;
-        let t149 = t144 + t148;
-        let t150 = s_rocker_left * t149;
-        let t151 = s_bogie_left * t146;
-        let t152 = -t142;
-        let t153 = t152 - 0.15;
-        let t154 = c_bogie_left * t153;
-        let t155 = t154 + (-0.1);
-        let t156 = t151 + t155;
-        let t157 = c_rocker_left * t156;
-        let t158 = t150 + t157;
-        let t159 = 0.12 - t145;
-        let t160 = s_bogie_left * t159;
-        let t161 = c_bogie_left * t143;
-        let t162 = t161 + 0.1;
-        let t163 = t160 + t162;
-        let t164 = s_rocker_left * t163;
-        let t165 = c_rocker_left * t149;
-        let t166 = t165 + (-0.05);
-        let t167 = t164 + t166;
-        let t168 = -t100;
-        let t169 = t168 - t101;
-        let t170 = s_bogie_left * t169;
-        let t171 = c_bogie_left * t109;
-        let t172 = t170 + t171;
-        let t173 = t28 - 0.15;
-        let t174 = s_bogie_left * t173;
-        let t175 = c_bogie_left * t122;
-        let t176 = t175 + (-0.15);
-        let t177 = t174 + t176;
-        let t178 = s_gamma_wheel_ml * t177;
-        let t179 = c_gamma_wheel_ml * t127;
-        let t180 = t178 + t179;
-        let t181 = t114 - t113;
-        let t182 = s_bogie_left * t181;
-        let t183 = c_bogie_left * t138;
-        let t184 = t182 + t183;
-        let (s_gamma_wheel_bl, c_gamma_wheel_bl) = ::awr_core::sin_cos(gamma_wheel_bl);
-        let t185 = s_gamma_wheel_bl * c_rocker_left;
-        let t186 = s_rocker_left * c_gamma_wheel_bl;
-        let (s_steer_bl, c_steer_bl) = ::awr_core::sin_cos(steer_bl);
-        let t187 = t186 * c_steer_bl;
-        let t188 = t185 + t187;
-        let t189 = s_bogie_left * t188;
-        let t190 = s_gamma_wheel_bl * s_rocker_left;
-        let t191 = c_gamma_wheel_bl * c_rocker_left;
-        let t192 = t191 * c_steer_bl;
-        let t193 = t190 - t192;
-        let t194 = c_bogie_left * t193;
-        let t195 = t189 + t194;
-        let t196 = s_steer_bl * c_gamma_wheel_bl;
-        let t197 = -t196;
-        let t198 = t192 - t190;
-        let t199 = s_bogie_left * t198;
-        let t200 = c_bogie_left * t188;
-        let t201 = t199 + t200;
-        let t202 = 0.15000000000000002 * s_bogie_left;
-        let t203 = 0.2 * c_bogie_left;
-        let t204 = t202 + t203;
-        let t205 = t204 + 0.15;
-        let t206 = s_rocker_left * t205;
-        let t207 = 0.2 * s_bogie_left;
-        let t208 = 0.15000000000000002 * c_bogie_left;
-        let t209 = t207 - t208;
-        let t210 = t209 - 0.1;
-        let t211 = c_rocker_left * t210;
-        let t212 = t206 + t211;
-        let t213 = c_gamma_wheel_bl * t212;
-        let t214 = s_bogie_left * s_rocker_left;
-        let t215 = c_bogie_left * c_rocker_left;
-        let t216 = 0.1 * t214;
-        let t217 = 0.1 * t215;
-        let t218 = t216 - t217;
-        let t219 = t213 + t218;
-        let t220 = s_steer_bl * t219;
-        let t221 = 0.3 * t192;
-        let t222 = 0.3 * t190;
-        let t223 = t221 - t222;
-        let t224 = s_bogie_left * t223;
-        let t225 = 0.3 * t185;
-        let t226 = 0.3 * t187;
-        let t227 = t225 + t226;
-        let t228 = c_bogie_left * t227;
-        let t229 = t224 + t228;
-        let t230 = t220 + t229;
-        let t231 = t131 + 0.15000000000000002;
-        let t232 = t129 + t231;
-        let t233 = c_gamma_wheel_bl * t232;
-        let t234 = t233 + 0.1;
-        let t235 = c_steer_bl * t234;
-        let t236 = t125 + 0.2;
-        let t237 = t123 + t236;
-        let t238 = s_gamma_wheel_bl * t237;
-        let t239 = t235 + t238;
-        let t240 = t208 + 0.1;
-        let t241 = t240 - t207;
-        let t242 = s_rocker_left * t241;
-        let t243 = c_rocker_left * t205;
-        let t244 = t243 + (-0.05);
-        let t245 = t242 + t244;
-        let t246 = c_gamma_wheel_bl * t245;
-        let t247 = s_bogie_left * c_rocker_left;
-        let t248 = s_rocker_left * c_bogie_left;
-        let t249 = 0.1 * t247;
-        let t250 = 0.1 * t248;
-        let t251 = t249 + t250;
-        let t252 = t246 + t251;
-        let t253 = s_steer_bl * t252;
-        let t254 = -t225;
-        let t255 = t254 - t226;
-        let t256 = s_bogie_left * t255;
-        let t257 = c_bogie_left * t223;
-        let t258 = t256 + t257;
-        let t259 = t253 + t258;
-        let t260 = t215 - t214;
-        let t261 = s_steer_bl * t260;
-        let t262 = -c_steer_bl;
-        let t263 = -t247;
-        let t264 = t263 - t248;
-        let t265 = s_steer_bl * t264;
-        let t266 = 0.1 * c_gamma_wheel_bl;
-        let t267 = t266 + 0.15000000000000002;
-        let t268 = s_bogie_left * t267;
-        let t269 = t203 + 0.15;
-        let t270 = t268 + t269;
-        let t271 = s_rocker_left * t270;
-        let t272 = -t266;
-        let t273 = t272 - 0.15000000000000002;
-        let t274 = c_bogie_left * t273;
-        let t275 = t207 - 0.1;
-        let t276 = t274 + t275;
-        let t277 = c_rocker_left * t276;
-        let t278 = t271 + t277;
-        let t279 = c_steer_bl * t278;
-        let t280 = 0.1 * s_gamma_wheel_bl;
-        let t281 = 0.30000000000000004 * s_steer_bl;
-        let t282 = t280 - t281;
-        let t283 = c_rocker_left * t282;
-        let t284 = s_bogie_left * t283;
-        let t285 = c_bogie_left * t282;
-        let t286 = s_rocker_left * t285;
-        let t287 = t284 + t286;
-        let t288 = t279 + t287;
-        let t289 = (-0.15000000000000002) - t266;
-        let t290 = t175 + t289;
-        let t291 = t174 + t290;
-        let t292 = s_steer_bl * t291;
-        let t293 = c_bogie_left * t267;
-        let t294 = 0.1 - t207;
-        let t295 = t293 + t294;
-        let t296 = s_rocker_left * t295;
-        let t297 = c_rocker_left * t270;
-        let t298 = t297 + (-0.049999999999999996);
-        let t299 = t296 + t298;
-        let t300 = c_steer_bl * t299;
-        let t301 = t281 - t280;
-        let t302 = s_rocker_left * t301;
-        let t303 = s_bogie_left * t302;
-        let t304 = c_bogie_left * t283;
-        let t305 = t303 + t304;
-        let t306 = t300 + t305;
-        let t307 = t190 * c_steer_bl;
-        let t308 = t191 - t307;
-        let t309 = s_bogie_left * t308;
-        let t310 = t185 * c_steer_bl;
-        let t311 = t310 + t186;
-        let t312 = c_bogie_left * t311;
-        let t313 = t309 + t312;
-        let t314 = s_gamma_wheel_bl * s_steer_bl;
-        let t315 = -t310;
-        let t316 = t315 - t186;
-        let t317 = s_bogie_left * t316;
-        let t318 = c_bogie_left * t308;
-        let t319 = t317 + t318;
-        let t320 = -t202;
-        let t321 = t320 - 0.15;
-        let t322 = t321 - t203;
-        let t323 = s_rocker_left * t322;
-        let t324 = c_rocker_left * t241;
-        let t325 = t323 + t324;
-        let t326 = s_steer_bl * t325;
-        let t327 = 0.3 * t247;
-        let t328 = -t327;
-        let t329 = 0.3 * t248;
-        let t330 = t328 - t329;
-        let t331 = c_steer_bl * t330;
-        let t332 = t326 + t331;
-        let t333 = s_gamma_wheel_bl * t332;
-        let t334 = 0.3 * t215;
-        let t335 = 0.3 * t214;
-        let t336 = t334 - t335;
-        let t337 = c_gamma_wheel_bl * t336;
-        let t338 = t333 + t337;
-        let t339 = t175 + (-0.15000000000000002);
-        let t340 = t174 + t339;
-        let t341 = c_steer_bl * t340;
-        let t342 = s_gamma_wheel_bl * t341;
-        let t343 = c_gamma_wheel_bl * t237;
-        let t344 = t342 + t343;
-        let t345 = t275 - t208;
-        let t346 = s_rocker_left * t345;
-        let t347 = t320 - t203;
-        let t348 = t347 - 0.15;
-        let t349 = c_rocker_left * t348;
-        let t350 = t349 + 0.05;
-        let t351 = t346 + t350;
-        let t352 = s_steer_bl * t351;
-        let t353 = t335 - t334;
-        let t354 = c_steer_bl * t353;
-        let t355 = t352 + t354;
-        let t356 = s_gamma_wheel_bl * t355;
-        let t357 = c_gamma_wheel_bl * t330;
-        let t358 = t356 + t357;
-        let (s_gamma_wheel_fr, c_gamma_wheel_fr) = ::awr_core::sin_cos(gamma_wheel_fr);
-        let (s_rocker_right, c_rocker_right) = ::awr_core::sin_cos(rocker_right);
-        let t359 = s_gamma_wheel_fr * s_rocker_right;
-        let t360 = c_gamma_wheel_fr * c_rocker_right;
-        let (s_steer_fr, c_steer_fr) = ::awr_core::sin_cos(steer_fr);
-        let t361 = t360 * c_steer_fr;
-        let t362 = t359 - t361;
-        let t363 = s_steer_fr * c_gamma_wheel_fr;
-        let t364 = -t363;
-        let t365 = s_gamma_wheel_fr * c_rocker_right;
-        let t366 = s_rocker_right * c_gamma_wheel_fr;
-        let t367 = t366 * c_steer_fr;
-        let t368 = t365 + t367;
-        let t369 = 0.3 * s_rocker_right;
-        let t370 = -t369;
-        let t371 = 0.25 * c_rocker_right;
-        let t372 = t370 - t371;
-        let t373 = c_gamma_wheel_fr * t372;
-        let t374 = 0.1 * c_rocker_right;
-        let t375 = -t374;
-        let t376 = t373 + t375;
-        let t377 = s_steer_fr * t376;
-        let t378 = 0.3 * t365;
-        let t379 = -t378;
-        let t380 = 0.30000000000000004 * t367;
-        let t381 = t379 - t380;
-        let t382 = t377 + t381;
-        let t383 = 0.05 * s_rocker_right;
-        let t384 = 0.25 - t383;
-        let t385 = c_gamma_wheel_fr * t384;
-        let t386 = t385 + 0.1;
-        let t387 = c_steer_fr * t386;
-        let t388 = 0.05 * c_rocker_right;
-        let t389 = (-0.3) - t388;
-        let t390 = s_gamma_wheel_fr * t389;
-        let t391 = t387 + t390;
-        let t392 = 0.25 * s_rocker_right;
-        let t393 = t392 - 0.05;
-        let t394 = 0.3 * c_rocker_right;
-        let t395 = t393 - t394;
-        let t396 = c_gamma_wheel_fr * t395;
-        let t397 = 0.1 * s_rocker_right;
-        let t398 = t396 + t397;
-        let t399 = s_steer_fr * t398;
-        let t400 = 0.3 * t359;
-        let t401 = 0.30000000000000004 * t361;
-        let t402 = t400 - t401;
-        let t403 = t399 + t402;
-        let t404 = s_steer_fr * c_rocker_right;
-        let t405 = -c_steer_fr;
-        let t406 = s_rocker_right * s_steer_fr;
-        let t407 = -t406;
-        let t408 = 0.1 * s_gamma_wheel_fr;
-        let t409 = 0.30000000000000004 * s_steer_fr;
-        let t410 = t408 + t409;
-        let t411 = 0.3 * c_steer_fr;
-        let t412 = t410 - t411;
-        let t413 = s_rocker_right * t412;
-        let t414 = 0.1 * c_gamma_wheel_fr;
-        let t415 = -t414;
-        let t416 = t415 - 0.25;
-        let t417 = c_steer_fr * t416;
-        let t418 = c_rocker_right * t417;
-        let t419 = t413 + t418;
-        let t420 = t383 - 0.25;
-        let t421 = t420 - t414;
-        let t422 = s_steer_fr * t421;
-        let t423 = t414 + 0.25;
-        let t424 = s_rocker_right * t423;
-        let t425 = -t394;
-        let t426 = t425 - 0.049999999999999996;
-        let t427 = t424 + t426;
-        let t428 = c_steer_fr * t427;
-        let t429 = c_rocker_right * t410;
-        let t430 = t428 + t429;
-        let t431 = t365 * c_steer_fr;
-        let t432 = t431 + t366;
-        let t433 = s_gamma_wheel_fr * s_steer_fr;
-        let t434 = t359 * c_steer_fr;
-        let t435 = t360 - t434;
-        let t436 = 0.3 * s_steer_fr;
-        let t437 = 0.30000000000000004 * c_steer_fr;
-        let t438 = t436 + t437;
-        let t439 = s_rocker_right * t438;
-        let t440 = 0.25 * t404;
-        let t441 = t439 + t440;
-        let t442 = s_gamma_wheel_fr * t441;
-        let t443 = 0.3 * t360;
-        let t444 = -t443;
-        let t445 = t442 + t444;
-        let t446 = c_steer_fr * t420;
-        let t447 = s_gamma_wheel_fr * t446;
-        let t448 = c_gamma_wheel_fr * t389;
-        let t449 = t447 + t448;
-        let t450 = 0.05 + t394;
-        let t451 = t450 - t392;
-        let t452 = s_steer_fr * t451;
-        let t453 = c_rocker_right * c_steer_fr;
-        let t454 = 0.30000000000000004 * t453;
-        let t455 = t452 + t454;
-        let t456 = s_gamma_wheel_fr * t455;
-        let t457 = 0.3 * t366;
-        let t458 = t456 + t457;
-        let (s_gamma_wheel_mr, c_gamma_wheel_mr) = ::awr_core::sin_cos(gamma_wheel_mr);
-        let t459 = s_gamma_wheel_mr * c_rocker_right;
-        let t460 = s_rocker_right * c_gamma_wheel_mr;
-        let t461 = t459 + t460;
-        let (s_bogie_right, c_bogie_right) = ::awr_core::sin_cos(bogie_right);
-        let t462 = s_bogie_right * t461;
-        let t463 = s_gamma_wheel_mr * s_rocker_right;
-        let t464 = c_gamma_wheel_mr * c_rocker_right;
-        let t465 = t463 - t464;
-        let t466 = c_bogie_right * t465;
-        let t467 = t462 + t466;
-        let t468 = t464 - t463;
-        let t469 = s_bogie_right * t468;
-        let t470 = c_bogie_right * t461;
-        let t471 = t469 + t470;
-        let t472 = 0.3 * t463;
-        let t473 = 0.3 * t464;
-        let t474 = t472 - t473;
-        let t475 = s_bogie_right * t474;
-        let t476 = 0.3 * t459;
-        let t477 = -t476;
-        let t478 = 0.3 * t460;
-        let t479 = t477 - t478;
-        let t480 = c_bogie_right * t479;
-        let t481 = t475 + t480;
-        let t482 = t383 - 0.1;
-        let t483 = s_bogie_right * t482;
-        let t484 = 0.15 - t388;
-        let t485 = c_bogie_right * t484;
-        let t486 = t485 + (-0.12);
-        let t487 = t483 + t486;
-        let t488 = s_gamma_wheel_mr * t487;
-        let t489 = s_bogie_right * t484;
-        let t490 = 0.1 - t383;
-        let t491 = c_bogie_right * t490;
-        let t492 = t491 + 0.15;
-        let t493 = t489 + t492;
-        let t494 = c_gamma_wheel_mr * t493;
-        let t495 = t494 + 0.1;
-        let t496 = t488 + t495;
-        let t497 = t476 + t478;
-        let t498 = s_bogie_right * t497;
-        let t499 = c_bogie_right * t474;
-        let t500 = t498 + t499;
-        let t501 = 0.1 * c_gamma_wheel_mr;
-        let t502 = 0.15 + t501;
-        let t503 = s_bogie_right * t502;
-        let t504 = 0.1 * s_gamma_wheel_mr;
-        let t505 = t504 - 0.12;
-        let t506 = c_bogie_right * t505;
-        let t507 = t506 + 0.15;
-        let t508 = t503 + t507;
-        let t509 = s_rocker_right * t508;
-        let t510 = s_bogie_right * t505;
-        let t511 = -t501;
-        let t512 = t511 - 0.15;
-        let t513 = c_bogie_right * t512;
-        let t514 = t513 + (-0.1);
-        let t515 = t510 + t514;
-        let t516 = c_rocker_right * t515;
-        let t517 = t509 + t516;
-        let t518 = 0.12 - t504;
-        let t519 = s_bogie_right * t518;
-        let t520 = c_bogie_right * t502;
-        let t521 = t520 + 0.1;
-        let t522 = t519 + t521;
-        let t523 = s_rocker_right * t522;
-        let t524 = c_rocker_right * t508;
-        let t525 = t524 + (-0.05);
-        let t526 = t523 + t525;
-        let t527 = -t459;
-        let t528 = t527 - t460;
-        let t529 = s_bogie_right * t528;
-        let t530 = c_bogie_right * t468;
-        let t531 = t529 + t530;
-        let t532 = t388 - 0.15;
-        let t533 = s_bogie_right * t532;
-        let t534 = c_bogie_right * t482;
-        let t535 = t534 + (-0.15);
-        let t536 = t533 + t535;
-        let t537 = s_gamma_wheel_mr * t536;
-        let t538 = c_gamma_wheel_mr * t487;
-        let t539 = t537 + t538;
-        let t540 = t473 - t472;
-        let t541 = s_bogie_right * t540;
-        let t542 = c_bogie_right * t497;
-        let t543 = t541 + t542;
-        let (s_gamma_wheel_br, c_gamma_wheel_br) = ::awr_core::sin_cos(gamma_wheel_br);
-        let t544 = s_gamma_wheel_br * c_rocker_right;
-        let t545 = s_rocker_right * c_gamma_wheel_br;
-        let (s_steer_br, c_steer_br) = ::awr_core::sin_cos(steer_br);
-        let t546 = t545 * c_steer_br;
-        let t547 = t544 + t546;
-        let t548 = s_bogie_right * t547;
-        let t549 = s_gamma_wheel_br * s_rocker_right;
-        let t550 = c_gamma_wheel_br * c_rocker_right;
-        let t551 = t550 * c_steer_br;
-        let t552 = t549 - t551;
-        let t553 = c_bogie_right * t552;
-        let t554 = t548 + t553;
-        let t555 = s_steer_br * c_gamma_wheel_br;
-        let t556 = -t555;
-        let t557 = t551 - t549;
-        let t558 = s_bogie_right * t557;
-        let t559 = c_bogie_right * t547;
-        let t560 = t558 + t559;
-        let t561 = 0.15000000000000002 * s_bogie_right;
-        let t562 = 0.2 * c_bogie_right;
-        let t563 = t561 + t562;
-        let t564 = t563 + 0.15;
-        let t565 = s_rocker_right * t564;
-        let t566 = 0.2 * s_bogie_right;
-        let t567 = 0.15000000000000002 * c_bogie_right;
-        let t568 = t566 - t567;
-        let t569 = t568 - 0.1;
-        let t570 = c_rocker_right * t569;
-        let t571 = t565 + t570;
-        let t572 = c_gamma_wheel_br * t571;
-        let t573 = s_bogie_right * s_rocker_right;
-        let t574 = c_bogie_right * c_rocker_right;
-        let t575 = 0.1 * t573;
-        let t576 = 0.1 * t574;
-        let t577 = t575 - t576;
-        let t578 = t572 + t577;
-        let t579 = s_steer_br * t578;
-        let t580 = 0.3 * t549;
-        let t581 = 0.3 * t551;
-        let t582 = t580 - t581;
-        let t583 = s_bogie_right * t582;
-        let t584 = 0.3 * t544;
-        let t585 = -t584;
-        let t586 = 0.3 * t546;
-        let t587 = t585 - t586;
-        let t588 = c_bogie_right * t587;
-        let t589 = t583 + t588;
-        let t590 = t579 + t589;
-        let t591 = t491 + 0.15000000000000002;
-        let t592 = t489 + t591;
-        let t593 = c_gamma_wheel_br * t592;
-        let t594 = t593 + 0.1;
-        let t595 = c_steer_br * t594;
-        let t596 = t485 + 0.2;
-        let t597 = t483 + t596;
-        let t598 = s_gamma_wheel_br * t597;
-        let t599 = t595 + t598;
-        let t600 = t567 + 0.1;
-        let t601 = t600 - t566;
-        let t602 = s_rocker_right * t601;
-        let t603 = c_rocker_right * t564;
-        let t604 = t603 + (-0.05);
-        let t605 = t602 + t604;
-        let t606 = c_gamma_wheel_br * t605;
-        let t607 = s_bogie_right * c_rocker_right;
-        let t608 = s_rocker_right * c_bogie_right;
-        let t609 = 0.1 * t607;
-        let t610 = 0.1 * t608;
-        let t611 = t609 + t610;
-        let t612 = t606 + t611;
-        let t613 = s_steer_br * t612;
-        let t614 = t584 + t586;
-        let t615 = s_bogie_right * t614;
-        let t616 = c_bogie_right * t582;
-        let t617 = t615 + t616;
-        let t618 = t613 + t617;
-        let t619 = t574 - t573;
-        let t620 = s_steer_br * t619;
-        let t621 = -c_steer_br;
-        let t622 = -t607;
-        let t623 = t622 - t608;
-        let t624 = s_steer_br * t623;
-        let t625 = 0.1 * c_gamma_wheel_br;
-        let t626 = t625 + 0.15000000000000002;
-        let t627 = s_bogie_right * t626;
-        let t628 = t562 + 0.15;
-        let t629 = t627 + t628;
-        let t630 = s_rocker_right * t629;
-        let t631 = -t625;
-        let t632 = t631 - 0.15000000000000002;
-        let t633 = c_bogie_right * t632;
-        let t634 = t566 - 0.1;
-        let t635 = t633 + t634;
-        let t636 = c_rocker_right * t635;
-        let t637 = t630 + t636;
-        let t638 = c_steer_br * t637;
-        let t639 = 0.1 * s_gamma_wheel_br;
-        let t640 = 0.30000000000000004 * s_steer_br;
-        let t641 = t639 + t640;
-        let t642 = c_rocker_right * t641;
-        let t643 = s_bogie_right * t642;
-        let t644 = c_bogie_right * t641;
-        let t645 = s_rocker_right * t644;
-        let t646 = t643 + t645;
-        let t647 = t638 + t646;
-        let t648 = (-0.15000000000000002) - t625;
-        let t649 = t534 + t648;
-        let t650 = t533 + t649;
-        let t651 = s_steer_br * t650;
-        let t652 = c_bogie_right * t626;
-        let t653 = 0.1 - t566;
-        let t654 = t652 + t653;
-        let t655 = s_rocker_right * t654;
-        let t656 = c_rocker_right * t629;
-        let t657 = t656 + (-0.049999999999999996);
-        let t658 = t655 + t657;
-        let t659 = c_steer_br * t658;
-        let t660 = -t639;
-        let t661 = t660 - t640;
-        let t662 = s_rocker_right * t661;
-        let t663 = s_bogie_right * t662;
-        let t664 = c_bogie_right * t642;
-        let t665 = t663 + t664;
-        let t666 = t659 + t665;
-        let t667 = t549 * c_steer_br;
-        let t668 = t550 - t667;
-        let t669 = s_bogie_right * t668;
-        let t670 = t544 * c_steer_br;
-        let t671 = t670 + t545;
-        let t672 = c_bogie_right * t671;
-        let t673 = t669 + t672;
-        let t674 = s_gamma_wheel_br * s_steer_br;
-        let t675 = -t670;
-        let t676 = t675 - t545;
-        let t677 = s_bogie_right * t676;
-        let t678 = c_bogie_right * t668;
-        let t679 = t677 + t678;
-        let t680 = -t561;
-        let t681 = t680 - 0.15;
-        let t682 = t681 - t562;
-        let t683 = s_rocker_right * t682;
-        let t684 = c_rocker_right * t601;
-        let t685 = t683 + t684;
-        let t686 = s_steer_br * t685;
-        let t687 = 0.3 * t607;
-        let t688 = 0.3 * t608;
-        let t689 = t687 + t688;
-        let t690 = c_steer_br * t689;
-        let t691 = t686 + t690;
-        let t692 = s_gamma_wheel_br * t691;
-        let t693 = 0.3 * t573;
-        let t694 = 0.3 * t574;
-        let t695 = t693 - t694;
-        let t696 = c_gamma_wheel_br * t695;
-        let t697 = t692 + t696;
-        let t698 = t534 + (-0.15000000000000002);
-        let t699 = t533 + t698;
-        let t700 = c_steer_br * t699;
-        let t701 = s_gamma_wheel_br * t700;
-        let t702 = c_gamma_wheel_br * t597;
-        let t703 = t701 + t702;
-        let t704 = t634 - t567;
-        let t705 = s_rocker_right * t704;
-        let t706 = t680 - t562;
-        let t707 = t706 - 0.15;
-        let t708 = c_rocker_right * t707;
-        let t709 = t708 + 0.05;
-        let t710 = t705 + t709;
-        let t711 = s_steer_br * t710;
-        let t712 = t694 - t693;
-        let t713 = c_steer_br * t712;
-        let t714 = t711 + t713;
-        let t715 = s_gamma_wheel_br * t714;
-        let t716 = c_gamma_wheel_br * t689;
-        let t717 = t715 + t716;
-        let t718 = 0.25 * c_gamma_wheel_fl;
-        let t719 = -t718;
-        let t720 = t719 - 0.1;
-        let t721 = c_steer_fl * t720;
-        let t722 = 0.3 * s_gamma_wheel_fl;
-        let t723 = t721 + t722;
-        let t724 = s_steer_fl * t63;
-        let t725 = -t48;
-        let t726 = s_gamma_wheel_fl * c_steer_fl;
-        let t727 = 0.25 * t726;
-        let t728 = 0.3 * c_gamma_wheel_fl;
-        let t729 = t727 + t728;
-        let t730 = 0.1 * s_bogie_left;
-        let t731 = t730 + 0.12;
-        let t732 = 0.15 * c_bogie_left;
-        let t733 = t731 - t732;
-        let t734 = s_gamma_wheel_ml * t733;
-        let t735 = 0.15 * s_bogie_left;
-        let t736 = -t735;
-        let t737 = 0.1 * c_bogie_left;
-        let t738 = t736 - t737;
-        let t739 = t738 - 0.15;
-        let t740 = c_gamma_wheel_ml * t739;
-        let t741 = t740 + (-0.1);
-        let t742 = t734 + t741;
-        let t743 = 0.12 * s_gamma_wheel_ml;
-        let t744 = t743 - 0.1;
-        let t745 = 0.15 * c_gamma_wheel_ml;
-        let t746 = t744 - t745;
-        let t747 = t735 + 0.15;
-        let t748 = t747 + t737;
-        let t749 = s_gamma_wheel_ml * t748;
-        let t750 = c_gamma_wheel_ml * t733;
-        let t751 = t749 + t750;
-        let t752 = 0.15 * s_gamma_wheel_ml;
-        let t753 = 0.12 * c_gamma_wheel_ml;
-        let t754 = t752 + t753;
-        let t755 = t738 - 0.15000000000000002;
-        let t756 = c_gamma_wheel_bl * t755;
-        let t757 = t756 + (-0.1);
-        let t758 = c_steer_bl * t757;
-        let t759 = t730 - 0.2;
-        let t760 = t759 - t732;
-        let t761 = s_gamma_wheel_bl * t760;
-        let t762 = t758 + t761;
-        let t763 = 0.15000000000000002 * c_gamma_wheel_bl;
-        let t764 = -t763;
-        let t765 = t764 - 0.1;
-        let t766 = c_steer_bl * t765;
-        let t767 = 0.2 * s_gamma_wheel_bl;
-        let t768 = -t767;
-        let t769 = t766 + t768;
-        let t770 = t735 + 0.15000000000000002;
-        let t771 = t770 + t737;
-        let t772 = t771 + t266;
-        let t773 = s_steer_bl * t772;
-        let t774 = s_steer_bl * t267;
-        let t775 = -t280;
-        let t776 = t735 + t737;
-        let t777 = t776 + 0.15000000000000002;
-        let t778 = c_steer_bl * t777;
-        let t779 = s_gamma_wheel_bl * t778;
-        let t780 = t730 - t732;
-        let t781 = t780 - 0.2;
-        let t782 = c_gamma_wheel_bl * t781;
-        let t783 = t779 + t782;
-        let t784 = s_gamma_wheel_bl * c_steer_bl;
-        let t785 = 0.15000000000000002 * t784;
-        let t786 = 0.2 * c_gamma_wheel_bl;
-        let t787 = t785 - t786;
-        let t788 = 0.25 * c_gamma_wheel_fr;
-        let t789 = -t788;
-        let t790 = t789 - 0.1;
-        let t791 = c_steer_fr * t790;
-        let t792 = 0.3 * s_gamma_wheel_fr;
-        let t793 = t791 + t792;
-        let t794 = s_steer_fr * t423;
-        let t795 = -t408;
-        let t796 = s_gamma_wheel_fr * c_steer_fr;
-        let t797 = 0.25 * t796;
-        let t798 = 0.3 * c_gamma_wheel_fr;
-        let t799 = t797 + t798;
-        let t800 = 0.1 * s_bogie_right;
-        let t801 = t800 + 0.12;
-        let t802 = 0.15 * c_bogie_right;
-        let t803 = t801 - t802;
-        let t804 = s_gamma_wheel_mr * t803;
-        let t805 = 0.15 * s_bogie_right;
-        let t806 = -t805;
-        let t807 = 0.1 * c_bogie_right;
-        let t808 = t806 - t807;
-        let t809 = t808 - 0.15;
-        let t810 = c_gamma_wheel_mr * t809;
-        let t811 = t810 + (-0.1);
-        let t812 = t804 + t811;
-        let t813 = 0.12 * s_gamma_wheel_mr;
-        let t814 = t813 - 0.1;
-        let t815 = 0.15 * c_gamma_wheel_mr;
-        let t816 = t814 - t815;
-        let t817 = t805 + 0.15;
-        let t818 = t817 + t807;
-        let t819 = s_gamma_wheel_mr * t818;
-        let t820 = c_gamma_wheel_mr * t803;
-        let t821 = t819 + t820;
-        let t822 = 0.15 * s_gamma_wheel_mr;
-        let t823 = 0.12 * c_gamma_wheel_mr;
-        let t824 = t822 + t823;
-        let t825 = t808 - 0.15000000000000002;
-        let t826 = c_gamma_wheel_br * t825;
-        let t827 = t826 + (-0.1);
-        let t828 = c_steer_br * t827;
-        let t829 = t800 - 0.2;
-        let t830 = t829 - t802;
-        let t831 = s_gamma_wheel_br * t830;
-        let t832 = t828 + t831;
-        let t833 = 0.15000000000000002 * c_gamma_wheel_br;
-        let t834 = -t833;
-        let t835 = t834 - 0.1;
-        let t836 = c_steer_br * t835;
-        let t837 = 0.2 * s_gamma_wheel_br;
-        let t838 = -t837;
-        let t839 = t836 + t838;
-        let t840 = t805 + 0.15000000000000002;
-        let t841 = t840 + t807;
-        let t842 = t841 + t625;
-        let t843 = s_steer_br * t842;
-        let t844 = s_steer_br * t626;
-        let t845 = t805 + t807;
-        let t846 = t845 + 0.15000000000000002;
-        let t847 = c_steer_br * t846;
-        let t848 = s_gamma_wheel_br * t847;
-        let t849 = t800 - t802;
-        let t850 = t849 - 0.2;
-        let t851 = c_gamma_wheel_br * t850;
-        let t852 = t848 + t851;
-        let t853 = s_gamma_wheel_br * c_steer_br;
-        let t854 = 0.15000000000000002 * t853;
-        let t855 = 0.2 * c_gamma_wheel_br;
-        let t856 = t854 - t855;
-        let mut p = PMatrix::zeros();
-        p[(0, 0)] = t3;
-        p[(0, 1)] = t5;
-        p[(0, 2)] = t9;
-        p[(0, 3)] = t22;
-        p[(0, 4)] = t31;
-        p[(0, 5)] = t43;
-        p[(1, 0)] = t44;
-        p[(1, 1)] = t45;
-        p[(1, 2)] = t47;
-        p[(1, 3)] = t59;
-        p[(1, 4)] = t62;
-        p[(1, 5)] = t70;
-        p[(2, 0)] = t72;
-        p[(2, 1)] = t73;
-        p[(2, 2)] = t75;
-        p[(2, 3)] = t84;
-        p[(2, 4)] = t88;
-        p[(2, 5)] = t99;
-        p[(3, 0)] = t108;
-        p[(3, 2)] = t112;
-        p[(3, 3)] = t121;
-        p[(3, 4)] = t136;
-        p[(3, 5)] = t141;
-        p[(4, 1)] = -1.0;
-        p[(4, 3)] = t158;
-        p[(4, 5)] = t167;
-        p[(5, 0)] = t112;
-        p[(5, 2)] = t172;
-        p[(5, 3)] = t141;
-        p[(5, 4)] = t180;
-        p[(5, 5)] = t184;
-        p[(6, 0)] = t195;
-        p[(6, 1)] = t197;
-        p[(6, 2)] = t201;
-        p[(6, 3)] = t230;
-        p[(6, 4)] = t239;
-        p[(6, 5)] = t259;
-        p[(7, 0)] = t261;
-        p[(7, 1)] = t262;
-        p[(7, 2)] = t265;
-        p[(7, 3)] = t288;
-        p[(7, 4)] = t292;
-        p[(7, 5)] = t306;
-        p[(8, 0)] = t313;
-        p[(8, 1)] = t314;
-        p[(8, 2)] = t319;
-        p[(8, 3)] = t338;
-        p[(8, 4)] = t344;
-        p[(8, 5)] = t358;
-        p[(9, 0)] = t362;
-        p[(9, 1)] = t364;
-        p[(9, 2)] = t368;
-        p[(9, 3)] = t382;
-        p[(9, 4)] = t391;
-        p[(9, 5)] = t403;
-        p[(10, 0)] = t404;
-        p[(10, 1)] = t405;
-        p[(10, 2)] = t407;
-        p[(10, 3)] = t419;
-        p[(10, 4)] = t422;
-        p[(10, 5)] = t430;
-        p[(11, 0)] = t432;
-        p[(11, 1)] = t433;
-        p[(11, 2)] = t435;
-        p[(11, 3)] = t445;
-        p[(11, 4)] = t449;
-        p[(11, 5)] = t458;
-        p[(12, 0)] = t467;
-        p[(12, 2)] = t471;
-        p[(12, 3)] = t481;
-        p[(12, 4)] = t496;
-        p[(12, 5)] = t500;
-        p[(13, 1)] = -1.0;
-        p[(13, 3)] = t517;
-        p[(13, 5)] = t526;
-        p[(14, 0)] = t471;
-        p[(14, 2)] = t531;
-        p[(14, 3)] = t500;
-        p[(14, 4)] = t539;
-        p[(14, 5)] = t543;
-        p[(15, 0)] = t554;
-        p[(15, 1)] = t556;
-        p[(15, 2)] = t560;
-        p[(15, 3)] = t590;
-        p[(15, 4)] = t599;
-        p[(15, 5)] = t618;
-        p[(16, 0)] = t620;
-        p[(16, 1)] = t621;
-        p[(16, 2)] = t624;
-        p[(16, 3)] = t647;
-        p[(16, 4)] = t651;
-        p[(16, 5)] = t666;
-        p[(17, 0)] = t673;
-        p[(17, 1)] = t674;
-        p[(17, 2)] = t679;
-        p[(17, 3)] = t697;
-        p[(17, 4)] = t703;
-        p[(17, 5)] = t717;
-        let mut q_mat = QMatrix::zeros();
-        q_mat[(0, 0)] = t723;
-        q_mat[(0, 2)] = -0.1;
-        q_mat[(1, 0)] = t724;
-        q_mat[(1, 1)] = t725;
-        q_mat[(2, 0)] = t729;
-        q_mat[(3, 0)] = t742;
-        q_mat[(3, 3)] = t746;
-        q_mat[(3, 4)] = -0.1;
-        q_mat[(5, 0)] = t751;
-        q_mat[(5, 3)] = t754;
-        q_mat[(6, 0)] = t762;
-        q_mat[(6, 3)] = t769;
-        q_mat[(6, 6)] = -0.1;
-        q_mat[(7, 0)] = t773;
-        q_mat[(7, 3)] = t774;
-        q_mat[(7, 5)] = t775;
-        q_mat[(8, 0)] = t783;
-        q_mat[(8, 3)] = t787;
-        q_mat[(9, 7)] = t793;
-        q_mat[(9, 9)] = -0.1;
-        q_mat[(10, 7)] = t794;
-        q_mat[(10, 8)] = t795;
-        q_mat[(11, 7)] = t799;
-        q_mat[(12, 7)] = t812;
-        q_mat[(12, 10)] = t816;
-        q_mat[(12, 11)] = -0.1;
-        q_mat[(14, 7)] = t821;
-        q_mat[(14, 10)] = t824;
-        q_mat[(15, 7)] = t832;
-        q_mat[(15, 10)] = t839;
-        q_mat[(15, 13)] = -0.1;
-        q_mat[(16, 7)] = t843;
-        q_mat[(16, 10)] = t844;
-        q_mat[(16, 12)] = t660;
-        q_mat[(17, 7)] = t852;
-        q_mat[(17, 10)] = t856;
-        (p, q_mat)
-    }
-    /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]` and contact angles `gamma[i]`. No allocation.
-    ///
-    /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
-    /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
-    /// MPC loop that holds configurations and matrices keeps them as they are (a
-    /// structure-of-arrays layout would save the stores of the structural zeros, but
-    /// every caller would have to transpose in and out).
-    ///
-    /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
-    ///
-    /// # Errors
-    ///
-    /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
-    /// written then.
-    pub fn constraints_batch(
-        &self,
-        q: &[Joints],
-        gamma: &[Gammas],
-        out: &mut [(PMatrix, QMatrix)],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("out", out.len(), q.len())?;
-        ::awr_core::check_len("gamma", gamma.len(), q.len())?;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.constraints(&q[i], &gamma[i]);
+    impl RockerBogie {
+        /// A robot with the given parameters.
+        #[must_use]
+        pub const fn new(params: Params) -> Self {
+            Self { params }
         }
-        Ok(())
-    }
-    ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
-    ///
-    /// ```text
-    /// [wheel_fl.x, vx] = sin(gamma_wheel_fl)*sin(rocker_left) - cos(gamma_wheel_fl)*cos(rocker_left)*cos(steer_fl)
-    /// [wheel_fl.x, vy] = -sin(steer_fl)*cos(gamma_wheel_fl)
-    /// [wheel_fl.x, vz] = sin(gamma_wheel_fl)*cos(rocker_left) + sin(rocker_left)*cos(gamma_wheel_fl)*cos(steer_fl)
-    /// [wheel_fl.x, wx] = sin(steer_fl)*(cos(gamma_wheel_fl)*(-0.3*sin(rocker_left) - 0.25*cos(rocker_left)) - 0.1*cos(rocker_left))
-    ///     + 0.3*sin(gamma_wheel_fl)*cos(rocker_left) + 0.3*sin(rocker_left)*cos(gamma_wheel_fl)*cos(steer_fl)
-    /// [wheel_fl.x, wy] = cos(steer_fl)*(cos(gamma_wheel_fl)*(-0.05*sin(rocker_left) + 0.25) + 0.1)
-    ///     + sin(gamma_wheel_fl)*(-0.3 - 0.05*cos(rocker_left))
-    /// [wheel_fl.x, wz] = sin(steer_fl)*(cos(gamma_wheel_fl)*(0.25*sin(rocker_left) - 0.05 - 0.3*cos(rocker_left))
-    ///     + 0.1*sin(rocker_left)) - 0.3*sin(gamma_wheel_fl)*sin(rocker_left)
-    ///     + 0.3*cos(gamma_wheel_fl)*cos(rocker_left)*cos(steer_fl)
-    /// [wheel_fl.y, vx] = sin(steer_fl)*cos(rocker_left)
-    /// [wheel_fl.y, vy] = -cos(steer_fl)
-    /// [wheel_fl.y, vz] = -sin(rocker_left)*sin(steer_fl)
-    /// [wheel_fl.y, wx] = sin(rocker_left)*(0.1*sin(gamma_wheel_fl) - 0.3*sin(steer_fl) - 0.3*cos(steer_fl))
-    ///     + cos(rocker_left)*cos(steer_fl)*(-0.1*cos(gamma_wheel_fl) - 0.25)
-    /// [wheel_fl.y, wy] = sin(steer_fl)*(0.05*sin(rocker_left) - 0.25 - 0.1*cos(gamma_wheel_fl))
-    /// [wheel_fl.y, wz] = cos(steer_fl)*(sin(rocker_left)*(0.1*cos(gamma_wheel_fl) + 0.25) - 0.3*cos(rocker_left) - 0.05)
-    ///     + cos(rocker_left)*(0.1*sin(gamma_wheel_fl) - 0.3*sin(steer_fl))
-    /// [wheel_fl.z, vx] = sin(gamma_wheel_fl)*cos(rocker_left)*cos(steer_fl) + sin(rocker_left)*cos(gamma_wheel_fl)
-    /// [wheel_fl.z, vy] = sin(gamma_wheel_fl)*sin(steer_fl)
-    /// [wheel_fl.z, vz] = -sin(gamma_wheel_fl)*sin(rocker_left)*cos(steer_fl) + cos(gamma_wheel_fl)*cos(rocker_left)
-    /// [wheel_fl.z, wx] = sin(gamma_wheel_fl)*(sin(rocker_left)*(0.3*sin(steer_fl) - 0.3*cos(steer_fl))
-    ///     + 0.25*sin(steer_fl)*cos(rocker_left)) + 0.3*cos(gamma_wheel_fl)*cos(rocker_left)
-    /// [wheel_fl.z, wy] = sin(gamma_wheel_fl)*cos(steer_fl)*(0.05*sin(rocker_left) - 0.25)
-    ///     + cos(gamma_wheel_fl)*(-0.3 - 0.05*cos(rocker_left))
-    /// [wheel_fl.z, wz] = sin(gamma_wheel_fl)*(sin(steer_fl)*(-0.25*sin(rocker_left) + 0.05 + 0.3*cos(rocker_left))
-    ///     - 0.3*cos(rocker_left)*cos(steer_fl)) - 0.3*sin(rocker_left)*cos(gamma_wheel_fl)
-    /// [wheel_ml.x, vx] = -cos(bogie_left + gamma_wheel_ml + rocker_left)
-    /// [wheel_ml.x, vz] = sin(bogie_left + gamma_wheel_ml + rocker_left)
-    /// [wheel_ml.x, wx] = 0.3*sin(bogie_left + gamma_wheel_ml + rocker_left)
-    /// [wheel_ml.x, wy] = 0.1 + 0.1*cos(bogie_left + gamma_wheel_ml) + 0.15*cos(gamma_wheel_ml) + 0.15*sin(bogie_left + gamma_wheel_ml)
-    ///     - 0.05*sin(bogie_left + gamma_wheel_ml + rocker_left) - 0.12*sin(gamma_wheel_ml)
-    /// [wheel_ml.x, wz] = 0.3*cos(bogie_left + gamma_wheel_ml + rocker_left)
-    /// [wheel_ml.y, vy] = -1
-    /// [wheel_ml.y, wx] = -0.1*cos(bogie_left + gamma_wheel_ml + rocker_left) - 0.15*cos(bogie_left + rocker_left)
-    ///     - 0.1*cos(rocker_left) - 0.12*sin(bogie_left + rocker_left) + 0.15*sin(rocker_left)
-    /// [wheel_ml.y, wz] = -0.05 - 0.12*cos(bogie_left + rocker_left) + 0.15*cos(rocker_left)
-    ///     + 0.1*sin(bogie_left + gamma_wheel_ml + rocker_left) + 0.15*sin(bogie_left + rocker_left)
-    ///     + 0.1*sin(rocker_left)
-    /// [wheel_ml.z, vx] = sin(bogie_left + gamma_wheel_ml + rocker_left)
-    /// [wheel_ml.z, vz] = cos(bogie_left + gamma_wheel_ml + rocker_left)
-    /// [wheel_ml.z, wx] = 0.3*cos(bogie_left + gamma_wheel_ml + rocker_left)
-    /// [wheel_ml.z, wy] = 0.15*cos(bogie_left + gamma_wheel_ml) - 0.05*cos(bogie_left + gamma_wheel_ml + rocker_left)
-    ///     - 0.12*cos(gamma_wheel_ml) - 0.1*sin(bogie_left + gamma_wheel_ml) - 0.15*sin(gamma_wheel_ml)
-    /// [wheel_ml.z, wz] = -0.3*sin(bogie_left + gamma_wheel_ml + rocker_left)
-    /// [wheel_bl.x, vx] = sin(bogie_left)*(sin(gamma_wheel_bl)*cos(rocker_left) + sin(rocker_left)*cos(gamma_wheel_bl)*cos(steer_bl))
-    ///     + cos(bogie_left)*(sin(gamma_wheel_bl)*sin(rocker_left) - cos(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl))
-    /// [wheel_bl.x, vy] = -sin(steer_bl)*cos(gamma_wheel_bl)
-    /// [wheel_bl.x, vz] = sin(bogie_left)*(-sin(gamma_wheel_bl)*sin(rocker_left) + cos(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl))
-    ///     + cos(bogie_left)*(sin(gamma_wheel_bl)*cos(rocker_left) + sin(rocker_left)*cos(gamma_wheel_bl)*cos(steer_bl))
-    /// [wheel_bl.x, wx] = sin(steer_bl)*(cos(gamma_wheel_bl)*(sin(rocker_left)*(0.15*sin(bogie_left) + 0.2*cos(bogie_left) + 0.15)
-    ///     + cos(rocker_left)*(0.2*sin(bogie_left) - 0.15*cos(bogie_left) - 0.1))
-    ///     + 0.1*sin(bogie_left)*sin(rocker_left) - 0.1*cos(bogie_left)*cos(rocker_left))
-    ///     + sin(bogie_left)*(-0.3*sin(gamma_wheel_bl)*sin(rocker_left)
-    ///     + 0.3*cos(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl))
-    ///     + cos(bogie_left)*(0.3*sin(gamma_wheel_bl)*cos(rocker_left)
-    ///     + 0.3*sin(rocker_left)*cos(gamma_wheel_bl)*cos(steer_bl))
-    /// [wheel_bl.x, wy] = cos(steer_bl)*(cos(gamma_wheel_bl)*(sin(bogie_left)*(-0.05*cos(rocker_left) + 0.15)
-    ///     + cos(bogie_left)*(-0.05*sin(rocker_left) + 0.1) + 0.15) + 0.1)
-    ///     + sin(gamma_wheel_bl)*(sin(bogie_left)*(-0.1 + 0.05*sin(rocker_left))
-    ///     + cos(bogie_left)*(0.15 - 0.05*cos(rocker_left)) + 0.2)
-    /// [wheel_bl.x, wz] = sin(steer_bl)*(cos(gamma_wheel_bl)*(sin(rocker_left)*(-0.2*sin(bogie_left) + 0.15*cos(bogie_left) + 0.1)
-    ///     + cos(rocker_left)*(0.15*sin(bogie_left) + 0.2*cos(bogie_left) + 0.15) - 0.05)
-    ///     + 0.1*sin(bogie_left)*cos(rocker_left) + 0.1*sin(rocker_left)*cos(bogie_left))
-    ///     + sin(bogie_left)*(-0.3*sin(gamma_wheel_bl)*cos(rocker_left)
-    ///     - 0.3*sin(rocker_left)*cos(gamma_wheel_bl)*cos(steer_bl))
-    ///     + cos(bogie_left)*(-0.3*sin(gamma_wheel_bl)*sin(rocker_left)
-    ///     + 0.3*cos(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl))
-    /// [wheel_bl.y, vx] = sin(steer_bl)*(-sin(bogie_left)*sin(rocker_left) + cos(bogie_left)*cos(rocker_left))
-    /// [wheel_bl.y, vy] = -cos(steer_bl)
-    /// [wheel_bl.y, vz] = sin(steer_bl)*(-sin(bogie_left)*cos(rocker_left) - sin(rocker_left)*cos(bogie_left))
-    /// [wheel_bl.y, wx] = cos(steer_bl)*(sin(rocker_left)*(sin(bogie_left)*(0.1*cos(gamma_wheel_bl) + 0.15) + 0.2*cos(bogie_left)
-    ///     + 0.15)
-    ///     + cos(rocker_left)*(cos(bogie_left)*(-0.1*cos(gamma_wheel_bl) - 0.15) + 0.2*sin(bogie_left) - 0.1))
-    ///     + sin(bogie_left)*cos(rocker_left)*(0.1*sin(gamma_wheel_bl) - 0.3*sin(steer_bl))
-    ///     + sin(rocker_left)*cos(bogie_left)*(0.1*sin(gamma_wheel_bl) - 0.3*sin(steer_bl))
-    /// [wheel_bl.y, wy] = sin(steer_bl)*(sin(bogie_left)*(-0.15 + 0.05*cos(rocker_left)) + cos(bogie_left)*(0.05*sin(rocker_left) - 0.1)
-    ///     - 0.15 - 0.1*cos(gamma_wheel_bl))
-    /// [wheel_bl.y, wz] = cos(steer_bl)*(sin(rocker_left)*(cos(bogie_left)*(0.1*cos(gamma_wheel_bl) + 0.15) - 0.2*sin(bogie_left) + 0.1)
-    ///     + cos(rocker_left)*(sin(bogie_left)*(0.1*cos(gamma_wheel_bl) + 0.15) + 0.2*cos(bogie_left) + 0.15) - 0.05)
-    ///     + sin(bogie_left)*sin(rocker_left)*(-0.1*sin(gamma_wheel_bl) + 0.3*sin(steer_bl))
-    ///     + cos(bogie_left)*cos(rocker_left)*(0.1*sin(gamma_wheel_bl) - 0.3*sin(steer_bl))
-    /// [wheel_bl.z, vx] = sin(bogie_left)*(-sin(gamma_wheel_bl)*sin(rocker_left)*cos(steer_bl) + cos(gamma_wheel_bl)*cos(rocker_left))
-    ///     + cos(bogie_left)*(sin(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl) + sin(rocker_left)*cos(gamma_wheel_bl))
-    /// [wheel_bl.z, vy] = sin(gamma_wheel_bl)*sin(steer_bl)
-    /// [wheel_bl.z, vz] = sin(bogie_left)*(-sin(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl) - sin(rocker_left)*cos(gamma_wheel_bl))
-    ///     + cos(bogie_left)*(-sin(gamma_wheel_bl)*sin(rocker_left)*cos(steer_bl) + cos(gamma_wheel_bl)*cos(rocker_left))
-    /// [wheel_bl.z, wx] = sin(gamma_wheel_bl)*(sin(steer_bl)*(sin(rocker_left)*(-0.15*sin(bogie_left) - 0.15 - 0.2*cos(bogie_left))
-    ///     + cos(rocker_left)*(-0.2*sin(bogie_left) + 0.15*cos(bogie_left) + 0.1))
-    ///     + cos(steer_bl)*(-0.3*sin(bogie_left)*cos(rocker_left) - 0.3*sin(rocker_left)*cos(bogie_left)))
-    ///     + cos(gamma_wheel_bl)*(-0.3*sin(bogie_left)*sin(rocker_left) + 0.3*cos(bogie_left)*cos(rocker_left))
-    /// [wheel_bl.z, wy] = sin(gamma_wheel_bl)*cos(steer_bl)*(sin(bogie_left)*(0.05*cos(rocker_left) - 0.15)
-    ///     + cos(bogie_left)*(0.05*sin(rocker_left) - 0.1) - 0.15)
-    ///     + cos(gamma_wheel_bl)*(sin(bogie_left)*(0.05*sin(rocker_left) - 0.1)
-    ///     + cos(bogie_left)*(0.15 - 0.05*cos(rocker_left)) + 0.2)
-    /// [wheel_bl.z, wz] = sin(gamma_wheel_bl)*(sin(steer_bl)*(sin(rocker_left)*(0.2*sin(bogie_left) - 0.1 - 0.15*cos(bogie_left))
-    ///     + cos(rocker_left)*(-0.15*sin(bogie_left) - 0.2*cos(bogie_left) - 0.15) + 0.05)
-    ///     + cos(steer_bl)*(0.3*sin(bogie_left)*sin(rocker_left) - 0.3*cos(bogie_left)*cos(rocker_left)))
-    ///     + cos(gamma_wheel_bl)*(-0.3*sin(bogie_left)*cos(rocker_left) - 0.3*sin(rocker_left)*cos(bogie_left))
-    /// [wheel_fr.x, vx] = sin(gamma_wheel_fr)*sin(rocker_right) - cos(gamma_wheel_fr)*cos(rocker_right)*cos(steer_fr)
-    /// [wheel_fr.x, vy] = -sin(steer_fr)*cos(gamma_wheel_fr)
-    /// [wheel_fr.x, vz] = sin(gamma_wheel_fr)*cos(rocker_right) + sin(rocker_right)*cos(gamma_wheel_fr)*cos(steer_fr)
-    /// [wheel_fr.x, wx] = sin(steer_fr)*(cos(gamma_wheel_fr)*(-0.3*sin(rocker_right) - 0.25*cos(rocker_right)) - 0.1*cos(rocker_right))
-    ///     - 0.3*sin(gamma_wheel_fr)*cos(rocker_right) - 0.3*sin(rocker_right)*cos(gamma_wheel_fr)*cos(steer_fr)
-    /// [wheel_fr.x, wy] = cos(steer_fr)*(cos(gamma_wheel_fr)*(-0.05*sin(rocker_right) + 0.25) + 0.1)
-    ///     + sin(gamma_wheel_fr)*(-0.3 - 0.05*cos(rocker_right))
-    /// [wheel_fr.x, wz] = sin(steer_fr)*(cos(gamma_wheel_fr)*(0.25*sin(rocker_right) - 0.05 - 0.3*cos(rocker_right))
-    ///     + 0.1*sin(rocker_right)) + 0.3*sin(gamma_wheel_fr)*sin(rocker_right)
-    ///     - 0.3*cos(gamma_wheel_fr)*cos(rocker_right)*cos(steer_fr)
-    /// [wheel_fr.y, vx] = sin(steer_fr)*cos(rocker_right)
-    /// [wheel_fr.y, vy] = -cos(steer_fr)
-    /// [wheel_fr.y, vz] = -sin(rocker_right)*sin(steer_fr)
-    /// [wheel_fr.y, wx] = sin(rocker_right)*(0.1*sin(gamma_wheel_fr) + 0.3*sin(steer_fr) - 0.3*cos(steer_fr))
-    ///     + cos(rocker_right)*cos(steer_fr)*(-0.1*cos(gamma_wheel_fr) - 0.25)
-    /// [wheel_fr.y, wy] = sin(steer_fr)*(0.05*sin(rocker_right) - 0.25 - 0.1*cos(gamma_wheel_fr))
-    /// [wheel_fr.y, wz] = cos(steer_fr)*(sin(rocker_right)*(0.1*cos(gamma_wheel_fr) + 0.25) - 0.3*cos(rocker_right) - 0.05)
-    ///     + cos(rocker_right)*(0.1*sin(gamma_wheel_fr) + 0.3*sin(steer_fr))
-    /// [wheel_fr.z, vx] = sin(gamma_wheel_fr)*cos(rocker_right)*cos(steer_fr) + sin(rocker_right)*cos(gamma_wheel_fr)
-    /// [wheel_fr.z, vy] = sin(gamma_wheel_fr)*sin(steer_fr)
-    /// [wheel_fr.z, vz] = -sin(gamma_wheel_fr)*sin(rocker_right)*cos(steer_fr) + cos(gamma_wheel_fr)*cos(rocker_right)
-    /// [wheel_fr.z, wx] = sin(gamma_wheel_fr)*(sin(rocker_right)*(0.3*sin(steer_fr) + 0.3*cos(steer_fr))
-    ///     + 0.25*sin(steer_fr)*cos(rocker_right)) - 0.3*cos(gamma_wheel_fr)*cos(rocker_right)
-    /// [wheel_fr.z, wy] = sin(gamma_wheel_fr)*cos(steer_fr)*(0.05*sin(rocker_right) - 0.25)
-    ///     + cos(gamma_wheel_fr)*(-0.3 - 0.05*cos(rocker_right))
-    /// [wheel_fr.z, wz] = sin(gamma_wheel_fr)*(sin(steer_fr)*(-0.25*sin(rocker_right) + 0.05 + 0.3*cos(rocker_right))
-    ///     + 0.3*cos(rocker_right)*cos(steer_fr)) + 0.3*sin(rocker_right)*cos(gamma_wheel_fr)
-    /// [wheel_mr.x, vx] = -cos(bogie_right + gamma_wheel_mr + rocker_right)
-    /// [wheel_mr.x, vz] = sin(bogie_right + gamma_wheel_mr + rocker_right)
-    /// [wheel_mr.x, wx] = -0.3*sin(bogie_right + gamma_wheel_mr + rocker_right)
-    /// [wheel_mr.x, wy] = 0.1 + 0.1*cos(bogie_right + gamma_wheel_mr) + 0.15*cos(gamma_wheel_mr)
-    ///     + 0.15*sin(bogie_right + gamma_wheel_mr) - 0.05*sin(bogie_right + gamma_wheel_mr + rocker_right)
-    ///     - 0.12*sin(gamma_wheel_mr)
-    /// [wheel_mr.x, wz] = -0.3*cos(bogie_right + gamma_wheel_mr + rocker_right)
-    /// [wheel_mr.y, vy] = -1
-    /// [wheel_mr.y, wx] = -0.1*cos(bogie_right + gamma_wheel_mr + rocker_right) - 0.15*cos(bogie_right + rocker_right)
-    ///     - 0.1*cos(rocker_right) - 0.12*sin(bogie_right + rocker_right) + 0.15*sin(rocker_right)
-    /// [wheel_mr.y, wz] = -0.05 - 0.12*cos(bogie_right + rocker_right) + 0.15*cos(rocker_right)
-    ///     + 0.1*sin(bogie_right + gamma_wheel_mr + rocker_right) + 0.15*sin(bogie_right + rocker_right)
-    ///     + 0.1*sin(rocker_right)
-    /// [wheel_mr.z, vx] = sin(bogie_right + gamma_wheel_mr + rocker_right)
-    /// [wheel_mr.z, vz] = cos(bogie_right + gamma_wheel_mr + rocker_right)
-    /// [wheel_mr.z, wx] = -0.3*cos(bogie_right + gamma_wheel_mr + rocker_right)
-    /// [wheel_mr.z, wy] = 0.15*cos(bogie_right + gamma_wheel_mr) - 0.05*cos(bogie_right + gamma_wheel_mr + rocker_right)
-    ///     - 0.12*cos(gamma_wheel_mr) - 0.1*sin(bogie_right + gamma_wheel_mr) - 0.15*sin(gamma_wheel_mr)
-    /// [wheel_mr.z, wz] = 0.3*sin(bogie_right + gamma_wheel_mr + rocker_right)
-    /// [wheel_br.x, vx] = sin(bogie_right)*(sin(gamma_wheel_br)*cos(rocker_right) + sin(rocker_right)*cos(gamma_wheel_br)*cos(steer_br))
-    ///     + cos(bogie_right)*(sin(gamma_wheel_br)*sin(rocker_right)
-    ///     - cos(gamma_wheel_br)*cos(rocker_right)*cos(steer_br))
-    /// [wheel_br.x, vy] = -sin(steer_br)*cos(gamma_wheel_br)
-    /// [wheel_br.x, vz] = sin(bogie_right)*(-sin(gamma_wheel_br)*sin(rocker_right)
-    ///     + cos(gamma_wheel_br)*cos(rocker_right)*cos(steer_br))
-    ///     + cos(bogie_right)*(sin(gamma_wheel_br)*cos(rocker_right)
-    ///     + sin(rocker_right)*cos(gamma_wheel_br)*cos(steer_br))
-    /// [wheel_br.x, wx] = sin(steer_br)*(cos(gamma_wheel_br)*(sin(rocker_right)*(0.15*sin(bogie_right) + 0.2*cos(bogie_right) + 0.15)
-    ///     + cos(rocker_right)*(0.2*sin(bogie_right) - 0.15*cos(bogie_right) - 0.1))
-    ///     + 0.1*sin(bogie_right)*sin(rocker_right) - 0.1*cos(bogie_right)*cos(rocker_right))
-    ///     + sin(bogie_right)*(0.3*sin(gamma_wheel_br)*sin(rocker_right)
-    ///     - 0.3*cos(gamma_wheel_br)*cos(rocker_right)*cos(steer_br))
-    ///     + cos(bogie_right)*(-0.3*sin(gamma_wheel_br)*cos(rocker_right)
-    ///     - 0.3*sin(rocker_right)*cos(gamma_wheel_br)*cos(steer_br))
-    /// [wheel_br.x, wy] = cos(steer_br)*(cos(gamma_wheel_br)*(sin(bogie_right)*(-0.05*cos(rocker_right) + 0.15)
-    ///     + cos(bogie_right)*(-0.05*sin(rocker_right) + 0.1) + 0.15) + 0.1)
-    ///     + sin(gamma_wheel_br)*(sin(bogie_right)*(-0.1 + 0.05*sin(rocker_right))
-    ///     + cos(bogie_right)*(0.15 - 0.05*cos(rocker_right)) + 0.2)
-    /// [wheel_br.x, wz] = sin(steer_br)*(cos(gamma_wheel_br)*(sin(rocker_right)*(-0.2*sin(bogie_right) + 0.15*cos(bogie_right) + 0.1)
-    ///     + cos(rocker_right)*(0.15*sin(bogie_right) + 0.2*cos(bogie_right) + 0.15) - 0.05)
-    ///     + 0.1*sin(bogie_right)*cos(rocker_right) + 0.1*sin(rocker_right)*cos(bogie_right))
-    ///     + sin(bogie_right)*(0.3*sin(gamma_wheel_br)*cos(rocker_right)
-    ///     + 0.3*sin(rocker_right)*cos(gamma_wheel_br)*cos(steer_br))
-    ///     + cos(bogie_right)*(0.3*sin(gamma_wheel_br)*sin(rocker_right)
-    ///     - 0.3*cos(gamma_wheel_br)*cos(rocker_right)*cos(steer_br))
-    /// [wheel_br.y, vx] = sin(steer_br)*(-sin(bogie_right)*sin(rocker_right) + cos(bogie_right)*cos(rocker_right))
-    /// [wheel_br.y, vy] = -cos(steer_br)
-    /// [wheel_br.y, vz] = sin(steer_br)*(-sin(bogie_right)*cos(rocker_right) - sin(rocker_right)*cos(bogie_right))
-    /// [wheel_br.y, wx] = cos(steer_br)*(sin(rocker_right)*(sin(bogie_right)*(0.1*cos(gamma_wheel_br) + 0.15) + 0.2*cos(bogie_right)
-    ///     + 0.15)
-    ///     + cos(rocker_right)*(cos(bogie_right)*(-0.1*cos(gamma_wheel_br) - 0.15) + 0.2*sin(bogie_right) - 0.1))
-    ///     + sin(bogie_right)*cos(rocker_right)*(0.1*sin(gamma_wheel_br) + 0.3*sin(steer_br))
-    ///     + sin(rocker_right)*cos(bogie_right)*(0.1*sin(gamma_wheel_br) + 0.3*sin(steer_br))
-    /// [wheel_br.y, wy] = sin(steer_br)*(sin(bogie_right)*(-0.15 + 0.05*cos(rocker_right))
-    ///     + cos(bogie_right)*(0.05*sin(rocker_right) - 0.1) - 0.15 - 0.1*cos(gamma_wheel_br))
-    /// [wheel_br.y, wz] = cos(steer_br)*(sin(rocker_right)*(cos(bogie_right)*(0.1*cos(gamma_wheel_br) + 0.15) - 0.2*sin(bogie_right)
-    ///     + 0.1)
-    ///     + cos(rocker_right)*(sin(bogie_right)*(0.1*cos(gamma_wheel_br) + 0.15) + 0.2*cos(bogie_right) + 0.15)
-    ///     - 0.05) + sin(bogie_right)*sin(rocker_right)*(-0.1*sin(gamma_wheel_br) - 0.3*sin(steer_br))
-    ///     + cos(bogie_right)*cos(rocker_right)*(0.1*sin(gamma_wheel_br) + 0.3*sin(steer_br))
-    /// [wheel_br.z, vx] = sin(bogie_right)*(-sin(gamma_wheel_br)*sin(rocker_right)*cos(steer_br)
-    ///     + cos(gamma_wheel_br)*cos(rocker_right))
-    ///     + cos(bogie_right)*(sin(gamma_wheel_br)*cos(rocker_right)*cos(steer_br)
-    ///     + sin(rocker_right)*cos(gamma_wheel_br))
-    /// [wheel_br.z, vy] = sin(gamma_wheel_br)*sin(steer_br)
-    /// [wheel_br.z, vz] = sin(bogie_right)*(-sin(gamma_wheel_br)*cos(rocker_right)*cos(steer_br)
-    ///     - sin(rocker_right)*cos(gamma_wheel_br))
-    ///     + cos(bogie_right)*(-sin(gamma_wheel_br)*sin(rocker_right)*cos(steer_br)
-    ///     + cos(gamma_wheel_br)*cos(rocker_right))
-    /// [wheel_br.z, wx] = sin(gamma_wheel_br)*(sin(steer_br)*(sin(rocker_right)*(-0.15*sin(bogie_right) - 0.15 - 0.2*cos(bogie_right))
-    ///     + cos(rocker_right)*(-0.2*sin(bogie_right) + 0.15*cos(bogie_right) + 0.1))
-    ///     + cos(steer_br)*(0.3*sin(bogie_right)*cos(rocker_right) + 0.3*sin(rocker_right)*cos(bogie_right)))
-    ///     + cos(gamma_wheel_br)*(0.3*sin(bogie_right)*sin(rocker_right) - 0.3*cos(bogie_right)*cos(rocker_right))
-    /// [wheel_br.z, wy] = sin(gamma_wheel_br)*cos(steer_br)*(sin(bogie_right)*(0.05*cos(rocker_right) - 0.15)
-    ///     + cos(bogie_right)*(0.05*sin(rocker_right) - 0.1) - 0.15)
-    ///     + cos(gamma_wheel_br)*(sin(bogie_right)*(0.05*sin(rocker_right) - 0.1)
-    ///     + cos(bogie_right)*(0.15 - 0.05*cos(rocker_right)) + 0.2)
-    /// [wheel_br.z, wz] = sin(gamma_wheel_br)*(sin(steer_br)*(sin(rocker_right)*(0.2*sin(bogie_right) - 0.1 - 0.15*cos(bogie_right))
-    ///     + cos(rocker_right)*(-0.15*sin(bogie_right) - 0.2*cos(bogie_right) - 0.15) + 0.05)
-    ///     + cos(steer_br)*(-0.3*sin(bogie_right)*sin(rocker_right) + 0.3*cos(bogie_right)*cos(rocker_right)))
-    ///     + cos(gamma_wheel_br)*(0.3*sin(bogie_right)*cos(rocker_right) + 0.3*sin(rocker_right)*cos(bogie_right))
-    /// ```
-    ///
-    /// Computed by [`Self::constraints`]; operation counts as there.
-    #[must_use]
-    pub fn p(&self, q: &Joints, gamma: &Gammas) -> PMatrix {
-        self.constraints(q, gamma).0
-    }
-    ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
-    ///
-    /// ```text
-    /// [wheel_fl.x, rocker_left] = cos(steer_fl)*(-0.25*cos(gamma_wheel_fl) - 0.1) + 0.3*sin(gamma_wheel_fl)
-    /// [wheel_fl.x, wheel_fl] = -0.1
-    /// [wheel_fl.y, rocker_left] = sin(steer_fl)*(0.25 + 0.1*cos(gamma_wheel_fl))
-    /// [wheel_fl.y, steer_fl] = -0.1*sin(gamma_wheel_fl)
-    /// [wheel_fl.z, rocker_left] = 0.25*sin(gamma_wheel_fl)*cos(steer_fl) + 0.3*cos(gamma_wheel_fl)
-    /// [wheel_ml.x, rocker_left] = -0.1 - 0.1*cos(bogie_left + gamma_wheel_ml) - 0.15*cos(gamma_wheel_ml) - 0.15*sin(bogie_left + gamma_wheel_ml)
-    ///     + 0.12*sin(gamma_wheel_ml)
-    /// [wheel_ml.x, bogie_left] = -0.1 - 0.15*cos(gamma_wheel_ml) + 0.12*sin(gamma_wheel_ml)
-    /// [wheel_ml.x, wheel_ml] = -0.1
-    /// [wheel_ml.z, rocker_left] = -0.15*cos(bogie_left + gamma_wheel_ml) + 0.12*cos(gamma_wheel_ml) + 0.1*sin(bogie_left + gamma_wheel_ml)
-    ///     + 0.15*sin(gamma_wheel_ml)
-    /// [wheel_ml.z, bogie_left] = 0.12*cos(gamma_wheel_ml) + 0.15*sin(gamma_wheel_ml)
-    /// [wheel_bl.x, rocker_left] = cos(steer_bl)*(cos(gamma_wheel_bl)*(-0.15*sin(bogie_left) - 0.1*cos(bogie_left) - 0.15) - 0.1)
-    ///     + sin(gamma_wheel_bl)*(0.1*sin(bogie_left) - 0.2 - 0.15*cos(bogie_left))
-    /// [wheel_bl.x, bogie_left] = cos(steer_bl)*(-0.15*cos(gamma_wheel_bl) - 0.1) - 0.2*sin(gamma_wheel_bl)
-    /// [wheel_bl.x, wheel_bl] = -0.1
-    /// [wheel_bl.y, rocker_left] = sin(steer_bl)*(0.15*sin(bogie_left) + 0.15 + 0.1*cos(bogie_left) + 0.1*cos(gamma_wheel_bl))
-    /// [wheel_bl.y, bogie_left] = sin(steer_bl)*(0.15 + 0.1*cos(gamma_wheel_bl))
-    /// [wheel_bl.y, steer_bl] = -0.1*sin(gamma_wheel_bl)
-    /// [wheel_bl.z, rocker_left] = sin(gamma_wheel_bl)*cos(steer_bl)*(0.15*sin(bogie_left) + 0.1*cos(bogie_left) + 0.15)
-    ///     + cos(gamma_wheel_bl)*(0.1*sin(bogie_left) - 0.15*cos(bogie_left) - 0.2)
-    /// [wheel_bl.z, bogie_left] = 0.15*sin(gamma_wheel_bl)*cos(steer_bl) - 0.2*cos(gamma_wheel_bl)
-    /// [wheel_fr.x, rocker_right] = cos(steer_fr)*(-0.25*cos(gamma_wheel_fr) - 0.1) + 0.3*sin(gamma_wheel_fr)
-    /// [wheel_fr.x, wheel_fr] = -0.1
-    /// [wheel_fr.y, rocker_right] = sin(steer_fr)*(0.25 + 0.1*cos(gamma_wheel_fr))
-    /// [wheel_fr.y, steer_fr] = -0.1*sin(gamma_wheel_fr)
-    /// [wheel_fr.z, rocker_right] = 0.25*sin(gamma_wheel_fr)*cos(steer_fr) + 0.3*cos(gamma_wheel_fr)
-    /// [wheel_mr.x, rocker_right] = -0.1 - 0.1*cos(bogie_right + gamma_wheel_mr) - 0.15*cos(gamma_wheel_mr)
-    ///     - 0.15*sin(bogie_right + gamma_wheel_mr) + 0.12*sin(gamma_wheel_mr)
-    /// [wheel_mr.x, bogie_right] = -0.1 - 0.15*cos(gamma_wheel_mr) + 0.12*sin(gamma_wheel_mr)
-    /// [wheel_mr.x, wheel_mr] = -0.1
-    /// [wheel_mr.z, rocker_right] = -0.15*cos(bogie_right + gamma_wheel_mr) + 0.12*cos(gamma_wheel_mr) + 0.1*sin(bogie_right + gamma_wheel_mr)
-    ///     + 0.15*sin(gamma_wheel_mr)
-    /// [wheel_mr.z, bogie_right] = 0.12*cos(gamma_wheel_mr) + 0.15*sin(gamma_wheel_mr)
-    /// [wheel_br.x, rocker_right] = cos(steer_br)*(cos(gamma_wheel_br)*(-0.15*sin(bogie_right) - 0.1*cos(bogie_right) - 0.15) - 0.1)
-    ///     + sin(gamma_wheel_br)*(0.1*sin(bogie_right) - 0.2 - 0.15*cos(bogie_right))
-    /// [wheel_br.x, bogie_right] = cos(steer_br)*(-0.15*cos(gamma_wheel_br) - 0.1) - 0.2*sin(gamma_wheel_br)
-    /// [wheel_br.x, wheel_br] = -0.1
-    /// [wheel_br.y, rocker_right] = sin(steer_br)*(0.15*sin(bogie_right) + 0.15 + 0.1*cos(bogie_right) + 0.1*cos(gamma_wheel_br))
-    /// [wheel_br.y, bogie_right] = sin(steer_br)*(0.15 + 0.1*cos(gamma_wheel_br))
-    /// [wheel_br.y, steer_br] = -0.1*sin(gamma_wheel_br)
-    /// [wheel_br.z, rocker_right] = sin(gamma_wheel_br)*cos(steer_br)*(0.15*sin(bogie_right) + 0.1*cos(bogie_right) + 0.15)
-    ///     + cos(gamma_wheel_br)*(0.1*sin(bogie_right) - 0.15*cos(bogie_right) - 0.2)
-    /// [wheel_br.z, bogie_right] = 0.15*sin(gamma_wheel_br)*cos(steer_br) - 0.2*cos(gamma_wheel_br)
-    /// ```
-    ///
-    /// Operation counts: 78 add, 74 mul, 0 div, 0 sqrt, 12 sin_cos.
-    #[must_use]
-    pub fn q(&self, q: &Joints, gamma: &Gammas) -> QMatrix {
-        let steer_fl = q[1];
-        let bogie_left = q[3];
-        let steer_bl = q[5];
-        let steer_fr = q[8];
-        let bogie_right = q[10];
-        let steer_br = q[12];
-        let gamma_wheel_fl = gamma[0];
-        let gamma_wheel_ml = gamma[1];
-        let gamma_wheel_bl = gamma[2];
-        let gamma_wheel_fr = gamma[3];
-        let gamma_wheel_mr = gamma[4];
-        let gamma_wheel_br = gamma[5];
-        let (s_gamma_wheel_fl, c_gamma_wheel_fl) = ::awr_core::sin_cos(gamma_wheel_fl);
-        let t0 = 0.25 * c_gamma_wheel_fl;
-        let t1 = -t0;
-        let t2 = t1 - 0.1;
-        let (s_steer_fl, c_steer_fl) = ::awr_core::sin_cos(steer_fl);
-        let t3 = c_steer_fl * t2;
-        let t4 = 0.3 * s_gamma_wheel_fl;
-        let t5 = t3 + t4;
-        let t6 = 0.1 * c_gamma_wheel_fl;
-        let t7 = 0.25 + t6;
-        let t8 = s_steer_fl * t7;
-        let t9 = 0.1 * s_gamma_wheel_fl;
-        let t10 = -t9;
-        let t11 = s_gamma_wheel_fl * c_steer_fl;
-        let t12 = 0.25 * t11;
-        let t13 = 0.3 * c_gamma_wheel_fl;
-        let t14 = t12 + t13;
-        let (s_bogie_left, c_bogie_left) = ::awr_core::sin_cos(bogie_left);
-        let t15 = 0.1 * s_bogie_left;
-        let t16 = t15 + 0.12;
-        let t17 = 0.15 * c_bogie_left;
-        let t18 = t16 - t17;
-        let (s_gamma_wheel_ml, c_gamma_wheel_ml) = ::awr_core::sin_cos(gamma_wheel_ml);
-        let t19 = s_gamma_wheel_ml * t18;
-        let t20 = 0.15 * s_bogie_left;
-        let t21 = -t20;
-        let t22 = 0.1 * c_bogie_left;
-        let t23 = t21 - t22;
-        let t24 = t23 - 0.15;
-        let t25 = c_gamma_wheel_ml * t24;
-        let t26 = t25 + (-0.1);
-        let t27 = t19 + t26;
-        let t28 = 0.12 * s_gamma_wheel_ml;
-        let t29 = t28 - 0.1;
-        let t30 = 0.15 * c_gamma_wheel_ml;
-        let t31 = t29 - t30;
-        let t32 = t20 + 0.15;
-        let t33 = t32 + t22;
-        let t34 = s_gamma_wheel_ml * t33;
-        let t35 = c_gamma_wheel_ml * t18;
-        let t36 = t34 + t35;
-        let t37 = 0.15 * s_gamma_wheel_ml;
-        let t38 = 0.12 * c_gamma_wheel_ml;
-        let t39 = t37 + t38;
-        let t40 = t23 - 0.15000000000000002;
-        let (s_gamma_wheel_bl, c_gamma_wheel_bl) = ::awr_core::sin_cos(gamma_wheel_bl);
-        let t41 = c_gamma_wheel_bl * t40;
-        let t42 = t41 + (-0.1);
-        let (s_steer_bl, c_steer_bl) = ::awr_core::sin_cos(steer_bl);
-        let t43 = c_steer_bl * t42;
-        let t44 = t15 - 0.2;
-        let t45 = t44 - t17;
-        let t46 = s_gamma_wheel_bl * t45;
-        let t47 = t43 + t46;
-        let t48 = 0.15000000000000002 * c_gamma_wheel_bl;
-        let t49 = -t48;
-        let t50 = t49 - 0.1;
-        let t51 = c_steer_bl * t50;
-        let t52 = 0.2 * s_gamma_wheel_bl;
-        let t53 = -t52;
-        let t54 = t51 + t53;
-        let t55 = t20 + 0.15000000000000002;
-        let t56 = t55 + t22;
-        let t57 = 0.1 * c_gamma_wheel_bl;
-        let t58 = t56 + t57;
-        let t59 = s_steer_bl * t58;
-        let t60 = 0.15000000000000002 + t57;
-        let t61 = s_steer_bl * t60;
-        let t62 = 0.1 * s_gamma_wheel_bl;
-        let t63 = -t62;
-        let t64 = t20 + t22;
-        let t65 = t64 + 0.15000000000000002;
-        let t66 = c_steer_bl * t65;
-        let t67 = s_gamma_wheel_bl * t66;
-        let t68 = t15 - t17;
-        let t69 = t68 - 0.2;
-        let t70 = c_gamma_wheel_bl * t69;
-        let t71 = t67 + t70;
-        let t72 = s_gamma_wheel_bl * c_steer_bl;
-        let t73 = 0.15000000000000002 * t72;
-        let t74 = 0.2 * c_gamma_wheel_bl;
-        let t75 = t73 - t74;
-        let (s_gamma_wheel_fr, c_gamma_wheel_fr) = ::awr_core::sin_cos(gamma_wheel_fr);
-        let t76 = 0.25 * c_gamma_wheel_fr;
-        let t77 = -t76;
-        let t78 = t77 - 0.1;
-        let (s_steer_fr, c_steer_fr) = ::awr_core::sin_cos(steer_fr);
-        let t79 = c_steer_fr * t78;
-        let t80 = 0.3 * s_gamma_wheel_fr;
-        let t81 = t79 + t80;
-        let t82 = 0.1 * c_gamma_wheel_fr;
-        let t83 = 0.25 + t82;
-        let t84 = s_steer_fr * t83;
-        let t85 = 0.1 * s_gamma_wheel_fr;
-        let t86 = -t85;
-        let t87 = s_gamma_wheel_fr * c_steer_fr;
-        let t88 = 0.25 * t87;
-        let t89 = 0.3 * c_gamma_wheel_fr;
-        let t90 = t88 + t89;
-        let (s_bogie_right, c_bogie_right) = ::awr_core::sin_cos(bogie_right);
-        let t91 = 0.1 * s_bogie_right;
-        let t92 = t91 + 0.12;
-        let t93 = 0.15 * c_bogie_right;
-        let t94 = t92 - t93;
-        let (s_gamma_wheel_mr, c_gamma_wheel_mr) = ::awr_core::sin_cos(gamma_wheel_mr);
-        let t95 = s_gamma_wheel_mr * t94;
-        let t96 = 0.15 * s_bogie_right;
-        let t97 = -t96;
-        let t98 = 0.1 * c_bogie_right;
-        let t99 = t97 - t98;
-        let t100 = t99 - 0.15;
-        let t101 = c_gamma_wheel_mr * t100;
-        let t102 = t101 + (-0.1);
-        let t103 = t95 + t102;
-        let t104 = 0.12 * s_gamma_wheel_mr;
-        let t105 = t104 - 0.1;
-        let t106 = 0.15 * c_gamma_wheel_mr;
-        let t107 = t105 - t106;
-        let t108 = t96 + 0.15;
-        let t109 = t108 + t98;
-        let t110 = s_gamma_wheel_mr * t109;
-        let t111 = c_gamma_wheel_mr * t94;
-        let t112 = t110 + t111;
-        let t113 = 0.15 * s_gamma_wheel_mr;
-        let t114 = 0.12 * c_gamma_wheel_mr;
-        let t115 = t113 + t114;
-        let t116 = t99 - 0.15000000000000002;
-        let (s_gamma_wheel_br, c_gamma_wheel_br) = ::awr_core::sin_cos(gamma_wheel_br);
-        let t117 = c_gamma_wheel_br * t116;
-        let t118 = t117 + (-0.1);
-        let (s_steer_br, c_steer_br) = ::awr_core::sin_cos(steer_br);
-        let t119 = c_steer_br * t118;
-        let t120 = t91 - 0.2;
-        let t121 = t120 - t93;
-        let t122 = s_gamma_wheel_br * t121;
-        let t123 = t119 + t122;
-        let t124 = 0.15000000000000002 * c_gamma_wheel_br;
-        let t125 = -t124;
-        let t126 = t125 - 0.1;
-        let t127 = c_steer_br * t126;
-        let t128 = 0.2 * s_gamma_wheel_br;
-        let t129 = -t128;
-        let t130 = t127 + t129;
-        let t131 = t96 + 0.15000000000000002;
-        let t132 = t131 + t98;
-        let t133 = 0.1 * c_gamma_wheel_br;
-        let t134 = t132 + t133;
-        let t135 = s_steer_br * t134;
-        let t136 = 0.15000000000000002 + t133;
-        let t137 = s_steer_br * t136;
-        let t138 = 0.1 * s_gamma_wheel_br;
-        let t139 = -t138;
-        let t140 = t96 + t98;
-        let t141 = t140 + 0.15000000000000002;
-        let t142 = c_steer_br * t141;
-        let t143 = s_gamma_wheel_br * t142;
-        let t144 = t91 - t93;
-        let t145 = t144 - 0.2;
-        let t146 = c_gamma_wheel_br * t145;
-        let t147 = t143 + t146;
-        let t148 = s_gamma_wheel_br * c_steer_br;
-        let t149 = 0.15000000000000002 * t148;
-        let t150 = 0.2 * c_gamma_wheel_br;
-        let t151 = t149 - t150;
-        let mut m = QMatrix::zeros();
-        m[(0, 0)] = t5;
-        m[(0, 2)] = -0.1;
-        m[(1, 0)] = t8;
-        m[(1, 1)] = t10;
-        m[(2, 0)] = t14;
-        m[(3, 0)] = t27;
-        m[(3, 3)] = t31;
-        m[(3, 4)] = -0.1;
-        m[(5, 0)] = t36;
-        m[(5, 3)] = t39;
-        m[(6, 0)] = t47;
-        m[(6, 3)] = t54;
-        m[(6, 6)] = -0.1;
-        m[(7, 0)] = t59;
-        m[(7, 3)] = t61;
-        m[(7, 5)] = t63;
-        m[(8, 0)] = t71;
-        m[(8, 3)] = t75;
-        m[(9, 7)] = t81;
-        m[(9, 9)] = -0.1;
-        m[(10, 7)] = t84;
-        m[(10, 8)] = t86;
-        m[(11, 7)] = t90;
-        m[(12, 7)] = t103;
-        m[(12, 10)] = t107;
-        m[(12, 11)] = -0.1;
-        m[(14, 7)] = t112;
-        m[(14, 10)] = t115;
-        m[(15, 7)] = t123;
-        m[(15, 10)] = t130;
-        m[(15, 13)] = -0.1;
-        m[(16, 7)] = t135;
-        m[(16, 10)] = t137;
-        m[(16, 12)] = t139;
-        m[(17, 7)] = t147;
-        m[(17, 10)] = t151;
-        m
-    }
-    /// Branch `wheel_fl` (wheel `wheel_fl`): `P_1 V_B = Q_1 q̇_1`, Q columns [rocker_left, steer_fl, wheel_fl].
-    ///
-    /// ```text
-    /// P_1 =
-    /// [x, vx] = sγ s0 - cγ c0 c1
-    /// [x, vy] = -s1 cγ
-    /// [x, vz] = sγ c0 + s0 cγ c1
-    /// [x, wx] = s1 (cγ (-0.3 s0 - 0.25 c0) - 0.1 c0) + 0.3 sγ c0 + 0.3 s0 cγ c1
-    /// [x, wy] = c1 (cγ (-0.05 s0 + 0.25) + 0.1) + sγ (-0.3 - 0.05 c0)
-    /// [x, wz] = s1 (cγ (0.25 s0 - 0.05 - 0.3 c0) + 0.1 s0) - 0.3 sγ s0 + 0.3 cγ c0 c1
-    /// [y, vx] = s1 c0
-    /// [y, vy] = -c1
-    /// [y, vz] = -s0 s1
-    /// [y, wx] = s0 (0.1 sγ - 0.3 s1 - 0.3 c1) + c0 c1 (-0.1 cγ - 0.25)
-    /// [y, wy] = s1 (0.05 s0 - 0.25 - 0.1 cγ)
-    /// [y, wz] = c1 (s0 (0.1 cγ + 0.25) - 0.3 c0 - 0.05) + c0 (0.1 sγ - 0.3 s1)
-    /// [z, vx] = sγ c0 c1 + s0 cγ
-    /// [z, vy] = sγ s1
-    /// [z, vz] = -sγ s0 c1 + cγ c0
-    /// [z, wx] = sγ (s0 (0.3 s1 - 0.3 c1) + 0.25 s1 c0) + 0.3 cγ c0
-    /// [z, wy] = sγ c1 (0.05 s0 - 0.25) + cγ (-0.3 - 0.05 c0)
-    /// [z, wz] = sγ (s1 (-0.25 s0 + 0.05 + 0.3 c0) - 0.3 c0 c1) - 0.3 s0 cγ
-    /// Q_1 =
-    /// [x, rocker_left] = c1 (-0.25 cγ - 0.1) + 0.3 sγ
-    /// [x, wheel_fl] = -0.1
-    /// [y, rocker_left] = s1 (0.25 + 0.1 cγ)
-    /// [y, steer_fl] = -0.1 sγ
-    /// [z, rocker_left] = 0.25 sγ c1 + 0.3 cγ
-    /// ```
-    ///
-    /// Compact angles: 0 = rocker_left, 1 = steer_fl, γ = gamma_wheel_fl.
-    ///
-    /// Operation counts: 49 add, 63 mul, 0 div, 0 sqrt, 3 sin_cos.
-    #[must_use]
-    pub fn branch_1(
-        &self,
-        q: &Joints,
-        gamma: &Gammas,
-    ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 3>) {
-        let rocker_left = q[0];
-        let steer_fl = q[1];
-        let gamma_wheel_fl = gamma[0];
-        let (s_gamma_wheel_fl, c_gamma_wheel_fl) = ::awr_core::sin_cos(gamma_wheel_fl);
-        let (s_rocker_left, c_rocker_left) = ::awr_core::sin_cos(rocker_left);
-        let t0 = s_gamma_wheel_fl * s_rocker_left;
-        let t1 = c_gamma_wheel_fl * c_rocker_left;
-        let (s_steer_fl, c_steer_fl) = ::awr_core::sin_cos(steer_fl);
-        let t2 = t1 * c_steer_fl;
-        let t3 = t0 - t2;
-        let t4 = s_steer_fl * c_gamma_wheel_fl;
-        let t5 = -t4;
-        let t6 = s_gamma_wheel_fl * c_rocker_left;
-        let t7 = s_rocker_left * c_gamma_wheel_fl;
-        let t8 = t7 * c_steer_fl;
-        let t9 = t6 + t8;
-        let t10 = 0.3 * s_rocker_left;
-        let t11 = -t10;
-        let t12 = 0.25 * c_rocker_left;
-        let t13 = t11 - t12;
-        let t14 = c_gamma_wheel_fl * t13;
-        let t15 = 0.1 * c_rocker_left;
-        let t16 = -t15;
-        let t17 = t14 + t16;
-        let t18 = s_steer_fl * t17;
-        let t19 = 0.3 * t6;
-        let t20 = 0.30000000000000004 * t8;
-        let t21 = t19 + t20;
-        let t22 = t18 + t21;
-        let t23 = 0.05 * s_rocker_left;
-        let t24 = 0.25 - t23;
-        let t25 = c_gamma_wheel_fl * t24;
-        let t26 = t25 + 0.1;
-        let t27 = c_steer_fl * t26;
-        let t28 = 0.05 * c_rocker_left;
-        let t29 = (-0.3) - t28;
-        let t30 = s_gamma_wheel_fl * t29;
-        let t31 = t27 + t30;
-        let t32 = 0.25 * s_rocker_left;
-        let t33 = t32 - 0.05;
-        let t34 = 0.3 * c_rocker_left;
-        let t35 = t33 - t34;
-        let t36 = c_gamma_wheel_fl * t35;
-        let t37 = 0.1 * s_rocker_left;
-        let t38 = t36 + t37;
-        let t39 = s_steer_fl * t38;
-        let t40 = 0.30000000000000004 * t2;
-        let t41 = 0.3 * t0;
-        let t42 = t40 - t41;
-        let t43 = t39 + t42;
-        let t44 = s_steer_fl * c_rocker_left;
-        let t45 = -c_steer_fl;
-        let t46 = s_rocker_left * s_steer_fl;
-        let t47 = -t46;
-        let t48 = 0.1 * s_gamma_wheel_fl;
-        let t49 = 0.30000000000000004 * s_steer_fl;
-        let t50 = t48 - t49;
-        let t51 = 0.3 * c_steer_fl;
-        let t52 = t50 - t51;
-        let t53 = s_rocker_left * t52;
-        let t54 = 0.1 * c_gamma_wheel_fl;
-        let t55 = -t54;
-        let t56 = t55 - 0.25;
-        let t57 = c_steer_fl * t56;
-        let t58 = c_rocker_left * t57;
-        let t59 = t53 + t58;
-        let t60 = t23 - 0.25;
-        let t61 = t60 - t54;
-        let t62 = s_steer_fl * t61;
-        let t63 = t54 + 0.25;
-        let t64 = s_rocker_left * t63;
-        let t65 = -t34;
-        let t66 = t65 - 0.049999999999999996;
-        let t67 = t64 + t66;
-        let t68 = c_steer_fl * t67;
-        let t69 = c_rocker_left * t50;
-        let t70 = t68 + t69;
-        let t71 = t6 * c_steer_fl;
-        let t72 = t71 + t7;
-        let t73 = s_gamma_wheel_fl * s_steer_fl;
-        let t74 = t0 * c_steer_fl;
-        let t75 = t1 - t74;
-        let t76 = 0.3 * s_steer_fl;
-        let t77 = 0.30000000000000004 * c_steer_fl;
-        let t78 = t76 - t77;
-        let t79 = s_rocker_left * t78;
-        let t80 = 0.25 * t44;
-        let t81 = t79 + t80;
-        let t82 = s_gamma_wheel_fl * t81;
-        let t83 = 0.3 * t1;
-        let t84 = t82 + t83;
-        let t85 = c_steer_fl * t60;
-        let t86 = s_gamma_wheel_fl * t85;
-        let t87 = c_gamma_wheel_fl * t29;
-        let t88 = t86 + t87;
-        let t89 = 0.05 + t34;
-        let t90 = t89 - t32;
-        let t91 = s_steer_fl * t90;
-        let t92 = c_rocker_left * c_steer_fl;
-        let t93 = 0.30000000000000004 * t92;
-        let t94 = -t93;
-        let t95 = t91 + t94;
-        let t96 = s_gamma_wheel_fl * t95;
-        let t97 = 0.3 * t7;
-        let t98 = -t97;
-        let t99 = t96 + t98;
-        let t100 = 0.25 * c_gamma_wheel_fl;
-        let t101 = -t100;
-        let t102 = t101 - 0.1;
-        let t103 = c_steer_fl * t102;
-        let t104 = 0.3 * s_gamma_wheel_fl;
-        let t105 = t103 + t104;
-        let t106 = s_steer_fl * t63;
-        let t107 = -t48;
-        let t108 = s_gamma_wheel_fl * c_steer_fl;
-        let t109 = 0.25 * t108;
-        let t110 = 0.3 * c_gamma_wheel_fl;
-        let t111 = t109 + t110;
-        let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
-        p_i[(0, 0)] = t3;
-        p_i[(0, 1)] = t5;
-        p_i[(0, 2)] = t9;
-        p_i[(0, 3)] = t22;
-        p_i[(0, 4)] = t31;
-        p_i[(0, 5)] = t43;
-        p_i[(1, 0)] = t44;
-        p_i[(1, 1)] = t45;
-        p_i[(1, 2)] = t47;
-        p_i[(1, 3)] = t59;
-        p_i[(1, 4)] = t62;
-        p_i[(1, 5)] = t70;
-        p_i[(2, 0)] = t72;
-        p_i[(2, 1)] = t73;
-        p_i[(2, 2)] = t75;
-        p_i[(2, 3)] = t84;
-        p_i[(2, 4)] = t88;
-        p_i[(2, 5)] = t99;
-        let mut q_i = <::nalgebra::SMatrix<f64, 3, 3>>::zeros();
-        q_i[(0, 0)] = t105;
-        q_i[(0, 2)] = -0.1;
-        q_i[(1, 0)] = t106;
-        q_i[(1, 1)] = t107;
-        q_i[(2, 0)] = t111;
-        (p_i, q_i)
-    }
-    /// Branch `wheel_ml` (wheel `wheel_ml`): `P_2 V_B = Q_2 q̇_2`, Q columns [rocker_left, bogie_left, wheel_ml].
-    ///
-    /// ```text
-    /// P_2 =
-    /// [x, vx] = -c01γ
-    /// [x, vz] = s01γ
-    /// [x, wx] = 0.3 s01γ
-    /// [x, wy] = 0.1 + 0.1 c1γ + 0.15 cγ + 0.15 s1γ - 0.05 s01γ - 0.12 sγ
-    /// [x, wz] = 0.3 c01γ
-    /// [y, vy] = -1
-    /// [y, wx] = -0.1 c01γ - 0.15 c01 - 0.1 c0 - 0.12 s01 + 0.15 s0
-    /// [y, wz] = -0.05 - 0.12 c01 + 0.15 c0 + 0.1 s01γ + 0.15 s01 + 0.1 s0
-    /// [z, vx] = s01γ
-    /// [z, vz] = c01γ
-    /// [z, wx] = 0.3 c01γ
-    /// [z, wy] = 0.15 c1γ - 0.05 c01γ - 0.12 cγ - 0.1 s1γ - 0.15 sγ
-    /// [z, wz] = -0.3 s01γ
-    /// Q_2 =
-    /// [x, rocker_left] = -0.1 - 0.1 c1γ - 0.15 cγ - 0.15 s1γ + 0.12 sγ
-    /// [x, bogie_left] = -0.1 - 0.15 cγ + 0.12 sγ
-    /// [x, wheel_ml] = -0.1
-    /// [z, rocker_left] = -0.15 c1γ + 0.12 cγ + 0.1 s1γ + 0.15 sγ
-    /// [z, bogie_left] = 0.12 cγ + 0.15 sγ
-    /// ```
-    ///
-    /// Compact angles: 0 = rocker_left, 1 = bogie_left, γ = gamma_wheel_ml.
-    ///
-    /// Operation counts: 35 add, 34 mul, 0 div, 0 sqrt, 3 sin_cos.
-    #[must_use]
-    pub fn branch_2(
-        &self,
-        q: &Joints,
-        gamma: &Gammas,
-    ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 3>) {
-        let rocker_left = q[0];
-        let bogie_left = q[3];
-        let gamma_wheel_ml = gamma[1];
-        let (s_rocker_left, c_rocker_left) = ::awr_core::sin_cos(rocker_left);
-        let (s_bogie_left, c_bogie_left) = ::awr_core::sin_cos(bogie_left);
-        let t0 = s_rocker_left * c_bogie_left;
-        let t1 = c_rocker_left * s_bogie_left;
-        let t2 = c_rocker_left * c_bogie_left;
-        let t3 = s_rocker_left * s_bogie_left;
-        let s_bogie_left_rocker_left = t0 + t1;
-        let c_bogie_left_rocker_left = t2 - t3;
-        let (s_gamma_wheel_ml, c_gamma_wheel_ml) = ::awr_core::sin_cos(gamma_wheel_ml);
-        let t4 = s_bogie_left_rocker_left * c_gamma_wheel_ml;
-        let t5 = c_bogie_left_rocker_left * s_gamma_wheel_ml;
-        let t6 = c_bogie_left_rocker_left * c_gamma_wheel_ml;
-        let t7 = s_bogie_left_rocker_left * s_gamma_wheel_ml;
-        let s_bogie_left_gamma_wheel_ml_rocker_left = t4 + t5;
-        let c_bogie_left_gamma_wheel_ml_rocker_left = t6 - t7;
-        let t8 = -c_bogie_left_gamma_wheel_ml_rocker_left;
-        let t9 = 0.3 * s_bogie_left_gamma_wheel_ml_rocker_left;
-        let t10 = s_gamma_wheel_ml * c_bogie_left;
-        let t11 = c_gamma_wheel_ml * s_bogie_left;
-        let t12 = c_gamma_wheel_ml * c_bogie_left;
-        let t13 = s_gamma_wheel_ml * s_bogie_left;
-        let s_bogie_left_gamma_wheel_ml = t10 + t11;
-        let c_bogie_left_gamma_wheel_ml = t12 - t13;
-        let t14 = 0.1 * c_bogie_left_gamma_wheel_ml;
-        let t15 = 0.1 + t14;
-        let t16 = 0.15 * c_gamma_wheel_ml;
-        let t17 = t15 + t16;
-        let t18 = 0.15 * s_bogie_left_gamma_wheel_ml;
-        let t19 = t17 + t18;
-        let t20 = 0.05 * s_bogie_left_gamma_wheel_ml_rocker_left;
-        let t21 = t19 - t20;
-        let t22 = 0.12 * s_gamma_wheel_ml;
-        let t23 = t21 - t22;
-        let t24 = 0.3 * c_bogie_left_gamma_wheel_ml_rocker_left;
-        let t25 = 0.15 * s_rocker_left;
-        let t26 = 0.1 * c_bogie_left_gamma_wheel_ml_rocker_left;
-        let t27 = t25 - t26;
-        let t28 = 0.15 * c_bogie_left_rocker_left;
-        let t29 = t27 - t28;
-        let t30 = 0.1 * c_rocker_left;
-        let t31 = t29 - t30;
-        let t32 = 0.12 * s_bogie_left_rocker_left;
-        let t33 = t31 - t32;
-        let t34 = 0.15 * c_rocker_left;
-        let t35 = 0.1 * s_bogie_left_gamma_wheel_ml_rocker_left;
-        let t36 = t34 + t35;
-        let t37 = 0.15 * s_bogie_left_rocker_left;
-        let t38 = t36 + t37;
-        let t39 = 0.1 * s_rocker_left;
-        let t40 = t38 + t39;
-        let t41 = t40 - 0.05;
-        let t42 = 0.12 * c_bogie_left_rocker_left;
-        let t43 = t41 - t42;
-        let t44 = 0.15 * c_bogie_left_gamma_wheel_ml;
-        let t45 = 0.05 * c_bogie_left_gamma_wheel_ml_rocker_left;
-        let t46 = t44 - t45;
-        let t47 = 0.12 * c_gamma_wheel_ml;
-        let t48 = t46 - t47;
-        let t49 = 0.1 * s_bogie_left_gamma_wheel_ml;
-        let t50 = t48 - t49;
-        let t51 = 0.15 * s_gamma_wheel_ml;
-        let t52 = t50 - t51;
-        let t53 = -t9;
-        let t54 = t22 - 0.1;
-        let t55 = t54 - t14;
-        let t56 = t55 - t16;
-        let t57 = t56 - t18;
-        let t58 = t54 - t16;
-        let t59 = t47 + t49;
-        let t60 = t59 + t51;
-        let t61 = t60 - t44;
-        let t62 = t47 + t51;
-        let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
-        p_i[(0, 0)] = t8;
-        p_i[(0, 2)] = s_bogie_left_gamma_wheel_ml_rocker_left;
-        p_i[(0, 3)] = t9;
-        p_i[(0, 4)] = t23;
-        p_i[(0, 5)] = t24;
-        p_i[(1, 1)] = -1.0;
-        p_i[(1, 3)] = t33;
-        p_i[(1, 5)] = t43;
-        p_i[(2, 0)] = s_bogie_left_gamma_wheel_ml_rocker_left;
-        p_i[(2, 2)] = c_bogie_left_gamma_wheel_ml_rocker_left;
-        p_i[(2, 3)] = t24;
-        p_i[(2, 4)] = t52;
-        p_i[(2, 5)] = t53;
-        let mut q_i = <::nalgebra::SMatrix<f64, 3, 3>>::zeros();
-        q_i[(0, 0)] = t57;
-        q_i[(0, 1)] = t58;
-        q_i[(0, 2)] = -0.1;
-        q_i[(2, 0)] = t61;
-        q_i[(2, 1)] = t62;
-        (p_i, q_i)
-    }
-    /// Branch `wheel_bl` (wheel `wheel_bl`): `P_3 V_B = Q_3 q̇_3`, Q columns [rocker_left, bogie_left, steer_bl, wheel_bl].
-    ///
-    /// ```text
-    /// P_3 =
-    /// [x, vx] = s1 (sγ c0 + s0 cγ c2) + c1 (sγ s0 - cγ c0 c2)
-    /// [x, vy] = -s2 cγ
-    /// [x, vz] = s1 (-sγ s0 + cγ c0 c2) + c1 (sγ c0 + s0 cγ c2)
-    /// [x, wx] = s2 (cγ (s0 (0.15 s1 + 0.2 c1 + 0.15) + c0 (0.2 s1 - 0.15 c1 - 0.1)) + 0.1 s1 s0 - 0.1 c1 c0)
-    ///     + s1 (-0.3 sγ s0 + 0.3 cγ c0 c2) + c1 (0.3 sγ c0 + 0.3 s0 cγ c2)
-    /// [x, wy] = c2 (cγ (s1 (-0.05 c0 + 0.15) + c1 (-0.05 s0 + 0.1) + 0.15) + 0.1)
-    ///     + sγ (s1 (-0.1 + 0.05 s0) + c1 (0.15 - 0.05 c0) + 0.2)
-    /// [x, wz] = s2 (cγ (s0 (-0.2 s1 + 0.15 c1 + 0.1) + c0 (0.15 s1 + 0.2 c1 + 0.15) - 0.05) + 0.1 s1 c0 + 0.1 s0 c1)
-    ///     + s1 (-0.3 sγ c0 - 0.3 s0 cγ c2) + c1 (-0.3 sγ s0 + 0.3 cγ c0 c2)
-    /// [y, vx] = s2 (-s1 s0 + c1 c0)
-    /// [y, vy] = -c2
-    /// [y, vz] = s2 (-s1 c0 - s0 c1)
-    /// [y, wx] = c2 (s0 (s1 (0.1 cγ + 0.15) + 0.2 c1 + 0.15) + c0 (c1 (-0.1 cγ - 0.15) + 0.2 s1 - 0.1))
-    ///     + s1 c0 (0.1 sγ - 0.3 s2) + s0 c1 (0.1 sγ - 0.3 s2)
-    /// [y, wy] = s2 (s1 (-0.15 + 0.05 c0) + c1 (0.05 s0 - 0.1) - 0.15 - 0.1 cγ)
-    /// [y, wz] = c2 (s0 (c1 (0.1 cγ + 0.15) - 0.2 s1 + 0.1) + c0 (s1 (0.1 cγ + 0.15) + 0.2 c1 + 0.15) - 0.05)
-    ///     + s1 s0 (-0.1 sγ + 0.3 s2) + c1 c0 (0.1 sγ - 0.3 s2)
-    /// [z, vx] = s1 (-sγ s0 c2 + cγ c0) + c1 (sγ c0 c2 + s0 cγ)
-    /// [z, vy] = sγ s2
-    /// [z, vz] = s1 (-sγ c0 c2 - s0 cγ) + c1 (-sγ s0 c2 + cγ c0)
-    /// [z, wx] = sγ (s2 (s0 (-0.15 s1 - 0.15 - 0.2 c1) + c0 (-0.2 s1 + 0.15 c1 + 0.1)) + c2 (-0.3 s1 c0 - 0.3 s0 c1))
-    ///     + cγ (-0.3 s1 s0 + 0.3 c1 c0)
-    /// [z, wy] = sγ c2 (s1 (0.05 c0 - 0.15) + c1 (0.05 s0 - 0.1) - 0.15) + cγ (s1 (0.05 s0 - 0.1) + c1 (0.15 - 0.05 c0) + 0.2)
-    /// [z, wz] = sγ (s2 (s0 (0.2 s1 - 0.1 - 0.15 c1) + c0 (-0.15 s1 - 0.2 c1 - 0.15) + 0.05) + c2 (0.3 s1 s0 - 0.3 c1 c0))
-    ///     + cγ (-0.3 s1 c0 - 0.3 s0 c1)
-    /// Q_3 =
-    /// [x, rocker_left] = c2 (cγ (-0.15 s1 - 0.1 c1 - 0.15) - 0.1) + sγ (0.1 s1 - 0.2 - 0.15 c1)
-    /// [x, bogie_left] = c2 (-0.15 cγ - 0.1) - 0.2 sγ
-    /// [x, wheel_bl] = -0.1
-    /// [y, rocker_left] = s2 (0.15 s1 + 0.15 + 0.1 c1 + 0.1 cγ)
-    /// [y, bogie_left] = s2 (0.15 + 0.1 cγ)
-    /// [y, steer_bl] = -0.1 sγ
-    /// [z, rocker_left] = sγ c2 (0.15 s1 + 0.1 c1 + 0.15) + cγ (0.1 s1 - 0.15 c1 - 0.2)
-    /// [z, bogie_left] = 0.15 sγ c2 - 0.2 cγ
-    /// ```
-    ///
-    /// Compact angles: 0 = rocker_left, 1 = bogie_left, 2 = steer_bl, γ = gamma_wheel_bl.
-    ///
-    /// Operation counts: 109 add, 116 mul, 0 div, 0 sqrt, 4 sin_cos.
-    #[must_use]
-    pub fn branch_3(
-        &self,
-        q: &Joints,
-        gamma: &Gammas,
-    ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 4>) {
-        let rocker_left = q[0];
-        let bogie_left = q[3];
-        let steer_bl = q[5];
-        let gamma_wheel_bl = gamma[2];
-        let (s_gamma_wheel_bl, c_gamma_wheel_bl) = ::awr_core::sin_cos(gamma_wheel_bl);
-        let (s_rocker_left, c_rocker_left) = ::awr_core::sin_cos(rocker_left);
-        let t0 = s_gamma_wheel_bl * c_rocker_left;
-        let t1 = s_rocker_left * c_gamma_wheel_bl;
-        let (s_steer_bl, c_steer_bl) = ::awr_core::sin_cos(steer_bl);
-        let t2 = t1 * c_steer_bl;
-        let t3 = t0 + t2;
-        let (s_bogie_left, c_bogie_left) = ::awr_core::sin_cos(bogie_left);
-        let t4 = s_bogie_left * t3;
-        let t5 = s_gamma_wheel_bl * s_rocker_left;
-        let t6 = c_gamma_wheel_bl * c_rocker_left;
-        let t7 = t6 * c_steer_bl;
-        let t8 = t5 - t7;
-        let t9 = c_bogie_left * t8;
-        let t10 = t4 + t9;
-        let t11 = s_steer_bl * c_gamma_wheel_bl;
-        let t12 = -t11;
-        let t13 = t7 - t5;
-        let t14 = s_bogie_left * t13;
-        let t15 = c_bogie_left * t3;
-        let t16 = t14 + t15;
-        let t17 = 0.15000000000000002 * s_bogie_left;
-        let t18 = 0.2 * c_bogie_left;
-        let t19 = t17 + t18;
-        let t20 = t19 + 0.15;
-        let t21 = s_rocker_left * t20;
-        let t22 = 0.2 * s_bogie_left;
-        let t23 = 0.15000000000000002 * c_bogie_left;
-        let t24 = t22 - t23;
-        let t25 = t24 - 0.1;
-        let t26 = c_rocker_left * t25;
-        let t27 = t21 + t26;
-        let t28 = c_gamma_wheel_bl * t27;
-        let t29 = s_bogie_left * s_rocker_left;
-        let t30 = c_bogie_left * c_rocker_left;
-        let t31 = 0.1 * t29;
-        let t32 = 0.1 * t30;
-        let t33 = t31 - t32;
-        let t34 = t28 + t33;
-        let t35 = s_steer_bl * t34;
-        let t36 = 0.3 * t7;
-        let t37 = 0.3 * t5;
-        let t38 = t36 - t37;
-        let t39 = s_bogie_left * t38;
-        let t40 = 0.3 * t0;
-        let t41 = 0.3 * t2;
-        let t42 = t40 + t41;
-        let t43 = c_bogie_left * t42;
-        let t44 = t39 + t43;
-        let t45 = t35 + t44;
-        let t46 = 0.05 * c_rocker_left;
-        let t47 = 0.15 - t46;
-        let t48 = s_bogie_left * t47;
-        let t49 = 0.05 * s_rocker_left;
-        let t50 = 0.1 - t49;
-        let t51 = c_bogie_left * t50;
-        let t52 = t51 + 0.15000000000000002;
-        let t53 = t48 + t52;
-        let t54 = c_gamma_wheel_bl * t53;
-        let t55 = t54 + 0.1;
-        let t56 = c_steer_bl * t55;
-        let t57 = t49 - 0.1;
-        let t58 = s_bogie_left * t57;
-        let t59 = c_bogie_left * t47;
-        let t60 = t59 + 0.2;
-        let t61 = t58 + t60;
-        let t62 = s_gamma_wheel_bl * t61;
-        let t63 = t56 + t62;
-        let t64 = t23 + 0.1;
-        let t65 = t64 - t22;
-        let t66 = s_rocker_left * t65;
-        let t67 = c_rocker_left * t20;
-        let t68 = t67 + (-0.05);
-        let t69 = t66 + t68;
-        let t70 = c_gamma_wheel_bl * t69;
-        let t71 = s_bogie_left * c_rocker_left;
-        let t72 = s_rocker_left * c_bogie_left;
-        let t73 = 0.1 * t71;
-        let t74 = 0.1 * t72;
-        let t75 = t73 + t74;
-        let t76 = t70 + t75;
-        let t77 = s_steer_bl * t76;
-        let t78 = -t40;
-        let t79 = t78 - t41;
-        let t80 = s_bogie_left * t79;
-        let t81 = c_bogie_left * t38;
-        let t82 = t80 + t81;
-        let t83 = t77 + t82;
-        let t84 = t30 - t29;
-        let t85 = s_steer_bl * t84;
-        let t86 = -c_steer_bl;
-        let t87 = -t71;
-        let t88 = t87 - t72;
-        let t89 = s_steer_bl * t88;
-        let t90 = 0.1 * c_gamma_wheel_bl;
-        let t91 = t90 + 0.15000000000000002;
-        let t92 = s_bogie_left * t91;
-        let t93 = t18 + 0.15;
-        let t94 = t92 + t93;
-        let t95 = s_rocker_left * t94;
-        let t96 = -t90;
-        let t97 = t96 - 0.15000000000000002;
-        let t98 = c_bogie_left * t97;
-        let t99 = t22 - 0.1;
-        let t100 = t98 + t99;
-        let t101 = c_rocker_left * t100;
-        let t102 = t95 + t101;
-        let t103 = c_steer_bl * t102;
-        let t104 = 0.1 * s_gamma_wheel_bl;
-        let t105 = 0.30000000000000004 * s_steer_bl;
-        let t106 = t104 - t105;
-        let t107 = c_rocker_left * t106;
-        let t108 = s_bogie_left * t107;
-        let t109 = c_bogie_left * t106;
-        let t110 = s_rocker_left * t109;
-        let t111 = t108 + t110;
-        let t112 = t103 + t111;
-        let t113 = t46 - 0.15;
-        let t114 = s_bogie_left * t113;
-        let t115 = c_bogie_left * t57;
-        let t116 = (-0.15000000000000002) - t90;
-        let t117 = t115 + t116;
-        let t118 = t114 + t117;
-        let t119 = s_steer_bl * t118;
-        let t120 = c_bogie_left * t91;
-        let t121 = 0.1 - t22;
-        let t122 = t120 + t121;
-        let t123 = s_rocker_left * t122;
-        let t124 = c_rocker_left * t94;
-        let t125 = t124 + (-0.049999999999999996);
-        let t126 = t123 + t125;
-        let t127 = c_steer_bl * t126;
-        let t128 = t105 - t104;
-        let t129 = s_rocker_left * t128;
-        let t130 = s_bogie_left * t129;
-        let t131 = c_bogie_left * t107;
-        let t132 = t130 + t131;
-        let t133 = t127 + t132;
-        let t134 = t5 * c_steer_bl;
-        let t135 = t6 - t134;
-        let t136 = s_bogie_left * t135;
-        let t137 = t0 * c_steer_bl;
-        let t138 = t137 + t1;
-        let t139 = c_bogie_left * t138;
-        let t140 = t136 + t139;
-        let t141 = s_gamma_wheel_bl * s_steer_bl;
-        let t142 = -t137;
-        let t143 = t142 - t1;
-        let t144 = s_bogie_left * t143;
-        let t145 = c_bogie_left * t135;
-        let t146 = t144 + t145;
-        let t147 = -t17;
-        let t148 = t147 - 0.15;
-        let t149 = t148 - t18;
-        let t150 = s_rocker_left * t149;
-        let t151 = c_rocker_left * t65;
-        let t152 = t150 + t151;
-        let t153 = s_steer_bl * t152;
-        let t154 = 0.3 * t71;
-        let t155 = -t154;
-        let t156 = 0.3 * t72;
-        let t157 = t155 - t156;
-        let t158 = c_steer_bl * t157;
-        let t159 = t153 + t158;
-        let t160 = s_gamma_wheel_bl * t159;
-        let t161 = 0.3 * t30;
-        let t162 = 0.3 * t29;
-        let t163 = t161 - t162;
-        let t164 = c_gamma_wheel_bl * t163;
-        let t165 = t160 + t164;
-        let t166 = t115 + (-0.15000000000000002);
-        let t167 = t114 + t166;
-        let t168 = c_steer_bl * t167;
-        let t169 = s_gamma_wheel_bl * t168;
-        let t170 = c_gamma_wheel_bl * t61;
-        let t171 = t169 + t170;
-        let t172 = t99 - t23;
-        let t173 = s_rocker_left * t172;
-        let t174 = t147 - t18;
-        let t175 = t174 - 0.15;
-        let t176 = c_rocker_left * t175;
-        let t177 = t176 + 0.05;
-        let t178 = t173 + t177;
-        let t179 = s_steer_bl * t178;
-        let t180 = t162 - t161;
-        let t181 = c_steer_bl * t180;
-        let t182 = t179 + t181;
-        let t183 = s_gamma_wheel_bl * t182;
-        let t184 = c_gamma_wheel_bl * t157;
-        let t185 = t183 + t184;
-        let t186 = 0.15 * s_bogie_left;
-        let t187 = -t186;
-        let t188 = 0.1 * c_bogie_left;
-        let t189 = t187 - t188;
-        let t190 = t189 - 0.15000000000000002;
-        let t191 = c_gamma_wheel_bl * t190;
-        let t192 = t191 + (-0.1);
-        let t193 = c_steer_bl * t192;
-        let t194 = 0.1 * s_bogie_left;
-        let t195 = t194 - 0.2;
-        let t196 = 0.15 * c_bogie_left;
-        let t197 = t195 - t196;
-        let t198 = s_gamma_wheel_bl * t197;
-        let t199 = t193 + t198;
-        let t200 = 0.15000000000000002 * c_gamma_wheel_bl;
-        let t201 = -t200;
-        let t202 = t201 - 0.1;
-        let t203 = c_steer_bl * t202;
-        let t204 = 0.2 * s_gamma_wheel_bl;
-        let t205 = -t204;
-        let t206 = t203 + t205;
-        let t207 = t186 + 0.15000000000000002;
-        let t208 = t207 + t188;
-        let t209 = t208 + t90;
-        let t210 = s_steer_bl * t209;
-        let t211 = s_steer_bl * t91;
-        let t212 = -t104;
-        let t213 = t186 + t188;
-        let t214 = t213 + 0.15000000000000002;
-        let t215 = c_steer_bl * t214;
-        let t216 = s_gamma_wheel_bl * t215;
-        let t217 = t194 - t196;
-        let t218 = t217 - 0.2;
-        let t219 = c_gamma_wheel_bl * t218;
-        let t220 = t216 + t219;
-        let t221 = s_gamma_wheel_bl * c_steer_bl;
-        let t222 = 0.15000000000000002 * t221;
-        let t223 = 0.2 * c_gamma_wheel_bl;
-        let t224 = t222 - t223;
-        let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
-        p_i[(0, 0)] = t10;
-        p_i[(0, 1)] = t12;
-        p_i[(0, 2)] = t16;
-        p_i[(0, 3)] = t45;
-        p_i[(0, 4)] = t63;
-        p_i[(0, 5)] = t83;
-        p_i[(1, 0)] = t85;
-        p_i[(1, 1)] = t86;
-        p_i[(1, 2)] = t89;
-        p_i[(1, 3)] = t112;
-        p_i[(1, 4)] = t119;
-        p_i[(1, 5)] = t133;
-        p_i[(2, 0)] = t140;
-        p_i[(2, 1)] = t141;
-        p_i[(2, 2)] = t146;
-        p_i[(2, 3)] = t165;
-        p_i[(2, 4)] = t171;
-        p_i[(2, 5)] = t185;
-        let mut q_i = <::nalgebra::SMatrix<f64, 3, 4>>::zeros();
-        q_i[(0, 0)] = t199;
-        q_i[(0, 1)] = t206;
-        q_i[(0, 3)] = -0.1;
-        q_i[(1, 0)] = t210;
-        q_i[(1, 1)] = t211;
-        q_i[(1, 2)] = t212;
-        q_i[(2, 0)] = t220;
-        q_i[(2, 1)] = t224;
-        (p_i, q_i)
-    }
-    /// Branch `wheel_fr` (wheel `wheel_fr`): `P_4 V_B = Q_4 q̇_4`, Q columns [rocker_right, steer_fr, wheel_fr].
-    ///
-    /// ```text
-    /// P_4 =
-    /// [x, vx] = sγ s0 - cγ c0 c1
-    /// [x, vy] = -s1 cγ
-    /// [x, vz] = sγ c0 + s0 cγ c1
-    /// [x, wx] = s1 (cγ (-0.3 s0 - 0.25 c0) - 0.1 c0) - 0.3 sγ c0 - 0.3 s0 cγ c1
-    /// [x, wy] = c1 (cγ (-0.05 s0 + 0.25) + 0.1) + sγ (-0.3 - 0.05 c0)
-    /// [x, wz] = s1 (cγ (0.25 s0 - 0.05 - 0.3 c0) + 0.1 s0) + 0.3 sγ s0 - 0.3 cγ c0 c1
-    /// [y, vx] = s1 c0
-    /// [y, vy] = -c1
-    /// [y, vz] = -s0 s1
-    /// [y, wx] = s0 (0.1 sγ + 0.3 s1 - 0.3 c1) + c0 c1 (-0.1 cγ - 0.25)
-    /// [y, wy] = s1 (0.05 s0 - 0.25 - 0.1 cγ)
-    /// [y, wz] = c1 (s0 (0.1 cγ + 0.25) - 0.3 c0 - 0.05) + c0 (0.1 sγ + 0.3 s1)
-    /// [z, vx] = sγ c0 c1 + s0 cγ
-    /// [z, vy] = sγ s1
-    /// [z, vz] = -sγ s0 c1 + cγ c0
-    /// [z, wx] = sγ (s0 (0.3 s1 + 0.3 c1) + 0.25 s1 c0) - 0.3 cγ c0
-    /// [z, wy] = sγ c1 (0.05 s0 - 0.25) + cγ (-0.3 - 0.05 c0)
-    /// [z, wz] = sγ (s1 (-0.25 s0 + 0.05 + 0.3 c0) + 0.3 c0 c1) + 0.3 s0 cγ
-    /// Q_4 =
-    /// [x, rocker_right] = c1 (-0.25 cγ - 0.1) + 0.3 sγ
-    /// [x, wheel_fr] = -0.1
-    /// [y, rocker_right] = s1 (0.25 + 0.1 cγ)
-    /// [y, steer_fr] = -0.1 sγ
-    /// [z, rocker_right] = 0.25 sγ c1 + 0.3 cγ
-    /// ```
-    ///
-    /// Compact angles: 0 = rocker_right, 1 = steer_fr, γ = gamma_wheel_fr.
-    ///
-    /// Operation counts: 49 add, 63 mul, 0 div, 0 sqrt, 3 sin_cos.
-    #[must_use]
-    pub fn branch_4(
-        &self,
-        q: &Joints,
-        gamma: &Gammas,
-    ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 3>) {
-        let rocker_right = q[7];
-        let steer_fr = q[8];
-        let gamma_wheel_fr = gamma[3];
-        let (s_gamma_wheel_fr, c_gamma_wheel_fr) = ::awr_core::sin_cos(gamma_wheel_fr);
-        let (s_rocker_right, c_rocker_right) = ::awr_core::sin_cos(rocker_right);
-        let t0 = s_gamma_wheel_fr * s_rocker_right;
-        let t1 = c_gamma_wheel_fr * c_rocker_right;
-        let (s_steer_fr, c_steer_fr) = ::awr_core::sin_cos(steer_fr);
-        let t2 = t1 * c_steer_fr;
-        let t3 = t0 - t2;
-        let t4 = s_steer_fr * c_gamma_wheel_fr;
-        let t5 = -t4;
-        let t6 = s_gamma_wheel_fr * c_rocker_right;
-        let t7 = s_rocker_right * c_gamma_wheel_fr;
-        let t8 = t7 * c_steer_fr;
-        let t9 = t6 + t8;
-        let t10 = 0.3 * s_rocker_right;
-        let t11 = -t10;
-        let t12 = 0.25 * c_rocker_right;
-        let t13 = t11 - t12;
-        let t14 = c_gamma_wheel_fr * t13;
-        let t15 = 0.1 * c_rocker_right;
-        let t16 = -t15;
-        let t17 = t14 + t16;
-        let t18 = s_steer_fr * t17;
-        let t19 = 0.3 * t6;
-        let t20 = -t19;
-        let t21 = 0.30000000000000004 * t8;
-        let t22 = t20 - t21;
-        let t23 = t18 + t22;
-        let t24 = 0.05 * s_rocker_right;
-        let t25 = 0.25 - t24;
-        let t26 = c_gamma_wheel_fr * t25;
-        let t27 = t26 + 0.1;
-        let t28 = c_steer_fr * t27;
-        let t29 = 0.05 * c_rocker_right;
-        let t30 = (-0.3) - t29;
-        let t31 = s_gamma_wheel_fr * t30;
-        let t32 = t28 + t31;
-        let t33 = 0.25 * s_rocker_right;
-        let t34 = t33 - 0.05;
-        let t35 = 0.3 * c_rocker_right;
-        let t36 = t34 - t35;
-        let t37 = c_gamma_wheel_fr * t36;
-        let t38 = 0.1 * s_rocker_right;
-        let t39 = t37 + t38;
-        let t40 = s_steer_fr * t39;
-        let t41 = 0.3 * t0;
-        let t42 = 0.30000000000000004 * t2;
-        let t43 = t41 - t42;
-        let t44 = t40 + t43;
-        let t45 = s_steer_fr * c_rocker_right;
-        let t46 = -c_steer_fr;
-        let t47 = s_rocker_right * s_steer_fr;
-        let t48 = -t47;
-        let t49 = 0.1 * s_gamma_wheel_fr;
-        let t50 = 0.30000000000000004 * s_steer_fr;
-        let t51 = t49 + t50;
-        let t52 = 0.3 * c_steer_fr;
-        let t53 = t51 - t52;
-        let t54 = s_rocker_right * t53;
-        let t55 = 0.1 * c_gamma_wheel_fr;
-        let t56 = -t55;
-        let t57 = t56 - 0.25;
-        let t58 = c_steer_fr * t57;
-        let t59 = c_rocker_right * t58;
-        let t60 = t54 + t59;
-        let t61 = t24 - 0.25;
-        let t62 = t61 - t55;
-        let t63 = s_steer_fr * t62;
-        let t64 = t55 + 0.25;
-        let t65 = s_rocker_right * t64;
-        let t66 = -t35;
-        let t67 = t66 - 0.049999999999999996;
-        let t68 = t65 + t67;
-        let t69 = c_steer_fr * t68;
-        let t70 = c_rocker_right * t51;
-        let t71 = t69 + t70;
-        let t72 = t6 * c_steer_fr;
-        let t73 = t72 + t7;
-        let t74 = s_gamma_wheel_fr * s_steer_fr;
-        let t75 = t0 * c_steer_fr;
-        let t76 = t1 - t75;
-        let t77 = 0.3 * s_steer_fr;
-        let t78 = 0.30000000000000004 * c_steer_fr;
-        let t79 = t77 + t78;
-        let t80 = s_rocker_right * t79;
-        let t81 = 0.25 * t45;
-        let t82 = t80 + t81;
-        let t83 = s_gamma_wheel_fr * t82;
-        let t84 = 0.3 * t1;
-        let t85 = -t84;
-        let t86 = t83 + t85;
-        let t87 = c_steer_fr * t61;
-        let t88 = s_gamma_wheel_fr * t87;
-        let t89 = c_gamma_wheel_fr * t30;
-        let t90 = t88 + t89;
-        let t91 = 0.05 + t35;
-        let t92 = t91 - t33;
-        let t93 = s_steer_fr * t92;
-        let t94 = c_rocker_right * c_steer_fr;
-        let t95 = 0.30000000000000004 * t94;
-        let t96 = t93 + t95;
-        let t97 = s_gamma_wheel_fr * t96;
-        let t98 = 0.3 * t7;
-        let t99 = t97 + t98;
-        let t100 = 0.25 * c_gamma_wheel_fr;
-        let t101 = -t100;
-        let t102 = t101 - 0.1;
-        let t103 = c_steer_fr * t102;
-        let t104 = 0.3 * s_gamma_wheel_fr;
-        let t105 = t103 + t104;
-        let t106 = s_steer_fr * t64;
-        let t107 = -t49;
-        let t108 = s_gamma_wheel_fr * c_steer_fr;
-        let t109 = 0.25 * t108;
-        let t110 = 0.3 * c_gamma_wheel_fr;
-        let t111 = t109 + t110;
-        let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
-        p_i[(0, 0)] = t3;
-        p_i[(0, 1)] = t5;
-        p_i[(0, 2)] = t9;
-        p_i[(0, 3)] = t23;
-        p_i[(0, 4)] = t32;
-        p_i[(0, 5)] = t44;
-        p_i[(1, 0)] = t45;
-        p_i[(1, 1)] = t46;
-        p_i[(1, 2)] = t48;
-        p_i[(1, 3)] = t60;
-        p_i[(1, 4)] = t63;
-        p_i[(1, 5)] = t71;
-        p_i[(2, 0)] = t73;
-        p_i[(2, 1)] = t74;
-        p_i[(2, 2)] = t76;
-        p_i[(2, 3)] = t86;
-        p_i[(2, 4)] = t90;
-        p_i[(2, 5)] = t99;
-        let mut q_i = <::nalgebra::SMatrix<f64, 3, 3>>::zeros();
-        q_i[(0, 0)] = t105;
-        q_i[(0, 2)] = -0.1;
-        q_i[(1, 0)] = t106;
-        q_i[(1, 1)] = t107;
-        q_i[(2, 0)] = t111;
-        (p_i, q_i)
-    }
-    /// Branch `wheel_mr` (wheel `wheel_mr`): `P_5 V_B = Q_5 q̇_5`, Q columns [rocker_right, bogie_right, wheel_mr].
-    ///
-    /// ```text
-    /// P_5 =
-    /// [x, vx] = -c01γ
-    /// [x, vz] = s01γ
-    /// [x, wx] = -0.3 s01γ
-    /// [x, wy] = 0.1 + 0.1 c1γ + 0.15 cγ + 0.15 s1γ - 0.05 s01γ - 0.12 sγ
-    /// [x, wz] = -0.3 c01γ
-    /// [y, vy] = -1
-    /// [y, wx] = -0.1 c01γ - 0.15 c01 - 0.1 c0 - 0.12 s01 + 0.15 s0
-    /// [y, wz] = -0.05 - 0.12 c01 + 0.15 c0 + 0.1 s01γ + 0.15 s01 + 0.1 s0
-    /// [z, vx] = s01γ
-    /// [z, vz] = c01γ
-    /// [z, wx] = -0.3 c01γ
-    /// [z, wy] = 0.15 c1γ - 0.05 c01γ - 0.12 cγ - 0.1 s1γ - 0.15 sγ
-    /// [z, wz] = 0.3 s01γ
-    /// Q_5 =
-    /// [x, rocker_right] = -0.1 - 0.1 c1γ - 0.15 cγ - 0.15 s1γ + 0.12 sγ
-    /// [x, bogie_right] = -0.1 - 0.15 cγ + 0.12 sγ
-    /// [x, wheel_mr] = -0.1
-    /// [z, rocker_right] = -0.15 c1γ + 0.12 cγ + 0.1 s1γ + 0.15 sγ
-    /// [z, bogie_right] = 0.12 cγ + 0.15 sγ
-    /// ```
-    ///
-    /// Compact angles: 0 = rocker_right, 1 = bogie_right, γ = gamma_wheel_mr.
-    ///
-    /// Operation counts: 36 add, 34 mul, 0 div, 0 sqrt, 3 sin_cos.
-    #[must_use]
-    pub fn branch_5(
-        &self,
-        q: &Joints,
-        gamma: &Gammas,
-    ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 3>) {
-        let rocker_right = q[7];
-        let bogie_right = q[10];
-        let gamma_wheel_mr = gamma[4];
-        let (s_rocker_right, c_rocker_right) = ::awr_core::sin_cos(rocker_right);
-        let (s_bogie_right, c_bogie_right) = ::awr_core::sin_cos(bogie_right);
-        let t0 = s_rocker_right * c_bogie_right;
-        let t1 = c_rocker_right * s_bogie_right;
-        let t2 = c_rocker_right * c_bogie_right;
-        let t3 = s_rocker_right * s_bogie_right;
-        let s_bogie_right_rocker_right = t0 + t1;
-        let c_bogie_right_rocker_right = t2 - t3;
-        let (s_gamma_wheel_mr, c_gamma_wheel_mr) = ::awr_core::sin_cos(gamma_wheel_mr);
-        let t4 = s_bogie_right_rocker_right * c_gamma_wheel_mr;
-        let t5 = c_bogie_right_rocker_right * s_gamma_wheel_mr;
-        let t6 = c_bogie_right_rocker_right * c_gamma_wheel_mr;
-        let t7 = s_bogie_right_rocker_right * s_gamma_wheel_mr;
-        let s_bogie_right_gamma_wheel_mr_rocker_right = t4 + t5;
-        let c_bogie_right_gamma_wheel_mr_rocker_right = t6 - t7;
-        let t8 = -c_bogie_right_gamma_wheel_mr_rocker_right;
-        let t9 = 0.3 * s_bogie_right_gamma_wheel_mr_rocker_right;
-        let t10 = -t9;
-        let t11 = s_gamma_wheel_mr * c_bogie_right;
-        let t12 = c_gamma_wheel_mr * s_bogie_right;
-        let t13 = c_gamma_wheel_mr * c_bogie_right;
-        let t14 = s_gamma_wheel_mr * s_bogie_right;
-        let s_bogie_right_gamma_wheel_mr = t11 + t12;
-        let c_bogie_right_gamma_wheel_mr = t13 - t14;
-        let t15 = 0.1 * c_bogie_right_gamma_wheel_mr;
-        let t16 = 0.1 + t15;
-        let t17 = 0.15 * c_gamma_wheel_mr;
-        let t18 = t16 + t17;
-        let t19 = 0.15 * s_bogie_right_gamma_wheel_mr;
-        let t20 = t18 + t19;
-        let t21 = 0.05 * s_bogie_right_gamma_wheel_mr_rocker_right;
-        let t22 = t20 - t21;
-        let t23 = 0.12 * s_gamma_wheel_mr;
-        let t24 = t22 - t23;
-        let t25 = 0.3 * c_bogie_right_gamma_wheel_mr_rocker_right;
-        let t26 = -t25;
-        let t27 = 0.15 * s_rocker_right;
-        let t28 = 0.1 * c_bogie_right_gamma_wheel_mr_rocker_right;
-        let t29 = t27 - t28;
-        let t30 = 0.15 * c_bogie_right_rocker_right;
-        let t31 = t29 - t30;
-        let t32 = 0.1 * c_rocker_right;
-        let t33 = t31 - t32;
-        let t34 = 0.12 * s_bogie_right_rocker_right;
-        let t35 = t33 - t34;
-        let t36 = 0.15 * c_rocker_right;
-        let t37 = 0.1 * s_bogie_right_gamma_wheel_mr_rocker_right;
-        let t38 = t36 + t37;
-        let t39 = 0.15 * s_bogie_right_rocker_right;
-        let t40 = t38 + t39;
-        let t41 = 0.1 * s_rocker_right;
-        let t42 = t40 + t41;
-        let t43 = t42 - 0.05;
-        let t44 = 0.12 * c_bogie_right_rocker_right;
-        let t45 = t43 - t44;
-        let t46 = 0.15 * c_bogie_right_gamma_wheel_mr;
-        let t47 = 0.05 * c_bogie_right_gamma_wheel_mr_rocker_right;
-        let t48 = t46 - t47;
-        let t49 = 0.12 * c_gamma_wheel_mr;
-        let t50 = t48 - t49;
-        let t51 = 0.1 * s_bogie_right_gamma_wheel_mr;
-        let t52 = t50 - t51;
-        let t53 = 0.15 * s_gamma_wheel_mr;
-        let t54 = t52 - t53;
-        let t55 = t23 - 0.1;
-        let t56 = t55 - t15;
-        let t57 = t56 - t17;
-        let t58 = t57 - t19;
-        let t59 = t55 - t17;
-        let t60 = t49 + t51;
-        let t61 = t60 + t53;
-        let t62 = t61 - t46;
-        let t63 = t49 + t53;
-        let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
-        p_i[(0, 0)] = t8;
-        p_i[(0, 2)] = s_bogie_right_gamma_wheel_mr_rocker_right;
-        p_i[(0, 3)] = t10;
-        p_i[(0, 4)] = t24;
-        p_i[(0, 5)] = t26;
-        p_i[(1, 1)] = -1.0;
-        p_i[(1, 3)] = t35;
-        p_i[(1, 5)] = t45;
-        p_i[(2, 0)] = s_bogie_right_gamma_wheel_mr_rocker_right;
-        p_i[(2, 2)] = c_bogie_right_gamma_wheel_mr_rocker_right;
-        p_i[(2, 3)] = t26;
-        p_i[(2, 4)] = t54;
-        p_i[(2, 5)] = t9;
-        let mut q_i = <::nalgebra::SMatrix<f64, 3, 3>>::zeros();
-        q_i[(0, 0)] = t58;
-        q_i[(0, 1)] = t59;
-        q_i[(0, 2)] = -0.1;
-        q_i[(2, 0)] = t62;
-        q_i[(2, 1)] = t63;
-        (p_i, q_i)
-    }
-    /// Branch `wheel_br` (wheel `wheel_br`): `P_6 V_B = Q_6 q̇_6`, Q columns [rocker_right, bogie_right, steer_br, wheel_br].
-    ///
-    /// ```text
-    /// P_6 =
-    /// [x, vx] = s1 (sγ c0 + s0 cγ c2) + c1 (sγ s0 - cγ c0 c2)
-    /// [x, vy] = -s2 cγ
-    /// [x, vz] = s1 (-sγ s0 + cγ c0 c2) + c1 (sγ c0 + s0 cγ c2)
-    /// [x, wx] = s2 (cγ (s0 (0.15 s1 + 0.2 c1 + 0.15) + c0 (0.2 s1 - 0.15 c1 - 0.1)) + 0.1 s1 s0 - 0.1 c1 c0)
-    ///     + s1 (0.3 sγ s0 - 0.3 cγ c0 c2) + c1 (-0.3 sγ c0 - 0.3 s0 cγ c2)
-    /// [x, wy] = c2 (cγ (s1 (-0.05 c0 + 0.15) + c1 (-0.05 s0 + 0.1) + 0.15) + 0.1)
-    ///     + sγ (s1 (-0.1 + 0.05 s0) + c1 (0.15 - 0.05 c0) + 0.2)
-    /// [x, wz] = s2 (cγ (s0 (-0.2 s1 + 0.15 c1 + 0.1) + c0 (0.15 s1 + 0.2 c1 + 0.15) - 0.05) + 0.1 s1 c0 + 0.1 s0 c1)
-    ///     + s1 (0.3 sγ c0 + 0.3 s0 cγ c2) + c1 (0.3 sγ s0 - 0.3 cγ c0 c2)
-    /// [y, vx] = s2 (-s1 s0 + c1 c0)
-    /// [y, vy] = -c2
-    /// [y, vz] = s2 (-s1 c0 - s0 c1)
-    /// [y, wx] = c2 (s0 (s1 (0.1 cγ + 0.15) + 0.2 c1 + 0.15) + c0 (c1 (-0.1 cγ - 0.15) + 0.2 s1 - 0.1))
-    ///     + s1 c0 (0.1 sγ + 0.3 s2) + s0 c1 (0.1 sγ + 0.3 s2)
-    /// [y, wy] = s2 (s1 (-0.15 + 0.05 c0) + c1 (0.05 s0 - 0.1) - 0.15 - 0.1 cγ)
-    /// [y, wz] = c2 (s0 (c1 (0.1 cγ + 0.15) - 0.2 s1 + 0.1) + c0 (s1 (0.1 cγ + 0.15) + 0.2 c1 + 0.15) - 0.05)
-    ///     + s1 s0 (-0.1 sγ - 0.3 s2) + c1 c0 (0.1 sγ + 0.3 s2)
-    /// [z, vx] = s1 (-sγ s0 c2 + cγ c0) + c1 (sγ c0 c2 + s0 cγ)
-    /// [z, vy] = sγ s2
-    /// [z, vz] = s1 (-sγ c0 c2 - s0 cγ) + c1 (-sγ s0 c2 + cγ c0)
-    /// [z, wx] = sγ (s2 (s0 (-0.15 s1 - 0.15 - 0.2 c1) + c0 (-0.2 s1 + 0.15 c1 + 0.1)) + c2 (0.3 s1 c0 + 0.3 s0 c1))
-    ///     + cγ (0.3 s1 s0 - 0.3 c1 c0)
-    /// [z, wy] = sγ c2 (s1 (0.05 c0 - 0.15) + c1 (0.05 s0 - 0.1) - 0.15) + cγ (s1 (0.05 s0 - 0.1) + c1 (0.15 - 0.05 c0) + 0.2)
-    /// [z, wz] = sγ (s2 (s0 (0.2 s1 - 0.1 - 0.15 c1) + c0 (-0.15 s1 - 0.2 c1 - 0.15) + 0.05) + c2 (-0.3 s1 s0 + 0.3 c1 c0))
-    ///     + cγ (0.3 s1 c0 + 0.3 s0 c1)
-    /// Q_6 =
-    /// [x, rocker_right] = c2 (cγ (-0.15 s1 - 0.1 c1 - 0.15) - 0.1) + sγ (0.1 s1 - 0.2 - 0.15 c1)
-    /// [x, bogie_right] = c2 (-0.15 cγ - 0.1) - 0.2 sγ
-    /// [x, wheel_br] = -0.1
-    /// [y, rocker_right] = s2 (0.15 s1 + 0.15 + 0.1 c1 + 0.1 cγ)
-    /// [y, bogie_right] = s2 (0.15 + 0.1 cγ)
-    /// [y, steer_br] = -0.1 sγ
-    /// [z, rocker_right] = sγ c2 (0.15 s1 + 0.1 c1 + 0.15) + cγ (0.1 s1 - 0.15 c1 - 0.2)
-    /// [z, bogie_right] = 0.15 sγ c2 - 0.2 cγ
-    /// ```
-    ///
-    /// Compact angles: 0 = rocker_right, 1 = bogie_right, 2 = steer_br, γ = gamma_wheel_br.
-    ///
-    /// Operation counts: 108 add, 116 mul, 0 div, 0 sqrt, 4 sin_cos.
-    #[must_use]
-    pub fn branch_6(
-        &self,
-        q: &Joints,
-        gamma: &Gammas,
-    ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 4>) {
-        let rocker_right = q[7];
-        let bogie_right = q[10];
-        let steer_br = q[12];
-        let gamma_wheel_br = gamma[5];
-        let (s_gamma_wheel_br, c_gamma_wheel_br) = ::awr_core::sin_cos(gamma_wheel_br);
-        let (s_rocker_right, c_rocker_right) = ::awr_core::sin_cos(rocker_right);
-        let t0 = s_gamma_wheel_br * c_rocker_right;
-        let t1 = s_rocker_right * c_gamma_wheel_br;
-        let (s_steer_br, c_steer_br) = ::awr_core::sin_cos(steer_br);
-        let t2 = t1 * c_steer_br;
-        let t3 = t0 + t2;
-        let (s_bogie_right, c_bogie_right) = ::awr_core::sin_cos(bogie_right);
-        let t4 = s_bogie_right * t3;
-        let t5 = s_gamma_wheel_br * s_rocker_right;
-        let t6 = c_gamma_wheel_br * c_rocker_right;
-        let t7 = t6 * c_steer_br;
-        let t8 = t5 - t7;
-        let t9 = c_bogie_right * t8;
-        let t10 = t4 + t9;
-        let t11 = s_steer_br * c_gamma_wheel_br;
-        let t12 = -t11;
-        let t13 = t7 - t5;
-        let t14 = s_bogie_right * t13;
-        let t15 = c_bogie_right * t3;
-        let t16 = t14 + t15;
-        let t17 = 0.15000000000000002 * s_bogie_right;
-        let t18 = 0.2 * c_bogie_right;
-        let t19 = t17 + t18;
-        let t20 = t19 + 0.15;
-        let t21 = s_rocker_right * t20;
-        let t22 = 0.2 * s_bogie_right;
-        let t23 = 0.15000000000000002 * c_bogie_right;
-        let t24 = t22 - t23;
-        let t25 = t24 - 0.1;
-        let t26 = c_rocker_right * t25;
-        let t27 = t21 + t26;
-        let t28 = c_gamma_wheel_br * t27;
-        let t29 = s_bogie_right * s_rocker_right;
-        let t30 = c_bogie_right * c_rocker_right;
-        let t31 = 0.1 * t29;
-        let t32 = 0.1 * t30;
-        let t33 = t31 - t32;
-        let t34 = t28 + t33;
-        let t35 = s_steer_br * t34;
-        let t36 = 0.3 * t5;
-        let t37 = 0.3 * t7;
-        let t38 = t36 - t37;
-        let t39 = s_bogie_right * t38;
-        let t40 = 0.3 * t0;
-        let t41 = -t40;
-        let t42 = 0.3 * t2;
-        let t43 = t41 - t42;
-        let t44 = c_bogie_right * t43;
-        let t45 = t39 + t44;
-        let t46 = t35 + t45;
-        let t47 = 0.05 * c_rocker_right;
-        let t48 = 0.15 - t47;
-        let t49 = s_bogie_right * t48;
-        let t50 = 0.05 * s_rocker_right;
-        let t51 = 0.1 - t50;
-        let t52 = c_bogie_right * t51;
-        let t53 = t52 + 0.15000000000000002;
-        let t54 = t49 + t53;
-        let t55 = c_gamma_wheel_br * t54;
-        let t56 = t55 + 0.1;
-        let t57 = c_steer_br * t56;
-        let t58 = t50 - 0.1;
-        let t59 = s_bogie_right * t58;
-        let t60 = c_bogie_right * t48;
-        let t61 = t60 + 0.2;
-        let t62 = t59 + t61;
-        let t63 = s_gamma_wheel_br * t62;
-        let t64 = t57 + t63;
-        let t65 = t23 + 0.1;
-        let t66 = t65 - t22;
-        let t67 = s_rocker_right * t66;
-        let t68 = c_rocker_right * t20;
-        let t69 = t68 + (-0.05);
-        let t70 = t67 + t69;
-        let t71 = c_gamma_wheel_br * t70;
-        let t72 = s_bogie_right * c_rocker_right;
-        let t73 = s_rocker_right * c_bogie_right;
-        let t74 = 0.1 * t72;
-        let t75 = 0.1 * t73;
-        let t76 = t74 + t75;
-        let t77 = t71 + t76;
-        let t78 = s_steer_br * t77;
-        let t79 = t40 + t42;
-        let t80 = s_bogie_right * t79;
-        let t81 = c_bogie_right * t38;
-        let t82 = t80 + t81;
-        let t83 = t78 + t82;
-        let t84 = t30 - t29;
-        let t85 = s_steer_br * t84;
-        let t86 = -c_steer_br;
-        let t87 = -t72;
-        let t88 = t87 - t73;
-        let t89 = s_steer_br * t88;
-        let t90 = 0.1 * c_gamma_wheel_br;
-        let t91 = t90 + 0.15000000000000002;
-        let t92 = s_bogie_right * t91;
-        let t93 = t18 + 0.15;
-        let t94 = t92 + t93;
-        let t95 = s_rocker_right * t94;
-        let t96 = -t90;
-        let t97 = t96 - 0.15000000000000002;
-        let t98 = c_bogie_right * t97;
-        let t99 = t22 - 0.1;
-        let t100 = t98 + t99;
-        let t101 = c_rocker_right * t100;
-        let t102 = t95 + t101;
-        let t103 = c_steer_br * t102;
-        let t104 = 0.1 * s_gamma_wheel_br;
-        let t105 = 0.30000000000000004 * s_steer_br;
-        let t106 = t104 + t105;
-        let t107 = c_rocker_right * t106;
-        let t108 = s_bogie_right * t107;
-        let t109 = c_bogie_right * t106;
-        let t110 = s_rocker_right * t109;
-        let t111 = t108 + t110;
-        let t112 = t103 + t111;
-        let t113 = t47 - 0.15;
-        let t114 = s_bogie_right * t113;
-        let t115 = c_bogie_right * t58;
-        let t116 = (-0.15000000000000002) - t90;
-        let t117 = t115 + t116;
-        let t118 = t114 + t117;
-        let t119 = s_steer_br * t118;
-        let t120 = c_bogie_right * t91;
-        let t121 = 0.1 - t22;
-        let t122 = t120 + t121;
-        let t123 = s_rocker_right * t122;
-        let t124 = c_rocker_right * t94;
-        let t125 = t124 + (-0.049999999999999996);
-        let t126 = t123 + t125;
-        let t127 = c_steer_br * t126;
-        let t128 = -t104;
-        let t129 = t128 - t105;
-        let t130 = s_rocker_right * t129;
-        let t131 = s_bogie_right * t130;
-        let t132 = c_bogie_right * t107;
-        let t133 = t131 + t132;
-        let t134 = t127 + t133;
-        let t135 = t5 * c_steer_br;
-        let t136 = t6 - t135;
-        let t137 = s_bogie_right * t136;
-        let t138 = t0 * c_steer_br;
-        let t139 = t138 + t1;
-        let t140 = c_bogie_right * t139;
-        let t141 = t137 + t140;
-        let t142 = s_gamma_wheel_br * s_steer_br;
-        let t143 = -t138;
-        let t144 = t143 - t1;
-        let t145 = s_bogie_right * t144;
-        let t146 = c_bogie_right * t136;
-        let t147 = t145 + t146;
-        let t148 = -t17;
-        let t149 = t148 - 0.15;
-        let t150 = t149 - t18;
-        let t151 = s_rocker_right * t150;
-        let t152 = c_rocker_right * t66;
-        let t153 = t151 + t152;
-        let t154 = s_steer_br * t153;
-        let t155 = 0.3 * t72;
-        let t156 = 0.3 * t73;
-        let t157 = t155 + t156;
-        let t158 = c_steer_br * t157;
-        let t159 = t154 + t158;
-        let t160 = s_gamma_wheel_br * t159;
-        let t161 = 0.3 * t29;
-        let t162 = 0.3 * t30;
-        let t163 = t161 - t162;
-        let t164 = c_gamma_wheel_br * t163;
-        let t165 = t160 + t164;
-        let t166 = t115 + (-0.15000000000000002);
-        let t167 = t114 + t166;
-        let t168 = c_steer_br * t167;
-        let t169 = s_gamma_wheel_br * t168;
-        let t170 = c_gamma_wheel_br * t62;
-        let t171 = t169 + t170;
-        let t172 = t99 - t23;
-        let t173 = s_rocker_right * t172;
-        let t174 = t148 - t18;
-        let t175 = t174 - 0.15;
-        let t176 = c_rocker_right * t175;
-        let t177 = t176 + 0.05;
-        let t178 = t173 + t177;
-        let t179 = s_steer_br * t178;
-        let t180 = t162 - t161;
-        let t181 = c_steer_br * t180;
-        let t182 = t179 + t181;
-        let t183 = s_gamma_wheel_br * t182;
-        let t184 = c_gamma_wheel_br * t157;
-        let t185 = t183 + t184;
-        let t186 = 0.15 * s_bogie_right;
-        let t187 = -t186;
-        let t188 = 0.1 * c_bogie_right;
-        let t189 = t187 - t188;
-        let t190 = t189 - 0.15000000000000002;
-        let t191 = c_gamma_wheel_br * t190;
-        let t192 = t191 + (-0.1);
-        let t193 = c_steer_br * t192;
-        let t194 = 0.1 * s_bogie_right;
-        let t195 = t194 - 0.2;
-        let t196 = 0.15 * c_bogie_right;
-        let t197 = t195 - t196;
-        let t198 = s_gamma_wheel_br * t197;
-        let t199 = t193 + t198;
-        let t200 = 0.15000000000000002 * c_gamma_wheel_br;
-        let t201 = -t200;
-        let t202 = t201 - 0.1;
-        let t203 = c_steer_br * t202;
-        let t204 = 0.2 * s_gamma_wheel_br;
-        let t205 = -t204;
-        let t206 = t203 + t205;
-        let t207 = t186 + 0.15000000000000002;
-        let t208 = t207 + t188;
-        let t209 = t208 + t90;
-        let t210 = s_steer_br * t209;
-        let t211 = s_steer_br * t91;
-        let t212 = t186 + t188;
-        let t213 = t212 + 0.15000000000000002;
-        let t214 = c_steer_br * t213;
-        let t215 = s_gamma_wheel_br * t214;
-        let t216 = t194 - t196;
-        let t217 = t216 - 0.2;
-        let t218 = c_gamma_wheel_br * t217;
-        let t219 = t215 + t218;
-        let t220 = s_gamma_wheel_br * c_steer_br;
-        let t221 = 0.15000000000000002 * t220;
-        let t222 = 0.2 * c_gamma_wheel_br;
-        let t223 = t221 - t222;
-        let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
-        p_i[(0, 0)] = t10;
-        p_i[(0, 1)] = t12;
-        p_i[(0, 2)] = t16;
-        p_i[(0, 3)] = t46;
-        p_i[(0, 4)] = t64;
-        p_i[(0, 5)] = t83;
-        p_i[(1, 0)] = t85;
-        p_i[(1, 1)] = t86;
-        p_i[(1, 2)] = t89;
-        p_i[(1, 3)] = t112;
-        p_i[(1, 4)] = t119;
-        p_i[(1, 5)] = t134;
-        p_i[(2, 0)] = t141;
-        p_i[(2, 1)] = t142;
-        p_i[(2, 2)] = t147;
-        p_i[(2, 3)] = t165;
-        p_i[(2, 4)] = t171;
-        p_i[(2, 5)] = t185;
-        let mut q_i = <::nalgebra::SMatrix<f64, 3, 4>>::zeros();
-        q_i[(0, 0)] = t199;
-        q_i[(0, 1)] = t206;
-        q_i[(0, 3)] = -0.1;
-        q_i[(1, 0)] = t210;
-        q_i[(1, 1)] = t211;
-        q_i[(1, 2)] = t128;
-        q_i[(2, 0)] = t219;
-        q_i[(2, 1)] = t223;
-        (p_i, q_i)
-    }
-    /// Inverse kinematics: every joint rate from the twist by least squares, group by
-    /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
-    /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
-    /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn inverse_step(
-        &self,
-        q: &Joints,
-        gamma: &Gammas,
-        xdot: &Body,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let (p, qm) = self.constraints(q, gamma);
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = [0.0; NUM_JOINTS];
-        let mut report = ::awr_core::StepReport::default();
-        let mut res2 = 0.0;
-        {
-            const ROWS: [usize; 9] = [0, 1, 2, 3, 4, 5, 6, 7, 8];
-            const COLS: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
-            let pg = ::nalgebra::SMatrix::<
-                f64,
-                9,
-                NUM_BODY,
-            >::from_fn(|i, j| p[(ROWS[i], j)]);
-            let qg = ::nalgebra::SMatrix::<
-                f64,
-                9,
-                7,
-            >::from_fn(|i, j| qm[(ROWS[i], COLS[j])]);
-            const BCOLS: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+        /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
+        /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
+        ///
+        /// Operation counts: 415 add, 442 mul, 0 div, 0 sqrt, 14 sin_cos.
+        #[must_use]
+        pub fn constraints(&self, q: &Joints, gamma: &Gammas) -> (PMatrix, QMatrix) {
+            let rocker_left = q[0];
+            let steer_fl = q[1];
+            let bogie_left = q[3];
+            let steer_bl = q[5];
+            let rocker_right = q[7];
+            let steer_fr = q[8];
+            let bogie_right = q[10];
+            let steer_br = q[12];
+            let gamma_wheel_fl = gamma[0];
+            let gamma_wheel_ml = gamma[1];
+            let gamma_wheel_bl = gamma[2];
+            let gamma_wheel_fr = gamma[3];
+            let gamma_wheel_mr = gamma[4];
+            let gamma_wheel_br = gamma[5];
+            let (s_gamma_wheel_fl, c_gamma_wheel_fl) = ::awr_core::sin_cos(
+                gamma_wheel_fl,
+            );
+            let (s_rocker_left, c_rocker_left) = ::awr_core::sin_cos(rocker_left);
+            let t0 = s_gamma_wheel_fl * s_rocker_left;
+            let t1 = c_gamma_wheel_fl * c_rocker_left;
+            let (s_steer_fl, c_steer_fl) = ::awr_core::sin_cos(steer_fl);
+            let t2 = t1 * c_steer_fl;
+            let t3 = t0 - t2;
+            let t4 = s_steer_fl * c_gamma_wheel_fl;
+            let t5 = -t4;
+            let t6 = s_gamma_wheel_fl * c_rocker_left;
+            let t7 = s_rocker_left * c_gamma_wheel_fl;
+            let t8 = t7 * c_steer_fl;
+            let t9 = t6 + t8;
+            let t10 = 0.3 * s_rocker_left;
+            let t11 = -t10;
+            let t12 = 0.25 * c_rocker_left;
+            let t13 = t11 - t12;
+            let t14 = c_gamma_wheel_fl * t13;
+            let t15 = 0.1 * c_rocker_left;
+            let t16 = -t15;
+            let t17 = t14 + t16;
+            let t18 = s_steer_fl * t17;
+            let t19 = 0.3 * t6;
+            let t20 = 0.30000000000000004 * t8;
+            let t21 = t19 + t20;
+            let t22 = t18 + t21;
+            let t23 = 0.05 * s_rocker_left;
+            let t24 = 0.25 - t23;
+            let t25 = c_gamma_wheel_fl * t24;
+            let t26 = t25 + 0.1;
+            let t27 = c_steer_fl * t26;
+            let t28 = 0.05 * c_rocker_left;
+            let t29 = (-0.3) - t28;
+            let t30 = s_gamma_wheel_fl * t29;
+            let t31 = t27 + t30;
+            let t32 = 0.25 * s_rocker_left;
+            let t33 = t32 - 0.05;
+            let t34 = 0.3 * c_rocker_left;
+            let t35 = t33 - t34;
+            let t36 = c_gamma_wheel_fl * t35;
+            let t37 = 0.1 * s_rocker_left;
+            let t38 = t36 + t37;
+            let t39 = s_steer_fl * t38;
+            let t40 = 0.30000000000000004 * t2;
+            let t41 = 0.3 * t0;
+            let t42 = t40 - t41;
+            let t43 = t39 + t42;
+            let t44 = s_steer_fl * c_rocker_left;
+            let t45 = -c_steer_fl;
+            let t46 = s_rocker_left * s_steer_fl;
+            let t47 = -t46;
+            let t48 = 0.1 * s_gamma_wheel_fl;
+            let t49 = 0.30000000000000004 * s_steer_fl;
+            let t50 = t48 - t49;
+            let t51 = 0.3 * c_steer_fl;
+            let t52 = t50 - t51;
+            let t53 = s_rocker_left * t52;
+            let t54 = 0.1 * c_gamma_wheel_fl;
+            let t55 = -t54;
+            let t56 = t55 - 0.25;
+            let t57 = c_steer_fl * t56;
+            let t58 = c_rocker_left * t57;
+            let t59 = t53 + t58;
+            let t60 = t23 - 0.25;
+            let t61 = t60 - t54;
+            let t62 = s_steer_fl * t61;
+            let t63 = t54 + 0.25;
+            let t64 = s_rocker_left * t63;
+            let t65 = -t34;
+            let t66 = t65 - 0.049999999999999996;
+            let t67 = t64 + t66;
+            let t68 = c_steer_fl * t67;
+            let t69 = c_rocker_left * t50;
+            let t70 = t68 + t69;
+            let t71 = t6 * c_steer_fl;
+            let t72 = t71 + t7;
+            let t73 = s_gamma_wheel_fl * s_steer_fl;
+            let t74 = t0 * c_steer_fl;
+            let t75 = t1 - t74;
+            let t76 = 0.3 * s_steer_fl;
+            let t77 = 0.30000000000000004 * c_steer_fl;
+            let t78 = t76 - t77;
+            let t79 = s_rocker_left * t78;
+            let t80 = 0.25 * t44;
+            let t81 = t79 + t80;
+            let t82 = s_gamma_wheel_fl * t81;
+            let t83 = 0.3 * t1;
+            let t84 = t82 + t83;
+            let t85 = c_steer_fl * t60;
+            let t86 = s_gamma_wheel_fl * t85;
+            let t87 = c_gamma_wheel_fl * t29;
+            let t88 = t86 + t87;
+            let t89 = 0.05 + t34;
+            let t90 = t89 - t32;
+            let t91 = s_steer_fl * t90;
+            let t92 = c_rocker_left * c_steer_fl;
+            let t93 = 0.30000000000000004 * t92;
+            let t94 = -t93;
+            let t95 = t91 + t94;
+            let t96 = s_gamma_wheel_fl * t95;
+            let t97 = 0.3 * t7;
+            let t98 = -t97;
+            let t99 = t96 + t98;
+            let (s_gamma_wheel_ml, c_gamma_wheel_ml) = ::awr_core::sin_cos(
+                gamma_wheel_ml,
+            );
+            let t100 = s_gamma_wheel_ml * c_rocker_left;
+            let t101 = s_rocker_left * c_gamma_wheel_ml;
+            let t102 = t100 + t101;
+            let (s_bogie_left, c_bogie_left) = ::awr_core::sin_cos(bogie_left);
+            let t103 = s_bogie_left * t102;
+            let t104 = s_gamma_wheel_ml * s_rocker_left;
+            let t105 = c_gamma_wheel_ml * c_rocker_left;
+            let t106 = t104 - t105;
+            let t107 = c_bogie_left * t106;
+            let t108 = t103 + t107;
+            let t109 = t105 - t104;
+            let t110 = s_bogie_left * t109;
+            let t111 = c_bogie_left * t102;
+            let t112 = t110 + t111;
+            let t113 = 0.3 * t105;
+            let t114 = 0.3 * t104;
+            let t115 = t113 - t114;
+            let t116 = s_bogie_left * t115;
+            let t117 = 0.3 * t100;
+            let t118 = 0.3 * t101;
+            let t119 = t117 + t118;
+            let t120 = c_bogie_left * t119;
+            let t121 = t116 + t120;
+            let t122 = t23 - 0.1;
+            let t123 = s_bogie_left * t122;
+            let t124 = 0.15 - t28;
+            let t125 = c_bogie_left * t124;
+            let t126 = t125 + (-0.12);
+            let t127 = t123 + t126;
+            let t128 = s_gamma_wheel_ml * t127;
+            let t129 = s_bogie_left * t124;
+            let t130 = 0.1 - t23;
+            let t131 = c_bogie_left * t130;
+            let t132 = t131 + 0.15;
+            let t133 = t129 + t132;
+            let t134 = c_gamma_wheel_ml * t133;
+            let t135 = t134 + 0.1;
+            let t136 = t128 + t135;
+            let t137 = -t117;
+            let t138 = t137 - t118;
+            let t139 = s_bogie_left * t138;
+            let t140 = c_bogie_left * t115;
+            let t141 = t139 + t140;
+            let t142 = 0.1 * c_gamma_wheel_ml;
+            let t143 = 0.15 + t142;
+            let t144 = s_bogie_left * t143;
+            let t145 = 0.1 * s_gamma_wheel_ml;
+            let t146 = t145 - 0.12;
+            let t147 = c_bogie_left * t146;
+            let t148 = t147 + 0.15;
+            let t149 = t144 + t148;
+            let t150 = s_rocker_left * t149;
+            let t151 = s_bogie_left * t146;
+            let t152 = -t142;
+            let t153 = t152 - 0.15;
+            let t154 = c_bogie_left * t153;
+            let t155 = t154 + (-0.1);
+            let t156 = t151 + t155;
+            let t157 = c_rocker_left * t156;
+            let t158 = t150 + t157;
+            let t159 = 0.12 - t145;
+            let t160 = s_bogie_left * t159;
+            let t161 = c_bogie_left * t143;
+            let t162 = t161 + 0.1;
+            let t163 = t160 + t162;
+            let t164 = s_rocker_left * t163;
+            let t165 = c_rocker_left * t149;
+            let t166 = t165 + (-0.05);
+            let t167 = t164 + t166;
+            let t168 = -t100;
+            let t169 = t168 - t101;
+            let t170 = s_bogie_left * t169;
+            let t171 = c_bogie_left * t109;
+            let t172 = t170 + t171;
+            let t173 = t28 - 0.15;
+            let t174 = s_bogie_left * t173;
+            let t175 = c_bogie_left * t122;
+            let t176 = t175 + (-0.15);
+            let t177 = t174 + t176;
+            let t178 = s_gamma_wheel_ml * t177;
+            let t179 = c_gamma_wheel_ml * t127;
+            let t180 = t178 + t179;
+            let t181 = t114 - t113;
+            let t182 = s_bogie_left * t181;
+            let t183 = c_bogie_left * t138;
+            let t184 = t182 + t183;
+            let (s_gamma_wheel_bl, c_gamma_wheel_bl) = ::awr_core::sin_cos(
+                gamma_wheel_bl,
+            );
+            let t185 = s_gamma_wheel_bl * c_rocker_left;
+            let t186 = s_rocker_left * c_gamma_wheel_bl;
+            let (s_steer_bl, c_steer_bl) = ::awr_core::sin_cos(steer_bl);
+            let t187 = t186 * c_steer_bl;
+            let t188 = t185 + t187;
+            let t189 = s_bogie_left * t188;
+            let t190 = s_gamma_wheel_bl * s_rocker_left;
+            let t191 = c_gamma_wheel_bl * c_rocker_left;
+            let t192 = t191 * c_steer_bl;
+            let t193 = t190 - t192;
+            let t194 = c_bogie_left * t193;
+            let t195 = t189 + t194;
+            let t196 = s_steer_bl * c_gamma_wheel_bl;
+            let t197 = -t196;
+            let t198 = t192 - t190;
+            let t199 = s_bogie_left * t198;
+            let t200 = c_bogie_left * t188;
+            let t201 = t199 + t200;
+            let t202 = 0.15000000000000002 * s_bogie_left;
+            let t203 = 0.2 * c_bogie_left;
+            let t204 = t202 + t203;
+            let t205 = t204 + 0.15;
+            let t206 = s_rocker_left * t205;
+            let t207 = 0.2 * s_bogie_left;
+            let t208 = 0.15000000000000002 * c_bogie_left;
+            let t209 = t207 - t208;
+            let t210 = t209 - 0.1;
+            let t211 = c_rocker_left * t210;
+            let t212 = t206 + t211;
+            let t213 = c_gamma_wheel_bl * t212;
+            let t214 = s_bogie_left * s_rocker_left;
+            let t215 = c_bogie_left * c_rocker_left;
+            let t216 = 0.1 * t214;
+            let t217 = 0.1 * t215;
+            let t218 = t216 - t217;
+            let t219 = t213 + t218;
+            let t220 = s_steer_bl * t219;
+            let t221 = 0.3 * t192;
+            let t222 = 0.3 * t190;
+            let t223 = t221 - t222;
+            let t224 = s_bogie_left * t223;
+            let t225 = 0.3 * t185;
+            let t226 = 0.3 * t187;
+            let t227 = t225 + t226;
+            let t228 = c_bogie_left * t227;
+            let t229 = t224 + t228;
+            let t230 = t220 + t229;
+            let t231 = t131 + 0.15000000000000002;
+            let t232 = t129 + t231;
+            let t233 = c_gamma_wheel_bl * t232;
+            let t234 = t233 + 0.1;
+            let t235 = c_steer_bl * t234;
+            let t236 = t125 + 0.2;
+            let t237 = t123 + t236;
+            let t238 = s_gamma_wheel_bl * t237;
+            let t239 = t235 + t238;
+            let t240 = t208 + 0.1;
+            let t241 = t240 - t207;
+            let t242 = s_rocker_left * t241;
+            let t243 = c_rocker_left * t205;
+            let t244 = t243 + (-0.05);
+            let t245 = t242 + t244;
+            let t246 = c_gamma_wheel_bl * t245;
+            let t247 = s_bogie_left * c_rocker_left;
+            let t248 = s_rocker_left * c_bogie_left;
+            let t249 = 0.1 * t247;
+            let t250 = 0.1 * t248;
+            let t251 = t249 + t250;
+            let t252 = t246 + t251;
+            let t253 = s_steer_bl * t252;
+            let t254 = -t225;
+            let t255 = t254 - t226;
+            let t256 = s_bogie_left * t255;
+            let t257 = c_bogie_left * t223;
+            let t258 = t256 + t257;
+            let t259 = t253 + t258;
+            let t260 = t215 - t214;
+            let t261 = s_steer_bl * t260;
+            let t262 = -c_steer_bl;
+            let t263 = -t247;
+            let t264 = t263 - t248;
+            let t265 = s_steer_bl * t264;
+            let t266 = 0.1 * c_gamma_wheel_bl;
+            let t267 = t266 + 0.15000000000000002;
+            let t268 = s_bogie_left * t267;
+            let t269 = t203 + 0.15;
+            let t270 = t268 + t269;
+            let t271 = s_rocker_left * t270;
+            let t272 = -t266;
+            let t273 = t272 - 0.15000000000000002;
+            let t274 = c_bogie_left * t273;
+            let t275 = t207 - 0.1;
+            let t276 = t274 + t275;
+            let t277 = c_rocker_left * t276;
+            let t278 = t271 + t277;
+            let t279 = c_steer_bl * t278;
+            let t280 = 0.1 * s_gamma_wheel_bl;
+            let t281 = 0.30000000000000004 * s_steer_bl;
+            let t282 = t280 - t281;
+            let t283 = c_rocker_left * t282;
+            let t284 = s_bogie_left * t283;
+            let t285 = c_bogie_left * t282;
+            let t286 = s_rocker_left * t285;
+            let t287 = t284 + t286;
+            let t288 = t279 + t287;
+            let t289 = (-0.15000000000000002) - t266;
+            let t290 = t175 + t289;
+            let t291 = t174 + t290;
+            let t292 = s_steer_bl * t291;
+            let t293 = c_bogie_left * t267;
+            let t294 = 0.1 - t207;
+            let t295 = t293 + t294;
+            let t296 = s_rocker_left * t295;
+            let t297 = c_rocker_left * t270;
+            let t298 = t297 + (-0.049999999999999996);
+            let t299 = t296 + t298;
+            let t300 = c_steer_bl * t299;
+            let t301 = t281 - t280;
+            let t302 = s_rocker_left * t301;
+            let t303 = s_bogie_left * t302;
+            let t304 = c_bogie_left * t283;
+            let t305 = t303 + t304;
+            let t306 = t300 + t305;
+            let t307 = t190 * c_steer_bl;
+            let t308 = t191 - t307;
+            let t309 = s_bogie_left * t308;
+            let t310 = t185 * c_steer_bl;
+            let t311 = t310 + t186;
+            let t312 = c_bogie_left * t311;
+            let t313 = t309 + t312;
+            let t314 = s_gamma_wheel_bl * s_steer_bl;
+            let t315 = -t310;
+            let t316 = t315 - t186;
+            let t317 = s_bogie_left * t316;
+            let t318 = c_bogie_left * t308;
+            let t319 = t317 + t318;
+            let t320 = -t202;
+            let t321 = t320 - 0.15;
+            let t322 = t321 - t203;
+            let t323 = s_rocker_left * t322;
+            let t324 = c_rocker_left * t241;
+            let t325 = t323 + t324;
+            let t326 = s_steer_bl * t325;
+            let t327 = 0.3 * t247;
+            let t328 = -t327;
+            let t329 = 0.3 * t248;
+            let t330 = t328 - t329;
+            let t331 = c_steer_bl * t330;
+            let t332 = t326 + t331;
+            let t333 = s_gamma_wheel_bl * t332;
+            let t334 = 0.3 * t215;
+            let t335 = 0.3 * t214;
+            let t336 = t334 - t335;
+            let t337 = c_gamma_wheel_bl * t336;
+            let t338 = t333 + t337;
+            let t339 = t175 + (-0.15000000000000002);
+            let t340 = t174 + t339;
+            let t341 = c_steer_bl * t340;
+            let t342 = s_gamma_wheel_bl * t341;
+            let t343 = c_gamma_wheel_bl * t237;
+            let t344 = t342 + t343;
+            let t345 = t275 - t208;
+            let t346 = s_rocker_left * t345;
+            let t347 = t320 - t203;
+            let t348 = t347 - 0.15;
+            let t349 = c_rocker_left * t348;
+            let t350 = t349 + 0.05;
+            let t351 = t346 + t350;
+            let t352 = s_steer_bl * t351;
+            let t353 = t335 - t334;
+            let t354 = c_steer_bl * t353;
+            let t355 = t352 + t354;
+            let t356 = s_gamma_wheel_bl * t355;
+            let t357 = c_gamma_wheel_bl * t330;
+            let t358 = t356 + t357;
+            let (s_gamma_wheel_fr, c_gamma_wheel_fr) = ::awr_core::sin_cos(
+                gamma_wheel_fr,
+            );
+            let (s_rocker_right, c_rocker_right) = ::awr_core::sin_cos(rocker_right);
+            let t359 = s_gamma_wheel_fr * s_rocker_right;
+            let t360 = c_gamma_wheel_fr * c_rocker_right;
+            let (s_steer_fr, c_steer_fr) = ::awr_core::sin_cos(steer_fr);
+            let t361 = t360 * c_steer_fr;
+            let t362 = t359 - t361;
+            let t363 = s_steer_fr * c_gamma_wheel_fr;
+            let t364 = -t363;
+            let t365 = s_gamma_wheel_fr * c_rocker_right;
+            let t366 = s_rocker_right * c_gamma_wheel_fr;
+            let t367 = t366 * c_steer_fr;
+            let t368 = t365 + t367;
+            let t369 = 0.3 * s_rocker_right;
+            let t370 = -t369;
+            let t371 = 0.25 * c_rocker_right;
+            let t372 = t370 - t371;
+            let t373 = c_gamma_wheel_fr * t372;
+            let t374 = 0.1 * c_rocker_right;
+            let t375 = -t374;
+            let t376 = t373 + t375;
+            let t377 = s_steer_fr * t376;
+            let t378 = 0.3 * t365;
+            let t379 = -t378;
+            let t380 = 0.30000000000000004 * t367;
+            let t381 = t379 - t380;
+            let t382 = t377 + t381;
+            let t383 = 0.05 * s_rocker_right;
+            let t384 = 0.25 - t383;
+            let t385 = c_gamma_wheel_fr * t384;
+            let t386 = t385 + 0.1;
+            let t387 = c_steer_fr * t386;
+            let t388 = 0.05 * c_rocker_right;
+            let t389 = (-0.3) - t388;
+            let t390 = s_gamma_wheel_fr * t389;
+            let t391 = t387 + t390;
+            let t392 = 0.25 * s_rocker_right;
+            let t393 = t392 - 0.05;
+            let t394 = 0.3 * c_rocker_right;
+            let t395 = t393 - t394;
+            let t396 = c_gamma_wheel_fr * t395;
+            let t397 = 0.1 * s_rocker_right;
+            let t398 = t396 + t397;
+            let t399 = s_steer_fr * t398;
+            let t400 = 0.3 * t359;
+            let t401 = 0.30000000000000004 * t361;
+            let t402 = t400 - t401;
+            let t403 = t399 + t402;
+            let t404 = s_steer_fr * c_rocker_right;
+            let t405 = -c_steer_fr;
+            let t406 = s_rocker_right * s_steer_fr;
+            let t407 = -t406;
+            let t408 = 0.1 * s_gamma_wheel_fr;
+            let t409 = 0.30000000000000004 * s_steer_fr;
+            let t410 = t408 + t409;
+            let t411 = 0.3 * c_steer_fr;
+            let t412 = t410 - t411;
+            let t413 = s_rocker_right * t412;
+            let t414 = 0.1 * c_gamma_wheel_fr;
+            let t415 = -t414;
+            let t416 = t415 - 0.25;
+            let t417 = c_steer_fr * t416;
+            let t418 = c_rocker_right * t417;
+            let t419 = t413 + t418;
+            let t420 = t383 - 0.25;
+            let t421 = t420 - t414;
+            let t422 = s_steer_fr * t421;
+            let t423 = t414 + 0.25;
+            let t424 = s_rocker_right * t423;
+            let t425 = -t394;
+            let t426 = t425 - 0.049999999999999996;
+            let t427 = t424 + t426;
+            let t428 = c_steer_fr * t427;
+            let t429 = c_rocker_right * t410;
+            let t430 = t428 + t429;
+            let t431 = t365 * c_steer_fr;
+            let t432 = t431 + t366;
+            let t433 = s_gamma_wheel_fr * s_steer_fr;
+            let t434 = t359 * c_steer_fr;
+            let t435 = t360 - t434;
+            let t436 = 0.3 * s_steer_fr;
+            let t437 = 0.30000000000000004 * c_steer_fr;
+            let t438 = t436 + t437;
+            let t439 = s_rocker_right * t438;
+            let t440 = 0.25 * t404;
+            let t441 = t439 + t440;
+            let t442 = s_gamma_wheel_fr * t441;
+            let t443 = 0.3 * t360;
+            let t444 = -t443;
+            let t445 = t442 + t444;
+            let t446 = c_steer_fr * t420;
+            let t447 = s_gamma_wheel_fr * t446;
+            let t448 = c_gamma_wheel_fr * t389;
+            let t449 = t447 + t448;
+            let t450 = 0.05 + t394;
+            let t451 = t450 - t392;
+            let t452 = s_steer_fr * t451;
+            let t453 = c_rocker_right * c_steer_fr;
+            let t454 = 0.30000000000000004 * t453;
+            let t455 = t452 + t454;
+            let t456 = s_gamma_wheel_fr * t455;
+            let t457 = 0.3 * t366;
+            let t458 = t456 + t457;
+            let (s_gamma_wheel_mr, c_gamma_wheel_mr) = ::awr_core::sin_cos(
+                gamma_wheel_mr,
+            );
+            let t459 = s_gamma_wheel_mr * c_rocker_right;
+            let t460 = s_rocker_right * c_gamma_wheel_mr;
+            let t461 = t459 + t460;
+            let (s_bogie_right, c_bogie_right) = ::awr_core::sin_cos(bogie_right);
+            let t462 = s_bogie_right * t461;
+            let t463 = s_gamma_wheel_mr * s_rocker_right;
+            let t464 = c_gamma_wheel_mr * c_rocker_right;
+            let t465 = t463 - t464;
+            let t466 = c_bogie_right * t465;
+            let t467 = t462 + t466;
+            let t468 = t464 - t463;
+            let t469 = s_bogie_right * t468;
+            let t470 = c_bogie_right * t461;
+            let t471 = t469 + t470;
+            let t472 = 0.3 * t463;
+            let t473 = 0.3 * t464;
+            let t474 = t472 - t473;
+            let t475 = s_bogie_right * t474;
+            let t476 = 0.3 * t459;
+            let t477 = -t476;
+            let t478 = 0.3 * t460;
+            let t479 = t477 - t478;
+            let t480 = c_bogie_right * t479;
+            let t481 = t475 + t480;
+            let t482 = t383 - 0.1;
+            let t483 = s_bogie_right * t482;
+            let t484 = 0.15 - t388;
+            let t485 = c_bogie_right * t484;
+            let t486 = t485 + (-0.12);
+            let t487 = t483 + t486;
+            let t488 = s_gamma_wheel_mr * t487;
+            let t489 = s_bogie_right * t484;
+            let t490 = 0.1 - t383;
+            let t491 = c_bogie_right * t490;
+            let t492 = t491 + 0.15;
+            let t493 = t489 + t492;
+            let t494 = c_gamma_wheel_mr * t493;
+            let t495 = t494 + 0.1;
+            let t496 = t488 + t495;
+            let t497 = t476 + t478;
+            let t498 = s_bogie_right * t497;
+            let t499 = c_bogie_right * t474;
+            let t500 = t498 + t499;
+            let t501 = 0.1 * c_gamma_wheel_mr;
+            let t502 = 0.15 + t501;
+            let t503 = s_bogie_right * t502;
+            let t504 = 0.1 * s_gamma_wheel_mr;
+            let t505 = t504 - 0.12;
+            let t506 = c_bogie_right * t505;
+            let t507 = t506 + 0.15;
+            let t508 = t503 + t507;
+            let t509 = s_rocker_right * t508;
+            let t510 = s_bogie_right * t505;
+            let t511 = -t501;
+            let t512 = t511 - 0.15;
+            let t513 = c_bogie_right * t512;
+            let t514 = t513 + (-0.1);
+            let t515 = t510 + t514;
+            let t516 = c_rocker_right * t515;
+            let t517 = t509 + t516;
+            let t518 = 0.12 - t504;
+            let t519 = s_bogie_right * t518;
+            let t520 = c_bogie_right * t502;
+            let t521 = t520 + 0.1;
+            let t522 = t519 + t521;
+            let t523 = s_rocker_right * t522;
+            let t524 = c_rocker_right * t508;
+            let t525 = t524 + (-0.05);
+            let t526 = t523 + t525;
+            let t527 = -t459;
+            let t528 = t527 - t460;
+            let t529 = s_bogie_right * t528;
+            let t530 = c_bogie_right * t468;
+            let t531 = t529 + t530;
+            let t532 = t388 - 0.15;
+            let t533 = s_bogie_right * t532;
+            let t534 = c_bogie_right * t482;
+            let t535 = t534 + (-0.15);
+            let t536 = t533 + t535;
+            let t537 = s_gamma_wheel_mr * t536;
+            let t538 = c_gamma_wheel_mr * t487;
+            let t539 = t537 + t538;
+            let t540 = t473 - t472;
+            let t541 = s_bogie_right * t540;
+            let t542 = c_bogie_right * t497;
+            let t543 = t541 + t542;
+            let (s_gamma_wheel_br, c_gamma_wheel_br) = ::awr_core::sin_cos(
+                gamma_wheel_br,
+            );
+            let t544 = s_gamma_wheel_br * c_rocker_right;
+            let t545 = s_rocker_right * c_gamma_wheel_br;
+            let (s_steer_br, c_steer_br) = ::awr_core::sin_cos(steer_br);
+            let t546 = t545 * c_steer_br;
+            let t547 = t544 + t546;
+            let t548 = s_bogie_right * t547;
+            let t549 = s_gamma_wheel_br * s_rocker_right;
+            let t550 = c_gamma_wheel_br * c_rocker_right;
+            let t551 = t550 * c_steer_br;
+            let t552 = t549 - t551;
+            let t553 = c_bogie_right * t552;
+            let t554 = t548 + t553;
+            let t555 = s_steer_br * c_gamma_wheel_br;
+            let t556 = -t555;
+            let t557 = t551 - t549;
+            let t558 = s_bogie_right * t557;
+            let t559 = c_bogie_right * t547;
+            let t560 = t558 + t559;
+            let t561 = 0.15000000000000002 * s_bogie_right;
+            let t562 = 0.2 * c_bogie_right;
+            let t563 = t561 + t562;
+            let t564 = t563 + 0.15;
+            let t565 = s_rocker_right * t564;
+            let t566 = 0.2 * s_bogie_right;
+            let t567 = 0.15000000000000002 * c_bogie_right;
+            let t568 = t566 - t567;
+            let t569 = t568 - 0.1;
+            let t570 = c_rocker_right * t569;
+            let t571 = t565 + t570;
+            let t572 = c_gamma_wheel_br * t571;
+            let t573 = s_bogie_right * s_rocker_right;
+            let t574 = c_bogie_right * c_rocker_right;
+            let t575 = 0.1 * t573;
+            let t576 = 0.1 * t574;
+            let t577 = t575 - t576;
+            let t578 = t572 + t577;
+            let t579 = s_steer_br * t578;
+            let t580 = 0.3 * t549;
+            let t581 = 0.3 * t551;
+            let t582 = t580 - t581;
+            let t583 = s_bogie_right * t582;
+            let t584 = 0.3 * t544;
+            let t585 = -t584;
+            let t586 = 0.3 * t546;
+            let t587 = t585 - t586;
+            let t588 = c_bogie_right * t587;
+            let t589 = t583 + t588;
+            let t590 = t579 + t589;
+            let t591 = t491 + 0.15000000000000002;
+            let t592 = t489 + t591;
+            let t593 = c_gamma_wheel_br * t592;
+            let t594 = t593 + 0.1;
+            let t595 = c_steer_br * t594;
+            let t596 = t485 + 0.2;
+            let t597 = t483 + t596;
+            let t598 = s_gamma_wheel_br * t597;
+            let t599 = t595 + t598;
+            let t600 = t567 + 0.1;
+            let t601 = t600 - t566;
+            let t602 = s_rocker_right * t601;
+            let t603 = c_rocker_right * t564;
+            let t604 = t603 + (-0.05);
+            let t605 = t602 + t604;
+            let t606 = c_gamma_wheel_br * t605;
+            let t607 = s_bogie_right * c_rocker_right;
+            let t608 = s_rocker_right * c_bogie_right;
+            let t609 = 0.1 * t607;
+            let t610 = 0.1 * t608;
+            let t611 = t609 + t610;
+            let t612 = t606 + t611;
+            let t613 = s_steer_br * t612;
+            let t614 = t584 + t586;
+            let t615 = s_bogie_right * t614;
+            let t616 = c_bogie_right * t582;
+            let t617 = t615 + t616;
+            let t618 = t613 + t617;
+            let t619 = t574 - t573;
+            let t620 = s_steer_br * t619;
+            let t621 = -c_steer_br;
+            let t622 = -t607;
+            let t623 = t622 - t608;
+            let t624 = s_steer_br * t623;
+            let t625 = 0.1 * c_gamma_wheel_br;
+            let t626 = t625 + 0.15000000000000002;
+            let t627 = s_bogie_right * t626;
+            let t628 = t562 + 0.15;
+            let t629 = t627 + t628;
+            let t630 = s_rocker_right * t629;
+            let t631 = -t625;
+            let t632 = t631 - 0.15000000000000002;
+            let t633 = c_bogie_right * t632;
+            let t634 = t566 - 0.1;
+            let t635 = t633 + t634;
+            let t636 = c_rocker_right * t635;
+            let t637 = t630 + t636;
+            let t638 = c_steer_br * t637;
+            let t639 = 0.1 * s_gamma_wheel_br;
+            let t640 = 0.30000000000000004 * s_steer_br;
+            let t641 = t639 + t640;
+            let t642 = c_rocker_right * t641;
+            let t643 = s_bogie_right * t642;
+            let t644 = c_bogie_right * t641;
+            let t645 = s_rocker_right * t644;
+            let t646 = t643 + t645;
+            let t647 = t638 + t646;
+            let t648 = (-0.15000000000000002) - t625;
+            let t649 = t534 + t648;
+            let t650 = t533 + t649;
+            let t651 = s_steer_br * t650;
+            let t652 = c_bogie_right * t626;
+            let t653 = 0.1 - t566;
+            let t654 = t652 + t653;
+            let t655 = s_rocker_right * t654;
+            let t656 = c_rocker_right * t629;
+            let t657 = t656 + (-0.049999999999999996);
+            let t658 = t655 + t657;
+            let t659 = c_steer_br * t658;
+            let t660 = -t639;
+            let t661 = t660 - t640;
+            let t662 = s_rocker_right * t661;
+            let t663 = s_bogie_right * t662;
+            let t664 = c_bogie_right * t642;
+            let t665 = t663 + t664;
+            let t666 = t659 + t665;
+            let t667 = t549 * c_steer_br;
+            let t668 = t550 - t667;
+            let t669 = s_bogie_right * t668;
+            let t670 = t544 * c_steer_br;
+            let t671 = t670 + t545;
+            let t672 = c_bogie_right * t671;
+            let t673 = t669 + t672;
+            let t674 = s_gamma_wheel_br * s_steer_br;
+            let t675 = -t670;
+            let t676 = t675 - t545;
+            let t677 = s_bogie_right * t676;
+            let t678 = c_bogie_right * t668;
+            let t679 = t677 + t678;
+            let t680 = -t561;
+            let t681 = t680 - 0.15;
+            let t682 = t681 - t562;
+            let t683 = s_rocker_right * t682;
+            let t684 = c_rocker_right * t601;
+            let t685 = t683 + t684;
+            let t686 = s_steer_br * t685;
+            let t687 = 0.3 * t607;
+            let t688 = 0.3 * t608;
+            let t689 = t687 + t688;
+            let t690 = c_steer_br * t689;
+            let t691 = t686 + t690;
+            let t692 = s_gamma_wheel_br * t691;
+            let t693 = 0.3 * t573;
+            let t694 = 0.3 * t574;
+            let t695 = t693 - t694;
+            let t696 = c_gamma_wheel_br * t695;
+            let t697 = t692 + t696;
+            let t698 = t534 + (-0.15000000000000002);
+            let t699 = t533 + t698;
+            let t700 = c_steer_br * t699;
+            let t701 = s_gamma_wheel_br * t700;
+            let t702 = c_gamma_wheel_br * t597;
+            let t703 = t701 + t702;
+            let t704 = t634 - t567;
+            let t705 = s_rocker_right * t704;
+            let t706 = t680 - t562;
+            let t707 = t706 - 0.15;
+            let t708 = c_rocker_right * t707;
+            let t709 = t708 + 0.05;
+            let t710 = t705 + t709;
+            let t711 = s_steer_br * t710;
+            let t712 = t694 - t693;
+            let t713 = c_steer_br * t712;
+            let t714 = t711 + t713;
+            let t715 = s_gamma_wheel_br * t714;
+            let t716 = c_gamma_wheel_br * t689;
+            let t717 = t715 + t716;
+            let t718 = 0.25 * c_gamma_wheel_fl;
+            let t719 = -t718;
+            let t720 = t719 - 0.1;
+            let t721 = c_steer_fl * t720;
+            let t722 = 0.3 * s_gamma_wheel_fl;
+            let t723 = t721 + t722;
+            let t724 = s_steer_fl * t63;
+            let t725 = -t48;
+            let t726 = s_gamma_wheel_fl * c_steer_fl;
+            let t727 = 0.25 * t726;
+            let t728 = 0.3 * c_gamma_wheel_fl;
+            let t729 = t727 + t728;
+            let t730 = 0.1 * s_bogie_left;
+            let t731 = t730 + 0.12;
+            let t732 = 0.15 * c_bogie_left;
+            let t733 = t731 - t732;
+            let t734 = s_gamma_wheel_ml * t733;
+            let t735 = 0.15 * s_bogie_left;
+            let t736 = -t735;
+            let t737 = 0.1 * c_bogie_left;
+            let t738 = t736 - t737;
+            let t739 = t738 - 0.15;
+            let t740 = c_gamma_wheel_ml * t739;
+            let t741 = t740 + (-0.1);
+            let t742 = t734 + t741;
+            let t743 = 0.12 * s_gamma_wheel_ml;
+            let t744 = t743 - 0.1;
+            let t745 = 0.15 * c_gamma_wheel_ml;
+            let t746 = t744 - t745;
+            let t747 = t735 + 0.15;
+            let t748 = t747 + t737;
+            let t749 = s_gamma_wheel_ml * t748;
+            let t750 = c_gamma_wheel_ml * t733;
+            let t751 = t749 + t750;
+            let t752 = 0.15 * s_gamma_wheel_ml;
+            let t753 = 0.12 * c_gamma_wheel_ml;
+            let t754 = t752 + t753;
+            let t755 = t738 - 0.15000000000000002;
+            let t756 = c_gamma_wheel_bl * t755;
+            let t757 = t756 + (-0.1);
+            let t758 = c_steer_bl * t757;
+            let t759 = t730 - 0.2;
+            let t760 = t759 - t732;
+            let t761 = s_gamma_wheel_bl * t760;
+            let t762 = t758 + t761;
+            let t763 = 0.15000000000000002 * c_gamma_wheel_bl;
+            let t764 = -t763;
+            let t765 = t764 - 0.1;
+            let t766 = c_steer_bl * t765;
+            let t767 = 0.2 * s_gamma_wheel_bl;
+            let t768 = -t767;
+            let t769 = t766 + t768;
+            let t770 = t735 + 0.15000000000000002;
+            let t771 = t770 + t737;
+            let t772 = t771 + t266;
+            let t773 = s_steer_bl * t772;
+            let t774 = s_steer_bl * t267;
+            let t775 = -t280;
+            let t776 = t735 + t737;
+            let t777 = t776 + 0.15000000000000002;
+            let t778 = c_steer_bl * t777;
+            let t779 = s_gamma_wheel_bl * t778;
+            let t780 = t730 - t732;
+            let t781 = t780 - 0.2;
+            let t782 = c_gamma_wheel_bl * t781;
+            let t783 = t779 + t782;
+            let t784 = s_gamma_wheel_bl * c_steer_bl;
+            let t785 = 0.15000000000000002 * t784;
+            let t786 = 0.2 * c_gamma_wheel_bl;
+            let t787 = t785 - t786;
+            let t788 = 0.25 * c_gamma_wheel_fr;
+            let t789 = -t788;
+            let t790 = t789 - 0.1;
+            let t791 = c_steer_fr * t790;
+            let t792 = 0.3 * s_gamma_wheel_fr;
+            let t793 = t791 + t792;
+            let t794 = s_steer_fr * t423;
+            let t795 = -t408;
+            let t796 = s_gamma_wheel_fr * c_steer_fr;
+            let t797 = 0.25 * t796;
+            let t798 = 0.3 * c_gamma_wheel_fr;
+            let t799 = t797 + t798;
+            let t800 = 0.1 * s_bogie_right;
+            let t801 = t800 + 0.12;
+            let t802 = 0.15 * c_bogie_right;
+            let t803 = t801 - t802;
+            let t804 = s_gamma_wheel_mr * t803;
+            let t805 = 0.15 * s_bogie_right;
+            let t806 = -t805;
+            let t807 = 0.1 * c_bogie_right;
+            let t808 = t806 - t807;
+            let t809 = t808 - 0.15;
+            let t810 = c_gamma_wheel_mr * t809;
+            let t811 = t810 + (-0.1);
+            let t812 = t804 + t811;
+            let t813 = 0.12 * s_gamma_wheel_mr;
+            let t814 = t813 - 0.1;
+            let t815 = 0.15 * c_gamma_wheel_mr;
+            let t816 = t814 - t815;
+            let t817 = t805 + 0.15;
+            let t818 = t817 + t807;
+            let t819 = s_gamma_wheel_mr * t818;
+            let t820 = c_gamma_wheel_mr * t803;
+            let t821 = t819 + t820;
+            let t822 = 0.15 * s_gamma_wheel_mr;
+            let t823 = 0.12 * c_gamma_wheel_mr;
+            let t824 = t822 + t823;
+            let t825 = t808 - 0.15000000000000002;
+            let t826 = c_gamma_wheel_br * t825;
+            let t827 = t826 + (-0.1);
+            let t828 = c_steer_br * t827;
+            let t829 = t800 - 0.2;
+            let t830 = t829 - t802;
+            let t831 = s_gamma_wheel_br * t830;
+            let t832 = t828 + t831;
+            let t833 = 0.15000000000000002 * c_gamma_wheel_br;
+            let t834 = -t833;
+            let t835 = t834 - 0.1;
+            let t836 = c_steer_br * t835;
+            let t837 = 0.2 * s_gamma_wheel_br;
+            let t838 = -t837;
+            let t839 = t836 + t838;
+            let t840 = t805 + 0.15000000000000002;
+            let t841 = t840 + t807;
+            let t842 = t841 + t625;
+            let t843 = s_steer_br * t842;
+            let t844 = s_steer_br * t626;
+            let t845 = t805 + t807;
+            let t846 = t845 + 0.15000000000000002;
+            let t847 = c_steer_br * t846;
+            let t848 = s_gamma_wheel_br * t847;
+            let t849 = t800 - t802;
+            let t850 = t849 - 0.2;
+            let t851 = c_gamma_wheel_br * t850;
+            let t852 = t848 + t851;
+            let t853 = s_gamma_wheel_br * c_steer_br;
+            let t854 = 0.15000000000000002 * t853;
+            let t855 = 0.2 * c_gamma_wheel_br;
+            let t856 = t854 - t855;
+            let mut p = PMatrix::zeros();
+            p[(0, 0)] = t3;
+            p[(0, 1)] = t5;
+            p[(0, 2)] = t9;
+            p[(0, 3)] = t22;
+            p[(0, 4)] = t31;
+            p[(0, 5)] = t43;
+            p[(1, 0)] = t44;
+            p[(1, 1)] = t45;
+            p[(1, 2)] = t47;
+            p[(1, 3)] = t59;
+            p[(1, 4)] = t62;
+            p[(1, 5)] = t70;
+            p[(2, 0)] = t72;
+            p[(2, 1)] = t73;
+            p[(2, 2)] = t75;
+            p[(2, 3)] = t84;
+            p[(2, 4)] = t88;
+            p[(2, 5)] = t99;
+            p[(3, 0)] = t108;
+            p[(3, 2)] = t112;
+            p[(3, 3)] = t121;
+            p[(3, 4)] = t136;
+            p[(3, 5)] = t141;
+            p[(4, 1)] = -1.0;
+            p[(4, 3)] = t158;
+            p[(4, 5)] = t167;
+            p[(5, 0)] = t112;
+            p[(5, 2)] = t172;
+            p[(5, 3)] = t141;
+            p[(5, 4)] = t180;
+            p[(5, 5)] = t184;
+            p[(6, 0)] = t195;
+            p[(6, 1)] = t197;
+            p[(6, 2)] = t201;
+            p[(6, 3)] = t230;
+            p[(6, 4)] = t239;
+            p[(6, 5)] = t259;
+            p[(7, 0)] = t261;
+            p[(7, 1)] = t262;
+            p[(7, 2)] = t265;
+            p[(7, 3)] = t288;
+            p[(7, 4)] = t292;
+            p[(7, 5)] = t306;
+            p[(8, 0)] = t313;
+            p[(8, 1)] = t314;
+            p[(8, 2)] = t319;
+            p[(8, 3)] = t338;
+            p[(8, 4)] = t344;
+            p[(8, 5)] = t358;
+            p[(9, 0)] = t362;
+            p[(9, 1)] = t364;
+            p[(9, 2)] = t368;
+            p[(9, 3)] = t382;
+            p[(9, 4)] = t391;
+            p[(9, 5)] = t403;
+            p[(10, 0)] = t404;
+            p[(10, 1)] = t405;
+            p[(10, 2)] = t407;
+            p[(10, 3)] = t419;
+            p[(10, 4)] = t422;
+            p[(10, 5)] = t430;
+            p[(11, 0)] = t432;
+            p[(11, 1)] = t433;
+            p[(11, 2)] = t435;
+            p[(11, 3)] = t445;
+            p[(11, 4)] = t449;
+            p[(11, 5)] = t458;
+            p[(12, 0)] = t467;
+            p[(12, 2)] = t471;
+            p[(12, 3)] = t481;
+            p[(12, 4)] = t496;
+            p[(12, 5)] = t500;
+            p[(13, 1)] = -1.0;
+            p[(13, 3)] = t517;
+            p[(13, 5)] = t526;
+            p[(14, 0)] = t471;
+            p[(14, 2)] = t531;
+            p[(14, 3)] = t500;
+            p[(14, 4)] = t539;
+            p[(14, 5)] = t543;
+            p[(15, 0)] = t554;
+            p[(15, 1)] = t556;
+            p[(15, 2)] = t560;
+            p[(15, 3)] = t590;
+            p[(15, 4)] = t599;
+            p[(15, 5)] = t618;
+            p[(16, 0)] = t620;
+            p[(16, 1)] = t621;
+            p[(16, 2)] = t624;
+            p[(16, 3)] = t647;
+            p[(16, 4)] = t651;
+            p[(16, 5)] = t666;
+            p[(17, 0)] = t673;
+            p[(17, 1)] = t674;
+            p[(17, 2)] = t679;
+            p[(17, 3)] = t697;
+            p[(17, 4)] = t703;
+            p[(17, 5)] = t717;
+            let mut q_mat = QMatrix::zeros();
+            q_mat[(0, 0)] = t723;
+            q_mat[(0, 2)] = -0.1;
+            q_mat[(1, 0)] = t724;
+            q_mat[(1, 1)] = t725;
+            q_mat[(2, 0)] = t729;
+            q_mat[(3, 0)] = t742;
+            q_mat[(3, 3)] = t746;
+            q_mat[(3, 4)] = -0.1;
+            q_mat[(5, 0)] = t751;
+            q_mat[(5, 3)] = t754;
+            q_mat[(6, 0)] = t762;
+            q_mat[(6, 3)] = t769;
+            q_mat[(6, 6)] = -0.1;
+            q_mat[(7, 0)] = t773;
+            q_mat[(7, 3)] = t774;
+            q_mat[(7, 5)] = t775;
+            q_mat[(8, 0)] = t783;
+            q_mat[(8, 3)] = t787;
+            q_mat[(9, 7)] = t793;
+            q_mat[(9, 9)] = -0.1;
+            q_mat[(10, 7)] = t794;
+            q_mat[(10, 8)] = t795;
+            q_mat[(11, 7)] = t799;
+            q_mat[(12, 7)] = t812;
+            q_mat[(12, 10)] = t816;
+            q_mat[(12, 11)] = -0.1;
+            q_mat[(14, 7)] = t821;
+            q_mat[(14, 10)] = t824;
+            q_mat[(15, 7)] = t832;
+            q_mat[(15, 10)] = t839;
+            q_mat[(15, 13)] = -0.1;
+            q_mat[(16, 7)] = t843;
+            q_mat[(16, 10)] = t844;
+            q_mat[(16, 12)] = t660;
+            q_mat[(17, 7)] = t852;
+            q_mat[(17, 10)] = t856;
+            (p, q_mat)
+        }
+        /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]` and contact angles `gamma[i]`. No allocation.
+        ///
+        /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
+        /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
+        /// MPC loop that holds configurations and matrices keeps them as they are (a
+        /// structure-of-arrays layout would save the stores of the structural zeros, but
+        /// every caller would have to transpose in and out).
+        ///
+        /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
+        ///
+        /// # Errors
+        ///
+        /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
+        /// written then.
+        pub fn constraints_batch(
+            &self,
+            q: &[Joints],
+            gamma: &[Gammas],
+            out: &mut [(PMatrix, QMatrix)],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("out", out.len(), q.len())?;
+            ::awr_core::check_len("gamma", gamma.len(), q.len())?;
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = self.constraints(&q[i], &gamma[i]);
             }
-            report.damped |= damped;
+            Ok(())
         }
-        {
-            const ROWS: [usize; 9] = [9, 10, 11, 12, 13, 14, 15, 16, 17];
-            const COLS: [usize; 7] = [7, 8, 9, 10, 11, 12, 13];
-            let pg = ::nalgebra::SMatrix::<
-                f64,
-                9,
-                NUM_BODY,
-            >::from_fn(|i, j| p[(ROWS[i], j)]);
-            let qg = ::nalgebra::SMatrix::<
-                f64,
-                9,
-                7,
-            >::from_fn(|i, j| qm[(ROWS[i], COLS[j])]);
-            const BCOLS: [usize; 7] = [7, 8, 9, 10, 11, 12, 13];
-            let t = pg * xd;
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
-            for (j, &col) in BCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+        ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
+        ///
+        /// ```text
+        /// [wheel_fl.x, vx] = sin(gamma_wheel_fl)*sin(rocker_left) - cos(gamma_wheel_fl)*cos(rocker_left)*cos(steer_fl)
+        /// [wheel_fl.x, vy] = -sin(steer_fl)*cos(gamma_wheel_fl)
+        /// [wheel_fl.x, vz] = sin(gamma_wheel_fl)*cos(rocker_left) + sin(rocker_left)*cos(gamma_wheel_fl)*cos(steer_fl)
+        /// [wheel_fl.x, wx] = sin(steer_fl)*(cos(gamma_wheel_fl)*(-0.3*sin(rocker_left) - 0.25*cos(rocker_left)) - 0.1*cos(rocker_left))
+        ///     + 0.3*sin(gamma_wheel_fl)*cos(rocker_left) + 0.3*sin(rocker_left)*cos(gamma_wheel_fl)*cos(steer_fl)
+        /// [wheel_fl.x, wy] = cos(steer_fl)*(cos(gamma_wheel_fl)*(-0.05*sin(rocker_left) + 0.25) + 0.1)
+        ///     + sin(gamma_wheel_fl)*(-0.3 - 0.05*cos(rocker_left))
+        /// [wheel_fl.x, wz] = sin(steer_fl)*(cos(gamma_wheel_fl)*(0.25*sin(rocker_left) - 0.05 - 0.3*cos(rocker_left))
+        ///     + 0.1*sin(rocker_left)) - 0.3*sin(gamma_wheel_fl)*sin(rocker_left)
+        ///     + 0.3*cos(gamma_wheel_fl)*cos(rocker_left)*cos(steer_fl)
+        /// [wheel_fl.y, vx] = sin(steer_fl)*cos(rocker_left)
+        /// [wheel_fl.y, vy] = -cos(steer_fl)
+        /// [wheel_fl.y, vz] = -sin(rocker_left)*sin(steer_fl)
+        /// [wheel_fl.y, wx] = sin(rocker_left)*(0.1*sin(gamma_wheel_fl) - 0.3*sin(steer_fl) - 0.3*cos(steer_fl))
+        ///     + cos(rocker_left)*cos(steer_fl)*(-0.1*cos(gamma_wheel_fl) - 0.25)
+        /// [wheel_fl.y, wy] = sin(steer_fl)*(0.05*sin(rocker_left) - 0.25 - 0.1*cos(gamma_wheel_fl))
+        /// [wheel_fl.y, wz] = cos(steer_fl)*(sin(rocker_left)*(0.1*cos(gamma_wheel_fl) + 0.25) - 0.3*cos(rocker_left) - 0.05)
+        ///     + cos(rocker_left)*(0.1*sin(gamma_wheel_fl) - 0.3*sin(steer_fl))
+        /// [wheel_fl.z, vx] = sin(gamma_wheel_fl)*cos(rocker_left)*cos(steer_fl) + sin(rocker_left)*cos(gamma_wheel_fl)
+        /// [wheel_fl.z, vy] = sin(gamma_wheel_fl)*sin(steer_fl)
+        /// [wheel_fl.z, vz] = -sin(gamma_wheel_fl)*sin(rocker_left)*cos(steer_fl) + cos(gamma_wheel_fl)*cos(rocker_left)
+        /// [wheel_fl.z, wx] = sin(gamma_wheel_fl)*(sin(rocker_left)*(0.3*sin(steer_fl) - 0.3*cos(steer_fl))
+        ///     + 0.25*sin(steer_fl)*cos(rocker_left)) + 0.3*cos(gamma_wheel_fl)*cos(rocker_left)
+        /// [wheel_fl.z, wy] = sin(gamma_wheel_fl)*cos(steer_fl)*(0.05*sin(rocker_left) - 0.25)
+        ///     + cos(gamma_wheel_fl)*(-0.3 - 0.05*cos(rocker_left))
+        /// [wheel_fl.z, wz] = sin(gamma_wheel_fl)*(sin(steer_fl)*(-0.25*sin(rocker_left) + 0.05 + 0.3*cos(rocker_left))
+        ///     - 0.3*cos(rocker_left)*cos(steer_fl)) - 0.3*sin(rocker_left)*cos(gamma_wheel_fl)
+        /// [wheel_ml.x, vx] = -cos(bogie_left + gamma_wheel_ml + rocker_left)
+        /// [wheel_ml.x, vz] = sin(bogie_left + gamma_wheel_ml + rocker_left)
+        /// [wheel_ml.x, wx] = 0.3*sin(bogie_left + gamma_wheel_ml + rocker_left)
+        /// [wheel_ml.x, wy] = 0.1 + 0.1*cos(bogie_left + gamma_wheel_ml) + 0.15*cos(gamma_wheel_ml) + 0.15*sin(bogie_left + gamma_wheel_ml)
+        ///     - 0.05*sin(bogie_left + gamma_wheel_ml + rocker_left) - 0.12*sin(gamma_wheel_ml)
+        /// [wheel_ml.x, wz] = 0.3*cos(bogie_left + gamma_wheel_ml + rocker_left)
+        /// [wheel_ml.y, vy] = -1
+        /// [wheel_ml.y, wx] = -0.1*cos(bogie_left + gamma_wheel_ml + rocker_left) - 0.15*cos(bogie_left + rocker_left)
+        ///     - 0.1*cos(rocker_left) - 0.12*sin(bogie_left + rocker_left) + 0.15*sin(rocker_left)
+        /// [wheel_ml.y, wz] = -0.05 - 0.12*cos(bogie_left + rocker_left) + 0.15*cos(rocker_left)
+        ///     + 0.1*sin(bogie_left + gamma_wheel_ml + rocker_left) + 0.15*sin(bogie_left + rocker_left)
+        ///     + 0.1*sin(rocker_left)
+        /// [wheel_ml.z, vx] = sin(bogie_left + gamma_wheel_ml + rocker_left)
+        /// [wheel_ml.z, vz] = cos(bogie_left + gamma_wheel_ml + rocker_left)
+        /// [wheel_ml.z, wx] = 0.3*cos(bogie_left + gamma_wheel_ml + rocker_left)
+        /// [wheel_ml.z, wy] = 0.15*cos(bogie_left + gamma_wheel_ml) - 0.05*cos(bogie_left + gamma_wheel_ml + rocker_left)
+        ///     - 0.12*cos(gamma_wheel_ml) - 0.1*sin(bogie_left + gamma_wheel_ml) - 0.15*sin(gamma_wheel_ml)
+        /// [wheel_ml.z, wz] = -0.3*sin(bogie_left + gamma_wheel_ml + rocker_left)
+        /// [wheel_bl.x, vx] = sin(bogie_left)*(sin(gamma_wheel_bl)*cos(rocker_left) + sin(rocker_left)*cos(gamma_wheel_bl)*cos(steer_bl))
+        ///     + cos(bogie_left)*(sin(gamma_wheel_bl)*sin(rocker_left) - cos(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl))
+        /// [wheel_bl.x, vy] = -sin(steer_bl)*cos(gamma_wheel_bl)
+        /// [wheel_bl.x, vz] = sin(bogie_left)*(-sin(gamma_wheel_bl)*sin(rocker_left) + cos(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl))
+        ///     + cos(bogie_left)*(sin(gamma_wheel_bl)*cos(rocker_left) + sin(rocker_left)*cos(gamma_wheel_bl)*cos(steer_bl))
+        /// [wheel_bl.x, wx] = sin(steer_bl)*(cos(gamma_wheel_bl)*(sin(rocker_left)*(0.15*sin(bogie_left) + 0.2*cos(bogie_left) + 0.15)
+        ///     + cos(rocker_left)*(0.2*sin(bogie_left) - 0.15*cos(bogie_left) - 0.1))
+        ///     + 0.1*sin(bogie_left)*sin(rocker_left) - 0.1*cos(bogie_left)*cos(rocker_left))
+        ///     + sin(bogie_left)*(-0.3*sin(gamma_wheel_bl)*sin(rocker_left)
+        ///     + 0.3*cos(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl))
+        ///     + cos(bogie_left)*(0.3*sin(gamma_wheel_bl)*cos(rocker_left)
+        ///     + 0.3*sin(rocker_left)*cos(gamma_wheel_bl)*cos(steer_bl))
+        /// [wheel_bl.x, wy] = cos(steer_bl)*(cos(gamma_wheel_bl)*(sin(bogie_left)*(-0.05*cos(rocker_left) + 0.15)
+        ///     + cos(bogie_left)*(-0.05*sin(rocker_left) + 0.1) + 0.15) + 0.1)
+        ///     + sin(gamma_wheel_bl)*(sin(bogie_left)*(-0.1 + 0.05*sin(rocker_left))
+        ///     + cos(bogie_left)*(0.15 - 0.05*cos(rocker_left)) + 0.2)
+        /// [wheel_bl.x, wz] = sin(steer_bl)*(cos(gamma_wheel_bl)*(sin(rocker_left)*(-0.2*sin(bogie_left) + 0.15*cos(bogie_left) + 0.1)
+        ///     + cos(rocker_left)*(0.15*sin(bogie_left) + 0.2*cos(bogie_left) + 0.15) - 0.05)
+        ///     + 0.1*sin(bogie_left)*cos(rocker_left) + 0.1*sin(rocker_left)*cos(bogie_left))
+        ///     + sin(bogie_left)*(-0.3*sin(gamma_wheel_bl)*cos(rocker_left)
+        ///     - 0.3*sin(rocker_left)*cos(gamma_wheel_bl)*cos(steer_bl))
+        ///     + cos(bogie_left)*(-0.3*sin(gamma_wheel_bl)*sin(rocker_left)
+        ///     + 0.3*cos(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl))
+        /// [wheel_bl.y, vx] = sin(steer_bl)*(-sin(bogie_left)*sin(rocker_left) + cos(bogie_left)*cos(rocker_left))
+        /// [wheel_bl.y, vy] = -cos(steer_bl)
+        /// [wheel_bl.y, vz] = sin(steer_bl)*(-sin(bogie_left)*cos(rocker_left) - sin(rocker_left)*cos(bogie_left))
+        /// [wheel_bl.y, wx] = cos(steer_bl)*(sin(rocker_left)*(sin(bogie_left)*(0.1*cos(gamma_wheel_bl) + 0.15) + 0.2*cos(bogie_left)
+        ///     + 0.15)
+        ///     + cos(rocker_left)*(cos(bogie_left)*(-0.1*cos(gamma_wheel_bl) - 0.15) + 0.2*sin(bogie_left) - 0.1))
+        ///     + sin(bogie_left)*cos(rocker_left)*(0.1*sin(gamma_wheel_bl) - 0.3*sin(steer_bl))
+        ///     + sin(rocker_left)*cos(bogie_left)*(0.1*sin(gamma_wheel_bl) - 0.3*sin(steer_bl))
+        /// [wheel_bl.y, wy] = sin(steer_bl)*(sin(bogie_left)*(-0.15 + 0.05*cos(rocker_left)) + cos(bogie_left)*(0.05*sin(rocker_left) - 0.1)
+        ///     - 0.15 - 0.1*cos(gamma_wheel_bl))
+        /// [wheel_bl.y, wz] = cos(steer_bl)*(sin(rocker_left)*(cos(bogie_left)*(0.1*cos(gamma_wheel_bl) + 0.15) - 0.2*sin(bogie_left) + 0.1)
+        ///     + cos(rocker_left)*(sin(bogie_left)*(0.1*cos(gamma_wheel_bl) + 0.15) + 0.2*cos(bogie_left) + 0.15) - 0.05)
+        ///     + sin(bogie_left)*sin(rocker_left)*(-0.1*sin(gamma_wheel_bl) + 0.3*sin(steer_bl))
+        ///     + cos(bogie_left)*cos(rocker_left)*(0.1*sin(gamma_wheel_bl) - 0.3*sin(steer_bl))
+        /// [wheel_bl.z, vx] = sin(bogie_left)*(-sin(gamma_wheel_bl)*sin(rocker_left)*cos(steer_bl) + cos(gamma_wheel_bl)*cos(rocker_left))
+        ///     + cos(bogie_left)*(sin(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl) + sin(rocker_left)*cos(gamma_wheel_bl))
+        /// [wheel_bl.z, vy] = sin(gamma_wheel_bl)*sin(steer_bl)
+        /// [wheel_bl.z, vz] = sin(bogie_left)*(-sin(gamma_wheel_bl)*cos(rocker_left)*cos(steer_bl) - sin(rocker_left)*cos(gamma_wheel_bl))
+        ///     + cos(bogie_left)*(-sin(gamma_wheel_bl)*sin(rocker_left)*cos(steer_bl) + cos(gamma_wheel_bl)*cos(rocker_left))
+        /// [wheel_bl.z, wx] = sin(gamma_wheel_bl)*(sin(steer_bl)*(sin(rocker_left)*(-0.15*sin(bogie_left) - 0.15 - 0.2*cos(bogie_left))
+        ///     + cos(rocker_left)*(-0.2*sin(bogie_left) + 0.15*cos(bogie_left) + 0.1))
+        ///     + cos(steer_bl)*(-0.3*sin(bogie_left)*cos(rocker_left) - 0.3*sin(rocker_left)*cos(bogie_left)))
+        ///     + cos(gamma_wheel_bl)*(-0.3*sin(bogie_left)*sin(rocker_left) + 0.3*cos(bogie_left)*cos(rocker_left))
+        /// [wheel_bl.z, wy] = sin(gamma_wheel_bl)*cos(steer_bl)*(sin(bogie_left)*(0.05*cos(rocker_left) - 0.15)
+        ///     + cos(bogie_left)*(0.05*sin(rocker_left) - 0.1) - 0.15)
+        ///     + cos(gamma_wheel_bl)*(sin(bogie_left)*(0.05*sin(rocker_left) - 0.1)
+        ///     + cos(bogie_left)*(0.15 - 0.05*cos(rocker_left)) + 0.2)
+        /// [wheel_bl.z, wz] = sin(gamma_wheel_bl)*(sin(steer_bl)*(sin(rocker_left)*(0.2*sin(bogie_left) - 0.1 - 0.15*cos(bogie_left))
+        ///     + cos(rocker_left)*(-0.15*sin(bogie_left) - 0.2*cos(bogie_left) - 0.15) + 0.05)
+        ///     + cos(steer_bl)*(0.3*sin(bogie_left)*sin(rocker_left) - 0.3*cos(bogie_left)*cos(rocker_left)))
+        ///     + cos(gamma_wheel_bl)*(-0.3*sin(bogie_left)*cos(rocker_left) - 0.3*sin(rocker_left)*cos(bogie_left))
+        /// [wheel_fr.x, vx] = sin(gamma_wheel_fr)*sin(rocker_right) - cos(gamma_wheel_fr)*cos(rocker_right)*cos(steer_fr)
+        /// [wheel_fr.x, vy] = -sin(steer_fr)*cos(gamma_wheel_fr)
+        /// [wheel_fr.x, vz] = sin(gamma_wheel_fr)*cos(rocker_right) + sin(rocker_right)*cos(gamma_wheel_fr)*cos(steer_fr)
+        /// [wheel_fr.x, wx] = sin(steer_fr)*(cos(gamma_wheel_fr)*(-0.3*sin(rocker_right) - 0.25*cos(rocker_right)) - 0.1*cos(rocker_right))
+        ///     - 0.3*sin(gamma_wheel_fr)*cos(rocker_right) - 0.3*sin(rocker_right)*cos(gamma_wheel_fr)*cos(steer_fr)
+        /// [wheel_fr.x, wy] = cos(steer_fr)*(cos(gamma_wheel_fr)*(-0.05*sin(rocker_right) + 0.25) + 0.1)
+        ///     + sin(gamma_wheel_fr)*(-0.3 - 0.05*cos(rocker_right))
+        /// [wheel_fr.x, wz] = sin(steer_fr)*(cos(gamma_wheel_fr)*(0.25*sin(rocker_right) - 0.05 - 0.3*cos(rocker_right))
+        ///     + 0.1*sin(rocker_right)) + 0.3*sin(gamma_wheel_fr)*sin(rocker_right)
+        ///     - 0.3*cos(gamma_wheel_fr)*cos(rocker_right)*cos(steer_fr)
+        /// [wheel_fr.y, vx] = sin(steer_fr)*cos(rocker_right)
+        /// [wheel_fr.y, vy] = -cos(steer_fr)
+        /// [wheel_fr.y, vz] = -sin(rocker_right)*sin(steer_fr)
+        /// [wheel_fr.y, wx] = sin(rocker_right)*(0.1*sin(gamma_wheel_fr) + 0.3*sin(steer_fr) - 0.3*cos(steer_fr))
+        ///     + cos(rocker_right)*cos(steer_fr)*(-0.1*cos(gamma_wheel_fr) - 0.25)
+        /// [wheel_fr.y, wy] = sin(steer_fr)*(0.05*sin(rocker_right) - 0.25 - 0.1*cos(gamma_wheel_fr))
+        /// [wheel_fr.y, wz] = cos(steer_fr)*(sin(rocker_right)*(0.1*cos(gamma_wheel_fr) + 0.25) - 0.3*cos(rocker_right) - 0.05)
+        ///     + cos(rocker_right)*(0.1*sin(gamma_wheel_fr) + 0.3*sin(steer_fr))
+        /// [wheel_fr.z, vx] = sin(gamma_wheel_fr)*cos(rocker_right)*cos(steer_fr) + sin(rocker_right)*cos(gamma_wheel_fr)
+        /// [wheel_fr.z, vy] = sin(gamma_wheel_fr)*sin(steer_fr)
+        /// [wheel_fr.z, vz] = -sin(gamma_wheel_fr)*sin(rocker_right)*cos(steer_fr) + cos(gamma_wheel_fr)*cos(rocker_right)
+        /// [wheel_fr.z, wx] = sin(gamma_wheel_fr)*(sin(rocker_right)*(0.3*sin(steer_fr) + 0.3*cos(steer_fr))
+        ///     + 0.25*sin(steer_fr)*cos(rocker_right)) - 0.3*cos(gamma_wheel_fr)*cos(rocker_right)
+        /// [wheel_fr.z, wy] = sin(gamma_wheel_fr)*cos(steer_fr)*(0.05*sin(rocker_right) - 0.25)
+        ///     + cos(gamma_wheel_fr)*(-0.3 - 0.05*cos(rocker_right))
+        /// [wheel_fr.z, wz] = sin(gamma_wheel_fr)*(sin(steer_fr)*(-0.25*sin(rocker_right) + 0.05 + 0.3*cos(rocker_right))
+        ///     + 0.3*cos(rocker_right)*cos(steer_fr)) + 0.3*sin(rocker_right)*cos(gamma_wheel_fr)
+        /// [wheel_mr.x, vx] = -cos(bogie_right + gamma_wheel_mr + rocker_right)
+        /// [wheel_mr.x, vz] = sin(bogie_right + gamma_wheel_mr + rocker_right)
+        /// [wheel_mr.x, wx] = -0.3*sin(bogie_right + gamma_wheel_mr + rocker_right)
+        /// [wheel_mr.x, wy] = 0.1 + 0.1*cos(bogie_right + gamma_wheel_mr) + 0.15*cos(gamma_wheel_mr)
+        ///     + 0.15*sin(bogie_right + gamma_wheel_mr) - 0.05*sin(bogie_right + gamma_wheel_mr + rocker_right)
+        ///     - 0.12*sin(gamma_wheel_mr)
+        /// [wheel_mr.x, wz] = -0.3*cos(bogie_right + gamma_wheel_mr + rocker_right)
+        /// [wheel_mr.y, vy] = -1
+        /// [wheel_mr.y, wx] = -0.1*cos(bogie_right + gamma_wheel_mr + rocker_right) - 0.15*cos(bogie_right + rocker_right)
+        ///     - 0.1*cos(rocker_right) - 0.12*sin(bogie_right + rocker_right) + 0.15*sin(rocker_right)
+        /// [wheel_mr.y, wz] = -0.05 - 0.12*cos(bogie_right + rocker_right) + 0.15*cos(rocker_right)
+        ///     + 0.1*sin(bogie_right + gamma_wheel_mr + rocker_right) + 0.15*sin(bogie_right + rocker_right)
+        ///     + 0.1*sin(rocker_right)
+        /// [wheel_mr.z, vx] = sin(bogie_right + gamma_wheel_mr + rocker_right)
+        /// [wheel_mr.z, vz] = cos(bogie_right + gamma_wheel_mr + rocker_right)
+        /// [wheel_mr.z, wx] = -0.3*cos(bogie_right + gamma_wheel_mr + rocker_right)
+        /// [wheel_mr.z, wy] = 0.15*cos(bogie_right + gamma_wheel_mr) - 0.05*cos(bogie_right + gamma_wheel_mr + rocker_right)
+        ///     - 0.12*cos(gamma_wheel_mr) - 0.1*sin(bogie_right + gamma_wheel_mr) - 0.15*sin(gamma_wheel_mr)
+        /// [wheel_mr.z, wz] = 0.3*sin(bogie_right + gamma_wheel_mr + rocker_right)
+        /// [wheel_br.x, vx] = sin(bogie_right)*(sin(gamma_wheel_br)*cos(rocker_right) + sin(rocker_right)*cos(gamma_wheel_br)*cos(steer_br))
+        ///     + cos(bogie_right)*(sin(gamma_wheel_br)*sin(rocker_right)
+        ///     - cos(gamma_wheel_br)*cos(rocker_right)*cos(steer_br))
+        /// [wheel_br.x, vy] = -sin(steer_br)*cos(gamma_wheel_br)
+        /// [wheel_br.x, vz] = sin(bogie_right)*(-sin(gamma_wheel_br)*sin(rocker_right)
+        ///     + cos(gamma_wheel_br)*cos(rocker_right)*cos(steer_br))
+        ///     + cos(bogie_right)*(sin(gamma_wheel_br)*cos(rocker_right)
+        ///     + sin(rocker_right)*cos(gamma_wheel_br)*cos(steer_br))
+        /// [wheel_br.x, wx] = sin(steer_br)*(cos(gamma_wheel_br)*(sin(rocker_right)*(0.15*sin(bogie_right) + 0.2*cos(bogie_right) + 0.15)
+        ///     + cos(rocker_right)*(0.2*sin(bogie_right) - 0.15*cos(bogie_right) - 0.1))
+        ///     + 0.1*sin(bogie_right)*sin(rocker_right) - 0.1*cos(bogie_right)*cos(rocker_right))
+        ///     + sin(bogie_right)*(0.3*sin(gamma_wheel_br)*sin(rocker_right)
+        ///     - 0.3*cos(gamma_wheel_br)*cos(rocker_right)*cos(steer_br))
+        ///     + cos(bogie_right)*(-0.3*sin(gamma_wheel_br)*cos(rocker_right)
+        ///     - 0.3*sin(rocker_right)*cos(gamma_wheel_br)*cos(steer_br))
+        /// [wheel_br.x, wy] = cos(steer_br)*(cos(gamma_wheel_br)*(sin(bogie_right)*(-0.05*cos(rocker_right) + 0.15)
+        ///     + cos(bogie_right)*(-0.05*sin(rocker_right) + 0.1) + 0.15) + 0.1)
+        ///     + sin(gamma_wheel_br)*(sin(bogie_right)*(-0.1 + 0.05*sin(rocker_right))
+        ///     + cos(bogie_right)*(0.15 - 0.05*cos(rocker_right)) + 0.2)
+        /// [wheel_br.x, wz] = sin(steer_br)*(cos(gamma_wheel_br)*(sin(rocker_right)*(-0.2*sin(bogie_right) + 0.15*cos(bogie_right) + 0.1)
+        ///     + cos(rocker_right)*(0.15*sin(bogie_right) + 0.2*cos(bogie_right) + 0.15) - 0.05)
+        ///     + 0.1*sin(bogie_right)*cos(rocker_right) + 0.1*sin(rocker_right)*cos(bogie_right))
+        ///     + sin(bogie_right)*(0.3*sin(gamma_wheel_br)*cos(rocker_right)
+        ///     + 0.3*sin(rocker_right)*cos(gamma_wheel_br)*cos(steer_br))
+        ///     + cos(bogie_right)*(0.3*sin(gamma_wheel_br)*sin(rocker_right)
+        ///     - 0.3*cos(gamma_wheel_br)*cos(rocker_right)*cos(steer_br))
+        /// [wheel_br.y, vx] = sin(steer_br)*(-sin(bogie_right)*sin(rocker_right) + cos(bogie_right)*cos(rocker_right))
+        /// [wheel_br.y, vy] = -cos(steer_br)
+        /// [wheel_br.y, vz] = sin(steer_br)*(-sin(bogie_right)*cos(rocker_right) - sin(rocker_right)*cos(bogie_right))
+        /// [wheel_br.y, wx] = cos(steer_br)*(sin(rocker_right)*(sin(bogie_right)*(0.1*cos(gamma_wheel_br) + 0.15) + 0.2*cos(bogie_right)
+        ///     + 0.15)
+        ///     + cos(rocker_right)*(cos(bogie_right)*(-0.1*cos(gamma_wheel_br) - 0.15) + 0.2*sin(bogie_right) - 0.1))
+        ///     + sin(bogie_right)*cos(rocker_right)*(0.1*sin(gamma_wheel_br) + 0.3*sin(steer_br))
+        ///     + sin(rocker_right)*cos(bogie_right)*(0.1*sin(gamma_wheel_br) + 0.3*sin(steer_br))
+        /// [wheel_br.y, wy] = sin(steer_br)*(sin(bogie_right)*(-0.15 + 0.05*cos(rocker_right))
+        ///     + cos(bogie_right)*(0.05*sin(rocker_right) - 0.1) - 0.15 - 0.1*cos(gamma_wheel_br))
+        /// [wheel_br.y, wz] = cos(steer_br)*(sin(rocker_right)*(cos(bogie_right)*(0.1*cos(gamma_wheel_br) + 0.15) - 0.2*sin(bogie_right)
+        ///     + 0.1)
+        ///     + cos(rocker_right)*(sin(bogie_right)*(0.1*cos(gamma_wheel_br) + 0.15) + 0.2*cos(bogie_right) + 0.15)
+        ///     - 0.05) + sin(bogie_right)*sin(rocker_right)*(-0.1*sin(gamma_wheel_br) - 0.3*sin(steer_br))
+        ///     + cos(bogie_right)*cos(rocker_right)*(0.1*sin(gamma_wheel_br) + 0.3*sin(steer_br))
+        /// [wheel_br.z, vx] = sin(bogie_right)*(-sin(gamma_wheel_br)*sin(rocker_right)*cos(steer_br)
+        ///     + cos(gamma_wheel_br)*cos(rocker_right))
+        ///     + cos(bogie_right)*(sin(gamma_wheel_br)*cos(rocker_right)*cos(steer_br)
+        ///     + sin(rocker_right)*cos(gamma_wheel_br))
+        /// [wheel_br.z, vy] = sin(gamma_wheel_br)*sin(steer_br)
+        /// [wheel_br.z, vz] = sin(bogie_right)*(-sin(gamma_wheel_br)*cos(rocker_right)*cos(steer_br)
+        ///     - sin(rocker_right)*cos(gamma_wheel_br))
+        ///     + cos(bogie_right)*(-sin(gamma_wheel_br)*sin(rocker_right)*cos(steer_br)
+        ///     + cos(gamma_wheel_br)*cos(rocker_right))
+        /// [wheel_br.z, wx] = sin(gamma_wheel_br)*(sin(steer_br)*(sin(rocker_right)*(-0.15*sin(bogie_right) - 0.15 - 0.2*cos(bogie_right))
+        ///     + cos(rocker_right)*(-0.2*sin(bogie_right) + 0.15*cos(bogie_right) + 0.1))
+        ///     + cos(steer_br)*(0.3*sin(bogie_right)*cos(rocker_right) + 0.3*sin(rocker_right)*cos(bogie_right)))
+        ///     + cos(gamma_wheel_br)*(0.3*sin(bogie_right)*sin(rocker_right) - 0.3*cos(bogie_right)*cos(rocker_right))
+        /// [wheel_br.z, wy] = sin(gamma_wheel_br)*cos(steer_br)*(sin(bogie_right)*(0.05*cos(rocker_right) - 0.15)
+        ///     + cos(bogie_right)*(0.05*sin(rocker_right) - 0.1) - 0.15)
+        ///     + cos(gamma_wheel_br)*(sin(bogie_right)*(0.05*sin(rocker_right) - 0.1)
+        ///     + cos(bogie_right)*(0.15 - 0.05*cos(rocker_right)) + 0.2)
+        /// [wheel_br.z, wz] = sin(gamma_wheel_br)*(sin(steer_br)*(sin(rocker_right)*(0.2*sin(bogie_right) - 0.1 - 0.15*cos(bogie_right))
+        ///     + cos(rocker_right)*(-0.15*sin(bogie_right) - 0.2*cos(bogie_right) - 0.15) + 0.05)
+        ///     + cos(steer_br)*(-0.3*sin(bogie_right)*sin(rocker_right) + 0.3*cos(bogie_right)*cos(rocker_right)))
+        ///     + cos(gamma_wheel_br)*(0.3*sin(bogie_right)*cos(rocker_right) + 0.3*sin(rocker_right)*cos(bogie_right))
+        /// ```
+        ///
+        /// Computed by [`Self::constraints`]; operation counts as there.
+        #[must_use]
+        pub fn p(&self, q: &Joints, gamma: &Gammas) -> PMatrix {
+            self.constraints(q, gamma).0
+        }
+        ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
+        ///
+        /// ```text
+        /// [wheel_fl.x, rocker_left] = cos(steer_fl)*(-0.25*cos(gamma_wheel_fl) - 0.1) + 0.3*sin(gamma_wheel_fl)
+        /// [wheel_fl.x, wheel_fl] = -0.1
+        /// [wheel_fl.y, rocker_left] = sin(steer_fl)*(0.25 + 0.1*cos(gamma_wheel_fl))
+        /// [wheel_fl.y, steer_fl] = -0.1*sin(gamma_wheel_fl)
+        /// [wheel_fl.z, rocker_left] = 0.25*sin(gamma_wheel_fl)*cos(steer_fl) + 0.3*cos(gamma_wheel_fl)
+        /// [wheel_ml.x, rocker_left] = -0.1 - 0.1*cos(bogie_left + gamma_wheel_ml) - 0.15*cos(gamma_wheel_ml) - 0.15*sin(bogie_left + gamma_wheel_ml)
+        ///     + 0.12*sin(gamma_wheel_ml)
+        /// [wheel_ml.x, bogie_left] = -0.1 - 0.15*cos(gamma_wheel_ml) + 0.12*sin(gamma_wheel_ml)
+        /// [wheel_ml.x, wheel_ml] = -0.1
+        /// [wheel_ml.z, rocker_left] = -0.15*cos(bogie_left + gamma_wheel_ml) + 0.12*cos(gamma_wheel_ml) + 0.1*sin(bogie_left + gamma_wheel_ml)
+        ///     + 0.15*sin(gamma_wheel_ml)
+        /// [wheel_ml.z, bogie_left] = 0.12*cos(gamma_wheel_ml) + 0.15*sin(gamma_wheel_ml)
+        /// [wheel_bl.x, rocker_left] = cos(steer_bl)*(cos(gamma_wheel_bl)*(-0.15*sin(bogie_left) - 0.1*cos(bogie_left) - 0.15) - 0.1)
+        ///     + sin(gamma_wheel_bl)*(0.1*sin(bogie_left) - 0.2 - 0.15*cos(bogie_left))
+        /// [wheel_bl.x, bogie_left] = cos(steer_bl)*(-0.15*cos(gamma_wheel_bl) - 0.1) - 0.2*sin(gamma_wheel_bl)
+        /// [wheel_bl.x, wheel_bl] = -0.1
+        /// [wheel_bl.y, rocker_left] = sin(steer_bl)*(0.15*sin(bogie_left) + 0.15 + 0.1*cos(bogie_left) + 0.1*cos(gamma_wheel_bl))
+        /// [wheel_bl.y, bogie_left] = sin(steer_bl)*(0.15 + 0.1*cos(gamma_wheel_bl))
+        /// [wheel_bl.y, steer_bl] = -0.1*sin(gamma_wheel_bl)
+        /// [wheel_bl.z, rocker_left] = sin(gamma_wheel_bl)*cos(steer_bl)*(0.15*sin(bogie_left) + 0.1*cos(bogie_left) + 0.15)
+        ///     + cos(gamma_wheel_bl)*(0.1*sin(bogie_left) - 0.15*cos(bogie_left) - 0.2)
+        /// [wheel_bl.z, bogie_left] = 0.15*sin(gamma_wheel_bl)*cos(steer_bl) - 0.2*cos(gamma_wheel_bl)
+        /// [wheel_fr.x, rocker_right] = cos(steer_fr)*(-0.25*cos(gamma_wheel_fr) - 0.1) + 0.3*sin(gamma_wheel_fr)
+        /// [wheel_fr.x, wheel_fr] = -0.1
+        /// [wheel_fr.y, rocker_right] = sin(steer_fr)*(0.25 + 0.1*cos(gamma_wheel_fr))
+        /// [wheel_fr.y, steer_fr] = -0.1*sin(gamma_wheel_fr)
+        /// [wheel_fr.z, rocker_right] = 0.25*sin(gamma_wheel_fr)*cos(steer_fr) + 0.3*cos(gamma_wheel_fr)
+        /// [wheel_mr.x, rocker_right] = -0.1 - 0.1*cos(bogie_right + gamma_wheel_mr) - 0.15*cos(gamma_wheel_mr)
+        ///     - 0.15*sin(bogie_right + gamma_wheel_mr) + 0.12*sin(gamma_wheel_mr)
+        /// [wheel_mr.x, bogie_right] = -0.1 - 0.15*cos(gamma_wheel_mr) + 0.12*sin(gamma_wheel_mr)
+        /// [wheel_mr.x, wheel_mr] = -0.1
+        /// [wheel_mr.z, rocker_right] = -0.15*cos(bogie_right + gamma_wheel_mr) + 0.12*cos(gamma_wheel_mr) + 0.1*sin(bogie_right + gamma_wheel_mr)
+        ///     + 0.15*sin(gamma_wheel_mr)
+        /// [wheel_mr.z, bogie_right] = 0.12*cos(gamma_wheel_mr) + 0.15*sin(gamma_wheel_mr)
+        /// [wheel_br.x, rocker_right] = cos(steer_br)*(cos(gamma_wheel_br)*(-0.15*sin(bogie_right) - 0.1*cos(bogie_right) - 0.15) - 0.1)
+        ///     + sin(gamma_wheel_br)*(0.1*sin(bogie_right) - 0.2 - 0.15*cos(bogie_right))
+        /// [wheel_br.x, bogie_right] = cos(steer_br)*(-0.15*cos(gamma_wheel_br) - 0.1) - 0.2*sin(gamma_wheel_br)
+        /// [wheel_br.x, wheel_br] = -0.1
+        /// [wheel_br.y, rocker_right] = sin(steer_br)*(0.15*sin(bogie_right) + 0.15 + 0.1*cos(bogie_right) + 0.1*cos(gamma_wheel_br))
+        /// [wheel_br.y, bogie_right] = sin(steer_br)*(0.15 + 0.1*cos(gamma_wheel_br))
+        /// [wheel_br.y, steer_br] = -0.1*sin(gamma_wheel_br)
+        /// [wheel_br.z, rocker_right] = sin(gamma_wheel_br)*cos(steer_br)*(0.15*sin(bogie_right) + 0.1*cos(bogie_right) + 0.15)
+        ///     + cos(gamma_wheel_br)*(0.1*sin(bogie_right) - 0.15*cos(bogie_right) - 0.2)
+        /// [wheel_br.z, bogie_right] = 0.15*sin(gamma_wheel_br)*cos(steer_br) - 0.2*cos(gamma_wheel_br)
+        /// ```
+        ///
+        /// Operation counts: 78 add, 74 mul, 0 div, 0 sqrt, 12 sin_cos.
+        #[must_use]
+        pub fn q(&self, q: &Joints, gamma: &Gammas) -> QMatrix {
+            let steer_fl = q[1];
+            let bogie_left = q[3];
+            let steer_bl = q[5];
+            let steer_fr = q[8];
+            let bogie_right = q[10];
+            let steer_br = q[12];
+            let gamma_wheel_fl = gamma[0];
+            let gamma_wheel_ml = gamma[1];
+            let gamma_wheel_bl = gamma[2];
+            let gamma_wheel_fr = gamma[3];
+            let gamma_wheel_mr = gamma[4];
+            let gamma_wheel_br = gamma[5];
+            let (s_gamma_wheel_fl, c_gamma_wheel_fl) = ::awr_core::sin_cos(
+                gamma_wheel_fl,
+            );
+            let t0 = 0.25 * c_gamma_wheel_fl;
+            let t1 = -t0;
+            let t2 = t1 - 0.1;
+            let (s_steer_fl, c_steer_fl) = ::awr_core::sin_cos(steer_fl);
+            let t3 = c_steer_fl * t2;
+            let t4 = 0.3 * s_gamma_wheel_fl;
+            let t5 = t3 + t4;
+            let t6 = 0.1 * c_gamma_wheel_fl;
+            let t7 = 0.25 + t6;
+            let t8 = s_steer_fl * t7;
+            let t9 = 0.1 * s_gamma_wheel_fl;
+            let t10 = -t9;
+            let t11 = s_gamma_wheel_fl * c_steer_fl;
+            let t12 = 0.25 * t11;
+            let t13 = 0.3 * c_gamma_wheel_fl;
+            let t14 = t12 + t13;
+            let (s_bogie_left, c_bogie_left) = ::awr_core::sin_cos(bogie_left);
+            let t15 = 0.1 * s_bogie_left;
+            let t16 = t15 + 0.12;
+            let t17 = 0.15 * c_bogie_left;
+            let t18 = t16 - t17;
+            let (s_gamma_wheel_ml, c_gamma_wheel_ml) = ::awr_core::sin_cos(
+                gamma_wheel_ml,
+            );
+            let t19 = s_gamma_wheel_ml * t18;
+            let t20 = 0.15 * s_bogie_left;
+            let t21 = -t20;
+            let t22 = 0.1 * c_bogie_left;
+            let t23 = t21 - t22;
+            let t24 = t23 - 0.15;
+            let t25 = c_gamma_wheel_ml * t24;
+            let t26 = t25 + (-0.1);
+            let t27 = t19 + t26;
+            let t28 = 0.12 * s_gamma_wheel_ml;
+            let t29 = t28 - 0.1;
+            let t30 = 0.15 * c_gamma_wheel_ml;
+            let t31 = t29 - t30;
+            let t32 = t20 + 0.15;
+            let t33 = t32 + t22;
+            let t34 = s_gamma_wheel_ml * t33;
+            let t35 = c_gamma_wheel_ml * t18;
+            let t36 = t34 + t35;
+            let t37 = 0.15 * s_gamma_wheel_ml;
+            let t38 = 0.12 * c_gamma_wheel_ml;
+            let t39 = t37 + t38;
+            let t40 = t23 - 0.15000000000000002;
+            let (s_gamma_wheel_bl, c_gamma_wheel_bl) = ::awr_core::sin_cos(
+                gamma_wheel_bl,
+            );
+            let t41 = c_gamma_wheel_bl * t40;
+            let t42 = t41 + (-0.1);
+            let (s_steer_bl, c_steer_bl) = ::awr_core::sin_cos(steer_bl);
+            let t43 = c_steer_bl * t42;
+            let t44 = t15 - 0.2;
+            let t45 = t44 - t17;
+            let t46 = s_gamma_wheel_bl * t45;
+            let t47 = t43 + t46;
+            let t48 = 0.15000000000000002 * c_gamma_wheel_bl;
+            let t49 = -t48;
+            let t50 = t49 - 0.1;
+            let t51 = c_steer_bl * t50;
+            let t52 = 0.2 * s_gamma_wheel_bl;
+            let t53 = -t52;
+            let t54 = t51 + t53;
+            let t55 = t20 + 0.15000000000000002;
+            let t56 = t55 + t22;
+            let t57 = 0.1 * c_gamma_wheel_bl;
+            let t58 = t56 + t57;
+            let t59 = s_steer_bl * t58;
+            let t60 = 0.15000000000000002 + t57;
+            let t61 = s_steer_bl * t60;
+            let t62 = 0.1 * s_gamma_wheel_bl;
+            let t63 = -t62;
+            let t64 = t20 + t22;
+            let t65 = t64 + 0.15000000000000002;
+            let t66 = c_steer_bl * t65;
+            let t67 = s_gamma_wheel_bl * t66;
+            let t68 = t15 - t17;
+            let t69 = t68 - 0.2;
+            let t70 = c_gamma_wheel_bl * t69;
+            let t71 = t67 + t70;
+            let t72 = s_gamma_wheel_bl * c_steer_bl;
+            let t73 = 0.15000000000000002 * t72;
+            let t74 = 0.2 * c_gamma_wheel_bl;
+            let t75 = t73 - t74;
+            let (s_gamma_wheel_fr, c_gamma_wheel_fr) = ::awr_core::sin_cos(
+                gamma_wheel_fr,
+            );
+            let t76 = 0.25 * c_gamma_wheel_fr;
+            let t77 = -t76;
+            let t78 = t77 - 0.1;
+            let (s_steer_fr, c_steer_fr) = ::awr_core::sin_cos(steer_fr);
+            let t79 = c_steer_fr * t78;
+            let t80 = 0.3 * s_gamma_wheel_fr;
+            let t81 = t79 + t80;
+            let t82 = 0.1 * c_gamma_wheel_fr;
+            let t83 = 0.25 + t82;
+            let t84 = s_steer_fr * t83;
+            let t85 = 0.1 * s_gamma_wheel_fr;
+            let t86 = -t85;
+            let t87 = s_gamma_wheel_fr * c_steer_fr;
+            let t88 = 0.25 * t87;
+            let t89 = 0.3 * c_gamma_wheel_fr;
+            let t90 = t88 + t89;
+            let (s_bogie_right, c_bogie_right) = ::awr_core::sin_cos(bogie_right);
+            let t91 = 0.1 * s_bogie_right;
+            let t92 = t91 + 0.12;
+            let t93 = 0.15 * c_bogie_right;
+            let t94 = t92 - t93;
+            let (s_gamma_wheel_mr, c_gamma_wheel_mr) = ::awr_core::sin_cos(
+                gamma_wheel_mr,
+            );
+            let t95 = s_gamma_wheel_mr * t94;
+            let t96 = 0.15 * s_bogie_right;
+            let t97 = -t96;
+            let t98 = 0.1 * c_bogie_right;
+            let t99 = t97 - t98;
+            let t100 = t99 - 0.15;
+            let t101 = c_gamma_wheel_mr * t100;
+            let t102 = t101 + (-0.1);
+            let t103 = t95 + t102;
+            let t104 = 0.12 * s_gamma_wheel_mr;
+            let t105 = t104 - 0.1;
+            let t106 = 0.15 * c_gamma_wheel_mr;
+            let t107 = t105 - t106;
+            let t108 = t96 + 0.15;
+            let t109 = t108 + t98;
+            let t110 = s_gamma_wheel_mr * t109;
+            let t111 = c_gamma_wheel_mr * t94;
+            let t112 = t110 + t111;
+            let t113 = 0.15 * s_gamma_wheel_mr;
+            let t114 = 0.12 * c_gamma_wheel_mr;
+            let t115 = t113 + t114;
+            let t116 = t99 - 0.15000000000000002;
+            let (s_gamma_wheel_br, c_gamma_wheel_br) = ::awr_core::sin_cos(
+                gamma_wheel_br,
+            );
+            let t117 = c_gamma_wheel_br * t116;
+            let t118 = t117 + (-0.1);
+            let (s_steer_br, c_steer_br) = ::awr_core::sin_cos(steer_br);
+            let t119 = c_steer_br * t118;
+            let t120 = t91 - 0.2;
+            let t121 = t120 - t93;
+            let t122 = s_gamma_wheel_br * t121;
+            let t123 = t119 + t122;
+            let t124 = 0.15000000000000002 * c_gamma_wheel_br;
+            let t125 = -t124;
+            let t126 = t125 - 0.1;
+            let t127 = c_steer_br * t126;
+            let t128 = 0.2 * s_gamma_wheel_br;
+            let t129 = -t128;
+            let t130 = t127 + t129;
+            let t131 = t96 + 0.15000000000000002;
+            let t132 = t131 + t98;
+            let t133 = 0.1 * c_gamma_wheel_br;
+            let t134 = t132 + t133;
+            let t135 = s_steer_br * t134;
+            let t136 = 0.15000000000000002 + t133;
+            let t137 = s_steer_br * t136;
+            let t138 = 0.1 * s_gamma_wheel_br;
+            let t139 = -t138;
+            let t140 = t96 + t98;
+            let t141 = t140 + 0.15000000000000002;
+            let t142 = c_steer_br * t141;
+            let t143 = s_gamma_wheel_br * t142;
+            let t144 = t91 - t93;
+            let t145 = t144 - 0.2;
+            let t146 = c_gamma_wheel_br * t145;
+            let t147 = t143 + t146;
+            let t148 = s_gamma_wheel_br * c_steer_br;
+            let t149 = 0.15000000000000002 * t148;
+            let t150 = 0.2 * c_gamma_wheel_br;
+            let t151 = t149 - t150;
+            let mut m = QMatrix::zeros();
+            m[(0, 0)] = t5;
+            m[(0, 2)] = -0.1;
+            m[(1, 0)] = t8;
+            m[(1, 1)] = t10;
+            m[(2, 0)] = t14;
+            m[(3, 0)] = t27;
+            m[(3, 3)] = t31;
+            m[(3, 4)] = -0.1;
+            m[(5, 0)] = t36;
+            m[(5, 3)] = t39;
+            m[(6, 0)] = t47;
+            m[(6, 3)] = t54;
+            m[(6, 6)] = -0.1;
+            m[(7, 0)] = t59;
+            m[(7, 3)] = t61;
+            m[(7, 5)] = t63;
+            m[(8, 0)] = t71;
+            m[(8, 3)] = t75;
+            m[(9, 7)] = t81;
+            m[(9, 9)] = -0.1;
+            m[(10, 7)] = t84;
+            m[(10, 8)] = t86;
+            m[(11, 7)] = t90;
+            m[(12, 7)] = t103;
+            m[(12, 10)] = t107;
+            m[(12, 11)] = -0.1;
+            m[(14, 7)] = t112;
+            m[(14, 10)] = t115;
+            m[(15, 7)] = t123;
+            m[(15, 10)] = t130;
+            m[(15, 13)] = -0.1;
+            m[(16, 7)] = t135;
+            m[(16, 10)] = t137;
+            m[(16, 12)] = t139;
+            m[(17, 7)] = t147;
+            m[(17, 10)] = t151;
+            m
+        }
+        /// Branch `wheel_fl` (wheel `wheel_fl`): `P_1 V_B = Q_1 q̇_1`, Q columns [rocker_left, steer_fl, wheel_fl].
+        ///
+        /// ```text
+        /// P_1 =
+        /// [x, vx] = sγ s0 - cγ c0 c1
+        /// [x, vy] = -s1 cγ
+        /// [x, vz] = sγ c0 + s0 cγ c1
+        /// [x, wx] = s1 (cγ (-0.3 s0 - 0.25 c0) - 0.1 c0) + 0.3 sγ c0 + 0.3 s0 cγ c1
+        /// [x, wy] = c1 (cγ (-0.05 s0 + 0.25) + 0.1) + sγ (-0.3 - 0.05 c0)
+        /// [x, wz] = s1 (cγ (0.25 s0 - 0.05 - 0.3 c0) + 0.1 s0) - 0.3 sγ s0 + 0.3 cγ c0 c1
+        /// [y, vx] = s1 c0
+        /// [y, vy] = -c1
+        /// [y, vz] = -s0 s1
+        /// [y, wx] = s0 (0.1 sγ - 0.3 s1 - 0.3 c1) + c0 c1 (-0.1 cγ - 0.25)
+        /// [y, wy] = s1 (0.05 s0 - 0.25 - 0.1 cγ)
+        /// [y, wz] = c1 (s0 (0.1 cγ + 0.25) - 0.3 c0 - 0.05) + c0 (0.1 sγ - 0.3 s1)
+        /// [z, vx] = sγ c0 c1 + s0 cγ
+        /// [z, vy] = sγ s1
+        /// [z, vz] = -sγ s0 c1 + cγ c0
+        /// [z, wx] = sγ (s0 (0.3 s1 - 0.3 c1) + 0.25 s1 c0) + 0.3 cγ c0
+        /// [z, wy] = sγ c1 (0.05 s0 - 0.25) + cγ (-0.3 - 0.05 c0)
+        /// [z, wz] = sγ (s1 (-0.25 s0 + 0.05 + 0.3 c0) - 0.3 c0 c1) - 0.3 s0 cγ
+        /// Q_1 =
+        /// [x, rocker_left] = c1 (-0.25 cγ - 0.1) + 0.3 sγ
+        /// [x, wheel_fl] = -0.1
+        /// [y, rocker_left] = s1 (0.25 + 0.1 cγ)
+        /// [y, steer_fl] = -0.1 sγ
+        /// [z, rocker_left] = 0.25 sγ c1 + 0.3 cγ
+        /// ```
+        ///
+        /// Compact angles: 0 = rocker_left, 1 = steer_fl, γ = gamma_wheel_fl.
+        ///
+        /// Operation counts: 49 add, 63 mul, 0 div, 0 sqrt, 3 sin_cos.
+        #[must_use]
+        pub fn branch_1(
+            &self,
+            q: &Joints,
+            gamma: &Gammas,
+        ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 3>) {
+            let rocker_left = q[0];
+            let steer_fl = q[1];
+            let gamma_wheel_fl = gamma[0];
+            let (s_gamma_wheel_fl, c_gamma_wheel_fl) = ::awr_core::sin_cos(
+                gamma_wheel_fl,
+            );
+            let (s_rocker_left, c_rocker_left) = ::awr_core::sin_cos(rocker_left);
+            let t0 = s_gamma_wheel_fl * s_rocker_left;
+            let t1 = c_gamma_wheel_fl * c_rocker_left;
+            let (s_steer_fl, c_steer_fl) = ::awr_core::sin_cos(steer_fl);
+            let t2 = t1 * c_steer_fl;
+            let t3 = t0 - t2;
+            let t4 = s_steer_fl * c_gamma_wheel_fl;
+            let t5 = -t4;
+            let t6 = s_gamma_wheel_fl * c_rocker_left;
+            let t7 = s_rocker_left * c_gamma_wheel_fl;
+            let t8 = t7 * c_steer_fl;
+            let t9 = t6 + t8;
+            let t10 = 0.3 * s_rocker_left;
+            let t11 = -t10;
+            let t12 = 0.25 * c_rocker_left;
+            let t13 = t11 - t12;
+            let t14 = c_gamma_wheel_fl * t13;
+            let t15 = 0.1 * c_rocker_left;
+            let t16 = -t15;
+            let t17 = t14 + t16;
+            let t18 = s_steer_fl * t17;
+            let t19 = 0.3 * t6;
+            let t20 = 0.30000000000000004 * t8;
+            let t21 = t19 + t20;
+            let t22 = t18 + t21;
+            let t23 = 0.05 * s_rocker_left;
+            let t24 = 0.25 - t23;
+            let t25 = c_gamma_wheel_fl * t24;
+            let t26 = t25 + 0.1;
+            let t27 = c_steer_fl * t26;
+            let t28 = 0.05 * c_rocker_left;
+            let t29 = (-0.3) - t28;
+            let t30 = s_gamma_wheel_fl * t29;
+            let t31 = t27 + t30;
+            let t32 = 0.25 * s_rocker_left;
+            let t33 = t32 - 0.05;
+            let t34 = 0.3 * c_rocker_left;
+            let t35 = t33 - t34;
+            let t36 = c_gamma_wheel_fl * t35;
+            let t37 = 0.1 * s_rocker_left;
+            let t38 = t36 + t37;
+            let t39 = s_steer_fl * t38;
+            let t40 = 0.30000000000000004 * t2;
+            let t41 = 0.3 * t0;
+            let t42 = t40 - t41;
+            let t43 = t39 + t42;
+            let t44 = s_steer_fl * c_rocker_left;
+            let t45 = -c_steer_fl;
+            let t46 = s_rocker_left * s_steer_fl;
+            let t47 = -t46;
+            let t48 = 0.1 * s_gamma_wheel_fl;
+            let t49 = 0.30000000000000004 * s_steer_fl;
+            let t50 = t48 - t49;
+            let t51 = 0.3 * c_steer_fl;
+            let t52 = t50 - t51;
+            let t53 = s_rocker_left * t52;
+            let t54 = 0.1 * c_gamma_wheel_fl;
+            let t55 = -t54;
+            let t56 = t55 - 0.25;
+            let t57 = c_steer_fl * t56;
+            let t58 = c_rocker_left * t57;
+            let t59 = t53 + t58;
+            let t60 = t23 - 0.25;
+            let t61 = t60 - t54;
+            let t62 = s_steer_fl * t61;
+            let t63 = t54 + 0.25;
+            let t64 = s_rocker_left * t63;
+            let t65 = -t34;
+            let t66 = t65 - 0.049999999999999996;
+            let t67 = t64 + t66;
+            let t68 = c_steer_fl * t67;
+            let t69 = c_rocker_left * t50;
+            let t70 = t68 + t69;
+            let t71 = t6 * c_steer_fl;
+            let t72 = t71 + t7;
+            let t73 = s_gamma_wheel_fl * s_steer_fl;
+            let t74 = t0 * c_steer_fl;
+            let t75 = t1 - t74;
+            let t76 = 0.3 * s_steer_fl;
+            let t77 = 0.30000000000000004 * c_steer_fl;
+            let t78 = t76 - t77;
+            let t79 = s_rocker_left * t78;
+            let t80 = 0.25 * t44;
+            let t81 = t79 + t80;
+            let t82 = s_gamma_wheel_fl * t81;
+            let t83 = 0.3 * t1;
+            let t84 = t82 + t83;
+            let t85 = c_steer_fl * t60;
+            let t86 = s_gamma_wheel_fl * t85;
+            let t87 = c_gamma_wheel_fl * t29;
+            let t88 = t86 + t87;
+            let t89 = 0.05 + t34;
+            let t90 = t89 - t32;
+            let t91 = s_steer_fl * t90;
+            let t92 = c_rocker_left * c_steer_fl;
+            let t93 = 0.30000000000000004 * t92;
+            let t94 = -t93;
+            let t95 = t91 + t94;
+            let t96 = s_gamma_wheel_fl * t95;
+            let t97 = 0.3 * t7;
+            let t98 = -t97;
+            let t99 = t96 + t98;
+            let t100 = 0.25 * c_gamma_wheel_fl;
+            let t101 = -t100;
+            let t102 = t101 - 0.1;
+            let t103 = c_steer_fl * t102;
+            let t104 = 0.3 * s_gamma_wheel_fl;
+            let t105 = t103 + t104;
+            let t106 = s_steer_fl * t63;
+            let t107 = -t48;
+            let t108 = s_gamma_wheel_fl * c_steer_fl;
+            let t109 = 0.25 * t108;
+            let t110 = 0.3 * c_gamma_wheel_fl;
+            let t111 = t109 + t110;
+            let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
+            p_i[(0, 0)] = t3;
+            p_i[(0, 1)] = t5;
+            p_i[(0, 2)] = t9;
+            p_i[(0, 3)] = t22;
+            p_i[(0, 4)] = t31;
+            p_i[(0, 5)] = t43;
+            p_i[(1, 0)] = t44;
+            p_i[(1, 1)] = t45;
+            p_i[(1, 2)] = t47;
+            p_i[(1, 3)] = t59;
+            p_i[(1, 4)] = t62;
+            p_i[(1, 5)] = t70;
+            p_i[(2, 0)] = t72;
+            p_i[(2, 1)] = t73;
+            p_i[(2, 2)] = t75;
+            p_i[(2, 3)] = t84;
+            p_i[(2, 4)] = t88;
+            p_i[(2, 5)] = t99;
+            let mut q_i = <::nalgebra::SMatrix<f64, 3, 3>>::zeros();
+            q_i[(0, 0)] = t105;
+            q_i[(0, 2)] = -0.1;
+            q_i[(1, 0)] = t106;
+            q_i[(1, 1)] = t107;
+            q_i[(2, 0)] = t111;
+            (p_i, q_i)
+        }
+        /// Branch `wheel_ml` (wheel `wheel_ml`): `P_2 V_B = Q_2 q̇_2`, Q columns [rocker_left, bogie_left, wheel_ml].
+        ///
+        /// ```text
+        /// P_2 =
+        /// [x, vx] = -c01γ
+        /// [x, vz] = s01γ
+        /// [x, wx] = 0.3 s01γ
+        /// [x, wy] = 0.1 + 0.1 c1γ + 0.15 cγ + 0.15 s1γ - 0.05 s01γ - 0.12 sγ
+        /// [x, wz] = 0.3 c01γ
+        /// [y, vy] = -1
+        /// [y, wx] = -0.1 c01γ - 0.15 c01 - 0.1 c0 - 0.12 s01 + 0.15 s0
+        /// [y, wz] = -0.05 - 0.12 c01 + 0.15 c0 + 0.1 s01γ + 0.15 s01 + 0.1 s0
+        /// [z, vx] = s01γ
+        /// [z, vz] = c01γ
+        /// [z, wx] = 0.3 c01γ
+        /// [z, wy] = 0.15 c1γ - 0.05 c01γ - 0.12 cγ - 0.1 s1γ - 0.15 sγ
+        /// [z, wz] = -0.3 s01γ
+        /// Q_2 =
+        /// [x, rocker_left] = -0.1 - 0.1 c1γ - 0.15 cγ - 0.15 s1γ + 0.12 sγ
+        /// [x, bogie_left] = -0.1 - 0.15 cγ + 0.12 sγ
+        /// [x, wheel_ml] = -0.1
+        /// [z, rocker_left] = -0.15 c1γ + 0.12 cγ + 0.1 s1γ + 0.15 sγ
+        /// [z, bogie_left] = 0.12 cγ + 0.15 sγ
+        /// ```
+        ///
+        /// Compact angles: 0 = rocker_left, 1 = bogie_left, γ = gamma_wheel_ml.
+        ///
+        /// Operation counts: 35 add, 34 mul, 0 div, 0 sqrt, 3 sin_cos.
+        #[must_use]
+        pub fn branch_2(
+            &self,
+            q: &Joints,
+            gamma: &Gammas,
+        ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 3>) {
+            let rocker_left = q[0];
+            let bogie_left = q[3];
+            let gamma_wheel_ml = gamma[1];
+            let (s_rocker_left, c_rocker_left) = ::awr_core::sin_cos(rocker_left);
+            let (s_bogie_left, c_bogie_left) = ::awr_core::sin_cos(bogie_left);
+            let t0 = s_rocker_left * c_bogie_left;
+            let t1 = c_rocker_left * s_bogie_left;
+            let t2 = c_rocker_left * c_bogie_left;
+            let t3 = s_rocker_left * s_bogie_left;
+            let s_bogie_left_rocker_left = t0 + t1;
+            let c_bogie_left_rocker_left = t2 - t3;
+            let (s_gamma_wheel_ml, c_gamma_wheel_ml) = ::awr_core::sin_cos(
+                gamma_wheel_ml,
+            );
+            let t4 = s_bogie_left_rocker_left * c_gamma_wheel_ml;
+            let t5 = c_bogie_left_rocker_left * s_gamma_wheel_ml;
+            let t6 = c_bogie_left_rocker_left * c_gamma_wheel_ml;
+            let t7 = s_bogie_left_rocker_left * s_gamma_wheel_ml;
+            let s_bogie_left_gamma_wheel_ml_rocker_left = t4 + t5;
+            let c_bogie_left_gamma_wheel_ml_rocker_left = t6 - t7;
+            let t8 = -c_bogie_left_gamma_wheel_ml_rocker_left;
+            let t9 = 0.3 * s_bogie_left_gamma_wheel_ml_rocker_left;
+            let t10 = s_gamma_wheel_ml * c_bogie_left;
+            let t11 = c_gamma_wheel_ml * s_bogie_left;
+            let t12 = c_gamma_wheel_ml * c_bogie_left;
+            let t13 = s_gamma_wheel_ml * s_bogie_left;
+            let s_bogie_left_gamma_wheel_ml = t10 + t11;
+            let c_bogie_left_gamma_wheel_ml = t12 - t13;
+            let t14 = 0.1 * c_bogie_left_gamma_wheel_ml;
+            let t15 = 0.1 + t14;
+            let t16 = 0.15 * c_gamma_wheel_ml;
+            let t17 = t15 + t16;
+            let t18 = 0.15 * s_bogie_left_gamma_wheel_ml;
+            let t19 = t17 + t18;
+            let t20 = 0.05 * s_bogie_left_gamma_wheel_ml_rocker_left;
+            let t21 = t19 - t20;
+            let t22 = 0.12 * s_gamma_wheel_ml;
+            let t23 = t21 - t22;
+            let t24 = 0.3 * c_bogie_left_gamma_wheel_ml_rocker_left;
+            let t25 = 0.15 * s_rocker_left;
+            let t26 = 0.1 * c_bogie_left_gamma_wheel_ml_rocker_left;
+            let t27 = t25 - t26;
+            let t28 = 0.15 * c_bogie_left_rocker_left;
+            let t29 = t27 - t28;
+            let t30 = 0.1 * c_rocker_left;
+            let t31 = t29 - t30;
+            let t32 = 0.12 * s_bogie_left_rocker_left;
+            let t33 = t31 - t32;
+            let t34 = 0.15 * c_rocker_left;
+            let t35 = 0.1 * s_bogie_left_gamma_wheel_ml_rocker_left;
+            let t36 = t34 + t35;
+            let t37 = 0.15 * s_bogie_left_rocker_left;
+            let t38 = t36 + t37;
+            let t39 = 0.1 * s_rocker_left;
+            let t40 = t38 + t39;
+            let t41 = t40 - 0.05;
+            let t42 = 0.12 * c_bogie_left_rocker_left;
+            let t43 = t41 - t42;
+            let t44 = 0.15 * c_bogie_left_gamma_wheel_ml;
+            let t45 = 0.05 * c_bogie_left_gamma_wheel_ml_rocker_left;
+            let t46 = t44 - t45;
+            let t47 = 0.12 * c_gamma_wheel_ml;
+            let t48 = t46 - t47;
+            let t49 = 0.1 * s_bogie_left_gamma_wheel_ml;
+            let t50 = t48 - t49;
+            let t51 = 0.15 * s_gamma_wheel_ml;
+            let t52 = t50 - t51;
+            let t53 = -t9;
+            let t54 = t22 - 0.1;
+            let t55 = t54 - t14;
+            let t56 = t55 - t16;
+            let t57 = t56 - t18;
+            let t58 = t54 - t16;
+            let t59 = t47 + t49;
+            let t60 = t59 + t51;
+            let t61 = t60 - t44;
+            let t62 = t47 + t51;
+            let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
+            p_i[(0, 0)] = t8;
+            p_i[(0, 2)] = s_bogie_left_gamma_wheel_ml_rocker_left;
+            p_i[(0, 3)] = t9;
+            p_i[(0, 4)] = t23;
+            p_i[(0, 5)] = t24;
+            p_i[(1, 1)] = -1.0;
+            p_i[(1, 3)] = t33;
+            p_i[(1, 5)] = t43;
+            p_i[(2, 0)] = s_bogie_left_gamma_wheel_ml_rocker_left;
+            p_i[(2, 2)] = c_bogie_left_gamma_wheel_ml_rocker_left;
+            p_i[(2, 3)] = t24;
+            p_i[(2, 4)] = t52;
+            p_i[(2, 5)] = t53;
+            let mut q_i = <::nalgebra::SMatrix<f64, 3, 3>>::zeros();
+            q_i[(0, 0)] = t57;
+            q_i[(0, 1)] = t58;
+            q_i[(0, 2)] = -0.1;
+            q_i[(2, 0)] = t61;
+            q_i[(2, 1)] = t62;
+            (p_i, q_i)
+        }
+        /// Branch `wheel_bl` (wheel `wheel_bl`): `P_3 V_B = Q_3 q̇_3`, Q columns [rocker_left, bogie_left, steer_bl, wheel_bl].
+        ///
+        /// ```text
+        /// P_3 =
+        /// [x, vx] = s1 (sγ c0 + s0 cγ c2) + c1 (sγ s0 - cγ c0 c2)
+        /// [x, vy] = -s2 cγ
+        /// [x, vz] = s1 (-sγ s0 + cγ c0 c2) + c1 (sγ c0 + s0 cγ c2)
+        /// [x, wx] = s2 (cγ (s0 (0.15 s1 + 0.2 c1 + 0.15) + c0 (0.2 s1 - 0.15 c1 - 0.1)) + 0.1 s1 s0 - 0.1 c1 c0)
+        ///     + s1 (-0.3 sγ s0 + 0.3 cγ c0 c2) + c1 (0.3 sγ c0 + 0.3 s0 cγ c2)
+        /// [x, wy] = c2 (cγ (s1 (-0.05 c0 + 0.15) + c1 (-0.05 s0 + 0.1) + 0.15) + 0.1)
+        ///     + sγ (s1 (-0.1 + 0.05 s0) + c1 (0.15 - 0.05 c0) + 0.2)
+        /// [x, wz] = s2 (cγ (s0 (-0.2 s1 + 0.15 c1 + 0.1) + c0 (0.15 s1 + 0.2 c1 + 0.15) - 0.05) + 0.1 s1 c0 + 0.1 s0 c1)
+        ///     + s1 (-0.3 sγ c0 - 0.3 s0 cγ c2) + c1 (-0.3 sγ s0 + 0.3 cγ c0 c2)
+        /// [y, vx] = s2 (-s1 s0 + c1 c0)
+        /// [y, vy] = -c2
+        /// [y, vz] = s2 (-s1 c0 - s0 c1)
+        /// [y, wx] = c2 (s0 (s1 (0.1 cγ + 0.15) + 0.2 c1 + 0.15) + c0 (c1 (-0.1 cγ - 0.15) + 0.2 s1 - 0.1))
+        ///     + s1 c0 (0.1 sγ - 0.3 s2) + s0 c1 (0.1 sγ - 0.3 s2)
+        /// [y, wy] = s2 (s1 (-0.15 + 0.05 c0) + c1 (0.05 s0 - 0.1) - 0.15 - 0.1 cγ)
+        /// [y, wz] = c2 (s0 (c1 (0.1 cγ + 0.15) - 0.2 s1 + 0.1) + c0 (s1 (0.1 cγ + 0.15) + 0.2 c1 + 0.15) - 0.05)
+        ///     + s1 s0 (-0.1 sγ + 0.3 s2) + c1 c0 (0.1 sγ - 0.3 s2)
+        /// [z, vx] = s1 (-sγ s0 c2 + cγ c0) + c1 (sγ c0 c2 + s0 cγ)
+        /// [z, vy] = sγ s2
+        /// [z, vz] = s1 (-sγ c0 c2 - s0 cγ) + c1 (-sγ s0 c2 + cγ c0)
+        /// [z, wx] = sγ (s2 (s0 (-0.15 s1 - 0.15 - 0.2 c1) + c0 (-0.2 s1 + 0.15 c1 + 0.1)) + c2 (-0.3 s1 c0 - 0.3 s0 c1))
+        ///     + cγ (-0.3 s1 s0 + 0.3 c1 c0)
+        /// [z, wy] = sγ c2 (s1 (0.05 c0 - 0.15) + c1 (0.05 s0 - 0.1) - 0.15) + cγ (s1 (0.05 s0 - 0.1) + c1 (0.15 - 0.05 c0) + 0.2)
+        /// [z, wz] = sγ (s2 (s0 (0.2 s1 - 0.1 - 0.15 c1) + c0 (-0.15 s1 - 0.2 c1 - 0.15) + 0.05) + c2 (0.3 s1 s0 - 0.3 c1 c0))
+        ///     + cγ (-0.3 s1 c0 - 0.3 s0 c1)
+        /// Q_3 =
+        /// [x, rocker_left] = c2 (cγ (-0.15 s1 - 0.1 c1 - 0.15) - 0.1) + sγ (0.1 s1 - 0.2 - 0.15 c1)
+        /// [x, bogie_left] = c2 (-0.15 cγ - 0.1) - 0.2 sγ
+        /// [x, wheel_bl] = -0.1
+        /// [y, rocker_left] = s2 (0.15 s1 + 0.15 + 0.1 c1 + 0.1 cγ)
+        /// [y, bogie_left] = s2 (0.15 + 0.1 cγ)
+        /// [y, steer_bl] = -0.1 sγ
+        /// [z, rocker_left] = sγ c2 (0.15 s1 + 0.1 c1 + 0.15) + cγ (0.1 s1 - 0.15 c1 - 0.2)
+        /// [z, bogie_left] = 0.15 sγ c2 - 0.2 cγ
+        /// ```
+        ///
+        /// Compact angles: 0 = rocker_left, 1 = bogie_left, 2 = steer_bl, γ = gamma_wheel_bl.
+        ///
+        /// Operation counts: 109 add, 116 mul, 0 div, 0 sqrt, 4 sin_cos.
+        #[must_use]
+        pub fn branch_3(
+            &self,
+            q: &Joints,
+            gamma: &Gammas,
+        ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 4>) {
+            let rocker_left = q[0];
+            let bogie_left = q[3];
+            let steer_bl = q[5];
+            let gamma_wheel_bl = gamma[2];
+            let (s_gamma_wheel_bl, c_gamma_wheel_bl) = ::awr_core::sin_cos(
+                gamma_wheel_bl,
+            );
+            let (s_rocker_left, c_rocker_left) = ::awr_core::sin_cos(rocker_left);
+            let t0 = s_gamma_wheel_bl * c_rocker_left;
+            let t1 = s_rocker_left * c_gamma_wheel_bl;
+            let (s_steer_bl, c_steer_bl) = ::awr_core::sin_cos(steer_bl);
+            let t2 = t1 * c_steer_bl;
+            let t3 = t0 + t2;
+            let (s_bogie_left, c_bogie_left) = ::awr_core::sin_cos(bogie_left);
+            let t4 = s_bogie_left * t3;
+            let t5 = s_gamma_wheel_bl * s_rocker_left;
+            let t6 = c_gamma_wheel_bl * c_rocker_left;
+            let t7 = t6 * c_steer_bl;
+            let t8 = t5 - t7;
+            let t9 = c_bogie_left * t8;
+            let t10 = t4 + t9;
+            let t11 = s_steer_bl * c_gamma_wheel_bl;
+            let t12 = -t11;
+            let t13 = t7 - t5;
+            let t14 = s_bogie_left * t13;
+            let t15 = c_bogie_left * t3;
+            let t16 = t14 + t15;
+            let t17 = 0.15000000000000002 * s_bogie_left;
+            let t18 = 0.2 * c_bogie_left;
+            let t19 = t17 + t18;
+            let t20 = t19 + 0.15;
+            let t21 = s_rocker_left * t20;
+            let t22 = 0.2 * s_bogie_left;
+            let t23 = 0.15000000000000002 * c_bogie_left;
+            let t24 = t22 - t23;
+            let t25 = t24 - 0.1;
+            let t26 = c_rocker_left * t25;
+            let t27 = t21 + t26;
+            let t28 = c_gamma_wheel_bl * t27;
+            let t29 = s_bogie_left * s_rocker_left;
+            let t30 = c_bogie_left * c_rocker_left;
+            let t31 = 0.1 * t29;
+            let t32 = 0.1 * t30;
+            let t33 = t31 - t32;
+            let t34 = t28 + t33;
+            let t35 = s_steer_bl * t34;
+            let t36 = 0.3 * t7;
+            let t37 = 0.3 * t5;
+            let t38 = t36 - t37;
+            let t39 = s_bogie_left * t38;
+            let t40 = 0.3 * t0;
+            let t41 = 0.3 * t2;
+            let t42 = t40 + t41;
+            let t43 = c_bogie_left * t42;
+            let t44 = t39 + t43;
+            let t45 = t35 + t44;
+            let t46 = 0.05 * c_rocker_left;
+            let t47 = 0.15 - t46;
+            let t48 = s_bogie_left * t47;
+            let t49 = 0.05 * s_rocker_left;
+            let t50 = 0.1 - t49;
+            let t51 = c_bogie_left * t50;
+            let t52 = t51 + 0.15000000000000002;
+            let t53 = t48 + t52;
+            let t54 = c_gamma_wheel_bl * t53;
+            let t55 = t54 + 0.1;
+            let t56 = c_steer_bl * t55;
+            let t57 = t49 - 0.1;
+            let t58 = s_bogie_left * t57;
+            let t59 = c_bogie_left * t47;
+            let t60 = t59 + 0.2;
+            let t61 = t58 + t60;
+            let t62 = s_gamma_wheel_bl * t61;
+            let t63 = t56 + t62;
+            let t64 = t23 + 0.1;
+            let t65 = t64 - t22;
+            let t66 = s_rocker_left * t65;
+            let t67 = c_rocker_left * t20;
+            let t68 = t67 + (-0.05);
+            let t69 = t66 + t68;
+            let t70 = c_gamma_wheel_bl * t69;
+            let t71 = s_bogie_left * c_rocker_left;
+            let t72 = s_rocker_left * c_bogie_left;
+            let t73 = 0.1 * t71;
+            let t74 = 0.1 * t72;
+            let t75 = t73 + t74;
+            let t76 = t70 + t75;
+            let t77 = s_steer_bl * t76;
+            let t78 = -t40;
+            let t79 = t78 - t41;
+            let t80 = s_bogie_left * t79;
+            let t81 = c_bogie_left * t38;
+            let t82 = t80 + t81;
+            let t83 = t77 + t82;
+            let t84 = t30 - t29;
+            let t85 = s_steer_bl * t84;
+            let t86 = -c_steer_bl;
+            let t87 = -t71;
+            let t88 = t87 - t72;
+            let t89 = s_steer_bl * t88;
+            let t90 = 0.1 * c_gamma_wheel_bl;
+            let t91 = t90 + 0.15000000000000002;
+            let t92 = s_bogie_left * t91;
+            let t93 = t18 + 0.15;
+            let t94 = t92 + t93;
+            let t95 = s_rocker_left * t94;
+            let t96 = -t90;
+            let t97 = t96 - 0.15000000000000002;
+            let t98 = c_bogie_left * t97;
+            let t99 = t22 - 0.1;
+            let t100 = t98 + t99;
+            let t101 = c_rocker_left * t100;
+            let t102 = t95 + t101;
+            let t103 = c_steer_bl * t102;
+            let t104 = 0.1 * s_gamma_wheel_bl;
+            let t105 = 0.30000000000000004 * s_steer_bl;
+            let t106 = t104 - t105;
+            let t107 = c_rocker_left * t106;
+            let t108 = s_bogie_left * t107;
+            let t109 = c_bogie_left * t106;
+            let t110 = s_rocker_left * t109;
+            let t111 = t108 + t110;
+            let t112 = t103 + t111;
+            let t113 = t46 - 0.15;
+            let t114 = s_bogie_left * t113;
+            let t115 = c_bogie_left * t57;
+            let t116 = (-0.15000000000000002) - t90;
+            let t117 = t115 + t116;
+            let t118 = t114 + t117;
+            let t119 = s_steer_bl * t118;
+            let t120 = c_bogie_left * t91;
+            let t121 = 0.1 - t22;
+            let t122 = t120 + t121;
+            let t123 = s_rocker_left * t122;
+            let t124 = c_rocker_left * t94;
+            let t125 = t124 + (-0.049999999999999996);
+            let t126 = t123 + t125;
+            let t127 = c_steer_bl * t126;
+            let t128 = t105 - t104;
+            let t129 = s_rocker_left * t128;
+            let t130 = s_bogie_left * t129;
+            let t131 = c_bogie_left * t107;
+            let t132 = t130 + t131;
+            let t133 = t127 + t132;
+            let t134 = t5 * c_steer_bl;
+            let t135 = t6 - t134;
+            let t136 = s_bogie_left * t135;
+            let t137 = t0 * c_steer_bl;
+            let t138 = t137 + t1;
+            let t139 = c_bogie_left * t138;
+            let t140 = t136 + t139;
+            let t141 = s_gamma_wheel_bl * s_steer_bl;
+            let t142 = -t137;
+            let t143 = t142 - t1;
+            let t144 = s_bogie_left * t143;
+            let t145 = c_bogie_left * t135;
+            let t146 = t144 + t145;
+            let t147 = -t17;
+            let t148 = t147 - 0.15;
+            let t149 = t148 - t18;
+            let t150 = s_rocker_left * t149;
+            let t151 = c_rocker_left * t65;
+            let t152 = t150 + t151;
+            let t153 = s_steer_bl * t152;
+            let t154 = 0.3 * t71;
+            let t155 = -t154;
+            let t156 = 0.3 * t72;
+            let t157 = t155 - t156;
+            let t158 = c_steer_bl * t157;
+            let t159 = t153 + t158;
+            let t160 = s_gamma_wheel_bl * t159;
+            let t161 = 0.3 * t30;
+            let t162 = 0.3 * t29;
+            let t163 = t161 - t162;
+            let t164 = c_gamma_wheel_bl * t163;
+            let t165 = t160 + t164;
+            let t166 = t115 + (-0.15000000000000002);
+            let t167 = t114 + t166;
+            let t168 = c_steer_bl * t167;
+            let t169 = s_gamma_wheel_bl * t168;
+            let t170 = c_gamma_wheel_bl * t61;
+            let t171 = t169 + t170;
+            let t172 = t99 - t23;
+            let t173 = s_rocker_left * t172;
+            let t174 = t147 - t18;
+            let t175 = t174 - 0.15;
+            let t176 = c_rocker_left * t175;
+            let t177 = t176 + 0.05;
+            let t178 = t173 + t177;
+            let t179 = s_steer_bl * t178;
+            let t180 = t162 - t161;
+            let t181 = c_steer_bl * t180;
+            let t182 = t179 + t181;
+            let t183 = s_gamma_wheel_bl * t182;
+            let t184 = c_gamma_wheel_bl * t157;
+            let t185 = t183 + t184;
+            let t186 = 0.15 * s_bogie_left;
+            let t187 = -t186;
+            let t188 = 0.1 * c_bogie_left;
+            let t189 = t187 - t188;
+            let t190 = t189 - 0.15000000000000002;
+            let t191 = c_gamma_wheel_bl * t190;
+            let t192 = t191 + (-0.1);
+            let t193 = c_steer_bl * t192;
+            let t194 = 0.1 * s_bogie_left;
+            let t195 = t194 - 0.2;
+            let t196 = 0.15 * c_bogie_left;
+            let t197 = t195 - t196;
+            let t198 = s_gamma_wheel_bl * t197;
+            let t199 = t193 + t198;
+            let t200 = 0.15000000000000002 * c_gamma_wheel_bl;
+            let t201 = -t200;
+            let t202 = t201 - 0.1;
+            let t203 = c_steer_bl * t202;
+            let t204 = 0.2 * s_gamma_wheel_bl;
+            let t205 = -t204;
+            let t206 = t203 + t205;
+            let t207 = t186 + 0.15000000000000002;
+            let t208 = t207 + t188;
+            let t209 = t208 + t90;
+            let t210 = s_steer_bl * t209;
+            let t211 = s_steer_bl * t91;
+            let t212 = -t104;
+            let t213 = t186 + t188;
+            let t214 = t213 + 0.15000000000000002;
+            let t215 = c_steer_bl * t214;
+            let t216 = s_gamma_wheel_bl * t215;
+            let t217 = t194 - t196;
+            let t218 = t217 - 0.2;
+            let t219 = c_gamma_wheel_bl * t218;
+            let t220 = t216 + t219;
+            let t221 = s_gamma_wheel_bl * c_steer_bl;
+            let t222 = 0.15000000000000002 * t221;
+            let t223 = 0.2 * c_gamma_wheel_bl;
+            let t224 = t222 - t223;
+            let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
+            p_i[(0, 0)] = t10;
+            p_i[(0, 1)] = t12;
+            p_i[(0, 2)] = t16;
+            p_i[(0, 3)] = t45;
+            p_i[(0, 4)] = t63;
+            p_i[(0, 5)] = t83;
+            p_i[(1, 0)] = t85;
+            p_i[(1, 1)] = t86;
+            p_i[(1, 2)] = t89;
+            p_i[(1, 3)] = t112;
+            p_i[(1, 4)] = t119;
+            p_i[(1, 5)] = t133;
+            p_i[(2, 0)] = t140;
+            p_i[(2, 1)] = t141;
+            p_i[(2, 2)] = t146;
+            p_i[(2, 3)] = t165;
+            p_i[(2, 4)] = t171;
+            p_i[(2, 5)] = t185;
+            let mut q_i = <::nalgebra::SMatrix<f64, 3, 4>>::zeros();
+            q_i[(0, 0)] = t199;
+            q_i[(0, 1)] = t206;
+            q_i[(0, 3)] = -0.1;
+            q_i[(1, 0)] = t210;
+            q_i[(1, 1)] = t211;
+            q_i[(1, 2)] = t212;
+            q_i[(2, 0)] = t220;
+            q_i[(2, 1)] = t224;
+            (p_i, q_i)
+        }
+        /// Branch `wheel_fr` (wheel `wheel_fr`): `P_4 V_B = Q_4 q̇_4`, Q columns [rocker_right, steer_fr, wheel_fr].
+        ///
+        /// ```text
+        /// P_4 =
+        /// [x, vx] = sγ s0 - cγ c0 c1
+        /// [x, vy] = -s1 cγ
+        /// [x, vz] = sγ c0 + s0 cγ c1
+        /// [x, wx] = s1 (cγ (-0.3 s0 - 0.25 c0) - 0.1 c0) - 0.3 sγ c0 - 0.3 s0 cγ c1
+        /// [x, wy] = c1 (cγ (-0.05 s0 + 0.25) + 0.1) + sγ (-0.3 - 0.05 c0)
+        /// [x, wz] = s1 (cγ (0.25 s0 - 0.05 - 0.3 c0) + 0.1 s0) + 0.3 sγ s0 - 0.3 cγ c0 c1
+        /// [y, vx] = s1 c0
+        /// [y, vy] = -c1
+        /// [y, vz] = -s0 s1
+        /// [y, wx] = s0 (0.1 sγ + 0.3 s1 - 0.3 c1) + c0 c1 (-0.1 cγ - 0.25)
+        /// [y, wy] = s1 (0.05 s0 - 0.25 - 0.1 cγ)
+        /// [y, wz] = c1 (s0 (0.1 cγ + 0.25) - 0.3 c0 - 0.05) + c0 (0.1 sγ + 0.3 s1)
+        /// [z, vx] = sγ c0 c1 + s0 cγ
+        /// [z, vy] = sγ s1
+        /// [z, vz] = -sγ s0 c1 + cγ c0
+        /// [z, wx] = sγ (s0 (0.3 s1 + 0.3 c1) + 0.25 s1 c0) - 0.3 cγ c0
+        /// [z, wy] = sγ c1 (0.05 s0 - 0.25) + cγ (-0.3 - 0.05 c0)
+        /// [z, wz] = sγ (s1 (-0.25 s0 + 0.05 + 0.3 c0) + 0.3 c0 c1) + 0.3 s0 cγ
+        /// Q_4 =
+        /// [x, rocker_right] = c1 (-0.25 cγ - 0.1) + 0.3 sγ
+        /// [x, wheel_fr] = -0.1
+        /// [y, rocker_right] = s1 (0.25 + 0.1 cγ)
+        /// [y, steer_fr] = -0.1 sγ
+        /// [z, rocker_right] = 0.25 sγ c1 + 0.3 cγ
+        /// ```
+        ///
+        /// Compact angles: 0 = rocker_right, 1 = steer_fr, γ = gamma_wheel_fr.
+        ///
+        /// Operation counts: 49 add, 63 mul, 0 div, 0 sqrt, 3 sin_cos.
+        #[must_use]
+        pub fn branch_4(
+            &self,
+            q: &Joints,
+            gamma: &Gammas,
+        ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 3>) {
+            let rocker_right = q[7];
+            let steer_fr = q[8];
+            let gamma_wheel_fr = gamma[3];
+            let (s_gamma_wheel_fr, c_gamma_wheel_fr) = ::awr_core::sin_cos(
+                gamma_wheel_fr,
+            );
+            let (s_rocker_right, c_rocker_right) = ::awr_core::sin_cos(rocker_right);
+            let t0 = s_gamma_wheel_fr * s_rocker_right;
+            let t1 = c_gamma_wheel_fr * c_rocker_right;
+            let (s_steer_fr, c_steer_fr) = ::awr_core::sin_cos(steer_fr);
+            let t2 = t1 * c_steer_fr;
+            let t3 = t0 - t2;
+            let t4 = s_steer_fr * c_gamma_wheel_fr;
+            let t5 = -t4;
+            let t6 = s_gamma_wheel_fr * c_rocker_right;
+            let t7 = s_rocker_right * c_gamma_wheel_fr;
+            let t8 = t7 * c_steer_fr;
+            let t9 = t6 + t8;
+            let t10 = 0.3 * s_rocker_right;
+            let t11 = -t10;
+            let t12 = 0.25 * c_rocker_right;
+            let t13 = t11 - t12;
+            let t14 = c_gamma_wheel_fr * t13;
+            let t15 = 0.1 * c_rocker_right;
+            let t16 = -t15;
+            let t17 = t14 + t16;
+            let t18 = s_steer_fr * t17;
+            let t19 = 0.3 * t6;
+            let t20 = -t19;
+            let t21 = 0.30000000000000004 * t8;
+            let t22 = t20 - t21;
+            let t23 = t18 + t22;
+            let t24 = 0.05 * s_rocker_right;
+            let t25 = 0.25 - t24;
+            let t26 = c_gamma_wheel_fr * t25;
+            let t27 = t26 + 0.1;
+            let t28 = c_steer_fr * t27;
+            let t29 = 0.05 * c_rocker_right;
+            let t30 = (-0.3) - t29;
+            let t31 = s_gamma_wheel_fr * t30;
+            let t32 = t28 + t31;
+            let t33 = 0.25 * s_rocker_right;
+            let t34 = t33 - 0.05;
+            let t35 = 0.3 * c_rocker_right;
+            let t36 = t34 - t35;
+            let t37 = c_gamma_wheel_fr * t36;
+            let t38 = 0.1 * s_rocker_right;
+            let t39 = t37 + t38;
+            let t40 = s_steer_fr * t39;
+            let t41 = 0.3 * t0;
+            let t42 = 0.30000000000000004 * t2;
+            let t43 = t41 - t42;
+            let t44 = t40 + t43;
+            let t45 = s_steer_fr * c_rocker_right;
+            let t46 = -c_steer_fr;
+            let t47 = s_rocker_right * s_steer_fr;
+            let t48 = -t47;
+            let t49 = 0.1 * s_gamma_wheel_fr;
+            let t50 = 0.30000000000000004 * s_steer_fr;
+            let t51 = t49 + t50;
+            let t52 = 0.3 * c_steer_fr;
+            let t53 = t51 - t52;
+            let t54 = s_rocker_right * t53;
+            let t55 = 0.1 * c_gamma_wheel_fr;
+            let t56 = -t55;
+            let t57 = t56 - 0.25;
+            let t58 = c_steer_fr * t57;
+            let t59 = c_rocker_right * t58;
+            let t60 = t54 + t59;
+            let t61 = t24 - 0.25;
+            let t62 = t61 - t55;
+            let t63 = s_steer_fr * t62;
+            let t64 = t55 + 0.25;
+            let t65 = s_rocker_right * t64;
+            let t66 = -t35;
+            let t67 = t66 - 0.049999999999999996;
+            let t68 = t65 + t67;
+            let t69 = c_steer_fr * t68;
+            let t70 = c_rocker_right * t51;
+            let t71 = t69 + t70;
+            let t72 = t6 * c_steer_fr;
+            let t73 = t72 + t7;
+            let t74 = s_gamma_wheel_fr * s_steer_fr;
+            let t75 = t0 * c_steer_fr;
+            let t76 = t1 - t75;
+            let t77 = 0.3 * s_steer_fr;
+            let t78 = 0.30000000000000004 * c_steer_fr;
+            let t79 = t77 + t78;
+            let t80 = s_rocker_right * t79;
+            let t81 = 0.25 * t45;
+            let t82 = t80 + t81;
+            let t83 = s_gamma_wheel_fr * t82;
+            let t84 = 0.3 * t1;
+            let t85 = -t84;
+            let t86 = t83 + t85;
+            let t87 = c_steer_fr * t61;
+            let t88 = s_gamma_wheel_fr * t87;
+            let t89 = c_gamma_wheel_fr * t30;
+            let t90 = t88 + t89;
+            let t91 = 0.05 + t35;
+            let t92 = t91 - t33;
+            let t93 = s_steer_fr * t92;
+            let t94 = c_rocker_right * c_steer_fr;
+            let t95 = 0.30000000000000004 * t94;
+            let t96 = t93 + t95;
+            let t97 = s_gamma_wheel_fr * t96;
+            let t98 = 0.3 * t7;
+            let t99 = t97 + t98;
+            let t100 = 0.25 * c_gamma_wheel_fr;
+            let t101 = -t100;
+            let t102 = t101 - 0.1;
+            let t103 = c_steer_fr * t102;
+            let t104 = 0.3 * s_gamma_wheel_fr;
+            let t105 = t103 + t104;
+            let t106 = s_steer_fr * t64;
+            let t107 = -t49;
+            let t108 = s_gamma_wheel_fr * c_steer_fr;
+            let t109 = 0.25 * t108;
+            let t110 = 0.3 * c_gamma_wheel_fr;
+            let t111 = t109 + t110;
+            let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
+            p_i[(0, 0)] = t3;
+            p_i[(0, 1)] = t5;
+            p_i[(0, 2)] = t9;
+            p_i[(0, 3)] = t23;
+            p_i[(0, 4)] = t32;
+            p_i[(0, 5)] = t44;
+            p_i[(1, 0)] = t45;
+            p_i[(1, 1)] = t46;
+            p_i[(1, 2)] = t48;
+            p_i[(1, 3)] = t60;
+            p_i[(1, 4)] = t63;
+            p_i[(1, 5)] = t71;
+            p_i[(2, 0)] = t73;
+            p_i[(2, 1)] = t74;
+            p_i[(2, 2)] = t76;
+            p_i[(2, 3)] = t86;
+            p_i[(2, 4)] = t90;
+            p_i[(2, 5)] = t99;
+            let mut q_i = <::nalgebra::SMatrix<f64, 3, 3>>::zeros();
+            q_i[(0, 0)] = t105;
+            q_i[(0, 2)] = -0.1;
+            q_i[(1, 0)] = t106;
+            q_i[(1, 1)] = t107;
+            q_i[(2, 0)] = t111;
+            (p_i, q_i)
+        }
+        /// Branch `wheel_mr` (wheel `wheel_mr`): `P_5 V_B = Q_5 q̇_5`, Q columns [rocker_right, bogie_right, wheel_mr].
+        ///
+        /// ```text
+        /// P_5 =
+        /// [x, vx] = -c01γ
+        /// [x, vz] = s01γ
+        /// [x, wx] = -0.3 s01γ
+        /// [x, wy] = 0.1 + 0.1 c1γ + 0.15 cγ + 0.15 s1γ - 0.05 s01γ - 0.12 sγ
+        /// [x, wz] = -0.3 c01γ
+        /// [y, vy] = -1
+        /// [y, wx] = -0.1 c01γ - 0.15 c01 - 0.1 c0 - 0.12 s01 + 0.15 s0
+        /// [y, wz] = -0.05 - 0.12 c01 + 0.15 c0 + 0.1 s01γ + 0.15 s01 + 0.1 s0
+        /// [z, vx] = s01γ
+        /// [z, vz] = c01γ
+        /// [z, wx] = -0.3 c01γ
+        /// [z, wy] = 0.15 c1γ - 0.05 c01γ - 0.12 cγ - 0.1 s1γ - 0.15 sγ
+        /// [z, wz] = 0.3 s01γ
+        /// Q_5 =
+        /// [x, rocker_right] = -0.1 - 0.1 c1γ - 0.15 cγ - 0.15 s1γ + 0.12 sγ
+        /// [x, bogie_right] = -0.1 - 0.15 cγ + 0.12 sγ
+        /// [x, wheel_mr] = -0.1
+        /// [z, rocker_right] = -0.15 c1γ + 0.12 cγ + 0.1 s1γ + 0.15 sγ
+        /// [z, bogie_right] = 0.12 cγ + 0.15 sγ
+        /// ```
+        ///
+        /// Compact angles: 0 = rocker_right, 1 = bogie_right, γ = gamma_wheel_mr.
+        ///
+        /// Operation counts: 36 add, 34 mul, 0 div, 0 sqrt, 3 sin_cos.
+        #[must_use]
+        pub fn branch_5(
+            &self,
+            q: &Joints,
+            gamma: &Gammas,
+        ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 3>) {
+            let rocker_right = q[7];
+            let bogie_right = q[10];
+            let gamma_wheel_mr = gamma[4];
+            let (s_rocker_right, c_rocker_right) = ::awr_core::sin_cos(rocker_right);
+            let (s_bogie_right, c_bogie_right) = ::awr_core::sin_cos(bogie_right);
+            let t0 = s_rocker_right * c_bogie_right;
+            let t1 = c_rocker_right * s_bogie_right;
+            let t2 = c_rocker_right * c_bogie_right;
+            let t3 = s_rocker_right * s_bogie_right;
+            let s_bogie_right_rocker_right = t0 + t1;
+            let c_bogie_right_rocker_right = t2 - t3;
+            let (s_gamma_wheel_mr, c_gamma_wheel_mr) = ::awr_core::sin_cos(
+                gamma_wheel_mr,
+            );
+            let t4 = s_bogie_right_rocker_right * c_gamma_wheel_mr;
+            let t5 = c_bogie_right_rocker_right * s_gamma_wheel_mr;
+            let t6 = c_bogie_right_rocker_right * c_gamma_wheel_mr;
+            let t7 = s_bogie_right_rocker_right * s_gamma_wheel_mr;
+            let s_bogie_right_gamma_wheel_mr_rocker_right = t4 + t5;
+            let c_bogie_right_gamma_wheel_mr_rocker_right = t6 - t7;
+            let t8 = -c_bogie_right_gamma_wheel_mr_rocker_right;
+            let t9 = 0.3 * s_bogie_right_gamma_wheel_mr_rocker_right;
+            let t10 = -t9;
+            let t11 = s_gamma_wheel_mr * c_bogie_right;
+            let t12 = c_gamma_wheel_mr * s_bogie_right;
+            let t13 = c_gamma_wheel_mr * c_bogie_right;
+            let t14 = s_gamma_wheel_mr * s_bogie_right;
+            let s_bogie_right_gamma_wheel_mr = t11 + t12;
+            let c_bogie_right_gamma_wheel_mr = t13 - t14;
+            let t15 = 0.1 * c_bogie_right_gamma_wheel_mr;
+            let t16 = 0.1 + t15;
+            let t17 = 0.15 * c_gamma_wheel_mr;
+            let t18 = t16 + t17;
+            let t19 = 0.15 * s_bogie_right_gamma_wheel_mr;
+            let t20 = t18 + t19;
+            let t21 = 0.05 * s_bogie_right_gamma_wheel_mr_rocker_right;
+            let t22 = t20 - t21;
+            let t23 = 0.12 * s_gamma_wheel_mr;
+            let t24 = t22 - t23;
+            let t25 = 0.3 * c_bogie_right_gamma_wheel_mr_rocker_right;
+            let t26 = -t25;
+            let t27 = 0.15 * s_rocker_right;
+            let t28 = 0.1 * c_bogie_right_gamma_wheel_mr_rocker_right;
+            let t29 = t27 - t28;
+            let t30 = 0.15 * c_bogie_right_rocker_right;
+            let t31 = t29 - t30;
+            let t32 = 0.1 * c_rocker_right;
+            let t33 = t31 - t32;
+            let t34 = 0.12 * s_bogie_right_rocker_right;
+            let t35 = t33 - t34;
+            let t36 = 0.15 * c_rocker_right;
+            let t37 = 0.1 * s_bogie_right_gamma_wheel_mr_rocker_right;
+            let t38 = t36 + t37;
+            let t39 = 0.15 * s_bogie_right_rocker_right;
+            let t40 = t38 + t39;
+            let t41 = 0.1 * s_rocker_right;
+            let t42 = t40 + t41;
+            let t43 = t42 - 0.05;
+            let t44 = 0.12 * c_bogie_right_rocker_right;
+            let t45 = t43 - t44;
+            let t46 = 0.15 * c_bogie_right_gamma_wheel_mr;
+            let t47 = 0.05 * c_bogie_right_gamma_wheel_mr_rocker_right;
+            let t48 = t46 - t47;
+            let t49 = 0.12 * c_gamma_wheel_mr;
+            let t50 = t48 - t49;
+            let t51 = 0.1 * s_bogie_right_gamma_wheel_mr;
+            let t52 = t50 - t51;
+            let t53 = 0.15 * s_gamma_wheel_mr;
+            let t54 = t52 - t53;
+            let t55 = t23 - 0.1;
+            let t56 = t55 - t15;
+            let t57 = t56 - t17;
+            let t58 = t57 - t19;
+            let t59 = t55 - t17;
+            let t60 = t49 + t51;
+            let t61 = t60 + t53;
+            let t62 = t61 - t46;
+            let t63 = t49 + t53;
+            let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
+            p_i[(0, 0)] = t8;
+            p_i[(0, 2)] = s_bogie_right_gamma_wheel_mr_rocker_right;
+            p_i[(0, 3)] = t10;
+            p_i[(0, 4)] = t24;
+            p_i[(0, 5)] = t26;
+            p_i[(1, 1)] = -1.0;
+            p_i[(1, 3)] = t35;
+            p_i[(1, 5)] = t45;
+            p_i[(2, 0)] = s_bogie_right_gamma_wheel_mr_rocker_right;
+            p_i[(2, 2)] = c_bogie_right_gamma_wheel_mr_rocker_right;
+            p_i[(2, 3)] = t26;
+            p_i[(2, 4)] = t54;
+            p_i[(2, 5)] = t9;
+            let mut q_i = <::nalgebra::SMatrix<f64, 3, 3>>::zeros();
+            q_i[(0, 0)] = t58;
+            q_i[(0, 1)] = t59;
+            q_i[(0, 2)] = -0.1;
+            q_i[(2, 0)] = t62;
+            q_i[(2, 1)] = t63;
+            (p_i, q_i)
+        }
+        /// Branch `wheel_br` (wheel `wheel_br`): `P_6 V_B = Q_6 q̇_6`, Q columns [rocker_right, bogie_right, steer_br, wheel_br].
+        ///
+        /// ```text
+        /// P_6 =
+        /// [x, vx] = s1 (sγ c0 + s0 cγ c2) + c1 (sγ s0 - cγ c0 c2)
+        /// [x, vy] = -s2 cγ
+        /// [x, vz] = s1 (-sγ s0 + cγ c0 c2) + c1 (sγ c0 + s0 cγ c2)
+        /// [x, wx] = s2 (cγ (s0 (0.15 s1 + 0.2 c1 + 0.15) + c0 (0.2 s1 - 0.15 c1 - 0.1)) + 0.1 s1 s0 - 0.1 c1 c0)
+        ///     + s1 (0.3 sγ s0 - 0.3 cγ c0 c2) + c1 (-0.3 sγ c0 - 0.3 s0 cγ c2)
+        /// [x, wy] = c2 (cγ (s1 (-0.05 c0 + 0.15) + c1 (-0.05 s0 + 0.1) + 0.15) + 0.1)
+        ///     + sγ (s1 (-0.1 + 0.05 s0) + c1 (0.15 - 0.05 c0) + 0.2)
+        /// [x, wz] = s2 (cγ (s0 (-0.2 s1 + 0.15 c1 + 0.1) + c0 (0.15 s1 + 0.2 c1 + 0.15) - 0.05) + 0.1 s1 c0 + 0.1 s0 c1)
+        ///     + s1 (0.3 sγ c0 + 0.3 s0 cγ c2) + c1 (0.3 sγ s0 - 0.3 cγ c0 c2)
+        /// [y, vx] = s2 (-s1 s0 + c1 c0)
+        /// [y, vy] = -c2
+        /// [y, vz] = s2 (-s1 c0 - s0 c1)
+        /// [y, wx] = c2 (s0 (s1 (0.1 cγ + 0.15) + 0.2 c1 + 0.15) + c0 (c1 (-0.1 cγ - 0.15) + 0.2 s1 - 0.1))
+        ///     + s1 c0 (0.1 sγ + 0.3 s2) + s0 c1 (0.1 sγ + 0.3 s2)
+        /// [y, wy] = s2 (s1 (-0.15 + 0.05 c0) + c1 (0.05 s0 - 0.1) - 0.15 - 0.1 cγ)
+        /// [y, wz] = c2 (s0 (c1 (0.1 cγ + 0.15) - 0.2 s1 + 0.1) + c0 (s1 (0.1 cγ + 0.15) + 0.2 c1 + 0.15) - 0.05)
+        ///     + s1 s0 (-0.1 sγ - 0.3 s2) + c1 c0 (0.1 sγ + 0.3 s2)
+        /// [z, vx] = s1 (-sγ s0 c2 + cγ c0) + c1 (sγ c0 c2 + s0 cγ)
+        /// [z, vy] = sγ s2
+        /// [z, vz] = s1 (-sγ c0 c2 - s0 cγ) + c1 (-sγ s0 c2 + cγ c0)
+        /// [z, wx] = sγ (s2 (s0 (-0.15 s1 - 0.15 - 0.2 c1) + c0 (-0.2 s1 + 0.15 c1 + 0.1)) + c2 (0.3 s1 c0 + 0.3 s0 c1))
+        ///     + cγ (0.3 s1 s0 - 0.3 c1 c0)
+        /// [z, wy] = sγ c2 (s1 (0.05 c0 - 0.15) + c1 (0.05 s0 - 0.1) - 0.15) + cγ (s1 (0.05 s0 - 0.1) + c1 (0.15 - 0.05 c0) + 0.2)
+        /// [z, wz] = sγ (s2 (s0 (0.2 s1 - 0.1 - 0.15 c1) + c0 (-0.15 s1 - 0.2 c1 - 0.15) + 0.05) + c2 (-0.3 s1 s0 + 0.3 c1 c0))
+        ///     + cγ (0.3 s1 c0 + 0.3 s0 c1)
+        /// Q_6 =
+        /// [x, rocker_right] = c2 (cγ (-0.15 s1 - 0.1 c1 - 0.15) - 0.1) + sγ (0.1 s1 - 0.2 - 0.15 c1)
+        /// [x, bogie_right] = c2 (-0.15 cγ - 0.1) - 0.2 sγ
+        /// [x, wheel_br] = -0.1
+        /// [y, rocker_right] = s2 (0.15 s1 + 0.15 + 0.1 c1 + 0.1 cγ)
+        /// [y, bogie_right] = s2 (0.15 + 0.1 cγ)
+        /// [y, steer_br] = -0.1 sγ
+        /// [z, rocker_right] = sγ c2 (0.15 s1 + 0.1 c1 + 0.15) + cγ (0.1 s1 - 0.15 c1 - 0.2)
+        /// [z, bogie_right] = 0.15 sγ c2 - 0.2 cγ
+        /// ```
+        ///
+        /// Compact angles: 0 = rocker_right, 1 = bogie_right, 2 = steer_br, γ = gamma_wheel_br.
+        ///
+        /// Operation counts: 108 add, 116 mul, 0 div, 0 sqrt, 4 sin_cos.
+        #[must_use]
+        pub fn branch_6(
+            &self,
+            q: &Joints,
+            gamma: &Gammas,
+        ) -> (::nalgebra::SMatrix<f64, 3, 6>, ::nalgebra::SMatrix<f64, 3, 4>) {
+            let rocker_right = q[7];
+            let bogie_right = q[10];
+            let steer_br = q[12];
+            let gamma_wheel_br = gamma[5];
+            let (s_gamma_wheel_br, c_gamma_wheel_br) = ::awr_core::sin_cos(
+                gamma_wheel_br,
+            );
+            let (s_rocker_right, c_rocker_right) = ::awr_core::sin_cos(rocker_right);
+            let t0 = s_gamma_wheel_br * c_rocker_right;
+            let t1 = s_rocker_right * c_gamma_wheel_br;
+            let (s_steer_br, c_steer_br) = ::awr_core::sin_cos(steer_br);
+            let t2 = t1 * c_steer_br;
+            let t3 = t0 + t2;
+            let (s_bogie_right, c_bogie_right) = ::awr_core::sin_cos(bogie_right);
+            let t4 = s_bogie_right * t3;
+            let t5 = s_gamma_wheel_br * s_rocker_right;
+            let t6 = c_gamma_wheel_br * c_rocker_right;
+            let t7 = t6 * c_steer_br;
+            let t8 = t5 - t7;
+            let t9 = c_bogie_right * t8;
+            let t10 = t4 + t9;
+            let t11 = s_steer_br * c_gamma_wheel_br;
+            let t12 = -t11;
+            let t13 = t7 - t5;
+            let t14 = s_bogie_right * t13;
+            let t15 = c_bogie_right * t3;
+            let t16 = t14 + t15;
+            let t17 = 0.15000000000000002 * s_bogie_right;
+            let t18 = 0.2 * c_bogie_right;
+            let t19 = t17 + t18;
+            let t20 = t19 + 0.15;
+            let t21 = s_rocker_right * t20;
+            let t22 = 0.2 * s_bogie_right;
+            let t23 = 0.15000000000000002 * c_bogie_right;
+            let t24 = t22 - t23;
+            let t25 = t24 - 0.1;
+            let t26 = c_rocker_right * t25;
+            let t27 = t21 + t26;
+            let t28 = c_gamma_wheel_br * t27;
+            let t29 = s_bogie_right * s_rocker_right;
+            let t30 = c_bogie_right * c_rocker_right;
+            let t31 = 0.1 * t29;
+            let t32 = 0.1 * t30;
+            let t33 = t31 - t32;
+            let t34 = t28 + t33;
+            let t35 = s_steer_br * t34;
+            let t36 = 0.3 * t5;
+            let t37 = 0.3 * t7;
+            let t38 = t36 - t37;
+            let t39 = s_bogie_right * t38;
+            let t40 = 0.3 * t0;
+            let t41 = -t40;
+            let t42 = 0.3 * t2;
+            let t43 = t41 - t42;
+            let t44 = c_bogie_right * t43;
+            let t45 = t39 + t44;
+            let t46 = t35 + t45;
+            let t47 = 0.05 * c_rocker_right;
+            let t48 = 0.15 - t47;
+            let t49 = s_bogie_right * t48;
+            let t50 = 0.05 * s_rocker_right;
+            let t51 = 0.1 - t50;
+            let t52 = c_bogie_right * t51;
+            let t53 = t52 + 0.15000000000000002;
+            let t54 = t49 + t53;
+            let t55 = c_gamma_wheel_br * t54;
+            let t56 = t55 + 0.1;
+            let t57 = c_steer_br * t56;
+            let t58 = t50 - 0.1;
+            let t59 = s_bogie_right * t58;
+            let t60 = c_bogie_right * t48;
+            let t61 = t60 + 0.2;
+            let t62 = t59 + t61;
+            let t63 = s_gamma_wheel_br * t62;
+            let t64 = t57 + t63;
+            let t65 = t23 + 0.1;
+            let t66 = t65 - t22;
+            let t67 = s_rocker_right * t66;
+            let t68 = c_rocker_right * t20;
+            let t69 = t68 + (-0.05);
+            let t70 = t67 + t69;
+            let t71 = c_gamma_wheel_br * t70;
+            let t72 = s_bogie_right * c_rocker_right;
+            let t73 = s_rocker_right * c_bogie_right;
+            let t74 = 0.1 * t72;
+            let t75 = 0.1 * t73;
+            let t76 = t74 + t75;
+            let t77 = t71 + t76;
+            let t78 = s_steer_br * t77;
+            let t79 = t40 + t42;
+            let t80 = s_bogie_right * t79;
+            let t81 = c_bogie_right * t38;
+            let t82 = t80 + t81;
+            let t83 = t78 + t82;
+            let t84 = t30 - t29;
+            let t85 = s_steer_br * t84;
+            let t86 = -c_steer_br;
+            let t87 = -t72;
+            let t88 = t87 - t73;
+            let t89 = s_steer_br * t88;
+            let t90 = 0.1 * c_gamma_wheel_br;
+            let t91 = t90 + 0.15000000000000002;
+            let t92 = s_bogie_right * t91;
+            let t93 = t18 + 0.15;
+            let t94 = t92 + t93;
+            let t95 = s_rocker_right * t94;
+            let t96 = -t90;
+            let t97 = t96 - 0.15000000000000002;
+            let t98 = c_bogie_right * t97;
+            let t99 = t22 - 0.1;
+            let t100 = t98 + t99;
+            let t101 = c_rocker_right * t100;
+            let t102 = t95 + t101;
+            let t103 = c_steer_br * t102;
+            let t104 = 0.1 * s_gamma_wheel_br;
+            let t105 = 0.30000000000000004 * s_steer_br;
+            let t106 = t104 + t105;
+            let t107 = c_rocker_right * t106;
+            let t108 = s_bogie_right * t107;
+            let t109 = c_bogie_right * t106;
+            let t110 = s_rocker_right * t109;
+            let t111 = t108 + t110;
+            let t112 = t103 + t111;
+            let t113 = t47 - 0.15;
+            let t114 = s_bogie_right * t113;
+            let t115 = c_bogie_right * t58;
+            let t116 = (-0.15000000000000002) - t90;
+            let t117 = t115 + t116;
+            let t118 = t114 + t117;
+            let t119 = s_steer_br * t118;
+            let t120 = c_bogie_right * t91;
+            let t121 = 0.1 - t22;
+            let t122 = t120 + t121;
+            let t123 = s_rocker_right * t122;
+            let t124 = c_rocker_right * t94;
+            let t125 = t124 + (-0.049999999999999996);
+            let t126 = t123 + t125;
+            let t127 = c_steer_br * t126;
+            let t128 = -t104;
+            let t129 = t128 - t105;
+            let t130 = s_rocker_right * t129;
+            let t131 = s_bogie_right * t130;
+            let t132 = c_bogie_right * t107;
+            let t133 = t131 + t132;
+            let t134 = t127 + t133;
+            let t135 = t5 * c_steer_br;
+            let t136 = t6 - t135;
+            let t137 = s_bogie_right * t136;
+            let t138 = t0 * c_steer_br;
+            let t139 = t138 + t1;
+            let t140 = c_bogie_right * t139;
+            let t141 = t137 + t140;
+            let t142 = s_gamma_wheel_br * s_steer_br;
+            let t143 = -t138;
+            let t144 = t143 - t1;
+            let t145 = s_bogie_right * t144;
+            let t146 = c_bogie_right * t136;
+            let t147 = t145 + t146;
+            let t148 = -t17;
+            let t149 = t148 - 0.15;
+            let t150 = t149 - t18;
+            let t151 = s_rocker_right * t150;
+            let t152 = c_rocker_right * t66;
+            let t153 = t151 + t152;
+            let t154 = s_steer_br * t153;
+            let t155 = 0.3 * t72;
+            let t156 = 0.3 * t73;
+            let t157 = t155 + t156;
+            let t158 = c_steer_br * t157;
+            let t159 = t154 + t158;
+            let t160 = s_gamma_wheel_br * t159;
+            let t161 = 0.3 * t29;
+            let t162 = 0.3 * t30;
+            let t163 = t161 - t162;
+            let t164 = c_gamma_wheel_br * t163;
+            let t165 = t160 + t164;
+            let t166 = t115 + (-0.15000000000000002);
+            let t167 = t114 + t166;
+            let t168 = c_steer_br * t167;
+            let t169 = s_gamma_wheel_br * t168;
+            let t170 = c_gamma_wheel_br * t62;
+            let t171 = t169 + t170;
+            let t172 = t99 - t23;
+            let t173 = s_rocker_right * t172;
+            let t174 = t148 - t18;
+            let t175 = t174 - 0.15;
+            let t176 = c_rocker_right * t175;
+            let t177 = t176 + 0.05;
+            let t178 = t173 + t177;
+            let t179 = s_steer_br * t178;
+            let t180 = t162 - t161;
+            let t181 = c_steer_br * t180;
+            let t182 = t179 + t181;
+            let t183 = s_gamma_wheel_br * t182;
+            let t184 = c_gamma_wheel_br * t157;
+            let t185 = t183 + t184;
+            let t186 = 0.15 * s_bogie_right;
+            let t187 = -t186;
+            let t188 = 0.1 * c_bogie_right;
+            let t189 = t187 - t188;
+            let t190 = t189 - 0.15000000000000002;
+            let t191 = c_gamma_wheel_br * t190;
+            let t192 = t191 + (-0.1);
+            let t193 = c_steer_br * t192;
+            let t194 = 0.1 * s_bogie_right;
+            let t195 = t194 - 0.2;
+            let t196 = 0.15 * c_bogie_right;
+            let t197 = t195 - t196;
+            let t198 = s_gamma_wheel_br * t197;
+            let t199 = t193 + t198;
+            let t200 = 0.15000000000000002 * c_gamma_wheel_br;
+            let t201 = -t200;
+            let t202 = t201 - 0.1;
+            let t203 = c_steer_br * t202;
+            let t204 = 0.2 * s_gamma_wheel_br;
+            let t205 = -t204;
+            let t206 = t203 + t205;
+            let t207 = t186 + 0.15000000000000002;
+            let t208 = t207 + t188;
+            let t209 = t208 + t90;
+            let t210 = s_steer_br * t209;
+            let t211 = s_steer_br * t91;
+            let t212 = t186 + t188;
+            let t213 = t212 + 0.15000000000000002;
+            let t214 = c_steer_br * t213;
+            let t215 = s_gamma_wheel_br * t214;
+            let t216 = t194 - t196;
+            let t217 = t216 - 0.2;
+            let t218 = c_gamma_wheel_br * t217;
+            let t219 = t215 + t218;
+            let t220 = s_gamma_wheel_br * c_steer_br;
+            let t221 = 0.15000000000000002 * t220;
+            let t222 = 0.2 * c_gamma_wheel_br;
+            let t223 = t221 - t222;
+            let mut p_i = <::nalgebra::SMatrix<f64, 3, 6>>::zeros();
+            p_i[(0, 0)] = t10;
+            p_i[(0, 1)] = t12;
+            p_i[(0, 2)] = t16;
+            p_i[(0, 3)] = t46;
+            p_i[(0, 4)] = t64;
+            p_i[(0, 5)] = t83;
+            p_i[(1, 0)] = t85;
+            p_i[(1, 1)] = t86;
+            p_i[(1, 2)] = t89;
+            p_i[(1, 3)] = t112;
+            p_i[(1, 4)] = t119;
+            p_i[(1, 5)] = t134;
+            p_i[(2, 0)] = t141;
+            p_i[(2, 1)] = t142;
+            p_i[(2, 2)] = t147;
+            p_i[(2, 3)] = t165;
+            p_i[(2, 4)] = t171;
+            p_i[(2, 5)] = t185;
+            let mut q_i = <::nalgebra::SMatrix<f64, 3, 4>>::zeros();
+            q_i[(0, 0)] = t199;
+            q_i[(0, 1)] = t206;
+            q_i[(0, 3)] = -0.1;
+            q_i[(1, 0)] = t210;
+            q_i[(1, 1)] = t211;
+            q_i[(1, 2)] = t128;
+            q_i[(2, 0)] = t219;
+            q_i[(2, 1)] = t223;
+            (p_i, q_i)
+        }
+        /// Inverse kinematics: every joint rate from the twist by least squares, group by
+        /// group (`q̇_g = Q_g⁺ P_g Ẋ_db`, damped near singularities); the residual
+        /// `‖P Ẋ − Q q̇‖` (the slip the constraints cannot avoid, e.g. a skid-steer turning)
+        /// is reported. Rates are scaled to [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn inverse_step(
+            &self,
+            q: &Joints,
+            gamma: &Gammas,
+            xdot: &Body,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let (p, qm) = self.constraints(q, gamma);
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            let mut report = ::awr_core::StepReport::default();
+            let mut res2 = 0.0;
+            {
+                const ROWS: [usize; 9] = [0, 1, 2, 3, 4, 5, 6, 7, 8];
+                const COLS: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
+                let pg = ::nalgebra::SMatrix::<
+                    f64,
+                    9,
+                    NUM_BODY,
+                >::from_fn(|i, j| p[(ROWS[i], j)]);
+                let qg = ::nalgebra::SMatrix::<
+                    f64,
+                    9,
+                    7,
+                >::from_fn(|i, j| qm[(ROWS[i], COLS[j])]);
+                const BCOLS: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
             }
-            report.damped |= damped;
-        }
-        report.residual = ::awr_core::sqrt(res2);
-        if ::awr_core::kernels::crosses_limits(&qdot, q, &LOWER_LIMITS, &UPPER_LIMITS) {
-            let (_, qm_all) = self.constraints(q, gamma);
-            report.limited = ::awr_core::kernels::keep_within_limits(
-                &mut qdot,
+            {
+                const ROWS: [usize; 9] = [9, 10, 11, 12, 13, 14, 15, 16, 17];
+                const COLS: [usize; 7] = [7, 8, 9, 10, 11, 12, 13];
+                let pg = ::nalgebra::SMatrix::<
+                    f64,
+                    9,
+                    NUM_BODY,
+                >::from_fn(|i, j| p[(ROWS[i], j)]);
+                let qg = ::nalgebra::SMatrix::<
+                    f64,
+                    9,
+                    7,
+                >::from_fn(|i, j| qm[(ROWS[i], COLS[j])]);
+                const BCOLS: [usize; 7] = [7, 8, 9, 10, 11, 12, 13];
+                let t = pg * xd;
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qg, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qg * x));
+                for (j, &col) in BCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            report.residual = ::awr_core::sqrt(res2);
+            if ::awr_core::kernels::crosses_limits(
+                &qdot,
                 q,
-                &qm_all,
                 &LOWER_LIMITS,
                 &UPPER_LIMITS,
+            ) {
+                let (_, qm_all) = self.constraints(q, gamma);
+                report.limited = ::awr_core::kernels::keep_within_limits(
+                    &mut qdot,
+                    q,
+                    &qm_all,
+                    &LOWER_LIMITS,
+                    &UPPER_LIMITS,
+                );
+            }
+            let report = ::awr_core::kernels::finish_step_actuated(
+                &mut qdot,
+                &RATE_LIMITS,
+                &ACTUATED,
+                report,
             );
-        }
-        let report = ::awr_core::kernels::finish_step_actuated(
-            &mut qdot,
-            &RATE_LIMITS,
-            &ACTUATED,
-            report,
-        );
-        (qdot, report)
-    }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::Controller for RockerBogie {
-    fn step_into(
-        &self,
-        family: ::awr_core::Family,
-        input: &::awr_core::StepInput<'_>,
-        out: &mut [f64],
-    ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
-        ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("gamma", input.gamma.len(), NUM_WHEELS)?;
-        ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
-        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(input.q);
-        let mut xa = [0.0; NUM_BODY];
-        xa.copy_from_slice(input.xdot);
-        let mut ga = [0.0; NUM_WHEELS];
-        ga.copy_from_slice(input.gamma);
-        let (qd, report) = match family {
-            ::awr_core::Family::Inverse => self.inverse_step(&qa, &ga, &xa),
-            _ => return Err(::awr_core::ControlError::NotApplicable(family)),
-        };
-        out.copy_from_slice(&qd);
-        Ok(report)
-    }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::ConstraintSystem for RockerBogie {
-    fn name(&self) -> &str {
-        NAME
-    }
-    fn planar(&self) -> bool {
-        PLANAR
-    }
-    fn dims(&self) -> ::awr_core::Dims {
-        ::awr_core::Dims {
-            rows: NUM_ROWS,
-            body: NUM_BODY,
-            joints: NUM_JOINTS,
-            wheels: NUM_WHEELS,
+            (qdot, report)
         }
     }
-    fn body_name(&self, i: usize) -> &str {
-        BODY_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn row_name(&self, i: usize) -> &str {
-        ROW_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn joint_name(&self, i: usize) -> &str {
-        JOINT_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn wheel_name(&self, i: usize) -> &str {
-        WHEEL_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn structure(&self) -> ::awr_core::Structure<'_> {
-        ::awr_core::Structure {
-            wheel_kinds: &WHEEL_KINDS,
-            wheel_rows: &WHEEL_ROWS,
-            group_rows: &GROUP_ROWS,
-            group_row_ends: &GROUP_ROW_ENDS,
-            group_cols: &GROUP_COLS,
-            group_col_ends: &GROUP_COL_ENDS,
-            posture: &POSTURE,
-            rate_limits: &RATE_LIMITS,
-            lower_limits: &LOWER_LIMITS,
-            upper_limits: &UPPER_LIMITS,
-            actuated: &ACTUATED,
-            families: &FAMILIES,
-            steering: &STEERING,
+    impl ::awr_core::Controller for RockerBogie {
+        fn step_into(
+            &self,
+            family: ::awr_core::Family,
+            input: &::awr_core::StepInput<'_>,
+            out: &mut [f64],
+        ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+            ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("gamma", input.gamma.len(), NUM_WHEELS)?;
+            ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
+            ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(input.q);
+            let mut xa = [0.0; NUM_BODY];
+            xa.copy_from_slice(input.xdot);
+            let mut ga = [0.0; NUM_WHEELS];
+            ga.copy_from_slice(input.gamma);
+            let (qd, report) = match family {
+                ::awr_core::Family::Inverse => self.inverse_step(&qa, &ga, &xa),
+                _ => return Err(::awr_core::ControlError::NotApplicable(family)),
+            };
+            out.copy_from_slice(&qd);
+            Ok(report)
         }
     }
-    fn eval_into(
-        &self,
-        q: &[f64],
-        gamma: &[f64],
-        p: &mut [f64],
-        qm: &mut [f64],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("gamma", gamma.len(), NUM_WHEELS)?;
-        ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
-        ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(q);
-        let mut ga = [0.0; NUM_WHEELS];
-        ga.copy_from_slice(gamma);
-        let (pm, qmm) = self.constraints(&qa, &ga);
-        p.copy_from_slice(pm.as_slice());
-        qm.copy_from_slice(qmm.as_slice());
-        Ok(())
+    impl ::awr_core::ConstraintSystem for RockerBogie {
+        fn name(&self) -> &str {
+            NAME
+        }
+        fn planar(&self) -> bool {
+            PLANAR
+        }
+        fn dims(&self) -> ::awr_core::Dims {
+            ::awr_core::Dims {
+                rows: NUM_ROWS,
+                body: NUM_BODY,
+                joints: NUM_JOINTS,
+                wheels: NUM_WHEELS,
+            }
+        }
+        fn body_name(&self, i: usize) -> &str {
+            BODY_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn row_name(&self, i: usize) -> &str {
+            ROW_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn joint_name(&self, i: usize) -> &str {
+            JOINT_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn wheel_name(&self, i: usize) -> &str {
+            WHEEL_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn structure(&self) -> ::awr_core::Structure<'_> {
+            ::awr_core::Structure {
+                wheel_kinds: &WHEEL_KINDS,
+                wheel_rows: &WHEEL_ROWS,
+                group_rows: &GROUP_ROWS,
+                group_row_ends: &GROUP_ROW_ENDS,
+                group_cols: &GROUP_COLS,
+                group_col_ends: &GROUP_COL_ENDS,
+                posture: &POSTURE,
+                rate_limits: &RATE_LIMITS,
+                lower_limits: &LOWER_LIMITS,
+                upper_limits: &UPPER_LIMITS,
+                actuated: &ACTUATED,
+                families: &FAMILIES,
+                steering: &STEERING,
+            }
+        }
+        fn eval_into(
+            &self,
+            q: &[f64],
+            gamma: &[f64],
+            p: &mut [f64],
+            qm: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("gamma", gamma.len(), NUM_WHEELS)?;
+            ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let mut ga = [0.0; NUM_WHEELS];
+            ga.copy_from_slice(gamma);
+            let (pm, qmm) = self.constraints(&qa, &ga);
+            p.copy_from_slice(pm.as_slice());
+            qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
     }
 }
+#[allow(unused_imports)]
+pub use self::awr_generated::*;

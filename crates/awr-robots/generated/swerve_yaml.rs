@@ -19,1018 +19,716 @@
     unused,
     unreachable_pub
 )]
-/// Robot name.
-pub const NAME: &str = "swerve_yaml";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Description file this module was generated from.
-pub const SOURCE: &str = "robots/swerve.yaml";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
-pub const PLANAR: bool = true;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows.
-pub const NUM_ROWS: usize = 8;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist components.
-pub const NUM_BODY: usize = 3;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Assembled joints (columns of `Q`).
-pub const NUM_JOINTS: usize = 8;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheels.
-pub const NUM_WHEELS: usize = 4;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist component names.
-pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "wz"];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Row names, wheel by wheel.
-pub const ROW_NAMES: [&str; NUM_ROWS] = [
-    "wheel_1.x",
-    "wheel_1.y",
-    "wheel_2.x",
-    "wheel_2.y",
-    "wheel_3.x",
-    "wheel_3.y",
-    "wheel_4.x",
-    "wheel_4.y",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint names, in the order of `q` and of the columns of `Q`.
-pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
-    "steer_1",
-    "wheel_1",
-    "steer_2",
-    "wheel_2",
-    "steer_3",
-    "wheel_3",
-    "steer_4",
-    "wheel_4",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheel joint names.
-pub const WHEEL_NAMES: [&str; NUM_WHEELS] = ["wheel_1", "wheel_2", "wheel_3", "wheel_4"];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `P`: rows × body.
-pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `Q`: rows × joints.
-pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint values in [`JOINT_NAMES`] order.
-pub type Joints = [f64; NUM_JOINTS];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// A body twist in [`BODY_NAMES`] order.
-pub type Body = [f64; NUM_BODY];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture joints (controllers regulate them).
-pub const NUM_POSTURE: usize = 0;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Columns of the posture joints, description order.
-pub const POSTURE: [usize; NUM_POSTURE] = [];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture-joint rates in [`POSTURE`] order.
-pub type Posture = [f64; NUM_POSTURE];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
-pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
-    20.0,
-    20.0,
-    20.0,
-    20.0,
-    20.0,
-    20.0,
-    20.0,
-    20.0,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Lower position limits from the description (`-∞` where none, or continuous).
-pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Upper position limits from the description (`+∞` where none, or continuous).
-pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Whether each joint is driven by an actuator (the steps never command the others).
-pub const ACTUATED: [bool; NUM_JOINTS] = [
-    true, true, true, true, true, true, true, true,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Kind of each wheel.
-pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows of each wheel.
-pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [2, 2, 2, 2];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
-/// concatenated, and where each group's rows end.
-pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3, 4, 5, 6, 7];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's rows in [`GROUP_ROWS`].
-pub const GROUP_ROW_ENDS: [usize; 4] = [2, 4, 6, 8];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Each group's joint columns, concatenated.
-pub const GROUP_COLS: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's columns in [`GROUP_COLS`].
-pub const GROUP_COL_ENDS: [usize; 4] = [2, 4, 6, 8];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The controller families that apply to this robot.
-pub const FAMILIES: [::awr_core::Family; 1] = [::awr_core::Family::Steered];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
-pub const STEERING: [::awr_core::Steering; 4] = [
-    ::awr_core::Steering {
-        joint: 0,
-        sign: 1f64,
-        rows: [0, 1],
-    },
-    ::awr_core::Steering {
-        joint: 2,
-        sign: 1f64,
-        rows: [2, 3],
-    },
-    ::awr_core::Steering {
-        joint: 4,
-        sign: 1f64,
-        rows: [4, 5],
-    },
-    ::awr_core::Steering {
-        joint: 6,
-        sign: 1f64,
-        rows: [6, 7],
-    },
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Named parameters of the description; `Default` gives the description's values.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Params {
-    /// Parameter `d`.
-    pub d: f64,
-    /// Parameter `h`.
-    pub h: f64,
-    /// Parameter `r`.
-    pub r: f64,
-    /// Parameter `psi0_1`.
-    pub psi0_1: f64,
-    /// Parameter `psi0_2`.
-    pub psi0_2: f64,
-    /// Parameter `psi0_3`.
-    pub psi0_3: f64,
-    /// Parameter `psi0_4`.
-    pub psi0_4: f64,
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl Default for Params {
-    fn default() -> Self {
-        Self {
-            d: 0.35,
-            h: 0.05,
-            r: 0.05,
-            psi0_1: 0.0,
-            psi0_2: ::core::f64::consts::FRAC_PI_2,
-            psi0_3: ::core::f64::consts::PI,
-            psi0_4: 4.71238898038469,
-        }
+mod awr_generated {
+    /// Robot name.
+    pub const NAME: &str = "swerve_yaml";
+    /// Description file this module was generated from.
+    pub const SOURCE: &str = "robots/swerve.yaml";
+    /// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
+    pub const PLANAR: bool = true;
+    /// Constraint rows.
+    pub const NUM_ROWS: usize = 8;
+    /// Body-twist components.
+    pub const NUM_BODY: usize = 3;
+    /// Assembled joints (columns of `Q`).
+    pub const NUM_JOINTS: usize = 8;
+    /// Wheels.
+    pub const NUM_WHEELS: usize = 4;
+    /// Body-twist component names.
+    pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "wz"];
+    /// Row names, wheel by wheel.
+    pub const ROW_NAMES: [&str; NUM_ROWS] = [
+        "wheel_1.x",
+        "wheel_1.y",
+        "wheel_2.x",
+        "wheel_2.y",
+        "wheel_3.x",
+        "wheel_3.y",
+        "wheel_4.x",
+        "wheel_4.y",
+    ];
+    /// Joint names, in the order of `q` and of the columns of `Q`.
+    pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
+        "steer_1",
+        "wheel_1",
+        "steer_2",
+        "wheel_2",
+        "steer_3",
+        "wheel_3",
+        "steer_4",
+        "wheel_4",
+    ];
+    /// Wheel joint names.
+    pub const WHEEL_NAMES: [&str; NUM_WHEELS] = [
+        "wheel_1",
+        "wheel_2",
+        "wheel_3",
+        "wheel_4",
+    ];
+    /// `P`: rows × body.
+    pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
+    /// `Q`: rows × joints.
+    pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
+    /// Joint values in [`JOINT_NAMES`] order.
+    pub type Joints = [f64; NUM_JOINTS];
+    /// A body twist in [`BODY_NAMES`] order.
+    pub type Body = [f64; NUM_BODY];
+    /// Posture joints (controllers regulate them).
+    pub const NUM_POSTURE: usize = 0;
+    /// Columns of the posture joints, description order.
+    pub const POSTURE: [usize; NUM_POSTURE] = [];
+    /// Posture-joint rates in [`POSTURE`] order.
+    pub type Posture = [f64; NUM_POSTURE];
+    /// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
+    pub const RATE_LIMITS: [f64; NUM_JOINTS] = [
+        20.0,
+        20.0,
+        20.0,
+        20.0,
+        20.0,
+        20.0,
+        20.0,
+        20.0,
+    ];
+    /// Lower position limits from the description (`-∞` where none, or continuous).
+    pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    /// Upper position limits from the description (`+∞` where none, or continuous).
+    pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+    ];
+    /// Whether each joint is driven by an actuator (the steps never command the others).
+    pub const ACTUATED: [bool; NUM_JOINTS] = [
+        true, true, true, true, true, true, true, true,
+    ];
+    /// Kind of each wheel.
+    pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+    ];
+    /// Constraint rows of each wheel.
+    pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [2, 2, 2, 2];
+    /// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
+    /// concatenated, and where each group's rows end.
+    pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3, 4, 5, 6, 7];
+    /// End of each group's rows in [`GROUP_ROWS`].
+    pub const GROUP_ROW_ENDS: [usize; 4] = [2, 4, 6, 8];
+    /// Each group's joint columns, concatenated.
+    pub const GROUP_COLS: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
+    /// End of each group's columns in [`GROUP_COLS`].
+    pub const GROUP_COL_ENDS: [usize; 4] = [2, 4, 6, 8];
+    /// The controller families that apply to this robot.
+    pub const FAMILIES: [::awr_core::Family; 1] = [::awr_core::Family::Steered];
+    /// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
+    pub const STEERING: [::awr_core::Steering; 4] = [
+        ::awr_core::Steering {
+            joint: 0,
+            sign: 1f64,
+            rows: [0, 1],
+        },
+        ::awr_core::Steering {
+            joint: 2,
+            sign: 1f64,
+            rows: [2, 3],
+        },
+        ::awr_core::Steering {
+            joint: 4,
+            sign: 1f64,
+            rows: [4, 5],
+        },
+        ::awr_core::Steering {
+            joint: 6,
+            sign: 1f64,
+            rows: [6, 7],
+        },
+    ];
+    /// Named parameters of the description; `Default` gives the description's values.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Params {
+        /// Parameter `d`.
+        pub d: f64,
+        /// Parameter `h`.
+        pub h: f64,
+        /// Parameter `r`.
+        pub r: f64,
+        /// Parameter `psi0_1`.
+        pub psi0_1: f64,
+        /// Parameter `psi0_2`.
+        pub psi0_2: f64,
+        /// Parameter `psi0_3`.
+        pub psi0_3: f64,
+        /// Parameter `psi0_4`.
+        pub psi0_4: f64,
     }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The rolling constraints of `swerve_yaml`, generated from `robots/swerve.yaml`.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct SwerveYaml {
-    /// The parameters used by every evaluation.
-    pub params: Params,
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl SwerveYaml {
-    /// A robot with the given parameters.
-    #[must_use]
-    pub const fn new(params: Params) -> Self {
-        Self { params }
-    }
-    /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
-    /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
-    ///
-    /// Operation counts: 13 add, 24 mul, 0 div, 0 sqrt, 8 sin_cos.
-    #[must_use]
-    pub fn constraints(&self, q: &Joints) -> (PMatrix, QMatrix) {
-        let steer_1 = q[0];
-        let steer_2 = q[2];
-        let steer_3 = q[4];
-        let steer_4 = q[6];
-        let d = self.params.d;
-        let r = self.params.r;
-        let psi0_1 = self.params.psi0_1;
-        let psi0_2 = self.params.psi0_2;
-        let psi0_3 = self.params.psi0_3;
-        let psi0_4 = self.params.psi0_4;
-        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
-        let (s_psi0_1, c_psi0_1) = ::awr_core::sin_cos(psi0_1);
-        let t0 = s_steer_1 * c_psi0_1;
-        let t1 = c_steer_1 * s_psi0_1;
-        let t2 = c_steer_1 * c_psi0_1;
-        let t3 = s_steer_1 * s_psi0_1;
-        let s_psi0_1_steer_1 = t0 + t1;
-        let c_psi0_1_steer_1 = t2 - t3;
-        let t4 = d * s_steer_1;
-        let t5 = -s_psi0_1_steer_1;
-        let t6 = d * c_steer_1;
-        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
-        let (s_psi0_2, c_psi0_2) = ::awr_core::sin_cos(psi0_2);
-        let t7 = s_steer_2 * c_psi0_2;
-        let t8 = c_steer_2 * s_psi0_2;
-        let t9 = c_steer_2 * c_psi0_2;
-        let t10 = s_steer_2 * s_psi0_2;
-        let s_psi0_2_steer_2 = t7 + t8;
-        let c_psi0_2_steer_2 = t9 - t10;
-        let t11 = d * s_steer_2;
-        let t12 = -s_psi0_2_steer_2;
-        let t13 = d * c_steer_2;
-        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
-        let (s_psi0_3, c_psi0_3) = ::awr_core::sin_cos(psi0_3);
-        let t14 = s_steer_3 * c_psi0_3;
-        let t15 = c_steer_3 * s_psi0_3;
-        let t16 = c_steer_3 * c_psi0_3;
-        let t17 = s_steer_3 * s_psi0_3;
-        let s_psi0_3_steer_3 = t14 + t15;
-        let c_psi0_3_steer_3 = t16 - t17;
-        let t18 = d * s_steer_3;
-        let t19 = -s_psi0_3_steer_3;
-        let t20 = d * c_steer_3;
-        let (s_steer_4, c_steer_4) = ::awr_core::sin_cos(steer_4);
-        let (s_psi0_4, c_psi0_4) = ::awr_core::sin_cos(psi0_4);
-        let t21 = s_steer_4 * c_psi0_4;
-        let t22 = c_steer_4 * s_psi0_4;
-        let t23 = c_steer_4 * c_psi0_4;
-        let t24 = s_steer_4 * s_psi0_4;
-        let s_psi0_4_steer_4 = t21 + t22;
-        let c_psi0_4_steer_4 = t23 - t24;
-        let t25 = d * s_steer_4;
-        let t26 = -s_psi0_4_steer_4;
-        let t27 = d * c_steer_4;
-        let t28 = -r;
-        let mut p = PMatrix::zeros();
-        p[(0, 0)] = c_psi0_1_steer_1;
-        p[(0, 1)] = s_psi0_1_steer_1;
-        p[(0, 2)] = t4;
-        p[(1, 0)] = t5;
-        p[(1, 1)] = c_psi0_1_steer_1;
-        p[(1, 2)] = t6;
-        p[(2, 0)] = c_psi0_2_steer_2;
-        p[(2, 1)] = s_psi0_2_steer_2;
-        p[(2, 2)] = t11;
-        p[(3, 0)] = t12;
-        p[(3, 1)] = c_psi0_2_steer_2;
-        p[(3, 2)] = t13;
-        p[(4, 0)] = c_psi0_3_steer_3;
-        p[(4, 1)] = s_psi0_3_steer_3;
-        p[(4, 2)] = t18;
-        p[(5, 0)] = t19;
-        p[(5, 1)] = c_psi0_3_steer_3;
-        p[(5, 2)] = t20;
-        p[(6, 0)] = c_psi0_4_steer_4;
-        p[(6, 1)] = s_psi0_4_steer_4;
-        p[(6, 2)] = t25;
-        p[(7, 0)] = t26;
-        p[(7, 1)] = c_psi0_4_steer_4;
-        p[(7, 2)] = t27;
-        let mut q_mat = QMatrix::zeros();
-        q_mat[(0, 1)] = t28;
-        q_mat[(2, 3)] = t28;
-        q_mat[(4, 5)] = t28;
-        q_mat[(6, 7)] = t28;
-        (p, q_mat)
-    }
-    /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`. No allocation.
-    ///
-    /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
-    /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
-    /// MPC loop that holds configurations and matrices keeps them as they are (a
-    /// structure-of-arrays layout would save the stores of the structural zeros, but
-    /// every caller would have to transpose in and out).
-    ///
-    /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
-    ///
-    /// # Errors
-    ///
-    /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
-    /// written then.
-    pub fn constraints_batch(
-        &self,
-        q: &[Joints],
-        out: &mut [(PMatrix, QMatrix)],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("out", out.len(), q.len())?;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.constraints(&q[i]);
-        }
-        Ok(())
-    }
-    ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
-    ///
-    /// ```text
-    /// [ cos(psi0_1 + steer_1)    sin(psi0_1 + steer_1)   d*sin(steer_1) ]
-    /// [ -sin(psi0_1 + steer_1)   cos(psi0_1 + steer_1)   d*cos(steer_1) ]
-    /// [ cos(psi0_2 + steer_2)    sin(psi0_2 + steer_2)   d*sin(steer_2) ]
-    /// [ -sin(psi0_2 + steer_2)   cos(psi0_2 + steer_2)   d*cos(steer_2) ]
-    /// [ cos(psi0_3 + steer_3)    sin(psi0_3 + steer_3)   d*sin(steer_3) ]
-    /// [ -sin(psi0_3 + steer_3)   cos(psi0_3 + steer_3)   d*cos(steer_3) ]
-    /// [ cos(psi0_4 + steer_4)    sin(psi0_4 + steer_4)   d*sin(steer_4) ]
-    /// [ -sin(psi0_4 + steer_4)   cos(psi0_4 + steer_4)   d*cos(steer_4) ]
-    /// ```
-    ///
-    /// Computed by [`Self::constraints`]; operation counts as there.
-    #[must_use]
-    pub fn p(&self, q: &Joints) -> PMatrix {
-        self.constraints(q).0
-    }
-    ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
-    ///
-    /// ```text
-    /// [ 0   -r   0   0    0   0    0   0  ]
-    /// [ 0   0    0   0    0   0    0   0  ]
-    /// [ 0   0    0   -r   0   0    0   0  ]
-    /// [ 0   0    0   0    0   0    0   0  ]
-    /// [ 0   0    0   0    0   -r   0   0  ]
-    /// [ 0   0    0   0    0   0    0   0  ]
-    /// [ 0   0    0   0    0   0    0   -r ]
-    /// [ 0   0    0   0    0   0    0   0  ]
-    /// ```
-    ///
-    /// Operation counts: 1 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos.
-    #[must_use]
-    pub fn q(&self, _q: &Joints) -> QMatrix {
-        let r = self.params.r;
-        let t0 = -r;
-        let mut m = QMatrix::zeros();
-        m[(0, 1)] = t0;
-        m[(2, 3)] = t0;
-        m[(4, 5)] = t0;
-        m[(6, 7)] = t0;
-        m
-    }
-    /// Branch `module_1` (wheel `wheel_1`): `P_1 V_B = Q_1 q̇_1`, Q columns [steer_1, wheel_1].
-    ///
-    /// ```text
-    /// P_1 =
-    /// [ c01    s01   d s1 ]
-    /// [ -s01   c01   d c1 ]
-    /// Q_1 =
-    /// [ 0   -r ]
-    /// [ 0   0  ]
-    /// ```
-    ///
-    /// Compact angles: 0 = psi0_1, 1 = steer_1.
-    ///
-    /// Operation counts: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos.
-    #[must_use]
-    pub fn branch_1(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
-        let steer_1 = q[0];
-        let d = self.params.d;
-        let r = self.params.r;
-        let psi0_1 = self.params.psi0_1;
-        let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
-        let (s_psi0_1, c_psi0_1) = ::awr_core::sin_cos(psi0_1);
-        let t0 = s_steer_1 * c_psi0_1;
-        let t1 = c_steer_1 * s_psi0_1;
-        let t2 = c_steer_1 * c_psi0_1;
-        let t3 = s_steer_1 * s_psi0_1;
-        let s_psi0_1_steer_1 = t0 + t1;
-        let c_psi0_1_steer_1 = t2 - t3;
-        let t4 = d * s_steer_1;
-        let t5 = -s_psi0_1_steer_1;
-        let t6 = d * c_steer_1;
-        let t7 = -r;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = c_psi0_1_steer_1;
-        p_i[(0, 1)] = s_psi0_1_steer_1;
-        p_i[(0, 2)] = t4;
-        p_i[(1, 0)] = t5;
-        p_i[(1, 1)] = c_psi0_1_steer_1;
-        p_i[(1, 2)] = t6;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-        q_i[(0, 1)] = t7;
-        (p_i, q_i)
-    }
-    /// Branch `module_2` (wheel `wheel_2`): `P_2 V_B = Q_2 q̇_2`, Q columns [steer_2, wheel_2].
-    ///
-    /// ```text
-    /// P_2 =
-    /// [ c01    s01   d s1 ]
-    /// [ -s01   c01   d c1 ]
-    /// Q_2 =
-    /// [ 0   -r ]
-    /// [ 0   0  ]
-    /// ```
-    ///
-    /// Compact angles: 0 = psi0_2, 1 = steer_2.
-    ///
-    /// Operation counts: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos.
-    #[must_use]
-    pub fn branch_2(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
-        let steer_2 = q[2];
-        let d = self.params.d;
-        let r = self.params.r;
-        let psi0_2 = self.params.psi0_2;
-        let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
-        let (s_psi0_2, c_psi0_2) = ::awr_core::sin_cos(psi0_2);
-        let t0 = s_steer_2 * c_psi0_2;
-        let t1 = c_steer_2 * s_psi0_2;
-        let t2 = c_steer_2 * c_psi0_2;
-        let t3 = s_steer_2 * s_psi0_2;
-        let s_psi0_2_steer_2 = t0 + t1;
-        let c_psi0_2_steer_2 = t2 - t3;
-        let t4 = d * s_steer_2;
-        let t5 = -s_psi0_2_steer_2;
-        let t6 = d * c_steer_2;
-        let t7 = -r;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = c_psi0_2_steer_2;
-        p_i[(0, 1)] = s_psi0_2_steer_2;
-        p_i[(0, 2)] = t4;
-        p_i[(1, 0)] = t5;
-        p_i[(1, 1)] = c_psi0_2_steer_2;
-        p_i[(1, 2)] = t6;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-        q_i[(0, 1)] = t7;
-        (p_i, q_i)
-    }
-    /// Branch `module_3` (wheel `wheel_3`): `P_3 V_B = Q_3 q̇_3`, Q columns [steer_3, wheel_3].
-    ///
-    /// ```text
-    /// P_3 =
-    /// [ c01    s01   d s1 ]
-    /// [ -s01   c01   d c1 ]
-    /// Q_3 =
-    /// [ 0   -r ]
-    /// [ 0   0  ]
-    /// ```
-    ///
-    /// Compact angles: 0 = psi0_3, 1 = steer_3.
-    ///
-    /// Operation counts: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos.
-    #[must_use]
-    pub fn branch_3(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
-        let steer_3 = q[4];
-        let d = self.params.d;
-        let r = self.params.r;
-        let psi0_3 = self.params.psi0_3;
-        let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
-        let (s_psi0_3, c_psi0_3) = ::awr_core::sin_cos(psi0_3);
-        let t0 = s_steer_3 * c_psi0_3;
-        let t1 = c_steer_3 * s_psi0_3;
-        let t2 = c_steer_3 * c_psi0_3;
-        let t3 = s_steer_3 * s_psi0_3;
-        let s_psi0_3_steer_3 = t0 + t1;
-        let c_psi0_3_steer_3 = t2 - t3;
-        let t4 = d * s_steer_3;
-        let t5 = -s_psi0_3_steer_3;
-        let t6 = d * c_steer_3;
-        let t7 = -r;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = c_psi0_3_steer_3;
-        p_i[(0, 1)] = s_psi0_3_steer_3;
-        p_i[(0, 2)] = t4;
-        p_i[(1, 0)] = t5;
-        p_i[(1, 1)] = c_psi0_3_steer_3;
-        p_i[(1, 2)] = t6;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-        q_i[(0, 1)] = t7;
-        (p_i, q_i)
-    }
-    /// Branch `module_4` (wheel `wheel_4`): `P_4 V_B = Q_4 q̇_4`, Q columns [steer_4, wheel_4].
-    ///
-    /// ```text
-    /// P_4 =
-    /// [ c01    s01   d s1 ]
-    /// [ -s01   c01   d c1 ]
-    /// Q_4 =
-    /// [ 0   -r ]
-    /// [ 0   0  ]
-    /// ```
-    ///
-    /// Compact angles: 0 = psi0_4, 1 = steer_4.
-    ///
-    /// Operation counts: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos.
-    #[must_use]
-    pub fn branch_4(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
-        let steer_4 = q[6];
-        let d = self.params.d;
-        let r = self.params.r;
-        let psi0_4 = self.params.psi0_4;
-        let (s_steer_4, c_steer_4) = ::awr_core::sin_cos(steer_4);
-        let (s_psi0_4, c_psi0_4) = ::awr_core::sin_cos(psi0_4);
-        let t0 = s_steer_4 * c_psi0_4;
-        let t1 = c_steer_4 * s_psi0_4;
-        let t2 = c_steer_4 * c_psi0_4;
-        let t3 = s_steer_4 * s_psi0_4;
-        let s_psi0_4_steer_4 = t0 + t1;
-        let c_psi0_4_steer_4 = t2 - t3;
-        let t4 = d * s_steer_4;
-        let t5 = -s_psi0_4_steer_4;
-        let t6 = d * c_steer_4;
-        let t7 = -r;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = c_psi0_4_steer_4;
-        p_i[(0, 1)] = s_psi0_4_steer_4;
-        p_i[(0, 2)] = t4;
-        p_i[(1, 0)] = t5;
-        p_i[(1, 1)] = c_psi0_4_steer_4;
-        p_i[(1, 2)] = t6;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-        q_i[(0, 1)] = t7;
-        (p_i, q_i)
-    }
-    /// Steered wheels: each steering joint turns its wheels towards the direction their
-    /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
-    /// `k_steer` times the angle error; the other joints by least squares at the
-    /// current steering (a wheel not yet aligned is driven at the cosine of its error);
-    /// the residual (misalignment slip) is reported. Rates are scaled to
-    /// [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn steered_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-        k_steer: f64,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = [0.0; NUM_JOINTS];
-        let mut report = ::awr_core::StepReport::default();
-        let mut res2 = 0.0;
-        {
-            let (pg, qg) = self.branch_1(q);
-            let t = pg * xd;
-            qdot[0] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
-            const DLOCAL: [usize; 1] = [1];
-            const DCOLS: [usize; 1] = [1];
-            let qd = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                1,
-            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
-            for (j, &col) in DCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+    impl Default for Params {
+        fn default() -> Self {
+            Self {
+                d: 0.35,
+                h: 0.05,
+                r: 0.05,
+                psi0_1: 0.0,
+                psi0_2: ::core::f64::consts::FRAC_PI_2,
+                psi0_3: ::core::f64::consts::PI,
+                psi0_4: 4.71238898038469,
             }
-            report.damped |= damped;
         }
-        {
-            let (pg, qg) = self.branch_2(q);
-            let t = pg * xd;
-            qdot[2] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
-            const DLOCAL: [usize; 1] = [1];
-            const DCOLS: [usize; 1] = [3];
-            let qd = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                1,
-            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
-            for (j, &col) in DCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+    }
+    /// The rolling constraints of `swerve_yaml`, generated from `robots/swerve.yaml`.
+    #[derive(Debug, Clone, Copy, Default, PartialEq)]
+    pub struct SwerveYaml {
+        /// The parameters used by every evaluation.
+        pub params: Params,
+    }
+    impl SwerveYaml {
+        /// A robot with the given parameters.
+        #[must_use]
+        pub const fn new(params: Params) -> Self {
+            Self { params }
+        }
+        /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
+        /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
+        ///
+        /// Operation counts: 13 add, 24 mul, 0 div, 0 sqrt, 8 sin_cos.
+        #[must_use]
+        pub fn constraints(&self, q: &Joints) -> (PMatrix, QMatrix) {
+            let steer_1 = q[0];
+            let steer_2 = q[2];
+            let steer_3 = q[4];
+            let steer_4 = q[6];
+            let d = self.params.d;
+            let r = self.params.r;
+            let psi0_1 = self.params.psi0_1;
+            let psi0_2 = self.params.psi0_2;
+            let psi0_3 = self.params.psi0_3;
+            let psi0_4 = self.params.psi0_4;
+            let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+            let (s_psi0_1, c_psi0_1) = ::awr_core::sin_cos(psi0_1);
+            let t0 = s_steer_1 * c_psi0_1;
+            let t1 = c_steer_1 * s_psi0_1;
+            let t2 = c_steer_1 * c_psi0_1;
+            let t3 = s_steer_1 * s_psi0_1;
+            let s_psi0_1_steer_1 = t0 + t1;
+            let c_psi0_1_steer_1 = t2 - t3;
+            let t4 = d * s_steer_1;
+            let t5 = -s_psi0_1_steer_1;
+            let t6 = d * c_steer_1;
+            let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+            let (s_psi0_2, c_psi0_2) = ::awr_core::sin_cos(psi0_2);
+            let t7 = s_steer_2 * c_psi0_2;
+            let t8 = c_steer_2 * s_psi0_2;
+            let t9 = c_steer_2 * c_psi0_2;
+            let t10 = s_steer_2 * s_psi0_2;
+            let s_psi0_2_steer_2 = t7 + t8;
+            let c_psi0_2_steer_2 = t9 - t10;
+            let t11 = d * s_steer_2;
+            let t12 = -s_psi0_2_steer_2;
+            let t13 = d * c_steer_2;
+            let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+            let (s_psi0_3, c_psi0_3) = ::awr_core::sin_cos(psi0_3);
+            let t14 = s_steer_3 * c_psi0_3;
+            let t15 = c_steer_3 * s_psi0_3;
+            let t16 = c_steer_3 * c_psi0_3;
+            let t17 = s_steer_3 * s_psi0_3;
+            let s_psi0_3_steer_3 = t14 + t15;
+            let c_psi0_3_steer_3 = t16 - t17;
+            let t18 = d * s_steer_3;
+            let t19 = -s_psi0_3_steer_3;
+            let t20 = d * c_steer_3;
+            let (s_steer_4, c_steer_4) = ::awr_core::sin_cos(steer_4);
+            let (s_psi0_4, c_psi0_4) = ::awr_core::sin_cos(psi0_4);
+            let t21 = s_steer_4 * c_psi0_4;
+            let t22 = c_steer_4 * s_psi0_4;
+            let t23 = c_steer_4 * c_psi0_4;
+            let t24 = s_steer_4 * s_psi0_4;
+            let s_psi0_4_steer_4 = t21 + t22;
+            let c_psi0_4_steer_4 = t23 - t24;
+            let t25 = d * s_steer_4;
+            let t26 = -s_psi0_4_steer_4;
+            let t27 = d * c_steer_4;
+            let t28 = -r;
+            let mut p = PMatrix::zeros();
+            p[(0, 0)] = c_psi0_1_steer_1;
+            p[(0, 1)] = s_psi0_1_steer_1;
+            p[(0, 2)] = t4;
+            p[(1, 0)] = t5;
+            p[(1, 1)] = c_psi0_1_steer_1;
+            p[(1, 2)] = t6;
+            p[(2, 0)] = c_psi0_2_steer_2;
+            p[(2, 1)] = s_psi0_2_steer_2;
+            p[(2, 2)] = t11;
+            p[(3, 0)] = t12;
+            p[(3, 1)] = c_psi0_2_steer_2;
+            p[(3, 2)] = t13;
+            p[(4, 0)] = c_psi0_3_steer_3;
+            p[(4, 1)] = s_psi0_3_steer_3;
+            p[(4, 2)] = t18;
+            p[(5, 0)] = t19;
+            p[(5, 1)] = c_psi0_3_steer_3;
+            p[(5, 2)] = t20;
+            p[(6, 0)] = c_psi0_4_steer_4;
+            p[(6, 1)] = s_psi0_4_steer_4;
+            p[(6, 2)] = t25;
+            p[(7, 0)] = t26;
+            p[(7, 1)] = c_psi0_4_steer_4;
+            p[(7, 2)] = t27;
+            let mut q_mat = QMatrix::zeros();
+            q_mat[(0, 1)] = t28;
+            q_mat[(2, 3)] = t28;
+            q_mat[(4, 5)] = t28;
+            q_mat[(6, 7)] = t28;
+            (p, q_mat)
+        }
+        /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`. No allocation.
+        ///
+        /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
+        /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
+        /// MPC loop that holds configurations and matrices keeps them as they are (a
+        /// structure-of-arrays layout would save the stores of the structural zeros, but
+        /// every caller would have to transpose in and out).
+        ///
+        /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
+        ///
+        /// # Errors
+        ///
+        /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
+        /// written then.
+        pub fn constraints_batch(
+            &self,
+            q: &[Joints],
+            out: &mut [(PMatrix, QMatrix)],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("out", out.len(), q.len())?;
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = self.constraints(&q[i]);
             }
-            report.damped |= damped;
+            Ok(())
         }
-        {
-            let (pg, qg) = self.branch_3(q);
-            let t = pg * xd;
-            qdot[4] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
-            const DLOCAL: [usize; 1] = [1];
-            const DCOLS: [usize; 1] = [5];
-            let qd = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                1,
-            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
-            for (j, &col) in DCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+        ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
+        ///
+        /// ```text
+        /// [ cos(psi0_1 + steer_1)    sin(psi0_1 + steer_1)   d*sin(steer_1) ]
+        /// [ -sin(psi0_1 + steer_1)   cos(psi0_1 + steer_1)   d*cos(steer_1) ]
+        /// [ cos(psi0_2 + steer_2)    sin(psi0_2 + steer_2)   d*sin(steer_2) ]
+        /// [ -sin(psi0_2 + steer_2)   cos(psi0_2 + steer_2)   d*cos(steer_2) ]
+        /// [ cos(psi0_3 + steer_3)    sin(psi0_3 + steer_3)   d*sin(steer_3) ]
+        /// [ -sin(psi0_3 + steer_3)   cos(psi0_3 + steer_3)   d*cos(steer_3) ]
+        /// [ cos(psi0_4 + steer_4)    sin(psi0_4 + steer_4)   d*sin(steer_4) ]
+        /// [ -sin(psi0_4 + steer_4)   cos(psi0_4 + steer_4)   d*cos(steer_4) ]
+        /// ```
+        ///
+        /// Computed by [`Self::constraints`]; operation counts as there.
+        #[must_use]
+        pub fn p(&self, q: &Joints) -> PMatrix {
+            self.constraints(q).0
+        }
+        ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
+        ///
+        /// ```text
+        /// [ 0   -r   0   0    0   0    0   0  ]
+        /// [ 0   0    0   0    0   0    0   0  ]
+        /// [ 0   0    0   -r   0   0    0   0  ]
+        /// [ 0   0    0   0    0   0    0   0  ]
+        /// [ 0   0    0   0    0   -r   0   0  ]
+        /// [ 0   0    0   0    0   0    0   0  ]
+        /// [ 0   0    0   0    0   0    0   -r ]
+        /// [ 0   0    0   0    0   0    0   0  ]
+        /// ```
+        ///
+        /// Operation counts: 1 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos.
+        #[must_use]
+        pub fn q(&self, _q: &Joints) -> QMatrix {
+            let r = self.params.r;
+            let t0 = -r;
+            let mut m = QMatrix::zeros();
+            m[(0, 1)] = t0;
+            m[(2, 3)] = t0;
+            m[(4, 5)] = t0;
+            m[(6, 7)] = t0;
+            m
+        }
+        /// Branch `module_1` (wheel `wheel_1`): `P_1 V_B = Q_1 q̇_1`, Q columns [steer_1, wheel_1].
+        ///
+        /// ```text
+        /// P_1 =
+        /// [ c01    s01   d s1 ]
+        /// [ -s01   c01   d c1 ]
+        /// Q_1 =
+        /// [ 0   -r ]
+        /// [ 0   0  ]
+        /// ```
+        ///
+        /// Compact angles: 0 = psi0_1, 1 = steer_1.
+        ///
+        /// Operation counts: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos.
+        #[must_use]
+        pub fn branch_1(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
+            let steer_1 = q[0];
+            let d = self.params.d;
+            let r = self.params.r;
+            let psi0_1 = self.params.psi0_1;
+            let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+            let (s_psi0_1, c_psi0_1) = ::awr_core::sin_cos(psi0_1);
+            let t0 = s_steer_1 * c_psi0_1;
+            let t1 = c_steer_1 * s_psi0_1;
+            let t2 = c_steer_1 * c_psi0_1;
+            let t3 = s_steer_1 * s_psi0_1;
+            let s_psi0_1_steer_1 = t0 + t1;
+            let c_psi0_1_steer_1 = t2 - t3;
+            let t4 = d * s_steer_1;
+            let t5 = -s_psi0_1_steer_1;
+            let t6 = d * c_steer_1;
+            let t7 = -r;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = c_psi0_1_steer_1;
+            p_i[(0, 1)] = s_psi0_1_steer_1;
+            p_i[(0, 2)] = t4;
+            p_i[(1, 0)] = t5;
+            p_i[(1, 1)] = c_psi0_1_steer_1;
+            p_i[(1, 2)] = t6;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+            q_i[(0, 1)] = t7;
+            (p_i, q_i)
+        }
+        /// Branch `module_2` (wheel `wheel_2`): `P_2 V_B = Q_2 q̇_2`, Q columns [steer_2, wheel_2].
+        ///
+        /// ```text
+        /// P_2 =
+        /// [ c01    s01   d s1 ]
+        /// [ -s01   c01   d c1 ]
+        /// Q_2 =
+        /// [ 0   -r ]
+        /// [ 0   0  ]
+        /// ```
+        ///
+        /// Compact angles: 0 = psi0_2, 1 = steer_2.
+        ///
+        /// Operation counts: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos.
+        #[must_use]
+        pub fn branch_2(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
+            let steer_2 = q[2];
+            let d = self.params.d;
+            let r = self.params.r;
+            let psi0_2 = self.params.psi0_2;
+            let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+            let (s_psi0_2, c_psi0_2) = ::awr_core::sin_cos(psi0_2);
+            let t0 = s_steer_2 * c_psi0_2;
+            let t1 = c_steer_2 * s_psi0_2;
+            let t2 = c_steer_2 * c_psi0_2;
+            let t3 = s_steer_2 * s_psi0_2;
+            let s_psi0_2_steer_2 = t0 + t1;
+            let c_psi0_2_steer_2 = t2 - t3;
+            let t4 = d * s_steer_2;
+            let t5 = -s_psi0_2_steer_2;
+            let t6 = d * c_steer_2;
+            let t7 = -r;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = c_psi0_2_steer_2;
+            p_i[(0, 1)] = s_psi0_2_steer_2;
+            p_i[(0, 2)] = t4;
+            p_i[(1, 0)] = t5;
+            p_i[(1, 1)] = c_psi0_2_steer_2;
+            p_i[(1, 2)] = t6;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+            q_i[(0, 1)] = t7;
+            (p_i, q_i)
+        }
+        /// Branch `module_3` (wheel `wheel_3`): `P_3 V_B = Q_3 q̇_3`, Q columns [steer_3, wheel_3].
+        ///
+        /// ```text
+        /// P_3 =
+        /// [ c01    s01   d s1 ]
+        /// [ -s01   c01   d c1 ]
+        /// Q_3 =
+        /// [ 0   -r ]
+        /// [ 0   0  ]
+        /// ```
+        ///
+        /// Compact angles: 0 = psi0_3, 1 = steer_3.
+        ///
+        /// Operation counts: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos.
+        #[must_use]
+        pub fn branch_3(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
+            let steer_3 = q[4];
+            let d = self.params.d;
+            let r = self.params.r;
+            let psi0_3 = self.params.psi0_3;
+            let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+            let (s_psi0_3, c_psi0_3) = ::awr_core::sin_cos(psi0_3);
+            let t0 = s_steer_3 * c_psi0_3;
+            let t1 = c_steer_3 * s_psi0_3;
+            let t2 = c_steer_3 * c_psi0_3;
+            let t3 = s_steer_3 * s_psi0_3;
+            let s_psi0_3_steer_3 = t0 + t1;
+            let c_psi0_3_steer_3 = t2 - t3;
+            let t4 = d * s_steer_3;
+            let t5 = -s_psi0_3_steer_3;
+            let t6 = d * c_steer_3;
+            let t7 = -r;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = c_psi0_3_steer_3;
+            p_i[(0, 1)] = s_psi0_3_steer_3;
+            p_i[(0, 2)] = t4;
+            p_i[(1, 0)] = t5;
+            p_i[(1, 1)] = c_psi0_3_steer_3;
+            p_i[(1, 2)] = t6;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+            q_i[(0, 1)] = t7;
+            (p_i, q_i)
+        }
+        /// Branch `module_4` (wheel `wheel_4`): `P_4 V_B = Q_4 q̇_4`, Q columns [steer_4, wheel_4].
+        ///
+        /// ```text
+        /// P_4 =
+        /// [ c01    s01   d s1 ]
+        /// [ -s01   c01   d c1 ]
+        /// Q_4 =
+        /// [ 0   -r ]
+        /// [ 0   0  ]
+        /// ```
+        ///
+        /// Compact angles: 0 = psi0_4, 1 = steer_4.
+        ///
+        /// Operation counts: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos.
+        #[must_use]
+        pub fn branch_4(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
+            let steer_4 = q[6];
+            let d = self.params.d;
+            let r = self.params.r;
+            let psi0_4 = self.params.psi0_4;
+            let (s_steer_4, c_steer_4) = ::awr_core::sin_cos(steer_4);
+            let (s_psi0_4, c_psi0_4) = ::awr_core::sin_cos(psi0_4);
+            let t0 = s_steer_4 * c_psi0_4;
+            let t1 = c_steer_4 * s_psi0_4;
+            let t2 = c_steer_4 * c_psi0_4;
+            let t3 = s_steer_4 * s_psi0_4;
+            let s_psi0_4_steer_4 = t0 + t1;
+            let c_psi0_4_steer_4 = t2 - t3;
+            let t4 = d * s_steer_4;
+            let t5 = -s_psi0_4_steer_4;
+            let t6 = d * c_steer_4;
+            let t7 = -r;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = c_psi0_4_steer_4;
+            p_i[(0, 1)] = s_psi0_4_steer_4;
+            p_i[(0, 2)] = t4;
+            p_i[(1, 0)] = t5;
+            p_i[(1, 1)] = c_psi0_4_steer_4;
+            p_i[(1, 2)] = t6;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+            q_i[(0, 1)] = t7;
+            (p_i, q_i)
+        }
+        /// Steered wheels: each steering joint turns its wheels towards the direction their
+        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
+        /// `k_steer` times the angle error; the other joints by least squares at the
+        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
+        /// the residual (misalignment slip) is reported. Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn steered_step(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            k_steer: f64,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            let mut report = ::awr_core::StepReport::default();
+            let mut res2 = 0.0;
+            {
+                let (pg, qg) = self.branch_1(q);
+                let t = pg * xd;
+                qdot[0] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                const DLOCAL: [usize; 1] = [1];
+                const DCOLS: [usize; 1] = [1];
+                let qd = ::nalgebra::SMatrix::<
+                    f64,
+                    2,
+                    1,
+                >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
             }
-            report.damped |= damped;
-        }
-        {
-            let (pg, qg) = self.branch_4(q);
-            let t = pg * xd;
-            qdot[6] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
-            const DLOCAL: [usize; 1] = [1];
-            const DCOLS: [usize; 1] = [7];
-            let qd = ::nalgebra::SMatrix::<
-                f64,
-                2,
-                1,
-            >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
-            let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
-            res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
-            for (j, &col) in DCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+            {
+                let (pg, qg) = self.branch_2(q);
+                let t = pg * xd;
+                qdot[2] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                const DLOCAL: [usize; 1] = [1];
+                const DCOLS: [usize; 1] = [3];
+                let qd = ::nalgebra::SMatrix::<
+                    f64,
+                    2,
+                    1,
+                >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
             }
-            report.damped |= damped;
+            {
+                let (pg, qg) = self.branch_3(q);
+                let t = pg * xd;
+                qdot[4] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                const DLOCAL: [usize; 1] = [1];
+                const DCOLS: [usize; 1] = [5];
+                let qd = ::nalgebra::SMatrix::<
+                    f64,
+                    2,
+                    1,
+                >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            {
+                let (pg, qg) = self.branch_4(q);
+                let t = pg * xd;
+                qdot[6] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                const DLOCAL: [usize; 1] = [1];
+                const DCOLS: [usize; 1] = [7];
+                let qd = ::nalgebra::SMatrix::<
+                    f64,
+                    2,
+                    1,
+                >::from_fn(|i, j| qg[(i, DLOCAL[j])]);
+                let (x, damped) = ::awr_core::kernels::least_squares_group(&qd, &t);
+                res2 += ::awr_core::kernels::norm_squared(&(t - qd * x));
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+                report.damped |= damped;
+            }
+            report.residual = ::awr_core::sqrt(res2);
+            let report = ::awr_core::kernels::finish_step(
+                &mut qdot,
+                &RATE_LIMITS,
+                report,
+            );
+            (qdot, report)
         }
-        report.residual = ::awr_core::sqrt(res2);
-        let report = ::awr_core::kernels::finish_step(&mut qdot, &RATE_LIMITS, report);
-        (qdot, report)
+    }
+    impl ::awr_core::Controller for SwerveYaml {
+        fn step_into(
+            &self,
+            family: ::awr_core::Family,
+            input: &::awr_core::StepInput<'_>,
+            out: &mut [f64],
+        ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+            ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
+            ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(input.q);
+            let mut xa = [0.0; NUM_BODY];
+            xa.copy_from_slice(input.xdot);
+            let (qd, report) = match family {
+                ::awr_core::Family::Steered => self.steered_step(&qa, &xa, input.k_steer),
+                _ => return Err(::awr_core::ControlError::NotApplicable(family)),
+            };
+            out.copy_from_slice(&qd);
+            Ok(report)
+        }
+    }
+    impl ::awr_core::ConstraintSystem for SwerveYaml {
+        fn name(&self) -> &str {
+            NAME
+        }
+        fn planar(&self) -> bool {
+            PLANAR
+        }
+        fn dims(&self) -> ::awr_core::Dims {
+            ::awr_core::Dims {
+                rows: NUM_ROWS,
+                body: NUM_BODY,
+                joints: NUM_JOINTS,
+                wheels: NUM_WHEELS,
+            }
+        }
+        fn body_name(&self, i: usize) -> &str {
+            BODY_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn row_name(&self, i: usize) -> &str {
+            ROW_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn joint_name(&self, i: usize) -> &str {
+            JOINT_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn wheel_name(&self, i: usize) -> &str {
+            WHEEL_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn structure(&self) -> ::awr_core::Structure<'_> {
+            ::awr_core::Structure {
+                wheel_kinds: &WHEEL_KINDS,
+                wheel_rows: &WHEEL_ROWS,
+                group_rows: &GROUP_ROWS,
+                group_row_ends: &GROUP_ROW_ENDS,
+                group_cols: &GROUP_COLS,
+                group_col_ends: &GROUP_COL_ENDS,
+                posture: &POSTURE,
+                rate_limits: &RATE_LIMITS,
+                lower_limits: &LOWER_LIMITS,
+                upper_limits: &UPPER_LIMITS,
+                actuated: &ACTUATED,
+                families: &FAMILIES,
+                steering: &STEERING,
+            }
+        }
+        fn eval_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            p: &mut [f64],
+            qm: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let (pm, qmm) = self.constraints(&qa);
+            p.copy_from_slice(pm.as_slice());
+            qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
     }
 }
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::Controller for SwerveYaml {
-    fn step_into(
-        &self,
-        family: ::awr_core::Family,
-        input: &::awr_core::StepInput<'_>,
-        out: &mut [f64],
-    ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
-        ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
-        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(input.q);
-        let mut xa = [0.0; NUM_BODY];
-        xa.copy_from_slice(input.xdot);
-        let (qd, report) = match family {
-            ::awr_core::Family::Steered => self.steered_step(&qa, &xa, input.k_steer),
-            _ => return Err(::awr_core::ControlError::NotApplicable(family)),
-        };
-        out.copy_from_slice(&qd);
-        Ok(report)
-    }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::ConstraintSystem for SwerveYaml {
-    fn name(&self) -> &str {
-        NAME
-    }
-    fn planar(&self) -> bool {
-        PLANAR
-    }
-    fn dims(&self) -> ::awr_core::Dims {
-        ::awr_core::Dims {
-            rows: NUM_ROWS,
-            body: NUM_BODY,
-            joints: NUM_JOINTS,
-            wheels: NUM_WHEELS,
-        }
-    }
-    fn body_name(&self, i: usize) -> &str {
-        BODY_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn row_name(&self, i: usize) -> &str {
-        ROW_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn joint_name(&self, i: usize) -> &str {
-        JOINT_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn wheel_name(&self, i: usize) -> &str {
-        WHEEL_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn structure(&self) -> ::awr_core::Structure<'_> {
-        ::awr_core::Structure {
-            wheel_kinds: &WHEEL_KINDS,
-            wheel_rows: &WHEEL_ROWS,
-            group_rows: &GROUP_ROWS,
-            group_row_ends: &GROUP_ROW_ENDS,
-            group_cols: &GROUP_COLS,
-            group_col_ends: &GROUP_COL_ENDS,
-            posture: &POSTURE,
-            rate_limits: &RATE_LIMITS,
-            lower_limits: &LOWER_LIMITS,
-            upper_limits: &UPPER_LIMITS,
-            actuated: &ACTUATED,
-            families: &FAMILIES,
-            steering: &STEERING,
-        }
-    }
-    fn eval_into(
-        &self,
-        q: &[f64],
-        _gamma: &[f64],
-        p: &mut [f64],
-        qm: &mut [f64],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
-        ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(q);
-        let (pm, qmm) = self.constraints(&qa);
-        p.copy_from_slice(pm.as_slice());
-        qm.copy_from_slice(qmm.as_slice());
-        Ok(())
-    }
-}
+#[allow(unused_imports)]
+pub use self::awr_generated::*;

@@ -18,765 +18,468 @@
     unused,
     unreachable_pub
 )]
-/// Robot name.
-pub const NAME: &str = "tricycle";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Description file this module was generated from.
-pub const SOURCE: &str = "robots/tricycle.urdf";
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
-pub const PLANAR: bool = true;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows.
-pub const NUM_ROWS: usize = 6;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist components.
-pub const NUM_BODY: usize = 3;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Assembled joints (columns of `Q`).
-pub const NUM_JOINTS: usize = 4;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheels.
-pub const NUM_WHEELS: usize = 3;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Body-twist component names.
-pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "wz"];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Row names, wheel by wheel.
-pub const ROW_NAMES: [&str; NUM_ROWS] = [
-    "rear_left_wheel_joint.x",
-    "rear_left_wheel_joint.y",
-    "rear_right_wheel_joint.x",
-    "rear_right_wheel_joint.y",
-    "front_wheel_joint.x",
-    "front_wheel_joint.y",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint names, in the order of `q` and of the columns of `Q`.
-pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
-    "rear_left_wheel_joint",
-    "rear_right_wheel_joint",
-    "front_steer",
-    "front_wheel_joint",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Wheel joint names.
-pub const WHEEL_NAMES: [&str; NUM_WHEELS] = [
-    "rear_left_wheel_joint",
-    "rear_right_wheel_joint",
-    "front_wheel_joint",
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `P`: rows × body.
-pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// `Q`: rows × joints.
-pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint values in [`JOINT_NAMES`] order.
-pub type Joints = [f64; NUM_JOINTS];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// A body twist in [`BODY_NAMES`] order.
-pub type Body = [f64; NUM_BODY];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture joints (controllers regulate them).
-pub const NUM_POSTURE: usize = 0;
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Columns of the posture joints, description order.
-pub const POSTURE: [usize; NUM_POSTURE] = [];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Posture-joint rates in [`POSTURE`] order.
-pub type Posture = [f64; NUM_POSTURE];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
-pub const RATE_LIMITS: [f64; NUM_JOINTS] = [20.0, 20.0, 2.0, 20.0];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Lower position limits from the description (`-∞` where none, or continuous).
-pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-    -1.2,
-    f64::NEG_INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Upper position limits from the description (`+∞` where none, or continuous).
-pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
-    f64::INFINITY,
-    f64::INFINITY,
-    1.2,
-    f64::INFINITY,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Whether each joint is driven by an actuator (the steps never command the others).
-pub const ACTUATED: [bool; NUM_JOINTS] = [false, false, true, true];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Kind of each wheel.
-pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-    ::awr_core::WheelKind::Conventional,
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Constraint rows of each wheel.
-pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [2, 2, 2];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
-/// concatenated, and where each group's rows end.
-pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3, 4, 5];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's rows in [`GROUP_ROWS`].
-pub const GROUP_ROW_ENDS: [usize; 3] = [2, 4, 6];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Each group's joint columns, concatenated.
-pub const GROUP_COLS: [usize; 4] = [0, 1, 2, 3];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// End of each group's columns in [`GROUP_COLS`].
-pub const GROUP_COL_ENDS: [usize; 3] = [1, 2, 4];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The controller families that apply to this robot.
-pub const FAMILIES: [::awr_core::Family; 1] = [::awr_core::Family::Steered];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
-pub const STEERING: [::awr_core::Steering; 1] = [
-    ::awr_core::Steering {
-        joint: 2,
-        sign: 1f64,
-        rows: [4, 5],
-    },
-];
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The description has no named parameters (URDF numbers are constants).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Params {}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-/// The rolling constraints of `tricycle`, generated from `robots/tricycle.urdf`.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Tricycle {
-    /// The parameters used by every evaluation.
-    pub params: Params,
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl Tricycle {
-    /// A robot with the given parameters.
-    #[must_use]
-    pub const fn new(params: Params) -> Self {
-        Self { params }
+mod awr_generated {
+    /// Robot name.
+    pub const NAME: &str = "tricycle";
+    /// Description file this module was generated from.
+    pub const SOURCE: &str = "robots/tricycle.urdf";
+    /// Planar robot: body `[vx, vy, wz]`, two rows per wheel.
+    pub const PLANAR: bool = true;
+    /// Constraint rows.
+    pub const NUM_ROWS: usize = 6;
+    /// Body-twist components.
+    pub const NUM_BODY: usize = 3;
+    /// Assembled joints (columns of `Q`).
+    pub const NUM_JOINTS: usize = 4;
+    /// Wheels.
+    pub const NUM_WHEELS: usize = 3;
+    /// Body-twist component names.
+    pub const BODY_NAMES: [&str; NUM_BODY] = ["vx", "vy", "wz"];
+    /// Row names, wheel by wheel.
+    pub const ROW_NAMES: [&str; NUM_ROWS] = [
+        "rear_left_wheel_joint.x",
+        "rear_left_wheel_joint.y",
+        "rear_right_wheel_joint.x",
+        "rear_right_wheel_joint.y",
+        "front_wheel_joint.x",
+        "front_wheel_joint.y",
+    ];
+    /// Joint names, in the order of `q` and of the columns of `Q`.
+    pub const JOINT_NAMES: [&str; NUM_JOINTS] = [
+        "rear_left_wheel_joint",
+        "rear_right_wheel_joint",
+        "front_steer",
+        "front_wheel_joint",
+    ];
+    /// Wheel joint names.
+    pub const WHEEL_NAMES: [&str; NUM_WHEELS] = [
+        "rear_left_wheel_joint",
+        "rear_right_wheel_joint",
+        "front_wheel_joint",
+    ];
+    /// `P`: rows × body.
+    pub type PMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_BODY>;
+    /// `Q`: rows × joints.
+    pub type QMatrix = ::nalgebra::SMatrix<f64, NUM_ROWS, NUM_JOINTS>;
+    /// Joint values in [`JOINT_NAMES`] order.
+    pub type Joints = [f64; NUM_JOINTS];
+    /// A body twist in [`BODY_NAMES`] order.
+    pub type Body = [f64; NUM_BODY];
+    /// Posture joints (controllers regulate them).
+    pub const NUM_POSTURE: usize = 0;
+    /// Columns of the posture joints, description order.
+    pub const POSTURE: [usize; NUM_POSTURE] = [];
+    /// Posture-joint rates in [`POSTURE`] order.
+    pub type Posture = [f64; NUM_POSTURE];
+    /// Joint-rate limits from the description (where it gives none: 20 rad/s, 0.5 m/s for a prismatic joint).
+    pub const RATE_LIMITS: [f64; NUM_JOINTS] = [20.0, 20.0, 2.0, 20.0];
+    /// Lower position limits from the description (`-∞` where none, or continuous).
+    pub const LOWER_LIMITS: [f64; NUM_JOINTS] = [
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        -1.2,
+        f64::NEG_INFINITY,
+    ];
+    /// Upper position limits from the description (`+∞` where none, or continuous).
+    pub const UPPER_LIMITS: [f64; NUM_JOINTS] = [
+        f64::INFINITY,
+        f64::INFINITY,
+        1.2,
+        f64::INFINITY,
+    ];
+    /// Whether each joint is driven by an actuator (the steps never command the others).
+    pub const ACTUATED: [bool; NUM_JOINTS] = [false, false, true, true];
+    /// Kind of each wheel.
+    pub const WHEEL_KINDS: [::awr_core::WheelKind; NUM_WHEELS] = [
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+        ::awr_core::WheelKind::Conventional,
+    ];
+    /// Constraint rows of each wheel.
+    pub const WHEEL_ROWS: [usize; NUM_WHEELS] = [2, 2, 2];
+    /// Groups of coupled branches (`Q` is block-diagonal over them): their rows,
+    /// concatenated, and where each group's rows end.
+    pub const GROUP_ROWS: [usize; NUM_ROWS] = [0, 1, 2, 3, 4, 5];
+    /// End of each group's rows in [`GROUP_ROWS`].
+    pub const GROUP_ROW_ENDS: [usize; 3] = [2, 4, 6];
+    /// Each group's joint columns, concatenated.
+    pub const GROUP_COLS: [usize; 4] = [0, 1, 2, 3];
+    /// End of each group's columns in [`GROUP_COLS`].
+    pub const GROUP_COL_ENDS: [usize; 3] = [1, 2, 4];
+    /// The controller families that apply to this robot.
+    pub const FAMILIES: [::awr_core::Family; 1] = [::awr_core::Family::Steered];
+    /// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
+    pub const STEERING: [::awr_core::Steering; 1] = [
+        ::awr_core::Steering {
+            joint: 2,
+            sign: 1f64,
+            rows: [4, 5],
+        },
+    ];
+    /// The description has no named parameters (URDF numbers are constants).
+    #[derive(Debug, Clone, Copy, Default, PartialEq)]
+    pub struct Params {}
+    /// The rolling constraints of `tricycle`, generated from `robots/tricycle.urdf`.
+    #[derive(Debug, Clone, Copy, Default, PartialEq)]
+    pub struct Tricycle {
+        /// The parameters used by every evaluation.
+        pub params: Params,
     }
-    /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
-    /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
-    ///
-    /// Operation counts: 4 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos.
-    #[must_use]
-    pub fn constraints(&self, q: &Joints) -> (PMatrix, QMatrix) {
-        let front_steer = q[2];
-        let (s_front_steer, c_front_steer) = ::awr_core::sin_cos(front_steer);
-        let t0 = -c_front_steer;
-        let t1 = -s_front_steer;
-        let t2 = 0.4 * s_front_steer;
-        let t3 = -t2;
-        let t4 = 0.4 * c_front_steer;
-        let t5 = -t4;
-        let mut p = PMatrix::zeros();
-        p[(0, 0)] = -1.0;
-        p[(0, 2)] = 0.25;
-        p[(1, 1)] = -1.0;
-        p[(1, 2)] = 0.3;
-        p[(2, 0)] = -1.0;
-        p[(2, 2)] = -0.25;
-        p[(3, 1)] = -1.0;
-        p[(3, 2)] = 0.3;
-        p[(4, 0)] = t0;
-        p[(4, 1)] = t1;
-        p[(4, 2)] = t3;
-        p[(5, 0)] = s_front_steer;
-        p[(5, 1)] = t0;
-        p[(5, 2)] = t5;
-        let mut q_mat = QMatrix::zeros();
-        q_mat[(0, 0)] = -0.1;
-        q_mat[(2, 1)] = -0.1;
-        q_mat[(4, 3)] = -0.1;
-        (p, q_mat)
-    }
-    /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`. No allocation.
-    ///
-    /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
-    /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
-    /// MPC loop that holds configurations and matrices keeps them as they are (a
-    /// structure-of-arrays layout would save the stores of the structural zeros, but
-    /// every caller would have to transpose in and out).
-    ///
-    /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
-    ///
-    /// # Errors
-    ///
-    /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
-    /// written then.
-    pub fn constraints_batch(
-        &self,
-        q: &[Joints],
-        out: &mut [(PMatrix, QMatrix)],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("out", out.len(), q.len())?;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.constraints(&q[i]);
+    impl Tricycle {
+        /// A robot with the given parameters.
+        #[must_use]
+        pub const fn new(params: Params) -> Self {
+            Self { params }
         }
-        Ok(())
-    }
-    ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
-    ///
-    /// ```text
-    /// [ -1                  0                   0.25                  ]
-    /// [ 0                   -1                  0.3                   ]
-    /// [ -1                  0                   -0.25                 ]
-    /// [ 0                   -1                  0.3                   ]
-    /// [ -cos(front_steer)   -sin(front_steer)   -0.4*sin(front_steer) ]
-    /// [ sin(front_steer)    -cos(front_steer)   -0.4*cos(front_steer) ]
-    /// ```
-    ///
-    /// Computed by [`Self::constraints`]; operation counts as there.
-    #[must_use]
-    pub fn p(&self, q: &Joints) -> PMatrix {
-        self.constraints(q).0
-    }
-    ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
-    ///
-    /// ```text
-    /// [ -0.1   0      0   0    ]
-    /// [ 0      0      0   0    ]
-    /// [ 0      -0.1   0   0    ]
-    /// [ 0      0      0   0    ]
-    /// [ 0      0      0   -0.1 ]
-    /// [ 0      0      0   0    ]
-    /// ```
-    ///
-    /// Operation counts: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos.
-    #[must_use]
-    pub fn q(&self, _q: &Joints) -> QMatrix {
-        let mut m = QMatrix::zeros();
-        m[(0, 0)] = -0.1;
-        m[(2, 1)] = -0.1;
-        m[(4, 3)] = -0.1;
-        m
-    }
-    /// Branch `rear_left_wheel_joint` (wheel `rear_left_wheel_joint`): `P_1 V_B = Q_1 q̇_1`, Q columns [rear_left_wheel_joint].
-    ///
-    /// ```text
-    /// P_1 =
-    /// [ -1   0    0.25 ]
-    /// [ 0    -1   0.3  ]
-    /// Q_1 =
-    /// [ -0.1 ]
-    /// [ 0    ]
-    /// ```
-    ///
-    /// Operation counts: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos.
-    #[must_use]
-    pub fn branch_1(
-        &self,
-        _q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 1>) {
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = -1.0;
-        p_i[(0, 2)] = 0.25;
-        p_i[(1, 1)] = -1.0;
-        p_i[(1, 2)] = 0.3;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 1>>::zeros();
-        q_i[(0, 0)] = -0.1;
-        (p_i, q_i)
-    }
-    /// Branch `rear_right_wheel_joint` (wheel `rear_right_wheel_joint`): `P_2 V_B = Q_2 q̇_2`, Q columns [rear_right_wheel_joint].
-    ///
-    /// ```text
-    /// P_2 =
-    /// [ -1   0    -0.25 ]
-    /// [ 0    -1   0.3   ]
-    /// Q_2 =
-    /// [ -0.1 ]
-    /// [ 0    ]
-    /// ```
-    ///
-    /// Operation counts: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos.
-    #[must_use]
-    pub fn branch_2(
-        &self,
-        _q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 1>) {
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = -1.0;
-        p_i[(0, 2)] = -0.25;
-        p_i[(1, 1)] = -1.0;
-        p_i[(1, 2)] = 0.3;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 1>>::zeros();
-        q_i[(0, 0)] = -0.1;
-        (p_i, q_i)
-    }
-    /// Branch `front_wheel_joint` (wheel `front_wheel_joint`): `P_3 V_B = Q_3 q̇_3`, Q columns [front_steer, front_wheel_joint].
-    ///
-    /// ```text
-    /// P_3 =
-    /// [ -c0   -s0   -0.4 s0 ]
-    /// [ s0    -c0   -0.4 c0 ]
-    /// Q_3 =
-    /// [ 0   -0.1 ]
-    /// [ 0   0    ]
-    /// ```
-    ///
-    /// Compact angles: 0 = front_steer.
-    ///
-    /// Operation counts: 4 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos.
-    #[must_use]
-    pub fn branch_3(
-        &self,
-        q: &Joints,
-    ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
-        let front_steer = q[2];
-        let (s_front_steer, c_front_steer) = ::awr_core::sin_cos(front_steer);
-        let t0 = -c_front_steer;
-        let t1 = -s_front_steer;
-        let t2 = 0.4 * s_front_steer;
-        let t3 = -t2;
-        let t4 = 0.4 * c_front_steer;
-        let t5 = -t4;
-        let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-        p_i[(0, 0)] = t0;
-        p_i[(0, 1)] = t1;
-        p_i[(0, 2)] = t3;
-        p_i[(1, 0)] = s_front_steer;
-        p_i[(1, 1)] = t0;
-        p_i[(1, 2)] = t5;
-        let mut q_i = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-        q_i[(0, 1)] = -0.1;
-        (p_i, q_i)
-    }
-    /// Steered wheels: each steering joint turns its wheels towards the direction their
-    /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
-    /// `k_steer` times the angle error; the other joints by least squares at the
-    /// current steering (a wheel not yet aligned is driven at the cosine of its error);
-    /// the residual (misalignment slip) is reported. Rates are scaled to
-    /// [`RATE_LIMITS`]. No allocation.
-    #[must_use]
-    pub fn steered_step(
-        &self,
-        q: &Joints,
-        xdot: &Body,
-        k_steer: f64,
-    ) -> (Joints, ::awr_core::StepReport) {
-        let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
-        let mut qdot = [0.0; NUM_JOINTS];
-        let mut report = ::awr_core::StepReport::default();
-        let mut res2 = 0.0;
-        {
-            let (pg, qg) = self.branch_1(q);
-            let t = pg * xd;
-            const DCOLS: [usize; 1] = [0];
-            let mut x = [0.0; 1];
-            x[0] = -10f64 * t[0];
-            let e = t[1];
-            res2 += e * e;
-            for (j, &col) in DCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+        /// `P` and `Q` at joint values `q` (see [`JOINT_NAMES`]), from one straight-line
+        /// program: `P V_B = Q q̇` is the no-slip condition of every wheel.
+        ///
+        /// Operation counts: 4 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos.
+        #[must_use]
+        pub fn constraints(&self, q: &Joints) -> (PMatrix, QMatrix) {
+            let front_steer = q[2];
+            let (s_front_steer, c_front_steer) = ::awr_core::sin_cos(front_steer);
+            let t0 = -c_front_steer;
+            let t1 = -s_front_steer;
+            let t2 = 0.4 * s_front_steer;
+            let t3 = -t2;
+            let t4 = 0.4 * c_front_steer;
+            let t5 = -t4;
+            let mut p = PMatrix::zeros();
+            p[(0, 0)] = -1.0;
+            p[(0, 2)] = 0.25;
+            p[(1, 1)] = -1.0;
+            p[(1, 2)] = 0.3;
+            p[(2, 0)] = -1.0;
+            p[(2, 2)] = -0.25;
+            p[(3, 1)] = -1.0;
+            p[(3, 2)] = 0.3;
+            p[(4, 0)] = t0;
+            p[(4, 1)] = t1;
+            p[(4, 2)] = t3;
+            p[(5, 0)] = s_front_steer;
+            p[(5, 1)] = t0;
+            p[(5, 2)] = t5;
+            let mut q_mat = QMatrix::zeros();
+            q_mat[(0, 0)] = -0.1;
+            q_mat[(2, 1)] = -0.1;
+            q_mat[(4, 3)] = -0.1;
+            (p, q_mat)
+        }
+        /// [`Self::constraints`] of many configurations: `out[i]` is `P`, `Q` at `q[i]`. No allocation.
+        ///
+        /// The layout is nalgebra's: a slice of joint arrays in, a slice of the same
+        /// `(PMatrix, QMatrix)` pairs [`Self::constraints`] returns out, so a planner or an
+        /// MPC loop that holds configurations and matrices keeps them as they are (a
+        /// structure-of-arrays layout would save the stores of the structural zeros, but
+        /// every caller would have to transpose in and out).
+        ///
+        /// One [`Self::constraints`] per configuration (the scalar `sin_cos` path: `--sincos simd` evaluates four configurations' angles in SIMD lanes, for robots with two or more input angles).
+        ///
+        /// # Errors
+        ///
+        /// [`::awr_core::DimError`] if `out` (or `gamma`) is not as long as `q`; nothing is
+        /// written then.
+        pub fn constraints_batch(
+            &self,
+            q: &[Joints],
+            out: &mut [(PMatrix, QMatrix)],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("out", out.len(), q.len())?;
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = self.constraints(&q[i]);
             }
+            Ok(())
         }
-        {
-            let (pg, qg) = self.branch_2(q);
-            let t = pg * xd;
-            const DCOLS: [usize; 1] = [1];
-            let mut x = [0.0; 1];
-            x[0] = -10f64 * t[0];
-            let e = t[1];
-            res2 += e * e;
-            for (j, &col) in DCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+        ///`P`: rows [`ROW_NAMES`], columns [`BODY_NAMES`].
+        ///
+        /// ```text
+        /// [ -1                  0                   0.25                  ]
+        /// [ 0                   -1                  0.3                   ]
+        /// [ -1                  0                   -0.25                 ]
+        /// [ 0                   -1                  0.3                   ]
+        /// [ -cos(front_steer)   -sin(front_steer)   -0.4*sin(front_steer) ]
+        /// [ sin(front_steer)    -cos(front_steer)   -0.4*cos(front_steer) ]
+        /// ```
+        ///
+        /// Computed by [`Self::constraints`]; operation counts as there.
+        #[must_use]
+        pub fn p(&self, q: &Joints) -> PMatrix {
+            self.constraints(q).0
+        }
+        ///`Q`: rows [`ROW_NAMES`], columns [`JOINT_NAMES`].
+        ///
+        /// ```text
+        /// [ -0.1   0      0   0    ]
+        /// [ 0      0      0   0    ]
+        /// [ 0      -0.1   0   0    ]
+        /// [ 0      0      0   0    ]
+        /// [ 0      0      0   -0.1 ]
+        /// [ 0      0      0   0    ]
+        /// ```
+        ///
+        /// Operation counts: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos.
+        #[must_use]
+        pub fn q(&self, _q: &Joints) -> QMatrix {
+            let mut m = QMatrix::zeros();
+            m[(0, 0)] = -0.1;
+            m[(2, 1)] = -0.1;
+            m[(4, 3)] = -0.1;
+            m
+        }
+        /// Branch `rear_left_wheel_joint` (wheel `rear_left_wheel_joint`): `P_1 V_B = Q_1 q̇_1`, Q columns [rear_left_wheel_joint].
+        ///
+        /// ```text
+        /// P_1 =
+        /// [ -1   0    0.25 ]
+        /// [ 0    -1   0.3  ]
+        /// Q_1 =
+        /// [ -0.1 ]
+        /// [ 0    ]
+        /// ```
+        ///
+        /// Operation counts: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos.
+        #[must_use]
+        pub fn branch_1(
+            &self,
+            _q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 1>) {
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = -1.0;
+            p_i[(0, 2)] = 0.25;
+            p_i[(1, 1)] = -1.0;
+            p_i[(1, 2)] = 0.3;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 1>>::zeros();
+            q_i[(0, 0)] = -0.1;
+            (p_i, q_i)
+        }
+        /// Branch `rear_right_wheel_joint` (wheel `rear_right_wheel_joint`): `P_2 V_B = Q_2 q̇_2`, Q columns [rear_right_wheel_joint].
+        ///
+        /// ```text
+        /// P_2 =
+        /// [ -1   0    -0.25 ]
+        /// [ 0    -1   0.3   ]
+        /// Q_2 =
+        /// [ -0.1 ]
+        /// [ 0    ]
+        /// ```
+        ///
+        /// Operation counts: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos.
+        #[must_use]
+        pub fn branch_2(
+            &self,
+            _q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 1>) {
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = -1.0;
+            p_i[(0, 2)] = -0.25;
+            p_i[(1, 1)] = -1.0;
+            p_i[(1, 2)] = 0.3;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 1>>::zeros();
+            q_i[(0, 0)] = -0.1;
+            (p_i, q_i)
+        }
+        /// Branch `front_wheel_joint` (wheel `front_wheel_joint`): `P_3 V_B = Q_3 q̇_3`, Q columns [front_steer, front_wheel_joint].
+        ///
+        /// ```text
+        /// P_3 =
+        /// [ -c0   -s0   -0.4 s0 ]
+        /// [ s0    -c0   -0.4 c0 ]
+        /// Q_3 =
+        /// [ 0   -0.1 ]
+        /// [ 0   0    ]
+        /// ```
+        ///
+        /// Compact angles: 0 = front_steer.
+        ///
+        /// Operation counts: 4 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos.
+        #[must_use]
+        pub fn branch_3(
+            &self,
+            q: &Joints,
+        ) -> (::nalgebra::SMatrix<f64, 2, 3>, ::nalgebra::SMatrix<f64, 2, 2>) {
+            let front_steer = q[2];
+            let (s_front_steer, c_front_steer) = ::awr_core::sin_cos(front_steer);
+            let t0 = -c_front_steer;
+            let t1 = -s_front_steer;
+            let t2 = 0.4 * s_front_steer;
+            let t3 = -t2;
+            let t4 = 0.4 * c_front_steer;
+            let t5 = -t4;
+            let mut p_i = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
+            p_i[(0, 0)] = t0;
+            p_i[(0, 1)] = t1;
+            p_i[(0, 2)] = t3;
+            p_i[(1, 0)] = s_front_steer;
+            p_i[(1, 1)] = t0;
+            p_i[(1, 2)] = t5;
+            let mut q_i = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
+            q_i[(0, 1)] = -0.1;
+            (p_i, q_i)
+        }
+        /// Steered wheels: each steering joint turns its wheels towards the direction their
+        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
+        /// `k_steer` times the angle error; the other joints by least squares at the
+        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
+        /// the residual (misalignment slip) is reported. Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn steered_step(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            k_steer: f64,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
+            let mut qdot = [0.0; NUM_JOINTS];
+            let mut report = ::awr_core::StepReport::default();
+            let mut res2 = 0.0;
+            {
+                let (pg, qg) = self.branch_1(q);
+                let t = pg * xd;
+                const DCOLS: [usize; 1] = [0];
+                let mut x = [0.0; 1];
+                x[0] = -10f64 * t[0];
+                let e = t[1];
+                res2 += e * e;
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
             }
-        }
-        {
-            let (pg, qg) = self.branch_3(q);
-            let t = pg * xd;
-            qdot[2] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
-            const DCOLS: [usize; 1] = [3];
-            let mut x = [0.0; 1];
-            x[0] = -10f64 * t[0];
-            let e = t[1];
-            res2 += e * e;
-            for (j, &col) in DCOLS.iter().enumerate() {
-                qdot[col] = x[j];
+            {
+                let (pg, qg) = self.branch_2(q);
+                let t = pg * xd;
+                const DCOLS: [usize; 1] = [1];
+                let mut x = [0.0; 1];
+                x[0] = -10f64 * t[0];
+                let e = t[1];
+                res2 += e * e;
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
             }
-        }
-        report.residual = ::awr_core::sqrt(res2);
-        if ::awr_core::kernels::crosses_limits(&qdot, q, &LOWER_LIMITS, &UPPER_LIMITS) {
-            let (_, qm_all) = self.constraints(q);
-            report.limited = ::awr_core::kernels::keep_within_limits(
-                &mut qdot,
+            {
+                let (pg, qg) = self.branch_3(q);
+                let t = pg * xd;
+                qdot[2] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                const DCOLS: [usize; 1] = [3];
+                let mut x = [0.0; 1];
+                x[0] = -10f64 * t[0];
+                let e = t[1];
+                res2 += e * e;
+                for (j, &col) in DCOLS.iter().enumerate() {
+                    qdot[col] = x[j];
+                }
+            }
+            report.residual = ::awr_core::sqrt(res2);
+            if ::awr_core::kernels::crosses_limits(
+                &qdot,
                 q,
-                &qm_all,
                 &LOWER_LIMITS,
                 &UPPER_LIMITS,
+            ) {
+                let (_, qm_all) = self.constraints(q);
+                report.limited = ::awr_core::kernels::keep_within_limits(
+                    &mut qdot,
+                    q,
+                    &qm_all,
+                    &LOWER_LIMITS,
+                    &UPPER_LIMITS,
+                );
+            }
+            let report = ::awr_core::kernels::finish_step_actuated(
+                &mut qdot,
+                &RATE_LIMITS,
+                &ACTUATED,
+                report,
             );
-        }
-        let report = ::awr_core::kernels::finish_step_actuated(
-            &mut qdot,
-            &RATE_LIMITS,
-            &ACTUATED,
-            report,
-        );
-        (qdot, report)
-    }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::Controller for Tricycle {
-    fn step_into(
-        &self,
-        family: ::awr_core::Family,
-        input: &::awr_core::StepInput<'_>,
-        out: &mut [f64],
-    ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
-        ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
-        ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(input.q);
-        let mut xa = [0.0; NUM_BODY];
-        xa.copy_from_slice(input.xdot);
-        let (qd, report) = match family {
-            ::awr_core::Family::Steered => self.steered_step(&qa, &xa, input.k_steer),
-            _ => return Err(::awr_core::ControlError::NotApplicable(family)),
-        };
-        out.copy_from_slice(&qd);
-        Ok(report)
-    }
-}
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    clippy::nursery,
-    clippy::restriction,
-    missing_docs,
-    unused,
-    unreachable_pub
-)]
-impl ::awr_core::ConstraintSystem for Tricycle {
-    fn name(&self) -> &str {
-        NAME
-    }
-    fn planar(&self) -> bool {
-        PLANAR
-    }
-    fn dims(&self) -> ::awr_core::Dims {
-        ::awr_core::Dims {
-            rows: NUM_ROWS,
-            body: NUM_BODY,
-            joints: NUM_JOINTS,
-            wheels: NUM_WHEELS,
+            (qdot, report)
         }
     }
-    fn body_name(&self, i: usize) -> &str {
-        BODY_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn row_name(&self, i: usize) -> &str {
-        ROW_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn joint_name(&self, i: usize) -> &str {
-        JOINT_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn wheel_name(&self, i: usize) -> &str {
-        WHEEL_NAMES.get(i).copied().unwrap_or("")
-    }
-    fn structure(&self) -> ::awr_core::Structure<'_> {
-        ::awr_core::Structure {
-            wheel_kinds: &WHEEL_KINDS,
-            wheel_rows: &WHEEL_ROWS,
-            group_rows: &GROUP_ROWS,
-            group_row_ends: &GROUP_ROW_ENDS,
-            group_cols: &GROUP_COLS,
-            group_col_ends: &GROUP_COL_ENDS,
-            posture: &POSTURE,
-            rate_limits: &RATE_LIMITS,
-            lower_limits: &LOWER_LIMITS,
-            upper_limits: &UPPER_LIMITS,
-            actuated: &ACTUATED,
-            families: &FAMILIES,
-            steering: &STEERING,
+    impl ::awr_core::Controller for Tricycle {
+        fn step_into(
+            &self,
+            family: ::awr_core::Family,
+            input: &::awr_core::StepInput<'_>,
+            out: &mut [f64],
+        ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+            ::awr_core::check_len("q", input.q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("xdot", input.xdot.len(), NUM_BODY)?;
+            ::awr_core::check_len("out", out.len(), NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(input.q);
+            let mut xa = [0.0; NUM_BODY];
+            xa.copy_from_slice(input.xdot);
+            let (qd, report) = match family {
+                ::awr_core::Family::Steered => self.steered_step(&qa, &xa, input.k_steer),
+                _ => return Err(::awr_core::ControlError::NotApplicable(family)),
+            };
+            out.copy_from_slice(&qd);
+            Ok(report)
         }
     }
-    fn eval_into(
-        &self,
-        q: &[f64],
-        _gamma: &[f64],
-        p: &mut [f64],
-        qm: &mut [f64],
-    ) -> Result<(), ::awr_core::DimError> {
-        ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
-        ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
-        ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
-        let mut qa = [0.0; NUM_JOINTS];
-        qa.copy_from_slice(q);
-        let (pm, qmm) = self.constraints(&qa);
-        p.copy_from_slice(pm.as_slice());
-        qm.copy_from_slice(qmm.as_slice());
-        Ok(())
+    impl ::awr_core::ConstraintSystem for Tricycle {
+        fn name(&self) -> &str {
+            NAME
+        }
+        fn planar(&self) -> bool {
+            PLANAR
+        }
+        fn dims(&self) -> ::awr_core::Dims {
+            ::awr_core::Dims {
+                rows: NUM_ROWS,
+                body: NUM_BODY,
+                joints: NUM_JOINTS,
+                wheels: NUM_WHEELS,
+            }
+        }
+        fn body_name(&self, i: usize) -> &str {
+            BODY_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn row_name(&self, i: usize) -> &str {
+            ROW_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn joint_name(&self, i: usize) -> &str {
+            JOINT_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn wheel_name(&self, i: usize) -> &str {
+            WHEEL_NAMES.get(i).copied().unwrap_or("")
+        }
+        fn structure(&self) -> ::awr_core::Structure<'_> {
+            ::awr_core::Structure {
+                wheel_kinds: &WHEEL_KINDS,
+                wheel_rows: &WHEEL_ROWS,
+                group_rows: &GROUP_ROWS,
+                group_row_ends: &GROUP_ROW_ENDS,
+                group_cols: &GROUP_COLS,
+                group_col_ends: &GROUP_COL_ENDS,
+                posture: &POSTURE,
+                rate_limits: &RATE_LIMITS,
+                lower_limits: &LOWER_LIMITS,
+                upper_limits: &UPPER_LIMITS,
+                actuated: &ACTUATED,
+                families: &FAMILIES,
+                steering: &STEERING,
+            }
+        }
+        fn eval_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            p: &mut [f64],
+            qm: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("p", p.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qm", qm.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let (pm, qmm) = self.constraints(&qa);
+            p.copy_from_slice(pm.as_slice());
+            qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
     }
 }
+#[allow(unused_imports)]
+pub use self::awr_generated::*;
