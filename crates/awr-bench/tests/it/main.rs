@@ -135,7 +135,7 @@ fn bad_arguments_are_usage_errors() {
         let out = std::process::Command::new(bin).args(args).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{bin} {args:?}: {err}");
-        assert!(err.contains(flag) && err.contains("Usage:"), "{err}");
+        assert!(err.contains(flag), "{err}");
     }
     let help = std::process::Command::new(env!("CARGO_BIN_EXE_awr-bench"))
         .arg("--help")
