@@ -61,7 +61,12 @@ fn main() {
         eprintln!("error: {}: {e}", out.display());
         std::process::exit(1);
     }
-    adversarial(&root, &out_dir);
+    // The adversarial fixtures only for the tests that ask for them (feature
+    // `adversarial`): the CLI reaches this crate through awr-bench (the SIMD robots are what
+    // `awr bench` measures) and need not compile them.
+    if std::env::var_os("CARGO_FEATURE_ADVERSARIAL").is_some() {
+        adversarial(&root, &out_dir);
+    }
 }
 
 /// The adversarial-name fixtures of `tests/fixtures/names/`, generated into

@@ -58,8 +58,7 @@ fn forbidden_dependency_edges_are_absent() {
         ("awr-sim", "awr-kin"),
         ("awr-sim", "rapier3d-f64"),
         ("awr-sim", "awr-physics"),
-        // Test fixtures stay out of what the CLI compiles.
-        ("awr", "awr-fixtures"),
+        // The built-in modules never depend on test fixtures.
         ("awr-robots", "awr-fixtures"),
     ] {
         let tree = cargo_tree(package, &[]);
@@ -81,6 +80,22 @@ fn the_cli_links_the_benchmarks() {
     assert!(
         tree.lines().any(|l| l.starts_with("awr-bench ")),
         "awr does not depend on awr-bench:\n{tree}"
+    );
+}
+
+/// The CLI reaches awr-fixtures only through awr-bench (the SIMD builds of the built-in
+/// robots are what `awr bench` measures), and never with the adversarial-name test fixtures.
+#[test]
+fn the_cli_compiles_no_test_fixtures() {
+    let direct = cargo_tree("awr", &["--depth", "1"]);
+    assert!(
+        !direct.lines().any(|l| l.starts_with("awr-fixtures ")),
+        "awr depends on awr-fixtures directly:\n{direct}"
+    );
+    let features = cargo_tree("awr", &["-e", "features", "-i", "awr-fixtures"]);
+    assert!(
+        features.contains("awr-fixtures") && !features.contains("feature \"adversarial\""),
+        "the CLI compiles the adversarial fixtures:\n{features}"
     );
 }
 

@@ -108,7 +108,18 @@ fn urdf_rs_robots_equal_awrs_own_reading() {
         };
         let has_transmissions = text.contains("<transmission");
         transmissions += usize::from(has_transmissions);
-        let (na, nb) = (NumericModel::new(&own), NumericModel::new(&interop));
+        // urdf-rs keeps no transmissions: where the file has some, actuation (which the
+        // layout carries) is compared as "every movable joint", as for the models below.
+        let actuation = |mut r: Robot| {
+            if has_transmissions {
+                for j in &mut r.joints {
+                    j.actuated = j.kind.is_movable();
+                }
+            }
+            r
+        };
+        let (own_a, interop_a) = (actuation(own.clone()), actuation(interop.clone()));
+        let (na, nb) = (NumericModel::new(&own_a), NumericModel::new(&interop_a));
         let (a, b) = (
             normalised(own.clone(), has_transmissions),
             normalised(interop.clone(), has_transmissions),
@@ -164,7 +175,7 @@ fn urdf_rs_robots_equal_awrs_own_reading() {
     // The counts as measured: a change in either reader shows here.
     assert_eq!(
         (files.len(), same, known, both_refuse, rejected.len()),
-        (44, 13, 1, 18, 12),
+        (51, 18, 1, 20, 12),
         "rejected by urdf-rs: {rejected:#?}"
     );
 }

@@ -4,7 +4,7 @@
 //! - [`simd`]: every built-in robot of `robots/` generated again with `--sincos simd` (every
 //!   angle of a function in one vectorized `sin_cos_n` call, the lane functions and
 //!   steps; docs/simd.md), in `awr_robots::BUILTIN` order;
-//! - [`adversarial`]: the adversarial-name fixtures of `tests/fixtures/names/` (parameters
+//! - `adversarial` (feature `adversarial`, which only awr-robots' tests turn on): the adversarial-name fixtures of `tests/fixtures/names/` (parameters
 //!   named like joints, like generator locals, like keywords; Unicode and dashes), with
 //!   runtime and with baked parameters, compiled and compared with the interpreted model
 //!   by awr-robots' tests.
@@ -17,7 +17,8 @@ pub type MakeSystem = fn() -> Box<dyn ConstraintSystem>;
 
 include!(concat!(env!("OUT_DIR"), "/simd.rs"));
 
-/// The adversarial-name fixtures (see the crate docs).
+/// The adversarial-name fixtures (see the crate docs; feature `adversarial`).
+#[cfg(feature = "adversarial")]
 #[allow(missing_docs)]
 pub mod adversarial {
     include!(concat!(env!("OUT_DIR"), "/adversarial.rs"));

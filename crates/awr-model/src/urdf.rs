@@ -556,12 +556,7 @@ impl Reader<'_, '_> {
                 ("velocity", Some(velocity), true),
                 ("effort", Some(effort), true),
             ] {
-                let Some(v) = v else { continue };
-                let why = if !v.is_finite() {
-                    "is not a finite number; leave the attribute out for no limit"
-                } else if rate && v < 0.0 {
-                    "is negative; 0 (or no attribute) means no limit"
-                } else {
+                let Some(why) = v.and_then(|v| limit_problem(v, rate)) else {
                     continue;
                 };
                 let written = l.attribute(attr).unwrap_or_default();
@@ -805,6 +800,19 @@ fn convert(file: &str, pre: &Prepass, options: &LoadOptions, sink: &mut Sink) ->
 }
 
 /// `Trans(xyz)·Rz(y)·Ry(p)·Rx(r)` with zero factors left out.
+/// What is wrong with a `<limit>` attribute's value, if anything: NaN or an infinity would
+/// silently read as "no limit", and a negative rate (`rate`: velocity or effort) as well;
+/// neither is a limit a joint can have. Both readers (XML and urdf-rs) ask this.
+pub(crate) fn limit_problem(v: f64, rate: bool) -> Option<&'static str> {
+    if !v.is_finite() {
+        Some("is not a finite number; leave the attribute out for no limit")
+    } else if rate && v < 0.0 {
+        Some("is negative; 0 (or no attribute) means no limit")
+    } else {
+        None
+    }
+}
+
 pub(crate) fn xyz_rpy_elements(xyz: [f64; 3], rpy: [f64; 3]) -> Vec<Elementary> {
     let mut out = Vec::new();
     if xyz.iter().any(|&x| x != 0.0) {

@@ -50,6 +50,23 @@ pub fn from_urdf_rs(
             );
         }
     }
+    for j in &robot.joints {
+        let l = &j.limit;
+        for (attr, v, rate) in [
+            ("lower", l.lower, false),
+            ("upper", l.upper, false),
+            ("velocity", l.velocity, true),
+            ("effort", l.effort, true),
+        ] {
+            if let Some(why) = super::limit_problem(v, rate) {
+                sink.error(
+                    None,
+                    &format!("joint `{}`", j.name),
+                    format!("<limit {attr}=\"{v}\"> {why}"),
+                );
+            }
+        }
+    }
     let pre = Prepass {
         links: robot.links.iter().map(link).collect(),
         joints: robot.joints.iter().map(joint).collect(),

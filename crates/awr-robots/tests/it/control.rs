@@ -21,6 +21,20 @@ fn load(source: &str) -> awr_model::Robot {
     awr_model::load(&path, &o).unwrap()
 }
 
+/// Two step reports agree: the same flags, and scale and residual to 1e-12 (the two paths
+/// sum in different orders, so the last bits may differ).
+fn same_report(x: &awr_core::StepReport, y: &awr_core::StepReport, what: &str) {
+    assert_eq!(
+        (x.damped, x.scaled, x.degraded, x.limited),
+        (y.damped, y.scaled, y.degraded, y.limited),
+        "{what}: {x:?} vs {y:?}"
+    );
+    assert!(
+        (x.scale - y.scale).abs() < 1e-12 && (x.residual - y.residual).abs() < 1e-12,
+        "{what}: {x:?} vs {y:?}"
+    );
+}
+
 fn residual(sys: &dyn ConstraintSystem, q: &[f64], g: &[f64], xdot: &[f64], qdot: &[f64]) -> f64 {
     let d = sys.dims();
     let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
@@ -135,7 +149,7 @@ fn generated_steps_equal_generic_steps() {
             );
             match (&r1, &r2) {
                 (Ok(x), Ok(y)) => {
-                    assert_eq!(x, y);
+                    same_report(x, y, &b.source);
                     for (u, v) in a.iter().zip(&bb) {
                         assert!((u - v).abs() < 1e-12, "{} scheme I: {u} vs {v}", b.source);
                     }
@@ -148,7 +162,7 @@ fn generated_steps_equal_generic_steps() {
             let r2 = gctl.scheme2_into(&q, &g, &xdot, &z, &mut bb);
             match (&r1, &r2) {
                 (Ok(x), Ok(y)) => {
-                    assert_eq!(x, y);
+                    same_report(x, y, &b.source);
                     for (u, v) in a.iter().zip(&bb) {
                         assert!((u - v).abs() < 1e-12, "{} scheme II: {u} vs {v}", b.source);
                     }
