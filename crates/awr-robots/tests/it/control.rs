@@ -149,7 +149,7 @@ fn generated_steps_equal_generic_steps() {
             );
             match (&r1, &r2) {
                 (Ok(x), Ok(y)) => {
-                    same_report(x, y, &b.source);
+                    same_report(x, y, b.source);
                     for (u, v) in a.iter().zip(&bb) {
                         assert!((u - v).abs() < 1e-12, "{} scheme I: {u} vs {v}", b.source);
                     }
@@ -162,7 +162,7 @@ fn generated_steps_equal_generic_steps() {
             let r2 = gctl.scheme2_into(&q, &g, &xdot, &z, &mut bb);
             match (&r1, &r2) {
                 (Ok(x), Ok(y)) => {
-                    same_report(x, y, &b.source);
+                    same_report(x, y, b.source);
                     for (u, v) in a.iter().zip(&bb) {
                         assert!((u - v).abs() < 1e-12, "{} scheme II: {u} vs {v}", b.source);
                     }
