@@ -365,18 +365,9 @@ pub fn finish_step_actuated_lanes<const N: usize>(
     actuated: &[bool; N],
     reports: [StepReport; 4],
 ) -> [StepReport; 4] {
-    let mut out = reports;
-    for (l, report) in out.iter_mut().enumerate() {
-        let mut r = [0.0; N];
-        for (dst, v) in r.iter_mut().zip(rates.iter()) {
-            *dst = v.0[l];
-        }
-        *report = finish_step_actuated(&mut r, limits, actuated, *report);
-        for (dst, v) in rates.iter_mut().zip(r) {
-            dst.0[l] = v;
-        }
-    }
-    out
+    per_lane(rates, reports, |r, report| {
+        finish_step_actuated(r, limits, actuated, report)
+    })
 }
 
 /// Gain of the joint-limit brake (1/s): a joint may move towards a position limit at most
@@ -613,13 +604,24 @@ pub fn finish_step_lanes<const N: usize>(
     // Configuration by configuration: a vector form (the finiteness test, the scale and the
     // multiplication as selects across lanes) measured slower, 28.7 against 24.3 ns per
     // configuration for the ROAMeR's Scheme I lanes.
+    per_lane(rates, reports, |r, report| finish_step(r, limits, report))
+}
+
+/// Runs a scalar step end on each of the four configurations of `rates` in turn (lane `l`
+/// gathered into an array, finished, and scattered back).
+#[inline(always)]
+fn per_lane<const N: usize>(
+    rates: &mut [F64x4; N],
+    reports: [StepReport; 4],
+    mut finish: impl FnMut(&mut [f64; N], StepReport) -> StepReport,
+) -> [StepReport; 4] {
     let mut out = reports;
     for (l, report) in out.iter_mut().enumerate() {
         let mut r = [0.0; N];
         for (dst, v) in r.iter_mut().zip(rates.iter()) {
             *dst = v.0[l];
         }
-        *report = finish_step(&mut r, limits, *report);
+        *report = finish(&mut r, *report);
         for (dst, v) in rates.iter_mut().zip(r) {
             dst.0[l] = v;
         }
