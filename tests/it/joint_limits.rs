@@ -7,13 +7,16 @@
 //! does.
 
 use crate::common::awr;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const QUAD: &str = "robots/quad_roamer.urdf";
 const HIPS: [&str; 4] = ["hip_f", "hip_l", "hip_b", "hip_r"];
 
-fn out_dir(tag: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("awr-limits-{tag}-{}", std::process::id()))
+fn out_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("awr-limits-{tag}-"))
+        .tempdir()
+        .unwrap()
 }
 
 /// Every `q_<hip>` value of every CSV in `dir`, per file.
@@ -63,7 +66,8 @@ fn summary(dir: &Path) -> serde_json::Value {
 
 #[test]
 fn quad_base_runs_every_family_and_keeps_its_hips_within_their_limits() {
-    let dir = out_dir("quad");
+    let tmp = out_dir("quad");
+    let dir = tmp.path().to_path_buf();
     let r = awr(&[
         "simulate",
         QUAD,
@@ -115,12 +119,12 @@ fn quad_base_runs_every_family_and_keeps_its_hips_within_their_limits() {
         assert!(r.stderr.contains("reached its"), "{}", r.stderr);
         assert!(!r.stderr.contains("faster than this robot"), "{}", r.stderr);
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn require_turns_a_missed_target_into_exit_status_3() {
-    let dir = out_dir("require");
+    let tmp = out_dir("require");
+    let dir = tmp.path().to_path_buf();
     let d = dir.to_str().unwrap();
     let ok = awr(&[
         "simulate",
@@ -158,7 +162,6 @@ fn require_turns_a_missed_target_into_exit_status_3() {
     let bad = awr(&["simulate", QUAD, "--require", "path=2mm", "--out", d]);
     assert_eq!(bad.code, 2, "{}", bad.stderr);
     assert!(bad.stderr.contains("--require"), "{}", bad.stderr);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The kinematic plant's hard stops: a drive pushing a hip past its limit leaves it at the

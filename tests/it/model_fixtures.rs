@@ -249,7 +249,8 @@ warned! {
 /// naming the overlay) and `--roller` (bad usage); the YAML `roller:` is a bad fixture.
 #[test]
 fn a_roller_along_the_axle_is_refused_in_overlays_and_flags() {
-    let dir = std::env::temp_dir().join(format!("awr-roller-axle-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-roller-axle");
     std::fs::create_dir_all(&dir).unwrap();
     let overlay = dir.join("rollers.overlay.yaml");
     std::fs::write(&overlay, "rollers:\n  left_wheel_joint: pi/2\n").unwrap();

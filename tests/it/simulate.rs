@@ -848,7 +848,8 @@ fn a_builtin_robot_is_recognised_by_what_it_is_not_how_its_path_is_spelled() {
 /// (`--package-path` among them). `constraints --generated` refuses both.
 #[test]
 fn a_builtin_module_is_never_chosen_by_the_path_alone() {
-    let dir = std::env::temp_dir().join(format!("awr-builtin-path-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-builtin-path");
     std::fs::create_dir_all(dir.join("robots")).unwrap();
     let sc = short_paper(&dir, "0.05", "0.02");
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -904,7 +905,8 @@ fn a_builtin_module_is_never_chosen_by_the_path_alone() {
 /// loader's warning, instead of running for minutes.
 #[test]
 fn the_default_scenario_is_capped_like_a_scenario_file() {
-    let out = std::env::temp_dir().join(format!("awr-mm-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("awr-mm");
     let r = awr(&[
         "simulate",
         "tests/fixtures/good/millimetres.urdf",
@@ -933,7 +935,8 @@ fn the_default_scenario_is_capped_like_a_scenario_file() {
 /// usage naming the flag, never dropped.
 #[test]
 fn spatial_simulate_applies_or_refuses_every_flag() {
-    let dir = std::env::temp_dir().join(format!("awr-rover-flags-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-rover-flags");
     std::fs::create_dir_all(&dir).unwrap();
     let short = dir.join("rover.yaml");
     std::fs::write(

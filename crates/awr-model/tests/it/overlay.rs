@@ -15,7 +15,8 @@ fn radius(robot: &awr_model::Robot, joint: &str) -> f64 {
 
 #[test]
 fn explicit_options_win_over_overlays() {
-    let dir = std::env::temp_dir().join(format!("awr-overlay-precedence-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("awr-overlay-precedence");
     std::fs::create_dir_all(&dir).unwrap();
     let urdf = dir.join("r.urdf");
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/diffdrive.urdf");
