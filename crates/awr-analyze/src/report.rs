@@ -22,7 +22,6 @@ fn signed(n: i64) -> String {
 /// Render the report.
 pub fn text(a: &Analysis) -> String {
     let mut s = String::new();
-    let c = &a.counts;
     let _ = writeln!(
         s,
         "robot: {} ({}), {}",
@@ -30,6 +29,19 @@ pub fn text(a: &Analysis) -> String {
         a.file,
         if a.planar { "planar" } else { "spatial" }
     );
+    counts(&mut s, a);
+    mobility(&mut s, a);
+    singularities(&mut s, a);
+    support(&mut s, a);
+    sweep(&mut s, a);
+    controllers(&mut s, a);
+    notes(&mut s, a);
+    s
+}
+
+/// The counts: coordinates, constraints, DOF, actuation, redundancy.
+fn counts(s: &mut String, a: &Analysis) {
+    let c = &a.counts;
     let _ = writeln!(s, "\ncounts (at generic configurations)");
     let _ = writeln!(
         s,
@@ -141,6 +153,10 @@ pub fn text(a: &Analysis) -> String {
             String::new()
         }
     );
+}
+
+/// The mobility classification per wheel group (Campion, Bastin, d'Andrea-Novel).
+fn mobility(s: &mut String, a: &Analysis) {
     if let Some(m) = &a.mobility {
         let _ = writeln!(s, "\nmobility (Campion, Bastin, d'Andrea-Novel 1996)");
         let _ = writeln!(
@@ -189,6 +205,10 @@ pub fn text(a: &Analysis) -> String {
             );
         }
     }
+}
+
+/// The singular configurations per group.
+fn singularities(s: &mut String, a: &Analysis) {
     let _ = writeln!(s, "\nsingular configurations");
     for sg in &a.singularities {
         let who = if sg.wheels.is_empty() {
@@ -229,6 +249,10 @@ pub fn text(a: &Analysis) -> String {
             let _ = writeln!(s, "      determinant = {d}");
         }
     }
+}
+
+/// The support polygon at the reference configuration, mass and margin.
+fn support(s: &mut String, a: &Analysis) {
     let sp = &a.support;
     let _ = writeln!(
         s,
@@ -296,6 +320,10 @@ pub fn text(a: &Analysis) -> String {
             );
         }
     }
+}
+
+/// The support over the posture range (when swept).
+fn sweep(s: &mut String, a: &Analysis) {
     if let Some(sw) = &a.sweep {
         let _ = writeln!(
             s,
@@ -341,6 +369,10 @@ pub fn text(a: &Analysis) -> String {
             range(sw.margin_range)
         );
     }
+}
+
+/// Which controller families apply, and why not.
+fn controllers(s: &mut String, a: &Analysis) {
     let _ = writeln!(
         s,
         "\ncontrollers (awr's families, checked at a generic configuration)"
@@ -371,11 +403,14 @@ pub fn text(a: &Analysis) -> String {
             "  none applies to this {kind}: no group of its wheels has joints whose rates the contact velocities determine (least squares) and no steering joint aims a wheel"
         );
     }
+}
+
+/// The notes.
+fn notes(s: &mut String, a: &Analysis) {
     if !a.notes.is_empty() {
         let _ = writeln!(s, "\nnotes");
         for n in &a.notes {
             let _ = writeln!(s, "  - {n}");
         }
     }
-    s
 }
