@@ -422,56 +422,16 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
     for (bi, b) in f.branches.iter().enumerate() {
         let bline = ctx.keys.line(&format!("branches.{bi}.name"));
         let bel = format!("branch `{}`", b.name);
-        let count = b.copies.as_ref().map_or(1, |c| c.count);
-        if count == 0 || count > 64 {
-            ctx.sink
-                .error(bline, &bel, "copies.count must be between 1 and 64");
+        let Some(count) = branch_copies(b, bline, &bel, ctx) else {
             continue;
-        }
-        if b.joints.is_empty() {
-            ctx.sink
-                .error(bline, &bel, "a branch needs at least its wheel joint");
-            continue;
-        }
-        let wheel_at: Vec<usize> = b
-            .joints
-            .iter()
-            .enumerate()
-            .filter(|(_, j)| j.wheel.is_some())
-            .map(|(i, _)| i)
-            .collect();
-        if wheel_at != [b.joints.len() - 1] {
-            ctx.sink.error_help(bline, &bel, "a branch must end with exactly one wheel joint (a joint with `wheel:`), and only the last joint may have one", "add `wheel: { radius: … }` to the last joint");
-            continue;
-        }
+        };
         for k in 1..=count {
             let suffix = if b.copies.is_some() {
                 format!("_{k}")
             } else {
                 String::new()
             };
-            let copy_angle = 2.0 * std::f64::consts::PI * (k - 1) as f64 / count as f64;
-            ctx.rename = None;
-            let mut prefix_rot = None;
-            if let Some(c) = &b.copies {
-                match &c.angle {
-                    Some(a) => {
-                        let pname = format!("{a}{suffix}");
-                        if ctx.param_names.contains_key(a) {
-                            ctx.sink.error(bline, &bel, format!("copies.angle `{a}` is also declared under parameters: the copies define `{a}_1`, `{a}_2`, … themselves"));
-                        }
-                        if !ctx.param_names.contains_key(&pname) {
-                            ctx.add_param(Param {
-                                name: pname.clone(),
-                                value: copy_angle,
-                            });
-                        }
-                        ctx.rename = Some((a.clone(), pname));
-                    }
-                    None if k > 1 => prefix_rot = Some(Elementary::RotZ(Value::Const(copy_angle))),
-                    None => {}
-                }
-            }
+            let prefix_rot = copy_placement(b, k, count, &suffix, bline, &bel, ctx);
             let mut parent = 0usize;
             if let Some(from) = &b.from {
                 match joint_index.get(from) {
@@ -492,103 +452,13 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                 if duplicate {
                     ctx.sink.error(line, &el, "duplicate joint name");
                 }
-                let kind = match js.kind.as_str() {
-                    "revolute" => JointKind::Revolute,
-                    "continuous" => JointKind::Continuous,
-                    "prismatic" => JointKind::Prismatic,
-                    "fixed" => JointKind::Fixed,
-                    "floating" => JointKind::Floating,
-                    "planar" => JointKind::Planar,
-                    other => {
-                        ctx.sink.error(line, &el, format!("unknown joint type `{other}` (revolute, continuous, prismatic, fixed)"));
-                        JointKind::Fixed
-                    }
-                };
-                let (mut origin, post, form) = match (&js.dh, &js.origin) {
-                    (Some(_), Some(_)) => {
-                        ctx.sink.error_help(
-                            line,
-                            &el,
-                            "both `dh` and `origin` given",
-                            "a joint's placement is either a D-H row or an xyz/rpy origin",
-                        );
-                        (Vec::new(), Vec::new(), OriginForm::XyzRpy)
-                    }
-                    (Some(dh), None) => {
-                        let alpha = ctx.value(&dh.alpha, line, &el, "dh.alpha");
-                        let a = ctx.value(&dh.a, line, &el, "dh.a");
-                        let d = ctx.value(&dh.d, line, &el, "dh.d");
-                        let theta = ctx.value(&dh.theta, line, &el, "dh.theta");
-                        let mut post = Vec::new();
-                        if !theta.is_zero() {
-                            post.push(Elementary::RotZ(theta.clone()));
-                        }
-                        if !d.is_zero() || !a.is_zero() {
-                            post.push(Elementary::Translate([a.clone(), Value::ZERO, d.clone()]));
-                        }
-                        if !alpha.is_zero() {
-                            post.push(Elementary::RotX(alpha.clone()));
-                        }
-                        (
-                            Vec::new(),
-                            post,
-                            OriginForm::DenavitHartenberg { alpha, a, d, theta },
-                        )
-                    }
-                    (None, Some(o)) => {
-                        let xyz = [0, 1, 2].map(|i| ctx.value(&o.xyz[i], line, &el, "origin.xyz"));
-                        let rpy = [0, 1, 2].map(|i| ctx.value(&o.rpy[i], line, &el, "origin.rpy"));
-                        let mut e = Vec::new();
-                        if xyz.iter().any(|v| !v.is_zero()) {
-                            e.push(Elementary::Translate(xyz));
-                        }
-                        let [r, p, y] = rpy;
-                        for (v, mk) in [
-                            (y, Elementary::RotZ as fn(Value) -> Elementary),
-                            (p, Elementary::RotY),
-                            (r, Elementary::RotX),
-                        ] {
-                            if !v.is_zero() {
-                                e.push(mk(v));
-                            }
-                        }
-                        (e, Vec::new(), OriginForm::XyzRpy)
-                    }
-                    (None, None) => (Vec::new(), Vec::new(), OriginForm::XyzRpy),
-                };
+                let kind = joint_kind(&js.kind, line, &el, ctx);
+                let (mut origin, post, form) = placement(js, line, &el, ctx);
                 if let (0, Some(r)) = (ji, &prefix_rot) {
                     origin.insert(0, r.clone());
                 }
-                let mut axis = js.axis.unwrap_or([0.0, 0.0, 1.0]);
-                let n = norm(axis);
-                if !axis.iter().all(|x| x.is_finite()) {
-                    ctx.sink
-                        .error(line, &el, "axis holds a NaN or infinite number");
-                } else if n < 1e-12 {
-                    ctx.sink.error(line, &el, "zero-length axis");
-                } else {
-                    axis = axis.map(|x| x / n);
-                }
-                let mut limits = Limits::default();
-                if let Some(l) = &js.limits {
-                    limits.lower = l.lower.unwrap_or(f64::NEG_INFINITY);
-                    limits.upper = l.upper.unwrap_or(f64::INFINITY);
-                    limits.velocity = l.velocity.unwrap_or(f64::INFINITY);
-                    limits.effort = l.effort.unwrap_or(f64::INFINITY);
-                    // `.inf`/`.nan` would silently read as "no limit": leave the key out.
-                    let given = [l.lower, l.upper, l.velocity, l.effort];
-                    if given.iter().flatten().any(|x| !x.is_finite())
-                        || limits.lower > limits.upper
-                        || limits.velocity <= 0.0
-                        || limits.effort <= 0.0
-                    {
-                        ctx.sink.error(
-                            line,
-                            &el,
-                            "limits must be finite (leave a key out for no limit) and satisfy lower ≤ upper, velocity > 0 and effort > 0",
-                        );
-                    }
-                }
+                let axis = unit_axis(js.axis, line, &el, ctx);
+                let limits = joint_limits(js.limits.as_ref(), line, &el, ctx);
                 let link_spec = js.link.clone().unwrap_or_default();
                 let mut link = link_from(&link_spec, format!("{}_link", js.name));
                 link.name = format!("{}{suffix}", link.name);
@@ -596,37 +466,12 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
                     ctx.sink
                         .error(line, &el, format!("duplicate link name `{}`", link.name));
                 }
-                let bad_inertial = link.inertial.as_ref().is_some_and(|i| {
-                    !(i.mass.is_finite()
-                        && i.mass >= 0.0
-                        && i.inertia.iter().chain(&i.com).all(|x| x.is_finite()))
-                });
-                if bad_inertial {
-                    ctx.sink
-                        .error(line, &el, "link inertial must be finite with mass ≥ 0");
-                } else {
-                    check_magnitudes(&link, line, &el, &mut ctx.sink);
-                }
+                check_link(&link, line, &el, ctx);
                 links.push(link);
                 let child = links.len() - 1;
                 let idx = joints.len();
                 if let Some(w) = &js.wheel {
-                    let radius = ctx.value(&w.radius, line, &el, "wheel.radius");
-                    let _ = w.width;
-                    let kind = match &w.roller {
-                        Some(a) => WheelKind::Swedish {
-                            roller: ctx.value(a, line, &el, "wheel.roller"),
-                        },
-                        None => WheelKind::Conventional,
-                    };
-                    wheels.push(Wheel {
-                        kind,
-                        joint: idx,
-                        radius,
-                        axle_offset: 0.0,
-                        radius_source: "yaml".into(),
-                        mesh: None,
-                    });
+                    wheels.push(wheel_of(w, idx, line, &el, ctx));
                     branch_names.push((idx, format!("{}{suffix}", b.name)));
                 }
                 if js.posture {
@@ -652,6 +497,253 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
         }
     }
     ctx.rename = None;
+    posture_joints(f, options, &joints, &mut posture, ctx);
+    refuse_urdf_overrides(options, ctx);
+    let link_lines = vec![None; links.len()];
+    Draft {
+        name: f.name.clone(),
+        file: file.to_string(),
+        format: SourceFormat::Yaml,
+        params: ctx.params.clone(),
+        links,
+        joints,
+        wheels,
+        posture_joints: posture,
+        link_lines,
+        branch_names,
+    }
+}
+
+/// How many copies of a branch to build, after checking its shape (a count in 1..=64,
+/// exactly one wheel joint, the last); `None` when the branch is refused.
+fn branch_copies(b: &BranchSpec, bline: Option<usize>, bel: &str, ctx: &mut Ctx) -> Option<usize> {
+    let count = b.copies.as_ref().map_or(1, |c| c.count);
+    if count == 0 || count > 64 {
+        ctx.sink
+            .error(bline, bel, "copies.count must be between 1 and 64");
+        return None;
+    }
+    if b.joints.is_empty() {
+        ctx.sink
+            .error(bline, bel, "a branch needs at least its wheel joint");
+        return None;
+    }
+    let wheel_at: Vec<usize> = b
+        .joints
+        .iter()
+        .enumerate()
+        .filter(|(_, j)| j.wheel.is_some())
+        .map(|(i, _)| i)
+        .collect();
+    if wheel_at != [b.joints.len() - 1] {
+        ctx.sink.error_help(bline, bel, "a branch must end with exactly one wheel joint (a joint with `wheel:`), and only the last joint may have one", "add `wheel: { radius: … }` to the last joint");
+        return None;
+    }
+    Some(count)
+}
+
+/// Copy `k` of `count` of a branch with `copies:`: its angle as a parameter `{angle}_k`
+/// (renamed in its values through `ctx.rename`), or a rotation about z placed before its
+/// first joint when the copies name no angle.
+fn copy_placement(
+    b: &BranchSpec,
+    k: usize,
+    count: usize,
+    suffix: &str,
+    bline: Option<usize>,
+    bel: &str,
+    ctx: &mut Ctx,
+) -> Option<Elementary> {
+    let copy_angle = 2.0 * std::f64::consts::PI * (k - 1) as f64 / count as f64;
+    ctx.rename = None;
+    let mut prefix_rot = None;
+    if let Some(c) = &b.copies {
+        match &c.angle {
+            Some(a) => {
+                let pname = format!("{a}{suffix}");
+                if ctx.param_names.contains_key(a) {
+                    ctx.sink.error(bline, bel, format!("copies.angle `{a}` is also declared under parameters: the copies define `{a}_1`, `{a}_2`, … themselves"));
+                }
+                if !ctx.param_names.contains_key(&pname) {
+                    ctx.add_param(Param {
+                        name: pname.clone(),
+                        value: copy_angle,
+                    });
+                }
+                ctx.rename = Some((a.clone(), pname));
+            }
+            None if k > 1 => prefix_rot = Some(Elementary::RotZ(Value::Const(copy_angle))),
+            None => {}
+        }
+    }
+    prefix_rot
+}
+
+/// A link's inertial must be finite with a non-negative mass; its magnitudes plausible.
+fn check_link(link: &Link, line: Option<usize>, el: &str, ctx: &mut Ctx) {
+    let bad_inertial = link.inertial.as_ref().is_some_and(|i| {
+        !(i.mass.is_finite()
+            && i.mass >= 0.0
+            && i.inertia.iter().chain(&i.com).all(|x| x.is_finite()))
+    });
+    if bad_inertial {
+        ctx.sink
+            .error(line, el, "link inertial must be finite with mass ≥ 0");
+    } else {
+        check_magnitudes(link, line, el, &mut ctx.sink);
+    }
+}
+
+/// The wheel of a joint with `wheel:` (conventional, or Swedish with its roller angle).
+fn wheel_of(w: &WheelSpec, joint: usize, line: Option<usize>, el: &str, ctx: &mut Ctx) -> Wheel {
+    let radius = ctx.value(&w.radius, line, el, "wheel.radius");
+    let _ = w.width;
+    let kind = match &w.roller {
+        Some(a) => WheelKind::Swedish {
+            roller: ctx.value(a, line, el, "wheel.roller"),
+        },
+        None => WheelKind::Conventional,
+    };
+    Wheel {
+        kind,
+        joint,
+        radius,
+        axle_offset: 0.0,
+        radius_source: "yaml".into(),
+        mesh: None,
+    }
+}
+
+/// The joint type of a YAML `type:` entry (an unknown one is an error, read as fixed).
+fn joint_kind(kind: &str, line: Option<usize>, el: &str, ctx: &mut Ctx) -> JointKind {
+    match kind {
+        "revolute" => JointKind::Revolute,
+        "continuous" => JointKind::Continuous,
+        "prismatic" => JointKind::Prismatic,
+        "fixed" => JointKind::Fixed,
+        "floating" => JointKind::Floating,
+        "planar" => JointKind::Planar,
+        other => {
+            ctx.sink.error(
+                line,
+                el,
+                format!("unknown joint type `{other}` (revolute, continuous, prismatic, fixed)"),
+            );
+            JointKind::Fixed
+        }
+    }
+}
+
+/// A joint's placement: its origin and post transforms from a D-H row or an xyz/rpy origin.
+fn placement(
+    js: &JointSpec,
+    line: Option<usize>,
+    el: &str,
+    ctx: &mut Ctx,
+) -> (Vec<Elementary>, Vec<Elementary>, OriginForm) {
+    match (&js.dh, &js.origin) {
+        (Some(_), Some(_)) => {
+            ctx.sink.error_help(
+                line,
+                el,
+                "both `dh` and `origin` given",
+                "a joint's placement is either a D-H row or an xyz/rpy origin",
+            );
+            (Vec::new(), Vec::new(), OriginForm::XyzRpy)
+        }
+        (Some(dh), None) => {
+            let alpha = ctx.value(&dh.alpha, line, el, "dh.alpha");
+            let a = ctx.value(&dh.a, line, el, "dh.a");
+            let d = ctx.value(&dh.d, line, el, "dh.d");
+            let theta = ctx.value(&dh.theta, line, el, "dh.theta");
+            let mut post = Vec::new();
+            if !theta.is_zero() {
+                post.push(Elementary::RotZ(theta.clone()));
+            }
+            if !d.is_zero() || !a.is_zero() {
+                post.push(Elementary::Translate([a.clone(), Value::ZERO, d.clone()]));
+            }
+            if !alpha.is_zero() {
+                post.push(Elementary::RotX(alpha.clone()));
+            }
+            (
+                Vec::new(),
+                post,
+                OriginForm::DenavitHartenberg { alpha, a, d, theta },
+            )
+        }
+        (None, Some(o)) => {
+            let xyz = [0, 1, 2].map(|i| ctx.value(&o.xyz[i], line, el, "origin.xyz"));
+            let rpy = [0, 1, 2].map(|i| ctx.value(&o.rpy[i], line, el, "origin.rpy"));
+            let mut e = Vec::new();
+            if xyz.iter().any(|v| !v.is_zero()) {
+                e.push(Elementary::Translate(xyz));
+            }
+            let [r, p, y] = rpy;
+            for (v, mk) in [
+                (y, Elementary::RotZ as fn(Value) -> Elementary),
+                (p, Elementary::RotY),
+                (r, Elementary::RotX),
+            ] {
+                if !v.is_zero() {
+                    e.push(mk(v));
+                }
+            }
+            (e, Vec::new(), OriginForm::XyzRpy)
+        }
+        (None, None) => (Vec::new(), Vec::new(), OriginForm::XyzRpy),
+    }
+}
+
+/// The joint axis made a unit vector (z when not given); a NaN or zero axis is an error.
+fn unit_axis(axis: Option<[f64; 3]>, line: Option<usize>, el: &str, ctx: &mut Ctx) -> [f64; 3] {
+    let mut axis = axis.unwrap_or([0.0, 0.0, 1.0]);
+    let n = norm(axis);
+    if !axis.iter().all(|x| x.is_finite()) {
+        ctx.sink
+            .error(line, el, "axis holds a NaN or infinite number");
+    } else if n < 1e-12 {
+        ctx.sink.error(line, el, "zero-length axis");
+    } else {
+        axis = axis.map(|x| x / n);
+    }
+    axis
+}
+
+/// A joint's limits (a key left out is no limit); non-finite or inconsistent ones are an error.
+fn joint_limits(l: Option<&LimitSpec>, line: Option<usize>, el: &str, ctx: &mut Ctx) -> Limits {
+    let mut limits = Limits::default();
+    if let Some(l) = l {
+        limits.lower = l.lower.unwrap_or(f64::NEG_INFINITY);
+        limits.upper = l.upper.unwrap_or(f64::INFINITY);
+        limits.velocity = l.velocity.unwrap_or(f64::INFINITY);
+        limits.effort = l.effort.unwrap_or(f64::INFINITY);
+        // `.inf`/`.nan` would silently read as "no limit": leave the key out.
+        let given = [l.lower, l.upper, l.velocity, l.effort];
+        if given.iter().flatten().any(|x| !x.is_finite())
+            || limits.lower > limits.upper
+            || limits.velocity <= 0.0
+            || limits.effort <= 0.0
+        {
+            ctx.sink.error(
+            line,
+            el,
+            "limits must be finite (leave a key out for no limit) and satisfy lower ≤ upper, velocity > 0 and effort > 0",
+        );
+        }
+    }
+    limits
+}
+
+/// The posture joints named under `posture_joints:` and in the load options, after the
+/// joints' own `posture: true`.
+fn posture_joints(
+    f: &File,
+    options: &LoadOptions,
+    joints: &[Joint],
+    posture: &mut Vec<usize>,
+    ctx: &mut Ctx,
+) {
     let in_file = f
         .posture_joints
         .iter()
@@ -669,6 +761,10 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
             }
         }
     }
+}
+
+/// `--wheel` and `--roller` are for URDF files: a YAML file gives them in its `wheel:` entries.
+fn refuse_urdf_overrides(options: &LoadOptions, ctx: &mut Ctx) {
     for o in &options.wheels {
         ctx.sink.error(
             None,
@@ -682,18 +778,5 @@ fn build(file: &str, f: &File, options: &LoadOptions, ctx: &mut Ctx) -> Draft {
             &format!("joint `{}`", o.joint),
             "--roller is for URDF files; give the roller angle in the YAML `wheel: { radius, roller }` entry",
         );
-    }
-    let link_lines = vec![None; links.len()];
-    Draft {
-        name: f.name.clone(),
-        file: file.to_string(),
-        format: SourceFormat::Yaml,
-        params: ctx.params.clone(),
-        links,
-        joints,
-        wheels,
-        posture_joints: posture,
-        link_lines,
-        branch_names,
     }
 }
