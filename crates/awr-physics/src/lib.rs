@@ -478,124 +478,16 @@ impl RapierPlant {
     ) -> Result<Self, Diagnostic> {
         let robot = &with_default_wheel_inertials(robot);
         let file = robot.file.as_str();
-        let value = |v: &awr_model::Value| robot.value(v);
-        // Swedish wheels: a sphere on a spherical joint per wheel joint (see `swedish`).
-        let mut swedish_of = vec![None; robot.joints.len()];
-        for w in &robot.wheels {
-            let awr_model::WheelKind::Swedish { roller } = &w.kind else {
-                continue;
-            };
-            let j = &robot.joints[w.joint];
-            let element = format!("wheel joint `{}`", j.name);
-            if let Some(c) = robot.joints.iter().find(|c| c.parent == j.child) {
-                return Err(Diagnostic::error(
-                    file,
-                    c.line,
-                    &format!("joint `{}`", c.name),
-                    &format!(
-                        "is carried by the Swedish wheel `{}`: the rapier plant models a Swedish wheel as one sphere that turns with its rollers, which cannot carry other links; use --plant kinematic",
-                        j.name
-                    ),
-                ));
-            }
-            let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
-            let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
-            let sw = swedish::SwedishJoint::new(
-                robot,
-                w.joint,
-                robot.value(roller),
-                w.axle_offset,
-                origin,
-                post,
-            )
-            .map_err(|m| {
-                Diagnostic::error(
-                    file,
-                    j.line,
-                    &element,
-                    &format!("is a Swedish wheel that {m}"),
-                )
-            })?;
-            swedish_of[w.joint] = Some(sw);
-        }
+        let mut swedish_of = swedish_joints(robot)?;
         let assembled = robot.assembled_joints();
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::new(0.0, 0.0, -options.gravity);
-        world.integration_parameters.dt = 1e-3 / options.substeps.max(1) as f64;
-        world.integration_parameters.num_solver_iterations = options.solver_iterations.max(1);
-        world.integration_parameters.num_internal_pgs_iterations = options.pgs_iterations.max(1);
-        world.integration_parameters.friction_in_bias_pass = options.friction_in_bias_pass;
         let any_swedish = swedish_of.iter().any(Option::is_some);
-        if any_swedish {
-            // The rollers' free coordinates: with friction solved only in the unbiased pass,
-            // positions are integrated with frictionless velocities and the sphere's roller
-            // turns at a rate its contact does not allow (measured with 4 substeps: the
-            // orientation's change disagreed with the final velocities by 5 rad/s and the
-            // rollers slid at 0.1 m/s), so friction is solved in both passes whatever the
-            // options say; the light roller coordinates need more solver iterations than
-            // the other robots to settle (`SWEDISH_SOLVER_ITERATIONS`), one Gauss–Seidel
-            // sweep each (with the default two the rollers of a mecanum base driven
-            // sideways slid at 0.028 m/s, with one at < 1 mm/s) and short steps
-            // (`SWEDISH_SUBSTEPS`).
-            world.integration_parameters.friction_in_bias_pass = true;
-            world.integration_parameters.num_solver_iterations =
-                options.solver_iterations.max(SWEDISH_SOLVER_ITERATIONS);
-            world.integration_parameters.num_internal_pgs_iterations = 1;
-        }
+        let mut world = new_world(options, any_swedish);
         // Bodies at the reference configuration with the chassis at the origin; `reset`
         // places them.
         let (_, link_frames) = robot.frames(&|_| 0.0);
         let keep: Vec<bool> = swedish_of.iter().map(Option::is_some).collect();
         let bodies = merge::link_bodies(robot, &assembled, &keep, &link_frames);
-        let mut link_mass = Vec::with_capacity(robot.links.len());
-        for (i, l) in robot.links.iter().enumerate() {
-            let sphere = robot
-                .joints
-                .iter()
-                .position(|j| j.child == i)
-                .filter(|&ji| swedish_of[ji].is_some())
-                .and_then(|ji| robot.wheels.iter().find(|w| w.joint == ji));
-            let mut mp = match &l.inertial {
-                // A Swedish wheel's sphere: isotropic inertia about its centre.
-                _ if sphere.is_some() => {
-                    let w = sphere.expect("a Swedish wheel");
-                    let j = &robot.joints[w.joint];
-                    let post_inv =
-                        pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
-                    let axle = post_inv.rotation * vec3(j.axis);
-                    let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
-                    Some(swedish::sphere_mass(l, centre, axle).unwrap_or_else(|| {
-                        swedish::default_sphere_mass(
-                            centre,
-                            robot.value(&w.radius),
-                            wheel_width(robot, w),
-                        )
-                    }))
-                }
-                Some(inr) if inr.mass > 0.0 => {
-                    let [ixx, ixy, ixz, iyy, iyz, izz] = inr.inertia;
-                    let i_local = Matrix::from_cols(
-                        Vector::new(ixx, ixy, ixz),
-                        Vector::new(ixy, iyy, iyz),
-                        Vector::new(ixz, iyz, izz),
-                    );
-                    let rot = pose_of(&Frame::from_xyz_rpy([0.0; 3], inr.rpy)).rotation;
-                    let r = Matrix::from_quat(rot);
-                    let inertia = r * i_local * r.transpose();
-                    Some(MassProperties::with_inertia_matrix(
-                        vec3(inr.com),
-                        inr.mass,
-                        inertia,
-                    ))
-                }
-                _ => None,
-            };
-            if i == robot.chassis && options.payload > 0.0 {
-                let payload = MassProperties::new(Vector::ZERO, options.payload, Vector::ZERO);
-                mp = Some(mp.map_or(payload, |m| m + payload));
-            }
-            link_mass.push(mp);
-        }
+        let link_mass = link_masses(robot, &swedish_of, options);
         let min_inertia = 0.4 * MIN_MASS * 0.01 * 0.01;
         let fallback = MassProperties::new(Vector::ZERO, MIN_MASS, Vector::splat(min_inertia));
         let body_mass = merge::body_masses(&bodies, &link_mass, fallback);
@@ -620,85 +512,7 @@ impl RapierPlant {
         let mut prismatic = Vec::new();
         let mut actuated = Vec::new();
         let mut effort = Vec::new();
-        // Joints in tree order: a parent before its children (multibody insertion needs the
-        // parent already attached to the root).
-        let mut placed = vec![false; robot.links.len()];
-        placed[robot.chassis] = true;
-        let mut handle_of = vec![None; robot.joints.len()];
-        let mut progress = true;
-        while progress {
-            progress = false;
-            for (ji, j) in robot.joints.iter().enumerate() {
-                if !placed[j.parent] || placed[j.child] {
-                    continue;
-                }
-                if !bodies.owns_body(j.child) {
-                    // Merged into its parent's body: no joint.
-                    placed[j.child] = true;
-                    progress = true;
-                    continue;
-                }
-                let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
-                let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
-                let joint = if let Some(sw) = &swedish_of[ji] {
-                    sw.joint()
-                } else {
-                    let align = Pose::from_rotation(x_to(vec3(j.axis)));
-                    // A movable joint on no branch (an arm, a torso lift, a sensor mount) has no
-                    // column in the model and no command: it is held at its reference value
-                    // (such a joint is merged away unless its child closes a loop).
-                    let kind = if merge::held_fixed(robot, ji, &assembled) {
-                        JointKind::Fixed
-                    } else {
-                        j.kind
-                    };
-                    let mask = match kind {
-                        JointKind::Revolute | JointKind::Continuous => {
-                            JointAxesMask::LOCKED_REVOLUTE_AXES
-                        }
-                        JointKind::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
-                        JointKind::Fixed => JointAxesMask::LOCKED_FIXED_AXES,
-                        JointKind::Floating | JointKind::Planar => {
-                            return Err(diag(
-                                file,
-                                &format!("joint `{}`", j.name),
-                                &format!(
-                                    "the rapier plant cannot build a {} joint inside the robot",
-                                    j.kind.as_str()
-                                ),
-                            ));
-                        }
-                    };
-                    let mut joint = GenericJointBuilder::new(mask)
-                        .local_frame1(bodies.offset[j.parent] * origin * align)
-                        .local_frame2(post.inverse() * align)
-                        .contacts_enabled(false)
-                        .build();
-                    if kind.is_movable() && j.limits.lower.is_finite() && j.limits.upper.is_finite()
-                    {
-                        let axis = if j.kind == JointKind::Prismatic {
-                            JointAxis::LinX
-                        } else {
-                            JointAxis::AngX
-                        };
-                        joint.set_limits(axis, [j.limits.lower, j.limits.upper]);
-                    }
-                    joint
-                };
-                let h = world
-                    .insert_multibody_joint(links[j.parent], links[j.child], joint)
-                    .ok_or_else(|| {
-                        diag(
-                            file,
-                            &format!("joint `{}`", j.name),
-                            "closes a loop: the rapier plant needs a tree of joints",
-                        )
-                    })?;
-                handle_of[ji] = Some(h);
-                placed[j.child] = true;
-                progress = true;
-            }
-        }
+        let handle_of = insert_joints(&mut world, robot, &bodies, &links, &swedish_of, &assembled)?;
         let mut swedish = Vec::new();
         let wheel_effort = default_wheel_effort(robot, options);
         for &ji in &assembled {
@@ -723,78 +537,11 @@ impl RapierPlant {
                 options.joint_effort
             });
         }
-        // Colliders: the wheels (and passive castors, frictionless), nothing else, so legs
-        // and chassis never scrape the ground or each other.
-        let mut wheels = Vec::new();
-        for w in &robot.wheels {
-            let j = &robot.joints[w.joint];
-            // The wheel link's frame in its body's (the identity: a wheel joint moves).
-            let post_inv = bodies.offset[j.child]
-                * pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
-            let axle = post_inv.rotation * vec3(j.axis);
-            let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
-            let radius = robot.value(&w.radius);
-            let width = wheel_width(robot, w);
-            let body = links[j.child];
-            // A Swedish wheel is always its sphere.
-            let sphere = !matches!(w.kind, awr_model::WheelKind::Conventional);
-            let shape = if sphere {
-                WheelShape::Sphere
-            } else {
-                options.wheel_shape
-            };
-            let c = match shape {
-                WheelShape::Sphere => {
-                    ColliderBuilder::ball(radius).position(Pose::from_translation(centre))
-                }
-                // rapier's cylinder is along its local y axis.
-                WheelShape::Cylinder => ColliderBuilder::cylinder(width / 2.0, radius).position(
-                    Pose::from_parts(centre, Rotation::from_rotation_arc(Vector::Y, axle)),
-                ),
-            }
-            .density(0.0)
-            .friction(options.mu)
-            .restitution(0.0);
-            world.insert_collider(c.collision_groups(ROBOT_GROUPS), Some(body));
-            wheels.push(WheelInfo {
-                body,
-                centre,
-                axle,
-                radius,
-                sphere,
-            });
-        }
-        for pc in &robot.passive_contacts {
-            let c = ColliderBuilder::ball(pc.radius)
-                .position(bodies.offset[pc.link] * Pose::from_translation(vec3(pc.center)))
-                .density(0.0)
-                .friction(0.0)
-                .friction_combine_rule(CoefficientCombineRule::Min);
-            world.insert_collider(c.collision_groups(ROBOT_GROUPS), Some(links[pc.link]));
-        }
-        for (link, centre, rot, half, _) in box_skids(robot) {
-            let c = ColliderBuilder::cuboid(half.x, half.y, half.z)
-                .position(bodies.offset[link] * Pose::from_parts(centre, rot))
-                .density(0.0)
-                .friction(0.0)
-                .friction_combine_rule(CoefficientCombineRule::Min);
-            world.insert_collider(c.collision_groups(ROBOT_GROUPS), Some(links[link]));
-        }
-        let built_on = ground.clone();
-        let ground = ground.unwrap_or_else(|| {
-            ColliderBuilder::halfspace(rapier3d_f64::na::Unit::new_unchecked(Vector::Z))
-        });
-        world.insert_collider(
-            ground
-                .friction(options.mu)
-                .restitution(0.0)
-                .collision_groups(GROUND_GROUPS),
-            None,
-        );
+        let wheels = insert_colliders(&mut world, robot, &bodies, &links, options, ground.clone());
         let n = columns.len();
         let mut plant = RapierPlant {
             world,
-            ground: built_on,
+            ground,
             robot: robot.clone(),
             options: if any_swedish {
                 PhysicsOptions {
@@ -1480,4 +1227,310 @@ impl PhysicsOptions {
             ..d
         }
     }
+}
+
+/// A Swedish wheel's sphere joint per wheel joint (see [`swedish`]); `None` for the others.
+fn swedish_joints(robot: &Robot) -> Result<Vec<Option<swedish::SwedishJoint>>, Diagnostic> {
+    let file = robot.file.as_str();
+    let value = |v: &awr_model::Value| robot.value(v);
+    let mut swedish_of = vec![None; robot.joints.len()];
+    for w in &robot.wheels {
+        let awr_model::WheelKind::Swedish { roller } = &w.kind else {
+            continue;
+        };
+        let j = &robot.joints[w.joint];
+        let element = format!("wheel joint `{}`", j.name);
+        if let Some(c) = robot.joints.iter().find(|c| c.parent == j.child) {
+            return Err(Diagnostic::error(
+                file,
+                c.line,
+                &format!("joint `{}`", c.name),
+                &format!(
+                    "is carried by the Swedish wheel `{}`: the rapier plant models a Swedish wheel as one sphere that turns with its rollers, which cannot carry other links; use --plant kinematic",
+                    j.name
+                ),
+            ));
+        }
+        let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
+        let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
+        let sw = swedish::SwedishJoint::new(
+            robot,
+            w.joint,
+            robot.value(roller),
+            w.axle_offset,
+            origin,
+            post,
+        )
+        .map_err(|m| {
+            Diagnostic::error(
+                file,
+                j.line,
+                &element,
+                &format!("is a Swedish wheel that {m}"),
+            )
+        })?;
+        swedish_of[w.joint] = Some(sw);
+    }
+    Ok(swedish_of)
+}
+
+/// The physics world with the options' steps and solver settings (Swedish wheels need
+/// their own, below).
+fn new_world(options: &PhysicsOptions, any_swedish: bool) -> PhysicsWorld {
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::new(0.0, 0.0, -options.gravity);
+    world.integration_parameters.dt = 1e-3 / options.substeps.max(1) as f64;
+    world.integration_parameters.num_solver_iterations = options.solver_iterations.max(1);
+    world.integration_parameters.num_internal_pgs_iterations = options.pgs_iterations.max(1);
+    world.integration_parameters.friction_in_bias_pass = options.friction_in_bias_pass;
+    if any_swedish {
+        // The rollers' free coordinates: with friction solved only in the unbiased pass,
+        // positions are integrated with frictionless velocities and the sphere's roller
+        // turns at a rate its contact does not allow (measured with 4 substeps: the
+        // orientation's change disagreed with the final velocities by 5 rad/s and the
+        // rollers slid at 0.1 m/s), so friction is solved in both passes whatever the
+        // options say; the light roller coordinates need more solver iterations than
+        // the other robots to settle (`SWEDISH_SOLVER_ITERATIONS`), one Gauss–Seidel
+        // sweep each (with the default two the rollers of a mecanum base driven
+        // sideways slid at 0.028 m/s, with one at < 1 mm/s) and short steps
+        // (`SWEDISH_SUBSTEPS`).
+        world.integration_parameters.friction_in_bias_pass = true;
+        world.integration_parameters.num_solver_iterations =
+            options.solver_iterations.max(SWEDISH_SOLVER_ITERATIONS);
+        world.integration_parameters.num_internal_pgs_iterations = 1;
+    }
+    world
+}
+
+/// Each link's mass properties in its own frame (a Swedish wheel's sphere, the
+/// description's inertial, the payload on the chassis); `None` for a massless link.
+fn link_masses(
+    robot: &Robot,
+    swedish_of: &[Option<swedish::SwedishJoint>],
+    options: &PhysicsOptions,
+) -> Vec<Option<MassProperties>> {
+    let value = |v: &awr_model::Value| robot.value(v);
+    let mut link_mass = Vec::with_capacity(robot.links.len());
+    for (i, l) in robot.links.iter().enumerate() {
+        let sphere = robot
+            .joints
+            .iter()
+            .position(|j| j.child == i)
+            .filter(|&ji| swedish_of[ji].is_some())
+            .and_then(|ji| robot.wheels.iter().find(|w| w.joint == ji));
+        let mut mp = match &l.inertial {
+            // A Swedish wheel's sphere: isotropic inertia about its centre.
+            _ if sphere.is_some() => {
+                let w = sphere.expect("a Swedish wheel");
+                let j = &robot.joints[w.joint];
+                let post_inv = pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
+                let axle = post_inv.rotation * vec3(j.axis);
+                let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
+                Some(swedish::sphere_mass(l, centre, axle).unwrap_or_else(|| {
+                    swedish::default_sphere_mass(
+                        centre,
+                        robot.value(&w.radius),
+                        wheel_width(robot, w),
+                    )
+                }))
+            }
+            Some(inr) if inr.mass > 0.0 => {
+                let [ixx, ixy, ixz, iyy, iyz, izz] = inr.inertia;
+                let i_local = Matrix::from_cols(
+                    Vector::new(ixx, ixy, ixz),
+                    Vector::new(ixy, iyy, iyz),
+                    Vector::new(ixz, iyz, izz),
+                );
+                let rot = pose_of(&Frame::from_xyz_rpy([0.0; 3], inr.rpy)).rotation;
+                let r = Matrix::from_quat(rot);
+                let inertia = r * i_local * r.transpose();
+                Some(MassProperties::with_inertia_matrix(
+                    vec3(inr.com),
+                    inr.mass,
+                    inertia,
+                ))
+            }
+            _ => None,
+        };
+        if i == robot.chassis && options.payload > 0.0 {
+            let payload = MassProperties::new(Vector::ZERO, options.payload, Vector::ZERO);
+            mp = Some(mp.map_or(payload, |m| m + payload));
+        }
+        link_mass.push(mp);
+    }
+    link_mass
+}
+
+/// The multibody joints, inserted in tree order; `None` for a joint merged into its
+/// parent's body (or not connected to the chassis).
+fn insert_joints(
+    world: &mut PhysicsWorld,
+    robot: &Robot,
+    bodies: &merge::LinkBodies,
+    links: &[RigidBodyHandle],
+    swedish_of: &[Option<swedish::SwedishJoint>],
+    assembled: &[usize],
+) -> Result<Vec<Option<MultibodyJointHandle>>, Diagnostic> {
+    let file = robot.file.as_str();
+    let value = |v: &awr_model::Value| robot.value(v);
+    // Joints in tree order: a parent before its children (multibody insertion needs the
+    // parent already attached to the root).
+    let mut placed = vec![false; robot.links.len()];
+    placed[robot.chassis] = true;
+    let mut handle_of = vec![None; robot.joints.len()];
+    let mut progress = true;
+    while progress {
+        progress = false;
+        for (ji, j) in robot.joints.iter().enumerate() {
+            if !placed[j.parent] || placed[j.child] {
+                continue;
+            }
+            if !bodies.owns_body(j.child) {
+                // Merged into its parent's body: no joint.
+                placed[j.child] = true;
+                progress = true;
+                continue;
+            }
+            let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
+            let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
+            let joint = if let Some(sw) = &swedish_of[ji] {
+                sw.joint()
+            } else {
+                let align = Pose::from_rotation(x_to(vec3(j.axis)));
+                // A movable joint on no branch (an arm, a torso lift, a sensor mount) has no
+                // column in the model and no command: it is held at its reference value
+                // (such a joint is merged away unless its child closes a loop).
+                let kind = if merge::held_fixed(robot, ji, assembled) {
+                    JointKind::Fixed
+                } else {
+                    j.kind
+                };
+                let mask = match kind {
+                    JointKind::Revolute | JointKind::Continuous => {
+                        JointAxesMask::LOCKED_REVOLUTE_AXES
+                    }
+                    JointKind::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
+                    JointKind::Fixed => JointAxesMask::LOCKED_FIXED_AXES,
+                    JointKind::Floating | JointKind::Planar => {
+                        return Err(diag(
+                            file,
+                            &format!("joint `{}`", j.name),
+                            &format!(
+                                "the rapier plant cannot build a {} joint inside the robot",
+                                j.kind.as_str()
+                            ),
+                        ));
+                    }
+                };
+                let mut joint = GenericJointBuilder::new(mask)
+                    .local_frame1(bodies.offset[j.parent] * origin * align)
+                    .local_frame2(post.inverse() * align)
+                    .contacts_enabled(false)
+                    .build();
+                if kind.is_movable() && j.limits.lower.is_finite() && j.limits.upper.is_finite() {
+                    let axis = if j.kind == JointKind::Prismatic {
+                        JointAxis::LinX
+                    } else {
+                        JointAxis::AngX
+                    };
+                    joint.set_limits(axis, [j.limits.lower, j.limits.upper]);
+                }
+                joint
+            };
+            let h = world
+                .insert_multibody_joint(links[j.parent], links[j.child], joint)
+                .ok_or_else(|| {
+                    diag(
+                        file,
+                        &format!("joint `{}`", j.name),
+                        "closes a loop: the rapier plant needs a tree of joints",
+                    )
+                })?;
+            handle_of[ji] = Some(h);
+            placed[j.child] = true;
+            progress = true;
+        }
+    }
+    Ok(handle_of)
+}
+
+/// The colliders: the wheels (and passive castors and skids, frictionless) on the robot,
+/// `ground` (or the plane z = 0) for the world.
+fn insert_colliders(
+    world: &mut PhysicsWorld,
+    robot: &Robot,
+    bodies: &merge::LinkBodies,
+    links: &[RigidBodyHandle],
+    options: &PhysicsOptions,
+    ground: Option<ColliderBuilder>,
+) -> Vec<WheelInfo> {
+    let value = |v: &awr_model::Value| robot.value(v);
+    // The wheels (and passive castors), nothing else, so legs and chassis never scrape the
+    // ground or each other.
+    let mut wheels = Vec::new();
+    for w in &robot.wheels {
+        let j = &robot.joints[w.joint];
+        // The wheel link's frame in its body's (the identity: a wheel joint moves).
+        let post_inv = bodies.offset[j.child]
+            * pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
+        let axle = post_inv.rotation * vec3(j.axis);
+        let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
+        let radius = robot.value(&w.radius);
+        let width = wheel_width(robot, w);
+        let body = links[j.child];
+        // A Swedish wheel is always its sphere.
+        let sphere = !matches!(w.kind, awr_model::WheelKind::Conventional);
+        let shape = if sphere {
+            WheelShape::Sphere
+        } else {
+            options.wheel_shape
+        };
+        let c = match shape {
+            WheelShape::Sphere => {
+                ColliderBuilder::ball(radius).position(Pose::from_translation(centre))
+            }
+            // rapier's cylinder is along its local y axis.
+            WheelShape::Cylinder => ColliderBuilder::cylinder(width / 2.0, radius).position(
+                Pose::from_parts(centre, Rotation::from_rotation_arc(Vector::Y, axle)),
+            ),
+        }
+        .density(0.0)
+        .friction(options.mu)
+        .restitution(0.0);
+        world.insert_collider(c.collision_groups(ROBOT_GROUPS), Some(body));
+        wheels.push(WheelInfo {
+            body,
+            centre,
+            axle,
+            radius,
+            sphere,
+        });
+    }
+    for pc in &robot.passive_contacts {
+        let c = ColliderBuilder::ball(pc.radius)
+            .position(bodies.offset[pc.link] * Pose::from_translation(vec3(pc.center)))
+            .density(0.0)
+            .friction(0.0)
+            .friction_combine_rule(CoefficientCombineRule::Min);
+        world.insert_collider(c.collision_groups(ROBOT_GROUPS), Some(links[pc.link]));
+    }
+    for (link, centre, rot, half, _) in box_skids(robot) {
+        let c = ColliderBuilder::cuboid(half.x, half.y, half.z)
+            .position(bodies.offset[link] * Pose::from_parts(centre, rot))
+            .density(0.0)
+            .friction(0.0)
+            .friction_combine_rule(CoefficientCombineRule::Min);
+        world.insert_collider(c.collision_groups(ROBOT_GROUPS), Some(links[link]));
+    }
+    let ground = ground.unwrap_or_else(|| {
+        ColliderBuilder::halfspace(rapier3d_f64::na::Unit::new_unchecked(Vector::Z))
+    });
+    world.insert_collider(
+        ground
+            .friction(options.mu)
+            .restitution(0.0)
+            .collision_groups(GROUND_GROUPS),
+        None,
+    );
+    wheels
 }
