@@ -84,26 +84,15 @@ impl Generated {
     }
 }
 
-/// The module name of a description file: `roamer.yaml` → `roamer_yaml`.
+/// The module name of a description file: its file name made an identifier by
+/// [`awr_sym::ident::snake`] (`roamer.yaml` → `roamer_yaml`, `my-robot.yaml` →
+/// `my_robot_yaml`, `2wd.urdf` → `v2wd_urdf`), the rule of every generated identifier.
 pub fn module_name(path: &Path) -> String {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let mut s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    if s.starts_with(|c: char| c.is_ascii_digit()) {
-        s.insert(0, 'r');
-    }
-    s
+    awr_sym::ident::snake(&name)
 }
 
 /// `path` shown relative to `root` with `/` separators (never absolute in output).
@@ -396,7 +385,7 @@ fn module_collisions(files: &[PathBuf], root: &Path) -> (Vec<Diagnostic>, Vec<us
                     ),
                 )
                 .with_help(
-                    "rename one of the files (the module name is the file name with every character other than a letter or digit made `_`)",
+                    "rename one of the files (the module name is the file name made an identifier: letters lowercased, every other character than a letter or digit `_`)",
                 ),
             );
         }

@@ -1,7 +1,8 @@
 //! Identifiers for generated code: from description names, valid, unique, readable, and
 //! never equal to a name the generator itself uses (hygiene).
 //!
-//! Mangling of a description name into a value identifier ([`snake`]):
+//! Mangling of a description name into a value identifier ([`snake`], from awr-sym, whose
+//! straight-line programs label their temporaries by the same rules):
 //!
 //! 1. ASCII letters are lowercased; ASCII digits and `_` are kept; a Greek letter becomes its
 //!    English name (`θ0` → `theta0`); any other character (`-`, `.`, spaces, other Unicode)
@@ -20,15 +21,8 @@
 //! description names that mangle alike (`a-b`, `a.b`) or a name equal to a generator local
 //! (`p_i`, `q_mat`, `m`, `t0`, `s_hip`) therefore always get distinct identifiers.
 
+pub use awr_sym::ident::{is_keyword, snake};
 use std::collections::BTreeSet;
-
-const KEYWORDS: &[&str] = &[
-    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",
-    "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut",
-    "pub", "ref", "return", "self", "static", "struct", "super", "trait", "true", "type", "unsafe",
-    "use", "where", "while", "abstract", "become", "box", "do", "final", "macro", "override",
-    "priv", "try", "typeof", "unsized", "virtual", "yield", "union", "raw", "safe",
-];
 
 /// Identifiers the generator uses inside the functions whose bodies hold description-derived
 /// locals (`constraints`, its SIMD lane and batch forms, `p`, `q`, `branch_k`): arguments,
@@ -114,73 +108,6 @@ pub const TYPE_RESERVED: &[&str] = &[
     "Drop",
     "Iterator",
 ];
-
-const GREEK: &[(char, &str)] = &[
-    ('α', "alpha"),
-    ('β', "beta"),
-    ('γ', "gamma"),
-    ('δ', "delta"),
-    ('ε', "epsilon"),
-    ('ζ', "zeta"),
-    ('η', "eta"),
-    ('θ', "theta"),
-    ('ι', "iota"),
-    ('κ', "kappa"),
-    ('λ', "lambda"),
-    ('μ', "mu"),
-    ('ν', "nu"),
-    ('ξ', "xi"),
-    ('π', "pi"),
-    ('ρ', "rho"),
-    ('σ', "sigma"),
-    ('τ', "tau"),
-    ('υ', "upsilon"),
-    ('φ', "phi"),
-    ('χ', "chi"),
-    ('ψ', "psi"),
-    ('ω', "omega"),
-];
-
-/// Whether `s` is a Rust keyword (any edition, strict, reserved or weak).
-pub fn is_keyword(s: &str) -> bool {
-    KEYWORDS.contains(&s) || s == "_"
-}
-
-/// A snake_case identifier for a name (rules in the module doc; not yet unique).
-pub fn snake(name: &str) -> String {
-    let mut out = String::new();
-    for c in name.chars() {
-        if c.is_ascii_alphanumeric() || c == '_' {
-            out.push(c.to_ascii_lowercase());
-        } else if let Some((_, g)) = GREEK
-            .iter()
-            .find(|(g, _)| *g == c || g.to_uppercase().next() == Some(c))
-        {
-            out.push_str(g);
-        } else {
-            out.push('_');
-        }
-    }
-    // Runs of `_` after the first letter or digit become one (`a--b` → `a_b`): rustc's
-    // `non_snake_case` lint rejects `__` inside a name.
-    let lead = out.len() - out.trim_start_matches('_').len();
-    let mut collapsed = out[..lead].to_string();
-    for c in out[lead..].chars() {
-        if !(c == '_' && collapsed.ends_with('_') && collapsed.len() > lead) {
-            collapsed.push(c);
-        }
-    }
-    let mut out = collapsed;
-    if !out.chars().any(|c| c.is_ascii_alphanumeric())
-        || out.starts_with(|c: char| c.is_ascii_digit())
-    {
-        out.insert(0, 'v');
-    }
-    if is_keyword(&out) {
-        out.insert_str(0, "v_");
-    }
-    out
-}
 
 /// A CamelCase type name, never one of [`TYPE_RESERVED`] (those get the suffix `Robot`).
 pub fn camel(name: &str) -> String {
@@ -278,26 +205,7 @@ mod tests {
     }
 
     #[test]
-    fn mangling_table() {
-        for (name, want) in [
-            ("hip_1", "hip_1"),
-            ("L0", "l0"),
-            ("type", "v_type"),
-            ("self", "v_self"),
-            ("Self", "v_self"),
-            ("1st", "v1st"),
-            ("front-left.wheel", "front_left_wheel"),
-            ("a--b", "a_b"),
-            ("a_", "a_"),
-            ("θ0", "theta0"),
-            ("Θ", "theta"),
-            ("é", "v_"),
-            ("_", "v_"),
-            ("", "v"),
-            ("ü_x", "__x"),
-        ] {
-            assert_eq!(snake(name), want, "{name}");
-        }
+    fn camel_names() {
         assert_eq!(camel("self"), "SelfRobot");
         assert_eq!(camel("params"), "ParamsRobot");
         assert_eq!(camel("diff-drive"), "DiffDrive");

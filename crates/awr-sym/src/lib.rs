@@ -24,6 +24,7 @@
 #![warn(missing_docs)]
 
 mod expr;
+pub mod ident;
 mod parse;
 mod poly;
 pub mod print;

@@ -218,21 +218,9 @@ fn collect_angles(e: &Expr, out: &mut std::collections::HashSet<Angle>) {
     }
 }
 
+/// A label fragment for a symbol: its identifier by the project's one rule.
 fn ident(s: &str) -> String {
-    let mut out: String = s
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
-        out.insert(0, 'v');
-    }
-    out
+    crate::ident::snake(s)
 }
 
 impl Builder {

@@ -89,6 +89,16 @@ fn names_and_paths() {
         awr_build::module_name(Path::new("a/my-robot.urdf")),
         "my_robot_urdf"
     );
+    // The rule of every generated identifier: a digit or a keyword gets a prefix, Greek is
+    // spelled out, runs of `_` collapse.
+    for (file, want) in [
+        ("2wd.urdf", "v2wd_urdf"),
+        ("θ-bot.yaml", "theta_bot_yaml"),
+        ("a--b.yaml", "a_b_yaml"),
+        ("self", "v_self"),
+    ] {
+        assert_eq!(awr_build::module_name(Path::new(file)), want, "{file}");
+    }
     assert_eq!(
         awr_build::display_path(Path::new("/x/y/robots/a.urdf"), Path::new("/x/y")),
         "robots/a.urdf"
