@@ -221,14 +221,15 @@ impl Worst {
     }
 }
 
-struct Rng(u64);
+/// The seeded generator of the tests (fastrand's wyrand: the same values on every run).
+struct Rng(fastrand::Rng);
 impl Rng {
+    fn new(seed: u64) -> Rng {
+        Rng(fastrand::Rng::with_seed(seed))
+    }
     /// Uniform in [0, 1).
     fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        self.0.f64()
     }
 }
 
@@ -250,7 +251,7 @@ const BOUND: f64 = 2.0;
 #[test]
 fn within_2_ulp_over_pm_1e6() {
     let r = Reference::new();
-    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+    let mut rng = Rng::new(0x2545_f491_4f6c_dd1d);
     let uniform: Vec<f64> = (0..20_000)
         .map(|_| (rng.next() * 2.0 - 1.0) * 1e6)
         .collect();
@@ -281,7 +282,7 @@ fn within_2_ulp_over_pm_1e6() {
 #[test]
 fn within_2_ulp_near_multiples_of_pi_over_2() {
     let r = Reference::new();
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut rng = Rng::new(0x9e37_79b9_7f4a_7c15);
     let kmax = (REDUCE_LIMIT / core::f64::consts::FRAC_PI_2) as u64;
     let mut ks: Vec<u64> = (1..=2000).collect();
     ks.extend((0..3000).map(|_| 1 + (rng.next() * kmax as f64) as u64));
@@ -325,7 +326,7 @@ fn exhaustive_multiples_of_pi_over_2() {
 fn reference_agrees_with_libm() {
     // The reference itself, checked against musl's sincos (documented ≤ 1 ulp).
     let r = Reference::new();
-    let mut rng = Rng(77);
+    let mut rng = Rng::new(77);
     let mut worst: f64 = 0.0;
     for _ in 0..5000 {
         let x = (rng.next() * 2.0 - 1.0) * 1e6;
