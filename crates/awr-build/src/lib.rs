@@ -410,6 +410,32 @@ fn normalize(p: &Path) -> PathBuf {
     out
 }
 
+/// For build scripts: the value of `result`, or its error printed to standard error (after
+/// `error: {what}: ` when `what` is not empty) and the build script ended with status 1,
+/// which cargo reports with the message. [`Builder::compile`]'s error holds every
+/// diagnostic, so `or_exit(builder.compile(&files), "")` prints them all.
+pub fn or_exit<T, E: std::fmt::Display>(result: Result<T, E>, what: &str) -> T {
+    match result {
+        Ok(v) => v,
+        Err(e) => {
+            if what.is_empty() {
+                eprintln!("{e}");
+            } else {
+                eprintln!("error: {what}: {e}");
+            }
+            std::process::exit(1)
+        }
+    }
+}
+
+/// For build scripts: the description files of `dir` ([`descriptions_in`]), with cargo told
+/// to run the script again when the directory changes; an unreadable directory ends the
+/// script with its error ([`or_exit`]).
+pub fn watch_descriptions(dir: &Path) -> Vec<PathBuf> {
+    println!("cargo:rerun-if-changed={}", dir.display());
+    or_exit(descriptions_in(dir), &dir.display().to_string())
+}
+
 /// Description files (`.urdf`, `.yaml`, `.yml`, not overlays) in a directory, sorted.
 pub fn descriptions_in(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)?
