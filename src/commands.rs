@@ -783,6 +783,10 @@ pub fn simulate(
             for w in sc.warnings() {
                 eprintln!("warning: {}: scenario: {w}", p.display());
             }
+            // A trajectory file's posture columns name posture joints of this robot.
+            let st = model.structure();
+            let posture: Vec<&str> = st.posture.iter().map(|&c| model.joint_name(c)).collect();
+            sc.check_posture_joints(&posture).map_err(Failure::from)?;
             sc
         }
         None => awr_sim::default_scenario(&robot, &numeric, families[0]).map_err(Failure::from)?,

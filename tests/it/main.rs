@@ -14,5 +14,6 @@ mod joint_limits;
 mod mesh;
 mod model_fixtures;
 mod real_urdf;
+mod reference;
 mod simulate;
 mod urdf_interop;

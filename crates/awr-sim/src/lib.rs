@@ -14,6 +14,7 @@ mod defaults;
 mod geometry;
 pub mod output;
 pub mod plant;
+pub mod reference;
 pub mod rover;
 mod scenario;
 mod sim;

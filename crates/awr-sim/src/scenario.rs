@@ -1,6 +1,7 @@
 //! Scenario files (`scenarios/*.yaml`): the path, the posture schedule, and every choice the
 //! paper leaves open — start pose, speed, heading reference, gains, actuator, step.
 
+use crate::reference::{Built, Heading as BuiltHeading, Problem, Reference, ReferenceState};
 use awr_model::{Diagnostic, LoadErrors};
 use serde::Deserialize;
 
@@ -37,6 +38,8 @@ pub enum HeadingMode {
     Constant,
     /// Face along the path.
     Tangent,
+    /// The heading a trajectory file gives (its `heading` column).
+    Given,
 }
 
 /// Start state.
@@ -47,8 +50,8 @@ pub struct Start {
     pub pose: [f64; 3],
 }
 
-/// Posture schedule: every posture joint follows `A sin(ω t)`.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+/// Posture schedule: every posture joint follows `A sin(ω t)` (absent: held at 0).
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Posture {
     /// Amplitude A (rad).
@@ -144,13 +147,22 @@ pub struct Scenario {
     pub dt: f64,
     /// Metrics "after the transient" use t ≥ this (s).
     pub transient: f64,
-    /// Reference path.
-    pub path: Path,
+    /// Reference path: a circle. A scenario has this or [`Scenario::reference`].
+    #[serde(default)]
+    pub path: Option<Path>,
+    /// Any other reference: waypoints, lines and turns, a figure-eight, a trajectory file
+    /// ([`crate::reference`]).
+    #[serde(default)]
+    pub reference: Option<crate::reference::Reference>,
+    /// `reference` ready to evaluate (set by [`Scenario::parse`] and [`Scenario::checked`]).
+    #[serde(skip)]
+    pub(crate) built: Option<std::sync::Arc<crate::reference::Built>>,
     /// Heading reference.
     pub heading: Heading,
     /// Start state.
     pub start: Start,
-    /// Posture schedule.
+    /// Posture schedule (joints a trajectory file has a column for follow it instead).
+    #[serde(default)]
     pub posture: Posture,
     /// Gains.
     pub gains: Gains,
@@ -286,35 +298,115 @@ impl Scenario {
     /// Parse and check a scenario; `file` names it in messages. Every value must be
     /// finite, positive where it must be and within [`LIMITS`]; all problems of the file
     /// are reported together, each with the line of its key when it can be found.
+    ///
+    /// A `reference:` trajectory file is read relative to the scenario file's directory;
+    /// its problems name it and their rows.
     pub fn parse(file: &str, text: &str) -> Result<Scenario, LoadErrors> {
-        let s: Scenario = awr_model::spans::from_str(text).map_err(|e| {
+        let mut s: Scenario = awr_model::spans::from_str(text).map_err(|e| {
             LoadErrors::single(Diagnostic::error(file, e.line, "scenario", &e.message))
         })?;
         let problems = s.check();
-        if problems.is_empty() {
+        let dir = std::path::Path::new(file)
+            .parent()
+            .unwrap_or(std::path::Path::new(""));
+        let reference = s.build_reference(dir, &dir.to_string_lossy());
+        if problems.is_empty() && reference.is_empty() {
             return Ok(s);
         }
         let keys = awr_model::spans::KeyLines::new(text);
         let diagnostics = problems
             .iter()
             .map(|(key, what)| Diagnostic::error(file, keys.line(key), "scenario", what))
+            .chain(reference.iter().map(|p| match &p.file {
+                Some((csv, line)) => Diagnostic::error(csv, *line, "trajectory", &p.message),
+                None => Diagnostic::error(file, keys.line(&p.key), "scenario", &p.message),
+            }))
             .collect();
         Err(LoadErrors { diagnostics })
+    }
+
+    /// Check `reference:` (and the heading it needs) and build it (a trajectory file from
+    /// `dir`, named under `shown` in messages); the problems.
+    fn build_reference(&mut self, dir: &std::path::Path, shown: &str) -> Vec<Problem> {
+        let mut bad = match &self.reference {
+            Some(r) => r.check(),
+            None => Vec::new(),
+        };
+        let trajectory = matches!(self.reference, Some(Reference::Trajectory { .. }));
+        if self.heading.mode == HeadingMode::Given && !trajectory {
+            bad.push(Problem::at(
+                "heading.mode",
+                "heading.mode `given` takes the heading of a trajectory file (reference: {kind: trajectory}); use `constant` or `tangent`",
+            ));
+        }
+        if let (Some(r), true) = (&self.reference, bad.is_empty()) {
+            match r.build(dir, shown) {
+                Ok(b) => {
+                    if let (HeadingMode::Given, Built::Trajectory(t)) = (self.heading.mode, &b)
+                        && !t.has_heading()
+                    {
+                        bad.push(Problem::at(
+                            "heading.mode",
+                            "heading.mode `given` needs a `heading` column in the trajectory file",
+                        ));
+                    }
+                    self.built = Some(std::sync::Arc::new(b));
+                }
+                Err(p) => bad.extend(p),
+            }
+        }
+        bad
+    }
+
+    /// Each trajectory column other than `t`, `x`, `y`, `heading` must name one of the
+    /// robot's posture joints `posture` (as the description names them); `file` names the
+    /// scenario when the file is not known.
+    pub fn check_posture_joints(&self, posture: &[&str]) -> Result<(), LoadErrors> {
+        let Some(Built::Trajectory(t)) = self.built.as_deref() else {
+            return Ok(());
+        };
+        let diagnostics: Vec<Diagnostic> = t
+            .posture_joints()
+            .filter(|j| !posture.contains(j))
+            .map(|j| {
+                let known = if posture.is_empty() {
+                    "this robot has none".to_string()
+                } else {
+                    format!("this robot's are {}", posture.join(", "))
+                };
+                Diagnostic::error(
+                    t.file(),
+                    Some(1),
+                    "trajectory",
+                    &format!("column `{j}` is not a posture joint ({known})"),
+                )
+            })
+            .collect();
+        if diagnostics.is_empty() {
+            Ok(())
+        } else {
+            Err(LoadErrors { diagnostics })
+        }
     }
 
     /// The same checks as [`Scenario::parse`]'s, for a scenario made in code (the default
     /// one a robot gets, a sweep's): `Err` names `file` and `what` (`default scenario
     /// `circle-r3-v0.5``), so a scenario no file could hold — more than 5 million steps,
     /// a path beyond [`LIMITS`] — never runs.
-    pub fn checked(self, file: &str, what: &str) -> Result<Scenario, LoadErrors> {
-        let problems = self.check();
+    /// A trajectory file of its `reference:` is read relative to the working directory.
+    pub fn checked(mut self, file: &str, what: &str) -> Result<Scenario, LoadErrors> {
+        let mut problems: Vec<String> = self.check().into_iter().map(|(_, m)| m).collect();
+        if self.built.is_none() {
+            let reference = self.build_reference(std::path::Path::new(""), "");
+            problems.extend(reference.into_iter().map(|p| p.message));
+        }
         if problems.is_empty() {
             return Ok(self);
         }
         let element = format!("{what} `{}`", self.name);
         let diagnostics = problems
             .iter()
-            .map(|(_, m)| {
+            .map(|m| {
                 Diagnostic::error(file, None, &element, m).with_help(
                     "give a scenario of your own with --scenario FILE (docs/simulation.md)",
                 )
@@ -356,7 +448,18 @@ impl Scenario {
             self.transient >= 0.0 && self.transient < self.duration,
             "transient must be in [0, duration): the metrics after it need samples".into(),
         );
-        let p = &self.path;
+        need(
+            "path",
+            self.path.is_some() != self.reference.is_some(),
+            "give the reference as one of `path:` (a circle) or `reference:` (waypoints, lines, figure_eight, trajectory)".into(),
+        );
+        let unit = Path {
+            center: [0.0; 2],
+            radius: 1.0,
+            angular_speed: 0.0,
+            start_angle: 0.0,
+        };
+        let p = self.path.as_ref().unwrap_or(&unit);
         need(
             "path.center",
             p.center.iter().all(|&c| within(c, lim.length)),
@@ -551,6 +654,14 @@ impl Scenario {
         if self.actuator.model == ActuatorModel::FirstOrder {
             rates.push((1.0 + self.actuator.kp) / self.actuator.tau);
         }
+        if let Some(end) = self.built.as_deref().and_then(Built::end_time)
+            && end > self.duration + 1e-9
+        {
+            w.push(format!(
+                "the reference ends at t = {end:.3} s, after the run's duration {} s: the run stops before it",
+                self.duration
+            ));
+        }
         let fastest = rates.iter().copied().fold(0.0, f64::max);
         if fastest * self.dt > 2.0 {
             w.push(format!(
@@ -575,12 +686,12 @@ impl Scenario {
             "circle-r{radius}-v{speed}{}",
             if tangent { "-tangent" } else { "" }
         );
-        s.path = Path {
+        s.path = Some(Path {
             center: [0.0, radius],
             radius,
             angular_speed: omega,
             start_angle: -std::f64::consts::FRAC_PI_2,
-        };
+        });
         s.heading = Heading {
             mode: if tangent {
                 HeadingMode::Tangent
@@ -598,10 +709,14 @@ impl Scenario {
         s.transient = 3.0_f64.min(s.duration / 2.0);
         s
     }
-    /// The path's speed (m/s).
+    /// The path's speed (m/s): the circle's, or the highest speed of the reference.
     #[must_use]
     pub fn speed(&self) -> f64 {
-        (self.path.radius * self.path.angular_speed).abs()
+        match (&self.built, &self.path) {
+            (Some(b), _) => b.peak_speed(),
+            (None, Some(p)) => (p.radius * p.angular_speed).abs(),
+            (None, None) => 0.0,
+        }
     }
     /// The paper's scenario.
     pub fn paper() -> Scenario {
@@ -610,7 +725,27 @@ impl Scenario {
     }
     /// Reference pose and its rate at time `t`.
     pub fn reference(&self, t: f64) -> ([f64; 3], [f64; 3]) {
-        let p = &self.path;
+        let r = self.reference_state(t);
+        (r.pose, r.rate)
+    }
+    /// Reference pose, its rate and its second derivative at time `t` (the acceleration
+    /// feed-forward's input).
+    pub fn reference_state(&self, t: f64) -> ReferenceState {
+        if let Some(b) = &self.built {
+            let heading = match self.heading.mode {
+                HeadingMode::Constant => BuiltHeading::Constant(self.heading.value),
+                HeadingMode::Tangent => BuiltHeading::Tangent(self.heading.value),
+                HeadingMode::Given => BuiltHeading::Given,
+            };
+            return b.state(t, heading);
+        }
+        let Some(p) = &self.path else {
+            return ReferenceState {
+                pose: [0.0; 3],
+                rate: [0.0; 3],
+                accel: [0.0; 3],
+            };
+        };
         let a = p.start_angle + p.angular_speed * t;
         let (s, c) = a.sin_cos();
         let pos = [p.center[0] + p.radius * c, p.center[1] + p.radius * s];
@@ -618,13 +753,42 @@ impl Scenario {
             -p.radius * s * p.angular_speed,
             p.radius * c * p.angular_speed,
         ];
+        let w2 = p.angular_speed * p.angular_speed;
+        let acc = [-p.radius * c * w2, -p.radius * s * w2];
         let (psi, psi_dot) = match self.heading.mode {
-            HeadingMode::Constant => (self.heading.value, 0.0),
+            HeadingMode::Constant | HeadingMode::Given => (self.heading.value, 0.0),
             HeadingMode::Tangent => (vel[1].atan2(vel[0]) + self.heading.value, p.angular_speed),
         };
-        ([pos[0], pos[1], psi], [vel[0], vel[1], psi_dot])
+        ReferenceState {
+            pose: [pos[0], pos[1], psi],
+            rate: [vel[0], vel[1], psi_dot],
+            accel: [acc[0], acc[1], 0.0],
+        }
     }
-    /// Posture reference and rate at time `t` (every posture joint alike).
+    /// For each posture joint named in `joints`, the trajectory file's column that gives its
+    /// reference (`None`: it follows the `posture:` schedule).
+    #[must_use]
+    pub fn posture_columns(&self, joints: &[&str]) -> Vec<Option<usize>> {
+        let columns: Vec<&str> = match self.built.as_deref() {
+            Some(Built::Trajectory(t)) => t.posture_joints().collect(),
+            _ => Vec::new(),
+        };
+        joints
+            .iter()
+            .map(|j| columns.iter().position(|c| c == j))
+            .collect()
+    }
+    /// Posture reference and rate at time `t` of a joint whose trajectory column is
+    /// `column` ([`Scenario::posture_columns`]), else of the `posture:` schedule.
+    #[must_use]
+    pub fn posture_reference_of(&self, t: f64, column: Option<usize>) -> (f64, f64) {
+        match (column, self.built.as_deref()) {
+            (Some(c), Some(b)) => b.posture(c, t),
+            _ => self.posture_reference(t),
+        }
+    }
+    /// Posture reference and rate at time `t` of the `posture:` schedule (every posture
+    /// joint alike).
     pub fn posture_reference(&self, t: f64) -> (f64, f64) {
         let w = self.posture.frequency;
         (

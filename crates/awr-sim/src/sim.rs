@@ -218,9 +218,18 @@ struct Law<'a> {
     family: Family,
     /// Nonholonomic robots: the tracking frame and Kanayama's gains.
     tracking: Option<(TrackingFrame, KanayamaGains)>,
+    /// Per posture joint, its trajectory column (`Scenario::posture_columns`).
+    posture_columns: Vec<Option<usize>>,
 }
 
 impl Law<'_> {
+    /// The posture references and rates at `t`, one per posture joint.
+    fn posture(&self, t: f64) -> (Vec<f64>, Vec<f64>) {
+        self.posture_columns
+            .iter()
+            .map(|&c| self.sc.posture_reference_of(t, c))
+            .unzip()
+    }
     /// The chassis reference pose and world velocity at `t`: the scenario's, or for a
     /// tracked robot the chassis pose whose tracking point follows the scenario's path
     /// facing along it (a feasible reference).
@@ -249,11 +258,12 @@ fn command(
         sc,
         family,
         tracking,
+        ..
     } = *law;
     let n = s.q.len();
     let np = st.posture.len();
     let (xi_r, xi_r_dot) = law.reference(t);
-    let (eta_r, eta_r_dot) = sc.posture_reference(t);
+    let (eta_r, eta_r_dot) = law.posture(t);
     let sensed: [f64; 3] = std::array::from_fn(|i| s.pose[i] + pose_noise[i]);
     let xdot = match tracking {
         None => path_following(sc.gains.k_xi, sensed, xi_r, xi_r_dot),
@@ -263,13 +273,7 @@ fn command(
     Ok(match family {
         Family::Scheme1 => {
             let mut eta_dot = vec![0.0; np];
-            posture_regulation(
-                sc.gains.k_eta,
-                &eta,
-                &vec![eta_r; np],
-                &vec![eta_r_dot; np],
-                &mut eta_dot,
-            );
+            posture_regulation(sc.gains.k_eta, &eta, &eta_r, &eta_r_dot, &mut eta_dot);
             let input = StepInput {
                 eta_dot: &eta_dot,
                 ..StepInput::new(&s.q, &[], &xdot)
@@ -278,10 +282,10 @@ fn command(
         }
         Family::Scheme2 => {
             let mut z = vec![0.0; n];
-            awr_control::posture_gradient(st, &s.q, &vec![eta_r; np], sc.gains.k_v, &mut z);
+            awr_control::posture_gradient(st, &s.q, &eta_r, sc.gains.k_v, &mut z);
             if sc.gains.posture_feedforward {
-                for &c in st.posture {
-                    z[c] += eta_r_dot;
+                for (&c, rate) in st.posture.iter().zip(&eta_r_dot) {
+                    z[c] += rate;
                 }
             }
             let input = StepInput {
@@ -345,9 +349,10 @@ pub fn simulate_on(
     let st = plant.structure();
     let n = d.joints;
     let mut q0 = vec![0.0; n];
-    let (eta0, _) = sc.posture_reference(0.0);
-    for &c in st.posture {
-        q0[c] = eta0;
+    let posture_names: Vec<&str> = st.posture.iter().map(|&c| plant.joint_name(c)).collect();
+    let posture_columns = sc.posture_columns(&posture_names);
+    for (&c, &column) in st.posture.iter().zip(&posture_columns) {
+        q0[c] = sc.posture_reference_of(0.0, column).0;
     }
     plant_.reset(sc.start.pose, &q0)?;
     let mut pis: Vec<Pi> = st
@@ -380,6 +385,7 @@ pub fn simulate_on(
         sc,
         family,
         tracking: frame.map(|f| (f, sc.gains.kanayama(sc.speed()))),
+        posture_columns,
     };
     // Odometry starts at the start pose (known) and integrates the encoder increments.
     let mut odometry = plant_.state().pose;
@@ -391,7 +397,7 @@ pub fn simulate_on(
     for k in 0..=steps {
         let t = k as f64 * sc.dt;
         let (xi_r, _) = law.reference(t);
-        let (eta_r, _) = sc.posture_reference(t);
+        let (eta_r, _) = law.posture(t);
         // Sensing: the pose, optionally noisy (one draw per control step).
         let pose_noise: [f64; 3] = std::array::from_fn(|_| {
             if sc.noise.pose_sigma > 0.0 {
@@ -441,7 +447,7 @@ pub fn simulate_on(
         };
         let report = command(&law, &s, t, add3(pose_noise, offset), &mut out)?;
         // A non-finite reference or command ends the run as a non-finite state does.
-        if !(xi_r.iter().chain(&out).all(|x| x.is_finite()) && eta_r.is_finite()) {
+        if !xi_r.iter().chain(&out).chain(&eta_r).all(|x| x.is_finite()) {
             return Err(SimError::Diverged(t));
         }
         cmd.copy_from_slice(&out);
@@ -459,7 +465,7 @@ pub fn simulate_on(
             q: s.q.clone(),
             qdot: m.rates,
             qdot_cmd: cmd.clone(),
-            posture_error: eta.iter().map(|e| e - eta_r).collect(),
+            posture_error: eta.iter().zip(&eta_r).map(|(e, r)| e - r).collect(),
             slip: m.slip,
             residual,
             wheel_slip: m.wheel_slip,

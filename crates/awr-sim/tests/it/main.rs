@@ -151,7 +151,11 @@ fn reference_rates_are_derivatives_of_the_reference() {
 fn scenario_files_are_checked() {
     let sc = Scenario::paper();
     assert_eq!(
-        (sc.path.center, sc.path.radius, sc.duration),
+        (
+            sc.path.as_ref().unwrap().center,
+            sc.path.as_ref().unwrap().radius,
+            sc.duration
+        ),
         ([0.5, 0.0], 1.0, 7.0)
     );
     assert!((sc.posture.amplitude - 2.0 * std::f64::consts::PI / 3.0).abs() < 1e-15);
