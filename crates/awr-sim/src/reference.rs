@@ -444,11 +444,12 @@ impl Trajectory {
             }
             for k in 1..t.len() {
                 // NaN cells are reported already.
-                if t[k] <= t[k - 1] {
+                let step = t[k] - t[k - 1];
+                if step.is_finite() && step < MIN_RATE {
                     bad.push(problem(
                         Some(lines[k]),
                         format!(
-                            "t = {} s does not increase (the row before has t = {} s)",
+                            "t = {} s does not increase by at least 1 µs (the row before has t = {} s)",
                             t[k],
                             t[k - 1]
                         ),
@@ -553,6 +554,8 @@ const MAX_PIECES: usize = 100_000;
 const MAX_SPEED: f64 = 1e3;
 const MAX_ACCEL: f64 = 1e4;
 const MAX_LENGTH: f64 = 1e4;
+/// Least speed and acceleration limit (m/s, m/s²), and least time between trajectory rows (s).
+const MIN_RATE: f64 = 1e-6;
 
 impl Reference {
     /// Every problem of the reference's own values.
@@ -560,10 +563,10 @@ impl Reference {
         let mut bad = Vec::new();
         let finite = |x: f64, max: f64| x.is_finite() && x.abs() <= max;
         let mut limits = |speed: f64, accel: f64, lateral: Option<f64>| {
-            if !(speed > 0.0 && speed <= MAX_SPEED) {
+            if !(MIN_RATE..=MAX_SPEED).contains(&speed) {
                 bad.push(at(
                     "reference.max_speed",
-                    format!("reference.max_speed must be positive and at most {MAX_SPEED:e} m/s"),
+                    format!("reference.max_speed must be in [{MIN_RATE:e}, {MAX_SPEED:e}] m/s"),
                 ));
             }
             for (key, a) in [
@@ -571,11 +574,11 @@ impl Reference {
                 ("reference.max_lateral_accel", lateral),
             ] {
                 if let Some(a) = a
-                    && !(a > 0.0 && a <= MAX_ACCEL)
+                    && !(MIN_RATE..=MAX_ACCEL).contains(&a)
                 {
                     bad.push(at(
                         key,
-                        format!("{key} must be positive and at most {MAX_ACCEL:e} m/s²"),
+                        format!("{key} must be in [{MIN_RATE:e}, {MAX_ACCEL:e}] m/s²"),
                     ));
                 }
             }
