@@ -109,6 +109,31 @@ impl<'a> StepInput<'a> {
     }
     /// Default steering gain (1/s).
     pub const K_STEER: f64 = 20.0;
+    /// The same with Scheme I's posture-joint rates.
+    #[must_use]
+    pub const fn with_eta_dot(mut self, eta_dot: &'a [f64]) -> StepInput<'a> {
+        self.eta_dot = eta_dot;
+        self
+    }
+    /// The same with Scheme II's null-space vector.
+    #[must_use]
+    pub const fn with_z(mut self, z: &'a [f64]) -> StepInput<'a> {
+        self.z = z;
+        self
+    }
+    /// The same with the steering gain (1/s).
+    #[must_use]
+    pub const fn with_k_steer(mut self, k_steer: f64) -> StepInput<'a> {
+        self.k_steer = k_steer;
+        self
+    }
+    /// The same with another desired twist (the drive layer hands the controller its
+    /// limited twist this way).
+    #[must_use]
+    pub const fn with_xdot(mut self, xdot: &'a [f64]) -> StepInput<'a> {
+        self.xdot = xdot;
+        self
+    }
 }
 
 /// What a control step had to do besides the plain law.

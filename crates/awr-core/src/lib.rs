@@ -11,6 +11,9 @@
 //! - [`Controller`] and [`Family`]: a controller family is a value of [`Family`]; a robot
 //!   lists the families it supports and one object-safe method runs a step of any of them,
 //!   so a new family needs neither a new trait method nor edits to existing modules.
+//! - [`drive`]: the drive layer around any [`Controller`] — chassis limits, joint
+//!   velocity/acceleration saturation by one common factor, command timeout, steering
+//!   within the steering joints' limits, feed-forward — what runs on a robot.
 //! - [`kernels`]: the damped solves and the per-group scheme algorithms as const-generic
 //!   functions over nalgebra's static matrices (what generated steps call).
 //!
@@ -22,10 +25,12 @@
 #![warn(missing_docs)]
 
 mod control;
+pub mod drive;
 pub mod kernels;
 mod structure;
 
 pub use control::{ControlError, Controller, Family, Schemes, StepInput, StepReport};
+pub use drive::{AxisLimits, DriveConfig, DriveError, DriveLayer, DriveReport};
 pub use structure::{Group, Steering, Structure, WheelKind};
 
 use core::fmt;
