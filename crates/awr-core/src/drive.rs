@@ -13,7 +13,9 @@
 //!   joints, so the commanded twist keeps its direction (WPILib's `desaturateWheelSpeeds`,
 //!   extended to acceleration as a blend from the previous command towards the new one);
 //! - a command timeout: a command older than [`DriveConfig::timeout`] is replaced by rest,
-//!   which the chassis limits ramp down to within their deceleration;
+//!   which the chassis limits ramp down to within their deceleration (and the posture-joint
+//!   rates and null-space vector of Schemes I/II by zeros, within the joint acceleration
+//!   limits);
 //! - steering that respects its joints: the steered family folds a wheel's angle error
 //!   into ±90° (reversing the wheel rather than turning it further); where that target lies
 //!   outside the steering joint's own lower/upper limits and the other choice (turning the
@@ -419,9 +421,20 @@ impl<const J: usize> DriveLayer<J> {
             self.v1[i] = self.v0[i];
             self.v0[i] = *v;
         }
-        let step_input = StepInput {
-            xdot: &twist[..nb],
-            ..*input
+        // Stale: the posture-joint rates and the null-space vector stop too.
+        let zeros = [0.0; J];
+        let step_input = if stale {
+            StepInput {
+                xdot: &twist[..nb],
+                eta_dot: &zeros[..input.eta_dot.len().min(J)],
+                z: &zeros[..input.z.len().min(J)],
+                ..*input
+            }
+        } else {
+            StepInput {
+                xdot: &twist[..nb],
+                ..*input
+            }
         };
         let step = controller.step_into(self.config.family, &step_input, out)?;
         let steering_unfolded = if self.config.family == Family::Steered {
@@ -726,6 +739,8 @@ mod tests {
             for (o, m) in out.iter_mut().zip(M) {
                 *o = (0..3).map(|c| m[c] * input.xdot[c]).sum();
             }
+            // Joint 2 as a posture joint of Scheme I.
+            out[2] += input.eta_dot.first().copied().unwrap_or(0.0);
             Ok(StepReport::default())
         }
     }
@@ -894,6 +909,25 @@ mod tests {
         );
         assert!(tw[rest - 3][0] > 0.0);
         assert_eq!(out, [0.0; 3]);
+    }
+
+    #[test]
+    fn a_stale_command_stops_the_posture_joints_too() {
+        let c = DriveConfig::new(Family::Scheme1).with_timeout(0.1);
+        let (sys, mut layer) = linear([f64::INFINITY; 3], c);
+        let mut out = [0.0; 3];
+        let q = [0.0; 3];
+        let input = StepInput::new(&q, &[], &[0.0; 3]).with_eta_dot(&[2.0]);
+        layer.command(0.0, &[0.0; 3]).unwrap();
+        layer
+            .step(0.05, &sys, &sys, &input, &[], &mut [], &mut out)
+            .unwrap();
+        assert_eq!(out[2], 2.0);
+        let r = layer
+            .step(0.2, &sys, &sys, &input, &[], &mut [], &mut out)
+            .unwrap();
+        assert!(r.stale);
+        assert_eq!(out[2], 0.0);
     }
 
     #[test]

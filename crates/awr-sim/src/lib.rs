@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 mod defaults;
+mod drive;
 mod geometry;
 pub mod output;
 pub mod plant;
@@ -22,6 +23,7 @@ pub mod terrain;
 pub mod verdict;
 
 pub use defaults::{default_families, default_scenario, undrivable_twists};
+pub use drive::{AxisSection, DRIVE_JOINTS, DriveSection};
 pub use geometry::{Geometry, convex_hull, polygon_sides};
 pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw, joint_motion};
 pub use scenario::{

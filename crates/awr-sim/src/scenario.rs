@@ -172,6 +172,10 @@ pub struct Scenario {
     /// `odometry`); `awr simulate --feedback` overrides it.
     #[serde(default)]
     pub feedback: Feedback,
+    /// Run the controller through the drive layer (chassis and joint limits, command
+    /// timeout; docs/simulation.md). Absent: the controller is called directly.
+    #[serde(default)]
+    pub drive: Option<crate::drive::DriveSection>,
 }
 
 /// The chassis pose the controller is fed back.
@@ -534,6 +538,9 @@ impl Scenario {
             self.wheel_radius_error > -1.0 && self.wheel_radius_error <= 10.0,
             "noise.pose_sigma must be ≥ 0 and wheel_radius_error > -1".into(),
         );
+        if let Some(d) = &self.drive {
+            bad.extend(d.check());
+        }
         bad.dedup_by(|a, b| a.1 == b.1);
         bad
     }

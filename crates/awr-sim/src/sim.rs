@@ -218,6 +218,12 @@ struct Law<'a> {
     family: Family,
     /// Nonholonomic robots: the tracking frame and Kanayama's gains.
     tracking: Option<(TrackingFrame, KanayamaGains)>,
+    /// The scenario's drive layer (`drive:`), which then runs every control step, and the
+    /// model it evaluates.
+    drive: Option<(
+        &'a std::cell::RefCell<crate::drive::SimDrive>,
+        &'a dyn ConstraintSystem,
+    )>,
 }
 
 impl Law<'_> {
@@ -234,6 +240,20 @@ impl Law<'_> {
             }
         }
     }
+
+    /// One step of `family`: the controller's, or through the drive layer at time `t`.
+    fn step(
+        &self,
+        t: f64,
+        family: Family,
+        input: &StepInput<'_>,
+        out: &mut [f64],
+    ) -> Result<StepReport, SimError> {
+        match self.drive {
+            None => Ok(self.controller.step_into(family, input, out)?),
+            Some((d, sys)) => d.borrow_mut().step(t, self.controller, sys, input, out),
+        }
+    }
 }
 
 fn command(
@@ -244,11 +264,11 @@ fn command(
     out: &mut [f64],
 ) -> Result<StepReport, SimError> {
     let Law {
-        controller,
         st,
         sc,
         family,
         tracking,
+        ..
     } = *law;
     let n = s.q.len();
     let np = st.posture.len();
@@ -274,7 +294,7 @@ fn command(
                 eta_dot: &eta_dot,
                 ..StepInput::new(&s.q, &[], &xdot)
             };
-            controller.step_into(Family::Scheme1, &input, out)?
+            law.step(t, Family::Scheme1, &input, out)?
         }
         Family::Scheme2 => {
             let mut z = vec![0.0; n];
@@ -288,14 +308,14 @@ fn command(
                 z: &z,
                 ..StepInput::new(&s.q, &[], &xdot)
             };
-            controller.step_into(Family::Scheme2, &input, out)?
+            law.step(t, Family::Scheme2, &input, out)?
         }
         f => {
             let input = StepInput {
                 k_steer: sc.gains.k_steer,
                 ..StepInput::new(&s.q, &[], &xdot)
             };
-            controller.step_into(f, &input, out)?
+            law.step(t, f, &input, out)?
         }
     })
 }
@@ -374,12 +394,19 @@ pub fn simulate_on(
             y: f.point[1],
         });
     }
+    let drive = match &sc.drive {
+        Some(section) => Some(std::cell::RefCell::new(crate::drive::SimDrive::new(
+            nominal, family, section,
+        )?)),
+        None => None,
+    };
     let law = Law {
         controller,
         st: &st,
         sc,
         family,
         tracking: frame.map(|f| (f, sc.gains.kanayama(sc.speed()))),
+        drive: drive.as_ref().map(|d| (d, nominal)),
     };
     // Odometry starts at the start pose (known) and integrates the encoder increments.
     let mut odometry = plant_.state().pose;
@@ -491,6 +518,10 @@ pub fn simulate_on(
                 .collect(),
         };
         let mut stage = |state: &PlantState, tt: f64| -> Result<Vec<f64>, SimError> {
+            // The drive layer is sampled once per step (its command held, as on a robot).
+            if law.drive.is_some() {
+                return Ok(cmd.clone());
+            }
             let mut o = vec![0.0; n];
             command(&law, state, tt, add3(pose_noise, offset), &mut o)?;
             Ok(o)
