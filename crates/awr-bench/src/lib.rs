@@ -6,6 +6,7 @@
 //!   6×6 adjoints, Cholesky);
 //! - [`baked`]: the ROAMeR generated with its parameters baked in (awr-build's
 //!   `bake_params`), beside awr-robots' `Params` version;
+//! - [`drive`]: a generated step bare and inside the drive layer with every limit on;
 //! - [`run`]: the short measurement `awr bench` prints (medians of batches; inputs vary per
 //!   call), with every implementation checked against the others before it is timed;
 //!   [`report`] its text. The `awr` CLI links this crate, so `awr bench` always measures
@@ -14,6 +15,7 @@
 //! The divan benches (`cargo bench -p awr-bench`) cover the same rows and the sweeps.
 #![warn(missing_docs)]
 
+pub mod drive;
 pub mod floor;
 pub mod generic;
 pub mod steps;
@@ -812,7 +814,8 @@ pub fn report(quick: bool, json: bool) -> Result<String, awr_model::Diagnostic> 
             .map_err(|e| awr_model::Diagnostic::error("awr bench", None, "JSON", &e.to_string()))
     } else {
         let steps = steps::run_steps(quick, &load);
-        Ok(table(&rows) + "\n" + &steps::steps_table(&steps))
+        let drive = drive::run_drive(quick);
+        Ok(table(&rows) + "\n" + &steps::steps_table(&steps) + "\n" + &drive::drive_table(&drive))
     }
 }
 
