@@ -1,11 +1,13 @@
 //! Generates the ROAMeR (robots/roamer.yaml, with its controllers) and the rocker-bogie (a
-//! spatial robot, constraints only: `controllers(false)`) into OUT_DIR for the `#![no_std]`
+//! spatial robot, constraints only: `controllers(false)`) and the tricycle (the drive-loop
+//! example of docs/deploy.md) into OUT_DIR for the `#![no_std]`
 //! library.
 
 fn main() {
     let builds = [
         ("../../robots/roamer.yaml", true),
         ("../../robots/rocker_bogie.urdf", false),
+        ("../../robots/tricycle.urdf", true),
     ];
     for (file, controllers) in builds {
         if let Err(e) = awr_build::Builder::new()

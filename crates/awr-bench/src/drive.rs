@@ -55,13 +55,16 @@ pub fn full_layer(sys: &dyn ConstraintSystem, family: Family) -> DriveLayer<16> 
     layer
 }
 
+/// A timer: median ns per call of the closure (`crate::median_ns` with the run's batches).
+type Timer<'a> = &'a dyn Fn(&mut dyn FnMut(usize)) -> f64;
+
 /// Time one robot: `(bare, drive)` ns per step, the inputs `qs`, `twists` cycled.
 fn time_pair<S: Controller + ConstraintSystem>(
     sys: &S,
     family: Family,
     qs: &[Vec<f64>],
     twists: &[[f64; 3]],
-    time: &dyn Fn(&mut dyn FnMut(usize)) -> f64,
+    time: Timer<'_>,
 ) -> (f64, f64) {
     let n = sys.dims().joints;
     let mut out = vec![0.0; n];

@@ -102,7 +102,10 @@ impl AxisLimits {
     }
 
     /// `v` such that the velocity change `v − v0` differs from the previous one `v0 − v1`
-    /// by at most `2 · max_jerk · dt²`.
+    /// by at most `2 · max_jerk · dt²`, but never past `v` itself: where keeping the
+    /// previous change would overshoot the wanted velocity (a stop at full deceleration),
+    /// the result is the wanted velocity. (ros2_controllers' limiter overshoots there and
+    /// oscillates about a stop.)
     #[must_use]
     pub fn limit_jerk(&self, v: f64, v0: f64, v1: f64, dt: f64) -> f64 {
         if !self.max_jerk.is_finite() {
@@ -110,7 +113,12 @@ impl AxisLimits {
         }
         let da = 2.0 * self.max_jerk * dt * dt;
         let dv0 = v0 - v1;
-        v0 + dv0 + ((v - v0) - dv0).clamp(-da, da)
+        let limited = v0 + dv0 + ((v - v0) - dv0).clamp(-da, da);
+        if (v0 <= v && limited > v) || (v0 >= v && limited < v) {
+            v
+        } else {
+            limited
+        }
     }
 
     /// Whether the limits are valid: none negative or NaN.
@@ -555,6 +563,30 @@ mod tests {
 
     const R: f64 = 0.1;
 
+    /// The naming methods of a planar test system called `$name`.
+    macro_rules! names {
+        ($name:literal) => {
+            fn name(&self) -> &str {
+                $name
+            }
+            fn planar(&self) -> bool {
+                true
+            }
+            fn body_name(&self, _: usize) -> &str {
+                "v"
+            }
+            fn row_name(&self, _: usize) -> &str {
+                "r"
+            }
+            fn joint_name(&self, _: usize) -> &str {
+                "j"
+            }
+            fn wheel_name(&self, _: usize) -> &str {
+                "w"
+            }
+        };
+    }
+
     /// One centred steerable wheel at the body origin (joint 0 steers, joint 1 drives,
     /// wheel radius `R`), with the steered family's law: the steering joint towards the
     /// wheel's contact velocity at `k_steer`, folded into ±90°; the drive joint at the
@@ -590,12 +622,7 @@ mod tests {
     }
 
     impl ConstraintSystem for Wheel {
-        fn name(&self) -> &str {
-            "wheel"
-        }
-        fn planar(&self) -> bool {
-            true
-        }
+        names!("wheel");
         fn dims(&self) -> Dims {
             Dims {
                 rows: 2,
@@ -603,18 +630,6 @@ mod tests {
                 joints: 2,
                 wheels: 1,
             }
-        }
-        fn body_name(&self, _: usize) -> &str {
-            "v"
-        }
-        fn row_name(&self, _: usize) -> &str {
-            "r"
-        }
-        fn joint_name(&self, _: usize) -> &str {
-            "j"
-        }
-        fn wheel_name(&self, _: usize) -> &str {
-            "w"
         }
         fn structure(&self) -> Structure<'_> {
             Structure {
@@ -675,12 +690,7 @@ mod tests {
     const M: [[f64; 3]; 3] = [[10.0, 0.0, 2.0], [10.0, 0.0, -2.0], [0.0, 5.0, 1.0]];
 
     impl ConstraintSystem for Linear {
-        fn name(&self) -> &str {
-            "linear"
-        }
-        fn planar(&self) -> bool {
-            true
-        }
+        names!("linear");
         fn dims(&self) -> Dims {
             Dims {
                 rows: 3,
@@ -688,18 +698,6 @@ mod tests {
                 joints: 3,
                 wheels: 3,
             }
-        }
-        fn body_name(&self, _: usize) -> &str {
-            "v"
-        }
-        fn row_name(&self, _: usize) -> &str {
-            "r"
-        }
-        fn joint_name(&self, _: usize) -> &str {
-            "j"
-        }
-        fn wheel_name(&self, _: usize) -> &str {
-            "w"
         }
         fn structure(&self) -> Structure<'_> {
             Structure {
@@ -799,6 +797,8 @@ mod tests {
         assert_eq!(l.limit_jerk(10.0, 0.0, 0.0, 0.5), 2.5);
         assert_eq!(l.limit_jerk(-10.0, 0.0, 0.0, 0.5), -2.5);
         assert_eq!(l.limit(10.0, 0.0, 0.0, 0.5), 2.5);
+        // Never past the wanted velocity: braking at 1 per period, 0.3 left to go.
+        assert_eq!(l.limit_jerk(0.0, 0.3, 1.3, 0.1), 0.0);
         // With acceleration 1 as well, acceleration binds (0.5).
         assert_eq!(
             axis(f64::INFINITY, 1.0, 3.0, 5.0).limit(10.0, 0.0, 0.0, 0.5),

@@ -152,8 +152,18 @@ fn generated_control_steps_allocate_nothing() {
 /// evaluated into the caller's scratch) and the stale ramp to rest.
 #[test]
 fn drive_layer_allocates_nothing() {
-    use awr_core::{AxisLimits, ConstraintSystem, DriveConfig, DriveLayer, Family, StepInput};
     use awr_robots::{swerve_urdf::Swerve, tricycle_urdf::Tricycle};
+    assert_eq!(drive_allocations(&Swerve::default(), false), 0);
+    assert_eq!(drive_allocations(&Tricycle::default(), true), 0);
+}
+
+/// Allocations of 2000 drive steps of `robot` (1 s of commands, then stale); checks that
+/// the steering check's scratch is needed exactly when `limited_steering`.
+fn drive_allocations<S: awr_core::Controller + awr_core::ConstraintSystem>(
+    robot: &S,
+    limited_steering: bool,
+) -> usize {
+    use awr_core::{AxisLimits, DriveConfig, DriveLayer, Family, StepInput};
     let axis = AxisLimits {
         max_velocity: 1.0,
         max_acceleration: 2.0,
@@ -165,36 +175,34 @@ fn drive_layer_allocates_nothing() {
         .with_axis(1, axis)
         .with_axis(2, axis)
         .with_timeout(0.1);
-    let (sw, tri) = (Swerve::default(), Tricycle::default());
-    let robots: [&(dyn Fn() -> (usize, usize)); 2] =
-        [&|| (sw.dims().joints, 0), &|| (tri.dims().joints, 1)];
-    for r in robots {
-        let (n, which) = r();
-        let sys: &dyn ConstraintSystem = if which == 0 { &sw } else { &tri };
-        let ctl: &dyn awr_core::Controller = if which == 0 { &sw } else { &tri };
-        let mut layer = DriveLayer::<16>::new(sys.dims(), config).unwrap();
-        layer.set_joint_accelerations(&[100.0; 8][..n]).unwrap();
-        let mut scratch = [0.0; 128];
-        assert!(layer.scratch_len(sys) <= scratch.len());
-        assert_eq!(layer.scratch_len(sys) > 0, which == 1);
-        let (mut out, ff, q) = ([0.0; 8], [0.01; 8], [0.3; 8]);
-        let mut unfolded = 0;
-        let allocs = allocations(|| {
-            for k in 0..2000 {
-                let t = k as f64 * 1e-3;
-                if k < 1000 {
-                    layer.command(t, &[-0.5, 0.3, 0.4]).unwrap();
-                }
-                let input = StepInput::new(&q[..n], &[], &[]);
-                let r = layer
-                    .step(t, ctl, sys, &input, &ff[..n], &mut scratch, &mut out[..n])
-                    .unwrap();
-                unfolded += r.steering_unfolded;
+    let n = robot.dims().joints;
+    let mut layer = DriveLayer::<16>::new(robot.dims(), config).unwrap();
+    layer.set_joint_accelerations(&[100.0; 8][..n]).unwrap();
+    let mut scratch = [0.0; 128];
+    assert!(layer.scratch_len(robot) <= scratch.len());
+    assert_eq!(layer.scratch_len(robot) > 0, limited_steering);
+    let (mut out, ff, q) = ([0.0; 8], [0.01; 8], [0.3; 8]);
+    let allocs = allocations(|| {
+        for k in 0..2000 {
+            let t = f64::from(k) * 1e-3;
+            if k < 1000 {
+                layer.command(t, &[-0.5, 0.3, 0.4]).unwrap();
             }
-        });
-        assert_eq!(allocs, 0, "{}", sys.name());
-        // The run reached the stale ramp and rest.
-        assert_eq!(layer.rates().iter().filter(|r| r.abs() > 0.011).count(), 0);
-        let _ = unfolded;
-    }
+            let input = StepInput::new(&q[..n], &[], &[]);
+            layer
+                .step(
+                    t,
+                    robot,
+                    robot,
+                    &input,
+                    &ff[..n],
+                    &mut scratch,
+                    &mut out[..n],
+                )
+                .unwrap();
+        }
+    });
+    // The run reached the stale ramp and rest (only the feed-forward left).
+    assert!(layer.rates().iter().all(|r| r.abs() <= 0.01 + 1e-12));
+    allocs
 }
