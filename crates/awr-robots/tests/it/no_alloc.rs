@@ -145,3 +145,64 @@ fn generated_control_steps_allocate_nothing() {
     assert_eq!(n, 0, "allocations in control steps");
     assert!(sink.is_finite());
 }
+
+/// The drive layer with every limit on (chassis velocity, acceleration, deceleration and
+/// jerk, timeout, joint acceleration limits, feed-forward) around generated steps allocates
+/// nothing, including the tricycle's steering check (limited steering joints: `P` and `Q`
+/// evaluated into the caller's scratch) and the stale ramp to rest.
+#[test]
+fn drive_layer_allocates_nothing() {
+    use awr_robots::{swerve_urdf::Swerve, tricycle_urdf::Tricycle};
+    assert_eq!(drive_allocations(&Swerve::default(), false), 0);
+    assert_eq!(drive_allocations(&Tricycle::default(), true), 0);
+}
+
+/// Allocations of 2000 drive steps of `robot` (1 s of commands, then stale); checks that
+/// the steering check's scratch is needed exactly when `limited_steering`.
+fn drive_allocations<S: awr_core::Controller + awr_core::ConstraintSystem>(
+    robot: &S,
+    limited_steering: bool,
+) -> usize {
+    use awr_core::{AxisLimits, DriveConfig, DriveLayer, Family, StepInput};
+    let axis = AxisLimits {
+        max_velocity: 1.0,
+        max_acceleration: 2.0,
+        max_deceleration: 3.0,
+        max_jerk: 50.0,
+    };
+    let config = DriveConfig::new(Family::Steered)
+        .with_axis(0, axis)
+        .with_axis(1, axis)
+        .with_axis(2, axis)
+        .with_timeout(0.1);
+    let n = robot.dims().joints;
+    let mut layer = DriveLayer::<16>::new(robot.dims(), config).unwrap();
+    layer.set_joint_accelerations(&[100.0; 8][..n]).unwrap();
+    let mut scratch = [0.0; 128];
+    assert!(layer.scratch_len(robot) <= scratch.len());
+    assert_eq!(layer.scratch_len(robot) > 0, limited_steering);
+    let (mut out, ff, q) = ([0.0; 8], [0.01; 8], [0.3; 8]);
+    let allocs = allocations(|| {
+        for k in 0..2000 {
+            let t = f64::from(k) * 1e-3;
+            if k < 1000 {
+                layer.command(t, &[-0.5, 0.3, 0.4]).unwrap();
+            }
+            let input = StepInput::new(&q[..n], &[], &[]);
+            layer
+                .step(
+                    t,
+                    robot,
+                    robot,
+                    &input,
+                    &ff[..n],
+                    &mut scratch,
+                    &mut out[..n],
+                )
+                .unwrap();
+        }
+    });
+    // The run reached the stale ramp and rest (only the feed-forward left).
+    assert!(layer.rates().iter().all(|r| r.abs() <= 0.01 + 1e-12));
+    allocs
+}
