@@ -1273,3 +1273,138 @@ pub fn bench(quick: bool, json: bool) -> Result<(), Failure> {
     let text = awr_bench::report(quick, json).map_err(Failure::from)?;
     out(&text)
 }
+
+/// `awr plan`: plan the posture trajectory of a scenario (awr-plan), execute it with Scheme
+/// II on the chosen plants, write the outputs into `out_dir` (docs/planning.md).
+pub fn plan(
+    robot_args: &RobotArgs,
+    scenario: &std::path::Path,
+    out_dir: &std::path::Path,
+    plant_arg: Option<PlantArg>,
+) -> Result<(), Failure> {
+    let robot = load_robot(robot_args)?;
+    let Some(kin) = awr_plan::Kinematics::new(&robot) else {
+        return Err(Failure::Usage(format!(
+            "{}: the robot has no posture joints, so there is nothing to plan (name them with --posture JOINT, or posture_joints in an overlay)",
+            robot.file
+        )));
+    };
+    let file = scenario.display().to_string();
+    let text =
+        std::fs::read_to_string(scenario).map_err(|e| Failure::input(&file, "scenario", e))?;
+    let sc = awr_plan::PlanScenario::parse(&file, &text)?;
+    let sim = sc.sim_scenario(&file)?;
+    let numeric = awr_kin::NumericModel::new(&robot);
+    if let Err(why) = numeric.applicability(awr_core::Family::Scheme2) {
+        return Err(Failure::input(&robot.file, "controller", why));
+    }
+    let builtin = builtin_for(&robot_args.robot, &robot, &robot_args.load);
+    let (gen_sys, gen_ctl) = match builtin {
+        Some(b) => (Some((b.make)()), Some((b.controller)())),
+        None => (None, None),
+    };
+    let generic = awr_control::GenericController::new(&numeric);
+    let model: &dyn ConstraintSystem = gen_sys.as_deref().unwrap_or(&numeric);
+    let controller: &dyn awr_core::Controller = gen_ctl.as_deref().unwrap_or(&generic);
+    let geometry = awr_sim::Geometry::new(&robot);
+    let ctx = awr_plan::Context::new(&kin, &geometry, &sc);
+    let started = std::time::Instant::now();
+    let (plan, fixed) = awr_plan::plan(&ctx).map_err(|e| Failure::input(&file, "plan", e))?;
+    let planning = started.elapsed().as_secs_f64();
+    let evaluated = awr_plan::output::Evaluated::new(&ctx, &sc, &plan, &fixed);
+    let plants = match plant_arg {
+        Some(PlantArg::Rapier) => vec![awr_sim::PlantChoice::Rapier],
+        Some(PlantArg::Both) => vec![
+            awr_sim::PlantChoice::Kinematic,
+            awr_sim::PlantChoice::Rapier,
+        ],
+        _ => vec![awr_sim::PlantChoice::Kinematic],
+    };
+    let execution = awr_plan::Execution {
+        scenario: &sc,
+        plan: &plan,
+        kinematics: &kin,
+        follow: sc.follow,
+    };
+    let walls = sc.wall_polygons();
+    let mut runs = Vec::new();
+    for choice in plants {
+        let family = awr_core::Family::Scheme2;
+        let result = match choice {
+            awr_sim::PlantChoice::Kinematic => awr_sim::simulate_with(
+                &mut awr_sim::KinematicPlant::new(model, &sim),
+                model,
+                model,
+                controller,
+                &geometry,
+                &sim,
+                family,
+                Some(&execution),
+            ),
+            awr_sim::PlantChoice::Rapier => {
+                let mut p = awr_physics::RapierPlant::new(
+                    &robot,
+                    &awr_physics::PhysicsOptions::from_scenario(&sim),
+                )
+                .map_err(Failure::from)?;
+                awr_sim::simulate_with(
+                    &mut p,
+                    model,
+                    model,
+                    controller,
+                    &geometry,
+                    &sim,
+                    family,
+                    Some(&execution),
+                )
+            }
+        };
+        let run = result.map_err(|e| Failure::input(&robot.file, "controller", e))?;
+        let figures = awr_plan::run_figures(&kin, &geometry, &sc, &walls, &run);
+        runs.push((run, figures));
+    }
+    awr_plan::output::write_all(
+        out_dir,
+        &robot.name,
+        &sc.name,
+        &ctx,
+        &sc,
+        &plan,
+        &fixed,
+        &evaluated,
+        &runs,
+        &geometry,
+    )?;
+    let (pc, pm) = awr_plan::output::Evaluated::least(&evaluated.planned);
+    let (_, fm) = awr_plan::output::Evaluated::least(&evaluated.fixed);
+    let mut o = String::new();
+    let mm = |x: f64| format!("{:.1} mm", 1e3 * x);
+    let _ = writeln!(
+        o,
+        "planned {} samples of {:.3} s over {} postures ({} per joint) in {planning:.2} s",
+        plan.times.len(),
+        plan.sample,
+        plan.states,
+        plan.grid
+    );
+    let _ = writeln!(
+        o,
+        "clearance required {}; planned: least clearance {}, least stability margin {} (best fixed posture that fits: {})",
+        mm(sc.clearance),
+        mm(pc),
+        mm(pm),
+        mm(fm)
+    );
+    for (run, f) in &runs {
+        let _ = writeln!(
+            o,
+            "{:<10} least clearance {}, least stability margin {}, path RMS {:.3} mm",
+            run.plant.key(),
+            mm(f.min_clearance_m),
+            mm(f.min_stability_margin_m),
+            1e3 * f.path_rms_m
+        );
+    }
+    let _ = writeln!(o, "outputs in {}", out_dir.display());
+    out(&o)
+}

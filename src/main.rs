@@ -138,6 +138,21 @@ enum Command {
         #[arg(long, value_name = "TARGETS")]
         require: Option<String>,
     },
+    /// Plan a posture trajectory through the walls of a scenario (footprint clear,
+    /// stability margin maximised) and execute it with Scheme II (docs/planning.md).
+    Plan {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Planning scenario file (scenarios/doorway.yaml).
+        #[arg(long, value_name = "FILE")]
+        scenario: PathBuf,
+        /// Output directory.
+        #[arg(long, value_name = "DIR", default_value = "out/plan")]
+        out: PathBuf,
+        /// The plant(s) executing the plan: kinematic (default), rapier or both.
+        #[arg(long, value_enum)]
+        plant: Option<commands::PlantArg>,
+    },
     /// Time the generated, interpreted, generic and hand-written code side by side.
     Bench {
         /// A short run (a few seconds).
@@ -211,6 +226,12 @@ fn main() -> ExitCode {
             *feedback,
             require.as_deref(),
         ),
+        Command::Plan {
+            robot,
+            scenario,
+            out,
+            plant,
+        } => commands::plan(robot, scenario, out, *plant),
         Command::Generate {
             robot,
             output,

@@ -58,6 +58,11 @@ fn forbidden_dependency_edges_are_absent() {
         ("awr-sim", "awr-kin"),
         ("awr-sim", "rapier3d-f64"),
         ("awr-sim", "awr-physics"),
+        // Posture planning reads geometry and runs no plant of its own.
+        ("awr-plan", "awr-physics"),
+        ("awr-plan", "rapier3d-f64"),
+        ("awr-plan", "awr-kin"),
+        ("awr-sim", "awr-plan"),
         // The built-in modules never depend on test fixtures.
         ("awr-robots", "awr-fixtures"),
     ] {

@@ -13,6 +13,7 @@ mod hostile;
 mod joint_limits;
 mod mesh;
 mod model_fixtures;
+mod plan;
 mod real_urdf;
 mod simulate;
 mod urdf_interop;

@@ -25,10 +25,10 @@ pub use defaults::{default_families, default_scenario, undrivable_twists};
 pub use geometry::{Geometry, convex_hull, polygon_sides};
 pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw, joint_motion};
 pub use scenario::{
-    ActuatorModel, Feedback, HeadingMode, LIMITS, Limits, PAPER_CIRCLE, Physics, PlantChoice,
-    Scenario,
+    Actuator, ActuatorModel, Feedback, Gains, HeadingMode, LIMITS, Limits, PAPER_CIRCLE, Physics,
+    PlantChoice, Scenario,
 };
 pub use sim::{
-    LIMIT_REACHED, LimitHit, Run, Sample, SimError, Summary, body_motion, odometry_step, simulate,
-    simulate_on,
+    LIMIT_REACHED, LimitHit, Reference, Run, Sample, SimError, Summary, body_motion, odometry_step,
+    simulate, simulate_on, simulate_with,
 };

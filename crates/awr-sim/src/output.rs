@@ -364,9 +364,30 @@ pub fn animation_html(robot: &str, runs: &[Run], g: &Geometry) -> String {
     animation_html_views(robot, &views, g)
 }
 
+/// The animation page of [`animation_html`] with walls (world polygons) drawn in every view
+/// (`awr plan`).
+pub fn animation_html_with_walls(
+    robot: &str,
+    runs: &[Run],
+    g: &Geometry,
+    walls: &[Vec<[f64; 2]>],
+) -> String {
+    let views: Vec<Vec<&Run>> = runs.iter().map(|r| vec![r]).collect();
+    animation_page(robot, &views, g, walls)
+}
+
 /// The animation page with one view per entry of `views`; a view with several runs (one
 /// family on several plants) draws them over each other, on one timeline.
 fn animation_html_views(robot: &str, views: &[Vec<&Run>], g: &Geometry) -> String {
+    animation_page(robot, views, g, &[])
+}
+
+fn animation_page(
+    robot: &str,
+    views: &[Vec<&Run>],
+    g: &Geometry,
+    walls: &[Vec<[f64; 2]>],
+) -> String {
     let views: Vec<serde_json::Value> = views
         .iter()
         .filter_map(|v| {
@@ -377,11 +398,23 @@ fn animation_html_views(robot: &str, views: &[Vec<&Run>], g: &Geometry) -> Strin
             }))
         })
         .collect();
-    let data = serde_json::json!({
+    let mut data = serde_json::json!({
         "robot": robot,
         "radius": g.chassis_radius(),
         "views": views,
     });
+    if !walls.is_empty() {
+        let r4 = |x: f64| (x * 1e4).round() / 1e4;
+        data["walls"] = walls
+            .iter()
+            .map(|w| {
+                w.iter()
+                    .map(|p| serde_json::json!([r4(p[0]), r4(p[1])]))
+                    .collect()
+            })
+            .collect::<Vec<Vec<serde_json::Value>>>()
+            .into();
+    }
     // One pass over the template: neither value is searched for the other's marker (a
     // robot named `__DATA__` stays its name).
     let title = escape_html(&format!("{robot}: awr simulate"));
@@ -430,6 +463,8 @@ function draw(k) {
     ctx.fillStyle = '#000';
     ctx.fillText(view.title + '  t = ' + f0.t.toFixed(2) + ' s', 10, 18);
     line(ctx, view.layers[0].frames.map(g => P(g.ref)), '#999', 1);
+    (D.walls || []).forEach(w => { const q = w.map(P); ctx.fillStyle = '#bbb'; ctx.beginPath();
+      q.forEach((p, i) => i ? ctx.lineTo(p[0], p[1]) : ctx.moveTo(p[0], p[1])); ctx.closePath(); ctx.fill(); });
     view.layers.forEach((layer, li) => {
       const col = COLOURS[li % COLOURS.length];
       const f = layer.frames[Math.min(k, layer.frames.length - 1)];
@@ -691,7 +726,9 @@ fn thin(v: &[(f64, f64)]) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn series_panel<DB: DrawingBackend>(
+/// One panel of time series (`(label, [(t, y)])` per line) on a linear axis, as the
+/// simulator's figures draw them.
+pub fn series_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
     y_desc: &str,

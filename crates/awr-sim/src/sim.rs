@@ -104,6 +104,21 @@ pub struct Run {
 /// A joint within this distance of a position limit (rad, or m) has reached it.
 pub const LIMIT_REACHED: f64 = 1e-3;
 
+/// A reference other than the scenario's circle and sine schedule, for
+/// [`simulate_with`]: a planned trajectory (awr-plan's), with its own posture reference per
+/// posture joint and, for Scheme II, an extra null-space term (the gradient of a
+/// performance index).
+pub trait Reference {
+    /// Chassis reference pose `[x, y, ψ]` and its world rate at `t`.
+    fn pose(&self, t: f64) -> ([f64; 3], [f64; 3]);
+    /// Posture references and rates at `t`, one per posture joint (`Structure::posture`
+    /// order).
+    fn posture(&self, t: f64, eta: &mut [f64], eta_dot: &mut [f64]);
+    /// Scheme II: added to `Z = −∇V` at joint values `q` and time `t` (one entry per
+    /// joint); nothing by default.
+    fn z(&self, _q: &[f64], _t: f64, _z: &mut [f64]) {}
+}
+
 /// A joint reaching one of its position limits in a run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LimitHit {
@@ -218,6 +233,8 @@ struct Law<'a> {
     family: Family,
     /// Nonholonomic robots: the tracking frame and Kanayama's gains.
     tracking: Option<(TrackingFrame, KanayamaGains)>,
+    /// A reference replacing the scenario's ([`simulate_with`]).
+    custom: Option<&'a dyn Reference>,
 }
 
 impl Law<'_> {
@@ -225,12 +242,29 @@ impl Law<'_> {
     /// tracked robot the chassis pose whose tracking point follows the scenario's path
     /// facing along it (a feasible reference).
     fn reference(&self, t: f64) -> ([f64; 3], [f64; 3]) {
-        let (xi, xi_dot) = self.sc.reference(t);
+        let (xi, xi_dot) = match self.custom {
+            Some(r) => r.pose(t),
+            None => self.sc.reference(t),
+        };
         match self.tracking {
             None => (xi, xi_dot),
             Some((frame, _)) => {
                 let speed = (xi_dot[0] * xi_dot[0] + xi_dot[1] * xi_dot[1]).sqrt();
                 frame.chassis_reference(xi, speed, xi_dot[2])
+            }
+        }
+    }
+    /// Posture references and rates at `t`, one per posture joint.
+    fn posture(&self, t: f64, np: usize) -> (Vec<f64>, Vec<f64>) {
+        match self.custom {
+            Some(r) => {
+                let (mut eta, mut eta_dot) = (vec![0.0; np], vec![0.0; np]);
+                r.posture(t, &mut eta, &mut eta_dot);
+                (eta, eta_dot)
+            }
+            None => {
+                let (e, d) = self.sc.posture_reference(t);
+                (vec![e; np], vec![d; np])
             }
         }
     }
@@ -249,11 +283,12 @@ fn command(
         sc,
         family,
         tracking,
+        custom,
     } = *law;
     let n = s.q.len();
     let np = st.posture.len();
     let (xi_r, xi_r_dot) = law.reference(t);
-    let (eta_r, eta_r_dot) = sc.posture_reference(t);
+    let (eta_r, eta_r_dot) = law.posture(t, np);
     let sensed: [f64; 3] = std::array::from_fn(|i| s.pose[i] + pose_noise[i]);
     let xdot = match tracking {
         None => path_following(sc.gains.k_xi, sensed, xi_r, xi_r_dot),
@@ -263,13 +298,7 @@ fn command(
     Ok(match family {
         Family::Scheme1 => {
             let mut eta_dot = vec![0.0; np];
-            posture_regulation(
-                sc.gains.k_eta,
-                &eta,
-                &vec![eta_r; np],
-                &vec![eta_r_dot; np],
-                &mut eta_dot,
-            );
+            posture_regulation(sc.gains.k_eta, &eta, &eta_r, &eta_r_dot, &mut eta_dot);
             let input = StepInput {
                 eta_dot: &eta_dot,
                 ..StepInput::new(&s.q, &[], &xdot)
@@ -278,11 +307,14 @@ fn command(
         }
         Family::Scheme2 => {
             let mut z = vec![0.0; n];
-            awr_control::posture_gradient(st, &s.q, &vec![eta_r; np], sc.gains.k_v, &mut z);
+            awr_control::posture_gradient(st, &s.q, &eta_r, sc.gains.k_v, &mut z);
             if sc.gains.posture_feedforward {
-                for &c in st.posture {
-                    z[c] += eta_r_dot;
+                for (&c, d) in st.posture.iter().zip(&eta_r_dot) {
+                    z[c] += d;
                 }
+            }
+            if let Some(r) = custom {
+                r.z(&s.q, t, &mut z);
             }
             let input = StepInput {
                 z: &z,
@@ -337,6 +369,25 @@ pub fn simulate_on(
     sc: &Scenario,
     family: Family,
 ) -> Result<Run, SimError> {
+    simulate_with(
+        plant_, model, nominal, controller, geometry, sc, family, None,
+    )
+}
+
+/// [`simulate_on`] with the chassis and posture references (and Scheme II's extra
+/// null-space term) of `custom` instead of the scenario's path and posture schedule; the
+/// scenario still gives the step, gains, drives, noise and start pose.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_with(
+    plant_: &mut dyn Plant,
+    model: &dyn ConstraintSystem,
+    nominal: &dyn ConstraintSystem,
+    controller: &dyn Controller,
+    geometry: &Geometry,
+    sc: &Scenario,
+    family: Family,
+    custom: Option<&dyn Reference>,
+) -> Result<Run, SimError> {
     let plant = model;
     if !plant.planar() {
         return Err(SimError::NotPlanar(plant.name().to_string()));
@@ -345,9 +396,16 @@ pub fn simulate_on(
     let st = plant.structure();
     let n = d.joints;
     let mut q0 = vec![0.0; n];
-    let (eta0, _) = sc.posture_reference(0.0);
-    for &c in st.posture {
-        q0[c] = eta0;
+    let eta0 = match custom {
+        Some(r) => {
+            let (mut e, mut d) = (vec![0.0; st.posture.len()], vec![0.0; st.posture.len()]);
+            r.posture(0.0, &mut e, &mut d);
+            e
+        }
+        None => vec![sc.posture_reference(0.0).0; st.posture.len()],
+    };
+    for (&c, e) in st.posture.iter().zip(&eta0) {
+        q0[c] = *e;
     }
     plant_.reset(sc.start.pose, &q0)?;
     let mut pis: Vec<Pi> = st
@@ -380,6 +438,7 @@ pub fn simulate_on(
         sc,
         family,
         tracking: frame.map(|f| (f, sc.gains.kanayama(sc.speed()))),
+        custom,
     };
     // Odometry starts at the start pose (known) and integrates the encoder increments.
     let mut odometry = plant_.state().pose;
@@ -391,7 +450,7 @@ pub fn simulate_on(
     for k in 0..=steps {
         let t = k as f64 * sc.dt;
         let (xi_r, _) = law.reference(t);
-        let (eta_r, _) = sc.posture_reference(t);
+        let (eta_r, _) = law.posture(t, st.posture.len());
         // Sensing: the pose, optionally noisy (one draw per control step).
         let pose_noise: [f64; 3] = std::array::from_fn(|_| {
             if sc.noise.pose_sigma > 0.0 {
@@ -441,7 +500,7 @@ pub fn simulate_on(
         };
         let report = command(&law, &s, t, add3(pose_noise, offset), &mut out)?;
         // A non-finite reference or command ends the run as a non-finite state does.
-        if !(xi_r.iter().chain(&out).all(|x| x.is_finite()) && eta_r.is_finite()) {
+        if !xi_r.iter().chain(&out).chain(&eta_r).all(|x| x.is_finite()) {
             return Err(SimError::Diverged(t));
         }
         cmd.copy_from_slice(&out);
@@ -459,7 +518,7 @@ pub fn simulate_on(
             q: s.q.clone(),
             qdot: m.rates,
             qdot_cmd: cmd.clone(),
-            posture_error: eta.iter().map(|e| e - eta_r).collect(),
+            posture_error: eta.iter().zip(&eta_r).map(|(e, r)| e - r).collect(),
             slip: m.slip,
             residual,
             wheel_slip: m.wheel_slip,

@@ -1,0 +1,105 @@
+//! `awr plan`: the doorway run's figures read from its summary.json (clearance kept,
+//! margin above the best fixed posture's, path tracked), the trajectory CSV's columns, and
+//! a robot with nothing to plan.
+
+use crate::common::{awr, read_csv};
+
+fn summary(dir: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn the_doorway_plan_keeps_clear_and_beats_the_best_fixed_posture() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("doorway");
+    let r = awr(&[
+        "plan",
+        "robots/roamer.yaml",
+        "--scenario",
+        "scenarios/doorway.yaml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    let s = summary(&out);
+    let need = s["clearance_required_m"].as_f64().unwrap();
+    assert_eq!(need, 0.03);
+    let fixed = s["best_fixed_margin_m"].as_f64().unwrap();
+    let run = &s["kinematic"];
+    let clearance = run["min_clearance_m"].as_f64().unwrap();
+    let margin = run["min_stability_margin_m"].as_f64().unwrap();
+    let rms = run["path_rms_m"].as_f64().unwrap();
+    assert!(clearance >= need, "clearance {clearance} < {need}");
+    assert!(margin > 0.0, "margin {margin}");
+    assert!(
+        margin >= 1.2 * fixed,
+        "margin {margin} vs best fixed {fixed}"
+    );
+    assert!(rms < 1e-3, "path RMS {rms}");
+    // The best fixed posture fits (it is the comparison the target names) and the plan
+    // bends the hips: a fixed posture would not have been enough.
+    assert!(s["best_fixed_min_clearance_m"].as_f64().unwrap() >= need);
+    let (header, rows) = read_csv(&out.join("posture.csv"));
+    assert_eq!(
+        header,
+        ["t", "x", "y", "heading", "hip_1", "hip_2", "hip_3"]
+    );
+    let hip2: Vec<f64> = rows.iter().map(|r| r[5].parse().unwrap()).collect();
+    let span = hip2.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - hip2.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(span > 0.3, "hip_2 moves {span} rad");
+    for f in [
+        "footprint.svg",
+        "margin.svg",
+        "posture.svg",
+        "animation.html",
+        "run_kinematic.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let html = std::fs::read_to_string(out.join("animation.html")).unwrap();
+    assert!(html.contains("\"walls\""));
+}
+
+#[test]
+fn a_robot_without_posture_joints_has_nothing_to_plan() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = awr(&[
+        "plan",
+        "robots/swerve.yaml",
+        "--scenario",
+        "scenarios/doorway.yaml",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("no posture joints"), "{}", r.stderr);
+    assert!(r.stderr.contains("nothing to plan"), "{}", r.stderr);
+}
+
+#[test]
+fn a_bad_planning_scenario_names_its_keys_and_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.yaml");
+    let text = std::fs::read_to_string("scenarios/doorway.yaml")
+        .unwrap()
+        .replace("clearance: 0.03", "clearance: -1")
+        .replace("speed: 0.3 ", "speed: .nan ");
+    std::fs::write(&bad, text).unwrap();
+    let r = awr(&[
+        "plan",
+        "robots/roamer.yaml",
+        "--scenario",
+        bad.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("clearance must be in [0, 10] m"),
+        "{}",
+        r.stderr
+    );
+    assert!(r.stderr.contains("path.speed must be"), "{}", r.stderr);
+    assert!(r.stderr.contains("bad.yaml:"), "{}", r.stderr);
+}
