@@ -118,6 +118,11 @@ impl<'a> Context<'a> {
                 if !hi.is_finite() {
                     hi = std::f64::consts::PI;
                 }
+                // Kept off the limits themselves, where the controller's limit keeping
+                // would take over from the plan: 2 % of the range in from each.
+                let inset = 0.02 * (hi - lo);
+                lo += inset;
+                hi -= inset;
                 if let Some([a, b]) = sc.plan.range {
                     lo = lo.max(a);
                     hi = hi.min(b);
