@@ -104,6 +104,21 @@ pub struct Run {
 /// A joint within this distance of a position limit (rad, or m) has reached it.
 pub const LIMIT_REACHED: f64 = 1e-3;
 
+/// A reference other than the scenario's circle and sine schedule, for
+/// [`simulate_with`]: a planned trajectory (awr-plan's), with its own posture reference per
+/// posture joint and, for Scheme II, an extra null-space term (the gradient of a
+/// performance index).
+pub trait Reference {
+    /// Chassis reference pose `[x, y, ψ]` and its world rate at `t`.
+    fn pose(&self, t: f64) -> ([f64; 3], [f64; 3]);
+    /// Posture references and rates at `t`, one per posture joint (`Structure::posture`
+    /// order).
+    fn posture(&self, t: f64, eta: &mut [f64], eta_dot: &mut [f64]);
+    /// Scheme II: added to `Z = −∇V` at joint values `q` and time `t` (one entry per
+    /// joint); nothing by default.
+    fn z(&self, _q: &[f64], _t: f64, _z: &mut [f64]) {}
+}
+
 /// A joint reaching one of its position limits in a run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LimitHit {
@@ -226,11 +241,19 @@ struct Law<'a> {
         &'a std::cell::RefCell<crate::drive::SimDrive>,
         &'a dyn ConstraintSystem,
     )>,
+    /// A reference replacing the scenario's ([`simulate_with`]).
+    custom: Option<&'a dyn Reference>,
 }
 
 impl Law<'_> {
     /// The posture references and rates at `t`, one per posture joint.
     fn posture(&self, t: f64) -> (Vec<f64>, Vec<f64>) {
+        if let Some(r) = self.custom {
+            let np = self.posture_columns.len();
+            let (mut eta, mut eta_dot) = (vec![0.0; np], vec![0.0; np]);
+            r.posture(t, &mut eta, &mut eta_dot);
+            return (eta, eta_dot);
+        }
         self.posture_columns
             .iter()
             .map(|&c| self.sc.posture_reference_of(t, c))
@@ -240,7 +263,10 @@ impl Law<'_> {
     /// tracked robot the chassis pose whose tracking point follows the scenario's path
     /// facing along it (a feasible reference).
     fn reference(&self, t: f64) -> ([f64; 3], [f64; 3]) {
-        let (xi, xi_dot) = self.sc.reference(t);
+        let (xi, xi_dot) = match self.custom {
+            Some(r) => r.pose(t),
+            None => self.sc.reference(t),
+        };
         match self.tracking {
             None => (xi, xi_dot),
             Some((frame, _)) => {
@@ -277,6 +303,7 @@ fn command(
         sc,
         family,
         tracking,
+        custom,
         ..
     } = *law;
     let n = s.q.len();
@@ -306,6 +333,9 @@ fn command(
                 for (&c, rate) in st.posture.iter().zip(&eta_r_dot) {
                     z[c] += rate;
                 }
+            }
+            if let Some(r) = custom {
+                r.z(&s.q, t, &mut z);
             }
             let input = StepInput {
                 z: &z,
@@ -360,6 +390,25 @@ pub fn simulate_on(
     sc: &Scenario,
     family: Family,
 ) -> Result<Run, SimError> {
+    simulate_with(
+        plant_, model, nominal, controller, geometry, sc, family, None,
+    )
+}
+
+/// [`simulate_on`] with the chassis and posture references (and Scheme II's extra
+/// null-space term) of `custom` instead of the scenario's path and posture schedule; the
+/// scenario still gives the step, gains, drives, noise and start pose.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_with(
+    plant_: &mut dyn Plant,
+    model: &dyn ConstraintSystem,
+    nominal: &dyn ConstraintSystem,
+    controller: &dyn Controller,
+    geometry: &Geometry,
+    sc: &Scenario,
+    family: Family,
+    custom: Option<&dyn Reference>,
+) -> Result<Run, SimError> {
     let plant = model;
     if !plant.planar() {
         return Err(SimError::NotPlanar(plant.name().to_string()));
@@ -370,8 +419,19 @@ pub fn simulate_on(
     let mut q0 = vec![0.0; n];
     let posture_names: Vec<&str> = st.posture.iter().map(|&c| plant.joint_name(c)).collect();
     let posture_columns = sc.posture_columns(&posture_names);
-    for (&c, &column) in st.posture.iter().zip(&posture_columns) {
-        q0[c] = sc.posture_reference_of(0.0, column).0;
+    let eta0 = match custom {
+        Some(r) => {
+            let (mut e, mut d) = (vec![0.0; st.posture.len()], vec![0.0; st.posture.len()]);
+            r.posture(0.0, &mut e, &mut d);
+            e
+        }
+        None => posture_columns
+            .iter()
+            .map(|&c| sc.posture_reference_of(0.0, c).0)
+            .collect(),
+    };
+    for (&c, e) in st.posture.iter().zip(&eta0) {
+        q0[c] = *e;
     }
     plant_.reset(sc.start.pose, &q0)?;
     let mut pis: Vec<Pi> = st
@@ -412,6 +472,7 @@ pub fn simulate_on(
         tracking: frame.map(|f| (f, sc.gains.kanayama(sc.speed()))),
         posture_columns,
         drive: drive.as_ref().map(|d| (d, nominal)),
+        custom,
     };
     // Odometry starts at the start pose (known) and integrates the encoder increments.
     let mut odometry = plant_.state().pose;
