@@ -510,52 +510,14 @@ fn load_options_given(load: &LoadArgs) -> bool {
         && load.package_paths.is_empty())
 }
 
-/// The built-in robot the file at `path` is, decided by content only, never by how the
-/// path is spelled (an edited `robots/roamer.yaml`, or another project's file of that name,
-/// is no built-in robot): no loading option given, the file's text is exactly the text the
-/// module was generated from, and the module has the loaded robot's names, sizes and
-/// structure (posture joints, rate limits, families, steering) and equals its interpreted
-/// `P`, `Q` to 1e-12 at a few configurations (so a copy without the overlay beside it, or
-/// with another one, or with other meshes, is not taken for the built-in robot either).
+/// The built-in robot the file at `path` is ([`awr_run::builtin_for`]): none when a loading
+/// option was given.
 fn builtin_for(
     path: &std::path::Path,
     robot: &Robot,
     load: &LoadArgs,
 ) -> Option<&'static awr_robots::Builtin> {
-    if load_options_given(load) {
-        return None;
-    }
-    let text = std::fs::read_to_string(path).ok()?;
-    let numeric = awr_kin::NumericModel::new(robot);
-    awr_robots::BUILTIN.iter().find(|b| {
-        if b.text != text {
-            return false;
-        }
-        let generated = (b.make)();
-        let d = numeric.dims();
-        if generated.dims() != d
-            || generated.planar() != numeric.planar()
-            || generated.structure() != numeric.structure()
-            || (0..d.joints).any(|j| generated.joint_name(j) != numeric.joint_name(j))
-        {
-            return false;
-        }
-        let (mut p0, mut q0) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
-        let (mut p1, mut q1) = (p0.clone(), q0.clone());
-        (0..3).all(|k| {
-            let q: Vec<f64> = (0..d.joints)
-                .map(|j| 0.37 * (j as f64 + 1.0) - 0.8 * k as f64)
-                .collect();
-            let g: Vec<f64> = (0..d.wheels).map(|w| 0.05 * (w + k) as f64).collect();
-            generated.eval_into(&q, &g, &mut p0, &mut q0).is_ok()
-                && numeric.eval_into(&q, &g, &mut p1, &mut q1).is_ok()
-                && p0
-                    .iter()
-                    .chain(&q0)
-                    .zip(p1.iter().chain(&q1))
-                    .all(|(a, b)| (a - b).abs() <= 1e-12)
-        })
-    })
+    awr_run::builtin_for(path, robot, load_options_given(load))
 }
 
 /// A description's path free of machine paths: relative to the current directory when the
@@ -660,6 +622,15 @@ pub enum FeedbackArg {
     Odometry,
 }
 
+impl From<awr_run::RunError> for Failure {
+    fn from(e: awr_run::RunError) -> Failure {
+        match e {
+            awr_run::RunError::Input(e) => Failure::Input(e),
+            awr_run::RunError::Usage(m) => Failure::Usage(m),
+        }
+    }
+}
+
 // One argument per `awr simulate` option.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
@@ -688,298 +659,82 @@ pub fn simulate(
             (r, b)
         }
         None => {
-            let b = awr_robots::builtin("robots/roamer.yaml").ok_or_else(|| {
-                Failure::input("robots/roamer.yaml", "built-in robot", "is missing")
-            })?;
-            let r = awr_model::load_yaml_str(b.source, b.text).map_err(Failure::from)?;
+            let (r, b) = awr_run::paper_robot()?;
             (r, Some(b))
         }
     };
-    let numeric = awr_kin::NumericModel::new(&robot);
-    let generic = awr_control::GenericController::new(&numeric);
-    let generated = builtin.filter(|_| !interpreted);
-    let (gen_sys, gen_ctl) = match generated {
-        Some(b) => (Some((b.make)()), Some((b.controller)())),
-        None => (None, None),
-    };
-    let model: &dyn ConstraintSystem = gen_sys.as_deref().unwrap_or(&numeric);
-    let controller: &dyn awr_core::Controller = gen_ctl.as_deref().unwrap_or(&generic);
-    let model_kind = if generated.is_some() {
-        "generated"
-    } else {
-        "interpreted"
-    };
-    if !robot.is_planar() {
-        // The rover loop: its own two controllers on the plant's true pose; every flag it
-        // cannot apply is refused, never dropped.
-        let refuse = |flag: &str, why: &str| -> Result<(), Failure> {
-            Err(Failure::Usage(format!(
-                "{flag}: {} is spatial: {why}",
-                robot.file
-            )))
-        };
-        let controllers = "the rover loop compares its own two controllers, naive and spatial \
-                           (docs/simulation.md), not the planar families";
-        if !family_args.is_empty() {
-            return refuse("--family", controllers);
-        }
-        if scheme.is_some() {
-            return refuse("--scheme", controllers);
-        }
-        if matches!(feedback_arg, Some(FeedbackArg::Odometry)) {
-            return refuse(
-                "--feedback odometry",
-                "the rover loop feeds its controllers the plant's true pose (awr has no spatial odometry)",
-            );
-        }
-        if !sweep_specs.is_empty() {
-            return refuse("--sweep", "sweeps run the planar simulator's rapier plant");
-        }
-        return simulate_rover(&robot, model, model_kind, scenario, out_dir, plant_arg);
-    }
-    // The families: --family, else --scheme, else the robot's defaults.
-    let mut families = Vec::new();
-    for &FamilyArg(f) in family_args {
-        if !families.contains(&f) {
-            families.push(f);
-        }
-    }
-    if let Some(s) = scheme {
+    use awr_sim::PlantChoice;
+    let mut req = awr_run::Request::new(&robot, builtin);
+    req.interpreted = interpreted;
+    req.paper_run = robot_path.is_none();
+    req.families = family_args.iter().map(|&FamilyArg(f)| f).collect();
+    req.scheme = scheme.map(|s| {
         use awr_core::Family::{Scheme1, Scheme2};
-        families.extend(match s {
+        match s {
             SchemeArg::One => vec![Scheme1],
             SchemeArg::Two => vec![Scheme2],
             SchemeArg::Both => vec![Scheme1, Scheme2],
-        });
-    }
-    if families.is_empty() {
-        families = awr_sim::default_families(&numeric);
-        // The paper run (no robot named) is the paper's two schemes.
-        if robot_path.is_none() {
-            families.retain(|f| matches!(f, awr_core::Family::Scheme1 | awr_core::Family::Scheme2));
         }
+    });
+    if let Some(p) = scenario {
+        req.scenario = awr_run::ScenarioSource::File(p);
     }
-    if families.is_empty() {
-        let why: Vec<String> = awr_core::Family::ALL
-            .iter()
-            .filter_map(|&f| numeric.applicability(f).err())
-            .map(|why| why.to_string())
-            .collect();
-        return Err(Failure::input(
-            &robot.file,
-            "controller",
-            format!(
-                "no controller family applies to this robot:\n  {}",
-                why.join("\n  ")
-            ),
-        ));
-    }
-    let mut sc = match scenario {
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| Failure::input(&p.display().to_string(), "scenario", e))?;
-            let sc =
-                awr_sim::Scenario::parse(&p.to_string_lossy(), &text).map_err(Failure::from)?;
-            for w in sc.warnings() {
-                eprintln!("warning: {}: scenario: {w}", p.display());
-            }
-            sc
+    req.feedback = feedback_arg.map(|f| match f {
+        FeedbackArg::Truth => awr_sim::Feedback::Truth,
+        FeedbackArg::Odometry => awr_sim::Feedback::Odometry,
+    });
+    req.plants = plant_arg.map(|p| match p {
+        PlantArg::Kinematic => vec![PlantChoice::Kinematic],
+        PlantArg::Rapier => vec![PlantChoice::Rapier],
+        PlantArg::Both => vec![PlantChoice::Kinematic, PlantChoice::Rapier],
+    });
+    req.sweeps = sweep_specs.to_vec();
+    req.targets = targets;
+    let outcome = awr_run::simulate(&req, &mut |m| eprintln!("{m}"))?;
+    let model_kind = outcome.model_kind;
+    let targets = &req.targets;
+    let (sc, plants, runs, geometry) = match outcome.kind {
+        awr_run::OutcomeKind::Rover { scenario, plants } => {
+            return print_rover(&robot, model_kind, &scenario, &plants, out_dir);
         }
-        None => awr_sim::default_scenario(&robot, &numeric, families[0]).map_err(Failure::from)?,
-    };
-    let undrivable =
-        awr_sim::undrivable_twists(&robot, &numeric, &vec![0.0; numeric.dims().joints]);
-    if undrivable > 0 {
-        eprintln!(
-            "warning: {}: the actuators cannot produce {undrivable} of the chassis motions the wheels allow (`awr analyze` names them under \"drivable motions\"): a path that needs them is not followed",
-            robot.file
-        );
-    }
-    match feedback_arg {
-        Some(FeedbackArg::Truth) => sc.feedback = awr_sim::Feedback::Truth,
-        Some(FeedbackArg::Odometry) => sc.feedback = awr_sim::Feedback::Odometry,
-        None => {}
-    }
-    let plant_robot = sc.plant_robot(&robot);
-    let plant_numeric = awr_kin::NumericModel::new(&plant_robot);
-    let plant: &dyn ConstraintSystem = if sc.wheel_radius_error == 0.0 {
-        model
-    } else {
-        &plant_numeric
-    };
-    let geometry = awr_sim::Geometry::new(&robot);
-    let sweeps = sweep_specs
-        .iter()
-        .map(|s| {
-            awr_sim::sweep::Sweep::parse(s).map_err(|e| Failure::Usage(format!("--sweep {e}")))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    // One set of files per key: a key given twice would overwrite its first sweep's.
-    for (i, sw) in sweeps.iter().enumerate() {
-        if sweeps[..i].iter().any(|o| o.key == sw.key) {
-            return Err(Failure::Usage(format!(
-                "--sweep: `{}` is swept twice; give all its values in one --sweep {}=V1,V2,…",
-                sw.key.name(),
-                sw.key.name()
-            )));
-        }
-    }
-    use awr_sim::PlantChoice;
-    let plants = match plant_arg {
-        Some(PlantArg::Kinematic) => vec![PlantChoice::Kinematic],
-        Some(PlantArg::Rapier) => vec![PlantChoice::Rapier],
-        Some(PlantArg::Both) => vec![PlantChoice::Kinematic, PlantChoice::Rapier],
-        None => vec![sc.plant],
-    };
-    // Every family on one plant, under the scenario `sc`.
-    let run_on = |sc: &awr_sim::Scenario,
-                  choice: PlantChoice|
-     -> Result<Vec<awr_sim::Run>, Failure> {
-        let mut physical = match choice {
-            PlantChoice::Kinematic => None,
-            PlantChoice::Rapier => Some(
-                awr_physics::RapierPlant::new(
-                    &plant_robot,
-                    &awr_physics::PhysicsOptions::from_scenario(sc),
-                )
-                .map_err(Failure::from)?,
-            ),
-        };
-        let mut runs = Vec::new();
-        for &f in &families {
-            let result = match physical.as_mut() {
-                None => awr_sim::simulate_on(
-                    &mut awr_sim::KinematicPlant::new(plant, sc),
-                    plant,
-                    model,
-                    controller,
-                    &geometry,
-                    sc,
-                    f,
-                ),
-                Some(p) => awr_sim::simulate_on(p, plant, model, controller, &geometry, sc, f),
-            };
-            let run = result.map_err(|e| {
-                // A family that does not apply: the derivation's check says why.
-                let why = match e {
-                    awr_sim::SimError::Control(awr_core::ControlError::NotApplicable(f)) => numeric
-                        .applicability(f)
-                        .err()
-                        .map_or_else(|| e.to_string(), |why| why.to_string()),
-                    e => e.to_string(),
-                };
-                Failure::input(&robot.file, "controller", why)
-            })?;
-            runs.push(run);
-        }
-        let efforts = physical.as_ref().map_or(&[][..], |p| p.efforts());
-        awr_sim::verdict::judge_all(&mut runs, sc.transient, &targets, efforts);
-        Ok(runs)
-    };
-    if !sweeps.is_empty() {
-        if matches!(plant_arg, Some(PlantArg::Kinematic)) {
-            return Err(Failure::Usage(
-                "--sweep varies the rapier plant's physics settings: it cannot run with --plant kinematic".into(),
-            ));
-        }
-        // Every value is checked before anything runs.
-        let swedish = robot
-            .wheels
-            .iter()
-            .any(|w| w.kind != awr_model::WheelKind::Conventional);
-        let mut scenarios = Vec::new();
-        for sw in &sweeps {
-            use awr_sim::sweep::SweepKey;
-            if swedish
-                && matches!(
-                    sw.key,
-                    SweepKey::Substeps | SweepKey::SolverIterations | SweepKey::PgsIterations
-                )
-            {
-                eprintln!(
-                    "warning: --sweep {}: {} has Swedish wheels, for which the rapier plant runs at least {} substeps and {} solver iterations of one Gauss–Seidel sweep: values below those change nothing",
-                    sw.key.name(),
-                    robot.file,
-                    awr_physics::SWEDISH_SUBSTEPS,
-                    awr_physics::SWEDISH_SOLVER_ITERATIONS
-                );
-            }
-            let mut per = Vec::new();
-            for &v in &sw.values {
-                per.push(
-                    sw.key
-                        .apply(&sc, v)
-                        .map_err(|e| Failure::Usage(format!("--sweep {e}")))?,
-                );
-            }
-            scenarios.push(per);
-        }
-        let reference = run_on(&sc, PlantChoice::Kinematic)?;
-        // The paper run's targets, drawn for the paper scenario on a robot with posture
-        // joints (the ROAMeR's).
-        let targets = !numeric.structure().posture.is_empty() && sc.name == "paper-circle";
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "{} ({}, {model_kind} model) on scenario `{}`, {} s, dt = {} s: sweeps on the rapier plant (metrics after t = {} s)",
-            robot.name, robot.file, sc.name, sc.duration, sc.dt, sc.transient
-        );
-        let mut files = Vec::new();
-        for (sw, per) in sweeps.iter().zip(&scenarios) {
-            let mut points = Vec::new();
-            for (&v, scv) in sw.values.iter().zip(per) {
-                for run in run_on(scv, PlantChoice::Rapier)? {
-                    let m = run.summary(sc.transient);
-                    eprintln!(
-                        "sweep {}: {}: path RMS {:.4} mm, slip max {:.3e} m/s",
-                        sw.key.setting(v),
-                        run.family.name(),
-                        m.path_rms_m * 1e3,
-                        m.slip_max_after_transient
-                    );
-                    points.push(awr_sim::sweep::SweepPoint {
-                        value: Some(v),
-                        plant: run.plant,
-                        family: run.family,
-                        summary: m,
-                    });
-                }
-            }
-            for run in &reference {
-                points.push(awr_sim::sweep::SweepPoint {
-                    value: None,
-                    plant: run.plant,
-                    family: run.family,
-                    summary: run.summary(sc.transient),
-                });
-            }
-            let title = format!(
-                "{} on `{}`: {} swept on the rapier plant (the kinematic plant dashed)",
-                robot.name,
-                sc.name,
-                sw.key.title()
+        awr_run::OutcomeKind::Sweeps {
+            scenario: sc,
+            sweeps,
+            draws_targets,
+        } => {
+            let mut s = String::new();
+            let _ = writeln!(
+                s,
+                "{} ({}, {model_kind} model) on scenario `{}`, {} s, dt = {} s: sweeps on the rapier plant (metrics after t = {} s)",
+                robot.name, robot.file, sc.name, sc.duration, sc.dt, sc.transient
             );
-            files.extend(
-                awr_sim::sweep::write(out_dir, &title, sw.key, &points, targets)
-                    .map_err(Failure::from)?,
-            );
-            let _ = writeln!(s, "\n{}", awr_sim::sweep::table(sw.key, &points));
+            let mut files = Vec::new();
+            for (sw, points) in &sweeps {
+                let title = format!(
+                    "{} on `{}`: {} swept on the rapier plant (the kinematic plant dashed)",
+                    robot.name,
+                    sc.name,
+                    sw.key.title()
+                );
+                files.extend(
+                    awr_sim::sweep::write(out_dir, &title, sw.key, points, draws_targets)
+                        .map_err(Failure::from)?,
+                );
+                let _ = writeln!(s, "\n{}", awr_sim::sweep::table(sw.key, points));
+            }
+            let _ = writeln!(s, "wrote {}:", out_dir.display());
+            for f in files {
+                let _ = writeln!(s, "  {}", f.display());
+            }
+            return out(&s);
         }
-        let _ = writeln!(s, "wrote {}:", out_dir.display());
-        for f in files {
-            let _ = writeln!(s, "  {}", f.display());
-        }
-        return out(&s);
-    }
-    if plants.contains(&PlantChoice::Rapier) {
-        for w in awr_physics::physical_warnings(&plant_robot) {
-            eprintln!("warning: {}: {w}", robot.file);
-        }
-    }
-    let mut runs = Vec::new();
-    for &choice in &plants {
-        runs.extend(run_on(&sc, choice)?);
-    }
+        awr_run::OutcomeKind::Planar {
+            scenario,
+            plants,
+            runs,
+            geometry,
+        } => (scenario, plants, runs, geometry),
+    };
     let files = if plants.len() > 1 {
         awr_sim::output::write_comparison(
             out_dir,
@@ -1059,7 +814,7 @@ pub fn simulate(
             let _ = writeln!(s, "{} plant:", choice.key());
         }
         let _ = writeln!(s, "{}", awr_sim::output::summary_table(&own, sc.transient));
-        let _ = writeln!(s, "{}", verdict_lines(&own, &targets));
+        let _ = writeln!(s, "{}", verdict_lines(&own, targets));
         let drift: Vec<String> = own
             .iter()
             .map(|r| {
@@ -1125,61 +880,26 @@ fn verdict_lines(runs: &[awr_sim::Run], targets: &awr_sim::verdict::Targets) -> 
     s
 }
 
-/// `awr simulate` of a spatial robot: the rough-ground scenario (default
-/// `scenarios/rover-terrain.yaml`), the naive and the spatial controller, on the kinematic
-/// rover plant (default), on rapier (the terrain a heightfield) or both (`DIR/kinematic/`,
-/// `DIR/rapier/`).
-fn simulate_rover(
+/// The report of `awr simulate` of a spatial robot (the rover loop [`awr_run::simulate`]
+/// ran: the naive and the spatial controller on each plant): each plant's files written
+/// into `out_dir` (`DIR/kinematic/`, `DIR/rapier/` for both) and its table printed.
+fn print_rover(
     robot: &Robot,
-    sys: &dyn ConstraintSystem,
     model_kind: &str,
-    scenario: Option<&std::path::Path>,
+    sc: &awr_sim::rover::RoverScenario,
+    plants: &[(awr_sim::PlantChoice, Vec<awr_sim::rover::RoverRun>)],
     out_dir: &std::path::Path,
-    plant_arg: Option<PlantArg>,
 ) -> Result<(), Failure> {
-    use awr_sim::rover::{
-        KinematicRover, RoverController, RoverPlant, RoverScenario, simulate_rover_on,
-    };
-    let sc = match scenario {
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| Failure::input(&p.display().to_string(), "scenario", e))?;
-            RoverScenario::parse(&p.to_string_lossy(), &text).map_err(Failure::from)?
-        }
-        None => RoverScenario::shipped(),
-    };
     use awr_sim::PlantChoice;
-    let plants: &[PlantChoice] = match plant_arg {
-        None | Some(PlantArg::Kinematic) => &[PlantChoice::Kinematic],
-        Some(PlantArg::Rapier) => &[PlantChoice::Rapier],
-        Some(PlantArg::Both) => &[PlantChoice::Kinematic, PlantChoice::Rapier],
-    };
     let mut s = String::new();
-    for &kind in plants {
+    for (kind, runs) in plants {
+        let kind = *kind;
         let dir = if plants.len() > 1 {
             out_dir.join(kind.key())
         } else {
             out_dir.to_path_buf()
         };
-        let mut runs = Vec::new();
-        for c in [RoverController::Naive, RoverController::Spatial] {
-            let mut plant: Box<dyn RoverPlant> = if kind == PlantChoice::Rapier {
-                Box::new(
-                    awr_physics::rover::RapierRover::new(
-                        robot,
-                        &awr_physics::PhysicsOptions::default(),
-                        &sc,
-                    )
-                    .map_err(Failure::from)?,
-                )
-            } else {
-                Box::new(KinematicRover::new(robot, sys, &sc))
-            };
-            let run = simulate_rover_on(robot, sys, &sc, c, plant.as_mut())
-                .map_err(|e| Failure::input(&robot.file, "simulate", e))?;
-            runs.push(run);
-        }
-        let files = awr_sim::output::write_rover(&dir, &robot.name, &sc, kind, &runs)
+        let files = awr_sim::output::write_rover(&dir, &robot.name, sc, kind, runs)
             .map_err(Failure::from)?;
         let _ = writeln!(
             s,
@@ -1197,7 +917,7 @@ fn simulate_rover(
             "progress",
             "gap max"
         );
-        for r in &runs {
+        for r in runs {
             let m = r.summary(sc.transient);
             let _ = writeln!(
                 s,

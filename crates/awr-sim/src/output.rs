@@ -64,12 +64,19 @@ pub fn csv_header(run: &Run) -> Vec<String> {
     h
 }
 
-/// The CSV text of a run (RFC 4180: a name with a comma or a quote is quoted).
-pub fn csv(run: &Run) -> Result<String, csv::Error> {
-    let mut rows = vec![csv_header(run)];
+/// Every CSV column of a run ([`csv_header`]'s names, in its order) and its values, one
+/// per sample, unrounded (`damped`, `scaled` as 0 or 1).
+pub fn columns(run: &Run) -> Vec<(String, Vec<f64>)> {
+    let header = csv_header(run);
+    let mut values: Vec<Vec<f64>> = vec![Vec::with_capacity(run.samples.len()); header.len()];
     for s in &run.samples {
-        let mut row: Vec<String> = vec![format!("{:.4}", s.t)];
-        let mut push = |x: f64| row.push(format!("{x:.9e}"));
+        let mut c = values.iter_mut();
+        let mut push = |x: f64| {
+            if let Some(col) = c.next() {
+                col.push(x);
+            }
+        };
+        push(s.t);
         s.pose.iter().chain(&s.reference).for_each(|&x| push(x));
         push(s.path_error);
         push(s.heading_error);
@@ -94,8 +101,28 @@ pub fn csv(run: &Run) -> Result<String, csv::Error> {
             .iter()
             .chain(&s.contact_sides)
             .for_each(|&x| push(x));
-        row.push((s.damped as u8).to_string());
-        row.push((s.scaled as u8).to_string());
+        push(f64::from(u8::from(s.damped)));
+        push(f64::from(u8::from(s.scaled)));
+    }
+    header.into_iter().zip(values).collect()
+}
+
+/// The CSV text of a run (RFC 4180: a name with a comma or a quote is quoted): the
+/// [`columns`], time to 0.1 ms, the flags as 0 or 1, every other value to ten digits.
+pub fn csv(run: &Run) -> Result<String, csv::Error> {
+    let cols = columns(run);
+    let mut rows = vec![csv_header(run)];
+    let last = cols.len().saturating_sub(2);
+    for i in 0..run.samples.len() {
+        let row: Vec<String> = cols
+            .iter()
+            .enumerate()
+            .map(|(k, (_, v))| match k {
+                0 => format!("{:.4}", v[i]),
+                k if k >= last => format!("{}", v[i] as u8),
+                _ => format!("{:.9e}", v[i]),
+            })
+            .collect();
         rows.push(row);
     }
     csv_text(&rows)
@@ -195,6 +222,30 @@ fn write_summary(
     Ok(p)
 }
 
+/// The `summary.json` object of the runs of one plant (what [`write_all`] writes): the
+/// robot, scenario, plant, feedback and transient, then each run's summary under its
+/// family's name. `dir` names the directory in an error.
+pub fn summary(
+    robot: &str,
+    scenario: &str,
+    transient: f64,
+    runs: &[Run],
+    dir: &Path,
+) -> Result<serde_json::Map<String, serde_json::Value>, awr_model::Diagnostic> {
+    let mut summary = serde_json::Map::new();
+    summary.insert("robot".into(), robot.into());
+    summary.insert("scenario".into(), scenario.into());
+    let plant = runs.first().map_or("kinematic", |r| r.plant.key());
+    summary.insert("plant".into(), plant.into());
+    let feedback = runs.first().map_or("truth", |r| r.feedback.key());
+    summary.insert("feedback".into(), feedback.into());
+    summary.insert("transient_s".into(), transient.into());
+    for run in runs {
+        summary.insert(run.family.name().into(), run_summary(run, transient, dir)?);
+    }
+    Ok(summary)
+}
+
 /// Write everything into `dir`; returns the files written.
 pub fn write_all(
     dir: &Path,
@@ -206,20 +257,12 @@ pub fn write_all(
 ) -> Result<Vec<PathBuf>, awr_model::Diagnostic> {
     std::fs::create_dir_all(dir).map_err(err(dir))?;
     let mut files = Vec::new();
-    let mut summary = serde_json::Map::new();
-    summary.insert("robot".into(), robot.into());
-    summary.insert("scenario".into(), scenario.into());
-    let plant = runs.first().map_or("kinematic", |r| r.plant.key());
-    summary.insert("plant".into(), plant.into());
-    let feedback = runs.first().map_or("truth", |r| r.feedback.key());
-    summary.insert("feedback".into(), feedback.into());
-    summary.insert("transient_s".into(), transient.into());
+    let summary = summary(robot, scenario, transient, runs, dir)?;
     for run in runs {
         let key = run.family.name();
         let p = dir.join(format!("{key}.csv"));
         std::fs::write(&p, csv(run).map_err(err(&p))?).map_err(err(&p))?;
         files.push(p);
-        summary.insert(key.into(), run_summary(run, transient, dir)?);
         let p = dir.join(format!("path_{key}.svg"));
         path_plot(&p, run, geometry).map_err(err(&p))?;
         files.push(p);
