@@ -1,0 +1,630 @@
+//! The `awr` Python module: a robot loaded from URDF or YAML ([`Robot`]), its constraint
+//! matrices `P`, `Q` as numpy arrays (one configuration or a batch computed with the GIL
+//! released), the derivation, generated code, the analysis, a controller, and
+//! [`simulate`](simulate::simulate) (awr-run's orchestration, the code `awr simulate` runs).
+//! Errors are Python exceptions carrying the CLI's diagnostics (file, element, line).
+
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+mod simulate;
+
+pyo3::create_exception!(
+    awr,
+    AwrError,
+    PyException,
+    "Every error awr raises: its `diagnostics` list the CLI's diagnostics."
+);
+pyo3::create_exception!(
+    awr,
+    LoadError,
+    AwrError,
+    "Bad input: a description, scenario or value is wrong (file, element, line in `diagnostics`)."
+);
+pyo3::create_exception!(
+    awr,
+    UsageError,
+    AwrError,
+    "Bad usage: an argument is wrong (the CLI's exit code 2)."
+);
+
+/// A `LoadError` carrying every diagnostic of `e` (each a dict: severity, file, line,
+/// element, message, help) and, as its message, the CLI's rendering.
+pub(crate) fn load_error(py: Python<'_>, e: &awr_model::LoadErrors) -> PyErr {
+    let err = LoadError::new_err(e.to_string());
+    let list = PyList::empty(py);
+    for d in &e.diagnostics {
+        let item = PyDict::new(py);
+        let fill = || -> PyResult<()> {
+            let severity = match d.severity {
+                awr_model::Severity::Error => "error",
+                awr_model::Severity::Warning => "warning",
+            };
+            item.set_item("severity", severity)?;
+            item.set_item("file", &d.file)?;
+            item.set_item("line", d.line)?;
+            item.set_item("element", &d.element)?;
+            item.set_item("message", &d.message)?;
+            item.set_item("help", d.help.as_deref())?;
+            list.append(&item)
+        };
+        if let Err(e) = fill() {
+            return e;
+        }
+    }
+    if let Err(e) = err.value(py).setattr("diagnostics", list) {
+        return e;
+    }
+    err
+}
+
+/// A `UsageError` with `message` (and no diagnostics).
+pub(crate) fn usage_error(py: Python<'_>, message: impl Into<String>) -> PyErr {
+    let err = UsageError::new_err(message.into());
+    match err.value(py).setattr("diagnostics", PyList::empty(py)) {
+        Ok(()) => err,
+        Err(e) => e,
+    }
+}
+
+pub(crate) fn run_error(py: Python<'_>, e: &awr_run::RunError) -> PyErr {
+    match e {
+        awr_run::RunError::Input(e) => load_error(py, e),
+        awr_run::RunError::Usage(m) => usage_error(py, m.clone()),
+    }
+}
+
+type Numeric<'a> = awr_kin::NumericModel<'a>;
+
+self_cell::self_cell!(
+    /// A loaded robot and its interpreted constraint model (which borrows it).
+    struct Loaded {
+        owner: awr_model::Robot,
+        #[covariant]
+        dependent: Numeric,
+    }
+);
+
+/// A robot loaded from a URDF or YAML description (`awr.load`).
+#[pyclass(frozen, module = "awr")]
+pub struct Robot {
+    loaded: Loaded,
+    /// The built-in module it is (its file as generated, no loading option), which
+    /// `simulate` runs as `awr simulate` does.
+    builtin: Option<&'static awr_robots::Builtin>,
+    /// Warnings of the loader, in order.
+    warnings: Vec<String>,
+}
+
+impl Robot {
+    pub(crate) fn robot(&self) -> &awr_model::Robot {
+        self.loaded.borrow_owner()
+    }
+    pub(crate) fn numeric(&self) -> &awr_kin::NumericModel<'_> {
+        self.loaded.borrow_dependent()
+    }
+    pub(crate) fn builtin_module(&self) -> Option<&'static awr_robots::Builtin> {
+        self.builtin
+    }
+}
+
+/// `awr.load(path, *, wheels=None, rollers=None, posture=None, overlay=None,
+/// package_paths=None)`: the CLI's loading options, merged with the overlay as `awr` does.
+#[pyfunction]
+#[pyo3(signature = (path, *, wheels=None, rollers=None, posture=None, overlay=None, package_paths=None))]
+fn load(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    wheels: Option<Vec<String>>,
+    rollers: Option<Vec<String>>,
+    posture: Option<Vec<String>>,
+    overlay: Option<std::path::PathBuf>,
+    package_paths: Option<Vec<std::path::PathBuf>>,
+) -> PyResult<Robot> {
+    use awr_model::LoadOptions;
+    let given = wheels.is_some()
+        || rollers.is_some()
+        || posture.is_some()
+        || overlay.is_some()
+        || package_paths.is_some();
+    let mut explicit = LoadOptions::default().with_ros_environment();
+    for w in wheels.unwrap_or_default() {
+        let o = LoadOptions::parse_wheel_flag(&w).map_err(|e| usage_error(py, e))?;
+        explicit.wheels.push(o);
+    }
+    for r in rollers.unwrap_or_default() {
+        let o = LoadOptions::parse_roller_flag(&r).map_err(|e| usage_error(py, e))?;
+        explicit.rollers.push(o);
+    }
+    explicit.posture_joints.extend(posture.unwrap_or_default());
+    explicit
+        .package_paths
+        .extend(package_paths.unwrap_or_default());
+    let (options, _) = LoadOptions::merged_for_file(&path, overlay.as_deref(), &explicit)
+        .map_err(|e| load_error(py, &e))?;
+    let robot = awr_model::load(&path, &options).map_err(|e| load_error(py, &e))?;
+    let warnings = robot.warnings.iter().map(|w| w.to_string()).collect();
+    let builtin = awr_run::builtin_for(&path, &robot, given);
+    Ok(Robot {
+        loaded: Loaded::new(robot, |r| awr_kin::NumericModel::new(r)),
+        builtin,
+        warnings,
+    })
+}
+
+/// Joint values from `q`: `None` (zeros), a dict by joint name, or a sequence/array in
+/// `names` order.
+fn values(
+    py: Python<'_>,
+    q: Option<&Bound<'_, PyAny>>,
+    names: &[&str],
+    what: &str,
+) -> PyResult<Vec<f64>> {
+    let Some(q) = q else {
+        return Ok(vec![0.0; names.len()]);
+    };
+    if let Ok(d) = q.cast::<PyDict>() {
+        let mut v = vec![0.0; names.len()];
+        for (k, x) in d.iter() {
+            let k: String = k.extract()?;
+            let i = names.iter().position(|n| *n == k).ok_or_else(|| {
+                usage_error(
+                    py,
+                    format!(
+                        "{what}: no `{k}` in the constraint model ({what} names: {})",
+                        names.join(", ")
+                    ),
+                )
+            })?;
+            v[i] = x.extract()?;
+        }
+        return Ok(v);
+    }
+    let v: Vec<f64> = match q.extract::<PyReadonlyArray1<'_, f64>>() {
+        Ok(a) => a.as_array().to_vec(),
+        Err(_) => q.extract()?,
+    };
+    if v.len() != names.len() {
+        return Err(usage_error(
+            py,
+            format!(
+                "{what}: {} values given, the model has {} ({})",
+                v.len(),
+                names.len(),
+                names.join(", ")
+            ),
+        ));
+    }
+    Ok(v)
+}
+
+/// Column-major `m` (`rows` × `cols`) into `out` row-major.
+fn transpose_into(m: &[f64], rows: usize, cols: usize, out: &mut [f64]) {
+    for i in 0..rows {
+        for j in 0..cols {
+            out[i * cols + j] = m[j * rows + i];
+        }
+    }
+}
+
+/// `P` and `Q` row-major at each of `count` configurations (`q_flat` joints per row,
+/// `gs` wheels per row): what `constraints_batch` returns, without Python.
+fn batch(
+    numeric: &awr_kin::NumericModel<'_>,
+    q_flat: &[f64],
+    gs: &[f64],
+    count: usize,
+) -> Result<(Vec<f64>, Vec<f64>), awr_core::DimError> {
+    use awr_core::ConstraintSystem;
+    let d = numeric.dims();
+    let (pn, qn) = (d.rows * d.body, d.rows * d.joints);
+    let (mut p_out, mut q_out) = (vec![0.0; count * pn], vec![0.0; count * qn]);
+    let (mut p, mut qm) = (vec![0.0; pn], vec![0.0; qn]);
+    for k in 0..count {
+        let q = &q_flat[k * d.joints..(k + 1) * d.joints];
+        let g = &gs[k * d.wheels..(k + 1) * d.wheels];
+        numeric.eval_into(q, g, &mut p, &mut qm)?;
+        transpose_into(&p, d.rows, d.body, &mut p_out[k * pn..(k + 1) * pn]);
+        transpose_into(&qm, d.rows, d.joints, &mut q_out[k * qn..(k + 1) * qn]);
+    }
+    Ok((p_out, q_out))
+}
+
+#[pymethods]
+impl Robot {
+    /// The robot's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.robot().name
+    }
+    /// The description file, as named.
+    #[getter]
+    fn file(&self) -> &str {
+        &self.robot().file
+    }
+    /// Whether the robot is planar (body twist `[vx, vy, wz]`).
+    #[getter]
+    fn planar(&self) -> bool {
+        awr_core::ConstraintSystem::planar(self.numeric())
+    }
+    /// The constraint model's joints (the columns of `Q`), in assembled order.
+    #[getter]
+    fn joints(&self) -> Vec<String> {
+        let n = self.numeric();
+        let d = awr_core::ConstraintSystem::dims(n);
+        (0..d.joints)
+            .map(|i| awr_core::ConstraintSystem::joint_name(n, i).to_string())
+            .collect()
+    }
+    /// The wheels (their wheel joints' names).
+    #[getter]
+    fn wheels(&self) -> Vec<String> {
+        let n = self.numeric();
+        let d = awr_core::ConstraintSystem::dims(n);
+        (0..d.wheels)
+            .map(|i| awr_core::ConstraintSystem::wheel_name(n, i).to_string())
+            .collect()
+    }
+    /// The branches (chassis to wheel), by name.
+    #[getter]
+    fn branches(&self) -> Vec<String> {
+        self.robot()
+            .branches
+            .iter()
+            .map(|b| b.name.clone())
+            .collect()
+    }
+    /// The rows of `P` and `Q` (`wheel_1.x`, …).
+    #[getter]
+    fn rows(&self) -> Vec<String> {
+        let n = self.numeric();
+        let d = awr_core::ConstraintSystem::dims(n);
+        (0..d.rows)
+            .map(|i| awr_core::ConstraintSystem::row_name(n, i).to_string())
+            .collect()
+    }
+    /// The body twist's components (the columns of `P`: `vx`, `vy`, `wz`, …).
+    #[getter]
+    fn body_axes(&self) -> Vec<String> {
+        let n = self.numeric();
+        let d = awr_core::ConstraintSystem::dims(n);
+        (0..d.body)
+            .map(|i| awr_core::ConstraintSystem::body_name(n, i).to_string())
+            .collect()
+    }
+    /// The loader's warnings.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
+    }
+    /// Whether this is a built-in robot, whose generated module `simulate` runs.
+    #[getter]
+    fn builtin(&self) -> bool {
+        self.builtin.is_some()
+    }
+
+    /// `P` (rows × body) and `Q` (rows × joints) at joint values `q` (a dict by joint name or
+    /// an array in `joints` order; zeros when omitted) and contact angles `gamma` (per wheel,
+    /// spatial robots only), from the interpreted model (`awr constraints`).
+    #[pyo3(signature = (q=None, gamma=None))]
+    fn constraints<'py>(
+        &self,
+        py: Python<'py>,
+        q: Option<&Bound<'py, PyAny>>,
+        gamma: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        use awr_core::ConstraintSystem;
+        let n = self.numeric();
+        let d = n.dims();
+        let (jn, wn) = (self.joints(), self.wheels());
+        let jn: Vec<&str> = jn.iter().map(String::as_str).collect();
+        let wn: Vec<&str> = wn.iter().map(String::as_str).collect();
+        let qv = values(py, q, &jn, "q")?;
+        let gv = values(py, gamma, &wn, "gamma")?;
+        let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+        n.eval_into(&qv, &gv, &mut p, &mut qm)
+            .map_err(|e| usage_error(py, e.to_string()))?;
+        let (mut pr, mut qr) = (vec![0.0; p.len()], vec![0.0; qm.len()]);
+        transpose_into(&p, d.rows, d.body, &mut pr);
+        transpose_into(&qm, d.rows, d.joints, &mut qr);
+        let pa = PyArray1::from_vec(py, pr).reshape([d.rows, d.body])?;
+        let qa = PyArray1::from_vec(py, qr).reshape([d.rows, d.joints])?;
+        Ok((pa.into_any(), qa.into_any()))
+    }
+
+    /// `P` and `Q` at each row of `qs` (`(n, joints)`): `(n, rows, body)` and
+    /// `(n, rows, joints)` arrays, computed with the GIL released. `gammas` (`(n, wheels)`)
+    /// for spatial robots.
+    #[pyo3(signature = (qs, gammas=None))]
+    fn constraints_batch<'py>(
+        &self,
+        py: Python<'py>,
+        qs: PyReadonlyArray2<'py, f64>,
+        gammas: Option<PyReadonlyArray2<'py, f64>>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        use awr_core::ConstraintSystem;
+        let d = self.numeric().dims();
+        let qs = qs.as_array();
+        let count = qs.nrows();
+        if qs.ncols() != d.joints {
+            return Err(usage_error(
+                py,
+                format!(
+                    "qs: {} columns, the model has {} joints",
+                    qs.ncols(),
+                    d.joints
+                ),
+            ));
+        }
+        let gs = match &gammas {
+            Some(g) => {
+                let g = g.as_array();
+                if g.nrows() != count || g.ncols() != d.wheels {
+                    return Err(usage_error(
+                        py,
+                        format!(
+                            "gammas: shape ({}, {}), expected ({count}, {})",
+                            g.nrows(),
+                            g.ncols(),
+                            d.wheels
+                        ),
+                    ));
+                }
+                g.iter().copied().collect()
+            }
+            None => vec![0.0; count * d.wheels],
+        };
+        let q_flat: Vec<f64> = qs.iter().copied().collect();
+        let numeric = self.numeric();
+        let result = py.detach(|| batch(numeric, &q_flat, &gs, count));
+        let (p_out, q_out) = result.map_err(|e| usage_error(py, e.to_string()))?;
+        let pa = PyArray1::from_vec(py, p_out).reshape([count, d.rows, d.body])?;
+        let qa = PyArray1::from_vec(py, q_out).reshape([count, d.rows, d.joints])?;
+        Ok((pa.into_any(), qa.into_any()))
+    }
+
+    /// The symbolic derivation (`awr derive`): `format` is `"text"`, `"markdown"` or
+    /// `"latex"`.
+    #[pyo3(signature = (format="text"))]
+    fn derive(&self, py: Python<'_>, format: &str) -> PyResult<String> {
+        let f = match format {
+            "text" => awr_kin::print::Format::Text,
+            "markdown" => awr_kin::print::Format::Markdown,
+            "latex" => awr_kin::print::Format::Latex,
+            other => {
+                return Err(usage_error(
+                    py,
+                    format!("format `{other}`: expected text, markdown or latex"),
+                ));
+            }
+        };
+        let robot = self.robot();
+        let model = awr_kin::ConstraintModel::derive(robot).map_err(|e| {
+            load_error(
+                py,
+                &awr_model::LoadErrors::single(e.diagnostic(&robot.file)),
+            )
+        })?;
+        Ok(awr_kin::print::render(&model, f))
+    }
+
+    /// The generated Rust module (`awr generate`): `bake_params` bakes the parameters in,
+    /// `sincos` is `"scalar"` or `"simd"`. The header names the description by its file
+    /// name.
+    #[pyo3(signature = (*, bake_params=false, sincos="scalar"))]
+    fn generate(&self, py: Python<'_>, bake_params: bool, sincos: &str) -> PyResult<String> {
+        let sincos = [awr_codegen::SinCos::Scalar, awr_codegen::SinCos::Simd]
+            .into_iter()
+            .find(|s| s.name() == sincos)
+            .ok_or_else(|| {
+                usage_error(py, format!("sincos `{sincos}`: expected scalar or simd"))
+            })?;
+        let robot = self.robot();
+        let model = awr_kin::ConstraintModel::derive(robot).map_err(|e| {
+            load_error(
+                py,
+                &awr_model::LoadErrors::single(e.diagnostic(&robot.file)),
+            )
+        })?;
+        let source = std::path::Path::new(&robot.file)
+            .file_name()
+            .map_or_else(|| "robot".to_string(), |n| n.to_string_lossy().into_owned());
+        let options = awr_codegen::Options {
+            source,
+            bake_params,
+            controllers: true,
+            sincos,
+            meshes: Vec::new(),
+        }
+        .measured_meshes(robot);
+        let module = awr_codegen::generate(&model, &options).map_err(|e| {
+            load_error(
+                py,
+                &awr_model::LoadErrors::single(e.diagnostic(&robot.file)),
+            )
+        })?;
+        Ok(module.text)
+    }
+
+    /// The analysis (`awr analyze --json`, the same content) as a dict; `posture_range`
+    /// `(lo, hi)` as `--posture-range`.
+    #[pyo3(signature = (*, posture_range=None))]
+    fn analyze<'py>(
+        &self,
+        py: Python<'py>,
+        posture_range: Option<(f64, f64)>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let mut options = awr_analyze::Options::default();
+        if let Some((lo, hi)) = posture_range {
+            let m = awr_model::MAX_LENGTH;
+            if !(lo.is_finite() && hi.is_finite() && lo < hi && lo.abs() <= m && hi.abs() <= m) {
+                return Err(usage_error(
+                    py,
+                    format!(
+                        "posture_range ({lo}, {hi}): expected lo < hi, finite, each at most {m:e} in magnitude"
+                    ),
+                ));
+            }
+            options.posture_range = Some((lo, hi));
+        }
+        let robot = self.robot();
+        let a = py.detach(|| awr_analyze::analyze(robot, &options));
+        let text = serde_json::to_string(&a).map_err(|e| usage_error(py, e.to_string()))?;
+        json_loads(py, &text)
+    }
+
+    /// A controller of `family` (`"scheme1"`, `"scheme2"`, `"inverse"`, `"steered"`) on the
+    /// interpreted model.
+    fn controller(slf: Bound<'_, Self>, family: &str) -> PyResult<Controller> {
+        let py = slf.py();
+        let f = family_named(py, family)?;
+        slf.get().numeric().applicability(f).map_err(|why| {
+            let e = awr_run::RunError::input(&slf.get().robot().file, "controller", why);
+            run_error(py, &e)
+        })?;
+        Ok(Controller {
+            robot: slf.unbind(),
+            family: f,
+        })
+    }
+
+    /// For examples/python/bench.py: seconds per call of the Rust work of `constraints`
+    /// (evaluation and the row-major copy, no Python), the mean over `repeats` calls at `q`.
+    fn _rust_constraints_seconds(
+        &self,
+        py: Python<'_>,
+        q: Vec<f64>,
+        repeats: usize,
+    ) -> PyResult<f64> {
+        let d = awr_core::ConstraintSystem::dims(self.numeric());
+        let g = vec![0.0; d.wheels];
+        let t = std::time::Instant::now();
+        for _ in 0..repeats {
+            let r = batch(self.numeric(), std::hint::black_box(&q), &g, 1);
+            std::hint::black_box(r.map_err(|e| usage_error(py, e.to_string()))?);
+        }
+        Ok(t.elapsed().as_secs_f64() / repeats.max(1) as f64)
+    }
+
+    /// For examples/python/bench.py: seconds of the Rust batch of `constraints_batch` on
+    /// `qs` (`(n, joints)`, contact angles 0), no Python.
+    fn _rust_batch_seconds(&self, py: Python<'_>, qs: PyReadonlyArray2<'_, f64>) -> PyResult<f64> {
+        let d = awr_core::ConstraintSystem::dims(self.numeric());
+        let qs = qs.as_array();
+        let count = qs.nrows();
+        let q_flat: Vec<f64> = qs.iter().copied().collect();
+        let gs = vec![0.0; count * d.wheels];
+        let t = std::time::Instant::now();
+        let r = batch(self.numeric(), &q_flat, &gs, count);
+        let secs = t.elapsed().as_secs_f64();
+        std::hint::black_box(r.map_err(|e| usage_error(py, e.to_string()))?);
+        Ok(secs)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<awr.Robot {} from {}>",
+            self.robot().name,
+            self.robot().file
+        )
+    }
+}
+
+/// The family named `name`, or a `UsageError` listing them.
+pub(crate) fn family_named(py: Python<'_>, name: &str) -> PyResult<awr_core::Family> {
+    awr_core::Family::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = awr_core::Family::ALL.iter().map(|f| f.name()).collect();
+        usage_error(
+            py,
+            format!("family `{name}`: expected one of {}", names.join(", ")),
+        )
+    })
+}
+
+/// `json.loads(text)`.
+pub(crate) fn json_loads<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// One controller family of a robot (`Robot.controller`).
+#[pyclass(frozen, module = "awr")]
+pub struct Controller {
+    robot: Py<Robot>,
+    family: awr_core::Family,
+}
+
+#[pymethods]
+impl Controller {
+    /// The family's name.
+    #[getter]
+    fn family(&self) -> &'static str {
+        self.family.name()
+    }
+
+    /// One control step: the joint rates (an array in `Robot.joints` order) for the body
+    /// twist `xdot` at joint values `q`, and the step's report as a dict (`damped`,
+    /// `scaled`, `scale`, `degraded`, `limited`, `residual`). `eta_dot` are Scheme I's
+    /// posture rates, `z` Scheme II's null-space vector, `gamma` the contact angles.
+    #[pyo3(signature = (q, xdot, *, gamma=None, eta_dot=None, z=None, k_steer=20.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'py, f64>,
+        xdot: PyReadonlyArray1<'py, f64>,
+        gamma: Option<PyReadonlyArray1<'py, f64>>,
+        eta_dot: Option<PyReadonlyArray1<'py, f64>>,
+        z: Option<PyReadonlyArray1<'py, f64>>,
+        k_steer: f64,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyDict>)> {
+        use awr_core::{ConstraintSystem, Controller as _};
+        let robot = self.robot.get();
+        let numeric = robot.numeric();
+        let d = numeric.dims();
+        let vec = |a: &Option<PyReadonlyArray1<'py, f64>>| {
+            a.as_ref().map_or_else(Vec::new, |a| a.as_array().to_vec())
+        };
+        let (q, xdot) = (q.as_array().to_vec(), xdot.as_array().to_vec());
+        let gamma = match &gamma {
+            Some(g) => g.as_array().to_vec(),
+            None => vec![0.0; d.wheels],
+        };
+        let (eta_dot, z) = (vec(&eta_dot), vec(&z));
+        let input = awr_core::StepInput {
+            eta_dot: &eta_dot,
+            z: &z,
+            k_steer,
+            ..awr_core::StepInput::new(&q, &gamma, &xdot)
+        };
+        let mut out = vec![0.0; d.joints];
+        let report = awr_control::GenericController::new(numeric)
+            .step_into(self.family, &input, &mut out)
+            .map_err(|e| usage_error(py, e.to_string()))?;
+        let r = PyDict::new(py);
+        r.set_item("damped", report.damped)?;
+        r.set_item("scaled", report.scaled)?;
+        r.set_item("scale", report.scale)?;
+        r.set_item("degraded", report.degraded)?;
+        r.set_item("limited", report.limited)?;
+        r.set_item("residual", report.residual)?;
+        Ok((PyArray1::from_vec(py, out).into_any(), r))
+    }
+}
+
+/// The module.
+#[pymodule]
+fn awr(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("AwrError", py.get_type::<AwrError>())?;
+    m.add("LoadError", py.get_type::<LoadError>())?;
+    m.add("UsageError", py.get_type::<UsageError>())?;
+    m.add_class::<Robot>()?;
+    m.add_class::<Controller>()?;
+    m.add_class::<simulate::SimResult>()?;
+    m.add_class::<simulate::Run>()?;
+    m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
+    Ok(())
+}
