@@ -658,6 +658,8 @@ pub enum FeedbackArg {
     Truth,
     /// awr's odometry from the joint encoders.
     Odometry,
+    /// awr's robust odometry (slip detection) from the joint encoders.
+    RobustOdometry,
 }
 
 // One argument per `awr simulate` option.
@@ -726,7 +728,10 @@ pub fn simulate(
         if scheme.is_some() {
             return refuse("--scheme", controllers);
         }
-        if matches!(feedback_arg, Some(FeedbackArg::Odometry)) {
+        if matches!(
+            feedback_arg,
+            Some(FeedbackArg::Odometry | FeedbackArg::RobustOdometry)
+        ) {
             return refuse(
                 "--feedback odometry",
                 "the rover loop feeds its controllers the plant's true pose (awr has no spatial odometry)",
@@ -798,6 +803,7 @@ pub fn simulate(
     match feedback_arg {
         Some(FeedbackArg::Truth) => sc.feedback = awr_sim::Feedback::Truth,
         Some(FeedbackArg::Odometry) => sc.feedback = awr_sim::Feedback::Odometry,
+        Some(FeedbackArg::RobustOdometry) => sc.feedback = awr_sim::Feedback::RobustOdometry,
         None => {}
     }
     let plant_robot = sc.plant_robot(&robot);
@@ -1080,6 +1086,26 @@ pub fn simulate(
             sc.feedback.key(),
             drift.join("; ")
         );
+        let robust: Vec<String> = own
+            .iter()
+            .map(|r| {
+                let m = r.summary(sc.transient);
+                format!(
+                    "{} {:.3} mm, {:.3} mrad ({:.3} mm, {:.3} mrad after the transient; {} steps with a wheel flagged)",
+                    r.family.name(),
+                    m.robust_odometry_drift_max_m * 1e3,
+                    m.robust_odometry_heading_drift_max_rad * 1e3,
+                    m.robust_odometry_drift_after_transient_m * 1e3,
+                    m.robust_odometry_heading_drift_after_transient_rad * 1e3,
+                    m.slip_flagged_steps
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            "robust odometry (slip detection) drift: {}",
+            robust.join("; ")
+        );
     }
     let _ = writeln!(s, "wrote {}:", out_dir.display());
     for f in files {
@@ -1272,4 +1298,38 @@ pub fn bench(quick: bool, json: bool) -> Result<(), Failure> {
     }
     let text = awr_bench::report(quick, json).map_err(Failure::from)?;
     out(&text)
+}
+
+/// `awr odometry`: replay a log of joint positions through awr's robust odometry
+/// (`awr_sim::odometry::replay_csv`) with the description's interpreted model.
+pub fn odometry(
+    args: &RobotArgs,
+    encoders: &std::path::Path,
+    options: &awr_sim::odometry::ReplayOptions,
+    output: Option<&std::path::Path>,
+) -> Result<(), Failure> {
+    let robot = load_robot(args)?;
+    let numeric = awr_kin::NumericModel::new(&robot);
+    let file = encoders.display().to_string();
+    let text = std::fs::read_to_string(encoders)
+        .map_err(|e| Failure::input(&file, "file", format!("cannot read: {e}")))?;
+    if let Some(sigma) = options.gyro_sigma
+        && !(sigma > 0.0 && sigma.is_finite())
+    {
+        return Err(Failure::Usage(format!(
+            "--gyro-sigma {sigma}: expected a positive number (rad/s)"
+        )));
+    }
+    if options.gyro.is_none() && (options.gyro_heading || options.gyro_sigma.is_some()) {
+        return Err(Failure::Usage(
+            "--gyro-heading and --gyro-sigma need --gyro COLUMN".into(),
+        ));
+    }
+    let poses =
+        awr_sim::odometry::replay_csv(&numeric, &file, &text, options).map_err(Failure::Input)?;
+    match output {
+        Some(p) => std::fs::write(p, poses)
+            .map_err(|e| Failure::input(&p.display().to_string(), "file", e)),
+        None => out(&poses),
+    }
 }

@@ -126,9 +126,10 @@ enum Command {
         /// instead of the single run's outputs.
         #[arg(long = "sweep", value_name = "KEY=V1,V2,…")]
         sweeps: Vec<String>,
-        /// The chassis pose the controller is fed back: `truth` (the plant's) or `odometry`
-        /// (awr's, from the joint encoders). Default: the scenario's `feedback` key, else
-        /// truth. Every run records the odometry's drift either way.
+        /// The chassis pose the controller is fed back: `truth` (the plant's), `odometry`
+        /// (awr's least squares, from the joint encoders) or `robust-odometry` (with slip
+        /// detection). Default: the scenario's `feedback` key, else truth. Every run records
+        /// both odometries' drift either way.
         #[arg(long, value_enum)]
         feedback: Option<commands::FeedbackArg>,
         /// Targets every run must meet after the transient, KEY=VALUE[,…] with KEY one of
@@ -146,6 +147,37 @@ enum Command {
         /// Print JSON (one object per built-in robot).
         #[arg(long)]
         json: bool,
+    },
+    /// Pose estimates from a log of joint positions (awr's robust odometry: slip
+    /// detection, covariance; docs/odometry.md).
+    Odometry {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// The log: CSV with a `t` column (s) and one column per joint, named as in the
+        /// description (rad, or m for a prismatic joint).
+        #[arg(long, value_name = "FILE.csv")]
+        encoders: PathBuf,
+        /// A column of IMU yaw rate (rad/s) that replaces the wheels' (or is fused with it,
+        /// `--gyro-sigma`).
+        #[arg(long, value_name = "COLUMN")]
+        gyro: Option<String>,
+        /// The `--gyro` column is an absolute heading (rad), not a yaw rate.
+        #[arg(long)]
+        gyro_heading: bool,
+        /// Fuse the gyro with the wheels, with this standard deviation (rad/s), instead of
+        /// replacing the wheels' yaw rate.
+        #[arg(long, value_name = "SIGMA")]
+        gyro_sigma: Option<f64>,
+        /// The measured joints, comma-separated (default: every joint); the others' rates
+        /// are estimated (e.g. only unpowered wheels' encoders trusted).
+        #[arg(long, value_name = "J1,J2,…", value_delimiter = ',')]
+        joints: Vec<String>,
+        /// Plain least squares: no slip detection.
+        #[arg(long)]
+        least_squares: bool,
+        /// Where to write the poses (default: standard output).
+        #[arg(short = 'o', long = "output", value_name = "POSES.csv")]
+        output: Option<PathBuf>,
     },
     /// DOF, redundancy, mobility type, singular configurations, support polygon.
     Analyze {
@@ -217,6 +249,27 @@ fn main() -> ExitCode {
             bake_params,
             sincos,
         } => commands::generate(robot, output.as_deref(), *bake_params, *sincos),
+        Command::Odometry {
+            robot,
+            encoders,
+            gyro,
+            gyro_heading,
+            gyro_sigma,
+            joints,
+            least_squares,
+            output,
+        } => commands::odometry(
+            robot,
+            encoders,
+            &awr_sim::odometry::ReplayOptions {
+                joints: joints.clone(),
+                gyro: gyro.clone(),
+                gyro_heading: *gyro_heading,
+                gyro_sigma: *gyro_sigma,
+                least_squares: *least_squares,
+            },
+            output.as_deref(),
+        ),
     };
     match result {
         Ok(()) | Err(commands::Failure::Closed) => ExitCode::SUCCESS,

@@ -13,6 +13,8 @@ mod hostile;
 mod joint_limits;
 mod mesh;
 mod model_fixtures;
+mod odometry;
 mod real_urdf;
 mod simulate;
 mod urdf_interop;
+mod wpilib;

@@ -23,9 +23,13 @@
 
 mod control;
 pub mod kernels;
+pub mod odometry;
 mod structure;
 
 pub use control::{ControlError, Controller, Family, Schemes, StepInput, StepReport};
+pub use odometry::{
+    Gyro, GyroMode, Odometry, OdometryConfig, OdometryError, OdometryInput, OdometryUpdate,
+};
 pub use structure::{Group, Steering, Structure, WheelKind};
 
 use core::fmt;

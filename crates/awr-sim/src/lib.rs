@@ -12,6 +12,7 @@
 
 mod defaults;
 mod geometry;
+pub mod odometry;
 pub mod output;
 pub mod plant;
 pub mod rover;

@@ -61,6 +61,22 @@ pub fn csv_header(run: &Run) -> Vec<String> {
     h.extend((1..=nc).map(|i| format!("contact_side_{i}")));
     h.push("damped".into());
     h.push("scaled".into());
+    h.extend(
+        [
+            "robust_odo_x",
+            "robust_odo_y",
+            "robust_odo_psi",
+            "robust_odo_drift",
+            "robust_odo_heading_drift",
+            "robust_odo_drift_after_transient",
+            "robust_odo_heading_drift_after_transient",
+            "slipped_wheels",
+            "robust_odo_var_x",
+            "robust_odo_var_y",
+            "robust_odo_var_psi",
+        ]
+        .map(String::from),
+    );
     h
 }
 
@@ -96,6 +112,15 @@ pub fn csv(run: &Run) -> Result<String, csv::Error> {
             .for_each(|&x| push(x));
         row.push((s.damped as u8).to_string());
         row.push((s.scaled as u8).to_string());
+        let mut push = |x: f64| row.push(format!("{x:.9e}"));
+        s.robust_odometry.iter().for_each(|&x| push(x));
+        push(s.robust_odometry_drift);
+        push(s.robust_odometry_heading_drift);
+        push(s.robust_steady_odometry_drift);
+        push(s.robust_steady_odometry_heading_drift);
+        row.push(s.slipped_wheels.to_string());
+        let mut push = |x: f64| row.push(format!("{x:.9e}"));
+        s.robust_odometry_variance.iter().for_each(|&x| push(x));
         rows.push(row);
     }
     csv_text(&rows)

@@ -184,6 +184,10 @@ pub enum Feedback {
     /// awr's odometry: the chassis twist estimated from the joint encoders by least squares
     /// on the rolling constraints, integrated from the start pose.
     Odometry,
+    /// awr's robust odometry (awr-core's `Odometry`): the same constraints solved by
+    /// iteratively reweighted least squares that down-weights slipping wheels, integrated
+    /// exactly on SE(2).
+    RobustOdometry,
 }
 
 impl Feedback {
@@ -192,6 +196,7 @@ impl Feedback {
         match self {
             Feedback::Truth => "truth",
             Feedback::Odometry => "odometry",
+            Feedback::RobustOdometry => "robust_odometry",
         }
     }
 }

@@ -72,6 +72,22 @@ pub struct Sample {
     pub steady_odometry_drift: f64,
     /// Its heading drift (rad).
     pub steady_odometry_heading_drift: f64,
+    /// The robust odometry's pose `[x, y, ψ]` (awr-core's `Odometry`: slip detection,
+    /// exact SE(2) integration), from the start pose.
+    pub robust_odometry: [f64; 3],
+    /// Its drift ‖(x, y)_robust − (x, y)_true‖ (m).
+    pub robust_odometry_drift: f64,
+    /// Its heading drift (rad).
+    pub robust_odometry_heading_drift: f64,
+    /// The drift of a robust odometry restarted from the true pose at the end of the
+    /// transient (m; 0 before it).
+    pub robust_steady_odometry_drift: f64,
+    /// Its heading drift (rad).
+    pub robust_steady_odometry_heading_drift: f64,
+    /// Wheels the robust odometry flagged as slipped in this step.
+    pub slipped_wheels: usize,
+    /// Diagonal of its pose covariance, `x, y, yaw` (m², rad²).
+    pub robust_odometry_variance: [f64; 3],
 }
 
 /// A whole run.
@@ -384,6 +400,8 @@ pub fn simulate_on(
     // Odometry starts at the start pose (known) and integrates the encoder increments.
     let mut odometry = plant_.state().pose;
     let mut steady: Option<[f64; 3]> = None;
+    let mut robust = crate::odometry::OdometryRunner::planar(nominal, odometry);
+    let mut robust_steady: Option<crate::odometry::OdometryRunner> = None;
     let mut q_prev = plant_.state().q.clone();
     let mut limit_hits: Vec<LimitHit> = Vec::new();
     // Per joint: at a limit at the previous sample (a hit is recorded when it gets there).
@@ -428,16 +446,25 @@ pub fn simulate_on(
             if let Some(p) = steady {
                 steady = Some(odometry_step(nominal, p, &q_prev, &s.q, sc.dt)?);
             }
+            robust.step(nominal, &q_prev, &s.q, sc.dt, awr_core::Gyro::None)?;
+            if let Some(r) = robust_steady.as_mut() {
+                r.step(nominal, &q_prev, &s.q, sc.dt, awr_core::Gyro::None)?;
+            }
             q_prev.copy_from_slice(&s.q);
         }
         if steady.is_none() && t >= sc.transient - 1e-12 {
             steady = Some(s.pose);
+            robust_steady = Some(crate::odometry::OdometryRunner::planar(nominal, s.pose));
         }
         // The pose fed back: the truth (plus the pose sensor's noise), or the odometry (no
         // pose sensor, so no noise); held as an offset from the truth inside the step.
         let (offset, pose_noise) = match sc.feedback {
             Feedback::Truth => ([0.0; 3], pose_noise),
             Feedback::Odometry => (std::array::from_fn(|i| odometry[i] - s.pose[i]), [0.0; 3]),
+            Feedback::RobustOdometry => {
+                let r = robust.pose2();
+                (std::array::from_fn(|i| r[i] - s.pose[i]), [0.0; 3])
+            }
         };
         let report = command(&law, &s, t, add3(pose_noise, offset), &mut out)?;
         // A non-finite reference or command ends the run as a non-finite state does.
@@ -477,6 +504,20 @@ pub fn simulate_on(
             odometry_heading_drift: drift(odometry, s.pose).1,
             steady_odometry_drift: steady.map_or(0.0, |p| drift(p, s.pose).0),
             steady_odometry_heading_drift: steady.map_or(0.0, |p| drift(p, s.pose).1),
+            robust_odometry: robust.pose2(),
+            robust_odometry_drift: drift(robust.pose2(), s.pose).0,
+            robust_odometry_heading_drift: drift(robust.pose2(), s.pose).1,
+            robust_steady_odometry_drift: robust_steady
+                .as_ref()
+                .map_or(0.0, |r| drift(r.pose2(), s.pose).0),
+            robust_steady_odometry_heading_drift: robust_steady
+                .as_ref()
+                .map_or(0.0, |r| drift(r.pose2(), s.pose).1),
+            slipped_wheels: robust.slipped.iter().filter(|&&x| x).count(),
+            robust_odometry_variance: {
+                let c = robust.odometry.pose_covariance();
+                [c[0], c[7], c[35]]
+            },
         });
         if k == steps {
             break;
@@ -584,6 +625,17 @@ pub struct Summary {
     pub odometry_drift_after_transient_m: f64,
     /// Its largest heading drift (rad).
     pub odometry_heading_drift_after_transient_rad: f64,
+    /// The robust odometry's (slip detection) largest drift over the whole run (m).
+    pub robust_odometry_drift_max_m: f64,
+    /// Its largest heading drift over the whole run (rad).
+    pub robust_odometry_heading_drift_max_rad: f64,
+    /// The largest drift after the transient of a robust odometry restarted from the true
+    /// pose at its end (m).
+    pub robust_odometry_drift_after_transient_m: f64,
+    /// Its largest heading drift (rad).
+    pub robust_odometry_heading_drift_after_transient_rad: f64,
+    /// Steps in which the robust odometry flagged at least one wheel as slipped.
+    pub slip_flagged_steps: usize,
 }
 
 fn add3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -646,6 +698,17 @@ impl Run {
             odometry_heading_drift_after_transient_rad: max_abs(
                 after().map(|s| s.steady_odometry_heading_drift),
             ),
+            robust_odometry_drift_max_m: max_abs(all().map(|s| s.robust_odometry_drift)),
+            robust_odometry_heading_drift_max_rad: max_abs(
+                all().map(|s| s.robust_odometry_heading_drift),
+            ),
+            robust_odometry_drift_after_transient_m: max_abs(
+                after().map(|s| s.robust_steady_odometry_drift),
+            ),
+            robust_odometry_heading_drift_after_transient_rad: max_abs(
+                after().map(|s| s.robust_steady_odometry_heading_drift),
+            ),
+            slip_flagged_steps: all().filter(|s| s.slipped_wheels > 0).count(),
         }
     }
 }
