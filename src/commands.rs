@@ -1320,6 +1320,13 @@ pub fn odometry(
             "--gyro-sigma {sigma}: expected a positive number (rad/s)"
         )));
     }
+    if let Some(m) = options.min_sigma
+        && !(m > 0.0 && m.is_finite())
+    {
+        return Err(Failure::Usage(format!(
+            "--min-sigma {m}: expected a positive number (m/s)"
+        )));
+    }
     if options.gyro.is_none() && (options.gyro_heading || options.gyro_sigma.is_some()) {
         return Err(Failure::Usage(
             "--gyro-heading and --gyro-sigma need --gyro COLUMN".into(),

@@ -175,6 +175,10 @@ enum Command {
         /// Plain least squares: no slip detection.
         #[arg(long)]
         least_squares: bool,
+        /// Floor of the wheels' residual scale (m/s, default 0.001): encoder and model
+        /// noise; a wheel is flagged as slipping above twice the scale.
+        #[arg(long, value_name = "M/S")]
+        min_sigma: Option<f64>,
         /// Where to write the poses (default: standard output).
         #[arg(short = 'o', long = "output", value_name = "POSES.csv")]
         output: Option<PathBuf>,
@@ -257,6 +261,7 @@ fn main() -> ExitCode {
             gyro_sigma,
             joints,
             least_squares,
+            min_sigma,
             output,
         } => commands::odometry(
             robot,
@@ -267,6 +272,7 @@ fn main() -> ExitCode {
                 gyro_heading: *gyro_heading,
                 gyro_sigma: *gyro_sigma,
                 least_squares: *least_squares,
+                min_sigma: *min_sigma,
             },
             output.as_deref(),
         ),

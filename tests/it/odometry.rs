@@ -381,3 +381,52 @@ fn a_good_log_with_a_gyro_gives_the_wpilib_quarter_circle() {
         "{last:?}"
     );
 }
+
+#[test]
+fn awr_odometry_reports_the_slipping_wheel_per_row_and_min_sigma_sets_the_floor() {
+    // The swerve fixture straight ahead; the front-right wheel spins twice as far.
+    let tmp = tempfile::tempdir().unwrap();
+    let enc = tmp.path().join("log.csv");
+    std::fs::write(
+        &enc,
+        "t,steer_fl,wheel_fl,steer_fr,wheel_fr,steer_bl,wheel_bl,steer_br,wheel_br\n0,0,0,0,0,0,0,0,0\n1,0,5,0,10,0,5,0,5\n",
+    )
+    .unwrap();
+    let slip_flags = |extra: &[&str]| -> Vec<String> {
+        let mut args = vec![
+            "odometry",
+            "tests/fixtures/wpilib/swerve.yaml",
+            "--encoders",
+            enc.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let r = awr(&args);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let header: Vec<&str> = r.stdout.lines().next().unwrap().split(',').collect();
+        assert_eq!(
+            header[13..],
+            [
+                "slip_wheel_fl",
+                "slip_wheel_fr",
+                "slip_wheel_bl",
+                "slip_wheel_br"
+            ]
+        );
+        let last = r.stdout.lines().last().unwrap();
+        last.split(',').skip(13).map(String::from).collect()
+    };
+    assert_eq!(slip_flags(&[]), ["0", "1", "0", "0"]);
+    // A floor above the slip (5 m/s) flags nothing; plain least squares never flags.
+    assert_eq!(slip_flags(&["--min-sigma", "100"]), ["0"; 4]);
+    assert_eq!(slip_flags(&["--least-squares"]), ["0"; 4]);
+    let r = awr(&[
+        "odometry",
+        "tests/fixtures/wpilib/swerve.yaml",
+        "--encoders",
+        enc.to_str().unwrap(),
+        "--min-sigma",
+        "0",
+    ]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("--min-sigma 0"), "{}", r.stderr);
+}

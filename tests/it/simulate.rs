@@ -272,6 +272,17 @@ fn simulate_writes_valid_outputs() {
             "contact_side_3",
             "damped",
             "scaled",
+            "robust_odo_x",
+            "robust_odo_y",
+            "robust_odo_psi",
+            "robust_odo_drift",
+            "robust_odo_heading_drift",
+            "robust_odo_drift_after_transient",
+            "robust_odo_heading_drift_after_transient",
+            "slipped_wheels",
+            "robust_odo_var_x",
+            "robust_odo_var_y",
+            "robust_odo_var_psi",
         ]
         .iter()
         .map(|s| s.to_string()),

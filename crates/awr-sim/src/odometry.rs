@@ -93,6 +93,8 @@ pub struct ReplayOptions {
     pub gyro_sigma: Option<f64>,
     /// Plain least squares (no slip detection).
     pub least_squares: bool,
+    /// The residual scale's floor (m/s; `OdometryConfig::min_sigma`), default 1 mm/s.
+    pub min_sigma: Option<f64>,
 }
 
 /// Replay a log of joint positions (`text`, CSV with a `t` column in s and one column
@@ -254,6 +256,9 @@ pub fn replay_csv(
     }
     let config = OdometryConfig {
         robust: !options.least_squares,
+        min_sigma: options
+            .min_sigma
+            .unwrap_or(OdometryConfig::default().min_sigma),
         gyro: match options.gyro_sigma {
             Some(sigma) => awr_core::GyroMode::Fuse { sigma },
             None => awr_core::GyroMode::Replace,
