@@ -620,6 +620,8 @@ pub enum FeedbackArg {
     Truth,
     /// awr's odometry from the joint encoders.
     Odometry,
+    /// awr's robust odometry (slip detection) from the joint encoders.
+    RobustOdometry,
 }
 
 impl From<awr_run::RunError> for Failure {
@@ -682,6 +684,7 @@ pub fn simulate(
     req.feedback = feedback_arg.map(|f| match f {
         FeedbackArg::Truth => awr_sim::Feedback::Truth,
         FeedbackArg::Odometry => awr_sim::Feedback::Odometry,
+        FeedbackArg::RobustOdometry => awr_sim::Feedback::RobustOdometry,
     });
     req.plants = plant_arg.map(|p| match p {
         PlantArg::Kinematic => vec![PlantChoice::Kinematic],
@@ -834,6 +837,26 @@ pub fn simulate(
             "odometry drift max over the run ({} fed back): {}",
             sc.feedback.key(),
             drift.join("; ")
+        );
+        let robust: Vec<String> = own
+            .iter()
+            .map(|r| {
+                let m = r.summary(sc.transient);
+                format!(
+                    "{} {:.3} mm, {:.3} mrad ({:.3} mm, {:.3} mrad after the transient; {} steps with a wheel flagged)",
+                    r.family.name(),
+                    m.robust_odometry_drift_max_m * 1e3,
+                    m.robust_odometry_heading_drift_max_rad * 1e3,
+                    m.robust_odometry_drift_after_transient_m * 1e3,
+                    m.robust_odometry_heading_drift_after_transient_rad * 1e3,
+                    m.slip_flagged_steps
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            "robust odometry (slip detection) drift: {}",
+            robust.join("; ")
         );
     }
     let _ = writeln!(s, "wrote {}:", out_dir.display());
@@ -1127,4 +1150,45 @@ pub fn plan(
     }
     let _ = writeln!(o, "outputs in {}", out_dir.display());
     out(&o)
+}
+
+/// `awr odometry`: replay a log of joint positions through awr's robust odometry
+/// (`awr_sim::odometry::replay_csv`) with the description's interpreted model.
+pub fn odometry(
+    args: &RobotArgs,
+    encoders: &std::path::Path,
+    options: &awr_sim::odometry::ReplayOptions,
+    output: Option<&std::path::Path>,
+) -> Result<(), Failure> {
+    let robot = load_robot(args)?;
+    let numeric = awr_kin::NumericModel::new(&robot);
+    let file = encoders.display().to_string();
+    let text = std::fs::read_to_string(encoders)
+        .map_err(|e| Failure::input(&file, "file", format!("cannot read: {e}")))?;
+    if let Some(sigma) = options.gyro_sigma
+        && !(sigma > 0.0 && sigma.is_finite())
+    {
+        return Err(Failure::Usage(format!(
+            "--gyro-sigma {sigma}: expected a positive number (rad/s)"
+        )));
+    }
+    if let Some(m) = options.min_sigma
+        && !(m > 0.0 && m.is_finite())
+    {
+        return Err(Failure::Usage(format!(
+            "--min-sigma {m}: expected a positive number (m/s)"
+        )));
+    }
+    if options.gyro.is_none() && (options.gyro_heading || options.gyro_sigma.is_some()) {
+        return Err(Failure::Usage(
+            "--gyro-heading and --gyro-sigma need --gyro COLUMN".into(),
+        ));
+    }
+    let poses =
+        awr_sim::odometry::replay_csv(&numeric, &file, &text, options).map_err(Failure::Input)?;
+    match output {
+        Some(p) => std::fs::write(p, poses)
+            .map_err(|e| Failure::input(&p.display().to_string(), "file", e)),
+        None => out(&poses),
+    }
 }

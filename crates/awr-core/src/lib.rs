@@ -27,10 +27,14 @@
 mod control;
 pub mod drive;
 pub mod kernels;
+pub mod odometry;
 mod structure;
 
 pub use control::{ControlError, Controller, Family, Schemes, StepInput, StepReport};
 pub use drive::{AxisLimits, DriveConfig, DriveError, DriveLayer, DriveReport};
+pub use odometry::{
+    Gyro, GyroMode, Odometry, OdometryConfig, OdometryError, OdometryInput, OdometryUpdate,
+};
 pub use structure::{Group, Steering, Structure, WheelKind};
 
 use core::fmt;

@@ -118,10 +118,11 @@ pub fn simulate(
         None => None,
         Some("truth") => Some(awr_sim::Feedback::Truth),
         Some("odometry") => Some(awr_sim::Feedback::Odometry),
+        Some("robust_odometry") => Some(awr_sim::Feedback::RobustOdometry),
         Some(other) => {
             return Err(usage_error(
                 py,
-                format!("feedback `{other}`: expected truth or odometry"),
+                format!("feedback `{other}`: expected truth, odometry or robust_odometry"),
             ));
         }
     };

@@ -256,9 +256,15 @@ pub fn simulate<'a>(
         if req.scheme.is_some() {
             return refuse("--scheme", controllers);
         }
-        if matches!(req.feedback, Some(awr_sim::Feedback::Odometry)) {
+        if let Some(f @ (awr_sim::Feedback::Odometry | awr_sim::Feedback::RobustOdometry)) =
+            req.feedback
+        {
             return refuse(
-                "--feedback odometry",
+                if f == awr_sim::Feedback::Odometry {
+                    "--feedback odometry"
+                } else {
+                    "--feedback robust-odometry"
+                },
                 "the rover loop feeds its controllers the plant's true pose (awr has no spatial odometry)",
             );
         }

@@ -13,6 +13,7 @@
 mod defaults;
 mod drive;
 mod geometry;
+pub mod odometry;
 pub mod output;
 pub mod plant;
 pub mod reference;

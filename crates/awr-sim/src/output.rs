@@ -61,6 +61,22 @@ pub fn csv_header(run: &Run) -> Vec<String> {
     h.extend((1..=nc).map(|i| format!("contact_side_{i}")));
     h.push("damped".into());
     h.push("scaled".into());
+    h.extend(
+        [
+            "robust_odo_x",
+            "robust_odo_y",
+            "robust_odo_psi",
+            "robust_odo_drift",
+            "robust_odo_heading_drift",
+            "robust_odo_drift_after_transient",
+            "robust_odo_heading_drift_after_transient",
+            "slipped_wheels",
+            "robust_odo_var_x",
+            "robust_odo_var_y",
+            "robust_odo_var_psi",
+        ]
+        .map(String::from),
+    );
     h
 }
 
@@ -103,23 +119,33 @@ pub fn columns(run: &Run) -> Vec<(String, Vec<f64>)> {
             .for_each(|&x| push(x));
         push(f64::from(u8::from(s.damped)));
         push(f64::from(u8::from(s.scaled)));
+        s.robust_odometry.iter().for_each(|&x| push(x));
+        push(s.robust_odometry_drift);
+        push(s.robust_odometry_heading_drift);
+        push(s.robust_steady_odometry_drift);
+        push(s.robust_steady_odometry_heading_drift);
+        push(s.slipped_wheels as f64);
+        s.robust_odometry_variance.iter().for_each(|&x| push(x));
     }
     header.into_iter().zip(values).collect()
 }
 
+/// The columns written as integers: the flags and the count of slipped wheels.
+const INTEGER_COLUMNS: [&str; 3] = ["damped", "scaled", "slipped_wheels"];
+
 /// The CSV text of a run (RFC 4180: a name with a comma or a quote is quoted): the
-/// [`columns`], time to 0.1 ms, the flags as 0 or 1, every other value to ten digits.
+/// [`columns`], time to 0.1 ms, the flags (0 or 1) and the slipped-wheel count as
+/// integers, every other value to ten digits.
 pub fn csv(run: &Run) -> Result<String, csv::Error> {
     let cols = columns(run);
     let mut rows = vec![csv_header(run)];
-    let last = cols.len().saturating_sub(2);
     for i in 0..run.samples.len() {
         let row: Vec<String> = cols
             .iter()
             .enumerate()
-            .map(|(k, (_, v))| match k {
+            .map(|(k, (name, v))| match k {
                 0 => format!("{:.4}", v[i]),
-                k if k >= last => format!("{}", v[i] as u8),
+                _ if INTEGER_COLUMNS.contains(&name.as_str()) => format!("{}", v[i] as usize),
                 _ => format!("{:.9e}", v[i]),
             })
             .collect();
