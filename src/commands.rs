@@ -674,6 +674,7 @@ pub fn simulate(
     sweep_specs: &[String],
     feedback_arg: Option<FeedbackArg>,
     require: Option<&str>,
+    no_steering_feedforward: bool,
 ) -> Result<(), Failure> {
     let targets = match require {
         Some(spec) => awr_sim::verdict::Targets::parse(spec)
@@ -799,6 +800,9 @@ pub fn simulate(
         Some(FeedbackArg::Truth) => sc.feedback = awr_sim::Feedback::Truth,
         Some(FeedbackArg::Odometry) => sc.feedback = awr_sim::Feedback::Odometry,
         None => {}
+    }
+    if no_steering_feedforward {
+        sc.gains.steering_feedforward = false;
     }
     let plant_robot = sc.plant_robot(&robot);
     let plant_numeric = awr_kin::NumericModel::new(&plant_robot);

@@ -137,6 +137,11 @@ enum Command {
         /// the verdicts use 2 mm and 5 mrad and the exit status does not depend on them.
         #[arg(long, value_name = "TARGETS")]
         require: Option<String>,
+        /// Steered family: no steering-rate feed-forward (the steering joints turn at
+        /// `k_steer` times their angle error alone), whatever the scenario's
+        /// `gains.steering_feedforward`.
+        #[arg(long)]
+        no_steering_feedforward: bool,
     },
     /// Time the generated, interpreted, generic and hand-written code side by side.
     Bench {
@@ -198,6 +203,7 @@ fn main() -> ExitCode {
             sweeps,
             feedback,
             require,
+            no_steering_feedforward,
         } => commands::simulate(
             robot.as_deref(),
             load,
@@ -210,6 +216,7 @@ fn main() -> ExitCode {
             sweeps,
             *feedback,
             require.as_deref(),
+            *no_steering_feedforward,
         ),
         Command::Generate {
             robot,

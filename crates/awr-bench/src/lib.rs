@@ -633,6 +633,7 @@ pub fn run(quick: bool) -> Result<Vec<RobotBench>, awr_model::Diagnostic> {
             eta_dot: &eta,
             z: &zs,
             k_steer: StepInput::K_STEER,
+            xddot: &[],
         };
         let scheme2_applies = sys.structure().supports(Family::Scheme2);
         let scheme1_applies = sys.structure().supports(Family::Scheme1);

@@ -455,7 +455,14 @@ pub(crate) fn steps(
             }
             Family::Steered => {
                 arms.extend(quote! {
-                    ::awr_core::Family::Steered => self.steered_step(&qa, #g_pass_arg &xa, input.k_steer),
+                    ::awr_core::Family::Steered => {
+                        let mut xdda = [0.0; NUM_BODY];
+                        if !input.xddot.is_empty() {
+                            ::awr_core::check_len("xddot", input.xddot.len(), NUM_BODY)?;
+                            xdda.copy_from_slice(input.xddot);
+                        }
+                        self.steered_step_ff(&qa, #g_pass_arg &xa, &xdda, input.k_steer)
+                    }
                 });
             }
             _ => {}
@@ -769,6 +776,22 @@ impl Gen<'_> {
                 steer.extend(quote! {
                     qdot[#col] = #gain * #steering_error(#(t[#xs])+*, #(t[#ys])+*);
                 });
+                if !ctx.lanes {
+                    // The steering-rate feed-forward (docs/control.md), from the rows of
+                    // `P V̇` and `Ṗ V` computed once for the step.
+                    let gx = lits(&entries.iter().map(|e| e.rows[0]).collect::<Vec<_>>());
+                    let gy = lits(&entries.iter().map(|e| e.rows[1]).collect::<Vec<_>>());
+                    steer.extend(quote! {
+                        if let Some((pa, pdv)) = &ff {
+                            qdot[#col] += ::awr_core::kernels::steering_feedforward(
+                                [#(t[#xs])+*, #(t[#ys])+*],
+                                [#(pa[#gx])+*, #(pa[#gy])+*],
+                                [#(pdv[#gx])+*, #(pdv[#gy])+*],
+                                k_steer * ::core::f64::consts::FRAC_PI_2,
+                            );
+                        }
+                    });
+                }
                 // What this steering rate already does to the rows (zero for a wheel centred
                 // on its steering axis; a caster module's wheels move along their x rows).
                 if b.rows.iter().any(|&r| !q[r][j].is_zero()) {
@@ -827,17 +850,77 @@ impl Gen<'_> {
             }
         });
         }
-        self.residual_step(
-            " Steered wheels: each steering joint turns its wheels towards the direction their\n \
+        if ctx.lanes {
+            return self.residual_step(
+                " Steered wheels: each steering joint turns its wheels towards the direction their\n \
          contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at\n \
          `k_steer` times the angle error; the other joints by least squares at the\n \
          current steering (a wheel not yet aligned is driven at the cosine of its error);\n \
          the residual (misalignment slip) is reported. Rates are scaled to\n \
+         [`RATE_LIMITS`]. No allocation. (No steering-rate feed-forward in the lane\n \
+         form.)",
+                "steered_step",
+                &self.params(&[("k_steer", quote!(f64), false)]),
+                body,
+            );
+        }
+        let (g_pass, g_rates) = if self.model.layout.planar {
+            (quote!(), quote!())
+        } else {
+            (quote!(, gamma), quote!(, &[0.0; NUM_WHEELS]))
+        };
+        let unit: Vec<TokenStream> = (0..self.model.layout.joints.len())
+            .map(|c| {
+                if st.steering.iter().any(|e| e.joint == c) {
+                    quote!(1.0)
+                } else {
+                    quote!(0.0)
+                }
+            })
+            .collect();
+        let prelude = quote! {
+            // The feed-forward's rows: `P V̇` and `Ṗ V` with every steering joint at unit
+            // rate (none without a chassis acceleration).
+            let ff = if xddot.iter().any(|a| *a != 0.0) {
+                const UNIT: Joints = [#(#unit),*];
+                let xdd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xddot);
+                let (p_all, _) = self.constraints(q #g_pass);
+                let (pd, _) = self.constraints_dot(q #g_pass, &UNIT #g_rates);
+                Some((p_all * xdd, pd * xd))
+            } else {
+                None
+            };
+        };
+        let (g_param, g_arg) = if self.model.layout.planar {
+            (quote!(), quote!())
+        } else {
+            (quote!(gamma: &Gammas,), quote!(gamma,))
+        };
+        let plain = quote! {
+            /// [`Self::steered_step_ff`] without a chassis acceleration (no feed-forward):
+            /// the steering joints turn at `k_steer` times their angle error.
+            #[must_use]
+            pub fn steered_step(&self, q: &Joints, #g_param xdot: &Body, k_steer: f64) -> (Joints, ::awr_core::StepReport) {
+                self.steered_step_ff(q, #g_arg xdot, &[0.0; NUM_BODY], k_steer)
+            }
+        };
+        let ff_step = self.residual_step(
+            " Steered wheels: each steering joint turns its wheels towards the direction their\n \
+         contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at\n \
+         `k_steer` times the angle error, plus the steering-rate feed-forward for the\n \
+         chassis acceleration `xddot` (zero: none; `awr_core::kernels::steering_feedforward`,\n \
+         from [`Self::constraints_dot`]); the other joints by least squares at the\n \
+         current steering (a wheel not yet aligned is driven at the cosine of its error);\n \
+         the residual (misalignment slip) is reported. Rates are scaled to\n \
          [`RATE_LIMITS`]. No allocation.",
-            "steered_step",
-            &self.params(&[("k_steer", quote!(f64), false)]),
-            body,
-        )
+            "steered_step_ff",
+            &self.params(&[
+                ("xddot", ctx.ty("Body").into_token_stream(), true),
+                ("k_steer", quote!(f64), false),
+            ]),
+            quote!(#prelude #body),
+        );
+        quote!(#plain #ff_step)
     }
 
     /// Scheme I (Eq. 17–21), group by group: the posture joints move at `eta_dot`, the others

@@ -114,6 +114,8 @@ pub(crate) struct Body {
     pub counts: OpCounts,
     pub uses_q: bool,
     pub uses_gamma: bool,
+    /// Every argument an input the program reads comes from.
+    pub used_args: Vec<&'static str>,
 }
 
 pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError> {
@@ -356,6 +358,11 @@ pub(crate) fn body(inputs: &Inputs, exprs: &[Expr]) -> Result<Body, CodegenError
         counts: prog.counts(),
         uses_q: uses("q"),
         uses_gamma: uses("gamma"),
+        used_args: used
+            .iter()
+            .zip(&inputs.arg)
+            .filter_map(|(u, a)| a.filter(|_| *u))
+            .collect(),
     })
 }
 
@@ -632,6 +639,27 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
             inputs.sources.push(quote!(self.params.#field));
             inputs.arg.push(None);
             param_fields.push((field, *v, s.name().to_string()));
+        }
+    }
+    // The second-order function's inputs: the same, and a rate per joint and contact angle.
+    let mut dot_inputs = Inputs {
+        syms: inputs.syms.clone(),
+        idents: inputs.idents.clone(),
+        sources: inputs.sources.clone(),
+        arg: inputs.arg.clone(),
+        ..inputs
+    };
+    for (i, (_, r)) in model.rate_symbols().iter().enumerate() {
+        dot_inputs.syms.push(r.clone());
+        dot_inputs.idents.push(namer.fresh(r.name()));
+        if i < nj {
+            let i = lit(i);
+            dot_inputs.sources.push(quote!(qdot[#i]));
+            dot_inputs.arg.push(Some("qdot"));
+        } else {
+            let w = lit(i - nj);
+            dot_inputs.sources.push(quote!(gamma_dot[#w]));
+            dot_inputs.arg.push(Some("gamma_dot"));
         }
     }
     let bake = |e: &Expr| {
@@ -1187,6 +1215,7 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
             }
         });
     }
+    fns.extend(second_order(model, &dot_inputs, &bake, &mut counts)?);
     // Per-branch functions.
     for (bi, br) in model.branches.iter().enumerate() {
         let mb = br.joints.len();
@@ -1340,6 +1369,16 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
         quote!(gamma)
     };
     let g_call = if planar { quote!() } else { quote!(, &ga) };
+    let (gd_name, gamma_dot_check, gamma_dot_local, gd_call) = if planar {
+        (quote!(_gamma_dot), quote!(), quote!(), quote!())
+    } else {
+        (
+            quote!(gamma_dot),
+            quote!(::awr_core::check_len("gamma_dot", gamma_dot.len(), NUM_WHEELS)?;),
+            quote!(let mut gda = [0.0; NUM_WHEELS]; gda.copy_from_slice(gamma_dot);),
+            quote!(, &gda),
+        )
+    };
     // The SIMD form copies into the slices inside the dispatched instance: the matrices
     // stay in registers instead of crossing the out-of-line call (swerve through the
     // trait: 57 ns with `constraints` and two copies).
@@ -1573,11 +1612,98 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
                 #eval_body
                 Ok(())
             }
+            fn eval_dot_into(&self, q: &[f64], #g_name: &[f64], qdot: &[f64], #gd_name: &[f64], pdot: &mut [f64], qmdot: &mut [f64]) -> Result<(), ::awr_core::DimError> {
+                ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+                #gamma_check
+                ::awr_core::check_len("qdot", qdot.len(), NUM_JOINTS)?;
+                #gamma_dot_check
+                ::awr_core::check_len("pdot", pdot.len(), NUM_ROWS * NUM_BODY)?;
+                ::awr_core::check_len("qmdot", qmdot.len(), NUM_ROWS * NUM_JOINTS)?;
+                let mut qa = [0.0; NUM_JOINTS];
+                qa.copy_from_slice(q);
+                let mut qda = [0.0; NUM_JOINTS];
+                qda.copy_from_slice(qdot);
+                #gamma_local
+                #gamma_dot_local
+                let (pm, qmm) = self.constraints_dot(&qa #g_call, &qda #gd_call);
+                pdot.copy_from_slice(pm.as_slice());
+                qmdot.copy_from_slice(qmm.as_slice());
+                Ok(())
+            }
         }
     };
     Ok(Emitted {
         tokens,
         counts,
         lanes: simd_mode,
+    })
+}
+
+/// `constraints_dot`: `Ṗ`, `Q̇` from one straight-line program of the symbolic time
+/// derivatives (awr-kin's `ConstraintModel::p_dot`, `q_dot`).
+fn second_order(
+    model: &ConstraintModel,
+    inputs: &Inputs,
+    bake: &dyn Fn(&Expr) -> Expr,
+    counts: &mut Vec<(String, OpCounts)>,
+) -> Result<TokenStream, CodegenError> {
+    let l = &model.layout;
+    let (nr, nb, nj) = (l.rows.len(), l.body.len(), l.joints.len());
+    let planar = l.planar;
+    let mut all: Vec<Expr> = model.p_dot().iter().flatten().map(bake).collect();
+    all.extend(model.q_dot().iter().flatten().map(bake));
+    let b = body(inputs, &all)?;
+    counts.push(("constraints_dot".to_string(), b.counts));
+    let arg = |name: &str, ty: TokenStream| {
+        let id = if b.used_args.contains(&name) {
+            ident(name)
+        } else {
+            ident(&format!("_{name}"))
+        };
+        quote!(#id: &#ty)
+    };
+    let (qa, qda) = (arg("q", quote!(Joints)), arg("qdot", quote!(Joints)));
+    let (ga, gda) = if planar {
+        (quote!(), quote!())
+    } else {
+        let (g, gd) = (
+            arg("gamma", quote!(Gammas)),
+            arg("gamma_dot", quote!(Gammas)),
+        );
+        (quote!(, #g), quote!(, #gd))
+    };
+    let (pd, qmd) = (ident("pd"), ident("qmd"));
+    let pf = fill(&pd, &quote!(PMatrix), &b.outs[..nr * nb], nb);
+    let qf = fill(&qmd, &quote!(QMatrix), &b.outs[nr * nb..], nj);
+    let lets = b.lets;
+    let cnt = format!(" Operation counts: {}.", b.counts);
+    let what = if planar {
+        "joint values `q` moving at `qdot`"
+    } else {
+        "joint values `q` moving at `qdot` and contact angles `gamma` changing at `gamma_dot`"
+    };
+    let doc = format!(
+        " `Ṗ` and `Q̇` at {what}: `Ṗ = Σ_j ∂P/∂q_j q̇_j{}`, likewise `Q̇`, the matrices of the\n \
+         acceleration-level constraints `P V̇ + Ṗ V = Q q̈ + Q̇ q̇` (the time derivative of\n \
+         [`Self::constraints`]' `P V = Q q̇`), from one straight-line program of the\n \
+         symbolic derivatives. No allocation.",
+        if planar {
+            ""
+        } else {
+            " + Σ_w ∂P/∂γ_w γ̇_w"
+        }
+    );
+    let doc: Vec<&str> = doc.split('\n').collect();
+    Ok(quote! {
+        #(#[doc = #doc])*
+        #[doc = ""]
+        #[doc = #cnt]
+        #[must_use]
+        pub fn constraints_dot(&self, #qa #ga, #qda #gda) -> (PMatrix, QMatrix) {
+            #lets
+            #pf
+            #qf
+            (#pd, #qmd)
+        }
     })
 }

@@ -53,6 +53,12 @@ pub const FN_RESERVED: &[&str] = &[
     "simd",
     "s",
     "c",
+    "qdot",
+    "_qdot",
+    "gamma_dot",
+    "_gamma_dot",
+    "pd",
+    "qmd",
 ];
 
 /// Module-level constants the generator emits (baked parameters must not collide with them).

@@ -2,7 +2,9 @@
 //! group — the same algorithms the generated steps specialise, on the same kernels.
 
 use crate::solve_damped_dyn;
-use awr_core::kernels::{LIMIT_GAIN, crosses_limits, finish_step_actuated, steering_error};
+use awr_core::kernels::{
+    LIMIT_GAIN, crosses_limits, finish_step_actuated, steering_error, steering_feedforward,
+};
 use awr_core::{
     ConstraintSystem, ControlError, Controller, Dims, Family, StepInput, StepReport, check_len,
 };
@@ -225,7 +227,7 @@ impl<'a> GenericController<'a> {
 impl GenericController<'_> {
     /// Least squares `Q_g x ≈ t` of one group's columns `cols` (dynamic: normal equations
     /// on the narrow side, as the kernel), and the squared residual.
-    fn least_squares(
+    pub(crate) fn least_squares(
         qm: &DMatrix<f64>,
         rows: &[usize],
         cols: &[usize],
@@ -277,20 +279,52 @@ impl GenericController<'_> {
         let st = self.sys.structure();
         let xd = DVector::from_column_slice(input.xdot);
         let t_all = p * &xd;
+        // The feed-forward's rows (docs/control.md): `P V̇` and `Ṗ V` with every steering
+        // joint at unit rate; none without a chassis acceleration.
+        if !input.xddot.is_empty() {
+            check_len("xddot", input.xddot.len(), self.dims.body)?;
+        }
+        let ff = if input.xddot.iter().any(|a| *a != 0.0) {
+            let mut unit = vec![0.0; self.dims.joints];
+            for s in st.steering {
+                unit[s.joint] = 1.0;
+            }
+            let gamma_dot = vec![0.0; input.gamma.len()];
+            let (mut pd, mut qd) = (vec![0.0; p.len()], vec![0.0; qm.len()]);
+            self.sys
+                .eval_dot_into(input.q, input.gamma, &unit, &gamma_dot, &mut pd, &mut qd)?;
+            let pd = DMatrix::from_vec(p.nrows(), p.ncols(), pd);
+            Some((p * DVector::from_column_slice(input.xddot), pd * &xd))
+        } else {
+            None
+        };
         out.iter_mut().for_each(|x| *x = 0.0);
         // Steering: each joint towards the direction its wheels' contacts must move in.
         let mut k = 0;
         while k < st.steering.len() {
             let joint = st.steering[k].joint;
             let (mut tx, mut ty) = (0.0, 0.0);
+            let (mut a, mut d) = ([0.0; 2], [0.0; 2]);
             let sign = st.steering[k].sign;
             while k < st.steering.len() && st.steering[k].joint == joint {
                 let [x, y] = st.steering[k].rows;
                 tx += t_all[x];
                 ty += t_all[y];
+                if let Some((pa, pdv)) = &ff {
+                    a = [a[0] + pa[x], a[1] + pa[y]];
+                    d = [d[0] + pdv[x], d[1] + pdv[y]];
+                }
                 k += 1;
             }
             out[joint] = sign * input.k_steer * steering_error(tx, ty);
+            if ff.is_some() {
+                out[joint] += steering_feedforward(
+                    [tx, ty],
+                    a,
+                    d,
+                    input.k_steer * core::f64::consts::FRAC_PI_2,
+                );
+            }
         }
         // The other joints: least squares at the current steering, less what the steering
         // rates already do.

@@ -10,6 +10,9 @@
 //!   kernels ([`awr_core::kernels`]) the generated steps specialise.
 //! - [`twist_from_rates`]: the body twist that best explains joint rates (odometry, and the
 //!   simulator's chassis motion) with the slip residual.
+//! - [`joint_accelerations`]: the joint accelerations for a chassis acceleration, from the
+//!   second-order constraints `P V̇ + Ṗ V = Q q̈ + Q̇ q̇` (WPILib's
+//!   `toSwerveModuleAccelerations`, for any robot).
 //! - [`TrackingFrame`]: path tracking that respects the robot's type — the tracking point
 //!   of a nonholonomic chassis, derived from the constraints, and Kanayama's law there.
 //! - [`Pi`]: the per-joint PI velocity loop with anti-windup.
@@ -18,12 +21,14 @@
 //! applicability check) and read here from [`awr_core::Structure::families`].
 #![warn(missing_docs)]
 
+mod accel;
 mod generic;
 pub mod laws;
 mod pi;
 mod solve;
 pub mod tracking;
 
+pub use accel::joint_accelerations;
 pub use awr_core::{ControlError, Controller, Family, Schemes, StepInput, StepReport};
 pub use generic::{GenericController, keep_within_limits_dyn, twist_from_rates};
 pub use laws::posture_gradient;

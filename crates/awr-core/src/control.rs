@@ -91,6 +91,12 @@ pub struct StepInput<'a> {
     /// Steered: gain on each steering joint's angle error (1/s); the steering joints turn
     /// at `k_steer · Δ` (before the common scaling to the rate limits).
     pub k_steer: f64,
+    /// Steered: the desired chassis acceleration `V̇_db` (the time derivative of `xdot`'s
+    /// body-frame components), from which the steering-rate feed-forward is computed
+    /// (`kernels::steering_feedforward`, docs/control.md). Empty (the default): no
+    /// feed-forward, the steering joints turn at `k_steer · Δ` alone; a zero acceleration
+    /// gives the same rates.
+    pub xddot: &'a [f64],
 }
 
 impl<'a> StepInput<'a> {
@@ -105,6 +111,7 @@ impl<'a> StepInput<'a> {
             eta_dot: &[],
             z: &[],
             k_steer: StepInput::K_STEER,
+            xddot: &[],
         }
     }
     /// Default steering gain (1/s).

@@ -585,6 +585,47 @@ pub fn steering_error(tx: f64, ty: f64) -> f64 {
     }
 }
 
+/// Below this `|∂φ/∂β|` (the turn of a wheel's desired-velocity direction, in its contact
+/// frame, per radian of its steering joint; ±1 for a wheel whose contact frame turns with
+/// the joint) the steering joint does not turn the direction it must follow, and
+/// [`steering_feedforward`] gives nothing.
+pub const FEEDFORWARD_MIN_TURN: f64 = 0.1;
+
+/// The steering-rate feed-forward of a steered wheel (docs/control.md): the rate `β̇` at
+/// which its steering joint must turn for the angle error [`steering_error`] to stay where
+/// it is while the desired chassis twist changes. `t = (t_x, t_y)` is the velocity its
+/// contact point must have (the rows `P V`, as for [`steering_error`]), `a` the same rows
+/// of `P V̇` (the desired chassis acceleration), `d` the same rows of `Ṗ V` with every
+/// steering joint turning at unit rate and no other joint moving (the second-order
+/// constraints: how the steering turns the rows). The direction `φ = atan2(t_y, t_x)`
+/// changes at `φ̇ = (t × a + (t × d) β̇) / |t|²`; `φ̇ = 0` gives
+/// `β̇ = −(t × a) / (t × d)`. Zero inside the dead band ([`STEER_DEADBAND2`]) and where
+/// `|t × d| / |t|²` is below [`FEEDFORWARD_MIN_TURN`]; bounded by `±max` (a wheel whose
+/// contact must pass through rest would need an unbounded rate: the callers give
+/// `k_steer · π/2`, the largest feedback rate, so the feed-forward never asks for more
+/// than the feedback can).
+#[must_use]
+#[inline]
+pub fn steering_feedforward(t: [f64; 2], a: [f64; 2], d: [f64; 2], max: f64) -> f64 {
+    let n2 = t[0] * t[0] + t[1] * t[1];
+    if n2 <= STEER_DEADBAND2 {
+        return 0.0;
+    }
+    let turn = t[0] * d[1] - t[1] * d[0];
+    if turn.is_nan() || turn.abs() < FEEDFORWARD_MIN_TURN * n2 {
+        return 0.0;
+    }
+    let rate = -(t[0] * a[1] - t[1] * a[0]) / turn;
+    let max = max.abs();
+    if rate > max {
+        max
+    } else if rate < -max {
+        -max
+    } else {
+        rate
+    }
+}
+
 /// [`steering_error`] of four configurations.
 #[must_use]
 #[inline(always)]
@@ -656,6 +697,51 @@ pub fn norm_squared<T: Real, const R: usize>(v: &SVector<T, R>) -> T {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn feedforward_keeps_the_direction_of_a_turning_twist() {
+        // A wheel whose contact frame turns with its steering angle β: the rows are
+        // t = R(−β) w for the velocity w its contact must have in the chassis frame. w turns
+        // at ω (and grows at 0.3 /s): steering at the feed-forward keeps the error
+        // atan2(t_y, t_x) constant, checked by stepping β and w by a small time step.
+        let (omega, h) = (0.7, 1e-6);
+        let w = |tau: f64| {
+            let (s, c) = (0.4 + omega * tau).sin_cos();
+            let m = 1.5 + 0.3 * tau;
+            [m * c, m * s]
+        };
+        let rot = |b: f64, v: [f64; 2]| {
+            let (s, c) = b.sin_cos();
+            [c * v[0] + s * v[1], -s * v[0] + c * v[1]]
+        };
+        let beta = 0.1;
+        let t = rot(beta, w(0.0));
+        let wd = [
+            (w(h)[0] - w(-h)[0]) / (2.0 * h),
+            (w(h)[1] - w(-h)[1]) / (2.0 * h),
+        ];
+        let a = rot(beta, wd);
+        let d = {
+            let (p, m) = (rot(beta + h, w(0.0)), rot(beta - h, w(0.0)));
+            [(p[0] - m[0]) / (2.0 * h), (p[1] - m[1]) / (2.0 * h)]
+        };
+        let rate = steering_feedforward(t, a, d, 100.0);
+        assert!((rate - omega).abs() < 1e-6, "{rate}");
+        let err = |tau: f64, b: f64| {
+            let t = rot(b, w(tau));
+            steering_error(t[0], t[1])
+        };
+        let drift = (err(1e-4, beta + rate * 1e-4) - err(0.0, beta)) / 1e-4;
+        assert!(drift.abs() < 1e-3, "{drift}");
+        // Without it the error drifts at ω.
+        assert!(((err(1e-4, beta) - err(0.0, beta)) / 1e-4 - omega).abs() < 1e-3);
+        // Bounded, nothing at rest, nothing where the steering does not turn the rows, a
+        // zero acceleration gives zero.
+        assert_eq!(steering_feedforward(t, a, d, 0.5), 0.5);
+        assert_eq!(steering_feedforward([0.0, 0.0], a, d, 100.0), 0.0);
+        assert_eq!(steering_feedforward(t, a, [0.0, 0.0], 100.0), 0.0);
+        assert_eq!(steering_feedforward(t, [0.0, 0.0], d, 100.0), 0.0);
+    }
 
     #[test]
     fn closed_forms_equal_cholesky() {

@@ -162,4 +162,23 @@ pub trait ConstraintSystem {
         p: &mut [f64],
         qm: &mut [f64],
     ) -> Result<(), DimError>;
+    /// The time derivatives `Ṗ`, `Q̇` (column-major, as [`Self::eval_into`]) at joint values
+    /// `q` moving at `qdot` and contact angles `gamma` changing at `gamma_dot`:
+    /// `Ṗ = Σ_j ∂P/∂q_j q̇_j + Σ_w ∂P/∂γ_w γ̇_w`, likewise `Q̇` — the matrices of the
+    /// acceleration-level constraints `P V̇ + Ṗ V = Q q̈ + Q̇ q̇` (docs/control.md). Planar
+    /// robots ignore `gamma` and `gamma_dot`.
+    ///
+    /// # Errors
+    ///
+    /// [`DimError`] under the lengths rule of [`Self::eval_into`]: `qdot` as long as `q`,
+    /// `gamma_dot` as long as `gamma`, `pdot` and `qmdot` the sizes of `p` and `qm`.
+    fn eval_dot_into(
+        &self,
+        q: &[f64],
+        gamma: &[f64],
+        qdot: &[f64],
+        gamma_dot: &[f64],
+        pdot: &mut [f64],
+        qmdot: &mut [f64],
+    ) -> Result<(), DimError>;
 }

@@ -18,12 +18,14 @@
 mod derive;
 pub mod print;
 mod scalar;
+mod second;
 mod structure;
 mod transform;
 
 pub use awr_model::geometry::{reference_down, reference_downs};
 pub use derive::{BranchMatrices, Inputs, derive_branch};
 pub use scalar::Scalar;
+pub use second::{gamma_rate_symbol, rate_symbol};
 pub use structure::{NotApplicable, StructureBuf, check, generic_config};
 pub use transform::Transform;
 
@@ -731,6 +733,23 @@ impl awr_core::ConstraintSystem for NumericModel<'_> {
         let (pm, qmm) = self.matrices_unchecked(q, gamma);
         p.copy_from_slice(pm.as_slice());
         qm.copy_from_slice(qmm.as_slice());
+        Ok(())
+    }
+    fn eval_dot_into(
+        &self,
+        q: &[f64],
+        gamma: &[f64],
+        qdot: &[f64],
+        gamma_dot: &[f64],
+        pdot: &mut [f64],
+        qmdot: &mut [f64],
+    ) -> Result<(), awr_core::DimError> {
+        let d = self.dims();
+        let (pd, qd) = self.matrices_dot(q, gamma, qdot, gamma_dot)?;
+        awr_core::check_len("pdot", pdot.len(), d.rows * d.body)?;
+        awr_core::check_len("qmdot", qmdot.len(), d.rows * d.joints)?;
+        pdot.copy_from_slice(pd.as_slice());
+        qmdot.copy_from_slice(qd.as_slice());
         Ok(())
     }
 }

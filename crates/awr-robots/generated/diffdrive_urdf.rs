@@ -5,6 +5,7 @@
 //   constraints: 3 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos
 //   p: 3 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos
 //   q: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos
+//   constraints_dot: 2 add, 4 mul, 0 div, 0 sqrt, 1 sin_cos
 //   branch_1: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos
 //   branch_2: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos
 //   branch_3: 3 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos
@@ -219,6 +220,33 @@ mod awr_generated {
             m[(4, 3)] = -0.03;
             m[(5, 2)] = -0.03;
             m
+        }
+        /// `Ṗ` and `Q̇` at joint values `q` moving at `qdot`: `Ṗ = Σ_j ∂P/∂q_j q̇_j`, likewise `Q̇`, the matrices of the
+        /// acceleration-level constraints `P V̇ + Ṗ V = Q q̈ + Q̇ q̇` (the time derivative of
+        /// [`Self::constraints`]' `P V = Q q̇`), from one straight-line program of the
+        /// symbolic derivatives. No allocation.
+        ///
+        /// Operation counts: 2 add, 4 mul, 0 div, 0 sqrt, 1 sin_cos.
+        #[must_use]
+        pub fn constraints_dot(&self, q: &Joints, qdot: &Joints) -> (PMatrix, QMatrix) {
+            let caster_swivel = q[2];
+            let qdot_caster_swivel = qdot[2];
+            let (s_caster_swivel, c_caster_swivel) = ::awr_core::sin_cos(caster_swivel);
+            let t0 = qdot_caster_swivel * s_caster_swivel;
+            let t1 = qdot_caster_swivel * c_caster_swivel;
+            let t2 = -t1;
+            let t3 = 0.25 * t1;
+            let t4 = 0.25 * t0;
+            let t5 = -t4;
+            let mut pd = PMatrix::zeros();
+            pd[(4, 0)] = t0;
+            pd[(4, 1)] = t2;
+            pd[(4, 2)] = t3;
+            pd[(5, 0)] = t1;
+            pd[(5, 1)] = t0;
+            pd[(5, 2)] = t5;
+            let qmd = QMatrix::zeros();
+            (pd, qmd)
         }
         /// Branch `left_wheel_joint` (wheel `left_wheel_joint`): `P_1 V_B = Q_1 q̇_1`, Q columns [left_wheel_joint].
         ///
@@ -451,6 +479,28 @@ mod awr_generated {
             let (pm, qmm) = self.constraints(&qa);
             p.copy_from_slice(pm.as_slice());
             qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
+        fn eval_dot_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            qdot: &[f64],
+            _gamma_dot: &[f64],
+            pdot: &mut [f64],
+            qmdot: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("qdot", qdot.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("pdot", pdot.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qmdot", qmdot.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let mut qda = [0.0; NUM_JOINTS];
+            qda.copy_from_slice(qdot);
+            let (pm, qmm) = self.constraints_dot(&qa, &qda);
+            pdot.copy_from_slice(pm.as_slice());
+            qmdot.copy_from_slice(qmm.as_slice());
             Ok(())
         }
     }

@@ -5,6 +5,7 @@
 //   constraints: 4 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos
 //   p: 4 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos
 //   q: 1 add, 1 mul, 0 div, 0 sqrt, 0 sin_cos
+//   constraints_dot: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos
 //   branch_1: 2 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos
 //   branch_2: 3 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos
 //   branch_3: 2 add, 3 mul, 0 div, 0 sqrt, 0 sin_cos
@@ -238,6 +239,22 @@ mod awr_generated {
             m[(2, 2)] = t1;
             m[(3, 3)] = t1;
             m
+        }
+        /// `Ṗ` and `Q̇` at joint values `q` moving at `qdot`: `Ṗ = Σ_j ∂P/∂q_j q̇_j`, likewise `Q̇`, the matrices of the
+        /// acceleration-level constraints `P V̇ + Ṗ V = Q q̈ + Q̇ q̇` (the time derivative of
+        /// [`Self::constraints`]' `P V = Q q̇`), from one straight-line program of the
+        /// symbolic derivatives. No allocation.
+        ///
+        /// Operation counts: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos.
+        #[must_use]
+        pub fn constraints_dot(
+            &self,
+            _q: &Joints,
+            _qdot: &Joints,
+        ) -> (PMatrix, QMatrix) {
+            let pd = PMatrix::zeros();
+            let qmd = QMatrix::zeros();
+            (pd, qmd)
         }
         /// Branch `front_left` (wheel `wheel_fl`): `P_1 V_B = Q_1 q̇_1`, Q columns [wheel_fl].
         ///
@@ -730,6 +747,28 @@ mod awr_generated {
             let (pm, qmm) = self.constraints(&qa);
             p.copy_from_slice(pm.as_slice());
             qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
+        fn eval_dot_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            qdot: &[f64],
+            _gamma_dot: &[f64],
+            pdot: &mut [f64],
+            qmdot: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("qdot", qdot.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("pdot", pdot.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qmdot", qmdot.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let mut qda = [0.0; NUM_JOINTS];
+            qda.copy_from_slice(qdot);
+            let (pm, qmm) = self.constraints_dot(&qa, &qda);
+            pdot.copy_from_slice(pm.as_slice());
+            qmdot.copy_from_slice(qmm.as_slice());
             Ok(())
         }
     }

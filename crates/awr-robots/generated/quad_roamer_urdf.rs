@@ -5,6 +5,7 @@
 //   constraints: 30 add, 32 mul, 0 div, 0 sqrt, 8 sin_cos
 //   p: 30 add, 32 mul, 0 div, 0 sqrt, 8 sin_cos
 //   q: 8 add, 8 mul, 0 div, 0 sqrt, 4 sin_cos
+//   constraints_dot: 50 add, 64 mul, 0 div, 0 sqrt, 8 sin_cos
 //   branch_1: 7 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos
 //   branch_2: 8 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos
 //   branch_3: 8 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos
@@ -416,6 +417,188 @@ mod awr_generated {
             m[(7, 9)] = t15;
             m
         }
+        /// `Ṗ` and `Q̇` at joint values `q` moving at `qdot`: `Ṗ = Σ_j ∂P/∂q_j q̇_j`, likewise `Q̇`, the matrices of the
+        /// acceleration-level constraints `P V̇ + Ṗ V = Q q̈ + Q̇ q̇` (the time derivative of
+        /// [`Self::constraints`]' `P V = Q q̇`), from one straight-line program of the
+        /// symbolic derivatives. No allocation.
+        ///
+        /// Operation counts: 50 add, 64 mul, 0 div, 0 sqrt, 8 sin_cos.
+        #[must_use]
+        pub fn constraints_dot(&self, q: &Joints, qdot: &Joints) -> (PMatrix, QMatrix) {
+            let hip_f = q[0];
+            let steer_f = q[1];
+            let hip_l = q[3];
+            let steer_l = q[4];
+            let hip_b = q[6];
+            let steer_b = q[7];
+            let hip_r = q[9];
+            let steer_r = q[10];
+            let qdot_hip_f = qdot[0];
+            let qdot_steer_f = qdot[1];
+            let qdot_hip_l = qdot[3];
+            let qdot_steer_l = qdot[4];
+            let qdot_hip_b = qdot[6];
+            let qdot_steer_b = qdot[7];
+            let qdot_hip_r = qdot[9];
+            let qdot_steer_r = qdot[10];
+            let (s_steer_f, c_steer_f) = ::awr_core::sin_cos(steer_f);
+            let (s_hip_f, c_hip_f) = ::awr_core::sin_cos(hip_f);
+            let t0 = s_steer_f * c_hip_f;
+            let t1 = c_steer_f * s_hip_f;
+            let t2 = c_steer_f * c_hip_f;
+            let t3 = s_steer_f * s_hip_f;
+            let s_hip_f_steer_f = t0 + t1;
+            let c_hip_f_steer_f = t2 - t3;
+            let t4 = qdot_hip_f * s_hip_f_steer_f;
+            let t5 = qdot_steer_f * s_hip_f_steer_f;
+            let t6 = -t4;
+            let t7 = t6 - t5;
+            let t8 = qdot_hip_f * c_hip_f_steer_f;
+            let t9 = qdot_steer_f * c_hip_f_steer_f;
+            let t10 = t8 + t9;
+            let t11 = qdot_steer_f * c_steer_f;
+            let t12 = 0.25 * t8;
+            let t13 = 0.25 * t9;
+            let t14 = t12 + t13;
+            let t15 = 0.3 * t11;
+            let t16 = t14 + t15;
+            let t17 = -t8;
+            let t18 = t17 - t9;
+            let t19 = qdot_steer_f * s_steer_f;
+            let t20 = 0.25 * t4;
+            let t21 = -t20;
+            let t22 = 0.25 * t5;
+            let t23 = t21 - t22;
+            let t24 = 0.3 * t19;
+            let t25 = t23 - t24;
+            let (s_steer_l, c_steer_l) = ::awr_core::sin_cos(steer_l);
+            let (s_hip_l, c_hip_l) = ::awr_core::sin_cos(hip_l);
+            let t26 = s_steer_l * c_hip_l;
+            let t27 = c_steer_l * s_hip_l;
+            let t28 = c_steer_l * c_hip_l;
+            let t29 = s_steer_l * s_hip_l;
+            let s_hip_l_steer_l = t26 + t27;
+            let c_hip_l_steer_l = t28 - t29;
+            let t30 = qdot_hip_l * c_hip_l_steer_l;
+            let t31 = qdot_steer_l * c_hip_l_steer_l;
+            let t32 = -t30;
+            let t33 = t32 - t31;
+            let t34 = qdot_hip_l * s_hip_l_steer_l;
+            let t35 = qdot_steer_l * s_hip_l_steer_l;
+            let t36 = -t34;
+            let t37 = t36 - t35;
+            let t38 = qdot_steer_l * c_steer_l;
+            let t39 = 0.25 * t30;
+            let t40 = 0.25 * t31;
+            let t41 = t39 + t40;
+            let t42 = 0.3 * t38;
+            let t43 = t41 + t42;
+            let t44 = t34 + t35;
+            let t45 = qdot_steer_l * s_steer_l;
+            let t46 = 0.25 * t34;
+            let t47 = -t46;
+            let t48 = 0.25 * t35;
+            let t49 = t47 - t48;
+            let t50 = 0.3 * t45;
+            let t51 = t49 - t50;
+            let (s_steer_b, c_steer_b) = ::awr_core::sin_cos(steer_b);
+            let (s_hip_b, c_hip_b) = ::awr_core::sin_cos(hip_b);
+            let t52 = s_steer_b * c_hip_b;
+            let t53 = c_steer_b * s_hip_b;
+            let t54 = c_steer_b * c_hip_b;
+            let t55 = s_steer_b * s_hip_b;
+            let s_hip_b_steer_b = t52 + t53;
+            let c_hip_b_steer_b = t54 - t55;
+            let t56 = qdot_hip_b * s_hip_b_steer_b;
+            let t57 = qdot_steer_b * s_hip_b_steer_b;
+            let t58 = t56 + t57;
+            let t59 = qdot_hip_b * c_hip_b_steer_b;
+            let t60 = qdot_steer_b * c_hip_b_steer_b;
+            let t61 = -t59;
+            let t62 = t61 - t60;
+            let t63 = qdot_steer_b * c_steer_b;
+            let t64 = 0.25 * t59;
+            let t65 = 0.25 * t60;
+            let t66 = t64 + t65;
+            let t67 = 0.3 * t63;
+            let t68 = t66 + t67;
+            let t69 = t59 + t60;
+            let t70 = qdot_steer_b * s_steer_b;
+            let t71 = 0.25 * t56;
+            let t72 = -t71;
+            let t73 = 0.25 * t57;
+            let t74 = t72 - t73;
+            let t75 = 0.3 * t70;
+            let t76 = t74 - t75;
+            let (s_steer_r, c_steer_r) = ::awr_core::sin_cos(steer_r);
+            let (s_hip_r, c_hip_r) = ::awr_core::sin_cos(hip_r);
+            let t77 = s_steer_r * c_hip_r;
+            let t78 = c_steer_r * s_hip_r;
+            let t79 = c_steer_r * c_hip_r;
+            let t80 = s_steer_r * s_hip_r;
+            let s_hip_r_steer_r = t77 + t78;
+            let c_hip_r_steer_r = t79 - t80;
+            let t81 = qdot_hip_r * c_hip_r_steer_r;
+            let t82 = qdot_steer_r * c_hip_r_steer_r;
+            let t83 = t81 + t82;
+            let t84 = qdot_hip_r * s_hip_r_steer_r;
+            let t85 = qdot_steer_r * s_hip_r_steer_r;
+            let t86 = t84 + t85;
+            let t87 = qdot_steer_r * c_steer_r;
+            let t88 = 0.25 * t81;
+            let t89 = 0.25 * t82;
+            let t90 = t88 + t89;
+            let t91 = 0.3 * t87;
+            let t92 = t90 + t91;
+            let t93 = -t84;
+            let t94 = t93 - t85;
+            let t95 = qdot_steer_r * s_steer_r;
+            let t96 = 0.25 * t84;
+            let t97 = -t96;
+            let t98 = 0.25 * t85;
+            let t99 = t97 - t98;
+            let t100 = 0.3 * t95;
+            let t101 = t99 - t100;
+            let t102 = -t15;
+            let t103 = -t42;
+            let t104 = -t67;
+            let t105 = -t91;
+            let mut pd = PMatrix::zeros();
+            pd[(0, 0)] = t7;
+            pd[(0, 1)] = t10;
+            pd[(0, 2)] = t16;
+            pd[(1, 0)] = t18;
+            pd[(1, 1)] = t7;
+            pd[(1, 2)] = t25;
+            pd[(2, 0)] = t33;
+            pd[(2, 1)] = t37;
+            pd[(2, 2)] = t43;
+            pd[(3, 0)] = t44;
+            pd[(3, 1)] = t33;
+            pd[(3, 2)] = t51;
+            pd[(4, 0)] = t58;
+            pd[(4, 1)] = t62;
+            pd[(4, 2)] = t68;
+            pd[(5, 0)] = t69;
+            pd[(5, 1)] = t58;
+            pd[(5, 2)] = t76;
+            pd[(6, 0)] = t83;
+            pd[(6, 1)] = t86;
+            pd[(6, 2)] = t92;
+            pd[(7, 0)] = t94;
+            pd[(7, 1)] = t83;
+            pd[(7, 2)] = t101;
+            let mut qmd = QMatrix::zeros();
+            qmd[(0, 0)] = t102;
+            qmd[(1, 0)] = t24;
+            qmd[(2, 3)] = t103;
+            qmd[(3, 3)] = t50;
+            qmd[(4, 6)] = t104;
+            qmd[(5, 6)] = t75;
+            qmd[(6, 9)] = t105;
+            qmd[(7, 9)] = t100;
+            (pd, qmd)
+        }
         /// Branch `wheel_f` (wheel `wheel_f`): `P_1 V_B = Q_1 q̇_1`, Q columns [hip_f, steer_f, wheel_f].
         ///
         /// ```text
@@ -799,12 +982,8 @@ mod awr_generated {
             );
             (qdot, report)
         }
-        /// Steered wheels: each steering joint turns its wheels towards the direction their
-        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
-        /// `k_steer` times the angle error; the other joints by least squares at the
-        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
-        /// the residual (misalignment slip) is reported. Rates are scaled to
-        /// [`RATE_LIMITS`]. No allocation.
+        /// [`Self::steered_step_ff`] without a chassis acceleration (no feed-forward):
+        /// the steering joints turn at `k_steer` times their angle error.
         #[must_use]
         pub fn steered_step(
             &self,
@@ -812,14 +991,63 @@ mod awr_generated {
             xdot: &Body,
             k_steer: f64,
         ) -> (Joints, ::awr_core::StepReport) {
+            self.steered_step_ff(q, xdot, &[0.0; NUM_BODY], k_steer)
+        }
+        /// Steered wheels: each steering joint turns its wheels towards the direction their
+        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
+        /// `k_steer` times the angle error, plus the steering-rate feed-forward for the
+        /// chassis acceleration `xddot` (zero: none; `awr_core::kernels::steering_feedforward`,
+        /// from [`Self::constraints_dot`]); the other joints by least squares at the
+        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
+        /// the residual (misalignment slip) is reported. Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn steered_step_ff(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            xddot: &Body,
+            k_steer: f64,
+        ) -> (Joints, ::awr_core::StepReport) {
             let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
             let mut qdot = [0.0; NUM_JOINTS];
             let mut report = ::awr_core::StepReport::default();
             let mut res2 = 0.0;
+            let ff = if xddot.iter().any(|a| *a != 0.0) {
+                const UNIT: Joints = [
+                    0.0,
+                    1.0,
+                    0.0,
+                    0.0,
+                    1.0,
+                    0.0,
+                    0.0,
+                    1.0,
+                    0.0,
+                    0.0,
+                    1.0,
+                    0.0,
+                ];
+                let xdd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xddot);
+                let (p_all, _) = self.constraints(q);
+                let (pd, _) = self.constraints_dot(q, &UNIT);
+                Some((p_all * xdd, pd * xd))
+            } else {
+                None
+            };
             {
                 let (pg, qg) = self.branch_1(q);
                 let t = pg * xd;
                 qdot[1] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[1]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[0], pa[1]],
+                            [pdv[0], pdv[1]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DLOCAL: [usize; 2] = [0, 2];
                 const DCOLS: [usize; 2] = [0, 2];
                 let qd = ::nalgebra::SMatrix::<
@@ -838,6 +1066,15 @@ mod awr_generated {
                 let (pg, qg) = self.branch_2(q);
                 let t = pg * xd;
                 qdot[4] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[4]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[2], pa[3]],
+                            [pdv[2], pdv[3]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DLOCAL: [usize; 2] = [0, 2];
                 const DCOLS: [usize; 2] = [3, 5];
                 let qd = ::nalgebra::SMatrix::<
@@ -856,6 +1093,15 @@ mod awr_generated {
                 let (pg, qg) = self.branch_3(q);
                 let t = pg * xd;
                 qdot[7] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[7]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[4], pa[5]],
+                            [pdv[4], pdv[5]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DLOCAL: [usize; 2] = [0, 2];
                 const DCOLS: [usize; 2] = [6, 8];
                 let qd = ::nalgebra::SMatrix::<
@@ -874,6 +1120,15 @@ mod awr_generated {
                 let (pg, qg) = self.branch_4(q);
                 let t = pg * xd;
                 qdot[10] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[10]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[6], pa[7]],
+                            [pdv[6], pdv[7]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DLOCAL: [usize; 2] = [0, 2];
                 const DCOLS: [usize; 2] = [9, 11];
                 let qd = ::nalgebra::SMatrix::<
@@ -934,7 +1189,14 @@ mod awr_generated {
                     self.scheme2_step(&qa, &xa, &za)
                 }
                 ::awr_core::Family::Inverse => self.inverse_step(&qa, &xa),
-                ::awr_core::Family::Steered => self.steered_step(&qa, &xa, input.k_steer),
+                ::awr_core::Family::Steered => {
+                    let mut xdda = [0.0; NUM_BODY];
+                    if !input.xddot.is_empty() {
+                        ::awr_core::check_len("xddot", input.xddot.len(), NUM_BODY)?;
+                        xdda.copy_from_slice(input.xddot);
+                    }
+                    self.steered_step_ff(&qa, &xa, &xdda, input.k_steer)
+                }
                 _ => return Err(::awr_core::ControlError::NotApplicable(family)),
             };
             out.copy_from_slice(&qd);
@@ -1000,6 +1262,28 @@ mod awr_generated {
             let (pm, qmm) = self.constraints(&qa);
             p.copy_from_slice(pm.as_slice());
             qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
+        fn eval_dot_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            qdot: &[f64],
+            _gamma_dot: &[f64],
+            pdot: &mut [f64],
+            qmdot: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("qdot", qdot.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("pdot", pdot.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qmdot", qmdot.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let mut qda = [0.0; NUM_JOINTS];
+            qda.copy_from_slice(qdot);
+            let (pm, qmm) = self.constraints_dot(&qa, &qda);
+            pdot.copy_from_slice(pm.as_slice());
+            qmdot.copy_from_slice(qmm.as_slice());
             Ok(())
         }
     }

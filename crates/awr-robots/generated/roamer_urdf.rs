@@ -5,6 +5,7 @@
 //   constraints: 30 add, 32 mul, 0 div, 0 sqrt, 6 sin_cos
 //   p: 30 add, 32 mul, 0 div, 0 sqrt, 6 sin_cos
 //   q: 6 add, 6 mul, 0 div, 0 sqrt, 3 sin_cos
+//   constraints_dot: 48 add, 64 mul, 0 div, 0 sqrt, 6 sin_cos
 //   branch_1: 8 add, 8 mul, 0 div, 0 sqrt, 2 sin_cos
 //   branch_2: 11 add, 12 mul, 0 div, 0 sqrt, 2 sin_cos
 //   branch_3: 11 add, 12 mul, 0 div, 0 sqrt, 2 sin_cos
@@ -353,6 +354,172 @@ mod awr_generated {
             m[(5, 6)] = t11;
             m[(5, 7)] = -0.05;
             m
+        }
+        /// `Ṗ` and `Q̇` at joint values `q` moving at `qdot`: `Ṗ = Σ_j ∂P/∂q_j q̇_j`, likewise `Q̇`, the matrices of the
+        /// acceleration-level constraints `P V̇ + Ṗ V = Q q̈ + Q̇ q̇` (the time derivative of
+        /// [`Self::constraints`]' `P V = Q q̇`), from one straight-line program of the
+        /// symbolic derivatives. No allocation.
+        ///
+        /// Operation counts: 48 add, 64 mul, 0 div, 0 sqrt, 6 sin_cos.
+        #[must_use]
+        pub fn constraints_dot(&self, q: &Joints, qdot: &Joints) -> (PMatrix, QMatrix) {
+            let hip_1 = q[0];
+            let steer_1 = q[1];
+            let hip_2 = q[3];
+            let steer_2 = q[4];
+            let hip_3 = q[6];
+            let steer_3 = q[7];
+            let qdot_hip_1 = qdot[0];
+            let qdot_steer_1 = qdot[1];
+            let qdot_hip_2 = qdot[3];
+            let qdot_steer_2 = qdot[4];
+            let qdot_hip_3 = qdot[6];
+            let qdot_steer_3 = qdot[7];
+            let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+            let (s_hip_1, c_hip_1) = ::awr_core::sin_cos(hip_1);
+            let t0 = s_steer_1 * c_hip_1;
+            let t1 = c_steer_1 * s_hip_1;
+            let t2 = c_steer_1 * c_hip_1;
+            let t3 = s_steer_1 * s_hip_1;
+            let s_hip_1_steer_1 = t0 + t1;
+            let c_hip_1_steer_1 = t2 - t3;
+            let t4 = qdot_hip_1 * s_hip_1_steer_1;
+            let t5 = qdot_steer_1 * s_hip_1_steer_1;
+            let t6 = -t4;
+            let t7 = t6 - t5;
+            let t8 = qdot_hip_1 * c_hip_1_steer_1;
+            let t9 = qdot_steer_1 * c_hip_1_steer_1;
+            let t10 = t8 + t9;
+            let t11 = qdot_steer_1 * c_steer_1;
+            let t12 = 0.2 * t8;
+            let t13 = 0.2 * t9;
+            let t14 = t12 + t13;
+            let t15 = 0.3 * t11;
+            let t16 = t14 + t15;
+            let t17 = -t8;
+            let t18 = t17 - t9;
+            let t19 = qdot_steer_1 * s_steer_1;
+            let t20 = 0.2 * t4;
+            let t21 = -t20;
+            let t22 = 0.2 * t5;
+            let t23 = t21 - t22;
+            let t24 = 0.3 * t19;
+            let t25 = t23 - t24;
+            let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+            let (s_hip_2, c_hip_2) = ::awr_core::sin_cos(hip_2);
+            let t26 = s_steer_2 * c_hip_2;
+            let t27 = c_steer_2 * s_hip_2;
+            let t28 = c_steer_2 * c_hip_2;
+            let t29 = s_steer_2 * s_hip_2;
+            let s_hip_2_steer_2 = t26 + t27;
+            let c_hip_2_steer_2 = t28 - t29;
+            let t30 = qdot_hip_2 * c_hip_2_steer_2;
+            let t31 = qdot_hip_2 * s_hip_2_steer_2;
+            let t32 = qdot_steer_2 * c_hip_2_steer_2;
+            let t33 = qdot_steer_2 * s_hip_2_steer_2;
+            let t34 = 0.5 * t31;
+            let t35 = 0.5 * t33;
+            let t36 = t34 + t35;
+            let t37 = 0.8660254037844386 * t30;
+            let t38 = t36 - t37;
+            let t39 = 0.8660254037844386 * t32;
+            let t40 = t38 - t39;
+            let t41 = 0.5 * t30;
+            let t42 = -t41;
+            let t43 = 0.8660254037844386 * t31;
+            let t44 = t42 - t43;
+            let t45 = 0.5 * t32;
+            let t46 = t44 - t45;
+            let t47 = 0.8660254037844386 * t33;
+            let t48 = t46 - t47;
+            let t49 = qdot_steer_2 * c_steer_2;
+            let t50 = 0.2 * t30;
+            let t51 = 0.2 * t32;
+            let t52 = t50 + t51;
+            let t53 = 0.3 * t49;
+            let t54 = t52 + t53;
+            let t55 = t41 + t43;
+            let t56 = t55 + t45;
+            let t57 = t56 + t47;
+            let t58 = qdot_steer_2 * s_steer_2;
+            let t59 = 0.2 * t31;
+            let t60 = -t59;
+            let t61 = 0.2 * t33;
+            let t62 = t60 - t61;
+            let t63 = 0.3 * t58;
+            let t64 = t62 - t63;
+            let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+            let (s_hip_3, c_hip_3) = ::awr_core::sin_cos(hip_3);
+            let t65 = s_steer_3 * c_hip_3;
+            let t66 = c_steer_3 * s_hip_3;
+            let t67 = c_steer_3 * c_hip_3;
+            let t68 = s_steer_3 * s_hip_3;
+            let s_hip_3_steer_3 = t65 + t66;
+            let c_hip_3_steer_3 = t67 - t68;
+            let t69 = qdot_hip_3 * c_hip_3_steer_3;
+            let t70 = qdot_hip_3 * s_hip_3_steer_3;
+            let t71 = qdot_steer_3 * c_hip_3_steer_3;
+            let t72 = qdot_steer_3 * s_hip_3_steer_3;
+            let t73 = 0.8660254037844386 * t69;
+            let t74 = 0.5 * t70;
+            let t75 = t73 + t74;
+            let t76 = 0.8660254037844386 * t71;
+            let t77 = t75 + t76;
+            let t78 = 0.5 * t72;
+            let t79 = t77 + t78;
+            let t80 = 0.8660254037844386 * t70;
+            let t81 = 0.8660254037844386 * t72;
+            let t82 = t80 + t81;
+            let t83 = 0.5 * t69;
+            let t84 = t82 - t83;
+            let t85 = 0.5 * t71;
+            let t86 = t84 - t85;
+            let t87 = qdot_steer_3 * c_steer_3;
+            let t88 = 0.19999999999999998 * t69;
+            let t89 = 0.19999999999999998 * t71;
+            let t90 = t88 + t89;
+            let t91 = 0.3 * t87;
+            let t92 = t90 + t91;
+            let t93 = t83 + t85;
+            let t94 = t93 - t80;
+            let t95 = t94 - t81;
+            let t96 = qdot_steer_3 * s_steer_3;
+            let t97 = 0.19999999999999998 * t70;
+            let t98 = -t97;
+            let t99 = 0.19999999999999998 * t72;
+            let t100 = t98 - t99;
+            let t101 = 0.3 * t96;
+            let t102 = t100 - t101;
+            let t103 = -t15;
+            let t104 = -t53;
+            let t105 = -t91;
+            let mut pd = PMatrix::zeros();
+            pd[(0, 0)] = t7;
+            pd[(0, 1)] = t10;
+            pd[(0, 2)] = t16;
+            pd[(1, 0)] = t18;
+            pd[(1, 1)] = t7;
+            pd[(1, 2)] = t25;
+            pd[(2, 0)] = t40;
+            pd[(2, 1)] = t48;
+            pd[(2, 2)] = t54;
+            pd[(3, 0)] = t57;
+            pd[(3, 1)] = t40;
+            pd[(3, 2)] = t64;
+            pd[(4, 0)] = t79;
+            pd[(4, 1)] = t86;
+            pd[(4, 2)] = t92;
+            pd[(5, 0)] = t95;
+            pd[(5, 1)] = t79;
+            pd[(5, 2)] = t102;
+            let mut qmd = QMatrix::zeros();
+            qmd[(0, 0)] = t103;
+            qmd[(1, 0)] = t24;
+            qmd[(2, 3)] = t104;
+            qmd[(3, 3)] = t63;
+            qmd[(4, 6)] = t105;
+            qmd[(5, 6)] = t101;
+            (pd, qmd)
         }
         /// Branch `wheel_1` (wheel `wheel_1`): `P_1 V_B = Q_1 q̇_1`, Q columns [hip_1, steer_1, wheel_1].
         ///
@@ -886,6 +1053,28 @@ mod awr_generated {
             let (pm, qmm) = self.constraints(&qa);
             p.copy_from_slice(pm.as_slice());
             qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
+        fn eval_dot_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            qdot: &[f64],
+            _gamma_dot: &[f64],
+            pdot: &mut [f64],
+            qmdot: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("qdot", qdot.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("pdot", pdot.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qmdot", qmdot.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let mut qda = [0.0; NUM_JOINTS];
+            qda.copy_from_slice(qdot);
+            let (pm, qmm) = self.constraints_dot(&qa, &qda);
+            pdot.copy_from_slice(pm.as_slice());
+            qmdot.copy_from_slice(qmm.as_slice());
             Ok(())
         }
     }

@@ -5,6 +5,7 @@
 //   constraints: 35 add, 36 mul, 0 div, 0 sqrt, 9 sin_cos
 //   p: 35 add, 36 mul, 0 div, 0 sqrt, 9 sin_cos
 //   q: 11 add, 6 mul, 0 div, 0 sqrt, 3 sin_cos
+//   constraints_dot: 45 add, 63 mul, 0 div, 0 sqrt, 9 sin_cos
 //   branch_1: 13 add, 12 mul, 0 div, 0 sqrt, 3 sin_cos
 //   branch_2: 13 add, 12 mul, 0 div, 0 sqrt, 3 sin_cos
 //   branch_3: 13 add, 12 mul, 0 div, 0 sqrt, 3 sin_cos
@@ -411,6 +412,176 @@ mod awr_generated {
             m[(5, 6)] = t16;
             m[(5, 7)] = t6;
             m
+        }
+        /// `Ṗ` and `Q̇` at joint values `q` moving at `qdot`: `Ṗ = Σ_j ∂P/∂q_j q̇_j`, likewise `Q̇`, the matrices of the
+        /// acceleration-level constraints `P V̇ + Ṗ V = Q q̈ + Q̇ q̇` (the time derivative of
+        /// [`Self::constraints`]' `P V = Q q̇`), from one straight-line program of the
+        /// symbolic derivatives. No allocation.
+        ///
+        /// Operation counts: 45 add, 63 mul, 0 div, 0 sqrt, 9 sin_cos.
+        #[must_use]
+        pub fn constraints_dot(&self, q: &Joints, qdot: &Joints) -> (PMatrix, QMatrix) {
+            let hip_1 = q[0];
+            let steer_1 = q[1];
+            let hip_2 = q[3];
+            let steer_2 = q[4];
+            let hip_3 = q[6];
+            let steer_3 = q[7];
+            let l0 = self.params.l0;
+            let l1 = self.params.l1;
+            let theta0_1 = self.params.theta0_1;
+            let theta0_2 = self.params.theta0_2;
+            let theta0_3 = self.params.theta0_3;
+            let qdot_hip_1 = qdot[0];
+            let qdot_steer_1 = qdot[1];
+            let qdot_hip_2 = qdot[3];
+            let qdot_steer_2 = qdot[4];
+            let qdot_hip_3 = qdot[6];
+            let qdot_steer_3 = qdot[7];
+            let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+            let (s_hip_1, c_hip_1) = ::awr_core::sin_cos(hip_1);
+            let t0 = s_steer_1 * c_hip_1;
+            let t1 = c_steer_1 * s_hip_1;
+            let t2 = c_steer_1 * c_hip_1;
+            let t3 = s_steer_1 * s_hip_1;
+            let s_hip_1_steer_1 = t0 + t1;
+            let c_hip_1_steer_1 = t2 - t3;
+            let (s_theta0_1, c_theta0_1) = ::awr_core::sin_cos(theta0_1);
+            let t4 = s_hip_1_steer_1 * c_theta0_1;
+            let t5 = c_hip_1_steer_1 * s_theta0_1;
+            let t6 = c_hip_1_steer_1 * c_theta0_1;
+            let t7 = s_hip_1_steer_1 * s_theta0_1;
+            let s_hip_1_steer_1_theta0_1 = t4 + t5;
+            let c_hip_1_steer_1_theta0_1 = t6 - t7;
+            let t8 = qdot_hip_1 * s_hip_1_steer_1_theta0_1;
+            let t9 = qdot_steer_1 * s_hip_1_steer_1_theta0_1;
+            let t10 = -t8;
+            let t11 = t10 - t9;
+            let t12 = qdot_hip_1 * c_hip_1_steer_1_theta0_1;
+            let t13 = qdot_steer_1 * c_hip_1_steer_1_theta0_1;
+            let t14 = t12 + t13;
+            let l0_qdot_hip_1 = l0 * qdot_hip_1;
+            let t15 = l0_qdot_hip_1 * c_hip_1_steer_1;
+            let l0_qdot_steer_1 = l0 * qdot_steer_1;
+            let t16 = l0_qdot_steer_1 * c_hip_1_steer_1;
+            let l1_qdot_steer_1 = l1 * qdot_steer_1;
+            let t17 = l1_qdot_steer_1 * c_steer_1;
+            let t18 = t15 + t16;
+            let t19 = t18 + t17;
+            let t20 = -t12;
+            let t21 = t20 - t13;
+            let t22 = l0_qdot_hip_1 * s_hip_1_steer_1;
+            let t23 = l0_qdot_steer_1 * s_hip_1_steer_1;
+            let t24 = l1_qdot_steer_1 * s_steer_1;
+            let t25 = -t22;
+            let t26 = t25 - t23;
+            let t27 = t26 - t24;
+            let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+            let (s_hip_2, c_hip_2) = ::awr_core::sin_cos(hip_2);
+            let t28 = s_steer_2 * c_hip_2;
+            let t29 = c_steer_2 * s_hip_2;
+            let t30 = c_steer_2 * c_hip_2;
+            let t31 = s_steer_2 * s_hip_2;
+            let s_hip_2_steer_2 = t28 + t29;
+            let c_hip_2_steer_2 = t30 - t31;
+            let (s_theta0_2, c_theta0_2) = ::awr_core::sin_cos(theta0_2);
+            let t32 = s_hip_2_steer_2 * c_theta0_2;
+            let t33 = c_hip_2_steer_2 * s_theta0_2;
+            let t34 = c_hip_2_steer_2 * c_theta0_2;
+            let t35 = s_hip_2_steer_2 * s_theta0_2;
+            let s_hip_2_steer_2_theta0_2 = t32 + t33;
+            let c_hip_2_steer_2_theta0_2 = t34 - t35;
+            let t36 = qdot_hip_2 * s_hip_2_steer_2_theta0_2;
+            let t37 = qdot_steer_2 * s_hip_2_steer_2_theta0_2;
+            let t38 = -t36;
+            let t39 = t38 - t37;
+            let t40 = qdot_hip_2 * c_hip_2_steer_2_theta0_2;
+            let t41 = qdot_steer_2 * c_hip_2_steer_2_theta0_2;
+            let t42 = t40 + t41;
+            let l0_qdot_hip_2 = l0 * qdot_hip_2;
+            let t43 = l0_qdot_hip_2 * c_hip_2_steer_2;
+            let l0_qdot_steer_2 = l0 * qdot_steer_2;
+            let t44 = l0_qdot_steer_2 * c_hip_2_steer_2;
+            let l1_qdot_steer_2 = l1 * qdot_steer_2;
+            let t45 = l1_qdot_steer_2 * c_steer_2;
+            let t46 = t43 + t44;
+            let t47 = t46 + t45;
+            let t48 = -t40;
+            let t49 = t48 - t41;
+            let t50 = l0_qdot_hip_2 * s_hip_2_steer_2;
+            let t51 = l0_qdot_steer_2 * s_hip_2_steer_2;
+            let t52 = l1_qdot_steer_2 * s_steer_2;
+            let t53 = -t50;
+            let t54 = t53 - t51;
+            let t55 = t54 - t52;
+            let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+            let (s_hip_3, c_hip_3) = ::awr_core::sin_cos(hip_3);
+            let t56 = s_steer_3 * c_hip_3;
+            let t57 = c_steer_3 * s_hip_3;
+            let t58 = c_steer_3 * c_hip_3;
+            let t59 = s_steer_3 * s_hip_3;
+            let s_hip_3_steer_3 = t56 + t57;
+            let c_hip_3_steer_3 = t58 - t59;
+            let (s_theta0_3, c_theta0_3) = ::awr_core::sin_cos(theta0_3);
+            let t60 = s_hip_3_steer_3 * c_theta0_3;
+            let t61 = c_hip_3_steer_3 * s_theta0_3;
+            let t62 = c_hip_3_steer_3 * c_theta0_3;
+            let t63 = s_hip_3_steer_3 * s_theta0_3;
+            let s_hip_3_steer_3_theta0_3 = t60 + t61;
+            let c_hip_3_steer_3_theta0_3 = t62 - t63;
+            let t64 = qdot_hip_3 * s_hip_3_steer_3_theta0_3;
+            let t65 = qdot_steer_3 * s_hip_3_steer_3_theta0_3;
+            let t66 = -t64;
+            let t67 = t66 - t65;
+            let t68 = qdot_hip_3 * c_hip_3_steer_3_theta0_3;
+            let t69 = qdot_steer_3 * c_hip_3_steer_3_theta0_3;
+            let t70 = t68 + t69;
+            let l0_qdot_hip_3 = l0 * qdot_hip_3;
+            let t71 = l0_qdot_hip_3 * c_hip_3_steer_3;
+            let l0_qdot_steer_3 = l0 * qdot_steer_3;
+            let t72 = l0_qdot_steer_3 * c_hip_3_steer_3;
+            let l1_qdot_steer_3 = l1 * qdot_steer_3;
+            let t73 = l1_qdot_steer_3 * c_steer_3;
+            let t74 = t71 + t72;
+            let t75 = t74 + t73;
+            let t76 = -t68;
+            let t77 = t76 - t69;
+            let t78 = l0_qdot_hip_3 * s_hip_3_steer_3;
+            let t79 = l0_qdot_steer_3 * s_hip_3_steer_3;
+            let t80 = l1_qdot_steer_3 * s_steer_3;
+            let t81 = -t78;
+            let t82 = t81 - t79;
+            let t83 = t82 - t80;
+            let t84 = -t17;
+            let t85 = -t45;
+            let t86 = -t73;
+            let mut pd = PMatrix::zeros();
+            pd[(0, 0)] = t11;
+            pd[(0, 1)] = t14;
+            pd[(0, 2)] = t19;
+            pd[(1, 0)] = t21;
+            pd[(1, 1)] = t11;
+            pd[(1, 2)] = t27;
+            pd[(2, 0)] = t39;
+            pd[(2, 1)] = t42;
+            pd[(2, 2)] = t47;
+            pd[(3, 0)] = t49;
+            pd[(3, 1)] = t39;
+            pd[(3, 2)] = t55;
+            pd[(4, 0)] = t67;
+            pd[(4, 1)] = t70;
+            pd[(4, 2)] = t75;
+            pd[(5, 0)] = t77;
+            pd[(5, 1)] = t67;
+            pd[(5, 2)] = t83;
+            let mut qmd = QMatrix::zeros();
+            qmd[(0, 0)] = t84;
+            qmd[(1, 0)] = t24;
+            qmd[(2, 3)] = t85;
+            qmd[(3, 3)] = t52;
+            qmd[(4, 6)] = t86;
+            qmd[(5, 6)] = t80;
+            (pd, qmd)
         }
         /// Branch `leg_1` (wheel `wheel_1`): `P_1 V_B = Q_1 q̇_1`, Q columns [hip_1, steer_1, wheel_1].
         ///
@@ -975,6 +1146,28 @@ mod awr_generated {
             let (pm, qmm) = self.constraints(&qa);
             p.copy_from_slice(pm.as_slice());
             qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
+        fn eval_dot_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            qdot: &[f64],
+            _gamma_dot: &[f64],
+            pdot: &mut [f64],
+            qmdot: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("qdot", qdot.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("pdot", pdot.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qmdot", qmdot.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let mut qda = [0.0; NUM_JOINTS];
+            qda.copy_from_slice(qdot);
+            let (pm, qmm) = self.constraints_dot(&qa, &qda);
+            pdot.copy_from_slice(pm.as_slice());
+            qmdot.copy_from_slice(qmm.as_slice());
             Ok(())
         }
     }

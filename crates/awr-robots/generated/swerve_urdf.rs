@@ -5,6 +5,7 @@
 //   constraints: 18 add, 8 mul, 0 div, 0 sqrt, 4 sin_cos
 //   p: 18 add, 8 mul, 0 div, 0 sqrt, 4 sin_cos
 //   q: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos
+//   constraints_dot: 14 add, 16 mul, 0 div, 0 sqrt, 4 sin_cos
 //   branch_1: 5 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos
 //   branch_2: 5 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos
 //   branch_3: 4 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos
@@ -312,6 +313,84 @@ mod awr_generated {
             m[(6, 7)] = -0.05;
             m
         }
+        /// `Ṗ` and `Q̇` at joint values `q` moving at `qdot`: `Ṗ = Σ_j ∂P/∂q_j q̇_j`, likewise `Q̇`, the matrices of the
+        /// acceleration-level constraints `P V̇ + Ṗ V = Q q̈ + Q̇ q̇` (the time derivative of
+        /// [`Self::constraints`]' `P V = Q q̇`), from one straight-line program of the
+        /// symbolic derivatives. No allocation.
+        ///
+        /// Operation counts: 14 add, 16 mul, 0 div, 0 sqrt, 4 sin_cos.
+        #[must_use]
+        pub fn constraints_dot(&self, q: &Joints, qdot: &Joints) -> (PMatrix, QMatrix) {
+            let steer_fl = q[0];
+            let steer_fr = q[2];
+            let steer_bl = q[4];
+            let steer_br = q[6];
+            let qdot_steer_fl = qdot[0];
+            let qdot_steer_fr = qdot[2];
+            let qdot_steer_bl = qdot[4];
+            let qdot_steer_br = qdot[6];
+            let (s_steer_fl, c_steer_fl) = ::awr_core::sin_cos(steer_fl);
+            let t0 = qdot_steer_fl * s_steer_fl;
+            let t1 = qdot_steer_fl * c_steer_fl;
+            let t2 = -t1;
+            let t3 = 0.25 * t1;
+            let t4 = -t3;
+            let t5 = 0.25 * t0;
+            let t6 = t4 - t5;
+            let t7 = t5 - t3;
+            let (s_steer_fr, c_steer_fr) = ::awr_core::sin_cos(steer_fr);
+            let t8 = qdot_steer_fr * s_steer_fr;
+            let t9 = qdot_steer_fr * c_steer_fr;
+            let t10 = -t9;
+            let t11 = 0.25 * t8;
+            let t12 = 0.25 * t9;
+            let t13 = t11 - t12;
+            let t14 = t12 + t11;
+            let (s_steer_bl, c_steer_bl) = ::awr_core::sin_cos(steer_bl);
+            let t15 = qdot_steer_bl * s_steer_bl;
+            let t16 = qdot_steer_bl * c_steer_bl;
+            let t17 = -t16;
+            let t18 = 0.25 * t16;
+            let t19 = 0.25 * t15;
+            let t20 = t18 - t19;
+            let t21 = -t18;
+            let t22 = t21 - t19;
+            let (s_steer_br, c_steer_br) = ::awr_core::sin_cos(steer_br);
+            let t23 = qdot_steer_br * s_steer_br;
+            let t24 = qdot_steer_br * c_steer_br;
+            let t25 = -t24;
+            let t26 = 0.25 * t24;
+            let t27 = 0.25 * t23;
+            let t28 = t26 + t27;
+            let t29 = t26 - t27;
+            let mut pd = PMatrix::zeros();
+            pd[(0, 0)] = t0;
+            pd[(0, 1)] = t2;
+            pd[(0, 2)] = t6;
+            pd[(1, 0)] = t1;
+            pd[(1, 1)] = t0;
+            pd[(1, 2)] = t7;
+            pd[(2, 0)] = t8;
+            pd[(2, 1)] = t10;
+            pd[(2, 2)] = t13;
+            pd[(3, 0)] = t9;
+            pd[(3, 1)] = t8;
+            pd[(3, 2)] = t14;
+            pd[(4, 0)] = t15;
+            pd[(4, 1)] = t17;
+            pd[(4, 2)] = t20;
+            pd[(5, 0)] = t16;
+            pd[(5, 1)] = t15;
+            pd[(5, 2)] = t22;
+            pd[(6, 0)] = t23;
+            pd[(6, 1)] = t25;
+            pd[(6, 2)] = t28;
+            pd[(7, 0)] = t24;
+            pd[(7, 1)] = t23;
+            pd[(7, 2)] = t29;
+            let qmd = QMatrix::zeros();
+            (pd, qmd)
+        }
         /// Branch `wheel_fl` (wheel `wheel_fl`): `P_1 V_B = Q_1 q̇_1`, Q columns [steer_fl, wheel_fl].
         ///
         /// ```text
@@ -466,12 +545,8 @@ mod awr_generated {
             q_i[(0, 1)] = -0.05;
             (p_i, q_i)
         }
-        /// Steered wheels: each steering joint turns its wheels towards the direction their
-        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
-        /// `k_steer` times the angle error; the other joints by least squares at the
-        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
-        /// the residual (misalignment slip) is reported. Rates are scaled to
-        /// [`RATE_LIMITS`]. No allocation.
+        /// [`Self::steered_step_ff`] without a chassis acceleration (no feed-forward):
+        /// the steering joints turn at `k_steer` times their angle error.
         #[must_use]
         pub fn steered_step(
             &self,
@@ -479,14 +554,50 @@ mod awr_generated {
             xdot: &Body,
             k_steer: f64,
         ) -> (Joints, ::awr_core::StepReport) {
+            self.steered_step_ff(q, xdot, &[0.0; NUM_BODY], k_steer)
+        }
+        /// Steered wheels: each steering joint turns its wheels towards the direction their
+        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
+        /// `k_steer` times the angle error, plus the steering-rate feed-forward for the
+        /// chassis acceleration `xddot` (zero: none; `awr_core::kernels::steering_feedforward`,
+        /// from [`Self::constraints_dot`]); the other joints by least squares at the
+        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
+        /// the residual (misalignment slip) is reported. Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn steered_step_ff(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            xddot: &Body,
+            k_steer: f64,
+        ) -> (Joints, ::awr_core::StepReport) {
             let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
             let mut qdot = [0.0; NUM_JOINTS];
             let mut report = ::awr_core::StepReport::default();
             let mut res2 = 0.0;
+            let ff = if xddot.iter().any(|a| *a != 0.0) {
+                const UNIT: Joints = [1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0];
+                let xdd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xddot);
+                let (p_all, _) = self.constraints(q);
+                let (pd, _) = self.constraints_dot(q, &UNIT);
+                Some((p_all * xdd, pd * xd))
+            } else {
+                None
+            };
             {
                 let (pg, qg) = self.branch_1(q);
                 let t = pg * xd;
                 qdot[0] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[0]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[0], pa[1]],
+                            [pdv[0], pdv[1]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DCOLS: [usize; 1] = [1];
                 let mut x = [0.0; 1];
                 x[0] = -20f64 * t[0];
@@ -500,6 +611,15 @@ mod awr_generated {
                 let (pg, qg) = self.branch_2(q);
                 let t = pg * xd;
                 qdot[2] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[2]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[2], pa[3]],
+                            [pdv[2], pdv[3]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DCOLS: [usize; 1] = [3];
                 let mut x = [0.0; 1];
                 x[0] = -20f64 * t[0];
@@ -513,6 +633,15 @@ mod awr_generated {
                 let (pg, qg) = self.branch_3(q);
                 let t = pg * xd;
                 qdot[4] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[4]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[4], pa[5]],
+                            [pdv[4], pdv[5]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DCOLS: [usize; 1] = [5];
                 let mut x = [0.0; 1];
                 x[0] = -20f64 * t[0];
@@ -526,6 +655,15 @@ mod awr_generated {
                 let (pg, qg) = self.branch_4(q);
                 let t = pg * xd;
                 qdot[6] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[6]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[6], pa[7]],
+                            [pdv[6], pdv[7]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DCOLS: [usize; 1] = [7];
                 let mut x = [0.0; 1];
                 x[0] = -20f64 * t[0];
@@ -559,7 +697,14 @@ mod awr_generated {
             let mut xa = [0.0; NUM_BODY];
             xa.copy_from_slice(input.xdot);
             let (qd, report) = match family {
-                ::awr_core::Family::Steered => self.steered_step(&qa, &xa, input.k_steer),
+                ::awr_core::Family::Steered => {
+                    let mut xdda = [0.0; NUM_BODY];
+                    if !input.xddot.is_empty() {
+                        ::awr_core::check_len("xddot", input.xddot.len(), NUM_BODY)?;
+                        xdda.copy_from_slice(input.xddot);
+                    }
+                    self.steered_step_ff(&qa, &xa, &xdda, input.k_steer)
+                }
                 _ => return Err(::awr_core::ControlError::NotApplicable(family)),
             };
             out.copy_from_slice(&qd);
@@ -625,6 +770,28 @@ mod awr_generated {
             let (pm, qmm) = self.constraints(&qa);
             p.copy_from_slice(pm.as_slice());
             qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
+        fn eval_dot_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            qdot: &[f64],
+            _gamma_dot: &[f64],
+            pdot: &mut [f64],
+            qmdot: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("qdot", qdot.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("pdot", pdot.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qmdot", qmdot.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let mut qda = [0.0; NUM_JOINTS];
+            qda.copy_from_slice(qdot);
+            let (pm, qmm) = self.constraints_dot(&qa, &qda);
+            pdot.copy_from_slice(pm.as_slice());
+            qmdot.copy_from_slice(qmm.as_slice());
             Ok(())
         }
     }

@@ -5,6 +5,7 @@
 //   constraints: 13 add, 24 mul, 0 div, 0 sqrt, 8 sin_cos
 //   p: 13 add, 24 mul, 0 div, 0 sqrt, 8 sin_cos
 //   q: 1 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos
+//   constraints_dot: 20 add, 36 mul, 0 div, 0 sqrt, 8 sin_cos
 //   branch_1: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos
 //   branch_2: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos
 //   branch_3: 4 add, 6 mul, 0 div, 0 sqrt, 2 sin_cos
@@ -363,6 +364,119 @@ mod awr_generated {
             m[(6, 7)] = t0;
             m
         }
+        /// `Ṗ` and `Q̇` at joint values `q` moving at `qdot`: `Ṗ = Σ_j ∂P/∂q_j q̇_j`, likewise `Q̇`, the matrices of the
+        /// acceleration-level constraints `P V̇ + Ṗ V = Q q̈ + Q̇ q̇` (the time derivative of
+        /// [`Self::constraints`]' `P V = Q q̇`), from one straight-line program of the
+        /// symbolic derivatives. No allocation.
+        ///
+        /// Operation counts: 20 add, 36 mul, 0 div, 0 sqrt, 8 sin_cos.
+        #[must_use]
+        pub fn constraints_dot(&self, q: &Joints, qdot: &Joints) -> (PMatrix, QMatrix) {
+            let steer_1 = q[0];
+            let steer_2 = q[2];
+            let steer_3 = q[4];
+            let steer_4 = q[6];
+            let d = self.params.d;
+            let psi0_1 = self.params.psi0_1;
+            let psi0_2 = self.params.psi0_2;
+            let psi0_3 = self.params.psi0_3;
+            let psi0_4 = self.params.psi0_4;
+            let qdot_steer_1 = qdot[0];
+            let qdot_steer_2 = qdot[2];
+            let qdot_steer_3 = qdot[4];
+            let qdot_steer_4 = qdot[6];
+            let (s_steer_1, c_steer_1) = ::awr_core::sin_cos(steer_1);
+            let (s_psi0_1, c_psi0_1) = ::awr_core::sin_cos(psi0_1);
+            let t0 = s_steer_1 * c_psi0_1;
+            let t1 = c_steer_1 * s_psi0_1;
+            let t2 = c_steer_1 * c_psi0_1;
+            let t3 = s_steer_1 * s_psi0_1;
+            let s_psi0_1_steer_1 = t0 + t1;
+            let c_psi0_1_steer_1 = t2 - t3;
+            let t4 = qdot_steer_1 * s_psi0_1_steer_1;
+            let t5 = -t4;
+            let t6 = qdot_steer_1 * c_psi0_1_steer_1;
+            let d_qdot_steer_1 = d * qdot_steer_1;
+            let t7 = d_qdot_steer_1 * c_steer_1;
+            let t8 = -t6;
+            let t9 = d_qdot_steer_1 * s_steer_1;
+            let t10 = -t9;
+            let (s_steer_2, c_steer_2) = ::awr_core::sin_cos(steer_2);
+            let (s_psi0_2, c_psi0_2) = ::awr_core::sin_cos(psi0_2);
+            let t11 = s_steer_2 * c_psi0_2;
+            let t12 = c_steer_2 * s_psi0_2;
+            let t13 = c_steer_2 * c_psi0_2;
+            let t14 = s_steer_2 * s_psi0_2;
+            let s_psi0_2_steer_2 = t11 + t12;
+            let c_psi0_2_steer_2 = t13 - t14;
+            let t15 = qdot_steer_2 * s_psi0_2_steer_2;
+            let t16 = -t15;
+            let t17 = qdot_steer_2 * c_psi0_2_steer_2;
+            let d_qdot_steer_2 = d * qdot_steer_2;
+            let t18 = d_qdot_steer_2 * c_steer_2;
+            let t19 = -t17;
+            let t20 = d_qdot_steer_2 * s_steer_2;
+            let t21 = -t20;
+            let (s_steer_3, c_steer_3) = ::awr_core::sin_cos(steer_3);
+            let (s_psi0_3, c_psi0_3) = ::awr_core::sin_cos(psi0_3);
+            let t22 = s_steer_3 * c_psi0_3;
+            let t23 = c_steer_3 * s_psi0_3;
+            let t24 = c_steer_3 * c_psi0_3;
+            let t25 = s_steer_3 * s_psi0_3;
+            let s_psi0_3_steer_3 = t22 + t23;
+            let c_psi0_3_steer_3 = t24 - t25;
+            let t26 = qdot_steer_3 * s_psi0_3_steer_3;
+            let t27 = -t26;
+            let t28 = qdot_steer_3 * c_psi0_3_steer_3;
+            let d_qdot_steer_3 = d * qdot_steer_3;
+            let t29 = d_qdot_steer_3 * c_steer_3;
+            let t30 = -t28;
+            let t31 = d_qdot_steer_3 * s_steer_3;
+            let t32 = -t31;
+            let (s_steer_4, c_steer_4) = ::awr_core::sin_cos(steer_4);
+            let (s_psi0_4, c_psi0_4) = ::awr_core::sin_cos(psi0_4);
+            let t33 = s_steer_4 * c_psi0_4;
+            let t34 = c_steer_4 * s_psi0_4;
+            let t35 = c_steer_4 * c_psi0_4;
+            let t36 = s_steer_4 * s_psi0_4;
+            let s_psi0_4_steer_4 = t33 + t34;
+            let c_psi0_4_steer_4 = t35 - t36;
+            let t37 = qdot_steer_4 * s_psi0_4_steer_4;
+            let t38 = -t37;
+            let t39 = qdot_steer_4 * c_psi0_4_steer_4;
+            let d_qdot_steer_4 = d * qdot_steer_4;
+            let t40 = d_qdot_steer_4 * c_steer_4;
+            let t41 = -t39;
+            let t42 = d_qdot_steer_4 * s_steer_4;
+            let t43 = -t42;
+            let mut pd = PMatrix::zeros();
+            pd[(0, 0)] = t5;
+            pd[(0, 1)] = t6;
+            pd[(0, 2)] = t7;
+            pd[(1, 0)] = t8;
+            pd[(1, 1)] = t5;
+            pd[(1, 2)] = t10;
+            pd[(2, 0)] = t16;
+            pd[(2, 1)] = t17;
+            pd[(2, 2)] = t18;
+            pd[(3, 0)] = t19;
+            pd[(3, 1)] = t16;
+            pd[(3, 2)] = t21;
+            pd[(4, 0)] = t27;
+            pd[(4, 1)] = t28;
+            pd[(4, 2)] = t29;
+            pd[(5, 0)] = t30;
+            pd[(5, 1)] = t27;
+            pd[(5, 2)] = t32;
+            pd[(6, 0)] = t38;
+            pd[(6, 1)] = t39;
+            pd[(6, 2)] = t40;
+            pd[(7, 0)] = t41;
+            pd[(7, 1)] = t38;
+            pd[(7, 2)] = t43;
+            let qmd = QMatrix::zeros();
+            (pd, qmd)
+        }
         /// Branch `module_1` (wheel `wheel_1`): `P_1 V_B = Q_1 q̇_1`, Q columns [steer_1, wheel_1].
         ///
         /// ```text
@@ -547,12 +661,8 @@ mod awr_generated {
             q_i[(0, 1)] = t7;
             (p_i, q_i)
         }
-        /// Steered wheels: each steering joint turns its wheels towards the direction their
-        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
-        /// `k_steer` times the angle error; the other joints by least squares at the
-        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
-        /// the residual (misalignment slip) is reported. Rates are scaled to
-        /// [`RATE_LIMITS`]. No allocation.
+        /// [`Self::steered_step_ff`] without a chassis acceleration (no feed-forward):
+        /// the steering joints turn at `k_steer` times their angle error.
         #[must_use]
         pub fn steered_step(
             &self,
@@ -560,14 +670,50 @@ mod awr_generated {
             xdot: &Body,
             k_steer: f64,
         ) -> (Joints, ::awr_core::StepReport) {
+            self.steered_step_ff(q, xdot, &[0.0; NUM_BODY], k_steer)
+        }
+        /// Steered wheels: each steering joint turns its wheels towards the direction their
+        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
+        /// `k_steer` times the angle error, plus the steering-rate feed-forward for the
+        /// chassis acceleration `xddot` (zero: none; `awr_core::kernels::steering_feedforward`,
+        /// from [`Self::constraints_dot`]); the other joints by least squares at the
+        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
+        /// the residual (misalignment slip) is reported. Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn steered_step_ff(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            xddot: &Body,
+            k_steer: f64,
+        ) -> (Joints, ::awr_core::StepReport) {
             let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
             let mut qdot = [0.0; NUM_JOINTS];
             let mut report = ::awr_core::StepReport::default();
             let mut res2 = 0.0;
+            let ff = if xddot.iter().any(|a| *a != 0.0) {
+                const UNIT: Joints = [1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0];
+                let xdd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xddot);
+                let (p_all, _) = self.constraints(q);
+                let (pd, _) = self.constraints_dot(q, &UNIT);
+                Some((p_all * xdd, pd * xd))
+            } else {
+                None
+            };
             {
                 let (pg, qg) = self.branch_1(q);
                 let t = pg * xd;
                 qdot[0] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[0]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[0], pa[1]],
+                            [pdv[0], pdv[1]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DLOCAL: [usize; 1] = [1];
                 const DCOLS: [usize; 1] = [1];
                 let qd = ::nalgebra::SMatrix::<
@@ -586,6 +732,15 @@ mod awr_generated {
                 let (pg, qg) = self.branch_2(q);
                 let t = pg * xd;
                 qdot[2] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[2]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[2], pa[3]],
+                            [pdv[2], pdv[3]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DLOCAL: [usize; 1] = [1];
                 const DCOLS: [usize; 1] = [3];
                 let qd = ::nalgebra::SMatrix::<
@@ -604,6 +759,15 @@ mod awr_generated {
                 let (pg, qg) = self.branch_3(q);
                 let t = pg * xd;
                 qdot[4] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[4]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[4], pa[5]],
+                            [pdv[4], pdv[5]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DLOCAL: [usize; 1] = [1];
                 const DCOLS: [usize; 1] = [5];
                 let qd = ::nalgebra::SMatrix::<
@@ -622,6 +786,15 @@ mod awr_generated {
                 let (pg, qg) = self.branch_4(q);
                 let t = pg * xd;
                 qdot[6] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[6]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[6], pa[7]],
+                            [pdv[6], pdv[7]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DLOCAL: [usize; 1] = [1];
                 const DCOLS: [usize; 1] = [7];
                 let qd = ::nalgebra::SMatrix::<
@@ -660,7 +833,14 @@ mod awr_generated {
             let mut xa = [0.0; NUM_BODY];
             xa.copy_from_slice(input.xdot);
             let (qd, report) = match family {
-                ::awr_core::Family::Steered => self.steered_step(&qa, &xa, input.k_steer),
+                ::awr_core::Family::Steered => {
+                    let mut xdda = [0.0; NUM_BODY];
+                    if !input.xddot.is_empty() {
+                        ::awr_core::check_len("xddot", input.xddot.len(), NUM_BODY)?;
+                        xdda.copy_from_slice(input.xddot);
+                    }
+                    self.steered_step_ff(&qa, &xa, &xdda, input.k_steer)
+                }
                 _ => return Err(::awr_core::ControlError::NotApplicable(family)),
             };
             out.copy_from_slice(&qd);
@@ -726,6 +906,28 @@ mod awr_generated {
             let (pm, qmm) = self.constraints(&qa);
             p.copy_from_slice(pm.as_slice());
             qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
+        fn eval_dot_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            qdot: &[f64],
+            _gamma_dot: &[f64],
+            pdot: &mut [f64],
+            qmdot: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("qdot", qdot.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("pdot", pdot.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qmdot", qmdot.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let mut qda = [0.0; NUM_JOINTS];
+            qda.copy_from_slice(qdot);
+            let (pm, qmm) = self.constraints_dot(&qa, &qda);
+            pdot.copy_from_slice(pm.as_slice());
+            qmdot.copy_from_slice(qmm.as_slice());
             Ok(())
         }
     }

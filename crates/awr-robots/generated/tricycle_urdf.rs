@@ -5,6 +5,7 @@
 //   constraints: 4 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos
 //   p: 4 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos
 //   q: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos
+//   constraints_dot: 2 add, 4 mul, 0 div, 0 sqrt, 1 sin_cos
 //   branch_1: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos
 //   branch_2: 0 add, 0 mul, 0 div, 0 sqrt, 0 sin_cos
 //   branch_3: 4 add, 2 mul, 0 div, 0 sqrt, 1 sin_cos
@@ -227,6 +228,33 @@ mod awr_generated {
             m[(4, 3)] = -0.1;
             m
         }
+        /// `Ṗ` and `Q̇` at joint values `q` moving at `qdot`: `Ṗ = Σ_j ∂P/∂q_j q̇_j`, likewise `Q̇`, the matrices of the
+        /// acceleration-level constraints `P V̇ + Ṗ V = Q q̈ + Q̇ q̇` (the time derivative of
+        /// [`Self::constraints`]' `P V = Q q̇`), from one straight-line program of the
+        /// symbolic derivatives. No allocation.
+        ///
+        /// Operation counts: 2 add, 4 mul, 0 div, 0 sqrt, 1 sin_cos.
+        #[must_use]
+        pub fn constraints_dot(&self, q: &Joints, qdot: &Joints) -> (PMatrix, QMatrix) {
+            let front_steer = q[2];
+            let qdot_front_steer = qdot[2];
+            let (s_front_steer, c_front_steer) = ::awr_core::sin_cos(front_steer);
+            let t0 = qdot_front_steer * s_front_steer;
+            let t1 = qdot_front_steer * c_front_steer;
+            let t2 = -t1;
+            let t3 = 0.4 * t1;
+            let t4 = -t3;
+            let t5 = 0.4 * t0;
+            let mut pd = PMatrix::zeros();
+            pd[(4, 0)] = t0;
+            pd[(4, 1)] = t2;
+            pd[(4, 2)] = t4;
+            pd[(5, 0)] = t1;
+            pd[(5, 1)] = t0;
+            pd[(5, 2)] = t5;
+            let qmd = QMatrix::zeros();
+            (pd, qmd)
+        }
         /// Branch `rear_left_wheel_joint` (wheel `rear_left_wheel_joint`): `P_1 V_B = Q_1 q̇_1`, Q columns [rear_left_wheel_joint].
         ///
         /// ```text
@@ -317,12 +345,8 @@ mod awr_generated {
             q_i[(0, 1)] = -0.1;
             (p_i, q_i)
         }
-        /// Steered wheels: each steering joint turns its wheels towards the direction their
-        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
-        /// `k_steer` times the angle error; the other joints by least squares at the
-        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
-        /// the residual (misalignment slip) is reported. Rates are scaled to
-        /// [`RATE_LIMITS`]. No allocation.
+        /// [`Self::steered_step_ff`] without a chassis acceleration (no feed-forward):
+        /// the steering joints turn at `k_steer` times their angle error.
         #[must_use]
         pub fn steered_step(
             &self,
@@ -330,10 +354,37 @@ mod awr_generated {
             xdot: &Body,
             k_steer: f64,
         ) -> (Joints, ::awr_core::StepReport) {
+            self.steered_step_ff(q, xdot, &[0.0; NUM_BODY], k_steer)
+        }
+        /// Steered wheels: each steering joint turns its wheels towards the direction their
+        /// contacts must move in (read off the rows `P Ẋ_db`), the shorter way, at
+        /// `k_steer` times the angle error, plus the steering-rate feed-forward for the
+        /// chassis acceleration `xddot` (zero: none; `awr_core::kernels::steering_feedforward`,
+        /// from [`Self::constraints_dot`]); the other joints by least squares at the
+        /// current steering (a wheel not yet aligned is driven at the cosine of its error);
+        /// the residual (misalignment slip) is reported. Rates are scaled to
+        /// [`RATE_LIMITS`]. No allocation.
+        #[must_use]
+        pub fn steered_step_ff(
+            &self,
+            q: &Joints,
+            xdot: &Body,
+            xddot: &Body,
+            k_steer: f64,
+        ) -> (Joints, ::awr_core::StepReport) {
             let xd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xdot);
             let mut qdot = [0.0; NUM_JOINTS];
             let mut report = ::awr_core::StepReport::default();
             let mut res2 = 0.0;
+            let ff = if xddot.iter().any(|a| *a != 0.0) {
+                const UNIT: Joints = [0.0, 0.0, 1.0, 0.0];
+                let xdd = ::nalgebra::SVector::<f64, NUM_BODY>::from_column_slice(xddot);
+                let (p_all, _) = self.constraints(q);
+                let (pd, _) = self.constraints_dot(q, &UNIT);
+                Some((p_all * xdd, pd * xd))
+            } else {
+                None
+            };
             {
                 let (pg, qg) = self.branch_1(q);
                 let t = pg * xd;
@@ -362,6 +413,15 @@ mod awr_generated {
                 let (pg, qg) = self.branch_3(q);
                 let t = pg * xd;
                 qdot[2] = k_steer * ::awr_core::kernels::steering_error(t[0], t[1]);
+                if let Some((pa, pdv)) = &ff {
+                    qdot[2]
+                        += ::awr_core::kernels::steering_feedforward(
+                            [t[0], t[1]],
+                            [pa[4], pa[5]],
+                            [pdv[4], pdv[5]],
+                            k_steer * ::core::f64::consts::FRAC_PI_2,
+                        );
+                }
                 const DCOLS: [usize; 1] = [3];
                 let mut x = [0.0; 1];
                 x[0] = -10f64 * t[0];
@@ -411,7 +471,14 @@ mod awr_generated {
             let mut xa = [0.0; NUM_BODY];
             xa.copy_from_slice(input.xdot);
             let (qd, report) = match family {
-                ::awr_core::Family::Steered => self.steered_step(&qa, &xa, input.k_steer),
+                ::awr_core::Family::Steered => {
+                    let mut xdda = [0.0; NUM_BODY];
+                    if !input.xddot.is_empty() {
+                        ::awr_core::check_len("xddot", input.xddot.len(), NUM_BODY)?;
+                        xdda.copy_from_slice(input.xddot);
+                    }
+                    self.steered_step_ff(&qa, &xa, &xdda, input.k_steer)
+                }
                 _ => return Err(::awr_core::ControlError::NotApplicable(family)),
             };
             out.copy_from_slice(&qd);
@@ -477,6 +544,28 @@ mod awr_generated {
             let (pm, qmm) = self.constraints(&qa);
             p.copy_from_slice(pm.as_slice());
             qm.copy_from_slice(qmm.as_slice());
+            Ok(())
+        }
+        fn eval_dot_into(
+            &self,
+            q: &[f64],
+            _gamma: &[f64],
+            qdot: &[f64],
+            _gamma_dot: &[f64],
+            pdot: &mut [f64],
+            qmdot: &mut [f64],
+        ) -> Result<(), ::awr_core::DimError> {
+            ::awr_core::check_len("q", q.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("qdot", qdot.len(), NUM_JOINTS)?;
+            ::awr_core::check_len("pdot", pdot.len(), NUM_ROWS * NUM_BODY)?;
+            ::awr_core::check_len("qmdot", qmdot.len(), NUM_ROWS * NUM_JOINTS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(q);
+            let mut qda = [0.0; NUM_JOINTS];
+            qda.copy_from_slice(qdot);
+            let (pm, qmm) = self.constraints_dot(&qa, &qda);
+            pdot.copy_from_slice(pm.as_slice());
+            qmdot.copy_from_slice(qmm.as_slice());
             Ok(())
         }
     }

@@ -79,6 +79,15 @@ pub struct Gains {
     /// Steered family: gain on the steering-angle error (1/s).
     #[serde(default = "default_k_steer")]
     pub k_steer: f64,
+    /// Steered family: add the steering-rate feed-forward, the rate each steering joint
+    /// must turn at for the desired twist's change (the task law's chassis acceleration;
+    /// docs/control.md). Default true; `false` steers on the angle error alone.
+    #[serde(default = "default_true")]
+    pub steering_feedforward: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 fn default_k_steer() -> f64 {

@@ -236,6 +236,34 @@ impl Law<'_> {
     }
 }
 
+/// Half the time step of [`Law::twist_rate`]'s central difference (s).
+const TWIST_RATE_STEP: f64 = 1e-4;
+
+impl Law<'_> {
+    /// The task law's desired body twist at the sensed pose `xi` and time `t`.
+    fn twist(&self, xi: [f64; 3], t: f64) -> [f64; 3] {
+        let (xi_r, xi_r_dot) = self.reference(t);
+        match self.tracking {
+            None => path_following(self.sc.gains.k_xi, xi, xi_r, xi_r_dot),
+            Some((frame, gains)) => frame.twist(gains, xi, xi_r, xi_r_dot),
+        }
+    }
+
+    /// The desired chassis acceleration `V̇_db` the steering feed-forward needs: the rate
+    /// of the law's twist along the motion it commands — the pose moving at `xdot` (the
+    /// twist at `xi`, `t`) while the reference runs on — by a central difference over
+    /// ±[`TWIST_RATE_STEP`] of [`Self::twist`]. Any reference and either law (the
+    /// paper's, Kanayama's) alike; the heading's turn is in it (the twist is in the body
+    /// frame).
+    fn twist_rate(&self, xi: [f64; 3], t: f64, xdot: [f64; 3]) -> [f64; 3] {
+        let h = TWIST_RATE_STEP;
+        let w = awr_control::laws::world_from_body(xi[2], xdot);
+        let at = |s: f64| self.twist(std::array::from_fn(|i| xi[i] + s * h * w[i]), t + s * h);
+        let (a, b) = (at(1.0), at(-1.0));
+        std::array::from_fn(|i| (a[i] - b[i]) / (2.0 * h))
+    }
+}
+
 fn command(
     law: &Law,
     s: &PlantState,
@@ -291,8 +319,14 @@ fn command(
             controller.step_into(Family::Scheme2, &input, out)?
         }
         f => {
+            let xddot = if f == Family::Steered && sc.gains.steering_feedforward {
+                law.twist_rate(sensed, t, xdot)
+            } else {
+                [0.0; 3]
+            };
             let input = StepInput {
                 k_steer: sc.gains.k_steer,
+                xddot: &xddot,
                 ..StepInput::new(&s.q, &[], &xdot)
             };
             controller.step_into(f, &input, out)?

@@ -316,8 +316,15 @@ fn generated_inverse_and_steered_steps_equal_generic_steps() {
                 let q = rng.vec(d.joints, 3.0);
                 let g = rng.vec(d.wheels, 0.3);
                 let xdot = rng.vec(d.body, 0.3);
+                // Half the steps with a chassis acceleration (the steering feed-forward).
+                let xddot = rng.vec(d.body, 1.0);
                 let input = StepInput {
                     k_steer: 7.0,
+                    xddot: if rng.range(0.0, 1.0) < 0.5 {
+                        &xddot
+                    } else {
+                        &[]
+                    },
                     ..StepInput::new(&q, &g, &xdot)
                 };
                 let (mut a, mut bb) = (vec![0.0; d.joints], vec![0.0; d.joints]);

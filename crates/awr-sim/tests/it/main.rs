@@ -364,3 +364,25 @@ fn odometry_reads_the_nominal_wheels_not_the_true_ones() {
         "2 % larger wheels: odometry drift {wrong} m over {d} m travelled, expected ≈ {expected}"
     );
 }
+
+/// The steering-rate feed-forward: a swerve translating round a circle at a constant
+/// heading turns its wheels at the path's angular rate; steered on the angle error alone
+/// the wheels lag by `ω/k_steer` and the path error follows, with the feed-forward (the
+/// task law's chassis acceleration) the lag is gone. Same scenario, kinematic plant.
+#[test]
+fn steering_feedforward_cuts_the_lag_of_a_turning_swerve() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/swerve.urdf");
+    let robot = awr_model::load(&path, &Default::default()).unwrap();
+    let num = NumericModel::new(&robot);
+    let c = awr_control::GenericController::new(&num);
+    let g = Geometry::new(&robot);
+    let rms = |ff: bool| {
+        let mut sc = Scenario::circle(1.0, 0.5, false);
+        sc.gains.k_steer = 5.0;
+        sc.gains.steering_feedforward = ff;
+        let run = simulate(&num, &c, &g, &sc, Family::Steered).unwrap();
+        run.summary(sc.transient).path_rms_m
+    };
+    let (with, without) = (rms(true), rms(false));
+    assert!(with * 5.0 < without, "with {with} m, without {without} m");
+}
