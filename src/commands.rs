@@ -647,6 +647,7 @@ pub fn simulate(
     sweep_specs: &[String],
     feedback_arg: Option<FeedbackArg>,
     require: Option<&str>,
+    no_steering_feedforward: bool,
 ) -> Result<(), Failure> {
     let targets = match require {
         Some(spec) => awr_sim::verdict::Targets::parse(spec)
@@ -691,6 +692,9 @@ pub fn simulate(
         PlantArg::Rapier => vec![PlantChoice::Rapier],
         PlantArg::Both => vec![PlantChoice::Kinematic, PlantChoice::Rapier],
     });
+    if no_steering_feedforward {
+        req.steering_feedforward = Some(false);
+    }
     req.sweeps = sweep_specs.to_vec();
     req.targets = targets;
     let outcome = awr_run::simulate(&req, &mut |m| eprintln!("{m}"))?;

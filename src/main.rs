@@ -138,6 +138,11 @@ enum Command {
         /// the verdicts use 2 mm and 5 mrad and the exit status does not depend on them.
         #[arg(long, value_name = "TARGETS")]
         require: Option<String>,
+        /// Steered family: no steering-rate feed-forward (the steering joints turn at
+        /// `k_steer` times their angle error alone), whatever the scenario's
+        /// `gains.steering_feedforward`.
+        #[arg(long)]
+        no_steering_feedforward: bool,
     },
     /// Plan a posture trajectory through the walls of a scenario (footprint clear,
     /// stability margin maximised) and execute it with Scheme II (docs/planning.md).
@@ -249,6 +254,7 @@ fn main() -> ExitCode {
             sweeps,
             feedback,
             require,
+            no_steering_feedforward,
         } => commands::simulate(
             robot.as_deref(),
             load,
@@ -261,6 +267,7 @@ fn main() -> ExitCode {
             sweeps,
             *feedback,
             require.as_deref(),
+            *no_steering_feedforward,
         ),
         Command::Plan {
             robot,

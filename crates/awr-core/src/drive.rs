@@ -661,6 +661,22 @@ mod tests {
             qm.copy_from_slice(&[0.0, 0.0, R, 0.0]);
             Ok(())
         }
+        fn eval_dot_into(
+            &self,
+            q: &[f64],
+            _: &[f64],
+            qdot: &[f64],
+            _: &[f64],
+            pdot: &mut [f64],
+            qmdot: &mut [f64],
+        ) -> Result<(), DimError> {
+            // d/dt of P above (the steering angle q₀ turns it); Q is constant.
+            let (s, c) = libm::sincos(q[0]);
+            let w = qdot[0];
+            pdot.copy_from_slice(&[-s * w, -c * w, c * w, -s * w, 0.0, 0.0]);
+            qmdot.fill(0.0);
+            Ok(())
+        }
     }
 
     impl Controller for Wheel {
@@ -723,6 +739,20 @@ mod tests {
             _: &mut [f64],
             _: &mut [f64],
         ) -> Result<(), DimError> {
+            Ok(())
+        }
+        fn eval_dot_into(
+            &self,
+            _: &[f64],
+            _: &[f64],
+            _: &[f64],
+            _: &[f64],
+            pdot: &mut [f64],
+            qmdot: &mut [f64],
+        ) -> Result<(), DimError> {
+            // Constant matrices.
+            pdot.fill(0.0);
+            qmdot.fill(0.0);
             Ok(())
         }
     }

@@ -146,6 +146,9 @@ pub struct Request<'a> {
     pub scenario: ScenarioSource<'a>,
     /// The pose fed back, overriding the scenario's.
     pub feedback: Option<awr_sim::Feedback>,
+    /// The steered family's steering-rate feed-forward, overriding the scenario's
+    /// `gains.steering_feedforward` (`Some(false)`: off, as `--no-steering-feedforward`).
+    pub steering_feedforward: Option<bool>,
     /// The plants, overriding the scenario's (`None`: the scenario's plant; for a spatial
     /// robot the kinematic one).
     pub plants: Option<Vec<PlantChoice>>,
@@ -171,6 +174,7 @@ impl<'a> Request<'a> {
             scheme: None,
             scenario: ScenarioSource::Default,
             feedback: None,
+            steering_feedforward: None,
             plants: None,
             sweeps: Vec::new(),
             overrides: Vec::new(),
@@ -344,6 +348,9 @@ pub fn simulate<'a>(
     }
     if let Some(f) = req.feedback {
         sc.feedback = f;
+    }
+    if let Some(ff) = req.steering_feedforward {
+        sc.gains.steering_feedforward = ff;
     }
     let plant_robot = sc.plant_robot(robot);
     let plant_numeric = awr_kin::NumericModel::new(&plant_robot);
