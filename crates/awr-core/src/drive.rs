@@ -429,11 +429,24 @@ impl<const J: usize> DriveLayer<J> {
             self.v1[i] = self.v0[i];
             self.v0[i] = *v;
         }
+        // The chassis acceleration for the steering feed-forward (`input.xddot`, when
+        // given) is the caller's while the command passes unchanged; once the limits or the
+        // timeout change the twist, it is the rate of the twist this layer commands (the
+        // caller's would steer the wheels for a motion the layer does not command).
+        let mut accel = [0.0; 6];
+        let own_accel = !input.xddot.is_empty() && (stale || twist_limited);
+        if own_accel && dt > 0.0 {
+            for (i, a) in accel.iter_mut().enumerate().take(nb) {
+                *a = (self.v0[i] - self.v1[i]) / dt;
+            }
+        }
+        let xddot = if own_accel { &accel[..nb] } else { input.xddot };
         // Stale: the posture-joint rates and the null-space vector stop too.
         let zeros = [0.0; J];
         let step_input = if stale {
             StepInput {
                 xdot: &twist[..nb],
+                xddot,
                 eta_dot: &zeros[..input.eta_dot.len().min(J)],
                 z: &zeros[..input.z.len().min(J)],
                 ..*input
@@ -441,6 +454,7 @@ impl<const J: usize> DriveLayer<J> {
         } else {
             StepInput {
                 xdot: &twist[..nb],
+                xddot,
                 ..*input
             }
         };
@@ -939,6 +953,58 @@ mod tests {
         );
         assert!(tw[rest - 3][0] > 0.0);
         assert_eq!(out, [0.0; 3]);
+    }
+
+    #[test]
+    fn the_feedforward_acceleration_is_the_commanded_twists_rate_once_it_is_limited() {
+        // A controller that records the chassis acceleration it is handed.
+        struct Recorder<'a>(&'a Linear, core::cell::Cell<f64>);
+        impl Controller for Recorder<'_> {
+            fn step_into(
+                &self,
+                family: Family,
+                input: &StepInput<'_>,
+                out: &mut [f64],
+            ) -> Result<StepReport, ControlError> {
+                self.1.set(input.xddot.first().copied().unwrap_or(f64::NAN));
+                self.0.step_into(family, input, out)
+            }
+        }
+        let (dec, dt) = (4.0, 0.01);
+        let c = DriveConfig::new(Family::Inverse)
+            .with_axis(0, axis(f64::INFINITY, 100.0, dec, f64::INFINITY))
+            .with_timeout(0.05);
+        let (sys, mut layer) = linear([f64::INFINITY; 3], c);
+        let rec = Recorder(&sys, core::cell::Cell::new(0.0));
+        let (q, xddot, mut out) = ([0.0; 3], [7.0, 0.0, 0.0], [0.0; 3]);
+        let input = StepInput {
+            xddot: &xddot,
+            ..StepInput::new(&q, &[], &[0.0; 3])
+        };
+        for k in 0..=20 {
+            let t = f64::from(k) * dt;
+            layer.command(t, &[1.0, 0.0, 0.0]).unwrap();
+            layer
+                .step(t, &rec, &sys, &input, &[], &mut [], &mut out)
+                .unwrap();
+        }
+        // The command passes unchanged: the caller's acceleration.
+        assert_eq!(rec.1.get(), 7.0);
+        // Stale, slowing at the deceleration limit: the rate of the twist the layer commands.
+        for k in 21..=40 {
+            layer
+                .step(
+                    f64::from(k) * dt,
+                    &rec,
+                    &sys,
+                    &input,
+                    &[],
+                    &mut [],
+                    &mut out,
+                )
+                .unwrap();
+        }
+        assert!((rec.1.get() + dec).abs() < 1e-9, "{}", rec.1.get());
     }
 
     #[test]
