@@ -4,7 +4,7 @@
 //! [`simulate`](simulate::simulate) (awr-run's orchestration, the code `awr simulate` runs).
 //! Errors are Python exceptions carrying the CLI's diagnostics (file, element, line).
 
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -159,14 +159,17 @@ fn load(
 fn values(
     py: Python<'_>,
     q: Option<&Bound<'_, PyAny>>,
-    names: &[&str],
+    len: usize,
+    names: &dyn Fn() -> Vec<String>,
     what: &str,
 ) -> PyResult<Vec<f64>> {
     let Some(q) = q else {
-        return Ok(vec![0.0; names.len()]);
+        return Ok(vec![0.0; len]);
     };
     if let Ok(d) = q.cast::<PyDict>() {
-        let mut v = vec![0.0; names.len()];
+        // The names only when a dict needs them (an array is the fast path).
+        let names = names();
+        let mut v = vec![0.0; len];
         for (k, x) in d.iter() {
             let k: String = k.extract()?;
             let i = names.iter().position(|n| *n == k).ok_or_else(|| {
@@ -186,14 +189,13 @@ fn values(
         Ok(a) => a.as_array().to_vec(),
         Err(_) => q.extract()?,
     };
-    if v.len() != names.len() {
+    if v.len() != len {
         return Err(usage_error(
             py,
             format!(
-                "{what}: {} values given, the model has {} ({})",
+                "{what}: {} values given, the model has {len} ({})",
                 v.len(),
-                names.len(),
-                names.join(", ")
+                names().join(", ")
             ),
         ));
     }
@@ -318,19 +320,16 @@ impl Robot {
         use awr_core::ConstraintSystem;
         let n = self.numeric();
         let d = n.dims();
-        let (jn, wn) = (self.joints(), self.wheels());
-        let jn: Vec<&str> = jn.iter().map(String::as_str).collect();
-        let wn: Vec<&str> = wn.iter().map(String::as_str).collect();
-        let qv = values(py, q, &jn, "q")?;
-        let gv = values(py, gamma, &wn, "gamma")?;
+        let qv = values(py, q, d.joints, &|| self.joints(), "q")?;
+        let gv = values(py, gamma, d.wheels, &|| self.wheels(), "gamma")?;
         let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
         n.eval_into(&qv, &gv, &mut p, &mut qm)
             .map_err(|e| usage_error(py, e.to_string()))?;
-        let (mut pr, mut qr) = (vec![0.0; p.len()], vec![0.0; qm.len()]);
-        transpose_into(&p, d.rows, d.body, &mut pr);
-        transpose_into(&qm, d.rows, d.joints, &mut qr);
-        let pa = PyArray1::from_vec(py, pr).reshape([d.rows, d.body])?;
-        let qa = PyArray1::from_vec(py, qr).reshape([d.rows, d.joints])?;
+        // Straight into the (C-ordered) arrays: no intermediate copies, no reshape.
+        let pa = PyArray2::<f64>::zeros(py, [d.rows, d.body], false);
+        let qa = PyArray2::<f64>::zeros(py, [d.rows, d.joints], false);
+        transpose_into(&p, d.rows, d.body, pa.readwrite().as_slice_mut()?);
+        transpose_into(&qm, d.rows, d.joints, qa.readwrite().as_slice_mut()?);
         Ok((pa.into_any(), qa.into_any()))
     }
 
