@@ -665,20 +665,32 @@ impl<'a> NumericModel<'a> {
             value: &vf,
             down: &self.down,
         };
+        self.assemble(&inputs, |x| x)
+    }
+
+    /// `P` and `Q` assembled from every branch's derivation over the scalar `S` (rows by
+    /// the layout's row specs, columns by its selection), each entry read by `read`: the
+    /// value itself (`f64`), or a dual number's derivative (`second.rs`).
+    pub(crate) fn assemble<S: Scalar>(
+        &self,
+        inputs: &Inputs<'_, S>,
+        read: impl Fn(S) -> f64,
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
+        let robot = self.robot;
         let nr = self.layout.rows.len();
         let mut p = DMatrix::zeros(nr, self.layout.body.len());
         let mut qm = DMatrix::zeros(nr, self.layout.joints.len());
         for (bi, b) in robot.branches.iter().enumerate() {
-            let m = derive_branch(robot, b, &inputs);
+            let m = derive_branch(robot, b, inputs);
             let rows = self.layout.row_specs[bi]
                 .iter()
                 .zip(&self.layout.branch_rows[bi]);
             for (spec, &row) in rows {
                 for (ci, &c) in self.layout.col_sel.iter().enumerate() {
-                    p[(row, ci)] = spec.combine([&m.p[0][c], &m.p[1][c], &m.p[2][c]]);
+                    p[(row, ci)] = read(spec.combine([&m.p[0][c], &m.p[1][c], &m.p[2][c]]));
                 }
                 for (col, &c) in m.q.iter().zip(&self.layout.branch_cols[bi]) {
-                    qm[(row, c)] = spec.combine([&col[0], &col[1], &col[2]]);
+                    qm[(row, c)] = read(spec.combine([&col[0], &col[1], &col[2]]));
                 }
             }
         }

@@ -15,7 +15,7 @@
 //! `toSwerveModuleAccelerations`) are awr-control's `joint_accelerations`, on any
 //! `awr_core::ConstraintSystem` through `eval_dot_into`.
 
-use crate::{ConstraintModel, Inputs, NumericModel, Scalar, derive_branch};
+use crate::{ConstraintModel, Inputs, NumericModel, Scalar};
 use awr_model::Value;
 use awr_sym::{Expr, Kind, Symbol};
 use nalgebra::DMatrix;
@@ -254,24 +254,7 @@ impl NumericModel<'_> {
             value: &vf,
             down: &self.down,
         };
-        let nr = self.layout.rows.len();
-        let mut p = DMatrix::zeros(nr, self.layout.body.len());
-        let mut qm = DMatrix::zeros(nr, self.layout.joints.len());
-        for (bi, b) in robot.branches.iter().enumerate() {
-            let m = derive_branch(robot, b, &inputs);
-            let rows = self.layout.row_specs[bi]
-                .iter()
-                .zip(&self.layout.branch_rows[bi]);
-            for (spec, &row) in rows {
-                for (ci, &c) in self.layout.col_sel.iter().enumerate() {
-                    p[(row, ci)] = spec.combine([&m.p[0][c], &m.p[1][c], &m.p[2][c]]).du;
-                }
-                for (col, &c) in m.q.iter().zip(&self.layout.branch_cols[bi]) {
-                    qm[(row, c)] = spec.combine([&col[0], &col[1], &col[2]]).du;
-                }
-            }
-        }
-        (p, qm)
+        self.assemble(&inputs, |d| d.du)
     }
 }
 
