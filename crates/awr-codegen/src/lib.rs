@@ -21,6 +21,7 @@
 
 mod control;
 mod emit;
+mod module;
 mod names;
 
 use awr_kin::ConstraintModel;
@@ -165,7 +166,7 @@ pub fn generate(model: &ConstraintModel, options: &Options) -> Result<Module, Co
         tokens,
         counts,
         lanes,
-    } = emit::module(model, options)?;
+    } = module::module(model, options)?;
     // Names reach the `//` header verbatim; a control character (a newline) must not end
     // the comment.
     let safe = |s: &str| -> String {
