@@ -119,7 +119,9 @@ class Result:
     def runs(self) -> list[Run]: ...
     @property
     def warnings(self) -> list[str]: ...
-    def __getitem__(self, family: str) -> Run: ...
+    def __getitem__(self, key: Union[str, Tuple[str, str]]) -> Run:
+        """The run of a family (or rover controller) by name, or by (family, plant) when
+        several plants ran."""
 
 def simulate(
     robot: Robot,
@@ -131,5 +133,6 @@ def simulate(
     interpreted: bool = False,
     **overrides: float,
 ) -> Result:
-    """`awr simulate` of a planar robot on one plant ("kinematic" or "rapier");
+    """`awr simulate` of a robot on one plant ("kinematic" or "rapier") or "both"; a
+    spatial robot runs the rover loop (runs "naive" and "spatial");
     overrides: mu, payload, substeps, drive_tau, armature, solver_iterations, pgs_iterations."""

@@ -38,6 +38,26 @@ impl Run {
     }
 }
 
+/// A [`Run`] of `family` on `plant` with its CSV columns and its summary entry.
+fn new_run(
+    py: Python<'_>,
+    family: &str,
+    plant: &str,
+    columns: Vec<(String, Vec<f64>)>,
+    summary: Bound<'_, PyAny>,
+) -> PyResult<Run> {
+    let cols = PyDict::new(py);
+    for (name, values) in columns {
+        cols.set_item(name, PyArray1::from_vec(py, values))?;
+    }
+    Ok(Run {
+        family: family.to_string(),
+        plant: plant.to_string(),
+        columns: cols.unbind(),
+        summary: summary.unbind(),
+    })
+}
+
 /// What `awr.simulate` returns.
 #[pyclass(frozen, module = "awr", name = "Result")]
 pub struct SimResult {
@@ -60,22 +80,47 @@ pub struct SimResult {
 
 #[pymethods]
 impl SimResult {
-    /// The run of `family` (`"scheme1"`, …).
-    fn __getitem__<'py>(&self, py: Python<'py>, family: &str) -> PyResult<Bound<'py, PyAny>> {
+    /// The run of `family` (`"scheme1"`, `"naive"`, …), or of `(family, plant)` when
+    /// several plants ran (`plant="both"`).
+    fn __getitem__<'py>(
+        &self,
+        py: Python<'py>,
+        key: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (family, plant): (String, Option<String>) = match key.extract::<String>() {
+            Ok(f) => (f, None),
+            Err(_) => {
+                let (f, p) = key.extract::<(String, String)>().map_err(|_| {
+                    pyo3::exceptions::PyTypeError::new_err(
+                        "a run is indexed by its family's name or by (family, plant)",
+                    )
+                })?;
+                (f, Some(p))
+            }
+        };
+        let mut found = Vec::new();
         for r in self.runs.bind(py).iter() {
-            if r.cast::<Run>()?.get().family == family {
-                return Ok(r);
+            let run = r.cast::<Run>()?.get();
+            if run.family == family && plant.as_ref().is_none_or(|p| *p == run.plant) {
+                found.push(r);
             }
         }
-        Err(pyo3::exceptions::PyKeyError::new_err(format!(
-            "no run of `{family}`"
-        )))
+        match found.len() {
+            1 => Ok(found.remove(0)),
+            0 => Err(pyo3::exceptions::PyKeyError::new_err(match plant {
+                None => format!("no run of `{family}`"),
+                Some(p) => format!("no run of `{family}` on the {p} plant"),
+            })),
+            _ => Err(pyo3::exceptions::PyKeyError::new_err(format!(
+                "`{family}` ran on several plants: index by (family, plant), e.g. result[\"{family}\", \"rapier\"]"
+            ))),
+        }
     }
 }
 
 /// `awr.simulate(robot, scenario=None, *, plant=None, families=None, feedback=None,
 /// interpreted=False, **overrides)`: `awr simulate` of `robot` (its default scenario, or
-/// the scenario file `scenario`) on one plant (`"kinematic"` or `"rapier"`; default the
+/// the scenario file `scenario`) on one plant (`"kinematic"` or `"rapier"`) or `"both"` (default the
 /// scenario's), the `families` by name (default the robot's), the pose fed back
 /// (`"truth"`, `"odometry"`); `overrides` set the scenario's physics (`mu`, `payload`,
 /// `substeps`, `drive_tau`, `armature`, `solver_iterations`, `pgs_iterations`) as a sweep
@@ -107,10 +152,11 @@ pub fn simulate(
         None => None,
         Some("kinematic") => Some(vec![PlantChoice::Kinematic]),
         Some("rapier") => Some(vec![PlantChoice::Rapier]),
+        Some("both") => Some(vec![PlantChoice::Kinematic, PlantChoice::Rapier]),
         Some(other) => {
             return Err(usage_error(
                 py,
-                format!("plant `{other}`: expected kinematic or rapier"),
+                format!("plant `{other}`: expected kinematic, rapier or both"),
             ));
         }
     };
@@ -150,46 +196,86 @@ pub fn simulate(
     let outcome = py
         .detach(|| awr_run::simulate(&req, &mut |m| warnings.push(m.to_string())))
         .map_err(|e| run_error(py, &e))?;
-    let awr_run::OutcomeKind::Planar {
-        scenario: sc, runs, ..
-    } = outcome.kind
-    else {
-        return Err(usage_error(
-            py,
-            format!(
-                "{} is spatial: its rover loop runs from the CLI (`awr simulate`); awr.simulate runs planar robots",
-                r.robot().file
-            ),
-        ));
+    let model = outcome.model_kind.to_string();
+    let here = std::path::Path::new("summary.json");
+    let name = &r.robot().name;
+    let json = |m: serde_json::Map<String, serde_json::Value>| {
+        let text = serde_json::to_string(&serde_json::Value::Object(m))
+            .map_err(|e| usage_error(py, e.to_string()))?;
+        json_loads(py, &text)
     };
-    let summary = awr_sim::output::summary(
-        &r.robot().name,
-        &sc.name,
-        sc.transient,
-        &runs,
-        std::path::Path::new("summary.json"),
-    )
-    .map_err(|d| crate::load_error(py, &awr_model::LoadErrors::single(d)))?;
-    let text = serde_json::to_string(&serde_json::Value::Object(summary))
-        .map_err(|e| usage_error(py, e.to_string()))?;
-    let summary = json_loads(py, &text)?;
+    let load = |d| crate::load_error(py, &awr_model::LoadErrors::single(d));
     let list = PyList::empty(py);
-    for run in &runs {
-        let cols = PyDict::new(py);
-        for (name, values) in awr_sim::output::columns(run) {
-            cols.set_item(name, PyArray1::from_vec(py, values))?;
+    let (scenario, summary) = match outcome.kind {
+        awr_run::OutcomeKind::Planar {
+            scenario: sc,
+            plants,
+            runs,
+            ..
+        } => {
+            let summary = if plants.len() > 1 {
+                awr_sim::output::comparison_summary(name, &sc.name, sc.transient, &runs, here)
+            } else {
+                awr_sim::output::summary(name, &sc.name, sc.transient, &runs, here)
+            }
+            .map_err(load)?;
+            let summary = json(summary)?;
+            for run in &runs {
+                let key = run.family.name();
+                let own = if plants.len() > 1 {
+                    summary.get_item(run.plant.key())?.get_item(key)?
+                } else {
+                    summary.get_item(key)?
+                };
+                list.append(new_run(
+                    py,
+                    key,
+                    run.plant.key(),
+                    awr_sim::output::columns(run),
+                    own,
+                )?)?;
+            }
+            (sc.name.clone(), summary)
         }
-        let own = summary.get_item(run.family.name())?;
-        list.append(Run {
-            family: run.family.name().to_string(),
-            plant: run.plant.key().to_string(),
-            columns: cols.unbind(),
-            summary: own.unbind(),
-        })?;
-    }
+        awr_run::OutcomeKind::Rover {
+            scenario: sc,
+            plants,
+        } => {
+            // One summary.json per plant, as the CLI writes them (`DIR/<plant>/` for both).
+            let per = PyDict::new(py);
+            for (plant, runs) in &plants {
+                let summary = json(
+                    awr_sim::output::rover_summary(name, &sc, *plant, runs, here).map_err(load)?,
+                )?;
+                for run in runs {
+                    let key = run.controller.name();
+                    list.append(new_run(
+                        py,
+                        key,
+                        plant.key(),
+                        awr_sim::output::rover_columns(run),
+                        summary.get_item(key)?,
+                    )?)?;
+                }
+                per.set_item(plant.key(), summary)?;
+            }
+            let summary = if plants.len() > 1 {
+                per.into_any()
+            } else {
+                per.values().get_item(0)?
+            };
+            (sc.name.clone(), summary)
+        }
+        awr_run::OutcomeKind::Sweeps { .. } => {
+            return Err(usage_error(
+                py,
+                "awr.simulate runs no sweeps: call it once per value",
+            ));
+        }
+    };
     Ok(SimResult {
-        scenario: sc.name.clone(),
-        model: outcome.model_kind.to_string(),
+        scenario,
+        model,
         summary: summary.unbind(),
         runs: list.unbind(),
         warnings,

@@ -202,6 +202,47 @@ def test_simulate_equals_the_cli(tmp_path):
                 assert [float(f"{x:.9e}") for x in col] == [float(r[k]) for r in rows]
 
 
+def test_simulate_a_spatial_robot_equals_the_cli(tmp_path):
+    # The rover loop: the naive and the spatial controller on the rough-ground scenario.
+    robot = awr.load("robots/rocker_bogie.urdf")
+    result = awr.simulate(robot)
+    cli("simulate", "robots/rocker_bogie.urdf", "--out", str(tmp_path))
+    want = json.loads((tmp_path / "summary.json").read_text())
+    assert result.summary == want
+    assert [(r.family, r.plant) for r in result.runs] == [("naive", "kinematic"), ("spatial", "kinematic")]
+    for run in result.runs:
+        assert run.summary == want[run.family]
+        csv = (tmp_path / f"{run.family}.csv").read_text().splitlines()
+        header = csv[0].split(",")
+        assert list(run.columns) == header
+        rows = [line.split(",") for line in csv[1:]]
+        for k, name in enumerate(header):
+            col = run[name]
+            assert len(col) == len(rows)
+            if name == "t":
+                assert [float(x) for x in col] == [float(r[k]) for r in rows]
+            else:
+                assert [float(f"{x:.9f}") for x in col] == [float(r[k]) for r in rows]
+
+
+def test_simulate_on_both_plants_equals_the_cli(tmp_path):
+    robot = awr.load("robots/diffdrive.urdf")
+    result = awr.simulate(robot, plant="both")
+    cli("simulate", "robots/diffdrive.urdf", "--plant", "both", "--out", str(tmp_path))
+    want = json.loads((tmp_path / "summary.json").read_text())
+    assert result.summary == want
+    assert sorted(r.plant for r in result.runs) == ["kinematic", "rapier"]
+    for run in result.runs:
+        assert result[run.family, run.plant].summary == run.summary
+        assert run.summary == want[run.plant][run.family]
+        header = (tmp_path / run.plant / f"{run.family}.csv").read_text().splitlines()[0]
+        assert list(run.columns) == header.split(",")
+    with pytest.raises(KeyError, match="several plants"):
+        result["inverse"]
+    with pytest.raises(KeyError):
+        result["inverse", "no_such_plant"]
+
+
 def test_simulate_overrides_and_usage():
     robot = awr.load("robots/roamer.yaml")
     with pytest.raises(awr.UsageError):

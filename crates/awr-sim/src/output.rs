@@ -308,6 +308,38 @@ pub fn write_all(
     Ok(files)
 }
 
+/// The `summary.json` object of the runs of several plants (what [`write_comparison`]
+/// writes in its directory): robot, scenario, `"plants"` (their names in order), feedback
+/// and transient, then per plant an object with each run's summary under its family's name.
+/// `dir` names the directory in an error.
+pub fn comparison_summary(
+    robot: &str,
+    scenario: &str,
+    transient: f64,
+    runs: &[Run],
+    dir: &Path,
+) -> Result<serde_json::Map<String, serde_json::Value>, awr_model::Diagnostic> {
+    let plants = plants_of(runs);
+    let mut summary = serde_json::Map::new();
+    summary.insert("robot".into(), robot.into());
+    summary.insert("scenario".into(), scenario.into());
+    summary.insert(
+        "plants".into(),
+        serde_json::json!(plants.iter().map(|p| p.key()).collect::<Vec<_>>()),
+    );
+    let feedback = runs.first().map_or("truth", |r| r.feedback.key());
+    summary.insert("feedback".into(), feedback.into());
+    summary.insert("transient_s".into(), transient.into());
+    for &plant in &plants {
+        let mut per = serde_json::Map::new();
+        for run in runs.iter().filter(|r| r.plant == plant) {
+            per.insert(run.family.name().into(), run_summary(run, transient, dir)?);
+        }
+        summary.insert(plant.key().into(), serde_json::Value::Object(per));
+    }
+    Ok(summary)
+}
+
 /// Write the runs of several plants on the same scenario and controllers (`awr simulate
 /// --plant both`) into `dir`: each plant's complete single-plant output in `dir/<plant>/`
 /// ([`write_all`]: CSVs, its own summary.json, figures, animation), and in `dir` itself
@@ -327,16 +359,7 @@ pub fn write_comparison(
     std::fs::create_dir_all(dir).map_err(err(dir))?;
     let plants = plants_of(runs);
     let mut files = Vec::new();
-    let mut summary = serde_json::Map::new();
-    summary.insert("robot".into(), robot.into());
-    summary.insert("scenario".into(), scenario.into());
-    summary.insert(
-        "plants".into(),
-        serde_json::json!(plants.iter().map(|p| p.key()).collect::<Vec<_>>()),
-    );
-    let feedback = runs.first().map_or("truth", |r| r.feedback.key());
-    summary.insert("feedback".into(), feedback.into());
-    summary.insert("transient_s".into(), transient.into());
+    let summary = comparison_summary(robot, scenario, transient, runs, dir)?;
     for &plant in &plants {
         let own: Vec<Run> = runs.iter().filter(|r| r.plant == plant).cloned().collect();
         files.extend(write_all(
@@ -347,11 +370,6 @@ pub fn write_comparison(
             &own,
             geometry,
         )?);
-        let mut per = serde_json::Map::new();
-        for run in &own {
-            per.insert(run.family.name().into(), run_summary(run, transient, dir)?);
-        }
-        summary.insert(plant.key().into(), serde_json::Value::Object(per));
     }
     // One group per family, its runs in plant order.
     let mut groups: Vec<Vec<&Run>> = Vec::new();
@@ -1155,51 +1173,56 @@ pub fn summary_table(runs: &[Run], transient: f64) -> String {
     s
 }
 
-/// Outputs of the rough-ground runs: `<controller>.csv` (t, pose, joints, contact angles,
-/// slip), `summary.json` (one object per controller, plus `robot`, `scenario`, `plant`,
-/// `slip_ratio_naive_over_spatial`), `rover_side.svg` (side view of the rover on the
-/// terrain, every 2 s, for each controller) and `rover_slip.svg` (slip over time).
-pub fn write_rover(
-    dir: &Path,
+/// The columns of a rover run's CSV ([`write_rover`]): `t`, the chassis pose `x, y, z,
+/// roll, pitch, yaw`, `q_<joint>` in assembled order, `gamma_<wheel>` (1-based), `slip_mps`.
+#[must_use]
+pub fn rover_header(run: &crate::rover::RoverRun) -> Vec<String> {
+    let mut header: Vec<String> = ["t", "x", "y", "z", "roll", "pitch", "yaw"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    header.extend(run.joint_names.iter().map(|j| format!("q_{j}")));
+    header.extend((1..=run.radii.len()).map(|w| format!("gamma_{w}")));
+    header.push("slip_mps".into());
+    header
+}
+
+/// A rover run's CSV columns ([`rover_header`]) by name, unrounded.
+#[must_use]
+pub fn rover_columns(run: &crate::rover::RoverRun) -> Vec<(String, Vec<f64>)> {
+    let header = rover_header(run);
+    let mut cols = vec![Vec::with_capacity(run.samples.len()); header.len()];
+    for s in &run.samples {
+        let row = std::iter::once(s.t)
+            .chain(s.pose.iter().copied())
+            .chain(s.q.iter().copied())
+            .chain(s.gamma.iter().copied())
+            .chain(std::iter::once(s.slip));
+        for (c, v) in cols.iter_mut().zip(row) {
+            c.push(v);
+        }
+    }
+    header.into_iter().zip(cols).collect()
+}
+
+/// The `summary.json` object of a rover's runs on one plant (what [`write_rover`] writes):
+/// robot, scenario, plant, transient, each controller's summary under its name, and
+/// `slip_ratio_naive_over_spatial` when both ran. `dir` names the directory in an error.
+pub fn rover_summary(
     robot: &str,
     sc: &crate::rover::RoverScenario,
     plant: PlantChoice,
     runs: &[crate::rover::RoverRun],
-) -> Result<Vec<PathBuf>, awr_model::Diagnostic> {
-    std::fs::create_dir_all(dir).map_err(err(dir))?;
-    let mut files = Vec::new();
+    dir: &Path,
+) -> Result<serde_json::Map<String, serde_json::Value>, awr_model::Diagnostic> {
     let mut summary = serde_json::Map::new();
     summary.insert("robot".into(), robot.into());
     summary.insert("scenario".into(), sc.name.clone().into());
     summary.insert("plant".into(), plant.key().into());
     summary.insert("transient_s".into(), sc.transient.into());
     for run in runs {
-        let key = run.controller.name();
-        let mut header: Vec<String> = ["t", "x", "y", "z", "roll", "pitch", "yaw"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-        header.extend(run.joint_names.iter().map(|j| format!("q_{j}")));
-        header.extend((1..=run.radii.len()).map(|w| format!("gamma_{w}")));
-        header.push("slip_mps".into());
-        let mut rows = vec![header];
-        for s in &run.samples {
-            let mut row = vec![s.t.to_string()];
-            row.extend(
-                s.pose
-                    .iter()
-                    .chain(&s.q)
-                    .chain(&s.gamma)
-                    .map(|v| format!("{v:.9}")),
-            );
-            row.push(format!("{:.9}", s.slip));
-            rows.push(row);
-        }
-        let p = dir.join(format!("{key}.csv"));
-        std::fs::write(&p, csv_text(&rows).map_err(err(&p))?).map_err(err(&p))?;
-        files.push(p);
         let s = serde_json::to_value(run.summary(sc.transient)).map_err(err(dir))?;
-        summary.insert(key.into(), s);
+        summary.insert(run.controller.name().into(), s);
     }
     let slip = |c: crate::rover::RoverController| {
         runs.iter()
@@ -1213,7 +1236,45 @@ pub fn write_rover(
     {
         summary.insert("slip_ratio_naive_over_spatial".into(), (a / b).into());
     }
-    files.push(write_summary(dir, summary)?);
+    Ok(summary)
+}
+
+/// Outputs of the rough-ground runs: `<controller>.csv` (t, pose, joints, contact angles,
+/// slip), `summary.json` (one object per controller, plus `robot`, `scenario`, `plant`,
+/// `slip_ratio_naive_over_spatial`), `rover_side.svg` (side view of the rover on the
+/// terrain, every 2 s, for each controller) and `rover_slip.svg` (slip over time).
+pub fn write_rover(
+    dir: &Path,
+    robot: &str,
+    sc: &crate::rover::RoverScenario,
+    plant: PlantChoice,
+    runs: &[crate::rover::RoverRun],
+) -> Result<Vec<PathBuf>, awr_model::Diagnostic> {
+    std::fs::create_dir_all(dir).map_err(err(dir))?;
+    let mut files = Vec::new();
+    for run in runs {
+        let header = rover_header(run);
+        let mut rows = vec![header];
+        for s in &run.samples {
+            let mut row = vec![s.t.to_string()];
+            row.extend(
+                s.pose
+                    .iter()
+                    .chain(&s.q)
+                    .chain(&s.gamma)
+                    .map(|v| format!("{v:.9}")),
+            );
+            row.push(format!("{:.9}", s.slip));
+            rows.push(row);
+        }
+        let p = dir.join(format!("{}.csv", run.controller.name()));
+        std::fs::write(&p, csv_text(&rows).map_err(err(&p))?).map_err(err(&p))?;
+        files.push(p);
+    }
+    files.push(write_summary(
+        dir,
+        rover_summary(robot, sc, plant, runs, dir)?,
+    )?);
     let p = dir.join("rover_side.svg");
     rover_side_plot(&p, sc, runs).map_err(err(&p))?;
     files.push(p);
