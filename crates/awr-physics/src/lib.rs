@@ -116,14 +116,22 @@ impl Default for PhysicsOptions {
     }
 }
 
-/// Solver iterations per substep for a robot with Swedish wheels (rapier's default is 4;
-/// see [`swedish`]).
-pub const SWEDISH_SOLVER_ITERATIONS: usize = 16;
+/// Solver iterations per physics step for a robot with Swedish wheels (the other robots'
+/// default is 3; see [`swedish`]). Each is a TGS substep that recomputes the multibody's
+/// mass matrix, and that update is most of the plant's cost, so the rollers' accuracy is
+/// bought here: on `robots/mecanum.yaml`'s default lap (Scheme I, after the transient)
+/// 24 iterations of one 1 ms step gave the physical slip RMS 6.8·10⁻⁴ m/s and path RMS
+/// 0.117 mm, as 4 steps of 16 did (6.3·10⁻⁴ m/s, 0.116 mm), 16 gave 1.2·10⁻³ m/s, 8
+/// 1.7·10⁻² m/s; driven open loop sideways while turning (the validation test) a roller
+/// slid at 2.1 mm/s with 24, 1.3 mm/s with 32 (bound 2 mm/s): 32 mass-matrix updates per
+/// control step instead of 64.
+pub const SWEDISH_SOLVER_ITERATIONS: usize = 32;
 
-/// Physics steps per control step at least, for a robot with Swedish wheels (the default
-/// for other robots is 1; see [`swedish`]): at one 1 ms step the rollers' contacts of a
-/// mecanum base driven sideways slid at 0.12 m/s, at four 0.25 ms steps at < 1 mm/s.
-pub const SWEDISH_SUBSTEPS: usize = 4;
+/// Physics steps per control step at least, for a robot with Swedish wheels (as for the
+/// other robots: 1; see [`swedish`]). Splitting the step into world steps buys less than
+/// the same number of solver iterations inside one: 2 steps of 8 iterations gave the
+/// mecanum lap a slip RMS of 3.1·10⁻³ m/s, 1 step of 16 1.2·10⁻³ m/s.
+pub const SWEDISH_SUBSTEPS: usize = 1;
 
 /// Mass given to a link the description gives no inertial (a massless D-H frame): 1 g, a
 /// 1 cm sphere's inertia, so no body of the multibody is massless.
@@ -1290,10 +1298,10 @@ fn new_world(options: &PhysicsOptions, any_swedish: bool) -> PhysicsWorld {
         // orientation's change disagreed with the final velocities by 5 rad/s and the
         // rollers slid at 0.1 m/s), so friction is solved in both passes whatever the
         // options say; the light roller coordinates need more solver iterations than
-        // the other robots to settle (`SWEDISH_SOLVER_ITERATIONS`), one Gauss–Seidel
-        // sweep each (with the default two the rollers of a mecanum base driven
-        // sideways slid at 0.028 m/s, with one at < 1 mm/s) and short steps
-        // (`SWEDISH_SUBSTEPS`).
+        // the other robots to settle (`SWEDISH_SOLVER_ITERATIONS`: each a short TGS
+        // substep), one Gauss–Seidel sweep each (more sweeps do not lower the rollers'
+        // slip: on the mecanum lap at 8 iterations, 2, 4 sweeps gave 2.5, 1.7·10⁻² m/s
+        // RMS against 1.7·10⁻² with one).
         world.integration_parameters.friction_in_bias_pass = true;
         world.integration_parameters.num_solver_iterations =
             options.solver_iterations.max(SWEDISH_SOLVER_ITERATIONS);

@@ -141,4 +141,41 @@ fn the_mecanum_base_tracks_its_default_scenario_on_rapier() {
         "heading RMS {} rad",
         m.heading_rms_rad
     );
+    // The rollers' contacts hold (with 16 solver iterations of one step they slid at
+    // 1.2e-3 m/s RMS over the whole lap, with 8 at 1.7e-2).
+    assert!(m.slip_rms_mps < 1e-3, "slip RMS {} m/s", m.slip_rms_mps);
+}
+
+#[test]
+fn swedish_wheels_run_one_physics_step_of_many_solver_iterations() {
+    // The rollers' accuracy comes from short TGS substeps inside one physics step (each
+    // recomputes the multibody's mass matrix, the plant's main cost), not from more world
+    // steps: 1 step of 32 iterations, one Gauss–Seidel sweep each, friction in the biased
+    // pass; the other robots keep the defaults.
+    let mecanum =
+        RapierPlant::new(&robot("robots/mecanum.yaml"), &PhysicsOptions::default()).unwrap();
+    let o = mecanum.options();
+    assert_eq!(
+        (o.substeps, o.solver_iterations, o.pgs_iterations),
+        (1, 32, 1)
+    );
+    assert!(o.friction_in_bias_pass);
+    // A scenario asking for more gets it.
+    let more = PhysicsOptions {
+        substeps: 2,
+        solver_iterations: 40,
+        ..PhysicsOptions::default()
+    };
+    let p = RapierPlant::new(&robot("robots/mecanum.yaml"), &more).unwrap();
+    assert_eq!(
+        (p.options().substeps, p.options().solver_iterations),
+        (2, 40)
+    );
+    let diff =
+        RapierPlant::new(&robot("robots/diffdrive.urdf"), &PhysicsOptions::default()).unwrap();
+    let o = diff.options();
+    assert_eq!(
+        (o.substeps, o.solver_iterations, o.pgs_iterations),
+        (1, 3, 2)
+    );
 }
