@@ -1070,8 +1070,11 @@ pub fn plan(
     let execution = awr_plan::Execution {
         scenario: &sc,
         plan: &plan,
-        kinematics: &kin,
-        follow: sc.follow,
+        follower: awr_plan::Follower {
+            follow: sc.follow,
+            kinematics: &kin,
+            model,
+        },
     };
     let walls = sc.wall_polygons();
     let mut runs = Vec::new();

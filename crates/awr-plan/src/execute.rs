@@ -5,7 +5,7 @@
 //! walls, stability margin with the payload of each instant, path RMS.
 
 use crate::footprint::{bounding_radius, clearance, footprint, placed, point_to_wall};
-use crate::index::{IndexFollow, Kinematics, stability};
+use crate::index::{Follower, Kinematics, stability};
 use crate::planner::Plan;
 use crate::scenario::PlanScenario;
 use awr_sim::{Geometry, Run};
@@ -16,10 +16,8 @@ pub struct Execution<'a> {
     pub scenario: &'a PlanScenario,
     /// The plan.
     pub plan: &'a Plan,
-    /// The robot's posture kinematics (for the followed indices' gradients).
-    pub kinematics: &'a Kinematics<'a>,
-    /// Indices Scheme II follows as well.
-    pub follow: IndexFollow,
+    /// Indices Scheme II follows as well, and what their gradients need.
+    pub follower: Follower<'a>,
 }
 
 impl awr_sim::Reference for Execution<'_> {
@@ -37,9 +35,8 @@ impl awr_sim::Reference for Execution<'_> {
         }
     }
     fn z(&self, q: &[f64], t: f64, z: &mut [f64]) {
-        if self.follow.any() {
-            self.follow
-                .add_to(self.kinematics, q, &self.scenario.load(t), z);
+        if self.follower.follow.any() {
+            self.follower.add_to(q, &self.scenario.load(t), z);
         }
     }
 }

@@ -161,11 +161,11 @@ pub fn shape_to_wall(shape: &Shape, wall: &[[f64; 2]]) -> f64 {
     d - shape.radius
 }
 
-/// The least distance (m) from the placed footprint to any wall (`+∞` without walls).
-pub fn clearance<'w>(shapes: &[Shape], walls: impl IntoIterator<Item = &'w Vec<[f64; 2]>>) -> f64 {
-    // Each shape's bounding circle: a shape whose circle is farther from a wall than the
-    // least distance found so far cannot lower it.
-    let circles: Vec<([f64; 2], f64)> = shapes
+/// Each shape's bounding circle (centre, radius including the shape's growth), in the
+/// shapes' frame: a shape whose circle is farther from a wall than some distance is
+/// farther from it than that.
+pub fn circles(shapes: &[Shape]) -> Vec<([f64; 2], f64)> {
+    shapes
         .iter()
         .map(|s| {
             let n = s.points.len().max(1) as f64;
@@ -180,16 +180,61 @@ pub fn clearance<'w>(shapes: &[Shape], walls: impl IntoIterator<Item = &'w Vec<[
                 .fold(0.0, f64::max);
             (c, r + s.radius)
         })
-        .collect();
+        .collect()
+}
+
+/// The least distance (m) from the placed footprint to any wall (`+∞` without walls).
+pub fn clearance<'w>(shapes: &[Shape], walls: impl IntoIterator<Item = &'w Vec<[f64; 2]>>) -> f64 {
+    clearance_within(shapes, &circles(shapes), walls)
+}
+
+/// [`clearance`] with the shapes' [`circles`] given: a shape whose circle is farther from a
+/// wall than the least distance found so far cannot lower it.
+pub fn clearance_within<'w>(
+    shapes: &[Shape],
+    circles: &[([f64; 2], f64)],
+    walls: impl IntoIterator<Item = &'w Vec<[f64; 2]>>,
+) -> f64 {
     let mut d = f64::INFINITY;
     for w in walls {
-        for (s, (c, r)) in shapes.iter().zip(&circles) {
+        for (s, (c, r)) in shapes.iter().zip(circles) {
             if point_to_wall(*c, w) - r < d {
                 d = d.min(shape_to_wall(s, w));
             }
         }
     }
     d
+}
+
+/// Whether the footprint keeps at least `need` (m) from every wall: `clearance ≥ need`,
+/// decided without the least distance itself — a shape whose circle keeps `need` is not
+/// measured, and the first shape that comes closer ends the test (the planner's hot loop).
+pub fn keeps_clear<'w>(
+    shapes: &[Shape],
+    circles: &[([f64; 2], f64)],
+    walls: impl IntoIterator<Item = &'w Vec<[f64; 2]>>,
+    need: f64,
+) -> bool {
+    for w in walls {
+        for (s, (c, r)) in shapes.iter().zip(circles) {
+            if point_to_wall(*c, w) - r < need && shape_to_wall(s, w) < need {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// `wall` (world frame) in the frame of a chassis at the world pose `[x, y, ψ]`: distances
+/// from it to shapes in the chassis frame are those from the placed shapes to the wall.
+pub fn to_chassis(wall: &[[f64; 2]], pose: [f64; 3]) -> Vec<[f64; 2]> {
+    let (s, c) = pose[2].sin_cos();
+    wall.iter()
+        .map(|w| {
+            let (dx, dy) = (w[0] - pose[0], w[1] - pose[1]);
+            [c * dx + s * dy, -s * dx + c * dy]
+        })
+        .collect()
 }
 
 /// A circle (centre, radius) holding every point of the shapes (chassis frame).
@@ -252,6 +297,50 @@ mod tests {
         };
         assert!((clearance(&[beside], &[wall]) - 0.5).abs() < 1e-12);
         assert_eq!(clearance(&[], &Vec::<Vec<[f64; 2]>>::new()), f64::INFINITY);
+    }
+
+    #[test]
+    fn the_planners_test_agrees_with_the_clearance_in_either_frame() {
+        // A leg, a disc and a box against a wall, the chassis at several poses: the wall
+        // taken into the chassis frame gives the placed footprint's clearance, and
+        // keeps_clear is `clearance >= need` for needs on either side of it.
+        let shapes = vec![
+            Shape {
+                points: vec![[0.1, 0.0], [0.6, 0.2]],
+                closed: false,
+                radius: 0.015,
+            },
+            Shape {
+                points: vec![[0.6, 0.2]],
+                closed: false,
+                radius: 0.1,
+            },
+            Shape {
+                points: square(-0.2, -0.2, 0.2, 0.2),
+                closed: true,
+                radius: 0.0,
+            },
+        ];
+        let wall = square(0.5, 0.45, 0.7, 1.5);
+        let circles = circles(&shapes);
+        for pose in [
+            [0.0, 0.0, 0.0],
+            [0.1, 0.3, 0.4],
+            [-0.2, 0.2, -1.1],
+            [0.3, 0.5, 2.0],
+        ] {
+            let placed_d = clearance(&placed(&shapes, pose), [&wall]);
+            let local = to_chassis(&wall, pose);
+            let d = clearance_within(&shapes, &circles, [&local]);
+            assert!((d - placed_d).abs() < 1e-12, "{pose:?}: {d} vs {placed_d}");
+            for need in [d - 0.01, d + 0.01, 0.0, 0.03] {
+                assert_eq!(
+                    keeps_clear(&shapes, &circles, [&local], need),
+                    d >= need,
+                    "{pose:?} {need} {d}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -249,14 +249,24 @@ impl<'a> Kinematics<'a> {
 /// The point whose distance to the support polygon's edges is the stability margin: the
 /// centre of mass with the payload, shifted by `h · a / g` against the acceleration.
 pub fn loaded_com(s: &PostureState, load: &Load) -> ([f64; 2], Vec<[f64; 2]>) {
+    let w = com_weight(s, load);
+    let jac = s.com_jac.iter().map(|d| [w * d[0], w * d[1]]).collect();
+    (loaded_point(s, load), jac)
+}
+
+/// The robot's share of the loaded mass.
+fn com_weight(s: &PostureState, load: &Load) -> f64 {
     let total = s.mass + load.mass;
-    let w = if total > 0.0 { s.mass / total } else { 1.0 };
-    let p = [
+    if total > 0.0 { s.mass / total } else { 1.0 }
+}
+
+/// [`loaded_com`]'s point alone (no Jacobian: the planner's hot loop).
+pub fn loaded_point(s: &PostureState, load: &Load) -> [f64; 2] {
+    let w = com_weight(s, load);
+    [
         w * s.com[0] + (1.0 - w) * load.offset[0] - load.height * load.accel[0] / G,
         w * s.com[1] + (1.0 - w) * load.offset[1] - load.height * load.accel[1] / G,
-    ];
-    let jac = s.com_jac.iter().map(|d| [w * d[0], w * d[1]]).collect();
-    (p, jac)
+    ]
 }
 
 /// A support polygon edge: a vertex on it and its inward unit normal.
@@ -409,48 +419,56 @@ pub fn footprint_width(k: &Kinematics, s: &PostureState, across: [f64; 2]) -> In
 }
 
 /// Which indices Scheme II follows during a run, as well as its posture reference: each
-/// adds `weight · ∇index` to `Z` on the posture joints.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct IndexFollow {
-    /// Weight of the joint-limit index ([`joint_limits`]).
-    #[serde(default)]
-    pub joint_limits: f64,
-    /// Weight of the stability margin ([`stability`], without payload or acceleration).
-    #[serde(default)]
-    pub stability: f64,
+/// adds `weight · ∇index` to `Z` ([`Follower`]). The weights are awr-sim's scenario key
+/// `follow:` ([`awr_sim::Follow`]); a planning scenario has the same key.
+pub use awr_sim::Follow as IndexFollow;
+
+/// The indices a run follows, with what their gradients need: the posture kinematics and
+/// the constraint model (for [`crate::singular::singularity`]).
+pub struct Follower<'a> {
+    /// The weights.
+    pub follow: IndexFollow,
+    /// The robot's posture kinematics.
+    pub kinematics: &'a Kinematics<'a>,
+    /// The robot's constraint model.
+    pub model: &'a dyn awr_core::ConstraintSystem,
 }
 
-impl IndexFollow {
-    /// Whether any weight is set.
-    pub fn any(&self) -> bool {
-        self.joint_limits != 0.0 || self.stability != 0.0
-    }
+impl Follower<'_> {
     /// Add `weight · ∇index` of every weighted index to `z` (one entry per joint,
-    /// assembled order) at joint values `q`.
-    pub fn add_to(&self, k: &Kinematics, q: &[f64], load: &Load, z: &mut [f64]) {
-        let eta: Vec<f64> = k.posture.iter().map(|&c| q[c]).collect();
-        if self.joint_limits != 0.0 {
+    /// assembled order) at joint values `q`: the joint-limit and stability indices on the
+    /// posture joints, the singularity index on every joint.
+    pub fn add_to(&self, q: &[f64], load: &Load, z: &mut [f64]) {
+        let (f, k) = (&self.follow, self.kinematics);
+        if f.joint_limits != 0.0 {
+            let eta: Vec<f64> = k.posture.iter().map(|&c| q[c]).collect();
             let g = joint_limits(k, &eta).gradient;
             for (&c, d) in k.posture.iter().zip(g) {
-                z[c] += self.joint_limits * d;
+                z[c] += f.joint_limits * d;
             }
         }
-        if self.stability != 0.0 {
+        if f.stability != 0.0 {
             let s = k.state(q);
             let g = stability(k, &s, load).gradient;
             for (&c, d) in k.posture.iter().zip(g) {
-                z[c] += self.stability * d;
+                z[c] += f.stability * d;
+            }
+        }
+        if f.singularity != 0.0
+            && let Ok(s) = crate::singular::singularity(self.model, q)
+        {
+            for (zc, d) in z.iter_mut().zip(s.gradient) {
+                *zc += f.singularity * d;
             }
         }
     }
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn roamer() -> Robot {
+    pub(crate) fn roamer() -> Robot {
         awr_model::load_yaml_str(
             "robots/roamer.yaml",
             include_str!("../../../robots/roamer.yaml"),
@@ -458,7 +476,7 @@ mod tests {
         .unwrap()
     }
 
-    fn quad() -> Robot {
+    pub(crate) fn quad() -> Robot {
         let o = awr_model::LoadOptions {
             posture_joints: ["hip_f", "hip_l", "hip_b", "hip_r"]
                 .map(String::from)
@@ -577,17 +595,42 @@ mod tests {
     fn following_the_joint_limit_index_moves_towards_the_middle() {
         let robot = roamer();
         let k = Kinematics::new(&robot).unwrap();
+        let model = awr_kin::NumericModel::new(&robot);
         let eta = [2.0, -1.5, 0.0];
         let q = k.q_of(&eta);
-        let mut z = vec![0.0; q.len()];
-        IndexFollow {
+        let z_of = |follow: IndexFollow, q: &[f64]| {
+            let mut z = vec![0.0; q.len()];
+            Follower {
+                follow,
+                kinematics: &k,
+                model: &model,
+            }
+            .add_to(q, &Load::NONE, &mut z);
+            z
+        };
+        let limits = IndexFollow {
             joint_limits: 1.0,
-            stability: 0.0,
-        }
-        .add_to(&k, &q, &Load::NONE, &mut z);
+            ..Default::default()
+        };
+        let z = z_of(limits, &q);
         let zc: Vec<f64> = k.posture.iter().map(|&c| z[c]).collect();
         assert!(zc[0] < 0.0 && zc[1] > 0.0 && zc[2] == 0.0, "{zc:?}");
         assert_eq!(joint_limits(&k, &[0.0; 3]).value, 0.0);
+        // the singularity index acts on the joints whose Q it changes: the castors
+        let mut q = q;
+        for (c, v) in q.iter_mut().enumerate() {
+            if !k.posture.contains(&c) {
+                *v = 0.3 + 0.1 * c as f64;
+            }
+        }
+        let singularity = IndexFollow {
+            singularity: 1.0,
+            ..Default::default()
+        };
+        let z = z_of(singularity, &q);
+        let want = crate::singular::singularity(&model, &q).unwrap().gradient;
+        assert_eq!(z, want);
+        assert!(z.iter().any(|g| g.abs() > 1e-3), "{z:?}");
     }
 
     #[test]

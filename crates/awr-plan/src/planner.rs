@@ -12,8 +12,11 @@
 //! trajectory Scheme II tracks. The best single fixed posture that fits is searched on the
 //! same grid and refined by a pattern search, for comparison.
 
-use crate::footprint::{Shape, bounding_radius, clearance, footprint, placed, point_to_wall};
-use crate::index::{Kinematics, Load, loaded_com, margin_of, support_edges};
+use crate::footprint::{
+    Shape, bounding_radius, circles, clearance_within, footprint, keeps_clear, point_to_wall,
+    to_chassis,
+};
+use crate::index::{Kinematics, Load, loaded_point, margin_of, support_edges};
 use crate::scenario::PlanScenario;
 use awr_sim::Geometry;
 
@@ -89,17 +92,20 @@ pub struct Context<'a> {
 /// One posture's footprint and what the margin needs.
 struct Candidate {
     shapes: Vec<Shape>,
+    /// The shapes' bounding circles ([`circles`]).
+    circles: Vec<([f64; 2], f64)>,
     radius: f64,
     state: crate::index::PostureState,
     edges: Vec<crate::index::Edge>,
     reach: f64,
 }
 
-/// One instant of the run: the reference pose, the load, the walls near.
-struct Instant<'w> {
-    pose: [f64; 3],
+/// One instant of the run: the reference pose, the load, and the walls near, each with
+/// its distance from the reference point and its polygon in the chassis frame (so a
+/// posture's footprint is measured as it is, never placed).
+struct Instant {
     load: Load,
-    near: Vec<&'w Vec<[f64; 2]>>,
+    near: Vec<(f64, Vec<[f64; 2]>)>,
 }
 
 impl<'a> Context<'a> {
@@ -155,6 +161,7 @@ impl<'a> Context<'a> {
         let (edges, reach) = support_edges(self.kin, &state);
         Candidate {
             radius: bounding_radius(&shapes),
+            circles: circles(&shapes),
             state,
             shapes,
             edges,
@@ -163,15 +170,16 @@ impl<'a> Context<'a> {
     }
 
     /// The instant `t` of the run, with the walls within `radius` and the clearance.
-    fn instant(&self, t: f64, radius: f64) -> Instant<'_> {
+    fn instant(&self, t: f64, radius: f64) -> Instant {
         let (pose, _, _) = self.sc.reference(t);
         Instant {
-            pose,
             load: self.sc.load(t),
             near: self
                 .walls
                 .iter()
-                .filter(|w| point_to_wall([pose[0], pose[1]], w) <= radius + self.sc.clearance)
+                .map(|w| (point_to_wall([pose[0], pose[1]], w), w))
+                .filter(|(d, _)| *d <= radius + self.sc.clearance)
+                .map(|(d, w)| (d, to_chassis(w, pose)))
                 .collect(),
         }
     }
@@ -182,21 +190,28 @@ impl<'a> Context<'a> {
         self.judge(&c, &self.instant(t, c.radius))
     }
 
-    fn judge(&self, c: &Candidate, at: &Instant) -> (f64, f64) {
-        let p = [at.pose[0], at.pose[1]];
-        let mut near = at
-            .near
+    /// The walls of `at` near enough to `c` to matter.
+    fn near<'i>(&self, c: &Candidate, at: &'i Instant) -> impl Iterator<Item = &'i Vec<[f64; 2]>> {
+        let reach = c.radius + self.sc.clearance;
+        at.near
             .iter()
-            .copied()
-            .filter(|w| point_to_wall(p, w) <= c.radius + self.sc.clearance)
-            .peekable();
-        let d = if near.peek().is_none() {
-            f64::INFINITY
-        } else {
-            clearance(&placed(&c.shapes, at.pose), near)
-        };
-        let (com, _) = loaded_com(&c.state, &at.load);
-        (d, margin_of(&c.edges, c.reach, com))
+            .filter(move |(d, _)| *d <= reach)
+            .map(|(_, w)| w)
+    }
+
+    fn judge(&self, c: &Candidate, at: &Instant) -> (f64, f64) {
+        let d = clearance_within(&c.shapes, &c.circles, self.near(c, at));
+        (d, self.margin(c, at))
+    }
+
+    /// Stability margin of `c` under the load of `at`.
+    fn margin(&self, c: &Candidate, at: &Instant) -> f64 {
+        margin_of(&c.edges, c.reach, loaded_point(&c.state, &at.load))
+    }
+
+    /// Whether `c` keeps the clearance at `at` ([`keeps_clear`]: no least distance needed).
+    fn fits(&self, c: &Candidate, at: &Instant) -> bool {
+        keeps_clear(&c.shapes, &c.circles, self.near(c, at), self.sc.clearance)
     }
 
     /// The walls.
@@ -248,23 +263,28 @@ pub fn plan(ctx: &Context) -> Result<(Plan, Fixed), PlanError> {
         .map(|s| ctx.candidate(&value_of(ctx, &decode(s, g, np), g)))
         .collect();
     let r_max = candidates.iter().map(|c| c.radius).fold(0.0, f64::max);
-    // Per sample: (clearance ok, least margin) of every state.
+    // The sub-poses of every sample, once (the walls kept within twice the largest
+    // footprint's radius, enough for the refined fixed posture's too).
+    let instants: Vec<Vec<Instant>> = times
+        .iter()
+        .map(|&t| {
+            SPAN.iter()
+                .map(|f| ctx.instant((t + f * sample).clamp(0.0, duration), 2.0 * r_max))
+                .collect()
+        })
+        .collect();
+    // Per sample: the least margin of every state that keeps the clearance.
     let mut node: Vec<Vec<Option<f64>>> = Vec::with_capacity(k_n);
-    for &t in &times {
-        let subs: Vec<Instant> = SPAN
-            .iter()
-            .map(|f| ctx.instant((t + f * sample).clamp(0.0, duration), r_max))
-            .collect();
+    for (&t, subs) in times.iter().zip(&instants) {
         let row: Vec<Option<f64>> = candidates
             .iter()
             .map(|c| {
                 let mut m = f64::INFINITY;
-                for at in &subs {
-                    let (d, mm) = ctx.judge(c, at);
-                    if d < ctx.sc.clearance {
+                for at in subs {
+                    if !ctx.fits(c, at) {
                         return None;
                     }
-                    m = m.min(mm);
+                    m = m.min(ctx.margin(c, at));
                 }
                 Some(m)
             })
@@ -373,16 +393,8 @@ pub fn plan(ctx: &Context) -> Result<(Plan, Fixed), PlanError> {
         .iter()
         .map(|&c| r.joints[ctx.kin.assembled[c]].name.clone())
         .collect();
-    let fixed = fixed.map(|(m, s)| {
-        refine_fixed(
-            ctx,
-            value_of(ctx, &decode(s, g, np), g),
-            m,
-            &times,
-            sample,
-            g,
-        )
-    });
+    let fixed =
+        fixed.map(|(m, s)| refine_fixed(ctx, value_of(ctx, &decode(s, g, np), g), m, &instants, g));
     Ok((
         Plan {
             joints,
@@ -402,19 +414,14 @@ pub fn plan(ctx: &Context) -> Result<(Plan, Fixed), PlanError> {
 
 /// Least margin of a fixed posture over every sub-pose of the run; `None` where it does
 /// not keep the clearance.
-fn fixed_margin(ctx: &Context, eta: &[f64], times: &[f64], sample: f64) -> Option<f64> {
+fn fixed_margin(ctx: &Context, eta: &[f64], instants: &[Vec<Instant>]) -> Option<f64> {
     let c = ctx.candidate(eta);
-    let duration = ctx.sc.duration();
     let mut m = f64::INFINITY;
-    for &t in times {
-        for f in SPAN {
-            let at = ctx.instant((t + f * sample).clamp(0.0, duration), c.radius);
-            let (d, mm) = ctx.judge(&c, &at);
-            if d < ctx.sc.clearance {
-                return None;
-            }
-            m = m.min(mm);
+    for at in instants.iter().flatten() {
+        if !ctx.fits(&c, at) {
+            return None;
         }
+        m = m.min(ctx.margin(&c, at));
     }
     Some(m)
 }
@@ -425,8 +432,7 @@ fn refine_fixed(
     ctx: &Context,
     mut eta: Vec<f64>,
     mut margin: f64,
-    times: &[f64],
-    sample: f64,
+    instants: &[Vec<Instant>],
     g: usize,
 ) -> Fixed {
     let cells: Vec<f64> = ctx
@@ -444,7 +450,7 @@ fn refine_fixed(
                     let mut e = eta.clone();
                     e[j] =
                         (e[j] + dir * scale * cells[j]).clamp(ctx.bounds[j][0], ctx.bounds[j][1]);
-                    if let Some(m) = fixed_margin(ctx, &e, times, sample)
+                    if let Some(m) = fixed_margin(ctx, &e, instants)
                         && m > margin + 1e-9
                     {
                         eta = e;

@@ -286,14 +286,9 @@ impl PlanScenario {
             self.plan.rate_fraction > 0.0 && self.plan.rate_fraction <= 1.0,
             "plan.rate_fraction must be in (0, 1]",
         );
-        need(
-            "follow".into(),
-            self.follow.joint_limits.is_finite()
-                && self.follow.stability.is_finite()
-                && self.follow.joint_limits.abs() <= 1e6
-                && self.follow.stability.abs() <= 1e6,
-            "follow's weights must be finite, at most 1e6",
-        );
+        for (key, what) in self.follow.problems() {
+            need(key.into(), false, &what);
+        }
         need(
             "dt".into(),
             self.dt > 0.0 && self.dt <= 0.1,

@@ -377,6 +377,15 @@ pub fn simulate<'a>(
     }
     let plants = req.plants.clone().unwrap_or_else(|| vec![sc.plant]);
     let targets = &req.targets;
+    // The indices Scheme II follows (`follow:`) are functions of the posture joints.
+    let kinematics = awr_plan::Kinematics::new(robot);
+    if sc.follow.any() && kinematics.is_none() {
+        return Err(RunError::input(
+            &robot.file,
+            "follow",
+            "the scenario's follow: weights indices of the posture joints, and the robot has none (name them with --posture JOINT, or posture_joints in an overlay)",
+        ));
+    }
     // Every family on one plant, under the scenario `sc`.
     let run_on = |sc: &awr_sim::Scenario,
                   choice: PlantChoice|
@@ -390,8 +399,24 @@ pub fn simulate<'a>(
         };
         let mut runs = Vec::new();
         for &f in &families {
+            // Scheme II follows the scenario's weighted indices (`follow:`) as well.
+            let follow = (f == Family::Scheme2 && sc.follow.any())
+                .then(|| {
+                    kinematics.as_ref().map(|k| {
+                        awr_plan::follow::ScenarioFollow::new(
+                            sc,
+                            awr_plan::Follower {
+                                follow: sc.follow,
+                                kinematics: k,
+                                model,
+                            },
+                        )
+                    })
+                })
+                .flatten();
+            let custom = follow.as_ref().map(|r| r as &dyn awr_sim::Reference);
             let result = match physical.as_mut() {
-                None => awr_sim::simulate_on(
+                None => awr_sim::simulate_with(
                     &mut awr_sim::KinematicPlant::new(plant, sc),
                     plant,
                     model,
@@ -399,8 +424,11 @@ pub fn simulate<'a>(
                     &geometry,
                     sc,
                     f,
+                    custom,
                 ),
-                Some(p) => awr_sim::simulate_on(p, plant, model, controller, &geometry, sc, f),
+                Some(p) => {
+                    awr_sim::simulate_with(p, plant, model, controller, &geometry, sc, f, custom)
+                }
             };
             let run = result.map_err(|e| {
                 // A family that does not apply: the derivation's check says why.

@@ -12,6 +12,7 @@
 
 mod defaults;
 mod drive;
+pub mod follow;
 mod geometry;
 pub mod odometry;
 pub mod output;
@@ -26,6 +27,7 @@ pub mod verdict;
 
 pub use defaults::{default_families, default_scenario, undrivable_twists};
 pub use drive::{AxisSection, DRIVE_JOINTS, DriveSection};
+pub use follow::Follow;
 pub use geometry::{Geometry, convex_hull, polygon_sides};
 pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw, joint_motion};
 pub use scenario::{

@@ -197,6 +197,10 @@ pub struct Scenario {
     /// timeout; docs/simulation.md). Absent: the controller is called directly.
     #[serde(default)]
     pub drive: Option<crate::drive::DriveSection>,
+    /// Scheme II: the performance indices it follows as well as its posture reference
+    /// (weights; docs/planning.md). Absent: none.
+    #[serde(default)]
+    pub follow: crate::follow::Follow,
 }
 
 /// The chassis pose the controller is fed back.
@@ -621,6 +625,9 @@ impl Scenario {
             gain(g.k_steer),
             format!("gains.k_steer must be in [0, {:e}]", lim.gain),
         );
+        for (key, what) in self.follow.problems() {
+            need(key, false, what);
+        }
         let a = &self.actuator;
         if a.model == ActuatorModel::FirstOrder {
             need(
