@@ -103,3 +103,52 @@ fn a_bad_planning_scenario_names_its_keys_and_lines() {
     assert!(r.stderr.contains("path.speed must be"), "{}", r.stderr);
     assert!(r.stderr.contains("bad.yaml:"), "{}", r.stderr);
 }
+
+/// The four-legged base's hips are not in Scheme II's null space (its wheels are centred
+/// steered wheels): Scheme II moves them by steering, so the corridor plan's postures are
+/// tracked — before, the hips trailed like castors to their limits (2 limit hits), the
+/// executed margin was 198 mm against 327 mm planned and the path RMS 5.2 mm. What is left
+/// of the path error (3.9 mm) is the side legs' singular configuration, docs/planning.md.
+#[test]
+fn scheme2_tracks_the_corridor_plan_on_the_four_legged_base() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("quad");
+    let mut args = vec!["plan", "robots/quad_roamer.urdf"];
+    for hip in ["hip_f", "hip_l", "hip_b", "hip_r"] {
+        args.extend(["--posture", hip]);
+    }
+    args.extend([
+        "--scenario",
+        "scenarios/quad-corridor.yaml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let r = awr(&args);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    let s = summary(&out);
+    let need = s["clearance_required_m"].as_f64().unwrap();
+    let run = &s["kinematic"];
+    let clearance = run["min_clearance_m"].as_f64().unwrap();
+    let rms = run["path_rms_m"].as_f64().unwrap();
+    let margin = run["min_stability_margin_m"].as_f64().unwrap();
+    let planned = s["plan"]["min_stability_margin_m"].as_f64().unwrap();
+    assert!(clearance >= need, "clearance {clearance} < {need}");
+    assert!(
+        margin >= 0.95 * planned,
+        "margin {margin}, planned {planned}"
+    );
+    assert!(rms < 4.5e-3, "path RMS {rms}");
+    assert_eq!(run["limit_hits"].as_u64(), Some(0), "{run}");
+    // the hips follow the plan: the side hips fold (the plan takes them to about ±1.15 rad)
+    // and come back, instead of running to a limit and staying there
+    let (header, rows) = read_csv(&out.join("run_kinematic.csv"));
+    let col = header.iter().position(|h| h == "q_hip_l").unwrap();
+    let hip_l: Vec<f64> = rows.iter().map(|r| r[col].parse().unwrap()).collect();
+    let peak = hip_l.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    assert!(peak > 0.5 && peak < 1.2 - 1e-3, "hip_l peak {peak}");
+    assert!(
+        hip_l.last().unwrap().abs() < 0.5,
+        "hip_l at the end {:?}",
+        hip_l.last()
+    );
+}

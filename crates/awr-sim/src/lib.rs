@@ -17,6 +17,7 @@ mod geometry;
 pub mod odometry;
 pub mod output;
 pub mod plant;
+mod posture_steering;
 pub mod reference;
 pub mod rover;
 mod scenario;

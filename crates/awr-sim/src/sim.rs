@@ -259,6 +259,9 @@ struct Law<'a> {
     )>,
     /// A reference replacing the scenario's ([`simulate_with`]).
     custom: Option<&'a dyn Reference>,
+    /// Scheme II: the steering that moves posture joints its null space cannot
+    /// ([`crate::posture_steering`]).
+    posture_steering: Option<crate::posture_steering::PostureSteering<'a>>,
 }
 
 impl Law<'_> {
@@ -380,6 +383,15 @@ fn command(
             }
             if let Some(r) = custom {
                 r.z(&s.q, t, &mut z);
+            }
+            if let Some(ps) = &law.posture_steering {
+                let mut rates = vec![0.0; np];
+                posture_regulation(sc.gains.k_eta, &eta, &eta_r, &eta_r_dot, &mut rates);
+                let mut eta_dot = vec![0.0; n];
+                for (&c, r) in st.posture.iter().zip(rates) {
+                    eta_dot[c] = r;
+                }
+                ps.add(&s.q, &xdot, &eta_dot, sc.gains.k_steer, &mut z)?;
             }
             let input = StepInput {
                 z: &z,
@@ -523,6 +535,10 @@ pub fn simulate_with(
         posture_columns,
         drive: drive.as_ref().map(|d| (d, nominal)),
         custom,
+        posture_steering: match family {
+            Family::Scheme2 => crate::posture_steering::PostureSteering::of(nominal, &st),
+            _ => None,
+        },
     };
     // Odometry starts at the start pose (known) and integrates the encoder increments.
     let mut odometry = plant_.state().pose;
