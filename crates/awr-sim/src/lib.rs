@@ -12,10 +12,12 @@
 
 mod defaults;
 mod drive;
+pub mod follow;
 mod geometry;
 pub mod odometry;
 pub mod output;
 pub mod plant;
+mod posture_steering;
 pub mod reference;
 pub mod rover;
 mod scenario;
@@ -26,6 +28,7 @@ pub mod verdict;
 
 pub use defaults::{default_families, default_scenario, undrivable_twists};
 pub use drive::{AxisSection, DRIVE_JOINTS, DriveSection};
+pub use follow::Follow;
 pub use geometry::{Geometry, convex_hull, polygon_sides};
 pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw, joint_motion};
 pub use scenario::{
