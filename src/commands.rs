@@ -808,12 +808,38 @@ pub fn simulate(
             );
         }
     }
-    if let Some(f) = runs.iter().find_map(|r| r.tracking) {
+    if let Some(f) = runs
+        .iter()
+        .filter(|r| r.skid_steer.is_none())
+        .find_map(|r| r.tracking)
+    {
         let _ = writeln!(
             s,
             "tracked at ({:.3}, {:.3}) m in the chassis frame, heading {:.3} rad: the point of the fixed wheels' axle nearest the chassis origin (Kanayama's law)",
             f.point[0], f.point[1], f.alpha
         );
+    }
+    for r in &runs {
+        if let Some(u) = &r.skid_steer {
+            let how = match &u.calibration {
+                Some(c) => format!(
+                    "calibrated on the {} plant (fit residual {:.2e})",
+                    r.plant, c.residual_rms
+                ),
+                None => "from the scenario".to_string(),
+            };
+            let _ = writeln!(
+                s,
+                "{} ({} plant): skid-steer ICR model {how}: y_l = {:.4} m, y_r = {:.4} m, x_v = {:.4} m; tracked at ({:.4}, 0) m (Kanayama's law); a scenario reuses it with `{}`",
+                r.family.name(),
+                r.plant,
+                u.model.y_l,
+                u.model.y_r,
+                u.model.x_v,
+                u.model.x_v,
+                u.scenario_yaml()
+            );
+        }
     }
     for &choice in &plants {
         let own: Vec<awr_sim::Run> = runs.iter().filter(|r| r.plant == choice).cloned().collect();

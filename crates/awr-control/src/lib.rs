@@ -16,6 +16,8 @@
 //! - [`TrackingFrame`]: path tracking that respects the robot's type — the tracking point
 //!   of a nonholonomic chassis, derived from the constraints, and Kanayama's law there.
 //! - [`Pi`]: the per-joint PI velocity loop with anti-windup.
+//! - [`skid`]: skid-steer kinematics with slip, Mandow's ICR model ([`IcrModel`]: its
+//!   least-squares identification, the wheel rates of its inverse kinematics).
 //!
 //! Which families apply to a robot is decided with the derivation (awr-kin's
 //! applicability check) and read here from [`awr_core::Structure::families`].
@@ -25,6 +27,7 @@ mod accel;
 mod generic;
 pub mod laws;
 mod pi;
+pub mod skid;
 mod solve;
 pub mod tracking;
 
@@ -33,5 +36,6 @@ pub use awr_core::{ControlError, Controller, Family, Schemes, StepInput, StepRep
 pub use generic::{GenericController, keep_within_limits_dyn, twist_from_rates};
 pub use laws::posture_gradient;
 pub use pi::Pi;
+pub use skid::{IcrModel, SkidSteer, TreadObservation};
 pub use solve::solve_damped_dyn;
 pub use tracking::{KanayamaGains, TrackingFrame};

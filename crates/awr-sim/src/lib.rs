@@ -20,6 +20,7 @@ pub mod reference;
 pub mod rover;
 mod scenario;
 mod sim;
+pub mod skid;
 pub mod sweep;
 pub mod terrain;
 pub mod verdict;

@@ -210,8 +210,8 @@ pub(crate) fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> awr_model:
 }
 
 /// One run's summary.json object: [`Run::summary`], the joints that reached a position
-/// limit (`limit_hits`), the verdict when the run was judged, and for a tracked robot its
-/// tracking point.
+/// limit (`limit_hits`), the verdict when the run was judged, for a tracked robot its
+/// tracking point, and for a skid-steer with the ICR model its parameters (`skid_steer`).
 fn run_summary(
     run: &Run,
     transient: f64,
@@ -231,6 +231,9 @@ fn run_summary(
         );
         if let Some(v) = &run.verdict {
             obj.insert("verdict".into(), serde_json::to_value(v).map_err(err(dir))?);
+        }
+        if let Some(u) = &run.skid_steer {
+            obj.insert("skid_steer".into(), u.summary_json());
         }
     }
     Ok(s)

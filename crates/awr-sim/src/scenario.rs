@@ -197,6 +197,11 @@ pub struct Scenario {
     /// timeout; docs/simulation.md). Absent: the controller is called directly.
     #[serde(default)]
     pub drive: Option<crate::drive::DriveSection>,
+    /// Skid-steer robots on the inverse family: the wheel-rate model and its ICR
+    /// parameters (`crate::skid`); absent: the ICR model, calibrated on the plant before
+    /// each run.
+    #[serde(default)]
+    pub skid_steer: crate::skid::SkidSteerSection,
 }
 
 /// The chassis pose the controller is fed back.
@@ -658,6 +663,7 @@ impl Scenario {
         if let Some(d) = &self.drive {
             bad.extend(d.check());
         }
+        bad.extend(self.skid_steer.check());
         bad.dedup_by(|a, b| a.1 == b.1);
         bad
     }

@@ -115,6 +115,9 @@ pub struct Run {
     /// Whether the run tracked its path and if not why ([`crate::verdict`]); `None` until
     /// it is judged.
     pub verdict: Option<crate::verdict::Verdict>,
+    /// A skid-steer run with the ICR model: its parameters and, when the run calibrated
+    /// them, the calibration.
+    pub skid_steer: Option<crate::skid::SkidSteerUse>,
 }
 
 /// A joint within this distance of a position limit (rad, or m) has reached it.
@@ -259,6 +262,13 @@ struct Law<'a> {
     )>,
     /// A reference replacing the scenario's ([`simulate_with`]).
     custom: Option<&'a dyn Reference>,
+    /// A skid-steer on the inverse family with the ICR model: its treads, the ICR
+    /// parameters and the model its expected slip is measured with.
+    skid: Option<(
+        awr_control::SkidSteer,
+        awr_control::IcrModel,
+        &'a dyn ConstraintSystem,
+    )>,
 }
 
 impl Law<'_> {
@@ -359,6 +369,9 @@ fn command(
         None => path_following(sc.gains.k_xi, sensed, xi_r, xi_r_dot),
         Some((frame, gains)) => frame.twist(gains, sensed, xi_r, xi_r_dot),
     };
+    if let (Family::Inverse, Some((skid, model, sys))) = (family, &law.skid) {
+        return crate::skid::icr_step(*sys, skid, model, &s.q, xdot, out);
+    }
     let eta: Vec<f64> = st.posture.iter().map(|&c| s.q[c]).collect();
     Ok(match family {
         Family::Scheme1 => {
@@ -508,6 +521,43 @@ pub fn simulate_with(
             y: f.point[1],
         });
     }
+    // A skid-steer on the inverse family: the ICR model's wheel rates (parameters from the
+    // scenario, else calibrated on this plant first), tracked at the chassis' ICR line.
+    let mut frame = frame;
+    let skid = match frame {
+        Some(f)
+            if family == Family::Inverse
+                && f.rank == 2
+                && sc.skid_steer.model == crate::skid::SkidModel::Icr
+                && sc.drive.is_none() =>
+        {
+            awr_control::SkidSteer::of(nominal, &q0)?
+        }
+        _ => None,
+    };
+    let skid_steer = match &skid {
+        None => None,
+        Some(treads) => {
+            let use_ = match sc.skid_steer.given() {
+                Some(model) => crate::skid::SkidSteerUse {
+                    model,
+                    calibration: None,
+                },
+                None => {
+                    let c = crate::skid::calibrate(plant_, nominal, treads, sc)?;
+                    plant_.reset(sc.start.pose, &q0)?;
+                    crate::skid::SkidSteerUse {
+                        model: c.model,
+                        calibration: Some(c),
+                    }
+                }
+            };
+            if let Some(f) = frame.as_mut() {
+                f.point = [use_.model.x_v, 0.0];
+            }
+            Some(use_)
+        }
+    };
     let drive = match &sc.drive {
         Some(section) => Some(std::cell::RefCell::new(crate::drive::SimDrive::new(
             nominal, family, section,
@@ -523,6 +573,9 @@ pub fn simulate_with(
         posture_columns,
         drive: drive.as_ref().map(|d| (d, nominal)),
         custom,
+        skid: skid
+            .zip(skid_steer.as_ref())
+            .map(|(t, u)| (t, u.model, nominal)),
     };
     // Odometry starts at the start pose (known) and integrates the encoder increments.
     let mut odometry = plant_.state().pose;
@@ -649,15 +702,7 @@ pub fn simulate_with(
         if k == steps {
             break;
         }
-        let u: Vec<f64> = match sc.actuator.model {
-            ActuatorModel::Ideal => cmd.clone(),
-            ActuatorModel::FirstOrder => (0..n)
-                .map(|j| {
-                    let l = st.rate_limits[j];
-                    (cmd[j] + pis[j].step(cmd[j] - s.v[j], sc.dt)).clamp(-l, l)
-                })
-                .collect(),
-        };
+        let u = drive_input(sc, st.rate_limits, &mut pis, &cmd, &s.v);
         let mut stage = |state: &PlantState, tt: f64| -> Result<Vec<f64>, SimError> {
             // The drive layer is sampled once per step (its command held, as on a robot).
             if law.drive.is_some() {
@@ -690,6 +735,7 @@ pub fn simulate_with(
         samples,
         limit_hits,
         verdict: None,
+        skid_steer,
     })
 }
 
@@ -767,6 +813,26 @@ pub struct Summary {
     pub robust_odometry_heading_drift_after_transient_rad: f64,
     /// Steps in which the robust odometry flagged at least one wheel as slipped.
     pub slip_flagged_steps: usize,
+}
+
+/// The drive input of a control step: the command itself for ideal drives, else the PI
+/// loops' output around the joint rates `v`, within the rate limits.
+pub(crate) fn drive_input(
+    sc: &Scenario,
+    rate_limits: &[f64],
+    pis: &mut [Pi],
+    cmd: &[f64],
+    v: &[f64],
+) -> Vec<f64> {
+    match sc.actuator.model {
+        ActuatorModel::Ideal => cmd.to_vec(),
+        ActuatorModel::FirstOrder => (0..cmd.len())
+            .map(|j| {
+                let l = rate_limits[j];
+                (cmd[j] + pis[j].step(cmd[j] - v[j], sc.dt)).clamp(-l, l)
+            })
+            .collect(),
+    }
 }
 
 fn add3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
