@@ -201,6 +201,11 @@ pub struct Scenario {
     /// (weights; docs/planning.md). Absent: none.
     #[serde(default)]
     pub follow: crate::follow::Follow,
+    /// Skid-steer robots on the inverse family: the wheel-rate model and its ICR
+    /// parameters (`crate::skid`); absent: the ICR model, calibrated on the plant before
+    /// each run.
+    #[serde(default)]
+    pub skid_steer: crate::skid::SkidSteerSection,
 }
 
 /// The chassis pose the controller is fed back.
@@ -665,6 +670,7 @@ impl Scenario {
         if let Some(d) = &self.drive {
             bad.extend(d.check());
         }
+        bad.extend(self.skid_steer.check());
         bad.dedup_by(|a, b| a.1 == b.1);
         bad
     }
