@@ -10,6 +10,7 @@ start_x: 0.0        # m
 k_y: 1.0            # 1/s, back onto y = 0
 k_psi: 2.0          # 1/s, back to heading 0
 k_steer: 10.0       # 1/s, naive controller's steering loop
+k_x: 1.0            # 1/s, both controllers: back onto the commanded distance (x_ref = start_x + speed t)
 terrain:
   features:
     - {kind: step, x: 0.6, height: 0.1, edge: 0.1}

@@ -154,22 +154,7 @@ impl RapierRover {
             plant.actuated[c] = false;
         }
         // The differential: two passive joints on the chassis with parallel axes.
-        let (motion, _) = robot.frames(&|_| 0.0);
-        let on_chassis: Vec<usize> = cols
-            .passive
-            .iter()
-            .copied()
-            .filter(|&c| robot.joints[assembled[c]].parent == robot.chassis)
-            .collect();
-        let differential = match on_chassis[..] {
-            [l, r] => {
-                let axis = |c: usize| motion[assembled[c]].rotate(robot.joints[assembled[c]].axis);
-                let (a, b) = (axis(l), axis(r));
-                let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-                (dot.abs() > 0.99).then_some((l, r, dot.signum()))
-            }
-            _ => None,
-        };
+        let differential = cols.differential;
         let ground_z = contacts
             .iter()
             .map(|p| sc.terrain.height(sc.start_x + p[0], p[1]))

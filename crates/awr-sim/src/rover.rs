@@ -14,6 +14,13 @@
 //!   free motion (a rocker-bogie without a differential can pitch its chassis freely) loop
 //!   back into the command: it drifted and slipped in our runs.
 //!
+//! Both share the steering and the outer loop: cross-track and heading feedback, and along
+//! the track `k_x` ([`along_track_speed`]: the distance lost where the wheels spin is made
+//! up). Two rockers on the chassis with parallel axes are a differential
+//! ([`RoverColumns::differential`]): its row `q̇_l + s q̇_r = 0` is in the spatial solve and
+//! in the kinematic plant, else the chassis pitch is free (and, the chassis frame off the
+//! rocker axis, an exact solution with the wheels at rest exists).
+//!
 //! The loop runs against a [`RoverPlant`]: the ground truth (chassis pose in space, joint
 //! values) comes from it, the contact angles from the terrain at the wheels' actual
 //! positions. [`KinematicRover`] is awr's own; awr-physics has a rigid-body one on rapier
@@ -57,6 +64,21 @@ pub struct RoverScenario {
     pub k_psi: f64,
     /// Steering-angle gain of the naive controller (1/s).
     pub k_steer: f64,
+    /// Along-track gain of both controllers (1/s; default 0: none): the forward speed
+    /// commanded is `speed + k_x (x_ref − x)`, `x_ref` the start plus `speed · t`, the
+    /// correction at most half the speed either way ([`along_track_speed`]), so distance
+    /// lost where the wheels slip (a step's face, a ramp) is made up.
+    #[serde(default)]
+    pub k_x: f64,
+    /// Integral gain of the wheel-rate loops around the plant's drives (1/s; default 0:
+    /// none), both controllers alike: each wheel's command gains `k_i_wheel` times the
+    /// integral of its desired rate less its measured one (the joint angle's change over the
+    /// control step), the added term at most one nominal wheel rate `|speed| / r`
+    /// (anti-windup). A drive that lags under load (a velocity loop without integral
+    /// action) turns its wheel slower than commanded, the more the more it carries; ideal
+    /// drives (the kinematic plant) leave the integral at zero.
+    #[serde(default)]
+    pub k_i_wheel: f64,
     /// Where the spatial controller's contact angles come from (default `terrain`).
     #[serde(default)]
     pub contact_angles: ContactAngles,
@@ -120,9 +142,16 @@ impl RoverScenario {
             && s.speed.is_finite()
             && s.speed.abs() <= 10.0
             && s.start_x.is_finite()
-            && [s.k_y, s.k_psi, s.k_steer, s.gamma_rate.unwrap_or(0.0)]
-                .iter()
-                .all(|k| k.is_finite() && *k >= 0.0 && *k <= 1e4);
+            && [
+                s.k_y,
+                s.k_psi,
+                s.k_steer,
+                s.k_x,
+                s.k_i_wheel,
+                s.gamma_rate.unwrap_or(0.0),
+            ]
+            .iter()
+            .all(|k| k.is_finite() && *k >= 0.0 && *k <= 1e4);
         if !ok {
             return Err(LoadErrors::single(Diagnostic::error(
                 file,
@@ -310,7 +339,7 @@ pub trait RoverPlant {
 }
 
 /// A rover's columns (assembled order) by role.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RoverColumns {
     /// The wheels' columns (in wheel order).
     pub wheels: Vec<usize>,
@@ -319,6 +348,12 @@ pub struct RoverColumns {
     /// Every other joint: passive suspension (rockers, bogies) that the terrain moves,
     /// whatever transmissions the description declares for a simulator.
     pub passive: Vec<usize>,
+    /// The differential: two passive joints on the chassis with parallel axes (the two
+    /// rockers) and the sign `s` of their axes' dot product: `q_l + s q_r = 0` holds the
+    /// chassis pitch at the rockers' mean. A URDF tree cannot close the differential's loop
+    /// (its brace is a joint on no branch, or missing), so it is implied from the rockers;
+    /// without it the chassis could pitch freely about the rocker axis.
+    pub differential: Option<(usize, usize, f64)>,
 }
 
 /// Split a spatial robot's columns into wheels, steering and passive suspension.
@@ -340,13 +375,28 @@ pub fn rover_columns(robot: &Robot) -> RoverColumns {
     let steering = (0..n)
         .filter(|&c| !wheels.contains(&c) && vertical(c))
         .collect();
-    let passive = (0..n)
+    let passive: Vec<usize> = (0..n)
         .filter(|&c| !wheels.contains(&c) && !vertical(c))
         .collect();
+    let on_chassis: Vec<usize> = passive
+        .iter()
+        .copied()
+        .filter(|&c| robot.joints[assembled[c]].parent == robot.chassis)
+        .collect();
+    let differential = match on_chassis[..] {
+        [l, r] => {
+            let axis = |c: usize| motion[assembled[c]].rotate(robot.joints[assembled[c]].axis);
+            let (a, b) = (axis(l), axis(r));
+            let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+            (dot.abs() > 0.99).then_some((l, r, dot.signum()))
+        }
+        _ => None,
+    };
     RoverColumns {
         wheels,
         steering,
         passive,
+        differential,
     }
 }
 
@@ -373,6 +423,9 @@ struct Rig<'a> {
     sys: &'a dyn ConstraintSystem,
     assembled: Vec<usize>,
     passive: Vec<usize>,
+    /// The differential ([`RoverColumns::differential`]) by the rockers' places in
+    /// `passive`.
+    differential: Option<(usize, usize, f64)>,
     wheel_cols: Vec<usize>,
     steer_cols: Vec<usize>,
     radii: Vec<f64>,
@@ -386,9 +439,13 @@ fn rotation(pose: &[f64; 6]) -> Rotation3<f64> {
 impl<'a> Rig<'a> {
     fn new(robot: &'a Robot, sys: &'a dyn ConstraintSystem) -> Self {
         let cols = rover_columns(robot);
+        let place = |c: usize| cols.passive.iter().position(|&p| p == c);
         Rig {
             robot,
             sys,
+            differential: cols
+                .differential
+                .and_then(|(l, r, s)| Some((place(l)?, place(r)?, s))),
             passive: cols.passive,
             wheel_cols: cols.wheels,
             steer_cols: cols.steering,
@@ -474,11 +531,17 @@ impl<'a> Rig<'a> {
     /// roll, pitch and the passive joints. Returns the largest |gap| left.
     fn project(&self, terrain: &Terrain, pose: &mut [f64; 6], q: &mut [f64]) -> f64 {
         let nv = 3 + self.passive.len();
+        // The wheels' gaps, and the differential's `q_l + s q_r` (held at 0).
         let gaps = |pose: &[f64; 6], q: &[f64]| -> Vec<f64> {
-            self.contacts(terrain, pose, q)
+            let mut g: Vec<f64> = self
+                .contacts(terrain, pose, q)
                 .iter()
                 .map(|c| c.gap)
-                .collect()
+                .collect();
+            if let Some((l, r, s)) = self.differential {
+                g.push(q[self.passive[l]] + s * q[self.passive[r]]);
+            }
+            g
         };
         let apply = |pose: &mut [f64; 6], q: &mut [f64], u: &[f64]| {
             pose[2] += u[0];
@@ -517,7 +580,9 @@ impl<'a> Rig<'a> {
             apply(pose, q, du.as_slice());
             g = gaps(pose, q);
         }
-        g.iter().fold(0.0, |m: f64, x| m.max(x.abs()))
+        g.iter()
+            .take(self.radii.len())
+            .fold(0.0, |m: f64, x| m.max(x.abs()))
     }
 }
 
@@ -562,16 +627,22 @@ impl<'a> KinematicRover<'a> {
         let gamma: Vec<f64> = contacts.iter().map(|c| c.gamma).collect();
         let (p, qm) = rig.matrices(&self.q, &gamma)?;
         let np = rig.passive.len();
-        let mut a = DMatrix::zeros(p.nrows(), 6 + np);
+        // The contacts' rows, and the differential's `q̇_l + s q̇_r = 0` below them.
+        let rows = p.nrows() + usize::from(rig.differential.is_some());
+        let mut a = DMatrix::zeros(rows, 6 + np);
         a.view_mut((0, 0), (p.nrows(), 6)).copy_from(&p);
         for (k2, &c) in rig.passive.iter().enumerate() {
             for i in 0..p.nrows() {
                 a[(i, 6 + k2)] = -qm[(i, c)];
             }
         }
+        if let Some((l, r, s)) = rig.differential {
+            a[(rows - 1, 6 + l)] = 1.0;
+            a[(rows - 1, 6 + r)] = s;
+        }
         let n = self.q.len();
         let ua = DVector::from_fn(n, |j, _| if rig.passive.contains(&j) { 0.0 } else { u[j] });
-        let b = &qm * ua;
+        let b = (&qm * ua).resize_vertically(rows, 0.0);
         let x = a
             .clone()
             .pseudo_inverse(1e-10)
@@ -638,6 +709,15 @@ impl RoverPlant for KinematicRover<'_> {
     }
 }
 
+/// The forward speed both controllers command when the chassis is `behind` (m) the
+/// reference's distance along x: `speed + k_x · behind`, the correction at most half of
+/// `|speed|` either way (never stopping nor reversing the rover).
+#[must_use]
+pub fn along_track_speed(sc: &RoverScenario, behind: f64) -> f64 {
+    let most = 0.5 * sc.speed.abs();
+    sc.speed + (sc.k_x * behind).clamp(-most, most)
+}
+
 /// Simulate a spatial robot on a rough-ground scenario with one controller, on the
 /// kinematic plant ([`KinematicRover`]).
 pub fn simulate_rover(
@@ -670,7 +750,12 @@ pub fn simulate_rover_on(
     // the wheel centres at the last sample.
     let (mut held, mut used): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     let mut centres_before: Vec<Vector3<f64>> = Vec::new();
+    // The wheel-rate loops: the joint values and desired rates of the last step, and each
+    // wheel's integral of its rate error.
+    let mut desired_before: Option<(Vec<f64>, Vec<f64>)> = None;
+    let mut integral = vec![0.0; rig.wheel_cols.len()];
     let gamma_rate = sc.gamma_rate.unwrap_or_else(|| plant.default_gamma_rate());
+    let x_start = plant.pose()[0];
     for k in 0..=steps {
         let t = k as f64 * sc.dt;
         let (pose, q) = (plant.pose(), plant.q());
@@ -728,7 +813,9 @@ pub fn simulate_rover_on(
         used.clone_from(&gamma);
         centres_before = wheels.iter().map(|w| w.centre).collect();
         let (p, qm) = rig.matrices(&q, &gamma)?;
-        // The planar task: forward at `speed`, back onto y = 0 at heading 0.
+        // The planar task: forward at `speed` (and back onto the reference's distance), back
+        // onto y = 0 at heading 0.
+        let v = along_track_speed(sc, x_start + sc.speed * t - pose[0]);
         let (yaw, y) = (pose[5], pose[1]);
         let vy = -sc.k_y * y * yaw.cos();
         let wz = -sc.k_psi * yaw;
@@ -747,7 +834,7 @@ pub fn simulate_rover_on(
                     continue;
                 };
                 let wc = centres[b.wheel];
-                let target = (w_turn * wc[0]).atan2(sc.speed - w_turn * wc[1]);
+                let target = (w_turn * wc[0]).atan2(v - w_turn * wc[1]);
                 let target = if target.abs() > std::f64::consts::FRAC_PI_2 {
                     0.0
                 } else {
@@ -759,7 +846,7 @@ pub fn simulate_rover_on(
         match controller {
             RoverController::Naive => {
                 for (i, &c) in rig.wheel_cols.iter().enumerate() {
-                    u[c] = sc.speed / rig.radii[i];
+                    u[c] = v / rig.radii[i];
                 }
                 steer(&mut u);
             }
@@ -771,8 +858,17 @@ pub fn simulate_rover_on(
                 steer(&mut u);
                 let drive = &rig.wheel_cols;
                 let (na, np) = (drive.len(), rig.passive.len());
+                // The contacts' rows, and the differential's `q̇_l + s q̇_r = 0` below
+                // them: without it the chassis pitch is free, and where the chassis frame
+                // lies off the rocker axis (the Curio) pitching it about that axis moves
+                // the frame forward — an exact solution with the wheels at rest.
                 let rows = p.nrows();
-                let mut m = DMatrix::zeros(rows, na + 3 + np);
+                let mut m =
+                    DMatrix::zeros(rows + usize::from(rig.differential.is_some()), na + 3 + np);
+                if let Some((l, r, s)) = rig.differential {
+                    m[(rows, na + 3 + l)] = 1.0;
+                    m[(rows, na + 3 + r)] = s;
+                }
                 for i in 0..rows {
                     for (j, &c) in drive.iter().enumerate() {
                         m[(i, j)] = qm[(i, c)];
@@ -784,8 +880,11 @@ pub fn simulate_rover_on(
                         m[(i, na + 3 + j)] = qm[(i, c)];
                     }
                 }
-                let task = DVector::from_fn(rows, |i, _| {
-                    p[(i, 0)] * sc.speed + p[(i, 1)] * vy + p[(i, 5)] * wz
+                let task = DVector::from_fn(m.nrows(), |i, _| {
+                    if i == rows {
+                        return 0.0;
+                    }
+                    p[(i, 0)] * v + p[(i, 1)] * vy + p[(i, 5)] * wz
                         - rig
                             .steer_cols
                             .iter()
@@ -800,6 +899,19 @@ pub fn simulate_rover_on(
                 for (j, &c) in drive.iter().enumerate() {
                     u[c] = sol[j];
                 }
+            }
+        }
+        if sc.k_i_wheel > 0.0 {
+            if let Some((q0, u0)) = &desired_before {
+                for (i, &c) in rig.wheel_cols.iter().enumerate() {
+                    let rate = (q[c] - q0[c]) / sc.dt;
+                    let most = sc.speed.abs() / rig.radii[i] / sc.k_i_wheel;
+                    integral[i] = (integral[i] + (u0[c] - rate) * sc.dt).clamp(-most, most);
+                }
+            }
+            desired_before = Some((q.clone(), u.clone()));
+            for (i, &c) in rig.wheel_cols.iter().enumerate() {
+                u[c] += sc.k_i_wheel * integral[i];
             }
         }
         let (slip, gap) = plant.measure(&u)?;

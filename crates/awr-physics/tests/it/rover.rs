@@ -72,3 +72,39 @@ fn rover_on_rapier_flat_ground_does_not_creep() {
     let commanded = sc.speed * sc.duration;
     assert!(m.progress_m > 0.97 * commanded, "{m:?}");
 }
+
+/// Along-track feedback on rapier: over the shipped step alone (2 s from x = 0.3 m) the
+/// wheels spin against the step's face until the suspension lifts them, and a velocity-only
+/// command leaves the rover behind the commanded distance (measured: naive 0.264, spatial
+/// 0.363 of 0.4 m). With `k_x` both controllers make the distance up (0.318, 0.384 m).
+#[test]
+fn rover_on_rapier_along_track_feedback_makes_up_the_step() {
+    let robot = super::robot("robots/rocker_bogie.urdf");
+    let num = awr_kin::NumericModel::new(&robot);
+    let mut sc = RoverScenario::shipped();
+    sc.duration = 2.0;
+    sc.start_x = 0.3;
+    sc.terrain
+        .features
+        .retain(|f| matches!(f, awr_sim::terrain::Feature::Step { .. }));
+    let run = |c, k_x: f64| {
+        let mut sc = sc.clone();
+        sc.k_x = k_x;
+        let mut plant = RapierRover::new(&robot, &PhysicsOptions::default(), &sc).unwrap();
+        simulate_rover_on(&robot, &num, &sc, c, &mut plant)
+            .unwrap()
+            .summary(sc.transient)
+    };
+    let commanded = sc.speed * sc.duration;
+    for c in [RoverController::Naive, RoverController::Spatial] {
+        let (without, with) = (run(c, 0.0), run(c, 1.0));
+        eprintln!("{c:?}: k_x = 0 {without:?}\nk_x = 1 {with:?}");
+        assert!(
+            with.progress_m > without.progress_m + 0.015,
+            "{c:?}: {} vs {}",
+            with.progress_m,
+            without.progress_m
+        );
+        assert!(with.progress_m > 0.75 * commanded, "{c:?}: {with:?}");
+    }
+}

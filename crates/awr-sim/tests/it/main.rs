@@ -301,6 +301,81 @@ fn rover_contact_angles_sensed_estimated_and_rate_limited() {
     assert!(limited.gamma_error_rms_rad > 0.0);
 }
 
+/// The Curio (its chassis frame 12 mm above its rocker axis) on the kinematic plant from the
+/// top of the shipped ramp onto the bumps: without the differential's row the chassis pitch
+/// is free, pitching about the rocker axis moves the chassis frame forward, and the spatial
+/// controller's least-norm solve found that exact solution with every wheel at rest — the
+/// rover stalled at x = 2.313 m (0.11 m of the 0.3 m commanded here). With the row it rolls
+/// on, its chassis pitch the rockers' mean.
+#[test]
+fn rover_differential_keeps_the_curio_spatial_controller_rolling() {
+    use awr_sim::rover::{RoverController, RoverScenario, rover_columns, simulate_rover};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let robot = awr_model::load(
+        &root.join("tests/fixtures/real-urdf/curio_sawppy_rocker_bogie.urdf"),
+        &Default::default(),
+    )
+    .unwrap();
+    let cols = rover_columns(&robot);
+    let (l, r, s) = cols
+        .differential
+        .expect("the two rockers make a differential");
+    assert_eq!(s, 1.0, "parallel rocker axes");
+    let num = NumericModel::new(&robot);
+    let mut sc = RoverScenario::shipped();
+    sc.start_x = 2.2;
+    sc.duration = 1.5;
+    let run = simulate_rover(&robot, &num, &sc, RoverController::Spatial).unwrap();
+    let m = run.summary(sc.transient);
+    eprintln!("{m:?}");
+    assert!(
+        m.progress_m > 0.97 * sc.speed * sc.duration,
+        "stalled: {m:?}"
+    );
+    assert!(m.slip_rms_mps < 1e-2, "{m:?}");
+    for smp in &run.samples {
+        assert!(
+            (smp.q[l] + s * smp.q[r]).abs() < 1e-6,
+            "differential at t = {}",
+            smp.t
+        );
+    }
+}
+
+/// Along-track feedback (`k_x`) is bounded: the correction never stops nor reverses the
+/// rover. The wheel-rate loops' integral (`k_i_wheel`) stays at zero on the kinematic
+/// plant's ideal drives: the run over the shipped step is the same with and without it.
+/// (Both make up distance on rapier: awr-physics' rover tests.)
+#[test]
+fn rover_along_track_speed_is_bounded_and_ideal_drives_need_no_integral() {
+    use awr_sim::rover::{RoverController, RoverScenario, along_track_speed, simulate_rover};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let robot =
+        awr_model::load(&root.join("robots/rocker_bogie.urdf"), &Default::default()).unwrap();
+    let num = NumericModel::new(&robot);
+    let mut sc = RoverScenario::shipped();
+    assert_eq!(sc.k_x, 1.0);
+    assert_eq!(along_track_speed(&sc, 10.0), 1.5 * sc.speed);
+    assert_eq!(along_track_speed(&sc, -10.0), 0.5 * sc.speed);
+    assert!((along_track_speed(&sc, 0.01) - (sc.speed + 0.01)).abs() < 1e-15);
+    sc.duration = 2.0;
+    sc.start_x = 0.3;
+    sc.terrain
+        .features
+        .retain(|f| matches!(f, awr_sim::terrain::Feature::Step { .. }));
+    let run = |k_i: f64| {
+        let mut sc = sc.clone();
+        sc.k_i_wheel = k_i;
+        simulate_rover(&robot, &num, &sc, RoverController::Naive).unwrap()
+    };
+    let (plain, integral) = (run(0.0), run(10.0));
+    for (x, y) in integral.samples.iter().zip(&plain.samples) {
+        for (u, w) in x.command.iter().zip(&y.command) {
+            assert!((u - w).abs() < 1e-9, "t = {}: {u} vs {w}", x.t);
+        }
+    }
+}
+
 /// The rover scenario's contact-angle keys: a source by name, a rate limit ≥ 0; anything
 /// else is a clear error naming the file (and the line, for an unknown source).
 #[test]
