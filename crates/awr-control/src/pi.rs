@@ -26,9 +26,17 @@ impl Pi {
     }
     /// One step: error `e = desired − measured` over `dt`; returns the command.
     pub fn step(&mut self, e: f64, dt: f64) -> f64 {
-        let candidate = self.integral + e * dt;
+        self.step_parts(e, e, dt, false)
+    }
+    /// One step whose proportional term acts on the error `e` and whose integral integrates
+    /// `e_int` (a part of `e`, e.g. the part the plant can remove); with `hold` the integral
+    /// is held (the actuator is at a limit the loop does not see, such as its effort limit,
+    /// in the direction of `e_int`). `step(e, dt)` is
+    /// `step_parts(e, e, dt, false)`.
+    pub fn step_parts(&mut self, e: f64, e_int: f64, dt: f64, hold: bool) -> f64 {
+        let candidate = self.integral + e_int * dt;
         let u = self.kp * e + self.ki * candidate;
-        if u.abs() <= self.u_max || u.signum() != e.signum() {
+        if !hold && (u.abs() <= self.u_max || u.signum() != e_int.signum()) {
             self.integral = candidate;
             u.clamp(-self.u_max, self.u_max)
         } else {
@@ -61,5 +69,28 @@ mod tests {
             sat.step(10.0, 1e-3);
         }
         assert!(sat.integral.abs() < 1.0, "{}", sat.integral);
+    }
+
+    #[test]
+    fn step_parts_integrates_its_part_and_holds() {
+        let (mut a, mut b) = (Pi::new(2.0, 10.0, 5.0), Pi::new(2.0, 10.0, 5.0));
+        // step(e) is step_parts(e, e, ·, false), bit for bit.
+        for k in 0..100 {
+            let e = (k as f64 * 0.37).sin();
+            assert_eq!(a.step(e, 1e-3), b.step_parts(e, e, 1e-3, false));
+        }
+        // The proportional term acts on e, the integral on e_int only.
+        let mut p = Pi::new(2.0, 10.0, 5.0);
+        let u = p.step_parts(1.0, 0.25, 0.1, false);
+        assert!(
+            (p.integral - 0.025).abs() < 1e-15 && (u - 2.25).abs() < 1e-12,
+            "{u}"
+        );
+        // Held: no integration at all.
+        let u = p.step_parts(1.0, 0.25, 0.1, true);
+        assert!(
+            (p.integral - 0.025).abs() < 1e-15 && (u - 2.25).abs() < 1e-12,
+            "{u}"
+        );
     }
 }

@@ -988,6 +988,10 @@ impl Plant for RapierPlant {
     ) -> Result<(), SimError> {
         self.advance_drives(t, dt, u)
     }
+
+    fn efforts(&self) -> &[f64] {
+        &self.effort
+    }
 }
 
 impl RapierPlant {

@@ -13,6 +13,7 @@
 mod defaults;
 mod drive;
 mod geometry;
+pub mod loops;
 pub mod odometry;
 pub mod output;
 pub mod plant;
@@ -29,8 +30,8 @@ pub use drive::{AxisSection, DRIVE_JOINTS, DriveSection};
 pub use geometry::{Geometry, convex_hull, polygon_sides};
 pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw, joint_motion};
 pub use scenario::{
-    Actuator, ActuatorModel, Feedback, Gains, HeadingMode, LIMITS, Limits, PAPER_CIRCLE, Physics,
-    PlantChoice, Scenario,
+    Actuator, ActuatorModel, Feedback, Gains, HeadingMode, Integrate, LIMITS, Limits, PAPER_CIRCLE,
+    Physics, PlantChoice, Scenario,
 };
 pub use sim::{
     LIMIT_REACHED, LimitHit, Reference, Run, Sample, SimError, Summary, body_motion, odometry_step,

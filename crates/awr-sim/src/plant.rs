@@ -48,6 +48,11 @@ pub trait Plant {
     fn state(&self) -> &PlantState;
     /// What is measured at the current sample; `cmd` is the controller's command of it.
     fn measure(&mut self, cmd: &[f64]) -> Result<Measurement, SimError>;
+    /// The drives' effort limits (N·m, N for prismatic joints; per joint), empty on a plant
+    /// without torques (the drives' PI loops hold their integrals at these limits).
+    fn efforts(&self) -> &[f64] {
+        &[]
+    }
     /// Advance one control step `dt` from time `t` with the drive input `u` held (the PI
     /// loops' output: the rate each drive is asked for). `law` gives the controller's
     /// command at an intermediate state and time (used by the kinematic plant with ideal
@@ -303,34 +308,9 @@ pub fn fighting_torque(
     q: &[f64],
     tau: &[f64],
 ) -> Result<f64, SimError> {
-    use nalgebra::{DMatrix, DVector};
     if tau.is_empty() {
         return Ok(0.0);
     }
-    let d = sys.dims();
-    let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
-    sys.eval_into(q, &[], &mut p, &mut qm)?;
-    let p = DMatrix::from_vec(d.rows, d.body, p);
-    let qm = DMatrix::from_vec(d.rows, d.joints, qm);
-    let svd_p = p.clone().svd(true, true);
-    let tol_p = 1e-10 * svd_p.singular_values.max().max(1.0);
-    let pinv = svd_p
-        .pseudo_inverse(tol_p)
-        .map_err(|e| SimError::Plant(format!("pseudo-inverse of P: {e}")))?;
-    let m = (DMatrix::identity(d.rows, d.rows) - &p * pinv) * qm;
-    let svd = m.svd(false, true);
-    let vt = svd
-        .v_t
-        .as_ref()
-        .ok_or_else(|| SimError::Plant("SVD without V".into()))?;
-    let tol = 1e-9 * svd.singular_values.max().max(1e-300);
-    let t = DVector::from_column_slice(tau);
-    let mut s2 = 0.0;
-    for (i, &sv) in svd.singular_values.iter().enumerate() {
-        if sv > tol {
-            let c = vt.row(i).dot(&t.transpose());
-            s2 += c * c;
-        }
-    }
-    Ok(s2.sqrt())
+    let f = crate::loops::fighting_directions(sys, q)?;
+    Ok((f * nalgebra::DVector::from_column_slice(tau)).norm())
 }

@@ -132,6 +132,32 @@ pub struct Actuator {
     pub kp: f64,
     /// PI integral gain.
     pub ki: f64,
+    /// Which part of the rate error the PI loops integrate (default `auto`).
+    #[serde(default)]
+    pub integrate: Integrate,
+    /// A drive's integral stops growing while its torque is at its effort limit (physical
+    /// plants; default on).
+    #[serde(default = "effort_anti_windup_default")]
+    pub effort_anti_windup: bool,
+}
+
+fn effort_anti_windup_default() -> bool {
+    true
+}
+
+/// Which part of the rate error `e = q̇_cmd − q̇` the drives' PI loops integrate.
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrate {
+    /// `allowed` on a physical plant, `all` on the kinematic plant (whose drives are
+    /// independent lags, not coupled through the ground).
+    #[default]
+    Auto,
+    /// Only the part a motion the rolling constraints allow can remove (the fighting part,
+    /// the row space of `(I − P P⁺) Q`, left out).
+    Allowed,
+    /// All of it.
+    All,
 }
 
 /// Sensor noise.

@@ -8,7 +8,7 @@ use crate::geometry::{Geometry, polygon_sides};
 use crate::plant::{KinematicPlant, Plant, PlantState, StageLaw};
 use crate::scenario::{ActuatorModel, Feedback, Scenario};
 use awr_control::laws::{path_following, posture_regulation, wrap_angle};
-use awr_control::{KanayamaGains, Pi, TrackingFrame, twist_from_rates};
+use awr_control::{KanayamaGains, TrackingFrame, twist_from_rates};
 use awr_core::{ConstraintSystem, Controller, Family, StepInput, StepReport, Structure};
 
 /// One recorded instant.
@@ -484,11 +484,7 @@ pub fn simulate_with(
         q0[c] = *e;
     }
     plant_.reset(sc.start.pose, &q0)?;
-    let mut pis: Vec<Pi> = st
-        .rate_limits
-        .iter()
-        .map(|&l| Pi::new(sc.actuator.kp, sc.actuator.ki, l))
-        .collect();
+    let mut loops = crate::loops::DriveLoops::new(sc, st.rate_limits, plant_.kind());
     let mut noise = Noise(sc.noise.seed.max(1));
     let steps = (sc.duration / sc.dt).round() as usize;
     let mut samples = Vec::with_capacity(steps + 1);
@@ -651,12 +647,10 @@ pub fn simulate_with(
         }
         let u: Vec<f64> = match sc.actuator.model {
             ActuatorModel::Ideal => cmd.clone(),
-            ActuatorModel::FirstOrder => (0..n)
-                .map(|j| {
-                    let l = st.rate_limits[j];
-                    (cmd[j] + pis[j].step(cmd[j] - s.v[j], sc.dt)).clamp(-l, l)
-                })
-                .collect(),
+            ActuatorModel::FirstOrder => {
+                let torque = samples.last().map_or(&[][..], |x: &Sample| &x.torque);
+                loops.step(plant, &s.q, &cmd, &s.v, torque, plant_.efforts(), sc.dt)?
+            }
         };
         let mut stage = |state: &PlantState, tt: f64| -> Result<Vec<f64>, SimError> {
             // The drive layer is sampled once per step (its command held, as on a robot).

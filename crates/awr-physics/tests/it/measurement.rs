@@ -67,6 +67,9 @@ impl Plant for Checked<'_> {
     fn measure(&mut self, cmd: &[f64]) -> Result<Measurement, SimError> {
         self.p.measure(cmd)
     }
+    fn efforts(&self) -> &[f64] {
+        self.p.efforts()
+    }
     fn advance(
         &mut self,
         t: f64,

@@ -8,6 +8,8 @@ use awr_kin::NumericModel;
 use awr_sim::{ActuatorModel, Geometry, HeadingMode, Scenario, simulate};
 use std::path::Path;
 
+mod loops;
+
 fn roamer() -> awr_model::Robot {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/roamer.yaml");
     awr_model::load(&path, &Default::default()).unwrap()

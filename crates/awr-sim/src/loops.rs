@@ -1,0 +1,138 @@
+//! The drives' PI velocity loops: one per joint, `u = q̇_cmd + K_p e + K_i ∫e` with
+//! `e = q̇_cmd − q̇` (the paper's nine PI loops, one per actuator), and what their integrals
+//! may integrate on a robot whose drives act on one rigid chassis through the ground.
+//!
+//! An actuation-redundant robot (more drives than the chassis has degrees of freedom: a
+//! PR2's eight caster wheels and four caster rotations for three) can be commanded rates no
+//! rigid motion of its chassis realises: a command that is not exactly consistent with the
+//! measured configuration. The part of the rate error `e` in the row space of
+//! `M = (I − P P⁺) Q` (the *fighting* directions: the joint-rate directions no motion the
+//! rolling constraints allow has a component in) can then never be removed by moving; an
+//! integral of it grows without bound and pushes the drives against each other through the
+//! ground until they sit at their effort limits. So on a plant whose drives are coupled
+//! through contact the integrals integrate only the *allowed* part of `e` (its projection on
+//! the null space of `M`), and the proportional term acts on all of `e`.
+//!
+//! Per drive, the integral also stops growing while the drive's torque is at its effort
+//! limit in the direction the error asks for (conditional integration at the effort limit,
+//! as [`Pi`] already does at the rate limit): a drive that cannot give more torque does not
+//! wind up.
+
+use crate::scenario::{Integrate, PlantChoice, Scenario};
+use crate::sim::SimError;
+use awr_control::Pi;
+use awr_core::ConstraintSystem;
+use nalgebra::{DMatrix, DVector};
+
+/// A drive torque at this fraction of its effort limit is at the limit (the integral of its
+/// loop stops growing towards it).
+pub const EFFORT_HOLD: f64 = 0.95;
+
+/// An orthonormal basis (the rows) of the fighting directions at `q`: the row space of
+/// `M = (I − P P⁺) Q`, the joint-rate directions orthogonal to every joint motion the
+/// rolling constraints allow (some body twist `V` with `P V = Q q̇`). Zero rows when every
+/// joint motion is allowed.
+pub fn fighting_directions(
+    sys: &dyn ConstraintSystem,
+    q: &[f64],
+) -> Result<DMatrix<f64>, SimError> {
+    let d = sys.dims();
+    let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
+    sys.eval_into(q, &[], &mut p, &mut qm)?;
+    let p = DMatrix::from_vec(d.rows, d.body, p);
+    let qm = DMatrix::from_vec(d.rows, d.joints, qm);
+    let svd_p = p.clone().svd(true, true);
+    let tol_p = 1e-10 * svd_p.singular_values.max().max(1.0);
+    let pinv = svd_p
+        .pseudo_inverse(tol_p)
+        .map_err(|e| SimError::Plant(format!("pseudo-inverse of P: {e}")))?;
+    let m = (DMatrix::identity(d.rows, d.rows) - &p * pinv) * qm;
+    let svd = m.svd(false, true);
+    let vt = svd
+        .v_t
+        .as_ref()
+        .ok_or_else(|| SimError::Plant("SVD without V".into()))?;
+    let tol = 1e-9 * svd.singular_values.max().max(1e-300);
+    let rows: Vec<usize> = (0..svd.singular_values.len())
+        .filter(|&i| svd.singular_values[i] > tol)
+        .collect();
+    Ok(DMatrix::from_fn(rows.len(), d.joints, |i, j| {
+        vt[(rows[i], j)]
+    }))
+}
+
+/// The PI velocity loops of all joints (see the module doc).
+#[derive(Debug, Clone)]
+pub struct DriveLoops {
+    pis: Vec<Pi>,
+    /// Integrate only the allowed part of the rate error.
+    allowed: bool,
+    /// Hold a drive's integral at its effort limit.
+    effort_hold: bool,
+}
+
+impl DriveLoops {
+    /// The loops of joints with rate limits `rate_limits` (their outputs' limits) under the
+    /// scenario's `actuator` gains, on a plant of kind `plant` (`actuator.integrate: auto`
+    /// integrates the allowed part on a physical plant, all of the error on the kinematic
+    /// plant, whose drives are independent lags not coupled through the ground).
+    pub fn new(sc: &Scenario, rate_limits: &[f64], plant: PlantChoice) -> DriveLoops {
+        let a = &sc.actuator;
+        DriveLoops {
+            pis: rate_limits
+                .iter()
+                .map(|&l| Pi::new(a.kp, a.ki, l))
+                .collect(),
+            allowed: match a.integrate {
+                Integrate::Auto => plant != PlantChoice::Kinematic,
+                Integrate::Allowed => true,
+                Integrate::All => false,
+            },
+            effort_hold: a.effort_anti_windup,
+        }
+    }
+
+    /// The integral states (one per joint).
+    pub fn integrals(&self) -> Vec<f64> {
+        self.pis.iter().map(|p| p.integral).collect()
+    }
+
+    /// One control step of `dt`: the drive inputs for the command `cmd` at the measured
+    /// joint values `q` and rates `v`, clamped to the rate limits. `torque` are the drives'
+    /// torques at the sample and `efforts` their effort limits (both empty on a plant
+    /// without torques: no hold).
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &mut self,
+        sys: &dyn ConstraintSystem,
+        q: &[f64],
+        cmd: &[f64],
+        v: &[f64],
+        torque: &[f64],
+        efforts: &[f64],
+        dt: f64,
+    ) -> Result<Vec<f64>, SimError> {
+        let e: Vec<f64> = cmd.iter().zip(v).map(|(c, v)| c - v).collect();
+        let e_int = if self.allowed {
+            let f = fighting_directions(sys, q)?;
+            let ev = DVector::from_column_slice(&e);
+            let fight = f.transpose() * (&f * &ev);
+            (ev - fight).as_slice().to_vec()
+        } else {
+            e.clone()
+        };
+        Ok((0..cmd.len())
+            .map(|j| {
+                let pi = &mut self.pis[j];
+                let hold = self.effort_hold
+                    && matches!(
+                        (torque.get(j), efforts.get(j)),
+                        (Some(&t), Some(&l)) if l.is_finite() && l > 0.0
+                            && t.abs() >= EFFORT_HOLD * l
+                            && t.signum() == e_int[j].signum()
+                    );
+                (cmd[j] + pi.step_parts(e[j], e_int[j], dt, hold)).clamp(-pi.u_max, pi.u_max)
+            })
+            .collect())
+    }
+}
