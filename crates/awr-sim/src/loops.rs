@@ -9,16 +9,21 @@
 //! `M = (I − P P⁺) Q` (the *fighting* directions: the joint-rate directions no motion the
 //! rolling constraints allow has a component in) can then never be removed by moving; an
 //! integral of it grows without bound and pushes the drives against each other through the
-//! ground until they sit at their effort limits. So on a plant whose drives are coupled
-//! through contact the integrals integrate only the *allowed* part of `e` (its projection on
-//! the null space of `M`), and the proportional term acts on all of `e`.
+//! ground until they sit at their effort limits. With `actuator.integrate: allowed` the
+//! integrals integrate only the *allowed* part of `e` (its projection on the null space of
+//! `M`), and the proportional term acts on all of `e`. It is not the default: on the PR2 on
+//! rapier it was measured worse than integrating all of `e` (docs/simulation.md), because
+//! the casters' steering errors then persist and the commands grow less consistent.
 //!
-//! Per drive, the integral also stops growing while the drive's torque is at its effort
-//! limit in the direction the error asks for (conditional integration at the effort limit,
-//! as [`Pi`] already does at the rate limit): a drive that cannot give more torque does not
-//! wind up.
+//! With `actuator.effort_anti_windup: true` (physical plants; off by default, as it made the
+//! paper run's Scheme II on rapier slightly worse), per drive, at its effort limit (a torque
+//! at [`EFFORT_HOLD`] of it or more) the integral stops growing in the
+//! direction the torque is limited in (conditional integration, as [`Pi`] does at the rate
+//! limit) and an integral that pushes the drive into the limit decays with the loop's
+//! integral time `K_p / K_i` (back-calculation): a drive that cannot give more torque does
+//! not wind up.
 
-use crate::scenario::{Integrate, PlantChoice, Scenario};
+use crate::scenario::{Integrate, Scenario};
 use crate::sim::SimError;
 use awr_control::Pi;
 use awr_core::ConstraintSystem;
@@ -73,21 +78,15 @@ pub struct DriveLoops {
 
 impl DriveLoops {
     /// The loops of joints with rate limits `rate_limits` (their outputs' limits) under the
-    /// scenario's `actuator` gains, on a plant of kind `plant` (`actuator.integrate: auto`
-    /// integrates the allowed part on a physical plant, all of the error on the kinematic
-    /// plant, whose drives are independent lags not coupled through the ground).
-    pub fn new(sc: &Scenario, rate_limits: &[f64], plant: PlantChoice) -> DriveLoops {
+    /// scenario's `actuator` gains and choices (`integrate`, `effort_anti_windup`).
+    pub fn new(sc: &Scenario, rate_limits: &[f64]) -> DriveLoops {
         let a = &sc.actuator;
         DriveLoops {
             pis: rate_limits
                 .iter()
                 .map(|&l| Pi::new(a.kp, a.ki, l))
                 .collect(),
-            allowed: match a.integrate {
-                Integrate::Auto => plant != PlantChoice::Kinematic,
-                Integrate::Allowed => true,
-                Integrate::All => false,
-            },
+            allowed: a.integrate == Integrate::Allowed,
             effort_hold: a.effort_anti_windup,
         }
     }
@@ -124,13 +123,27 @@ impl DriveLoops {
         Ok((0..cmd.len())
             .map(|j| {
                 let pi = &mut self.pis[j];
-                let hold = self.effort_hold
-                    && matches!(
-                        (torque.get(j), efforts.get(j)),
-                        (Some(&t), Some(&l)) if l.is_finite() && l > 0.0
-                            && t.abs() >= EFFORT_HOLD * l
-                            && t.signum() == e_int[j].signum()
-                    );
+                // The torque's direction when the drive is at its effort limit.
+                let at_limit = match (torque.get(j), efforts.get(j)) {
+                    (Some(&t), Some(&l))
+                        if self.effort_hold
+                            && l.is_finite()
+                            && l > 0.0
+                            && t.abs() >= EFFORT_HOLD * l =>
+                    {
+                        Some(t.signum())
+                    }
+                    _ => None,
+                };
+                // Back-calculation: an integral that pushes the drive into its limit
+                // decays with the loop's integral time `K_p / K_i`.
+                if let Some(sign) = at_limit
+                    && pi.integral.signum() == sign
+                    && pi.ki > 0.0
+                {
+                    pi.integral *= (1.0 - dt * pi.ki / pi.kp.max(pi.ki * dt)).max(0.0);
+                }
+                let hold = at_limit.is_some_and(|sign| sign == e_int[j].signum());
                 (cmd[j] + pi.step_parts(e[j], e_int[j], dt, hold)).clamp(-pi.u_max, pi.u_max)
             })
             .collect())

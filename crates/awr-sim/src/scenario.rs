@@ -132,32 +132,26 @@ pub struct Actuator {
     pub kp: f64,
     /// PI integral gain.
     pub ki: f64,
-    /// Which part of the rate error the PI loops integrate (default `auto`).
+    /// Which part of the rate error the PI loops integrate (default `all`).
     #[serde(default)]
     pub integrate: Integrate,
-    /// A drive's integral stops growing while its torque is at its effort limit (physical
-    /// plants; default on).
-    #[serde(default = "effort_anti_windup_default")]
+    /// At a drive's effort limit its integral stops growing and unwinds (physical plants;
+    /// default off).
+    #[serde(default)]
     pub effort_anti_windup: bool,
-}
-
-fn effort_anti_windup_default() -> bool {
-    true
 }
 
 /// Which part of the rate error `e = q̇_cmd − q̇` the drives' PI loops integrate.
 #[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Integrate {
-    /// `allowed` on a physical plant, `all` on the kinematic plant (whose drives are
-    /// independent lags, not coupled through the ground).
+    /// All of it (the default).
     #[default]
-    Auto,
-    /// Only the part a motion the rolling constraints allow can remove (the fighting part,
-    /// the row space of `(I − P P⁺) Q`, left out).
-    Allowed,
-    /// All of it.
     All,
+    /// Only the part a motion the rolling constraints allow can remove (the fighting part,
+    /// the row space of `(I − P P⁺) Q`, left out). Measured worse on the PR2 on rapier: see
+    /// docs/simulation.md.
+    Allowed,
 }
 
 /// Sensor noise.

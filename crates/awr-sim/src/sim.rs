@@ -484,7 +484,7 @@ pub fn simulate_with(
         q0[c] = *e;
     }
     plant_.reset(sc.start.pose, &q0)?;
-    let mut loops = crate::loops::DriveLoops::new(sc, st.rate_limits, plant_.kind());
+    let mut loops = crate::loops::DriveLoops::new(sc, st.rate_limits);
     let mut noise = Noise(sc.noise.seed.max(1));
     let steps = (sc.duration / sc.dt).round() as usize;
     let mut samples = Vec::with_capacity(steps + 1);

@@ -5,7 +5,7 @@
 use awr_core::ConstraintSystem;
 use awr_kin::NumericModel;
 use awr_sim::loops::{DriveLoops, fighting_directions};
-use awr_sim::{Integrate, PlantChoice, Scenario};
+use awr_sim::{Integrate, Scenario};
 use nalgebra::{DMatrix, DVector};
 use std::path::Path;
 
@@ -54,7 +54,7 @@ fn inconsistent_run(integrate: Integrate) -> (f64, f64) {
         cmd[column(&model, w)] = rate;
     }
     let limits = vec![60.0; n];
-    let mut loops = DriveLoops::new(&sc, &limits, PlantChoice::Rapier);
+    let mut loops = DriveLoops::new(&sc, &limits);
     let mut v = vec![0.0; n];
     let (mut beyond, mut integral) = (0.0f64, 0.0f64);
     for k in 0..5000 {
@@ -111,7 +111,7 @@ fn a_drive_at_its_effort_limit_does_not_wind_up() {
         let mut sc = Scenario::paper();
         sc.actuator.integrate = Integrate::All;
         sc.actuator.effort_anti_windup = anti_windup;
-        let mut loops = DriveLoops::new(&sc, &vec![60.0; n], PlantChoice::Rapier);
+        let mut loops = DriveLoops::new(&sc, &vec![60.0; n]);
         for _ in 0..1000 {
             loops
                 .step(&model, &q, &cmd, &v, torque, &efforts, 1e-3)
@@ -128,6 +128,21 @@ fn a_drive_at_its_effort_limit_does_not_wind_up() {
     // At the limit the other way (the error would unwind it): not held.
     torque[w] = -5.0;
     assert!((integral(true, &torque) - 1.0).abs() < 1e-9);
+    // Wound up first (1 s below the limit), then at the limit: the integral decays with the
+    // integral time K_p / K_i = 0.1 s (back-calculation), e^-10 in 1 s.
+    let mut sc = Scenario::paper();
+    sc.actuator.effort_anti_windup = true;
+    let mut loops = DriveLoops::new(&sc, &vec![60.0; n]);
+    for k in 0..2000 {
+        torque[w] = if k < 1000 { 4.0 } else { 5.0 };
+        loops
+            .step(&model, &q, &cmd, &v, &torque, &efforts, 1e-3)
+            .unwrap();
+        if k == 999 {
+            assert!((loops.integrals()[w] - 1.0).abs() < 1e-9);
+        }
+    }
+    assert!(loops.integrals()[w] < 1e-4, "{}", loops.integrals()[w]);
 }
 
 #[test]
@@ -135,7 +150,7 @@ fn the_integrate_key_is_read_and_checked() {
     let text = awr_sim::PAPER_CIRCLE.replace("  ki: 50.0", "  ki: 50.0\n  integrate: allowed");
     let sc = Scenario::parse("s.yaml", &text).unwrap();
     assert_eq!(sc.actuator.integrate, Integrate::Allowed);
-    assert!(sc.actuator.effort_anti_windup);
+    assert!(!sc.actuator.effort_anti_windup);
     let bad = awr_sim::PAPER_CIRCLE.replace("  ki: 50.0", "  ki: 50.0\n  integrate: some");
     let e = Scenario::parse("s.yaml", &bad).unwrap_err().to_string();
     assert!(e.contains("s.yaml") && e.contains("integrate"), "{e}");
