@@ -14,6 +14,7 @@ mod defaults;
 mod drive;
 pub mod follow;
 mod geometry;
+pub mod loops;
 pub mod odometry;
 pub mod output;
 pub mod plant;
@@ -33,8 +34,8 @@ pub use follow::Follow;
 pub use geometry::{Geometry, convex_hull, polygon_sides};
 pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw, joint_motion};
 pub use scenario::{
-    Actuator, ActuatorModel, Feedback, Gains, HeadingMode, LIMITS, Limits, PAPER_CIRCLE, Physics,
-    PlantChoice, Scenario,
+    Actuator, ActuatorModel, Feedback, Gains, HeadingMode, Integrate, LIMITS, Limits, PAPER_CIRCLE,
+    Physics, PlantChoice, Scenario,
 };
 pub use sim::{
     LIMIT_REACHED, LimitHit, Reference, Run, Sample, SimError, Summary, body_motion, odometry_step,

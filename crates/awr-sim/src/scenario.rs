@@ -132,6 +132,26 @@ pub struct Actuator {
     pub kp: f64,
     /// PI integral gain.
     pub ki: f64,
+    /// Which part of the rate error the PI loops integrate (default `all`).
+    #[serde(default)]
+    pub integrate: Integrate,
+    /// At a drive's effort limit its integral stops growing and unwinds (physical plants;
+    /// default off).
+    #[serde(default)]
+    pub effort_anti_windup: bool,
+}
+
+/// Which part of the rate error `e = q̇_cmd − q̇` the drives' PI loops integrate.
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrate {
+    /// All of it (the default).
+    #[default]
+    All,
+    /// Only the part a motion the rolling constraints allow can remove (the fighting part,
+    /// the row space of `(I − P P⁺) Q`, left out). Measured worse on the PR2 on rapier: see
+    /// docs/simulation.md.
+    Allowed,
 }
 
 /// Sensor noise.

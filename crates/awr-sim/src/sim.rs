@@ -8,7 +8,7 @@ use crate::geometry::{Geometry, polygon_sides};
 use crate::plant::{KinematicPlant, Plant, PlantState, StageLaw};
 use crate::scenario::{ActuatorModel, Feedback, Scenario};
 use awr_control::laws::{path_following, posture_regulation, wrap_angle};
-use awr_control::{KanayamaGains, Pi, TrackingFrame, twist_from_rates};
+use awr_control::{KanayamaGains, TrackingFrame, twist_from_rates};
 use awr_core::{ConstraintSystem, Controller, Family, StepInput, StepReport, Structure};
 
 /// One recorded instant.
@@ -509,11 +509,7 @@ pub fn simulate_with(
         q0[c] = *e;
     }
     plant_.reset(sc.start.pose, &q0)?;
-    let mut pis: Vec<Pi> = st
-        .rate_limits
-        .iter()
-        .map(|&l| Pi::new(sc.actuator.kp, sc.actuator.ki, l))
-        .collect();
+    let mut loops = crate::loops::DriveLoops::new(sc, st.rate_limits);
     let mut noise = Noise(sc.noise.seed.max(1));
     let steps = (sc.duration / sc.dt).round() as usize;
     let mut samples = Vec::with_capacity(steps + 1);
@@ -718,7 +714,13 @@ pub fn simulate_with(
         if k == steps {
             break;
         }
-        let u = drive_input(sc, st.rate_limits, &mut pis, &cmd, &s.v);
+        let u: Vec<f64> = match sc.actuator.model {
+            ActuatorModel::Ideal => cmd.clone(),
+            ActuatorModel::FirstOrder => {
+                let torque = samples.last().map_or(&[][..], |x: &Sample| &x.torque);
+                loops.step(plant, &s.q, &cmd, &s.v, torque, plant_.efforts(), sc.dt)?
+            }
+        };
         let mut stage = |state: &PlantState, tt: f64| -> Result<Vec<f64>, SimError> {
             // The drive layer is sampled once per step (its command held, as on a robot).
             if law.drive.is_some() {
@@ -829,26 +831,6 @@ pub struct Summary {
     pub robust_odometry_heading_drift_after_transient_rad: f64,
     /// Steps in which the robust odometry flagged at least one wheel as slipped.
     pub slip_flagged_steps: usize,
-}
-
-/// The drive input of a control step: the command itself for ideal drives, else the PI
-/// loops' output around the joint rates `v`, within the rate limits.
-pub(crate) fn drive_input(
-    sc: &Scenario,
-    rate_limits: &[f64],
-    pis: &mut [Pi],
-    cmd: &[f64],
-    v: &[f64],
-) -> Vec<f64> {
-    match sc.actuator.model {
-        ActuatorModel::Ideal => cmd.to_vec(),
-        ActuatorModel::FirstOrder => (0..cmd.len())
-            .map(|j| {
-                let l = rate_limits[j];
-                (cmd[j] + pis[j].step(cmd[j] - v[j], sc.dt)).clamp(-l, l)
-            })
-            .collect(),
-    }
 }
 
 fn add3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {

@@ -224,7 +224,7 @@ pub fn calibrate(
             for k in 0..hold {
                 let s0: PlantState = plant.state().clone();
                 let m = plant.measure(&cmd)?;
-                let u = crate::sim::drive_input(sc, st.rate_limits, &mut pis, &cmd, &s0.v);
+                let u = drive_input(sc, st.rate_limits, &mut pis, &cmd, &s0.v);
                 let held = cmd.clone();
                 plant.advance(t, sc.dt, &u, &mut |_, _| Ok(held.clone()))?;
                 t += sc.dt;
@@ -315,6 +315,26 @@ pub(crate) fn icr_step(
         residual,
         ..StepReport::default()
     })
+}
+
+/// The drive input of a control step: the command itself for ideal drives, else the PI
+/// loops' output around the joint rates `v`, within the rate limits.
+fn drive_input(
+    sc: &Scenario,
+    rate_limits: &[f64],
+    pis: &mut [Pi],
+    cmd: &[f64],
+    v: &[f64],
+) -> Vec<f64> {
+    match sc.actuator.model {
+        crate::scenario::ActuatorModel::Ideal => cmd.to_vec(),
+        crate::scenario::ActuatorModel::FirstOrder => (0..cmd.len())
+            .map(|j| {
+                let l = rate_limits[j];
+                (cmd[j] + pis[j].step(cmd[j] - v[j], sc.dt)).clamp(-l, l)
+            })
+            .collect(),
+    }
 }
 
 #[cfg(test)]

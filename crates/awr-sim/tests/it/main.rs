@@ -8,6 +8,7 @@ use awr_kin::NumericModel;
 use awr_sim::{ActuatorModel, Geometry, HeadingMode, Scenario, simulate};
 use std::path::Path;
 
+mod loops;
 mod skid;
 
 fn roamer() -> awr_model::Robot {
