@@ -1009,16 +1009,41 @@ pub fn analyze(args: &RobotArgs, json: bool, posture_range: Option<&str>) -> Res
     }
 }
 
-/// `awr bench`: the benchmarks (crate awr-bench) linked into the CLI, so they measure the
-/// code this `awr` was built from: no second binary to build, find or keep current.
-pub fn bench(quick: bool, json: bool) -> Result<(), Failure> {
+/// `awr bench [ROBOT]`: the benchmarks (crate awr-bench) linked into the CLI, so they
+/// measure the code this `awr` was built from: no second binary to build, find or keep
+/// current. With `robot`, that robot alone (`awr_bench::own`), loaded with `load`.
+pub fn bench(
+    robot: Option<&std::path::Path>,
+    load: &LoadArgs,
+    quick: bool,
+    json: bool,
+) -> Result<(), Failure> {
     if cfg!(debug_assertions) {
         eprintln!(
             "note: this is a debug build; build with `cargo build --release` for meaningful numbers"
         );
     }
-    let text = awr_bench::report(quick, json).map_err(Failure::from)?;
-    out(&text)
+    let Some(path) = robot else {
+        if load_options_given(load) {
+            return Err(Failure::Usage(
+                "awr bench: the loading options (--wheel, --overlay, --posture, --roller, \
+                 --package-path) need a ROBOT"
+                    .to_string(),
+            ));
+        }
+        let text = awr_bench::report(quick, json).map_err(Failure::from)?;
+        return out(&text);
+    };
+    let robot = load_robot_file(path, load)?;
+    let builtin = builtin_for(path, &robot, load);
+    let b = awr_bench::own::run_own(&portable_path(path), &robot, builtin, quick);
+    if json {
+        let j =
+            serde_json::to_string_pretty(&b).map_err(|e| Failure::input(&robot.file, "JSON", e))?;
+        out(&(j + "\n"))
+    } else {
+        out(&awr_bench::own::own_table(&b))
+    }
 }
 
 /// `awr plan`: plan the posture trajectory of a scenario (awr-plan), execute it with Scheme

@@ -159,8 +159,15 @@ enum Command {
         #[arg(long, value_enum)]
         plant: Option<commands::PlantArg>,
     },
-    /// Time the generated, interpreted, generic and hand-written code side by side.
+    /// Time the generated, interpreted, generic and hand-written code side by side
+    /// (every built-in robot; with ROBOT, that robot: docs/generated-code.md).
     Bench {
+        /// A robot description (.urdf or .yaml) to time instead of the built-in robots:
+        /// interpreted, generated (when the file is a built-in robot) and the hand-written
+        /// floor where one exists.
+        robot: Option<PathBuf>,
+        #[command(flatten)]
+        load: LoadArgs,
         /// A short run (a few seconds).
         #[arg(long)]
         quick: bool,
@@ -236,7 +243,12 @@ fn main() -> ExitCode {
             generated,
         } => commands::constraints(robot, q, gamma, *json, *generated),
         Command::Derive { robot, format } => commands::derive(robot, *format),
-        Command::Bench { quick, json } => commands::bench(*quick, *json),
+        Command::Bench {
+            robot,
+            load,
+            quick,
+            json,
+        } => commands::bench(robot.as_deref(), load, *quick, *json),
         Command::Analyze {
             robot,
             json,

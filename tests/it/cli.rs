@@ -293,3 +293,68 @@ fn bench_runs_the_benchmarks_linked_in() {
         "{rows}"
     );
 }
+
+/// `awr bench ROBOT` times one robot: a built-in robot's file (recognised by content) gets
+/// the interpreted, generated and floor columns for `P`, `Q` and each family it admits; a
+/// file that is not built in gets the interpreted ones and a note; loading options without
+/// a robot are bad usage.
+#[test]
+fn bench_times_a_users_robot() {
+    let rows = |r: &crate::common::Run| -> serde_json::Value {
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        serde_json::from_str(&r.stdout).unwrap()
+    };
+    let b = rows(&awr(&[
+        "bench",
+        "robots/diffdrive.urdf",
+        "--quick",
+        "--json",
+    ]));
+    assert_eq!(b["builtin"], "robots/diffdrive.urdf", "{b}");
+    let what: Vec<&str> = b["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["what"].as_str().unwrap())
+        .collect();
+    assert_eq!(what, ["P,Q", "inverse"], "{b}");
+    let inverse = &b["rows"][1];
+    for key in ["interpreted_ns", "generated_ns", "floor_ns"] {
+        assert!(inverse[key].as_f64().is_some_and(|x| x > 0.0), "{key}: {b}");
+    }
+    // Not a built-in robot: the interpreted columns only.
+    let b = rows(&awr(&[
+        "bench",
+        "tests/fixtures/wpilib/swerve.yaml",
+        "--quick",
+        "--json",
+    ]));
+    assert!(b["builtin"].is_null(), "{b}");
+    let steered = b["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["what"] == "steered")
+        .unwrap_or_else(|| panic!("no steered row: {b}"));
+    assert!(steered["interpreted_ns"].as_f64().is_some_and(|x| x > 0.0));
+    assert!(steered["generated_ns"].is_null() && steered["floor_ns"].is_null());
+    let text = awr(&["bench", "tests/fixtures/wpilib/swerve.yaml", "--quick"]);
+    assert_eq!(text.code, 0, "{}", text.stderr);
+    assert!(
+        text.stdout.contains("not a built-in robot") && text.stdout.contains("awr generate"),
+        "{}",
+        text.stdout
+    );
+    // A loading option makes the built-in file another robot (even one that changes
+    // nothing: awr does not compare what the options would do).
+    let b = rows(&awr(&[
+        "bench",
+        "robots/diffdrive.urdf",
+        "--package-path",
+        ".",
+        "--quick",
+        "--json",
+    ]));
+    assert!(b["builtin"].is_null(), "{b}");
+    assert_eq!(awr(&["bench", "--overlay", "x.yaml"]).code, 2);
+}

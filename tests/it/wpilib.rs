@@ -18,12 +18,21 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 /// The interpreted model of fixture `tests/fixtures/wpilib/NAME.yaml`.
 pub(crate) fn model(name: &str) -> awr_kin::NumericModel<'static> {
+    model_with(name, |_| {})
+}
+
+/// [`model`] of the description as `edit` changes it after loading.
+fn model_with(
+    name: &str,
+    edit: impl FnOnce(&mut awr_model::Robot),
+) -> awr_kin::NumericModel<'static> {
     let path = format!(
         "{}/tests/fixtures/wpilib/{name}.yaml",
         env!("CARGO_MANIFEST_DIR")
     );
-    let robot = awr_model::load(std::path::Path::new(&path), &Default::default())
+    let mut robot = awr_model::load(std::path::Path::new(&path), &Default::default())
         .unwrap_or_else(|e| panic!("{path}: {e}"));
+    edit(&mut robot);
     awr_kin::NumericModel::new(Box::leak(Box::new(robot)))
 }
 
@@ -321,4 +330,135 @@ fn chassis_velocities_discretize() {
     close("x", pose[0], target[0] * duration, 1e-9);
     close("y", pose[1], target[1] * duration, 1e-9);
     close("theta", pose[2], target[2] * duration, 1e-9);
+}
+
+// --- SwerveDriveKinematicsTest: desaturateWheelSpeeds, through awr's drive layer ---
+//
+// WPILib's desaturate tests scale arrays of module speeds that no single chassis twist
+// gives (front-left 5 and back-left 4 at the same angle and x), so here they stand for a
+// controller step's output (`States`): the drive layer's joint velocity saturation — one
+// common factor over all joints, WPILib's `desaturateWheelSpeeds` — scales them, with every
+// wheel joint's `<limit velocity>` set to WPILib's attainable module speed (the fixture's
+// wheels have radius 1, so a wheel rate is a module speed).
+
+/// A controller whose step is WPILib's module states: the steering joints still, the
+/// wheel joints at the given speeds (front-left, front-right, back-left, back-right).
+struct States(Vec<f64>);
+
+impl awr_core::Controller for States {
+    fn step_into(
+        &self,
+        _: awr_core::Family,
+        _: &awr_core::StepInput<'_>,
+        out: &mut [f64],
+    ) -> Result<awr_core::StepReport, awr_core::ControlError> {
+        out.copy_from_slice(&self.0);
+        Ok(awr_core::StepReport::default())
+    }
+}
+
+/// The swerve fixture with every wheel joint's rate limited to `max_module` (m/s).
+fn swerve_limited(max_module: f64) -> awr_kin::NumericModel<'static> {
+    model_with("swerve", |robot| {
+        for j in robot
+            .joints
+            .iter_mut()
+            .filter(|j| j.name.starts_with("wheel_"))
+        {
+            j.limits.velocity = max_module;
+        }
+    })
+}
+
+/// WPILib's module `speeds` (its order) through a drive layer on the swerve fixture whose
+/// wheels are limited to `max_module`, commanded the chassis twist `command` (`[vx, vy,
+/// wz]`) under the chassis `limits` (`[translational, rotational]` attainable speeds, on
+/// vx, vy and on wz); returns the wheel rates in WPILib's order and the layer's report.
+fn desaturate(
+    speeds: [f64; 4],
+    max_module: f64,
+    command: [f64; 3],
+    limits: Option<[f64; 2]>,
+) -> ([f64; 4], awr_core::DriveReport) {
+    use awr_core::{AxisLimits, DriveConfig, DriveLayer, Family, StepInput};
+    let sys = swerve_limited(max_module);
+    let modules = speeds.map(|s| (s, 0.0));
+    let controller = States(swerve(&sys, modules, 1.0));
+    let mut config = DriveConfig::new(Family::Steered);
+    if let Some([translational, rotational]) = limits {
+        let axis = |v| AxisLimits {
+            max_velocity: v,
+            ..AxisLimits::NONE
+        };
+        config = config
+            .with_axis(0, axis(translational))
+            .with_axis(1, axis(translational))
+            .with_axis(2, axis(rotational));
+    }
+    let mut layer = DriveLayer::<8>::new(sys.dims(), config).unwrap();
+    layer.command(0.0, &command).unwrap();
+    let q = swerve(&sys, [(0.0, 0.0); 4], 0.0);
+    let mut out = vec![0.0; sys.dims().joints];
+    let report = layer
+        .step(
+            0.0,
+            &controller,
+            &sys,
+            &StepInput::new(&q, &[], &[]),
+            &[],
+            &mut [],
+            &mut out,
+        )
+        .unwrap();
+    let wheel = |n: &str| {
+        let j = (0..out.len())
+            .find(|&j| sys.joint_name(j) == format!("wheel_{n}"))
+            .unwrap();
+        out[j]
+    };
+    (["fl", "fr", "bl", "br"].map(wheel), report)
+}
+
+/// SwerveDriveKinematicsTest.testDesaturate: speeds 5, 6, 4, 7 at most 5.5 → each times
+/// 5.5/7 (kEpsilon 1e-9).
+#[test]
+fn swerve_desaturate() {
+    let (w, r) = desaturate([5.0, 6.0, 4.0, 7.0], 5.5, [0.0; 3], None);
+    let factor = 5.5 / 7.0;
+    for (got, want) in w.iter().zip([5.0, 6.0, 4.0, 7.0]) {
+        close("module speed", *got, want * factor, 1e-9);
+    }
+    close("the layer's velocity scale", r.velocity_scale, factor, 1e-9);
+}
+
+/// SwerveDriveKinematicsTest.testDesaturateSmooth: the overload with the desired chassis
+/// speeds (WPILib: `toChassisSpeeds` of the states; here awr's model's least-squares twist
+/// of the same states) and attainable module 5.5, translational 5.5 and rotational 3.5:
+/// the chassis speeds are within the attainable ones, so the result is the plain
+/// desaturation's, each speed times 5.5/7 (kEpsilon 1e-9). awr applies the chassis limits
+/// per axis to the twist (unchanged here) and the module limit to the joints.
+#[test]
+fn swerve_desaturate_smooth() {
+    let speeds = [5.0, 6.0, 4.0, 7.0];
+    let probe = model("swerve");
+    let m = speeds.map(|s| (s, 0.0));
+    let v = twist(&probe, &swerve(&probe, m, 0.0), &swerve(&probe, m, 1.0));
+    let chassis = [v[0], v[1], v[5]];
+    let (w, r) = desaturate(speeds, 5.5, chassis, Some([5.5, 3.5]));
+    assert!(!r.twist_limited, "{:?} within 5.5 m/s, 3.5 rad/s", r.twist);
+    assert_eq!(&r.twist[..3], &chassis);
+    let factor = 5.5 / 7.0;
+    for (got, want) in w.iter().zip(speeds) {
+        close("module speed", *got, want * factor, 1e-9);
+    }
+}
+
+/// SwerveDriveKinematicsTest.testDesaturateNegativeSpeed: speeds 1, 1, −2, −2 at most 1 →
+/// 0.5, 0.5, −1, −1 (kEpsilon 1e-9): the factor comes from the largest magnitude.
+#[test]
+fn swerve_desaturate_negative_speed() {
+    let (w, _) = desaturate([1.0, 1.0, -2.0, -2.0], 1.0, [0.0; 3], None);
+    for (got, want) in w.iter().zip([0.5, 0.5, -1.0, -1.0]) {
+        close("module speed", *got, want, 1e-9);
+    }
 }

@@ -1,7 +1,10 @@
-//! `cargo run --release -p awr-bench --example step_probe -- diffdrive|diffdrive-floor|swerve|swerve-floor N`:
-//! calls one controller step `N` times on fixed inputs, for instruction counts under
-//! `valgrind --tool=callgrind` (BENCHMARKS.md, "Controller steps"): counts do not depend on
-//! what else the machine is doing.
+//! `cargo run --release -p awr-bench --example step_probe -- WHICH N`, `WHICH` one of
+//! `diffdrive`, `diffdrive-floor`, `swerve`, `swerve-floor`, and the drive-layer pairs
+//! `swerve-bare`, `swerve-drive`, `tricycle-bare`, `tricycle-drive` (the steered step
+//! through `Controller::step_into`, bare and inside a `DriveLayer` with every limit on, as
+//! `awr bench` times them): calls one controller step `N` times on fixed inputs, for
+//! instruction counts under `valgrind --tool=callgrind` (BENCHMARKS.md, "Controller steps",
+//! "Drive layer"): counts do not depend on what else the machine is doing.
 
 use std::hint::black_box;
 
@@ -16,6 +19,19 @@ fn main() {
         .collect();
     let dd = awr_robots::diffdrive_urdf::Diffdrive::default();
     let sw = awr_robots::swerve_urdf::Swerve::default();
+    let tri = awr_robots::tricycle_urdf::Tricycle::default();
+    if let Some((robot, drive)) = which
+        .split_once('-')
+        .filter(|(_, m)| *m == "bare" || *m == "drive")
+    {
+        let drive = drive == "drive";
+        let acc = match robot {
+            "swerve" => awr_bench::drive::probe(&sw, drive, &xs, &ts, n),
+            _ => awr_bench::drive::probe(&tri, drive, &xs, &ts, n),
+        };
+        println!("{acc}");
+        return;
+    }
     let mut acc = 0.0;
     for i in 0..n {
         let x = &xs[i % 1024];

@@ -84,6 +84,41 @@ fn time_pair<S: Controller + ConstraintSystem>(
     (bare, drive)
 }
 
+/// `n` steps of `sys`'s steered family, bare (`drive` false) or inside [`full_layer`], on
+/// the inputs `qs`, `twists` cycled as [`run_drive`] times them; returns the sum of the
+/// first joint rates (so nothing is optimised away). For instruction counts
+/// (`examples/step_probe.rs` under callgrind).
+pub fn probe<S: Controller + ConstraintSystem>(
+    sys: &S,
+    drive: bool,
+    qs: &[Vec<f64>],
+    twists: &[[f64; 3]],
+    n: usize,
+) -> f64 {
+    let joints = sys.dims().joints;
+    let mut out = vec![0.0; joints];
+    let mut layer = full_layer(sys, Family::Steered);
+    let mut scratch = vec![0.0; layer.scratch_len(sys)];
+    let ff = vec![0.01; joints];
+    let mut acc = 0.0;
+    for i in 0..n {
+        let q = &qs[i % qs.len()][..joints];
+        let twist = &twists[i % twists.len()];
+        if drive {
+            let t = i as f64 * 1e-3;
+            let _ = layer.command(t, twist);
+            let input = StepInput::new(q, &[], &[]);
+            let _ =
+                black_box(layer.step(t, sys, sys, black_box(&input), &ff, &mut scratch, &mut out));
+        } else {
+            let input = StepInput::new(q, &[], twist);
+            let _ = black_box(sys.step_into(Family::Steered, black_box(&input), &mut out));
+        }
+        acc += out[0];
+    }
+    acc
+}
+
 /// Time the swerve base's and the tricycle's steered steps, bare and in the drive layer.
 pub fn run_drive(quick: bool) -> Vec<DriveBench> {
     let (batches, batch) = if quick {

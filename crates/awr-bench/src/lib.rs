@@ -7,6 +7,8 @@
 //! - [`baked`]: the ROAMeR generated with its parameters baked in (awr-build's
 //!   `bake_params`), beside awr-robots' `Params` version;
 //! - [`drive`]: a generated step bare and inside the drive layer with every limit on;
+//! - [`own`]: `awr bench ROBOT`, a user's own robot: interpreted, generated (when it is a
+//!   built-in robot) and floor (where one exists);
 //! - [`run`]: the short measurement `awr bench` prints (medians of batches; inputs vary per
 //!   call), with every implementation checked against the others before it is timed;
 //!   [`report`] its text. The `awr` CLI links this crate, so `awr bench` always measures
@@ -18,6 +20,7 @@
 pub mod drive;
 pub mod floor;
 pub mod generic;
+pub mod own;
 pub mod steps;
 
 /// The ROAMeR generated from `robots/roamer.yaml` with baked parameters.

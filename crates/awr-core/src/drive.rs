@@ -34,7 +34,7 @@
 use crate::kernels::steering_error;
 use crate::{
     ConstraintSystem, ControlError, Controller, DimError, Dims, Family, StepInput, StepReport,
-    check_len,
+    Structure, check_len,
 };
 use core::fmt;
 
@@ -66,6 +66,7 @@ impl AxisLimits {
     /// ago) and `v1` (two periods ago) and the period `dt`: jerk, then acceleration and
     /// deceleration, then velocity.
     #[must_use]
+    #[inline]
     pub fn limit(&self, v: f64, v0: f64, v1: f64, dt: f64) -> f64 {
         let v = self.limit_jerk(v, v0, v1, dt);
         let v = self.limit_acceleration(v, v0, dt);
@@ -74,6 +75,7 @@ impl AxisLimits {
 
     /// `v` clamped to `±max_velocity`.
     #[must_use]
+    #[inline]
     pub fn limit_velocity(&self, v: f64) -> f64 {
         v.clamp(-self.max_velocity, self.max_velocity)
     }
@@ -81,6 +83,7 @@ impl AxisLimits {
     /// `v` such that the change from `v0` over `dt` respects the deceleration while the
     /// speed falls (`v0` and the change of opposite signs) and the acceleration otherwise.
     #[must_use]
+    #[inline]
     pub fn limit_acceleration(&self, v: f64, v0: f64, dt: f64) -> f64 {
         let (acc, dec) = (self.max_acceleration * dt, self.max_deceleration * dt);
         let (lo, hi) = if v0 > 0.0 {
@@ -107,6 +110,7 @@ impl AxisLimits {
     /// the result is the wanted velocity. (ros2_controllers' limiter overshoots there and
     /// oscillates about a stop.)
     #[must_use]
+    #[inline]
     pub fn limit_jerk(&self, v: f64, v0: f64, v1: f64, dt: f64) -> f64 {
         if !self.max_jerk.is_finite() {
             return v;
@@ -358,7 +362,11 @@ impl<const J: usize> DriveLayer<J> {
     /// some steering joint has position limits (the steering check evaluates them), else 0.
     #[must_use]
     pub fn scratch_len(&self, sys: &dyn ConstraintSystem) -> usize {
-        let st = sys.structure();
+        self.scratch_len_of(&sys.structure())
+    }
+
+    /// [`DriveLayer::scratch_len`] of a robot of structure `st`.
+    fn scratch_len_of(&self, st: &Structure<'_>) -> usize {
         let limited = st.steering.iter().any(|s| {
             st.lower_limits.get(s.joint).is_some_and(|l| l.is_finite())
                 || st.upper_limits.get(s.joint).is_some_and(|u| u.is_finite())
@@ -421,13 +429,22 @@ impl<const J: usize> DriveLayer<J> {
         let stale = !fresh;
         let mut twist = [0.0; 6];
         let mut twist_limited = false;
-        for (i, v) in twist.iter_mut().enumerate().take(nb) {
-            let want = if stale { 0.0 } else { self.target[i] };
-            let want = if want.is_finite() { want } else { 0.0 };
-            *v = self.config.axes[i].limit(want, self.v0[i], self.v1[i], dt);
+        let axes = twist
+            .iter_mut()
+            .zip(&self.config.axes)
+            .zip(self.v0.iter_mut().zip(&mut self.v1))
+            .zip(&self.target)
+            .take(nb);
+        for (((v, limits), (v0, v1)), &target) in axes {
+            let want = if stale || !target.is_finite() {
+                0.0
+            } else {
+                target
+            };
+            *v = limits.limit(want, *v0, *v1, dt);
             twist_limited |= *v != want;
-            self.v1[i] = self.v0[i];
-            self.v0[i] = *v;
+            *v1 = *v0;
+            *v0 = *v;
         }
         // The chassis acceleration for the steering feed-forward (`input.xddot`, when
         // given) is the caller's while the command passes unchanged; once the limits or the
@@ -442,8 +459,9 @@ impl<const J: usize> DriveLayer<J> {
         }
         let xddot = if own_accel { &accel[..nb] } else { input.xddot };
         // Stale: the posture-joint rates and the null-space vector stop too.
-        let zeros = [0.0; J];
+        let zeros;
         let step_input = if stale {
+            zeros = [0.0; J];
             StepInput {
                 xdot: &twist[..nb],
                 xddot,
@@ -459,47 +477,50 @@ impl<const J: usize> DriveLayer<J> {
             }
         };
         let step = controller.step_into(self.config.family, &step_input, out)?;
+        let st = sys.structure();
         let steering_unfolded = if self.config.family == Family::Steered {
-            self.steer_within_limits(sys, &step_input, step.scale, scratch, out)?
+            self.steer_within_limits(sys, &st, &step_input, step.scale, scratch, out)?
         } else {
             0
         };
-        let st = sys.structure();
+        // The feed-forward on the actuated joints, then one common factor of the joint
+        // velocity limits (the twist keeps its direction).
         if !feedforward.is_empty() {
-            for (j, r) in out.iter_mut().enumerate() {
-                if st.is_actuated(j) {
-                    *r += feedforward[j];
+            for ((r, f), &a) in out.iter_mut().zip(feedforward).zip(st.actuated) {
+                if a {
+                    *r += f;
                 }
             }
         }
-        if !out.iter().all(|x| x.is_finite()) {
+        let mut velocity_scale: f64 = 1.0;
+        if out.iter().all(|x| x.is_finite()) {
+            for (r, &l) in out.iter().zip(st.rate_limits) {
+                if r.abs() > l {
+                    velocity_scale = velocity_scale.min(l / r.abs());
+                }
+            }
+        } else {
             out.iter_mut().for_each(|x| *x = 0.0);
         }
-        // Joint velocity limits: one common factor (the twist keeps its direction).
-        let mut velocity_scale: f64 = 1.0;
-        for (r, l) in out.iter().zip(st.rate_limits) {
-            if r.abs() > *l {
-                velocity_scale = velocity_scale.min(l / r.abs());
-            }
-        }
-        if velocity_scale < 1.0 {
-            out.iter_mut().for_each(|r| *r *= velocity_scale);
-        }
-        // Joint acceleration limits: one common fraction of the way from the previous
-        // command (both within the velocity limits, so every blend is too).
+        // The velocity factor applied and the joint acceleration limits' common fraction of
+        // the way from the previous command found in one pass (both commands within the
+        // velocity limits, so every blend is too); then the blend.
         let mut acceleration_scale: f64 = 1.0;
-        for ((r, r0), a) in out.iter().zip(&self.rates[..n]).zip(&self.joint_accel) {
-            let (change, room) = ((r - r0).abs(), a * dt);
+        for ((r, r0), a) in out.iter_mut().zip(&self.rates[..n]).zip(&self.joint_accel) {
+            if velocity_scale < 1.0 {
+                *r *= velocity_scale;
+            }
+            let (change, room) = ((*r - r0).abs(), a * dt);
             if change > room {
                 acceleration_scale = acceleration_scale.min(room / change);
             }
         }
-        for (r, r0) in out.iter_mut().zip(&mut self.rates[..n]) {
-            if acceleration_scale < 1.0 {
+        if acceleration_scale < 1.0 {
+            for (r, r0) in out.iter_mut().zip(&self.rates[..n]) {
                 *r = *r0 + acceleration_scale * (*r - *r0);
             }
-            *r0 = *r;
         }
+        self.rates[..n].copy_from_slice(out);
         Ok(DriveReport {
             twist,
             stale,
@@ -518,12 +539,13 @@ impl<const J: usize> DriveLayer<J> {
     fn steer_within_limits(
         &self,
         sys: &dyn ConstraintSystem,
+        st: &Structure<'_>,
         input: &StepInput<'_>,
         scale: f64,
         scratch: &mut [f64],
         out: &mut [f64],
     ) -> Result<usize, DriveError> {
-        let need = self.scratch_len(sys);
+        let need = self.scratch_len_of(st);
         if need == 0 {
             return Ok(0);
         }
@@ -531,7 +553,6 @@ impl<const J: usize> DriveLayer<J> {
         let (nr, nb) = (self.rows, self.body);
         let (p, rest) = scratch.split_at_mut(nr * nb);
         sys.eval_into(input.q, input.gamma, p, &mut rest[..nr * self.joints])?;
-        let st = sys.structure();
         // Row i of P·Ẋ (P column-major).
         let row = |i: usize| -> f64 { (0..nb).map(|c| p[c * nr + i] * input.xdot[c]).sum() };
         let mut unfolded = 0;
