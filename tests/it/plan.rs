@@ -152,3 +152,54 @@ fn scheme2_tracks_the_corridor_plan_on_the_four_legged_base() {
         hip_l.last()
     );
 }
+
+/// The largest |hip angle| of a run's CSV and its summary's path RMS.
+fn hips_and_path(dir: &std::path::Path, family: &str) -> (f64, f64) {
+    let (header, rows) = read_csv(&dir.join(format!("{family}.csv")));
+    let hips: Vec<usize> = (0..header.len())
+        .filter(|&k| header[k].starts_with("q_hip_"))
+        .collect();
+    assert_eq!(hips.len(), 3, "{header:?}");
+    let hip_max = rows
+        .iter()
+        .flat_map(|r| hips.iter().map(|&k| r[k].parse::<f64>().unwrap().abs()))
+        .fold(0.0, f64::max);
+    let path = summary(dir)[family]["path_rms_m"].as_f64().unwrap();
+    (hip_max, path)
+}
+
+#[test]
+fn scheme2_following_the_joint_limit_index_keeps_the_hips_further_from_their_limits() {
+    // `follow: {joint_limits: …}` through `awr simulate`, against the paper run it extends:
+    // the hips (limits ±2.2 rad) swing less (measured 1.680 against 2.099 rad) while the
+    // path is tracked as well (0.032 against 0.034 mm).
+    let dir = tempfile::tempdir().unwrap();
+    let (plain, follow) = (dir.path().join("paper"), dir.path().join("follow"));
+    for (out, scenario) in [
+        (&plain, "scenarios/paper-circle.yaml"),
+        (&follow, "scenarios/follow-limits.yaml"),
+    ] {
+        let r = awr(&[
+            "simulate",
+            "robots/roamer.yaml",
+            "--family",
+            "scheme2",
+            "--scenario",
+            scenario,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    }
+    let (hip_plain, path_plain) = hips_and_path(&plain, "scheme2");
+    let (hip_follow, path_follow) = hips_and_path(&follow, "scheme2");
+    assert!(hip_plain > 2.05, "paper run's hips reach {hip_plain} rad");
+    assert!(
+        hip_follow < 1.75,
+        "following the joint-limit index, the hips still reach {hip_follow} rad"
+    );
+    assert!(
+        path_plain < 1e-4 && path_follow < 1e-4,
+        "{path_plain} {path_follow}"
+    );
+}
