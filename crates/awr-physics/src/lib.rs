@@ -165,6 +165,8 @@ pub struct RapierPlant {
     links: Vec<RigidBodyHandle>,
     /// Which links own their bodies, and every link's pose in its body.
     bodies: merge::LinkBodies,
+    /// The multibody's root, whose pose is the chassis pose: the chassis link's body, or
+    /// the anchor it is fixed to when its centre of mass is off its origin ([`root_anchor`]).
     chassis: RigidBodyHandle,
     /// Per model column: the child body of the joint (its multibody joint handle).
     columns: Vec<RigidBodyHandle>,
@@ -506,7 +508,14 @@ impl RapierPlant {
             .iter()
             .map(|&b| own[b].expect("every body link owns a body"))
             .collect();
-        let chassis = links[robot.chassis];
+        let chassis = match body_mass[robot.chassis] {
+            Some(mp) if mp.local_com.length() > ROOT_COM_OFFSET => root_anchor(
+                &mut world,
+                links[robot.chassis],
+                &link_frames[robot.chassis],
+            ),
+            _ => links[robot.chassis],
+        };
         let mut columns = Vec::new();
         let mut joints = Vec::new();
         let mut prismatic = Vec::new();
@@ -1019,6 +1028,12 @@ impl RapierPlant {
             rb.reset_forces(true);
             rb.reset_torques(true);
         }
+        if self.chassis != self.links[robot.chassis] {
+            // The root anchor, at the chassis frame.
+            let rb = &mut self.world.bodies[self.chassis];
+            rb.set_position(base * pose_of(&link_frames[robot.chassis]), true);
+            rb.set_vels(RigidBodyVelocity::zero(), true);
+        }
         // Multibody coordinates: the root from the chassis body, the joints displaced from
         // their current coordinates to `q`.
         let id = *self
@@ -1359,6 +1374,45 @@ fn link_masses(
         link_mass.push(mp);
     }
     link_mass
+}
+
+/// A chassis body's centre of mass farther than this from its origin (m) gets a root anchor
+/// ([`root_anchor`]).
+const ROOT_COM_OFFSET: f64 = 1e-9;
+
+/// A multibody root at the chassis frame, with the chassis body fixed to it, for a chassis
+/// body whose centre of mass is off its origin; returns the anchor (the body whose pose is
+/// the chassis pose). rapier 0.36 moves a free root's origin with the velocity of its
+/// centre of mass (its generalized velocity) while turning it about the origin, so such a
+/// root drifts by ω × (its centre of mass offset) at the position level, which no contact
+/// force resists: the racecar, whose 4 kg `chassis_inertia` link (merged into the chassis
+/// body) sits 0.14 m ahead of its origin, slid 7e-2 m/s sideways on a 1.04 m circle
+/// (ω = 0.48 rad/s) and crabbed at 0.13 rad. A child link's offset is handled (rapier's
+/// `shift23`), so the chassis body hangs from an anchor whose centre of mass is its origin
+/// (the 1 g of a massless link).
+fn root_anchor(
+    world: &mut PhysicsWorld,
+    chassis: RigidBodyHandle,
+    frame: &Frame,
+) -> RigidBodyHandle {
+    let min_inertia = 0.4 * MIN_MASS * 0.01 * 0.01;
+    let rb = RigidBodyBuilder::dynamic()
+        .pose(pose_of(frame))
+        .additional_mass_properties(MassProperties::new(
+            Vector::ZERO,
+            MIN_MASS,
+            Vector::splat(min_inertia),
+        ))
+        .can_sleep(false)
+        .build();
+    let anchor = world.insert_body(rb);
+    let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
+        .contacts_enabled(false)
+        .build();
+    world
+        .insert_multibody_joint(anchor, chassis, joint)
+        .expect("a fresh anchor and the chassis form no loop");
+    anchor
 }
 
 /// The multibody joints, inserted in tree order; `None` for a joint merged into its

@@ -92,6 +92,34 @@ fn diff_drive_turns_in_place_about_its_axle_centre() {
     assert!(drift < 2e-3, "axle centre moved {drift} m");
 }
 
+/// A chassis whose centre of mass is off its origin (a 4 kg payload on a fixed link 0.12 m
+/// behind the axle, merged into the chassis body, as the racecar's `chassis_inertia`) still
+/// turns in place about its axle centre. rapier moves a free multibody root's origin with
+/// its centre of mass's velocity, so a root with its centre of mass 0.037 m off its origin
+/// slid by ω × 0.037 m (the racecar crabbed at 0.13 rad on rapier); the plant hangs such a
+/// chassis from an anchor at its origin.
+#[test]
+fn an_off_centre_chassis_turns_in_place_about_its_axle_centre() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../");
+    let text =
+        std::fs::read_to_string(std::path::Path::new(root).join("robots/diffdrive.urdf")).unwrap();
+    let payload = "<link name=\"payload\"><inertial><origin xyz=\"-0.12 0 0\"/><mass value=\"4\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial></link><joint name=\"payload\" type=\"fixed\"><parent link=\"base_link\"/><child link=\"payload\"/></joint>\n</robot>";
+    let text = text.replace("</robot>", payload);
+    let r = awr_model::load_urdf_str("offcentre.urdf", &text, &Default::default()).unwrap();
+    let mut p = RapierPlant::new(&r, &PhysicsOptions::default()).unwrap();
+    let n = p.state().q.len();
+    let mut u = vec![0.0; n];
+    let omega = 4.0;
+    u[column(&r, "left_wheel_joint")] = -omega;
+    u[column(&r, "right_wheel_joint")] = omega;
+    drive(&mut p, &u, 1000);
+    let s = p.state();
+    // 1.6 rad/s for 1 s; the axle centre drifted 0.054 m without the anchor.
+    assert!(s.pose[2] > 1.0, "turned {} rad", s.pose[2]);
+    let drift = (s.pose[0].powi(2) + s.pose[1].powi(2)).sqrt();
+    assert!(drift < 2e-3, "axle centre moved {drift} m");
+}
+
 #[test]
 fn a_robot_at_rest_stays_at_rest() {
     // The ROAMeR on its wheels for 5 s, every drive commanded to rest through the
