@@ -178,6 +178,20 @@ def test_derive_generate_analyze_equal_the_cli():
     assert "fn " in robot.generate()
 
 
+def assert_columns_equal_csv(run, path, printed):
+    # Every column of `run` is its CSV's column, value by value as the CLI printed it
+    # (`printed(name, x)`: the printed form, compared with the CSV's text or its float).
+    csv = path.read_text().splitlines()
+    header = csv[0].split(",")
+    assert list(run.columns) == header
+    rows = [line.split(",") for line in csv[1:]]
+    for k, name in enumerate(header):
+        col = run[name]
+        assert len(col) == len(rows)
+        want = [r[k] if isinstance(printed(name, 0.0), str) else float(r[k]) for r in rows]
+        assert [printed(name, x) for x in col] == want, name
+
+
 def test_simulate_equals_the_cli(tmp_path):
     robot = awr.load("robots/roamer.yaml")
     assert robot.builtin
@@ -186,20 +200,16 @@ def test_simulate_equals_the_cli(tmp_path):
     want = json.loads((tmp_path / "summary.json").read_text())
     assert result.summary == want
     assert result.model == "generated"
+    def printed(name, x):
+        # The planar CSV: t to 4 decimals, the flags as 0/1, everything else to 10 digits.
+        if name == "t":
+            return f"{x:.4f}"
+        if name in ("damped", "scaled"):
+            return str(int(x))
+        return float(f"{x:.9e}")
+
     for run in result.runs:
-        csv = (tmp_path / f"{run.family}.csv").read_text().splitlines()
-        header = csv[0].split(",")
-        assert list(run.columns) == header
-        rows = [line.split(",") for line in csv[1:]]
-        for k, name in enumerate(header):
-            col = run[name]
-            assert len(col) == len(rows)
-            if name == "t":
-                assert [f"{x:.4f}" for x in col] == [r[k] for r in rows]
-            elif name in ("damped", "scaled"):
-                assert [str(int(x)) for x in col] == [r[k] for r in rows]
-            else:
-                assert [float(f"{x:.9e}") for x in col] == [float(r[k]) for r in rows]
+        assert_columns_equal_csv(run, tmp_path / f"{run.family}.csv", printed)
 
 
 def test_simulate_a_spatial_robot_equals_the_cli(tmp_path):
@@ -210,19 +220,13 @@ def test_simulate_a_spatial_robot_equals_the_cli(tmp_path):
     want = json.loads((tmp_path / "summary.json").read_text())
     assert result.summary == want
     assert [(r.family, r.plant) for r in result.runs] == [("naive", "kinematic"), ("spatial", "kinematic")]
+    def printed(name, x):
+        # The rover CSV: t as is, everything else to 9 decimals.
+        return float(x) if name == "t" else float(f"{x:.9f}")
+
     for run in result.runs:
         assert run.summary == want[run.family]
-        csv = (tmp_path / f"{run.family}.csv").read_text().splitlines()
-        header = csv[0].split(",")
-        assert list(run.columns) == header
-        rows = [line.split(",") for line in csv[1:]]
-        for k, name in enumerate(header):
-            col = run[name]
-            assert len(col) == len(rows)
-            if name == "t":
-                assert [float(x) for x in col] == [float(r[k]) for r in rows]
-            else:
-                assert [float(f"{x:.9f}") for x in col] == [float(r[k]) for r in rows]
+        assert_columns_equal_csv(run, tmp_path / f"{run.family}.csv", printed)
 
 
 def test_simulate_on_both_plants_equals_the_cli(tmp_path):
