@@ -127,24 +127,24 @@ fn distinct(v: Vec<String>) -> Vec<String> {
 }
 
 fn fill(template: &str, robot: &str, params: &[String], joints: &[String]) -> String {
-    let mut t = template.replace("\"ROBOT\"", &format!("\"{robot}\""));
-    // Placeholders to sentinels first, then sentinels to names: a name that contains a
-    // placeholder (`P00` for `P0`) is never substituted again.
+    // Every placeholder becomes a sentinel first, and only then every sentinel a name: a
+    // name that contains or equals another placeholder (`P00` for `P0`, a parameter named
+    // `J1`, a joint named `ROBOT`) is never substituted again.
+    let mut t = template.replace("\"ROBOT\"", "\"\u{3}\"");
     for i in 0..params.len() {
         t = t.replace(&format!("P{i}"), &format!("\u{1}{i}\u{1}"));
     }
-    for (i, p) in params.iter().enumerate() {
-        t = t.replace(&format!("\u{1}{i}\u{1}"), p);
-    }
-    // The same for joints: a joint named like another's placeholder (`J1` for `J0`) stays.
     for i in 0..joints.len() {
         t = t.replace(&format!("\"J{i}\""), &format!("\"\u{2}{i}\u{2}\""));
+    }
+    for (i, p) in params.iter().enumerate() {
+        t = t.replace(&format!("\u{1}{i}\u{1}"), p);
     }
     for (i, j) in joints.iter().enumerate() {
         // "gamma_J2" must name the wheel J2's contact angle after renaming too.
         t = t.replace(&format!("\"\u{2}{i}\u{2}\""), &format!("\"{j}\""));
     }
-    t
+    t.replace("\"\u{3}\"", &format!("\"{robot}\""))
 }
 
 /// Identifiers bound more than once (or shadowing an argument) in a function's top level.
