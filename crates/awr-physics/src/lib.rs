@@ -882,11 +882,14 @@ impl RapierPlant {
         [t.x, t.y, t.z]
     }
 
-    /// How many rigid bodies the robot is (links held fixed share their parent's body).
+    /// How many rigid bodies the plant simulates for the robot: links held fixed share
+    /// their parent's body, and a chassis whose centre of mass is off its origin hangs from
+    /// one more, its root anchor ([`root_anchor`]).
     pub fn body_count(&self) -> usize {
-        (0..self.links.len())
+        let links = (0..self.links.len())
             .filter(|&i| self.bodies.owns_body(i))
-            .count()
+            .count();
+        links + usize::from(!self.links.contains(&self.chassis))
     }
 }
 

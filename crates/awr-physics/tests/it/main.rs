@@ -107,6 +107,10 @@ fn an_off_centre_chassis_turns_in_place_about_its_axle_centre() {
     let text = text.replace("</robot>", payload);
     let r = awr_model::load_urdf_str("offcentre.urdf", &text, &Default::default()).unwrap();
     let mut p = RapierPlant::new(&r, &PhysicsOptions::default()).unwrap();
+    // The payload is merged into the chassis body; the anchor is one body more.
+    let centred = robot("robots/diffdrive.urdf");
+    let plain = RapierPlant::new(&centred, &PhysicsOptions::default()).unwrap();
+    assert_eq!(p.body_count(), plain.body_count() + 1);
     let n = p.state().q.len();
     let mut u = vec![0.0; n];
     let omega = 4.0;
