@@ -251,6 +251,25 @@ fn write_summary(
     Ok(p)
 }
 
+/// The head of a summary.json object, before the runs: the robot, the scenario, the plant
+/// entry (`"plant"` for one, `"plants"` for a comparison), the feedback and the transient.
+fn summary_head(
+    robot: &str,
+    scenario: &str,
+    (plant_key, plant): (&str, serde_json::Value),
+    runs: &[Run],
+    transient: f64,
+) -> serde_json::Map<String, serde_json::Value> {
+    let mut summary = serde_json::Map::new();
+    summary.insert("robot".into(), robot.into());
+    summary.insert("scenario".into(), scenario.into());
+    summary.insert(plant_key.into(), plant);
+    let feedback = runs.first().map_or("truth", |r| r.feedback.key());
+    summary.insert("feedback".into(), feedback.into());
+    summary.insert("transient_s".into(), transient.into());
+    summary
+}
+
 /// The `summary.json` object of the runs of one plant (what [`write_all`] writes): the
 /// robot, scenario, plant, feedback and transient, then each run's summary under its
 /// family's name. `dir` names the directory in an error.
@@ -261,14 +280,8 @@ pub fn summary(
     runs: &[Run],
     dir: &Path,
 ) -> Result<serde_json::Map<String, serde_json::Value>, awr_model::Diagnostic> {
-    let mut summary = serde_json::Map::new();
-    summary.insert("robot".into(), robot.into());
-    summary.insert("scenario".into(), scenario.into());
     let plant = runs.first().map_or("kinematic", |r| r.plant.key());
-    summary.insert("plant".into(), plant.into());
-    let feedback = runs.first().map_or("truth", |r| r.feedback.key());
-    summary.insert("feedback".into(), feedback.into());
-    summary.insert("transient_s".into(), transient.into());
+    let mut summary = summary_head(robot, scenario, ("plant", plant.into()), runs, transient);
     for run in runs {
         summary.insert(run.family.name().into(), run_summary(run, transient, dir)?);
     }
@@ -323,16 +336,8 @@ pub fn comparison_summary(
     dir: &Path,
 ) -> Result<serde_json::Map<String, serde_json::Value>, awr_model::Diagnostic> {
     let plants = plants_of(runs);
-    let mut summary = serde_json::Map::new();
-    summary.insert("robot".into(), robot.into());
-    summary.insert("scenario".into(), scenario.into());
-    summary.insert(
-        "plants".into(),
-        serde_json::json!(plants.iter().map(|p| p.key()).collect::<Vec<_>>()),
-    );
-    let feedback = runs.first().map_or("truth", |r| r.feedback.key());
-    summary.insert("feedback".into(), feedback.into());
-    summary.insert("transient_s".into(), transient.into());
+    let keys = serde_json::json!(plants.iter().map(|p| p.key()).collect::<Vec<_>>());
+    let mut summary = summary_head(robot, scenario, ("plants", keys), runs, transient);
     for &plant in &plants {
         let mut per = serde_json::Map::new();
         for run in runs.iter().filter(|r| r.plant == plant) {
