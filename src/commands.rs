@@ -466,19 +466,12 @@ pub fn generate(
     SinCosArg(sincos): SinCosArg,
 ) -> Result<(), Failure> {
     let robot = load_robot(args)?;
-    let model = awr_kin::ConstraintModel::derive(&robot)
-        .map_err(|e| Failure::from(e.diagnostic(&robot.file)))?;
-    let source = portable_path(&args.robot);
     let options = awr_codegen::Options {
-        source,
         bake_params,
-        controllers: true,
         sincos,
-        meshes: Vec::new(),
-    }
-    .measured_meshes(&robot);
-    let module = awr_codegen::generate(&model, &options)
-        .map_err(|e| Failure::from(e.diagnostic(&robot.file)))?;
+        ..awr_codegen::Options::new(portable_path(&args.robot))
+    };
+    let module = awr_codegen::generate_robot(&robot, &options, &robot.file)?;
     if sincos == awr_codegen::SinCos::Simd && !module.lanes {
         eprintln!(
             "note: {}: no function has two or more input angles, so `--sincos simd` changes \

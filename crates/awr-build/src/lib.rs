@@ -160,11 +160,7 @@ pub fn generate_with_options(
             })
             .collect(),
     })?;
-    let model =
-        awr_kin::ConstraintModel::derive(&robot).map_err(|e| Error::one(e.diagnostic(display)))?;
-    let codegen = codegen.clone().measured_meshes(&robot);
-    let module =
-        awr_codegen::generate(&model, &codegen).map_err(|e| Error::one(e.diagnostic(display)))?;
+    let module = awr_codegen::generate_robot(&robot, codegen, display).map_err(Error::one)?;
     let meshes = robot
         .wheels
         .iter()

@@ -156,6 +156,20 @@ pub const INNER_MODULE: &str = "awr_generated";
 /// The generator's name and version, as written in headers.
 pub const GENERATOR: &str = concat!("awr-codegen ", env!("CARGO_PKG_VERSION"));
 
+/// Derive `robot`'s constraint model and generate its module with `options`, the meshes
+/// its wheels were measured from listed ([`Options::measured_meshes`]): what `awr
+/// generate`, awr-build and the Python binding run. An error is one diagnostic naming
+/// `file` (the description as the user should read it).
+pub fn generate_robot(
+    robot: &awr_model::Robot,
+    options: &Options,
+    file: &str,
+) -> Result<Module, awr_model::Diagnostic> {
+    let model = ConstraintModel::derive(robot).map_err(|e| e.diagnostic(file))?;
+    let options = options.clone().measured_meshes(robot);
+    generate(&model, &options).map_err(|e| e.diagnostic(file))
+}
+
 /// Generate the module of a model.
 pub fn generate(model: &ConstraintModel, options: &Options) -> Result<Module, CodegenError> {
     let src = &options.source;

@@ -414,36 +414,18 @@ impl Robot {
     /// name.
     #[pyo3(signature = (*, bake_params=false, sincos="scalar"))]
     fn generate(&self, py: Python<'_>, bake_params: bool, sincos: &str) -> PyResult<String> {
-        let sincos = [awr_codegen::SinCos::Scalar, awr_codegen::SinCos::Simd]
-            .into_iter()
-            .find(|s| s.name() == sincos)
-            .ok_or_else(|| {
-                usage_error(py, format!("sincos `{sincos}`: expected scalar or simd"))
-            })?;
+        let sincos: awr_codegen::SinCos = sincos.parse().map_err(|e| usage_error(py, e))?;
         let robot = self.robot();
-        let model = awr_kin::ConstraintModel::derive(robot).map_err(|e| {
-            load_error(
-                py,
-                &awr_model::LoadErrors::single(e.diagnostic(&robot.file)),
-            )
-        })?;
         let source = std::path::Path::new(&robot.file)
             .file_name()
             .map_or_else(|| "robot".to_string(), |n| n.to_string_lossy().into_owned());
         let options = awr_codegen::Options {
-            source,
             bake_params,
-            controllers: true,
             sincos,
-            meshes: Vec::new(),
-        }
-        .measured_meshes(robot);
-        let module = awr_codegen::generate(&model, &options).map_err(|e| {
-            load_error(
-                py,
-                &awr_model::LoadErrors::single(e.diagnostic(&robot.file)),
-            )
-        })?;
+            ..awr_codegen::Options::new(source)
+        };
+        let module = awr_codegen::generate_robot(robot, &options, &robot.file)
+            .map_err(|d| load_error(py, &awr_model::LoadErrors::single(d)))?;
         Ok(module.text)
     }
 
