@@ -78,6 +78,21 @@ class Robot:
         """The analysis: the content of `awr analyze --json`."""
     def controller(self, family: str) -> Controller:
         """A controller of family "scheme1", "scheme2", "inverse" or "steered"."""
+    def drive_layer(self, family: str, limits: Optional[dict[str, Any]] = None) -> DriveLayer:
+        """The drive layer of a family; limits: a scenario's `drive:` keys (vx, vy, wz,
+        timeout, joint_acceleration)."""
+    def odometry(
+        self,
+        *,
+        measured: Optional[list[str]] = None,
+        pose: Optional[Tuple[float, float, float, float, float, float]] = None,
+        least_squares: bool = False,
+        huber_k: float = 2.0,
+        min_sigma: float = 1e-3,
+        iterations: int = 8,
+        gyro_sigma: Optional[float] = None,
+    ) -> Odometry:
+        """Wheel odometry with slip detection, at pose [x, y, z, roll, pitch, yaw]."""
 
 class Controller:
     @property
@@ -91,8 +106,52 @@ class Controller:
         eta_dot: Optional[npt.NDArray[np.float64]] = None,
         z: Optional[npt.NDArray[np.float64]] = None,
         k_steer: float = 20.0,
+        xddot: Optional[npt.NDArray[np.float64]] = None,
     ) -> Tuple[npt.NDArray[np.float64], dict[str, Any]]:
         """Joint rates for the body twist xdot at q, and the step's report."""
+
+class DriveLayer:
+    @property
+    def family(self) -> str: ...
+    @property
+    def rates(self) -> npt.NDArray[np.float64]:
+        """The previous joint-rate command."""
+    def command(self, t: float, twist: npt.NDArray[np.float64]) -> None:
+        """The body twist wanted from time t (s) on."""
+    def step(
+        self,
+        t: float,
+        q: npt.NDArray[np.float64],
+        *,
+        gamma: Optional[npt.NDArray[np.float64]] = None,
+        eta_dot: Optional[npt.NDArray[np.float64]] = None,
+        z: Optional[npt.NDArray[np.float64]] = None,
+        k_steer: float = 20.0,
+        xddot: Optional[npt.NDArray[np.float64]] = None,
+        feedforward: Optional[npt.NDArray[np.float64]] = None,
+    ) -> Tuple[npt.NDArray[np.float64], dict[str, Any]]:
+        """One control period: joint rates and a report (the controller's keys and twist,
+        stale, twist_limited, velocity_scale, acceleration_scale, steering_unfolded)."""
+
+class Odometry:
+    @property
+    def pose(self) -> npt.NDArray[np.float64]:
+        """[x, y, z, roll, pitch, yaw] (REP-103)."""
+    @property
+    def pose_covariance(self) -> npt.NDArray[np.float64]:
+        """6 × 6, nav_msgs/Odometry pose.covariance."""
+    def set_gyro_heading(self, heading: float) -> None: ...
+    def update(
+        self,
+        q0: npt.NDArray[np.float64],
+        q1: npt.NDArray[np.float64],
+        dt: float,
+        *,
+        gamma: Optional[npt.NDArray[np.float64]] = None,
+        yaw_rate: Optional[float] = None,
+        heading: Optional[float] = None,
+    ) -> dict[str, Any]:
+        """One interval: twist, twist_covariance, scale, slipped, pose, pose_covariance."""
 
 class Run:
     @property

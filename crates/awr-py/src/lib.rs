@@ -9,6 +9,7 @@ use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+mod runtime;
 mod simulate;
 
 pyo3::create_exception!(
@@ -471,6 +472,98 @@ impl Robot {
         })
     }
 
+    /// The drive layer of controller family `family` (`awr_core::DriveLayer`: chassis
+    /// limits, joint velocity and acceleration limits, command timeout, steering within the
+    /// joints, feed-forward). `limits` is a dict with the keys of a scenario's `drive:`
+    /// section: `vx`, `vy`, `wz` (each `{velocity, acceleration, deceleration, jerk}`),
+    /// `timeout` (s), `joint_acceleration`.
+    #[pyo3(signature = (family, limits=None))]
+    fn drive_layer(
+        slf: Bound<'_, Self>,
+        family: &str,
+        limits: Option<Bound<'_, PyDict>>,
+    ) -> PyResult<runtime::DriveLayer> {
+        let py = slf.py();
+        let f = family_named(py, family)?;
+        slf.get().numeric().applicability(f).map_err(|why| {
+            let e = awr_run::RunError::input(&slf.get().robot().file, "drive_layer", why);
+            run_error(py, &e)
+        })?;
+        runtime::drive_layer(slf, f, limits.as_ref())
+    }
+
+    /// Wheel odometry (`awr_core::Odometry`, the estimator of `awr simulate` and `awr
+    /// odometry`) at `pose` (`[x, y, z, roll, pitch, yaw]`, default the origin).
+    /// `measured` names the joints whose encoders are read (default: every joint);
+    /// `least_squares` turns slip detection off; `gyro_sigma` fuses an IMU yaw rate
+    /// (its standard deviation, rad/s) instead of letting it replace the wheels'.
+    #[pyo3(signature = (*, measured=None, pose=None, least_squares=false, huber_k=2.0, min_sigma=1e-3, iterations=8, gyro_sigma=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn odometry(
+        slf: Bound<'_, Self>,
+        measured: Option<Vec<String>>,
+        pose: Option<[f64; 6]>,
+        least_squares: bool,
+        huber_k: f64,
+        min_sigma: f64,
+        iterations: usize,
+        gyro_sigma: Option<f64>,
+    ) -> PyResult<runtime::Odometry> {
+        use awr_core::ConstraintSystem;
+        let py = slf.py();
+        let numeric = slf.get().numeric();
+        let d = numeric.dims();
+        let names: Vec<&str> = (0..d.joints).map(|j| numeric.joint_name(j)).collect();
+        let mut is_measured = vec![measured.is_none(); d.joints];
+        let unknown: Vec<String> = measured
+            .iter()
+            .flatten()
+            .filter(|n| match names.iter().position(|x| x == n) {
+                Some(i) => {
+                    is_measured[i] = true;
+                    false
+                }
+                None => true,
+            })
+            .map(|n| format!("`{n}`"))
+            .collect();
+        if !unknown.is_empty() {
+            return Err(usage_error(
+                py,
+                format!(
+                    "measured: no joint {} (joints: {})",
+                    unknown.join(", "),
+                    names.join(", ")
+                ),
+            ));
+        }
+        let ok = huber_k.is_finite()
+            && huber_k > 0.0
+            && min_sigma.is_finite()
+            && min_sigma > 0.0
+            && gyro_sigma.is_none_or(|s| s.is_finite() && s > 0.0)
+            && pose.is_none_or(|p| p.iter().all(|x| x.is_finite()));
+        if !ok {
+            return Err(usage_error(
+                py,
+                "odometry: huber_k, min_sigma and gyro_sigma must be finite and positive, the pose finite",
+            ));
+        }
+        let config = awr_core::OdometryConfig {
+            robust: !least_squares,
+            huber_k,
+            min_sigma,
+            iterations,
+            gyro: gyro_sigma.map_or(awr_core::GyroMode::Replace, |sigma| {
+                awr_core::GyroMode::Fuse { sigma }
+            }),
+        };
+        let mut runner =
+            awr_sim::odometry::OdometryRunner::new(numeric, config, pose.unwrap_or([0.0; 6]));
+        runner.measured = is_measured;
+        Ok(runtime::Odometry::new(slf.unbind(), runner))
+    }
+
     /// For examples/python/bench.py: seconds per call of the Rust work of `constraints`
     /// (evaluation and the row-major copy, no Python), the mean over `repeats` calls at `q`.
     fn _rust_constraints_seconds(
@@ -548,7 +641,7 @@ impl Controller {
     /// twist `xdot` at joint values `q`, and the step's report as a dict (`damped`,
     /// `scaled`, `scale`, `degraded`, `limited`, `residual`). `eta_dot` are Scheme I's
     /// posture rates, `z` Scheme II's null-space vector, `gamma` the contact angles.
-    #[pyo3(signature = (q, xdot, *, gamma=None, eta_dot=None, z=None, k_steer=20.0))]
+    #[pyo3(signature = (q, xdot, *, gamma=None, eta_dot=None, z=None, k_steer=20.0, xddot=None))]
     #[allow(clippy::too_many_arguments)]
     fn step<'py>(
         &self,
@@ -559,37 +652,23 @@ impl Controller {
         eta_dot: Option<PyReadonlyArray1<'py, f64>>,
         z: Option<PyReadonlyArray1<'py, f64>>,
         k_steer: f64,
+        xddot: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyDict>)> {
         use awr_core::{ConstraintSystem, Controller as _};
         let robot = self.robot.get();
         let numeric = robot.numeric();
         let d = numeric.dims();
-        let vec = |a: &Option<PyReadonlyArray1<'py, f64>>| {
-            a.as_ref().map_or_else(Vec::new, |a| a.as_array().to_vec())
-        };
-        let (q, xdot) = (q.as_array().to_vec(), xdot.as_array().to_vec());
-        let gamma = match &gamma {
-            Some(g) => g.as_array().to_vec(),
-            None => vec![0.0; d.wheels],
-        };
-        let (eta_dot, z) = (vec(&eta_dot), vec(&z));
-        let input = awr_core::StepInput {
-            eta_dot: &eta_dot,
-            z: &z,
-            k_steer,
-            ..awr_core::StepInput::new(&q, &gamma, &xdot)
-        };
+        let arrays = runtime::StepArrays::new(
+            &q,
+            xdot.as_array().to_vec(),
+            d.wheels,
+            [gamma.as_ref(), eta_dot.as_ref(), z.as_ref(), xddot.as_ref()],
+        );
         let mut out = vec![0.0; d.joints];
         let report = awr_control::GenericController::new(numeric)
-            .step_into(self.family, &input, &mut out)
+            .step_into(self.family, &arrays.input(k_steer), &mut out)
             .map_err(|e| usage_error(py, e.to_string()))?;
-        let r = PyDict::new(py);
-        r.set_item("damped", report.damped)?;
-        r.set_item("scaled", report.scaled)?;
-        r.set_item("scale", report.scale)?;
-        r.set_item("degraded", report.degraded)?;
-        r.set_item("limited", report.limited)?;
-        r.set_item("residual", report.residual)?;
+        let r = runtime::report_dict(py, &report)?;
         Ok((PyArray1::from_vec(py, out).into_any(), r))
     }
 }
@@ -603,6 +682,8 @@ fn awr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("UsageError", py.get_type::<UsageError>())?;
     m.add_class::<Robot>()?;
     m.add_class::<Controller>()?;
+    m.add_class::<runtime::DriveLayer>()?;
+    m.add_class::<runtime::Odometry>()?;
     m.add_class::<simulate::SimResult>()?;
     m.add_class::<simulate::Run>()?;
     m.add_function(wrap_pyfunction!(load, m)?)?;

@@ -176,6 +176,13 @@ def test_derive_generate_analyze_equal_the_cli():
     assert robot.derive("latex") == cli("derive", "robots/roamer.yaml", "--format", "latex")
     assert robot.analyze() == json.loads(cli("analyze", "robots/roamer.yaml", "--json"))
     assert "fn " in robot.generate()
+    # The same module as the CLI's (whose header names the path it was given).
+    module = cli("generate", "robots/roamer.yaml", "--sincos", "simd", "--bake-params")
+    assert robot.generate(sincos="simd", bake_params=True) == module.replace(
+        "robots/roamer.yaml", "roamer.yaml"
+    )
+    with pytest.raises(awr.UsageError, match="scalar, simd"):
+        robot.generate(sincos="vector")
 
 
 def assert_columns_equal_csv(run, path, printed):

@@ -76,7 +76,7 @@ pub struct DriveSection {
 
 impl DriveSection {
     /// Problems of the section: (key, message).
-    pub(crate) fn check(&self) -> Vec<(&'static str, String)> {
+    pub fn check(&self) -> Vec<(&'static str, String)> {
         let mut bad = Vec::new();
         let axes: [(&'static str, &AxisSection); 3] = [
             ("drive.vx", &self.vx),
@@ -118,6 +118,32 @@ impl DriveSection {
     }
 }
 
+impl DriveSection {
+    /// The drive layer this section configures for `family` on robot `sys` (planar: axes
+    /// vx, vy, wz; the joint acceleration limit on every actuated joint). `command_until`
+    /// is the simulator's, not the layer's.
+    pub fn layer(
+        &self,
+        sys: &dyn ConstraintSystem,
+        family: Family,
+    ) -> Result<DriveLayer<DRIVE_JOINTS>, awr_core::DriveError> {
+        let config = DriveConfig::new(family)
+            .with_axis(0, self.vx.limits())
+            .with_axis(1, self.vy.limits())
+            .with_axis(2, self.wz.limits())
+            .with_timeout(self.timeout.unwrap_or(f64::INFINITY));
+        let mut layer = DriveLayer::new(sys.dims(), config)?;
+        if let Some(a) = self.joint_acceleration {
+            let st = sys.structure();
+            let limits: Vec<f64> = (0..sys.dims().joints)
+                .map(|j| if st.is_actuated(j) { a } else { f64::INFINITY })
+                .collect();
+            layer.set_joint_accelerations(&limits)?;
+        }
+        Ok(layer)
+    }
+}
+
 /// A run's drive layer: the layer, its scratch buffer and when the commands stop.
 pub(crate) struct SimDrive {
     layer: DriveLayer<DRIVE_JOINTS>,
@@ -132,22 +158,9 @@ impl SimDrive {
         family: Family,
         section: &DriveSection,
     ) -> Result<SimDrive, SimError> {
-        let config = DriveConfig::new(family)
-            .with_axis(0, section.vx.limits())
-            .with_axis(1, section.vy.limits())
-            .with_axis(2, section.wz.limits())
-            .with_timeout(section.timeout.unwrap_or(f64::INFINITY));
-        let mut layer =
-            DriveLayer::new(sys.dims(), config).map_err(|e| SimError::Plant(e.to_string()))?;
-        if let Some(a) = section.joint_acceleration {
-            let st = sys.structure();
-            let limits: Vec<f64> = (0..sys.dims().joints)
-                .map(|j| if st.is_actuated(j) { a } else { f64::INFINITY })
-                .collect();
-            layer
-                .set_joint_accelerations(&limits)
-                .map_err(|e| SimError::Plant(e.to_string()))?;
-        }
+        let layer = section
+            .layer(sys, family)
+            .map_err(|e| SimError::Plant(e.to_string()))?;
         let scratch = vec![0.0; layer.scratch_len(sys)];
         Ok(SimDrive {
             layer,

@@ -52,11 +52,31 @@ impl OdometryRunner {
         dt: f64,
         gyro: Gyro,
     ) -> Result<OdometryUpdate, SimError> {
-        let gamma = vec![0.0; if sys.planar() { 0 } else { sys.dims().wheels }];
+        self.step_with(sys, q0, q1, &[], dt, gyro)
+    }
+
+    /// [`OdometryRunner::step`] with the contact angles `gamma` (one per wheel; empty:
+    /// zero, as on flat ground; a planar robot has none).
+    pub fn step_with(
+        &mut self,
+        sys: &dyn ConstraintSystem,
+        q0: &[f64],
+        q1: &[f64],
+        gamma: &[f64],
+        dt: f64,
+        gyro: Gyro,
+    ) -> Result<OdometryUpdate, SimError> {
+        let zeros;
+        let gamma = if gamma.is_empty() && !sys.planar() {
+            zeros = vec![0.0; sys.dims().wheels];
+            &zeros
+        } else {
+            gamma
+        };
         let input = OdometryInput {
             q0,
             q1,
-            gamma: &gamma,
+            gamma,
             dt,
             measured: &self.measured,
             gyro,
