@@ -11,6 +11,8 @@ k_y: 1.0            # 1/s, back onto y = 0
 k_psi: 2.0          # 1/s, back to heading 0
 k_steer: 10.0       # 1/s, naive controller's steering loop
 k_x: 1.0            # 1/s, both controllers: back onto the commanded distance (x_ref = start_x + speed t)
+gamma_rate: 0.0     # rad/s, contact angles followed as they are (no rate limit): the cap bounds the command
+wheel_speed_cap: 2.0  # no wheel rim faster than 2 × the commanded speed: the command scaled as a whole where a wheel meets the step's face
 terrain:
   features:
     - {kind: step, x: 0.6, height: 0.1, edge: 0.1}

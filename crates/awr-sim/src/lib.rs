@@ -21,6 +21,7 @@ pub mod plant;
 mod posture_steering;
 pub mod reference;
 pub mod rover;
+pub mod rover_cap;
 mod scenario;
 mod sim;
 pub mod skid;

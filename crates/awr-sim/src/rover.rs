@@ -89,6 +89,11 @@ pub struct RoverScenario {
     /// follow any command; [`DEFAULT_GAMMA_RATE`] on a physical one).
     #[serde(default)]
     pub gamma_rate: Option<f64>,
+    /// The fastest a wheel's rim may turn, as a multiple of the commanded forward speed
+    /// (default 0: no cap; else at least 1): past it the whole joint-rate command is
+    /// scaled down ([`crate::rover_cap::cap_wheel_speeds`]), both controllers alike.
+    #[serde(default)]
+    pub wheel_speed_cap: f64,
     /// The ground.
     pub terrain: Terrain,
 }
@@ -149,15 +154,17 @@ impl RoverScenario {
                 s.k_x,
                 s.k_i_wheel,
                 s.gamma_rate.unwrap_or(0.0),
+                s.wheel_speed_cap,
             ]
             .iter()
-            .all(|k| k.is_finite() && *k >= 0.0 && *k <= 1e4);
+            .all(|k| k.is_finite() && *k >= 0.0 && *k <= 1e4)
+            && (s.wheel_speed_cap == 0.0 || s.wheel_speed_cap >= 1.0);
         if !ok {
             return Err(LoadErrors::single(Diagnostic::error(
                 file,
                 None,
                 "scenario",
-                "duration, dt (at most 10⁶ steps), transient (< duration), speed (|v| ≤ 10 m/s), the gains and gamma_rate (0 to 10⁴) must be finite and in range",
+                "duration, dt (at most 10⁶ steps), transient (< duration), speed (|v| ≤ 10 m/s), the gains and gamma_rate (0 to 10⁴) must be finite and in range, wheel_speed_cap 0 (none) or 1 to 10⁴",
             )));
         }
         Ok(s)
@@ -901,6 +908,14 @@ pub fn simulate_rover_on(
                 }
             }
         }
+        crate::rover_cap::cap_wheel_speeds(
+            &mut u,
+            &rig.wheel_cols,
+            &rig.radii,
+            &rig.passive,
+            v,
+            sc.wheel_speed_cap,
+        );
         if sc.k_i_wheel > 0.0 {
             if let Some((q0, u0)) = &desired_before {
                 for (i, &c) in rig.wheel_cols.iter().enumerate() {

@@ -108,3 +108,44 @@ fn rover_on_rapier_along_track_feedback_makes_up_the_step() {
         assert!(with.progress_m > 0.75 * commanded, "{c:?}: {with:?}");
     }
 }
+
+/// The wheel-speed cap on rapier where the front wheels meet the step's face (1.6 s from
+/// the start, the step alone; contact angles followed as they are): without the cap the
+/// spatial rates ask the front wheels for 25 rad/s at once and they spin on the face
+/// (friction 0.8 holds no contact steeper than 39°, the face is 56°); with it the whole
+/// command is scaled and the rover slows while they climb.
+#[test]
+fn rover_on_rapier_wheel_speed_cap_keeps_the_front_wheels_from_spinning_on_the_face() {
+    let robot = super::robot("robots/rocker_bogie.urdf");
+    let num = awr_kin::NumericModel::new(&robot);
+    let mut sc = RoverScenario::shipped();
+    sc.duration = 1.6;
+    sc.gamma_rate = Some(0.0);
+    sc.terrain
+        .features
+        .retain(|f| matches!(f, awr_sim::terrain::Feature::Step { .. }));
+    let run = |c, cap: f64| {
+        let mut sc = sc.clone();
+        sc.wheel_speed_cap = cap;
+        let mut plant = RapierRover::new(&robot, &PhysicsOptions::default(), &sc).unwrap();
+        let m = simulate_rover_on(&robot, &num, &sc, c, &mut plant)
+            .unwrap()
+            .summary(sc.transient);
+        eprintln!("{c:?}, cap {cap}: {m:?}");
+        m
+    };
+    let naive = run(RoverController::Naive, 2.0);
+    let (free, capped) = (
+        run(RoverController::Spatial, 0.0),
+        run(RoverController::Spatial, 2.0),
+    );
+    assert!(
+        capped.slip_rms_mps < 0.5 * free.slip_rms_mps,
+        "{capped:?} vs {free:?}"
+    );
+    assert!(
+        capped.slip_rms_mps < naive.slip_rms_mps / 3.0,
+        "{capped:?} vs {naive:?}"
+    );
+    assert!(capped.progress_m > 0.9 * sc.speed * sc.duration, "{capped:?}");
+}

@@ -379,6 +379,38 @@ fn rover_along_track_speed_is_bounded_and_ideal_drives_need_no_integral() {
     }
 }
 
+/// The wheel-speed cap through the step's edge on the kinematic plant: where the front
+/// wheels meet the face the exact rates ask them for 2 → 25 rad/s in one control step;
+/// with the shipped cap (2 × the commanded speed) the command is scaled as a whole, its
+/// largest jump bounded, and the motion stays exact (the same direction, slower).
+#[test]
+fn rover_wheel_speed_cap_bounds_the_command_at_the_step_edge() {
+    use awr_sim::rover::{RoverController, RoverScenario, simulate_rover};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let robot =
+        awr_model::load(&root.join("robots/rocker_bogie.urdf"), &Default::default()).unwrap();
+    let num = NumericModel::new(&robot);
+    let mut sc = RoverScenario::shipped();
+    sc.duration = 2.0;
+    sc.terrain
+        .features
+        .retain(|f| matches!(f, awr_sim::terrain::Feature::Step { .. }));
+    let run = |cap: f64| {
+        let mut sc = sc.clone();
+        sc.wheel_speed_cap = cap;
+        let m = simulate_rover(&robot, &num, &sc, RoverController::Spatial)
+            .unwrap()
+            .summary(sc.transient);
+        eprintln!("cap {cap}: {m:?}");
+        m
+    };
+    let (free, capped) = (run(0.0), run(2.0));
+    assert!(free.wheel_rate_jump_max_radps > 10.0, "{free:?}");
+    assert!(capped.wheel_rate_jump_max_radps < 5.0, "{capped:?}");
+    assert!(capped.slip_rms_mps < 1e-2, "{capped:?}");
+    assert!(capped.progress_m > 0.9 * sc.speed * sc.duration, "{capped:?}");
+}
+
 /// The rover scenario's contact-angle keys: a source by name, a rate limit ≥ 0; anything
 /// else is a clear error naming the file (and the line, for an unknown source).
 #[test]
@@ -391,9 +423,13 @@ fn rover_scenario_contact_angle_keys_are_checked() {
     let sc = with("contact_angles: estimated\ngamma_rate: 3.0").unwrap();
     assert_eq!(sc.contact_angles, ContactAngles::Estimated);
     assert_eq!(sc.gamma_rate, Some(3.0));
-    assert_eq!(RoverScenario::shipped().gamma_rate, None);
+    assert_eq!(RoverScenario::shipped().gamma_rate, Some(0.0));
+    assert_eq!(RoverScenario::shipped().wheel_speed_cap, 2.0);
     let e = with("gamma_rate: -1.0").unwrap_err().to_string();
     assert!(e.contains("s.yaml") && e.contains("gamma_rate"), "{e}");
+    // A cap below 1 would forbid the commanded speed itself.
+    let e = with("wheel_speed_cap: 0.5").unwrap_err().to_string();
+    assert!(e.contains("s.yaml") && e.contains("wheel_speed_cap"), "{e}");
     let e = with("contact_angles: guessed").unwrap_err().to_string();
     assert!(e.contains("s.yaml:") && e.contains("guessed"), "{e}");
 }
