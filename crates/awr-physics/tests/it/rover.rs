@@ -147,5 +147,8 @@ fn rover_on_rapier_wheel_speed_cap_keeps_the_front_wheels_from_spinning_on_the_f
         capped.slip_rms_mps < naive.slip_rms_mps / 3.0,
         "{capped:?} vs {naive:?}"
     );
-    assert!(capped.progress_m > 0.9 * sc.speed * sc.duration, "{capped:?}");
+    assert!(
+        capped.progress_m > 0.9 * sc.speed * sc.duration,
+        "{capped:?}"
+    );
 }

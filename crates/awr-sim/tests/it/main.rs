@@ -408,7 +408,10 @@ fn rover_wheel_speed_cap_bounds_the_command_at_the_step_edge() {
     assert!(free.wheel_rate_jump_max_radps > 10.0, "{free:?}");
     assert!(capped.wheel_rate_jump_max_radps < 5.0, "{capped:?}");
     assert!(capped.slip_rms_mps < 1e-2, "{capped:?}");
-    assert!(capped.progress_m > 0.9 * sc.speed * sc.duration, "{capped:?}");
+    assert!(
+        capped.progress_m > 0.9 * sc.speed * sc.duration,
+        "{capped:?}"
+    );
 }
 
 /// The rover scenario's contact-angle keys: a source by name, a rate limit ≥ 0; anything
