@@ -419,8 +419,14 @@ fn rover_wheel_speed_cap_bounds_the_command_at_the_step_edge() {
 #[test]
 fn rover_scenario_contact_angle_keys_are_checked() {
     use awr_sim::rover::{ContactAngles, ROVER_TERRAIN, RoverScenario};
+    // The shipped scenario less its own `gamma_rate` and `wheel_speed_cap`, plus `extra`.
     let with = |extra: &str| {
-        let text = ROVER_TERRAIN.replace("k_steer: 10.0", &format!("k_steer: 10.0\n{extra}"));
+        let text: String = ROVER_TERRAIN
+            .lines()
+            .filter(|l| !l.starts_with("gamma_rate:") && !l.starts_with("wheel_speed_cap:"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let text = text.replace("k_steer: 10.0", &format!("k_steer: 10.0\n{extra}"));
         RoverScenario::parse("s.yaml", &text)
     };
     let sc = with("contact_angles: estimated\ngamma_rate: 3.0").unwrap();
