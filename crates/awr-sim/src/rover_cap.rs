@@ -4,12 +4,13 @@
 //!
 //! Where a wheel meets a step's face its contact jumps round the rim (γ 0 → −0.97 rad at
 //! the shipped step) and the spatial model's exact rates ask that wheel to climb the face
-//! at once: 2 → 25 rad/s in one control step on `robots/rocker_bogie.urdf`, the other
-//! wheels 2 → 6 rad/s. Ideal drives follow (the kinematic plant rolls through exactly); on
-//! rapier the wheel spins on the face (friction 0.8 holds no steeper contact than 39°, the
-//! face is 56°). Scaling the whole command keeps its direction — the same exact motion,
-//! slower — so the rover slows while a wheel climbs instead of spinning it, and the jump
-//! in the command is bounded by the cap. The naive controller (every wheel at `v / r`)
+//! at once: 2 → 25 rad/s in one control step on `robots/rocker_bogie.urdf` on rapier, the
+//! other wheels 2 → 6 rad/s. Ideal drives follow (the kinematic plant rolls through
+//! exactly); on rapier the wheel spins on the face (by its own traction a friction
+//! coefficient of 0.8 carries a wheel up no contact steeper than 39°; the face is 56°).
+//! Scaling the whole command keeps its direction — the same exact motion, slower — so the
+//! rover slows while a wheel climbs instead of spinning it, and the jump in the command is
+//! bounded by the cap. The naive controller (every wheel at `v / r`)
 //! never reaches a cap of 1 or more.
 
 /// Scale the actuated part of `u` (every column not in `passive`) by one factor so that

@@ -112,8 +112,8 @@ fn rover_on_rapier_along_track_feedback_makes_up_the_step() {
 /// The wheel-speed cap on rapier where the front wheels meet the step's face (1.6 s from
 /// the start, the step alone; contact angles followed as they are): without the cap the
 /// spatial rates ask the front wheels for 25 rad/s at once and they spin on the face
-/// (friction 0.8 holds no contact steeper than 39°, the face is 56°); with it the whole
-/// command is scaled and the rover slows while they climb.
+/// (by its own traction, friction 0.8 carries a wheel up no contact steeper than 39°; the
+/// face is 56°); with it the whole command is scaled and the rover slows while they climb.
 #[test]
 fn rover_on_rapier_wheel_speed_cap_keeps_the_front_wheels_from_spinning_on_the_face() {
     let robot = super::robot("robots/rocker_bogie.urdf");
