@@ -281,6 +281,16 @@ pub struct DriveLayer<const J: usize> {
     t_last: f64,
     /// The previous joint-rate command.
     rates: [f64; J],
+    /// Axes whose limits are all infinite: the limiter is skipped there.
+    free_axes: [bool; 6],
+    /// The robot's joint-rate limits and actuated joints, copied from its
+    /// [`Structure`] at the first step (`joint_limits_read`), so the passes of every step
+    /// run over the layer's own arrays.
+    rate_limits: [f64; J],
+    actuated: [bool; J],
+    /// The family is the steered one and some steering joint has position limits.
+    steer_check: bool,
+    joint_limits_read: bool,
 }
 
 impl<const J: usize> DriveLayer<J> {
@@ -330,6 +340,11 @@ impl<const J: usize> DriveLayer<J> {
             v1: [0.0; 6],
             t_last: f64::NAN,
             rates: [0.0; J],
+            free_axes: config.axes.map(|a| a == AxisLimits::NONE),
+            rate_limits: [f64::INFINITY; J],
+            actuated: [false; J],
+            steer_check: false,
+            joint_limits_read: false,
         })
     }
 
@@ -400,7 +415,9 @@ impl<const J: usize> DriveLayer<J> {
     /// before the saturation. `scratch` has at least [`DriveLayer::scratch_len`] entries.
     /// Writes the joint-rate command into `out` (one per joint). The first step, and a step
     /// at the time of the previous one, have a zero period: the twist and the rates stay
-    /// where they were wherever a rate-of-change limit is finite.
+    /// where they were wherever a rate-of-change limit is finite. The joint-rate limits,
+    /// the actuated joints and whether a steering joint has position limits are read from
+    /// `sys` at the first step and kept: a layer serves the one robot it was made for.
     #[allow(clippy::too_many_arguments)]
     pub fn step(
         &mut self,
@@ -414,8 +431,12 @@ impl<const J: usize> DriveLayer<J> {
     ) -> Result<DriveReport, DriveError> {
         let (nb, n) = (self.body, self.joints);
         check_len("out", out.len(), n)?;
-        if !feedforward.is_empty() {
+        let with_feedforward = !feedforward.is_empty();
+        if with_feedforward {
             check_len("feedforward", feedforward.len(), n)?;
+        }
+        if !self.joint_limits_read {
+            self.read_joint_limits(&sys.structure());
         }
         let dt = if self.t_last.is_nan() {
             0.0
@@ -423,25 +444,29 @@ impl<const J: usize> DriveLayer<J> {
             (t - self.t_last).max(0.0)
         };
         self.t_last = t;
-        // Chassis: the command, or rest when stale, through the axis limits.
-        // (No command yet: the age is NaN, so stale.)
+        // Chassis: the command, or rest when stale, through the axis limits (skipped on
+        // axes with none). (No command yet: the age is NaN, so stale.)
         let fresh = (t - self.target_t) <= self.config.timeout;
         let stale = !fresh;
         let mut twist = [0.0; 6];
         let mut twist_limited = false;
         let axes = twist
             .iter_mut()
-            .zip(&self.config.axes)
+            .zip(self.config.axes.iter().zip(&self.free_axes))
             .zip(self.v0.iter_mut().zip(&mut self.v1))
             .zip(&self.target)
             .take(nb);
-        for (((v, limits), (v0, v1)), &target) in axes {
+        for (((v, (limits, &free)), (v0, v1)), &target) in axes {
             let want = if stale || !target.is_finite() {
                 0.0
             } else {
                 target
             };
-            *v = limits.limit(want, *v0, *v1, dt);
+            *v = if free {
+                want
+            } else {
+                limits.limit(want, *v0, *v1, dt)
+            };
             twist_limited |= *v != want;
             *v1 = *v0;
             *v0 = *v;
@@ -477,50 +502,64 @@ impl<const J: usize> DriveLayer<J> {
             }
         };
         let step = controller.step_into(self.config.family, &step_input, out)?;
-        let st = sys.structure();
-        let steering_unfolded = if self.config.family == Family::Steered {
+        let steering_unfolded = if self.steer_check {
+            let st = sys.structure();
             self.steer_within_limits(sys, &st, &step_input, step.scale, scratch, out)?
         } else {
             0
         };
-        // The feed-forward on the actuated joints, then one common factor of the joint
-        // velocity limits (the twist keeps its direction).
-        if !feedforward.is_empty() {
-            for ((r, f), &a) in out.iter_mut().zip(feedforward).zip(st.actuated) {
+        // The feed-forward on the actuated joints and the common factor of the joint
+        // velocity limits (the twist keeps its direction) in one pass.
+        let mut velocity_scale: f64 = 1.0;
+        let mut finite = true;
+        let joints = out
+            .iter_mut()
+            .zip(&self.rate_limits[..n])
+            .zip(&self.actuated[..n]);
+        if with_feedforward {
+            for (((r, &l), &a), f) in joints.zip(feedforward) {
                 if a {
                     *r += f;
                 }
-            }
-        }
-        let mut velocity_scale: f64 = 1.0;
-        if out.iter().all(|x| x.is_finite()) {
-            for (r, &l) in out.iter().zip(st.rate_limits) {
+                finite &= r.is_finite();
                 if r.abs() > l {
-                    velocity_scale = velocity_scale.min(l / r.abs());
+                    velocity_scale = smaller(velocity_scale, l / r.abs());
                 }
             }
         } else {
+            for ((r, &l), _) in joints {
+                finite &= r.is_finite();
+                if r.abs() > l {
+                    velocity_scale = smaller(velocity_scale, l / r.abs());
+                }
+            }
+        }
+        if !finite {
             out.iter_mut().for_each(|x| *x = 0.0);
+            velocity_scale = 1.0;
         }
         // The velocity factor applied and the joint acceleration limits' common fraction of
         // the way from the previous command found in one pass (both commands within the
         // velocity limits, so every blend is too); then the blend.
         let mut acceleration_scale: f64 = 1.0;
-        for ((r, r0), a) in out.iter_mut().zip(&self.rates[..n]).zip(&self.joint_accel) {
+        let previous = self.rates[..n].iter().zip(&self.joint_accel[..n]);
+        for (r, (r0, a)) in out.iter_mut().zip(previous) {
             if velocity_scale < 1.0 {
                 *r *= velocity_scale;
             }
             let (change, room) = ((*r - r0).abs(), a * dt);
             if change > room {
-                acceleration_scale = acceleration_scale.min(room / change);
+                acceleration_scale = smaller(acceleration_scale, room / change);
             }
         }
         if acceleration_scale < 1.0 {
-            for (r, r0) in out.iter_mut().zip(&self.rates[..n]) {
+            for (r, r0) in out.iter_mut().zip(&mut self.rates[..n]) {
                 *r = *r0 + acceleration_scale * (*r - *r0);
+                *r0 = *r;
             }
+        } else {
+            self.rates[..n].copy_from_slice(out);
         }
-        self.rates[..n].copy_from_slice(out);
         Ok(DriveReport {
             twist,
             stale,
@@ -530,6 +569,22 @@ impl<const J: usize> DriveLayer<J> {
             steering_unfolded,
             step,
         })
+    }
+
+    /// Copies the robot's joint-rate limits and actuated joints from its structure `st`
+    /// (once, at the first step) and whether the steering check has anything to check.
+    fn read_joint_limits(&mut self, st: &Structure<'_>) {
+        let n = self.joints;
+        for (i, (l, a)) in self.rate_limits[..n]
+            .iter_mut()
+            .zip(&mut self.actuated[..n])
+            .enumerate()
+        {
+            *l = st.rate_limits.get(i).copied().unwrap_or(f64::INFINITY);
+            *a = st.actuated.get(i).copied().unwrap_or(false);
+        }
+        self.steer_check = self.scratch_len_of(st) > 0;
+        self.joint_limits_read = true;
     }
 
     /// The steering joints with position limits: where the family's target (the wheel
@@ -588,6 +643,13 @@ impl<const J: usize> DriveLayer<J> {
         }
         Ok(unfolded)
     }
+}
+
+/// The smaller of `a` and `b`, two numbers (never NaN: a limit over a larger magnitude):
+/// a plain compare, not `f64::min`'s NaN handling (7 instructions per joint).
+#[inline(always)]
+fn smaller(a: f64, b: f64) -> f64 {
+    if b < a { b } else { a }
 }
 
 #[cfg(test)]
@@ -1045,6 +1107,25 @@ mod tests {
             .unwrap();
         assert!(r.stale);
         assert_eq!(out[2], 0.0);
+    }
+
+    #[test]
+    fn an_axis_without_limits_passes_the_command_bit_for_bit() {
+        // vx has limits, vy and wz none: vy's command passes as it is, even where the
+        // limiter's `v0 + (v − v0)` would round (1 − 1e17 + 1e17 is 0, not 1).
+        let c = DriveConfig::new(Family::Inverse).with_axis(0, axis(1.0, 2.0, 4.0, 8.0));
+        let (sys, mut layer) = linear([f64::INFINITY; 3], c);
+        let mut out = [0.0; 3];
+        let input = StepInput::new(&[0.0; 3], &[], &[0.0; 3]);
+        for (k, vy) in [1e17, 1.0, 0.3].into_iter().enumerate() {
+            let t = k as f64 * 0.01;
+            layer.command(t, &[0.0, vy, 0.1]).unwrap();
+            let r = layer
+                .step(t, &sys, &sys, &input, &[], &mut [], &mut out)
+                .unwrap();
+            assert_eq!(r.twist[1..3], [vy, 0.1], "step {k}");
+            assert!(!r.twist_limited, "step {k}");
+        }
     }
 
     #[test]
