@@ -178,12 +178,9 @@ fn short_paper(dir: &Path) -> std::path::PathBuf {
     p
 }
 
-#[test]
-fn a_log_written_by_simulate_replays_to_the_simulators_odometry() {
-    let tmp = tempfile::tempdir().unwrap();
-    let sc = short_paper(tmp.path());
-    let out = tmp.path().join("sim");
-    let r = awr(&[
+/// `awr simulate` of the ROAMeR, Scheme I, on scenario `sc`, into `out`.
+fn roamer_scheme1(sc: &Path, out: &Path) -> crate::common::Run {
+    awr(&[
         "simulate",
         "robots/roamer.yaml",
         "--scheme",
@@ -192,7 +189,15 @@ fn a_log_written_by_simulate_replays_to_the_simulators_odometry() {
         sc.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
-    ]);
+    ])
+}
+
+#[test]
+fn a_log_written_by_simulate_replays_to_the_simulators_odometry() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = short_paper(tmp.path());
+    let out = tmp.path().join("sim");
+    let r = roamer_scheme1(&sc, &out);
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(
         r.stdout.contains("robust odometry (slip detection) drift"),
@@ -429,4 +434,44 @@ fn awr_odometry_reports_the_slipping_wheel_per_row_and_min_sigma_sets_the_floor(
     ]);
     assert_eq!(r.code, 2);
     assert!(r.stderr.contains("--min-sigma 0"), "{}", r.stderr);
+}
+
+#[test]
+fn a_scenario_gyro_gives_the_robust_odometry_its_heading_and_nothing_else() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plain = short_paper(tmp.path());
+    // A gyro with a bias of 0.05 rad/s and no noise: the robust odometry's heading drifts by
+    // the bias times the time; the least-squares odometry (no gyro) does not change.
+    let biased = tmp.path().join("gyro.yaml");
+    let text = std::fs::read_to_string(&plain).unwrap();
+    std::fs::write(&biased, format!("{text}\ngyro:\n  bias: 0.05\n")).unwrap();
+    let run = |sc: &Path, name: &str| {
+        let out = tmp.path().join(name);
+        let r = roamer_scheme1(sc, &out);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        read_csv(&out.join("scheme1.csv"))
+    };
+    let (header, without) = run(&plain, "plain");
+    let (_, with) = run(&biased, "gyro");
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let f = |s: &str| s.parse::<f64>().unwrap();
+    let (last0, last1) = (without.last().unwrap(), with.last().unwrap());
+    let t = f(&last1[col("t")]);
+    let heading_drift = |row: &Vec<String>| f(&row[col("robust_odo_psi")]) - f(&row[col("psi")]);
+    // Without the gyro the kinematic plant's odometry drifts micro-radians.
+    assert!(
+        heading_drift(last0).abs() < 1e-4,
+        "{}",
+        heading_drift(last0)
+    );
+    // With it, the bias over the run (the first sample has no increment).
+    let expected = 0.05 * t;
+    assert!(
+        (heading_drift(last1) - expected).abs() < 0.02 * expected,
+        "{} vs {expected}",
+        heading_drift(last1)
+    );
+    for name in ["odo_x", "odo_y", "odo_psi", "x", "y", "psi"] {
+        assert_eq!(last0[col(name)], last1[col(name)], "{name}");
+    }
 }

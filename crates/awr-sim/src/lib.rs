@@ -14,6 +14,7 @@ mod defaults;
 mod drive;
 pub mod follow;
 mod geometry;
+pub mod gyro;
 pub mod loops;
 pub mod odometry;
 pub mod output;

@@ -217,6 +217,10 @@ pub struct Scenario {
     /// timeout; docs/simulation.md). Absent: the controller is called directly.
     #[serde(default)]
     pub drive: Option<crate::drive::DriveSection>,
+    /// A simulated gyro the robust odometry takes its yaw rate from (the plant's, with
+    /// bias and noise; `crate::gyro`). Absent: no gyro.
+    #[serde(default)]
+    pub gyro: Option<crate::gyro::GyroSection>,
     /// Scheme II: the performance indices it follows as well as its posture reference
     /// (weights; docs/planning.md). Absent: none.
     #[serde(default)]
@@ -689,6 +693,9 @@ impl Scenario {
         );
         if let Some(d) = &self.drive {
             bad.extend(d.check());
+        }
+        if let Some(g) = &self.gyro {
+            bad.extend(g.check());
         }
         bad.extend(self.skid_steer.check());
         bad.dedup_by(|a, b| a.1 == b.1);

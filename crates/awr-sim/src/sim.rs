@@ -185,7 +185,7 @@ pub enum SimError {
 }
 
 /// Deterministic Gaussian noise (xorshift + Box–Muller).
-struct Noise(u64);
+pub(crate) struct Noise(pub(crate) u64);
 impl Noise {
     fn uniform(&mut self) -> f64 {
         self.0 ^= self.0 << 13;
@@ -193,7 +193,7 @@ impl Noise {
         self.0 ^= self.0 << 17;
         ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
     }
-    fn gauss(&mut self) -> f64 {
+    pub(crate) fn gauss(&mut self) -> f64 {
         let (u, v) = (self.uniform(), self.uniform());
         (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
     }
@@ -594,6 +594,8 @@ pub fn simulate_with(
     let mut steady: Option<[f64; 3]> = None;
     let mut robust = crate::odometry::OdometryRunner::planar(nominal, odometry);
     let mut robust_steady: Option<crate::odometry::OdometryRunner> = None;
+    let mut gyro = sc.gyro.map(crate::gyro::SimGyro::new);
+    let mut psi_prev = plant_.state().pose[2];
     let mut q_prev = plant_.state().q.clone();
     let mut limit_hits: Vec<LimitHit> = Vec::new();
     // Per joint: at a limit at the previous sample (a hit is recorded when it gets there).
@@ -638,11 +640,15 @@ pub fn simulate_with(
             if let Some(p) = steady {
                 steady = Some(odometry_step(nominal, p, &q_prev, &s.q, sc.dt)?);
             }
-            robust.step(nominal, &q_prev, &s.q, sc.dt, awr_core::Gyro::None)?;
+            let imu = gyro.as_mut().map_or(awr_core::Gyro::None, |g| {
+                awr_core::Gyro::YawRate(g.read(psi_prev, s.pose[2], sc.dt))
+            });
+            robust.step(nominal, &q_prev, &s.q, sc.dt, imu)?;
             if let Some(r) = robust_steady.as_mut() {
-                r.step(nominal, &q_prev, &s.q, sc.dt, awr_core::Gyro::None)?;
+                r.step(nominal, &q_prev, &s.q, sc.dt, imu)?;
             }
             q_prev.copy_from_slice(&s.q);
+            psi_prev = s.pose[2];
         }
         if steady.is_none() && t >= sc.transient - 1e-12 {
             steady = Some(s.pose);
