@@ -810,7 +810,7 @@ pub fn simulate(
     }
     if let Some(f) = runs
         .iter()
-        .filter(|r| r.skid_steer.is_none())
+        .filter(|r| r.skid_steer.as_ref().is_none_or(|u| u.fell_back))
         .find_map(|r| r.tracking)
     {
         let _ = writeln!(
@@ -821,6 +821,10 @@ pub fn simulate(
     }
     for r in &runs {
         if let Some(u) = &r.skid_steer {
+            if let Some(w) = u.warning(&robot.name, r.plant.key()) {
+                eprintln!("{w}");
+                continue;
+            }
             let how = match &u.calibration {
                 Some(c) => format!(
                     "calibrated on the {} plant (fit residual {:.2e})",

@@ -82,6 +82,8 @@ pub struct PhysicsOptions {
     /// added to the joint's dof as rapier's armature (kg·m², kg for prismatic joints; default
     /// 0.01, e.g. a 1e-6 kg·m² rotor behind a 100:1 gearbox). It makes the drives stiff
     /// against the load the other joints and the ground put on them, as geared drives are.
+    /// A wheel fixed to the chassis gets more where the robot is heavy
+    /// ([`default_wheel_armature`]).
     pub armature: f64,
     /// Effort limit for a wheel joint whose description gives none (N·m; default 5), raised
     /// to twice the torque that slips a wheel under its share of the weight where that is
@@ -185,6 +187,9 @@ pub struct RapierPlant {
     actuated: Vec<bool>,
     effort: Vec<f64>,
     kd: Vec<f64>,
+    /// Per column: the drive's armature (a wheel fixed to the chassis:
+    /// [`default_wheel_armature`]; else [`PhysicsOptions::armature`]).
+    armature: Vec<f64>,
     wheels: Vec<WheelInfo>,
     /// Per column: the spherical joint of a Swedish wheel ([`swedish`]).
     swedish: Vec<Option<swedish::SwedishJoint>>,
@@ -249,7 +254,20 @@ pub fn default_wheel_effort(robot: &Robot, options: &PhysicsOptions) -> f64 {
     if n == 0 {
         return options.wheel_effort;
     }
-    let mass: f64 = robot
+    let r = robot
+        .wheels
+        .iter()
+        .map(|w| robot.value(&w.radius))
+        .sum::<f64>()
+        / n as f64;
+    let slip = options.mu * robot_mass(robot, options) * options.gravity * r / n as f64;
+    options.wheel_effort.max(2.0 * slip)
+}
+
+/// The robot's mass as the plant builds it (kg): every link's (a link without an inertial
+/// [`MIN_MASS`]) and the payload.
+fn robot_mass(robot: &Robot, options: &PhysicsOptions) -> f64 {
+    robot
         .links
         .iter()
         .map(|l| match &l.inertial {
@@ -257,15 +275,45 @@ pub fn default_wheel_effort(robot: &Robot, options: &PhysicsOptions) -> f64 {
             _ => MIN_MASS,
         })
         .sum::<f64>()
-        + options.payload;
-    let r = robot
-        .wheels
-        .iter()
-        .map(|w| robot.value(&w.radius))
-        .sum::<f64>()
-        / n as f64;
-    let slip = options.mu * mass * options.gravity * r / n as f64;
-    options.wheel_effort.max(2.0 * slip)
+        + options.payload
+}
+
+/// Whether wheel joint `joint` is a conventional wheel fixed to the chassis: its branch has
+/// no movable joint but the wheel's own (a skid-steer's, a differential drive's, a car's
+/// rear wheels), so it slides sideways whenever the robot turns about a point off its
+/// axle line.
+fn fixed_wheel(robot: &Robot, joint: usize) -> bool {
+    robot.branches.iter().any(|b| {
+        b.joints.last() == Some(&joint)
+            && matches!(
+                robot.wheels[b.wheel].kind,
+                awr_model::WheelKind::Conventional
+            )
+            && b.joints
+                .iter()
+                .all(|&j| j == joint || robot.joints[j].kind == JointKind::Fixed)
+    })
+}
+
+/// The drive armature of a wheel fixed to the chassis, of radius `radius` (kg·m²):
+/// [`PhysicsOptions::armature`], or the robot's mass `m` reflected to the wheel's axle,
+/// `m r²`, whichever is larger — so the wheel's contact is at least as heavy along its
+/// rolling direction as sideways. rapier solves a contact's two friction directions each
+/// with its own effective mass and then scales the pair into the friction disk, so its
+/// friction force is `−diag(m_roll, m_side) · slip` capped, not `−μ N` along the slip: with
+/// the rolling direction light (the wheel spinning on its own inertia, `(I_w + J_a) / r²`,
+/// about 1 kg for the Husky's wheels at the 0.01 kg·m² default) and the sideways one heavy
+/// (the chassis), a sliding wheel's friction pointed up to 55° off its slip and a
+/// skid-steer's turning at constant tread speeds oscillated (docs/simulation.md, "Every
+/// robot", the Husky). A geared wheel motor has this much reflected inertia (a 10⁻⁴ kg·m²
+/// rotor behind an 80:1 gearbox: 0.64 kg·m²). Only wheels fixed to the chassis get it: a
+/// steered or castor wheel does not scrub sideways, and the PR2's casters, steered by
+/// their wheels' differential, could not spin that inertia with their 7 N·m drives (path
+/// RMS 0.03 → 599 mm).
+pub fn default_wheel_armature(robot: &Robot, options: &PhysicsOptions, radius: f64) -> f64 {
+    options
+        .armature
+        .max(robot_mass(robot, options) * radius * radius)
 }
 
 /// Collision boxes of links on fixed joints whose lowest corner is within 5 mm of the
@@ -529,6 +577,7 @@ impl RapierPlant {
         let mut prismatic = Vec::new();
         let mut actuated = Vec::new();
         let mut effort = Vec::new();
+        let mut armature = Vec::new();
         let handle_of = insert_joints(&mut world, robot, &bodies, &links, &swedish_of, &assembled)?;
         let mut swedish = Vec::new();
         let wheel_effort = default_wheel_effort(robot, options);
@@ -545,7 +594,14 @@ impl RapierPlant {
             })?);
             prismatic.push(j.kind == JointKind::Prismatic);
             actuated.push(j.actuated);
-            let is_wheel = robot.wheels.iter().any(|w| w.joint == ji);
+            let wheel = robot.wheels.iter().find(|w| w.joint == ji);
+            let is_wheel = wheel.is_some();
+            armature.push(match wheel {
+                Some(w) if fixed_wheel(robot, ji) => {
+                    default_wheel_armature(robot, options, robot.value(&w.radius))
+                }
+                _ => options.armature,
+            });
             effort.push(if j.limits.effort.is_finite() {
                 j.limits.effort
             } else if is_wheel {
@@ -580,6 +636,7 @@ impl RapierPlant {
             actuated,
             effort,
             kd: vec![0.0; n],
+            armature,
             wheels,
             swedish,
             state: PlantState {
@@ -605,6 +662,11 @@ impl RapierPlant {
     /// The effort limits used (per column).
     pub fn efforts(&self) -> &[f64] {
         &self.effort
+    }
+
+    /// The drives' armatures used (per column; kg·m², kg for prismatic joints).
+    pub fn armatures(&self) -> &[f64] {
+        &self.armature
     }
 
     /// The options the plant runs with: the ones it was built with, except where a robot
@@ -836,6 +898,40 @@ impl RapierPlant {
     /// 5 rad/s and 1 ms).
     pub fn wheel_slip_vectors(&self) -> Vec<[f64; 2]> {
         self.slip.clone()
+    }
+
+    /// Per wheel, the force the ground puts on it over the last physics step (N, world
+    /// frame: friction `x`, `y`, normal `z`): the normal impulses of its collider's contacts
+    /// over the step's length, and the friction of the step's last solver substep in
+    /// proportion to its normal impulse (rapier keeps the friction impulses of the
+    /// substeps only in each constraint's own tangent basis).
+    pub fn wheel_contact_forces(&self) -> Vec<[f64; 3]> {
+        let dt = self.world.integration_parameters.dt;
+        self.wheels
+            .iter()
+            .map(|w| {
+                let mut f = [0.0; 3];
+                for &c in self.world.bodies[w.body].colliders() {
+                    for pair in self.world.contact_pairs_with(c) {
+                        // Impulses act on collider 1's body.
+                        let sign = if pair.collider1 == c { 1.0 } else { -1.0 };
+                        for m in pair.solver_manifolds() {
+                            for pt in &m.points {
+                                let d = &pt.data;
+                                let n = (m.data.normal * d.impulse).z.abs();
+                                f[2] += n / dt;
+                                if d.warmstart_impulse > 0.0 {
+                                    let t = d.warmstart_tangent_world * (n / d.warmstart_impulse);
+                                    f[0] += sign * t.x / dt;
+                                    f[1] += sign * t.y / dt;
+                                }
+                            }
+                        }
+                    }
+                }
+                f
+            })
+            .collect()
     }
 
     /// The world position of wheel `i`'s contact point now: the lowest point of its disk
@@ -1102,7 +1198,7 @@ impl RapierPlant {
                         mb.armature_mut()[k + swedish::DRIVE_DOF] =
                             sw.armature(self.options.armature);
                     }
-                    None => mb.armature_mut()[k] = self.options.armature,
+                    None => mb.armature_mut()[k] = self.armature[c],
                 }
             }
             mb.generalized_velocity_mut().fill(0.0);
@@ -1119,7 +1215,7 @@ impl RapierPlant {
                 None => i,
             };
             *kd = if self.actuated[c] && i > 0.0 {
-                (i + self.options.armature) / self.options.drive_tau
+                (i + self.armature[c]) / self.options.drive_tau
             } else {
                 0.0
             };

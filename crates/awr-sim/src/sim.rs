@@ -550,17 +550,16 @@ pub fn simulate_with(
                 Some(model) => crate::skid::SkidSteerUse {
                     model,
                     calibration: None,
+                    fell_back: false,
                 },
                 None => {
                     let c = crate::skid::calibrate(plant_, nominal, treads, sc)?;
                     plant_.reset(sc.start.pose, &q0)?;
-                    crate::skid::SkidSteerUse {
-                        model: c.model,
-                        calibration: Some(c),
-                    }
+                    crate::skid::SkidSteerUse::calibrated(c)
                 }
             };
-            if let Some(f) = frame.as_mut() {
+            // A calibration that does not fit: the minimum-slip rates at the axles' centre.
+            if let Some(f) = frame.as_mut().filter(|_| !use_.fell_back) {
                 f.point = [use_.model.x_v, 0.0];
             }
             Some(use_)
@@ -586,7 +585,7 @@ pub fn simulate_with(
             _ => None,
         },
         skid: skid
-            .zip(skid_steer.as_ref())
+            .zip(skid_steer.as_ref().filter(|u| !u.fell_back))
             .map(|(t, u)| (t, u.model, nominal)),
     };
     // Odometry starts at the start pose (known) and integrates the encoder increments.

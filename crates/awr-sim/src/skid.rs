@@ -10,11 +10,13 @@
 //! least-squares fit. On the kinematic plant this recovers the least-squares turning of its
 //! rolling constraints; on rapier, the scrubbing of real contact.
 
+use crate::loops::DriveLoops;
 use crate::plant::{Plant, PlantState};
+use crate::scenario::ActuatorModel;
 use crate::scenario::Scenario;
 use crate::sim::SimError;
 use awr_control::laws::wrap_angle;
-use awr_control::{IcrModel, Pi, SkidSteer, TreadObservation};
+use awr_control::{IcrModel, SkidSteer, TreadObservation};
 use awr_core::{ConstraintSystem, StepReport};
 use serde::Deserialize;
 
@@ -116,6 +118,13 @@ pub const SETTLE: f64 = 1.5;
 /// reference turn rate, each driven both ways.
 pub const TURN_FACTORS: [f64; 4] = [0.5, 1.0, 2.0, 3.0];
 
+/// The largest calibration fit residual RMS (m/s, rad/s) a run uses the calibrated ICR
+/// model with: above it the plant's turning is not the single ICR model the fit assumes
+/// (the rapier Husky at 8·10⁻² while its turn at constant tread speeds oscillated; a plant
+/// that turns as an ICR model fits to < 10⁻⁶, the rapier Husky now 1.9·10⁻²), and the run
+/// falls back to the minimum-slip rates with a warning ([`SkidSteerUse::warning`]).
+pub const RESIDUAL_LIMIT: f64 = 5e-2;
+
 /// What a calibration found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Calibration {
@@ -135,6 +144,9 @@ pub struct SkidSteerUse {
     pub model: IcrModel,
     /// The calibration that identified them (`None`: the scenario gave them).
     pub calibration: Option<Calibration>,
+    /// The calibration's residual exceeded [`RESIDUAL_LIMIT`]: the run used the minimum-slip
+    /// rates (tracked at the axles' centre), not this model.
+    pub fell_back: bool,
 }
 
 impl SkidSteerUse {
@@ -151,14 +163,37 @@ impl SkidSteerUse {
 }
 
 impl SkidSteerUse {
-    /// summary.json's `skid_steer` object: `model` (`"icr"`), `y_l_m`, `y_r_m`, `x_v_m`,
+    /// The ICR model of a calibration, or — its residual above [`RESIDUAL_LIMIT`] — the
+    /// fallback to the minimum-slip rates.
+    #[must_use]
+    pub fn calibrated(c: Calibration) -> SkidSteerUse {
+        SkidSteerUse {
+            model: c.model,
+            fell_back: c.residual_rms > RESIDUAL_LIMIT,
+            calibration: Some(c),
+        }
+    }
+
+    /// The warning of a run that fell back to the minimum-slip rates, naming the robot, the
+    /// plant and the residual; `None` for a run that used its ICR model.
+    #[must_use]
+    pub fn warning(&self, robot: &str, plant: &str) -> Option<String> {
+        let c = self.calibration.as_ref().filter(|_| self.fell_back)?;
+        Some(format!(
+            "warning: {robot} ({plant} plant): the skid-steer ICR calibration does not fit (residual {:.2e} > {RESIDUAL_LIMIT:.0e}: the plant does not turn as one ICR model, y_l = {:.4}, y_r = {:.4}, x_v = {:.4} m, says); running the minimum-slip rates instead (give `skid_steer: {{y_l, y_r, x_v}}` to force a model)",
+            c.residual_rms, self.model.y_l, self.model.y_r, self.model.x_v
+        ))
+    }
+
+    /// summary.json's `skid_steer` object: `model` (`"icr"`, or `"minimum_slip"` for a run
+    /// that fell back), `y_l_m`, `y_r_m`, `x_v_m` (the calibrated ones for a fallback),
     /// `calibrated`, and for a calibrated run the fit's `calibration_residual_rms` and its
     /// `observations` (`treads_mps`, `twist`).
     #[must_use]
     pub fn summary_json(&self) -> serde_json::Value {
         let m = &self.model;
         let mut v = serde_json::json!({
-            "model": "icr",
+            "model": if self.fell_back { "minimum_slip" } else { "icr" },
             "y_l_m": m.y_l,
             "y_r_m": m.y_r,
             "x_v_m": m.x_v,
@@ -185,8 +220,8 @@ impl SkidSteerUse {
 /// the scenario's speed `v` (0.5 m/s when it has none) and turn rates `± f ω_ref` for `f`
 /// in [`TURN_FACTORS`] (`ω_ref` the largest reference turn rate of the scenario, `v / 1 m`
 /// for a straight path), each tread commanded by the no-slip model of the wheels' own track
-/// ([`SkidSteer::geometric`]) and held for [`HOLD`] s through the scenario's PI loops and
-/// drives; the mean tread speeds and chassis twist of each manoeuvre's last
+/// ([`SkidSteer::geometric`]) and held for [`HOLD`] s through the scenario's PI loops
+/// ([`DriveLoops`], as the run drives them) and drives; the mean tread speeds and chassis twist of each manoeuvre's last
 /// `HOLD − SETTLE` s, fitted by least squares ([`IcrModel::fit`]). The plant is left where
 /// the manoeuvres took it (reset it before a run).
 pub fn calibrate(
@@ -205,11 +240,7 @@ pub fn calibrate(
         .fold(0.0, f64::max);
     let w_ref = if w_ref > 1e-6 { w_ref } else { v / 1.0 };
     let geometric = skid.geometric();
-    let mut pis: Vec<Pi> = st
-        .rate_limits
-        .iter()
-        .map(|&l| Pi::new(sc.actuator.kp, sc.actuator.ki, l))
-        .collect();
+    let mut loops = DriveLoops::new(sc, st.rate_limits);
     let hold = (HOLD / sc.dt).round() as usize;
     let settle = (SETTLE / sc.dt).round() as usize;
     let mut cmd = vec![0.0; n];
@@ -224,7 +255,18 @@ pub fn calibrate(
             for k in 0..hold {
                 let s0: PlantState = plant.state().clone();
                 let m = plant.measure(&cmd)?;
-                let u = drive_input(sc, st.rate_limits, &mut pis, &cmd, &s0.v);
+                let u = match sc.actuator.model {
+                    ActuatorModel::Ideal => cmd.clone(),
+                    ActuatorModel::FirstOrder => loops.step(
+                        nominal,
+                        &s0.q,
+                        &cmd,
+                        &s0.v,
+                        &m.torque,
+                        plant.efforts(),
+                        sc.dt,
+                    )?,
+                };
                 let held = cmd.clone();
                 plant.advance(t, sc.dt, &u, &mut |_, _| Ok(held.clone()))?;
                 t += sc.dt;
@@ -317,26 +359,6 @@ pub(crate) fn icr_step(
     })
 }
 
-/// The drive input of a control step: the command itself for ideal drives, else the PI
-/// loops' output around the joint rates `v`, within the rate limits.
-fn drive_input(
-    sc: &Scenario,
-    rate_limits: &[f64],
-    pis: &mut [Pi],
-    cmd: &[f64],
-    v: &[f64],
-) -> Vec<f64> {
-    match sc.actuator.model {
-        crate::scenario::ActuatorModel::Ideal => cmd.to_vec(),
-        crate::scenario::ActuatorModel::FirstOrder => (0..cmd.len())
-            .map(|j| {
-                let l = rate_limits[j];
-                (cmd[j] + pis[j].step(cmd[j] - v[j], sc.dt)).clamp(-l, l)
-            })
-            .collect(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -386,6 +408,7 @@ mod tests {
                 x_v: -0.0712,
             },
             calibration: None,
+            fell_back: false,
         };
         let sc = parse(&format!("{}\n", u.scenario_yaml())).unwrap();
         let m = sc.skid_steer.given().unwrap();

@@ -6,6 +6,7 @@
 mod drive;
 mod measurement;
 mod rover;
+mod skid;
 mod swedish;
 
 use awr_physics::{PhysicsOptions, RapierPlant, WheelShape};

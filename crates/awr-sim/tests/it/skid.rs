@@ -6,7 +6,7 @@
 use awr_control::{IcrModel, SkidSteer};
 use awr_core::{ConstraintSystem, Family};
 use awr_kin::NumericModel;
-use awr_sim::skid::{SkidModel, SkidSteerSection, calibrate};
+use awr_sim::skid::{RESIDUAL_LIMIT, SkidModel, SkidSteerSection, calibrate};
 use awr_sim::{
     ActuatorModel, Geometry, Measurement, Plant, PlantChoice, PlantState, Scenario, SimError,
     StageLaw, simulate_on,
@@ -27,10 +27,12 @@ fn skid4() -> awr_model::Robot {
 }
 
 /// A plant whose chassis moves exactly as an ICR model says for the treads' speeds (ideal
-/// drives: the joint rates are the drive input).
+/// drives: the joint rates are the drive input); with `bend` > 0 its yaw rate is the
+/// model's `ω` times `1 + bend |ω|`, which no ICR model describes.
 struct IcrPlant<'a> {
     treads: SkidSteer,
     truth: IcrModel,
+    bend: f64,
     s: PlantState,
     _sys: &'a dyn ConstraintSystem,
 }
@@ -41,6 +43,7 @@ impl<'a> IcrPlant<'a> {
         IcrPlant {
             treads: SkidSteer::of(sys, &vec![0.0; n]).unwrap().unwrap(),
             truth,
+            bend: 0.0,
             s: PlantState {
                 pose: [0.0; 3],
                 q: vec![0.0; n],
@@ -80,6 +83,7 @@ impl Plant for IcrPlant<'_> {
         self.s.v.copy_from_slice(u);
         let [vl, vr] = self.treads.treads(u);
         let [vx, vy, w] = self.truth.twist(vl, vr);
+        let w = w * (1.0 + self.bend * w.abs());
         // The exact motion of a constant body twist over dt.
         let psi = self.s.pose[2];
         let th = w * dt;
@@ -222,6 +226,47 @@ fn the_icr_controller_tracks_a_plant_with_that_icr_and_minimum_slip_does_not() {
         m3.path_rms_m,
         m.path_rms_m
     );
+}
+
+#[test]
+fn a_calibration_that_does_not_fit_falls_back_to_minimum_slip_with_a_warning() {
+    let robot = husky();
+    let sys = NumericModel::new(&robot);
+    let c = awr_control::GenericController::new(&sys);
+    let g = Geometry::new(&robot);
+    let run = |bend: f64, model: SkidModel| {
+        let mut sc = scenario(&robot, &sys);
+        sc.skid_steer.model = model;
+        let mut plant = IcrPlant::new(&sys, TRUTH);
+        plant.bend = bend;
+        let r = simulate_on(&mut plant, &sys, &sys, &c, &g, &sc, Family::Inverse).unwrap();
+        let m = r.summary(sc.transient);
+        (r, m)
+    };
+    let (r, m) = run(3.0, SkidModel::Icr);
+    let used = r.skid_steer.as_ref().expect("calibrated");
+    let residual = used.calibration.as_ref().unwrap().residual_rms;
+    assert!(residual > RESIDUAL_LIMIT, "residual {residual}");
+    assert!(used.fell_back);
+    // Tracked at the axles' centre with the minimum-slip rates: the run `model:
+    // minimum_slip` asks for, on the same plant.
+    assert!(r.tracking.unwrap().point[0].abs() < 1e-12);
+    let (r2, m2) = run(3.0, SkidModel::MinimumSlip);
+    assert!(r2.skid_steer.is_none());
+    assert_eq!(m.path_rms_m, m2.path_rms_m);
+    let w = used.warning("husky_robot", "rapier").expect("a warning");
+    assert!(
+        w.contains("husky_robot (rapier plant)")
+            && w.contains(&format!("{residual:.2e}"))
+            && w.contains("minimum-slip rates instead"),
+        "{w}"
+    );
+    assert_eq!(used.summary_json()["model"], "minimum_slip");
+    // A plant that turns as an ICR model: the model is used, no warning.
+    let (r, _) = run(0.0, SkidModel::Icr);
+    let used = r.skid_steer.as_ref().unwrap();
+    assert!(!used.fell_back && used.warning("husky_robot", "rapier").is_none());
+    assert_eq!(used.summary_json()["model"], "icr");
 }
 
 #[test]
