@@ -20,3 +20,5 @@ payload:
   - { mass: 3.0, offset: [-0.1, -0.15], from: 10.0, to: 14.0 }
 com_height: 0.12
 settle: 1.0
+plan:
+  singularity: 0.005                    # least distance from the singular configurations while moving (docs/planning.md)

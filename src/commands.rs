@@ -1105,7 +1105,7 @@ pub fn plan(
     let model: &dyn ConstraintSystem = gen_sys.as_deref().unwrap_or(&numeric);
     let controller: &dyn awr_core::Controller = gen_ctl.as_deref().unwrap_or(&generic);
     let geometry = awr_sim::Geometry::new(&robot);
-    let ctx = awr_plan::Context::new(&kin, &geometry, &sc);
+    let ctx = awr_plan::Context::new(&kin, &geometry, &sc).with_model(model);
     let started = std::time::Instant::now();
     let (plan, fixed) = awr_plan::plan(&ctx).map_err(|e| Failure::input(&file, "plan", e))?;
     let planning = started.elapsed().as_secs_f64();
@@ -1131,6 +1131,7 @@ pub fn plan(
     let mut runs = Vec::new();
     for choice in plants {
         let family = awr_core::Family::Scheme2;
+        let (mut measured, mut loaded) = (None, None);
         let result = match choice {
             awr_sim::PlantChoice::Kinematic => awr_sim::simulate_with(
                 &mut awr_sim::KinematicPlant::new(model, &sim),
@@ -1143,12 +1144,24 @@ pub fn plan(
                 Some(&execution),
             ),
             awr_sim::PlantChoice::Rapier => {
-                let mut p = awr_physics::RapierPlant::new(
-                    &robot,
-                    &awr_physics::PhysicsOptions::from_scenario(&sim),
-                )
-                .map_err(Failure::from)?;
-                awr_sim::simulate_with(
+                // The plan's payload phases on the plant, at their offsets and heights.
+                let options = awr_physics::PhysicsOptions {
+                    payload_phases: sc
+                        .payload
+                        .iter()
+                        .map(|l| awr_physics::payload::PayloadPhase {
+                            mass: l.mass,
+                            at: [l.offset[0], l.offset[1], l.height],
+                            from: l.from,
+                            to: l.to,
+                        })
+                        .collect(),
+                    ..awr_physics::PhysicsOptions::from_scenario(&sim)
+                };
+                let mut p = awr_physics::payload::Supported::new(
+                    awr_physics::RapierPlant::new(&robot, &options).map_err(Failure::from)?,
+                );
+                let r = awr_sim::simulate_with(
                     &mut p,
                     model,
                     model,
@@ -1157,11 +1170,22 @@ pub fn plan(
                     &sim,
                     family,
                     Some(&execution),
-                )
+                );
+                // After the robot has settled onto its wheels (the first 0.2 s), where
+                // the ground carries at least 90 % of its weight.
+                measured = p.least_margin(0.2, 0.9);
+                loaded = p.least_margin_where(
+                    |t| t >= 0.2 && sc.payload.iter().any(|l| l.from <= t && t <= l.to),
+                    0.9,
+                );
+                r
             }
         };
         let run = result.map_err(|e| Failure::input(&robot.file, "controller", e))?;
-        let figures = awr_plan::run_figures(&kin, &geometry, &sc, &walls, &run);
+        let mut figures = awr_plan::run_figures(&kin, &geometry, &sc, &walls, &run);
+        figures.measured_support_margin_m = measured;
+        figures.measured_support_margin_loaded_m = loaded;
+        figures.min_singularity = Some(awr_plan::execute::run_singularity(model, &sc, &run));
         runs.push((run, figures));
     }
     awr_plan::output::write_all(

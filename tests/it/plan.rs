@@ -107,8 +107,10 @@ fn a_bad_planning_scenario_names_its_keys_and_lines() {
 /// The four-legged base's hips are not in Scheme II's null space (its wheels are centred
 /// steered wheels): Scheme II moves them by steering, so the corridor plan's postures are
 /// tracked — before, the hips trailed like castors to their limits (2 limit hits), the
-/// executed margin was 198 mm against 327 mm planned and the path RMS 5.2 mm. What is left
-/// of the path error (3.9 mm) is the side legs' singular configuration, docs/planning.md.
+/// executed margin was 198 mm against 327 mm planned and the path RMS 5.2 mm. What was left
+/// of the path error (3.9 mm) was the side legs' singular configuration; the scenario's
+/// `plan.singularity` bound keeps the plan off it while the robot drives and holds the
+/// posture once it stands (0.013 mm; docs/planning.md).
 #[test]
 fn scheme2_tracks_the_corridor_plan_on_the_four_legged_base() {
     let dir = tempfile::tempdir().unwrap();
@@ -137,20 +139,35 @@ fn scheme2_tracks_the_corridor_plan_on_the_four_legged_base() {
         margin >= 0.95 * planned,
         "margin {margin}, planned {planned}"
     );
-    assert!(rms < 4.5e-3, "path RMS {rms}");
+    assert!(rms < 0.05e-3, "path RMS {rms}");
     assert_eq!(run["limit_hits"].as_u64(), Some(0), "{run}");
+    // the side legs kept off their singular configuration: planned (the wheels aligned as
+    // Scheme II aligns them) and executed, while the reference moves (without the bound
+    // both were 0: the side hips at 0 roll the side wheels across their legs)
+    let planned_mu = s["plan"]["min_singularity"].as_f64().unwrap();
+    let executed_mu = run["min_singularity"].as_f64().unwrap();
+    assert!(planned_mu >= 0.005, "planned {planned_mu}");
+    assert!(executed_mu >= 0.003, "executed {executed_mu}");
+    // standing at the end, the posture is held (moving a hip there would roll its wheel
+    // across its leg)
+    let (ph, prow) = read_csv(&out.join("posture.csv"));
+    let k = ph.iter().position(|h| h == "hip_l").unwrap();
+    let t_end = 4.0 / 0.35 + 1.0;
+    let at_end = prow
+        .iter()
+        .find(|r| r[0].parse::<f64>().unwrap() >= t_end)
+        .unwrap();
+    assert_eq!(at_end[k], prow.last().unwrap()[k]);
     // the hips follow the plan: the side hips fold (the plan takes them to about ±1.15 rad)
-    // and come back, instead of running to a limit and staying there
+    // and come back (to 0.77 rad), instead of running to a limit and staying there
     let (header, rows) = read_csv(&out.join("run_kinematic.csv"));
     let col = header.iter().position(|h| h == "q_hip_l").unwrap();
     let hip_l: Vec<f64> = rows.iter().map(|r| r[col].parse().unwrap()).collect();
     let peak = hip_l.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     assert!(peak > 0.5 && peak < 1.2 - 1e-3, "hip_l peak {peak}");
-    assert!(
-        hip_l.last().unwrap().abs() < 0.5,
-        "hip_l at the end {:?}",
-        hip_l.last()
-    );
+    let last = hip_l.last().unwrap().abs();
+    assert!(last < peak - 0.3, "hip_l at the end {last}, peak {peak}");
+    assert!(last > 0.3, "hip_l at the end {last} (held off 0)");
 }
 
 /// The largest |hip angle| of a run's CSV and its summary's path RMS.
@@ -201,5 +218,59 @@ fn scheme2_following_the_joint_limit_index_keeps_the_hips_further_from_their_lim
     assert!(
         path_plain < 1e-4 && path_follow < 1e-4,
         "{path_plain} {path_follow}"
+    );
+}
+
+/// The rapier plant carries the plan's payload phases: its own support margin (the centre
+/// of pressure of the ground's normal forces against the hull of its contact points) while
+/// the payload is on is smaller with 6 kg 0.25 m to the left than with none, the hips kept
+/// within 1 mrad of 0 in both runs (before, the plant carried no payload: the two were the
+/// same).
+#[test]
+fn the_rapier_plant_carries_the_payload_and_measures_its_support_margin() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut loaded = Vec::new();
+    for mass in [0.0, 6.0] {
+        let sc = dir.path().join(format!("carry{mass}.yaml"));
+        std::fs::write(
+            &sc,
+            format!(
+                "name: carry
+path: {{ waypoints: [[0.0, 0.0], [0.3, 0.0]], speed: 0.3, ramp: 0.5 }}
+clearance: 0.03
+payload:
+  - {{ mass: {mass}, offset: [0.0, 0.25], height: 0.05, from: 0.5, to: 2.0 }}
+settle: 0.3
+plan: {{ grid: 2, range: [0.0, 0.001] }}
+"
+            ),
+        )
+        .unwrap();
+        let out = dir.path().join(format!("carry{mass}"));
+        let r = awr(&[
+            "plan",
+            "robots/roamer.yaml",
+            "--scenario",
+            sc.to_str().unwrap(),
+            "--plant",
+            "rapier",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+        let s = summary(&out);
+        let run = &s["rapier"];
+        assert!(run["path_rms_m"].as_f64().unwrap() < 2e-3, "{run}");
+        let whole = run["measured_support_margin_m"].as_f64().unwrap();
+        let during = run["measured_support_margin_loaded_m"].as_f64().unwrap();
+        assert!(whole > 0.0 && during >= whole, "{run}");
+        loaded.push(during);
+    }
+    // 6 kg at 0.25 m moves the centre of mass of the 8.3 kg robot by 0.10 m
+    assert!(
+        loaded[1] < loaded[0] - 0.03,
+        "measured margin with the payload {} against {} without",
+        loaded[1],
+        loaded[0]
     );
 }

@@ -21,6 +21,7 @@
 #![warn(missing_docs)]
 
 mod merge;
+pub mod payload;
 pub mod rover;
 mod swedish;
 
@@ -92,6 +93,9 @@ pub struct PhysicsOptions {
     pub joint_effort: f64,
     /// Extra mass on the chassis at its origin (kg; the payload sweep). Default 0.
     pub payload: f64,
+    /// Masses carried on the chassis at points of its frame over time spans ([`payload`]:
+    /// `awr plan`'s payload phases). Default none.
+    pub payload_phases: Vec<payload::PayloadPhase>,
     /// Gravity (m/s², default 9.81).
     pub gravity: f64,
 }
@@ -111,6 +115,7 @@ impl Default for PhysicsOptions {
             wheel_effort: 5.0,
             joint_effort: 20.0,
             payload: 0.0,
+            payload_phases: Vec::new(),
             gravity: 9.81,
         }
     }
@@ -196,6 +201,8 @@ pub struct RapierPlant {
     /// Per wheel, the horizontal velocity of its material point at the contact over the last
     /// control step (m/s; zero after `reset`).
     slip: Vec<[f64; 2]>,
+    /// Per payload phase, its body ([`payload`]).
+    payloads: Vec<RigidBodyHandle>,
 }
 
 /// The engine's state at the start of a control step, for the finite differences that give
@@ -555,6 +562,12 @@ impl RapierPlant {
             });
         }
         let wheels = insert_colliders(&mut world, robot, &bodies, &links, options, ground.clone());
+        let payloads = payload::attach(
+            &mut world,
+            links[robot.chassis],
+            bodies.offset[robot.chassis],
+            &options.payload_phases,
+        );
         let n = columns.len();
         let mut plant = RapierPlant {
             world,
@@ -590,6 +603,7 @@ impl RapierPlant {
             torque: vec![0.0; n],
             start: StepStart::default(),
             slip: Vec::new(),
+            payloads,
         };
         plant
             .reset_on([0.0; 3], &vec![0.0; n], 0.0)
@@ -1003,6 +1017,7 @@ impl Plant for RapierPlant {
         u: &[f64],
         _law: &mut StageLaw<'_>,
     ) -> Result<(), SimError> {
+        self.apply_payload_phases(t + 0.5 * dt);
         self.advance_drives(t, dt, u)
     }
 

@@ -53,6 +53,29 @@ pub struct RunFigures {
     pub path_rms_m: f64,
     /// `(t, clearance, margin)` every `every`-th sample.
     pub series: Vec<(f64, f64, f64)>,
+    /// Least distance from the singular configurations while the reference moves
+    /// ([`run_singularity`]), where measured.
+    pub min_singularity: Option<f64>,
+    /// The rapier plant's own least support margin (its centre of pressure from the
+    /// ground's normal forces, against the hull of its contact points), where measured.
+    pub measured_support_margin_m: Option<f64>,
+    /// The same while a payload phase holds, where measured.
+    pub measured_support_margin_loaded_m: Option<f64>,
+}
+
+/// The least singularity index ([`crate::singular`]) over the samples of `run` while the
+/// reference moves (before the path's end), at the executed joint values.
+pub fn run_singularity(
+    model: &dyn awr_core::ConstraintSystem,
+    sc: &PlanScenario,
+    run: &Run,
+) -> f64 {
+    let t_end = sc.travel_time();
+    run.samples
+        .iter()
+        .filter(|s| s.t < t_end)
+        .filter_map(|s| crate::singular::singularity_value(model, &s.q).ok())
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The figures of `run` (every sample for the least values; the series every 10th).
@@ -93,5 +116,8 @@ pub fn run_figures(
         min_stability_margin_m: min_m,
         path_rms_m: (sq / run.samples.len().max(1) as f64).sqrt(),
         series,
+        min_singularity: None,
+        measured_support_margin_m: None,
+        measured_support_margin_loaded_m: None,
     }
 }

@@ -5,7 +5,7 @@
 //! [`index`] holds the performance indices in the posture directions with their analytic
 //! gradients (stability margin with payload and tipping shift, distance from the joint
 //! limits, footprint width), [`singular`] the distance from the singular configurations
-//! `awr analyze` finds; [`footprint`] the whole footprint (chassis, legs, wheels) and
+//! `awr analyze` finds, [`aligned`] that distance with the wheels steered as Scheme II steers them; [`footprint`] the whole footprint (chassis, legs, wheels) and
 //! its clearance from walls; [`scenario`] the planning scenario file; [`planner`] the
 //! dynamic programme over a posture grid; [`execute`] the plan as awr-sim's
 //! [`awr_sim::Reference`] for Scheme II and the measured figures of an executed run;
@@ -13,6 +13,7 @@
 //! simulate` with `follow:`); [`output`] the trajectory CSV, `summary.json`, figures and animation page.
 #![warn(missing_docs)]
 
+pub mod aligned;
 pub mod execute;
 pub mod follow;
 pub mod footprint;

@@ -152,6 +152,15 @@ pub fn write_all(
             "min_stability_margin_m": num(pm),
         }),
     );
+    let t_end = sc.travel_time();
+    let planned_mu = (0..)
+        .map(|k| f64::from(k) * 0.02)
+        .take_while(|&t| t < t_end)
+        .filter_map(|t| ctx.aligned_singularity(&plan.posture(t).0))
+        .reduce(f64::min);
+    if let (Some(m), Some(serde_json::Value::Object(o))) = (planned_mu, s.get_mut("plan")) {
+        o.insert("min_singularity".into(), num(m));
+    }
     s.insert(
         "plants".into(),
         runs.iter()
@@ -170,6 +179,17 @@ pub fn write_all(
                 "limit_hits": run.limit_hits.len(),
             }),
         );
+        if let Some(serde_json::Value::Object(o)) = s.get_mut(run.plant.key()) {
+            if let Some(m) = f.min_singularity {
+                o.insert("min_singularity".into(), num(m));
+            }
+            if let Some(m) = f.measured_support_margin_m {
+                o.insert("measured_support_margin_m".into(), num(m));
+            }
+            if let Some(m) = f.measured_support_margin_loaded_m {
+                o.insert("measured_support_margin_loaded_m".into(), num(m));
+            }
+        }
         let p = dir.join(format!("run_{}.csv", run.plant.key()));
         std::fs::write(&p, awr_sim::output::csv(run).map_err(err(&p))?).map_err(err(&p))?;
         files.push(p);

@@ -56,7 +56,7 @@ pub struct Fixed {
 pub enum PlanError {
     /// No posture on the grid keeps the clearance at some time.
     #[error(
-        "no posture on the grid keeps the footprint {clearance} m clear of the walls at t = {t:.2} s (the reference at ({x:.3}, {y:.3}) m): widen the passage, lower the clearance or refine plan.grid"
+        "no posture on the grid keeps the footprint {clearance} m clear of the walls (and plan.singularity, where given) at t = {t:.2} s (the reference at ({x:.3}, {y:.3}) m): widen the passage, lower the clearance or the bound, or refine plan.grid"
     )]
     Blocked {
         /// Time (s).
@@ -87,6 +87,11 @@ pub struct Context<'a> {
     pub bounds: Vec<[f64; 2]>,
     /// Allowed rate per posture joint.
     pub rates: Vec<f64>,
+    /// The model for the singularity bound (`plan.singularity`; [`Context::with_model`]).
+    model: Option<&'a dyn awr_core::ConstraintSystem>,
+    /// The chassis twists (unit speed, chassis frame) the run drives at, for the
+    /// singularity bound.
+    directions: Vec<[f64; 3]>,
 }
 
 /// One posture's footprint and what the margin needs.
@@ -98,6 +103,9 @@ struct Candidate {
     state: crate::index::PostureState,
     edges: Vec<crate::index::Edge>,
     reach: f64,
+    /// Per direction of [`Context::directions`], the singularity index with the wheels
+    /// aligned ([`crate::aligned`]); empty without the bound.
+    mu: Vec<f64>,
 }
 
 /// One instant of the run: the reference pose, the load, and the walls near, each with
@@ -105,6 +113,8 @@ struct Candidate {
 /// posture's footprint is measured as it is, never placed).
 struct Instant {
     load: Load,
+    /// While the reference moves, its direction ([`Context::directions`]).
+    dir: Option<usize>,
     near: Vec<(f64, Vec<[f64; 2]>)>,
 }
 
@@ -151,7 +161,48 @@ impl<'a> Context<'a> {
             walls: sc.wall_polygons(),
             bounds,
             rates,
+            model: None,
+            directions: Vec::new(),
         }
+    }
+
+    /// The context with `model` for the singularity bound (`plan.singularity`): while the
+    /// reference moves, a posture is feasible only where the singularity index with the
+    /// wheels aligned ([`crate::aligned`]) keeps the bound. Without a model (or a bound)
+    /// the bound is not applied.
+    pub fn with_model(mut self, model: &'a dyn awr_core::ConstraintSystem) -> Self {
+        if self.sc.plan.singularity.is_some() {
+            self.model = Some(model);
+            let n = 200;
+            let t_end = self.sc.travel_time();
+            for k in 0..=n {
+                let x = self.chassis_direction(t_end * k as f64 / n as f64);
+                if !self
+                    .directions
+                    .iter()
+                    .any(|d| (d[0] - x[0]).hypot(d[1] - x[1]) < 1e-6)
+                {
+                    self.directions.push(x);
+                }
+            }
+        }
+        self
+    }
+
+    /// The direction of the path at `t` as a unit chassis twist (chassis frame).
+    fn chassis_direction(&self, t: f64) -> [f64; 3] {
+        let (s, _, _) = self.sc.progress(t);
+        let (_, d) = self.sc.at(s);
+        let (sn, c) = self.sc.path.heading.sin_cos();
+        [c * d[0] + sn * d[1], -sn * d[0] + c * d[1], 0.0]
+    }
+
+    /// The least distance from the singular configurations over the run's directions of
+    /// travel of posture `eta`, its wheels aligned ([`crate::aligned`]); `None` without
+    /// the bound.
+    pub fn aligned_singularity(&self, eta: &[f64]) -> Option<f64> {
+        let c = self.candidate(eta);
+        c.mu.iter().copied().reduce(f64::min)
     }
 
     fn candidate(&self, eta: &[f64]) -> Candidate {
@@ -159,7 +210,16 @@ impl<'a> Context<'a> {
         let shapes = footprint(self.kin.robot(), self.geometry, &q);
         let state = self.kin.state(&q);
         let (edges, reach) = support_edges(self.kin, &state);
+        let mu = match self.model {
+            Some(m) => self
+                .directions
+                .iter()
+                .map(|&x| crate::aligned::aligned_singularity(m, &mut q.clone(), x).unwrap_or(0.0))
+                .collect(),
+            None => Vec::new(),
+        };
         Candidate {
+            mu,
             radius: bounding_radius(&shapes),
             circles: circles(&shapes),
             state,
@@ -172,8 +232,22 @@ impl<'a> Context<'a> {
     /// The instant `t` of the run, with the walls within `radius` and the clearance.
     fn instant(&self, t: f64, radius: f64) -> Instant {
         let (pose, _, _) = self.sc.reference(t);
+        let dir = if self.directions.is_empty() || t >= self.sc.travel_time() {
+            None
+        } else {
+            let x = self.chassis_direction(t);
+            self.directions
+                .iter()
+                .enumerate()
+                .min_by(|a, b| {
+                    let d = |v: &[f64; 3]| (v[0] - x[0]).hypot(v[1] - x[1]);
+                    d(a.1).total_cmp(&d(b.1))
+                })
+                .map(|(i, _)| i)
+        };
         Instant {
             load: self.sc.load(t),
+            dir,
             near: self
                 .walls
                 .iter()
@@ -209,9 +283,13 @@ impl<'a> Context<'a> {
         margin_of(&c.edges, c.reach, loaded_point(&c.state, &at.load))
     }
 
-    /// Whether `c` keeps the clearance at `at` ([`keeps_clear`]: no least distance needed).
+    /// Whether `c` keeps the clearance at `at` ([`keeps_clear`]: no least distance needed)
+    /// and, while the reference moves, the singularity bound.
     fn fits(&self, c: &Candidate, at: &Instant) -> bool {
-        keeps_clear(&c.shapes, &c.circles, self.near(c, at), self.sc.clearance)
+        let bound = self.sc.plan.singularity.unwrap_or(0.0);
+        at.dir
+            .is_none_or(|d| c.mu.get(d).is_none_or(|&m| m >= bound))
+            && keeps_clear(&c.shapes, &c.circles, self.near(c, at), self.sc.clearance)
     }
 
     /// The walls.
@@ -342,6 +420,15 @@ pub fn plan(ctx: &Context) -> Result<(Plan, Fixed), PlanError> {
     let better = |a: (f64, f64), b: (f64, f64)| a.0 > b.0 || (a.0 == b.0 && a.1 > b.1);
     let mut value: Vec<Option<(f64, f64)>> = node[0].iter().map(|m| m.map(|m| (m, m))).collect();
     let mut back: Vec<Vec<usize>> = vec![vec![0; n_states]];
+    // With the singularity bound the posture is held once the reference stands (from the
+    // B-spline segment holding the path's end on): standing, a posture joint of a centred
+    // steered wheel moves its contact across the leg, which the wheel can only follow
+    // rolling across its leg — the singular configuration the bound keeps away from.
+    let hold_from = if ctx.model.is_some() {
+        (ctx.sc.travel_time() / sample + 0.5).floor() as usize
+    } else {
+        usize::MAX
+    };
     for (k, row) in node.iter().enumerate().skip(1) {
         let mut next = vec![None; n_states];
         let mut from = vec![0usize; n_states];
@@ -349,6 +436,9 @@ pub fn plan(ctx: &Context) -> Result<(Plan, Fixed), PlanError> {
             let Some(m) = row[s] else { continue };
             let mut best: Option<((f64, f64), usize)> = None;
             for &p in &neighbours[s] {
+                if k >= hold_from && p != s {
+                    continue;
+                }
                 if let Some(v) = value[p] {
                     let cand = (v.0.min(m), v.1 + m);
                     if best.is_none_or(|(b, _)| better(cand, b)) {

@@ -65,6 +65,10 @@ pub struct Payload {
     pub mass: f64,
     /// Position on the chassis (x, y, chassis frame; m).
     pub offset: [f64; 2],
+    /// Height above the chassis frame's origin where the rapier plant carries it (m,
+    /// default 0; the stability index reads `com_height` for the tipping shift).
+    #[serde(default)]
+    pub height: f64,
     /// From (s).
     pub from: f64,
     /// To (s).
@@ -86,6 +90,11 @@ pub struct PlanSettings {
     /// the controller).
     #[serde(default = "default_rate_fraction")]
     pub rate_fraction: f64,
+    /// Least distance from the singular configurations (the normalised determinant `μ`,
+    /// [`crate::aligned`]) a posture must keep while the robot moves, its wheels steered as
+    /// Scheme II steers them; none by default.
+    #[serde(default)]
+    pub singularity: Option<f64>,
 }
 
 fn default_rate_fraction() -> f64 {
@@ -98,6 +107,7 @@ impl Default for PlanSettings {
             grid: None,
             range: None,
             rate_fraction: default_rate_fraction(),
+            singularity: None,
         }
     }
 }
@@ -254,6 +264,11 @@ impl PlanScenario {
                 "a payload's offset must be finite",
             );
             need(
+                format!("payload.{i}.height"),
+                l.height.is_finite() && l.height.abs() <= 1e4,
+                "a payload's height must be finite",
+            );
+            need(
                 format!("payload.{i}.to"),
                 l.from.is_finite() && l.to.is_finite() && l.to > l.from,
                 "a payload's span must be finite with to > from",
@@ -268,6 +283,13 @@ impl PlanScenario {
             "settle".into(),
             self.settle.is_finite() && (0.0..=1e3).contains(&self.settle),
             "settle must be in [0, 1e3] s",
+        );
+        need(
+            "plan.singularity".into(),
+            self.plan
+                .singularity
+                .is_none_or(|m| m.is_finite() && (0.0..1.0).contains(&m)),
+            "plan.singularity must be in [0, 1)",
         );
         need(
             "plan.grid".into(),

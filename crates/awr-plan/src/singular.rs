@@ -127,6 +127,17 @@ pub fn singularity(sys: &dyn ConstraintSystem, q: &[f64]) -> Result<Indexed, awr
     })
 }
 
+/// [`singularity`]'s value alone (no gradient).
+///
+/// # Errors
+///
+/// The model's [`awr_core::DimError`] when `q` has the wrong length.
+pub fn singularity_value(sys: &dyn ConstraintSystem, q: &[f64]) -> Result<f64, awr_core::DimError> {
+    let (mu, _) = evaluate(sys, q, false)?;
+    let value = mu.iter().copied().fold(f64::INFINITY, f64::min);
+    Ok(if value.is_finite() { value } else { 0.0 })
+}
+
 /// Every group's `μ_g` and, when `with_gradient`, the least one's gradient.
 fn evaluate(
     sys: &dyn ConstraintSystem,

@@ -5,6 +5,7 @@
 
 mod drive;
 mod measurement;
+mod payload;
 mod rover;
 mod swedish;
 
