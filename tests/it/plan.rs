@@ -84,7 +84,8 @@ fn a_bad_planning_scenario_names_its_keys_and_lines() {
     let text = std::fs::read_to_string("scenarios/doorway.yaml")
         .unwrap()
         .replace("clearance: 0.03", "clearance: -1")
-        .replace("speed: 0.3 ", "speed: .nan ");
+        .replace("speed: 0.3 ", "speed: .nan ")
+        .replace("plan:\n", "plan:\n  singularity: 2.0\n");
     std::fs::write(&bad, text).unwrap();
     let r = awr(&[
         "plan",
@@ -101,6 +102,11 @@ fn a_bad_planning_scenario_names_its_keys_and_lines() {
         r.stderr
     );
     assert!(r.stderr.contains("path.speed must be"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("plan.singularity must be in [0, 1)"),
+        "{}",
+        r.stderr
+    );
     assert!(r.stderr.contains("bad.yaml:"), "{}", r.stderr);
 }
 

@@ -201,8 +201,8 @@ impl<'a> Context<'a> {
     /// travel of posture `eta`, its wheels aligned ([`crate::aligned`]); `None` without
     /// the bound.
     pub fn aligned_singularity(&self, eta: &[f64]) -> Option<f64> {
-        let c = self.candidate(eta);
-        c.mu.iter().copied().reduce(f64::min)
+        self.model
+            .and_then(|_| self.candidate(eta).mu.iter().copied().reduce(f64::min))
     }
 
     fn candidate(&self, eta: &[f64]) -> Candidate {
