@@ -1,7 +1,7 @@
 //! awr-physics: a rigid-body plant for awr-sim on rapier3d (f64). The robot description
 //! (awr-model) becomes one reduced-coordinate multibody — the chassis a free root, every
-//! joint of the tree a multibody joint (revolute, prismatic or fixed; a Swedish wheel a
-//! sphere on a spherical joint, [`swedish`]; joints on no branch held fixed) with the
+//! joint of the tree a multibody joint (revolute, prismatic or fixed; joints on no branch
+//! held fixed; a Swedish wheel a free sphere on a spherical impulse joint, [`swedish`]) with the
 //! description's inertias — on a ground plane with Coulomb friction, so the wheels *can*
 //! slip. Each
 //! actuated joint has a torque-limited velocity drive: the simulator's PI loop gives the
@@ -117,14 +117,13 @@ impl Default for PhysicsOptions {
 }
 
 /// Solver iterations per physics step for a robot with Swedish wheels (the other robots'
-/// default is 3; see [`swedish`]). Each is a TGS substep that recomputes the multibody's
-/// mass matrix, and that update is most of the plant's cost, so the rollers' accuracy is
-/// bought here: on `robots/mecanum.yaml`'s default lap (Scheme I, after the transient)
-/// 24 iterations of one 1 ms step gave the physical slip RMS 6.8·10⁻⁴ m/s and path RMS
-/// 0.117 mm, as 4 steps of 16 did (6.3·10⁻⁴ m/s, 0.116 mm), 16 gave 1.2·10⁻³ m/s, 8
-/// 1.7·10⁻² m/s; driven open loop sideways while turning (the validation test) a roller
-/// slid at 2.1 mm/s with 24, 1.3 mm/s with 32 (bound 2 mm/s): 32 mass-matrix updates per
-/// control step instead of 64.
+/// default is 3; see [`swedish`]). Each is a short TGS substep. The spheres are free bodies
+/// on impulse joints, out of the multibody, so an iteration no longer recomputes a
+/// multibody mass matrix for them (with the spheres as multibody links that update was 64 %
+/// of the mecanum's time). On `robots/mecanum.yaml`'s default lap (Scheme I, after the
+/// transient, [`SWEDISH_CONTACT_HZ`]) 32 iterations gave path RMS 0.016 mm and physical slip
+/// RMS 6.9·10⁻⁴ m/s; at 600 Hz contacts 16 iterations 0.17 mm and 2.0·10⁻³ m/s, 8
+/// 0.71 mm and 8.3·10⁻³ m/s.
 pub const SWEDISH_SOLVER_ITERATIONS: usize = 32;
 
 /// Physics steps per control step at least, for a robot with Swedish wheels (as for the
@@ -132,6 +131,14 @@ pub const SWEDISH_SOLVER_ITERATIONS: usize = 32;
 /// the same number of solver iterations inside one: 2 steps of 8 iterations gave the
 /// mecanum lap a slip RMS of 3.1·10⁻³ m/s, 1 step of 16 1.2·10⁻³ m/s.
 pub const SWEDISH_SUBSTEPS: usize = 1;
+
+/// The natural frequency (Hz) of the contacts of a robot with Swedish wheels (rapier's
+/// default: 30 Hz, 60 Hz against a fixed body; see [`swedish`]). The contact's softness acts
+/// on the sphere's own mass, so the default let the spheres sink ~5 mm under the chassis and
+/// roll on a smaller radius. On the mecanum lap (32 iterations): path RMS 0.42 mm at 300 Hz,
+/// 0.098 at 600, 0.034 at 1000, 0.016 at 2000, 0.015 at 4000; slip RMS 2.0·10⁻³, 7.4·10⁻⁴,
+/// 4.0·10⁻⁴, 6.9·10⁻⁴, 2.2·10⁻³ m/s; at the default 12 mm and 4.9·10⁻² m/s.
+pub const SWEDISH_CONTACT_HZ: f64 = 2000.0;
 
 /// Mass given to a link the description gives no inertial (a massless D-H frame): 1 g, a
 /// 1 cm sphere's inertia, so no body of the multibody is massless.
@@ -148,6 +155,17 @@ const ROBOT_GROUPS: InteractionGroups =
 /// The ground's collision groups: it touches the robot's colliders.
 const GROUND_GROUPS: InteractionGroups =
     InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+
+/// A column's joint in the engine: a link of the robot's multibody, or (a Swedish wheel's
+/// sphere, [`swedish`]) an impulse joint between two free bodies, the carrier and the sphere.
+#[derive(Clone, Copy)]
+enum ColumnJoint {
+    Multibody(MultibodyJointHandle),
+    Impulse {
+        joint: ImpulseJointHandle,
+        parent: RigidBodyHandle,
+    },
+}
 
 struct WheelInfo {
     body: RigidBodyHandle,
@@ -178,8 +196,9 @@ pub struct RapierPlant {
     chassis: RigidBodyHandle,
     /// Per model column: the child body of the joint (its multibody joint handle).
     columns: Vec<RigidBodyHandle>,
-    /// Per column: the multibody joint (its motor is the implicit drive).
-    joints: Vec<MultibodyJointHandle>,
+    /// Per column: the joint (its motor is the implicit drive): a multibody joint, or a
+    /// Swedish wheel's impulse joint ([`swedish`]).
+    joints: Vec<ColumnJoint>,
     /// Per column: prismatic (else revolute).
     prismatic: Vec<bool>,
     actuated: Vec<bool>,
@@ -602,6 +621,17 @@ impl RapierPlant {
         &self.kd
     }
 
+    /// The degrees of freedom of the robot's reduced-coordinate multibody (0 when it has
+    /// none: a robot whose joints are all Swedish wheels is free bodies on impulse joints,
+    /// [`swedish`]).
+    pub fn multibody_dofs(&self) -> usize {
+        self.world
+            .multibody_joints
+            .multibodies()
+            .map(|mb| mb.ndofs())
+            .sum()
+    }
+
     /// The effort limits used (per column).
     pub fn efforts(&self) -> &[f64] {
         &self.effort
@@ -685,7 +715,7 @@ impl RapierPlant {
 
     /// A Swedish wheel's sphere rotation relative to its carrier (the joint's parent).
     fn swedish_rotation(&self, col: usize) -> Rotation {
-        let (_, child, parent) = self.column_bodies(col);
+        let (child, parent) = self.swedish_bodies(col);
         let (c, p) = (&self.world.bodies[child], &self.world.bodies[parent]);
         p.position().rotation.inverse() * c.position().rotation
     }
@@ -718,13 +748,20 @@ impl RapierPlant {
         }
     }
 
-    /// The joint description of a column inside the multibody (motor settings).
+    /// The joint description of a column (motor settings).
     fn joint_data_mut(&mut self, col: usize) -> Result<&mut GenericJoint, SimError> {
         let missing = || SimError::Plant("the robot's multibody is incomplete".into());
+        let handle = match self.joints[col] {
+            ColumnJoint::Multibody(h) => h,
+            ColumnJoint::Impulse { joint, .. } => {
+                let j = self.world.impulse_joints.get_mut(joint, false);
+                return Ok(&mut j.ok_or_else(missing)?.data);
+            }
+        };
         let (mb, id) = self
             .world
             .multibody_joints
-            .get_mut(self.joints[col])
+            .get_mut(handle)
             .ok_or_else(missing)?;
         Ok(&mut mb.link_mut(id).ok_or_else(missing)?.joint.data)
     }
@@ -755,6 +792,14 @@ impl RapierPlant {
         (link, child, parent)
     }
 
+    /// A Swedish wheel column's sphere and carrier bodies (its impulse joint's).
+    fn swedish_bodies(&self, col: usize) -> (RigidBodyHandle, RigidBodyHandle) {
+        match self.joints[col] {
+            ColumnJoint::Impulse { parent, .. } => (self.columns[col], parent),
+            ColumnJoint::Multibody(_) => unreachable!("a Swedish wheel has an impulse joint"),
+        }
+    }
+
     fn link_of(&self, body: RigidBodyHandle) -> (&Multibody, usize) {
         let id = self.world.multibody_joints.rigid_body_link(body).copied();
         let id = id.expect("every movable joint is a multibody link");
@@ -769,14 +814,15 @@ impl RapierPlant {
     /// The joint value (the multibody coordinate) and rate (from the bodies: the child's
     /// velocity relative to the parent along the joint axis).
     fn joint_state(&self, col: usize) -> (f64, f64) {
-        let (link, child, parent) = self.column_bodies(col);
         if let Some(sw) = &self.swedish[col] {
-            // From the multibody's coordinates: the bodies' velocities lag them by a substep
-            // (rapier refreshes them at the start of the next step).
-            let k = link.assembly_id();
-            let g = self.link_of(child).0.generalized_velocity();
-            return (sw.angle, sw.rate(&g.as_slice()[k..k + 3]));
+            // The sphere's angular velocity relative to its carrier, in the joint's frame.
+            let (child, parent) = self.swedish_bodies(col);
+            let (c, p) = (&self.world.bodies[child], &self.world.bodies[parent]);
+            let f1 = p.position().rotation * sw.frame1.rotation;
+            let w = f1.inverse() * (c.angvel() - p.angvel());
+            return (sw.angle, sw.rate(&[w.x, w.y, w.z]));
         }
+        let (link, child, parent) = self.column_bodies(col);
         let (c, p) = (&self.world.bodies[child], &self.world.bodies[parent]);
         let frame2 = link.joint().data.local_frame2;
         let jf = c.position() * frame2;
@@ -1047,23 +1093,25 @@ impl RapierPlant {
             rb.set_vels(RigidBodyVelocity::zero(), true);
         }
         // Multibody coordinates: the root from the chassis body, the joints displaced from
-        // their current coordinates to `q`.
-        let id = *self
+        // their current coordinates to `q` (a robot whose joints are all Swedish wheels has
+        // no multibody: its chassis is a free body).
+        if let Some(id) = self
             .world
             .multibody_joints
             .rigid_body_link(self.chassis)
-            .ok_or_else(|| SimError::Plant("the robot's multibody is incomplete".into()))?;
-        let mut disp = Vec::new();
-        let cols: Vec<(usize, usize)> = self
-            .columns
-            .iter()
-            .map(|b| {
-                let l = self.world.multibody_joints.rigid_body_link(*b).copied();
-                l.map_or(usize::MAX, |l| l.id)
-            })
-            .enumerate()
-            .collect();
+            .copied()
         {
+            let mut disp = Vec::new();
+            // The multibody's columns (a Swedish wheel's sphere is not a link).
+            let cols: Vec<(usize, usize)> = self
+                .columns
+                .iter()
+                .enumerate()
+                .filter_map(|(c, b)| {
+                    let l = self.world.multibody_joints.rigid_body_link(*b).copied();
+                    l.filter(|_| self.swedish[c].is_none()).map(|l| (c, l.id))
+                })
+                .collect();
             let mb = self
                 .world
                 .multibody_joints
@@ -1076,12 +1124,6 @@ impl RapierPlant {
                 let link = mb
                     .link(lid)
                     .ok_or_else(|| SimError::Plant("the robot's multibody is incomplete".into()))?;
-                if let Some(sw) = self.swedish[c].as_mut() {
-                    let d = sw.displacement_to(link.joint().joint_rot(), q[c]);
-                    disp[link.assembly_id()..link.assembly_id() + 3].copy_from_slice(&d);
-                    sw.angle = q[c];
-                    continue;
-                }
                 let k = if self.prismatic[c] { 0 } else { 3 };
                 disp[link.assembly_id()] = q[c] - link.joint().coords()[k];
             }
@@ -1094,20 +1136,30 @@ impl RapierPlant {
                     .link(lid)
                     .ok_or_else(|| SimError::Plant("the robot's multibody is incomplete".into()))?;
                 let k = link.assembly_id();
-                if !self.actuated[c] {
-                    continue;
-                }
-                match &self.swedish[c] {
-                    Some(sw) => {
-                        mb.armature_mut()[k + swedish::DRIVE_DOF] =
-                            sw.armature(self.options.armature);
-                    }
-                    None => mb.armature_mut()[k] = self.options.armature,
+                if self.actuated[c] {
+                    mb.armature_mut()[k] = self.options.armature;
                 }
             }
             mb.generalized_velocity_mut().fill(0.0);
             mb.forward_kinematics(&self.world.bodies, true);
             mb.update_rigid_bodies(&mut self.world.bodies, true);
+        }
+        // Each Swedish wheel's sphere at its wheel angle about the axle (no roller turn),
+        // from its carrier's pose, at rest.
+        for (c, &qc) in q.iter().enumerate().take(self.columns.len()) {
+            let Some(sw) = self.swedish[c].as_ref() else {
+                continue;
+            };
+            let (child, parent) = self.swedish_bodies(c);
+            let turn = Pose::from_rotation(Rotation::from_axis_angle(sw.axle, qc));
+            let pose =
+                self.world.bodies[parent].position() * sw.frame1 * turn * sw.frame2.inverse();
+            let rb = &mut self.world.bodies[child];
+            rb.set_position(pose, true);
+            rb.set_vels(RigidBodyVelocity::zero(), true);
+            if let Some(sw) = self.swedish[c].as_mut() {
+                sw.angle = qc;
+            }
         }
         // Drive gains from each joint's inertia at this configuration: the subtree beyond
         // it, about its axis, the other joints held (the composite-rigid-body diagonal).
@@ -1197,14 +1249,15 @@ impl RapierPlant {
                 let (_, v) = self.joint_state(c);
                 let tau = (self.kd[c] * (u[c] - v)).clamp(-self.effort[c], self.effort[c]);
                 sum[c] += tau;
-                let (link, child, parent) = self.column_bodies(c);
-                let frame2 = link.joint().data.local_frame2;
                 if let Some(sw) = &self.swedish[c] {
+                    let (child, parent) = self.swedish_bodies(c);
                     let t = sw.torque(self.world.bodies[parent].position(), tau);
                     self.world.bodies[child].add_torque(t, true);
                     self.world.bodies[parent].add_torque(-t, true);
                     continue;
                 }
+                let (link, child, parent) = self.column_bodies(c);
+                let frame2 = link.joint().data.local_frame2;
                 // The joint axis in the world: the child's joint frame x axis.
                 let child_pose = *self.world.bodies[child].position();
                 let axis = (child_pose * frame2).rotation * Vector::X;
@@ -1325,6 +1378,19 @@ fn new_world(options: &PhysicsOptions, any_swedish: bool) -> PhysicsWorld {
         world.integration_parameters.num_solver_iterations =
             options.solver_iterations.max(SWEDISH_SOLVER_ITERATIONS);
         world.integration_parameters.num_internal_pgs_iterations = 1;
+        // The spheres are free bodies on impulse joints ([`swedish`]): a contact's
+        // softness acts on its own effective mass, the sphere's, not the share of the
+        // chassis a multibody link carried, so at rapier's default (60 Hz against the
+        // fixed ground) the spheres sank ~5 mm under the chassis and rolled on a smaller
+        // radius (every wheel slipping 4.9e-2 m/s, path RMS 12 mm on the mecanum lap).
+        world
+            .integration_parameters
+            .static_contact_softness
+            .natural_frequency = SWEDISH_CONTACT_HZ;
+        world
+            .integration_parameters
+            .contact_softness
+            .natural_frequency = SWEDISH_CONTACT_HZ;
     }
     world
 }
@@ -1353,13 +1419,26 @@ fn link_masses(
                 let post_inv = pose_of(&awr_model::elementary_frame_of(&j.post, &value)).inverse();
                 let axle = post_inv.rotation * vec3(j.axis);
                 let centre = post_inv.transform_point(vec3(j.axis) * w.axle_offset);
-                Some(swedish::sphere_mass(l, centre, axle).unwrap_or_else(|| {
+                let mp = swedish::sphere_mass(l, centre, axle).unwrap_or_else(|| {
                     swedish::default_sphere_mass(
                         centre,
                         robot.value(&w.radius),
                         wheel_width(robot, w),
                     )
-                }))
+                });
+                // The drive's rotor inertia, on the sphere about every axis ([`swedish`]:
+                // its impulse joint has no coordinate to carry it).
+                let sw = swedish_of[w.joint].as_ref().expect("a Swedish wheel");
+                let rotor = if j.actuated {
+                    sw.armature(options.armature)
+                } else {
+                    0.0
+                };
+                Some(MassProperties::new(
+                    mp.local_com,
+                    mp.mass(),
+                    mp.principal_inertia() + Vector::splat(rotor),
+                ))
             }
             Some(inr) if inr.mass > 0.0 => {
                 let [ixx, ixy, ixz, iyy, iyz, izz] = inr.inertia;
@@ -1427,8 +1506,9 @@ fn root_anchor(
     anchor
 }
 
-/// The multibody joints, inserted in tree order; `None` for a joint merged into its
-/// parent's body (or not connected to the chassis).
+/// The multibody joints, inserted in tree order, and the Swedish wheels' impulse joints
+/// ([`swedish`]); `None` for a joint merged into its parent's body (or not connected to the
+/// chassis).
 fn insert_joints(
     world: &mut PhysicsWorld,
     robot: &Robot,
@@ -1436,7 +1516,7 @@ fn insert_joints(
     links: &[RigidBodyHandle],
     swedish_of: &[Option<swedish::SwedishJoint>],
     assembled: &[usize],
-) -> Result<Vec<Option<MultibodyJointHandle>>, Diagnostic> {
+) -> Result<Vec<Option<ColumnJoint>>, Diagnostic> {
     let file = robot.file.as_str();
     let value = |v: &awr_model::Value| robot.value(v);
     // Joints in tree order: a parent before its children (multibody insertion needs the
@@ -1459,9 +1539,17 @@ fn insert_joints(
             }
             let origin = pose_of(&awr_model::elementary_frame_of(&j.origin, &value));
             let post = pose_of(&awr_model::elementary_frame_of(&j.post, &value));
-            let joint = if let Some(sw) = &swedish_of[ji] {
-                sw.joint()
-            } else {
+            if let Some(sw) = &swedish_of[ji] {
+                // Out of the multibody: an impulse joint, solved without the multibody's
+                // mass matrix ([`swedish`]).
+                let (parent, child) = (links[j.parent], links[j.child]);
+                let joint = world.insert_impulse_joint(parent, child, sw.joint());
+                handle_of[ji] = Some(ColumnJoint::Impulse { joint, parent });
+                placed[j.child] = true;
+                progress = true;
+                continue;
+            }
+            let joint = {
                 let align = Pose::from_rotation(x_to(vec3(j.axis)));
                 // A movable joint on no branch (an arm, a torso lift, a sensor mount) has no
                 // column in the model and no command: it is held at its reference value
@@ -1512,7 +1600,7 @@ fn insert_joints(
                         "closes a loop: the rapier plant needs a tree of joints",
                     )
                 })?;
-            handle_of[ji] = Some(h);
+            handle_of[ji] = Some(ColumnJoint::Multibody(h));
             placed[j.child] = true;
             progress = true;
         }

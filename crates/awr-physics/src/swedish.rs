@@ -9,9 +9,9 @@
 //!
 //! The model here: the wheel link is a rigid **sphere** of the wheel's radius at the wheel
 //! centre (the envelope of the rollers at the contact), joined to the wheel joint's parent
-//! (the non-spinning carrier) by a **spherical** multibody joint. Its relative angular
-//! velocity `ω_rel = ω − ω_carrier` is free in all three directions; rapier's generalized
-//! velocities of a spherical joint are `ω_rel` in the parent's joint frame (`local_frame1`),
+//! (the non-spinning carrier) by a **spherical** joint. Its relative angular velocity
+//! `ω_rel = ω − ω_carrier` is free in all three directions; it is read in the parent's
+//! joint frame (`local_frame1`, where rapier's joint motor axes lie),
 //! and that frame is chosen here as `[a, n, c_z]` with `n = c_z × a`, fixed on the carrier
 //! (the roller in contact always has its axis at α in the carrier's ground plane, whichever
 //! roller it is). The contact velocity of a point contact depends only on the horizontal
@@ -31,9 +31,25 @@
 //! equal to the wheel's inertia about its axle (the sphere tumbles with the rollers, so an
 //! anisotropic tensor would rotate with it); the rollers' own spin inertia is thus
 //! over-estimated (the whole wheel's), which matters only while the roller rates change.
-//! The drive's reflected rotor inertia (the armature) sits on the `n` coordinate only,
-//! scaled to the wheel angle: `J / (w · n)²`. α = ±π/2 (rollers along the axle) cannot be
-//! driven and is refused.
+//! The drive's reflected rotor inertia (the armature `J`, scaled to the wheel angle:
+//! `J / (w · n)²`) is added to the sphere's isotropic inertia, so the rollers' and the
+//! vertical spin's inertia are over-estimated by it too (turning at ω while the roller turns
+//! at `ρ̇`, the drive supplies `J ρ̇ ω / (w · n)²` more about `n`). α = ±π/2 (rollers along
+//! the axle) cannot be driven and is refused.
+//!
+//! The joint is an **impulse joint** between two free bodies, not a link of the robot's
+//! reduced-coordinate multibody: rapier recomputes a multibody's mass matrix and its LU
+//! factorisation at every solver iteration (a TGS substep), and with the spheres as four
+//! 3-dof links of the mecanum base's multibody that was 64 % of its run time; as impulse
+//! joints the four spheres cost the solver a few rows each (the mecanum's default run ran
+//! 7× faster). A multibody joint carried the armature on its `n` coordinate alone; an
+//! impulse joint has no coordinate for it, hence the isotropic rotor above (without any
+//! rotor inertia the drive had no lag, and the PI loops designed for the drive's time
+//! constant oscillated wheel rates between +18 and −10 rad/s from one step to the next;
+//! an anisotropic inertia about `n` turned the run unstable). The contacts of a robot with
+//! Swedish wheels are stiffer than rapier's default ([`crate::SWEDISH_CONTACT_HZ`]): their
+//! softness acts on the light sphere, not on the share of the chassis a multibody link
+//! carried, and at the default the spheres sank ~5 mm and rolled on a smaller radius.
 
 use awr_model::{Frame, Robot};
 use rapier3d_f64::prelude::*;
@@ -113,7 +129,7 @@ impl SwedishJoint {
         })
     }
 
-    /// The multibody joint: a spherical joint between the frames.
+    /// The impulse joint: a spherical joint between the frames.
     pub(crate) fn joint(&self) -> GenericJoint {
         GenericJointBuilder::new(JointAxesMask::LOCKED_SPHERICAL_AXES)
             .local_frame1(self.frame1)
@@ -136,14 +152,6 @@ impl SwedishJoint {
     /// The torque on the sphere of a wheel torque `tau` (the carrier takes its opposite).
     pub(crate) fn torque(&self, carrier: &Pose, tau: f64) -> Vector {
         self.drive_axis(carrier) * (tau * self.scale)
-    }
-
-    /// The displacement of the joint's three coordinates that puts the sphere at wheel
-    /// angle `q` about the axle (no roller turn), from its rotation `current`.
-    pub(crate) fn displacement_to(&self, current: Rotation, q: f64) -> [f64; 3] {
-        let target = Rotation::from_axis_angle(self.axle, q);
-        let d = (target * current.inverse()).to_scaled_axis();
-        [d.x, d.y, d.z]
     }
 
     /// The armature on the drive coordinate for a rotor inertia `j` reflected to the wheel.

@@ -67,10 +67,15 @@ fn a_mecanum_base_moves_with_the_kinematic_models_twist() {
             measured[2],
             v[2]
         );
-        // The wheels turn at the commanded rates (the drives keep up).
+        // The wheels turn at the commanded rates (the drives keep up). Turning while
+        // translating, a drive also turns its sphere's rotor inertia, which the plant puts
+        // on the sphere about every axis: the roller's spin about `a` turning with the
+        // chassis at ω needs `J ρ̇ ω` about `n` from the drive (wheel 2 lagged 0.033 rad/s
+        // at 0.5 rad/s, the others less; 3 % with the rotor on the drive coordinate only).
         for (c, (&w, &cmd)) in rates.iter().zip(&u).enumerate() {
+            eprintln!("  wheel {c}: {w} against {cmd}");
             assert!(
-                (w - cmd).abs() < 0.03 * cmd.abs().max(1.0),
+                (w - cmd).abs() < 0.05 * cmd.abs().max(1.0),
                 "wheel {c}: {w} against {cmd}"
             );
         }
@@ -147,11 +152,24 @@ fn the_mecanum_base_tracks_its_default_scenario_on_rapier() {
 }
 
 #[test]
+fn swedish_wheels_are_free_bodies_on_impulse_joints_out_of_the_multibody() {
+    // The mecanum's four spheres on impulse joints and its chassis a free body: no
+    // multibody whose mass matrix every solver iteration would recompute (with the spheres
+    // as spherical multibody links it had 6 + 4 × 3 = 18 degrees of freedom).
+    let mecanum =
+        RapierPlant::new(&robot("robots/mecanum.yaml"), &PhysicsOptions::default()).unwrap();
+    assert_eq!(mecanum.multibody_dofs(), 0);
+    // Conventional wheels stay multibody joints: the diff drive's root and two wheels.
+    let diff =
+        RapierPlant::new(&robot("robots/diffdrive.urdf"), &PhysicsOptions::default()).unwrap();
+    assert!(diff.multibody_dofs() >= 8, "{}", diff.multibody_dofs());
+}
+
+#[test]
 fn swedish_wheels_run_one_physics_step_of_many_solver_iterations() {
-    // The rollers' accuracy comes from short TGS substeps inside one physics step (each
-    // recomputes the multibody's mass matrix, the plant's main cost), not from more world
-    // steps: 1 step of 32 iterations, one Gauss–Seidel sweep each, friction in the biased
-    // pass; the other robots keep the defaults.
+    // The rollers' accuracy comes from short TGS substeps inside one physics step, not
+    // from more world steps: 1 step of 32 iterations, one Gauss–Seidel sweep each, friction
+    // in the biased pass; the other robots keep the defaults.
     let mecanum =
         RapierPlant::new(&robot("robots/mecanum.yaml"), &PhysicsOptions::default()).unwrap();
     let o = mecanum.options();
