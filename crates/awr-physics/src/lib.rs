@@ -1009,6 +1009,10 @@ impl Plant for RapierPlant {
     fn efforts(&self) -> &[f64] {
         &self.effort
     }
+
+    fn drive_gains(&self) -> &[f64] {
+        &self.kd
+    }
 }
 
 impl RapierPlant {

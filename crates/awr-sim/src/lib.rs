@@ -10,6 +10,7 @@
 //! (also of two plants overlaid); [`sweep`] the parameter sweeps' table and figure.
 #![warn(missing_docs)]
 
+pub mod allocation;
 mod defaults;
 mod drive;
 pub mod follow;
@@ -34,8 +35,8 @@ pub use follow::Follow;
 pub use geometry::{Geometry, convex_hull, polygon_sides};
 pub use plant::{KinematicPlant, Measurement, Plant, PlantState, StageLaw, joint_motion};
 pub use scenario::{
-    Actuator, ActuatorModel, Feedback, Gains, HeadingMode, Integrate, LIMITS, Limits, PAPER_CIRCLE,
-    Physics, PlantChoice, Scenario,
+    Actuator, ActuatorModel, Allocation, Feedback, Gains, HeadingMode, Integrate, LIMITS, Limits,
+    PAPER_CIRCLE, Physics, PlantChoice, Scenario,
 };
 pub use sim::{
     LIMIT_REACHED, LimitHit, Reference, Run, Sample, SimError, Summary, body_motion, odometry_step,

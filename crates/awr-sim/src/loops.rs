@@ -41,6 +41,30 @@ pub fn fighting_directions(
     sys: &dyn ConstraintSystem,
     q: &[f64],
 ) -> Result<DMatrix<f64>, SimError> {
+    fighting_rows(sys, q, |m_max, _| 1e-9 * m_max.max(1e-300))
+}
+
+/// [`fighting_directions`] whose singular value in `M` is above `relative` times the
+/// largest column norm of `Q` (the fastest a unit rate of one joint moves a contact): the
+/// directions in which the contacts would slide at least that much. The others are allowed,
+/// or nearly: the effort allocation uses 0.1, so that a configuration a little off a
+/// consistent one (steering angles lagging their commands) still allows the motion it is
+/// close to, and a robot with no fighting direction (`M` zero up to rounding) has none.
+pub fn fighting_directions_above(
+    sys: &dyn ConstraintSystem,
+    q: &[f64],
+    relative: f64,
+) -> Result<DMatrix<f64>, SimError> {
+    fighting_rows(sys, q, |_, q_max| relative * q_max)
+}
+
+/// The fighting directions whose singular value in `M` is above `tol(σ_max(M), the largest
+/// column norm of Q)`.
+fn fighting_rows(
+    sys: &dyn ConstraintSystem,
+    q: &[f64],
+    tol: impl Fn(f64, f64) -> f64,
+) -> Result<DMatrix<f64>, SimError> {
     let d = sys.dims();
     let (mut p, mut qm) = (vec![0.0; d.rows * d.body], vec![0.0; d.rows * d.joints]);
     sys.eval_into(q, &[], &mut p, &mut qm)?;
@@ -51,13 +75,14 @@ pub fn fighting_directions(
     let pinv = svd_p
         .pseudo_inverse(tol_p)
         .map_err(|e| SimError::Plant(format!("pseudo-inverse of P: {e}")))?;
+    let q_max = qm.column_iter().map(|c| c.norm()).fold(0.0, f64::max);
     let m = (DMatrix::identity(d.rows, d.rows) - &p * pinv) * qm;
     let svd = m.svd(false, true);
     let vt = svd
         .v_t
         .as_ref()
         .ok_or_else(|| SimError::Plant("SVD without V".into()))?;
-    let tol = 1e-9 * svd.singular_values.max().max(1e-300);
+    let tol = tol(svd.singular_values.max(), q_max);
     let rows: Vec<usize> = (0..svd.singular_values.len())
         .filter(|&i| svd.singular_values[i] > tol)
         .collect();
@@ -88,6 +113,18 @@ impl DriveLoops {
                 .collect(),
             allowed: a.integrate == Integrate::Allowed,
             effort_hold: a.effort_anti_windup,
+        }
+    }
+
+    /// Write a change `du` of the drive inputs made after [`Self::step`] (the effort
+    /// allocation's, [`crate::allocation`]) back into the integrals, `∫e += du / K_i`, so the
+    /// next step starts from the inputs that were applied (a loop without integral gain
+    /// keeps its state).
+    pub fn absorb(&mut self, du: &[f64]) {
+        for (pi, d) in self.pis.iter_mut().zip(du) {
+            if pi.ki > 0.0 {
+                pi.integral += d / pi.ki;
+            }
         }
     }
 

@@ -53,6 +53,12 @@ pub trait Plant {
     fn efforts(&self) -> &[f64] {
         &[]
     }
+    /// The drives' gains `K_d` of their law `τ = K_d (u − q̇)` (N·m·s per joint, 0 for a
+    /// joint without a drive), empty on a plant without torques (the effort allocation
+    /// predicts the torques with them).
+    fn drive_gains(&self) -> &[f64] {
+        &[]
+    }
     /// Advance one control step `dt` from time `t` with the drive input `u` held (the PI
     /// loops' output: the rate each drive is asked for). `law` gives the controller's
     /// command at an intermediate state and time (used by the kinematic plant with ideal

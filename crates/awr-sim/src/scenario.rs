@@ -139,6 +139,22 @@ pub struct Actuator {
     /// default off).
     #[serde(default)]
     pub effort_anti_windup: bool,
+    /// How the drives' commands are shared out among the drives that move the same joints
+    /// through the contacts (physical plants; `crate::allocation`).
+    #[serde(default)]
+    pub allocation: Allocation,
+}
+
+/// How the drive inputs are allocated among actuation-redundant drives (`actuator.allocation`).
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Allocation {
+    /// As the PI loops give them.
+    #[default]
+    None,
+    /// At every step the internal (fighting) torque that minimises the drives' shares of
+    /// their effort limits is added (`crate::allocation`).
+    Effort,
 }
 
 /// Which part of the rate error `e = q̇_cmd − q̇` the drives' PI loops integrate.

@@ -718,7 +718,22 @@ pub fn simulate_with(
             ActuatorModel::Ideal => cmd.clone(),
             ActuatorModel::FirstOrder => {
                 let torque = samples.last().map_or(&[][..], |x: &Sample| &x.torque);
-                loops.step(plant, &s.q, &cmd, &s.v, torque, plant_.efforts(), sc.dt)?
+                let mut u = loops.step(plant, &s.q, &cmd, &s.v, torque, plant_.efforts(), sc.dt)?;
+                if sc.actuator.allocation != crate::scenario::Allocation::None {
+                    crate::allocation::apply(
+                        &mut loops,
+                        plant,
+                        sc.actuator.allocation,
+                        &s.q,
+                        &cmd,
+                        &s.v,
+                        plant_.drive_gains(),
+                        plant_.efforts(),
+                        st.rate_limits,
+                        &mut u,
+                    )?;
+                }
+                u
             }
         };
         let mut stage = |state: &PlantState, tt: f64| -> Result<Vec<f64>, SimError> {
