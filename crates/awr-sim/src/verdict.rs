@@ -187,11 +187,54 @@ pub struct Verdict {
     /// The run `awr simulate` picks as its default: the first family, in the order run,
     /// that tracks with no joint at a position limit.
     pub default: bool,
+    /// The drives whose torque sat at their effort limit (98 % of it or more) after the
+    /// transient, whether the run tracks or not (physical plants; summary.json's
+    /// `effort_limited`, left out when empty).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub effort_limited: Vec<EffortLimited>,
+}
+
+/// A drive whose torque sat at its effort limit after the transient.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct EffortLimited {
+    /// The joint.
+    pub joint: String,
+    /// The fraction of the samples after the transient with the torque at 98 % of the
+    /// effort limit or more.
+    pub share: f64,
+    /// The effort limit (N·m, or N).
+    pub effort: f64,
+}
+
+impl fmt::Display for EffortLimited {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} {:.1} % of the time (limit {})",
+            self.joint,
+            self.share * 100.0,
+            self.effort
+        )
+    }
 }
 
 impl Verdict {
     /// `tracks`, or `does not track: <causes>; <missed targets>`.
     pub fn describe(&self) -> String {
+        let limited = if self.effort_limited.is_empty() {
+            String::new()
+        } else {
+            let d: Vec<String> = self.effort_limited.iter().map(|e| e.to_string()).collect();
+            format!(
+                "; drives at their effort limit after the transient: {}",
+                d.join(", ")
+            )
+        };
+        format!("{}{limited}", self.describe_tracking())
+    }
+
+    /// [`Self::describe`] without the drives at their effort limit.
+    fn describe_tracking(&self) -> String {
         if self.tracks {
             return "tracks".into();
         }
@@ -244,6 +287,7 @@ pub fn judge(run: &Run, transient: f64, targets: &Targets, efforts: &[f64]) -> V
         missed.push(format!("slip RMS {:.2e} m/s > {s:.2e} m/s", m.slip_rms_mps));
     }
     let tracks = missed.is_empty();
+    let effort_limited = effort_limited(run, transient, efforts);
     let mut causes = Vec::new();
     if !tracks {
         let mut seen: Vec<&str> = Vec::new();
@@ -301,7 +345,39 @@ pub fn judge(run: &Run, transient: f64, targets: &Targets, efforts: &[f64]) -> V
         causes,
         targets: *targets,
         default: false,
+        effort_limited,
     }
+}
+
+/// The drives whose torque was at [`EFFORT_REACHED`] of their effort limit or more in some
+/// sample after `transient`, with the share of those samples.
+fn effort_limited(run: &Run, transient: f64, efforts: &[f64]) -> Vec<EffortLimited> {
+    let after: Vec<_> = run
+        .samples
+        .iter()
+        .filter(|s| s.t >= transient - 1e-12)
+        .collect();
+    let n = after.len().max(1) as f64;
+    efforts
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.is_finite() && **e > 0.0)
+        .filter_map(|(j, &effort)| {
+            let at = after
+                .iter()
+                .filter(|s| {
+                    s.torque
+                        .get(j)
+                        .is_some_and(|t| t.abs() >= EFFORT_REACHED * effort)
+                })
+                .count();
+            (at > 0).then(|| EffortLimited {
+                joint: run.joint_names.get(j).cloned().unwrap_or_default(),
+                share: at as f64 / n,
+                effort,
+            })
+        })
+        .collect()
 }
 
 /// Judge every run (see [`judge`]) and mark the default: the first run that tracks with no

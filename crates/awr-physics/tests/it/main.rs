@@ -3,6 +3,7 @@
 //! deterministic, the measured rates and slip are finite differences of the poses) and the
 //! plant under the controller loop.
 
+mod allocation;
 mod drive;
 mod measurement;
 mod rover;
