@@ -4,7 +4,7 @@
 //! transient when the casters are steered by their wheels' differential; the verdict names the drives
 //! at their limit and the share of the time.
 
-use super::{robot, run_on};
+use super::run_on;
 use awr_physics::{PhysicsOptions, RapierPlant};
 use awr_sim::Allocation;
 use awr_sim::verdict::{Targets, judge};
