@@ -1169,6 +1169,10 @@ impl Plant for RapierPlant {
     fn efforts(&self) -> &[f64] {
         &self.effort
     }
+
+    fn drive_gains(&self) -> &[f64] {
+        &self.kd
+    }
 }
 
 impl RapierPlant {
