@@ -31,11 +31,17 @@ fn main() {
             .file_name()
             .map(|f| f.to_string_lossy().into_owned())
             .unwrap_or_default();
+        let rover = if g.has_spatial_rover() {
+            format!("Some(|| Box::new({m}::{ty}::default()))")
+        } else {
+            "None".to_string()
+        };
         let _ = writeln!(
             entries,
             "    Builtin {{ module: \"{m}\", source: {m}::SOURCE, name: {m}::NAME, \
              text: include_str!(concat!(env!(\"CARGO_MANIFEST_DIR\"), \"/../../robots/{file}\")), \
-             make: || Box::new({m}::{ty}::default()), controller: || Box::new({m}::{ty}::default()) }},"
+             make: || Box::new({m}::{ty}::default()), controller: || Box::new({m}::{ty}::default()), \
+             rover: {rover} }},"
         );
     }
     let _ = writeln!(

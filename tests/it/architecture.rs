@@ -89,7 +89,8 @@ fn the_cli_links_the_benchmarks() {
 }
 
 /// The CLI reaches awr-fixtures only through awr-bench (the SIMD builds of the built-in
-/// robots are what `awr bench` measures), and never with the adversarial-name test fixtures.
+/// robots are what `awr bench` measures), and never with the adversarial-name test fixtures
+/// or the third-party rovers.
 #[test]
 fn the_cli_compiles_no_test_fixtures() {
     let direct = cargo_tree("awr", &["--depth", "1"]);
@@ -101,6 +102,10 @@ fn the_cli_compiles_no_test_fixtures() {
     assert!(
         features.contains("awr-fixtures") && !features.contains("feature \"adversarial\""),
         "the CLI compiles the adversarial fixtures:\n{features}"
+    );
+    assert!(
+        !features.contains("feature \"rovers\""),
+        "the CLI compiles the third-party rover fixtures:\n{features}"
     );
 }
 

@@ -82,6 +82,14 @@ impl Generated {
             })
             .unwrap_or("Robot")
     }
+    /// Whether the module has the spatial rover step (implements
+    /// `awr_core::rover::SpatialRover`: a spatial robot with wheels, controllers on).
+    pub fn has_spatial_rover(&self) -> bool {
+        self.text.lines().any(|l| {
+            l.trim_start()
+                .starts_with("impl ::awr_core::rover::SpatialRover for ")
+        })
+    }
 }
 
 /// The module name of a description file: its file name made an identifier by

@@ -23,6 +23,7 @@ mod control;
 mod emit;
 mod module;
 mod names;
+mod rover;
 
 use awr_kin::ConstraintModel;
 use awr_sym::OpCounts;

@@ -46,6 +46,14 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
     };
     let step_items = steps.items;
     let controller_impl = steps.controller_impl;
+    let rover = options
+        .controllers
+        .then(|| crate::rover::rover_step(model, robot_ty))
+        .flatten();
+    let (rover_consts, rover_method, rover_impl) = match rover {
+        Some(r) => (r.consts, r.method, r.trait_impl),
+        None => (TokenStream::new(), TokenStream::new(), TokenStream::new()),
+    };
     let header = header_consts(&ctx);
     let structure = structure_consts(&st);
     let lane_types = constraints.lane_types;
@@ -64,6 +72,7 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
     let tokens = quote! {
         #header
         #structure
+        #rover_consts
         #gammas_ty
         #lane_types
         #param_consts
@@ -80,8 +89,10 @@ pub(crate) fn module(model: &ConstraintModel, options: &Options) -> Result<Emitt
             pub const fn new(params: Params) -> Self { Self { params } }
             #fns
             #step_items
+            #rover_method
         }
         #controller_impl
+        #rover_impl
         #system
     };
     Ok(Emitted {

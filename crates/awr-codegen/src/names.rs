@@ -71,6 +71,12 @@ pub const CONST_RESERVED: &[&str] = &[
     "WHEEL_NAMES",
     "POSTURE",
     "RATE_LIMITS",
+    "ROVER_WHEELS",
+    "ROVER_STEERING",
+    "ROVER_PASSIVE",
+    "SUSPENSION",
+    "ROVER_ROWS",
+    "ROVER_UNKNOWNS",
 ];
 
 /// Type names the generated module defines or refers to unqualified (the robot struct must

@@ -15,6 +15,9 @@
 //!   `toSwerveModuleAccelerations`, for any robot).
 //! - [`TrackingFrame`]: path tracking that respects the robot's type — the tracking point
 //!   of a nonholonomic chassis, derived from the constraints, and Kanayama's law there.
+//! - [`GenericRover`]: the spatial rover step ([`awr_core::rover`]) of a spatial robot with
+//!   passive suspension, dynamic matrices (the generated modules' `rover_step` with static
+//!   sizes solves the same system).
 //! - [`Pi`]: the per-joint PI velocity loop with anti-windup.
 //! - [`skid`]: skid-steer kinematics with slip, Mandow's ICR model ([`IcrModel`]: its
 //!   least-squares identification, the wheel rates of its inverse kinematics).
@@ -27,6 +30,7 @@ mod accel;
 mod generic;
 pub mod laws;
 mod pi;
+mod rover;
 pub mod skid;
 mod solve;
 pub mod tracking;
@@ -36,6 +40,7 @@ pub use awr_core::{ControlError, Controller, Family, Schemes, StepInput, StepRep
 pub use generic::{GenericController, keep_within_limits_dyn, twist_from_rates};
 pub use laws::posture_gradient;
 pub use pi::Pi;
+pub use rover::GenericRover;
 pub use skid::{IcrModel, SkidSteer, TreadObservation};
 pub use solve::solve_damped_dyn;
 pub use tracking::{KanayamaGains, TrackingFrame};

@@ -16,6 +16,8 @@
 //!   within the steering joints' limits, feed-forward — what runs on a robot.
 //! - [`kernels`]: the damped solves and the per-group scheme algorithms as const-generic
 //!   functions over nalgebra's static matrices (what generated steps call).
+//! - [`rover`]: the spatial rover step of a spatial robot with passive suspension
+//!   ([`rover::SpatialRover`]; the system it solves, for static or dynamic matrices).
 //!
 //! No allocation anywhere. Without the default `std` feature the crate is `#![no_std]`
 //! (nalgebra with `default-features = false, features = ["libm"]`); `std` only adds
@@ -28,6 +30,7 @@ mod control;
 pub mod drive;
 pub mod kernels;
 pub mod odometry;
+pub mod rover;
 mod structure;
 
 pub use control::{ControlError, Controller, Family, Schemes, StepInput, StepReport};

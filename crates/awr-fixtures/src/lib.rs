@@ -7,7 +7,10 @@
 //! - `adversarial` (feature `adversarial`, which only awr-robots' tests turn on): the adversarial-name fixtures of `tests/fixtures/names/` (parameters
 //!   named like joints, like generator locals, like keywords; Unicode and dashes), with
 //!   runtime and with baked parameters, compiled and compared with the interpreted model
-//!   by awr-robots' tests.
+//!   by awr-robots' tests;
+//! - `rovers` (feature `rovers`, awr-robots' tests): the third-party rovers of
+//!   `tests/fixtures/real-urdf/` (the Curio), whose spatial rover step the tests hold to the
+//!   interpreted one.
 #![warn(missing_docs)]
 
 use awr_core::ConstraintSystem;
@@ -22,4 +25,11 @@ include!(concat!(env!("OUT_DIR"), "/simd.rs"));
 #[allow(missing_docs)]
 pub mod adversarial {
     include!(concat!(env!("OUT_DIR"), "/adversarial.rs"));
+}
+
+/// The third-party rovers (see the crate docs; feature `rovers`).
+#[cfg(feature = "rovers")]
+#[allow(missing_docs)]
+pub mod rovers {
+    include!(concat!(env!("OUT_DIR"), "/rovers.rs"));
 }

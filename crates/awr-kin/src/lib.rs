@@ -145,6 +145,9 @@ pub struct Layout {
     /// Whether each column is driven by an actuator (a URDF transmission or YAML
     /// `actuated:`).
     pub actuated: Vec<bool>,
+    /// A spatial robot's columns by role for the spatial rover step (wheels, steering,
+    /// passive suspension, the differential); `None` for a planar robot.
+    pub suspension: Option<awr_model::suspension::RoverColumns>,
 }
 
 impl Layout {
@@ -252,6 +255,7 @@ impl Layout {
             }
         };
         Layout {
+            suspension: (!planar).then(|| awr_model::suspension::rover_columns(robot)),
             lower_limits: joints.iter().map(|&j| limit(j, false)).collect(),
             upper_limits: joints.iter().map(|&j| limit(j, true)).collect(),
             actuated: joints.iter().map(|&j| robot.joints[j].actuated).collect(),

@@ -36,6 +36,7 @@ mod overlay;
 mod physical;
 pub mod spans;
 mod structure;
+pub mod suspension;
 mod urdf;
 mod value;
 mod yaml;

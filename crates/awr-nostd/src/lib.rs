@@ -9,8 +9,8 @@ pub mod roamer {
     include!(concat!(env!("OUT_DIR"), "/roamer_yaml.rs"));
 }
 
-/// The rocker-bogie rover (spatial), generated from `robots/rocker_bogie.urdf` without
-/// controller steps.
+/// The rocker-bogie rover (spatial), generated from `robots/rocker_bogie.urdf` with its
+/// controllers (the inverse family and the spatial rover step).
 pub mod rocker_bogie {
     include!(concat!(env!("OUT_DIR"), "/rocker_bogie_urdf.rs"));
 }
@@ -55,6 +55,20 @@ pub fn rover_constraints(
     gamma: &rocker_bogie::Gammas,
 ) -> (rocker_bogie::PMatrix, rocker_bogie::QMatrix) {
     rocker_bogie::RockerBogie::default().constraints(q, gamma)
+}
+
+/// One spatial rover step of the rocker-bogie (`awr_core::rover`): the wheel rates for the
+/// chassis' `(v_x, v_y, ω_z)` `task` over rough ground (contact angles `gamma`), the
+/// steering rates given, the passive suspension free — the pseudo-inverse of a static
+/// matrix, no allocation, no `std`.
+#[must_use]
+pub fn rover_step(
+    q: &rocker_bogie::Joints,
+    gamma: &rocker_bogie::Gammas,
+    task: &[f64; 3],
+    steering_rates: &rocker_bogie::Joints,
+) -> (rocker_bogie::Joints, awr_core::StepReport) {
+    rocker_bogie::RockerBogie::default().rover_step(q, gamma, task, steering_rates)
 }
 
 /// The tricycle's 1 kHz drive loop, as firmware holds it (docs/deploy.md): the generated

@@ -182,6 +182,23 @@ mod awr_generated {
     pub const FAMILIES: [::awr_core::Family; 1] = [::awr_core::Family::Inverse];
     /// Steering joints and the wheels they turn (`[x row, y row]`), ascending by joint.
     pub const STEERING: [::awr_core::Steering; 0] = [];
+    /// The spatial rover step's drive wheels (columns, wheel order): the rates it solves.
+    pub const ROVER_WHEELS: [usize; 6] = [2, 4, 6, 9, 11, 13];
+    /// The spatial rover step's steering joints (columns): their rates are its input.
+    pub const ROVER_STEERING: [usize; 4] = [1, 5, 8, 12];
+    /// The spatial rover step's passive suspension joints (columns): never commanded.
+    pub const ROVER_PASSIVE: [usize; 4] = [0, 3, 7, 10];
+    /// The columns by role, with the differential of two rockers (`q̇_l + s q̇_r = 0`).
+    pub const SUSPENSION: ::awr_core::rover::Suspension<'static> = ::awr_core::rover::Suspension {
+        wheels: &ROVER_WHEELS,
+        steering: &ROVER_STEERING,
+        passive: &ROVER_PASSIVE,
+        differential: Some((0, 7, 1.0)),
+    };
+    /// Rows of the spatial rover system (the constraints' and the differential's).
+    pub const ROVER_ROWS: usize = 19;
+    /// Unknowns of the spatial rover system: wheel rates, `(v_z, ω_x, ω_y)`, passive rates.
+    pub const ROVER_UNKNOWNS: usize = 13;
     /// Contact angles, one per wheel (see [`WHEEL_NAMES`]).
     pub type Gammas = [f64; NUM_WHEELS];
     /// The description has no named parameters (URDF numbers are constants).
@@ -5288,6 +5305,54 @@ mod awr_generated {
             );
             (qdot, report)
         }
+        /// The spatial rover step (`awr_core::rover`): the task fixes the chassis'
+        /// `(v_x, v_y, ω_z)` (`task`); the wheel rates are solved with the passive rates and
+        /// the free `(v_z, ω_x, ω_y)` from
+        /// `Q_w q̇_w + Q_p q̇_p − P_free Ẋ_free = P_task Ẋ_task − Q_s q̇_s`, least norm among
+        /// the exact solutions; the steering rates are read from `steering_rates` at
+        /// [`ROVER_STEERING`]. Returns every joint rate (passive ones zero) and the residual.
+        /// No allocation.
+        #[must_use]
+        pub fn rover_step(
+            &self,
+            q: &Joints,
+            gamma: &Gammas,
+            task: &[f64; 3],
+            steering_rates: &Joints,
+        ) -> (Joints, ::awr_core::StepReport) {
+            let (p, qm) = self.constraints(q, gamma);
+            let input = ::awr_core::rover::RoverInput {
+                q,
+                gamma,
+                task: *task,
+                steering_rates,
+            };
+            let mut m = ::nalgebra::SMatrix::<f64, ROVER_ROWS, ROVER_UNKNOWNS>::zeros();
+            let mut b = ::nalgebra::SVector::<f64, ROVER_ROWS>::zeros();
+            ::awr_core::rover::spatial_rover_system(
+                &p,
+                &qm,
+                &SUSPENSION,
+                &input,
+                &mut m,
+                &mut b,
+            );
+            let smax = m.norm();
+            let x = match m.pseudo_inverse(::awr_core::rover::RANK_TOL * smax) {
+                Ok(pi) => pi * b,
+                Err(_) => ::nalgebra::SVector::<f64, ROVER_UNKNOWNS>::zeros(),
+            };
+            let mut out = [0.0; NUM_JOINTS];
+            let report = ::awr_core::rover::spatial_rover_finish(
+                &SUSPENSION,
+                &input,
+                &m,
+                &b,
+                &x,
+                &mut out,
+            );
+            (out, report)
+        }
     }
     impl ::awr_core::Controller for RockerBogie {
         fn step_into(
@@ -5310,6 +5375,27 @@ mod awr_generated {
                 ::awr_core::Family::Inverse => self.inverse_step(&qa, &ga, &xa),
                 _ => return Err(::awr_core::ControlError::NotApplicable(family)),
             };
+            out.copy_from_slice(&qd);
+            Ok(report)
+        }
+    }
+    impl ::awr_core::rover::SpatialRover for RockerBogie {
+        fn suspension(&self) -> ::awr_core::rover::Suspension<'_> {
+            SUSPENSION
+        }
+        fn spatial_step_into(
+            &self,
+            input: &::awr_core::rover::RoverInput<'_>,
+            out: &mut [f64],
+        ) -> Result<::awr_core::StepReport, ::awr_core::ControlError> {
+            ::awr_core::rover::check_input(input, out, NUM_JOINTS, NUM_WHEELS)?;
+            let mut qa = [0.0; NUM_JOINTS];
+            qa.copy_from_slice(input.q);
+            let mut ga = [0.0; NUM_WHEELS];
+            ga.copy_from_slice(input.gamma);
+            let mut sa = [0.0; NUM_JOINTS];
+            sa.copy_from_slice(input.steering_rates);
+            let (qd, report) = self.rover_step(&qa, &ga, &input.task, &sa);
             out.copy_from_slice(&qd);
             Ok(report)
         }

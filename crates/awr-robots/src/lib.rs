@@ -28,6 +28,8 @@ pub struct Builtin {
     pub make: fn() -> Box<dyn ConstraintSystem>,
     /// A default instance, as a controller.
     pub controller: fn() -> Box<dyn awr_core::Controller>,
+    /// A default instance, as a spatial rover step (spatial robots with wheels).
+    pub rover: Option<fn() -> Box<dyn awr_core::rover::SpatialRover>>,
 }
 
 /// A constructor of a default instance of a generated robot.

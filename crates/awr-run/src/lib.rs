@@ -285,7 +285,10 @@ pub fn simulate<'a>(
             .plants
             .clone()
             .unwrap_or_else(|| vec![PlantChoice::Kinematic]);
-        let kind = simulate_rover(robot, model, &req.scenario, &plants)?;
+        // The generated module's spatial rover step with its generated model (held equal
+        // to the interpreted one to 1e-12 by awr-robots' tests).
+        let gen_rover = generated.and_then(|b| b.rover).map(|make| make());
+        let kind = simulate_rover(robot, model, gen_rover.as_deref(), &req.scenario, &plants)?;
         return Ok(Outcome { model_kind, kind });
     }
     // The families: --family, else --scheme, else the robot's defaults.
@@ -555,10 +558,13 @@ pub fn simulate<'a>(
 fn simulate_rover<'a>(
     robot: &Robot,
     sys: &dyn ConstraintSystem,
+    spatial: Option<&dyn awr_core::rover::SpatialRover>,
     scenario: &ScenarioSource<'_>,
     plants: &[PlantChoice],
 ) -> Result<OutcomeKind<'a>, RunError> {
-    use awr_sim::rover::{KinematicRover, RoverController, RoverPlant, simulate_rover_on};
+    use awr_sim::rover::{
+        KinematicRover, RoverController, RoverPlant, simulate_rover_on, simulate_rover_with,
+    };
     let sc = match scenario {
         ScenarioSource::File(p) => {
             let text = std::fs::read_to_string(p)
@@ -580,8 +586,11 @@ fn simulate_rover<'a>(
             } else {
                 Box::new(KinematicRover::new(robot, sys, &sc))
             };
-            let run = simulate_rover_on(robot, sys, &sc, c, plant.as_mut())
-                .map_err(|e| RunError::input(&robot.file, "simulate", e))?;
+            let run = match spatial {
+                Some(step) => simulate_rover_with(robot, sys, &sc, c, plant.as_mut(), step),
+                None => simulate_rover_on(robot, sys, &sc, c, plant.as_mut()),
+            }
+            .map_err(|e| RunError::input(&robot.file, "simulate", e))?;
             runs.push(run);
         }
         out.push((kind, runs));

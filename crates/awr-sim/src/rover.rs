@@ -338,67 +338,7 @@ pub trait RoverPlant {
     }
 }
 
-/// A rover's columns (assembled order) by role.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RoverColumns {
-    /// The wheels' columns (in wheel order).
-    pub wheels: Vec<usize>,
-    /// Steering joints: turning about the chassis z at the reference configuration.
-    pub steering: Vec<usize>,
-    /// Every other joint: passive suspension (rockers, bogies) that the terrain moves,
-    /// whatever transmissions the description declares for a simulator.
-    pub passive: Vec<usize>,
-    /// The differential: two passive joints on the chassis with parallel axes (the two
-    /// rockers) and the sign `s` of their axes' dot product: `q_l + s q_r = 0` holds the
-    /// chassis pitch at the rockers' mean. A URDF tree cannot close the differential's loop
-    /// (its brace is a joint on no branch, or missing), so it is implied from the rockers;
-    /// without it the chassis could pitch freely about the rocker axis.
-    pub differential: Option<(usize, usize, f64)>,
-}
-
-/// Split a spatial robot's columns into wheels, steering and passive suspension.
-#[must_use]
-pub fn rover_columns(robot: &Robot) -> RoverColumns {
-    let assembled = robot.assembled_joints();
-    let n = assembled.len();
-    let wheels: Vec<usize> = robot
-        .wheels
-        .iter()
-        .filter_map(|w| assembled.iter().position(|&j| j == w.joint))
-        .collect();
-    let (motion, _) = robot.frames(&|_| 0.0);
-    let vertical = |c: usize| {
-        let j = assembled[c];
-        let a = motion[j].rotate(robot.joints[j].axis);
-        a[2].abs() > 0.99
-    };
-    let steering = (0..n)
-        .filter(|&c| !wheels.contains(&c) && vertical(c))
-        .collect();
-    let passive: Vec<usize> = (0..n)
-        .filter(|&c| !wheels.contains(&c) && !vertical(c))
-        .collect();
-    let on_chassis: Vec<usize> = passive
-        .iter()
-        .copied()
-        .filter(|&c| robot.joints[assembled[c]].parent == robot.chassis)
-        .collect();
-    let differential = match on_chassis[..] {
-        [l, r] => {
-            let axis = |c: usize| motion[assembled[c]].rotate(robot.joints[assembled[c]].axis);
-            let (a, b) = (axis(l), axis(r));
-            let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-            (dot.abs() > 0.99).then_some((l, r, dot.signum()))
-        }
-        _ => None,
-    };
-    RoverColumns {
-        wheels,
-        steering,
-        passive,
-        differential,
-    }
-}
+pub use awr_model::suspension::{RoverColumns, rover_columns};
 
 /// A wheel's placement in the world ([`Rig::wheels`]).
 struct WheelPose {
@@ -733,13 +673,36 @@ pub fn simulate_rover(
 /// Simulate a spatial robot on a rough-ground scenario with one controller on `plant`
 /// (already at its start): every `dt` the controller reads the plant's pose and joint
 /// values, takes the contact angles from the terrain where the wheels are, and commands
-/// the joint rates, held over the step.
+/// the joint rates, held over the step. The spatial controller's solve is awr-control's
+/// interpreted [`GenericRover`](awr_control::GenericRover) over `sys`.
 pub fn simulate_rover_on(
     robot: &Robot,
     sys: &dyn ConstraintSystem,
     sc: &RoverScenario,
     controller: RoverController,
     plant: &mut dyn RoverPlant,
+) -> Result<RoverRun, crate::SimError> {
+    let cols = rover_columns(robot);
+    let suspension = awr_core::rover::Suspension {
+        wheels: &cols.wheels,
+        steering: &cols.steering,
+        passive: &cols.passive,
+        differential: cols.differential,
+    };
+    let spatial = awr_control::GenericRover::new(sys, &suspension);
+    simulate_rover_with(robot, sys, sc, controller, plant, &spatial)
+}
+
+/// [`simulate_rover_on`] with the spatial controller's solve given: a generated module's
+/// spatial rover step (`awr_core::rover::SpatialRover`, static sizes, no allocation) or
+/// the interpreted one, with `robot`'s columns by role ([`rover_columns`]).
+pub fn simulate_rover_with(
+    robot: &Robot,
+    sys: &dyn ConstraintSystem,
+    sc: &RoverScenario,
+    controller: RoverController,
+    plant: &mut dyn RoverPlant,
+    spatial: &dyn awr_core::rover::SpatialRover,
 ) -> Result<RoverRun, crate::SimError> {
     let rig = Rig::new(robot, sys);
     let n = rig.assembled.len();
@@ -812,7 +775,6 @@ pub fn simulate_rover_on(
         held = source;
         used.clone_from(&gamma);
         centres_before = wheels.iter().map(|w| w.centre).collect();
-        let (p, qm) = rig.matrices(&q, &gamma)?;
         // The planar task: forward at `speed` (and back onto the reference's distance), back
         // onto y = 0 at heading 0.
         let v = along_track_speed(sc, x_start + sc.speed * t - pose[0]);
@@ -851,54 +813,24 @@ pub fn simulate_rover_on(
                 steer(&mut u);
             }
             RoverController::Spatial => {
-                // The steering as the naive controller's; unknowns: the wheel rates, the
-                // chassis rates the task leaves free (vz, wx, wy) and the passive rates; the
-                // task fixes (vx, vy, wz). Least norm among the exact solutions of
-                // `Q_w q̇_w + Q_p q̇_p − P_free Ẋ_free = P_task Ẋ_task − Q_s β̇`.
-                steer(&mut u);
-                let drive = &rig.wheel_cols;
-                let (na, np) = (drive.len(), rig.passive.len());
-                // The contacts' rows, and the differential's `q̇_l + s q̇_r = 0` below
-                // them: without it the chassis pitch is free, and where the chassis frame
+                // The steering as the naive controller's; the wheel rates from the spatial
+                // rover step (`awr_core::rover`): the task fixes (vx, vy, wz), the wheel
+                // rates, the chassis rates the task leaves free (vz, wx, wy) and the
+                // passive rates solve `Q_w q̇_w + Q_p q̇_p − P_free Ẋ_free = P_task Ẋ_task
+                // − Q_s β̇`, least norm among the exact solutions, with the differential's
+                // row: without it the chassis pitch is free, and where the chassis frame
                 // lies off the rocker axis (the Curio) pitching it about that axis moves
                 // the frame forward — an exact solution with the wheels at rest.
-                let rows = p.nrows();
-                let mut m =
-                    DMatrix::zeros(rows + usize::from(rig.differential.is_some()), na + 3 + np);
-                if let Some((l, r, s)) = rig.differential {
-                    m[(rows, na + 3 + l)] = 1.0;
-                    m[(rows, na + 3 + r)] = s;
-                }
-                for i in 0..rows {
-                    for (j, &c) in drive.iter().enumerate() {
-                        m[(i, j)] = qm[(i, c)];
-                    }
-                    for (j, &c) in [2usize, 3, 4].iter().enumerate() {
-                        m[(i, na + j)] = -p[(i, c)];
-                    }
-                    for (j, &c) in rig.passive.iter().enumerate() {
-                        m[(i, na + 3 + j)] = qm[(i, c)];
-                    }
-                }
-                let task = DVector::from_fn(m.nrows(), |i, _| {
-                    if i == rows {
-                        return 0.0;
-                    }
-                    p[(i, 0)] * v + p[(i, 1)] * vy + p[(i, 5)] * wz
-                        - rig
-                            .steer_cols
-                            .iter()
-                            .map(|&c| qm[(i, c)] * u[c])
-                            .sum::<f64>()
-                });
-                let smax = m.norm();
-                let sol = m
-                    .pseudo_inverse(1e-6 * smax)
-                    .map(|pi| pi * task)
-                    .unwrap_or_else(|_| DVector::zeros(na + 3 + np));
-                for (j, &c) in drive.iter().enumerate() {
-                    u[c] = sol[j];
-                }
+                steer(&mut u);
+                let input = awr_core::rover::RoverInput {
+                    q: &q,
+                    gamma: &gamma,
+                    task: [v, vy, wz],
+                    steering_rates: &u,
+                };
+                let mut out = vec![0.0; n];
+                spatial.spatial_step_into(&input, &mut out)?;
+                u = out;
             }
         }
         if sc.k_i_wheel > 0.0 {

@@ -6,6 +6,7 @@ mod adversarial;
 mod control;
 mod generated;
 mod no_alloc;
+mod rover;
 mod second_order;
 
 /// The tests' one seeded generator (fastrand's wyrand, seeded per test: the same values on

@@ -206,3 +206,32 @@ fn drive_allocations<S: awr_core::Controller + awr_core::ConstraintSystem>(
     assert!(layer.rates().iter().all(|r| r.abs() <= 0.01 + 1e-12));
     allocs
 }
+
+#[test]
+fn the_generated_rover_step_allocates_nothing() {
+    use awr_core::rover::{RoverInput, SpatialRover};
+    use awr_robots::rocker_bogie_urdf as m;
+    let rover = m::RockerBogie::default();
+    let mut sink = 0.0;
+    let mut out = [0.0; m::NUM_JOINTS];
+    let n = allocations(|| {
+        for k in 0..200 {
+            let x = k as f64 * 1e-2;
+            let q = [0.3 * x.sin(); m::NUM_JOINTS];
+            let gamma = [0.5 * x.cos(); m::NUM_WHEELS];
+            let (qd, report) = rover.rover_step(&q, &gamma, &[0.2, 0.01, x], &q);
+            sink += qd[2] + report.residual;
+            // The trait path through slices.
+            let input = RoverInput {
+                q: &q,
+                gamma: &gamma,
+                task: [0.2, 0.0, 0.1],
+                steering_rates: &q,
+            };
+            rover.spatial_step_into(&input, &mut out).unwrap();
+            sink += out[2];
+        }
+    });
+    assert_eq!(n, 0, "allocations in the spatial rover step");
+    assert!(sink.is_finite() && sink != 0.0);
+}
