@@ -1066,3 +1066,68 @@ fn an_unknown_family_is_a_usage_error_listing_the_families() {
         bad.stderr
     );
 }
+
+/// The rover loop of a built-in robot runs its generated module's spatial rover step (with
+/// the generated model): awr-run's spatial run equals `simulate_rover_with` given that step
+/// to the bit, and differs in the last bits from the interpreted step over the same model
+/// (nalgebra's static and dynamic products round differently), so the step that ran is the
+/// generated one.
+#[test]
+fn builtin_rover_runs_the_generated_spatial_step() {
+    use awr_sim::rover::{KinematicRover, RoverController, simulate_rover_on, simulate_rover_with};
+    let path = Path::new("robots/rocker_bogie.urdf");
+    let (o, _) = awr_model::LoadOptions::for_file(path).unwrap();
+    let robot = awr_model::load(path, &o).unwrap();
+    let b = awr_run::builtin_for(path, &robot, false).expect("a built-in robot");
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("rover.yaml");
+    std::fs::write(
+        &file,
+        awr_sim::rover::ROVER_TERRAIN.replace("duration: 16.0", "duration: 4.0"),
+    )
+    .unwrap();
+    let mut req = awr_run::Request::new(&robot, Some(b));
+    req.scenario = awr_run::ScenarioSource::File(&file);
+    let out = awr_run::simulate(&req, &mut |_| {}).unwrap();
+    assert_eq!(out.model_kind, "generated");
+    let awr_run::OutcomeKind::Rover { scenario, plants } = out.kind else {
+        panic!("the rover loop");
+    };
+    let ran = &plants[0].1[1];
+    assert_eq!(ran.controller, RoverController::Spatial);
+    let commands = |r: &awr_sim::rover::RoverRun| -> Vec<Vec<f64>> {
+        r.samples.iter().map(|s| s.command.clone()).collect()
+    };
+    let sys = (b.make)();
+    let step = (b.rover.expect("the spatial rover step"))();
+    let mut plant = KinematicRover::new(&robot, sys.as_ref(), &scenario);
+    let generated = simulate_rover_with(
+        &robot,
+        sys.as_ref(),
+        &scenario,
+        RoverController::Spatial,
+        &mut plant,
+        step.as_ref(),
+    )
+    .unwrap();
+    assert_eq!(commands(ran), commands(&generated));
+    let mut plant = KinematicRover::new(&robot, sys.as_ref(), &scenario);
+    let interpreted = simulate_rover_on(
+        &robot,
+        sys.as_ref(),
+        &scenario,
+        RoverController::Spatial,
+        &mut plant,
+    )
+    .unwrap();
+    assert_ne!(commands(ran), commands(&interpreted));
+    let (x, y) = (
+        ran.summary(scenario.transient),
+        interpreted.summary(scenario.transient),
+    );
+    assert!(
+        (x.slip_rms_mps - y.slip_rms_mps).abs() < 1e-8
+            && (x.progress_m - y.progress_m).abs() < 1e-9,
+        "{x:?} vs {y:?}"
+    );
+}
