@@ -1131,3 +1131,72 @@ fn builtin_rover_runs_the_generated_spatial_step() {
         "{x:?} vs {y:?}"
     );
 }
+
+#[test]
+fn a_default_family_the_physical_plant_ends_is_left_out_with_a_warning() {
+    // The ROAMeR's inverse family moves the hips by least squares: on rapier it tips the
+    // robot over at t = 0.985 s. Run by default, it is left out with a warning naming the
+    // cause and the schemes still run; asked for by name, it fails the command.
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = short_paper(tmp.path(), "1.2", "0.2");
+    let out = tmp.path().join("out");
+    let (sc_s, out_s) = (sc.to_str().unwrap(), out.to_str().unwrap());
+    let r = awr(&[
+        "simulate",
+        "robots/roamer.yaml",
+        "--plant",
+        "rapier",
+        "--scenario",
+        sc_s,
+        "--out",
+        out_s,
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("inverse (rapier plant) does not track and is left out: the plant failed: the robot tipped over"),
+        "{}",
+        r.stderr
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(s["scheme1"].is_object() && s["scheme2"].is_object(), "{s}");
+    assert!(s.get("inverse").is_none(), "{s}");
+    // Both plants: the comparison keeps the families both ran.
+    let both = tmp.path().join("both");
+    let r = awr(&[
+        "simulate",
+        "robots/roamer.yaml",
+        "--plant",
+        "both",
+        "--scenario",
+        sc_s,
+        "--out",
+        both.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("inverse is left out of the comparison"),
+        "{}",
+        r.stderr
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(both.join("summary.json")).unwrap()).unwrap();
+    assert!(
+        s["kinematic"].get("inverse").is_none() && s["rapier"]["scheme1"].is_object(),
+        "{s}"
+    );
+    let r = awr(&[
+        "simulate",
+        "robots/roamer.yaml",
+        "--plant",
+        "rapier",
+        "--family",
+        "inverse",
+        "--scenario",
+        sc_s,
+        "--out",
+        out_s,
+    ]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("tipped over"), "{}", r.stderr);
+}

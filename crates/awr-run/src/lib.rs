@@ -301,6 +301,10 @@ pub fn simulate<'a>(
     if let Some(s) = &req.scheme {
         families.extend(s.iter().copied());
     }
+    // A default family whose run the physical plant ends (the robot tips over) is left out
+    // with a warning and the others still run; a family asked for by name fails the command.
+    let defaulted = families.is_empty();
+    let left_out: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
     if families.is_empty() {
         families = awr_sim::default_families(&numeric);
         // The paper run (no robot named) is the paper's two schemes.
@@ -433,6 +437,22 @@ pub fn simulate<'a>(
                     awr_sim::simulate_with(p, plant, model, controller, &geometry, sc, f, custom)
                 }
             };
+            if let (true, Some(_), Err(awr_sim::SimError::Plant(why))) =
+                (defaulted && families.len() > 1, physical.as_ref(), &result)
+            {
+                left_out.borrow_mut().push(format!(
+                    "warning: {}: {} ({} plant) does not track and is left out: the plant failed: {why}",
+                    robot.file,
+                    f.name(),
+                    choice.key()
+                ));
+                // The plant is rebuilt for the next family (the failed run left it tipped).
+                physical = Some(awr_physics::RapierPlant::new(
+                    &plant_robot,
+                    &awr_physics::PhysicsOptions::from_scenario(sc),
+                )?);
+                continue;
+            }
             let run = result.map_err(|e| {
                 // A family that does not apply: the derivation's check says why.
                 let why = match e {
@@ -540,6 +560,37 @@ pub fn simulate<'a>(
     let mut runs = Vec::new();
     for &choice in &plants {
         runs.extend(run_on(&sc, choice)?);
+        for w in left_out.borrow_mut().drain(..) {
+            note(&w);
+        }
+    }
+    // A comparison compares the families every plant ran.
+    let on_every_plant = |f: Family| {
+        plants
+            .iter()
+            .all(|&p| runs.iter().any(|r| r.family == f && r.plant == p))
+    };
+    let partial: Vec<Family> = families
+        .iter()
+        .copied()
+        .filter(|&f| !on_every_plant(f))
+        .collect();
+    if plants.len() > 1 {
+        for f in &partial {
+            note(&format!(
+                "warning: {}: {} is left out of the comparison: it did not run on every plant",
+                robot.file,
+                f.name()
+            ));
+        }
+        runs.retain(|r| !partial.contains(&r.family));
+    }
+    if runs.is_empty() {
+        return Err(RunError::input(
+            &robot.file,
+            "controller",
+            "no family ran to the end on every plant (see the warnings above)",
+        ));
     }
     Ok(Outcome {
         model_kind,
