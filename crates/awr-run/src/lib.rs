@@ -446,11 +446,7 @@ pub fn simulate<'a>(
                     f.name(),
                     choice.key()
                 ));
-                // The plant is rebuilt for the next family (the failed run left it tipped).
-                physical = Some(awr_physics::RapierPlant::new(
-                    &plant_robot,
-                    &awr_physics::PhysicsOptions::from_scenario(sc),
-                )?);
+                // The next run's reset rebuilds the plant's world.
                 continue;
             }
             let run = result.map_err(|e| {

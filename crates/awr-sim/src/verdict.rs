@@ -302,11 +302,7 @@ pub fn judge(run: &Run, transient: f64, targets: &Targets, efforts: &[f64]) -> V
                 });
             }
         }
-        let after: Vec<_> = run
-            .samples
-            .iter()
-            .filter(|s| s.t >= transient - 1e-12)
-            .collect();
+        let after = after_transient(run, transient);
         let n = after.len().max(1) as f64;
         for (j, &effort) in efforts.iter().enumerate() {
             let torque = after
@@ -349,14 +345,18 @@ pub fn judge(run: &Run, transient: f64, targets: &Targets, efforts: &[f64]) -> V
     }
 }
 
+/// The samples of `run` at or after `transient`.
+fn after_transient(run: &Run, transient: f64) -> Vec<&crate::Sample> {
+    run.samples
+        .iter()
+        .filter(|s| s.t >= transient - 1e-12)
+        .collect()
+}
+
 /// The drives whose torque was at [`EFFORT_REACHED`] of their effort limit or more in some
 /// sample after `transient`, with the share of those samples.
 fn effort_limited(run: &Run, transient: f64, efforts: &[f64]) -> Vec<EffortLimited> {
-    let after: Vec<_> = run
-        .samples
-        .iter()
-        .filter(|s| s.t >= transient - 1e-12)
-        .collect();
+    let after = after_transient(run, transient);
     let n = after.len().max(1) as f64;
     efforts
         .iter()
